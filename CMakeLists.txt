@@ -23,6 +23,7 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(lib/core)
+add_subdirectory(lib/io)
 if(GAITGEN_BUILD_WORLD)
   add_subdirectory(lib/world)
 endif()

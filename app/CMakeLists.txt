@@ -1,0 +1,18 @@
+# The one `gaitgen` command line. Each subcommand lives in its own *_command.cpp.
+add_executable(gaitgen
+  main.cpp
+  options.cpp
+  learn_command.cpp
+  walk_command.cpp
+  robustness_command.cpp)
+target_compile_definitions(gaitgen PRIVATE GAITGEN_VERSION="${PROJECT_VERSION}")
+target_link_libraries(gaitgen PRIVATE gaitgen::core gaitgen::io CLI11::CLI11 fmt::fmt gaitgen_warnings)
+# Subcommands that need the world or the suite link them here once those targets exist.
+if(TARGET gaitgen::world)
+  target_link_libraries(gaitgen PRIVATE gaitgen::world)
+endif()
+if(TARGET gaitgen::robustness)
+  target_link_libraries(gaitgen PRIVATE gaitgen::robustness)
+endif()
+add_executable(gaitgen_experiment experiment.cpp)
+target_link_libraries(gaitgen_experiment PRIVATE gaitgen::core fmt::fmt)

@@ -1,0 +1,147 @@
+// gaitgen learn: one learning run of the CPG-RBF controller, its summary and JSON.
+
+#include <fmt/core.h>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "commands.hpp"
+#include "gaitgen/core/measures.hpp"
+#include "gaitgen/io/files.hpp"
+#include "gaitgen/io/json.hpp"
+#include "options.hpp"
+
+namespace gaitgen::app {
+
+namespace {
+
+struct LearnOptions {
+  std::string cpg = "matsuoka";
+  std::string gait = "tripod";
+  std::string ordering = "wrapped";
+  std::string preset = "default";
+  std::optional<double> zeta;
+  std::optional<double> a0;
+  int iterations = 20000;
+  double dt = 0.01;
+  std::uint64_t seed = 1;
+  std::string json;
+  std::string trace;
+  int trace_every = 1;
+  std::vector<std::string> set;
+};
+
+std::string TraceHeader(int dim) {
+  std::string h = "step,t,a,s,epsilon,p_sig,phase_estimate";
+  for (int i = 1; i <= kLegs; ++i) h += fmt::format(",phi{}", i);
+  for (int i = 1; i <= kLegs; ++i) h += fmt::format(",out{}", i);
+  for (int i = 1; i <= kLegs; ++i) h += fmt::format(",trigger{}", i);
+  for (int k = 1; k <= dim; ++k) h += fmt::format(",y{}", k);
+  return h + "\n";
+}
+
+void AppendTraceRow(std::string& out, const ControllerSnapshot& s, double dt) {
+  fmt::format_to(std::back_inserter(out), "{},{:.4f},{:.8g},{:.8g},{:.8g},{:.6g},{:.6g}", s.steps,
+                 static_cast<double>(s.steps) * dt, s.a, s.s, s.epsilon, s.pivot_activation, s.phase_estimate);
+  for (int i = 0; i < kLegs; ++i) fmt::format_to(std::back_inserter(out), ",{:.6g}", s.phases[i]);
+  for (int i = 0; i < kLegs; ++i) fmt::format_to(std::back_inserter(out), ",{:.6g}", s.outputs[i]);
+  for (int i = 0; i < kLegs; ++i) fmt::format_to(std::back_inserter(out), ",{}", (s.triggers >> i) & 1);
+  for (int k = 0; k < s.dim; ++k) fmt::format_to(std::back_inserter(out), ",{:.8g}", s.y[k]);
+  out += '\n';
+}
+
+int RunLearn(const LearnOptions& o) {
+  const CpgKind kind = ParseCpgFlag(o.cpg);
+  const Gait gait = ParseGaitFlag(o.gait);
+  const Preset preset = ParsePresetFlag(o.preset);
+  ControllerConfig config = DefaultConfig(kind, gait, preset);
+  config.learner.ordering.form = ParseOrderingFlag(o.ordering);
+  if (o.zeta) {
+    if (kind != CpgKind::kVanDerPol) throw UsageError(fmt::format("--zeta {} is a Van der Pol parameter; --cpg is '{}'", *o.zeta, o.cpg));
+    config.vdp.zeta = *o.zeta;
+  }
+  if (o.a0) config.init.a = *o.a0;
+  AnyController c = MakeController(kind, config, o.seed);
+  ApplySetFlags(c, o.set);
+
+  std::string trace;
+  if (!o.trace.empty()) trace = TraceHeader(DimensionOf(c));
+  const auto start = std::chrono::steady_clock::now();
+  bool diverged = false;
+  long diverged_at = -1;
+  for (int k = 0; k < o.iterations; ++k) {
+    Step(c, o.dt);
+    if (!o.trace.empty() && k % o.trace_every == 0) AppendTraceRow(trace, Snapshot(c), o.dt);
+    if (k % 100 == 99 || k + 1 == o.iterations) {
+      if (!IsFiniteSnapshot(Snapshot(c))) {
+        diverged = true;
+        diverged_at = k + 1;
+        break;
+      }
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const ControllerSnapshot s = Snapshot(c);
+  LearningEvaluation e;
+  if (!diverged) e = Evaluate(c, o.dt);
+  diverged = diverged || e.diverged;
+
+  fmt::print("gaitgen learn: {} CPG, {} gait, {} ordering, preset {}, seed {}\n", o.cpg, o.gait, o.ordering, o.preset, o.seed);
+  fmt::print("  {} iterations of dt {} ({:.3f} s wall)\n", diverged ? diverged_at : o.iterations, o.dt, wall);
+  if (diverged) {
+    fmt::print("  DIVERGED: the state left the finite range at step {}\n", diverged_at);
+  } else {
+    fmt::print("  learned a        {:.6f}   (1/T measured {:.6f}, error {:.3f}%)\n", s.a, 1.0 / e.period_measured,
+               100.0 * e.frequency_error);
+    fmt::print("  period measured  {:.4f} time units ({:.1f} steps)\n", e.period_measured, e.period_measured / o.dt);
+    fmt::print("  phases (rad)     {:.3f}\n", fmt::join(s.phases.data(), s.phases.data() + kLegs, " "));
+    fmt::print("  order error      {:.4f} rad\n", e.order_error);
+    fmt::print("  timing error     {:.4f} rad (phases of the leg outputs' peaks)\n", e.timing_error);
+    fmt::print("  min peak         {:.3f} (trigger threshold {})\n", e.min_peak_activation, config.learner.trigger_threshold);
+    fmt::print("  pivot ε          {:.5f}, {} pulses\n", s.epsilon, s.pulses);
+  }
+  if (!o.json.empty()) {
+    io::Json j{{"command", "learn"},
+               {"version", GAITGEN_VERSION},
+               {"seed", o.seed},
+               {"iterations", o.iterations},
+               {"dt", o.dt},
+               {"preset", o.preset},
+               {"config", io::ConfigJson(config, kind)},
+               {"diverged", diverged},
+               {"diverged_at_step", diverged_at},
+               {"learned", io::LearnedJson(s)},
+               {"metrics", io::MetricsJson(e)},
+               {"wall_time_s", wall}};
+    io::WriteFileAtomically(o.json, j.dump(2) + "\n");
+  }
+  if (!o.trace.empty()) io::WriteFileAtomically(o.trace, trace);
+  return diverged ? 3 : 0;
+}
+
+}  // namespace
+
+Command AddLearnCommand(CLI::App& root) {
+  auto o = std::make_shared<LearnOptions>();
+  CLI::App* app = root.add_subcommand("learn", "Run the self-organizing learning and report what it learned");
+  app->add_option("--cpg", o->cpg, "CPG: matsuoka | vdp | coupled-matsuoka")->capture_default_str();
+  app->add_option("--gait", o->gait, "Gait: tripod | transition | wave")->capture_default_str();
+  app->add_option("--ordering", o->ordering, "Phase organizer form: paper (eq. 3 as printed) | wrapped")->capture_default_str();
+  app->add_option("--preset", o->preset, "Parameter preset: default | paper")->capture_default_str();
+  app->add_option("--zeta", o->zeta, "Van der Pol damping ζ (> 0; default 3)")->check(PositiveFinite());
+  app->add_option("--a0", o->a0, "Initial learned frequency a (default −0.4, the paper's)")->check(FiniteNumber());
+  app->add_option("--iterations", o->iterations, "Euler steps of learning (> 0)")->capture_default_str()->check(PositiveFinite());
+  app->add_option("--dt", o->dt, "Euler step, time units (> 0)")->capture_default_str()->check(PositiveFinite());
+  app->add_option("--seed", o->seed, "Seed of the random initialisation")->capture_default_str();
+  app->add_option("--json", o->json, "Write the result as JSON to FILE (- for standard output)");
+  app->add_option("--trace", o->trace, "Write a CSV of the learning variables over time to FILE");
+  app->add_option("--trace-every", o->trace_every, "Write every Nth step to the trace")->capture_default_str()->check(PositiveFinite());
+  app->add_option("--set", o->set, "Set a parameter, NAME=VALUE (repeatable; e.g. kappa=0.05)");
+  return Command{app, [o] { return RunLearn(*o); }};
+}
+
+}  // namespace gaitgen::app

@@ -1,0 +1,245 @@
+#pragma once
+/// \file controller.hpp
+/// The CPG-RBF gait controller: one step composes, in the order of data flow,
+/// y = CPG step → pivot neuron (eqs. 4–7) → p_sig → frequency estimator (eqs. 8–9) → φ̂ (eq. 10)
+/// → phase organizer (eq. 3) → targets p_i (eq. 2) → Grossberg update of w_i (eq. 1) → leg outputs
+/// φ(y; w_i) → lift-off triggers (peaks of the outputs).
+///
+/// `Controller<Cpg>` is the fixed-size, allocation-free form used in hot loops. `AnyController`
+/// is the closed set over the three CPG kinds for code that picks the kind at run time.
+
+#include <cstdint>
+#include <Eigen/Core>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <variant>
+
+#include "gaitgen/core/cpg.hpp"
+#include "gaitgen/core/frequency_estimator.hpp"
+#include "gaitgen/core/gait_pattern.hpp"
+#include "gaitgen/core/phase_organizer.hpp"
+#include "gaitgen/core/pivot_neuron.hpp"
+#include "gaitgen/core/random.hpp"
+#include "gaitgen/core/rbf_layer.hpp"
+
+namespace gaitgen {
+
+/// Parameters of the learning dynamics and the lift-off trigger (no update law).
+struct LearnerParams {
+  PivotNeuronParams pivot;
+  FrequencyEstimatorParams frequency;
+  PhaseOrganizerParams ordering;
+  RbfLayerParams rbf;
+  /// The gait's relations Δ_ij, α_ij and offset Δφ (§4.1, Table 1).
+  GaitPattern gait = MakeGaitPattern(Gait::kTripod);
+  /// A leg output's local maximum triggers lift-off only if it reaches this height, in (0, 1).
+  /// Not in the paper, which triggers on "peaks"; the floor keeps small ripples of an unlearned
+  /// centre from triggering.
+  double trigger_threshold = 0.5;
+};
+
+/// How the learned quantities start (paper: "randomly initialised", a = −0.4).
+struct LearnerInit {
+  /// Initial slope a, 1/time. Paper: −0.4.
+  double a = -0.4;
+  /// Initial ε, state units, > 0.
+  double epsilon = 1.0;
+  /// w_sig and every w_i start uniformly in the box [−spread, spread]^D, state units, ≥ 0.
+  double center_spread = 0.5;
+  /// Initial φ_i uniform in [0, 2π) when true; all zero otherwise.
+  bool random_phases = true;
+};
+
+/// State of the learning dynamics: everything with an update law, plus the last step's signals.
+template <int D>
+struct LearnerState {
+  using Vector = Eigen::Matrix<double, D, 1>;
+  PivotNeuronState<D> pivot;
+  FrequencyEstimatorState frequency;
+  /// φ_i: lift-off phases (eq. 3), rad, in [0, 2π).
+  LegVector phases = LegVector::Zero();
+  /// w_i: leg RBF centres (eq. 1), one column per leg, state units.
+  LegCenters<D> centers = LegCenters<D>::Zero();
+
+  // Signals of the last step (derived, kept for readers and for peak detection).
+  /// p_sig = exp(−ψ‖y − w_sig‖²), in (0, 1].
+  double pivot_activation = 0.0;
+  /// φ̂ of eq. 10, rad, in [0, 2π).
+  double phase_estimate = 0.0;
+  /// p_i of eq. 2, each in (0, 1].
+  LegVector targets = LegVector::Zero();
+  /// φ(y; w_i), each in (0, 1].
+  LegVector outputs = LegVector::Zero();
+  /// Bit i set while leg i's output was rising on the last step (peak detection).
+  std::uint8_t rising = 0;
+  /// Bit i set when leg i's output peaked (above the trigger threshold) one step ago: its
+  /// lift-off trigger, reported one step late because a peak is known only once it has passed.
+  std::uint8_t triggers = 0;
+  /// True on the step a pivot pulse began (eq. 9 fired).
+  bool pulse = false;
+};
+
+/// Additive input to the state the learning dynamics see (noise scenarios), state units.
+template <int D>
+struct ControllerInput {
+  Eigen::Matrix<double, D, 1> observation_offset = Eigen::Matrix<double, D, 1>::Zero();
+};
+
+/// Parameters of a whole controller.
+template <class Cpg>
+struct ControllerParams {
+  typename Cpg::Params cpg{};
+  LearnerParams learner{};
+};
+
+/// State of a whole controller: a plain value that can be copied, compared and restored.
+template <class Cpg>
+struct ControllerState {
+  typename Cpg::State cpg{};
+  LearnerState<Cpg::kDim> learner{};
+  /// Steps taken since the start.
+  std::int64_t steps = 0;
+};
+
+/// Draws the learner's initial state from `rng` as `init` describes.
+template <int D>
+LearnerState<D> InitialLearnerState(const LearnerInit& init, Rng& rng) {
+  LearnerState<D> s;
+  s.frequency.a = init.a;
+  s.pivot.epsilon = init.epsilon;
+  for (int k = 0; k < D; ++k) s.pivot.w[k] = rng.Uniform(-init.center_spread, init.center_spread);
+  for (int i = 0; i < kLegs; ++i) {
+    for (int k = 0; k < D; ++k) s.centers(k, i) = rng.Uniform(-init.center_spread, init.center_spread);
+    s.phases[i] = init.random_phases ? rng.Uniform(0.0, kTwoPi) : 0.0;
+  }
+  return s;
+}
+
+/// One step of the learning dynamics for an observed CPG state y.
+template <int D>
+void StepLearner(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y, double dt) {
+  // Pivot neuron and its pulse (eqs. 4–7), frequency and phase estimate (eqs. 8–10).
+  const double d2 = StepPivotNeuron(p.pivot, s.pivot, y, dt);
+  s.pivot_activation = std::exp(-p.rbf.psi * d2);
+  s.pulse = StepFrequencyEstimator(p.frequency, s.frequency, s.pivot_activation, dt);
+  s.phase_estimate = EstimatedPhase(s.frequency);
+  // Lift-off ordering (eq. 3), target signals (eq. 2) and Grossberg learning (eq. 1).
+  StepPhaseOrganizer(p.ordering, p.gait, s.phases, dt);
+  s.targets = TargetSignals(p.rbf, s.phase_estimate, s.phases);
+  StepGrossberg<D>(p.rbf, s.centers, y, s.targets, dt);
+  // Leg outputs and their peaks.
+  const LegVector out = LegOutputs<D>(p.rbf, s.centers, y);
+  std::uint8_t rising = 0, triggers = 0;
+  for (int i = 0; i < kLegs; ++i) {
+    const auto bit = static_cast<std::uint8_t>(1u << i);
+    if (out[i] > s.outputs[i]) rising |= bit;
+    else if ((s.rising & bit) && s.outputs[i] >= p.trigger_threshold) triggers |= bit;
+  }
+  s.rising = rising;
+  s.triggers = triggers;
+  s.outputs = out;
+}
+
+/// One controller step: the CPG advances by dt, then the learner sees its new state y (plus the
+/// input's offset).
+template <class Cpg>
+void StepController(const ControllerParams<Cpg>& p, ControllerState<Cpg>& s, double dt,
+                    const ControllerInput<Cpg::kDim>& input = {}) {
+  Cpg::Step(p.cpg, s.cpg, dt);
+  StepLearner<Cpg::kDim>(p.learner, s.learner, Cpg::Observe(s.cpg) + input.observation_offset, dt);
+  ++s.steps;
+}
+
+/// Parameters and state of one controller of a fixed CPG type.
+template <class Cpg>
+struct Controller {
+  using CpgType = Cpg;
+  static constexpr int kDim = Cpg::kDim;
+  ControllerParams<Cpg> params;
+  ControllerState<Cpg> state;
+  void Step(double dt, const ControllerInput<kDim>& input = {}) { StepController(params, state, dt, input); }
+};
+
+/// A controller of any of the three CPG kinds.
+using AnyController = std::variant<Controller<Matsuoka>, Controller<VanDerPol>, Controller<CoupledMatsuoka>>;
+
+/// Largest CPG state dimension D among the kinds.
+inline constexpr int kMaxCpgDim = 4;
+using CpgVector = Eigen::Matrix<double, kMaxCpgDim, 1>;
+
+/// Which kind `c` holds.
+CpgKind KindOf(const AnyController& c);
+
+/// Dimension D of the state y that `c`'s RBF neurons see.
+int DimensionOf(const AnyController& c);
+
+/// One step of whichever controller `c` holds. `observation_offset` (first D entries used) is
+/// added to the state the learner sees.
+void Step(AnyController& c, double dt, const CpgVector& observation_offset = CpgVector::Zero());
+
+/// A copy of the quantities every controller has, padded to kMaxCpgDim (entries ≥ D are 0).
+struct ControllerSnapshot {
+  CpgKind kind = CpgKind::kMatsuoka;
+  int dim = 0;
+  std::int64_t steps = 0;
+  CpgVector y = CpgVector::Zero();
+  CpgVector pivot_center = CpgVector::Zero();
+  Eigen::Matrix<double, kMaxCpgDim, kLegs> centers = Eigen::Matrix<double, kMaxCpgDim, kLegs>::Zero();
+  double epsilon = 0.0, s = 0.0, a = 0.0, pivot_activation = 0.0, phase_estimate = 0.0;
+  long pulses = 0;
+  bool pulse = false;
+  LegVector phases = LegVector::Zero(), targets = LegVector::Zero(), outputs = LegVector::Zero();
+  std::uint8_t triggers = 0;
+};
+ControllerSnapshot Snapshot(const AnyController& c);
+
+/// Every tunable of a controller, by kind.
+struct ControllerConfig {
+  LearnerParams learner;
+  LearnerInit init;
+  MatsuokaParams matsuoka;
+  VanDerPolParams vdp;
+  CoupledMatsuokaParams coupled;
+};
+
+/// Named parameter sets.
+enum class Preset {
+  /// The paper's values wherever it gives them, our choices where it is silent.
+  kPaper,
+  /// Our defaults: `kPaper` with the departures the README lists, chosen so every CPG learns
+  /// a within 1% of 1/T in 20000 iterations from a = −0.4.
+  kDefault,
+};
+std::string_view PresetName(Preset preset);
+std::optional<Preset> ParsePreset(std::string_view name);
+
+/// The configuration of `preset` for `kind` and `gait` (ψ depends on the CPG's scale).
+ControllerConfig DefaultConfig(CpgKind kind, Gait gait, Preset preset = Preset::kDefault);
+
+/// A controller of `kind` with its learner drawn from `seed`.
+AnyController MakeController(CpgKind kind, const ControllerConfig& config, std::uint64_t seed);
+
+/// Switches `c` to another CPG kind mid-run, keeping the learned state. Matsuoka ↔ coupled
+/// Matsuoka keeps oscillator 0's state (the others start from it, as if just coupled). Returns
+/// false, leaving `c` unchanged, when the state dimensions differ.
+bool SwitchCpg(AnyController& c, CpgKind to, const ControllerConfig& config);
+
+/// Mutable access to the learner parameters of whatever `c` holds.
+LearnerParams& LearnerParamsOf(AnyController& c);
+const LearnerParams& LearnerParamsOf(const AnyController& c);
+
+/// Sets a named parameter (e.g. "zeta", "tau1", "coupling", "kappa", "psi"). Returns false for a
+/// name `c`'s kind does not have. `ParameterNames` lists the valid names for a kind.
+bool SetParameter(AnyController& c, std::string_view name, double value);
+std::optional<double> GetParameter(const AnyController& c, std::string_view name);
+std::span<const std::string_view> ParameterNames(CpgKind kind);
+
+/// Adds `delta` (first D entries) to the CPG state y (a kick); for the coupled network to
+/// oscillator 0.
+void KickCpg(AnyController& c, const CpgVector& delta);
+
+/// Replaces the gait pattern (Δφ switch); phases keep their values and re-order from there.
+void SetGait(AnyController& c, Gait gait);
+
+}  // namespace gaitgen

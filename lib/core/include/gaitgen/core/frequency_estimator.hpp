@@ -1,0 +1,69 @@
+#pragma once
+/// \file frequency_estimator.hpp
+/// Frequency learning from the pivot pulses (eqs. 8–9) and the phase estimate (eq. 10).
+
+#include "gaitgen/core/circle.hpp"
+
+namespace gaitgen {
+
+/// How eq. 8's reset branch (ṡ = (1 − s)ξ while p_sig ≈ 1) is applied.
+enum class ResetMode {
+  /// On every step with p_sig ≈ 1, as printed. s then rests at 1 for the whole pulse, so `a`
+  /// settles at 1/(T − pulse width) rather than 1/T.
+  kLevel,
+  /// Only on the rising edge of the pulse, like eq. 9's slope update. s descends through the
+  /// pulse, so `a` settles at 1/T. Default (SPEC §1 asks for a = 1/T).
+  kEdge,
+};
+
+/// Parameters of the frequency estimator (no update law).
+struct FrequencyEstimatorParams {
+  /// κ: slope learning rate (eq. 9), dimensionless, > 0, κ·T < 2 for stability. Paper: 0.02.
+  double kappa = 0.02;
+  /// ξ: reset rate of s (eq. 8), 1/time, > 0. Not given by the paper ("large enough"). 100 with
+  /// dt = 0.01 makes ξ·dt = 1, so one Euler step resets s exactly to 1; ξ·dt > 2 would overshoot.
+  double xi = 100.0;
+  /// Threshold θ for "p_sig ≈ 1" (eqs. 8–9), in (0, 1). Not given by the paper; see README.
+  double pulse_threshold = 0.9;
+  /// How the reset of eq. 8 is applied.
+  ResetMode reset = ResetMode::kEdge;
+};
+
+/// State of the frequency estimator.
+struct FrequencyEstimatorState {
+  /// s: descending variable (eq. 8), dimensionless; in [0, 1] once converged.
+  double s = 1.0;
+  /// a: slope of s, the learned CPG frequency (eq. 9), 1/time. Paper initial value: −0.4.
+  double a = -0.4;
+  /// Whether p_sig was above the threshold on the previous step (rising-edge detection).
+  bool in_pulse = false;
+  /// Number of pivot pulses seen (rising edges), for diagnostics.
+  long pulses = 0;
+};
+
+/// One step of eqs. 8–9 with pivot activation p_sig ∈ [0, 1]. Returns true on a pulse's rising
+/// edge (the step at which eq. 9 updates a).
+inline bool StepFrequencyEstimator(const FrequencyEstimatorParams& p, FrequencyEstimatorState& s,
+                                   double p_sig, double dt) {
+  const bool pulse = p_sig >= p.pulse_threshold;
+  const bool rising = pulse && !s.in_pulse;
+  s.in_pulse = pulse;
+  // Eq. 9, once per pulse: a(t+) = a(t−) + κ s(t−).
+  if (rising) {
+    s.a += p.kappa * s.s;
+    ++s.pulses;
+  }
+  // Eq. 8.
+  const bool reset = p.reset == ResetMode::kLevel ? pulse : rising;
+  if (reset)
+    s.s += dt * (1.0 - s.s) * p.xi;
+  else
+    s.s -= dt * s.a;
+  return rising;
+}
+
+/// φ̂ = 2π(1 − s) of eq. 10, wrapped into [0, 2π): when a is still too small, s falls below 0 or
+/// rises above 1 and the estimate wraps around the circle instead of leaving it.
+inline double EstimatedPhase(const FrequencyEstimatorState& s) { return WrapTwoPi(kTwoPi * (1.0 - s.s)); }
+
+}  // namespace gaitgen

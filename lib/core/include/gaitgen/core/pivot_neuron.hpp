@@ -1,0 +1,54 @@
+#pragma once
+/// \file pivot_neuron.hpp
+/// The pivot RBF neuron with dynamic neighbourhood radius, eqs. 4–7.
+
+#include <cmath>
+#include <Eigen/Core>
+
+namespace gaitgen {
+
+/// Parameters of the pivot neuron (no update law).
+struct PivotNeuronParams {
+  /// σ1: contraction gain of ε (eq. 7), 1/time, > 0. Paper: 80.
+  double sigma1 = 80.0;
+  /// σ2: expansion gain of ε (eq. 7), 1/(state² · time), > 0. Paper: 2.
+  double sigma2 = 2.0;
+  /// Lower bound on ε, state units, > 0. Not in the paper: ε contracts while y passes within ε/2
+  /// and Euler steps can push it to 0 or below, after which eq. 6 divides by zero. The floor is
+  /// far below any limit cycle's scale and never binds on a converged run.
+  double epsilon_min = 1e-6;
+};
+
+/// State of the pivot neuron: the learned centre and radius (both have update laws).
+template <int D>
+struct PivotNeuronState {
+  using Vector = Eigen::Matrix<double, D, 1>;
+  /// w_sig: pivot centre in CPG state space (eq. 4), state units.
+  Vector w = Vector::Zero();
+  /// ε: neighbourhood radius (eq. 6), state units, > 0.
+  double epsilon = 1.0;
+};
+
+/// clip(x) = min(1, max(0, x)), §4.2.
+inline double Clip01(double x) { return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x); }
+
+/// One Euler step of eqs. 4–7 for CPG state y. Returns ‖y − w_sig‖² before the step (the
+/// squared distance the pivot activation p_sig = exp(−ψ‖y − w_sig‖²) is computed from).
+template <int D>
+double StepPivotNeuron(const PivotNeuronParams& p, PivotNeuronState<D>& s,
+                       const Eigen::Matrix<double, D, 1>& y, double dt) {
+  const Eigen::Matrix<double, D, 1> diff = y - s.w;
+  const double d2 = diff.squaredNorm();
+  const double eps2 = s.epsilon * s.epsilon;
+  const double r = Clip01(std::sqrt(d2) / s.epsilon);
+  // Eqs. 4–5: attraction inside the ε-neighbourhood, weighted by 1 − d²/ε².
+  if (d2 < eps2) s.w += dt * (1.0 - d2 / eps2) * diff;
+  // Eqs. 6–7: contract fast when y is within ε/2, expand slowly (∝ ε²) otherwise.
+  const double gamma = r < 0.5 ? p.sigma1 : p.sigma2 * eps2;
+  const double x = r - 0.5;
+  s.epsilon += dt * x * x * x * gamma;
+  if (s.epsilon < p.epsilon_min) s.epsilon = p.epsilon_min;
+  return d2;
+}
+
+}  // namespace gaitgen

@@ -1,0 +1,252 @@
+#include "gaitgen/core/controller.hpp"
+
+#include <array>
+#include <type_traits>
+
+namespace gaitgen {
+
+namespace {
+
+template <class Cpg>
+constexpr CpgKind KindOfType() {
+  if constexpr (std::is_same_v<Cpg, Matsuoka>) return CpgKind::kMatsuoka;
+  else if constexpr (std::is_same_v<Cpg, VanDerPol>) return CpgKind::kVanDerPol;
+  else return CpgKind::kCoupledMatsuoka;
+}
+
+template <class Cpg>
+AnyController MakeTyped(const typename Cpg::Params& cpg, const ControllerConfig& config, std::uint64_t seed) {
+  Controller<Cpg> c;
+  c.params.cpg = cpg;
+  c.params.learner = config.learner;
+  Rng rng(seed);
+  c.state.learner = InitialLearnerState<Cpg::kDim>(config.init, rng);
+  return c;
+}
+
+}  // namespace
+
+CpgKind KindOf(const AnyController& c) {
+  return std::visit([](const auto& x) { return KindOfType<typename std::decay_t<decltype(x)>::CpgType>(); }, c);
+}
+
+int DimensionOf(const AnyController& c) {
+  return std::visit([](const auto& x) { return std::decay_t<decltype(x)>::kDim; }, c);
+}
+
+void Step(AnyController& c, double dt, const CpgVector& observation_offset) {
+  std::visit(
+      [&](auto& x) {
+        constexpr int D = std::decay_t<decltype(x)>::kDim;
+        ControllerInput<D> input;
+        input.observation_offset = observation_offset.template head<D>();
+        x.Step(dt, input);
+      },
+      c);
+}
+
+ControllerSnapshot Snapshot(const AnyController& c) {
+  return std::visit(
+      [](const auto& x) {
+        using C = std::decay_t<decltype(x)>;
+        constexpr int D = C::kDim;
+        const auto& l = x.state.learner;
+        ControllerSnapshot s;
+        s.kind = KindOfType<typename C::CpgType>();
+        s.dim = D;
+        s.steps = x.state.steps;
+        s.y.template head<D>() = C::CpgType::Observe(x.state.cpg);
+        s.pivot_center.template head<D>() = l.pivot.w;
+        s.centers.template topRows<D>() = l.centers;
+        s.epsilon = l.pivot.epsilon;
+        s.s = l.frequency.s;
+        s.a = l.frequency.a;
+        s.pulses = l.frequency.pulses;
+        s.pulse = l.pulse;
+        s.pivot_activation = l.pivot_activation;
+        s.phase_estimate = l.phase_estimate;
+        s.phases = l.phases;
+        s.targets = l.targets;
+        s.outputs = l.outputs;
+        s.triggers = l.triggers;
+        return s;
+      },
+      c);
+}
+
+std::string_view PresetName(Preset preset) { return preset == Preset::kPaper ? "paper" : "default"; }
+
+std::optional<Preset> ParsePreset(std::string_view name) {
+  if (name == "paper") return Preset::kPaper;
+  if (name == "default") return Preset::kDefault;
+  return std::nullopt;
+}
+
+ControllerConfig DefaultConfig(CpgKind kind, Gait gait, Preset preset) {
+  ControllerConfig c;
+  c.learner.gait = MakeGaitPattern(gait);
+  // ψ, the state-space RBF width, scales with the limit cycle: the Matsuoka cycle spans about
+  // one state unit, the Van der Pol cycle (ζ = 3) about 2 × 9. See README "Parameters".
+  switch (kind) {
+    case CpgKind::kMatsuoka:
+    case CpgKind::kCoupledMatsuoka:
+      c.learner.rbf.psi = 10.0;
+      c.init.center_spread = 0.5;
+      break;
+    case CpgKind::kVanDerPol:
+      c.learner.rbf.psi = 1.0;
+      c.init.center_spread = 1.0;
+      break;
+  }
+  if (preset == Preset::kDefault) {
+    c.learner.frequency.kappa = 0.02;
+  }
+  return c;
+}
+
+AnyController MakeController(CpgKind kind, const ControllerConfig& config, std::uint64_t seed) {
+  switch (kind) {
+    case CpgKind::kMatsuoka: return MakeTyped<Matsuoka>(config.matsuoka, config, seed);
+    case CpgKind::kVanDerPol: return MakeTyped<VanDerPol>(config.vdp, config, seed);
+    case CpgKind::kCoupledMatsuoka: return MakeTyped<CoupledMatsuoka>(config.coupled, config, seed);
+  }
+  return MakeTyped<Matsuoka>(config.matsuoka, config, seed);
+}
+
+bool SwitchCpg(AnyController& c, CpgKind to, const ControllerConfig& config) {
+  const CpgKind from = KindOf(c);
+  if (from == to) return true;
+  if (from == CpgKind::kMatsuoka && to == CpgKind::kCoupledMatsuoka) {
+    const auto& m = std::get<Controller<Matsuoka>>(c);
+    Controller<CoupledMatsuoka> n;
+    n.params.cpg = config.coupled;
+    n.params.learner = m.params.learner;
+    n.state.learner = m.state.learner;
+    n.state.steps = m.state.steps;
+    for (auto& y : n.state.cpg.y) y = m.state.cpg.y;
+    // The others join slightly off the observed oscillator's phase.
+    for (int k = 1; k < kNetworkOscillators; ++k) n.state.cpg.y[k][0] += 0.05 * k;
+    c = n;
+    return true;
+  }
+  if (from == CpgKind::kCoupledMatsuoka && to == CpgKind::kMatsuoka) {
+    const auto& m = std::get<Controller<CoupledMatsuoka>>(c);
+    Controller<Matsuoka> n;
+    n.params.cpg = config.matsuoka;
+    n.params.learner = m.params.learner;
+    n.state.learner = m.state.learner;
+    n.state.steps = m.state.steps;
+    n.state.cpg.y = m.state.cpg.y[0];
+    c = n;
+    return true;
+  }
+  return false;
+}
+
+LearnerParams& LearnerParamsOf(AnyController& c) {
+  return std::visit([](auto& x) -> LearnerParams& { return x.params.learner; }, c);
+}
+const LearnerParams& LearnerParamsOf(const AnyController& c) {
+  return std::visit([](const auto& x) -> const LearnerParams& { return x.params.learner; }, c);
+}
+
+namespace {
+
+// Learner parameters, common to every kind.
+double* LearnerField(LearnerParams& p, std::string_view name) {
+  if (name == "kappa") return &p.frequency.kappa;
+  if (name == "xi") return &p.frequency.xi;
+  if (name == "pulse_threshold") return &p.frequency.pulse_threshold;
+  if (name == "sigma1") return &p.pivot.sigma1;
+  if (name == "sigma2") return &p.pivot.sigma2;
+  if (name == "psi") return &p.rbf.psi;
+  if (name == "psi_phase") return &p.rbf.psi_phase;
+  if (name == "learning_rate") return &p.rbf.learning_rate;
+  if (name == "ordering_gain") return &p.ordering.gain;
+  if (name == "trigger_threshold") return &p.trigger_threshold;
+  return nullptr;
+}
+
+double* MatsuokaField(MatsuokaParams& p, std::string_view name) {
+  if (name == "tau1") return &p.tau1;
+  if (name == "tau2") return &p.tau2;
+  if (name == "beta1") return &p.beta1;
+  if (name == "beta2") return &p.beta2;
+  if (name == "tonic") return &p.tonic;
+  return nullptr;
+}
+
+double* CpgField(Controller<Matsuoka>& c, std::string_view name) { return MatsuokaField(c.params.cpg, name); }
+double* CpgField(Controller<VanDerPol>& c, std::string_view name) {
+  return name == "zeta" ? &c.params.cpg.zeta : nullptr;
+}
+// On the network, a Matsuoka parameter name sets it on oscillator 0 (the observed one).
+double* CpgField(Controller<CoupledMatsuoka>& c, std::string_view name) {
+  if (name == "coupling") return &c.params.cpg.coupling;
+  return MatsuokaField(c.params.cpg.oscillators[0], name);
+}
+
+double* Field(AnyController& c, std::string_view name) {
+  return std::visit(
+      [&](auto& x) -> double* {
+        if (double* f = CpgField(x, name)) return f;
+        return LearnerField(x.params.learner, name);
+      },
+      c);
+}
+
+constexpr std::string_view kLearnerNames[] = {"kappa", "xi", "pulse_threshold", "sigma1", "sigma2", "psi",
+                                              "psi_phase", "learning_rate", "ordering_gain", "trigger_threshold"};
+template <std::size_t N>
+constexpr auto WithLearnerNames(std::array<std::string_view, N> cpg) {
+  std::array<std::string_view, N + std::size(kLearnerNames)> all{};
+  for (std::size_t i = 0; i < N; ++i) all[i] = cpg[i];
+  for (std::size_t i = 0; i < std::size(kLearnerNames); ++i) all[N + i] = kLearnerNames[i];
+  return all;
+}
+constexpr auto kMatsuokaNames =
+    WithLearnerNames(std::array<std::string_view, 5>{"tau1", "tau2", "beta1", "beta2", "tonic"});
+constexpr auto kVdpNames = WithLearnerNames(std::array<std::string_view, 1>{"zeta"});
+constexpr auto kCoupledNames =
+    WithLearnerNames(std::array<std::string_view, 6>{"tau1", "tau2", "beta1", "beta2", "tonic", "coupling"});
+
+}  // namespace
+
+bool SetParameter(AnyController& c, std::string_view name, double value) {
+  double* f = Field(c, name);
+  if (f == nullptr) return false;
+  *f = value;
+  return true;
+}
+
+std::optional<double> GetParameter(const AnyController& c, std::string_view name) {
+  double* f = Field(const_cast<AnyController&>(c), name);
+  if (f == nullptr) return std::nullopt;
+  return *f;
+}
+
+std::span<const std::string_view> ParameterNames(CpgKind kind) {
+  switch (kind) {
+    case CpgKind::kMatsuoka: return kMatsuokaNames;
+    case CpgKind::kVanDerPol: return kVdpNames;
+    case CpgKind::kCoupledMatsuoka: return kCoupledNames;
+  }
+  return kMatsuokaNames;
+}
+
+void KickCpg(AnyController& c, const CpgVector& delta) {
+  std::visit(
+      [&](auto& x) {
+        using C = std::decay_t<decltype(x)>;
+        constexpr int D = C::kDim;
+        if constexpr (std::is_same_v<typename C::CpgType, CoupledMatsuoka>)
+          x.state.cpg.y[0] += delta.template head<D>();
+        else
+          x.state.cpg.y += delta.template head<D>();
+      },
+      c);
+}
+
+void SetGait(AnyController& c, Gait gait) { LearnerParamsOf(c).gait = MakeGaitPattern(gait); }
+
+}  // namespace gaitgen

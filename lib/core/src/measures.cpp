@@ -1,0 +1,116 @@
+#include "gaitgen/core/measures.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gaitgen {
+
+bool PeriodMeter::Update(double value, double time) {
+  bool measured = false;
+  cycle_min = std::min(cycle_min, value);
+  cycle_max = std::max(cycle_max, value);
+  if (std::isnan(level)) {
+    // First cycle: no level yet; take the running mid-range once the signal has turned around.
+    if (!std::isnan(previous) && value < previous && cycle_max > cycle_min) {
+      level = 0.5 * (cycle_min + cycle_max);
+      hysteresis = kHysteresis * (cycle_max - cycle_min);
+    }
+  } else {
+    // Schmitt trigger: a crossing counts only after the signal has been clearly above and then
+    // clearly below the level since the last one, so ripples near the level and a level that
+    // moves at a crossing never count twice.
+    if (value > level + hysteresis) been_high = true;
+    if (been_high && value < level - hysteresis) armed = true;
+    if (armed && previous < level && value >= level) {
+      const double t = previous_time + (time - previous_time) * (level - previous) / (value - previous);
+      if (!std::isnan(last_crossing)) {
+        period = t - last_crossing;
+        measured = true;
+      }
+      last_crossing = t;
+      ++crossings;
+      armed = false;
+      been_high = false;
+      // The next crossing uses this cycle's mid-range, so slow drifts of the waveform follow.
+      level = 0.5 * (cycle_min + cycle_max);
+      hysteresis = kHysteresis * (cycle_max - cycle_min);
+      cycle_min = value;
+      cycle_max = value;
+    }
+  }
+  previous = value;
+  previous_time = time;
+  return measured;
+}
+
+void PeakTracker::Update(std::uint8_t triggers, double time, double dt) {
+  if (triggers == 0) return;
+  for (int i = 0; i < kLegs; ++i)
+    if (triggers & (1u << i)) last_peak[i] = time - dt;
+}
+
+
+LegVector PeakTracker::PeakPhases(double period) const {
+  LegVector phases;
+  for (int i = 0; i < kLegs; ++i) phases[i] = WrapTwoPi(kTwoPi * last_peak[i] / period);
+  return phases;
+}
+
+bool PeakTracker::Complete() const { return last_peak.allFinite(); }
+
+bool IsFiniteSnapshot(const ControllerSnapshot& s, double limit) {
+  auto ok = [limit](double v) { return std::isfinite(v) && std::abs(v) <= limit; };
+  if (!ok(s.a) || !ok(s.s) || !ok(s.epsilon)) return false;
+  for (int k = 0; k < s.dim; ++k)
+    if (!ok(s.y[k]) || !ok(s.pivot_center[k])) return false;
+  return s.centers.allFinite() && s.phases.allFinite();
+}
+
+LearningEvaluation Evaluate(const AnyController& c, double dt, int settle_periods) {
+  LearningEvaluation e;
+  AnyController x = c;
+  e.order_error = OrderError(LearnerParamsOf(x).gait, Snapshot(x).phases);
+  // Measure the period over `settle_periods` cycles (the median-free mean of the last ones).
+  PeriodMeter meter;
+  double t = 0.0;
+  const long max_steps = static_cast<long>(1e5);
+  int periods = 0;
+  double sum = 0.0;
+  for (long k = 0; k < max_steps && periods < settle_periods + 1; ++k) {
+    Step(x, dt);
+    t += dt;
+    const ControllerSnapshot s = Snapshot(x);
+    if (!IsFiniteSnapshot(s)) {
+      e.diverged = true;
+      return e;
+    }
+    if (meter.Update(PeriodSignal(s), t)) {
+      // The first measured period may still hold a transient; average the rest.
+      if (periods > 0) sum += meter.period;
+      ++periods;
+    }
+  }
+  if (periods < 2) return e;  // no oscillation found: period stays NaN
+  e.period_measured = sum / (periods - 1);
+  e.frequency_error = std::abs(Snapshot(x).a * e.period_measured - 1.0);
+  // One more period: where does each leg's output peak, and how high?
+  const long n = static_cast<long>(std::ceil(e.period_measured / dt));
+  LegVector best = LegVector::Constant(-1.0);
+  LegVector best_t = LegVector::Zero();
+  for (long k = 0; k < n; ++k) {
+    Step(x, dt);
+    const ControllerSnapshot s = Snapshot(x);
+    for (int i = 0; i < kLegs; ++i)
+      if (s.outputs[i] > best[i]) {
+        best[i] = s.outputs[i];
+        best_t[i] = static_cast<double>(k) * dt;
+      }
+  }
+  for (int i = 0; i < kLegs; ++i) e.peak_phases[i] = WrapTwoPi(kTwoPi * best_t[i] / e.period_measured);
+  e.peak_heights = best;
+  e.min_peak_activation = best.minCoeff();
+  e.timing_error = OrderError(LearnerParamsOf(x).gait, e.peak_phases);
+  return e;
+}
+
+}  // namespace gaitgen

@@ -1,0 +1,1 @@
+# world: see lib/world
