@@ -1,5 +1,6 @@
 add_library(gaitgen_core
   src/controller.cpp
+  src/convergence.cpp
   src/cpg.cpp
   src/gait_pattern.cpp
   src/measures.cpp
