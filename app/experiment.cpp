@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
     if (getenv("KAPPA")) cfg.learner.frequency.kappa = atof(getenv("KAPPA"));
     if (getenv("THR")) cfg.learner.frequency.pulse_threshold = atof(getenv("THR"));
     if (getenv("LEVEL")) cfg.learner.frequency.reset = ResetMode::kLevel;
-    if (getenv("PAPER")) cfg.learner.ordering.form = OrderingForm::kPaper;
+    if (getenv("FORM")) cfg.learner.ordering.form = *ParseOrdering(getenv("FORM"));
     auto c = MakeController(kind, cfg, seed);
     for (int k = 0; k < 20000; ++k) Step(c, 0.01);
     auto s = Snapshot(c);

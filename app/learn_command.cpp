@@ -22,7 +22,7 @@ namespace {
 struct LearnOptions {
   std::string cpg = "matsuoka";
   std::string gait = "tripod";
-  std::string ordering = "wrapped";
+  std::string ordering = "sine";
   std::string preset = "default";
   std::optional<double> zeta;
   std::optional<double> a0;
@@ -130,7 +130,7 @@ Command AddLearnCommand(CLI::App& root) {
   CLI::App* app = root.add_subcommand("learn", "Run the self-organizing learning and report what it learned");
   app->add_option("--cpg", o->cpg, "CPG: matsuoka | vdp | coupled-matsuoka")->capture_default_str();
   app->add_option("--gait", o->gait, "Gait: tripod | transition | wave")->capture_default_str();
-  app->add_option("--ordering", o->ordering, "Phase organizer form: paper (eq. 3 as printed) | wrapped")->capture_default_str();
+  app->add_option("--ordering", o->ordering, "Phase organizer (eq. 3) form: paper (as printed) | wrapped | sine")->capture_default_str();
   app->add_option("--preset", o->preset, "Parameter preset: default | paper")->capture_default_str();
   app->add_option("--zeta", o->zeta, "Van der Pol damping ζ (> 0; default 3)")->check(PositiveFinite());
   app->add_option("--a0", o->a0, "Initial learned frequency a (default −0.4, the paper's)")->check(FiniteNumber());

@@ -18,9 +18,8 @@ Gait ParseGaitFlag(const std::string& value, const std::string& flag) {
 }
 
 OrderingForm ParseOrderingFlag(const std::string& value, const std::string& flag) {
-  if (value == "paper") return OrderingForm::kPaper;
-  if (value == "wrapped") return OrderingForm::kWrapped;
-  throw UsageError(fmt::format("{} '{}': expected paper or wrapped", flag, value));
+  if (auto f = ParseOrdering(value)) return *f;
+  throw UsageError(fmt::format("{} '{}': expected one of paper, wrapped, sine", flag, value));
 }
 
 Preset ParsePresetFlag(const std::string& value, const std::string& flag) {

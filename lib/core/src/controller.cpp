@@ -98,8 +98,14 @@ ControllerConfig DefaultConfig(CpgKind kind, Gait gait, Preset preset) {
       c.init.center_spread = 1.0;
       break;
   }
-  if (preset == Preset::kDefault) {
+  if (preset == Preset::kPaper) {
+    // Eq. 3 exactly as printed and the paper's κ.
+    c.learner.ordering.form = OrderingForm::kPaper;
     c.learner.frequency.kappa = 0.02;
+  } else {
+    // κ = 0.02 leaves a 1.5–3% error after 20000 iterations from a = −0.4 (the error shrinks by
+    // 1 − κT per period); 0.05 settles below 0.1% for every CPG and keeps κT < 1 (no overshoot).
+    c.learner.frequency.kappa = 0.05;
   }
   return c;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "gaitgen/core/circle.hpp"
+#include "gaitgen/core/phase_organizer.hpp"
 
 namespace gaitgen {
 
@@ -61,6 +62,21 @@ double OrderError(const GaitPattern& pattern, const LegVector& phases) {
       if (pattern.alpha(i, j) > 0.0)
         worst = std::max(worst, std::abs(WrapPi(phases[i] - phases[j] - pattern.delta(i, j))));
   return worst;
+}
+
+std::string_view OrderingName(OrderingForm form) {
+  switch (form) {
+    case OrderingForm::kPaper: return "paper";
+    case OrderingForm::kWrapped: return "wrapped";
+    case OrderingForm::kSine: return "sine";
+  }
+  return "sine";
+}
+
+std::optional<OrderingForm> ParseOrdering(std::string_view name) {
+  for (OrderingForm f : {OrderingForm::kPaper, OrderingForm::kWrapped, OrderingForm::kSine})
+    if (OrderingName(f) == name) return f;
+  return std::nullopt;
 }
 
 }  // namespace gaitgen

@@ -70,13 +70,15 @@ LearningEvaluation Evaluate(const AnyController& c, double dt, int settle_period
   LearningEvaluation e;
   AnyController x = c;
   e.order_error = OrderError(LearnerParamsOf(x).gait, Snapshot(x).phases);
-  // Measure the period over `settle_periods` cycles (the median-free mean of the last ones).
+  // Measure the period over `settle_periods` cycles. The meter's first two periods are read at
+  // levels taken from partial cycles, so they are skipped.
+  constexpr int kSkipped = 2;
   PeriodMeter meter;
   double t = 0.0;
-  const long max_steps = static_cast<long>(1e5);
+  const long max_steps = static_cast<long>(std::ceil(1e3 / dt));
   int periods = 0;
   double sum = 0.0;
-  for (long k = 0; k < max_steps && periods < settle_periods + 1; ++k) {
+  for (long k = 0; k < max_steps && periods < settle_periods + kSkipped; ++k) {
     Step(x, dt);
     t += dt;
     const ControllerSnapshot s = Snapshot(x);
@@ -85,13 +87,12 @@ LearningEvaluation Evaluate(const AnyController& c, double dt, int settle_period
       return e;
     }
     if (meter.Update(PeriodSignal(s), t)) {
-      // The first measured period may still hold a transient; average the rest.
-      if (periods > 0) sum += meter.period;
+      if (periods >= kSkipped) sum += meter.period;
       ++periods;
     }
   }
-  if (periods < 2) return e;  // no oscillation found: period stays NaN
-  e.period_measured = sum / (periods - 1);
+  if (periods < settle_periods + kSkipped) return e;  // no steady oscillation found: period stays NaN
+  e.period_measured = sum / settle_periods;
   e.frequency_error = std::abs(Snapshot(x).a * e.period_measured - 1.0);
   // One more period: where does each leg's output peak, and how high?
   const long n = static_cast<long>(std::ceil(e.period_measured / dt));

@@ -64,7 +64,7 @@ Json ConfigJson(const ControllerConfig& c, CpgKind kind) {
       {"cpg_params", cpg},
       {"gait", GaitName(l.gait.gait)},
       {"phase_offset", l.gait.phase_offset},
-      {"ordering", l.ordering.form == OrderingForm::kPaper ? "paper" : "wrapped"},
+      {"ordering", OrderingName(l.ordering.form)},
       {"ordering_gain", l.ordering.gain},
       {"psi", l.rbf.psi},
       {"psi_phase", l.rbf.psi_phase},

@@ -48,17 +48,25 @@ inline bool StepFrequencyEstimator(const FrequencyEstimatorParams& p, FrequencyE
   const bool pulse = p_sig >= p.pulse_threshold;
   const bool rising = pulse && !s.in_pulse;
   s.in_pulse = pulse;
-  // Eq. 9, once per pulse: a(t+) = a(t−) + κ s(t−).
-  if (rising) {
-    s.a += p.kappa * s.s;
-    ++s.pulses;
+  if (rising) ++s.pulses;
+  if (p.reset == ResetMode::kEdge) {
+    // s(t−): s descended through this step up to the pulse; eq. 9 reads it, then eq. 8 resets.
+    // Reading the value before this step's descent instead would bias a by one step per period.
+    const double s_minus = s.s - dt * s.a;
+    if (rising) {
+      s.a += p.kappa * s_minus;
+      s.s = s_minus + dt * (1.0 - s_minus) * p.xi;
+    } else {
+      s.s = s_minus;
+    }
+  } else {
+    // As printed: eq. 9 on the rising edge with the previous value, eq. 8 branch by branch.
+    if (rising) s.a += p.kappa * s.s;
+    if (pulse)
+      s.s += dt * (1.0 - s.s) * p.xi;
+    else
+      s.s -= dt * s.a;
   }
-  // Eq. 8.
-  const bool reset = p.reset == ResetMode::kLevel ? pulse : rising;
-  if (reset)
-    s.s += dt * (1.0 - s.s) * p.xi;
-  else
-    s.s -= dt * s.a;
   return rising;
 }
 

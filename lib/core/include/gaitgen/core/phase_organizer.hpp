@@ -2,6 +2,10 @@
 /// \file phase_organizer.hpp
 /// Ordering of the leg lift-off phases by the inter-leg coordination dynamics, eq. 3 (§4.1).
 
+#include <cmath>
+#include <optional>
+#include <string_view>
+
 #include "gaitgen/core/circle.hpp"
 #include "gaitgen/core/gait_pattern.hpp"
 
@@ -13,14 +17,30 @@ enum class OrderingForm {
   /// of phases kept in [0, 2π). Its fixed points are repelling (∂φ̇_i/∂φ_i = +α_ij), so the front
   /// and hind legs do not settle into the pattern (tests/core/phase_organizer_test.cpp).
   kPaper,
-  /// Working form: φ̇_i = Σ_j α_ij (Δ_ij − wrap(φ_i − φ_j)), wrap into (−π, π]: pulls the signed
-  /// circular difference towards Δ_ij, a stable fixed point. Default.
+  /// Working form: φ̇_i = Σ_j α_ij wrap(Δ_ij − (φ_i − φ_j)), wrap into (−π, π]: pulls the signed
+  /// circular difference φ_i − φ_j towards Δ_ij. Wrapping the deviation (not the difference) puts
+  /// each relation's target in the middle of its continuous branch, so the fixed point attracts
+  /// from both sides; wrapping only the difference leaves the contralateral targets ±π on the
+  /// discontinuity, where round-off throws a pair once around the circle. Its weakness: the loops
+  /// front–middle–middle–front (and hind) also have stable "twisted" equilibria, where each of the
+  /// three free relations of a loop is off by 2π/3 (order error 2π/3); about half of random starts
+  /// end there (tests/core/phase_organizer_test.cpp).
   kWrapped,
+  /// Sine form: φ̇_i = Σ_j α_ij sin(Δ_ij − (φ_i − φ_j)). Same relations, same fixed point, same
+  /// slope −α_ij there (sin x ≈ x), so locally it is the wrapped form; globally the twisted states
+  /// become unstable (a deviation of 2π/3 has cos < 0), and every random start we tried reaches
+  /// the pattern. Default; a departure from eq. 3's sawtooth shape, documented in the README.
+  kSine,
 };
+
+/// "paper", "wrapped", "sine".
+std::string_view OrderingName(OrderingForm form);
+/// Inverse of OrderingName; std::nullopt for an unknown name.
+std::optional<OrderingForm> ParseOrdering(std::string_view name);
 
 /// Parameters of the phase organizer.
 struct PhaseOrganizerParams {
-  OrderingForm form = OrderingForm::kWrapped;
+  OrderingForm form = OrderingForm::kSine;
   /// Overall gain on eq. 3 (1 = as printed), 1/time, > 0.
   double gain = 1.0;
 };
@@ -34,11 +54,14 @@ inline LegVector PhaseVelocity(const PhaseOrganizerParams& p, const GaitPattern&
       const double alpha = g.alpha(i, j);
       if (alpha == 0.0) continue;
       const double diff = phi[i] - phi[j];
-      if (p.form == OrderingForm::kPaper) {
-        const double sign = diff > 0.0 ? 1.0 : (diff < 0.0 ? -1.0 : 0.0);
-        sum += alpha * (g.delta(i, j) + sign * CircleDistance(phi[i], phi[j]));
-      } else {
-        sum += alpha * (g.delta(i, j) - WrapPi(diff));
+      switch (p.form) {
+        case OrderingForm::kPaper: {
+          const double sign = diff > 0.0 ? 1.0 : (diff < 0.0 ? -1.0 : 0.0);
+          sum += alpha * (g.delta(i, j) + sign * CircleDistance(phi[i], phi[j]));
+          break;
+        }
+        case OrderingForm::kWrapped: sum += alpha * WrapPi(g.delta(i, j) - diff); break;
+        case OrderingForm::kSine: sum += alpha * std::sin(g.delta(i, j) - diff); break;
       }
     }
     dphi[i] = p.gain * sum;
