@@ -99,13 +99,19 @@ ControllerConfig DefaultConfig(CpgKind kind, Gait gait, Preset preset) {
       break;
   }
   if (preset == Preset::kPaper) {
-    // Eq. 3 exactly as printed and the paper's κ.
+    // Eq. 3 exactly as printed and the paper's κ and σ2.
     c.learner.ordering.form = OrderingForm::kPaper;
     c.learner.frequency.kappa = 0.02;
+    c.learner.pivot.sigma2 = 2.0;
   } else {
     // κ = 0.02 leaves a 1.5–3% error after 20000 iterations from a = −0.4 (the error shrinks by
     // 1 − κT per period); 0.05 settles below 0.1% for every CPG and keeps κT < 1 (no overshoot).
     c.learner.frequency.kappa = 0.05;
+    // σ2 = 2 makes ε̇ ∝ ε² blow up in finite time once the state is outside: on the near-circular
+    // Van der Pol ζ = 1 cycle ε then swallows the whole cycle before w_sig reaches it, and w_sig
+    // ends circling inside the cycle behind the state, with no pulse ever (a never learns).
+    // σ2 = 0.2 grows ε ten times slower, so w_sig reaches the cycle first, for every CPG.
+    c.learner.pivot.sigma2 = 0.2;
   }
   return c;
 }

@@ -77,7 +77,7 @@ struct VanDerPol {
   using Params = VanDerPolParams;
   struct State {
     /// y = (u, v).
-    Vector y = Vector(0.5, 0.0);
+    Vector y = Vector(2.0, 0.0);
   };
   static Vector Derivative(const Params& p, const Vector& y) {
     return Vector(y[1], p.zeta * (1.0 - y[0] * y[0]) * y[1] - y[0]);
@@ -99,9 +99,11 @@ inline constexpr int kNetworkOscillators = 5;
 struct CoupledMatsuokaParams {
   /// Each oscillator's own parameters (oscillator 0 keeps the paper's values).
   std::array<MatsuokaParams, kNetworkOscillators> oscillators{};
-  /// c: coupling weight between ring neighbours, dimensionless, ≥ 0. 0 decouples the network and
+  /// c: coupling weight between ring neighbours, dimensionless, ≥ 0. Default 0.1: the smallest of
+  /// 0.05, 0.1, 0.15, 0.25 that phase-locks all five (at 0.05 they drift); the locked rhythm runs
+  /// about 10% slower than the unperturbed oscillator. 0 decouples the network and
   /// oscillator 0 is then exactly the plain Matsuoka oscillator.
-  double coupling = 0.25;
+  double coupling = 0.1;
   CoupledMatsuokaParams();
 };
 
