@@ -1,7 +1,19 @@
 # Tests of gaitgen::core, one file per unit of the library.
-set(GAITGEN_CORE_TESTS
+add_executable(core_tests
   circle_test.cpp
-  convergence_test.cpp)
-add_executable(core_tests ${GAITGEN_CORE_TESTS})
+  controller_test.cpp
+  convergence_test.cpp
+  cpg_test.cpp
+  frequency_estimator_test.cpp
+  gait_pattern_test.cpp
+  measures_test.cpp
+  phase_organizer_test.cpp
+  pivot_neuron_test.cpp
+  rbf_layer_test.cpp)
 target_link_libraries(core_tests PRIVATE gaitgen::core GTest::gtest_main gaitgen_warnings)
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
+
+# Separate binary: it replaces the global operator new to count allocations.
+add_executable(core_allocation_tests allocation_test.cpp)
+target_link_libraries(core_allocation_tests PRIVATE gaitgen::core GTest::gtest_main gaitgen_warnings)
+gtest_discover_tests(core_allocation_tests DISCOVERY_TIMEOUT 60)

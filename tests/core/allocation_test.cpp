@@ -1,0 +1,52 @@
+// Proves the per-step path allocates nothing: this test binary counts every operator new.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "gaitgen/core/controller.hpp"
+#include "gaitgen/core/measures.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace gaitgen {
+namespace {
+
+TEST(Allocation, ControllerStepsAllocateNothing) {
+  for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
+    AnyController x = MakeController(kind, DefaultConfig(kind, Gait::kWave), 1);
+    PeriodMeter meter;
+    PeakTracker peaks;
+    const long before = g_allocations.load();
+    for (int k = 0; k < 5000; ++k) {
+      Step(x, 0.01, CpgVector::Constant(1e-3));
+      const ControllerSnapshot s = Snapshot(x);
+      meter.Update(PeriodSignal(s), k * 0.01);
+      peaks.Update(s.triggers, k * 0.01, 0.01);
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << CpgName(kind);
+  }
+}
+
+TEST(Allocation, TheCounterSeesAllocations) {
+  // The proof above means something only if this binary's counter works.
+  const long before = g_allocations.load();
+  auto* p = new std::vector<int>(100);
+  delete p;
+  EXPECT_GE(g_allocations.load() - before, 2);
+}
+
+}  // namespace
+}  // namespace gaitgen

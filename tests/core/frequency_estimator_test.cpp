@@ -1,0 +1,95 @@
+#include "gaitgen/core/frequency_estimator.hpp"
+
+#include <gtest/gtest.h>
+
+namespace gaitgen {
+namespace {
+
+constexpr double kDt = 0.01;
+constexpr double kTol = 1e-12;
+
+TEST(FrequencyEstimator, DescendsWithSlopeAOutsideAPulse) {
+  FrequencyEstimatorParams p;
+  FrequencyEstimatorState s;
+  s.s = 0.7;
+  s.a = 0.5;
+  EXPECT_FALSE(StepFrequencyEstimator(p, s, 0.1, kDt));
+  EXPECT_NEAR(s.s, 0.7 - kDt * 0.5, kTol);  // ṡ = −a
+  EXPECT_EQ(s.a, 0.5);
+}
+
+TEST(FrequencyEstimator, SlopeUpdatesOncePerPulseOnItsRisingEdge) {
+  FrequencyEstimatorParams p;  // edge reset, ξ·dt = 1
+  FrequencyEstimatorState s;
+  s.s = 0.2;
+  s.a = 0.5;
+  EXPECT_TRUE(StepFrequencyEstimator(p, s, 0.99, kDt));
+  const double s_minus = 0.2 - kDt * 0.5;  // s(t−)
+  EXPECT_NEAR(s.a, 0.5 + p.kappa * s_minus, kTol);  // eq. 9
+  EXPECT_NEAR(s.s, 1.0, kTol);                      // eq. 8 with ξ·dt = 1: reset to 1
+  const double a_after = s.a;
+  // The pulse goes on for several steps: no second update, s descends again.
+  for (int k = 0; k < 5; ++k) EXPECT_FALSE(StepFrequencyEstimator(p, s, 0.99, kDt));
+  EXPECT_EQ(s.a, a_after);
+  EXPECT_NEAR(s.s, 1.0 - 5 * kDt * a_after, 1e-12);
+  EXPECT_EQ(s.pulses, 1);
+}
+
+TEST(FrequencyEstimator, LevelResetHoldsSAtOneThroughThePulse) {
+  FrequencyEstimatorParams p;
+  p.reset = ResetMode::kLevel;
+  FrequencyEstimatorState s;
+  s.s = 0.2;
+  s.a = 0.5;
+  StepFrequencyEstimator(p, s, 0.99, kDt);
+  EXPECT_NEAR(s.a, 0.5 + p.kappa * 0.2, kTol);
+  for (int k = 0; k < 5; ++k) StepFrequencyEstimator(p, s, 0.99, kDt);
+  EXPECT_NEAR(s.s, 1.0, kTol);
+}
+
+/// Feeds a pulse train: `width` steps of p_sig = 1 every `period` steps.
+double LearnedSlope(FrequencyEstimatorParams p, int period, int width, int pulses) {
+  FrequencyEstimatorState s;
+  for (int k = 0; k < period * pulses; ++k) StepFrequencyEstimator(p, s, (k % period) < width ? 1.0 : 0.0, kDt);
+  return s.a;
+}
+
+TEST(FrequencyEstimator, EdgeResetLearnsExactlyOneOverThePeriod) {
+  // A pulse every 250 steps = 2.5 time units: a → 0.4, whatever the pulse's width.
+  FrequencyEstimatorParams p;
+  for (int width : {1, 5, 20}) EXPECT_NEAR(LearnedSlope(p, 250, width, 400), 0.4, 1e-6) << width;
+}
+
+TEST(FrequencyEstimator, LevelResetIsBiasedByThePulseWidth) {
+  // As printed, s rests at 1 during the pulse: a → 1/(T − width·dt), not 1/T.
+  FrequencyEstimatorParams p;
+  p.reset = ResetMode::kLevel;
+  const double a = LearnedSlope(p, 250, 20, 400);
+  EXPECT_NEAR(a, 1.0 / ((250 - 20) * kDt), 0.01 * a);
+  EXPECT_GT(a, 0.4 * 1.05);
+}
+
+TEST(FrequencyEstimator, PaperKappaConvergesSlowly) {
+  // e_{n+1} = (1 − κT) e_n: with κ = 0.02 and T = 2.5 the error shrinks 5% per period.
+  FrequencyEstimatorParams p;
+  p.kappa = 0.02;
+  const double after_20 = LearnedSlope(p, 250, 1, 20);
+  const double after_200 = LearnedSlope(p, 250, 1, 200);
+  EXPECT_GT(std::abs(after_20 - 0.4), 0.1);
+  EXPECT_LT(std::abs(after_200 - 0.4), 1e-3);
+}
+
+TEST(FrequencyEstimator, PhaseEstimateWrapsWhenSLeavesTheUnitInterval) {
+  FrequencyEstimatorState s;
+  s.s = 1.0;
+  EXPECT_NEAR(EstimatedPhase(s), 0.0, kTol);
+  s.s = 0.25;
+  EXPECT_NEAR(EstimatedPhase(s), 1.5 * kPi, kTol);
+  s.s = -0.25;  // a too small: s overshoots below 0
+  EXPECT_NEAR(EstimatedPhase(s), 0.5 * kPi, kTol);
+  s.s = 1.5;  // a negative: s climbs above 1
+  EXPECT_NEAR(EstimatedPhase(s), kPi, kTol);
+}
+
+}  // namespace
+}  // namespace gaitgen
