@@ -11,9 +11,9 @@ add_executable(core_tests
   pivot_neuron_test.cpp
   rbf_layer_test.cpp)
 target_link_libraries(core_tests PRIVATE gaitgen::core GTest::gtest_main gaitgen_warnings)
-gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
 # Separate binary: it replaces the global operator new to count allocations.
 add_executable(core_allocation_tests allocation_test.cpp)
 target_link_libraries(core_allocation_tests PRIVATE gaitgen::core GTest::gtest_main gaitgen_warnings)
-gtest_discover_tests(core_allocation_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(core_allocation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
