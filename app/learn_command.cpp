@@ -90,19 +90,21 @@ int RunLearn(const LearnOptions& o) {
   if (!diverged) e = Evaluate(c, o.dt);
   diverged = diverged || e.diverged;
 
-  fmt::print("gaitgen learn: {} CPG, {} gait, {} ordering, preset {}, seed {}\n", o.cpg, o.gait, o.ordering, o.preset, o.seed);
-  fmt::print("  {} iterations of dt {} ({:.3f} s wall)\n", diverged ? diverged_at : o.iterations, o.dt, wall);
+  // The summary goes to stdout, or to stderr when stdout carries the JSON.
+  std::FILE* summary = o.json == "-" ? stderr : stdout;
+  fmt::print(summary, "gaitgen learn: {} CPG, {} gait, {} ordering, preset {}, seed {}\n", o.cpg, o.gait, o.ordering, o.preset, o.seed);
+  fmt::print(summary, "  {} iterations of dt {} ({:.3f} s wall)\n", diverged ? diverged_at : o.iterations, o.dt, wall);
   if (diverged) {
-    fmt::print("  DIVERGED: the state left the finite range at step {}\n", diverged_at);
+    fmt::print(summary, "  DIVERGED: the state left the finite range at step {}\n", diverged_at);
   } else {
-    fmt::print("  learned a        {:.6f}   (1/T measured {:.6f}, error {:.3f}%)\n", s.a, 1.0 / e.period_measured,
+    fmt::print(summary, "  learned a        {:.6f}   (1/T measured {:.6f}, error {:.3f}%)\n", s.a, 1.0 / e.period_measured,
                100.0 * e.frequency_error);
-    fmt::print("  period measured  {:.4f} time units ({:.1f} steps)\n", e.period_measured, e.period_measured / o.dt);
-    fmt::print("  phases (rad)     {:.3f}\n", fmt::join(s.phases.data(), s.phases.data() + kLegs, " "));
-    fmt::print("  order error      {:.4f} rad\n", e.order_error);
-    fmt::print("  timing error     {:.4f} rad (phases of the leg outputs' peaks)\n", e.timing_error);
-    fmt::print("  min peak         {:.3f} (trigger threshold {})\n", e.min_peak_activation, config.learner.trigger_threshold);
-    fmt::print("  pivot ε          {:.5f}, {} pulses\n", s.epsilon, s.pulses);
+    fmt::print(summary, "  period measured  {:.4f} time units ({:.1f} steps)\n", e.period_measured, e.period_measured / o.dt);
+    fmt::print(summary, "  phases (rad)     {:.3f}\n", fmt::join(s.phases.data(), s.phases.data() + kLegs, " "));
+    fmt::print(summary, "  order error      {:.4f} rad\n", e.order_error);
+    fmt::print(summary, "  timing error     {:.4f} rad (phases of the leg outputs' peaks)\n", e.timing_error);
+    fmt::print(summary, "  min peak         {:.3f} (trigger threshold {})\n", e.min_peak_activation, config.learner.trigger_threshold);
+    fmt::print(summary, "  pivot ε          {:.5f}, {} pulses\n", s.epsilon, s.pulses);
   }
   if (!o.json.empty()) {
     io::Json j{{"command", "learn"},

@@ -19,7 +19,10 @@ int main(int argc, char** argv) {
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return root.exit(e);
+    // --help and --version exit 0; every bad flag or value exits 2 with CLI11's message, which
+    // names the flag and the value.
+    const int code = root.exit(e);
+    return code == 0 ? 0 : 2;
   }
   try {
     // The deepest chosen command runs (so `robustness merge` wins over `robustness`).

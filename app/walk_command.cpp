@@ -1,10 +1,126 @@
-// Placeholder until the world lands (owned by the world work; replace wholesale).
+// gaitgen walk: one walk of the simulated hexapod on the learned rhythm, its summary and JSON.
+
+#include <fmt/core.h>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <optional>
+#include <string>
+
 #include "commands.hpp"
+#include "gaitgen/io/files.hpp"
+#include "gaitgen/io/world_json.hpp"
+#include "gaitgen/world/trace_csv.hpp"
+#include "gaitgen/world/walker.hpp"
+#include "options.hpp"
+
 namespace gaitgen::app {
-Command AddWalkCommand(CLI::App& root) {
-  Command c;
-  c.app = root.add_subcommand("walk", "Walk the simulated hexapod on the learned rhythm (not built yet)");
-  c.run = [] { throw std::runtime_error("walk is not built yet"); return 1; };
-  return c;
+
+namespace {
+
+struct WalkOptions {
+  std::string cpg = "matsuoka";
+  std::string gait = "tripod";
+  std::string ordering = "wrapped";
+  std::string preset = "default";
+  std::string mode = "learn-first";
+  double duration = 60.0;
+  std::uint64_t seed = 1;
+  int learn_iterations = 20000;
+  std::optional<double> cpg_time_per_second;
+  std::optional<double> friction;
+  std::string urdf;
+  std::string json;
+  std::string trace;
+  double trace_period = 0.01;
+  std::vector<std::string> set;
+};
+
+int RunWalkCommand(const WalkOptions& o) {
+  const CpgKind kind = ParseCpgFlag(o.cpg);
+  const Gait gait = ParseGaitFlag(o.gait);
+  const auto mode = world::ParseWalkMode(o.mode);
+  if (!mode) throw UsageError(fmt::format("--mode '{}': expected learn-first or online", o.mode));
+  world::WalkConfig config = world::MakeWalkConfig(kind, gait, o.seed);
+  config.controller = DefaultConfig(kind, gait, ParsePresetFlag(o.preset));
+  config.controller.learner.ordering.form = ParseOrderingFlag(o.ordering);
+  config.mode = *mode;
+  config.duration_s = o.duration;
+  config.learn_iterations = o.learn_iterations;
+  if (o.cpg_time_per_second) config.cpg_time_per_second = *o.cpg_time_per_second;
+  if (o.friction) config.world.ground_friction = *o.friction;
+  if (!o.urdf.empty()) config.urdf = o.urdf;
+  if (config.urdf.empty()) config.urdf = world::DefaultUrdfPath();
+  if (!o.set.empty()) {
+    // --set names controller parameters; apply them to the configuration by way of a controller.
+    AnyController probe = MakeController(kind, config.controller, o.seed);
+    ApplySetFlags(probe, o.set);  // validates names and values (UsageError)
+  }
+
+  std::optional<world::CsvTraceSink> trace;
+  if (!o.trace.empty()) trace.emplace();
+  world::Walker walker(config);
+  if (!o.set.empty()) ApplySetFlags(walker.controller(), o.set);
+  if (trace) walker.SetTraceSink(&*trace, o.trace_period);
+  const long steps = std::lround(config.duration_s / config.world.physics_step_s);
+  for (long k = 0; k < steps && !walker.diverged(); ++k) walker.Step();
+  world::WalkResult r;
+  r.measures = walker.Measures();
+  r.controller = Snapshot(walker.controller());
+  r.learning = walker.learning_at_start();
+  const world::WalkMeasures& m = r.measures;
+
+  fmt::print("gaitgen walk: {} CPG, {} gait, mode {}, seed {}, {} s walking\n", o.cpg, o.gait, o.mode, o.seed, o.duration);
+  if (config.mode == world::WalkMode::kLearnFirst)
+    fmt::print("  learned first    {} iterations = {:.1f} s robot time ({:.3f} s wall); frequency error {:.2f}%, order error {:.3f} rad\n",
+               config.learn_iterations, m.learn_time_s, m.learn_wall_time_s, 100.0 * r.learning.frequency_error, r.learning.order_error);
+  if (m.diverged) fmt::print("  DIVERGED after {:.2f} s of walking\n", m.sim_time_s);
+  fmt::print("  distance         {:.3f} m  (mean speed {:.4f} m/s)\n", m.distance_m, m.mean_speed_mps);
+  fmt::print("  lateral drift    {:.3f} m, heading change {:.3f} rad\n", m.lateral_drift_m, m.heading_change_rad);
+  fmt::print("  fell             {}{}\n", m.fell ? "yes" : "no", m.fell ? fmt::format(" (at {:.2f} s)", m.fall_time_s) : "");
+  fmt::print("  body height      {:.4f} m, max roll {:.3f} rad, max pitch {:.3f} rad\n", m.body_height_m, m.max_roll_rad, m.max_pitch_rad);
+  fmt::print("  duty factor      {:.3f}\n", fmt::join(m.duty_factor, " "));
+  fmt::print("  ICR violations   contralateral {}, ipsilateral {}, order {} over {} cycles after {} s\n", m.icr_violations.contralateral,
+             m.icr_violations.ipsilateral, m.icr_violations.order, m.cycles_counted, m.transient_s);
+  fmt::print("  cost of transport {:.3f} ({:.2f} J)\n", m.cost_of_transport, m.energy_J);
+  fmt::print("  simulated {:.2f} s in {:.3f} s wall ({:.0f}x real time)\n", m.sim_time_s, m.wall_time_s,
+             m.wall_time_s > 0.0 ? m.sim_time_s / m.wall_time_s : 0.0);
+  if (!o.json.empty()) {
+    io::Json j{{"command", "walk"}, {"version", GAITGEN_VERSION}};
+    for (auto& [key, value] : io::WalkResultJson(config, r).items()) j[key] = value;
+    io::WriteFileAtomically(o.json, j.dump(2) + "\n");
+  }
+  if (trace) io::WriteFileAtomically(o.trace, trace->text());
+  return m.diverged ? 3 : 0;
 }
+
+}  // namespace
+
+Command AddWalkCommand(CLI::App& root) {
+  auto o = std::make_shared<WalkOptions>();
+  CLI::App* app = root.add_subcommand("walk", "Walk the simulated hexapod on the learned rhythm and measure the walk");
+  app->add_option("--cpg", o->cpg, "CPG: matsuoka | vdp | coupled-matsuoka")->capture_default_str();
+  app->add_option("--gait", o->gait, "Gait: tripod | transition | wave")->capture_default_str();
+  app->add_option("--duration", o->duration, "Walking time, s (> 0; learning before it is not counted)")
+      ->capture_default_str()
+      ->check(PositiveFinite());
+  app->add_option("--seed", o->seed, "Seed of the controller's random initialisation")->capture_default_str();
+  app->add_option("--mode", o->mode, "learn-first (learn standing, then walk) | online (learn while walking)")->capture_default_str();
+  app->add_option("--learn-iterations", o->learn_iterations, "learn-first: controller steps before walking (> 0)")
+      ->capture_default_str()
+      ->check(PositiveFinite());
+  app->add_option("--cpg-time-per-second", o->cpg_time_per_second,
+                  "CPG time units per second of robot time (> 0; default per CPG: matsuoka 2, vdp 8, coupled-matsuoka 2.8)")
+      ->check(PositiveFinite());
+  app->add_option("--friction", o->friction, "Ground friction coefficient μ (> 0; default 0.9)")->check(PositiveFinite());
+  app->add_option("--ordering", o->ordering, "Phase organizer form: paper | wrapped")->capture_default_str();
+  app->add_option("--preset", o->preset, "Parameter preset: default | paper")->capture_default_str();
+  app->add_option("--urdf", o->urdf, "Robot URDF (default models/phantomx/phantomx.urdf)");
+  app->add_option("--json", o->json, "Write the measures as JSON to FILE (- for standard output)");
+  app->add_option("--trace", o->trace, "Write a CSV of body pose, joint angles, contacts and triggers to FILE");
+  app->add_option("--trace-period", o->trace_period, "Trace sample period, s (> 0)")->capture_default_str()->check(PositiveFinite());
+  app->add_option("--set", o->set, "Set a controller parameter, NAME=VALUE (repeatable; applied before learning)");
+  return Command{app, [o] { return RunWalkCommand(*o); }};
+}
+
 }  // namespace gaitgen::app

@@ -1,0 +1,105 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_runner.hpp"
+
+namespace gaitgen::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path TempDir() {
+  fs::path d = fs::temp_directory_path() / ("gaitgen-learn-" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(LearnCli, JsonHasTheDocumentedFieldsAndAConvergedResult) {
+  const CliResult r = RunGaitgen("learn --cpg matsuoka --gait transition --seed 3 --json -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["learned"]["a"].is_number());
+  ASSERT_EQ(j["learned"]["phases"].size(), 6u);
+  ASSERT_EQ(j["learned"]["centers"].size(), 6u);
+  EXPECT_EQ(j["learned"]["centers"][0].size(), 4u);  // Matsuoka: D = 4
+  EXPECT_EQ(j["learned"]["pivot"].size(), 4u);
+  EXPECT_TRUE(j["learned"]["epsilon"].is_number());
+  const double period = j["metrics"]["period_measured"];
+  const double a = j["learned"]["a"];
+  EXPECT_NEAR(a * period, 1.0, 0.01);
+  EXPECT_LT(j["metrics"]["order_error"].get<double>(), 1e-3);
+  EXPECT_LT(j["metrics"]["timing_error"].get<double>(), 0.25);
+  EXPECT_GT(j["metrics"]["min_peak_activation"].get<double>(), 0.5);
+  EXPECT_EQ(j["config"]["gait"], "transition");
+  EXPECT_NE(r.err.find("learned a"), std::string::npos);  // the summary moved to stderr
+}
+
+TEST(LearnCli, ZetaReachesTheVanDerPolOscillator) {
+  const CliResult r = RunGaitgen("learn --cpg vdp --zeta 1 --json -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["config"]["cpg_params"]["zeta"], 1.0);
+  EXPECT_LT(j["metrics"]["period_measured"].get<double>(), 7.0);  // ζ = 1 is the faster rhythm
+}
+
+TEST(LearnCli, PaperPresetAndOrderingAreRecorded) {
+  const CliResult r = RunGaitgen("learn --preset paper --json -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["config"]["ordering"], "paper");
+  EXPECT_EQ(j["config"]["kappa"], 0.02);
+  EXPECT_GT(j["metrics"]["order_error"].get<double>(), 0.1);  // eq. 3 as printed does not order
+}
+
+TEST(LearnCli, TraceIsACsvWithOneRowPerStep) {
+  const fs::path trace = TempDir() / "trace.csv";
+  const CliResult r = RunGaitgen("learn --iterations 500 --trace " + trace.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(trace);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("step,t,a,s,epsilon,p_sig,phase_estimate,phi1", 0), 0u) << header;
+  int rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  EXPECT_EQ(rows, 500);
+  fs::remove_all(trace.parent_path());
+}
+
+struct BadInput {
+  std::string args;
+  std::string must_mention;  // the flag and the value
+};
+
+class LearnCliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(LearnCliBadInput, ExitsTwoNamingFlagAndValueAndWritesNothing) {
+  const fs::path out = TempDir() / "never.json";
+  const CliResult r = RunGaitgen("learn " + GetParam().args + " --json " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(GetParam().must_mention), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(out.parent_path());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Flags, LearnCliBadInput,
+    ::testing::Values(BadInput{"--cpg hopf", "--cpg 'hopf'"}, BadInput{"--gait gallop", "--gait 'gallop'"},
+                      BadInput{"--ordering crooked", "--ordering 'crooked'"}, BadInput{"--dt 0", "--dt: value '0'"},
+                      BadInput{"--dt nan", "--dt: value 'nan'"}, BadInput{"--iterations -5", "--iterations"},
+                      BadInput{"--zeta 2", "--zeta 2"}, BadInput{"--set kappa", "--set 'kappa'"},
+                      BadInput{"--set nosuch=1", "unknown parameter 'nosuch'"},
+                      BadInput{"--set kappa=abc", "value 'abc'"}, BadInput{"--preset fast", "--preset 'fast'"}));
+
+TEST(LearnCli, UnwritableJsonPathFailsWithItsName) {
+  const CliResult r = RunGaitgen("learn --iterations 10 --json /nonexistent-dir/x.json");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("/nonexistent-dir/x.json"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace gaitgen::testing
