@@ -21,6 +21,7 @@ target_compile_options(gaitgen_warnings INTERFACE
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(lib/core)
 add_subdirectory(lib/io)

@@ -1,5 +1,4 @@
 # gaitgen::io: JSON forms of results and atomic file writes. Not part of the pure core.
-find_package(nlohmann_json 3 REQUIRED)
 add_library(gaitgen_io src/files.cpp src/json.cpp)
 add_library(gaitgen::io ALIAS gaitgen_io)
 target_include_directories(gaitgen_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
