@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "gaitgen/core/random.hpp"
 
@@ -77,7 +79,12 @@ double ReachedFraction(OrderingForm form, Gait gait) {
     }
     reached += ok;
   }
-  return static_cast<double>(reached) / kStarts;
+  const double fraction = static_cast<double>(reached) / kStarts;
+  std::printf("ordering %s, %s gait: %d of %d random starts reach and hold the pattern (%.1f%%)\n",
+              std::string(OrderingName(form)).c_str(), std::string(GaitName(gait)).c_str(), reached, kStarts,
+              100.0 * fraction);
+  ::testing::Test::RecordProperty(std::string(OrderingName(form)) + "_" + std::string(GaitName(gait)), reached);
+  return fraction;
 }
 
 // Measured over 150 random starts per gait (seeds 1..150). The bands are tight enough that a
