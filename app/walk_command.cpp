@@ -42,7 +42,7 @@ int RunWalkCommand(const WalkOptions& o) {
   const auto mode = world::ParseWalkMode(o.mode);
   if (!mode) throw UsageError(fmt::format("--mode '{}': expected learn-first or online", o.mode));
   world::WalkConfig config = world::MakeWalkConfig(kind, gait, o.seed);
-  config.controller = DefaultConfig(kind, gait, ParsePresetFlag(o.preset));
+  config.controller = world::WalkControllerConfig(kind, gait, ParsePresetFlag(o.preset));
   config.controller.learner.ordering.form = ParseOrderingFlag(o.ordering);
   config.mode = *mode;
   config.duration_s = o.duration;
@@ -87,7 +87,7 @@ int RunWalkCommand(const WalkOptions& o) {
              m.wall_time_s > 0.0 ? m.sim_time_s / m.wall_time_s : 0.0);
   if (!o.json.empty()) {
     io::Json j{{"command", "walk"}, {"version", GAITGEN_VERSION}};
-    for (auto& [key, value] : io::WalkResultJson(config, r).items()) j[key] = value;
+    j.update(io::WalkResultJson(config, r));
     io::WriteFileAtomically(o.json, j.dump(2) + "\n");
   }
   if (trace) io::WriteFileAtomically(o.trace, trace->text());

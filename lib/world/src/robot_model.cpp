@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
 #include <fstream>
 #include <functional>

@@ -1,0 +1,257 @@
+#pragma once
+/// \file walker.hpp
+/// One walk of the simulated PhantomX-class hexapod driven by the CPG-RBF controller (SPEC §2):
+/// a fresh Bullet world per run, the controller's lift-off triggers start predefined swings and
+/// stances, per-leg IK turns them into joint targets for position servos with the torque and speed
+/// limits of Dynamixel AX-18A servos, and the run is measured from the feet's real contacts.
+/// Deterministic: the same WalkConfig gives bit-identical results (wall times aside).
+///
+/// Time: the controller steps in CPG time units (dt = 0.01, the paper's); `cpg_time_per_second`
+/// maps them to seconds. Each physics step of `physics_step_s` advances CPG time by
+/// physics_step_s · cpg_time_per_second and the controller takes as many whole steps as fit
+/// (the remainder carries over), so any ratio is exact on average and deterministic.
+
+#include <array>
+#include <cstdint>
+#include <Eigen/Core>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string_view>
+
+#include "gaitgen/core/controller.hpp"
+#include "gaitgen/core/measures.hpp"
+#include "gaitgen/world/gait_monitor.hpp"
+#include "gaitgen/world/leg_stepper.hpp"
+
+namespace gaitgen::world {
+
+/// Physical parameters of the world and the robot's servos and posture (documented defaults).
+struct WorldParams {
+  /// Fixed physics step, s, in (0, 0.05]. 120 Hz with 10 solver iterations: the tripod walks
+  /// 3% less far than at 240 Hz with 20 iterations (6.00 vs 6.17 m in 60 s, seed 1) at less
+  /// than half the cost; the servo loop and the 9 mm foot spheres are stable at it.
+  double physics_step_s = 1.0 / 120.0;
+  /// Sequential-impulse solver iterations per step, ≥ 1.
+  int solver_iterations = 10;
+  /// Gravity, m/s², > 0 (acts along −z).
+  double gravity_mps2 = 9.81;
+  /// Coulomb friction μ of the ground, > 0 (the robot's colliders have μ = 1; Bullet multiplies).
+  double ground_friction = 0.9;
+  /// Servo stall torque, N·m, > 0. Dynamixel AX-18A: 1.8 (AX-12A: 1.5).
+  double servo_stall_torque_Nm = 1.8;
+  /// Servo no-load speed, rad/s, > 0. AX-18A: 10.2 (AX-12A: 6.2). The servo never turns faster.
+  double servo_max_speed_radps = 10.2;
+  /// Time constant of the servo's position loop, s, ≥ physics_step_s: the commanded joint speed
+  /// is (target − angle) / this, plus the target's own speed, clamped to the no-load speed.
+  double servo_time_constant_s = 0.02;
+  /// Standing height of the body centre above the ground, m (SPEC: 0.08–0.09).
+  double standing_height_m = 0.085;
+  /// Neutral foot distance from the coxa axis, m, horizontally along the leg's mounting direction.
+  double foot_reach_m = 0.15;
+  /// Shape of the swing and stance.
+  StepParams step{};
+  /// The body tipping past this roll or pitch counts as a fall, rad, in (0, π/2].
+  double fall_tilt_rad = 1.0;
+  /// Time the robot settles on its feet (motors holding the stance) before walking, s, ≥ 0.
+  /// Not counted in the walking time.
+  double settle_s = 0.5;
+  /// Bounds on the estimated gait period 1/a in seconds (used while a is not yet learned), s.
+  double min_period_s = 0.3, max_period_s = 5.0;
+  /// Tolerances and transient of the gait measures.
+  GaitMonitorParams monitor{};
+};
+
+/// How learning and walking are combined.
+enum class WalkMode {
+  /// The controller learns for `learn_iterations` steps with the robot standing, then walks
+  /// (learning continues while walking). The robot's physics is not simulated while it stands.
+  kLearnFirst,
+  /// The controller starts unlearned as the robot starts walking and learns on the way.
+  kOnline,
+};
+
+/// "learn-first" / "online" and back.
+std::string_view WalkModeName(WalkMode mode);
+std::optional<WalkMode> ParseWalkMode(std::string_view name);
+
+/// Leg outputs trigger lift-off in the world only from this peak height up. The learned outputs
+/// peak at ≈ 1 in their slot, but some (e.g. the hind legs in the transition gait) have a second
+/// local maximum of ≈ 0.5 elsewhere on the cycle, which the core's default threshold (0.5) lets
+/// through as a second lift-off per cycle.
+inline constexpr double kWalkTriggerThreshold = 0.8;
+
+/// gaitgen::DefaultConfig(cpg, gait, preset) with the world's trigger threshold.
+ControllerConfig WalkControllerConfig(CpgKind cpg, Gait gait, Preset preset = Preset::kDefault);
+
+/// Everything that defines one walk.
+struct WalkConfig {
+  CpgKind cpg = CpgKind::kMatsuoka;
+  Gait gait = Gait::kTripod;
+  /// Controller configuration (WalkControllerConfig(cpg, gait); keep it in step with cpg and gait).
+  ControllerConfig controller = WalkControllerConfig(CpgKind::kMatsuoka, Gait::kTripod);
+  /// Seed of the controller's random initialisation (and of nothing else).
+  std::uint64_t seed = 1;
+  /// Walking time, s, > 0 (settling and learning before it are not counted).
+  double duration_s = 60.0;
+  WalkMode mode = WalkMode::kLearnFirst;
+  /// Learn-first: controller steps before walking, ≥ 0 (paper: 20000).
+  int learn_iterations = 20000;
+  /// Controller step, CPG time units, > 0 (paper: 0.01).
+  double controller_dt = 0.01;
+  /// CPG time units per second, > 0; 0 = DefaultCpgTimePerSecond(cpg).
+  double cpg_time_per_second = 0.0;
+  WorldParams world{};
+  /// Robot description; empty = DefaultUrdfPath().
+  std::filesystem::path urdf;
+};
+
+/// A configuration with the controller defaults of `cpg` and `gait` (WalkControllerConfig) and
+/// the CPG's default time map.
+WalkConfig MakeWalkConfig(CpgKind cpg, Gait gait, std::uint64_t seed = 1);
+
+/// CPG time units per second chosen per CPG so that its default rhythm gives a gait period of
+/// about 1.1 s: Matsuoka 2.0 (T ≈ 2.2 units), Van der Pol ζ = 3 8.0 (T ≈ 9.1), coupled Matsuoka
+/// 2.8 (T ≈ 3.1).
+double DefaultCpgTimePerSecond(CpgKind cpg);
+
+/// models/phantomx/phantomx.urdf: under $GAITGEN_MODELS_DIR when set, else in the source tree
+/// this was built from.
+std::filesystem::path DefaultUrdfPath();
+
+/// Body pose: position of the body frame origin (m, world) and roll, pitch, yaw (rad, ZYX).
+struct BodyState {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double roll = 0.0, pitch = 0.0, yaw = 0.0;
+};
+
+/// What a walk is judged by. Distance, speed, drift, heading, energy and falls cover the whole
+/// walk; duty factors, ICR violations, body height and the roll/pitch maxima only the time after
+/// `transient_s`.
+struct WalkMeasures {
+  /// Forward displacement of the body along its heading at the start of the walk, m.
+  double distance_m = 0.0;
+  /// distance_m / sim_time_s, m/s.
+  double mean_speed_mps = 0.0;
+  /// Sideways displacement (left positive) relative to the initial heading, m.
+  double lateral_drift_m = 0.0;
+  /// Change of yaw since the start (unwrapped, left turn positive), rad.
+  double heading_change_rad = 0.0;
+  /// Whether the body touched the ground or tipped past the fall limit.
+  bool fell = false;
+  /// Walking time of the first fall, s (NaN if none).
+  double fall_time_s = std::numeric_limits<double>::quiet_NaN();
+  /// Largest |roll| and |pitch| after the transient, rad.
+  double max_roll_rad = 0.0, max_pitch_rad = 0.0;
+  /// Mean height of the body origin after the transient, m.
+  double body_height_m = std::numeric_limits<double>::quiet_NaN();
+  /// Per-leg fraction of the time in stance after the transient.
+  std::array<double, 6> duty_factor{};
+  IcrViolations icr_violations;
+  /// Gait cycles (pivot pulses) counted after the transient.
+  long cycles_counted = 0;
+  /// Mechanical energy of the servos Σ∫|τ ω| dt, J.
+  double energy_J = 0.0;
+  /// energy_J / (m g distance_m); NaN when the robot did not move forward.
+  double cost_of_transport = std::numeric_limits<double>::quiet_NaN();
+  /// The transient excluded from the gait measures, s.
+  double transient_s = 0.0;
+  /// Walking time simulated, s.
+  double sim_time_s = 0.0;
+  /// Wall time of the walking (not the learning), s. Not deterministic.
+  double wall_time_s = 0.0;
+  /// Learning before the walk: in robot time (learn_iterations · dt / cpg_time_per_second), s,
+  /// and its wall time, s. 0 online.
+  double learn_time_s = 0.0, learn_wall_time_s = 0.0;
+  /// True when the simulation or the controller produced NaN or blew up (the run stopped there).
+  bool diverged = false;
+};
+
+/// One sample of a walk for a trace: body pose, joint angles, contacts and triggers.
+struct TraceRow {
+  double t = 0.0;
+  BodyState body;
+  /// Joint angles, rad: leg i's coxa, femur, tibia at 3i, 3i + 1, 3i + 2.
+  std::array<double, 18> joints{};
+  /// Bit i: foot i on the ground (raw contact).
+  std::uint8_t contacts = 0;
+  /// Bit i: leg i triggered since the previous row.
+  std::uint8_t triggers = 0;
+  /// Bit i: leg i in its swing.
+  std::uint8_t swinging = 0;
+  /// The controller's learned frequency a (1/CPG time unit) and phase estimate φ̂ (rad).
+  double a = 0.0, phase_estimate = 0.0;
+};
+
+/// Receives trace rows.
+class TraceSink {
+ public:
+  virtual ~TraceSink() = default;
+  virtual void Write(const TraceRow& row) = 0;
+};
+
+/// One run: a fresh Bullet world with the robot, and a controller. Not copyable.
+class Walker {
+ public:
+  /// Builds the world and the controller, learns first if the mode says so, and settles the robot.
+  /// Throws std::runtime_error naming the file and the problem for a bad URDF, and
+  /// std::invalid_argument naming the field for a bad configuration value.
+  explicit Walker(const WalkConfig& config);
+  ~Walker();
+  Walker(const Walker&) = delete;
+  Walker& operator=(const Walker&) = delete;
+
+  /// Advances one physics step (the controller steps as the time map says). A no-op once diverged.
+  void Step();
+  /// Walking time so far, s.
+  double time() const;
+  /// The controller; mutable so CPG events can be applied between steps.
+  AnyController& controller();
+  const AnyController& controller() const;
+  /// Applies `force_N` (world frame) to the body centre for the next `duration_s` seconds.
+  void Push(const Eigen::Vector3d& force_N, double duration_s);
+  /// false: leg's three servos go limp (zero torque); true: they hold again.
+  void SetLegEnabled(int leg, bool enabled);
+  /// Sets the ground's Coulomb friction μ (> 0).
+  void SetGroundFriction(double mu);
+  /// Replaces the ground: `roughness_m` > 0 gives a heightfield (24 m square around the robot,
+  /// 5 cm cells, heights uniform in [−roughness, 0] from `seed`); 0 a flat plane.
+  void SetTerrain(double roughness_m, std::uint64_t seed);
+  /// Measures so far.
+  WalkMeasures Measures() const;
+  BodyState body() const;
+  /// Bit i: foot i touches the ground (raw, this step).
+  std::uint8_t contacts() const;
+  /// Bit i: leg i in its swing.
+  std::uint8_t swinging() const;
+  /// Whether NaN or blow-up was detected.
+  bool diverged() const;
+  /// Joint angles as in TraceRow::joints, rad.
+  std::array<double, 18> joint_angles() const;
+  /// The learning evaluation of the controller when walking began (learn-first), or of the
+  /// unlearned controller (online).
+  const LearningEvaluation& learning_at_start() const;
+  /// Sends a row every `period_s` of walking time to `sink` (nullptr: none). Triggers between rows
+  /// are merged into the next row.
+  void SetTraceSink(TraceSink* sink, double period_s = 0.01);
+  const WalkConfig& config() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The result of a whole walk.
+struct WalkResult {
+  WalkMeasures measures;
+  /// The controller at the end of the walk.
+  ControllerSnapshot controller;
+  /// Learning evaluation when walking began.
+  LearningEvaluation learning;
+};
+
+/// Runs a whole walk of config.duration_s (stops early on divergence), optionally tracing.
+WalkResult RunWalk(const WalkConfig& config, TraceSink* trace = nullptr, double trace_period_s = 0.01);
+
+}  // namespace gaitgen::world

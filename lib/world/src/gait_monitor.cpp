@@ -1,0 +1,96 @@
+#include "gaitgen/world/gait_monitor.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "gaitgen/core/circle.hpp"
+
+namespace gaitgen::world {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// A leg that has not lifted off within this many cycles breaks every relation it is in.
+constexpr double kStaleCycles = 1.5;
+
+bool InAir(std::uint8_t stance, int leg) { return ((stance >> leg) & 1u) == 0u; }
+}  // namespace
+
+GaitMonitor::GaitMonitor(const GaitMonitorParams& params) : params_(params) {
+  pending_since_.fill(kNaN);
+  last_lift_off_.fill(kNaN);
+}
+
+void GaitMonitor::LiftOff(int leg, double time) {
+  last_lift_off_[static_cast<std::size_t>(leg)] = time;
+  ++lift_offs_[static_cast<std::size_t>(leg)];
+}
+
+void GaitMonitor::Update(double t, double h, std::uint8_t raw, bool cycle_end, const GaitPattern& pattern) {
+  // Debounce: flip a leg once the raw contact has disagreed with it for debounce_s.
+  for (int i = 0; i < kLegs; ++i) {
+    const auto idx = static_cast<std::size_t>(i);
+    const bool raw_stance = ((raw >> i) & 1u) != 0u, stance = !InAir(stance_, i);
+    if (raw_stance == stance) {
+      pending_since_[idx] = kNaN;
+      continue;
+    }
+    if (std::isnan(pending_since_[idx])) pending_since_[idx] = t - h;
+    if (t - pending_since_[idx] >= params_.debounce_s - 1e-12) {
+      stance_ = static_cast<std::uint8_t>(stance_ ^ (1u << i));
+      if (!raw_stance) LiftOff(i, pending_since_[idx]);
+      pending_since_[idx] = kNaN;
+    }
+  }
+  if (t <= params_.transient_s) return;
+  counted_time_ += h;
+  for (int i = 0; i < kLegs; ++i)
+    if (!InAir(stance_, i)) stance_time_[static_cast<std::size_t>(i)] += h;
+  // (iii) and (i): both legs of a pair in the air for longer than the tolerance.
+  auto overlap = [&](const auto& pairs, auto& air, auto& flagged, long& count) {
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      if (InAir(stance_, pairs[k][0]) && InAir(stance_, pairs[k][1])) {
+        air[k] += h;
+        if (air[k] > params_.overlap_tolerance_s && !flagged[k]) {
+          flagged[k] = true;
+          ++count;
+        }
+      } else {
+        air[k] = 0.0;
+      }
+    }
+  };
+  overlap(kContralateralPairs, contra_air_, contra_flagged_, violations_.contralateral);
+  overlap(kIpsilateralPairs, ipsi_air_, ipsi_flagged_, violations_.ipsilateral);
+  if (!cycle_end) return;
+  if (cycle_start_ >= 0.0) {
+    // (ii) order, judged on the cycle that just ended.
+    ++cycles_;
+    const double period = t - cycle_start_;
+    // Each relation is judged in the direction the pattern defines it (α_ij > 0).
+    auto judge = [&](int a, int b) {
+      const bool forward = pattern.alpha(a, b) > 0.0;
+      if (!forward && !(pattern.alpha(b, a) > 0.0)) return false;
+      const int i = forward ? a : b, j = forward ? b : a;
+      const double ti = last_lift_off_[static_cast<std::size_t>(i)], tj = last_lift_off_[static_cast<std::size_t>(j)];
+      const double stale = t - kStaleCycles * period;
+      if (std::isnan(ti) || std::isnan(tj) || ti < stale || tj < stale) return true;
+      const double measured = 2.0 * std::numbers::pi * (ti - tj) / period;
+      return std::abs(WrapPi(measured - pattern.delta(i, j))) > 0.5 * pattern.phase_offset;
+    };
+    for (const auto& p : kContralateralPairs)
+      if (judge(p[0], p[1])) ++violations_.order;
+    for (const auto& p : kIpsilateralPairs)
+      if (judge(p[0], p[1])) ++violations_.order;
+  }
+  cycle_start_ = t;
+  contra_flagged_.fill(false);
+  ipsi_flagged_.fill(false);
+}
+
+double GaitMonitor::DutyFactor(int leg) const {
+  if (!(counted_time_ > 0.0)) return kNaN;
+  return stance_time_[static_cast<std::size_t>(leg)] / counted_time_;
+}
+
+}  // namespace gaitgen::world

@@ -1,0 +1,571 @@
+#include "gaitgen/world/walker.hpp"
+
+#include <fmt/format.h>
+
+#include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "gaitgen/core/circle.hpp"
+#include "gaitgen/core/random.hpp"
+#include "gaitgen/world/leg_kinematics.hpp"
+#include "gaitgen/world/multibody.hpp"
+#include "gaitgen/world/robot_model.hpp"
+
+#ifndef GAITGEN_MODELS_DIR
+#define GAITGEN_MODELS_DIR "models"
+#endif
+
+namespace gaitgen::world {
+
+namespace {
+
+/// Leg names in the URDF, in the controller's leg order (SPEC §1 numbering).
+constexpr std::array<const char*, kLegs> kLegNames{"front_left", "front_right", "hind_left",
+                                                   "hind_right", "middle_left", "middle_right"};
+/// A foot counts as touching when a contact point is closer than this, m (Bullet keeps contact
+/// points slightly before touching).
+constexpr double kContactDistance = 1e-3;
+/// Blow-up bounds: body further than this from the origin (m) or faster than this (m/s).
+constexpr double kMaxDistance = 1e4, kMaxSpeed = 100.0;
+/// The controller state is checked for NaN and blow-up every this many physics steps.
+constexpr int kControllerCheckEvery = 50;
+/// Heightfield terrain: side of the square (m) and cell size (m).
+constexpr double kTerrainSide = 24.0, kTerrainCell = 0.05;
+
+void Require(bool ok, const std::string& field, double value, const std::string& expected) {
+  if (!ok) throw std::invalid_argument(fmt::format("walk config: {} = {} is invalid; expected {}", field, value, expected));
+}
+
+void Validate(const WalkConfig& c) {
+  const WorldParams& w = c.world;
+  Require(std::isfinite(c.duration_s) && c.duration_s > 0.0, "duration_s", c.duration_s, "a finite number > 0");
+  Require(c.learn_iterations >= 0, "learn_iterations", c.learn_iterations, ">= 0");
+  Require(std::isfinite(c.controller_dt) && c.controller_dt > 0.0, "controller_dt", c.controller_dt, "> 0");
+  Require(std::isfinite(c.cpg_time_per_second) && c.cpg_time_per_second >= 0.0, "cpg_time_per_second", c.cpg_time_per_second,
+          "> 0 (or 0 for the CPG's default)");
+  Require(std::isfinite(w.physics_step_s) && w.physics_step_s > 0.0 && w.physics_step_s <= 0.05, "world.physics_step_s",
+          w.physics_step_s, "in (0, 0.05]");
+  Require(w.solver_iterations >= 1, "world.solver_iterations", w.solver_iterations, ">= 1");
+  Require(std::isfinite(w.gravity_mps2) && w.gravity_mps2 > 0.0, "world.gravity_mps2", w.gravity_mps2, "> 0");
+  Require(std::isfinite(w.ground_friction) && w.ground_friction > 0.0, "world.ground_friction", w.ground_friction, "> 0");
+  Require(std::isfinite(w.servo_stall_torque_Nm) && w.servo_stall_torque_Nm > 0.0, "world.servo_stall_torque_Nm",
+          w.servo_stall_torque_Nm, "> 0");
+  Require(std::isfinite(w.servo_max_speed_radps) && w.servo_max_speed_radps > 0.0, "world.servo_max_speed_radps",
+          w.servo_max_speed_radps, "> 0");
+  Require(w.servo_time_constant_s >= w.physics_step_s, "world.servo_time_constant_s", w.servo_time_constant_s,
+          ">= world.physics_step_s");
+  Require(w.standing_height_m > 0.0, "world.standing_height_m", w.standing_height_m, "> 0");
+  Require(w.foot_reach_m > 0.0, "world.foot_reach_m", w.foot_reach_m, "> 0");
+  Require(w.step.stride_m > 0.0, "world.step.stride_m", w.step.stride_m, "> 0");
+  Require(w.step.step_height_m > 0.0, "world.step.step_height_m", w.step.step_height_m, "> 0");
+  Require(w.step.air_fraction > 0.0 && w.step.air_fraction <= 1.0, "world.step.air_fraction", w.step.air_fraction, "in (0, 1]");
+  Require(w.step.press_m >= 0.0, "world.step.press_m", w.step.press_m, ">= 0");
+  Require(w.step.overreach >= 0.0, "world.step.overreach", w.step.overreach, ">= 0");
+  Require(w.fall_tilt_rad > 0.0 && w.fall_tilt_rad <= kPi / 2.0, "world.fall_tilt_rad", w.fall_tilt_rad, "in (0, π/2]");
+  Require(w.settle_s >= 0.0, "world.settle_s", w.settle_s, ">= 0");
+  Require(w.min_period_s > 0.0 && w.max_period_s >= w.min_period_s, "world.min_period_s", w.min_period_s,
+          "> 0 and <= world.max_period_s");
+  Require(w.monitor.debounce_s >= 0.0, "world.monitor.debounce_s", w.monitor.debounce_s, ">= 0");
+  Require(w.monitor.overlap_tolerance_s >= 0.0, "world.monitor.overlap_tolerance_s", w.monitor.overlap_tolerance_s, ">= 0");
+  Require(w.monitor.transient_s >= 0.0, "world.monitor.transient_s", w.monitor.transient_s, ">= 0");
+}
+
+BodyState ToBodyState(const Eigen::Isometry3d& pose) {
+  const Eigen::Matrix3d& r = pose.linear();
+  BodyState b;
+  b.position = pose.translation();
+  b.yaw = std::atan2(r(1, 0), r(0, 0));
+  b.pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  b.roll = std::atan2(r(2, 1), r(2, 2));
+  return b;
+}
+
+struct LearnerFlags {
+  std::uint8_t triggers = 0;
+  bool pulse = false;
+};
+
+LearnerFlags Flags(const AnyController& c) {
+  return std::visit([](const auto& ctl) { return LearnerFlags{ctl.state.learner.triggers, ctl.state.learner.pulse}; }, c);
+}
+
+double LearnedA(const AnyController& c) {
+  return std::visit([](const auto& ctl) { return ctl.state.learner.frequency.a; }, c);
+}
+
+}  // namespace
+
+std::string_view WalkModeName(WalkMode mode) { return mode == WalkMode::kOnline ? "online" : "learn-first"; }
+
+std::optional<WalkMode> ParseWalkMode(std::string_view name) {
+  if (name == "learn-first") return WalkMode::kLearnFirst;
+  if (name == "online") return WalkMode::kOnline;
+  return std::nullopt;
+}
+
+double DefaultCpgTimePerSecond(CpgKind cpg) {
+  switch (cpg) {
+    case CpgKind::kMatsuoka: return 2.0;
+    case CpgKind::kVanDerPol: return 8.0;
+    case CpgKind::kCoupledMatsuoka: return 2.8;
+  }
+  return 2.0;
+}
+
+ControllerConfig WalkControllerConfig(CpgKind cpg, Gait gait, Preset preset) {
+  ControllerConfig c = DefaultConfig(cpg, gait, preset);
+  c.learner.trigger_threshold = kWalkTriggerThreshold;
+  return c;
+}
+
+WalkConfig MakeWalkConfig(CpgKind cpg, Gait gait, std::uint64_t seed) {
+  WalkConfig c;
+  c.cpg = cpg;
+  c.gait = gait;
+  c.controller = WalkControllerConfig(cpg, gait);
+  c.seed = seed;
+  c.cpg_time_per_second = DefaultCpgTimePerSecond(cpg);
+  return c;
+}
+
+std::filesystem::path DefaultUrdfPath() {
+  if (const char* dir = std::getenv("GAITGEN_MODELS_DIR"); dir != nullptr && *dir != '\0')
+    return std::filesystem::path(dir) / "phantomx" / "phantomx.urdf";
+  return std::filesystem::path(GAITGEN_MODELS_DIR) / "phantomx" / "phantomx.urdf";
+}
+
+struct Walker::Impl {
+  WalkConfig config;
+  double h = 0.0;    // physics step, s
+  double cpt = 0.0;  // CPG time units per second
+  RobotModel model;
+  std::array<LegGeometry, kLegs> legs;
+  std::array<Eigen::Vector3d, kLegs> neutral;  // neutral foot centre, body frame
+  std::vector<int> foot_of_link;               // model link → leg (−1: not a foot)
+
+  // Bullet world (members destroyed in reverse order: robot first, then the world).
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btDbvtBroadphase> broadphase;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::unique_ptr<btCollisionShape> ground_shape;
+  std::unique_ptr<btCollisionObject> ground;
+  std::vector<float> terrain_heights;
+  MultiBodyRobot robot;
+  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;  // per model joint (nullptr for fixed)
+  std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
+  std::array<bool, kLegs> enabled{};
+  double max_impulse = 0.0, kp = 0.0;
+
+  // Controller and gait.
+  AnyController controller;
+  double cpg_time_debt = 0.0;  // CPG time not yet stepped, units
+  std::array<LegStepper, kLegs> steppers;
+  std::array<LegAngles, kLegs> previous_targets;
+  LearningEvaluation learning;
+
+  // Run state.
+  double t = 0.0;
+  long steps = 0;
+  bool diverged = false;
+  std::uint8_t contacts = 0;
+  bool body_contact = false;
+  Eigen::Vector3d push_force = Eigen::Vector3d::Zero();
+  double push_remaining = 0.0;
+  GaitMonitor monitor;
+  TraceSink* sink = nullptr;
+  double trace_period = 0.01, next_trace = 0.0;
+  std::uint8_t trace_triggers = 0;
+
+  // Measures.
+  BodyState start;
+  double yaw_unwrapped = 0.0, last_yaw = 0.0;
+  WalkMeasures m;
+  double height_sum = 0.0;
+  long height_samples = 0;
+  double wall = 0.0;
+
+  explicit Impl(const WalkConfig& c) : config(c), controller(MakeController(c.cpg, c.controller, c.seed)), monitor(c.world.monitor) {
+    Validate(config);
+    if (config.cpg_time_per_second == 0.0) config.cpg_time_per_second = DefaultCpgTimePerSecond(config.cpg);
+    if (config.urdf.empty()) config.urdf = DefaultUrdfPath();
+    h = config.world.physics_step_s;
+    cpt = config.cpg_time_per_second;
+    model = LoadRobotModel(config.urdf);
+    foot_of_link.assign(model.links.size(), -1);
+    for (int i = 0; i < kLegs; ++i) {
+      legs[static_cast<std::size_t>(i)] = LegGeometryFromModel(model, kLegNames[static_cast<std::size_t>(i)]);
+      const LegGeometry& g = legs[static_cast<std::size_t>(i)];
+      foot_of_link[static_cast<std::size_t>(g.foot_link)] = i;
+      const double foot_radius = FootRadius(g.foot_link);
+      neutral[static_cast<std::size_t>(i)] =
+          Eigen::Vector3d(g.mount.x() + config.world.foot_reach_m * std::cos(g.mount_yaw),
+                          g.mount.y() + config.world.foot_reach_m * std::sin(g.mount_yaw),
+                          -(config.world.standing_height_m - foot_radius));
+      enabled[static_cast<std::size_t>(i)] = true;
+    }
+    BuildWorld();
+    m.transient_s = config.world.monitor.transient_s;
+
+    // Learn first (the robot stands; its physics is not needed for that), then settle.
+    if (config.mode == WalkMode::kLearnFirst) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < config.learn_iterations; ++k) gaitgen::Step(controller, config.controller_dt);
+      m.learn_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      m.learn_time_s = config.learn_iterations * config.controller_dt / cpt;
+    }
+    learning = Evaluate(controller, config.controller_dt);
+    const long settle_steps = std::lround(config.world.settle_s / h);
+    for (long k = 0; k < settle_steps; ++k) {
+      CommandLegs(/*walking=*/false);
+      world->stepSimulation(btScalar(h), 0);
+    }
+    start = ToBodyState(BodyPose());
+    last_yaw = start.yaw;
+    ReadContacts();
+  }
+
+  ~Impl() {
+    if (!world) return;
+    for (auto& mo : motors)
+      if (mo) world->removeMultiBodyConstraint(mo.get());
+    for (int i = 0; i < kLegs; ++i)
+      if (!enabled[static_cast<std::size_t>(i)]) SetLimits(i, false);
+    RemoveMultiBody(robot, *world);
+    if (ground) world->removeCollisionObject(ground.get());
+  }
+
+  void SetLimits(int leg, bool on) {
+    for (int j : legs[static_cast<std::size_t>(leg)].joints) {
+      btMultiBodyJointLimitConstraint* l = limits[static_cast<std::size_t>(j)].get();
+      if (l == nullptr) continue;
+      if (on) world->addMultiBodyConstraint(l);
+      else world->removeMultiBodyConstraint(l);
+    }
+  }
+
+  double FootRadius(int link) const {
+    for (const CollisionShape& s : model.links[static_cast<std::size_t>(link)].collisions)
+      if (s.type == CollisionShape::Type::kSphere) return s.size[0];
+    throw std::runtime_error(fmt::format("URDF {}: foot link '{}' has no sphere collision shape", model.source.string(),
+                                         model.links[static_cast<std::size_t>(link)].name));
+  }
+
+  void BuildWorld() {
+    collision_config = std::make_unique<btDefaultCollisionConfiguration>();
+    dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
+    broadphase = std::make_unique<btDbvtBroadphase>();
+    solver = std::make_unique<btMultiBodyConstraintSolver>();
+    world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(), collision_config.get());
+    world->setGravity(btVector3(0, 0, btScalar(-config.world.gravity_mps2)));
+    btContactSolverInfo& info = world->getSolverInfo();
+    info.m_numIterations = config.world.solver_iterations;
+    info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // deterministic order (the default, made explicit)
+    SetTerrainShape(0.0, 0);
+
+    // The robot in its standing posture, feet at the neutral points.
+    Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
+    root.translation() = Eigen::Vector3d(0.0, 0.0, config.world.standing_height_m + config.world.step.press_m);
+    robot = BuildMultiBody(model, root, *world, 1.0);
+    btMultiBody& mb = *robot.body;
+    mb.setLinearDamping(0.0);
+    mb.setAngularDamping(0.0);
+    max_impulse = config.world.servo_stall_torque_Nm * h;
+    kp = h / config.world.servo_time_constant_s;
+    motors.resize(model.joints.size());
+    limits.resize(model.joints.size());
+    for (std::size_t j = 0; j < model.joints.size(); ++j) {
+      const RobotJoint& joint = model.joints[j];
+      if (joint.type == RobotJoint::Type::kFixed) continue;
+      const int link = static_cast<int>(j);
+      motors[j] = std::make_unique<btMultiBodyJointMotor>(&mb, link, 0, btScalar(0), btScalar(max_impulse));
+      motors[j]->setRhsClamp(btScalar(config.world.servo_max_speed_radps));
+      world->addMultiBodyConstraint(motors[j].get());
+      // Joint limits: a powered joint stays inside them because its targets are clamped into them;
+      // a limit constraint (2 solver rows, a third of the step's cost) is added only while the
+      // leg is limp (SetLegEnabled(false)).
+      if (joint.type == RobotJoint::Type::kRevolute)
+        limits[j] = std::make_unique<btMultiBodyJointLimitConstraint>(&mb, link, btScalar(joint.lower), btScalar(joint.upper));
+    }
+    for (int i = 0; i < kLegs; ++i) {
+      const auto idx = static_cast<std::size_t>(i);
+      const LegAngles q = LegInverseKinematics(legs[idx], neutral[idx]).q;
+      previous_targets[idx] = q;
+      for (int k = 0; k < 3; ++k) mb.setJointPos(legs[idx].joints[static_cast<std::size_t>(k)], btScalar(q[k]));
+    }
+    btAlignedObjectArray<btQuaternion> scratch_q;
+    btAlignedObjectArray<btVector3> scratch_m;
+    mb.updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+  }
+
+  void SetTerrainShape(double roughness, std::uint64_t seed) {
+    double friction = config.world.ground_friction;
+    if (ground) {
+      friction = ground->getFriction();
+      world->removeCollisionObject(ground.get());
+    }
+    auto object = std::make_unique<btCollisionObject>();
+    btTransform tr;
+    tr.setIdentity();
+    if (roughness > 0.0) {
+      const int n = static_cast<int>(std::lround(kTerrainSide / kTerrainCell)) + 1;
+      terrain_heights.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0f);
+      Rng rng(seed);
+      for (float& v : terrain_heights) v = static_cast<float>(-roughness * rng.Uniform01());
+      auto shape = std::make_unique<btHeightfieldTerrainShape>(n, n, terrain_heights.data(), btScalar(-roughness), btScalar(0.0), 2,
+                                                               false);
+      shape->setLocalScaling(btVector3(btScalar(kTerrainCell), btScalar(kTerrainCell), 1));
+      ground_shape = std::move(shape);
+      const Eigen::Vector3d centre = robot.body ? Eigen::Vector3d(BodyPose().translation()) : Eigen::Vector3d::Zero();
+      // Bullet centres a heightfield on the middle of its height range.
+      tr.setOrigin(btVector3(btScalar(centre.x()), btScalar(centre.y()), btScalar(-0.5 * roughness)));
+    } else {
+      ground_shape = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), btScalar(0));
+      terrain_heights.clear();
+    }
+    object->setCollisionShape(ground_shape.get());
+    object->setWorldTransform(tr);
+    object->setFriction(btScalar(friction));
+    ground = std::move(object);
+    world->addCollisionObject(ground.get(), kGroundGroup, kRobotGroup);
+  }
+
+  Eigen::Isometry3d BodyPose() const { return LinkPose(robot, 0); }
+
+  double EstimatedPeriodSeconds() const {
+    const double a = LearnedA(controller);
+    const double period = (std::isfinite(a) && a > 0.0) ? 1.0 / (a * cpt) : config.world.max_period_s;
+    return std::clamp(period, config.world.min_period_s, config.world.max_period_s);
+  }
+
+  void CommandLegs(bool walking) {
+    for (int i = 0; i < kLegs; ++i) {
+      const auto idx = static_cast<std::size_t>(i);
+      const Eigen::Vector3d offset = walking ? steppers[idx].Advance(h, config.world.step) : Eigen::Vector3d(0, 0, -config.world.step.press_m);
+      const LegAngles q = LegInverseKinematics(legs[idx], neutral[idx] + offset).q;
+      for (int k = 0; k < 3; ++k) {
+        btMultiBodyJointMotor& motor = *motors[static_cast<std::size_t>(legs[idx].joints[static_cast<std::size_t>(k)])];
+        motor.setPositionTarget(btScalar(q[k]), btScalar(kp));
+        motor.setVelocityTarget(btScalar((q[k] - previous_targets[idx][k]) / h), btScalar(1));
+        motor.setMaxAppliedImpulse(btScalar(enabled[idx] ? max_impulse : 0.0));
+      }
+      previous_targets[idx] = q;
+    }
+  }
+
+  void ReadContacts() {
+    std::uint8_t c = 0;
+    bool body = false;
+    const int n = dispatcher->getNumManifolds();
+    for (int k = 0; k < n; ++k) {
+      const btPersistentManifold* man = dispatcher->getManifoldByIndexInternal(k);
+      const btCollisionObject* a = man->getBody0();
+      const btCollisionObject* b = man->getBody1();
+      const btCollisionObject* other = a == ground.get() ? b : (b == ground.get() ? a : nullptr);
+      if (other == nullptr) continue;
+      const auto* collider = btMultiBodyLinkCollider::upcast(other);
+      if (collider == nullptr) continue;
+      bool touching = false;
+      for (int p = 0; p < man->getNumContacts(); ++p)
+        if (man->getContactPoint(p).getDistance() < btScalar(kContactDistance)) touching = true;
+      if (!touching) continue;
+      const int link = collider->m_link + 1;
+      if (link == 0) body = true;
+      else if (const int leg = foot_of_link[static_cast<std::size_t>(link)]; leg >= 0) c = static_cast<std::uint8_t>(c | (1u << leg));
+    }
+    contacts = c;
+    body_contact = body;
+  }
+
+  void Step() {
+    if (diverged) return;
+    // Controller: as many whole steps as the elapsed CPG time allows.
+    cpg_time_debt += h * cpt;
+    std::uint8_t triggers = 0;
+    bool pulse = false;
+    while (cpg_time_debt >= config.controller_dt) {
+      gaitgen::Step(controller, config.controller_dt);
+      const LearnerFlags f = Flags(controller);
+      triggers |= f.triggers;
+      pulse = pulse || f.pulse;
+      cpg_time_debt -= config.controller_dt;
+    }
+    if (triggers != 0) {
+      const double period = EstimatedPeriodSeconds();
+      const double swing = LearnerParamsOf(controller).gait.SwingFraction();
+      for (int i = 0; i < kLegs; ++i)
+        if ((triggers >> i) & 1u) steppers[static_cast<std::size_t>(i)].Trigger(swing * period, (1.0 - swing) * period, config.world.step);
+    }
+    trace_triggers |= triggers;
+    CommandLegs(/*walking=*/true);
+    btMultiBody& mb = *robot.body;
+    if (push_remaining > 0.0) {
+      mb.addBaseForce(ToBt(push_force));
+      push_remaining -= h;
+    }
+    world->stepSimulation(btScalar(h), 0);
+    t += h;
+    ++steps;
+    ReadContacts();
+
+    // Divergence.
+    const Eigen::Isometry3d pose = BodyPose();
+    const Eigen::Vector3d v = ToEigen(mb.getBaseVel());
+    if (!pose.matrix().allFinite() || !v.allFinite() || pose.translation().norm() > kMaxDistance || v.norm() > kMaxSpeed ||
+        (steps % kControllerCheckEvery == 0 && !IsFiniteSnapshot(Snapshot(controller)))) {
+      diverged = true;
+      m.diverged = true;
+      return;
+    }
+
+    // Measures.
+    const BodyState b = ToBodyState(pose);
+    yaw_unwrapped += WrapPi(b.yaw - last_yaw);
+    last_yaw = b.yaw;
+    monitor.Update(t, h, contacts, pulse, LearnerParamsOf(controller).gait);
+    if ((body_contact || std::abs(b.roll) > config.world.fall_tilt_rad || std::abs(b.pitch) > config.world.fall_tilt_rad) && !m.fell) {
+      m.fell = true;
+      m.fall_time_s = t;
+    }
+    if (t > config.world.monitor.transient_s) {
+      m.max_roll_rad = std::max(m.max_roll_rad, std::abs(b.roll));
+      m.max_pitch_rad = std::max(m.max_pitch_rad, std::abs(b.pitch));
+      height_sum += b.position.z();
+      ++height_samples;
+    }
+    for (std::size_t j = 0; j < motors.size(); ++j) {
+      if (!motors[j]) continue;
+      const double torque = motors[j]->getAppliedImpulse(0) / h;
+      m.energy_J += std::abs(torque * mb.getJointVel(static_cast<int>(j))) * h;
+    }
+    if (sink != nullptr && t + 1e-12 >= next_trace) {
+      TraceRow row;
+      row.t = t;
+      row.body = b;
+      row.joints = JointAngles();
+      row.contacts = contacts;
+      row.triggers = trace_triggers;
+      row.swinging = Swinging();
+      row.a = LearnedA(controller);
+      row.phase_estimate = std::visit([](const auto& ctl) { return ctl.state.learner.phase_estimate; }, controller);
+      sink->Write(row);
+      trace_triggers = 0;
+      next_trace += trace_period;
+    }
+  }
+
+  std::array<double, 18> JointAngles() const {
+    std::array<double, 18> q{};
+    for (std::size_t i = 0; i < kLegs; ++i)
+      for (std::size_t k = 0; k < 3; ++k) q[3 * i + k] = robot.body->getJointPos(legs[i].joints[k]);
+    return q;
+  }
+
+  std::uint8_t Swinging() const {
+    std::uint8_t s = 0;
+    for (int i = 0; i < kLegs; ++i)
+      if (steppers[static_cast<std::size_t>(i)].swinging()) s = static_cast<std::uint8_t>(s | (1u << i));
+    return s;
+  }
+
+  WalkMeasures Measures() const {
+    WalkMeasures out = m;
+    const BodyState b = ToBodyState(BodyPose());
+    const Eigen::Vector2d d = (b.position - start.position).head<2>();
+    const Eigen::Vector2d forward(std::cos(start.yaw), std::sin(start.yaw)), left(-std::sin(start.yaw), std::cos(start.yaw));
+    out.distance_m = d.dot(forward);
+    out.lateral_drift_m = d.dot(left);
+    out.heading_change_rad = yaw_unwrapped;
+    out.sim_time_s = t;
+    out.mean_speed_mps = t > 0.0 ? out.distance_m / t : 0.0;
+    out.body_height_m = height_samples > 0 ? height_sum / static_cast<double>(height_samples) : std::numeric_limits<double>::quiet_NaN();
+    for (int i = 0; i < kLegs; ++i) out.duty_factor[static_cast<std::size_t>(i)] = monitor.DutyFactor(i);
+    out.icr_violations = monitor.violations();
+    out.cycles_counted = monitor.cycles();
+    const double work_scale = robot.mass * config.world.gravity_mps2 * out.distance_m;
+    out.cost_of_transport = out.distance_m > 1e-3 ? out.energy_J / work_scale : std::numeric_limits<double>::quiet_NaN();
+    out.wall_time_s = wall;
+    return out;
+  }
+};
+
+Walker::Walker(const WalkConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+Walker::~Walker() = default;
+
+void Walker::Step() {
+  const auto t0 = std::chrono::steady_clock::now();
+  impl_->Step();
+  impl_->wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+double Walker::time() const { return impl_->t; }
+AnyController& Walker::controller() { return impl_->controller; }
+const AnyController& Walker::controller() const { return impl_->controller; }
+
+void Walker::Push(const Eigen::Vector3d& force_N, double duration_s) {
+  if (!force_N.allFinite() || !std::isfinite(duration_s) || duration_s < 0.0)
+    throw std::invalid_argument(fmt::format("Push: force ({}, {}, {}) N for {} s; expected finite values and a duration >= 0",
+                                            force_N.x(), force_N.y(), force_N.z(), duration_s));
+  impl_->push_force = force_N;
+  impl_->push_remaining = duration_s;
+}
+
+void Walker::SetLegEnabled(int leg, bool enabled) {
+  if (leg < 0 || leg >= kLegs) throw std::invalid_argument(fmt::format("SetLegEnabled: leg {} out of range; expected 0..5", leg));
+  bool& current = impl_->enabled[static_cast<std::size_t>(leg)];
+  if (current == enabled) return;
+  current = enabled;
+  impl_->SetLimits(leg, !enabled);
+}
+
+void Walker::SetGroundFriction(double mu) {
+  if (!std::isfinite(mu) || !(mu > 0.0)) throw std::invalid_argument(fmt::format("SetGroundFriction: mu = {}; expected > 0", mu));
+  impl_->ground->setFriction(btScalar(mu));
+}
+
+void Walker::SetTerrain(double roughness_m, std::uint64_t seed) {
+  if (!std::isfinite(roughness_m) || roughness_m < 0.0 || roughness_m > 0.5)
+    throw std::invalid_argument(fmt::format("SetTerrain: roughness {} m; expected in [0, 0.5]", roughness_m));
+  impl_->SetTerrainShape(roughness_m, seed);
+}
+
+WalkMeasures Walker::Measures() const { return impl_->Measures(); }
+BodyState Walker::body() const { return ToBodyState(impl_->BodyPose()); }
+std::uint8_t Walker::contacts() const { return impl_->contacts; }
+std::uint8_t Walker::swinging() const { return impl_->Swinging(); }
+bool Walker::diverged() const { return impl_->diverged; }
+std::array<double, 18> Walker::joint_angles() const { return impl_->JointAngles(); }
+const LearningEvaluation& Walker::learning_at_start() const { return impl_->learning; }
+const WalkConfig& Walker::config() const { return impl_->config; }
+
+void Walker::SetTraceSink(TraceSink* sink, double period_s) {
+  if (!std::isfinite(period_s) || !(period_s > 0.0))
+    throw std::invalid_argument(fmt::format("SetTraceSink: period {} s; expected > 0", period_s));
+  impl_->sink = sink;
+  impl_->trace_period = period_s;
+  impl_->next_trace = impl_->t;
+}
+
+WalkResult RunWalk(const WalkConfig& config, TraceSink* trace, double trace_period_s) {
+  Walker w(config);
+  if (trace != nullptr) w.SetTraceSink(trace, trace_period_s);
+  const double h = w.config().world.physics_step_s;
+  const long steps = std::lround(config.duration_s / h);
+  for (long k = 0; k < steps && !w.diverged(); ++k) w.Step();
+  WalkResult r;
+  r.measures = w.Measures();
+  r.controller = Snapshot(w.controller());
+  r.learning = w.learning_at_start();
+  return r;
+}
+
+}  // namespace gaitgen::world
