@@ -1,1 +1,24 @@
+# Google Benchmark binaries (build/<preset>/bin/bench_*) and the fixed workloads the CI perf gate
+# counts instructions of (bench_perf_workload, sources in ci/perf/). See ci/README-perf.md.
 
+add_executable(bench_core core_bench.cpp)
+target_link_libraries(bench_core PRIVATE gaitgen::core benchmark::benchmark gaitgen_warnings)
+
+# The world benchmarks and the walk workload exist once the Bullet world does.
+set(GAITGEN_BENCH_WORLD OFF)
+if(TARGET gaitgen::world AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/world_bench.cpp)
+  set(GAITGEN_BENCH_WORLD ON)
+endif()
+
+# The gate's workloads: deterministic programs, no timing, no threads, so valgrind's instruction
+# count is a function of the code and the toolchain only.
+add_executable(bench_perf_workload ${PROJECT_SOURCE_DIR}/ci/perf/workload.cpp)
+target_link_libraries(bench_perf_workload PRIVATE gaitgen::core gaitgen_warnings)
+if(GAITGEN_BENCH_WORLD)
+  target_sources(bench_perf_workload PRIVATE ${PROJECT_SOURCE_DIR}/ci/perf/walk_workload.cpp)
+  target_link_libraries(bench_perf_workload PRIVATE gaitgen::world)
+  target_compile_definitions(bench_perf_workload PRIVATE GAITGEN_PERF_HAVE_WORLD=1)
+
+  add_executable(bench_world world_bench.cpp)
+  target_link_libraries(bench_world PRIVATE gaitgen::world gaitgen::core benchmark::benchmark gaitgen_warnings)
+endif()

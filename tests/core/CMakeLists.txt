@@ -1,6 +1,7 @@
 # Tests of gaitgen::core, one file per unit of the library.
 add_executable(core_tests
   circle_test.cpp
+  controller_batch_test.cpp
   controller_test.cpp
   convergence_test.cpp
   cpg_test.cpp

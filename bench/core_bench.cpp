@@ -1,0 +1,302 @@
+// bench_core: per-step cost of every unit of gaitgen::core, of the whole controller step per CPG,
+// of a whole 20000-iteration learning run, and of the structure-of-arrays controller batch.
+//
+// Names are stable (gates and dashboards key on them): BM_<Unit>Step[/<cpg>], BM_ControllerStep/<cpg>,
+// BM_LearningRun/<cpg>, BM_ControllerBatch. Every benchmark reports items/s, where one item is one
+// step of the unit (one controller step for the controller, the run and the batch). Fixtures build
+// their state once, outside the timed loop; a learning run restarts from a copy of the same
+// prebuilt controller each iteration.
+
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gaitgen/core/controller.hpp"
+#include "gaitgen/core/controller_batch.hpp"
+#include "gaitgen/core/cpg.hpp"
+#include "gaitgen/core/frequency_estimator.hpp"
+#include "gaitgen/core/phase_organizer.hpp"
+#include "gaitgen/core/pivot_neuron.hpp"
+#include "gaitgen/core/rbf_layer.hpp"
+
+namespace gaitgen::bench {
+namespace {
+
+/// The paper's Euler step, CPG time units.
+constexpr double kDt = 0.01;
+/// Iterations of the paper's learning run.
+constexpr int kLearningIterations = 20000;
+/// Steps a fixture runs before timing, so the state is on the limit cycle rather than at its
+/// initial transient (the cost of some branches differs there).
+constexpr int kWarmupSteps = 2000;
+/// Controllers in BM_ControllerBatch: large enough to amortise the loop, small enough for L2.
+constexpr int kBatchControllers = 1024;
+/// The fixed seed of every single-controller fixture.
+constexpr std::uint64_t kSeed = 1;
+
+template <class Cpg>
+constexpr CpgKind KindOf() {
+  if constexpr (std::is_same_v<Cpg, Matsuoka>) return CpgKind::kMatsuoka;
+  else if constexpr (std::is_same_v<Cpg, VanDerPol>) return CpgKind::kVanDerPol;
+  else return CpgKind::kCoupledMatsuoka;
+}
+
+/// A controller of type Cpg built by the library's own factory, warmed up by `warmup` steps.
+template <class Cpg>
+Controller<Cpg> MakeWarmController(std::uint64_t seed, int warmup) {
+  const CpgKind kind = KindOf<Cpg>();
+  AnyController any = MakeController(kind, DefaultConfig(kind, Gait::kTripod), seed);
+  auto c = std::get<Controller<Cpg>>(any);
+  for (int k = 0; k < warmup; ++k) c.Step(kDt);
+  return c;
+}
+
+// ---- CPGs ------------------------------------------------------------------------------------
+
+template <class Cpg>
+void BM_CpgStep(benchmark::State& st) {
+  const auto c = MakeWarmController<Cpg>(kSeed, kWarmupSteps);
+  typename Cpg::State s = c.state.cpg;
+  const typename Cpg::Params p = c.params.cpg;
+  for (auto _ : st) {
+    Cpg::Step(p, s, kDt);
+    benchmark::DoNotOptimize(s);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+// ---- Learning units, each fed the CPG signal it sees in a real run ------------------------------
+
+/// A recorded cycle of Matsuoka states and of the signals derived from them, replayed in order so
+/// each unit's branches follow the real run's pattern without the CPG's cost in the timing.
+struct Recording {
+  std::vector<Matsuoka::Vector> y;
+  std::vector<double> pivot_activation;
+  std::vector<double> phase_estimate;
+  Controller<Matsuoka> controller;
+};
+
+const Recording& MatsuokaRecording() {
+  static const Recording r = [] {
+    Recording rec;
+    rec.controller = MakeWarmController<Matsuoka>(kSeed, kWarmupSteps);
+    Controller<Matsuoka> c = rec.controller;
+    // A little more than one cycle (period ≈ 1.26 time units = 126 steps with the defaults); a
+    // power of two lets the replay index wrap with a mask.
+    for (int k = 0; k < 256; ++k) {
+      c.Step(kDt);
+      rec.y.push_back(c.state.cpg.y);
+      rec.pivot_activation.push_back(c.state.learner.pivot_activation);
+      rec.phase_estimate.push_back(c.state.learner.phase_estimate);
+    }
+    return rec;
+  }();
+  return r;
+}
+constexpr std::size_t kRecordingMask = 255;
+
+void BM_PivotNeuronStep(benchmark::State& st) {
+  const Recording& r = MatsuokaRecording();
+  const PivotNeuronParams p = r.controller.params.learner.pivot;
+  PivotNeuronState<Matsuoka::kDim> s = r.controller.state.learner.pivot;
+  std::size_t k = 0;
+  for (auto _ : st) {
+    double d2 = StepPivotNeuron<Matsuoka::kDim>(p, s, r.y[k++ & kRecordingMask], kDt);
+    benchmark::DoNotOptimize(d2);
+    benchmark::DoNotOptimize(s);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+void BM_FrequencyEstimatorStep(benchmark::State& st) {
+  const Recording& r = MatsuokaRecording();
+  const FrequencyEstimatorParams p = r.controller.params.learner.frequency;
+  FrequencyEstimatorState s = r.controller.state.learner.frequency;
+  std::size_t k = 0;
+  for (auto _ : st) {
+    bool pulse = StepFrequencyEstimator(p, s, r.pivot_activation[k++ & kRecordingMask], kDt);
+    double phase = EstimatedPhase(s);
+    benchmark::DoNotOptimize(pulse);
+    benchmark::DoNotOptimize(phase);
+    benchmark::DoNotOptimize(s);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+void BM_PhaseOrganizerStep(benchmark::State& st, Gait gait, OrderingForm form) {
+  PhaseOrganizerParams p;
+  p.form = form;
+  const GaitPattern g = MakeGaitPattern(gait);
+  // Start from the learned phases of a warm run: the organizer's steady-state workload.
+  LegVector phi = MatsuokaRecording().controller.state.learner.phases;
+  for (auto _ : st) {
+    StepPhaseOrganizer(p, g, phi, kDt);
+    benchmark::DoNotOptimize(phi);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+void BM_RbfTargetSignals(benchmark::State& st) {
+  const Recording& r = MatsuokaRecording();
+  const RbfLayerParams p = r.controller.params.learner.rbf;
+  const LegVector phases = r.controller.state.learner.phases;
+  std::size_t k = 0;
+  for (auto _ : st) {
+    LegVector t = TargetSignals(p, r.phase_estimate[k++ & kRecordingMask], phases);
+    benchmark::DoNotOptimize(t);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+void BM_RbfGrossbergStep(benchmark::State& st) {
+  const Recording& r = MatsuokaRecording();
+  const RbfLayerParams p = r.controller.params.learner.rbf;
+  LegCenters<Matsuoka::kDim> w = r.controller.state.learner.centers;
+  const LegVector targets = r.controller.state.learner.targets;
+  std::size_t k = 0;
+  for (auto _ : st) {
+    StepGrossberg<Matsuoka::kDim>(p, w, r.y[k++ & kRecordingMask], targets, kDt);
+    benchmark::DoNotOptimize(w);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+void BM_RbfLegOutputs(benchmark::State& st) {
+  const Recording& r = MatsuokaRecording();
+  const RbfLayerParams p = r.controller.params.learner.rbf;
+  const LegCenters<Matsuoka::kDim> w = r.controller.state.learner.centers;
+  std::size_t k = 0;
+  for (auto _ : st) {
+    LegVector out = LegOutputs<Matsuoka::kDim>(p, w, r.y[k++ & kRecordingMask]);
+    benchmark::DoNotOptimize(out);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+/// The whole RBF layer of one step: targets, Grossberg update and outputs.
+void BM_RbfLayerStep(benchmark::State& st) {
+  const Recording& r = MatsuokaRecording();
+  const RbfLayerParams p = r.controller.params.learner.rbf;
+  LegCenters<Matsuoka::kDim> w = r.controller.state.learner.centers;
+  const LegVector phases = r.controller.state.learner.phases;
+  std::size_t k = 0;
+  for (auto _ : st) {
+    const std::size_t i = k++ & kRecordingMask;
+    const LegVector t = TargetSignals(p, r.phase_estimate[i], phases);
+    StepGrossberg<Matsuoka::kDim>(p, w, r.y[i], t, kDt);
+    LegVector out = LegOutputs<Matsuoka::kDim>(p, w, r.y[i]);
+    benchmark::DoNotOptimize(out);
+    benchmark::DoNotOptimize(w);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+// ---- Whole controller ------------------------------------------------------------------------
+
+/// One step of the fixed-type Controller<Cpg>: the form hot loops use.
+template <class Cpg>
+void BM_ControllerStep(benchmark::State& st) {
+  auto c = MakeWarmController<Cpg>(kSeed, kWarmupSteps);
+  for (auto _ : st) {
+    c.Step(kDt);
+    benchmark::DoNotOptimize(c.state);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+/// One step through the AnyController variant (the run-time-kind path the CLI and world use).
+void BM_AnyControllerStep(benchmark::State& st, CpgKind kind) {
+  AnyController c = MakeController(kind, DefaultConfig(kind, Gait::kTripod), kSeed);
+  for (int k = 0; k < kWarmupSteps; ++k) Step(c, kDt);
+  for (auto _ : st) {
+    Step(c, kDt);
+    benchmark::DoNotOptimize(c);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+/// A whole learning run: 20000 steps from the initial state (a = −0.4), as `gaitgen learn` does.
+template <class Cpg>
+void BM_LearningRun(benchmark::State& st) {
+  const auto initial = MakeWarmController<Cpg>(kSeed, 0);
+  for (auto _ : st) {
+    auto c = initial;
+    for (int k = 0; k < kLearningIterations; ++k) c.Step(kDt);
+    benchmark::DoNotOptimize(c.state);
+  }
+  st.SetItemsProcessed(st.iterations() * kLearningIterations);
+}
+
+// ---- Batch -----------------------------------------------------------------------------------
+
+/// Many independent controllers (one seed each) stepped together; one item = one controller step.
+template <class Cpg>
+void BM_ControllerBatchOf(benchmark::State& st, int n) {
+  const CpgKind kind = KindOf<Cpg>();
+  const ControllerConfig config = DefaultConfig(kind, Gait::kTripod);
+  ControllerBatch<Cpg> batch(std::get<Controller<Cpg>>(MakeController(kind, config, kSeed)).params, n);
+  for (int i = 0; i < n; ++i)
+    batch.Set(i, std::get<Controller<Cpg>>(MakeController(kind, config, kSeed + static_cast<std::uint64_t>(i))).state);
+  for (int k = 0; k < kWarmupSteps; ++k) batch.Step(kDt);
+  for (auto _ : st) {
+    batch.Step(kDt);
+    benchmark::ClobberMemory();
+  }
+  st.SetItemsProcessed(st.iterations() * n);
+}
+
+void RegisterAll() {
+  benchmark::RegisterBenchmark("BM_CpgStep/matsuoka", BM_CpgStep<Matsuoka>);
+  benchmark::RegisterBenchmark("BM_CpgStep/vdp", BM_CpgStep<VanDerPol>);
+  benchmark::RegisterBenchmark("BM_CpgStep/coupled-matsuoka", BM_CpgStep<CoupledMatsuoka>);
+  benchmark::RegisterBenchmark("BM_PivotNeuronStep", BM_PivotNeuronStep);
+  benchmark::RegisterBenchmark("BM_FrequencyEstimatorStep", BM_FrequencyEstimatorStep);
+  benchmark::RegisterBenchmark("BM_PhaseOrganizerStep/tripod", BM_PhaseOrganizerStep, Gait::kTripod,
+                               OrderingForm::kWrapped);
+  benchmark::RegisterBenchmark("BM_PhaseOrganizerStep/wave", BM_PhaseOrganizerStep, Gait::kWave,
+                               OrderingForm::kWrapped);
+  benchmark::RegisterBenchmark("BM_PhaseOrganizerStep/tripod-paper", BM_PhaseOrganizerStep, Gait::kTripod,
+                               OrderingForm::kPaper);
+  benchmark::RegisterBenchmark("BM_RbfTargetSignals", BM_RbfTargetSignals);
+  benchmark::RegisterBenchmark("BM_RbfGrossbergStep", BM_RbfGrossbergStep);
+  benchmark::RegisterBenchmark("BM_RbfLegOutputs", BM_RbfLegOutputs);
+  benchmark::RegisterBenchmark("BM_RbfLayerStep", BM_RbfLayerStep);
+  benchmark::RegisterBenchmark("BM_ControllerStep/matsuoka", BM_ControllerStep<Matsuoka>);
+  benchmark::RegisterBenchmark("BM_ControllerStep/vdp", BM_ControllerStep<VanDerPol>);
+  benchmark::RegisterBenchmark("BM_ControllerStep/coupled-matsuoka", BM_ControllerStep<CoupledMatsuoka>);
+  benchmark::RegisterBenchmark("BM_AnyControllerStep/matsuoka", BM_AnyControllerStep, CpgKind::kMatsuoka);
+  benchmark::RegisterBenchmark("BM_AnyControllerStep/vdp", BM_AnyControllerStep, CpgKind::kVanDerPol);
+  benchmark::RegisterBenchmark("BM_AnyControllerStep/coupled-matsuoka", BM_AnyControllerStep,
+                               CpgKind::kCoupledMatsuoka);
+  benchmark::RegisterBenchmark("BM_LearningRun/matsuoka", BM_LearningRun<Matsuoka>)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_LearningRun/vdp", BM_LearningRun<VanDerPol>)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_LearningRun/coupled-matsuoka", BM_LearningRun<CoupledMatsuoka>)
+      ->Unit(benchmark::kMillisecond);
+  // The stable name: Matsuoka, six legs, kBatchControllers controllers.
+  benchmark::RegisterBenchmark("BM_ControllerBatch", BM_ControllerBatchOf<Matsuoka>, kBatchControllers)
+      ->Unit(benchmark::kMicrosecond);
+  // How throughput depends on the batch size and the CPG (information, not a target).
+  for (int n : {64, 256, 4096, 16384})
+    benchmark::RegisterBenchmark(("BM_ControllerBatchSize/matsuoka/" + std::to_string(n)).c_str(),
+                                 BM_ControllerBatchOf<Matsuoka>, n)
+        ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_ControllerBatchSize/vdp/1024", BM_ControllerBatchOf<VanDerPol>, kBatchControllers)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_ControllerBatchSize/coupled-matsuoka/1024", BM_ControllerBatchOf<CoupledMatsuoka>,
+                               kBatchControllers)
+      ->Unit(benchmark::kMicrosecond);
+}
+
+}  // namespace
+}  // namespace gaitgen::bench
+
+int main(int argc, char** argv) {
+  gaitgen::bench::RegisterAll();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

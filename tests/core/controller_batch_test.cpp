@@ -1,0 +1,213 @@
+// ControllerBatch<Cpg> against the scalar Controller<Cpg>: same parameters, same initial states
+// (MakeController with one seed per controller), stepped side by side.
+
+#include "gaitgen/core/controller_batch.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "gaitgen/core/controller.hpp"
+
+namespace gaitgen {
+namespace {
+
+/// The paper's Euler step, CPG time units.
+constexpr double kDt = 0.01;
+/// Controllers per batch: not a multiple of kBatchLanes, so a partly filled block is exercised.
+constexpr int kControllers = 2 * kBatchLanes + 3;
+/// Steps compared state by state (a few CPG periods, through the learning transient).
+constexpr int kSteps = 3000;
+/// Largest difference allowed in any continuous quantity after kSteps, state units / rad /
+/// (1/time). The batch's exp, sin and wrap differ from std::exp, std::sin and std::fmod by an
+/// ulp or two; on the contracting learning dynamics those round-off differences stay near 1e-13
+/// over thousands of steps, so 1e-9 is loose for round-off and tight for any change of formula.
+constexpr double kStateTolerance = 1e-9;
+/// Steps of the full learning run whose learned frequency is compared at the end.
+constexpr int kLearningSteps = 20000;
+/// Largest |a_batch − a_scalar| after the full run, 1/time (a ≈ 0.7–1; a formula error moves it
+/// by more than 1e-3).
+constexpr double kLearnedFrequencyTolerance = 1e-7;
+
+template <class Cpg>
+constexpr CpgKind KindOf() {
+  if constexpr (std::is_same_v<Cpg, Matsuoka>) return CpgKind::kMatsuoka;
+  else if constexpr (std::is_same_v<Cpg, VanDerPol>) return CpgKind::kVanDerPol;
+  else return CpgKind::kCoupledMatsuoka;
+}
+
+template <class Cpg>
+std::vector<Controller<Cpg>> MakeScalars(const ControllerConfig& config, int n) {
+  std::vector<Controller<Cpg>> out;
+  for (int i = 0; i < n; ++i)
+    out.push_back(std::get<Controller<Cpg>>(MakeController(KindOf<Cpg>(), config, 100 + static_cast<std::uint64_t>(i))));
+  return out;
+}
+
+template <class Cpg>
+ControllerBatch<Cpg> MakeBatch(const std::vector<Controller<Cpg>>& scalars) {
+  ControllerBatch<Cpg> batch(scalars.front().params, static_cast<int>(scalars.size()));
+  for (int i = 0; i < static_cast<int>(scalars.size()); ++i) batch.Set(i, scalars[i].state);
+  return batch;
+}
+
+/// Largest difference between two controller states over every continuous quantity.
+template <class Cpg>
+double MaxDifference(const ControllerState<Cpg>& x, const ControllerState<Cpg>& y) {
+  double d = 0.0;
+  auto take = [&d](double a, double b) { d = std::max(d, std::abs(a - b)); };
+  auto take_vec = [&take](const auto& a, const auto& b) {
+    for (int k = 0; k < static_cast<int>(a.size()); ++k) take(a[k], b[k]);
+  };
+  if constexpr (std::is_same_v<Cpg, CoupledMatsuoka>) {
+    for (int o = 0; o < kNetworkOscillators; ++o) take_vec(x.cpg.y[o], y.cpg.y[o]);
+  } else {
+    take_vec(x.cpg.y, y.cpg.y);
+  }
+  const auto& a = x.learner;
+  const auto& b = y.learner;
+  take_vec(a.pivot.w, b.pivot.w);
+  take(a.pivot.epsilon, b.pivot.epsilon);
+  take(a.frequency.s, b.frequency.s);
+  take(a.frequency.a, b.frequency.a);
+  take(a.pivot_activation, b.pivot_activation);
+  take_vec(a.targets, b.targets);
+  take_vec(a.outputs, b.outputs);
+  for (int i = 0; i < kLegs; ++i) take_vec(a.centers.col(i), b.centers.col(i));
+  // Phases live on the circle: compare the shorter arc.
+  for (int i = 0; i < kLegs; ++i) d = std::max(d, CircleDistance(a.phases[i], b.phases[i]));
+  d = std::max(d, CircleDistance(a.phase_estimate, b.phase_estimate));
+  return d;
+}
+
+template <class Cpg>
+class ControllerBatchTest : public ::testing::Test {};
+using CpgTypes = ::testing::Types<Matsuoka, VanDerPol, CoupledMatsuoka>;
+TYPED_TEST_SUITE(ControllerBatchTest, CpgTypes);
+
+TYPED_TEST(ControllerBatchTest, SetThenGetIsIdentity) {
+  const auto scalars = MakeScalars<TypeParam>(DefaultConfig(KindOf<TypeParam>(), Gait::kTripod), kControllers);
+  const auto batch = MakeBatch(scalars);
+  ASSERT_EQ(batch.size(), kControllers);
+  for (int i = 0; i < kControllers; ++i) {
+    const auto s = batch.Get(i);
+    EXPECT_EQ(MaxDifference<TypeParam>(s, scalars[i].state), 0.0) << "controller " << i;
+    EXPECT_EQ(s.steps, scalars[i].state.steps);
+    EXPECT_EQ(s.learner.frequency.pulses, scalars[i].state.learner.frequency.pulses);
+  }
+}
+
+TYPED_TEST(ControllerBatchTest, MatchesScalarControllersStepByStep) {
+  auto scalars = MakeScalars<TypeParam>(DefaultConfig(KindOf<TypeParam>(), Gait::kTripod), kControllers);
+  auto batch = MakeBatch(scalars);
+  double worst = 0.0;
+  for (int k = 0; k < kSteps; ++k) {
+    batch.Step(kDt);
+    for (auto& c : scalars) c.Step(kDt);
+  }
+  for (int i = 0; i < kControllers; ++i) {
+    const auto s = batch.Get(i);
+    const auto& ref = scalars[i].state;
+    worst = std::max(worst, MaxDifference<TypeParam>(s, ref));
+    // Discrete quantities agree exactly: the same pulses and the same lift-off triggers.
+    EXPECT_EQ(s.steps, ref.steps) << "controller " << i;
+    EXPECT_EQ(s.learner.frequency.pulses, ref.learner.frequency.pulses) << "controller " << i;
+    EXPECT_EQ(s.learner.frequency.in_pulse, ref.learner.frequency.in_pulse) << "controller " << i;
+    EXPECT_EQ(s.learner.rising, ref.learner.rising) << "controller " << i;
+    EXPECT_EQ(s.learner.triggers, ref.learner.triggers) << "controller " << i;
+  }
+  EXPECT_LE(worst, kStateTolerance);
+}
+
+TYPED_TEST(ControllerBatchTest, EveryTriggerOfARunMatches) {
+  // The lift-off triggers are what the world consumes: compare them on every step.
+  auto scalars = MakeScalars<TypeParam>(DefaultConfig(KindOf<TypeParam>(), Gait::kWave), kBatchLanes);
+  auto batch = MakeBatch(scalars);
+  long mismatches = 0, triggers = 0;
+  for (int k = 0; k < kSteps; ++k) {
+    batch.Step(kDt);
+    for (int i = 0; i < kBatchLanes; ++i) {
+      scalars[i].Step(kDt);
+      const std::uint8_t t = scalars[i].state.learner.triggers;
+      triggers += __builtin_popcount(t);
+      if (batch.Get(i).learner.triggers != t) ++mismatches;
+    }
+  }
+  EXPECT_GT(triggers, 0) << "the run must produce triggers for the comparison to mean anything";
+  EXPECT_EQ(mismatches, 0);
+}
+
+TYPED_TEST(ControllerBatchTest, LearnedFrequencyOfAWholeRunMatches) {
+  auto scalars = MakeScalars<TypeParam>(DefaultConfig(KindOf<TypeParam>(), Gait::kTripod), kBatchLanes);
+  auto batch = MakeBatch(scalars);
+  for (int k = 0; k < kLearningSteps; ++k) batch.Step(kDt);
+  for (auto& c : scalars)
+    for (int k = 0; k < kLearningSteps; ++k) c.Step(kDt);
+  for (int i = 0; i < kBatchLanes; ++i) {
+    const double a_scalar = scalars[i].state.learner.frequency.a;
+    EXPECT_GT(a_scalar, 0.0) << "controller " << i << " did not learn; the comparison would be vacuous";
+    EXPECT_NEAR(batch.Get(i).learner.frequency.a, a_scalar, kLearnedFrequencyTolerance) << "controller " << i;
+  }
+}
+
+TYPED_TEST(ControllerBatchTest, EveryOrderingFormMatches) {
+  for (OrderingForm form : {OrderingForm::kPaper, OrderingForm::kWrapped, OrderingForm::kSine}) {
+    ControllerConfig config = DefaultConfig(KindOf<TypeParam>(), Gait::kTransition);
+    config.learner.ordering.form = form;
+    auto scalars = MakeScalars<TypeParam>(config, kBatchLanes);
+    auto batch = MakeBatch(scalars);
+    for (int k = 0; k < kSteps / 3; ++k) {
+      batch.Step(kDt);
+      for (auto& c : scalars) c.Step(kDt);
+    }
+    double worst = 0.0;
+    for (int i = 0; i < kBatchLanes; ++i) worst = std::max(worst, MaxDifference<TypeParam>(batch.Get(i), scalars[i].state));
+    EXPECT_LE(worst, kStateTolerance) << "ordering form " << static_cast<int>(form);
+  }
+}
+
+TEST(ControllerBatch, LevelResetModeMatches) {
+  ControllerConfig config = DefaultConfig(CpgKind::kMatsuoka, Gait::kTripod);
+  config.learner.frequency.reset = ResetMode::kLevel;
+  auto scalars = MakeScalars<Matsuoka>(config, kBatchLanes);
+  auto batch = MakeBatch(scalars);
+  for (int k = 0; k < kSteps; ++k) {
+    batch.Step(kDt);
+    for (auto& c : scalars) c.Step(kDt);
+  }
+  double worst = 0.0;
+  for (int i = 0; i < kBatchLanes; ++i) worst = std::max(worst, MaxDifference<Matsuoka>(batch.Get(i), scalars[i].state));
+  EXPECT_LE(worst, kStateTolerance);
+}
+
+TEST(ControllerBatch, ControllersAreIndependent) {
+  // Changing one controller's state changes no other controller's trajectory.
+  const ControllerConfig config = DefaultConfig(CpgKind::kMatsuoka, Gait::kTripod);
+  auto scalars = MakeScalars<Matsuoka>(config, kBatchLanes);
+  auto a = MakeBatch(scalars);
+  auto b = MakeBatch(scalars);
+  auto kicked = scalars[3].state;
+  kicked.cpg.y[0] += 0.3;
+  b.Set(3, kicked);
+  for (int k = 0; k < 500; ++k) {
+    a.Step(kDt);
+    b.Step(kDt);
+  }
+  for (int i = 0; i < kBatchLanes; ++i) {
+    const double d = MaxDifference<Matsuoka>(a.Get(i), b.Get(i));
+    if (i == 3) EXPECT_GT(d, 1e-3);
+    else EXPECT_EQ(d, 0.0) << "controller " << i;
+  }
+}
+
+TEST(ControllerBatch, EmptyBatchSteps) {
+  ControllerBatch<Matsuoka> batch(ControllerParams<Matsuoka>{}, 0);
+  EXPECT_EQ(batch.size(), 0);
+  batch.Step(kDt);
+}
+
+}  // namespace
+}  // namespace gaitgen
