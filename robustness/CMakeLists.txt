@@ -1,1 +1,38 @@
+# The robustness suite (SPEC §3): scenario files, the event timeline, the runner (jobs, shards,
+# merge, per-run isolation), re-convergence measures and the report writers.
+find_package(yaml-cpp REQUIRED)
 
+add_library(gaitgen_robustness
+  src/scenario.cpp
+  src/run.cpp
+  src/suite_runner.cpp
+  src/report.cpp)
+add_library(gaitgen::robustness ALIAS gaitgen_robustness)
+target_include_directories(gaitgen_robustness PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(gaitgen_robustness PUBLIC gaitgen::core gaitgen::io PRIVATE yaml-cpp fmt::fmt gaitgen_warnings)
+
+# Where `gaitgen robustness` finds its default suite when run from the build tree.
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short HEAD
+  OUTPUT_VARIABLE GAITGEN_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GAITGEN_GIT_COMMIT)
+  set(GAITGEN_GIT_COMMIT "unknown")
+endif()
+target_compile_definitions(gaitgen_robustness PRIVATE
+  GAITGEN_VERSION="${PROJECT_VERSION}"
+  GAITGEN_GIT_COMMIT="${GAITGEN_GIT_COMMIT}"
+  GAITGEN_SOURCE_SUITES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/suites")
+
+# World scenarios need the Bullet world when it is built.
+if(TARGET gaitgen::world AND EXISTS ${PROJECT_SOURCE_DIR}/lib/world/include/gaitgen/world/walker.hpp)
+  target_link_libraries(gaitgen_robustness PUBLIC gaitgen::world)
+  target_compile_definitions(gaitgen_robustness PUBLIC GAITGEN_HAVE_WORLD=1)
+endif()
+
+# libFuzzer target for the scenario parser (clang only; see fuzz/run-fuzz.sh).
+if(GAITGEN_BUILD_FUZZERS)
+  add_executable(robustness_scenario_fuzzer fuzz/scenario_fuzzer.cpp src/scenario.cpp)
+  target_include_directories(robustness_scenario_fuzzer PRIVATE include)
+  target_link_libraries(robustness_scenario_fuzzer PRIVATE gaitgen::core yaml-cpp fmt::fmt)
+  target_compile_options(robustness_scenario_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(robustness_scenario_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+endif()

@@ -1,0 +1,27 @@
+#pragma once
+/// \file report.hpp
+/// The report writers: results.json (machine-readable), summary.md (fit for a CI job summary)
+/// and report.html (self-contained: tables with pass/fail verdicts and inline SVG plots made by
+/// gnuplot from the traces). Every file is written through a temporary file and a rename.
+
+#include <filesystem>
+#include <string>
+
+#include "gaitgen/io/json.hpp"
+
+namespace gaitgen::robustness {
+
+/// The summary.md text of a results document.
+std::string SummaryMarkdown(const io::Json& results);
+
+/// The report.html text; traces are read from `dir` (where results.json lives) and plotted
+/// with gnuplot. Plots that cannot be made (no gnuplot) are replaced by a visible notice.
+std::string ReportHtml(const io::Json& results, const std::filesystem::path& dir);
+
+/// Writes results.json, summary.md and report.html into `dir`.
+void WriteOutputs(const io::Json& results, const std::filesystem::path& dir);
+
+/// Number of plots ReportHtml makes for `results` (what a rendering test expects to find).
+int ExpectedPlotCount(const io::Json& results);
+
+}  // namespace gaitgen::robustness

@@ -1,0 +1,161 @@
+#pragma once
+/// \file scenario.hpp
+/// Robustness scenarios as data (SPEC §3): a suite file lists scenarios; each names a CPG, a gait,
+/// controller-only or world mode, a duration, the seeds it sweeps and a timeline of events. The
+/// one loader is `LoadSuite`/`ParseSuite`; every error names the file, the line and the field.
+///
+/// Time: controller-only runs count CPG time units (one controller step = dt of them); world runs
+/// count seconds of walking. `cpg_time_per_second` maps one onto the other for reporting.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gaitgen/core/controller.hpp"
+#include "gaitgen/core/convergence.hpp"
+
+namespace gaitgen::robustness {
+
+/// A malformed suite file: the message is "FILE:LINE: FIELD: problem (got VALUE, expected ...)".
+struct ScenarioError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// What an event changes.
+enum class EventKind {
+  kSetParameter,    ///< `set: {name: value, ...}` — SetParameter on the controller.
+  kScaleParameter,  ///< `scale: {name: factor, ...}` — multiply parameters (e.g. tau1, tau2).
+  kSwitchCpg,       ///< `switch_cpg: coupled-matsuoka` — SwitchCpg, keeping what was learned.
+  kSetGait,         ///< `gait: wave` — SetGait (Δφ switch).
+  kKick,            ///< `kick: [dy...]` or `kick: {magnitude: m}` (random direction) — KickCpg.
+  kNoise,           ///< `noise: {sigma: s}` — Gaussian noise on the observed state from now on.
+  kPush,            ///< `push: {force: [x, y, z], duration: s}` — world only, N and s.
+  kDisableLeg,      ///< `disable_leg: i` — world only, leg index 0..5 (paper leg i+1).
+  kEnableLeg,       ///< `enable_leg: i` — world only.
+  kFriction,        ///< `friction: mu` — world only, Coulomb μ > 0.
+  kTerrain,         ///< `terrain: {roughness: m, seed: n}` — world only, metres ≥ 0.
+  kFault,           ///< `fault: abort | segv | hang` — deliberately breaks the run (tests the runner).
+};
+
+/// "set", "scale", "switch_cpg", ... (the YAML key).
+std::string_view EventKindName(EventKind kind);
+
+/// One timeline entry.
+struct Event {
+  /// When, in the scenario's time unit (CPG time units or seconds), in (0, duration).
+  double time = 0.0;
+  EventKind kind = EventKind::kSetParameter;
+  /// Human-readable label (default: generated from the action).
+  std::string label;
+  /// set / scale: (parameter name, value or factor).
+  std::vector<std::pair<std::string, double>> parameters;
+  /// switch_cpg target.
+  CpgKind cpg = CpgKind::kMatsuoka;
+  /// gait target.
+  Gait gait = Gait::kTripod;
+  /// kick: explicit Δy (first D entries used) when `random_magnitude` is 0.
+  CpgVector kick = CpgVector::Zero();
+  /// kick: norm of a random-direction kick drawn from the run's random engine; 0 = use `kick`.
+  double random_magnitude = 0.0;
+  /// noise: standard deviation of the observation noise, state units, ≥ 0.
+  double sigma = 0.0;
+  /// push: force on the body, world frame, N; and how long it acts, s.
+  std::array<double, 3> force{0.0, 0.0, 0.0};
+  double duration = 0.0;
+  /// disable_leg / enable_leg: leg index 0..kLegs−1.
+  int leg = 0;
+  /// friction: μ; terrain: roughness in metres.
+  double value = 0.0;
+  /// terrain seed.
+  std::uint64_t seed = 1;
+  /// fault: "abort", "segv" or "hang".
+  std::string fault;
+  /// Line of the event in its file (1-based), for messages.
+  int line = 0;
+};
+
+/// Pass/fail thresholds of a scenario (the report's verdicts).
+struct Thresholds {
+  /// Fraction of runs that must converge from their random start before the first event, [0, 1].
+  double min_converged_fraction = 0.8;
+  /// An event passes in a run when it re-converges within this many CPG periods, > 0.
+  double max_reconvergence_periods = 100.0;
+  /// Fraction of runs in which each event must pass, [0, 1].
+  double min_reconverged_fraction = 0.8;
+};
+
+/// One scenario: a configuration swept over seeds, with a timeline.
+struct Scenario {
+  std::string name;
+  std::string description;
+  CpgKind cpg = CpgKind::kMatsuoka;
+  Gait gait = Gait::kTripod;
+  Preset preset = Preset::kDefault;
+  /// Runs in the Bullet world (true) or the controller alone (false).
+  bool world = false;
+  /// Length of each run, scenario time unit, > 0.
+  double duration = 600.0;
+  /// Controller step, CPG time units, > 0 (paper: 0.01).
+  double dt = 0.01;
+  /// CPG time units per second of walking: maps controller time to seconds, > 0
+  /// (default: DefaultCpgTimePerSecond(cpg)).
+  double cpg_time_per_second = 1.0;
+  /// World runs: controller steps of learning before walking starts (robot standing), ≥ 0.
+  int learn_iterations = 20000;
+  /// Seeds swept; each seeds the controller's random initialisation and the run's events.
+  std::vector<std::uint64_t> seeds{1};
+  /// Parameters set before the run starts (SetParameter names).
+  std::vector<std::pair<std::string, double>> initial_parameters;
+  /// Learner initialisation overrides.
+  LearnerInit init{};
+  /// Also start the CPG from a random state (uniform box of this half-width added), state units ≥ 0.
+  double random_cpg_state = 0.0;
+  /// Re-convergence tolerances.
+  ConvergenceTolerances tolerances{};
+  Thresholds thresholds{};
+  /// How many of the first seeds keep a trace for the report's plots, ≥ 0.
+  int traced_seeds = 1;
+  /// Plot window before and after each event, scenario time unit, > 0.
+  double plot_before = 40.0;
+  double plot_after = 160.0;
+  /// The timeline, sorted by time.
+  std::vector<Event> events;
+  /// Line of the scenario in its file.
+  int line = 0;
+};
+
+/// A suite file.
+struct Suite {
+  std::string name;
+  std::string description;
+  /// Where it was read from and its full text (kept in results for reproduction).
+  std::string source;
+  std::string text;
+  /// Per-run wall-clock limit, s, > 0: a run taking longer is killed and recorded as failed.
+  double time_limit_s = 120.0;
+  std::vector<Scenario> scenarios;
+};
+
+/// Parses a suite from `text`; `source` names it in messages. Throws ScenarioError.
+Suite ParseSuite(const std::string& text, const std::string& source);
+
+/// Reads and parses the suite file at `path`. Throws ScenarioError (also for an unreadable file).
+Suite LoadSuite(const std::filesystem::path& path);
+
+/// CPG time units per second used when a scenario does not say: the world's map for `cpg`
+/// (gaitgen::world::DefaultCpgTimePerSecond, a gait period of about 1.1 s) when the world is
+/// built, else 1.
+double DefaultCpgTimePerSecond(CpgKind cpg);
+
+/// Whether this build has the Bullet world (world scenarios are rejected otherwise).
+bool HaveWorld();
+
+/// The suite `gaitgen robustness` runs without --suite: $GAITGEN_SUITES_DIR/default.yaml, else
+/// next to the binary (../share/gaitgen/suites or the source tree it was built from).
+std::filesystem::path DefaultSuitePath();
+
+}  // namespace gaitgen::robustness

@@ -1,0 +1,409 @@
+#include "gaitgen/robustness/report.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include "gaitgen/io/files.hpp"
+
+namespace gaitgen::robustness {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double Num(const io::Json& j) { return j.is_number() ? j.get<double>() : std::nan(""); }
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string Fmt(double v, int digits = 3) {
+  if (!std::isfinite(v)) return "—";
+  return fmt::format("{:.{}g}", v, digits);
+}
+
+std::string Percent(int k, int n) { return n > 0 ? fmt::format("{}/{} ({:.0f}%)", k, n, 100.0 * k / n) : "0/0"; }
+
+struct EventStats {
+  std::string label;
+  double at = 0;
+  int reached = 0, reconverged = 0, within = 0, runs = 0;
+  std::vector<double> periods, times, seconds;
+  double icr_before = 0, icr_after = 0;  // mean per reached run
+  double min_fraction = 0, max_periods = 0;
+  bool pass = false;
+};
+
+struct ScenarioStats {
+  std::string name, description, cpg, gait, mode, time_unit;
+  double cpg_time_per_second = 1;
+  int runs = 0, ok = 0, diverged = 0, failed = 0, converged = 0;
+  std::vector<double> conv_times, conv_periods;
+  double min_fraction = 0;
+  bool pass = false;
+  std::vector<EventStats> events;
+  std::vector<std::string> failures;
+};
+
+std::vector<ScenarioStats> Aggregate(const io::Json& results) {
+  std::vector<ScenarioStats> out;
+  std::map<std::string, std::size_t> by_name;
+  for (const io::Json& sc : results["suite"]["scenarios"]) {
+    ScenarioStats s;
+    s.name = sc["name"];
+    s.description = sc["description"];
+    s.cpg = sc["cpg"];
+    s.gait = sc["gait"];
+    s.mode = sc["mode"];
+    s.time_unit = sc["time_unit"];
+    s.cpg_time_per_second = sc["cpg_time_per_second"];
+    s.min_fraction = sc["thresholds"]["min_converged_fraction"];
+    for (const io::Json& e : sc["events"]) {
+      EventStats es;
+      es.label = e["label"];
+      es.at = e["at"];
+      es.min_fraction = sc["thresholds"]["min_reconverged_fraction"];
+      es.max_periods = sc["thresholds"]["max_reconvergence_periods"];
+      s.events.push_back(es);
+    }
+    by_name[s.name] = out.size();
+    out.push_back(std::move(s));
+  }
+  for (const io::Json& r : results["runs"]) {
+    auto it = by_name.find(r["scenario"].get<std::string>());
+    if (it == by_name.end()) continue;
+    ScenarioStats& s = out[it->second];
+    ++s.runs;
+    const std::string status = r["status"];
+    if (status == "ok") ++s.ok;
+    if (status == "diverged") ++s.diverged;
+    if (status == "failed") {
+      ++s.failed;
+      s.failures.push_back(fmt::format("seed {}: {}", r["seed"].dump(), r["reason"].get<std::string>()));
+    }
+    if (status == "diverged") s.failures.push_back(fmt::format("seed {}: diverged — {}", r["seed"].dump(), r["reason"].get<std::string>()));
+    if (r["converged_initially"].get<bool>()) {
+      ++s.converged;
+      s.conv_times.push_back(Num(r["initial_convergence_time"]));
+      s.conv_periods.push_back(Num(r["initial_convergence_periods"]));
+    }
+    for (std::size_t k = 0; k < s.events.size() && k < r["events"].size(); ++k) {
+      const io::Json& e = r["events"][k];
+      EventStats& es = s.events[k];
+      ++es.runs;
+      if (!e["reached"].get<bool>()) continue;
+      ++es.reached;
+      es.icr_before += static_cast<double>(e["icr_before"]["total"].get<long>());
+      es.icr_after += static_cast<double>(e["icr_after"]["total"].get<long>());
+      if (e["reconverged"].get<bool>()) {
+        ++es.reconverged;
+        const double p = Num(e["reconvergence_periods"]);
+        es.periods.push_back(p);
+        es.times.push_back(Num(e["reconvergence_time"]));
+        es.seconds.push_back(Num(e["reconvergence_s"]));
+        if (p <= es.max_periods) ++es.within;
+      }
+    }
+  }
+  for (ScenarioStats& s : out) {
+    s.pass = s.runs > 0 && s.converged >= s.min_fraction * s.runs && s.failed == 0;
+    for (EventStats& es : s.events) {
+      if (es.reached > 0) {
+        es.icr_before /= es.reached;
+        es.icr_after /= es.reached;
+      }
+      es.pass = es.runs > 0 && es.within >= es.min_fraction * es.runs;
+    }
+  }
+  return out;
+}
+
+/// A Markdown table cell: '|' would end the cell.
+std::string Md(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '|') o += "\\|";
+    else if (c == '\n') o += ' ';
+    else o += c;
+  }
+  return o;
+}
+
+std::string Verdict(bool pass) { return pass ? "PASS" : "FAIL"; }
+
+/// Convergence fraction by CPG × gait over every run (how often a random start reaches the gait).
+std::map<std::pair<std::string, std::string>, std::pair<int, int>> ReachTable(const std::vector<ScenarioStats>& st) {
+  std::map<std::pair<std::string, std::string>, std::pair<int, int>> t;
+  for (const ScenarioStats& s : st) {
+    auto& c = t[{s.cpg, s.gait}];
+    c.first += s.converged;
+    c.second += s.runs;
+  }
+  return t;
+}
+
+std::string Header(const io::Json& results) {
+  int ok = 0, diverged = 0, failed = 0;
+  for (const io::Json& r : results["runs"]) {
+    const std::string s = r["status"];
+    ok += s == "ok";
+    diverged += s == "diverged";
+    failed += s == "failed";
+  }
+  std::string shards;
+  for (const io::Json& s : results["execution"]["shards"])
+    shards += fmt::format("{}{}/{}", shards.empty() ? "" : ", ", s["index"].get<int>(), s["count"].get<int>());
+  return fmt::format("{} of {} runs (shards {}): {} ok, {} diverged, {} failed. gaitgen {} ({}).",
+                     results["runs"].size(), results["total_runs"].get<int>(), shards, ok, diverged, failed,
+                     results["version"].get<std::string>(), results["commit"].get<std::string>());
+}
+
+constexpr const char* kTimeNote =
+    "Times: controller-only runs count CPG time units (one controller step = dt of them); seconds = CPG time / "
+    "cpg_time_per_second of the scenario. World runs count seconds of walking. Periods are CPG periods T measured "
+    "from the CPG signal after re-convergence. \"never\" = not back within tolerance before the next event or the "
+    "end of the run.";
+
+std::string Html(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '&') o += "&amp;";
+    else if (c == '"') o += "&quot;";
+    else o += c;
+  }
+  return o;
+}
+
+std::string ReadAll(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+/// One plot: a gnuplot script body (after terminal/output lines) → inline SVG, or a notice.
+struct Plotter {
+  fs::path dir;
+  int count = 0;
+  std::string Plot(const std::string& body, const std::string& caption, int height) {
+    ++count;
+    const fs::path script = dir / fmt::format("plot-{}.gp", count);
+    const fs::path svg = dir / fmt::format("plot-{}.svg", count);
+    {
+      std::ofstream out(script);
+      out << "set terminal svg size 900," << height << " font 'sans,10' background '#ffffff'\n"
+          << "set encoding utf8\nset output '" << svg.string() << "'\nset datafile separator ','\n"
+          << "set grid\nset key outside right top\n"
+          << body << "\nunset output\n";
+    }
+    const std::string cmd = fmt::format("gnuplot '{}' > '{}.log' 2>&1", script.string(), script.string());
+    const int rc = std::system(cmd.c_str());
+    std::string text = rc == 0 ? ReadAll(svg) : "";
+    const auto start = text.find("<svg");
+    std::string figure = fmt::format("<figure class=\"plot\" id=\"plot-{}\">", count);
+    if (rc != 0 || start == std::string::npos) {
+      figure += fmt::format("<p class=\"fail\">plot not made: gnuplot failed (exit {}): {}</p>", rc, Html(ReadAll(script.string() + ".log")));
+    } else {
+      figure += text.substr(start);
+    }
+    figure += fmt::format("<figcaption>{}</figcaption></figure>\n", Html(caption));
+    return figure;
+  }
+};
+
+std::string Quote(const fs::path& p) { return "'" + p.string() + "'"; }
+
+std::string LearningPlot(const fs::path& trace, double x0, double x1, const std::vector<double>& marks, const std::string& unit,
+                         int every) {
+  std::string s = fmt::format("set xrange [{}:{}]\nset multiplot layout 3,1\nset xlabel 't ({})'\n", x0, x1, unit);
+  for (double m : marks) s += fmt::format("set arrow from {0},graph 0 to {0},graph 1 nohead dt 2 lw 1.5 lc rgb '#cc0000'\n", m);
+  s += fmt::format("set ylabel 'frequency (1/time)'\nplot {0} every ::1 using 1:2 with lines lw 1.5 title 'a (learned)', "
+                   "'' every ::1 using 1:3 with lines dt 3 lw 1.5 title '1/T (measured)'\n", Quote(trace));
+  s += fmt::format("set ylabel 'ε'\nset logscale y\nplot {0} every ::1 using 1:4 with lines lw 1.5 title 'ε'\nunset logscale y\n", Quote(trace));
+  s += fmt::format("set ylabel 'φ_i (rad)'\nset yrange [0:6.3]\nplot for [i=5:10] {0} every {1}::1 using 1:i with points pt 7 ps 0.2 "
+                   "title sprintf('φ_%d', i-4)\nunset multiplot\n", Quote(trace), every);
+  return s;
+}
+
+std::string GaitDiagram(const fs::path& trace, double b0, double b1, double a0, double a1) {
+  std::string s = "set multiplot layout 1,2\nset yrange [0.5:6.5]\nset ytics 1\nset ylabel 'leg (paper number)'\nset xlabel 't (s)'\n";
+  for (int pass = 0; pass < 2; ++pass) {
+    s += fmt::format("set title '{}'\nset xrange [{}:{}]\n", pass == 0 ? "before the event" : "end of the event's window",
+                     pass == 0 ? b0 : a0, pass == 0 ? b1 : a1);
+    s += fmt::format("plot for [i=0:5] {0} every ::1 using 1:((int($17)/(2**i))%2 == 1 ? i+1 : 1/0) with points pt 5 ps 0.35 "
+                     "notitle\n", Quote(trace));
+  }
+  return s + "unset multiplot\n";
+}
+
+std::string PathPlot(const fs::path& trace) {
+  return fmt::format("set size ratio -1\nset xlabel 'x (m)'\nset ylabel 'y (m)'\nplot {0} every ::1 using 15:16 with lines lw 2 "
+                     "title 'body path'\n", Quote(trace));
+}
+
+
+}  // namespace
+
+int ExpectedPlotCount(const io::Json& results) {
+  int n = 0;
+  std::map<std::string, io::Json> scenarios;
+  for (const io::Json& sc : results["suite"]["scenarios"]) scenarios[sc["name"]] = sc;
+  for (const io::Json& r : results["runs"]) {
+    if (r["trace"].get<std::string>().empty()) continue;
+    const io::Json& sc = scenarios[r["scenario"]];
+    const int events = static_cast<int>(sc["events"].size());
+    n += 1 + events;
+    if (sc["mode"] == "world") n += events + 1;
+  }
+  return n;
+}
+
+std::string SummaryMarkdown(const io::Json& results) {
+  const auto st = Aggregate(results);
+  std::string md = fmt::format("# Robustness suite `{}`\n\n{}\n\n", results["suite"]["name"].get<std::string>(), Header(results));
+  int checks = 0, passed = 0;
+  for (const auto& s : st) {
+    ++checks;
+    passed += s.pass;
+    for (const auto& e : s.events) {
+      ++checks;
+      passed += e.pass;
+    }
+  }
+  md += fmt::format("**{} of {} checks pass.** {}\n\n", passed, checks, kTimeNote);
+  md += "## Convergence from a random start\n\n| Scenario | CPG | Gait | Mode | Runs | Converged | Median time | Median periods | Diverged | Failed | Verdict |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : st)
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} {} | {} | {} | {} | {} |\n", s.name, s.cpg, s.gait, s.mode, s.runs,
+                      Percent(s.converged, s.runs), Fmt(Median(s.conv_times)), s.time_unit, Fmt(Median(s.conv_periods)),
+                      s.diverged, s.failed, Verdict(s.pass));
+  md += "\n## How often random initialisations reach each gait\n\n| CPG | Gait | Converged runs |\n|---|---|---|\n";
+  for (const auto& [key, c] : ReachTable(st)) md += fmt::format("| {} | {} | {} |\n", key.first, key.second, Percent(c.first, c.second));
+  md += "\n## Re-convergence after each event\n\n| Scenario | Event | At | Re-converged | Within limit | Median time | Median periods | "
+        "Max periods | Median s | ICR/run before → after | Verdict |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : st)
+    for (const auto& e : s.events) {
+      const double max_p = e.periods.empty() ? std::nan("") : *std::max_element(e.periods.begin(), e.periods.end());
+      md += fmt::format("| {} | {} | {} | {} | {} (≤ {} T) | {} | {} | {} | {} | {} → {} | {} |\n", s.name, Md(e.label), Fmt(e.at),
+                        e.reconverged == 0 && e.reached > 0 ? "never (" + Percent(0, e.reached) + ")" : Percent(e.reconverged, e.reached),
+                        Percent(e.within, e.runs), Fmt(e.max_periods), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
+                        Fmt(Median(e.seconds)), Fmt(e.icr_before), Fmt(e.icr_after), Verdict(e.pass));
+    }
+  std::string failures;
+  for (const auto& s : st)
+    for (const auto& f : s.failures) failures += fmt::format("- `{}` {}\n", s.name, f);
+  if (!failures.empty()) md += "\n## Failed and diverged runs\n\n" + failures;
+  return md;
+}
+
+std::string ReportHtml(const io::Json& results, const fs::path& dir) {
+  const auto st = Aggregate(results);
+  std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>gaitgen robustness report</title>\n<style>"
+                  "body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse;margin:1em 0}"
+                  "td,th{border:1px solid #bbb;padding:3px 8px;font-size:90%}th{background:#eee}.pass{color:#fff;background:#2a7a2a}"
+                  ".fail{color:#fff;background:#b22}figure{margin:1em 0;border:1px solid #ddd;padding:4px}"
+                  "figcaption{font-size:90%;color:#333}</style></head><body>\n";
+  h += fmt::format("<h1>Robustness suite <code>{}</code></h1>\n<p>{}</p>\n<p>{}</p>\n<p>{}</p>\n",
+                   Html(results["suite"]["name"]), Html(results["suite"]["description"]), Html(Header(results)), Html(kTimeNote));
+  auto cell = [](bool pass) { return fmt::format("<td class=\"{}\">{}</td>", pass ? "pass" : "fail", Verdict(pass)); };
+  h += "<h2>Convergence from a random start</h2>\n<table id=\"summary\"><tr><th>Scenario</th><th>CPG</th><th>Gait</th><th>Mode</th>"
+       "<th>Runs</th><th>Converged</th><th>Median time</th><th>Median periods</th><th>Diverged</th><th>Failed</th><th>Verdict</th></tr>\n";
+  for (const auto& s : st)
+    h += fmt::format("<tr><td><a href=\"#{0}\">{0}</a></td><td>{1}</td><td>{2}</td><td>{3}</td><td>{4}</td><td>{5}</td><td>{6} {7}</td>"
+                     "<td>{8}</td><td>{9}</td><td>{10}</td>{11}</tr>\n",
+                     Html(s.name), s.cpg, s.gait, s.mode, s.runs, Percent(s.converged, s.runs), Fmt(Median(s.conv_times)),
+                     Html(s.time_unit), Fmt(Median(s.conv_periods)), s.diverged, s.failed, cell(s.pass));
+  h += "</table>\n<h2>How often random initialisations reach each gait</h2>\n<table><tr><th>CPG</th><th>Gait</th><th>Converged runs</th></tr>\n";
+  for (const auto& [key, c] : ReachTable(st))
+    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", key.first, key.second, Percent(c.first, c.second));
+  h += "</table>\n<h2>Re-convergence after each event</h2>\n<table id=\"events\"><tr><th>Scenario</th><th>Event</th><th>At</th>"
+       "<th>Re-converged</th><th>Within limit</th><th>Median time</th><th>Median periods</th><th>Max periods</th><th>Median s</th>"
+       "<th>ICR/run before → after</th><th>Verdict</th></tr>\n";
+  for (const auto& s : st)
+    for (const auto& e : s.events) {
+      const double max_p = e.periods.empty() ? std::nan("") : *std::max_element(e.periods.begin(), e.periods.end());
+      h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} (≤ {} T)</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+                       "<td>{} → {}</td>{}</tr>\n",
+                       Html(s.name), Html(e.label), Fmt(e.at),
+                       e.reconverged == 0 && e.reached > 0 ? "never" : Percent(e.reconverged, e.reached),
+                       Percent(e.within, e.runs), Fmt(e.max_periods), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
+                       Fmt(Median(e.seconds)), Fmt(e.icr_before), Fmt(e.icr_after), cell(e.pass));
+    }
+  h += "</table>\n";
+
+  // Plots of the traced runs.
+  const fs::path plot_dir = dir / ".plots";
+  fs::create_directories(plot_dir);
+  Plotter plotter{plot_dir};
+  std::map<std::string, io::Json> scenarios;
+  for (const io::Json& sc : results["suite"]["scenarios"]) scenarios[sc["name"]] = sc;
+  std::string current;
+  for (const io::Json& r : results["runs"]) {
+    const std::string trace_name = r["trace"];
+    if (trace_name.empty()) continue;
+    const io::Json& sc = scenarios[r["scenario"]];
+    const fs::path trace = fs::absolute(dir / trace_name);
+    const std::string unit = sc["time_unit"];
+    const double duration = sc["duration"];
+    if (r["scenario"] != current) {
+      current = r["scenario"];
+      h += fmt::format("<h2 id=\"{0}\">Scenario {0}</h2>\n<p>{1}</p>\n", Html(current), Html(sc["description"]));
+    }
+    std::vector<double> marks;
+    for (const io::Json& e : sc["events"]) marks.push_back(e["at"]);
+    h += fmt::format("<h3>Seed {} — status {}</h3>\n", r["seed"].dump(), Html(r["status"]));
+    h += plotter.Plot(LearningPlot(trace, 0, duration, marks, unit, 6),
+                      fmt::format("{} seed {}: the whole run (events dashed red)", current, r["seed"].dump()), 620);
+    const double before = sc["plot_window"][0], after = sc["plot_window"][1];
+    for (std::size_t k = 0; k < sc["events"].size(); ++k) {
+      const io::Json& e = sc["events"][k];
+      const io::Json& er = r["events"][k];
+      const double at = e["at"];
+      const std::string outcome = er["reconverged"].get<bool>()
+                                      ? fmt::format("re-converged after {} {} ({} periods)", Fmt(Num(er["reconvergence_time"])), unit,
+                                                    Fmt(Num(er["reconvergence_periods"])))
+                                      : (er["reached"].get<bool>() ? "never re-converged within its window" : "not reached");
+      h += plotter.Plot(LearningPlot(trace, std::max(0.0, at - before), std::min(duration, at + after), {at}, unit, 2),
+                        fmt::format("{} seed {}: around '{}' at {} {} — {}", current, r["seed"].dump(), e["label"].get<std::string>(),
+                                    Fmt(at), unit, outcome),
+                        620);
+      if (sc["mode"] == "world") {
+        const double end = er["window_end"];
+        h += plotter.Plot(GaitDiagram(trace, std::max(0.0, at - before), at, std::max(at, end - before), end),
+                          fmt::format("{} seed {}: feet on the ground (squares) before '{}' and at the end of its window", current,
+                                      r["seed"].dump(), e["label"].get<std::string>()),
+                          360);
+      }
+    }
+    if (sc["mode"] == "world")
+      h += plotter.Plot(PathPlot(trace), fmt::format("{} seed {}: body path seen from above", current, r["seed"].dump()), 420);
+  }
+  h += fmt::format("<h2>Reproduce</h2><p>Suite file <code>{}</code>; every run's configuration and seed are in results.json.</p>\n"
+                   "<details><summary>Suite file</summary><pre>{}</pre></details>\n</body></html>\n",
+                   Html(results["suite"]["source"]), Html(results["suite"]["text"]));
+  std::error_code ec;
+  fs::remove_all(plot_dir, ec);
+  return h;
+}
+
+void WriteOutputs(const io::Json& results, const fs::path& dir) {
+  fs::create_directories(dir);
+  io::WriteFileAtomically(dir / "results.json", results.dump(1) + "\n");
+  io::WriteFileAtomically(dir / "summary.md", SummaryMarkdown(results));
+  io::WriteFileAtomically(dir / "report.html", ReportHtml(results, dir));
+}
+
+}  // namespace gaitgen::robustness

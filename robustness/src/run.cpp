@@ -1,0 +1,512 @@
+#include "gaitgen/robustness/run.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <csignal>
+#include <thread>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+
+#include "gaitgen/core/convergence.hpp"
+#include "gaitgen/core/measures.hpp"
+#include "gaitgen/core/random.hpp"
+#include "gaitgen/io/files.hpp"
+
+#ifdef GAITGEN_HAVE_WORLD
+#include "gaitgen/io/world_json.hpp"
+#include "gaitgen/world/walker.hpp"
+#endif
+
+namespace gaitgen::robustness {
+
+namespace {
+
+/// Virtual feet of a controller-only run (see IcrCounts).
+class VirtualFeet {
+ public:
+  /// Pairs checked: contralateral (0,1),(2,3),(4,5); ipsilateral consecutive (2,4),(3,5),(4,0),(5,1).
+  static constexpr int kPairs[7][2] = {{0, 1}, {2, 3}, {4, 5}, {2, 4}, {3, 5}, {4, 0}, {5, 1}};
+  static constexpr int kContralateral = 3;
+
+  void Update(const ControllerSnapshot& s, double swing_fraction, double time, double dt, IcrCounts& counts) {
+    const double period = s.a > 0.0 ? 1.0 / s.a : 0.0;
+    for (int i = 0; i < kLegs; ++i)
+      if (s.triggers & (1u << i)) swing_end_[i] = time - dt + swing_fraction * period;
+    for (int p = 0; p < 7; ++p) {
+      const bool both = swing_end_[kPairs[p][0]] > time && swing_end_[kPairs[p][1]] > time;
+      overlap_[p] = both ? overlap_[p] + dt : 0.0;
+      if (both && !counted_[p] && period > 0.0 && overlap_[p] > kIcrOverlapFraction * period) {
+        counted_[p] = true;
+        (p < kContralateral ? counts.contralateral : counts.ipsilateral) += 1;
+      }
+      if (!both) counted_[p] = false;
+    }
+  }
+
+ private:
+  double swing_end_[kLegs] = {-1, -1, -1, -1, -1, -1};
+  double overlap_[7] = {};
+  bool counted_[7] = {};
+};
+
+IcrCounts Minus(const IcrCounts& a, const IcrCounts& b) {
+  return {a.ipsilateral - b.ipsilateral, a.contralateral - b.contralateral, a.order - b.order};
+}
+
+io::Json IcrJson(const IcrCounts& c) {
+  return {{"ipsilateral", c.ipsilateral}, {"contralateral", c.contralateral}, {"order", c.order}, {"total", c.Total()}};
+}
+
+[[noreturn]] void Fault(const std::string& what) {
+  if (what == "abort") std::abort();
+  if (what == "segv") std::raise(SIGSEGV);
+  for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+}
+
+CpgVector RandomUnit(Rng& rng, int dim) {
+  CpgVector v = CpgVector::Zero();
+  double norm = 0.0;
+  while (norm < 1e-9) {
+    norm = 0.0;
+    for (int k = 0; k < dim; ++k) {
+      v[k] = rng.Normal();
+      norm += v[k] * v[k];
+    }
+    norm = std::sqrt(norm);
+  }
+  return v / norm;
+}
+
+/// Applies the controller part of an event (all kinds except world ones and faults).
+void ApplyToController(const Event& e, AnyController& c, const ControllerConfig& config, Rng& rng, double& sigma) {
+  switch (e.kind) {
+    case EventKind::kSetParameter:
+      for (const auto& [name, value] : e.parameters)
+        if (!SetParameter(c, name, value)) throw std::runtime_error(fmt::format("parameter '{}' does not exist for the {} CPG", name, CpgName(KindOf(c))));
+      break;
+    case EventKind::kScaleParameter:
+      for (const auto& [name, factor] : e.parameters) {
+        const auto old = GetParameter(c, name);
+        if (!old) throw std::runtime_error(fmt::format("parameter '{}' does not exist for the {} CPG", name, CpgName(KindOf(c))));
+        SetParameter(c, name, *old * factor);
+      }
+      break;
+    case EventKind::kSwitchCpg:
+      if (!SwitchCpg(c, e.cpg, config)) throw std::runtime_error(fmt::format("cannot switch to {}", CpgName(e.cpg)));
+      break;
+    case EventKind::kSetGait: SetGait(c, e.gait); break;
+    case EventKind::kKick:
+      KickCpg(c, e.random_magnitude > 0.0 ? CpgVector(e.random_magnitude * RandomUnit(rng, DimensionOf(c))) : e.kick);
+      break;
+    case EventKind::kNoise: sigma = e.sigma; break;
+    case EventKind::kFault: Fault(e.fault);
+    default: break;
+  }
+}
+
+struct TraceWriter {
+  std::string text;
+  bool world = false;
+  void Header() {
+    text = "t,a,inv_period,epsilon,phi1,phi2,phi3,phi4,phi5,phi6,frequency_error,order_error,timing_error,triggers";
+    if (world) text += ",x,y,contacts";
+    text += "\n";
+  }
+};
+
+
+template <class Backend>
+void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const ControllerConfig& config, RunResult& r,
+             TraceWriter* trace) {
+  Rng rng(seed ^ 0x9E3779B97F4A7C15ull);  // events' own stream, distinct from the initialisation's
+  const double step_time = b.StepTime();
+  const long steps = static_cast<long>(std::llround(sc.duration / step_time));
+  const int trace_every = static_cast<int>(std::max<long>(1, steps / 3000));
+  ConvergenceDetector d(sc.tolerances);
+  VirtualFeet feet;
+  IcrCounts icr;
+  IcrCounts icr_at_event;
+  double sigma = 0.0;
+  std::size_t next = 0;
+  int current = -1;  // index of the last applied event
+  std::uint8_t trace_triggers = 0;
+  double distance_at_event = 0.0;
+  const double dt = sc.dt;  // controller step, CPG time units (the detector's clock)
+  const double start_ct = b.ControllerTime();
+  std::vector<double> event_ct(sc.events.size(), kNaN);
+
+  auto close_event = [&](double end_time) {
+    if (current < 0) return;
+    EventResult& e = r.events[static_cast<std::size_t>(current)];
+    e.window_end = end_time;
+    e.period_after = d.meter.period;
+    e.frequency_error_after = d.last.frequency_error;
+    e.order_error_after = d.last.order_error;
+    e.timing_error_after = d.last.timing_error;
+    e.icr_after = Minus(b.Icr(icr), icr_at_event);
+    if (b.IsWorld()) {
+      e.distance_after_m = b.Distance() - distance_at_event;
+      e.fell_after = b.Fell();
+    }
+  };
+
+  for (const Event& ev : sc.events) {
+    EventResult e;
+    e.time = ev.time;
+    e.label = ev.label;
+    e.kind = std::string(EventKindName(ev.kind));
+    r.events.push_back(e);
+  }
+
+  for (long k = 1; k <= steps; ++k) {
+    const double t_prev = static_cast<double>(k - 1) * step_time;
+    while (next < sc.events.size() && sc.events[next].time <= t_prev + 1e-9) {
+      const Event& ev = sc.events[next];
+      close_event(t_prev);
+      EventResult& e = r.events[next];
+      e.reached = true;
+      e.converged_before = d.converged;
+      e.period_before = d.meter.period;
+      e.icr_before = Minus(b.Icr(icr), icr_at_event);
+      icr_at_event = b.Icr(icr);
+      if (b.IsWorld()) {
+        e.distance_before_m = b.Distance() - distance_at_event;
+        distance_at_event = b.Distance();
+      }
+      ApplyToController(ev, b.Controller(), config, rng, sigma);
+      b.ApplyWorld(ev);
+      event_ct[next] = b.ControllerTime();
+      d.Restart(event_ct[next]);
+      current = static_cast<int>(next);
+      ++next;
+    }
+    CpgVector offset = CpgVector::Zero();
+    if (sigma > 0.0)
+      for (int i = 0; i < DimensionOf(b.Controller()); ++i) offset[i] = sigma * rng.Normal();
+    const long controller_steps = b.Step(offset);
+    const double t = static_cast<double>(k) * step_time;
+    const ControllerSnapshot s = Snapshot(b.Controller());
+    if (!IsFiniteSnapshot(s) || b.Diverged()) {
+      r.status = "diverged";
+      r.reason = fmt::format("NaN or blow-up detected at t = {:.4g}", t);
+      r.diverged_at = t;
+      close_event(t);
+      return;
+    }
+    if (controller_steps > 0) {
+      const double ct = b.ControllerTime();
+      d.Update(s, LearnerParamsOf(b.Controller()).gait, ct, dt);
+      feet.Update(s, LearnerParamsOf(b.Controller()).gait.SwingFraction(), ct, dt, icr);
+      trace_triggers |= s.triggers;
+    }
+    // Initial convergence (before any event) and re-convergence after the current one.
+    if (d.converged) {
+      const double since = d.converged_since;  // CPG time
+      if (current < 0 && !r.converged_initially) {
+        r.converged_initially = true;
+        r.initial_convergence_time = since - start_ct;
+        r.initial_convergence_periods = r.initial_convergence_time / d.meter.period;
+        r.initial_convergence_s = r.initial_convergence_time / sc.cpg_time_per_second;
+      } else if (current >= 0) {
+        EventResult& e = r.events[static_cast<std::size_t>(current)];
+        if (!e.reconverged) {
+          e.reconverged = true;
+          e.reconvergence_time = since - event_ct[static_cast<std::size_t>(current)];
+          e.reconvergence_periods = e.reconvergence_time / d.meter.period;
+          e.reconvergence_s = e.reconvergence_time / sc.cpg_time_per_second;
+        }
+      }
+    }
+    if (trace && k % trace_every == 0) {
+      fmt::format_to(std::back_inserter(trace->text), "{:.5g},{:.6g},{:.6g},{:.6g}", t, s.a,
+                     d.meter.period > 0 ? 1.0 / d.meter.period : kNaN, s.epsilon);
+      for (int i = 0; i < kLegs; ++i) fmt::format_to(std::back_inserter(trace->text), ",{:.4f}", s.phases[i]);
+      fmt::format_to(std::back_inserter(trace->text), ",{:.5g},{:.5g},{:.5g},{}", d.last.frequency_error,
+                     d.last.order_error, d.last.timing_error, trace_triggers);
+      if (trace->world) b.TraceWorld(trace->text);
+      trace->text += '\n';
+      trace_triggers = 0;
+    }
+  }
+  close_event(static_cast<double>(steps) * step_time);
+  const ControllerSnapshot s = Snapshot(b.Controller());
+  r.converged_at_end = d.converged;
+  r.final_a = s.a;
+  r.final_period = d.meter.period;
+  r.final_frequency_error = d.last.frequency_error;
+  r.final_order_error = d.last.order_error;
+  r.final_timing_error = d.last.timing_error;
+  r.icr_total = b.Icr(icr);
+  b.Finish(r);
+}
+
+/// Controller-only backend: one loop step = one controller step of dt.
+struct AloneBackend {
+  AnyController c;
+  double dt;
+  long steps = 0;
+  double StepTime() const { return dt; }
+  long Step(const CpgVector& offset) {
+    gaitgen::Step(c, dt, offset);
+    ++steps;
+    return 1;
+  }
+  double ControllerTime() const { return static_cast<double>(steps) * dt; }
+  AnyController& Controller() { return c; }
+  bool Diverged() const { return false; }
+  bool IsWorld() const { return false; }
+  void ApplyWorld(const Event&) {}
+  IcrCounts Icr(const IcrCounts& virtual_feet) const { return virtual_feet; }
+  double Distance() const { return kNaN; }
+  bool Fell() const { return false; }
+  void TraceWorld(std::string&) const {}
+  void Finish(RunResult&) const {}
+};
+
+AnyController MakeStartController(const Scenario& sc, std::uint64_t seed, ControllerConfig& config) {
+  config = DefaultConfig(sc.cpg, sc.gait, sc.preset);
+  config.init = sc.init;
+  AnyController c = MakeController(sc.cpg, config, seed);
+  for (const auto& [name, value] : sc.initial_parameters)
+    if (!SetParameter(c, name, value)) throw std::runtime_error(fmt::format("parameter '{}' does not exist for the {} CPG", name, CpgName(sc.cpg)));
+  if (sc.random_cpg_state > 0.0) {
+    Rng rng(seed ^ 0xC2B2AE3D27D4EB4Full);
+    CpgVector kick = CpgVector::Zero();
+    for (int k = 0; k < DimensionOf(c); ++k) kick[k] = rng.Uniform(-sc.random_cpg_state, sc.random_cpg_state);
+    KickCpg(c, kick);
+  }
+  return c;
+}
+
+#ifdef GAITGEN_HAVE_WORLD
+/// World backend: one loop step = one physics step; the controller steps inside the walker.
+struct WorldBackend {
+  world::Walker& w;
+  double dt;
+  long steps_before = 0;
+  double StepTime() const { return w.config().world.physics_step_s; }
+  long Step(const CpgVector&) {
+    const long before = Snapshot(w.controller()).steps;
+    w.Step();
+    return Snapshot(w.controller()).steps - before;
+  }
+  double ControllerTime() const { return static_cast<double>(Snapshot(w.controller()).steps) * dt; }
+  AnyController& Controller() { return w.controller(); }
+  bool Diverged() const { return w.diverged(); }
+  bool IsWorld() const { return true; }
+  void ApplyWorld(const Event& e) {
+    switch (e.kind) {
+      case EventKind::kPush: w.Push(Eigen::Vector3d(e.force[0], e.force[1], e.force[2]), e.duration); break;
+      case EventKind::kDisableLeg: w.SetLegEnabled(e.leg, false); break;
+      case EventKind::kEnableLeg: w.SetLegEnabled(e.leg, true); break;
+      case EventKind::kFriction: w.SetGroundFriction(e.value); break;
+      case EventKind::kTerrain: w.SetTerrain(e.value, e.seed); break;
+      default: break;
+    }
+  }
+  IcrCounts Icr(const IcrCounts&) const {
+    const auto v = w.Measures().icr_violations;
+    return {v.ipsilateral, v.contralateral, v.order};
+  }
+  double Distance() const { return w.Measures().distance_m; }
+  bool Fell() const { return w.Measures().fell; }
+  void TraceWorld(std::string& out) const {
+    const world::BodyState b = w.body();
+    fmt::format_to(std::back_inserter(out), ",{:.5f},{:.5f},{}", b.position.x(), b.position.y(), w.contacts());
+  }
+  void Finish(RunResult& r) const {
+    io::Json m = io::WalkMeasuresJson(w.Measures());
+    // Wall times are not deterministic; results must depend only on the suite.
+    m.erase("wall_time_s");
+    m.erase("learn_wall_time_s");
+    r.world = m;
+  }
+};
+
+/// Copies the parameters of `c` (after SetParameter calls) back into `config`.
+void ParamsToConfig(const AnyController& c, ControllerConfig& config) {
+  std::visit(
+      [&](const auto& x) {
+        using C = typename std::decay_t<decltype(x)>::CpgType;
+        config.learner = x.params.learner;
+        if constexpr (std::is_same_v<C, Matsuoka>) config.matsuoka = x.params.cpg;
+        else if constexpr (std::is_same_v<C, VanDerPol>) config.vdp = x.params.cpg;
+        else config.coupled = x.params.cpg;
+      },
+      c);
+}
+
+void RunWorld(const Scenario& sc, std::uint64_t seed, AnyController c, const ControllerConfig&, RunResult& r, TraceWriter* trace) {
+  world::WalkConfig wc = world::MakeWalkConfig(sc.cpg, sc.gait, seed);
+  wc.controller = world::WalkControllerConfig(sc.cpg, sc.gait, sc.preset);
+  wc.controller.init = sc.init;
+  ParamsToConfig(c, wc.controller);
+  wc.duration_s = sc.duration;
+  wc.learn_iterations = sc.learn_iterations;
+  wc.controller_dt = sc.dt;
+  wc.cpg_time_per_second = sc.cpg_time_per_second;
+  world::Walker w(wc);
+  WorldBackend b{w, sc.dt};
+  RunLoop(sc, seed, b, wc.controller, r, trace);
+}
+#else
+void RunWorld(const Scenario& sc, std::uint64_t, AnyController, const ControllerConfig&, RunResult&, TraceWriter*) {
+  // ParseSuite rejects world scenarios in a build without the world; this is only reached by a
+  // Scenario built by hand.
+  throw std::runtime_error(fmt::format("scenario '{}' runs in the world, which this build does not have", sc.name));
+}
+#endif
+
+}  // namespace
+
+RunResult FailedRun(const Scenario& scenario, std::uint64_t seed, int index, const std::string& reason) {
+  RunResult r;
+  r.index = index;
+  r.scenario = scenario.name;
+  r.seed = seed;
+  r.status = "failed";
+  r.reason = reason;
+  for (const Event& ev : scenario.events) {
+    EventResult e;
+    e.time = ev.time;
+    e.label = ev.label;
+    e.kind = std::string(EventKindName(ev.kind));
+    r.events.push_back(e);
+  }
+  return r;
+}
+
+RunResult RunScenario(const Scenario& sc, std::uint64_t seed, int index, const std::string& trace_path,
+                      const std::string& trace_name) {
+  RunResult r;
+  r.index = index;
+  r.scenario = sc.name;
+  r.seed = seed;
+  ControllerConfig config;
+  AnyController c = MakeStartController(sc, seed, config);
+  TraceWriter trace;
+  trace.world = sc.world;
+  trace.Header();
+  TraceWriter* tp = trace_path.empty() ? nullptr : &trace;
+  if (sc.world) {
+    RunWorld(sc, seed, std::move(c), config, r, tp);
+  } else {
+    AloneBackend b{std::move(c), sc.dt};
+    RunLoop(sc, seed, b, config, r, tp);
+  }
+  if (tp) {
+    io::WriteFileAtomically(trace_path, trace.text);
+    r.trace = trace_name;
+  }
+  return r;
+}
+
+io::Json ToJson(const RunResult& r) {
+  using io::Number;
+  io::Json events = io::Json::array();
+  for (const EventResult& e : r.events) {
+    events.push_back({{"time", e.time},
+                      {"label", e.label},
+                      {"kind", e.kind},
+                      {"reached", e.reached},
+                      {"converged_before", e.converged_before},
+                      {"reconverged", e.reconverged},
+                      {"reconvergence_time", Number(e.reconvergence_time)},
+                      {"reconvergence_periods", Number(e.reconvergence_periods)},
+                      {"reconvergence_s", Number(e.reconvergence_s)},
+                      {"window_end", e.window_end},
+                      {"period_before", Number(e.period_before)},
+                      {"period_after", Number(e.period_after)},
+                      {"frequency_error_after", Number(e.frequency_error_after)},
+                      {"order_error_after", Number(e.order_error_after)},
+                      {"timing_error_after", Number(e.timing_error_after)},
+                      {"icr_before", IcrJson(e.icr_before)},
+                      {"icr_after", IcrJson(e.icr_after)},
+                      {"distance_before_m", Number(e.distance_before_m)},
+                      {"distance_after_m", Number(e.distance_after_m)},
+                      {"fell_after", e.fell_after}});
+  }
+  return {{"index", r.index},
+          {"scenario", r.scenario},
+          {"seed", r.seed},
+          {"status", r.status},
+          {"reason", r.reason},
+          {"diverged_at", Number(r.diverged_at)},
+          {"converged_initially", r.converged_initially},
+          {"initial_convergence_time", Number(r.initial_convergence_time)},
+          {"initial_convergence_periods", Number(r.initial_convergence_periods)},
+          {"initial_convergence_s", Number(r.initial_convergence_s)},
+          {"converged_at_end", r.converged_at_end},
+          {"final", {{"a", Number(r.final_a)},
+                     {"period", Number(r.final_period)},
+                     {"frequency_error", Number(r.final_frequency_error)},
+                     {"order_error", Number(r.final_order_error)},
+                     {"timing_error", Number(r.final_timing_error)}}},
+          {"icr_total", IcrJson(r.icr_total)},
+          {"world", r.world},
+          {"events", events},
+          {"trace", r.trace}};
+}
+
+io::Json ToJson(const Scenario& s) {
+  auto params = [](const std::vector<std::pair<std::string, double>>& p) {
+    io::Json j = io::Json::object();
+    for (const auto& [name, value] : p) j[name] = value;
+    return j;
+  };
+  io::Json events = io::Json::array();
+  for (const Event& e : s.events) {
+    io::Json j{{"at", e.time}, {"kind", std::string(EventKindName(e.kind))}, {"label", e.label}, {"line", e.line}};
+    switch (e.kind) {
+      case EventKind::kSetParameter:
+      case EventKind::kScaleParameter: j["parameters"] = params(e.parameters); break;
+      case EventKind::kSwitchCpg: j["cpg"] = std::string(CpgName(e.cpg)); break;
+      case EventKind::kSetGait: j["gait"] = std::string(GaitName(e.gait)); break;
+      case EventKind::kKick:
+        if (e.random_magnitude > 0) j["random_magnitude"] = e.random_magnitude;
+        else j["delta"] = {e.kick[0], e.kick[1], e.kick[2], e.kick[3]};
+        break;
+      case EventKind::kNoise: j["sigma"] = e.sigma; break;
+      case EventKind::kPush: j["force_N"] = {e.force[0], e.force[1], e.force[2]}; j["duration_s"] = e.duration; break;
+      case EventKind::kDisableLeg:
+      case EventKind::kEnableLeg: j["leg"] = e.leg; break;
+      case EventKind::kFriction: j["mu"] = e.value; break;
+      case EventKind::kTerrain: j["roughness_m"] = e.value; j["seed"] = e.seed; break;
+      case EventKind::kFault: j["fault"] = e.fault; break;
+    }
+    events.push_back(j);
+  }
+  ControllerConfig config = DefaultConfig(s.cpg, s.gait, s.preset);
+  config.init = s.init;
+  return {{"name", s.name},
+          {"description", s.description},
+          {"line", s.line},
+          {"cpg", std::string(CpgName(s.cpg))},
+          {"gait", std::string(GaitName(s.gait))},
+          {"preset", std::string(PresetName(s.preset))},
+          {"mode", s.world ? "world" : "controller"},
+          {"time_unit", s.world ? "s" : "CPG time units"},
+          {"duration", s.duration},
+          {"dt", s.dt},
+          {"cpg_time_per_second", s.cpg_time_per_second},
+          {"learn_iterations", s.learn_iterations},
+          {"seeds", s.seeds},
+          {"set", params(s.initial_parameters)},
+          {"random_cpg_state", s.random_cpg_state},
+          {"tolerances", {{"frequency", s.tolerances.frequency},
+                          {"order", s.tolerances.order},
+                          {"timing", s.tolerances.timing},
+                          {"hold_periods", s.tolerances.hold_periods}}},
+          {"thresholds", {{"min_converged_fraction", s.thresholds.min_converged_fraction},
+                          {"max_reconvergence_periods", s.thresholds.max_reconvergence_periods},
+                          {"min_reconverged_fraction", s.thresholds.min_reconverged_fraction}}},
+          {"traced_seeds", s.traced_seeds},
+          {"plot_window", {s.plot_before, s.plot_after}},
+          {"events", events},
+          {"controller", io::ConfigJson(config, s.cpg)}};
+}
+
+}  // namespace gaitgen::robustness

@@ -1,0 +1,471 @@
+#include "gaitgen/robustness/scenario.hpp"
+
+#ifdef GAITGEN_HAVE_WORLD
+#include "gaitgen/world/walker.hpp"
+#endif
+
+#include <fmt/format.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace gaitgen::robustness {
+
+std::string_view EventKindName(EventKind kind) {
+  switch (kind) {
+    case EventKind::kSetParameter: return "set";
+    case EventKind::kScaleParameter: return "scale";
+    case EventKind::kSwitchCpg: return "switch_cpg";
+    case EventKind::kSetGait: return "gait";
+    case EventKind::kKick: return "kick";
+    case EventKind::kNoise: return "noise";
+    case EventKind::kPush: return "push";
+    case EventKind::kDisableLeg: return "disable_leg";
+    case EventKind::kEnableLeg: return "enable_leg";
+    case EventKind::kFriction: return "friction";
+    case EventKind::kTerrain: return "terrain";
+    case EventKind::kFault: return "fault";
+  }
+  return "?";
+}
+
+double DefaultCpgTimePerSecond(CpgKind cpg) {
+#ifdef GAITGEN_HAVE_WORLD
+  return world::DefaultCpgTimePerSecond(cpg);
+#else
+  (void)cpg;
+  return 1.0;
+#endif
+}
+
+bool HaveWorld() {
+#ifdef GAITGEN_HAVE_WORLD
+  return true;
+#else
+  return false;
+#endif
+}
+
+namespace {
+
+constexpr std::array kEventKinds = {EventKind::kSetParameter, EventKind::kScaleParameter, EventKind::kSwitchCpg,
+                                    EventKind::kSetGait,      EventKind::kKick,           EventKind::kNoise,
+                                    EventKind::kPush,         EventKind::kDisableLeg,     EventKind::kEnableLeg,
+                                    EventKind::kFriction,     EventKind::kTerrain,        EventKind::kFault};
+
+bool IsWorldEvent(EventKind k) {
+  return k == EventKind::kPush || k == EventKind::kDisableLeg || k == EventKind::kEnableLeg ||
+         k == EventKind::kFriction || k == EventKind::kTerrain;
+}
+
+/// Parses one node with messages "source:line: field: ...".
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& n, const std::string& field, const std::string& what) const {
+    const int line = n.IsDefined() && n.Mark().line >= 0 ? n.Mark().line + 1 : 0;
+    Fail(line, field, what);
+  }
+  [[noreturn]] void Fail(int line, const std::string& field, const std::string& what) const {
+    throw ScenarioError(fmt::format("{}:{}: {}: {}", source_, line, field, what));
+  }
+
+  static std::string Show(const YAML::Node& n) {
+    if (n.IsScalar()) return fmt::format("'{}'", n.Scalar());
+    if (n.IsSequence()) return "a list";
+    if (n.IsMap()) return "a mapping";
+    return "nothing";
+  }
+
+  void RequireMap(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsMap()) Fail(n, field, fmt::format("expected a mapping, got {}", Show(n)));
+  }
+
+  void AllowKeys(const YAML::Node& n, const std::string& field, const std::vector<std::string_view>& keys) const {
+    for (const auto& kv : n) {
+      const std::string key = kv.first.Scalar();
+      if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+        std::string list;
+        for (auto k : keys) list += fmt::format("{}{}", list.empty() ? "" : ", ", k);
+        Fail(kv.first, field.empty() ? key : field + "." + key, fmt::format("unknown field (expected one of: {})", list));
+      }
+    }
+  }
+
+  double Number(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar()) Fail(n, field, fmt::format("expected a number, got {}", Show(n)));
+    const std::string& s = n.Scalar();
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v))
+      Fail(n, field, fmt::format("expected a finite number, got '{}'", s));
+    return v;
+  }
+  double Positive(const YAML::Node& n, const std::string& field) const {
+    const double v = Number(n, field);
+    if (!(v > 0.0)) Fail(n, field, fmt::format("expected a number > 0, got {}", v));
+    return v;
+  }
+  double NonNegative(const YAML::Node& n, const std::string& field) const {
+    const double v = Number(n, field);
+    if (!(v >= 0.0)) Fail(n, field, fmt::format("expected a number >= 0, got {}", v));
+    return v;
+  }
+  double Fraction(const YAML::Node& n, const std::string& field) const {
+    const double v = Number(n, field);
+    if (!(v >= 0.0 && v <= 1.0)) Fail(n, field, fmt::format("expected a fraction in [0, 1], got {}", v));
+    return v;
+  }
+  long Integer(const YAML::Node& n, const std::string& field, long lo, long hi) const {
+    if (!n.IsScalar()) Fail(n, field, fmt::format("expected an integer, got {}", Show(n)));
+    const std::string& s = n.Scalar();
+    char* end = nullptr;
+    errno = 0;
+    const long long v = std::strtoll(s.c_str(), &end, 10);
+    if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE)
+      Fail(n, field, fmt::format("expected an integer, got '{}'", s));
+    if (v < lo || v > hi) Fail(n, field, fmt::format("expected an integer in [{}, {}], got {}", lo, hi, v));
+    return static_cast<long>(v);
+  }
+  std::uint64_t Seed(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar()) Fail(n, field, fmt::format("expected a seed (integer >= 0), got {}", Show(n)));
+    const std::string& s = n.Scalar();
+    char* end = nullptr;
+    errno = 0;
+    const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+    if (s.empty() || s[0] == '-' || end != s.c_str() + s.size() || errno == ERANGE)
+      Fail(n, field, fmt::format("expected a seed (integer >= 0), got '{}'", s));
+    return v;
+  }
+  std::string String(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar()) Fail(n, field, fmt::format("expected a string, got {}", Show(n)));
+    return n.Scalar();
+  }
+  bool Bool(const YAML::Node& n, const std::string& field) const {
+    const std::string s = String(n, field);
+    if (s == "true" || s == "yes") return true;
+    if (s == "false" || s == "no") return false;
+    Fail(n, field, fmt::format("expected true or false, got '{}'", s));
+  }
+  CpgKind Cpg(const YAML::Node& n, const std::string& field) const {
+    const std::string s = String(n, field);
+    if (auto k = ParseCpg(s)) return *k;
+    Fail(n, field, fmt::format("unknown CPG '{}' (expected matsuoka, vdp or coupled-matsuoka)", s));
+  }
+  Gait GaitOf(const YAML::Node& n, const std::string& field) const {
+    const std::string s = String(n, field);
+    if (auto g = ParseGait(s)) return *g;
+    Fail(n, field, fmt::format("unknown gait '{}' (expected tripod, transition or wave)", s));
+  }
+
+  /// A {name: value} mapping of controller parameters valid for `kind`.
+  std::vector<std::pair<std::string, double>> Parameters(const YAML::Node& n, const std::string& field, CpgKind kind,
+                                                         bool factors) const {
+    RequireMap(n, field);
+    if (n.size() == 0) Fail(n, field, "expected at least one parameter");
+    std::vector<std::pair<std::string, double>> out;
+    const auto names = ParameterNames(kind);
+    for (const auto& kv : n) {
+      const std::string name = kv.first.Scalar();
+      const std::string f = field + "." + name;
+      if (std::find(names.begin(), names.end(), name) == names.end()) {
+        std::string list;
+        for (auto k : names) list += fmt::format("{}{}", list.empty() ? "" : ", ", k);
+        Fail(kv.first, f, fmt::format("unknown parameter '{}' for the {} CPG (expected one of: {})", name, CpgName(kind), list));
+      }
+      const bool must_be_positive = factors || name == "zeta" || name == "tau1" || name == "tau2" || name == "psi";
+      out.emplace_back(name, must_be_positive ? Positive(kv.second, f) : Number(kv.second, f));
+    }
+    return out;
+  }
+
+ private:
+  std::string source_;
+};
+
+/// A field of the scenario, falling back to the suite's `defaults`.
+YAML::Node Field(const YAML::Node& scenario, const YAML::Node& defaults, const char* key) {
+  if (scenario[key]) return scenario[key];
+  if (defaults.IsDefined() && defaults.IsMap() && defaults[key]) return defaults[key];
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
+const std::vector<std::string_view> kScenarioKeys = {
+    "name", "description", "cpg", "gait", "preset", "mode", "duration", "dt", "cpg_time_per_second",
+    "learn_iterations", "seeds", "set", "init", "random_cpg_state", "tolerances", "thresholds", "traced_seeds",
+    "plot_window", "events"};
+
+Event ParseEvent(const Reader& r, const YAML::Node& n, const std::string& field, const Scenario& sc, CpgKind& kind) {
+  r.RequireMap(n, field);
+  r.AllowKeys(n, field, {"at", "label", "set", "scale", "switch_cpg", "gait", "kick", "noise", "push", "disable_leg",
+                         "enable_leg", "friction", "terrain", "fault"});
+  Event e;
+  e.line = n.Mark().line + 1;
+  if (!n["at"]) r.Fail(n, field + ".at", "missing (the event's time)");
+  e.time = r.Number(n["at"], field + ".at");
+  const char* unit = sc.world ? "s" : "CPG time units";
+  if (!(e.time > 0.0 && e.time < sc.duration))
+    r.Fail(n["at"], field + ".at", fmt::format("{} is outside the run (expected 0 < at < duration = {} {})", e.time, sc.duration, unit));
+  int actions = 0;
+  for (EventKind k : kEventKinds) {
+    const std::string key(EventKindName(k));
+    if (!n[key]) continue;
+    ++actions;
+    e.kind = k;
+    const YAML::Node v = n[key];
+    const std::string f = field + "." + key;
+    if (k == EventKind::kNoise && sc.world)
+      r.Fail(v, f, "observation noise applies to controller-only runs (the walker has no observation input)");
+    if (IsWorldEvent(k) && !sc.world)
+      r.Fail(v, f, "is a world event; this scenario runs the controller alone (set mode: world)");
+    switch (k) {
+      case EventKind::kSetParameter: e.parameters = r.Parameters(v, f, kind, false); break;
+      case EventKind::kScaleParameter: e.parameters = r.Parameters(v, f, kind, true); break;
+      case EventKind::kSwitchCpg: {
+        e.cpg = r.Cpg(v, f);
+        if (e.cpg == kind) r.Fail(v, f, fmt::format("the CPG is already {} at this time", CpgName(kind)));
+        const bool matsuoka_pair = (e.cpg == CpgKind::kVanDerPol) == (kind == CpgKind::kVanDerPol);
+        if (!matsuoka_pair)
+          r.Fail(v, f, fmt::format("cannot switch {} to {} (state dimensions differ; only matsuoka <-> coupled-matsuoka)",
+                                   CpgName(kind), CpgName(e.cpg)));
+        kind = e.cpg;
+        break;
+      }
+      case EventKind::kSetGait: e.gait = r.GaitOf(v, f); break;
+      case EventKind::kKick:
+        if (v.IsSequence()) {
+          const int dim = kind == CpgKind::kVanDerPol ? 2 : 4;
+          if (v.size() == 0 || static_cast<int>(v.size()) > dim)
+            r.Fail(v, f, fmt::format("expected 1 to {} numbers (the {} CPG's state), got {}", dim, CpgName(kind), v.size()));
+          for (std::size_t i = 0; i < v.size(); ++i) e.kick[static_cast<int>(i)] = r.Number(v[i], fmt::format("{}[{}]", f, i));
+        } else {
+          r.RequireMap(v, f);
+          r.AllowKeys(v, f, {"magnitude"});
+          if (!v["magnitude"]) r.Fail(v, f + ".magnitude", "missing (or give the kick as a list)");
+          e.random_magnitude = r.Positive(v["magnitude"], f + ".magnitude");
+        }
+        break;
+      case EventKind::kNoise:
+        r.RequireMap(v, f);
+        r.AllowKeys(v, f, {"sigma"});
+        if (!v["sigma"]) r.Fail(v, f + ".sigma", "missing");
+        e.sigma = r.NonNegative(v["sigma"], f + ".sigma");
+        break;
+      case EventKind::kPush: {
+        r.RequireMap(v, f);
+        r.AllowKeys(v, f, {"force", "duration"});
+        const YAML::Node force = v["force"];
+        if (!force || !force.IsSequence() || force.size() != 3) r.Fail(force ? force : v, f + ".force", "expected [x, y, z] in N");
+        for (std::size_t i = 0; i < 3; ++i) e.force[i] = r.Number(force[i], fmt::format("{}.force[{}]", f, i));
+        if (!v["duration"]) r.Fail(v, f + ".duration", "missing (s)");
+        e.duration = r.Positive(v["duration"], f + ".duration");
+        break;
+      }
+      case EventKind::kDisableLeg:
+      case EventKind::kEnableLeg: e.leg = static_cast<int>(r.Integer(v, f, 0, kLegs - 1)); break;
+      case EventKind::kFriction: e.value = r.Positive(v, f); break;
+      case EventKind::kTerrain:
+        r.RequireMap(v, f);
+        r.AllowKeys(v, f, {"roughness", "seed"});
+        if (!v["roughness"]) r.Fail(v, f + ".roughness", "missing (m)");
+        e.value = r.NonNegative(v["roughness"], f + ".roughness");
+        if (v["seed"]) e.seed = r.Seed(v["seed"], f + ".seed");
+        break;
+      case EventKind::kFault:
+        e.fault = r.String(v, f);
+        if (e.fault != "abort" && e.fault != "segv" && e.fault != "hang")
+          r.Fail(v, f, fmt::format("unknown fault '{}' (expected abort, segv or hang)", e.fault));
+        break;
+    }
+  }
+  if (actions != 1)
+    r.Fail(n, field, fmt::format("expected exactly one action (set, scale, switch_cpg, gait, kick, noise, push, "
+                                 "disable_leg, enable_leg, friction, terrain, fault), got {}", actions));
+  if (n["label"]) {
+    e.label = r.String(n["label"], field + ".label");
+  } else {
+    std::ostringstream os;
+    os << EventKindName(e.kind);
+    for (const auto& [name, value] : e.parameters) os << ' ' << name << (e.kind == EventKind::kScaleParameter ? "×" : "=") << value;
+    if (e.kind == EventKind::kSwitchCpg) os << " → " << CpgName(e.cpg);
+    if (e.kind == EventKind::kSetGait) os << " → " << GaitName(e.gait);
+    e.label = os.str();
+  }
+  return e;
+}
+
+Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& defaults, const std::string& field) {
+  r.RequireMap(n, field);
+  r.AllowKeys(n, field, kScenarioKeys);
+  Scenario sc;
+  sc.line = n.Mark().line + 1;
+  if (!n["name"]) r.Fail(n, field + ".name", "missing");
+  sc.name = r.String(n["name"], field + ".name");
+  if (sc.name.empty() || sc.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.") != std::string::npos)
+    r.Fail(n["name"], field + ".name", fmt::format("'{}' must be non-empty letters, digits, '-', '_' or '.' (it names files)", sc.name));
+  const std::string f = field + "(" + sc.name + ")";
+  auto get = [&](const char* key) { return Field(n, defaults, key); };
+  if (auto v = get("description")) sc.description = r.String(v, f + ".description");
+  if (auto v = get("cpg")) sc.cpg = r.Cpg(v, f + ".cpg");
+  else r.Fail(n, f + ".cpg", "missing (matsuoka, vdp or coupled-matsuoka)");
+  if (auto v = get("gait")) sc.gait = r.GaitOf(v, f + ".gait");
+  if (auto v = get("preset")) {
+    const std::string s = r.String(v, f + ".preset");
+    auto p = ParsePreset(s);
+    if (!p) r.Fail(v, f + ".preset", fmt::format("unknown preset '{}' (expected default or paper)", s));
+    sc.preset = *p;
+  }
+  if (auto v = get("mode")) {
+    const std::string s = r.String(v, f + ".mode");
+    if (s == "world") sc.world = true;
+    else if (s != "controller") r.Fail(v, f + ".mode", fmt::format("unknown mode '{}' (expected controller or world)", s));
+    if (sc.world && !HaveWorld()) r.Fail(v, f + ".mode", "world runs need the Bullet world, which this build does not have");
+  }
+  if (auto v = get("duration")) sc.duration = r.Positive(v, f + ".duration");
+  if (auto v = get("dt")) sc.dt = r.Positive(v, f + ".dt");
+  if (sc.duration / sc.dt > 1e8) r.Fail(get("duration"), f + ".duration", fmt::format("{} / dt {} is more than 1e8 steps", sc.duration, sc.dt));
+  sc.cpg_time_per_second = DefaultCpgTimePerSecond(sc.cpg);
+  if (auto v = get("cpg_time_per_second")) sc.cpg_time_per_second = r.Positive(v, f + ".cpg_time_per_second");
+  if (auto v = get("learn_iterations")) sc.learn_iterations = static_cast<int>(r.Integer(v, f + ".learn_iterations", 0, 100000000));
+  if (auto v = get("seeds")) {
+    sc.seeds.clear();
+    if (v.IsSequence()) {
+      for (std::size_t i = 0; i < v.size(); ++i) sc.seeds.push_back(r.Seed(v[i], fmt::format("{}.seeds[{}]", f, i)));
+    } else if (v.IsMap()) {
+      r.AllowKeys(v, f + ".seeds", {"first", "count"});
+      const std::uint64_t first = v["first"] ? r.Seed(v["first"], f + ".seeds.first") : 1;
+      if (!v["count"]) r.Fail(v, f + ".seeds.count", "missing");
+      const long count = r.Integer(v["count"], f + ".seeds.count", 1, 100000);
+      for (long i = 0; i < count; ++i) sc.seeds.push_back(first + static_cast<std::uint64_t>(i));
+    } else {
+      r.Fail(v, f + ".seeds", "expected a list of seeds or {first: N, count: M}");
+    }
+    if (sc.seeds.empty()) r.Fail(v, f + ".seeds", "expected at least one seed");
+    std::set<std::uint64_t> unique(sc.seeds.begin(), sc.seeds.end());
+    if (unique.size() != sc.seeds.size()) r.Fail(v, f + ".seeds", "a seed is listed twice");
+  }
+  if (auto v = get("set")) sc.initial_parameters = r.Parameters(v, f + ".set", sc.cpg, false);
+  sc.init = DefaultConfig(sc.cpg, sc.gait, sc.preset).init;
+  if (auto v = get("init")) {
+    r.RequireMap(v, f + ".init");
+    r.AllowKeys(v, f + ".init", {"a", "epsilon", "center_spread", "random_phases"});
+    if (v["a"]) sc.init.a = r.Number(v["a"], f + ".init.a");
+    if (v["epsilon"]) sc.init.epsilon = r.Positive(v["epsilon"], f + ".init.epsilon");
+    if (v["center_spread"]) sc.init.center_spread = r.NonNegative(v["center_spread"], f + ".init.center_spread");
+    if (v["random_phases"]) sc.init.random_phases = r.Bool(v["random_phases"], f + ".init.random_phases");
+  }
+  if (auto v = get("random_cpg_state")) {
+    sc.random_cpg_state = r.NonNegative(v, f + ".random_cpg_state");
+    if (sc.world && sc.random_cpg_state > 0) r.Fail(v, f + ".random_cpg_state", "applies to controller-only runs");
+  }
+  if (auto v = get("tolerances")) {
+    r.RequireMap(v, f + ".tolerances");
+    r.AllowKeys(v, f + ".tolerances", {"frequency", "order", "timing", "hold_periods"});
+    if (v["frequency"]) sc.tolerances.frequency = r.Positive(v["frequency"], f + ".tolerances.frequency");
+    if (v["order"]) sc.tolerances.order = r.Positive(v["order"], f + ".tolerances.order");
+    if (v["timing"]) sc.tolerances.timing = r.Positive(v["timing"], f + ".tolerances.timing");
+    if (v["hold_periods"]) sc.tolerances.hold_periods = static_cast<int>(r.Integer(v["hold_periods"], f + ".tolerances.hold_periods", 1, 10000));
+  }
+  if (auto v = get("thresholds")) {
+    r.RequireMap(v, f + ".thresholds");
+    r.AllowKeys(v, f + ".thresholds", {"min_converged_fraction", "max_reconvergence_periods", "min_reconverged_fraction"});
+    if (v["min_converged_fraction"]) sc.thresholds.min_converged_fraction = r.Fraction(v["min_converged_fraction"], f + ".thresholds.min_converged_fraction");
+    if (v["max_reconvergence_periods"]) sc.thresholds.max_reconvergence_periods = r.Positive(v["max_reconvergence_periods"], f + ".thresholds.max_reconvergence_periods");
+    if (v["min_reconverged_fraction"]) sc.thresholds.min_reconverged_fraction = r.Fraction(v["min_reconverged_fraction"], f + ".thresholds.min_reconverged_fraction");
+  }
+  if (auto v = get("traced_seeds")) sc.traced_seeds = static_cast<int>(r.Integer(v, f + ".traced_seeds", 0, 100));
+  if (auto v = get("plot_window")) {
+    if (!v.IsSequence() || v.size() != 2) r.Fail(v, f + ".plot_window", "expected [before, after] in the scenario's time unit");
+    sc.plot_before = r.Positive(v[0], f + ".plot_window[0]");
+    sc.plot_after = r.Positive(v[1], f + ".plot_window[1]");
+  }
+  if (auto v = n["events"]) {
+    if (!v.IsSequence()) r.Fail(v, f + ".events", fmt::format("expected a list of events, got {}", Reader::Show(v)));
+    CpgKind kind = sc.cpg;
+    double last = 0.0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::string ef = fmt::format("{}.events[{}]", f, i);
+      Event e = ParseEvent(r, v[i], ef, sc, kind);
+      if (e.time < last) r.Fail(v[i]["at"], ef + ".at", fmt::format("{} is before the previous event at {} (list events in time order)", e.time, last));
+      last = e.time;
+      sc.events.push_back(std::move(e));
+    }
+  }
+  return sc;
+}
+
+}  // namespace
+
+Suite ParseSuite(const std::string& text, const std::string& source) {
+  const Reader r(source);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    r.Fail(e.mark.line + 1, "(syntax)", e.msg);
+  }
+  try {
+    Suite s;
+    s.source = source;
+    s.text = text;
+    if (!root.IsMap()) r.Fail(root, "(top level)", fmt::format("expected a mapping with 'scenarios', got {}", Reader::Show(root)));
+    r.AllowKeys(root, "", {"suite", "description", "time_limit_s", "defaults", "scenarios"});
+    if (!root["suite"]) r.Fail(root, "suite", "missing (the suite's name)");
+    s.name = r.String(root["suite"], "suite");
+    if (root["description"]) s.description = r.String(root["description"], "description");
+    if (root["time_limit_s"]) s.time_limit_s = r.Positive(root["time_limit_s"], "time_limit_s");
+    const YAML::Node defaults = root["defaults"];
+    if (defaults) {
+      r.RequireMap(defaults, "defaults");
+      r.AllowKeys(defaults, "defaults", kScenarioKeys);
+      if (defaults["name"] || defaults["events"]) r.Fail(defaults, "defaults", "'name' and 'events' belong to each scenario");
+    }
+    const YAML::Node list = root["scenarios"];
+    if (!list || !list.IsSequence() || list.size() == 0)
+      r.Fail(list ? list : root, "scenarios", "expected a non-empty list of scenarios");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      Scenario sc = ParseScenario(r, list[i], defaults, fmt::format("scenarios[{}]", i));
+      if (!names.insert(sc.name).second) r.Fail(list[i]["name"], fmt::format("scenarios[{}].name", i), fmt::format("'{}' is used twice", sc.name));
+      s.scenarios.push_back(std::move(sc));
+    }
+    return s;
+  } catch (const YAML::Exception& e) {
+    // Anything yaml-cpp rejects while reading (e.g. a bad conversion) still names the line.
+    r.Fail(e.mark.line + 1, "(yaml)", e.msg);
+  }
+}
+
+Suite LoadSuite(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(fmt::format("{}: cannot open the suite file (expected a readable YAML file)", path.string()));
+  std::ostringstream os;
+  os << in.rdbuf();
+  return ParseSuite(os.str(), path.string());
+}
+
+std::filesystem::path DefaultSuitePath() {
+  namespace fs = std::filesystem;
+  if (const char* dir = std::getenv("GAITGEN_SUITES_DIR")) return fs::path(dir) / "default.yaml";
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "gaitgen" / "suites" / "default.yaml";
+    if (fs::exists(installed)) return installed;
+  }
+#ifdef GAITGEN_SOURCE_SUITES_DIR
+  return fs::path(GAITGEN_SOURCE_SUITES_DIR) / "default.yaml";
+#else
+  return fs::path("robustness/suites/default.yaml");
+#endif
+}
+
+}  // namespace gaitgen::robustness

@@ -1,0 +1,97 @@
+# The project's main job: `gaitgen robustness --out DIR` runs this file.
+# Controller-only runs count CPG time units (dt = 0.01 per step, the paper's); a run of 600 units is
+# 60000 controller steps. World runs count seconds of walking.
+suite: default
+description: >-
+  Re-convergence of the self-organizing CPG-RBF controller after Van der Pol zeta 3 -> 1 (and back),
+  after switching the Matsuoka CPG to the coupled network (and back), after time-constant scaling,
+  gait switches, kicks and observation noise; and how often random initialisations reach each gait.
+time_limit_s: 120
+defaults:
+  dt: 0.01
+  seeds: {first: 1, count: 10}
+  tolerances: {frequency: 0.05, order: 0.15, timing: 0.6, hold_periods: 5}
+  thresholds: {min_converged_fraction: 0.8, max_reconvergence_periods: 100, min_reconverged_fraction: 0.8}
+scenarios:
+  - name: vdp-zeta-3-to-1-and-back
+    description: Paper scenario 1. Van der Pol learns at zeta = 3, zeta drops to 1 mid-run, later returns to 3.
+    cpg: vdp
+    gait: tripod
+    duration: 1500
+    set: {zeta: 3}
+    plot_window: [60, 300]
+    events:
+      - {at: 500, set: {zeta: 1}, label: "zeta 3 -> 1"}
+      - {at: 1000, set: {zeta: 3}, label: "zeta 1 -> 3"}
+  - name: matsuoka-to-coupled-network
+    description: Paper scenario 2. Matsuoka learns alone, then is coupled to four other Matsuoka oscillators; later decoupled.
+    cpg: matsuoka
+    gait: tripod
+    duration: 900
+    plot_window: [20, 150]
+    events:
+      - {at: 300, switch_cpg: coupled-matsuoka, label: "switch to the coupled network"}
+      - {at: 600, switch_cpg: matsuoka, label: "back to the lone oscillator"}
+  - name: matsuoka-time-constants-scaled
+    description: Matsuoka tau1 and tau2 scaled by 0.7 (faster rhythm), then back by 1/0.7.
+    cpg: matsuoka
+    gait: wave
+    duration: 900
+    plot_window: [20, 150]
+    events:
+      - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
+      - {at: 600, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
+  - name: matsuoka-gait-switch
+    description: Tripod learned, then the gait's phase offset switches to wave and to transition.
+    cpg: matsuoka
+    gait: tripod
+    duration: 900
+    plot_window: [20, 150]
+    events:
+      - {at: 300, gait: wave}
+      - {at: 600, gait: transition}
+  - name: matsuoka-kick-and-noise
+    description: A kick of the CPG state in a random direction, then observation noise (sigma 0.02) on the learner's input.
+    cpg: matsuoka
+    gait: tripod
+    duration: 900
+    plot_window: [20, 150]
+    events:
+      - {at: 300, kick: {magnitude: 0.5}, label: "kick of norm 0.5"}
+      - {at: 600, noise: {sigma: 0.02}, label: "noise sigma 0.02"}
+  - name: reach-matsuoka-tripod
+    description: Random initialisations (centres, phases and CPG state) of Matsuoka, tripod gait.
+    cpg: matsuoka
+    gait: tripod
+    duration: 500
+    seeds: {first: 101, count: 30}
+    random_cpg_state: 0.5
+    traced_seeds: 1
+  - name: reach-matsuoka-transition
+    description: Random initialisations of Matsuoka, transition gait.
+    cpg: matsuoka
+    gait: transition
+    duration: 500
+    seeds: {first: 101, count: 30}
+    random_cpg_state: 0.5
+  - name: reach-matsuoka-wave
+    description: Random initialisations of Matsuoka, wave gait.
+    cpg: matsuoka
+    gait: wave
+    duration: 500
+    seeds: {first: 101, count: 30}
+    random_cpg_state: 0.5
+  - name: reach-vdp-tripod
+    description: Random initialisations of Van der Pol (zeta 3), tripod gait.
+    cpg: vdp
+    gait: tripod
+    duration: 800
+    seeds: {first: 101, count: 30}
+    random_cpg_state: 0.5
+  - name: reach-coupled-tripod
+    description: Random initialisations of the coupled Matsuoka network, tripod gait.
+    cpg: coupled-matsuoka
+    gait: tripod
+    duration: 500
+    seeds: {first: 101, count: 30}
+    random_cpg_state: 0.5
