@@ -1,0 +1,16 @@
+# Tests of gaitgen::world, one file per unit of the library. The walker tests simulate whole
+# walks (about 15 s of CPU in Release in total).
+add_executable(world_tests
+  robot_model_test.cpp
+  multibody_test.cpp
+  leg_kinematics_test.cpp
+  leg_stepper_test.cpp
+  gait_monitor_test.cpp
+  trace_csv_test.cpp
+  world_json_test.cpp
+  walker_test.cpp)
+target_link_libraries(world_tests PRIVATE gaitgen::world GTest::gtest_main fmt::fmt gaitgen_warnings)
+target_compile_definitions(world_tests PRIVATE
+  GAITGEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GAITGEN_TEST_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+gtest_discover_tests(world_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS world)

@@ -1,0 +1,241 @@
+#include "gaitgen/world/walker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "gaitgen/core/circle.hpp"
+#include "gaitgen/world/trace_csv.hpp"
+
+namespace gaitgen::world {
+namespace {
+
+/// The expected-behaviour runs of issue 3: every gait walks this long.
+constexpr double kWalkSeconds = 60.0;
+/// Shorter runs for the perturbation checks, s.
+constexpr double kShortSeconds = 12.0;
+/// A walk "goes forward" when the body advances at least this far in kWalkSeconds, m
+/// (the slowest gait, wave, covers about 3.9 m).
+constexpr double kMinDistance = 2.0;
+/// Duty factors: nominal 1 − Δφ/2π (0.5, 0.67, 0.83) within this; the swing's air fraction
+/// (StepParams::air_fraction) makes the measured ones a little larger.
+constexpr double kDutyNominalTol = 0.06;
+/// … and against the trajectory's own in-air time 1 − air_fraction·Δφ/2π within this.
+constexpr double kDutyTrajectoryTol = 0.03;
+/// Learning counted as converged (checked before asserting zero violations).
+constexpr double kConvergedFrequencyError = 0.05, kConvergedOrderError = 0.1;
+
+WalkResult Walk(Gait gait, double seconds, std::uint64_t seed = 1) {
+  WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, gait, seed);
+  c.duration_s = seconds;
+  return RunWalk(c);
+}
+
+/// The three 60 s walks, run once and shared by the tests that judge them.
+const WalkResult& SixtySeconds(Gait gait) {
+  static std::map<Gait, WalkResult> cache;
+  auto it = cache.find(gait);
+  if (it == cache.end()) it = cache.emplace(gait, Walk(gait, kWalkSeconds)).first;
+  return it->second;
+}
+
+constexpr Gait kGaits[] = {Gait::kTripod, Gait::kTransition, Gait::kWave};
+
+TEST(Walker, EveryGaitWalksForwardForSixtySecondsWithoutFalling) {
+  for (Gait g : kGaits) {
+    const WalkMeasures& m = SixtySeconds(g).measures;
+    EXPECT_FALSE(m.diverged) << GaitName(g);
+    EXPECT_FALSE(m.fell) << GaitName(g);
+    EXPECT_NEAR(m.sim_time_s, kWalkSeconds, 1e-6) << GaitName(g);
+    EXPECT_GT(m.distance_m, kMinDistance) << GaitName(g);
+    EXPECT_NEAR(m.mean_speed_mps, m.distance_m / m.sim_time_s, 1e-12);
+    // Standing height of the body (SPEC: 0.08–0.09 m) kept while walking.
+    EXPECT_GT(m.body_height_m, 0.08) << GaitName(g);
+    EXPECT_LT(m.body_height_m, 0.09) << GaitName(g);
+    EXPECT_GT(m.cost_of_transport, 0.0) << GaitName(g);
+    EXPECT_LT(m.max_roll_rad, 0.2) << GaitName(g);
+    EXPECT_LT(m.max_pitch_rad, 0.2) << GaitName(g);
+  }
+}
+
+TEST(Walker, TripodIsFastestAndWaveSlowest) {
+  const double tripod = SixtySeconds(Gait::kTripod).measures.mean_speed_mps;
+  const double transition = SixtySeconds(Gait::kTransition).measures.mean_speed_mps;
+  const double wave = SixtySeconds(Gait::kWave).measures.mean_speed_mps;
+  EXPECT_GT(tripod, transition);
+  EXPECT_GT(transition, wave);
+}
+
+TEST(Walker, DutyFactorsAreThoseOfTheGait) {
+  const StepParams step;
+  for (Gait g : kGaits) {
+    const double swing = MakeGaitPattern(g).SwingFraction();
+    for (int i = 0; i < kLegs; ++i) {
+      const double d = SixtySeconds(g).measures.duty_factor[static_cast<std::size_t>(i)];
+      EXPECT_NEAR(d, 1.0 - swing, kDutyNominalTol) << GaitName(g) << " leg " << i;
+      EXPECT_NEAR(d, 1.0 - step.air_fraction * swing, kDutyTrajectoryTol) << GaitName(g) << " leg " << i;
+    }
+  }
+}
+
+TEST(Walker, NoIcrViolationsAfterTheTransientWithConvergedLearning) {
+  for (Gait g : kGaits) {
+    const WalkResult& r = SixtySeconds(g);
+    ASSERT_LT(r.learning.frequency_error, kConvergedFrequencyError) << GaitName(g);
+    ASSERT_LT(r.learning.order_error, kConvergedOrderError) << GaitName(g);
+    EXPECT_GT(r.measures.cycles_counted, 40) << GaitName(g);
+    EXPECT_EQ(r.measures.icr_violations.contralateral, 0) << GaitName(g);
+    EXPECT_EQ(r.measures.icr_violations.ipsilateral, 0) << GaitName(g);
+    EXPECT_EQ(r.measures.icr_violations.order, 0) << GaitName(g);
+  }
+}
+
+/// A walk whose phases are set to `phases` with the ordering switched off, so they stay there
+/// while the centres learn them.
+WalkMeasures WalkWithFrozenPhases(Gait gait, const LegVector& phases) {
+  WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, gait, 1);
+  c.learn_iterations = 0;
+  Walker w(c);
+  if (!SetParameter(w.controller(), "ordering_gain", 0.0)) ADD_FAILURE() << "no ordering_gain";
+  std::visit([&](auto& ctl) { ctl.state.learner.phases = phases; }, w.controller());
+  for (int k = 0; k < 20000; ++k) Step(w.controller(), c.controller_dt);
+  const long steps = std::lround(30.0 / c.world.physics_step_s);
+  for (long k = 0; k < steps; ++k) w.Step();
+  return w.Measures();
+}
+
+TEST(Walker, MisorderedPhasesDoProduceViolations) {
+  // Tripod groups scrambled: legs 1–3 lift together, then 4–6; the front pair lifts at once.
+  LegVector scrambled;
+  scrambled << 0.0, 0.0, 0.0, kPi, kPi, kPi;
+  const WalkMeasures m = WalkWithFrozenPhases(Gait::kTripod, scrambled);
+  EXPECT_GT(m.icr_violations.contralateral, 0);
+  EXPECT_GT(m.icr_violations.order, 0);
+  // A wave with the left front leg moved into the left middle leg's slot: the two lift together
+  // (four legs still stand, so they really are in the air together).
+  const double d = kPi / 3.0;
+  LegVector wave;  // middle-left at 0, front = middle + Δφ, hind = middle − Δφ, right side + π
+  wave << d, kPi + d, -d + kTwoPi, kPi - d, 0.0, kPi;
+  wave[kFrontLeft] = wave[kMiddleLeft];
+  const WalkMeasures side = WalkWithFrozenPhases(Gait::kWave, wave);
+  EXPECT_GT(side.icr_violations.ipsilateral, 0);
+  EXPECT_GT(side.icr_violations.order, 0);
+}
+
+TEST(Walker, SameConfigurationGivesBitIdenticalResults) {
+  WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 5);
+  c.duration_s = kShortSeconds;
+  CsvTraceSink a, b;
+  const WalkResult ra = RunWalk(c, &a), rb = RunWalk(c, &b);
+  EXPECT_EQ(a.text(), b.text());
+  const WalkMeasures &ma = ra.measures, &mb = rb.measures;
+  EXPECT_EQ(ma.distance_m, mb.distance_m);
+  EXPECT_EQ(ma.lateral_drift_m, mb.lateral_drift_m);
+  EXPECT_EQ(ma.heading_change_rad, mb.heading_change_rad);
+  EXPECT_EQ(ma.energy_J, mb.energy_J);
+  EXPECT_EQ(ma.body_height_m, mb.body_height_m);
+  EXPECT_EQ(ma.max_roll_rad, mb.max_roll_rad);
+  EXPECT_EQ(ma.duty_factor, mb.duty_factor);
+  EXPECT_EQ(ma.icr_violations.Total(), mb.icr_violations.Total());
+  EXPECT_EQ(ra.controller.a, rb.controller.a);
+  EXPECT_EQ(ra.controller.phases, rb.controller.phases);
+  // And the seed matters: another seed draws another initialisation.
+  c.seed = 6;
+  EXPECT_NE(RunWalk(c).controller.phases, ra.controller.phases);
+}
+
+/// A short tripod walk, with `perturb` applied to the walker after settling.
+template <class F>
+WalkMeasures ShortWalk(F perturb) {
+  WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
+  Walker w(c);
+  perturb(w);
+  const long steps = std::lround(kShortSeconds / c.world.physics_step_s);
+  for (long k = 0; k < steps && !w.diverged(); ++k) w.Step();
+  return w.Measures();
+}
+
+TEST(Walker, StandsOnAllSixFeetAtTheStandingHeightAfterSettling) {
+  Walker w(MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1));
+  EXPECT_EQ(w.contacts(), 0x3F);
+  EXPECT_NEAR(w.body().position.z(), WorldParams{}.standing_height_m, 0.005);
+  EXPECT_GT(w.Measures().learn_time_s, 0.0);
+  EXPECT_EQ(w.time(), 0.0);
+}
+
+TEST(Walker, SidewaysPushMovesTheBodySideways) {
+  const WalkMeasures base = ShortWalk([](Walker&) {});
+  // 40 N is more than the feet's friction can hold (μ m g ≈ 17 N).
+  const WalkMeasures pushed = ShortWalk([](Walker& w) { w.Push(Eigen::Vector3d(0.0, 40.0, 0.0), 0.3); });
+  EXPECT_GT(pushed.lateral_drift_m - base.lateral_drift_m, 0.05);
+}
+
+TEST(Walker, ALimpLegStopsSteppingAndTheOrderMetricSeesIt) {
+  const WalkMeasures base = ShortWalk([](Walker&) {});
+  const WalkMeasures limp = ShortWalk([](Walker& w) { w.SetLegEnabled(kMiddleLeft, false); });
+  EXPECT_EQ(base.icr_violations.order, 0);
+  EXPECT_GT(limp.icr_violations.order, 0);
+}
+
+TEST(Walker, OnSlipperyGroundThePushSlidesTheRobotAndTheFeetSplay) {
+  // 10 N sideways: held by the feet at μ = 0.9 (μ m g ≈ 17 N), not at μ = 0.05 (≈ 1 N).
+  auto push = [](double mu) {
+    return ShortWalk([mu](Walker& w) {
+      w.SetGroundFriction(mu);
+      w.Push(Eigen::Vector3d(0.0, 10.0, 0.0), 0.5);
+    });
+  };
+  const WalkMeasures grip = push(0.9), ice = push(0.05);
+  EXPECT_GT(ice.lateral_drift_m - grip.lateral_drift_m, 0.1);
+  // Without friction to hold them the splayed feet slide outwards and the body sinks.
+  EXPECT_LT(ice.body_height_m, grip.body_height_m - 0.001);
+  EXPECT_THROW(ShortWalk([](Walker& w) { w.SetGroundFriction(0.0); }), std::invalid_argument);
+}
+
+TEST(Walker, RoughTerrainIsWalkable) {
+  const WalkMeasures m = ShortWalk([](Walker& w) { w.SetTerrain(0.01, 3); });
+  EXPECT_FALSE(m.diverged);
+  EXPECT_GT(m.distance_m, 0.3);
+  EXPECT_THROW(ShortWalk([](Walker& w) { w.SetTerrain(-1.0, 3); }), std::invalid_argument);
+}
+
+TEST(Walker, OnlineModeLearnsWhileWalking) {
+  WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
+  c.mode = WalkMode::kOnline;
+  c.duration_s = kShortSeconds;
+  const WalkResult r = RunWalk(c);
+  EXPECT_EQ(r.measures.learn_time_s, 0.0);
+  EXPECT_FALSE(r.measures.diverged);
+  EXPECT_NEAR(r.measures.sim_time_s, kShortSeconds, 1e-6);
+  // It started from the paper's a = −0.4 and has been learning on the way.
+  EXPECT_GT(r.controller.a, 0.0);
+}
+
+TEST(Walker, BadConfigurationNamesTheField) {
+  WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
+  c.duration_s = -1.0;
+  try {
+    Walker w(c);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("duration_s"), std::string::npos) << e.what();
+  }
+  c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
+  c.world.ground_friction = 0.0;
+  EXPECT_THROW(Walker w(c), std::invalid_argument);
+}
+
+TEST(Walker, MissingUrdfNamesTheFile) {
+  WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
+  c.urdf = "/nonexistent/hexapod.urdf";
+  try {
+    Walker w(c);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/hexapod.urdf"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace gaitgen::world
