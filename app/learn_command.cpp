@@ -22,7 +22,7 @@ namespace {
 struct LearnOptions {
   std::string cpg = "matsuoka";
   std::string gait = "tripod";
-  std::string ordering = "sine";
+  std::optional<std::string> ordering;  // default: the preset's
   std::string preset = "default";
   std::optional<double> zeta;
   std::optional<double> a0;
@@ -59,7 +59,7 @@ int RunLearn(const LearnOptions& o) {
   const Gait gait = ParseGaitFlag(o.gait);
   const Preset preset = ParsePresetFlag(o.preset);
   ControllerConfig config = DefaultConfig(kind, gait, preset);
-  config.learner.ordering.form = ParseOrderingFlag(o.ordering);
+  if (o.ordering) config.learner.ordering.form = ParseOrderingFlag(*o.ordering);
   if (o.zeta) {
     if (kind != CpgKind::kVanDerPol) throw UsageError(fmt::format("--zeta {} is a Van der Pol parameter; --cpg is '{}'", *o.zeta, o.cpg));
     config.vdp.zeta = *o.zeta;
@@ -92,7 +92,8 @@ int RunLearn(const LearnOptions& o) {
 
   // The summary goes to stdout, or to stderr when stdout carries the JSON.
   std::FILE* summary = o.json == "-" ? stderr : stdout;
-  fmt::print(summary, "gaitgen learn: {} CPG, {} gait, {} ordering, preset {}, seed {}\n", o.cpg, o.gait, o.ordering, o.preset, o.seed);
+  fmt::print(summary, "gaitgen learn: {} CPG, {} gait, {} ordering, preset {}, seed {}\n", o.cpg, o.gait,
+             OrderingName(config.learner.ordering.form), o.preset, o.seed);
   fmt::print(summary, "  {} iterations of dt {} ({:.3f} s wall)\n", diverged ? diverged_at : o.iterations, o.dt, wall);
   if (diverged) {
     fmt::print(summary, "  DIVERGED: the state left the finite range at step {}\n", diverged_at);
@@ -132,7 +133,7 @@ Command AddLearnCommand(CLI::App& root) {
   CLI::App* app = root.add_subcommand("learn", "Run the self-organizing learning and report what it learned");
   app->add_option("--cpg", o->cpg, "CPG: matsuoka | vdp | coupled-matsuoka")->capture_default_str();
   app->add_option("--gait", o->gait, "Gait: tripod | transition | wave")->capture_default_str();
-  app->add_option("--ordering", o->ordering, "Phase organizer (eq. 3) form: paper (as printed) | wrapped | sine")->capture_default_str();
+  app->add_option("--ordering", o->ordering, "Phase organizer (eq. 3) form: paper (as printed) | wrapped | sine (default preset: sine; paper preset: paper)");
   app->add_option("--preset", o->preset, "Parameter preset: default | paper")->capture_default_str();
   app->add_option("--zeta", o->zeta, "Van der Pol damping ζ (> 0; default 3)")->check(PositiveFinite());
   app->add_option("--a0", o->a0, "Initial learned frequency a (default −0.4, the paper's)")->check(FiniteNumber());

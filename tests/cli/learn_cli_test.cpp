@@ -71,6 +71,7 @@ TEST(LearnCli, TraceIsACsvWithOneRowPerStep) {
 }
 
 struct BadInput {
+  std::string name;
   std::string args;
   std::string must_mention;  // the flag and the value
 };
@@ -88,12 +89,17 @@ TEST_P(LearnCliBadInput, ExitsTwoNamingFlagAndValueAndWritesNothing) {
 
 INSTANTIATE_TEST_SUITE_P(
     Flags, LearnCliBadInput,
-    ::testing::Values(BadInput{"--cpg hopf", "--cpg 'hopf'"}, BadInput{"--gait gallop", "--gait 'gallop'"},
-                      BadInput{"--ordering crooked", "--ordering 'crooked'"}, BadInput{"--dt 0", "--dt: value '0'"},
-                      BadInput{"--dt nan", "--dt: value 'nan'"}, BadInput{"--iterations -5", "--iterations"},
-                      BadInput{"--zeta 2", "--zeta 2"}, BadInput{"--set kappa", "--set 'kappa'"},
-                      BadInput{"--set nosuch=1", "unknown parameter 'nosuch'"},
-                      BadInput{"--set kappa=abc", "value 'abc'"}, BadInput{"--preset fast", "--preset 'fast'"}));
+    ::testing::Values(BadInput{"UnknownCpg", "--cpg hopf", "--cpg 'hopf'"},
+                      BadInput{"UnknownGait", "--gait gallop", "--gait 'gallop'"},
+                      BadInput{"UnknownOrdering", "--ordering crooked", "--ordering 'crooked'"},
+                      BadInput{"ZeroDt", "--dt 0", "--dt: value '0'"}, BadInput{"NanDt", "--dt nan", "--dt: value 'nan'"},
+                      BadInput{"NegativeIterations", "--iterations -5", "--iterations"},
+                      BadInput{"ZetaWithoutVdp", "--zeta 2", "--zeta 2"},
+                      BadInput{"SetWithoutValue", "--set kappa", "--set 'kappa'"},
+                      BadInput{"SetUnknownName", "--set nosuch=1", "unknown parameter 'nosuch'"},
+                      BadInput{"SetNonNumber", "--set kappa=abc", "value 'abc'"},
+                      BadInput{"UnknownPreset", "--preset fast", "--preset 'fast'"}),
+    [](const auto& test_info) { return test_info.param.name; });
 
 TEST(LearnCli, UnwritableJsonPathFailsWithItsName) {
   const CliResult r = RunGaitgen("learn --iterations 10 --json /nonexistent-dir/x.json");
