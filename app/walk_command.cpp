@@ -21,7 +21,7 @@ namespace {
 struct WalkOptions {
   std::string cpg = "matsuoka";
   std::string gait = "tripod";
-  std::string ordering = "wrapped";
+  std::optional<std::string> ordering;  // default: the preset's (sine; paper preset: paper)
   std::string preset = "default";
   std::string mode = "learn-first";
   double duration = 60.0;
@@ -43,7 +43,7 @@ int RunWalkCommand(const WalkOptions& o) {
   if (!mode) throw UsageError(fmt::format("--mode '{}': expected learn-first or online", o.mode));
   world::WalkConfig config = world::MakeWalkConfig(kind, gait, o.seed);
   config.controller = world::WalkControllerConfig(kind, gait, ParsePresetFlag(o.preset));
-  config.controller.learner.ordering.form = ParseOrderingFlag(o.ordering);
+  if (o.ordering) config.controller.learner.ordering.form = ParseOrderingFlag(*o.ordering);
   config.mode = *mode;
   config.duration_s = o.duration;
   config.learn_iterations = o.learn_iterations;
@@ -113,7 +113,7 @@ Command AddWalkCommand(CLI::App& root) {
                   "CPG time units per second of robot time (> 0; default per CPG: matsuoka 2, vdp 8, coupled-matsuoka 2.8)")
       ->check(PositiveFinite());
   app->add_option("--friction", o->friction, "Ground friction coefficient μ (> 0; default 0.9)")->check(PositiveFinite());
-  app->add_option("--ordering", o->ordering, "Phase organizer form: paper | wrapped")->capture_default_str();
+  app->add_option("--ordering", o->ordering, "Phase organizer form: paper | wrapped | sine (default: the preset's)");
   app->add_option("--preset", o->preset, "Parameter preset: default | paper")->capture_default_str();
   app->add_option("--urdf", o->urdf, "Robot URDF (default models/phantomx/phantomx.urdf)");
   app->add_option("--json", o->json, "Write the measures as JSON to FILE (- for standard output)");
