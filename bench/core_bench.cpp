@@ -233,10 +233,12 @@ void BM_LearningRun(benchmark::State& st) {
 
 /// Many independent controllers (one seed each) stepped together; one item = one controller step.
 template <class Cpg>
-void BM_ControllerBatchOf(benchmark::State& st, int n) {
+void BM_ControllerBatchOf(benchmark::State& st, int n, BatchIsa isa) {
   const CpgKind kind = KindOf<Cpg>();
   const ControllerConfig config = DefaultConfig(kind, Gait::kTripod);
   ControllerBatch<Cpg> batch(std::get<Controller<Cpg>>(MakeController(kind, config, kSeed)).params, n);
+  batch.set_isa(isa);
+  st.SetLabel(BatchIsaName(batch.isa()));
   for (int i = 0; i < n; ++i)
     batch.Set(i, std::get<Controller<Cpg>>(MakeController(kind, config, kSeed + static_cast<std::uint64_t>(i))).state);
   for (int k = 0; k < kWarmupSteps; ++k) batch.Step(kDt);
@@ -275,17 +277,22 @@ void RegisterAll() {
   benchmark::RegisterBenchmark("BM_LearningRun/coupled-matsuoka", BM_LearningRun<CoupledMatsuoka>)
       ->Unit(benchmark::kMillisecond);
   // The stable name: Matsuoka, six legs, kBatchControllers controllers.
-  benchmark::RegisterBenchmark("BM_ControllerBatch", BM_ControllerBatchOf<Matsuoka>, kBatchControllers)
+  benchmark::RegisterBenchmark("BM_ControllerBatch", BM_ControllerBatchOf<Matsuoka>, kBatchControllers, BestBatchIsa())
       ->Unit(benchmark::kMicrosecond);
   // How throughput depends on the batch size and the CPG (information, not a target).
   for (int n : {64, 256, 4096, 16384})
     benchmark::RegisterBenchmark(("BM_ControllerBatchSize/matsuoka/" + std::to_string(n)).c_str(),
-                                 BM_ControllerBatchOf<Matsuoka>, n)
+                                 BM_ControllerBatchOf<Matsuoka>, n, BestBatchIsa())
         ->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark("BM_ControllerBatchSize/vdp/1024", BM_ControllerBatchOf<VanDerPol>, kBatchControllers)
+  // Each code path of the batch (one the CPU lacks runs the widest it has; the label says which).
+  for (BatchIsa isa : {BatchIsa::kGeneric, BatchIsa::kAvx2, BatchIsa::kAvx512})
+    benchmark::RegisterBenchmark((std::string("BM_ControllerBatchIsa/") + BatchIsaName(isa)).c_str(),
+                                 BM_ControllerBatchOf<Matsuoka>, kBatchControllers, isa)
+        ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_ControllerBatchSize/vdp/1024", BM_ControllerBatchOf<VanDerPol>, kBatchControllers, BestBatchIsa())
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_ControllerBatchSize/coupled-matsuoka/1024", BM_ControllerBatchOf<CoupledMatsuoka>,
-                               kBatchControllers)
+                               kBatchControllers, BestBatchIsa())
       ->Unit(benchmark::kMicrosecond);
 }
 

@@ -23,8 +23,9 @@ constexpr int kControllers = 2 * kBatchLanes + 3;
 constexpr int kSteps = 3000;
 /// Largest difference allowed in any continuous quantity after kSteps, state units / rad /
 /// (1/time). The batch's exp, sin and wrap differ from std::exp, std::sin and std::fmod by an
-/// ulp or two; on the contracting learning dynamics those round-off differences stay near 1e-13
-/// over thousands of steps, so 1e-9 is loose for round-off and tight for any change of formula.
+/// ulp or two (and its AVX paths contract to FMA); on the contracting learning dynamics those
+/// round-off differences stay near 1e-13 over thousands of steps, so 1e-9 is loose for round-off
+/// and tight for any change of formula.
 constexpr double kStateTolerance = 1e-9;
 /// Steps of the full learning run whose learned frequency is compared at the end.
 constexpr int kLearningSteps = 20000;
@@ -166,6 +167,26 @@ TYPED_TEST(ControllerBatchTest, EveryOrderingFormMatches) {
     double worst = 0.0;
     for (int i = 0; i < kBatchLanes; ++i) worst = std::max(worst, MaxDifference<TypeParam>(batch.Get(i), scalars[i].state));
     EXPECT_LE(worst, kStateTolerance) << "ordering form " << static_cast<int>(form);
+  }
+}
+
+TYPED_TEST(ControllerBatchTest, EveryCodePathMatches) {
+  // Each instruction-set path this CPU has (generic, AVX2, AVX-512) against the scalar.
+  for (BatchIsa isa : {BatchIsa::kGeneric, BatchIsa::kAvx2, BatchIsa::kAvx512}) {
+    auto scalars = MakeScalars<TypeParam>(DefaultConfig(KindOf<TypeParam>(), Gait::kTripod), kControllers);
+    auto batch = MakeBatch(scalars);
+    batch.set_isa(isa);
+    if (batch.isa() != isa) continue;  // not on this CPU
+    for (int k = 0; k < kSteps; ++k) {
+      batch.Step(kDt);
+      for (auto& c : scalars) c.Step(kDt);
+    }
+    double worst = 0.0;
+    for (int i = 0; i < kControllers; ++i) {
+      worst = std::max(worst, MaxDifference<TypeParam>(batch.Get(i), scalars[i].state));
+      EXPECT_EQ(batch.Get(i).learner.triggers, scalars[i].state.learner.triggers) << BatchIsaName(isa);
+    }
+    EXPECT_LE(worst, kStateTolerance) << BatchIsaName(isa);
   }
 }
 

@@ -27,6 +27,11 @@
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/cpg.hpp"
 
+// Vectors wider than 16 bytes pass through the always-inlined helpers below only inside the
+// AVX2/AVX-512 step functions; GCC's note that their ABI would differ does not apply. GCC emits
+// that note at the end of the translation unit, so it stays off for the includer (-Wpsabi only).
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace gaitgen {
 
 /// Controllers per block of a ControllerBatch.
@@ -34,62 +39,110 @@ inline constexpr int kBatchLanes = 16;
 
 namespace batch_detail {
 
-// Explicit SIMD with GCC/Clang vector extensions: V holds kWidth controllers' values of one
-// quantity; arithmetic, comparisons (giving VI masks of all-ones/zero) and `mask ? a : b` act per
-// controller. This needs no compiler flag and does not depend on the auto-vectoriser (which will
-// not if-convert floating-point selects under the default -ftrapping-math). The 16-byte width is
-// the x86-64 baseline (SSE2); wider ISAs then run two or more in parallel.
+// Explicit SIMD with GCC/Clang vector extensions: a V holds W controllers' values of one quantity;
+// arithmetic, comparisons (giving masks of all-ones/zero integers, MaskOf<V>) and `mask ? a : b`
+// act per controller. This needs no compiler flag and does not depend on the auto-vectoriser
+// (which will not if-convert floating-point selects under the default -ftrapping-math). Every
+// helper is a template over V and always inlined, so the same source is compiled once per width
+// into the ISA-specific step functions of ControllerBatch (SSE2: W = 2, AVX2: 4, AVX-512: 8). All
+// operations are IEEE operations per element with no contraction, so every width gives the same
+// bits.
 
-/// Controllers per vector.
-inline constexpr int kWidth = 2;
-using V = double __attribute__((vector_size(8 * kWidth)));
-using VI = std::int64_t __attribute__((vector_size(8 * kWidth)));
-static_assert(kBatchLanes % kWidth == 0);
+#define GAITGEN_BATCH_INLINE inline __attribute__((always_inline))
 
-inline V Splat(double x) {
-  V v;
-  for (int k = 0; k < kWidth; ++k) v[k] = x;
-  return v;
+/// W doubles (explicit specialisations: GCC ignores vector_size on an alias template).
+template <int W>
+struct VecOf;
+template <>
+struct VecOf<2> {
+  typedef double type __attribute__((vector_size(16)));
+};
+template <>
+struct VecOf<4> {
+  typedef double type __attribute__((vector_size(32)));
+};
+template <>
+struct VecOf<8> {
+  typedef double type __attribute__((vector_size(64)));
+};
+template <int W>
+using Vec = typename VecOf<W>::type;
+/// The mask type a comparison of two V gives.
+template <class V>
+using MaskOf = decltype(V{} < V{});
+/// Elements of V.
+template <class V>
+inline constexpr int kWidthOf = static_cast<int>(sizeof(V) / sizeof(double));
+
+template <class V>
+GAITGEN_BATCH_INLINE V Splat(double x) {
+  return V{} + x;
 }
-inline V Load(const double* p) {
+template <class V>
+GAITGEN_BATCH_INLINE V Load(const double* p) {
   V v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-inline void Store(double* p, V v) { std::memcpy(p, &v, sizeof v); }
+template <class V>
+GAITGEN_BATCH_INLINE void Store(double* p, V v) {
+  std::memcpy(p, &v, sizeof v);
+}
 /// Per controller: m ? a : b.
-inline V Select(VI m, V a, V b) { return m ? a : b; }
-/// 1.0 where m is set, 0.0 elsewhere.
-inline V Flag(VI m) { return Select(m, Splat(1.0), Splat(0.0)); }
-inline V Max0(V x) { return Select(x > Splat(0.0), x, Splat(0.0)); }
-inline V Abs(V x) { return Select(x < Splat(0.0), -x, x); }
+template <class V>
+GAITGEN_BATCH_INLINE V Select(MaskOf<V> m, V a, V b) {
+  return m ? a : b;
+}
+/// 1.0 where m is set, 0.0 elsewhere (a bitwise and: one instruction).
+template <class V>
+GAITGEN_BATCH_INLINE V Flag(MaskOf<V> m) {
+  return std::bit_cast<V>(m & std::bit_cast<MaskOf<V>>(Splat<V>(1.0)));
+}
+/// c where m is set, 0.0 elsewhere.
+template <class V>
+GAITGEN_BATCH_INLINE V Masked(MaskOf<V> m, double c) {
+  return std::bit_cast<V>(m & std::bit_cast<MaskOf<V>>(Splat<V>(c)));
+}
+template <class V>
+GAITGEN_BATCH_INLINE V Max0(V x) {
+  return Select<V>(x > 0.0, x, Splat<V>(0.0));
+}
+template <class V>
+GAITGEN_BATCH_INLINE V Abs(V x) {
+  return Select<V>(x < 0.0, -x, x);
+}
 /// Correctly rounded, so identical to std::sqrt.
-inline V Sqrt(V x) {
+template <class V>
+GAITGEN_BATCH_INLINE V Sqrt(V x) {
   V r;
-  for (int k = 0; k < kWidth; ++k) r[k] = std::sqrt(x[k]);
+  for (int k = 0; k < kWidthOf<V>; ++k) r[k] = std::sqrt(x[k]);
   return r;
 }
-
 /// Round to nearest integer (ties to even) by the 1.5·2^52 trick, |x| < 2^51.
-inline V RoundToInt(V x) {
+template <class V>
+GAITGEN_BATCH_INLINE V RoundToInt(V x) {
   constexpr double kRound = 0x1.8p52;
-  return (x + Splat(kRound)) - Splat(kRound);
+  return (x + kRound) - kRound;
 }
 
 /// exp(x): 2^k·e^r with k = round(x/ln 2), |r| ≤ ln2/2 (Cody–Waite), e^r by its Taylor series to
-/// r^13 (truncation < 1e-17). Within 2 ulp of std::exp for x in [−708, 709]; 0 below −708 (where
-/// std::exp is below 3e-308), +∞ above 709; NaN in, NaN out.
-inline V Exp(V x) {
+/// r^13 (truncation < 1e-17). Within 2 ulp of std::exp for x in [−708, 709]. Outside, x is first
+/// clamped to that range (every argument here is −ψ·d² with e^−708 ≈ 3e-308 standing in for
+/// smaller values); NaN in, NaN out.
+template <class V>
+GAITGEN_BATCH_INLINE V Exp(V x) {
+  using VI = MaskOf<V>;
   constexpr double kLog2e = 1.4426950408889634074;
   constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 trailing zero bits: k·kLn2Hi exact
   constexpr double kLn2Lo = 1.90821492927058770002e-10;
   constexpr double kRound = 0x1.8p52;
-  const V lo = Select(x < Splat(-708.0), Splat(-708.0), x);
-  const V xc = Select(lo > Splat(709.0), Splat(709.0), lo);
+  // Clamps written so NaN passes through (the comparison is false for NaN).
+  const V lo = Select<V>(x < -708.0, Splat<V>(-708.0), x);
+  const V xc = Select<V>(lo > 709.0, Splat<V>(709.0), lo);
   const V t = xc * kLog2e + kRound;
   const V k = t - kRound;
   const V r = (xc - k * kLn2Hi) - k * kLn2Lo;
-  V p = Splat(1.0 / 6227020800.0);  // 1/13!
+  V p = Splat<V>(1.0 / 6227020800.0);  // 1/13!
   p = p * r + 1.0 / 479001600.0;
   p = p * r + 1.0 / 39916800.0;
   p = p * r + 1.0 / 3628800.0;
@@ -104,22 +157,21 @@ inline V Exp(V x) {
   p = p * r + 1.0;
   p = p * r + 1.0;
   // 2^k from the low bits of t, which hold k.
-  const VI ki = std::bit_cast<VI>(t) - std::bit_cast<VI>(Splat(kRound));
-  const VI bits = (ki + 1023) << 52;
-  const V e = p * std::bit_cast<V>(bits);
-  const V capped = Select(x > Splat(709.0), Splat(std::numeric_limits<double>::infinity()), e);
-  return Select(x < Splat(-708.0), Splat(0.0), capped);
+  const VI ki = std::bit_cast<VI>(t) - std::bit_cast<VI>(Splat<V>(kRound));
+  return p * std::bit_cast<V>((ki + 1023) << 52);
 }
 
 /// sin(x) and cos(x) for |x| ≤ 1e6: x = q·π/2 + r with |r| ≤ π/4 (three-part Cody–Waite), then
 /// fdlibm's minimax sine and cosine kernels of r, swapped and negated by q mod 4. Within 2 ulp of
 /// std::sin and std::cos on |x| ≤ 8π.
-inline void SinCos(V x, V& sin_x, V& cos_x) {
+template <class V>
+GAITGEN_BATCH_INLINE void SinCos(V x, V& sin_x, V& cos_x) {
+  using VI = MaskOf<V>;
   constexpr double kTwoOverPi = 6.36619772367581382433e-01;
   constexpr double kPio2_1 = 1.57079632673412561417e+00;  // first 33 bits of π/2
   constexpr double kPio2_2 = 6.07710050630396597660e-11;  // next 33 bits
   constexpr double kPio2_3 = 2.02226624879595063154e-21;  // the rest
-  const V q = RoundToInt(x * kTwoOverPi);
+  const V q = RoundToInt<V>(x * kTwoOverPi);
   const V r = ((x - q * kPio2_1) - q * kPio2_2) - q * kPio2_3;
   const V z = r * r;
   const V sin_r =
@@ -139,44 +191,57 @@ inline void SinCos(V x, V& sin_x, V& cos_x) {
                           z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
   // m = q mod 4 in {−2, …, 2}. sin x: sin r, cos r, −sin r, −cos r for m ≡ 0, 1, 2, 3;
   // cos x: cos r, −sin r, −cos r, sin r.
-  const V m = q - 4.0 * RoundToInt(q * 0.25);
-  const VI odd = (m == Splat(1.0)) | (m == Splat(-1.0));
-  const V s = Select(odd, cos_r, sin_r);
-  const V c = Select(odd, sin_r, cos_r);
-  const VI two = (m == Splat(2.0)) | (m == Splat(-2.0));
-  sin_x = Select(two | (m == Splat(-1.0)), -s, s);
-  cos_x = Select(two | (m == Splat(1.0)), -c, c);
+  const V m = q - 4.0 * RoundToInt<V>(q * 0.25);
+  const VI odd = (m == 1.0) | (m == -1.0);
+  const V s = Select<V>(odd, cos_r, sin_r);
+  const V c = Select<V>(odd, sin_r, cos_r);
+  const VI two = (m == 2.0) | (m == -2.0);
+  sin_x = Select<V>(two | (m == -1.0), -s, s);
+  cos_x = Select<V>(two | (m == 1.0), -c, c);
 }
 
-/// WrapTwoPi of circle.hpp without its fmod: identical to it on [−2π, 4π) (the range every
-/// phase of a running controller stays in), within an ulp of x elsewhere (|x| < 2^50).
-inline V WrapTwoPi(V x) {
-  const V far0 = x - RoundToInt(x * (1.0 / kTwoPi)) * kTwoPi;
-  const V far = Select(far0 < Splat(0.0), far0 + kTwoPi, far0);
-  const V high = Select(x >= Splat(kTwoPi), x - kTwoPi, x);
-  const V near = Select(x < Splat(0.0), x + kTwoPi, high);
-  const V r = Select((x >= Splat(-kTwoPi)) & (x < Splat(2.0 * kTwoPi)), near, far);
-  return Select(r >= Splat(kTwoPi), Splat(0.0), r);
+/// WrapTwoPi of circle.hpp for x in [−2π, 4π) (every phase of a running controller and every
+/// argument of WrapPi here), identical to it: x, x − 2π (exact, Sterbenz) or x + 2π, and 0 where
+/// that rounds up to 2π.
+template <class V>
+GAITGEN_BATCH_INLINE V WrapTwoPiNear(V x) {
+  const V r = (x - Masked<V>(x >= kTwoPi, kTwoPi)) + Masked<V>(x < 0.0, kTwoPi);
+  return r - Masked<V>(r >= kTwoPi, kTwoPi);
 }
 
-/// WrapPi of circle.hpp: into (−π, π].
-inline V WrapPi(V x) { return kPi - WrapTwoPi(kPi - x); }
+/// WrapTwoPi of circle.hpp for any x (|x| < 2^50): x − 2π·round(x/2π), plus 2π if negative.
+/// Identical to the scalar on [−2π, 4π): there |round(x/2π)| ≤ 2, so the product is exact, and
+/// every subtraction is exact (Sterbenz) or the same single rounding of x + 2π the scalar does;
+/// elsewhere within an ulp of x of fmod's result.
+template <class V>
+GAITGEN_BATCH_INLINE V WrapTwoPi(V x) {
+  const V r0 = x - RoundToInt<V>(x * (1.0 / kTwoPi)) * kTwoPi;
+  const V r = r0 + Masked<V>(r0 < 0.0, kTwoPi);
+  return r - Masked<V>(r >= kTwoPi, kTwoPi);
+}
+
+/// WrapPi of circle.hpp for x in (−3π, 3π]: into (−π, π].
+template <class V>
+GAITGEN_BATCH_INLINE V WrapPi(V x) {
+  return kPi - WrapTwoPiNear<V>(kPi - x);
+}
 
 /// One value per controller of a block.
 using Lane = std::array<double, kBatchLanes>;
 
-/// Eqs. 11–14 for kWidth controllers with drive (d, −d), one Euler step; as Matsuoka::Derivative.
-inline void MatsuokaEuler(const MatsuokaParams& p, std::array<Lane, 4>& y, int l, V drive, double dt) {
-  const V u1 = Load(&y[0][l]), u2 = Load(&y[1][l]), v1 = Load(&y[2][l]), v2 = Load(&y[3][l]);
-  const V h1 = Max0(u1), h2 = Max0(u2);
+/// Eqs. 11–14 for the controllers at l with drive (d, −d), one Euler step; as Matsuoka::Derivative.
+template <class V>
+GAITGEN_BATCH_INLINE void MatsuokaEuler(const MatsuokaParams& p, std::array<Lane, 4>& y, int l, V drive, double dt) {
+  const V u1 = Load<V>(&y[0][l]), u2 = Load<V>(&y[1][l]), v1 = Load<V>(&y[2][l]), v2 = Load<V>(&y[3][l]);
+  const V h1 = Max0<V>(u1), h2 = Max0<V>(u2);
   const V d0 = (-u1 - h2 * p.beta1 - v1 * p.beta2 + p.tonic + drive) / p.tau2;
   const V d1 = (-u2 - h1 * p.beta1 - v2 * p.beta2 + p.tonic + -drive) / p.tau2;
   const V d2 = (h1 - v1) / p.tau1;
   const V d3 = (h2 - v2) / p.tau1;
-  Store(&y[0][l], u1 + dt * d0);
-  Store(&y[1][l], u2 + dt * d1);
-  Store(&y[2][l], v1 + dt * d2);
-  Store(&y[3][l], v2 + dt * d3);
+  Store<V>(&y[0][l], u1 + dt * d0);
+  Store<V>(&y[1][l], u2 + dt * d1);
+  Store<V>(&y[2][l], v1 + dt * d2);
+  Store<V>(&y[3][l], v2 + dt * d3);
 }
 
 /// A CPG's state as arrays over a block's controllers; specialised per CPG type.
@@ -195,8 +260,11 @@ struct CpgLanes<Matsuoka> {
     for (int k = 0; k < 4; ++k) s.y[k] = y[k][l];
     return s;
   }
-  /// Advances controllers l .. l + kWidth − 1.
-  void Step(const MatsuokaParams& p, int l, double dt) { MatsuokaEuler(p, y, l, Splat(0.0), dt); }
+  /// Advances the controllers at l .. l + width − 1.
+  template <class V>
+  GAITGEN_BATCH_INLINE void Step(const MatsuokaParams& p, int l, double dt) {
+    MatsuokaEuler<V>(p, y, l, Splat<V>(0.0), dt);
+  }
   const std::array<Lane, 4>& Observe() const { return y; }
 };
 
@@ -213,11 +281,12 @@ struct CpgLanes<VanDerPol> {
     return s;
   }
   /// Eqs. 16–17, one Euler step; as VanDerPol::Derivative.
-  void Step(const VanDerPolParams& p, int l, double dt) {
-    const V u = Load(&y[0][l]), v = Load(&y[1][l]);
+  template <class V>
+  GAITGEN_BATCH_INLINE void Step(const VanDerPolParams& p, int l, double dt) {
+    const V u = Load<V>(&y[0][l]), v = Load<V>(&y[1][l]);
     const V dv = p.zeta * (1.0 - u * u) * v - u;
-    Store(&y[0][l], u + dt * v);
-    Store(&y[1][l], v + dt * dv);
+    Store<V>(&y[0][l], u + dt * v);
+    Store<V>(&y[1][l], v + dt * dv);
   }
   const std::array<Lane, 2>& Observe() const { return y; }
 };
@@ -237,13 +306,15 @@ struct CpgLanes<CoupledMatsuoka> {
     return s;
   }
   /// The ring of CoupledMatsuoka::Step: drives from the pre-step outputs, then every Euler step.
-  void Step(const CoupledMatsuokaParams& p, int l, double dt) {
+  template <class V>
+  GAITGEN_BATCH_INLINE void Step(const CoupledMatsuokaParams& p, int l, double dt) {
     std::array<V, kNetworkOscillators> out;
-    for (int o = 0; o < kNetworkOscillators; ++o) out[o] = Max0(Load(&y[o][0][l])) - Max0(Load(&y[o][1][l]));
+    for (int o = 0; o < kNetworkOscillators; ++o)
+      out[o] = Max0<V>(Load<V>(&y[o][0][l])) - Max0<V>(Load<V>(&y[o][1][l]));
     for (int o = 0; o < kNetworkOscillators; ++o) {
       const int prev = (o + kNetworkOscillators - 1) % kNetworkOscillators;
       const int next = (o + 1) % kNetworkOscillators;
-      MatsuokaEuler(p.oscillators[o], y[o], l, p.coupling * (out[prev] + out[next]), dt);
+      MatsuokaEuler<V>(p.oscillators[o], y[o], l, p.coupling * (out[prev] + out[next]), dt);
     }
   }
   const std::array<Lane, 4>& Observe() const { return y[0]; }
@@ -257,7 +328,48 @@ struct Relation {
   double sin_delta = 0.0, cos_delta = 1.0;
 };
 
+/// The gait's active relations, in the scalar's summation order (i, then j).
+struct Relations {
+  std::array<Relation, kLegs * kLegs> list;
+  int count = 0;
+};
+
 }  // namespace batch_detail
+
+/// Instruction sets ControllerBatch::Step has a code path for (x86-64; elsewhere only kGeneric).
+enum class BatchIsa {
+  /// 2 controllers per vector: SSE2 on x86-64, the compiler's generic vectors elsewhere.
+  kGeneric,
+  /// 4 controllers per vector.
+  kAvx2,
+  /// 8 controllers per vector (AVX-512 F + DQ).
+  kAvx512,
+};
+
+/// The widest BatchIsa this CPU supports (under valgrind, which hides AVX-512: kAvx2).
+inline BatchIsa BestBatchIsa() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  static const BatchIsa best = [] {
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return BatchIsa::kAvx512;
+    if (__builtin_cpu_supports("avx2")) return BatchIsa::kAvx2;
+    return BatchIsa::kGeneric;
+  }();
+  return best;
+#else
+  return BatchIsa::kGeneric;
+#endif
+}
+
+/// "generic", "avx2", "avx512".
+inline const char* BatchIsaName(BatchIsa isa) {
+  switch (isa) {
+    case BatchIsa::kAvx2: return "avx2";
+    case BatchIsa::kAvx512: return "avx512";
+    case BatchIsa::kGeneric: break;
+  }
+  return "generic";
+}
 
 /// N independent controllers of CPG type `Cpg` sharing one `ControllerParams<Cpg>`, each with its
 /// own state; `Step` advances every one by one controller step (StepController of controller.hpp,
@@ -268,7 +380,7 @@ class ControllerBatch {
   static constexpr int kDim = Cpg::kDim;
 
   /// `size` controllers (≥ 0; negative counts as 0) with parameters `params`, each in the default
-  /// ControllerState<Cpg> until Set.
+  /// ControllerState<Cpg> until Set. Steps with BestBatchIsa().
   ControllerBatch(const ControllerParams<Cpg>& params, int size)
       : params_(params), size_(size < 0 ? 0 : size), blocks_((size_ + kBatchLanes - 1) / kBatchLanes) {
     const ControllerState<Cpg> initial{};
@@ -281,6 +393,15 @@ class ControllerBatch {
   /// The shared parameters. Mutable between steps, as a scalar controller's are.
   ControllerParams<Cpg>& params() { return params_; }
   const ControllerParams<Cpg>& params() const { return params_; }
+
+  /// The code path Step uses.
+  BatchIsa isa() const { return isa_; }
+  /// Chooses the code path; one the CPU lacks falls back to the widest it has. Every path gives
+  /// the same bits (tests/core/controller_batch_test.cpp).
+  void set_isa(BatchIsa isa) {
+    const BatchIsa best = BestBatchIsa();
+    isa_ = static_cast<int>(isa) <= static_cast<int>(best) ? isa : best;
+  }
 
   /// Loads controller `i` (0 ≤ i < size()) from a scalar controller's state.
   void Set(int i, const ControllerState<Cpg>& s) { SetLane(blocks_[i / kBatchLanes], i % kBatchLanes, s); }
@@ -302,11 +423,16 @@ class ControllerBatch {
     x.pivot_activation = b.pivot_activation[l];
     x.phase_estimate = b.phase_estimate[l];
     x.pulse = b.pulse[l] != 0.0;
+    // p_i of eq. 2 from the stored φ̂ and φ_i, exactly as the scalar step computed them.
+    if (b.steps[l] == b.set_steps[l]) {
+      for (int i_leg = 0; i_leg < kLegs; ++i_leg) x.targets[i_leg] = b.set_targets[i_leg][l];
+    } else {
+      x.targets = TargetSignals(params_.learner.rbf, x.phase_estimate, PhasesOf(b, l));
+    }
     x.rising = 0;
     x.triggers = 0;
     for (int i_leg = 0; i_leg < kLegs; ++i_leg) {
       x.phases[i_leg] = b.phases[i_leg][l];
-      x.targets[i_leg] = b.targets[i_leg][l];
       x.outputs[i_leg] = b.outputs[i_leg][l];
       for (int k = 0; k < kDim; ++k) x.centers(k, i_leg) = b.centers[i_leg][k][l];
       const auto bit = static_cast<std::uint8_t>(1u << i_leg);
@@ -319,16 +445,18 @@ class ControllerBatch {
   /// One controller step of dt (time units, > 0) for every controller. No allocation.
   void Step(double dt) {
     const LearnerParams& lp = params_.learner;
-    // The gait's active relations, in the scalar's summation order (i, then j).
-    std::array<batch_detail::Relation, kLegs * kLegs> relations;
-    int count = 0;
+    batch_detail::Relations rel;
     for (int i = 0; i < kLegs; ++i)
       for (int j = 0; j < kLegs; ++j)
         if (lp.gait.alpha(i, j) != 0.0) {
           const double delta = lp.gait.delta(i, j);
-          relations[count++] = {i, j, lp.gait.alpha(i, j), delta, std::sin(delta), std::cos(delta)};
+          rel.list[rel.count++] = {i, j, lp.gait.alpha(i, j), delta, std::sin(delta), std::cos(delta)};
         }
-    for (Block& b : blocks_) StepBlock(b, dt, relations, count);
+#if defined(__x86_64__) && defined(__GNUC__)
+    if (isa_ == BatchIsa::kAvx512) return StepAvx512(dt, rel);
+    if (isa_ == BatchIsa::kAvx2) return StepAvx2(dt, rel);
+#endif
+    StepGeneric(dt, rel);
   }
 
  private:
@@ -340,14 +468,23 @@ class ControllerBatch {
     batch_detail::CpgLanes<Cpg> cpg;
     std::array<Lane, kDim> w;  // w_sig
     Lane epsilon, s, a, in_pulse, pulses, pivot_activation, phase_estimate, pulse;
-    std::array<Lane, kLegs> phases, targets, outputs, rising, triggers;
+    // No targets p_i per step: they are a function of φ̂ and the updated φ_i, recomputed by Get.
+    // Until a controller is stepped after Set, Get returns the targets it was set with.
+    std::array<Lane, kLegs> phases, outputs, rising, triggers, set_targets;
     std::array<std::array<Lane, kDim>, kLegs> centers;  // w_i, [leg][component]
-    std::array<std::int64_t, kBatchLanes> steps;
+    std::array<std::int64_t, kBatchLanes> steps, set_steps;
   };
+
+  static LegVector PhasesOf(const Block& b, int l) {
+    LegVector phases;
+    for (int i = 0; i < kLegs; ++i) phases[i] = b.phases[i][l];
+    return phases;
+  }
 
   static void SetLane(Block& b, int l, const ControllerState<Cpg>& s) {
     b.cpg.Set(l, s.cpg);
     b.steps[l] = s.steps;
+    b.set_steps[l] = s.steps;
     const auto& x = s.learner;
     for (int k = 0; k < kDim; ++k) b.w[k][l] = x.pivot.w[k];
     b.epsilon[l] = x.pivot.epsilon;
@@ -360,153 +497,172 @@ class ControllerBatch {
     b.pulse[l] = x.pulse ? 1.0 : 0.0;
     for (int i = 0; i < kLegs; ++i) {
       b.phases[i][l] = x.phases[i];
-      b.targets[i][l] = x.targets[i];
       b.outputs[i][l] = x.outputs[i];
+      b.set_targets[i][l] = x.targets[i];
       for (int k = 0; k < kDim; ++k) b.centers[i][k][l] = x.centers(k, i);
       b.rising[i][l] = ((x.rising >> i) & 1u) ? 1.0 : 0.0;
       b.triggers[i][l] = ((x.triggers >> i) & 1u) ? 1.0 : 0.0;
     }
   }
 
-  void StepBlock(Block& b, double dt, const std::array<batch_detail::Relation, kLegs * kLegs>& relations,
-                 int count) const {
-    for (int l = 0; l < L; l += batch_detail::kWidth) StepControllers(b, l, dt, relations, count);
+  // One function per code path; each inlines the whole step for its vector width, so the
+  // compiler generates it for that instruction set.
+  __attribute__((noinline)) void StepGeneric(double dt, const batch_detail::Relations& rel) {
+    StepAll<batch_detail::Vec<2>>(dt, rel);
+  }
+#if defined(__x86_64__) && defined(__GNUC__)
+  __attribute__((noinline, target("avx2,fma"))) void StepAvx2(double dt, const batch_detail::Relations& rel) {
+    StepAll<batch_detail::Vec<4>>(dt, rel);
+  }
+  __attribute__((noinline, target("avx512f,avx512dq"))) void StepAvx512(double dt, const batch_detail::Relations& rel) {
+    StepAll<batch_detail::Vec<8>>(dt, rel);
+  }
+#endif
+
+  template <class V>
+  GAITGEN_BATCH_INLINE void StepAll(double dt, const batch_detail::Relations& rel) {
+    for (Block& b : blocks_)
+      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V>(b, l, dt, rel);
   }
 
-  /// One controller step of controllers l .. l + kWidth − 1 of block b, in the order of
+  /// One controller step of the controllers at l .. l + width − 1 of block b, in the order of
   /// StepController (controller.hpp); each `if` of the scalar code is a Select here.
-  void StepControllers(Block& b, int l, double dt,
-                       const std::array<batch_detail::Relation, kLegs * kLegs>& relations, int count) const {
+  template <class V>
+  GAITGEN_BATCH_INLINE void StepControllers(Block& b, int l, double dt, const batch_detail::Relations& rel) const {
     using batch_detail::Exp;
     using batch_detail::Flag;
     using batch_detail::Load;
     using batch_detail::Select;
     using batch_detail::Splat;
     using batch_detail::Store;
-    using batch_detail::V;
-    using batch_detail::VI;
+    using VI = batch_detail::MaskOf<V>;
     const LearnerParams& lp = params_.learner;
 
     // CPG, then the observed state y.
-    b.cpg.Step(params_.cpg, l, dt);
+    b.cpg.template Step<V>(params_.cpg, l, dt);
     std::array<V, kDim> y;
-    for (int k = 0; k < kDim; ++k) y[k] = Load(&b.cpg.Observe()[k][l]);
+    for (int k = 0; k < kDim; ++k) y[k] = Load<V>(&b.cpg.Observe()[k][l]);
 
     // Pivot neuron, eqs. 4–7 (StepPivotNeuron).
     const PivotNeuronParams& pp = lp.pivot;
     std::array<V, kDim> w, diff;
-    V d2 = Splat(0.0);
+    V d2 = Splat<V>(0.0);
     for (int k = 0; k < kDim; ++k) {
-      w[k] = Load(&b.w[k][l]);
+      w[k] = Load<V>(&b.w[k][l]);
       diff[k] = y[k] - w[k];
       d2 = k == 0 ? diff[k] * diff[k] : d2 + diff[k] * diff[k];
     }
-    const V eps = Load(&b.epsilon[l]);
+    const V eps = Load<V>(&b.epsilon[l]);
     const V eps2 = eps * eps;
-    const V q = batch_detail::Sqrt(d2) / eps;
-    const V q0 = Select(q < Splat(0.0), Splat(0.0), q);
-    const V r = Select(q0 > Splat(1.0), Splat(1.0), q0);
+    const V q = batch_detail::Sqrt<V>(d2) / eps;
+    const V q0 = Select<V>(q < 0.0, Splat<V>(0.0), q);
+    const V r = Select<V>(q0 > 1.0, Splat<V>(1.0), q0);
     const VI inside = d2 < eps2;
     const V pull = dt * (1.0 - d2 / eps2);
-    for (int k = 0; k < kDim; ++k) Store(&b.w[k][l], Select(inside, w[k] + pull * diff[k], w[k]));
-    const V gamma = Select(r < Splat(0.5), Splat(pp.sigma1), pp.sigma2 * eps2);
+    for (int k = 0; k < kDim; ++k) Store<V>(&b.w[k][l], Select<V>(inside, w[k] + pull * diff[k], w[k]));
+    const V gamma = Select<V>(r < 0.5, Splat<V>(pp.sigma1), pp.sigma2 * eps2);
     const V x = r - 0.5;
     const V eps_next = eps + dt * x * x * x * gamma;
-    Store(&b.epsilon[l], Select(eps_next < Splat(pp.epsilon_min), Splat(pp.epsilon_min), eps_next));
-    const V p_sig = Exp(-lp.rbf.psi * d2);
-    Store(&b.pivot_activation[l], p_sig);
+    Store<V>(&b.epsilon[l], Select<V>(eps_next < pp.epsilon_min, Splat<V>(pp.epsilon_min), eps_next));
+    const V p_sig = Exp<V>(-lp.rbf.psi * d2);
+    Store<V>(&b.pivot_activation[l], p_sig);
 
     // Frequency estimator, eqs. 8–9 (StepFrequencyEstimator), and the phase estimate, eq. 10.
     const FrequencyEstimatorParams& fp = lp.frequency;
-    const VI pulse = p_sig >= Splat(fp.pulse_threshold);
-    const VI rising = pulse & (Load(&b.in_pulse[l]) == Splat(0.0));
-    const V s0 = Load(&b.s[l]), a0 = Load(&b.a[l]);
+    // Flags as 0/1 values, and the rising edge as one comparison of them (now 1, before 0).
+    const V pulse_flag = Select<V>(p_sig >= fp.pulse_threshold, Splat<V>(1.0), Splat<V>(0.0));
+    const VI pulse = pulse_flag > 0.0;
+    const VI rising = pulse_flag > Load<V>(&b.in_pulse[l]);
+    const V s0 = Load<V>(&b.s[l]), a0 = Load<V>(&b.a[l]);
     V s1, a1;
     if (fp.reset == ResetMode::kEdge) {
       // s(t−) first; eq. 9 reads it on the rising edge, then eq. 8 resets.
       const V s_minus = s0 - dt * a0;
-      a1 = Select(rising, a0 + fp.kappa * s_minus, a0);
-      s1 = Select(rising, s_minus + dt * (1.0 - s_minus) * fp.xi, s_minus);
+      a1 = Select<V>(rising, a0 + fp.kappa * s_minus, a0);
+      s1 = Select<V>(rising, s_minus + dt * (1.0 - s_minus) * fp.xi, s_minus);
     } else {
-      a1 = Select(rising, a0 + fp.kappa * s0, a0);
-      s1 = Select(pulse, s0 + dt * (1.0 - s0) * fp.xi, s0 - dt * a1);
+      a1 = Select<V>(rising, a0 + fp.kappa * s0, a0);
+      s1 = Select<V>(pulse, s0 + dt * (1.0 - s0) * fp.xi, s0 - dt * a1);
     }
-    Store(&b.a[l], a1);
-    Store(&b.s[l], s1);
-    Store(&b.in_pulse[l], Flag(pulse));
-    Store(&b.pulse[l], Flag(rising));
-    Store(&b.pulses[l], Load(&b.pulses[l]) + Flag(rising));
-    const V phase_estimate = batch_detail::WrapTwoPi(kTwoPi * (1.0 - s1));
-    Store(&b.phase_estimate[l], phase_estimate);
+    Store<V>(&b.a[l], a1);
+    Store<V>(&b.s[l], s1);
+    Store<V>(&b.in_pulse[l], pulse_flag);
+    Store<V>(&b.pulse[l], Flag<V>(rising));
+    Store<V>(&b.pulses[l], Load<V>(&b.pulses[l]) + Flag<V>(rising));
+    const V phase_estimate = batch_detail::WrapTwoPi<V>(kTwoPi * (1.0 - s1));
+    Store<V>(&b.phase_estimate[l], phase_estimate);
 
     // Phase organizer, eq. 3 (PhaseVelocity, StepPhaseOrganizer).
     std::array<V, kLegs> phi, sum, sin_phi, cos_phi;
     for (int i = 0; i < kLegs; ++i) {
-      phi[i] = Load(&b.phases[i][l]);
-      sum[i] = Splat(0.0);
+      phi[i] = Load<V>(&b.phases[i][l]);
+      sum[i] = Splat<V>(0.0);
     }
     const OrderingForm form = lp.ordering.form;
     if (form == OrderingForm::kSine)
-      for (int i = 0; i < kLegs; ++i) batch_detail::SinCos(phi[i], sin_phi[i], cos_phi[i]);
-    for (int n = 0; n < count; ++n) {
-      const batch_detail::Relation& rel = relations[n];
+      for (int i = 0; i < kLegs; ++i) batch_detail::SinCos<V>(phi[i], sin_phi[i], cos_phi[i]);
+    for (int n = 0; n < rel.count; ++n) {
+      const batch_detail::Relation& rn = rel.list[n];
       switch (form) {
         case OrderingForm::kPaper: {
-          const V phase_diff = phi[rel.i] - phi[rel.j];
-          const V sign = Select(phase_diff > Splat(0.0), Splat(1.0),
-                                Select(phase_diff < Splat(0.0), Splat(-1.0), Splat(0.0)));
-          sum[rel.i] += rel.alpha * (rel.delta + sign * batch_detail::Abs(batch_detail::WrapPi(phase_diff)));
+          const V phase_diff = phi[rn.i] - phi[rn.j];
+          const V sign = Select<V>(phase_diff > 0.0, Splat<V>(1.0), Select<V>(phase_diff < 0.0, Splat<V>(-1.0), Splat<V>(0.0)));
+          sum[rn.i] += rn.alpha * (rn.delta + sign * batch_detail::Abs<V>(batch_detail::WrapPi<V>(phase_diff)));
           break;
         }
         case OrderingForm::kWrapped:
-          sum[rel.i] += rel.alpha * batch_detail::WrapPi(rel.delta - (phi[rel.i] - phi[rel.j]));
+          sum[rn.i] += rn.alpha * batch_detail::WrapPi<V>(rn.delta - (phi[rn.i] - phi[rn.j]));
           break;
         case OrderingForm::kSine: {
           // sin(Δ − (φi − φj)) by the angle-difference identities from sin φ and cos φ of each
           // leg: six sin/cos pairs per step instead of one sine per relation.
-          const V cos_d = cos_phi[rel.i] * cos_phi[rel.j] + sin_phi[rel.i] * sin_phi[rel.j];
-          const V sin_d = sin_phi[rel.i] * cos_phi[rel.j] - cos_phi[rel.i] * sin_phi[rel.j];
-          sum[rel.i] += rel.alpha * (rel.sin_delta * cos_d - rel.cos_delta * sin_d);
+          const V cos_d = cos_phi[rn.i] * cos_phi[rn.j] + sin_phi[rn.i] * sin_phi[rn.j];
+          const V sin_d = sin_phi[rn.i] * cos_phi[rn.j] - cos_phi[rn.i] * sin_phi[rn.j];
+          sum[rn.i] += rn.alpha * (rn.sin_delta * cos_d - rn.cos_delta * sin_d);
           break;
         }
       }
     }
     const double gain = lp.ordering.gain;
     for (int i = 0; i < kLegs; ++i) {
-      phi[i] = batch_detail::WrapTwoPi(phi[i] + dt * (gain * sum[i]));
-      Store(&b.phases[i][l], phi[i]);
+      phi[i] = batch_detail::WrapTwoPi<V>(phi[i] + dt * (gain * sum[i]));
+      Store<V>(&b.phases[i][l], phi[i]);
     }
 
     // Targets (eq. 2), Grossberg learning (eq. 1), leg outputs and their peaks.
     const RbfLayerParams& rp = lp.rbf;
     const double rate0 = dt * rp.learning_rate;
     for (int i = 0; i < kLegs; ++i) {
-      const V d = batch_detail::Abs(batch_detail::WrapPi(phase_estimate - phi[i]));
-      const V target = Exp(-rp.psi_phase * d * d);
-      Store(&b.targets[i][l], target);
+      const V d = batch_detail::Abs<V>(batch_detail::WrapPi<V>(phase_estimate - phi[i]));
+      const V target = Exp<V>(-rp.psi_phase * d * d);
       const V rate = rate0 * target;
-      V norm2 = Splat(0.0);
+      V norm2 = Splat<V>(0.0);
       for (int k = 0; k < kDim; ++k) {
-        const V wk = Load(&b.centers[i][k][l]);
+        const V wk = Load<V>(&b.centers[i][k][l]);
         const V wk_next = wk + rate * (y[k] - wk);
-        Store(&b.centers[i][k][l], wk_next);
+        Store<V>(&b.centers[i][k][l], wk_next);
         const V off = y[k] - wk_next;
         norm2 = k == 0 ? off * off : norm2 + off * off;
       }
-      const V out = Exp(-rp.psi * norm2);
-      const V previous = Load(&b.outputs[i][l]);
-      const VI up = out > previous;
-      const VI peaked = ~up & (Load(&b.rising[i][l]) != Splat(0.0)) & (previous >= Splat(lp.trigger_threshold));
-      Store(&b.rising[i][l], Flag(up));
-      Store(&b.triggers[i][l], Flag(peaked));
-      Store(&b.outputs[i][l], out);
+      const V out = Exp<V>(-rp.psi * norm2);
+      const V previous = Load<V>(&b.outputs[i][l]);
+      // Rising now; a trigger where it was rising, is not any more, and peaked high enough.
+      const V up = Select<V>(out > previous, Splat<V>(1.0), Splat<V>(0.0));
+      const V high = Select<V>(previous >= lp.trigger_threshold, Splat<V>(1.0), Splat<V>(0.0));
+      const V peaked = (1.0 - up) * Load<V>(&b.rising[i][l]) * high;  // products of 0/1 flags
+      Store<V>(&b.rising[i][l], up);
+      Store<V>(&b.triggers[i][l], peaked);
+      Store<V>(&b.outputs[i][l], out);
     }
-    for (int k = 0; k < batch_detail::kWidth; ++k) ++b.steps[l + k];
+    for (int k = 0; k < batch_detail::kWidthOf<V>; ++k) ++b.steps[l + k];
   }
 
   ControllerParams<Cpg> params_;
   int size_;
   std::vector<Block> blocks_;
+  BatchIsa isa_ = BestBatchIsa();
 };
 
 }  // namespace gaitgen
+
+#undef GAITGEN_BATCH_INLINE
