@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <memory>
+#include <stdexcept>
 #include <optional>
 #include <string>
 
@@ -59,7 +61,16 @@ int RunWalkCommand(const WalkOptions& o) {
 
   std::optional<world::CsvTraceSink> trace;
   if (!o.trace.empty()) trace.emplace();
-  world::Walker walker(config);
+  // A bad model file or configuration value is bad input (exit 2), reported with its file/field.
+  std::unique_ptr<world::Walker> made;
+  try {
+    made = std::make_unique<world::Walker>(config);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+  world::Walker& walker = *made;
   if (!o.set.empty()) ApplySetFlags(walker.controller(), o.set);
   if (trace) walker.SetTraceSink(&*trace, o.trace_period);
   const long steps = std::lround(config.duration_s / config.world.physics_step_s);
