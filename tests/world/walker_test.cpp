@@ -32,7 +32,8 @@ WalkResult Walk(Gait gait, double seconds, std::uint64_t seed = 1) {
   return RunWalk(c);
 }
 
-/// The three 60 s walks, run once and shared by the tests that judge them.
+/// The three 60 s walks, run once per test process and shared by the tests that judge them
+/// (ctest runs every test in its own process, so each test below runs the walks it needs).
 const WalkResult& SixtySeconds(Gait gait) {
   static std::map<Gait, WalkResult> cache;
   auto it = cache.find(gait);
@@ -42,22 +43,46 @@ const WalkResult& SixtySeconds(Gait gait) {
 
 constexpr Gait kGaits[] = {Gait::kTripod, Gait::kTransition, Gait::kWave};
 
-TEST(Walker, EveryGaitWalksForwardForSixtySecondsWithoutFalling) {
-  for (Gait g : kGaits) {
-    const WalkMeasures& m = SixtySeconds(g).measures;
-    EXPECT_FALSE(m.diverged) << GaitName(g);
-    EXPECT_FALSE(m.fell) << GaitName(g);
-    EXPECT_NEAR(m.sim_time_s, kWalkSeconds, 1e-6) << GaitName(g);
-    EXPECT_GT(m.distance_m, kMinDistance) << GaitName(g);
-    EXPECT_NEAR(m.mean_speed_mps, m.distance_m / m.sim_time_s, 1e-12);
-    // Standing height of the body (SPEC: 0.08–0.09 m) kept while walking.
-    EXPECT_GT(m.body_height_m, 0.08) << GaitName(g);
-    EXPECT_LT(m.body_height_m, 0.09) << GaitName(g);
-    EXPECT_GT(m.cost_of_transport, 0.0) << GaitName(g);
-    EXPECT_LT(m.max_roll_rad, 0.2) << GaitName(g);
-    EXPECT_LT(m.max_pitch_rad, 0.2) << GaitName(g);
+/// One 60 s walk per gait: forward without falling, at the gait's duty factor, without ICR
+/// violations after the transient (issue 3, "Expected behaviour").
+class SixtySecondWalk : public ::testing::TestWithParam<Gait> {};
+
+TEST_P(SixtySecondWalk, GoesForwardWithoutFalling) {
+  const Gait g = GetParam();
+  const WalkMeasures& m = SixtySeconds(g).measures;
+  EXPECT_FALSE(m.diverged);
+  EXPECT_FALSE(m.fell);
+  EXPECT_NEAR(m.sim_time_s, kWalkSeconds, 1e-6);
+  EXPECT_GT(m.distance_m, kMinDistance);
+  EXPECT_NEAR(m.mean_speed_mps, m.distance_m / m.sim_time_s, 1e-12);
+  // Standing height of the body (SPEC: 0.08–0.09 m) kept while walking.
+  EXPECT_GT(m.body_height_m, 0.08);
+  EXPECT_LT(m.body_height_m, 0.09);
+  EXPECT_GT(m.cost_of_transport, 0.0);
+  EXPECT_LT(m.max_roll_rad, 0.2);
+  EXPECT_LT(m.max_pitch_rad, 0.2);
+
+  // Duty factors of the gait.
+  const double swing = MakeGaitPattern(g).SwingFraction();
+  const StepParams step;
+  for (int i = 0; i < kLegs; ++i) {
+    const double d = m.duty_factor[static_cast<std::size_t>(i)];
+    EXPECT_NEAR(d, 1.0 - swing, kDutyNominalTol) << "leg " << i;
+    EXPECT_NEAR(d, 1.0 - step.air_fraction * swing, kDutyTrajectoryTol) << "leg " << i;
   }
+
+  // No ICR violations after the transient, with converged learning.
+  const WalkResult& r = SixtySeconds(g);
+  ASSERT_LT(r.learning.frequency_error, kConvergedFrequencyError);
+  ASSERT_LT(r.learning.order_error, kConvergedOrderError);
+  EXPECT_GT(m.cycles_counted, 40);
+  EXPECT_EQ(m.icr_violations.contralateral, 0);
+  EXPECT_EQ(m.icr_violations.ipsilateral, 0);
+  EXPECT_EQ(m.icr_violations.order, 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Gaits, SixtySecondWalk, ::testing::ValuesIn(kGaits),
+                         [](const ::testing::TestParamInfo<Gait>& gait) { return std::string(GaitName(gait.param)); });
 
 TEST(Walker, TripodIsFastestAndWaveSlowest) {
   const double tripod = SixtySeconds(Gait::kTripod).measures.mean_speed_mps;
@@ -65,30 +90,6 @@ TEST(Walker, TripodIsFastestAndWaveSlowest) {
   const double wave = SixtySeconds(Gait::kWave).measures.mean_speed_mps;
   EXPECT_GT(tripod, transition);
   EXPECT_GT(transition, wave);
-}
-
-TEST(Walker, DutyFactorsAreThoseOfTheGait) {
-  const StepParams step;
-  for (Gait g : kGaits) {
-    const double swing = MakeGaitPattern(g).SwingFraction();
-    for (int i = 0; i < kLegs; ++i) {
-      const double d = SixtySeconds(g).measures.duty_factor[static_cast<std::size_t>(i)];
-      EXPECT_NEAR(d, 1.0 - swing, kDutyNominalTol) << GaitName(g) << " leg " << i;
-      EXPECT_NEAR(d, 1.0 - step.air_fraction * swing, kDutyTrajectoryTol) << GaitName(g) << " leg " << i;
-    }
-  }
-}
-
-TEST(Walker, NoIcrViolationsAfterTheTransientWithConvergedLearning) {
-  for (Gait g : kGaits) {
-    const WalkResult& r = SixtySeconds(g);
-    ASSERT_LT(r.learning.frequency_error, kConvergedFrequencyError) << GaitName(g);
-    ASSERT_LT(r.learning.order_error, kConvergedOrderError) << GaitName(g);
-    EXPECT_GT(r.measures.cycles_counted, 40) << GaitName(g);
-    EXPECT_EQ(r.measures.icr_violations.contralateral, 0) << GaitName(g);
-    EXPECT_EQ(r.measures.icr_violations.ipsilateral, 0) << GaitName(g);
-    EXPECT_EQ(r.measures.icr_violations.order, 0) << GaitName(g);
-  }
 }
 
 /// A walk whose phases are set to `phases` with the ordering switched off, so they stay there
