@@ -41,6 +41,8 @@ struct EventStats {
   int reached = 0, reconverged = 0, within = 0, runs = 0;
   std::vector<double> periods, times, seconds;
   double icr_before = 0, icr_after = 0;  // mean per reached run
+  std::vector<double> distance_before, distance_after;  // world runs, m
+  int falls = 0;
   double min_fraction = 0, max_periods = 0;
   bool pass = false;
 };
@@ -49,7 +51,7 @@ struct ScenarioStats {
   std::string name, description, cpg, gait, mode, time_unit;
   double cpg_time_per_second = 1;
   int runs = 0, ok = 0, diverged = 0, failed = 0, converged = 0;
-  std::vector<double> conv_times, conv_periods;
+  std::vector<double> conv_times, conv_periods, conv_seconds;
   double min_fraction = 0;
   bool pass = false;
   std::vector<EventStats> events;
@@ -97,6 +99,7 @@ std::vector<ScenarioStats> Aggregate(const io::Json& results) {
       ++s.converged;
       s.conv_times.push_back(Num(r["initial_convergence_time"]));
       s.conv_periods.push_back(Num(r["initial_convergence_periods"]));
+      s.conv_seconds.push_back(Num(r["initial_convergence_s"]));
     }
     for (std::size_t k = 0; k < s.events.size() && k < r["events"].size(); ++k) {
       const io::Json& e = r["events"][k];
@@ -106,6 +109,9 @@ std::vector<ScenarioStats> Aggregate(const io::Json& results) {
       ++es.reached;
       es.icr_before += static_cast<double>(e["icr_before"]["total"].get<long>());
       es.icr_after += static_cast<double>(e["icr_after"]["total"].get<long>());
+      if (e["distance_before_m"].is_number()) es.distance_before.push_back(Num(e["distance_before_m"]));
+      if (e["distance_after_m"].is_number()) es.distance_after.push_back(Num(e["distance_after_m"]));
+      es.falls += e["fell_after"].get<bool>();
       if (e["reconverged"].get<bool>()) {
         ++es.reconverged;
         const double p = Num(e["reconvergence_periods"]);
@@ -173,7 +179,9 @@ constexpr const char* kTimeNote =
     "Times: controller-only runs count CPG time units (one controller step = dt of them); seconds = CPG time / "
     "cpg_time_per_second of the scenario. World runs count seconds of walking. Periods are CPG periods T measured "
     "from the CPG signal after re-convergence. \"never\" = not back within tolerance before the next event or the "
-    "end of the run.";
+    "end of the run. World runs: the controller is feed-forward (it does not sense the body), so a world event "
+    "shows in the distance, ICR violations and falls rather than in re-convergence, which there measures only the "
+    "detector's latency of about one cycle.";
 
 std::string Html(const std::string& s) {
   std::string o;
@@ -284,23 +292,25 @@ std::string SummaryMarkdown(const io::Json& results) {
     }
   }
   md += fmt::format("**{} of {} checks pass.** {}\n\n", passed, checks, kTimeNote);
-  md += "## Convergence from a random start\n\n| Scenario | CPG | Gait | Mode | Runs | Converged | Median time | Median periods | Diverged | Failed | Verdict |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md += "## Convergence from a random start\n\n| Scenario | CPG | Gait | Mode | Runs | Converged | Median time (CPG units) | Median periods | "
+        "Median s | Diverged | Failed | Verdict |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : st)
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} {} | {} | {} | {} | {} |\n", s.name, s.cpg, s.gait, s.mode, s.runs,
-                      Percent(s.converged, s.runs), Fmt(Median(s.conv_times)), s.time_unit, Fmt(Median(s.conv_periods)),
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", s.name, s.cpg, s.gait, s.mode, s.runs,
+                      Percent(s.converged, s.runs), Fmt(Median(s.conv_times)), Fmt(Median(s.conv_periods)), Fmt(Median(s.conv_seconds)),
                       s.diverged, s.failed, Verdict(s.pass));
   md += "\n## How often random initialisations reach each gait\n\n| CPG | Gait | Converged runs |\n|---|---|---|\n";
   for (const auto& [key, c] : ReachTable(st)) md += fmt::format("| {} | {} | {} |\n", key.first, key.second, Percent(c.first, c.second));
-  md += "\n## Re-convergence after each event\n\n| Scenario | Event | At | Re-converged | Within limit | Median time | Median periods | "
-        "Max periods | Median s | ICR/run before → after | Verdict |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md += "\n## Re-convergence after each event\n\n| Scenario | Event | At | Re-converged | Within limit | Median time (CPG units) | "
+        "Median periods | Max periods | Median s | ICR/run before → after | Distance before → after (m) | Falls | Verdict |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : st)
     for (const auto& e : s.events) {
       const double max_p = e.periods.empty() ? std::nan("") : *std::max_element(e.periods.begin(), e.periods.end());
-      md += fmt::format("| {} | {} | {} | {} | {} (≤ {} T) | {} | {} | {} | {} | {} → {} | {} |\n", s.name, Md(e.label), Fmt(e.at),
-                        e.reconverged == 0 && e.reached > 0 ? "never (" + Percent(0, e.reached) + ")" : Percent(e.reconverged, e.reached),
+      md += fmt::format("| {} | {} | {} | {} | {} (≤ {} T) | {} | {} | {} | {} | {} → {} | {} → {} | {} | {} |\n", s.name, Md(e.label),
+                        Fmt(e.at), e.reconverged == 0 && e.reached > 0 ? "never (" + Percent(0, e.reached) + ")" : Percent(e.reconverged, e.reached),
                         Percent(e.within, e.runs), Fmt(e.max_periods), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
-                        Fmt(Median(e.seconds)), Fmt(e.icr_before), Fmt(e.icr_after), Verdict(e.pass));
+                        Fmt(Median(e.seconds)), Fmt(e.icr_before), Fmt(e.icr_after), Fmt(Median(e.distance_before)),
+                        Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", Verdict(e.pass));
     }
   std::string failures;
   for (const auto& s : st)
@@ -320,27 +330,28 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
                    Html(results["suite"]["name"]), Html(results["suite"]["description"]), Html(Header(results)), Html(kTimeNote));
   auto cell = [](bool pass) { return fmt::format("<td class=\"{}\">{}</td>", pass ? "pass" : "fail", Verdict(pass)); };
   h += "<h2>Convergence from a random start</h2>\n<table id=\"summary\"><tr><th>Scenario</th><th>CPG</th><th>Gait</th><th>Mode</th>"
-       "<th>Runs</th><th>Converged</th><th>Median time</th><th>Median periods</th><th>Diverged</th><th>Failed</th><th>Verdict</th></tr>\n";
+       "<th>Runs</th><th>Converged</th><th>Median time (CPG units)</th><th>Median periods</th><th>Median s</th><th>Diverged</th>"
+       "<th>Failed</th><th>Verdict</th></tr>\n";
   for (const auto& s : st)
-    h += fmt::format("<tr><td><a href=\"#{0}\">{0}</a></td><td>{1}</td><td>{2}</td><td>{3}</td><td>{4}</td><td>{5}</td><td>{6} {7}</td>"
-                     "<td>{8}</td><td>{9}</td><td>{10}</td>{11}</tr>\n",
+    h += fmt::format("<tr><td><a href=\"#{0}\">{0}</a></td><td>{1}</td><td>{2}</td><td>{3}</td><td>{4}</td><td>{5}</td><td>{6}</td>"
+                     "<td>{7}</td><td>{8}</td><td>{9}</td><td>{10}</td>{11}</tr>\n",
                      Html(s.name), s.cpg, s.gait, s.mode, s.runs, Percent(s.converged, s.runs), Fmt(Median(s.conv_times)),
-                     Html(s.time_unit), Fmt(Median(s.conv_periods)), s.diverged, s.failed, cell(s.pass));
+                     Fmt(Median(s.conv_periods)), Fmt(Median(s.conv_seconds)), s.diverged, s.failed, cell(s.pass));
   h += "</table>\n<h2>How often random initialisations reach each gait</h2>\n<table><tr><th>CPG</th><th>Gait</th><th>Converged runs</th></tr>\n";
   for (const auto& [key, c] : ReachTable(st))
     h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", key.first, key.second, Percent(c.first, c.second));
   h += "</table>\n<h2>Re-convergence after each event</h2>\n<table id=\"events\"><tr><th>Scenario</th><th>Event</th><th>At</th>"
-       "<th>Re-converged</th><th>Within limit</th><th>Median time</th><th>Median periods</th><th>Max periods</th><th>Median s</th>"
-       "<th>ICR/run before → after</th><th>Verdict</th></tr>\n";
+       "<th>Re-converged</th><th>Within limit</th><th>Median time (CPG units)</th><th>Median periods</th><th>Max periods</th>"
+       "<th>Median s</th><th>ICR/run before → after</th><th>Distance before → after (m)</th><th>Falls</th><th>Verdict</th></tr>\n";
   for (const auto& s : st)
     for (const auto& e : s.events) {
       const double max_p = e.periods.empty() ? std::nan("") : *std::max_element(e.periods.begin(), e.periods.end());
       h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} (≤ {} T)</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-                       "<td>{} → {}</td>{}</tr>\n",
-                       Html(s.name), Html(e.label), Fmt(e.at),
-                       e.reconverged == 0 && e.reached > 0 ? "never" : Percent(e.reconverged, e.reached),
+                       "<td>{} → {}</td><td>{} → {}</td><td>{}</td>{}</tr>\n",
+                       Html(s.name), Html(e.label), Fmt(e.at), e.reconverged == 0 && e.reached > 0 ? "never" : Percent(e.reconverged, e.reached),
                        Percent(e.within, e.runs), Fmt(e.max_periods), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
-                       Fmt(Median(e.seconds)), Fmt(e.icr_before), Fmt(e.icr_after), cell(e.pass));
+                       Fmt(Median(e.seconds)), Fmt(e.icr_before), Fmt(e.icr_after), Fmt(Median(e.distance_before)),
+                       Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", cell(e.pass));
     }
   h += "</table>\n";
 

@@ -52,6 +52,24 @@ class VirtualFeet {
   bool counted_[7] = {};
 };
 
+/// Peaks of the leg outputs between successive snapshots: bit i when output i rose to a value
+/// ≥ threshold and fell on this snapshot (the same rule as the controller's triggers).
+struct OutputPeaks {
+  LegVector previous = LegVector::Zero();
+  std::uint8_t rising = 0;
+  std::uint8_t Update(const LegVector& out, double threshold) {
+    std::uint8_t next_rising = 0, triggers = 0;
+    for (int i = 0; i < kLegs; ++i) {
+      const auto bit = static_cast<std::uint8_t>(1u << i);
+      if (out[i] > previous[i]) next_rising |= bit;
+      else if ((rising & bit) && previous[i] >= threshold) triggers |= bit;
+    }
+    rising = next_rising;
+    previous = out;
+    return triggers;
+  }
+};
+
 IcrCounts Minus(const IcrCounts& a, const IcrCounts& b) {
   return {a.ipsilateral - b.ipsilateral, a.contralateral - b.contralateral, a.order - b.order};
 }
@@ -136,6 +154,8 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
   double distance_at_event = 0.0;
   const double dt = sc.dt;  // controller step, CPG time units (the detector's clock)
   const double start_ct = b.ControllerTime();
+  double last_ct = start_ct;
+  OutputPeaks peaks;
   std::vector<double> event_ct(sc.events.size(), kNaN);
 
   auto close_event = [&](double end_time) {
@@ -197,10 +217,16 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
       return;
     }
     if (controller_steps > 0) {
+      // Output peaks from the snapshots seen here (in world runs one physics step may hold
+      // several controller steps, so the controller's own one-step trigger bits can be missed).
+      ControllerSnapshot seen = s;
+      seen.triggers = peaks.Update(s.outputs, LearnerParamsOf(b.Controller()).trigger_threshold);
       const double ct = b.ControllerTime();
-      d.Update(s, LearnerParamsOf(b.Controller()).gait, ct, dt);
-      feet.Update(s, LearnerParamsOf(b.Controller()).gait.SwingFraction(), ct, dt, icr);
-      trace_triggers |= s.triggers;
+      const double step = ct - last_ct;
+      last_ct = ct;
+      d.Update(seen, LearnerParamsOf(b.Controller()).gait, ct, step);
+      feet.Update(seen, LearnerParamsOf(b.Controller()).gait.SwingFraction(), ct, step, icr);
+      trace_triggers |= seen.triggers;
     }
     // Initial convergence (before any event) and re-convergence after the current one.
     if (d.converged) {
@@ -210,6 +236,8 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
         r.initial_convergence_time = since - start_ct;
         r.initial_convergence_periods = r.initial_convergence_time / d.meter.period;
         r.initial_convergence_s = r.initial_convergence_time / sc.cpg_time_per_second;
+        // The first event's "before" counts from here: the learned gait, not the learning.
+        icr_at_event = b.Icr(icr);
       } else if (current >= 0) {
         EventResult& e = r.events[static_cast<std::size_t>(current)];
         if (!e.reconverged) {

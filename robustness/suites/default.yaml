@@ -95,3 +95,19 @@ scenarios:
     duration: 500
     seeds: {first: 101, count: 30}
     random_cpg_state: 0.5
+  - name: world-matsuoka-tripod-disturbances
+    description: >-
+      The hexapod in Bullet, Matsuoka CPG, tripod, learned first (20000 steps standing), then
+      walking: a sideways push, lower friction, rough terrain and a disabled leg.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    duration: 100
+    seeds: [1, 2, 3]
+    plot_window: [8, 16]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - {at: 20, push: {force: [0, 15, 0], duration: 0.3}, label: "push 15 N sideways for 0.3 s"}
+      - {at: 40, friction: 0.4, label: "friction 0.9 -> 0.4"}
+      - {at: 60, terrain: {roughness: 0.01, seed: 7}, label: "rough terrain 1 cm"}
+      - {at: 80, disable_leg: 4, label: "middle-left leg (paper leg 5) limp"}

@@ -55,7 +55,8 @@ struct EventResult {
   double period_after = kNaN;
   /// Errors of the last convergence check of the window.
   double frequency_error_after = kNaN, order_error_after = kNaN, timing_error_after = kNaN;
-  /// ICR violations from the previous event (or start) to this one, and in this event's window.
+  /// ICR violations from the previous event (for the first event: from the initial convergence,
+  /// or the start if it never converged) to this one, and in this event's window.
   IcrCounts icr_before, icr_after;
   /// World runs: forward distance walked before and in the window (m), falls in the window.
   double distance_before_m = kNaN, distance_after_m = kNaN;

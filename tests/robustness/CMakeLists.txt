@@ -1,0 +1,14 @@
+# Tests of the robustness suite, one file per unit (scenario, run, suite_runner, report) plus the
+# Slurm array run. They drive the real `gaitgen` binary where separate processes are the point.
+add_executable(robustness_tests
+  scenario_test.cpp
+  run_test.cpp
+  suite_runner_test.cpp
+  report_test.cpp
+  slurm_test.cpp)
+target_link_libraries(robustness_tests PRIVATE gaitgen::robustness gaitgen::io GTest::gtest_main fmt::fmt gaitgen_warnings)
+add_dependencies(robustness_tests gaitgen)
+target_compile_definitions(robustness_tests PRIVATE
+  GAITGEN_BINARY="$<TARGET_FILE:gaitgen>"
+  GAITGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(robustness_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
