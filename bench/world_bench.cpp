@@ -1,0 +1,70 @@
+// bench_world: the Bullet world step (physics + controller + measures) and a whole 60 s walk.
+//
+// BM_WorldStep: one Walker::Step (one physics step of WorldParams::physics_step_s with the
+// controller steps it maps to and the gait measures), on a walker built, taught and settled once
+// outside the timing. BM_Walk60s: a whole RunWalk of 60 s walking, learning first (20000
+// controller steps) as `gaitgen walk` does, world construction included. Both report
+// `realtime_x`: simulated walking seconds per wall-clock second (target ≥ 100).
+
+#include <benchmark/benchmark.h>
+
+#include "gaitgen/world/walker.hpp"
+
+namespace gaitgen::bench {
+namespace {
+
+/// Walking time of BM_Walk60s, s.
+constexpr double kWalkSeconds = 60.0;
+/// Physics steps taken before BM_WorldStep times, so the gait is past its first cycles.
+constexpr int kWarmupSteps = 240;
+
+void BM_WorldStep(benchmark::State& st) {
+  world::Walker walker(world::MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1));
+  for (int k = 0; k < kWarmupSteps; ++k) walker.Step();
+  const double step_s = walker.config().world.physics_step_s;
+  for (auto _ : st) {
+    walker.Step();
+    benchmark::ClobberMemory();
+  }
+  if (walker.diverged()) st.SkipWithError("the walk diverged; the timing is of a stopped world");
+  st.SetItemsProcessed(st.iterations());
+  st.counters["realtime_x"] =
+      benchmark::Counter(static_cast<double>(st.iterations()) * step_s, benchmark::Counter::kIsRate);
+}
+
+void BM_Walk60s(benchmark::State& st, CpgKind cpg) {
+  world::WalkConfig config = world::MakeWalkConfig(cpg, Gait::kTripod, 1);
+  config.duration_s = kWalkSeconds;
+  double distance = 0.0;
+  for (auto _ : st) {
+    const world::WalkResult r = world::RunWalk(config);
+    // (DoNotOptimize on the struct: benchmark 1.7.1's "+m,r" form on a double read afterwards
+    // miscompiles with GCC 12.)
+    benchmark::DoNotOptimize(r.measures);
+    distance = r.measures.distance_m;
+  }
+  st.SetItemsProcessed(st.iterations());
+  st.counters["realtime_x"] =
+      benchmark::Counter(static_cast<double>(st.iterations()) * kWalkSeconds, benchmark::Counter::kIsRate);
+  st.counters["distance_m"] = distance;
+}
+
+void RegisterAll() {
+  benchmark::RegisterBenchmark("BM_WorldStep", BM_WorldStep);
+  benchmark::RegisterBenchmark("BM_Walk60s", BM_Walk60s, CpgKind::kMatsuoka)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_Walk60s/vdp", BM_Walk60s, CpgKind::kVanDerPol)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_Walk60s/coupled-matsuoka", BM_Walk60s, CpgKind::kCoupledMatsuoka)
+      ->Unit(benchmark::kMillisecond);
+}
+
+}  // namespace
+}  // namespace gaitgen::bench
+
+int main(int argc, char** argv) {
+  gaitgen::bench::RegisterAll();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
