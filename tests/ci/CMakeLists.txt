@@ -1,0 +1,19 @@
+# Tests of the CI tooling: the instruction-count perf gate (ci/perf-gate) must fail on an injected
+# slowdown and pass on the unchanged build. Needs the gate's workload program, so only with the
+# benchmarks (bench/CMakeLists.txt defines bench_perf_workload; the Release preset builds them).
+if(GAITGEN_BUILD_BENCHMARKS)
+  # The same workloads with a deliberate regression compiled in (ci/perf/workload.cpp).
+  add_executable(perf_workload_slowed ${PROJECT_SOURCE_DIR}/ci/perf/workload.cpp)
+  target_compile_definitions(perf_workload_slowed PRIVATE GAITGEN_PERF_INJECTED_SLOWDOWN=1)
+  target_link_libraries(perf_workload_slowed PRIVATE gaitgen::core gaitgen_warnings)
+
+  add_executable(ci_tests perf_gate_test.cpp)
+  target_link_libraries(ci_tests PRIVATE GTest::gtest_main gaitgen_warnings)
+  target_compile_definitions(ci_tests PRIVATE
+    GAITGEN_PERF_GATE="${PROJECT_SOURCE_DIR}/ci/perf-gate"
+    GAITGEN_BUILD_DIR="${CMAKE_BINARY_DIR}"
+    GAITGEN_PERF_WORKLOAD="$<TARGET_FILE:bench_perf_workload>"
+    GAITGEN_PERF_WORKLOAD_SLOWED="$<TARGET_FILE:perf_workload_slowed>")
+  add_dependencies(ci_tests bench_perf_workload perf_workload_slowed)
+  gtest_discover_tests(ci_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ci TIMEOUT 120)
+endif()

@@ -1,0 +1,120 @@
+// ci/perf-gate end to end: baselines written from the unchanged workload binary, then the gate run
+// against the same binary (must pass) and against one with a regression compiled in (must fail).
+// Only the learn-matsuoka workload, to keep the test fast (valgrind runs it in about a second).
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The workload every test runs.
+constexpr const char* kWorkload = "learn-matsuoka";
+
+struct RunResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+RunResult RunGate(const std::string& args) {
+  const std::string cmd = std::string(GAITGEN_PERF_GATE) + " " + args + " 2>&1";
+  RunResult r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr) r.output += buffer.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+bool HaveValgrind() { return std::system("valgrind --version > /dev/null 2>&1") == 0; }
+
+class PerfGateTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("gaitgen-perf-gate-test-" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    baselines_ = (dir_ / "baselines.json").string();
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  void SetUp() override {
+    if (!HaveValgrind()) GTEST_SKIP() << "valgrind not installed (Debian package valgrind)";
+  }
+  /// Flags every run shares: this build, a temporary baseline file, one workload, no benchmarks.
+  static std::string Common() {
+    return std::string("--build-dir ") + GAITGEN_BUILD_DIR + " --baselines " + baselines_ + " --workloads " +
+           kWorkload + " --no-bench --allow-non-release";
+  }
+  static inline fs::path dir_;
+  static inline std::string baselines_;
+  /// Writes the baselines from the unchanged binary, once per process, for the tests that need them.
+  static const RunResult& Update() {
+    static const RunResult r = RunGate(Common() + " --workload-binary " + GAITGEN_PERF_WORKLOAD + " --update");
+    return r;
+  }
+};
+
+TEST_F(PerfGateTest, UpdateWritesTheBaseline) {
+  ASSERT_EQ(Update().exit_code, 0) << Update().output;
+  std::ifstream in(baselines_);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find(std::string("\"") + kWorkload + "\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"instructions\""), std::string::npos) << text;
+}
+
+TEST_F(PerfGateTest, PassesOnTheUnchangedBuild) {
+  ASSERT_EQ(Update().exit_code, 0) << Update().output;
+  const RunResult r = RunGate(Common() + " --workload-binary " + GAITGEN_PERF_WORKLOAD);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("perf-gate: PASS"), std::string::npos) << r.output;
+  // The table: header, then the workload with a zero change (instruction counts are exact).
+  EXPECT_NE(r.output.find("workload"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("baseline"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("+0.00%"), std::string::npos) << r.output;
+}
+
+TEST_F(PerfGateTest, FailsOnAnInjectedSlowdown) {
+  ASSERT_EQ(Update().exit_code, 0) << Update().output;
+  const RunResult r = RunGate(Common() + " --workload-binary " + GAITGEN_PERF_WORKLOAD_SLOWED);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("perf-gate: FAIL " + std::string(kWorkload)), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("perf-gate: FAILED"), std::string::npos) << r.output;
+}
+
+TEST_F(PerfGateTest, AThresholdAboveTheSlowdownPasses) {
+  // The same regression measured against a threshold larger than it: the verdict follows the
+  // threshold, so the failure above is the comparison's, not an error of running.
+  ASSERT_EQ(Update().exit_code, 0) << Update().output;
+  const RunResult r = RunGate(Common() + " --threshold 99.9 --workload-binary " + GAITGEN_PERF_WORKLOAD_SLOWED);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST_F(PerfGateTest, BadInputIsAUsageError) {
+  RunResult r = RunGate(Common() + " --threshold -1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--threshold -1"), std::string::npos) << r.output;
+
+  r = RunGate(std::string("--build-dir ") + (dir_ / "no-such-build").string() + " --no-bench");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--build-dir"), std::string::npos) << r.output;
+
+  r = RunGate(std::string("--build-dir ") + GAITGEN_BUILD_DIR + " --allow-non-release --no-bench --baselines " +
+          (dir_ / "missing.json").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--update"), std::string::npos) << r.output;
+
+  r = RunGate(Common() + " --workloads no-such-workload");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("no-such-workload"), std::string::npos) << r.output;
+}
+
+}  // namespace
