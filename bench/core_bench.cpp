@@ -255,12 +255,12 @@ void RegisterAll() {
   benchmark::RegisterBenchmark("BM_CpgStep/coupled-matsuoka", BM_CpgStep<CoupledMatsuoka>);
   benchmark::RegisterBenchmark("BM_PivotNeuronStep", BM_PivotNeuronStep);
   benchmark::RegisterBenchmark("BM_FrequencyEstimatorStep", BM_FrequencyEstimatorStep);
-  benchmark::RegisterBenchmark("BM_PhaseOrganizerStep/tripod", BM_PhaseOrganizerStep, Gait::kTripod,
-                               OrderingForm::kWrapped);
-  benchmark::RegisterBenchmark("BM_PhaseOrganizerStep/wave", BM_PhaseOrganizerStep, Gait::kWave,
-                               OrderingForm::kWrapped);
-  benchmark::RegisterBenchmark("BM_PhaseOrganizerStep/tripod-paper", BM_PhaseOrganizerStep, Gait::kTripod,
-                               OrderingForm::kPaper);
+  // Every ordering form (sine is the default preset's) on the tripod, and the default on the wave.
+  for (OrderingForm form : {OrderingForm::kPaper, OrderingForm::kWrapped, OrderingForm::kSine})
+    benchmark::RegisterBenchmark(("BM_PhaseOrganizerStep/" + std::string(OrderingName(form))).c_str(),
+                                 BM_PhaseOrganizerStep, Gait::kTripod, form);
+  benchmark::RegisterBenchmark("BM_PhaseOrganizerStep/sine-wave", BM_PhaseOrganizerStep, Gait::kWave,
+                               OrderingForm::kSine);
   benchmark::RegisterBenchmark("BM_RbfTargetSignals", BM_RbfTargetSignals);
   benchmark::RegisterBenchmark("BM_RbfGrossbergStep", BM_RbfGrossbergStep);
   benchmark::RegisterBenchmark("BM_RbfLegOutputs", BM_RbfLegOutputs);
