@@ -38,6 +38,8 @@ constexpr double kContactDistance = 1e-3;
 constexpr double kMaxDistance = 1e4, kMaxSpeed = 100.0;
 /// The controller state is checked for NaN and blow-up every this many physics steps.
 constexpr int kControllerCheckEvery = 50;
+/// A trigger before this fraction of the leg's current swing is a repeat of the same peak.
+constexpr double kRetriggerProgress = 0.5;
 /// Heightfield terrain: side of the square (m) and cell size (m).
 constexpr double kTerrainSide = 24.0, kTerrainCell = 0.05;
 
@@ -403,8 +405,16 @@ struct Walker::Impl {
     if (triggers != 0) {
       const double period = EstimatedPeriodSeconds();
       const double swing = LearnerParamsOf(controller).gait.SwingFraction();
-      for (int i = 0; i < kLegs; ++i)
-        if ((triggers >> i) & 1u) steppers[static_cast<std::size_t>(i)].Trigger(swing * period, (1.0 - swing) * period, config.world.step);
+      for (int i = 0; i < kLegs; ++i) {
+        if (((triggers >> i) & 1u) == 0u) continue;
+        LegStepper& leg = steppers[static_cast<std::size_t>(i)];
+        if (leg.swinging() && leg.swing_progress() < kRetriggerProgress) {
+          ++m.ignored_triggers;
+          continue;
+        }
+        ++m.triggers;
+        leg.Trigger(swing * period, (1.0 - swing) * period, config.world.step);
+      }
     }
     trace_triggers |= triggers;
     CommandLegs(/*walking=*/true);

@@ -25,8 +25,11 @@ namespace gaitgen::world {
 
 /// Tolerances and transient of the gait measures.
 struct GaitMonitorParams {
-  /// Time a raw contact change must hold before it counts, s, ≥ 0. Filters contact chatter.
-  double debounce_s = 0.02;
+  /// Time a raw contact change must hold before it counts, s, ≥ 0. Filters contact chatter: the
+  /// stance on six rigid feet under stiff position servos is statically indeterminate, and a
+  /// lightly loaded foot loses contact for up to 30 ms (measured: wave gait, Matsuoka, seed 7),
+  /// while the shortest real swing (wave) is ≥ 150 ms in the air.
+  double debounce_s = 0.04;
   /// Both legs of a pair may be in the air together this long without a violation, s, ≥ 0 (the
   /// stated contact-timing tolerance).
   double overlap_tolerance_s = 0.04;

@@ -4,6 +4,7 @@
 /// raised and carried forward to the front of its stride), then a stance (foot on the ground,
 /// pushed back at constant speed) lasts until the next trigger. Body frame, x forward, z up.
 
+#include <algorithm>
 #include <Eigen/Core>
 
 namespace gaitgen::world {
@@ -34,6 +35,8 @@ class LegStepper {
   Eigen::Vector3d Advance(double h, const StepParams& p);
   /// Whether the leg is in its swing (including the wait on the ground at its end).
   bool swinging() const { return swinging_; }
+  /// Fraction of the current swing done, in [0, 1] (1 when not swinging).
+  double swing_progress() const { return swinging_ ? std::min(t_ / swing_s_, 1.0) : 1.0; }
   /// Current foot target relative to neutral, m.
   const Eigen::Vector3d& offset() const { return offset_; }
 

@@ -10,6 +10,10 @@
 /// maps them to seconds. Each physics step of `physics_step_s` advances CPG time by
 /// physics_step_s · cpg_time_per_second and the controller takes as many whole steps as fit
 /// (the remainder carries over), so any ratio is exact on average and deterministic.
+///
+/// A trigger that arrives while the leg is in the first half of the swing its previous trigger
+/// started is ignored (and counted): it is the same output peak seen twice, a ripple on a flat
+/// peak (seen with the Van der Pol CPG: two maxima above the threshold 70 ms apart).
 
 #include <array>
 #include <cstdint>
@@ -151,6 +155,8 @@ struct WalkMeasures {
   IcrViolations icr_violations;
   /// Gait cycles (pivot pulses) counted after the transient.
   long cycles_counted = 0;
+  /// Lift-off triggers accepted, and ignored as repeats within the first half of a swing (whole walk).
+  long triggers = 0, ignored_triggers = 0;
   /// Mechanical energy of the servos Σ∫|τ ω| dt, J.
   double energy_J = 0.0;
   /// energy_J / (m g distance_m); NaN when the robot did not move forward.
