@@ -249,7 +249,7 @@ std::string LearningPlot(const fs::path& trace, double x0, double x1, const std:
 std::string GaitDiagram(const fs::path& trace, double b0, double b1, double a0, double a1) {
   std::string s = "set multiplot layout 1,2\nset yrange [0.5:6.5]\nset ytics 1\nset ylabel 'leg (paper number)'\nset xlabel 't (s)'\n";
   for (int pass = 0; pass < 2; ++pass) {
-    s += fmt::format("set title '{}'\nset xrange [{}:{}]\n", pass == 0 ? "before the event" : "end of the event's window",
+    s += fmt::format("set title '{}'\nset xrange [{}:{}]\n", pass == 0 ? "before the event" : "end of the window",
                      pass == 0 ? b0 : a0, pass == 0 ? b1 : a1);
     s += fmt::format("plot for [i=0:5] {0} every ::1 using 1:((int($17)/(2**i))%2 == 1 ? i+1 : 1/0) with points pt 5 ps 0.35 "
                      "notitle\n", Quote(trace));
@@ -376,7 +376,7 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
     std::vector<double> marks;
     for (const io::Json& e : sc["events"]) marks.push_back(e["at"]);
     h += fmt::format("<h3>Seed {} — status {}</h3>\n", r["seed"].dump(), Html(r["status"]));
-    h += plotter.Plot(LearningPlot(trace, 0, duration, marks, unit, 6),
+    h += plotter.Plot(LearningPlot(trace, 0, duration, marks, unit, 10),
                       fmt::format("{} seed {}: the whole run (events dashed red)", current, r["seed"].dump()), 620);
     const double before = sc["plot_window"][0], after = sc["plot_window"][1];
     for (std::size_t k = 0; k < sc["events"].size(); ++k) {
@@ -387,7 +387,7 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
                                       ? fmt::format("re-converged after {} {} ({} periods)", Fmt(Num(er["reconvergence_time"])), unit,
                                                     Fmt(Num(er["reconvergence_periods"])))
                                       : (er["reached"].get<bool>() ? "never re-converged within its window" : "not reached");
-      h += plotter.Plot(LearningPlot(trace, std::max(0.0, at - before), std::min(duration, at + after), {at}, unit, 2),
+      h += plotter.Plot(LearningPlot(trace, std::max(0.0, at - before), std::min(duration, at + after), {at}, unit, 3),
                         fmt::format("{} seed {}: around '{}' at {} {} — {}", current, r["seed"].dump(), e["label"].get<std::string>(),
                                     Fmt(at), unit, outcome),
                         620);

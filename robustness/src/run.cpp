@@ -142,7 +142,7 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
   Rng rng(seed ^ 0x9E3779B97F4A7C15ull);  // events' own stream, distinct from the initialisation's
   const double step_time = b.StepTime();
   const long steps = static_cast<long>(std::llround(sc.duration / step_time));
-  const int trace_every = static_cast<int>(std::max<long>(1, steps / 3000));
+  const int trace_every = static_cast<int>(std::max<long>(1, steps / 2000));
   ConvergenceDetector d(sc.tolerances);
   VirtualFeet feet;
   IcrCounts icr;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 
+#include "gaitgen/robustness/scenario.hpp"
 #include "gaitgen/robustness/suite_runner.hpp"
 #include "test_util.hpp"
 
@@ -24,11 +25,23 @@ scenarios:
     events: [{at: 300, gait: wave}]
 )";
 
+/// With the world built, a short walk adds its gait diagram and body path to the plots.
+const char* kWorldScenario = R"(  - name: walk
+    cpg: matsuoka
+    mode: world
+    duration: 12
+    seeds: [1]
+    plot_window: [3, 3]
+    events: [{at: 6, push: {force: [0, 10, 0], duration: 0.2}}]
+)";
+
 io::Json RunSmall(const fs::path& out) {
   RunnerOptions o;
   o.out = out;
   o.jobs = 2;
-  return RunSuite(ParseSuite(kVerdictSuite, "verdicts.yaml"), o);
+  std::string text = kVerdictSuite;
+  if (HaveWorld()) text += kWorldScenario;
+  return RunSuite(ParseSuite(text, "verdicts.yaml"), o);
 }
 
 /// The Markdown row of the event table for `scenario`.
@@ -73,7 +86,8 @@ TEST(Report, RendersInHeadlessChromiumWithEveryPlot) {
   const fs::path d = FreshDir("chromium");
   const io::Json j = RunSmall(d);
   const int expected = ExpectedPlotCount(j);
-  ASSERT_EQ(expected, 2);  // the traced run of 'generous': whole run + its event
+  // The traced run of 'generous': whole run + its event; the walk: whole run, event, gait diagram, path.
+  ASSERT_EQ(expected, HaveWorld() ? 6 : 2);
   const std::string profile = (d / "profile").string();
   const std::string cmd = "timeout 90 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
                           "--disable-background-networking --disable-component-update --disable-sync --user-data-dir=" +
