@@ -20,5 +20,5 @@ corpus=$build/fuzz-corpus
 artifacts=$build/fuzz-artifacts
 mkdir -p "$corpus" "$artifacts"
 cp "$root"/robustness/suites/*.yaml "$corpus"/
-"$build/robustness/robustness_scenario_fuzzer" -max_total_time="$seconds" -max_len=8192 -timeout=10 \
+"$build/bin/robustness_scenario_fuzzer" -max_total_time="$seconds" -max_len=8192 -timeout=10 \
   -artifact_prefix="$artifacts/" "$corpus"
