@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <sstream>
 
 #include "cli_runner.hpp"
@@ -74,6 +75,7 @@ struct BadInput {
   std::string name;
   std::string args;
   std::string must_mention;  // the flag and the value
+  friend void PrintTo(const BadInput& b, std::ostream* os) { *os << "learn " << b.args; }
 };
 
 class LearnCliBadInput : public ::testing::TestWithParam<BadInput> {};
