@@ -27,6 +27,21 @@ TEST(PeriodMeter, RipplesNearTheLevelDoNotCountAsCycles) {
   EXPECT_NEAR(m.period, period, 0.02);
 }
 
+TEST(PeriodMeter, RecoversWhenItsFirstLevelLiesOutsideTheSettledCycle) {
+  // A large transient first (the signal starts far above the cycle it settles on): the first
+  // level comes from the transient's turnaround and is never crossed again, until the stall rule
+  // takes the level afresh.
+  PeriodMeter m;
+  const double period = 2.0;
+  for (int k = 0; k < 10000; ++k) {
+    const double t = k * kDt;
+    const double transient = t < 1.0 ? 5.0 * std::sin(kPi * t) : 0.0;
+    m.Update(transient + 0.4 * std::sin(kTwoPi * t / period), t);
+  }
+  EXPECT_GE(m.relevels, 1);
+  EXPECT_NEAR(m.period, period, 1e-3);
+}
+
 TEST(PeriodMeter, NoOscillationGivesNoPeriod) {
   PeriodMeter m;
   for (int k = 0; k < 1000; ++k) m.Update(1.0 - std::exp(-k * kDt), k * kDt);

@@ -9,6 +9,9 @@ bool PeriodMeter::Update(double value, double time) {
   bool measured = false;
   cycle_min = std::min(cycle_min, value);
   cycle_max = std::max(cycle_max, value);
+  window_min = std::min(window_min, value);
+  window_max = std::max(window_max, value);
+  if (std::isnan(window_start)) window_start = time;
   if (std::isnan(level)) {
     // First cycle: no level yet; take the running mid-range once the signal has turned around.
     if (!std::isnan(previous) && value < previous && cycle_max > cycle_min) {
@@ -34,9 +37,23 @@ bool PeriodMeter::Update(double value, double time) {
       // The next crossing uses this cycle's mid-range, so slow drifts of the waveform follow.
       level = 0.5 * (cycle_min + cycle_max);
       hysteresis = kHysteresis * (cycle_max - cycle_min);
-      cycle_min = value;
-      cycle_max = value;
+      cycle_min = cycle_max = value;
+      window_min = window_max = value;
+      window_start = time;
     }
+  }
+  // Stall: a level taken from a transient (a random or kicked start) can lie outside the cycle the
+  // signal settles on and would never be crossed again. With no crossing for kStallPeriods periods
+  // (or stall_time before the first period), re-level on what the signal did meanwhile.
+  const double stall_after = std::isnan(period) ? stall_time : kStallPeriods * period;
+  if (time - window_start > stall_after && window_max > window_min) {
+    level = 0.5 * (window_min + window_max);
+    hysteresis = kHysteresis * (window_max - window_min);
+    armed = been_high = false;
+    cycle_min = cycle_max = value;
+    window_min = window_max = value;
+    window_start = time;
+    ++relevels;
   }
   previous = value;
   previous_time = time;

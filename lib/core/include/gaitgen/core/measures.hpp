@@ -30,6 +30,16 @@ struct PeriodMeter {
   bool been_high = true;
   /// Fraction of the last cycle's range the signal must fall below the level to arm a crossing.
   static constexpr double kHysteresis = 0.1;
+  /// With no crossing for this many periods the level is taken afresh from the signal.
+  static constexpr double kStallPeriods = 3.0;
+  /// Before the first period is known: re-level after this long without a crossing, time units,
+  /// > the longest period to be measured.
+  double stall_time = 30.0;
+  /// Times the level was taken afresh after a stall (diagnostics).
+  long relevels = 0;
+  double window_min = std::numeric_limits<double>::infinity();
+  double window_max = -std::numeric_limits<double>::infinity();
+  double window_start = std::numeric_limits<double>::quiet_NaN();
   /// Feeds one sample `value` taken at `time`. Returns true when a new period was measured.
   bool Update(double value, double time);
 };
