@@ -203,6 +203,55 @@ TEST(PaperPreset, ZetaThreeLearnsTheFrequencyButNotTheGait) {
   EXPECT_GT(e.order_error, 0.5);
 }
 
+// Observation noise (the robustness suite's noise event): σ = 0.02 on each component of the
+// state the learner sees, 4% of the Matsuoka cycle's amplitude.
+
+struct NoisyCount {
+  long pulses = 0;
+  LegVector triggers = LegVector::Zero();
+  double frequency_error = 0.0;
+};
+
+NoisyCount RunNoisy(double pulse_release, double trigger_rearm, int periods) {
+  ControllerConfig config = DefaultConfig(CpgKind::kMatsuoka, Gait::kTripod);
+  config.learner.frequency.pulse_release = pulse_release;
+  config.learner.trigger_rearm = trigger_rearm;
+  AnyController x = MakeController(CpgKind::kMatsuoka, config, 7);
+  for (int k = 0; k < kIterations; ++k) Step(x, kDt);
+  const double period = Evaluate(x, kDt).period_measured;
+  Rng rng(99);
+  NoisyCount n;
+  const long pulses_before = Snapshot(x).pulses;
+  const int steps = static_cast<int>(periods * period / kDt);
+  for (int k = 0; k < steps; ++k) {
+    CpgVector noise = CpgVector::Zero();
+    for (int j = 0; j < Matsuoka::kDim; ++j) noise[j] = 0.02 * rng.Normal();
+    Step(x, kDt, noise);
+    const std::uint8_t t = Snapshot(x).triggers;
+    for (int i = 0; i < kLegs; ++i) n.triggers[i] += (t >> i) & 1;
+  }
+  n.pulses = Snapshot(x).pulses - pulses_before;
+  n.frequency_error = std::abs(Snapshot(x).a * period - 1.0);
+  return n;
+}
+
+TEST(ObservationNoise, HysteresisKeepsOnePulseAndOneLiftOffPerPeriod) {
+  const int periods = 10;
+  const NoisyCount n = RunNoisy(0.5, 0.25, periods);  // the defaults
+  EXPECT_NEAR(static_cast<double>(n.pulses), periods, 1.0);
+  for (int i = 0; i < kLegs; ++i) EXPECT_NEAR(n.triggers[i], periods, 1.0) << "leg " << i + 1;
+  EXPECT_LT(n.frequency_error, kFrequencyTolerance);
+}
+
+TEST(ObservationNoise, WithoutHysteresisPulsesAndLiftOffsMultiply) {
+  // Release at θ and re-arm at the trigger threshold: the plain threshold and peak detectors.
+  const int periods = 10;
+  const NoisyCount n = RunNoisy(0.9, 0.5, periods);
+  EXPECT_GT(n.pulses, 2 * periods);          // a is pushed to about twice the frequency
+  EXPECT_GT(n.frequency_error, 0.5);
+  EXPECT_GT(n.triggers.minCoeff(), 3 * periods);
+}
+
 // Mid-run changes (the robustness suite's events), on the plain value types.
 
 TEST(MidRun, VanDerPolZetaThreeToOneReconverges) {

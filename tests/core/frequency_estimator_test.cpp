@@ -35,6 +35,19 @@ TEST(FrequencyEstimator, SlopeUpdatesOncePerPulseOnItsRisingEdge) {
   EXPECT_EQ(s.pulses, 1);
 }
 
+TEST(FrequencyEstimator, FlickerAroundTheThresholdIsOnePulse) {
+  // Noise on the state makes p_sig flicker around θ = 0.9 inside one pass; the release level
+  // (hysteresis) keeps it one pulse. Without hysteresis (release = θ) it would be five.
+  for (const double release : {0.5, 0.9}) {
+    FrequencyEstimatorParams p;
+    p.pulse_release = release;
+    FrequencyEstimatorState s;
+    for (double p_sig : {0.1, 0.95, 0.85, 0.95, 0.85, 0.95, 0.85, 0.95, 0.85, 0.95, 0.3, 0.1})
+      StepFrequencyEstimator(p, s, p_sig, kDt);
+    EXPECT_EQ(s.pulses, release == 0.5 ? 1 : 5) << "release " << release;
+  }
+}
+
 TEST(FrequencyEstimator, LevelResetHoldsSAtOneThroughThePulse) {
   FrequencyEstimatorParams p;
   p.reset = ResetMode::kLevel;

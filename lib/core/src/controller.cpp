@@ -169,6 +169,8 @@ double* LearnerField(LearnerParams& p, std::string_view name) {
   if (name == "kappa") return &p.frequency.kappa;
   if (name == "xi") return &p.frequency.xi;
   if (name == "pulse_threshold") return &p.frequency.pulse_threshold;
+  if (name == "pulse_release") return &p.frequency.pulse_release;
+  if (name == "trigger_rearm") return &p.trigger_rearm;
   if (name == "sigma1") return &p.pivot.sigma1;
   if (name == "sigma2") return &p.pivot.sigma2;
   if (name == "psi") return &p.rbf.psi;
@@ -207,8 +209,9 @@ double* Field(AnyController& c, std::string_view name) {
       c);
 }
 
-constexpr std::string_view kLearnerNames[] = {"kappa", "xi", "pulse_threshold", "sigma1", "sigma2", "psi",
-                                              "psi_phase", "learning_rate", "ordering_gain", "trigger_threshold"};
+constexpr std::string_view kLearnerNames[] = {"kappa",     "xi",         "pulse_threshold", "pulse_release",
+                                              "sigma1",    "sigma2",     "psi",             "psi_phase",
+                                              "learning_rate", "ordering_gain", "trigger_threshold", "trigger_rearm"};
 template <std::size_t N>
 constexpr auto WithLearnerNames(std::array<std::string_view, N> cpg) {
   std::array<std::string_view, N + std::size(kLearnerNames)> all{};

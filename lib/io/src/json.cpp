@@ -75,8 +75,10 @@ Json ConfigJson(const ControllerConfig& c, CpgKind kind) {
       {"kappa", l.frequency.kappa},
       {"xi", l.frequency.xi},
       {"pulse_threshold", l.frequency.pulse_threshold},
+      {"pulse_release", l.frequency.pulse_release},
       {"reset", l.frequency.reset == ResetMode::kEdge ? "edge" : "level"},
       {"trigger_threshold", l.trigger_threshold},
+      {"trigger_rearm", l.trigger_rearm},
       {"init", {{"a", c.init.a}, {"epsilon", c.init.epsilon}, {"center_spread", c.init.center_spread}, {"random_phases", c.init.random_phases}}}};
 }
 

@@ -37,6 +37,10 @@ struct LearnerParams {
   /// Not in the paper, which triggers on "peaks"; the floor keeps small ripples of an unlearned
   /// centre from triggering.
   double trigger_threshold = 0.5;
+  /// After a trigger, a leg triggers again only once its output has fallen below this, in
+  /// [0, trigger_threshold]: a Schmitt trigger, so noise on the state that ripples the output
+  /// around its peak gives one lift-off, not several.
+  double trigger_rearm = 0.25;
 };
 
 /// How the learned quantities start (paper: "randomly initialised", a = −0.4).
@@ -73,6 +77,8 @@ struct LearnerState {
   LegVector outputs = LegVector::Zero();
   /// Bit i set while leg i's output was rising on the last step (peak detection).
   std::uint8_t rising = 0;
+  /// Bit i set while leg i may trigger (cleared by a trigger, set again below trigger_rearm).
+  std::uint8_t armed = 0xFF;
   /// Bit i set when leg i's output peaked (above the trigger threshold) one step ago: its
   /// lift-off trigger, reported one step late because a peak is known only once it has passed.
   std::uint8_t triggers = 0;
@@ -130,14 +136,19 @@ void StepLearner(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix
   StepGrossberg<D>(p.rbf, s.centers, y, s.targets, dt);
   // Leg outputs and their peaks.
   const LegVector out = LegOutputs<D>(p.rbf, s.centers, y);
-  std::uint8_t rising = 0, triggers = 0;
+  std::uint8_t rising = 0, triggers = 0, armed = s.armed;
   for (int i = 0; i < kLegs; ++i) {
     const auto bit = static_cast<std::uint8_t>(1u << i);
     if (out[i] > s.outputs[i]) rising |= bit;
-    else if ((s.rising & bit) && s.outputs[i] >= p.trigger_threshold) triggers |= bit;
+    else if ((s.rising & bit) && (armed & bit) && s.outputs[i] >= p.trigger_threshold) {
+      triggers |= bit;
+      armed = static_cast<std::uint8_t>(armed & ~bit);
+    }
+    if (out[i] < p.trigger_rearm) armed |= bit;
   }
   s.rising = rising;
   s.triggers = triggers;
+  s.armed = armed;
   s.outputs = out;
 }
 

@@ -431,6 +431,7 @@ class ControllerBatch {
     }
     x.rising = 0;
     x.triggers = 0;
+    x.armed = 0;
     for (int i_leg = 0; i_leg < kLegs; ++i_leg) {
       x.phases[i_leg] = b.phases[i_leg][l];
       x.outputs[i_leg] = b.outputs[i_leg][l];
@@ -438,7 +439,10 @@ class ControllerBatch {
       const auto bit = static_cast<std::uint8_t>(1u << i_leg);
       if (b.rising[i_leg][l] != 0.0) x.rising |= bit;
       if (b.triggers[i_leg][l] != 0.0) x.triggers |= bit;
+      if (b.armed[i_leg][l] != 0.0) x.armed |= bit;
     }
+    // Bits of legs beyond kLegs stay set, as in a freshly made scalar state.
+    x.armed |= static_cast<std::uint8_t>(0xFFu << kLegs);
     return s;
   }
 
@@ -470,7 +474,7 @@ class ControllerBatch {
     Lane epsilon, s, a, in_pulse, pulses, pivot_activation, phase_estimate, pulse;
     // No targets p_i per step: they are a function of φ̂ and the updated φ_i, recomputed by Get.
     // Until a controller is stepped after Set, Get returns the targets it was set with.
-    std::array<Lane, kLegs> phases, outputs, rising, triggers, set_targets;
+    std::array<Lane, kLegs> phases, outputs, rising, triggers, armed, set_targets;
     std::array<std::array<Lane, kDim>, kLegs> centers;  // w_i, [leg][component]
     std::array<std::int64_t, kBatchLanes> steps, set_steps;
   };
@@ -502,6 +506,7 @@ class ControllerBatch {
       for (int k = 0; k < kDim; ++k) b.centers[i][k][l] = x.centers(k, i);
       b.rising[i][l] = ((x.rising >> i) & 1u) ? 1.0 : 0.0;
       b.triggers[i][l] = ((x.triggers >> i) & 1u) ? 1.0 : 0.0;
+      b.armed[i][l] = ((x.armed >> i) & 1u) ? 1.0 : 0.0;
     }
   }
 
@@ -569,10 +574,13 @@ class ControllerBatch {
 
     // Frequency estimator, eqs. 8–9 (StepFrequencyEstimator), and the phase estimate, eq. 10.
     const FrequencyEstimatorParams& fp = lp.frequency;
-    // Flags as 0/1 values, and the rising edge as one comparison of them (now 1, before 0).
-    const V pulse_flag = Select<V>(p_sig >= fp.pulse_threshold, Splat<V>(1.0), Splat<V>(0.0));
+    // Flags as 0/1 values. A pulse starts at θ and ends below the release level (hysteresis).
+    const V in_before = Load<V>(&b.in_pulse[l]);
+    const V above = Select<V>(p_sig >= fp.pulse_threshold, Splat<V>(1.0), Splat<V>(0.0));
+    const V rising_flag = (1.0 - in_before) * above;
+    const VI rising = rising_flag > 0.0;
+    const V pulse_flag = Select<V>(rising, Splat<V>(1.0), Select<V>(p_sig < fp.pulse_release, Splat<V>(0.0), in_before));
     const VI pulse = pulse_flag > 0.0;
-    const VI rising = pulse_flag > Load<V>(&b.in_pulse[l]);
     const V s0 = Load<V>(&b.s[l]), a0 = Load<V>(&b.a[l]);
     V s1, a1;
     if (fp.reset == ResetMode::kEdge) {
@@ -646,12 +654,15 @@ class ControllerBatch {
       }
       const V out = Exp<V>(-rp.psi * norm2);
       const V previous = Load<V>(&b.outputs[i][l]);
-      // Rising now; a trigger where it was rising, is not any more, and peaked high enough.
+      // Rising now; a trigger where it was rising, is not any more, peaked high enough and was
+      // armed; it re-arms once the output falls below trigger_rearm (Schmitt trigger).
       const V up = Select<V>(out > previous, Splat<V>(1.0), Splat<V>(0.0));
       const V high = Select<V>(previous >= lp.trigger_threshold, Splat<V>(1.0), Splat<V>(0.0));
-      const V peaked = (1.0 - up) * Load<V>(&b.rising[i][l]) * high;  // products of 0/1 flags
+      const V armed = Load<V>(&b.armed[i][l]);
+      const V peaked = (1.0 - up) * Load<V>(&b.rising[i][l]) * high * armed;  // products of 0/1 flags
       Store<V>(&b.rising[i][l], up);
       Store<V>(&b.triggers[i][l], peaked);
+      Store<V>(&b.armed[i][l], Select<V>(out < lp.trigger_rearm, Splat<V>(1.0), armed * (1.0 - peaked)));
       Store<V>(&b.outputs[i][l], out);
     }
     for (int k = 0; k < batch_detail::kWidthOf<V>; ++k) ++b.steps[l + k];

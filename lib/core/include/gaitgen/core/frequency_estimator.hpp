@@ -25,6 +25,9 @@ struct FrequencyEstimatorParams {
   double xi = 100.0;
   /// Threshold θ for "p_sig ≈ 1" (eqs. 8–9), in (0, 1). Not given by the paper; see README.
   double pulse_threshold = 0.9;
+  /// A pulse ends only when p_sig falls below this, in (0, θ]: hysteresis, so noise on the state
+  /// that makes p_sig flicker around θ does not count as several pulses. θ itself = no hysteresis.
+  double pulse_release = 0.5;
   /// How the reset of eq. 8 is applied.
   ResetMode reset = ResetMode::kEdge;
 };
@@ -35,7 +38,7 @@ struct FrequencyEstimatorState {
   double s = 1.0;
   /// a: slope of s, the learned CPG frequency (eq. 9), 1/time. Paper initial value: −0.4.
   double a = -0.4;
-  /// Whether p_sig was above the threshold on the previous step (rising-edge detection).
+  /// Whether a pulse is under way: set when p_sig reaches θ, cleared when it falls below the release.
   bool in_pulse = false;
   /// Number of pivot pulses seen (rising edges), for diagnostics.
   long pulses = 0;
@@ -45,9 +48,10 @@ struct FrequencyEstimatorState {
 /// edge (the step at which eq. 9 updates a).
 inline bool StepFrequencyEstimator(const FrequencyEstimatorParams& p, FrequencyEstimatorState& s,
                                    double p_sig, double dt) {
-  const bool pulse = p_sig >= p.pulse_threshold;
-  const bool rising = pulse && !s.in_pulse;
-  s.in_pulse = pulse;
+  const bool rising = !s.in_pulse && p_sig >= p.pulse_threshold;
+  if (rising) s.in_pulse = true;
+  else if (p_sig < p.pulse_release) s.in_pulse = false;
+  const bool pulse = s.in_pulse;
   if (rising) ++s.pulses;
   if (p.reset == ResetMode::kEdge) {
     // s(t−): s descended through this step up to the pulse; eq. 9 reads it, then eq. 8 resets.
