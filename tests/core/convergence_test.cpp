@@ -158,6 +158,25 @@ TEST(ConvergenceDetector, RestartMeasuresReconvergenceFromTheEvent) {
   EXPECT_LE(d.converged_since, event + 2.0 * kPeriod + kTimeTol);
 }
 
+TEST(ConvergenceDetector, MeterStuckAfterALargeTransientIsRestarted) {
+  // A start far outside the cycle (a spike to 50, then the unit oscillation) gives the period
+  // meter a first level it never crosses again; the meter re-levels and the detector converges.
+  ConvergenceTolerances tol;
+  ConvergenceDetector d(tol);
+  Synthetic x = PerfectTripod();
+  ControllerSnapshot s = x.Next();
+  for (int k = 0; k < 50; ++k) {
+    s = x.Next();
+    s.y[0] = 50.0 * (k < 25 ? k : 50 - k) / 25.0;
+    d.Update(s, kTripod, x.t, kDt);
+  }
+  const int steps = static_cast<int>(3.0 * PeriodMeter{}.stall_time / kDt);
+  for (int k = 0; k < steps; ++k) d.Update(x.Next(), kTripod, x.t, kDt);
+  EXPECT_GE(d.meter.relevels, 1);
+  EXPECT_TRUE(d.converged);
+  EXPECT_NEAR(d.last.period, kPeriod, 1e-6);
+}
+
 TEST(ConvergenceDetector, LearnedMatsuokaControllerConverges) {
   // A real controller: the paper's learning from a random start must satisfy the detector
   // within a long run (the default tolerances are meant to accept a learned gait).
