@@ -48,8 +48,13 @@ struct PhaseOrganizerParams {
 /// φ̇ of eq. 3 for every leg, rad/time.
 inline LegVector PhaseVelocity(const PhaseOrganizerParams& p, const GaitPattern& g, const LegVector& phi) {
   LegVector dphi = LegVector::Zero();
+  // Sine form: a relation (i, j) whose reverse (j, i) has the opposite target, Δ_ji = −Δ_ij (every
+  // contralateral pair), has the exactly opposite argument, Δ_ji − (φ_j − φ_i) = −(Δ_ij − (φ_i − φ_j)),
+  // and sin is odd, so the sine of row j's term is reused, negated: the same bits, fewer sines.
+  double sine[kLegs][kLegs];
   for (int i = 0; i < kLegs; ++i) {
     double sum = 0.0;
+#pragma GCC unroll 6
     for (int j = 0; j < kLegs; ++j) {
       const double alpha = g.alpha(i, j);
       if (alpha == 0.0) continue;
@@ -61,7 +66,12 @@ inline LegVector PhaseVelocity(const PhaseOrganizerParams& p, const GaitPattern&
           break;
         }
         case OrderingForm::kWrapped: sum += alpha * WrapPi(g.delta(i, j) - diff); break;
-        case OrderingForm::kSine: sum += alpha * std::sin(g.delta(i, j) - diff); break;
+        case OrderingForm::kSine: {
+          const bool reverse_done = j < i && g.alpha(j, i) != 0.0 && g.delta(j, i) == -g.delta(i, j);
+          sine[i][j] = reverse_done ? -sine[j][i] : std::sin(g.delta(i, j) - diff);
+          sum += alpha * sine[i][j];
+          break;
+        }
       }
     }
     dphi[i] = p.gain * sum;

@@ -29,12 +29,13 @@ using LegCenters = Eigen::Matrix<double, D, kLegs>;
 
 /// p_i = exp(−ψ_φ ‖φ̂ − φ_i‖²) of eq. 2 with the circle metric.
 inline LegVector TargetSignals(const RbfLayerParams& p, double phase_estimate, const LegVector& phases) {
-  LegVector target;
+  // Exponents per leg, then one vectorised Eigen exp over all legs (within an ulp of std::exp).
+  LegVector exponent;
   for (int i = 0; i < kLegs; ++i) {
     const double d = CircleDistance(phase_estimate, phases[i]);
-    target[i] = std::exp(-p.psi_phase * d * d);
+    exponent[i] = -p.psi_phase * d * d;
   }
-  return target;
+  return exponent.array().exp().matrix();
 }
 
 /// One Euler step of eq. 1, ẇ_i = (y − w_i) p_i.
@@ -47,9 +48,10 @@ void StepGrossberg(const RbfLayerParams& p, LegCenters<D>& w, const Eigen::Matri
 /// Leg outputs φ(y; w_i) = exp(−ψ‖y − w_i‖²), each in (0, 1].
 template <int D>
 LegVector LegOutputs(const RbfLayerParams& p, const LegCenters<D>& w, const Eigen::Matrix<double, D, 1>& y) {
-  LegVector out;
-  for (int i = 0; i < kLegs; ++i) out[i] = std::exp(-p.psi * (y - w.col(i)).squaredNorm());
-  return out;
+  // Exponents per leg, then one vectorised Eigen exp over all legs (within an ulp of std::exp).
+  LegVector exponent;
+  for (int i = 0; i < kLegs; ++i) exponent[i] = -p.psi * (y - w.col(i)).squaredNorm();
+  return exponent.array().exp().matrix();
 }
 
 }  // namespace gaitgen
