@@ -148,10 +148,12 @@ std::string Md(const std::string& s) {
 
 std::string Verdict(bool pass) { return pass ? "PASS" : "FAIL"; }
 
-/// Convergence fraction by CPG × gait over every run (how often a random start reaches the gait).
+/// Convergence fraction by CPG × gait over the controller-only runs (how often a random start
+/// reaches the gait before the first event).
 std::map<std::pair<std::string, std::string>, std::pair<int, int>> ReachTable(const std::vector<ScenarioStats>& st) {
   std::map<std::pair<std::string, std::string>, std::pair<int, int>> t;
   for (const ScenarioStats& s : st) {
+    if (s.mode != "controller") continue;  // world runs learn standing first: not a random start
     auto& c = t[{s.cpg, s.gait}];
     c.first += s.converged;
     c.second += s.runs;
@@ -307,8 +309,8 @@ std::string SummaryMarkdown(const io::Json& results) {
     for (const auto& e : s.events) {
       const double max_p = e.periods.empty() ? std::nan("") : *std::max_element(e.periods.begin(), e.periods.end());
       md += fmt::format("| {} | {} | {} | {} | {} (≤ {} T) | {} | {} | {} | {} | {} → {} | {} → {} | {} | {} |\n", s.name, Md(e.label),
-                        Fmt(e.at), e.reconverged == 0 && e.reached > 0 ? "never (" + Percent(0, e.reached) + ")" : Percent(e.reconverged, e.reached),
-                        Percent(e.within, e.runs), Fmt(e.max_periods), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
+                        Fmt(e.at, 6), e.reconverged == 0 && e.reached > 0 ? "never (" + Percent(0, e.reached) + ")" : Percent(e.reconverged, e.reached),
+                        Percent(e.within, e.runs), Fmt(e.max_periods, 6), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
                         Fmt(Median(e.seconds)), Fmt(e.icr_before), Fmt(e.icr_after), Fmt(Median(e.distance_before)),
                         Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", Verdict(e.pass));
     }
@@ -348,8 +350,8 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
       const double max_p = e.periods.empty() ? std::nan("") : *std::max_element(e.periods.begin(), e.periods.end());
       h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} (≤ {} T)</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
                        "<td>{} → {}</td><td>{} → {}</td><td>{}</td>{}</tr>\n",
-                       Html(s.name), Html(e.label), Fmt(e.at), e.reconverged == 0 && e.reached > 0 ? "never" : Percent(e.reconverged, e.reached),
-                       Percent(e.within, e.runs), Fmt(e.max_periods), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
+                       Html(s.name), Html(e.label), Fmt(e.at, 6), e.reconverged == 0 && e.reached > 0 ? "never" : Percent(e.reconverged, e.reached),
+                       Percent(e.within, e.runs), Fmt(e.max_periods, 6), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
                        Fmt(Median(e.seconds)), Fmt(e.icr_before), Fmt(e.icr_after), Fmt(Median(e.distance_before)),
                        Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", cell(e.pass));
     }

@@ -244,6 +244,7 @@ io::Json RunSuite(const Suite& suite, const RunnerOptions& o) {
                               {"time_limit_s", limit},
                               {"wall_time_s", std::chrono::duration<double>(Clock::now() - start).count()},
                               {"run_wall_time_s", walls}}}};
+  if (o.progress) fmt::print(stderr, "robustness: writing results.json, summary.md and report.html (plots by gnuplot)\n");
   WriteOutputs(doc, o.out);
   return doc;
 }

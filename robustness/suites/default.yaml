@@ -9,7 +9,7 @@ description: >-
 time_limit_s: 120
 defaults:
   dt: 0.01
-  seeds: {first: 1, count: 10}
+  seeds: {first: 1, count: 20}
   tolerances: {frequency: 0.05, order: 0.15, timing: 0.6, hold_periods: 5}
   thresholds: {min_converged_fraction: 0.8, max_reconvergence_periods: 100, min_reconverged_fraction: 0.8}
 scenarios:
@@ -64,7 +64,7 @@ scenarios:
     cpg: matsuoka
     gait: tripod
     duration: 500
-    seeds: {first: 101, count: 30}
+    seeds: {first: 101, count: 50}
     random_cpg_state: 0.5
     traced_seeds: 1
   - name: reach-matsuoka-transition
@@ -72,28 +72,28 @@ scenarios:
     cpg: matsuoka
     gait: transition
     duration: 500
-    seeds: {first: 101, count: 30}
+    seeds: {first: 101, count: 50}
     random_cpg_state: 0.5
   - name: reach-matsuoka-wave
     description: Random initialisations of Matsuoka, wave gait.
     cpg: matsuoka
     gait: wave
     duration: 500
-    seeds: {first: 101, count: 30}
+    seeds: {first: 101, count: 50}
     random_cpg_state: 0.5
   - name: reach-vdp-tripod
     description: Random initialisations of Van der Pol (zeta 3), tripod gait.
     cpg: vdp
     gait: tripod
     duration: 800
-    seeds: {first: 101, count: 30}
+    seeds: {first: 101, count: 50}
     random_cpg_state: 0.5
   - name: reach-coupled-tripod
     description: Random initialisations of the coupled Matsuoka network, tripod gait.
     cpg: coupled-matsuoka
     gait: tripod
     duration: 500
-    seeds: {first: 101, count: 30}
+    seeds: {first: 101, count: 50}
     random_cpg_state: 0.5
   - name: world-matsuoka-tripod-disturbances
     description: >-
