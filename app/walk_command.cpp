@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <stdexcept>
 #include <optional>
@@ -81,20 +82,23 @@ int RunWalkCommand(const WalkOptions& o) {
   r.learning = walker.learning_at_start();
   const world::WalkMeasures& m = r.measures;
 
-  fmt::print("gaitgen walk: {} CPG, {} gait, mode {}, seed {}, {} s walking\n", o.cpg, o.gait, o.mode, o.seed, o.duration);
+  // With --json - the JSON owns standard output; the summary goes to standard error.
+  std::FILE* out = o.json == "-" ? stderr : stdout;
+  fmt::print(out, "gaitgen walk: {} CPG, {} gait, mode {}, seed {}, {} s walking\n", o.cpg, o.gait, o.mode, o.seed, o.duration);
   if (config.mode == world::WalkMode::kLearnFirst)
-    fmt::print("  learned first    {} iterations = {:.1f} s robot time ({:.3f} s wall); frequency error {:.2f}%, order error {:.3f} rad\n",
+    fmt::print(out, "  learned first    {} iterations = {:.1f} s robot time ({:.3f} s wall); frequency error {:.2f}%, order error {:.3f} rad\n",
                config.learn_iterations, m.learn_time_s, m.learn_wall_time_s, 100.0 * r.learning.frequency_error, r.learning.order_error);
-  if (m.diverged) fmt::print("  DIVERGED after {:.2f} s of walking\n", m.sim_time_s);
-  fmt::print("  distance         {:.3f} m  (mean speed {:.4f} m/s)\n", m.distance_m, m.mean_speed_mps);
-  fmt::print("  lateral drift    {:.3f} m, heading change {:.3f} rad\n", m.lateral_drift_m, m.heading_change_rad);
-  fmt::print("  fell             {}{}\n", m.fell ? "yes" : "no", m.fell ? fmt::format(" (at {:.2f} s)", m.fall_time_s) : "");
-  fmt::print("  body height      {:.4f} m, max roll {:.3f} rad, max pitch {:.3f} rad\n", m.body_height_m, m.max_roll_rad, m.max_pitch_rad);
-  fmt::print("  duty factor      {:.3f}\n", fmt::join(m.duty_factor, " "));
-  fmt::print("  ICR violations   contralateral {}, ipsilateral {}, order {} over {} cycles after {} s\n", m.icr_violations.contralateral,
+  if (m.diverged) fmt::print(out, "  DIVERGED after {:.2f} s of walking\n", m.sim_time_s);
+  fmt::print(out, "  distance         {:.3f} m  (mean speed {:.4f} m/s)\n", m.distance_m, m.mean_speed_mps);
+  fmt::print(out, "  lateral drift    {:.3f} m, heading change {:.3f} rad\n", m.lateral_drift_m, m.heading_change_rad);
+  fmt::print(out, "  fell             {}{}\n", m.fell ? "yes" : "no", m.fell ? fmt::format(" (at {:.2f} s)", m.fall_time_s) : "");
+  fmt::print(out, "  body height      {:.4f} m, max roll {:.3f} rad, max pitch {:.3f} rad\n", m.body_height_m, m.max_roll_rad, m.max_pitch_rad);
+  fmt::print(out, "  duty factor      {:.3f}\n", fmt::join(m.duty_factor, " "));
+  fmt::print(out, "  ICR violations   contralateral {}, ipsilateral {}, order {} over {} cycles after {} s\n", m.icr_violations.contralateral,
              m.icr_violations.ipsilateral, m.icr_violations.order, m.cycles_counted, m.transient_s);
-  fmt::print("  cost of transport {:.3f} ({:.2f} J)\n", m.cost_of_transport, m.energy_J);
-  fmt::print("  simulated {:.2f} s in {:.3f} s wall ({:.0f}x real time)\n", m.sim_time_s, m.wall_time_s,
+  fmt::print(out, "  triggers         {} ({} repeats within a swing ignored)\n", m.triggers, m.ignored_triggers);
+  fmt::print(out, "  cost of transport {:.3f} ({:.2f} J)\n", m.cost_of_transport, m.energy_J);
+  fmt::print(out, "  simulated {:.2f} s in {:.3f} s wall ({:.0f}x real time)\n", m.sim_time_s, m.wall_time_s,
              m.wall_time_s > 0.0 ? m.sim_time_s / m.wall_time_s : 0.0);
   if (!o.json.empty()) {
     io::Json j{{"command", "walk"}, {"version", GAITGEN_VERSION}};

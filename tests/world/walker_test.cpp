@@ -213,6 +213,21 @@ TEST(Walker, OnlineModeLearnsWhileWalking) {
   EXPECT_GT(r.controller.a, 0.0);
 }
 
+TEST(Walker, ABlownUpControllerIsReportedAsDivergedNotACrash) {
+  Walker w(MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1));
+  ASSERT_TRUE(SetParameter(w.controller(), "tau2", 1e-6));  // explicit Euler far past its stability limit
+  const double h = w.config().world.physics_step_s;
+  for (long k = 0; k < std::lround(kShortSeconds / h) && !w.diverged(); ++k) w.Step();
+  EXPECT_TRUE(w.diverged());
+  const WalkMeasures m = w.Measures();
+  EXPECT_TRUE(m.diverged);
+  EXPECT_LT(m.sim_time_s, kShortSeconds);
+  // Stepping on is a no-op, not a crash.
+  const double t = w.time();
+  w.Step();
+  EXPECT_EQ(w.time(), t);
+}
+
 TEST(Walker, BadConfigurationNamesTheField) {
   WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
   c.duration_s = -1.0;
