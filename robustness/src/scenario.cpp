@@ -89,8 +89,11 @@ class Reader {
   }
 
   void AllowKeys(const YAML::Node& n, const std::string& field, const std::vector<std::string_view>& keys) const {
+    std::set<std::string> seen;
     for (const auto& kv : n) {
       const std::string key = kv.first.Scalar();
+      if (!seen.insert(key).second)
+        Fail(kv.first, field.empty() ? key : field + "." + key, "given twice (YAML keys must be unique)");
       if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
         std::string list;
         for (auto k : keys) list += fmt::format("{}{}", list.empty() ? "" : ", ", k);
@@ -173,9 +176,11 @@ class Reader {
     if (n.size() == 0) Fail(n, field, "expected at least one parameter");
     std::vector<std::pair<std::string, double>> out;
     const auto names = ParameterNames(kind);
+    std::set<std::string> seen;
     for (const auto& kv : n) {
       const std::string name = kv.first.Scalar();
       const std::string f = field + "." + name;
+      if (!seen.insert(name).second) Fail(kv.first, f, "given twice (YAML keys must be unique)");
       if (std::find(names.begin(), names.end(), name) == names.end()) {
         std::string list;
         for (auto k : names) list += fmt::format("{}{}", list.empty() ? "" : ", ", k);

@@ -14,8 +14,12 @@ defaults:
   tolerances: {frequency: 0.05, order: 0.15, timing: 0.6, hold_periods: 5}
   thresholds: {min_converged_fraction: 0.8, max_reconvergence_periods: 100, min_reconverged_fraction: 0.8}
   plot_window: [40, 200]
+  # Plots for the tripod scenarios and every world scenario (one seed each) keep the report to a
+  # size a browser opens quickly; every run's numbers are in results.json either way.
+  traced_seeds: 0
 scenarios:
   - name: matsuoka-tripod-tau-scale
+    traced_seeds: 1
     cpg: matsuoka
     gait: tripod
     duration: 900
@@ -23,6 +27,7 @@ scenarios:
       - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
       - {at: 600, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
   - name: matsuoka-tripod-beta
+    traced_seeds: 1
     cpg: matsuoka
     gait: tripod
     duration: 900
@@ -30,6 +35,7 @@ scenarios:
       - {at: 300, set: {beta2: 2.0}, label: "beta2 2.5 -> 2.0"}
       - {at: 600, set: {beta2: 2.5}, label: "beta2 2.0 -> 2.5"}
   - name: matsuoka-tripod-switch-network
+    traced_seeds: 1
     cpg: matsuoka
     gait: tripod
     duration: 900
@@ -37,6 +43,7 @@ scenarios:
       - {at: 300, switch_cpg: coupled-matsuoka}
       - {at: 600, switch_cpg: matsuoka}
   - name: matsuoka-tripod-gait-switch
+    traced_seeds: 1
     cpg: matsuoka
     gait: tripod
     duration: 900
@@ -44,6 +51,7 @@ scenarios:
       - {at: 300, gait: wave}
       - {at: 600, gait: tripod}
   - name: matsuoka-tripod-kick
+    traced_seeds: 1
     cpg: matsuoka
     gait: tripod
     duration: 900
@@ -51,6 +59,7 @@ scenarios:
       - {at: 300, kick: {magnitude: 0.5}, label: "kick of norm 0.5"}
       - {at: 600, kick: {magnitude: 1.0}, label: "kick of norm 1"}
   - name: matsuoka-tripod-noise
+    traced_seeds: 1
     cpg: matsuoka
     gait: tripod
     duration: 900
@@ -65,6 +74,7 @@ scenarios:
     random_cpg_state: 0.5
     traced_seeds: 0
   - name: matsuoka-tripod-world
+    traced_seeds: 1
     cpg: matsuoka
     gait: tripod
     mode: world
@@ -127,6 +137,7 @@ scenarios:
     random_cpg_state: 0.5
     traced_seeds: 0
   - name: matsuoka-transition-world
+    traced_seeds: 1
     cpg: matsuoka
     gait: transition
     mode: world
@@ -189,6 +200,7 @@ scenarios:
     random_cpg_state: 0.5
     traced_seeds: 0
   - name: matsuoka-wave-world
+    traced_seeds: 1
     cpg: matsuoka
     gait: wave
     mode: world
@@ -202,6 +214,7 @@ scenarios:
       - {at: 60, terrain: {roughness: 0.01, seed: 7}, label: "rough terrain 1 cm"}
       - {at: 80, disable_leg: 4, label: "middle-left leg limp"}
   - name: vdp-tripod-zeta
+    traced_seeds: 1
     cpg: vdp
     gait: tripod
     duration: 1500
@@ -210,6 +223,7 @@ scenarios:
       - {at: 500, set: {zeta: 1}, label: "zeta 3 -> 1"}
       - {at: 1000, set: {zeta: 3}, label: "zeta 1 -> 3"}
   - name: vdp-tripod-gait-switch
+    traced_seeds: 1
     cpg: vdp
     gait: tripod
     duration: 1500
@@ -217,6 +231,7 @@ scenarios:
       - {at: 500, gait: wave}
       - {at: 1000, gait: tripod}
   - name: vdp-tripod-kick
+    traced_seeds: 1
     cpg: vdp
     gait: tripod
     duration: 1500
@@ -224,6 +239,7 @@ scenarios:
       - {at: 500, kick: {magnitude: 0.5}, label: "kick of norm 0.5"}
       - {at: 1000, kick: {magnitude: 1.0}, label: "kick of norm 1"}
   - name: vdp-tripod-noise
+    traced_seeds: 1
     cpg: vdp
     gait: tripod
     duration: 1500
@@ -238,6 +254,7 @@ scenarios:
     random_cpg_state: 0.5
     traced_seeds: 0
   - name: vdp-tripod-world
+    traced_seeds: 1
     cpg: vdp
     gait: tripod
     mode: world
@@ -287,6 +304,7 @@ scenarios:
     random_cpg_state: 0.5
     traced_seeds: 0
   - name: vdp-transition-world
+    traced_seeds: 1
     cpg: vdp
     gait: transition
     mode: world
@@ -336,6 +354,7 @@ scenarios:
     random_cpg_state: 0.5
     traced_seeds: 0
   - name: vdp-wave-world
+    traced_seeds: 1
     cpg: vdp
     gait: wave
     mode: world
@@ -349,6 +368,7 @@ scenarios:
       - {at: 60, terrain: {roughness: 0.01, seed: 7}, label: "rough terrain 1 cm"}
       - {at: 80, disable_leg: 4, label: "middle-left leg limp"}
   - name: coupled-matsuoka-tripod-tau-scale
+    traced_seeds: 1
     cpg: coupled-matsuoka
     gait: tripod
     duration: 900
@@ -356,6 +376,7 @@ scenarios:
       - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
       - {at: 600, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
   - name: coupled-matsuoka-tripod-beta
+    traced_seeds: 1
     cpg: coupled-matsuoka
     gait: tripod
     duration: 900
@@ -363,6 +384,7 @@ scenarios:
       - {at: 300, set: {beta2: 2.0}, label: "beta2 2.5 -> 2.0"}
       - {at: 600, set: {beta2: 2.5}, label: "beta2 2.0 -> 2.5"}
   - name: coupled-matsuoka-tripod-switch-alone
+    traced_seeds: 1
     cpg: coupled-matsuoka
     gait: tripod
     duration: 900
@@ -370,6 +392,7 @@ scenarios:
       - {at: 300, switch_cpg: matsuoka}
       - {at: 600, switch_cpg: coupled-matsuoka}
   - name: coupled-matsuoka-tripod-coupling
+    traced_seeds: 1
     cpg: coupled-matsuoka
     gait: tripod
     duration: 900
@@ -377,6 +400,7 @@ scenarios:
       - {at: 300, set: {coupling: 0.3}, label: "coupling -> 0.3"}
       - {at: 600, set: {coupling: 0.0}, label: "decoupled"}
   - name: coupled-matsuoka-tripod-gait-switch
+    traced_seeds: 1
     cpg: coupled-matsuoka
     gait: tripod
     duration: 900
@@ -384,6 +408,7 @@ scenarios:
       - {at: 300, gait: wave}
       - {at: 600, gait: tripod}
   - name: coupled-matsuoka-tripod-kick
+    traced_seeds: 1
     cpg: coupled-matsuoka
     gait: tripod
     duration: 900
@@ -391,6 +416,7 @@ scenarios:
       - {at: 300, kick: {magnitude: 0.5}, label: "kick of norm 0.5"}
       - {at: 600, kick: {magnitude: 1.0}, label: "kick of norm 1"}
   - name: coupled-matsuoka-tripod-noise
+    traced_seeds: 1
     cpg: coupled-matsuoka
     gait: tripod
     duration: 900
@@ -405,6 +431,7 @@ scenarios:
     random_cpg_state: 0.5
     traced_seeds: 0
   - name: coupled-matsuoka-tripod-world
+    traced_seeds: 1
     cpg: coupled-matsuoka
     gait: tripod
     mode: world
@@ -474,6 +501,7 @@ scenarios:
     random_cpg_state: 0.5
     traced_seeds: 0
   - name: coupled-matsuoka-transition-world
+    traced_seeds: 1
     cpg: coupled-matsuoka
     gait: transition
     mode: world
@@ -543,6 +571,7 @@ scenarios:
     random_cpg_state: 0.5
     traced_seeds: 0
   - name: coupled-matsuoka-wave-world
+    traced_seeds: 1
     cpg: coupled-matsuoka
     gait: wave
     mode: world

@@ -113,6 +113,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "expected 1 to 2 numbers"},
         BadCase{"zero_tau_scale", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    events:\n      - {at: 5, scale: {tau1: 0}}\n",
                 "scale.tau1: expected a number > 0, got 0"},
+        BadCase{"duplicate_key", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    cpg: matsuoka\n",
+                "bad.yaml:5: scenarios[0].cpg: given twice"},
         BadCase{"not_a_mapping", "- 1\n- 2\n", "(top level): expected a mapping"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
 
