@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -204,33 +206,66 @@ std::string ReadAll(const fs::path& p) {
   return os.str();
 }
 
-/// One plot: a gnuplot script body (after terminal/output lines) → inline SVG, or a notice.
+/// The plots of a report: each Plot() writes a gnuplot script and returns a placeholder; Render()
+/// runs gnuplot on all of them (several at once) and puts the inline SVGs in their places.
 struct Plotter {
   fs::path dir;
   int count = 0;
+  std::vector<std::string> captions;
+
+  static std::string Placeholder(int n) { return fmt::format("@@gaitgen-plot-{}@@", n); }
+
   std::string Plot(const std::string& body, const std::string& caption, int height) {
     ++count;
     const fs::path script = dir / fmt::format("plot-{}.gp", count);
     const fs::path svg = dir / fmt::format("plot-{}.svg", count);
-    {
-      std::ofstream out(script);
-      out << "set terminal svg size 900," << height << " font 'sans,10' background '#ffffff'\n"
-          << "set encoding utf8\nset output '" << svg.string() << "'\nset datafile separator ','\n"
-          << "set grid\nset key outside right top\n"
-          << body << "\nunset output\n";
-    }
-    const std::string cmd = fmt::format("gnuplot '{}' > '{}.log' 2>&1", script.string(), script.string());
-    const int rc = std::system(cmd.c_str());
-    std::string text = rc == 0 ? ReadAll(svg) : "";
+    std::ofstream out(script);
+    out << "set terminal svg size 900," << height << " font 'sans,10' background '#ffffff'\n"
+        << "set encoding utf8\nset output '" << svg.string() << "'\nset datafile separator ','\n"
+        << "set grid\nset key outside right top\n"
+        << body << "\nunset output\n";
+    captions.push_back(caption);
+    return Placeholder(count);
+  }
+
+  std::string Figure(int n, int rc) const {
+    const fs::path script = dir / fmt::format("plot-{}.gp", n);
+    const std::string text = rc == 0 ? ReadAll(dir / fmt::format("plot-{}.svg", n)) : "";
     const auto start = text.find("<svg");
-    std::string figure = fmt::format("<figure class=\"plot\" id=\"plot-{}\">", count);
-    if (rc != 0 || start == std::string::npos) {
+    std::string figure = fmt::format("<figure class=\"plot\" id=\"plot-{}\">", n);
+    if (rc != 0 || start == std::string::npos)
       figure += fmt::format("<p class=\"fail\">plot not made: gnuplot failed (exit {}): {}</p>", rc, Html(ReadAll(script.string() + ".log")));
-    } else {
+    else
       figure += text.substr(start);
+    return figure + fmt::format("<figcaption>{}</figcaption></figure>\n", Html(captions[static_cast<std::size_t>(n - 1)]));
+  }
+
+  void Render(std::string& html) const {
+    std::vector<int> rc(static_cast<std::size_t>(count), -1);
+    std::atomic<int> next{0};
+    auto worker = [&] {
+      for (int n = next++; n < count; n = next++) {
+        const fs::path script = dir / fmt::format("plot-{}.gp", n + 1);
+        rc[static_cast<std::size_t>(n)] = std::system(fmt::format("gnuplot '{0}' > '{0}.log' 2>&1", script.string()).c_str());
+      }
+    };
+    const unsigned threads = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
+    std::vector<std::thread> pool;
+    for (unsigned i = 0; i < threads; ++i) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+    // Placeholders appear in order: one pass copies the text between them and the figures.
+    std::string out;
+    std::size_t pos = 0;
+    for (int n = 1; n <= count; ++n) {
+      const std::string key = Placeholder(n);
+      const auto at = html.find(key, pos);
+      if (at == std::string::npos) continue;
+      out.append(html, pos, at - pos);
+      out += Figure(n, rc[static_cast<std::size_t>(n - 1)]);
+      pos = at + key.size();
     }
-    figure += fmt::format("<figcaption>{}</figcaption></figure>\n", Html(caption));
-    return figure;
+    out.append(html, pos, std::string::npos);
+    html = std::move(out);
   }
 };
 
@@ -407,6 +442,7 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
   h += fmt::format("<h2>Reproduce</h2><p>Suite file <code>{}</code>; every run's configuration and seed are in results.json.</p>\n"
                    "<details><summary>Suite file</summary><pre>{}</pre></details>\n</body></html>\n",
                    Html(results["suite"]["source"]), Html(results["suite"]["text"]));
+  plotter.Render(h);
   std::error_code ec;
   fs::remove_all(plot_dir, ec);
   return h;

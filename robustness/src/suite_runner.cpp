@@ -179,10 +179,17 @@ io::Json RunSuite(const Suite& suite, const RunnerOptions& o) {
     const Scenario& sc = suite.scenarios[static_cast<std::size_t>(c.run.scenario)];
     const fs::path file = o.out / ".runs" / fmt::format("run-{}.json", c.run.index);
     io::Json j;
-    if (failure.empty() && fs::exists(file)) {
-      j = io::Json::parse(ReadFile(file));
-    } else {
-      j = ToJson(FailedRun(sc, c.run.seed, c.run.index, failure.empty() ? "the run exited without a result" : failure));
+    std::string why = failure;
+    if (why.empty() && fs::exists(file)) {
+      try {
+        j = io::Json::parse(ReadFile(file));
+      } catch (const std::exception& e) {
+        why = fmt::format("the run's result file is unreadable ({})", e.what());
+      }
+    }
+    if (!why.empty() || j.is_null()) {
+      const std::string& failure_reason = why;
+      j = ToJson(FailedRun(sc, c.run.seed, c.run.index, failure_reason.empty() ? "the run exited without a result" : failure_reason));
     }
     if (j["status"] != "ok") ++failing;
     results[c.run.index] = std::move(j);
@@ -276,7 +283,11 @@ io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out) {
     if (merged.is_null()) {
       merged = j;
     } else {
-      if (j["suite"] != merged["suite"])
+      // The same suite may be read from different paths on different machines: compare the rest.
+      io::Json a = j["suite"], b = merged["suite"];
+      a.erase("source");
+      b.erase("source");
+      if (a != b)
         throw std::runtime_error(fmt::format("merge: {} comes from a different suite than {}", file.string(), dirs.front().string()));
       if (j["version"] != merged["version"] || j["commit"] != merged["commit"])
         throw std::runtime_error(fmt::format("merge: {} comes from gaitgen {} ({}), {} from {} ({})", file.string(),
