@@ -185,7 +185,9 @@ constexpr const char* kTimeNote =
     "from the CPG signal after re-convergence. \"never\" = not back within tolerance before the next event or the "
     "end of the run. World runs: the controller is feed-forward (it does not sense the body), so a world event "
     "shows in the distance, ICR violations and falls rather than in re-convergence, which there measures only the "
-    "detector's latency of about one cycle.";
+    "detector's latency of about one cycle. ICR violations: world runs count real foot contacts after the walk's "
+    "transient; controller-only runs count virtual feet (each lift-off trigger starts a swing of Δφ/2π of 1/a; "
+    "an overlap longer than 5% of the period counts once).";
 
 std::string Html(const std::string& s) {
   std::string o;

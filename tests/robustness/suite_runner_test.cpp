@@ -188,6 +188,37 @@ TEST(Cli, BadSuiteFileExitsNonZeroNamingLineAndFieldAndWritesNothing) {
   EXPECT_FALSE(fs::exists(d / "out"));
 }
 
+TEST(ShardedRun, MergeRefusesShardsOfDifferentSuites) {
+  const fs::path d = FreshDir("merge-different");
+  WriteText(d / "a.yaml", "suite: a\nscenarios:\n  - {name: x, cpg: vdp, duration: 30, seeds: [1, 2]}\n");
+  WriteText(d / "b.yaml", "suite: a\nscenarios:\n  - {name: x, cpg: vdp, duration: 31, seeds: [1, 2]}\n");
+  const std::string g = Gaitgen() + " robustness --quiet --suite ";
+  ASSERT_EQ(Shell(g + (d / "a.yaml").string() + " --out " + (d / "s0").string() + " --shard 0/2"), 0);
+  ASSERT_EQ(Shell(g + (d / "b.yaml").string() + " --out " + (d / "s1").string() + " --shard 1/2"), 0);
+  EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + (d / "m").string() +
+                  " 2> " + (d / "err").string()),
+            1);
+  EXPECT_NE(ReadText(d / "err").find("different suite"), std::string::npos) << ReadText(d / "err");
+  EXPECT_FALSE(fs::exists(d / "m" / "results.json"));
+}
+
+TEST(Cli, ProgressOnlyOnATerminal) {
+  const fs::path d = FreshDir("progress");
+  WriteText(d / "s.yaml", "suite: p\nscenarios:\n  - {name: x, cpg: matsuoka, duration: 30, seeds: [1, 2, 3]}\n");
+  const std::string run = Gaitgen() + " robustness --suite " + (d / "s.yaml").string() + " --out " + (d / "o").string();
+  // Not a terminal: no progress lines on stderr.
+  ASSERT_EQ(Shell(run + " > /dev/null 2> " + (d / "plain.err").string()), 0);
+  EXPECT_EQ(ReadText(d / "plain.err").find("runs done"), std::string::npos) << ReadText(d / "plain.err");
+  if (Shell("command -v script > /dev/null") != 0) GTEST_SKIP() << "util-linux 'script' (a pseudo-terminal) is not installed";
+  // On a pseudo-terminal: runs done, failing and time left; --quiet silences it.
+  ASSERT_EQ(Shell("script -qec '" + run + "' /dev/null > " + (d / "tty.out").string()), 0);
+  const std::string tty = ReadText(d / "tty.out");
+  EXPECT_NE(tty.find("3/3 runs done, 0 failing"), std::string::npos) << tty;
+  EXPECT_NE(tty.find("s left"), std::string::npos) << tty;
+  ASSERT_EQ(Shell("script -qec '" + run + " --quiet' /dev/null > " + (d / "quiet.out").string()), 0);
+  EXPECT_EQ(ReadText(d / "quiet.out").find("runs done"), std::string::npos);
+}
+
 TEST(Cli, BadShardFlagIsAUsageError) {
   const fs::path d = FreshDir("bad-shard");
   EXPECT_EQ(Shell(Gaitgen() + " robustness --shard 4/4 --out " + (d / "o").string() + " 2> " + (d / "err").string()), 2);
