@@ -68,7 +68,7 @@ inline LegVector PhaseVelocity(const PhaseOrganizerParams& p, const GaitPattern&
         case OrderingForm::kWrapped: sum += alpha * WrapPi(g.delta(i, j) - diff); break;
         case OrderingForm::kSine: {
           const bool reverse_done = j < i && g.alpha(j, i) != 0.0 && g.delta(j, i) == -g.delta(i, j);
-          sine[i][j] = reverse_done ? -sine[j][i] : std::sin(g.delta(i, j) - diff);
+          sine[i][j] = reverse_done ? -sine[j][i] : Sine(g.delta(i, j) - diff);
           sum += alpha * sine[i][j];
           break;
         }
