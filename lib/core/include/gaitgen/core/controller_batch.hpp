@@ -30,7 +30,9 @@
 // Vectors wider than 16 bytes pass through the always-inlined helpers below only inside the
 // AVX2/AVX-512 step functions; GCC's note that their ABI would differ does not apply. GCC emits
 // that note at the end of the translation unit, so it stays off for the includer (-Wpsabi only).
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wpsabi"
+#endif
 
 namespace gaitgen {
 
