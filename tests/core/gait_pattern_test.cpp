@@ -38,6 +38,29 @@ TEST(GaitPattern, RelationsOfSection41) {
   EXPECT_EQ(g.alpha.row(4).sum(), 1.0);
 }
 
+TEST(GaitPattern, RelationListMirrorsTheMatrices) {
+  GaitPattern g = MakeGaitPattern(Gait::kWave);
+  ASSERT_EQ(g.relation_count, 10);
+  int reversed = 0;
+  for (int r = 0; r < g.relation_count; ++r) {
+    const PhaseRelation& rel = g.relations[r];
+    EXPECT_EQ(rel.alpha, g.alpha(rel.i, rel.j));
+    EXPECT_EQ(rel.delta, g.delta(rel.i, rel.j));
+    if (rel.reverse >= 0) {
+      ++reversed;
+      EXPECT_LT(rel.reverse, r);
+      EXPECT_EQ(g.relations[rel.reverse].i, rel.j);
+      EXPECT_EQ(g.relations[rel.reverse].delta, -rel.delta);
+    }
+  }
+  EXPECT_EQ(reversed, 3);  // the second of each contralateral pair
+  // A leg removed by hand: after UpdateRelations the organizer no longer sees its relations.
+  g.alpha.row(kFrontLeft).setZero();
+  g.alpha.col(kFrontLeft).setZero();
+  g.UpdateRelations();
+  EXPECT_EQ(g.relation_count, 7);  // (1,2), (2,1) and (1,5) are gone
+}
+
 TEST(GaitPattern, OrderErrorIsZeroOnThePatternAndMeasuresTheWorstRelation) {
   for (Gait gait : {Gait::kTripod, Gait::kTransition, Gait::kWave}) {
     const GaitPattern g = MakeGaitPattern(gait);

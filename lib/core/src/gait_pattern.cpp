@@ -9,6 +9,18 @@ namespace gaitgen {
 
 double GaitPattern::SwingFraction() const { return phase_offset / kTwoPi; }
 
+void GaitPattern::UpdateRelations() {
+  relation_count = 0;
+  for (int i = 0; i < kLegs; ++i)
+    for (int j = 0; j < kLegs; ++j) {
+      if (!(alpha(i, j) > 0.0)) continue;
+      PhaseRelation r{i, j, alpha(i, j), delta(i, j), -1};
+      for (int k = 0; k < relation_count; ++k)
+        if (relations[k].i == j && relations[k].j == i && relations[k].delta == -r.delta) r.reverse = k;
+      relations[relation_count++] = r;
+    }
+}
+
 double PhaseOffset(Gait gait) {
   switch (gait) {
     case Gait::kTripod: return kPi;
@@ -37,6 +49,7 @@ GaitPattern MakeGaitPattern(Gait gait) {
   relate(kFrontRight, kMiddleRight, g.phase_offset);
   relate(kHindLeft, kMiddleLeft, -g.phase_offset);
   relate(kHindRight, kMiddleRight, -g.phase_offset);
+  g.UpdateRelations();
   return g;
 }
 

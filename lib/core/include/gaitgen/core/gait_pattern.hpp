@@ -2,6 +2,7 @@
 /// \file gait_pattern.hpp
 /// Gait patterns: the phase offset Δφ of Table 1 and the relations Δ_ij, α_ij of §4.1.
 
+#include <array>
 #include <Eigen/Core>
 #include <optional>
 #include <string_view>
@@ -28,6 +29,15 @@ enum Leg : int { kFrontLeft = 0, kFrontRight = 1, kHindLeft = 2, kHindRight = 3,
 /// Whether leg `i` is on the left side (paper legs 1, 3, 5).
 constexpr bool IsLeftLeg(int i) { return i % 2 == 0; }
 
+/// One active relation of a pattern (α_ij > 0), as the phase organizer walks them.
+struct PhaseRelation {
+  int i = 0, j = 0;
+  double alpha = 0.0, delta = 0.0;
+  /// Index in the list of an earlier relation (j, i) with Δ_ji = −Δ_ij, whose eq.-3 argument is
+  /// exactly the negative of this one's; −1 if there is none.
+  int reverse = -1;
+};
+
 /// Relations between leg phases: φ_i − φ_j should equal Δ_ij wherever α_ij > 0 (§4.1).
 struct GaitPattern {
   Gait gait = Gait::kTripod;
@@ -37,8 +47,14 @@ struct GaitPattern {
   LegMatrix delta = LegMatrix::Zero();
   /// α_ij ≥ 0: weight of relation (i, j); 0 turns it off.
   LegMatrix alpha = LegMatrix::Zero();
+  /// The relations with α_ij > 0 in row-major order, derived from `delta` and `alpha`.
+  std::array<PhaseRelation, kLegs * kLegs> relations{};
+  int relation_count = 0;
   /// The swing fraction of the cycle Δφ / 2π (duty factor = 1 − this).
   double SwingFraction() const;
+  /// Rebuilds `relations` from `delta` and `alpha`; call it after changing either by hand
+  /// (MakeGaitPattern calls it).
+  void UpdateRelations();
 };
 
 /// Δφ of Table 1: tripod π, transition 2π/3, wave π/3.

@@ -2,6 +2,7 @@
 /// \file phase_organizer.hpp
 /// Ordering of the leg lift-off phases by the inter-leg coordination dynamics, eq. 3 (§4.1).
 
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string_view>
@@ -47,36 +48,29 @@ struct PhaseOrganizerParams {
 
 /// φ̇ of eq. 3 for every leg, rad/time.
 inline LegVector PhaseVelocity(const PhaseOrganizerParams& p, const GaitPattern& g, const LegVector& phi) {
-  LegVector dphi = LegVector::Zero();
-  // Sine form: a relation (i, j) whose reverse (j, i) has the opposite target, Δ_ji = −Δ_ij (every
-  // contralateral pair), has the exactly opposite argument, Δ_ji − (φ_j − φ_i) = −(Δ_ij − (φ_i − φ_j)),
-  // and sin is odd, so the sine of row j's term is reused, negated: the same bits, fewer sines.
-  double sine[kLegs][kLegs];
-  for (int i = 0; i < kLegs; ++i) {
-    double sum = 0.0;
-#pragma GCC unroll 6
-    for (int j = 0; j < kLegs; ++j) {
-      const double alpha = g.alpha(i, j);
-      if (alpha == 0.0) continue;
-      const double diff = phi[i] - phi[j];
-      switch (p.form) {
-        case OrderingForm::kPaper: {
-          const double sign = diff > 0.0 ? 1.0 : (diff < 0.0 ? -1.0 : 0.0);
-          sum += alpha * (g.delta(i, j) + sign * CircleDistance(phi[i], phi[j]));
-          break;
-        }
-        case OrderingForm::kWrapped: sum += alpha * WrapPi(g.delta(i, j) - diff); break;
-        case OrderingForm::kSine: {
-          const bool reverse_done = j < i && g.alpha(j, i) != 0.0 && g.delta(j, i) == -g.delta(i, j);
-          sine[i][j] = reverse_done ? -sine[j][i] : Sine(g.delta(i, j) - diff);
-          sum += alpha * sine[i][j];
-          break;
-        }
+  LegVector sum = LegVector::Zero();
+  // The sine form reuses, negated, the sine of a reverse relation with the opposite target
+  // (every contralateral pair): its argument is exactly the negative, and sin is odd.
+  std::array<double, kLegs * kLegs> sine;
+  for (int r = 0; r < g.relation_count; ++r) {
+    const PhaseRelation& rel = g.relations[r];
+    const double diff = phi[rel.i] - phi[rel.j];
+    double term = 0.0;
+    switch (p.form) {
+      case OrderingForm::kPaper: {
+        const double sign = diff > 0.0 ? 1.0 : (diff < 0.0 ? -1.0 : 0.0);
+        term = rel.delta + sign * CircleDistance(phi[rel.i], phi[rel.j]);
+        break;
       }
+      case OrderingForm::kWrapped: term = WrapPi(rel.delta - diff); break;
+      case OrderingForm::kSine:
+        sine[r] = rel.reverse >= 0 ? -sine[rel.reverse] : Sine(rel.delta - diff);
+        term = sine[r];
+        break;
     }
-    dphi[i] = p.gain * sum;
+    sum[rel.i] += rel.alpha * term;
   }
-  return dphi;
+  return p.gain * sum;
 }
 
 /// One Euler step of eq. 3; phases stay in [0, 2π).
