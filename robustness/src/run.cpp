@@ -152,7 +152,6 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
   int current = -1;  // index of the last applied event
   std::uint8_t trace_triggers = 0;
   double distance_at_event = 0.0;
-  const double dt = sc.dt;  // controller step, CPG time units (the detector's clock)
   const double start_ct = b.ControllerTime();
   double last_ct = start_ct;
   OutputPeaks peaks;
