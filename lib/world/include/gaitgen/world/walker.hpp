@@ -33,10 +33,11 @@ namespace gaitgen::world {
 
 /// Physical parameters of the world and the robot's servos and posture (documented defaults).
 struct WorldParams {
-  /// Fixed physics step, s, in (0, 0.05]. 120 Hz with 10 solver iterations: the tripod walks
-  /// 3% less far than at 240 Hz with 20 iterations (6.00 vs 6.17 m in 60 s, seed 1) at less
-  /// than half the cost; the servo loop and the 9 mm foot spheres are stable at it.
-  double physics_step_s = 1.0 / 120.0;
+  /// Fixed physics step, s, in (0, 0.05]. 100 Hz with 10 solver iterations: over 60 s walks of
+  /// every CPG and gait (seeds 1–3) it gives the same ICR counts (all zero) as 120 Hz and
+  /// distances within 3% (tripod, Matsuoka, seed 1: 6.04 m vs 6.00 m at 120 Hz and 6.17 m at
+  /// 240 Hz with 20 iterations), at 5/6 of the cost of 120 Hz.
+  double physics_step_s = 1.0 / 100.0;
   /// Sequential-impulse solver iterations per step, ≥ 1.
   int solver_iterations = 10;
   /// Gravity, m/s², > 0 (acts along −z).
