@@ -79,8 +79,15 @@ io::Json IcrJson(const IcrCounts& c) {
 }
 
 [[noreturn]] void Fault(const std::string& what) {
-  if (what == "abort") std::abort();
-  if (what == "segv") std::raise(SIGSEGV);
+  // Default dispositions first, so the run dies by the signal even under a sanitizer's handler.
+  if (what == "abort") {
+    std::signal(SIGABRT, SIG_DFL);
+    std::abort();
+  }
+  if (what == "segv") {
+    std::signal(SIGSEGV, SIG_DFL);
+    std::raise(SIGSEGV);
+  }
   for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
 }
 

@@ -95,6 +95,38 @@ scenarios:
     duration: 500
     seeds: {first: 101, count: 50}
     random_cpg_state: 0.5
+  - name: reach-vdp-transition
+    description: Random initialisations of Van der Pol (zeta 3), transition gait.
+    cpg: vdp
+    gait: transition
+    duration: 800
+    seeds: {first: 101, count: 50}
+    random_cpg_state: 0.5
+    traced_seeds: 0
+  - name: reach-vdp-wave
+    description: Random initialisations of Van der Pol (zeta 3), wave gait.
+    cpg: vdp
+    gait: wave
+    duration: 800
+    seeds: {first: 101, count: 50}
+    random_cpg_state: 0.5
+    traced_seeds: 0
+  - name: reach-coupled-transition
+    description: Random initialisations of the coupled Matsuoka network, transition gait.
+    cpg: coupled-matsuoka
+    gait: transition
+    duration: 500
+    seeds: {first: 101, count: 50}
+    random_cpg_state: 0.5
+    traced_seeds: 0
+  - name: reach-coupled-wave
+    description: Random initialisations of the coupled Matsuoka network, wave gait.
+    cpg: coupled-matsuoka
+    gait: wave
+    duration: 500
+    seeds: {first: 101, count: 50}
+    random_cpg_state: 0.5
+    traced_seeds: 0
   - name: world-matsuoka-tripod-disturbances
     description: >-
       The hexapod in Bullet, Matsuoka CPG, tripod, learned first (20000 steps standing), then
