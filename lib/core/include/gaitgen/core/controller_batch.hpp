@@ -11,9 +11,11 @@
 ///
 /// Semantics are those of `StepController` (controller.hpp) for each controller. Results agree
 /// with the scalar `Controller<Cpg>` to rounding, not bit for bit: the call-free exp and sin differ
-/// from std::exp and std::sin by an ulp or two, and the wrap of angles far outside [−2π, 4π)
-/// rounds differently from std::fmod. tests/core/controller_batch_test.cpp states and checks the
-/// tolerance. Construction allocates; `Step` does not.
+/// from std::exp and std::sin by an ulp or two, the AVX2/AVX-512 paths (chosen at run time,
+/// BestBatchIsa) use FMA, and the wrap of angles far outside [−2π, 4π) rounds differently from
+/// std::fmod. tests/core/controller_batch_test.cpp states and checks the tolerance for every path.
+/// Parameters are shared: change them with params() between steps. Construction allocates; `Step`
+/// does not.
 
 #include <array>
 #include <bit>
@@ -46,9 +48,10 @@ namespace batch_detail {
 // act per controller. This needs no compiler flag and does not depend on the auto-vectoriser
 // (which will not if-convert floating-point selects under the default -ftrapping-math). Every
 // helper is a template over V and always inlined, so the same source is compiled once per width
-// into the ISA-specific step functions of ControllerBatch (SSE2: W = 2, AVX2: 4, AVX-512: 8). All
-// operations are IEEE operations per element with no contraction, so every width gives the same
-// bits.
+// into the ISA-specific step functions of ControllerBatch (SSE2: W = 2, AVX2: 4, AVX-512: 8). The
+// AVX2 and AVX-512 paths let the compiler contract a·b + c into FMA (about twice the throughput of
+// the polynomials), so their results differ from the generic path's in the last bits; every path
+// is checked against the scalar controller to the same tolerance.
 
 #define GAITGEN_BATCH_INLINE inline __attribute__((always_inline))
 
@@ -398,8 +401,8 @@ class ControllerBatch {
 
   /// The code path Step uses.
   BatchIsa isa() const { return isa_; }
-  /// Chooses the code path; one the CPU lacks falls back to the widest it has. Every path gives
-  /// the same bits (tests/core/controller_batch_test.cpp).
+  /// Chooses the code path; one the CPU lacks falls back to the widest it has. Every path agrees
+  /// with the scalar controller to rounding (tests/core/controller_batch_test.cpp).
   void set_isa(BatchIsa isa) {
     const BatchIsa best = BestBatchIsa();
     isa_ = static_cast<int>(isa) <= static_cast<int>(best) ? isa : best;
