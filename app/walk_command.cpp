@@ -55,9 +55,12 @@ int RunWalkCommand(const WalkOptions& o) {
   if (!o.urdf.empty()) config.urdf = o.urdf;
   if (config.urdf.empty()) config.urdf = world::DefaultUrdfPath();
   if (!o.set.empty()) {
-    // --set names controller parameters; apply them to the configuration by way of a controller.
     AnyController probe = MakeController(kind, config.controller, o.seed);
     ApplySetFlags(probe, o.set);  // validates names and values (UsageError)
+    for (const std::string& s : o.set) {
+      const auto eq = s.find('=');
+      config.parameters.emplace_back(s.substr(0, eq), std::stod(s.substr(eq + 1)));
+    }
   }
 
   std::optional<world::CsvTraceSink> trace;
@@ -72,7 +75,6 @@ int RunWalkCommand(const WalkOptions& o) {
     throw UsageError(e.what());
   }
   world::Walker& walker = *made;
-  if (!o.set.empty()) ApplySetFlags(walker.controller(), o.set);
   if (trace) walker.SetTraceSink(&*trace, o.trace_period);
   const long steps = std::lround(config.duration_s / config.world.physics_step_s);
   for (long k = 0; k < steps && !walker.diverged(); ++k) walker.Step();

@@ -242,6 +242,17 @@ TEST(Walker, BadConfigurationNamesTheField) {
   EXPECT_THROW(Walker w(c), std::invalid_argument);
 }
 
+TEST(Walker, NamedParametersAreSetBeforeLearning) {
+  WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
+  c.parameters = {{"ordering_gain", 0.0}};
+  Walker w(c);
+  EXPECT_EQ(GetParameter(w.controller(), "ordering_gain"), 0.0);
+  // Without ordering the random initial phases stay unordered through the 20000 learning steps.
+  EXPECT_GT(w.learning_at_start().order_error, 0.5);
+  c.parameters = {{"no_such_parameter", 1.0}};
+  EXPECT_THROW(Walker bad(c), std::invalid_argument);
+}
+
 TEST(Walker, MissingUrdfNamesTheFile) {
   WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
   c.urdf = "/nonexistent/hexapod.urdf";

@@ -35,6 +35,8 @@ Json WalkMeasuresJson(const world::WalkMeasures& m) {
 
 Json WorldConfigJson(const world::WalkConfig& c) {
   const world::WorldParams& w = c.world;
+  Json parameters = Json::object();
+  for (const auto& [name, value] : c.parameters) parameters[name] = Number(value);
   return Json{{"cpg", std::string(CpgName(c.cpg))},
               {"gait", std::string(GaitName(c.gait))},
               {"seed", c.seed},
@@ -44,6 +46,7 @@ Json WorldConfigJson(const world::WalkConfig& c) {
               {"controller_dt", Number(c.controller_dt)},
               {"cpg_time_per_second", Number(c.cpg_time_per_second)},
               {"urdf", c.urdf.string()},
+              {"parameters", parameters},
               {"world",
                {{"physics_step_s", Number(w.physics_step_s)},
                 {"solver_iterations", w.solver_iterations},

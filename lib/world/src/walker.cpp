@@ -199,6 +199,10 @@ struct Walker::Impl {
 
   explicit Impl(const WalkConfig& c) : config(c), controller(MakeController(c.cpg, c.controller, c.seed)), monitor(c.world.monitor) {
     Validate(config);
+    for (const auto& [name, value] : config.parameters)
+      if (!std::isfinite(value) || !SetParameter(controller, name, value))
+        throw std::invalid_argument(fmt::format("walk config: parameters: cannot set '{}' = {} on the {} controller", name, value,
+                                                CpgName(config.cpg)));
     if (config.cpg_time_per_second == 0.0) config.cpg_time_per_second = DefaultCpgTimePerSecond(config.cpg);
     if (config.urdf.empty()) config.urdf = DefaultUrdfPath();
     h = config.world.physics_step_s;

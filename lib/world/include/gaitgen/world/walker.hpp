@@ -22,7 +22,10 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/measures.hpp"
@@ -108,6 +111,9 @@ struct WalkConfig {
   /// CPG time units per second, > 0; 0 = DefaultCpgTimePerSecond(cpg).
   double cpg_time_per_second = 0.0;
   WorldParams world{};
+  /// Controller parameters set by name (gaitgen::SetParameter) right after the controller is made,
+  /// before any learning; an unknown name throws std::invalid_argument.
+  std::vector<std::pair<std::string, double>> parameters;
   /// Robot description; empty = DefaultUrdfPath().
   std::filesystem::path urdf;
 };
