@@ -36,17 +36,10 @@ constexpr int kBatchControllers = 1024;
 /// The fixed seed of every single-controller fixture.
 constexpr std::uint64_t kSeed = 1;
 
-template <class Cpg>
-constexpr CpgKind KindOf() {
-  if constexpr (std::is_same_v<Cpg, Matsuoka>) return CpgKind::kMatsuoka;
-  else if constexpr (std::is_same_v<Cpg, VanDerPol>) return CpgKind::kVanDerPol;
-  else return CpgKind::kCoupledMatsuoka;
-}
-
 /// A controller of type Cpg built by the library's own factory, warmed up by `warmup` steps.
 template <class Cpg>
 Controller<Cpg> MakeWarmController(std::uint64_t seed, int warmup) {
-  const CpgKind kind = KindOf<Cpg>();
+  const CpgKind kind = Cpg::kKind;
   AnyController any = MakeController(kind, DefaultConfig(kind, Gait::kTripod), seed);
   auto c = std::get<Controller<Cpg>>(any);
   for (int k = 0; k < warmup; ++k) c.Step(kDt);
@@ -234,7 +227,7 @@ void BM_LearningRun(benchmark::State& st) {
 /// Many independent controllers (one seed each) stepped together; one item = one controller step.
 template <class Cpg>
 void BM_ControllerBatchOf(benchmark::State& st, int n, BatchIsa isa) {
-  const CpgKind kind = KindOf<Cpg>();
+  const CpgKind kind = Cpg::kKind;
   const ControllerConfig config = DefaultConfig(kind, Gait::kTripod);
   ControllerBatch<Cpg> batch(std::get<Controller<Cpg>>(MakeController(kind, config, kSeed)).params, n);
   batch.set_isa(isa);

@@ -34,17 +34,10 @@ constexpr int kLearningSteps = 20000;
 constexpr double kLearnedFrequencyTolerance = 1e-7;
 
 template <class Cpg>
-constexpr CpgKind KindOf() {
-  if constexpr (std::is_same_v<Cpg, Matsuoka>) return CpgKind::kMatsuoka;
-  else if constexpr (std::is_same_v<Cpg, VanDerPol>) return CpgKind::kVanDerPol;
-  else return CpgKind::kCoupledMatsuoka;
-}
-
-template <class Cpg>
 std::vector<Controller<Cpg>> MakeScalars(const ControllerConfig& config, int n) {
   std::vector<Controller<Cpg>> out;
   for (int i = 0; i < n; ++i)
-    out.push_back(std::get<Controller<Cpg>>(MakeController(KindOf<Cpg>(), config, 100 + static_cast<std::uint64_t>(i))));
+    out.push_back(std::get<Controller<Cpg>>(MakeController(Cpg::kKind, config, 100 + static_cast<std::uint64_t>(i))));
   return out;
 }
 
@@ -90,7 +83,7 @@ using CpgTypes = ::testing::Types<Matsuoka, VanDerPol, CoupledMatsuoka>;
 TYPED_TEST_SUITE(ControllerBatchTest, CpgTypes);
 
 TYPED_TEST(ControllerBatchTest, SetThenGetIsIdentity) {
-  const auto scalars = MakeScalars<TypeParam>(DefaultConfig(KindOf<TypeParam>(), Gait::kTripod), kControllers);
+  const auto scalars = MakeScalars<TypeParam>(DefaultConfig(TypeParam::kKind, Gait::kTripod), kControllers);
   const auto batch = MakeBatch(scalars);
   ASSERT_EQ(batch.size(), kControllers);
   for (int i = 0; i < kControllers; ++i) {
@@ -102,7 +95,7 @@ TYPED_TEST(ControllerBatchTest, SetThenGetIsIdentity) {
 }
 
 TYPED_TEST(ControllerBatchTest, MatchesScalarControllersStepByStep) {
-  auto scalars = MakeScalars<TypeParam>(DefaultConfig(KindOf<TypeParam>(), Gait::kTripod), kControllers);
+  auto scalars = MakeScalars<TypeParam>(DefaultConfig(TypeParam::kKind, Gait::kTripod), kControllers);
   auto batch = MakeBatch(scalars);
   double worst = 0.0;
   for (int k = 0; k < kSteps; ++k) {
@@ -125,7 +118,7 @@ TYPED_TEST(ControllerBatchTest, MatchesScalarControllersStepByStep) {
 
 TYPED_TEST(ControllerBatchTest, EveryTriggerOfARunMatches) {
   // The lift-off triggers are what the world consumes: compare them on every step.
-  auto scalars = MakeScalars<TypeParam>(DefaultConfig(KindOf<TypeParam>(), Gait::kWave), kBatchLanes);
+  auto scalars = MakeScalars<TypeParam>(DefaultConfig(TypeParam::kKind, Gait::kWave), kBatchLanes);
   auto batch = MakeBatch(scalars);
   long mismatches = 0, triggers = 0;
   for (int k = 0; k < kSteps; ++k) {
@@ -142,7 +135,7 @@ TYPED_TEST(ControllerBatchTest, EveryTriggerOfARunMatches) {
 }
 
 TYPED_TEST(ControllerBatchTest, LearnedFrequencyOfAWholeRunMatches) {
-  auto scalars = MakeScalars<TypeParam>(DefaultConfig(KindOf<TypeParam>(), Gait::kTripod), kBatchLanes);
+  auto scalars = MakeScalars<TypeParam>(DefaultConfig(TypeParam::kKind, Gait::kTripod), kBatchLanes);
   auto batch = MakeBatch(scalars);
   for (int k = 0; k < kLearningSteps; ++k) batch.Step(kDt);
   for (auto& c : scalars)
@@ -156,7 +149,7 @@ TYPED_TEST(ControllerBatchTest, LearnedFrequencyOfAWholeRunMatches) {
 
 TYPED_TEST(ControllerBatchTest, EveryOrderingFormMatches) {
   for (OrderingForm form : {OrderingForm::kPaper, OrderingForm::kWrapped, OrderingForm::kSine}) {
-    ControllerConfig config = DefaultConfig(KindOf<TypeParam>(), Gait::kTransition);
+    ControllerConfig config = DefaultConfig(TypeParam::kKind, Gait::kTransition);
     config.learner.ordering.form = form;
     auto scalars = MakeScalars<TypeParam>(config, kBatchLanes);
     auto batch = MakeBatch(scalars);
@@ -173,7 +166,7 @@ TYPED_TEST(ControllerBatchTest, EveryOrderingFormMatches) {
 TYPED_TEST(ControllerBatchTest, EveryCodePathMatches) {
   // Each instruction-set path this CPU has (generic, AVX2, AVX-512) against the scalar.
   for (BatchIsa isa : {BatchIsa::kGeneric, BatchIsa::kAvx2, BatchIsa::kAvx512}) {
-    auto scalars = MakeScalars<TypeParam>(DefaultConfig(KindOf<TypeParam>(), Gait::kTripod), kControllers);
+    auto scalars = MakeScalars<TypeParam>(DefaultConfig(TypeParam::kKind, Gait::kTripod), kControllers);
     auto batch = MakeBatch(scalars);
     batch.set_isa(isa);
     if (batch.isa() != isa) continue;  // not on this CPU

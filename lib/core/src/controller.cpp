@@ -8,13 +8,6 @@ namespace gaitgen {
 namespace {
 
 template <class Cpg>
-constexpr CpgKind KindOfType() {
-  if constexpr (std::is_same_v<Cpg, Matsuoka>) return CpgKind::kMatsuoka;
-  else if constexpr (std::is_same_v<Cpg, VanDerPol>) return CpgKind::kVanDerPol;
-  else return CpgKind::kCoupledMatsuoka;
-}
-
-template <class Cpg>
 AnyController MakeTyped(const typename Cpg::Params& cpg, const ControllerConfig& config, std::uint64_t seed) {
   Controller<Cpg> c;
   c.params.cpg = cpg;
@@ -27,7 +20,7 @@ AnyController MakeTyped(const typename Cpg::Params& cpg, const ControllerConfig&
 }  // namespace
 
 CpgKind KindOf(const AnyController& c) {
-  return std::visit([](const auto& x) { return KindOfType<typename std::decay_t<decltype(x)>::CpgType>(); }, c);
+  return std::visit([](const auto& x) { return std::decay_t<decltype(x)>::CpgType::kKind; }, c);
 }
 
 int DimensionOf(const AnyController& c) {
@@ -52,7 +45,7 @@ ControllerSnapshot Snapshot(const AnyController& c) {
         constexpr int D = C::kDim;
         const auto& l = x.state.learner;
         ControllerSnapshot s;
-        s.kind = KindOfType<typename C::CpgType>();
+        s.kind = C::CpgType::kKind;
         s.dim = D;
         s.steps = x.state.steps;
         s.y.template head<D>() = C::CpgType::Observe(x.state.cpg);

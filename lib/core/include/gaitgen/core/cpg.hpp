@@ -6,7 +6,7 @@
 /// Each CPG is a type with `kDim` (the dimension D of the state y the RBF neurons see), plain
 /// `Params` (no update law; assign to them between steps to perturb a run) and `State`, and a
 /// static `Step(params, state, dt)` that advances the state by one explicit Euler step, as the
-/// paper integrates. `Observe(state)` returns y ∈ R^D.
+/// paper integrates. `Observe(state)` returns y ∈ R^D; `kKind` names the type's CpgKind.
 
 #include <array>
 #include <Eigen/Core>
@@ -42,6 +42,7 @@ struct MatsuokaParams {
 
 /// Matsuoka oscillator, y = (u1, u2, v1, v2).
 struct Matsuoka {
+  static constexpr CpgKind kKind = CpgKind::kMatsuoka;
   static constexpr int kDim = 4;
   using Vector = Eigen::Matrix<double, kDim, 1>;
   using Params = MatsuokaParams;
@@ -72,6 +73,7 @@ struct VanDerPolParams {
 
 /// Van der Pol oscillator, y = (u, v).
 struct VanDerPol {
+  static constexpr CpgKind kKind = CpgKind::kVanDerPol;
   static constexpr int kDim = 2;
   using Vector = Eigen::Matrix<double, kDim, 1>;
   using Params = VanDerPolParams;
@@ -109,6 +111,7 @@ struct CoupledMatsuokaParams {
 
 /// Matsuoka oscillator 0 synchronised with four others; y = oscillator 0's (u1, u2, v1, v2).
 struct CoupledMatsuoka {
+  static constexpr CpgKind kKind = CpgKind::kCoupledMatsuoka;
   static constexpr int kDim = 4;
   using Vector = Matsuoka::Vector;
   using Params = CoupledMatsuokaParams;
