@@ -2,9 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
-
 namespace gaitgen {
 namespace {
 
@@ -34,18 +31,6 @@ TEST(Circle, MetricIsTheShorterArc) {
   EXPECT_NEAR(CircleDistance(1.0, 2.5), 1.5, kTol);
   EXPECT_NEAR(CircleDistance(2.5, 1.0), 1.5, kTol);
   EXPECT_NEAR(CircleDistance(0.0, 3.0 * kTwoPi + 0.3), 0.3, 1e-9);
-}
-
-TEST(Circle, SineAgreesWithStdSinEverywhereTheOrganizerUsesIt) {
-  // Arguments Δ − (φ_i − φ_j) lie in (−3π, 3π); check a dense grid and the reduction boundaries.
-  double worst = 0.0;
-  for (int k = -300000; k <= 300000; ++k) {
-    const double x = k * (3.0 * kPi / 300000.0);
-    worst = std::max(worst, std::abs(Sine(x) - std::sin(x)));
-  }
-  EXPECT_LT(worst, 2e-15);
-  for (double x : {0.0, 0.5 * kPi, -0.5 * kPi, kPi, -kPi, kTwoPi, 1e-300, 100.0})
-    EXPECT_NEAR(Sine(x), std::sin(x), 2e-14) << x;
 }
 
 }  // namespace

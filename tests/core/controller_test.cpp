@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "gaitgen/core/measures.hpp"
 
@@ -151,6 +152,39 @@ TEST_P(EveryCpg, DivergenceIsDetectedNotCrashedOn) {
     finite = IsFiniteSnapshot(Snapshot(x));
   }
   EXPECT_FALSE(finite);
+}
+
+TEST_P(EveryCpg, EveryInstructionSetPathLearnsTheSameRunToRounding) {
+  // StepLearner's code paths (SSE2, AVX2 + FMA, AVX-512 + FMA) differ only in rounding: FMA
+  // contraction and the vector width change the last bits, which the contracting learning
+  // dynamics keep small. 1e-9 is loose for round-off and tight for any change of formula; the
+  // discrete events (pulses, lift-offs) agree exactly.
+  const CpgCase& c = GetParam();
+  const ControllerConfig config = ConfigFor(c, Gait::kTripod);
+  const SimdIsa saved = LearnerIsa();
+  auto run = [&](SimdIsa isa, std::vector<std::uint8_t>& triggers) {
+    SetLearnerIsa(isa);
+    AnyController x = MakeController(c.kind, config, 7);
+    for (int k = 0; k < 5000; ++k) {
+      Step(x, kDt);
+      triggers.push_back(Snapshot(x).triggers);
+    }
+    return Snapshot(x);
+  };
+  std::vector<std::uint8_t> reference_triggers;
+  const ControllerSnapshot reference = run(SimdIsa::kGeneric, reference_triggers);
+  for (SimdIsa isa : {SimdIsa::kAvx2, SimdIsa::kAvx512}) {
+    std::vector<std::uint8_t> triggers;
+    const ControllerSnapshot s = run(isa, triggers);
+    EXPECT_EQ(LearnerIsa(), SupportedSimdIsa(isa)) << "a path the CPU lacks falls back to the widest it has";
+    EXPECT_EQ(s.pulses, reference.pulses) << SimdIsaName(isa);
+    EXPECT_EQ(triggers, reference_triggers) << SimdIsaName(isa);
+    EXPECT_NEAR(s.a, reference.a, 1e-9) << SimdIsaName(isa);
+    EXPECT_LT((s.centers - reference.centers).cwiseAbs().maxCoeff(), 1e-9) << SimdIsaName(isa);
+    for (int i = 0; i < kLegs; ++i)
+      EXPECT_LT(CircleDistance(s.phases[i], reference.phases[i]), 1e-9) << SimdIsaName(isa) << " leg " << i;
+  }
+  SetLearnerIsa(saved);
 }
 
 INSTANTIATE_TEST_SUITE_P(Cpgs, EveryCpg,

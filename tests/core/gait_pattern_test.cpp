@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "gaitgen/core/circle.hpp"
 
 namespace gaitgen {
@@ -41,19 +43,22 @@ TEST(GaitPattern, RelationsOfSection41) {
 TEST(GaitPattern, RelationListMirrorsTheMatrices) {
   GaitPattern g = MakeGaitPattern(Gait::kWave);
   ASSERT_EQ(g.relation_count, 10);
-  int reversed = 0;
   for (int r = 0; r < g.relation_count; ++r) {
     const PhaseRelation& rel = g.relations[r];
     EXPECT_EQ(rel.alpha, g.alpha(rel.i, rel.j));
     EXPECT_EQ(rel.delta, g.delta(rel.i, rel.j));
-    if (rel.reverse >= 0) {
-      ++reversed;
-      EXPECT_LT(rel.reverse, r);
-      EXPECT_EQ(g.relations[rel.reverse].i, rel.j);
-      EXPECT_EQ(g.relations[rel.reverse].delta, -rel.delta);
-    }
+    EXPECT_EQ(rel.sin_delta, std::sin(rel.delta));
+    EXPECT_EQ(rel.cos_delta, std::cos(rel.delta));
   }
-  EXPECT_EQ(reversed, 3);  // the second of each contralateral pair
+  // The dense weight columns hold α_ij sin Δ_ij and α_ij cos Δ_ij, zero off the relations and
+  // in the padding.
+  for (int j = 0; j < kLegs; ++j)
+    for (int i = 0; i < kPaddedLegs; ++i) {
+      const double a = i < kLegs ? g.alpha(i, j) : 0.0;
+      const double d = i < kLegs ? g.delta(i, j) : 0.0;
+      EXPECT_EQ(g.sin_weight[j][i], a * std::sin(d)) << i << "," << j;
+      EXPECT_EQ(g.cos_weight[j][i], a * std::cos(d)) << i << "," << j;
+    }
   // A leg removed by hand: after UpdateRelations the organizer no longer sees its relations.
   g.alpha.row(kFrontLeft).setZero();
   g.alpha.col(kFrontLeft).setZero();

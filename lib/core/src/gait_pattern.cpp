@@ -1,6 +1,7 @@
 #include "gaitgen/core/gait_pattern.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "gaitgen/core/circle.hpp"
 #include "gaitgen/core/phase_organizer.hpp"
@@ -11,13 +12,15 @@ double GaitPattern::SwingFraction() const { return phase_offset / kTwoPi; }
 
 void GaitPattern::UpdateRelations() {
   relation_count = 0;
+  sin_weight = {};
+  cos_weight = {};
   for (int i = 0; i < kLegs; ++i)
     for (int j = 0; j < kLegs; ++j) {
       if (!(alpha(i, j) > 0.0)) continue;
-      PhaseRelation r{i, j, alpha(i, j), delta(i, j), -1};
-      for (int k = 0; k < relation_count; ++k)
-        if (relations[k].i == j && relations[k].j == i && relations[k].delta == -r.delta) r.reverse = k;
-      relations[relation_count++] = r;
+      const double d = delta(i, j);
+      relations[relation_count++] = PhaseRelation{i, j, alpha(i, j), d, std::sin(d), std::cos(d)};
+      sin_weight[j][i] = alpha(i, j) * std::sin(d);
+      cos_weight[j][i] = alpha(i, j) * std::cos(d);
     }
 }
 

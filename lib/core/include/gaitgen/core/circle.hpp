@@ -35,29 +35,6 @@ inline double WrapPi(double x) {
   return r;
 }
 
-/// sin(x) without a library call, for the phase organizer's hot loop. Any finite x; exact
-/// reduction to (−π, π] by WrapPi, then to [−π/2, π/2] by sin(x) = sin(±π − x), then the odd
-/// Taylor polynomial to x¹⁹, whose truncation error on [−π/2, π/2] is below 3·10⁻¹⁶. Agrees with
-/// std::sin to about 10⁻¹⁵ absolute (tests/core/circle_test.cpp).
-inline double Sine(double x) {
-  x = WrapPi(x);
-  constexpr double kHalfPi = 0.5 * kPi;
-  if (x > kHalfPi) x = kPi - x;
-  else if (x < -kHalfPi) x = -kPi - x;
-  const double x2 = x * x;
-  // Horner in x² on 1/(2k+1)! with alternating signs, k = 9 … 1.
-  double p = 1.0 / 121645100408832000.0;  // 1/19!
-  p = p * x2 - 1.0 / 355687428096000.0;    // 1/17!
-  p = p * x2 + 1.0 / 1307674368000.0;      // 1/15!
-  p = p * x2 - 1.0 / 6227020800.0;         // 1/13!
-  p = p * x2 + 1.0 / 39916800.0;           // 1/11!
-  p = p * x2 - 1.0 / 362880.0;             // 1/9!
-  p = p * x2 + 1.0 / 5040.0;               // 1/7!
-  p = p * x2 - 1.0 / 120.0;                // 1/5!
-  p = p * x2 + 1.0 / 6.0;                  // 1/3!
-  return x - x * x2 * p;
-}
-
 /// Circle metric ‖φ − φ'‖ = min(|φ − φ'|, 2π − |φ − φ'|) of paper §4 (eq. 2), in [0, π].
 /// Valid for any finite inputs; they need not be wrapped first.
 inline double CircleDistance(double phi, double phi_prime) {

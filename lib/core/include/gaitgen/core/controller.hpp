@@ -22,6 +22,7 @@
 #include "gaitgen/core/pivot_neuron.hpp"
 #include "gaitgen/core/random.hpp"
 #include "gaitgen/core/rbf_layer.hpp"
+#include "gaitgen/core/simd.hpp"
 
 namespace gaitgen {
 
@@ -122,35 +123,18 @@ LearnerState<D> InitialLearnerState(const LearnerInit& init, Rng& rng) {
   return s;
 }
 
-/// One step of the learning dynamics for an observed CPG state y.
+/// One step of the learning dynamics for an observed CPG state y (D = 2 or 4, the CPGs' state
+/// dimensions; lib/core/src/learner.cpp). Runs the code path LearnerIsa() names.
 template <int D>
-void StepLearner(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y, double dt) {
-  // Pivot neuron and its pulse (eqs. 4–7), frequency and phase estimate (eqs. 8–10).
-  const double d2 = StepPivotNeuron(p.pivot, s.pivot, y, dt);
-  s.pivot_activation = std::exp(-p.rbf.psi * d2);
-  s.pulse = StepFrequencyEstimator(p.frequency, s.frequency, s.pivot_activation, dt);
-  s.phase_estimate = EstimatedPhase(s.frequency);
-  // Lift-off ordering (eq. 3), target signals (eq. 2) and Grossberg learning (eq. 1).
-  StepPhaseOrganizer(p.ordering, p.gait, s.phases, dt);
-  s.targets = TargetSignals(p.rbf, s.phase_estimate, s.phases);
-  StepGrossberg<D>(p.rbf, s.centers, y, s.targets, dt);
-  // Leg outputs and their peaks.
-  const LegVector out = LegOutputs<D>(p.rbf, s.centers, y);
-  std::uint8_t rising = 0, triggers = 0, armed = s.armed;
-  for (int i = 0; i < kLegs; ++i) {
-    const auto bit = static_cast<std::uint8_t>(1u << i);
-    if (out[i] > s.outputs[i]) rising |= bit;
-    else if ((s.rising & bit) && (armed & bit) && s.outputs[i] >= p.trigger_threshold) {
-      triggers |= bit;
-      armed = static_cast<std::uint8_t>(armed & ~bit);
-    }
-    if (out[i] < p.trigger_rearm) armed |= bit;
-  }
-  s.rising = rising;
-  s.triggers = triggers;
-  s.armed = armed;
-  s.outputs = out;
-}
+void StepLearner(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y, double dt);
+
+/// The instruction set StepLearner runs on (default: the widest this CPU has, BestSimdIsa). The
+/// paths agree to rounding, not bit for bit (the wide ones contract to FMA;
+/// tests/core/controller_test.cpp states the tolerance): choose kGeneric everywhere for results
+/// that are identical on every x86-64 machine. Process-wide; safe to call from any thread, but
+/// a change takes effect on each controller's next step.
+void SetLearnerIsa(SimdIsa isa);
+SimdIsa LearnerIsa();
 
 /// One controller step: the CPG advances by dt, then the learner sees its new state y (plus the
 /// input's offset).

@@ -28,13 +28,8 @@
 #include "gaitgen/core/circle.hpp"
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/cpg.hpp"
+#include "gaitgen/core/simd.hpp"
 
-// Vectors wider than 16 bytes pass through the always-inlined helpers below only inside the
-// AVX2/AVX-512 step functions; GCC's note that their ABI would differ does not apply. GCC emits
-// that note at the end of the translation unit, so it stays off for the includer (-Wpsabi only).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wpsabi"
-#endif
 
 namespace gaitgen {
 
@@ -43,206 +38,22 @@ inline constexpr int kBatchLanes = 16;
 
 namespace batch_detail {
 
-// Explicit SIMD with GCC/Clang vector extensions: a V holds W controllers' values of one quantity;
-// arithmetic, comparisons (giving masks of all-ones/zero integers, MaskOf<V>) and `mask ? a : b`
-// act per controller. This needs no compiler flag and does not depend on the auto-vectoriser
-// (which will not if-convert floating-point selects under the default -ftrapping-math). Every
-// helper is a template over V and always inlined, so the same source is compiled once per width
-// into the ISA-specific step functions of ControllerBatch (SSE2: W = 2, AVX2: 4, AVX-512: 8). The
-// AVX2 and AVX-512 paths let the compiler contract a·b + c into FMA (about twice the throughput of
-// the polynomials), so their results differ from the generic path's in the last bits; every path
-// is checked against the scalar controller to the same tolerance.
-
-#define GAITGEN_BATCH_INLINE inline __attribute__((always_inline))
-
-/// W doubles (explicit specialisations: GCC ignores vector_size on an alias template).
-template <int W>
-struct VecOf;
-template <>
-struct VecOf<2> {
-  typedef double type __attribute__((vector_size(16)));
-};
-template <>
-struct VecOf<4> {
-  typedef double type __attribute__((vector_size(32)));
-};
-template <>
-struct VecOf<8> {
-  typedef double type __attribute__((vector_size(64)));
-};
-template <int W>
-using Vec = typename VecOf<W>::type;
-/// The mask type a comparison of two V gives.
-template <class V>
-using MaskOf = decltype(V{} < V{});
-/// Elements of V.
-template <class V>
-inline constexpr int kWidthOf = static_cast<int>(sizeof(V) / sizeof(double));
-
-template <class V>
-GAITGEN_BATCH_INLINE V Splat(double x) {
-  return V{} + x;
-}
-template <class V>
-GAITGEN_BATCH_INLINE V Load(const double* p) {
-  V v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-template <class V>
-GAITGEN_BATCH_INLINE void Store(double* p, V v) {
-  std::memcpy(p, &v, sizeof v);
-}
-/// Per controller: m ? a : b.
-template <class V>
-GAITGEN_BATCH_INLINE V Select(MaskOf<V> m, V a, V b) {
-  return m ? a : b;
-}
-/// 1.0 where m is set, 0.0 elsewhere (a bitwise and: one instruction).
-template <class V>
-GAITGEN_BATCH_INLINE V Flag(MaskOf<V> m) {
-  return std::bit_cast<V>(m & std::bit_cast<MaskOf<V>>(Splat<V>(1.0)));
-}
-/// c where m is set, 0.0 elsewhere.
-template <class V>
-GAITGEN_BATCH_INLINE V Masked(MaskOf<V> m, double c) {
-  return std::bit_cast<V>(m & std::bit_cast<MaskOf<V>>(Splat<V>(c)));
-}
-template <class V>
-GAITGEN_BATCH_INLINE V Max0(V x) {
-  return Select<V>(x > 0.0, x, Splat<V>(0.0));
-}
-template <class V>
-GAITGEN_BATCH_INLINE V Abs(V x) {
-  return Select<V>(x < 0.0, -x, x);
-}
-/// Correctly rounded, so identical to std::sqrt.
-template <class V>
-GAITGEN_BATCH_INLINE V Sqrt(V x) {
-  V r;
-  for (int k = 0; k < kWidthOf<V>; ++k) r[k] = std::sqrt(x[k]);
-  return r;
-}
-/// Round to nearest integer (ties to even) by the 1.5·2^52 trick, |x| < 2^51.
-template <class V>
-GAITGEN_BATCH_INLINE V RoundToInt(V x) {
-  constexpr double kRound = 0x1.8p52;
-  return (x + kRound) - kRound;
-}
-
-/// exp(x): 2^k·e^r with k = round(x/ln 2), |r| ≤ ln2/2 (Cody–Waite), e^r by its Taylor series to
-/// r^13 (truncation < 1e-17). Within 2 ulp of std::exp for x in [−708, 709]. Outside, x is first
-/// clamped to that range (every argument here is −ψ·d² with e^−708 ≈ 3e-308 standing in for
-/// smaller values); NaN in, NaN out.
-template <class V>
-GAITGEN_BATCH_INLINE V Exp(V x) {
-  using VI = MaskOf<V>;
-  constexpr double kLog2e = 1.4426950408889634074;
-  constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 trailing zero bits: k·kLn2Hi exact
-  constexpr double kLn2Lo = 1.90821492927058770002e-10;
-  constexpr double kRound = 0x1.8p52;
-  // Clamps written so NaN passes through (the comparison is false for NaN).
-  const V lo = Select<V>(x < -708.0, Splat<V>(-708.0), x);
-  const V xc = Select<V>(lo > 709.0, Splat<V>(709.0), lo);
-  const V t = xc * kLog2e + kRound;
-  const V k = t - kRound;
-  const V r = (xc - k * kLn2Hi) - k * kLn2Lo;
-  V p = Splat<V>(1.0 / 6227020800.0);  // 1/13!
-  p = p * r + 1.0 / 479001600.0;
-  p = p * r + 1.0 / 39916800.0;
-  p = p * r + 1.0 / 3628800.0;
-  p = p * r + 1.0 / 362880.0;
-  p = p * r + 1.0 / 40320.0;
-  p = p * r + 1.0 / 5040.0;
-  p = p * r + 1.0 / 720.0;
-  p = p * r + 1.0 / 120.0;
-  p = p * r + 1.0 / 24.0;
-  p = p * r + 1.0 / 6.0;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r + 1.0;
-  // 2^k from the low bits of t, which hold k.
-  const VI ki = std::bit_cast<VI>(t) - std::bit_cast<VI>(Splat<V>(kRound));
-  return p * std::bit_cast<V>((ki + 1023) << 52);
-}
-
-/// sin(x) and cos(x) for |x| ≤ 1e6: x = q·π/2 + r with |r| ≤ π/4 (three-part Cody–Waite), then
-/// fdlibm's minimax sine and cosine kernels of r, swapped and negated by q mod 4. Within 2 ulp of
-/// std::sin and std::cos on |x| ≤ 8π.
-template <class V>
-GAITGEN_BATCH_INLINE void SinCos(V x, V& sin_x, V& cos_x) {
-  using VI = MaskOf<V>;
-  constexpr double kTwoOverPi = 6.36619772367581382433e-01;
-  constexpr double kPio2_1 = 1.57079632673412561417e+00;  // first 33 bits of π/2
-  constexpr double kPio2_2 = 6.07710050630396597660e-11;  // next 33 bits
-  constexpr double kPio2_3 = 2.02226624879595063154e-21;  // the rest
-  const V q = RoundToInt<V>(x * kTwoOverPi);
-  const V r = ((x - q * kPio2_1) - q * kPio2_2) - q * kPio2_3;
-  const V z = r * r;
-  const V sin_r =
-      r + r * z *
-              (-1.66666666666666324348e-01 +
-               z * (8.33333333332248946124e-03 +
-                    z * (-1.98412698298579493134e-04 +
-                         z * (2.75573137070700676789e-06 +
-                              z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
-  const V cos_r =
-      1.0 - 0.5 * z +
-      z * z *
-          (4.16666666666666019037e-02 +
-           z * (-1.38888888888741095749e-03 +
-                z * (2.48015872894767294178e-05 +
-                     z * (-2.75573143513906633035e-07 +
-                          z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
-  // m = q mod 4 in {−2, …, 2}. sin x: sin r, cos r, −sin r, −cos r for m ≡ 0, 1, 2, 3;
-  // cos x: cos r, −sin r, −cos r, sin r.
-  const V m = q - 4.0 * RoundToInt<V>(q * 0.25);
-  const VI odd = (m == 1.0) | (m == -1.0);
-  const V s = Select<V>(odd, cos_r, sin_r);
-  const V c = Select<V>(odd, sin_r, cos_r);
-  const VI two = (m == 2.0) | (m == -2.0);
-  sin_x = Select<V>(two | (m == -1.0), -s, s);
-  cos_x = Select<V>(two | (m == 1.0), -c, c);
-}
-
-/// WrapTwoPi of circle.hpp for x in [−2π, 4π) (every phase of a running controller and every
-/// argument of WrapPi here), identical to it: x, x − 2π (exact, Sterbenz) or x + 2π, and 0 where
-/// that rounds up to 2π.
-template <class V>
-GAITGEN_BATCH_INLINE V WrapTwoPiNear(V x) {
-  const V r = (x - Masked<V>(x >= kTwoPi, kTwoPi)) + Masked<V>(x < 0.0, kTwoPi);
-  return r - Masked<V>(r >= kTwoPi, kTwoPi);
-}
-
-/// WrapTwoPi of circle.hpp for any x (|x| < 2^50): x − 2π·round(x/2π), plus 2π if negative.
-/// Identical to the scalar on [−2π, 4π): there |round(x/2π)| ≤ 2, so the product is exact, and
-/// every subtraction is exact (Sterbenz) or the same single rounding of x + 2π the scalar does;
-/// elsewhere within an ulp of x of fmod's result.
-template <class V>
-GAITGEN_BATCH_INLINE V WrapTwoPi(V x) {
-  const V r0 = x - RoundToInt<V>(x * (1.0 / kTwoPi)) * kTwoPi;
-  const V r = r0 + Masked<V>(r0 < 0.0, kTwoPi);
-  return r - Masked<V>(r >= kTwoPi, kTwoPi);
-}
-
-/// WrapPi of circle.hpp for x in (−3π, 3π]: into (−π, π].
-template <class V>
-GAITGEN_BATCH_INLINE V WrapPi(V x) {
-  return kPi - WrapTwoPiNear<V>(kPi - x);
-}
+// The vector helpers of simd.hpp, by their short names.
+using namespace simd;  // NOLINT(google-build-using-namespace): a detail namespace
 
 /// One value per controller of a block.
 using Lane = std::array<double, kBatchLanes>;
 
 /// Eqs. 11–14 for the controllers at l with drive (d, −d), one Euler step; as Matsuoka::Derivative.
 template <class V>
-GAITGEN_BATCH_INLINE void MatsuokaEuler(const MatsuokaParams& p, std::array<Lane, 4>& y, int l, V drive, double dt) {
+GAITGEN_SIMD_INLINE void MatsuokaEuler(const MatsuokaParams& p, std::array<Lane, 4>& y, int l, V drive, double dt) {
   const V u1 = Load<V>(&y[0][l]), u2 = Load<V>(&y[1][l]), v1 = Load<V>(&y[2][l]), v2 = Load<V>(&y[3][l]);
   const V h1 = Max0<V>(u1), h2 = Max0<V>(u2);
-  const V d0 = (-u1 - h2 * p.beta1 - v1 * p.beta2 + p.tonic + drive) / p.tau2;
-  const V d1 = (-u2 - h1 * p.beta1 - v2 * p.beta2 + p.tonic + -drive) / p.tau2;
-  const V d2 = (h1 - v1) / p.tau1;
-  const V d3 = (h2 - v2) / p.tau1;
+  const double rate1 = 1.0 / p.tau1, rate2 = 1.0 / p.tau2;
+  const V d0 = (-u1 - h2 * p.beta1 - v1 * p.beta2 + p.tonic + drive) * rate2;
+  const V d1 = (-u2 - h1 * p.beta1 - v2 * p.beta2 + p.tonic + -drive) * rate2;
+  const V d2 = (h1 - v1) * rate1;
+  const V d3 = (h2 - v2) * rate1;
   Store<V>(&y[0][l], u1 + dt * d0);
   Store<V>(&y[1][l], u2 + dt * d1);
   Store<V>(&y[2][l], v1 + dt * d2);
@@ -267,7 +78,7 @@ struct CpgLanes<Matsuoka> {
   }
   /// Advances the controllers at l .. l + width − 1.
   template <class V>
-  GAITGEN_BATCH_INLINE void Step(const MatsuokaParams& p, int l, double dt) {
+  GAITGEN_SIMD_INLINE void Step(const MatsuokaParams& p, int l, double dt) {
     MatsuokaEuler<V>(p, y, l, Splat<V>(0.0), dt);
   }
   const std::array<Lane, 4>& Observe() const { return y; }
@@ -287,7 +98,7 @@ struct CpgLanes<VanDerPol> {
   }
   /// Eqs. 16–17, one Euler step; as VanDerPol::Derivative.
   template <class V>
-  GAITGEN_BATCH_INLINE void Step(const VanDerPolParams& p, int l, double dt) {
+  GAITGEN_SIMD_INLINE void Step(const VanDerPolParams& p, int l, double dt) {
     const V u = Load<V>(&y[0][l]), v = Load<V>(&y[1][l]);
     const V dv = p.zeta * (1.0 - u * u) * v - u;
     Store<V>(&y[0][l], u + dt * v);
@@ -312,7 +123,7 @@ struct CpgLanes<CoupledMatsuoka> {
   }
   /// The ring of CoupledMatsuoka::Step: drives from the pre-step outputs, then every Euler step.
   template <class V>
-  GAITGEN_BATCH_INLINE void Step(const CoupledMatsuokaParams& p, int l, double dt) {
+  GAITGEN_SIMD_INLINE void Step(const CoupledMatsuokaParams& p, int l, double dt) {
     std::array<V, kNetworkOscillators> out;
     for (int o = 0; o < kNetworkOscillators; ++o)
       out[o] = Max0<V>(Load<V>(&y[o][0][l])) - Max0<V>(Load<V>(&y[o][1][l]));
@@ -325,56 +136,14 @@ struct CpgLanes<CoupledMatsuoka> {
   const std::array<Lane, 4>& Observe() const { return y[0]; }
 };
 
-/// One relation (i, j) of the gait pattern with α_ij ≠ 0.
-struct Relation {
-  int i = 0, j = 0;
-  double alpha = 0.0, delta = 0.0;
-  /// sin Δ_ij and cos Δ_ij, for the sine form.
-  double sin_delta = 0.0, cos_delta = 1.0;
-};
-
-/// The gait's active relations, in the scalar's summation order (i, then j).
-struct Relations {
-  std::array<Relation, kLegs * kLegs> list;
-  int count = 0;
-};
-
 }  // namespace batch_detail
 
-/// Instruction sets ControllerBatch::Step has a code path for (x86-64; elsewhere only kGeneric).
-enum class BatchIsa {
-  /// 2 controllers per vector: SSE2 on x86-64, the compiler's generic vectors elsewhere.
-  kGeneric,
-  /// 4 controllers per vector.
-  kAvx2,
-  /// 8 controllers per vector (AVX-512 F + DQ).
-  kAvx512,
-};
-
+/// The code paths of ControllerBatch::Step: SimdIsa (simd.hpp), under the batch's names.
+using BatchIsa = SimdIsa;
 /// The widest BatchIsa this CPU supports (under valgrind, which hides AVX-512: kAvx2).
-inline BatchIsa BestBatchIsa() {
-#if defined(__x86_64__) && defined(__GNUC__)
-  static const BatchIsa best = [] {
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return BatchIsa::kAvx512;
-    if (__builtin_cpu_supports("avx2")) return BatchIsa::kAvx2;
-    return BatchIsa::kGeneric;
-  }();
-  return best;
-#else
-  return BatchIsa::kGeneric;
-#endif
-}
-
+inline BatchIsa BestBatchIsa() { return BestSimdIsa(); }
 /// "generic", "avx2", "avx512".
-inline const char* BatchIsaName(BatchIsa isa) {
-  switch (isa) {
-    case BatchIsa::kAvx2: return "avx2";
-    case BatchIsa::kAvx512: return "avx512";
-    case BatchIsa::kGeneric: break;
-  }
-  return "generic";
-}
+inline const char* BatchIsaName(BatchIsa isa) { return SimdIsaName(isa); }
 
 /// N independent controllers of CPG type `Cpg` sharing one `ControllerParams<Cpg>`, each with its
 /// own state; `Step` advances every one by one controller step (StepController of controller.hpp,
@@ -453,19 +222,11 @@ class ControllerBatch {
 
   /// One controller step of dt (time units, > 0) for every controller. No allocation.
   void Step(double dt) {
-    const LearnerParams& lp = params_.learner;
-    batch_detail::Relations rel;
-    for (int i = 0; i < kLegs; ++i)
-      for (int j = 0; j < kLegs; ++j)
-        if (lp.gait.alpha(i, j) != 0.0) {
-          const double delta = lp.gait.delta(i, j);
-          rel.list[rel.count++] = {i, j, lp.gait.alpha(i, j), delta, std::sin(delta), std::cos(delta)};
-        }
 #if defined(__x86_64__) && defined(__GNUC__)
-    if (isa_ == BatchIsa::kAvx512) return StepAvx512(dt, rel);
-    if (isa_ == BatchIsa::kAvx2) return StepAvx2(dt, rel);
+    if (isa_ == BatchIsa::kAvx512) return StepAvx512(dt);
+    if (isa_ == BatchIsa::kAvx2) return StepAvx2(dt);
 #endif
-    StepGeneric(dt, rel);
+    StepGeneric(dt);
   }
 
  private:
@@ -517,28 +278,28 @@ class ControllerBatch {
 
   // One function per code path; each inlines the whole step for its vector width, so the
   // compiler generates it for that instruction set.
-  __attribute__((noinline)) void StepGeneric(double dt, const batch_detail::Relations& rel) {
-    StepAll<batch_detail::Vec<2>>(dt, rel);
+  __attribute__((noinline)) void StepGeneric(double dt) {
+    StepAll<batch_detail::Vec<2>>(dt);
   }
 #if defined(__x86_64__) && defined(__GNUC__)
-  __attribute__((noinline, target("avx2,fma"))) void StepAvx2(double dt, const batch_detail::Relations& rel) {
-    StepAll<batch_detail::Vec<4>>(dt, rel);
+  __attribute__((noinline, target("avx2,fma"))) void StepAvx2(double dt) {
+    StepAll<batch_detail::Vec<4>>(dt);
   }
-  __attribute__((noinline, target("avx512f,avx512dq"))) void StepAvx512(double dt, const batch_detail::Relations& rel) {
-    StepAll<batch_detail::Vec<8>>(dt, rel);
+  __attribute__((noinline, target("avx512f,avx512dq"))) void StepAvx512(double dt) {
+    StepAll<batch_detail::Vec<8>>(dt);
   }
 #endif
 
   template <class V>
-  GAITGEN_BATCH_INLINE void StepAll(double dt, const batch_detail::Relations& rel) {
+  GAITGEN_SIMD_INLINE void StepAll(double dt) {
     for (Block& b : blocks_)
-      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V>(b, l, dt, rel);
+      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V>(b, l, dt);
   }
 
   /// One controller step of the controllers at l .. l + width − 1 of block b, in the order of
   /// StepController (controller.hpp); each `if` of the scalar code is a Select here.
   template <class V>
-  GAITGEN_BATCH_INLINE void StepControllers(Block& b, int l, double dt, const batch_detail::Relations& rel) const {
+  GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt) const {
     using batch_detail::Exp;
     using batch_detail::Flag;
     using batch_detail::Load;
@@ -564,11 +325,12 @@ class ControllerBatch {
     }
     const V eps = Load<V>(&b.epsilon[l]);
     const V eps2 = eps * eps;
-    const V q = batch_detail::Sqrt<V>(d2) / eps;
+    const V inv_eps = 1.0 / eps;
+    const V q = batch_detail::Sqrt<V>(d2) * inv_eps;
     const V q0 = Select<V>(q < 0.0, Splat<V>(0.0), q);
     const V r = Select<V>(q0 > 1.0, Splat<V>(1.0), q0);
     const VI inside = d2 < eps2;
-    const V pull = dt * (1.0 - d2 / eps2);
+    const V pull = dt * (1.0 - d2 * inv_eps * inv_eps);
     for (int k = 0; k < kDim; ++k) Store<V>(&b.w[k][l], Select<V>(inside, w[k] + pull * diff[k], w[k]));
     const V gamma = Select<V>(r < 0.5, Splat<V>(pp.sigma1), pp.sigma2 * eps2);
     const V x = r - 0.5;
@@ -614,8 +376,8 @@ class ControllerBatch {
     const OrderingForm form = lp.ordering.form;
     if (form == OrderingForm::kSine)
       for (int i = 0; i < kLegs; ++i) batch_detail::SinCos<V>(phi[i], sin_phi[i], cos_phi[i]);
-    for (int n = 0; n < rel.count; ++n) {
-      const batch_detail::Relation& rn = rel.list[n];
+    for (int n = 0; n < lp.gait.relation_count; ++n) {
+      const PhaseRelation& rn = lp.gait.relations[n];
       switch (form) {
         case OrderingForm::kPaper: {
           const V phase_diff = phi[rn.i] - phi[rn.j];
@@ -681,4 +443,3 @@ class ControllerBatch {
 
 }  // namespace gaitgen
 
-#undef GAITGEN_BATCH_INLINE

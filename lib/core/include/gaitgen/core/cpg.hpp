@@ -54,11 +54,13 @@ struct Matsuoka {
   /// for the plain oscillator; the coupled network uses it).
   static Vector Derivative(const Params& p, const Vector& y, double drive_u1 = 0.0, double drive_u2 = 0.0) {
     const double h1 = Rectify(y[0]), h2 = Rectify(y[1]);
+    // Rates 1/τ: two divisions per step, off the state's dependency chain, instead of four on it.
+    const double rate1 = 1.0 / p.tau1, rate2 = 1.0 / p.tau2;
     Vector dy;
-    dy[0] = (-y[0] - h2 * p.beta1 - y[2] * p.beta2 + p.tonic + drive_u1) / p.tau2;
-    dy[1] = (-y[1] - h1 * p.beta1 - y[3] * p.beta2 + p.tonic + drive_u2) / p.tau2;
-    dy[2] = (h1 - y[2]) / p.tau1;
-    dy[3] = (h2 - y[3]) / p.tau1;
+    dy[0] = (-y[0] - h2 * p.beta1 - y[2] * p.beta2 + p.tonic + drive_u1) * rate2;
+    dy[1] = (-y[1] - h1 * p.beta1 - y[3] * p.beta2 + p.tonic + drive_u2) * rate2;
+    dy[2] = (h1 - y[2]) * rate1;
+    dy[3] = (h2 - y[3]) * rate1;
     return dy;
   }
   static void Step(const Params& p, State& s, double dt) { s.y += dt * Derivative(p, s.y); }

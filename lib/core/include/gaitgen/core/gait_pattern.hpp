@@ -33,10 +33,15 @@ constexpr bool IsLeftLeg(int i) { return i % 2 == 0; }
 struct PhaseRelation {
   int i = 0, j = 0;
   double alpha = 0.0, delta = 0.0;
-  /// Index in the list of an earlier relation (j, i) with Δ_ji = −Δ_ij, whose eq.-3 argument is
-  /// exactly the negative of this one's; −1 if there is none.
-  int reverse = -1;
+  /// sin Δ_ij and cos Δ_ij, for the sine form of eq. 3 (angle-difference identities).
+  double sin_delta = 0.0, cos_delta = 1.0;
 };
+
+/// Legs padded to a whole vector of 8 doubles (the widest SIMD vector the hot paths use).
+inline constexpr int kPaddedLegs = 8;
+static_assert(kLegs <= kPaddedLegs);
+/// A column of leg weights, padded with zeros to kPaddedLegs.
+using PaddedLegColumn = std::array<double, kPaddedLegs>;
 
 /// Relations between leg phases: φ_i − φ_j should equal Δ_ij wherever α_ij > 0 (§4.1).
 struct GaitPattern {
@@ -50,9 +55,13 @@ struct GaitPattern {
   /// The relations with α_ij > 0 in row-major order, derived from `delta` and `alpha`.
   std::array<PhaseRelation, kLegs * kLegs> relations{};
   int relation_count = 0;
+  /// Column j of α_ij sin Δ_ij and of α_ij cos Δ_ij (entry i), derived: the sine form of eq. 3
+  /// as a dense, vectorised sum over j (phase_organizer.hpp).
+  std::array<PaddedLegColumn, kLegs> sin_weight{}, cos_weight{};
   /// The swing fraction of the cycle Δφ / 2π (duty factor = 1 − this).
   double SwingFraction() const;
-  /// Rebuilds `relations` from `delta` and `alpha`; call it after changing either by hand
+  /// Rebuilds `relations`, `sin_weight` and `cos_weight` from `delta` and `alpha`; call it after
+  /// changing either by hand
   /// (MakeGaitPattern calls it).
   void UpdateRelations();
 };

@@ -9,6 +9,7 @@
 
 #include "gaitgen/core/circle.hpp"
 #include "gaitgen/core/gait_pattern.hpp"
+#include "gaitgen/core/simd.hpp"
 
 namespace gaitgen {
 
@@ -46,37 +47,71 @@ struct PhaseOrganizerParams {
   double gain = 1.0;
 };
 
+/// φ̇ of eq. 3 in the sine form, on vectors V of legs. With A_ij = α_ij sin Δ_ij and
+/// B_ij = α_ij cos Δ_ij (GaitPattern::sin_weight, cos_weight) the angle-difference identities give
+///   Σ_j α_ij sin(Δ_ij − (φ_i − φ_j)) = cos φ_i Σ_j (A_ij cos φ_j + B_ij sin φ_j)
+///                                     + sin φ_i Σ_j (A_ij sin φ_j − B_ij cos φ_j),
+/// one vectorised sin/cos of the six phases and a dense multiply-add over j, instead of one sine
+/// per relation. Zero weights (no relation) add exactly zero.
+template <class V>
+GAITGEN_SIMD_INLINE simd::Legs<V> SinePhaseVelocity(const PhaseOrganizerParams& p, const GaitPattern& g,
+                                                   const simd::Legs<V>& phi) {
+  using Legs = simd::Legs<V>;
+  constexpr int W = simd::kWidthOf<V>;
+  Legs sin_phi, cos_phi;
+  for (int c = 0; c < Legs::kChunks; ++c) simd::SinCos<V>(phi.chunk[c], sin_phi.chunk[c], cos_phi.chunk[c]);
+  // The six legs' values as scalars, to broadcast.
+  std::array<double, Legs::kChunks * W> sn, cs;
+  for (int c = 0; c < Legs::kChunks; ++c) {
+    simd::Store<V>(sn.data() + c * W, sin_phi.chunk[c]);
+    simd::Store<V>(cs.data() + c * W, cos_phi.chunk[c]);
+  }
+  Legs u{}, v{};
+  for (int j = 0; j < kLegs; ++j)
+    for (int c = 0; c < Legs::kChunks; ++c) {
+      const V a = simd::LoadPaddedChunk<V>(g.sin_weight[j], c);
+      const V b = simd::LoadPaddedChunk<V>(g.cos_weight[j], c);
+      u.chunk[c] += a * cs[j] + b * sn[j];
+      v.chunk[c] += a * sn[j] - b * cs[j];
+    }
+  Legs out;
+  for (int c = 0; c < Legs::kChunks; ++c)
+    out.chunk[c] = p.gain * (cos_phi.chunk[c] * u.chunk[c] + sin_phi.chunk[c] * v.chunk[c]);
+  return out;
+}
+
 /// φ̇ of eq. 3 for every leg, rad/time.
 inline LegVector PhaseVelocity(const PhaseOrganizerParams& p, const GaitPattern& g, const LegVector& phi) {
+  if (p.form == OrderingForm::kSine)
+    return simd::ToLegVector(SinePhaseVelocity<simd::GenericVec>(p, g, simd::LoadLegs<simd::GenericVec>(phi.data())));
   LegVector sum = LegVector::Zero();
-  // The sine form reuses, negated, the sine of a reverse relation with the opposite target
-  // (every contralateral pair): its argument is exactly the negative, and sin is odd.
-  std::array<double, kLegs * kLegs> sine;
   for (int r = 0; r < g.relation_count; ++r) {
     const PhaseRelation& rel = g.relations[r];
     const double diff = phi[rel.i] - phi[rel.j];
     double term = 0.0;
-    switch (p.form) {
-      case OrderingForm::kPaper: {
-        const double sign = diff > 0.0 ? 1.0 : (diff < 0.0 ? -1.0 : 0.0);
-        term = rel.delta + sign * CircleDistance(phi[rel.i], phi[rel.j]);
-        break;
-      }
-      case OrderingForm::kWrapped: term = WrapPi(rel.delta - diff); break;
-      case OrderingForm::kSine:
-        sine[r] = rel.reverse >= 0 ? -sine[rel.reverse] : Sine(rel.delta - diff);
-        term = sine[r];
-        break;
+    if (p.form == OrderingForm::kPaper) {
+      const double sign = diff > 0.0 ? 1.0 : (diff < 0.0 ? -1.0 : 0.0);
+      term = rel.delta + sign * CircleDistance(phi[rel.i], phi[rel.j]);
+    } else {
+      term = WrapPi(rel.delta - diff);
     }
     sum[rel.i] += rel.alpha * term;
   }
   return p.gain * sum;
 }
 
+/// φ ← wrap(φ + dt·φ̇) on vectors of legs: into [0, 2π).
+template <class V>
+GAITGEN_SIMD_INLINE void AdvancePhases(simd::Legs<V>& phi, const simd::Legs<V>& dphi, double dt) {
+  for (int c = 0; c < simd::Legs<V>::kChunks; ++c) phi.chunk[c] = simd::WrapTwoPi<V>(phi.chunk[c] + dt * dphi.chunk[c]);
+}
+
 /// One Euler step of eq. 3; phases stay in [0, 2π).
 inline void StepPhaseOrganizer(const PhaseOrganizerParams& p, const GaitPattern& g, LegVector& phi, double dt) {
-  const LegVector dphi = PhaseVelocity(p, g, phi);
-  for (int i = 0; i < kLegs; ++i) phi[i] = WrapTwoPi(phi[i] + dt * dphi[i]);
+  using V = simd::GenericVec;
+  auto lanes = simd::LoadLegs<V>(phi.data());
+  AdvancePhases<V>(lanes, simd::LoadLegs<V>(PhaseVelocity(p, g, phi).data()), dt);
+  simd::StoreLegs<V>(phi.data(), lanes);
 }
 
 }  // namespace gaitgen

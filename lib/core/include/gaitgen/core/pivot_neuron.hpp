@@ -41,9 +41,11 @@ double StepPivotNeuron(const PivotNeuronParams& p, PivotNeuronState<D>& s,
   const Eigen::Matrix<double, D, 1> diff = y - s.w;
   const double d2 = diff.squaredNorm();
   const double eps2 = s.epsilon * s.epsilon;
-  const double r = Clip01(std::sqrt(d2) / s.epsilon);
+  // One division, shared by d/ε and d²/ε² (ControllerBatch computes both the same way).
+  const double inv_eps = 1.0 / s.epsilon;
+  const double r = Clip01(std::sqrt(d2) * inv_eps);
   // Eqs. 4–5: attraction inside the ε-neighbourhood, weighted by 1 − d²/ε².
-  if (d2 < eps2) s.w += dt * (1.0 - d2 / eps2) * diff;
+  if (d2 < eps2) s.w += dt * (1.0 - d2 * inv_eps * inv_eps) * diff;
   // Eqs. 6–7: contract fast when y is within ε/2, expand slowly (∝ ε²) otherwise.
   const double gamma = r < 0.5 ? p.sigma1 : p.sigma2 * eps2;
   const double x = r - 0.5;

@@ -3,11 +3,13 @@
 /// The legs' RBF neurons: target signals (eq. 2), periodic Grossberg learning (eq. 1) and the
 /// leg outputs φ(y; w_i) = exp(−ψ‖y − w_i‖²) of §3.
 
+#include <array>
 #include <cmath>
 #include <Eigen/Core>
 
 #include "gaitgen/core/circle.hpp"
 #include "gaitgen/core/gait_pattern.hpp"
+#include "gaitgen/core/simd.hpp"
 
 namespace gaitgen {
 
@@ -23,35 +25,86 @@ struct RbfLayerParams {
   double learning_rate = 1.0;
 };
 
-/// The leg centres w_i, one column per leg (eq. 1), state units.
+/// The leg centres w_i, one column per leg (eq. 1), state units. Stored row by row, so each
+/// state component of the six centres is one contiguous vector of legs (simd::LegLanes).
 template <int D>
-using LegCenters = Eigen::Matrix<double, D, kLegs>;
+using LegCenters = Eigen::Matrix<double, D, kLegs, Eigen::RowMajor>;
 
-/// p_i = exp(−ψ_φ ‖φ̂ − φ_i‖²) of eq. 2 with the circle metric.
-inline LegVector TargetSignals(const RbfLayerParams& p, double phase_estimate, const LegVector& phases) {
-  // Exponents per leg, then one vectorised Eigen exp over all legs (within an ulp of std::exp).
-  LegVector exponent;
-  for (int i = 0; i < kLegs; ++i) {
-    const double d = CircleDistance(phase_estimate, phases[i]);
-    exponent[i] = -p.psi_phase * d * d;
+/// The rows of LegCenters as vectors of legs: component k of the six centres.
+template <class V, int D>
+using CenterRows = std::array<simd::Legs<V>, D>;
+
+template <class V, int D>
+GAITGEN_SIMD_INLINE CenterRows<V, D> LoadCenterRows(const LegCenters<D>& w) {
+  CenterRows<V, D> rows;
+  for (int k = 0; k < D; ++k) rows[k] = simd::LoadLegs<V>(w.data() + k * kLegs);
+  return rows;
+}
+template <class V, int D>
+GAITGEN_SIMD_INLINE void StoreCenterRows(LegCenters<D>& w, const CenterRows<V, D>& rows) {
+  for (int k = 0; k < D; ++k) simd::StoreLegs<V>(w.data() + k * kLegs, rows[k]);
+}
+
+/// Eq. 2 on vectors of legs: p_i = exp(−ψ_φ ‖φ̂ − φ_i‖²), circle metric, any finite phases.
+template <class V>
+GAITGEN_SIMD_INLINE simd::Legs<V> TargetSignalLanes(const RbfLayerParams& p, double phase_estimate,
+                                                   const simd::Legs<V>& phases) {
+  simd::Legs<V> out;
+  for (int c = 0; c < simd::Legs<V>::kChunks; ++c) {
+    const V d = simd::CircleDistance<V>(simd::Splat<V>(phase_estimate), phases.chunk[c]);
+    out.chunk[c] = simd::Exp<V>(-p.psi_phase * d * d);
   }
-  return exponent.array().exp().matrix();
+  return out;
+}
+
+/// Eq. 1, one Euler step, on vectors of legs: w_i += dt·rate·p_i·(y − w_i).
+template <class V, int D>
+GAITGEN_SIMD_INLINE void GrossbergLanes(const RbfLayerParams& p, CenterRows<V, D>& rows, const Eigen::Matrix<double, D, 1>& y,
+                                        const simd::Legs<V>& target, double dt) {
+  const double rate = dt * p.learning_rate;
+  for (int c = 0; c < simd::Legs<V>::kChunks; ++c) {
+    const V gain = rate * target.chunk[c];
+    for (int k = 0; k < D; ++k) rows[k].chunk[c] += gain * (y[k] - rows[k].chunk[c]);
+  }
+}
+
+/// φ(y; w_i) = exp(−ψ‖y − w_i‖²) on vectors of legs.
+template <class V, int D>
+GAITGEN_SIMD_INLINE simd::Legs<V> LegOutputLanes(const RbfLayerParams& p, const CenterRows<V, D>& rows,
+                                                const Eigen::Matrix<double, D, 1>& y) {
+  simd::Legs<V> out;
+  for (int c = 0; c < simd::Legs<V>::kChunks; ++c) {
+    V norm2{};
+    for (int k = 0; k < D; ++k) {
+      const V off = y[k] - rows[k].chunk[c];
+      norm2 += off * off;
+    }
+    out.chunk[c] = simd::Exp<V>(-p.psi * norm2);
+  }
+  return out;
+}
+
+/// p_i = exp(−ψ_φ ‖φ̂ − φ_i‖²) of eq. 2 with the circle metric; any finite phases.
+inline LegVector TargetSignals(const RbfLayerParams& p, double phase_estimate, const LegVector& phases) {
+  using V = simd::GenericVec;
+  return simd::ToLegVector(TargetSignalLanes<V>(p, phase_estimate, simd::LoadLegs<V>(phases.data())));
 }
 
 /// One Euler step of eq. 1, ẇ_i = (y − w_i) p_i.
 template <int D>
-void StepGrossberg(const RbfLayerParams& p, LegCenters<D>& w, const Eigen::Matrix<double, D, 1>& y,
-                   const LegVector& target, double dt) {
-  for (int i = 0; i < kLegs; ++i) w.col(i) += (dt * p.learning_rate * target[i]) * (y - w.col(i));
+void StepGrossberg(const RbfLayerParams& p, LegCenters<D>& w, const Eigen::Matrix<double, D, 1>& y, const LegVector& target,
+                   double dt) {
+  using V = simd::GenericVec;
+  CenterRows<V, D> rows = LoadCenterRows<V, D>(w);
+  GrossbergLanes<V, D>(p, rows, y, simd::LoadLegs<V>(target.data()), dt);
+  StoreCenterRows<V, D>(w, rows);
 }
 
 /// Leg outputs φ(y; w_i) = exp(−ψ‖y − w_i‖²), each in (0, 1].
 template <int D>
 LegVector LegOutputs(const RbfLayerParams& p, const LegCenters<D>& w, const Eigen::Matrix<double, D, 1>& y) {
-  // Exponents per leg, then one vectorised Eigen exp over all legs (within an ulp of std::exp).
-  LegVector exponent;
-  for (int i = 0; i < kLegs; ++i) exponent[i] = -p.psi * (y - w.col(i)).squaredNorm();
-  return exponent.array().exp().matrix();
+  using V = simd::GenericVec;
+  return simd::ToLegVector(LegOutputLanes<V, D>(p, LoadCenterRows<V, D>(w), y));
 }
 
 }  // namespace gaitgen

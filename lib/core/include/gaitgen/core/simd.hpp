@@ -1,0 +1,324 @@
+#pragma once
+/// \file simd.hpp
+/// Explicit SIMD for the per-step hot paths: GCC/Clang vector extensions, call-free exp and
+/// sin/cos, angle wraps, and the instruction-set choice at run time.
+///
+/// A `Vec<W>` holds W doubles; arithmetic, comparisons (giving masks of all-ones/zero integers,
+/// `MaskOf<V>`) and `mask ? a : b` act lane by lane. This needs no compiler flag and does not
+/// depend on the auto-vectoriser (which will not if-convert floating-point selects under the
+/// default -ftrapping-math). Every helper is a template over V and always inlined, so the same
+/// source is compiled, per caller, for the instruction set of that caller: the ISA-specific step
+/// functions of `ControllerBatch` (lanes = controllers) and of the scalar controller's learner
+/// (lanes = legs, `LegLanes`). A Vec wider than the caller's registers is split by the compiler
+/// (a `Vec<8>` is four SSE2 operations in the generic path, one AVX-512 operation in the widest).
+/// Where the caller's target has FMA the compiler contracts a·b + c into it, so the AVX2 and
+/// AVX-512 paths differ from the generic path in the last bits; the tests state the tolerance.
+
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include "gaitgen/core/circle.hpp"
+#include "gaitgen/core/gait_pattern.hpp"
+
+// Vectors wider than 16 bytes pass between the always-inlined helpers below only inside
+// ISA-specific functions, never across a call boundary, so GCC's note that their ABI changed in
+// GCC 4.6 does not apply; lib/core/CMakeLists.txt turns it off (-Wno-psabi) for every includer.
+
+#define GAITGEN_SIMD_INLINE inline __attribute__((always_inline))
+
+namespace gaitgen {
+
+/// Instruction sets the vectorised hot paths have a code path for (x86-64; elsewhere only
+/// kGeneric).
+enum class SimdIsa {
+  /// Vectors of 2 doubles: SSE2 on x86-64, the compiler's generic vectors elsewhere.
+  kGeneric,
+  /// Vectors of 4 doubles, with FMA.
+  kAvx2,
+  /// Vectors of 8 doubles (AVX-512 F + DQ), with FMA.
+  kAvx512,
+};
+
+/// The widest SimdIsa this CPU supports (under valgrind, which hides AVX-512: kAvx2).
+inline SimdIsa BestSimdIsa() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  static const SimdIsa best = [] {
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return SimdIsa::kAvx512;
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return SimdIsa::kAvx2;
+    return SimdIsa::kGeneric;
+  }();
+  return best;
+#else
+  return SimdIsa::kGeneric;
+#endif
+}
+
+/// `isa` if this CPU has it, else the widest it has.
+inline SimdIsa SupportedSimdIsa(SimdIsa isa) {
+  const SimdIsa best = BestSimdIsa();
+  return static_cast<int>(isa) <= static_cast<int>(best) ? isa : best;
+}
+
+/// "generic", "avx2", "avx512".
+inline const char* SimdIsaName(SimdIsa isa) {
+  switch (isa) {
+    case SimdIsa::kAvx2: return "avx2";
+    case SimdIsa::kAvx512: return "avx512";
+    case SimdIsa::kGeneric: break;
+  }
+  return "generic";
+}
+
+namespace simd {
+
+/// W doubles (explicit specialisations: GCC ignores vector_size on an alias template).
+template <int W>
+struct VecOf;
+template <>
+struct VecOf<2> {
+  typedef double type __attribute__((vector_size(16)));
+};
+template <>
+struct VecOf<4> {
+  typedef double type __attribute__((vector_size(32)));
+};
+template <>
+struct VecOf<8> {
+  typedef double type __attribute__((vector_size(64)));
+};
+template <int W>
+using Vec = typename VecOf<W>::type;
+/// The mask type a comparison of two V gives (64-bit integer lanes, all ones or zero).
+template <class V>
+using MaskOf = decltype(V{} < V{});
+/// Elements of V.
+template <class V>
+inline constexpr int kWidthOf = static_cast<int>(sizeof(V) / sizeof(double));
+
+template <class V>
+GAITGEN_SIMD_INLINE V Splat(double x) {
+  return V{} + x;
+}
+template <class V>
+GAITGEN_SIMD_INLINE V Load(const double* p) {
+  V v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class V>
+GAITGEN_SIMD_INLINE void Store(double* p, V v) {
+  std::memcpy(p, &v, sizeof v);
+}
+/// Per lane: m ? a : b.
+template <class V>
+GAITGEN_SIMD_INLINE V Select(MaskOf<V> m, V a, V b) {
+  return m ? a : b;
+}
+/// 1.0 where m is set, 0.0 elsewhere (a bitwise and: one instruction).
+template <class V>
+GAITGEN_SIMD_INLINE V Flag(MaskOf<V> m) {
+  return std::bit_cast<V>(m & std::bit_cast<MaskOf<V>>(Splat<V>(1.0)));
+}
+/// c where m is set, 0.0 elsewhere.
+template <class V>
+GAITGEN_SIMD_INLINE V Masked(MaskOf<V> m, double c) {
+  return std::bit_cast<V>(m & std::bit_cast<MaskOf<V>>(Splat<V>(c)));
+}
+template <class V>
+GAITGEN_SIMD_INLINE V Max0(V x) {
+  return Select<V>(x > 0.0, x, Splat<V>(0.0));
+}
+template <class V>
+GAITGEN_SIMD_INLINE V Abs(V x) {
+  return Select<V>(x < 0.0, -x, x);
+}
+/// Correctly rounded, so identical to std::sqrt. The library builds with -fno-math-errno
+/// (lib/core/CMakeLists.txt), so this is one vector square root, not a call per lane.
+template <class V>
+GAITGEN_SIMD_INLINE V Sqrt(V x) {
+  V r;
+  for (int k = 0; k < kWidthOf<V>; ++k) r[k] = std::sqrt(x[k]);
+  return r;
+}
+/// Round to nearest integer (ties to even) by the 1.5·2^52 trick, |x| < 2^51.
+template <class V>
+GAITGEN_SIMD_INLINE V RoundToInt(V x) {
+  constexpr double kRound = 0x1.8p52;
+  return (x + kRound) - kRound;
+}
+
+/// exp(x): 2^k·e^r with k = round(x/ln 2), |r| ≤ ln2/2 (Cody–Waite), e^r by its Taylor series to
+/// r^13 (truncation < 1e-17). Within 2 ulp of std::exp for x in [−708, 709] (tests/core/simd_test).
+/// Outside, x is first clamped to that range (every argument here is −ψ·d² with e^−708 ≈ 3e-308
+/// standing in for smaller values); NaN in, NaN out.
+template <class V>
+GAITGEN_SIMD_INLINE V Exp(V x) {
+  using VI = MaskOf<V>;
+  constexpr double kLog2e = 1.4426950408889634074;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 trailing zero bits: k·kLn2Hi exact
+  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  constexpr double kRound = 0x1.8p52;
+  // Clamps written so NaN passes through (the comparison is false for NaN).
+  const V lo = Select<V>(x < -708.0, Splat<V>(-708.0), x);
+  const V xc = Select<V>(lo > 709.0, Splat<V>(709.0), lo);
+  const V t = xc * kLog2e + kRound;
+  const V k = t - kRound;
+  const V r = (xc - k * kLn2Hi) - k * kLn2Lo;
+  // Horner in two halves (even and odd powers of r) to halve the dependency chain.
+  const V r2 = r * r;
+  V even = Splat<V>(1.0 / 479001600.0);  // 1/12!
+  even = even * r2 + 1.0 / 3628800.0;    // 1/10!
+  even = even * r2 + 1.0 / 40320.0;      // 1/8!
+  even = even * r2 + 1.0 / 720.0;        // 1/6!
+  even = even * r2 + 1.0 / 24.0;         // 1/4!
+  even = even * r2 + 0.5;                // 1/2!
+  even = even * r2 + 1.0;                // 1/0!
+  V odd = Splat<V>(1.0 / 6227020800.0);  // 1/13!
+  odd = odd * r2 + 1.0 / 39916800.0;     // 1/11!
+  odd = odd * r2 + 1.0 / 362880.0;       // 1/9!
+  odd = odd * r2 + 1.0 / 5040.0;         // 1/7!
+  odd = odd * r2 + 1.0 / 120.0;          // 1/5!
+  odd = odd * r2 + 1.0 / 6.0;            // 1/3!
+  odd = odd * r2 + 1.0;                  // 1/1!
+  const V p = odd * r + even;
+  // 2^k from the low bits of t, which hold k.
+  const VI ki = std::bit_cast<VI>(t) - std::bit_cast<VI>(Splat<V>(kRound));
+  return p * std::bit_cast<V>((ki + 1023) << 52);
+}
+
+/// sin(x) and cos(x) for |x| ≤ 1e6: x = q·π/2 + r with |r| ≤ π/4 (three-part Cody–Waite), then
+/// fdlibm's minimax sine and cosine kernels of r, swapped and negated by q mod 4. Within 2 ulp of
+/// std::sin and std::cos on |x| ≤ 8π (tests/core/simd_test).
+template <class V>
+GAITGEN_SIMD_INLINE void SinCos(V x, V& sin_x, V& cos_x) {
+  using VI = MaskOf<V>;
+  constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+  constexpr double kPio2_1 = 1.57079632673412561417e+00;  // first 33 bits of π/2
+  constexpr double kPio2_2 = 6.07710050630396597660e-11;  // next 33 bits
+  constexpr double kPio2_3 = 2.02226624879595063154e-21;  // the rest
+  constexpr double kRound = 0x1.8p52;
+  // q = round(2x/π); the low bits of t hold q in two's complement, so q mod 4 is an integer and.
+  const V t = x * kTwoOverPi + kRound;
+  const V q = t - kRound;
+  const VI qi = std::bit_cast<VI>(t);
+  const V r = ((x - q * kPio2_1) - q * kPio2_2) - q * kPio2_3;
+  const V z = r * r;
+  const V sin_r =
+      r + r * z *
+              (-1.66666666666666324348e-01 +
+               z * (8.33333333332248946124e-03 +
+                    z * (-1.98412698298579493134e-04 +
+                         z * (2.75573137070700676789e-06 +
+                              z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
+  const V cos_r =
+      1.0 - 0.5 * z +
+      z * z *
+          (4.16666666666666019037e-02 +
+           z * (-1.38888888888741095749e-03 +
+                z * (2.48015872894767294178e-05 +
+                     z * (-2.75573143513906633035e-07 +
+                          z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+  // q mod 4 = 0, 1, 2, 3: sin x = sin r, cos r, −sin r, −cos r; cos x = cos r, −sin r, −cos r,
+  // sin r. Odd q swaps the kernels; bit 1 of q (of q + 1) flips the sign of sin x (of cos x).
+  // Integer masks and a sign-bit xor: no floating-point compare per quadrant.
+  const VI odd = -(qi & 1);
+  const VI swap_s = (std::bit_cast<VI>(cos_r) & odd) | (std::bit_cast<VI>(sin_r) & ~odd);
+  const VI swap_c = (std::bit_cast<VI>(sin_r) & odd) | (std::bit_cast<VI>(cos_r) & ~odd);
+  sin_x = std::bit_cast<V>(swap_s ^ ((qi & 2) << 62));
+  cos_x = std::bit_cast<V>(swap_c ^ (((qi + 1) & 2) << 62));
+}
+
+/// WrapTwoPi of circle.hpp for x in [−2π, 4π) (every phase of a running controller), identical to
+/// it: x, x − 2π (exact, Sterbenz) or x + 2π, and 0 where that rounds up to 2π.
+template <class V>
+GAITGEN_SIMD_INLINE V WrapTwoPiNear(V x) {
+  const V r = (x - Masked<V>(x >= kTwoPi, kTwoPi)) + Masked<V>(x < 0.0, kTwoPi);
+  return r - Masked<V>(r >= kTwoPi, kTwoPi);
+}
+
+/// WrapTwoPi of circle.hpp for any x (|x| < 2^50): x − 2π·round(x/2π), plus 2π if negative.
+/// Identical to the scalar on [−2π, 4π): there |round(x/2π)| ≤ 2, so the product is exact, and
+/// every subtraction is exact (Sterbenz) or the same single rounding of x + 2π the scalar does;
+/// elsewhere within an ulp of x of fmod's result.
+template <class V>
+GAITGEN_SIMD_INLINE V WrapTwoPi(V x) {
+  const V r0 = x - RoundToInt<V>(x * (1.0 / kTwoPi)) * kTwoPi;
+  const V r = r0 + Masked<V>(r0 < 0.0, kTwoPi);
+  return r - Masked<V>(r >= kTwoPi, kTwoPi);
+}
+
+/// WrapPi of circle.hpp for x in (−3π, 3π]: into (−π, π].
+template <class V>
+GAITGEN_SIMD_INLINE V WrapPi(V x) {
+  return kPi - WrapTwoPiNear<V>(kPi - x);
+}
+
+/// CircleDistance of circle.hpp, |x − 2π·round(x/2π)| for x = a − b, |x| < 2^50: in [0, π].
+template <class V>
+GAITGEN_SIMD_INLINE V CircleDistance(V a, V b) {
+  const V x = a - b;
+  return Abs<V>(x - RoundToInt<V>(x * (1.0 / kTwoPi)) * kTwoPi);
+}
+
+/// A value per leg in vectors V of W lanes: ⌈kLegs/W⌉ chunks (SSE2: three of 2 legs, AVX2: two
+/// of 4, AVX-512: one of 8), lanes past kLegs padding (zero on load). The learner's code path
+/// for an instruction set uses the vectors of that width, so no operation is split or wasted
+/// beyond the padding.
+template <class V>
+struct Legs {
+  static constexpr int kWidth = kWidthOf<V>;
+  static constexpr int kChunks = (kLegs + kWidth - 1) / kWidth;
+  std::array<V, kChunks> chunk;
+};
+
+/// kLegs consecutive doubles at p (no read past them), padding lanes zero.
+template <class V>
+GAITGEN_SIMD_INLINE Legs<V> LoadLegs(const double* p) {
+  constexpr int W = kWidthOf<V>;
+  Legs<V> out;
+  for (int c = 0; c < Legs<V>::kChunks; ++c) {
+    const int first = c * W;
+    if (first + W <= kLegs) {
+      out.chunk[c] = Load<V>(p + first);
+    } else {
+      V v{};
+      for (int k = 0; first + k < kLegs; ++k) v[k] = p[first + k];
+      out.chunk[c] = v;
+    }
+  }
+  return out;
+}
+/// The kLegs legs of `legs` to p (no write past them).
+template <class V>
+GAITGEN_SIMD_INLINE void StoreLegs(double* p, const Legs<V>& legs) {
+  constexpr int W = kWidthOf<V>;
+  for (int c = 0; c < Legs<V>::kChunks; ++c) {
+    const int first = c * W;
+    if (first + W <= kLegs) {
+      Store<V>(p + first, legs.chunk[c]);
+    } else {
+      for (int k = 0; first + k < kLegs; ++k) p[first + k] = legs.chunk[c][k];
+    }
+  }
+}
+/// Chunk c of a padded column (kPaddedLegs doubles: every chunk a full load).
+template <class V>
+GAITGEN_SIMD_INLINE V LoadPaddedChunk(const PaddedLegColumn& column, int c) {
+  return Load<V>(column.data() + c * kWidthOf<V>);
+}
+template <class V>
+GAITGEN_SIMD_INLINE LegVector ToLegVector(const Legs<V>& legs) {
+  LegVector out;
+  StoreLegs<V>(out.data(), legs);
+  return out;
+}
+
+/// The vector of the generic (SSE2) path, used by the component functions that take LegVector.
+using GenericVec = Vec<2>;
+
+}  // namespace simd
+}  // namespace gaitgen

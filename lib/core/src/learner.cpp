@@ -1,0 +1,101 @@
+// StepLearner: the learning step of controller.hpp, compiled once per instruction set and
+// chosen at run time (SetLearnerIsa), like ControllerBatch's step. The leg quantities run on
+// vectors of legs of the path's width (simd::Legs): three SSE2 vectors, two AVX2 vectors or one
+// AVX-512 vector hold the six legs.
+
+#include <atomic>
+
+#include "gaitgen/core/controller.hpp"
+
+namespace gaitgen {
+namespace {
+
+/// -1 until SetLearnerIsa: the widest the CPU has.
+std::atomic<int> g_learner_isa{-1};
+
+/// StepLearner on vectors V of legs: the leg quantities are loaded once, stay in registers
+/// through eqs. 3, 2 and 1 and the outputs, and are stored once.
+template <int D, class V>
+GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y,
+                                         double dt) {
+  // Pivot neuron and its pulse (eqs. 4–7), frequency and phase estimate (eqs. 8–10).
+  const double d2 = StepPivotNeuron(p.pivot, s.pivot, y, dt);
+  s.pivot_activation = std::exp(-p.rbf.psi * d2);
+  s.pulse = StepFrequencyEstimator(p.frequency, s.frequency, s.pivot_activation, dt);
+  s.phase_estimate = EstimatedPhase(s.frequency);
+  // Lift-off ordering (eq. 3).
+  simd::Legs<V> phases = simd::LoadLegs<V>(s.phases.data());
+  const simd::Legs<V> velocity = p.ordering.form == OrderingForm::kSine
+                                     ? SinePhaseVelocity<V>(p.ordering, p.gait, phases)
+                                     : simd::LoadLegs<V>(PhaseVelocity(p.ordering, p.gait, s.phases).data());
+  AdvancePhases<V>(phases, velocity, dt);
+  simd::StoreLegs<V>(s.phases.data(), phases);
+  // Target signals (eq. 2) and Grossberg learning (eq. 1).
+  const simd::Legs<V> targets = TargetSignalLanes<V>(p.rbf, s.phase_estimate, phases);
+  simd::StoreLegs<V>(s.targets.data(), targets);
+  CenterRows<V, D> rows = LoadCenterRows<V, D>(s.centers);
+  GrossbergLanes<V, D>(p.rbf, rows, y, targets, dt);
+  StoreCenterRows<V, D>(s.centers, rows);
+  // Leg outputs and their peaks.
+  LegVector out;
+  simd::StoreLegs<V>(out.data(), LegOutputLanes<V, D>(p.rbf, rows, y));
+  std::uint8_t rising = 0, triggers = 0, armed = s.armed;
+  for (int i = 0; i < kLegs; ++i) {
+    const auto bit = static_cast<std::uint8_t>(1u << i);
+    if (out[i] > s.outputs[i]) rising |= bit;
+    else if ((s.rising & bit) && (armed & bit) && s.outputs[i] >= p.trigger_threshold) {
+      triggers |= bit;
+      armed = static_cast<std::uint8_t>(armed & ~bit);
+    }
+    if (out[i] < p.trigger_rearm) armed |= bit;
+  }
+  s.rising = rising;
+  s.triggers = triggers;
+  s.armed = armed;
+  s.outputs = out;
+}
+
+template <int D>
+__attribute__((noinline)) void StepLearnerGeneric(const LearnerParams& p, LearnerState<D>& s,
+                                                  const Eigen::Matrix<double, D, 1>& y, double dt) {
+  StepLearnerBody<D, simd::Vec<2>>(p, s, y, dt);
+}
+#if defined(__x86_64__) && defined(__GNUC__)
+template <int D>
+__attribute__((noinline, target("avx2,fma"))) void StepLearnerAvx2(const LearnerParams& p, LearnerState<D>& s,
+                                                                   const Eigen::Matrix<double, D, 1>& y, double dt) {
+  StepLearnerBody<D, simd::Vec<4>>(p, s, y, dt);
+}
+template <int D>
+__attribute__((noinline, target("avx512f,avx512dq"))) void StepLearnerAvx512(const LearnerParams& p, LearnerState<D>& s,
+                                                                             const Eigen::Matrix<double, D, 1>& y,
+                                                                             double dt) {
+  StepLearnerBody<D, simd::Vec<8>>(p, s, y, dt);
+}
+#endif
+
+}  // namespace
+
+void SetLearnerIsa(SimdIsa isa) { g_learner_isa.store(static_cast<int>(SupportedSimdIsa(isa)), std::memory_order_relaxed); }
+
+SimdIsa LearnerIsa() {
+  const int isa = g_learner_isa.load(std::memory_order_relaxed);
+  return isa < 0 ? BestSimdIsa() : static_cast<SimdIsa>(isa);
+}
+
+template <int D>
+void StepLearner(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y, double dt) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  switch (LearnerIsa()) {
+    case SimdIsa::kAvx512: return StepLearnerAvx512<D>(p, s, y, dt);
+    case SimdIsa::kAvx2: return StepLearnerAvx2<D>(p, s, y, dt);
+    case SimdIsa::kGeneric: break;
+  }
+#endif
+  StepLearnerGeneric<D>(p, s, y, dt);
+}
+
+template void StepLearner<2>(const LearnerParams&, LearnerState<2>&, const Eigen::Matrix<double, 2, 1>&, double);
+template void StepLearner<4>(const LearnerParams&, LearnerState<4>&, const Eigen::Matrix<double, 4, 1>&, double);
+
+}  // namespace gaitgen

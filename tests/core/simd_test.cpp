@@ -1,0 +1,162 @@
+// The call-free vector functions of simd.hpp against the C library, on every code path this CPU
+// has: each path evaluates the same template in a function compiled for its instruction set
+// (FMA contraction included), as ControllerBatch and StepLearner do.
+
+#include "gaitgen/core/simd.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+#include <vector>
+
+namespace gaitgen {
+namespace {
+
+/// Distance in units in the last place between two finite doubles of the same sign.
+double UlpDistance(double a, double b) {
+  if (a == b) return 0.0;
+  std::int64_t ia, ib;
+  std::memcpy(&ia, &a, sizeof a);
+  std::memcpy(&ib, &b, sizeof b);
+  return static_cast<double>(ia > ib ? ia - ib : ib - ia);
+}
+
+struct Results {
+  std::vector<double> exp, sin, cos;
+};
+
+/// Exp of xs and SinCos of angles in vectors V (sizes multiples of 8), results in order. No
+/// lambda or call in between: every vector stays inside the ISA-specific caller.
+template <class V>
+inline __attribute__((always_inline)) void EvaluateAll(const std::vector<double>& xs, const std::vector<double>& angles,
+                                                       Results& r) {
+  constexpr std::size_t W = simd::kWidthOf<V>;
+  r.exp.assign(xs.size(), 0.0);
+  r.sin.assign(angles.size(), 0.0);
+  r.cos.assign(angles.size(), 0.0);
+  for (std::size_t i = 0; i + W <= xs.size(); i += W) simd::Store<V>(&r.exp[i], simd::Exp<V>(simd::Load<V>(&xs[i])));
+  for (std::size_t i = 0; i + W <= angles.size(); i += W) {
+    V s, c;
+    simd::SinCos<V>(simd::Load<V>(&angles[i]), s, c);
+    simd::Store<V>(&r.sin[i], s);
+    simd::Store<V>(&r.cos[i], c);
+  }
+}
+
+__attribute__((noinline)) void EvaluateGeneric(const std::vector<double>& xs, const std::vector<double>& a, Results& r) {
+  EvaluateAll<simd::Vec<2>>(xs, a, r);
+}
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((noinline, target("avx2,fma"))) void EvaluateAvx2(const std::vector<double>& xs,
+                                                                const std::vector<double>& a, Results& r) {
+  EvaluateAll<simd::Vec<4>>(xs, a, r);
+}
+__attribute__((noinline, target("avx512f,avx512dq"))) void EvaluateAvx512(const std::vector<double>& xs,
+                                                                          const std::vector<double>& a, Results& r) {
+  EvaluateAll<simd::Vec<8>>(xs, a, r);
+}
+#endif
+
+Results Evaluate(SimdIsa isa, const std::vector<double>& xs, const std::vector<double>& angles) {
+  Results r;
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (isa == SimdIsa::kAvx512) EvaluateAvx512(xs, angles, r);
+  else if (isa == SimdIsa::kAvx2) EvaluateAvx2(xs, angles, r);
+  else EvaluateGeneric(xs, angles, r);
+#else
+  EvaluateGeneric(xs, angles, r);
+#endif
+  return r;
+}
+
+/// The ISAs this machine can run, the generic one always.
+std::vector<SimdIsa> AvailableIsas() {
+  std::vector<SimdIsa> out;
+  for (SimdIsa isa : {SimdIsa::kGeneric, SimdIsa::kAvx2, SimdIsa::kAvx512})
+    if (SupportedSimdIsa(isa) == isa) out.push_back(isa);
+  return out;
+}
+
+/// A grid of n points on [lo, hi], n a multiple of 8 so every vector width divides it.
+std::vector<double> Grid(double lo, double hi, int n) {
+  std::vector<double> xs(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) xs[static_cast<std::size_t>(i)] = lo + (hi - lo) * i / (n - 1);
+  return xs;
+}
+
+TEST(Simd, ExpIsWithinTwoUlpOfStdExpOnEveryPath) {
+  // Every exponent the controller forms is −ψ·d² ≤ 0; the range also covers the positive side.
+  const std::vector<double> xs = Grid(-708.0, 709.0, 200000);
+  const std::vector<double> angles = Grid(-8.0 * kPi, 8.0 * kPi, 8);
+  for (SimdIsa isa : AvailableIsas()) {
+    const Results r = Evaluate(isa, xs, angles);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < xs.size(); ++i) worst = std::max(worst, UlpDistance(r.exp[i], std::exp(xs[i])));
+    EXPECT_LE(worst, 2.0) << SimdIsaName(isa);
+  }
+}
+
+TEST(Simd, ExpClampsFarArgumentsAndPassesNaN) {
+  const std::vector<double> xs = {-1e300, -800.0, 0.0, 800.0, std::nan(""), -0.0, 1e-300, -745.0};
+  for (SimdIsa isa : AvailableIsas()) {
+    const Results r = Evaluate(isa, xs, std::vector<double>(8, 0.0));
+    EXPECT_GT(r.exp[0], 0.0) << SimdIsaName(isa);  // e^−708 stands in: positive, tiny
+    EXPECT_LT(r.exp[0], 1e-300) << SimdIsaName(isa);
+    EXPECT_EQ(r.exp[2], 1.0) << SimdIsaName(isa);
+    EXPECT_TRUE(std::isfinite(r.exp[3])) << SimdIsaName(isa);
+    EXPECT_TRUE(std::isnan(r.exp[4])) << SimdIsaName(isa);
+    EXPECT_EQ(r.exp[5], 1.0) << SimdIsaName(isa);
+  }
+}
+
+TEST(Simd, SinCosAreWithinTwoUlpOfTheLibraryOnEightPi) {
+  // Phases lie in [0, 2π); the test covers ±8π and the quadrant boundaries on it.
+  std::vector<double> angles = Grid(-8.0 * kPi, 8.0 * kPi, 160000);
+  for (int q = -16; q <= 16; ++q)
+    for (double eps : {0.0, 1e-12, -1e-12}) angles.push_back(q * 0.5 * kPi + eps);
+  while (angles.size() % 8 != 0) angles.push_back(0.0);
+  const std::vector<double> xs(angles.size(), 0.0);
+  for (SimdIsa isa : AvailableIsas()) {
+    const Results r = Evaluate(isa, xs, angles);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < angles.size(); ++i) {
+      // Absolute error near the zeros (where ulps of a tiny value mean nothing), ulps elsewhere.
+      const double s = std::sin(angles[i]), c = std::cos(angles[i]);
+      EXPECT_NEAR(r.sin[i], s, 4e-16) << SimdIsaName(isa) << " sin " << angles[i];
+      EXPECT_NEAR(r.cos[i], c, 4e-16) << SimdIsaName(isa) << " cos " << angles[i];
+      if (std::abs(s) > 1e-3) worst = std::max(worst, UlpDistance(r.sin[i], s));
+      if (std::abs(c) > 1e-3) worst = std::max(worst, UlpDistance(r.cos[i], c));
+    }
+    EXPECT_LE(worst, 2.0) << SimdIsaName(isa);
+  }
+}
+
+TEST(Simd, LegsLoadAndStoreTouchOnlyTheSixLegs) {
+  // Guard values around six legs: loads pad with zeros, stores write nothing past the legs.
+  std::array<double, kLegs + 2> buffer;
+  buffer.fill(-7.0);
+  for (int i = 0; i < kLegs; ++i) buffer[1 + i] = i + 1.0;
+  auto check = [&](auto* tag) {
+    using V = std::remove_pointer_t<decltype(tag)>;
+    simd::Legs<V> legs = simd::LoadLegs<V>(buffer.data() + 1);
+    constexpr int W = simd::kWidthOf<V>;
+    for (int lane = 0; lane < simd::Legs<V>::kChunks * W; ++lane)
+      EXPECT_EQ(legs.chunk[lane / W][lane % W], lane < kLegs ? lane + 1.0 : 0.0) << W << " lane " << lane;
+    for (auto& c : legs.chunk) c = c * 2.0;
+    simd::StoreLegs<V>(buffer.data() + 1, legs);
+    EXPECT_EQ(buffer.front(), -7.0);
+    EXPECT_EQ(buffer.back(), -7.0);
+    for (int i = 0; i < kLegs; ++i) EXPECT_EQ(buffer[1 + i], 2.0 * (i + 1.0));
+    for (int i = 0; i < kLegs; ++i) buffer[1 + i] = i + 1.0;
+  };
+  check(static_cast<simd::Vec<2>*>(nullptr));
+  check(static_cast<simd::Vec<4>*>(nullptr));
+  check(static_cast<simd::Vec<8>*>(nullptr));
+}
+
+}  // namespace
+}  // namespace gaitgen
