@@ -18,18 +18,19 @@ std::atomic<int> g_learner_isa{-1};
 template <int D, class V>
 GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y,
                                          double dt) {
-  // Pivot neuron and its pulse (eqs. 4–7), frequency and phase estimate (eqs. 8–10).
-  const double d2 = StepPivotNeuron(p.pivot, s.pivot, y, dt);
-  s.pivot_activation = std::exp(-p.rbf.psi * d2);
-  s.pulse = StepFrequencyEstimator(p.frequency, s.frequency, s.pivot_activation, dt);
-  s.phase_estimate = EstimatedPhase(s.frequency);
-  // Lift-off ordering (eq. 3).
+  // Lift-off ordering (eq. 3) first: it needs only the phases, and the phases' dependency chain
+  // from one step to the next is the step's longest, so it should start as early as it can.
   simd::Legs<V> phases = simd::LoadLegs<V>(s.phases.data());
   const simd::Legs<V> velocity = p.ordering.form == OrderingForm::kSine
                                      ? SinePhaseVelocity<V>(p.ordering, p.gait, phases)
                                      : simd::LoadLegs<V>(PhaseVelocity(p.ordering, p.gait, s.phases).data());
   AdvancePhases<V>(phases, velocity, dt);
   simd::StoreLegs<V>(s.phases.data(), phases);
+  // Pivot neuron and its pulse (eqs. 4–7), frequency and phase estimate (eqs. 8–10).
+  const double d2 = StepPivotNeuron(p.pivot, s.pivot, y, dt);
+  s.pivot_activation = simd::ExpUpTo709<simd::Vec<2>>(simd::Splat<simd::Vec<2>>(-p.rbf.psi * d2))[0];
+  s.pulse = StepFrequencyEstimator(p.frequency, s.frequency, s.pivot_activation, dt);
+  s.phase_estimate = EstimatedPhase(s.frequency);
   // Target signals (eq. 2) and Grossberg learning (eq. 1).
   const simd::Legs<V> targets = TargetSignalLanes<V>(p.rbf, s.phase_estimate, phases);
   simd::StoreLegs<V>(s.targets.data(), targets);

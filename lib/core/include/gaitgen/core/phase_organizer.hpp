@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 #include <string_view>
+#include <utility>
 
 #include "gaitgen/core/circle.hpp"
 #include "gaitgen/core/gait_pattern.hpp"
@@ -53,31 +54,38 @@ struct PhaseOrganizerParams {
 ///                                     + sin φ_i Σ_j (A_ij sin φ_j − B_ij cos φ_j),
 /// one vectorised sin/cos of the six phases and a dense multiply-add over j, instead of one sine
 /// per relation. Zero weights (no relation) add exactly zero.
+static_assert(kLegs == 6, "the sums below add six terms");
+template <class V, int... J>
+GAITGEN_SIMD_INLINE simd::Legs<V> SinePhaseVelocityOf(const PhaseOrganizerParams& p, const GaitPattern& g,
+                                                     const simd::Legs<V>& phi, std::integer_sequence<int, J...>) {
+  using Legs = simd::Legs<V>;
+  Legs sin_phi, cos_phi;
+  for (int c = 0; c < Legs::kChunks; ++c) simd::SinCos<V>(phi.chunk[c], sin_phi.chunk[c], cos_phi.chunk[c]);
+  // Each leg's sin φ_j and cos φ_j in every lane, by register shuffles (not a store and reloads:
+  // the phases' dependency chain from one step to the next runs through here).
+  const std::array<V, kLegs> sn = {simd::BroadcastLeg<J, V>(sin_phi)...};
+  const std::array<V, kLegs> cs = {simd::BroadcastLeg<J, V>(cos_phi)...};
+  Legs out;
+  for (int c = 0; c < Legs::kChunks; ++c) {
+    // The six terms of each sum independently, then added as a tree (depth, not count, matters).
+    std::array<V, kLegs> u, v;
+    for (int j = 0; j < kLegs; ++j) {
+      const V a = simd::LoadPaddedChunk<V>(g.sin_weight[j], c);
+      const V b = simd::LoadPaddedChunk<V>(g.cos_weight[j], c);
+      u[j] = a * cs[j] + b * sn[j];
+      v[j] = a * sn[j] - b * cs[j];
+    }
+    const V u_sum = ((u[0] + u[1]) + (u[2] + u[3])) + (u[4] + u[5]);
+    const V v_sum = ((v[0] + v[1]) + (v[2] + v[3])) + (v[4] + v[5]);
+    out.chunk[c] = p.gain * (cos_phi.chunk[c] * u_sum + sin_phi.chunk[c] * v_sum);
+  }
+  return out;
+}
+
 template <class V>
 GAITGEN_SIMD_INLINE simd::Legs<V> SinePhaseVelocity(const PhaseOrganizerParams& p, const GaitPattern& g,
                                                    const simd::Legs<V>& phi) {
-  using Legs = simd::Legs<V>;
-  constexpr int W = simd::kWidthOf<V>;
-  Legs sin_phi, cos_phi;
-  for (int c = 0; c < Legs::kChunks; ++c) simd::SinCos<V>(phi.chunk[c], sin_phi.chunk[c], cos_phi.chunk[c]);
-  // The six legs' values as scalars, to broadcast.
-  std::array<double, Legs::kChunks * W> sn, cs;
-  for (int c = 0; c < Legs::kChunks; ++c) {
-    simd::Store<V>(sn.data() + c * W, sin_phi.chunk[c]);
-    simd::Store<V>(cs.data() + c * W, cos_phi.chunk[c]);
-  }
-  Legs u{}, v{};
-  for (int j = 0; j < kLegs; ++j)
-    for (int c = 0; c < Legs::kChunks; ++c) {
-      const V a = simd::LoadPaddedChunk<V>(g.sin_weight[j], c);
-      const V b = simd::LoadPaddedChunk<V>(g.cos_weight[j], c);
-      u.chunk[c] += a * cs[j] + b * sn[j];
-      v.chunk[c] += a * sn[j] - b * cs[j];
-    }
-  Legs out;
-  for (int c = 0; c < Legs::kChunks; ++c)
-    out.chunk[c] = p.gain * (cos_phi.chunk[c] * u.chunk[c] + sin_phi.chunk[c] * v.chunk[c]);
-  return out;
+  return SinePhaseVelocityOf<V>(p, g, phi, std::make_integer_sequence<int, kLegs>{});
 }
 
 /// φ̇ of eq. 3 for every leg, rad/time.

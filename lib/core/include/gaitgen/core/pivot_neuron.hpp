@@ -36,7 +36,7 @@ inline double Clip01(double x) { return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x); }
 /// One Euler step of eqs. 4–7 for CPG state y. Returns ‖y − w_sig‖² before the step (the
 /// squared distance the pivot activation p_sig = exp(−ψ‖y − w_sig‖²) is computed from).
 template <int D>
-double StepPivotNeuron(const PivotNeuronParams& p, PivotNeuronState<D>& s,
+inline __attribute__((always_inline)) double StepPivotNeuron(const PivotNeuronParams& p, PivotNeuronState<D>& s,
                        const Eigen::Matrix<double, D, 1>& y, double dt) {
   const Eigen::Matrix<double, D, 1> diff = y - s.w;
   const double d2 = diff.squaredNorm();

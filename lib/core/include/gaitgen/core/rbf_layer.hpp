@@ -51,8 +51,9 @@ GAITGEN_SIMD_INLINE simd::Legs<V> TargetSignalLanes(const RbfLayerParams& p, dou
                                                    const simd::Legs<V>& phases) {
   simd::Legs<V> out;
   for (int c = 0; c < simd::Legs<V>::kChunks; ++c) {
-    const V d = simd::CircleDistance<V>(simd::Splat<V>(phase_estimate), phases.chunk[c]);
-    out.chunk[c] = simd::Exp<V>(-p.psi_phase * d * d);
+    // ‖φ̂ − φ_i‖² is the square of the signed shorter arc: no absolute value needed.
+    const V d = simd::SignedArc<V>(simd::Splat<V>(phase_estimate), phases.chunk[c]);
+    out.chunk[c] = simd::ExpUpTo709<V>(-p.psi_phase * d * d);
   }
   return out;
 }
@@ -79,7 +80,7 @@ GAITGEN_SIMD_INLINE simd::Legs<V> LegOutputLanes(const RbfLayerParams& p, const 
       const V off = y[k] - rows[k].chunk[c];
       norm2 += off * off;
     }
-    out.chunk[c] = simd::Exp<V>(-p.psi * norm2);
+    out.chunk[c] = simd::ExpUpTo709<V>(-p.psi * norm2);  // argument ≤ 0
   }
   return out;
 }

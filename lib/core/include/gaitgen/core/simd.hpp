@@ -151,43 +151,49 @@ GAITGEN_SIMD_INLINE V RoundToInt(V x) {
   return (x + kRound) - kRound;
 }
 
-/// exp(x): 2^k·e^r with k = round(x/ln 2), |r| ≤ ln2/2 (Cody–Waite), e^r by its Taylor series to
-/// r^13 (truncation < 1e-17). Within 2 ulp of std::exp for x in [−708, 709] (tests/core/simd_test).
-/// Outside, x is first clamped to that range (every argument here is −ψ·d² with e^−708 ≈ 3e-308
-/// standing in for smaller values); NaN in, NaN out.
+/// exp(x) for x ≤ 709 (and NaN): 2^k·e^r with k = round(x/ln 2), |r| ≤ ln2/2 (Cody–Waite), e^r
+/// by its Taylor series to r^13 (truncation < 1e-17) in Estrin's scheme (four multiply-adds deep
+/// instead of thirteen). Within 2 ulp of std::exp on [−708, 709] (tests/core/simd_test). Below
+/// −708, x is clamped to −708 (e^−708 ≈ 3e-308 stands in for smaller values: every argument in
+/// the controller is −ψ·d² ≤ 0); NaN in, NaN out. Above 709 the result is meaningless: use Exp.
 template <class V>
-GAITGEN_SIMD_INLINE V Exp(V x) {
+GAITGEN_SIMD_INLINE V ExpUpTo709(V x) {
   using VI = MaskOf<V>;
   constexpr double kLog2e = 1.4426950408889634074;
   constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 trailing zero bits: k·kLn2Hi exact
   constexpr double kLn2Lo = 1.90821492927058770002e-10;
   constexpr double kRound = 0x1.8p52;
-  // Clamps written so NaN passes through (the comparison is false for NaN).
-  const V lo = Select<V>(x < -708.0, Splat<V>(-708.0), x);
-  const V xc = Select<V>(lo > 709.0, Splat<V>(709.0), lo);
+  // The clamp is written so NaN passes through (the comparison is false for NaN).
+  const V xc = Select<V>(x < -708.0, Splat<V>(-708.0), x);
   const V t = xc * kLog2e + kRound;
   const V k = t - kRound;
   const V r = (xc - k * kLn2Hi) - k * kLn2Lo;
-  // Horner in two halves (even and odd powers of r) to halve the dependency chain.
+  // Σ r^n/n!, n = 0 … 13: pairs c_n + c_{n+1}·r, then combined with r², r⁴ and r⁸.
   const V r2 = r * r;
-  V even = Splat<V>(1.0 / 479001600.0);  // 1/12!
-  even = even * r2 + 1.0 / 3628800.0;    // 1/10!
-  even = even * r2 + 1.0 / 40320.0;      // 1/8!
-  even = even * r2 + 1.0 / 720.0;        // 1/6!
-  even = even * r2 + 1.0 / 24.0;         // 1/4!
-  even = even * r2 + 0.5;                // 1/2!
-  even = even * r2 + 1.0;                // 1/0!
-  V odd = Splat<V>(1.0 / 6227020800.0);  // 1/13!
-  odd = odd * r2 + 1.0 / 39916800.0;     // 1/11!
-  odd = odd * r2 + 1.0 / 362880.0;       // 1/9!
-  odd = odd * r2 + 1.0 / 5040.0;         // 1/7!
-  odd = odd * r2 + 1.0 / 120.0;          // 1/5!
-  odd = odd * r2 + 1.0 / 6.0;            // 1/3!
-  odd = odd * r2 + 1.0;                  // 1/1!
-  const V p = odd * r + even;
+  const V r4 = r2 * r2;
+  const V r8 = r4 * r4;
+  const V p01 = 1.0 + r;
+  const V p23 = 1.0 / 2.0 + r * (1.0 / 6.0);
+  const V p45 = 1.0 / 24.0 + r * (1.0 / 120.0);
+  const V p67 = 1.0 / 720.0 + r * (1.0 / 5040.0);
+  const V p89 = 1.0 / 40320.0 + r * (1.0 / 362880.0);
+  const V p1011 = 1.0 / 3628800.0 + r * (1.0 / 39916800.0);
+  const V p1213 = 1.0 / 479001600.0 + r * (1.0 / 6227020800.0);
+  const V p0_3 = p01 + r2 * p23;
+  const V p4_7 = p45 + r2 * p67;
+  const V p8_11 = p89 + r2 * p1011;
+  const V p0_7 = p0_3 + r4 * p4_7;
+  const V p8_13 = p8_11 + r4 * p1213;
+  const V p = p0_7 + r8 * p8_13;
   // 2^k from the low bits of t, which hold k.
   const VI ki = std::bit_cast<VI>(t) - std::bit_cast<VI>(Splat<V>(kRound));
   return p * std::bit_cast<V>((ki + 1023) << 52);
+}
+
+/// exp(x) for any x: ExpUpTo709 with x first clamped to 709 as well (e^709 ≈ 8e307).
+template <class V>
+GAITGEN_SIMD_INLINE V Exp(V x) {
+  return ExpUpTo709<V>(Select<V>(x > 709.0, Splat<V>(709.0), x));
 }
 
 /// sin(x) and cos(x) for |x| ≤ 1e6: x = q·π/2 + r with |r| ≤ π/4 (three-part Cody–Waite), then
@@ -207,21 +213,19 @@ GAITGEN_SIMD_INLINE void SinCos(V x, V& sin_x, V& cos_x) {
   const VI qi = std::bit_cast<VI>(t);
   const V r = ((x - q * kPio2_1) - q * kPio2_2) - q * kPio2_3;
   const V z = r * r;
-  const V sin_r =
-      r + r * z *
-              (-1.66666666666666324348e-01 +
-               z * (8.33333333332248946124e-03 +
-                    z * (-1.98412698298579493134e-04 +
-                         z * (2.75573137070700676789e-06 +
-                              z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
-  const V cos_r =
-      1.0 - 0.5 * z +
-      z * z *
-          (4.16666666666666019037e-02 +
-           z * (-1.38888888888741095749e-03 +
-                z * (2.48015872894767294178e-05 +
-                     z * (-2.75573143513906633035e-07 +
-                          z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+  // fdlibm's kernels, their polynomials in z in Estrin's scheme (a shorter dependency chain).
+  const V z2 = z * z;
+  const V z4 = z2 * z2;
+  const V s12 = -1.66666666666666324348e-01 + z * 8.33333333332248946124e-03;
+  const V s34 = -1.98412698298579493134e-04 + z * 2.75573137070700676789e-06;
+  const V s56 = -2.50507602534068634195e-08 + z * 1.58969099521155010221e-10;
+  const V sin_poly = (s12 + z2 * s34) + z4 * s56;
+  const V sin_r = r + (r * z) * sin_poly;
+  const V c12 = 4.16666666666666019037e-02 + z * -1.38888888888741095749e-03;
+  const V c34 = 2.48015872894767294178e-05 + z * -2.75573143513906633035e-07;
+  const V c56 = 2.08757232129817482790e-09 + z * -1.13596475577881948265e-11;
+  const V cos_poly = (c12 + z2 * c34) + z4 * c56;
+  const V cos_r = (1.0 - 0.5 * z) + z2 * cos_poly;
   // q mod 4 = 0, 1, 2, 3: sin x = sin r, cos r, −sin r, −cos r; cos x = cos r, −sin r, −cos r,
   // sin r. Odd q swaps the kernels; bit 1 of q (of q + 1) flips the sign of sin x (of cos x).
   // Integer masks and a sign-bit xor: no floating-point compare per quadrant.
@@ -240,15 +244,17 @@ GAITGEN_SIMD_INLINE V WrapTwoPiNear(V x) {
   return r - Masked<V>(r >= kTwoPi, kTwoPi);
 }
 
-/// WrapTwoPi of circle.hpp for any x (|x| < 2^50): x − 2π·round(x/2π), plus 2π if negative.
-/// Identical to the scalar on [−2π, 4π): there |round(x/2π)| ≤ 2, so the product is exact, and
-/// every subtraction is exact (Sterbenz) or the same single rounding of x + 2π the scalar does;
-/// elsewhere within an ulp of x of fmod's result.
+/// WrapTwoPi of circle.hpp for any x (|x| < 2^50): x − 2π·floor(x/2π), the floor by rounding
+/// x/2π − 1/2, then one correction either way for the rounding of x/2π (both from the same
+/// value, so they run side by side). Identical to the scalar on [−2π, 4π): there the multiple is
+/// −1, 0 or 1, x − 2π·k is the same single rounding of x ± 2π the scalar does (or exact), and the
+/// corrections give 0 where that rounds up to 2π; elsewhere within an ulp of x of fmod's result.
 template <class V>
 GAITGEN_SIMD_INLINE V WrapTwoPi(V x) {
-  const V r0 = x - RoundToInt<V>(x * (1.0 / kTwoPi)) * kTwoPi;
-  const V r = r0 + Masked<V>(r0 < 0.0, kTwoPi);
-  return r - Masked<V>(r >= kTwoPi, kTwoPi);
+  constexpr double kRound = 0x1.8p52;
+  const V k = (x * (1.0 / kTwoPi) + (kRound - 0.5)) - kRound;
+  const V r = x - k * kTwoPi;
+  return (r + Masked<V>(r < 0.0, kTwoPi)) - Masked<V>(r >= kTwoPi, kTwoPi);
 }
 
 /// WrapPi of circle.hpp for x in (−3π, 3π]: into (−π, π].
@@ -257,11 +263,18 @@ GAITGEN_SIMD_INLINE V WrapPi(V x) {
   return kPi - WrapTwoPiNear<V>(kPi - x);
 }
 
-/// CircleDistance of circle.hpp, |x − 2π·round(x/2π)| for x = a − b, |x| < 2^50: in [0, π].
+/// a − b wrapped into [−π, π] as x − 2π·round(x/2π), x = a − b, |x| < 2^50: the signed shorter
+/// arc (either sign at exactly ±π).
+template <class V>
+GAITGEN_SIMD_INLINE V SignedArc(V a, V b) {
+  const V x = a - b;
+  return x - RoundToInt<V>(x * (1.0 / kTwoPi)) * kTwoPi;
+}
+
+/// CircleDistance of circle.hpp, |SignedArc(a, b)|: in [0, π].
 template <class V>
 GAITGEN_SIMD_INLINE V CircleDistance(V a, V b) {
-  const V x = a - b;
-  return Abs<V>(x - RoundToInt<V>(x * (1.0 / kTwoPi)) * kTwoPi);
+  return Abs<V>(SignedArc<V>(a, b));
 }
 
 /// A value per leg in vectors V of W lanes: ⌈kLegs/W⌉ chunks (SSE2: three of 2 legs, AVX2: two
@@ -275,36 +288,53 @@ struct Legs {
   std::array<V, kChunks> chunk;
 };
 
+/// Lanes [0, 4) and [4, 6) of an 8-lane vector, and back (padding zero): the pieces the legs are
+/// loaded and stored in, so a store and the next step's load of the same legs match in size
+/// (store forwarding) and no lane is moved one by one.
+GAITGEN_SIMD_INLINE Vec<8> Join(Vec<4> lo, Vec<2> hi) {
+  return __builtin_shufflevector(lo, __builtin_shufflevector(hi, Vec<2>{}, 0, 1, 2, 3), 0, 1, 2, 3, 4, 5, 6, 7);
+}
+GAITGEN_SIMD_INLINE Vec<4> Widen(Vec<2> v) { return __builtin_shufflevector(v, Vec<2>{}, 0, 1, 2, 3); }
+
 /// kLegs consecutive doubles at p (no read past them), padding lanes zero.
 template <class V>
 GAITGEN_SIMD_INLINE Legs<V> LoadLegs(const double* p) {
-  constexpr int W = kWidthOf<V>;
+  static_assert(kLegs == 6, "the pieces below are for six legs");
   Legs<V> out;
-  for (int c = 0; c < Legs<V>::kChunks; ++c) {
-    const int first = c * W;
-    if (first + W <= kLegs) {
-      out.chunk[c] = Load<V>(p + first);
-    } else {
-      V v{};
-      for (int k = 0; first + k < kLegs; ++k) v[k] = p[first + k];
-      out.chunk[c] = v;
-    }
+  if constexpr (kWidthOf<V> == 8) {
+    out.chunk[0] = Join(Load<Vec<4>>(p), Load<Vec<2>>(p + 4));
+  } else if constexpr (kWidthOf<V> == 4) {
+    out.chunk[0] = Load<Vec<4>>(p);
+    out.chunk[1] = Widen(Load<Vec<2>>(p + 4));
+  } else {
+    for (int c = 0; c < Legs<V>::kChunks; ++c) out.chunk[c] = Load<V>(p + c * kWidthOf<V>);
   }
   return out;
 }
 /// The kLegs legs of `legs` to p (no write past them).
 template <class V>
 GAITGEN_SIMD_INLINE void StoreLegs(double* p, const Legs<V>& legs) {
-  constexpr int W = kWidthOf<V>;
-  for (int c = 0; c < Legs<V>::kChunks; ++c) {
-    const int first = c * W;
-    if (first + W <= kLegs) {
-      Store<V>(p + first, legs.chunk[c]);
-    } else {
-      for (int k = 0; first + k < kLegs; ++k) p[first + k] = legs.chunk[c][k];
-    }
+  if constexpr (kWidthOf<V> == 8) {
+    Store<Vec<4>>(p, __builtin_shufflevector(legs.chunk[0], legs.chunk[0], 0, 1, 2, 3));
+    Store<Vec<2>>(p + 4, __builtin_shufflevector(legs.chunk[0], legs.chunk[0], 4, 5));
+  } else if constexpr (kWidthOf<V> == 4) {
+    Store<Vec<4>>(p, legs.chunk[0]);
+    Store<Vec<2>>(p + 4, __builtin_shufflevector(legs.chunk[1], legs.chunk[1], 0, 1));
+  } else {
+    for (int c = 0; c < Legs<V>::kChunks; ++c) Store<V>(p + c * kWidthOf<V>, legs.chunk[c]);
   }
 }
+/// Every lane set to leg J's value.
+template <int J, class V>
+GAITGEN_SIMD_INLINE V BroadcastLeg(const Legs<V>& legs) {
+  constexpr int W = kWidthOf<V>;
+  constexpr int L = J % W;
+  const V v = legs.chunk[J / W];
+  if constexpr (W == 8) return __builtin_shufflevector(v, v, L, L, L, L, L, L, L, L);
+  else if constexpr (W == 4) return __builtin_shufflevector(v, v, L, L, L, L);
+  else return __builtin_shufflevector(v, v, L, L);
+}
+
 /// Chunk c of a padded column (kPaddedLegs doubles: every chunk a full load).
 template <class V>
 GAITGEN_SIMD_INLINE V LoadPaddedChunk(const PaddedLegColumn& column, int c) {
