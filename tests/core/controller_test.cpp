@@ -155,15 +155,15 @@ TEST_P(EveryCpg, DivergenceIsDetectedNotCrashedOn) {
 }
 
 TEST_P(EveryCpg, EveryInstructionSetPathLearnsTheSameRunToRounding) {
-  // StepLearner's code paths (SSE2, AVX2 + FMA, AVX-512 + FMA) differ only in rounding: FMA
+  // A controller step's code paths (SSE2, AVX2 + FMA, AVX-512 + FMA) differ only in rounding: FMA
   // contraction and the vector width change the last bits, which the contracting learning
   // dynamics keep small. 1e-9 is loose for round-off and tight for any change of formula; the
   // discrete events (pulses, lift-offs) agree exactly.
   const CpgCase& c = GetParam();
   const ControllerConfig config = ConfigFor(c, Gait::kTripod);
-  const SimdIsa saved = LearnerIsa();
+  const SimdIsa saved = ControllerIsa();
   auto run = [&](SimdIsa isa, std::vector<std::uint8_t>& triggers) {
-    SetLearnerIsa(isa);
+    SetControllerIsa(isa);
     AnyController x = MakeController(c.kind, config, 7);
     for (int k = 0; k < 5000; ++k) {
       Step(x, kDt);
@@ -176,7 +176,7 @@ TEST_P(EveryCpg, EveryInstructionSetPathLearnsTheSameRunToRounding) {
   for (SimdIsa isa : {SimdIsa::kAvx2, SimdIsa::kAvx512}) {
     std::vector<std::uint8_t> triggers;
     const ControllerSnapshot s = run(isa, triggers);
-    EXPECT_EQ(LearnerIsa(), SupportedSimdIsa(isa)) << "a path the CPU lacks falls back to the widest it has";
+    EXPECT_EQ(ControllerIsa(), SupportedSimdIsa(isa)) << "a path the CPU lacks falls back to the widest it has";
     EXPECT_EQ(s.pulses, reference.pulses) << SimdIsaName(isa);
     EXPECT_EQ(triggers, reference_triggers) << SimdIsaName(isa);
     EXPECT_NEAR(s.a, reference.a, 1e-9) << SimdIsaName(isa);
@@ -184,7 +184,7 @@ TEST_P(EveryCpg, EveryInstructionSetPathLearnsTheSameRunToRounding) {
     for (int i = 0; i < kLegs; ++i)
       EXPECT_LT(CircleDistance(s.phases[i], reference.phases[i]), 1e-9) << SimdIsaName(isa) << " leg " << i;
   }
-  SetLearnerIsa(saved);
+  SetControllerIsa(saved);
 }
 
 INSTANTIATE_TEST_SUITE_P(Cpgs, EveryCpg,

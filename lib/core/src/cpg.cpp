@@ -1,5 +1,7 @@
 #include "gaitgen/core/cpg.hpp"
 
+#include "gaitgen/core/simd.hpp"
+
 namespace gaitgen {
 
 std::string_view CpgName(CpgKind kind) {
@@ -36,17 +38,57 @@ CoupledMatsuoka::State::State() {
     y[k] = Vector(0.1 + 0.05 * k, 0.02 * k, 0.0, 0.01 * k);
 }
 
-void CoupledMatsuoka::Step(const Params& p, State& s, double dt) {
-  std::array<double, kNetworkOscillators> out{};
-  for (int k = 0; k < kNetworkOscillators; ++k) out[k] = Rectify(s.y[k][0]) - Rectify(s.y[k][1]);
-  std::array<Vector, kNetworkOscillators> dy;
-  for (int k = 0; k < kNetworkOscillators; ++k) {
-    const int prev = (k + kNetworkOscillators - 1) % kNetworkOscillators;
-    const int next = (k + 1) % kNetworkOscillators;
-    const double drive = p.coupling * (out[prev] + out[next]);
-    dy[k] = Matsuoka::Derivative(p.oscillators[k], s.y[k], drive, -drive);
+namespace {
+
+/// The ring's step: drives from the pre-step outputs, then every oscillator's Euler step. The ten
+/// rates 1/τ are one vectorisable loop of divisions (the divider, not the arithmetic, bounds
+/// this step).
+inline __attribute__((always_inline)) void StepRing(const CoupledMatsuokaParams& p, CoupledMatsuoka::State& s,
+                                                    double dt) {
+  constexpr int n = kNetworkOscillators;
+  std::array<double, 2 * n> tau, rate;
+  for (int k = 0; k < n; ++k) {
+    tau[k] = p.oscillators[k].tau1;
+    tau[n + k] = p.oscillators[k].tau2;
   }
-  for (int k = 0; k < kNetworkOscillators; ++k) s.y[k] += dt * dy[k];
+  for (int i = 0; i < 2 * n; ++i) rate[i] = 1.0 / tau[i];
+  std::array<double, n> out{};
+  for (int k = 0; k < n; ++k) out[k] = Rectify(s.y[k][0]) - Rectify(s.y[k][1]);
+  std::array<Matsuoka::Vector, n> dy;
+  for (int k = 0; k < n; ++k) {
+    const int prev = (k + n - 1) % n;
+    const int next = (k + 1) % n;
+    const double drive = p.coupling * (out[prev] + out[next]);
+    dy[k] = Matsuoka::Derivative(p.oscillators[k], rate[k], rate[n + k], s.y[k], drive, -drive);
+  }
+  for (int k = 0; k < n; ++k) s.y[k] += dt * dy[k];
+}
+
+__attribute__((noinline)) void StepRingGeneric(const CoupledMatsuokaParams& p, CoupledMatsuoka::State& s, double dt) {
+  StepRing(p, s, dt);
+}
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((noinline, target("avx2,fma"))) void StepRingAvx2(const CoupledMatsuokaParams& p,
+                                                                CoupledMatsuoka::State& s, double dt) {
+  StepRing(p, s, dt);
+}
+__attribute__((noinline, target("avx512f,avx512dq"))) void StepRingAvx512(const CoupledMatsuokaParams& p,
+                                                                          CoupledMatsuoka::State& s, double dt) {
+  StepRing(p, s, dt);
+}
+#endif
+
+}  // namespace
+
+void CoupledMatsuoka::Step(const Params& p, State& s, double dt) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  switch (ControllerIsa()) {
+    case SimdIsa::kAvx512: return StepRingAvx512(p, s, dt);
+    case SimdIsa::kAvx2: return StepRingAvx2(p, s, dt);
+    case SimdIsa::kGeneric: break;
+  }
+#endif
+  StepRingGeneric(p, s, dt);
 }
 
 }  // namespace gaitgen

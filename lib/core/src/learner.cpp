@@ -1,20 +1,13 @@
 // StepLearner: the learning step of controller.hpp, compiled once per instruction set and
-// chosen at run time (SetLearnerIsa), like ControllerBatch's step. The leg quantities run on
+// chosen at run time (SetControllerIsa, simd.hpp), like ControllerBatch's step. The leg quantities run on
 // vectors of legs of the path's width (simd::Legs): three SSE2 vectors, two AVX2 vectors or one
 // AVX-512 vector hold the six legs.
-
-#include <atomic>
 
 #include "gaitgen/core/controller.hpp"
 
 namespace gaitgen {
 namespace {
 
-/// -1 until SetLearnerIsa: the widest the CPU has.
-std::atomic<int> g_learner_isa{-1};
-
-/// StepLearner on vectors V of legs: the leg quantities are loaded once, stay in registers
-/// through eqs. 3, 2 and 1 and the outputs, and are stored once.
 template <int D, class V>
 GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y,
                                          double dt) {
@@ -77,17 +70,10 @@ __attribute__((noinline, target("avx512f,avx512dq"))) void StepLearnerAvx512(con
 
 }  // namespace
 
-void SetLearnerIsa(SimdIsa isa) { g_learner_isa.store(static_cast<int>(SupportedSimdIsa(isa)), std::memory_order_relaxed); }
-
-SimdIsa LearnerIsa() {
-  const int isa = g_learner_isa.load(std::memory_order_relaxed);
-  return isa < 0 ? BestSimdIsa() : static_cast<SimdIsa>(isa);
-}
-
 template <int D>
 void StepLearner(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y, double dt) {
 #if defined(__x86_64__) && defined(__GNUC__)
-  switch (LearnerIsa()) {
+  switch (ControllerIsa()) {
     case SimdIsa::kAvx512: return StepLearnerAvx512<D>(p, s, y, dt);
     case SimdIsa::kAvx2: return StepLearnerAvx2<D>(p, s, y, dt);
     case SimdIsa::kGeneric: break;

@@ -124,17 +124,9 @@ LearnerState<D> InitialLearnerState(const LearnerInit& init, Rng& rng) {
 }
 
 /// One step of the learning dynamics for an observed CPG state y (D = 2 or 4, the CPGs' state
-/// dimensions; lib/core/src/learner.cpp). Runs the code path LearnerIsa() names.
+/// dimensions; lib/core/src/learner.cpp). Runs the code path ControllerIsa() names (simd.hpp).
 template <int D>
 void StepLearner(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y, double dt);
-
-/// The instruction set StepLearner runs on (default: the widest this CPU has, BestSimdIsa). The
-/// paths agree to rounding, not bit for bit (the wide ones contract to FMA;
-/// tests/core/controller_test.cpp states the tolerance): choose kGeneric everywhere for results
-/// that are identical on every x86-64 machine. Process-wide; safe to call from any thread, but
-/// a change takes effect on each controller's next step.
-void SetLearnerIsa(SimdIsa isa);
-SimdIsa LearnerIsa();
 
 /// One controller step: the CPG advances by dt, then the learner sees its new state y (plus the
 /// input's offset).

@@ -50,12 +50,11 @@ struct Matsuoka {
     /// y = (u1, u2, v1, v2): membrane potentials u and adaptation v.
     Vector y = Vector(0.1, 0.0, 0.0, 0.0);
   };
-  /// ẏ of eqs. 11–14 with an extra input `drive_u` added to the right-hand side of τ2 u̇ (zero
-  /// for the plain oscillator; the coupled network uses it).
-  static Vector Derivative(const Params& p, const Vector& y, double drive_u1 = 0.0, double drive_u2 = 0.0) {
+  /// ẏ of eqs. 11–14 with the rates 1/τ1 and 1/τ2 given, and an extra input `drive_u` added to
+  /// the right-hand side of τ2 u̇ (zero for the plain oscillator; the coupled network uses it).
+  static inline __attribute__((always_inline)) Vector Derivative(const Params& p, double rate1, double rate2,
+                                                                 const Vector& y, double drive_u1, double drive_u2) {
     const double h1 = Rectify(y[0]), h2 = Rectify(y[1]);
-    // Rates 1/τ: two divisions per step, off the state's dependency chain, instead of four on it.
-    const double rate1 = 1.0 / p.tau1, rate2 = 1.0 / p.tau2;
     Vector dy;
     dy[0] = (-y[0] - h2 * p.beta1 - y[2] * p.beta2 + p.tonic + drive_u1) * rate2;
     dy[1] = (-y[1] - h1 * p.beta1 - y[3] * p.beta2 + p.tonic + drive_u2) * rate2;
@@ -63,6 +62,9 @@ struct Matsuoka {
     dy[3] = (h2 - y[3]) * rate1;
     return dy;
   }
+  /// ẏ of eqs. 11–14. Multiplies by the rates 1/τ: two divisions per step, off the state's
+  /// dependency chain, instead of four on it.
+  static Vector Derivative(const Params& p, const Vector& y) { return Derivative(p, 1.0 / p.tau1, 1.0 / p.tau2, y, 0.0, 0.0); }
   static void Step(const Params& p, State& s, double dt) { s.y += dt * Derivative(p, s.y); }
   static const Vector& Observe(const State& s) { return s.y; }
 };

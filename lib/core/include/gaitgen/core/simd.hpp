@@ -15,6 +15,7 @@
 /// AVX-512 paths differ from the generic path in the last bits; the tests state the tolerance.
 
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -61,6 +62,25 @@ inline SimdIsa BestSimdIsa() {
 inline SimdIsa SupportedSimdIsa(SimdIsa isa) {
   const SimdIsa best = BestSimdIsa();
   return static_cast<int>(isa) <= static_cast<int>(best) ? isa : best;
+}
+
+namespace simd_detail {
+/// The path ControllerIsa reports; -1 until SetControllerIsa: the widest the CPU has.
+inline std::atomic<int> controller_isa{-1};
+}  // namespace simd_detail
+
+/// Chooses the instruction set of a single controller's step (StepLearner and the coupled
+/// network's CPG step) for the whole process; default: the widest this CPU has. A path the CPU
+/// lacks falls back to the widest it has. The paths agree to rounding, not bit for bit (the wide
+/// ones contract to FMA; tests/core/controller_test.cpp states the tolerance): choose kGeneric
+/// for results that are identical on every x86-64 machine. Safe to call from any thread; takes
+/// effect on each controller's next step. ControllerBatch has its own choice (set_isa).
+inline void SetControllerIsa(SimdIsa isa) {
+  simd_detail::controller_isa.store(static_cast<int>(SupportedSimdIsa(isa)), std::memory_order_relaxed);
+}
+inline SimdIsa ControllerIsa() {
+  const int isa = simd_detail::controller_isa.load(std::memory_order_relaxed);
+  return isa < 0 ? BestSimdIsa() : static_cast<SimdIsa>(isa);
 }
 
 /// "generic", "avx2", "avx512".
