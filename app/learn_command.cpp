@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "gaitgen/core/measures.hpp"
+#include "gaitgen/core/simd.hpp"
 #include "gaitgen/io/files.hpp"
 #include "gaitgen/io/json.hpp"
 #include "options.hpp"
@@ -114,6 +115,7 @@ int RunLearn(const LearnOptions& o) {
                {"iterations", o.iterations},
                {"dt", o.dt},
                {"preset", o.preset},
+               {"isa", SimdIsaName(ControllerIsa())},
                {"config", io::ConfigJson(config, kind)},
                {"diverged", diverged},
                {"diverged_at_step", diverged_at},

@@ -3,15 +3,26 @@
 #include <fmt/core.h>
 
 #include <exception>
+#include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "gaitgen/core/simd.hpp"
 
 int main(int argc, char** argv) {
   using namespace gaitgen::app;
   CLI::App root{"gaitgen: self-organizing CPG-RBF gait generation and its hexapod test bench"};
   root.require_subcommand(1);
   root.set_version_flag("--version", std::string(GAITGEN_VERSION));
+  // Before the subcommands are added, so they inherit it: `gaitgen learn --isa generic` works.
+  root.fallthrough();
+  std::string isa = "best";
+  root.add_option("--isa", isa,
+                  "Instruction set of each controller step: best (the widest this CPU has) | generic | avx2 | "
+                  "avx512. generic gives identical results on every x86-64 machine; the others differ from it in "
+                  "the last bits (FMA)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"best", "generic", "avx2", "avx512"}));
   std::vector<Command> commands;
   commands.push_back(AddLearnCommand(root));
   commands.push_back(AddWalkCommand(root));
@@ -23,6 +34,14 @@ int main(int argc, char** argv) {
     // names the flag and the value.
     const int code = root.exit(e);
     return code == 0 ? 0 : 2;
+  }
+  if (isa != "best") {
+    const gaitgen::SimdIsa wanted =
+        isa == "avx512" ? gaitgen::SimdIsa::kAvx512 : (isa == "avx2" ? gaitgen::SimdIsa::kAvx2 : gaitgen::SimdIsa::kGeneric);
+    gaitgen::SetControllerIsa(wanted);
+    if (gaitgen::ControllerIsa() != wanted)
+      fmt::print(stderr, "gaitgen: note: --isa {}: this CPU lacks it; using {}\n", isa,
+                 gaitgen::SimdIsaName(gaitgen::ControllerIsa()));
   }
   try {
     // The deepest chosen command runs (so `robustness merge` wins over `robustness`).

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "gaitgen/core/simd.hpp"
 #include "gaitgen/io/files.hpp"
 #include "gaitgen/io/world_json.hpp"
 #include "gaitgen/world/trace_csv.hpp"
@@ -103,7 +104,7 @@ int RunWalkCommand(const WalkOptions& o) {
   fmt::print(out, "  simulated {:.2f} s in {:.3f} s wall ({:.0f}x real time)\n", m.sim_time_s, m.wall_time_s,
              m.wall_time_s > 0.0 ? m.sim_time_s / m.wall_time_s : 0.0);
   if (!o.json.empty()) {
-    io::Json j{{"command", "walk"}, {"version", GAITGEN_VERSION}};
+    io::Json j{{"command", "walk"}, {"version", GAITGEN_VERSION}, {"isa", SimdIsaName(ControllerIsa())}};
     j.update(io::WalkResultJson(config, r));
     io::WriteFileAtomically(o.json, j.dump(2) + "\n");
   }

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "gaitgen/core/simd.hpp"
 #include "gaitgen/io/files.hpp"
 #include "gaitgen/robustness/report.hpp"
 #include "gaitgen/robustness/run.hpp"
@@ -247,6 +248,7 @@ io::Json RunSuite(const Suite& suite, const RunnerOptions& o) {
                {"total_runs", all.size()},
                {"runs", runs},
                {"execution", {{"jobs", o.jobs},
+                              {"isa", SimdIsaName(ControllerIsa())},
                               {"shards", io::Json::array({{{"index", o.shard.index}, {"count", o.shard.count}}})},
                               {"time_limit_s", limit},
                               {"wall_time_s", std::chrono::duration<double>(Clock::now() - start).count()},

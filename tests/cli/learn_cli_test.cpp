@@ -57,6 +57,21 @@ TEST(LearnCli, PaperPresetAndOrderingAreRecorded) {
   EXPECT_GT(j["metrics"]["order_error"].get<double>(), 0.1);  // eq. 3 as printed does not order
 }
 
+TEST(LearnCli, IsaIsRecordedAndEveryPathLearnsTheSameToRounding) {
+  const CliResult generic = RunGaitgen("learn --isa generic --seed 5 --json -");
+  ASSERT_EQ(generic.exit_code, 0) << generic.err;
+  const auto g = nlohmann::json::parse(generic.out);
+  EXPECT_EQ(g["isa"], "generic");
+  for (const char* isa : {"best", "avx2", "avx512"}) {
+    const CliResult r = RunGaitgen(std::string("learn --isa ") + isa + " --seed 5 --json -");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(j["isa"] == "generic" || j["isa"] == "avx2" || j["isa"] == "avx512") << j["isa"];
+    EXPECT_NEAR(j["learned"]["a"].get<double>(), g["learned"]["a"].get<double>(), 1e-9) << isa;
+    EXPECT_EQ(j["learned"]["pulses"], g["learned"]["pulses"]) << isa;
+  }
+}
+
 TEST(LearnCli, TraceIsACsvWithOneRowPerStep) {
   const fs::path trace = TempDir() / "trace.csv";
   const CliResult r = RunGaitgen("learn --iterations 500 --trace " + trace.string());
@@ -100,7 +115,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"SetWithoutValue", "--set kappa", "--set 'kappa'"},
                       BadInput{"SetUnknownName", "--set nosuch=1", "unknown parameter 'nosuch'"},
                       BadInput{"SetNonNumber", "--set kappa=abc", "value 'abc'"},
-                      BadInput{"UnknownPreset", "--preset fast", "--preset 'fast'"}),
+                      BadInput{"UnknownPreset", "--preset fast", "--preset 'fast'"},
+                      BadInput{"UnknownIsa", "--isa avx3", "--isa: avx3 not in"}),
     [](const auto& test_info) { return test_info.param.name; });
 
 TEST(LearnCli, UnwritableJsonPathFailsWithItsName) {
