@@ -271,7 +271,7 @@ struct Plotter {
   }
 };
 
-std::string Quote(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string Quote(const fs::path& p) { return fmt::format("'{}'", p.string()); }
 
 std::string LearningPlot(const fs::path& trace, double x0, double x1, const std::vector<double>& marks, const std::string& unit,
                          int every) {
@@ -397,7 +397,7 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
   // Plots of the traced runs.
   const fs::path plot_dir = dir / ".plots";
   fs::create_directories(plot_dir);
-  Plotter plotter{plot_dir};
+  Plotter plotter{plot_dir, 0, {}};
   std::map<std::string, io::Json> scenarios;
   for (const io::Json& sc : results["suite"]["scenarios"]) scenarios[sc["name"]] = sc;
   std::string current;

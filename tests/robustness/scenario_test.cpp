@@ -116,7 +116,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"duplicate_key", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    cpg: matsuoka\n",
                 "bad.yaml:5: scenarios[0].cpg: given twice"},
         BadCase{"not_a_mapping", "- 1\n- 2\n", "(top level): expected a mapping"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
 
 TEST(LoadSuite, MissingFileNamesThePath) {
   try {
