@@ -200,6 +200,21 @@ void BM_ControllerStep(benchmark::State& st) {
 }
 
 /// One step through the AnyController variant (the run-time-kind path the CLI and world use).
+/// The Matsuoka controller step on one instruction-set path (information: what a CPU without
+/// AVX-512, or a run pinned with --isa, gets). The label names the path that ran.
+void BM_ControllerStepIsa(benchmark::State& st, SimdIsa isa) {
+  const SimdIsa saved = ControllerIsa();
+  SetControllerIsa(isa);
+  auto c = MakeWarmController<Matsuoka>(kSeed, kWarmupSteps);
+  for (auto _ : st) {
+    c.Step(kDt);
+    benchmark::DoNotOptimize(c.state);
+  }
+  st.SetItemsProcessed(st.iterations());
+  st.SetLabel(SimdIsaName(ControllerIsa()));
+  SetControllerIsa(saved);
+}
+
 void BM_AnyControllerStep(benchmark::State& st, CpgKind kind) {
   AnyController c = MakeController(kind, DefaultConfig(kind, Gait::kTripod), kSeed);
   for (int k = 0; k < kWarmupSteps; ++k) Step(c, kDt);
@@ -261,6 +276,9 @@ void RegisterAll() {
   benchmark::RegisterBenchmark("BM_ControllerStep/matsuoka", BM_ControllerStep<Matsuoka>);
   benchmark::RegisterBenchmark("BM_ControllerStep/vdp", BM_ControllerStep<VanDerPol>);
   benchmark::RegisterBenchmark("BM_ControllerStep/coupled-matsuoka", BM_ControllerStep<CoupledMatsuoka>);
+  for (SimdIsa isa : {SimdIsa::kGeneric, SimdIsa::kAvx2, SimdIsa::kAvx512})
+    benchmark::RegisterBenchmark((std::string("BM_ControllerStepIsa/matsuoka/") + SimdIsaName(isa)).c_str(),
+                                 BM_ControllerStepIsa, isa);
   benchmark::RegisterBenchmark("BM_AnyControllerStep/matsuoka", BM_AnyControllerStep, CpgKind::kMatsuoka);
   benchmark::RegisterBenchmark("BM_AnyControllerStep/vdp", BM_AnyControllerStep, CpgKind::kVanDerPol);
   benchmark::RegisterBenchmark("BM_AnyControllerStep/coupled-matsuoka", BM_AnyControllerStep,
