@@ -11,15 +11,18 @@ add_library(gaitgen::robustness ALIAS gaitgen_robustness)
 target_include_directories(gaitgen_robustness PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gaitgen_robustness PUBLIC gaitgen::core gaitgen::io PRIVATE yaml-cpp fmt::fmt gaitgen_warnings)
 
+# The commit results name (results.json "commit"), taken at every build, not at configure time.
+set(GAITGEN_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(gaitgen_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${GAITGEN_GENERATED_DIR}/gaitgen/git_commit.hpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/write_git_commit.cmake
+  BYPRODUCTS ${GAITGEN_GENERATED_DIR}/gaitgen/git_commit.hpp
+  COMMENT "Recording the source commit")
+add_dependencies(gaitgen_robustness gaitgen_git_commit)
+target_include_directories(gaitgen_robustness PRIVATE ${GAITGEN_GENERATED_DIR})
 # Where `gaitgen robustness` finds its default suite when run from the build tree.
-execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short HEAD
-  OUTPUT_VARIABLE GAITGEN_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GAITGEN_GIT_COMMIT)
-  set(GAITGEN_GIT_COMMIT "unknown")
-endif()
 target_compile_definitions(gaitgen_robustness PRIVATE
   GAITGEN_VERSION="${PROJECT_VERSION}"
-  GAITGEN_GIT_COMMIT="${GAITGEN_GIT_COMMIT}"
   GAITGEN_SOURCE_SUITES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/suites")
 
 # World scenarios need the Bullet world when it is built.

@@ -17,15 +17,13 @@
 #include <thread>
 
 #include "gaitgen/core/simd.hpp"
+#include "gaitgen/git_commit.hpp"
 #include "gaitgen/io/files.hpp"
 #include "gaitgen/robustness/report.hpp"
 #include "gaitgen/robustness/run.hpp"
 
 #ifndef GAITGEN_VERSION
 #define GAITGEN_VERSION "unknown"
-#endif
-#ifndef GAITGEN_GIT_COMMIT
-#define GAITGEN_GIT_COMMIT "unknown"
 #endif
 
 namespace gaitgen::robustness {
@@ -272,6 +270,7 @@ io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out) {
   io::Json shards = io::Json::array();
   io::Json walls = io::Json::object();
   double wall = 0.0;
+  std::string isa;
   for (const fs::path& d : dirs) {
     const fs::path file = d / "results.json";
     io::Json j;
@@ -310,6 +309,10 @@ io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out) {
       }
     }
     for (const io::Json& s : j["execution"]["shards"]) shards.push_back(s);
+    // Shards run on different machines may have used different instruction sets (results then
+    // differ in the last bits): the merged file says which, or "mixed".
+    const std::string shard_isa = j["execution"].value("isa", std::string("unknown"));
+    isa = isa.empty() || isa == shard_isa ? shard_isa : "mixed";
     for (const auto& [k, v] : j["execution"]["run_wall_time_s"].items()) walls[k] = v;
     wall += j["execution"]["wall_time_s"].get<double>();
   }
@@ -327,6 +330,7 @@ io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out) {
   for (auto& [i, r] : runs) list.push_back(r);
   merged["runs"] = list;
   merged["execution"] = {{"jobs", merged["execution"]["jobs"]},
+                         {"isa", isa},
                          {"shards", shards},
                          {"time_limit_s", merged["execution"]["time_limit_s"]},
                          {"wall_time_s", wall},

@@ -1,3 +1,4 @@
+#include "gaitgen/core/simd.hpp"
 #include "gaitgen/robustness/suite_runner.hpp"
 
 #include <gtest/gtest.h>
@@ -105,6 +106,7 @@ TEST(ShardedRun, MergedShardsEqualTheUnshardedRunExactly) {
   EXPECT_EQ(whole["runs"].size(), 7u);
   EXPECT_EQ(ComparableResults(whole), ComparableResults(merged));
   EXPECT_EQ(merged["execution"]["shards"].size(), 3u);
+  EXPECT_EQ(merged["execution"]["isa"], whole["execution"]["isa"]);
   // The traces (and so the plots) agree too.
   for (const auto& r : whole["runs"]) {
     const std::string t = r["trace"];
@@ -112,6 +114,23 @@ TEST(ShardedRun, MergedShardsEqualTheUnshardedRunExactly) {
     EXPECT_EQ(ReadText(d / "whole" / t), ReadText(d / "merged" / t)) << t;
   }
   EXPECT_EQ(ReadText(d / "whole" / "summary.md").substr(0, 40), ReadText(d / "merged" / "summary.md").substr(0, 40));
+}
+
+TEST(ShardedRun, MergedShardsSayWhetherTheyRanOnOneInstructionSet) {
+  const fs::path d = FreshDir("isa");
+  WriteText(d / "small.yaml", kSmallSuite);
+  const std::string g = Gaitgen();
+  for (int i = 0; i < 2; ++i)
+    ASSERT_EQ(Shell(g + " robustness --quiet --suite " + (d / "small.yaml").string() + " --out " +
+                    (d / ("s" + std::to_string(i))).string() + " --shard " + std::to_string(i) + "/2" +
+                    (i == 0 ? " --isa generic" : "")),
+              0);
+  EXPECT_EQ(ReadJson(d / "s0" / "results.json")["execution"]["isa"], "generic");
+  ASSERT_EQ(Shell(g + " robustness merge " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + (d / "m").string() +
+                  " > /dev/null"),
+            0);
+  const bool one_isa = BestSimdIsa() == SimdIsa::kGeneric;
+  EXPECT_EQ(ReadJson(d / "m" / "results.json")["execution"]["isa"], one_isa ? "generic" : "mixed");
 }
 
 TEST(ShardedRun, ShardComesFromTheSlurmEnvironment) {
