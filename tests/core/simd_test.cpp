@@ -135,6 +135,26 @@ TEST(Simd, SinCosAreWithinTwoUlpOfTheLibraryOnEightPi) {
   }
 }
 
+TEST(Simd, WrapTwoPiMatchesTheScalarAndStaysHalfOpen) {
+  // Dense grid over [−2π, 4π) (every phase update lands there) plus the values within an ulp
+  // of the multiples of 2π, where a rounding up to 2π must come back to 0.
+  std::vector<double> xs;
+  for (int i = 0; i < 60000; ++i) xs.push_back(-kTwoPi + 3.0 * kTwoPi * i / 60000.0);
+  for (double m : {-kTwoPi, 0.0, kTwoPi, 2.0 * kTwoPi})
+    for (double x = m, k = 0; k < 4; ++k, x = std::nextafter(x, -10.0)) xs.push_back(x);
+  xs.push_back(-1e-18);
+  xs.push_back(1e-18);
+  while (xs.size() % 2 != 0) xs.push_back(0.0);
+  for (std::size_t i = 0; i < xs.size(); i += 2) {
+    const simd::Vec<2> w = simd::WrapTwoPi<simd::Vec<2>>(simd::Vec<2>{xs[i], xs[i + 1]});
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_GE(w[k], 0.0) << xs[i + k];
+      EXPECT_LT(w[k], kTwoPi) << xs[i + k];
+      EXPECT_EQ(w[k], WrapTwoPi(xs[i + k])) << xs[i + k];
+    }
+  }
+}
+
 TEST(Simd, LegsLoadAndStoreTouchOnlyTheSixLegs) {
   // Guard values around six legs: loads pad with zeros, stores write nothing past the legs.
   std::array<double, kLegs + 2> buffer;

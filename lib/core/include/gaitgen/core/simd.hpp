@@ -264,17 +264,15 @@ GAITGEN_SIMD_INLINE V WrapTwoPiNear(V x) {
   return r - Masked<V>(r >= kTwoPi, kTwoPi);
 }
 
-/// WrapTwoPi of circle.hpp for any x (|x| < 2^50): x − 2π·floor(x/2π), the floor by rounding
-/// x/2π − 1/2, then one correction either way for the rounding of x/2π (both from the same
-/// value, so they run side by side). Identical to the scalar on [−2π, 4π): there the multiple is
-/// −1, 0 or 1, x − 2π·k is the same single rounding of x ± 2π the scalar does (or exact), and the
-/// corrections give 0 where that rounds up to 2π; elsewhere within an ulp of x of fmod's result.
+/// WrapTwoPi of circle.hpp for any x (|x| < 2^50): x − 2π·round(x/2π), plus 2π if negative,
+/// minus 2π if that rounds up to 2π. Identical to the scalar on [−2π, 4π): there the multiple is
+/// −1, 0, 1 or 2, each product is exact and x − 2π·k is exact (Sterbenz) or the same single
+/// rounding the scalar does; elsewhere within an ulp of x of fmod's result.
 template <class V>
 GAITGEN_SIMD_INLINE V WrapTwoPi(V x) {
-  constexpr double kRound = 0x1.8p52;
-  const V k = (x * (1.0 / kTwoPi) + (kRound - 0.5)) - kRound;
-  const V r = x - k * kTwoPi;
-  return (r + Masked<V>(r < 0.0, kTwoPi)) - Masked<V>(r >= kTwoPi, kTwoPi);
+  const V r0 = x - RoundToInt<V>(x * (1.0 / kTwoPi)) * kTwoPi;
+  const V r = r0 + Masked<V>(r0 < 0.0, kTwoPi);
+  return r - Masked<V>(r >= kTwoPi, kTwoPi);
 }
 
 /// WrapPi of circle.hpp for x in (−3π, 3π]: into (−π, π].
