@@ -23,3 +23,9 @@ endif()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(gaitgen_core PUBLIC -Wno-psabi)
 endif()
+# The coupled network's step is compiled per ISA for its vector divisions only; without FMA
+# contraction every path gives the same bits, and with coupling 0 oscillator 0 is bit for bit the
+# plain Matsuoka oscillator on every path (tests/core/cpg_test.cpp).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/cpg.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+endif()

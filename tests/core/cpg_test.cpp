@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "gaitgen/core/simd.hpp"
 #include "gaitgen/core/measures.hpp"
 
 namespace gaitgen {
@@ -90,16 +91,23 @@ TEST(Matsuoka, TimeConstantsScaleThePeriod) {
 }
 
 TEST(CoupledMatsuoka, ZeroCouplingIsExactlyThePlainOscillator) {
-  CoupledMatsuokaParams p;
-  p.coupling = 0.0;
-  CoupledMatsuoka::State network;
-  Matsuoka::State plain;
-  plain.y = network.y[0];
-  for (int k = 0; k < 3000; ++k) {
-    CoupledMatsuoka::Step(p, network, kDt);
-    Matsuoka::Step(p.oscillators[0], plain, kDt);
+  // On every instruction-set path of the network's step (it does not contract to FMA, so each
+  // path does the plain oscillator's arithmetic, operation for operation).
+  const SimdIsa saved = ControllerIsa();
+  for (SimdIsa isa : {SimdIsa::kGeneric, SimdIsa::kAvx2, SimdIsa::kAvx512}) {
+    SetControllerIsa(isa);
+    CoupledMatsuokaParams p;
+    p.coupling = 0.0;
+    CoupledMatsuoka::State network;
+    Matsuoka::State plain;
+    plain.y = network.y[0];
+    for (int k = 0; k < 3000; ++k) {
+      CoupledMatsuoka::Step(p, network, kDt);
+      Matsuoka::Step(p.oscillators[0], plain, kDt);
+    }
+    EXPECT_EQ(network.y[0], plain.y) << SimdIsaName(ControllerIsa());
   }
-  EXPECT_EQ(network.y[0], plain.y);
+  SetControllerIsa(saved);
 }
 
 TEST(CoupledMatsuoka, DefaultCouplingPhaseLocksAllFiveAtAPerturbedRhythm) {
