@@ -26,7 +26,7 @@ struct RbfLayerParams {
 };
 
 /// The leg centres w_i, one column per leg (eq. 1), state units. Stored row by row, so each
-/// state component of the six centres is one contiguous vector of legs (simd::LegLanes).
+/// state component of the six centres is one contiguous vector of legs (simd::Legs).
 template <int D>
 using LegCenters = Eigen::Matrix<double, D, kLegs, Eigen::RowMajor>;
 

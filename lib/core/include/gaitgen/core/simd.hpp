@@ -9,8 +9,7 @@
 /// default -ftrapping-math). Every helper is a template over V and always inlined, so the same
 /// source is compiled, per caller, for the instruction set of that caller: the ISA-specific step
 /// functions of `ControllerBatch` (lanes = controllers) and of the scalar controller's learner
-/// (lanes = legs, `LegLanes`). A Vec wider than the caller's registers is split by the compiler
-/// (a `Vec<8>` is four SSE2 operations in the generic path, one AVX-512 operation in the widest).
+/// (lanes = legs, `Legs<V>`: each path uses vectors of its own width, so no operation is split).
 /// Where the caller's target has FMA the compiler contracts a·b + c into it, so the AVX2 and
 /// AVX-512 paths differ from the generic path in the last bits; the tests state the tolerance.
 
