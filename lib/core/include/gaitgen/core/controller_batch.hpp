@@ -197,7 +197,7 @@ class ControllerBatch {
     x.pivot_activation = b.pivot_activation[l];
     x.phase_estimate = b.phase_estimate[l];
     x.pulse = b.pulse[l] != 0.0;
-    // p_i of eq. 2 from the stored φ̂ and φ_i, exactly as the scalar step computed them.
+    // p_i of eq. 2 from the stored φ̂ and φ_i, by the scalar controller's formula (its generic path).
     if (b.steps[l] == b.set_steps[l]) {
       for (int i_leg = 0; i_leg < kLegs; ++i_leg) x.targets[i_leg] = b.set_targets[i_leg][l];
     } else {
@@ -300,7 +300,7 @@ class ControllerBatch {
   /// StepController (controller.hpp); each `if` of the scalar code is a Select here.
   template <class V>
   GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt) const {
-    using batch_detail::Exp;
+    using batch_detail::ExpUpTo709;  // every exponent here is −ψ·d² ≤ 0
     using batch_detail::Flag;
     using batch_detail::Load;
     using batch_detail::Select;
@@ -336,7 +336,7 @@ class ControllerBatch {
     const V x = r - 0.5;
     const V eps_next = eps + dt * x * x * x * gamma;
     Store<V>(&b.epsilon[l], Select<V>(eps_next < pp.epsilon_min, Splat<V>(pp.epsilon_min), eps_next));
-    const V p_sig = Exp<V>(-lp.rbf.psi * d2);
+    const V p_sig = ExpUpTo709<V>(-lp.rbf.psi * d2);
     Store<V>(&b.pivot_activation[l], p_sig);
 
     // Frequency estimator, eqs. 8–9 (StepFrequencyEstimator), and the phase estimate, eq. 10.
@@ -408,8 +408,8 @@ class ControllerBatch {
     const RbfLayerParams& rp = lp.rbf;
     const double rate0 = dt * rp.learning_rate;
     for (int i = 0; i < kLegs; ++i) {
-      const V d = batch_detail::Abs<V>(batch_detail::WrapPi<V>(phase_estimate - phi[i]));
-      const V target = Exp<V>(-rp.psi_phase * d * d);
+      const V d = batch_detail::SignedArc<V>(phase_estimate, phi[i]);  // squared below: no |·| needed
+      const V target = ExpUpTo709<V>(-rp.psi_phase * d * d);
       const V rate = rate0 * target;
       V norm2 = Splat<V>(0.0);
       for (int k = 0; k < kDim; ++k) {
@@ -419,7 +419,7 @@ class ControllerBatch {
         const V off = y[k] - wk_next;
         norm2 = k == 0 ? off * off : norm2 + off * off;
       }
-      const V out = Exp<V>(-rp.psi * norm2);
+      const V out = ExpUpTo709<V>(-rp.psi * norm2);
       const V previous = Load<V>(&b.outputs[i][l]);
       // Rising now; a trigger where it was rising, is not any more, peaked high enough and was
       // armed; it re-arms once the output falls below trigger_rearm (Schmitt trigger).
