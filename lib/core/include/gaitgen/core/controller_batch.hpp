@@ -30,7 +30,6 @@
 #include "gaitgen/core/cpg.hpp"
 #include "gaitgen/core/simd.hpp"
 
-
 namespace gaitgen {
 
 /// Controllers per block of a ControllerBatch.

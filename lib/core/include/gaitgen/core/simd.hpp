@@ -288,12 +288,6 @@ GAITGEN_SIMD_INLINE V SignedArc(V a, V b) {
   return x - RoundToInt<V>(x * (1.0 / kTwoPi)) * kTwoPi;
 }
 
-/// CircleDistance of circle.hpp, |SignedArc(a, b)|: in [0, π].
-template <class V>
-GAITGEN_SIMD_INLINE V CircleDistance(V a, V b) {
-  return Abs<V>(SignedArc<V>(a, b));
-}
-
 /// A value per leg in vectors V of W lanes: ⌈kLegs/W⌉ chunks (SSE2: three of 2 legs, AVX2: two
 /// of 4, AVX-512: one of 8), lanes past kLegs padding (zero on load). The learner's code path
 /// for an instruction set uses the vectors of that width, so no operation is split or wasted
