@@ -358,5 +358,39 @@ TEST(Parameters, EveryListedNameCanBeReadAndSet) {
   EXPECT_FALSE(SetParameter(v, "tau1", 1.0));  // not a Van der Pol parameter
 }
 
+TEST(Parameters, EveryNameHasOneRangeAndSetParameterEnforcesIt) {
+  for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka})
+    for (std::string_view name : ParameterNames(kind)) ASSERT_NE(FindParameterRange(name), nullptr) << name;
+  AnyController v = MakeController(CpgKind::kVanDerPol, DefaultConfig(CpgKind::kVanDerPol, Gait::kTripod), 1);
+  AnyController m = MakeController(CpgKind::kMatsuoka, DefaultConfig(CpgKind::kMatsuoka, Gait::kTripod), 1);
+  // Rejected values leave the parameter as it was.
+  EXPECT_FALSE(SetParameter(v, "zeta", 0.0));
+  EXPECT_EQ(*GetParameter(v, "zeta"), 3.0);
+  EXPECT_FALSE(SetParameter(m, "tau1", -1.0));
+  EXPECT_EQ(*GetParameter(m, "tau1"), 0.5);
+  EXPECT_FALSE(SetParameter(m, "psi", 0.0));
+  EXPECT_FALSE(SetParameter(m, "trigger_threshold", 1.0));
+  EXPECT_FALSE(SetParameter(m, "kappa", std::nan("")));
+  EXPECT_FALSE(SetParameter(m, "xi", std::numeric_limits<double>::infinity()));
+  // Closed bounds: 0 is a meaningful setting for these.
+  EXPECT_TRUE(SetParameter(m, "beta1", 0.0));
+  EXPECT_TRUE(SetParameter(m, "ordering_gain", 0.0));
+  EXPECT_TRUE(SetParameter(m, "trigger_rearm", 0.0));
+  EXPECT_EQ(CheckParameter(CpgKind::kVanDerPol, "tau1", 1.0), ParameterCheck::kUnknownName);
+  EXPECT_EQ(CheckParameter(CpgKind::kVanDerPol, "zeta", -3.0), ParameterCheck::kOutOfRange);
+  EXPECT_EQ(CheckParameter(CpgKind::kVanDerPol, "zeta", 1.0), ParameterCheck::kOk);
+  EXPECT_EQ(RangeText(*FindParameterRange("tau1")), "(0, inf) time units");
+  EXPECT_EQ(RangeText(*FindParameterRange("trigger_rearm")), "[0, 1)");
+}
+
+TEST(Parameters, EveryDefaultValueIsInsideItsRange) {
+  for (Preset preset : {Preset::kDefault, Preset::kPaper})
+    for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
+      const AnyController c = MakeController(kind, DefaultConfig(kind, Gait::kWave, preset), 1);
+      for (std::string_view name : ParameterNames(kind))
+        EXPECT_TRUE(InRange(*FindParameterRange(name), *GetParameter(c, name))) << name << " = " << *GetParameter(c, name);
+    }
+}
+
 }  // namespace
 }  // namespace gaitgen

@@ -1,6 +1,10 @@
 #include "gaitgen/core/controller.hpp"
 
+#include <algorithm>
 #include <array>
+#include <charconv>
+#include <cmath>
+#include <limits>
 #include <type_traits>
 
 namespace gaitgen {
@@ -218,11 +222,90 @@ constexpr auto kVdpNames = WithLearnerNames(std::array<std::string_view, 1>{"zet
 constexpr auto kCoupledNames =
     WithLearnerNames(std::array<std::string_view, 6>{"tau1", "tau2", "beta1", "beta2", "tonic", "coupling"});
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The valid ranges, from each parameter's doc comment (cpg.hpp, frequency_estimator.hpp,
+// pivot_neuron.hpp, rbf_layer.hpp, phase_organizer.hpp, LearnerParams). Where a doc comment says
+// "> 0" but 0 is a meaningful setting for an experiment (no tonic drive, frozen centres, no
+// ordering, an uncoupled network), the range includes 0. Pairs that must also be ordered
+// (pulse_release <= pulse_threshold, trigger_rearm <= trigger_threshold) are checked each on its
+// own range here.
+constexpr std::array<ParameterRange, 19> kRanges = {{
+    {"tau1", 0.0, true, kInf, true, "time units"},
+    {"tau2", 0.0, true, kInf, true, "time units"},
+    {"beta1", 0.0, false, kInf, true, ""},
+    {"beta2", 0.0, false, kInf, true, ""},
+    {"tonic", 0.0, false, kInf, true, ""},
+    {"coupling", 0.0, false, kInf, true, ""},
+    {"zeta", 0.0, true, kInf, true, ""},
+    {"kappa", 0.0, true, kInf, true, ""},
+    {"xi", 0.0, true, kInf, true, "1/time"},
+    {"pulse_threshold", 0.0, true, 1.0, true, ""},
+    {"pulse_release", 0.0, true, 1.0, true, ""},
+    {"sigma1", 0.0, true, kInf, true, "1/time"},
+    {"sigma2", 0.0, true, kInf, true, "1/(state^2 time)"},
+    {"psi", 0.0, true, kInf, true, "1/state^2"},
+    {"psi_phase", 0.0, true, kInf, true, "1/rad^2"},
+    {"learning_rate", 0.0, false, kInf, true, "1/time"},
+    {"ordering_gain", 0.0, false, kInf, true, "1/time"},
+    {"trigger_threshold", 0.0, true, 1.0, true, ""},
+    {"trigger_rearm", 0.0, false, 1.0, true, ""},
+}};
+
+constexpr bool EveryNameHasARange() {
+  auto has = [](std::string_view n) {
+    for (const ParameterRange& r : kRanges)
+      if (r.name == n) return true;
+    return false;
+  };
+  for (auto n : kCoupledNames)
+    if (!has(n)) return false;
+  return has("zeta") && kRanges.size() == kCoupledNames.size() + 1;
+}
+static_assert(EveryNameHasARange(), "every name in ParameterNames needs exactly one entry in kRanges");
+
 }  // namespace
+
+std::span<const ParameterRange> ParameterRanges() { return kRanges; }
+
+const ParameterRange* FindParameterRange(std::string_view name) {
+  for (const ParameterRange& r : kRanges)
+    if (r.name == name) return &r;
+  return nullptr;
+}
+
+bool InRange(const ParameterRange& r, double v) {
+  if (!std::isfinite(v)) return false;
+  const bool above = r.lo_open ? v > r.lo : v >= r.lo;
+  const bool below = r.hi_open ? v < r.hi : v <= r.hi;
+  return above && below;
+}
+
+std::string RangeText(const ParameterRange& r) {
+  auto bound = [](double v) {
+    if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");
+    std::array<char, 32> buf{};
+    const auto end = std::to_chars(buf.data(), buf.data() + buf.size(), v).ptr;
+    return std::string(buf.data(), end);
+  };
+  std::string s;
+  s.append(r.lo_open ? "(" : "[").append(bound(r.lo)).append(", ").append(bound(r.hi)).append(r.hi_open ? ")" : "]");
+  if (!r.unit.empty()) s.append(" ").append(r.unit);
+  return s;
+}
+
+ParameterCheck CheckParameter(CpgKind kind, std::string_view name, double value) {
+  const auto names = ParameterNames(kind);
+  if (std::find(names.begin(), names.end(), name) == names.end()) return ParameterCheck::kUnknownName;
+  const ParameterRange* r = FindParameterRange(name);
+  return r != nullptr && InRange(*r, value) ? ParameterCheck::kOk : ParameterCheck::kOutOfRange;
+}
 
 bool SetParameter(AnyController& c, std::string_view name, double value) {
   double* f = Field(c, name);
   if (f == nullptr) return false;
+  const ParameterRange* r = FindParameterRange(name);
+  if (r == nullptr || !InRange(*r, value)) return false;
   *f = value;
   return true;
 }

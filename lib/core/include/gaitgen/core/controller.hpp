@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <variant>
 
@@ -216,8 +217,46 @@ bool SwitchCpg(AnyController& c, CpgKind to, const ControllerConfig& config);
 LearnerParams& LearnerParamsOf(AnyController& c);
 const LearnerParams& LearnerParamsOf(const AnyController& c);
 
-/// Sets a named parameter (e.g. "zeta", "tau1", "coupling", "kappa", "psi"). Returns false for a
-/// name `c`'s kind does not have. `ParameterNames` lists the valid names for a kind.
+/// The valid range of one named parameter: the one table that SetParameter, the command line's
+/// `--set` and the suite parser check values against. `lo`/`hi` may be ±infinity; an open bound
+/// excludes its value. Every value must also be finite.
+struct ParameterRange {
+  std::string_view name;
+  double lo;
+  bool lo_open;
+  double hi;
+  bool hi_open;
+  /// Unit as written in the parameter's doc comment ("time units", "1/time", "" = dimensionless).
+  std::string_view unit;
+};
+
+/// Every named parameter of every kind with its range (constexpr data).
+std::span<const ParameterRange> ParameterRanges();
+
+/// The range of `name`, or nullptr when no kind has a parameter of that name.
+const ParameterRange* FindParameterRange(std::string_view name);
+
+/// Whether `value` is finite and inside `range`.
+bool InRange(const ParameterRange& range, double value);
+
+/// The range in interval notation with its unit, e.g. "(0, inf) time units", for messages.
+std::string RangeText(const ParameterRange& range);
+
+/// What CheckParameter found.
+enum class ParameterCheck {
+  kOk,
+  /// `kind` has no parameter of that name.
+  kUnknownName,
+  /// NaN, infinite or outside the name's ParameterRange.
+  kOutOfRange,
+};
+
+/// Checks a (name, value) pair for a controller of `kind` against ParameterRanges().
+ParameterCheck CheckParameter(CpgKind kind, std::string_view name, double value);
+
+/// Sets a named parameter (e.g. "zeta", "tau1", "coupling", "kappa", "psi"). Returns false, leaving
+/// `c` unchanged, for a name `c`'s kind does not have or a value outside its range
+/// (CheckParameter tells which). `ParameterNames` lists the valid names for a kind.
 bool SetParameter(AnyController& c, std::string_view name, double value);
 std::optional<double> GetParameter(const AnyController& c, std::string_view name);
 std::span<const std::string_view> ParameterNames(CpgKind kind);
