@@ -29,7 +29,7 @@ struct LearnOptions {
   std::optional<double> a0;
   int iterations = 20000;
   double dt = 0.01;
-  std::uint64_t seed = 1;
+  std::string seed = "1";
   std::string json;
   std::string trace;
   int trace_every = 1;
@@ -59,6 +59,8 @@ int RunLearn(const LearnOptions& o) {
   const CpgKind kind = ParseCpgFlag(o.cpg);
   const Gait gait = ParseGaitFlag(o.gait);
   const Preset preset = ParsePresetFlag(o.preset);
+  const std::uint64_t seed = ParseSeedFlag(o.seed);
+  CheckOutputFlags({{"--json", o.json}, {"--trace", o.trace}});
   ControllerConfig config = DefaultConfig(kind, gait, preset);
   if (o.ordering) config.learner.ordering.form = ParseOrderingFlag(*o.ordering);
   if (o.zeta) {
@@ -66,7 +68,7 @@ int RunLearn(const LearnOptions& o) {
     config.vdp.zeta = *o.zeta;
   }
   if (o.a0) config.init.a = *o.a0;
-  AnyController c = MakeController(kind, config, o.seed);
+  AnyController c = MakeController(kind, config, seed);
   ApplySetFlags(c, o.set);
 
   std::string trace;
@@ -92,9 +94,9 @@ int RunLearn(const LearnOptions& o) {
   diverged = diverged || e.diverged;
 
   // The summary goes to stdout, or to stderr when stdout carries the JSON.
-  std::FILE* summary = o.json == "-" ? stderr : stdout;
+  std::FILE* summary = IsStandardOutput(o.json) ? stderr : stdout;
   fmt::print(summary, "gaitgen learn: {} CPG, {} gait, {} ordering, preset {}, seed {}\n", o.cpg, o.gait,
-             OrderingName(config.learner.ordering.form), o.preset, o.seed);
+             OrderingName(config.learner.ordering.form), o.preset, seed);
   fmt::print(summary, "  {} iterations of dt {} ({:.3f} s wall)\n", diverged ? diverged_at : o.iterations, o.dt, wall);
   if (diverged) {
     fmt::print(summary, "  DIVERGED: the state left the finite range at step {}\n", diverged_at);
@@ -111,7 +113,7 @@ int RunLearn(const LearnOptions& o) {
   if (!o.json.empty()) {
     io::Json j{{"command", "learn"},
                {"version", GAITGEN_VERSION},
-               {"seed", o.seed},
+               {"seed", seed},
                {"iterations", o.iterations},
                {"dt", o.dt},
                {"preset", o.preset},
@@ -141,7 +143,7 @@ Command AddLearnCommand(CLI::App& root) {
   app->add_option("--a0", o->a0, "Initial learned frequency a (default −0.4, the paper's)")->check(FiniteNumber());
   app->add_option("--iterations", o->iterations, "Euler steps of learning (> 0)")->capture_default_str()->check(PositiveFinite());
   app->add_option("--dt", o->dt, "Euler step, time units (> 0)")->capture_default_str()->check(PositiveFinite());
-  app->add_option("--seed", o->seed, "Seed of the random initialisation")->capture_default_str();
+  app->add_option("--seed", o->seed, "Seed of the random initialisation, an integer in [0, 2^64 - 1]")->capture_default_str();
   app->add_option("--json", o->json, "Write the result as JSON to FILE (- for standard output)");
   app->add_option("--trace", o->trace, "Write a CSV of the learning variables over time to FILE");
   app->add_option("--trace-every", o->trace_every, "Write every Nth step to the trace")->capture_default_str()->check(PositiveFinite());

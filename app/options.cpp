@@ -5,6 +5,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "gaitgen/io/files.hpp"
+
 namespace gaitgen::app {
 
 CpgKind ParseCpgFlag(const std::string& value, const std::string& flag) {
@@ -27,33 +29,75 @@ Preset ParsePresetFlag(const std::string& value, const std::string& flag) {
   throw UsageError(fmt::format("{} '{}': expected default or paper", flag, value));
 }
 
-void ApplySetFlags(AnyController& c, const std::vector<std::string>& sets) {
+std::vector<std::pair<std::string, double>> ParseSetFlags(CpgKind kind, const std::vector<std::string>& sets) {
+  std::vector<std::pair<std::string, double>> out;
   for (const std::string& s : sets) {
     const auto eq = s.find('=');
     if (eq == std::string::npos) throw UsageError(fmt::format("--set '{}': expected NAME=VALUE", s));
     const std::string name = s.substr(0, eq), text = s.substr(eq + 1);
+    const ParameterRange* range = FindParameterRange(name);
+    if (CheckParameter(kind, name, 0.0) == ParameterCheck::kUnknownName || range == nullptr) {
+      std::string names;
+      for (auto n : ParameterNames(kind)) names += fmt::format("{}{}", names.empty() ? "" : ", ", n);
+      throw UsageError(fmt::format("--set: unknown parameter '{}' for the {} CPG; expected one of {}", name, CpgName(kind), names));
+    }
     double value = 0.0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
-      throw UsageError(fmt::format("--set {}: value '{}' is not a finite number", name, text));
-    if (!SetParameter(c, name, value)) {
-      std::string names;
-      for (auto n : ParameterNames(KindOf(c))) names += fmt::format("{}{}", names.empty() ? "" : ", ", n);
-      throw UsageError(fmt::format("--set: unknown parameter '{}' for the {} CPG; expected one of {}", name, CpgName(KindOf(c)), names));
+    // Subnormal values (below 2.2e-308 in magnitude) lose precision: refused like overflow.
+    if (ec == std::errc::result_out_of_range || (ec == std::errc() && value != 0.0 && std::isfinite(value) && !std::isnormal(value)))
+      throw UsageError(fmt::format("--set {}={}: value '{}' is too small or too large for a double; expected {} in {}", name, text, text, name,
+                                   RangeText(*range)));
+    if (ec != std::errc() || end != text.data() + text.size() || text.empty())
+      throw UsageError(fmt::format("--set {}={}: value '{}' is not a number; expected {} in {}", name, text, text, name, RangeText(*range)));
+    if (CheckParameter(kind, name, value) != ParameterCheck::kOk)
+      throw UsageError(fmt::format("--set {}={}: value {} is out of range; expected {} in {}", name, text, text, name, RangeText(*range)));
+    out.emplace_back(name, value);
+  }
+  return out;
+}
+
+void ApplySetFlags(AnyController& c, const std::vector<std::string>& sets) {
+  for (const auto& [name, value] : ParseSetFlags(KindOf(c), sets))
+    if (!SetParameter(c, name, value)) throw UsageError(fmt::format("--set {}={}: rejected by the controller", name, value));
+}
+
+std::uint64_t ParseSeedFlag(const std::string& text, const std::string& flag) {
+  // Digits only: strtoull would accept " -1" and wrap it to 2^64 - 1.
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || ec != std::errc() || end != text.data() + text.size())
+    throw UsageError(fmt::format("{} '{}': expected an integer in [0, 18446744073709551615]", flag, text));
+  return v;
+}
+
+void CheckOutputFlags(const std::vector<std::pair<std::string, std::string>>& flag_and_path) {
+  for (std::size_t i = 0; i < flag_and_path.size(); ++i) {
+    const auto& [flag, path] = flag_and_path[i];
+    if (path.empty()) continue;
+    try {
+      io::CheckOutputPath(path, flag);
+    } catch (const io::OutputError& e) {
+      throw UsageError(e.what());
     }
+    for (std::size_t k = 0; k < i; ++k)
+      if (!flag_and_path[k].second.empty() && io::SameOutput(flag_and_path[k].second, path))
+        throw UsageError(fmt::format("{} '{}' and {} '{}' are the same file; give each its own", flag_and_path[k].first,
+                                     flag_and_path[k].second, flag, path));
   }
 }
+
+bool IsStandardOutput(const std::string& path) { return !path.empty() && io::SameOutput(path, "-"); }
 
 namespace {
 CLI::Validator NumberCheck(bool positive) {
   return CLI::Validator(
       [positive](std::string& input) -> std::string {
         double v = 0.0;
-        try {
-          v = std::stod(input);
-        } catch (...) {
+        const auto [end, ec] = std::from_chars(input.data(), input.data() + input.size(), v);
+        if (ec == std::errc::result_out_of_range || (ec == std::errc() && v != 0.0 && std::isfinite(v) && !std::isnormal(v)))
+          return fmt::format("value '{}' is too small or too large for a double", input);
+        if (ec != std::errc() || end != input.data() + input.size() || input.empty())
           return fmt::format("value '{}' is not a number", input);
-        }
         if (!std::isfinite(v)) return fmt::format("value '{}' is not finite", input);
         if (positive && !(v > 0.0)) return fmt::format("value '{}' is not positive (expected > 0)", input);
         return {};

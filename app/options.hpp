@@ -3,7 +3,9 @@
 /// Parsing of the flags every subcommand shares (CPG, gait, ordering, preset, --set), with
 /// messages that name the flag, the value and what was expected.
 
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "commands.hpp"
@@ -16,8 +18,23 @@ Gait ParseGaitFlag(const std::string& value, const std::string& flag = "--gait")
 OrderingForm ParseOrderingFlag(const std::string& value, const std::string& flag = "--ordering");
 Preset ParsePresetFlag(const std::string& value, const std::string& flag = "--preset");
 
+/// Parses `--set NAME=VALUE` flags for a controller of `kind`, checking each value against the
+/// parameter's range (gaitgen::ParameterRanges, the table the suite parser uses too); throws
+/// UsageError naming the flag, the value and the range.
+std::vector<std::pair<std::string, double>> ParseSetFlags(CpgKind kind, const std::vector<std::string>& sets);
+
 /// Applies `--set NAME=VALUE` flags to `c`; throws UsageError for an unknown name or bad value.
 void ApplySetFlags(AnyController& c, const std::vector<std::string>& sets);
+
+/// A seed flag's value: decimal digits only, in [0, 2^64 - 1] (no sign, no space, no wrap).
+std::uint64_t ParseSeedFlag(const std::string& text, const std::string& flag = "--seed");
+
+/// Checks the output flags of a command before it runs (gaitgen::io::CheckOutputPath for each
+/// non-empty one) and that no two name the same destination; throws UsageError naming the flag.
+void CheckOutputFlags(const std::vector<std::pair<std::string, std::string>>& flag_and_path);
+
+/// Whether `path` ("-", /dev/stdout, ...) is this process's standard output.
+bool IsStandardOutput(const std::string& path);
 
 /// A CLI11 check that rejects NaN and infinities.
 CLI::Validator FiniteNumber();

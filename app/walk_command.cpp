@@ -22,6 +22,9 @@ namespace gaitgen::app {
 
 namespace {
 
+/// Longest walk, physics steps (1e9 steps of 0.01 s is about 116 days of robot time).
+constexpr double kMaxWalkSteps = 1e9;
+
 struct WalkOptions {
   std::string cpg = "matsuoka";
   std::string gait = "tripod";
@@ -29,7 +32,7 @@ struct WalkOptions {
   std::string preset = "default";
   std::string mode = "learn-first";
   double duration = 60.0;
-  std::uint64_t seed = 1;
+  std::string seed = "1";
   int learn_iterations = 20000;
   std::optional<double> cpg_time_per_second;
   std::optional<double> friction;
@@ -45,7 +48,9 @@ int RunWalkCommand(const WalkOptions& o) {
   const Gait gait = ParseGaitFlag(o.gait);
   const auto mode = world::ParseWalkMode(o.mode);
   if (!mode) throw UsageError(fmt::format("--mode '{}': expected learn-first or online", o.mode));
-  world::WalkConfig config = world::MakeWalkConfig(kind, gait, o.seed);
+  const std::uint64_t seed = ParseSeedFlag(o.seed);
+  CheckOutputFlags({{"--json", o.json}, {"--trace", o.trace}});
+  world::WalkConfig config = world::MakeWalkConfig(kind, gait, seed);
   config.controller = world::WalkControllerConfig(kind, gait, ParsePresetFlag(o.preset));
   if (o.ordering) config.controller.learner.ordering.form = ParseOrderingFlag(*o.ordering);
   config.mode = *mode;
@@ -55,14 +60,13 @@ int RunWalkCommand(const WalkOptions& o) {
   if (o.friction) config.world.ground_friction = *o.friction;
   if (!o.urdf.empty()) config.urdf = o.urdf;
   if (config.urdf.empty()) config.urdf = world::DefaultUrdfPath();
-  if (!o.set.empty()) {
-    AnyController probe = MakeController(kind, config.controller, o.seed);
-    ApplySetFlags(probe, o.set);  // validates names and values (UsageError)
-    for (const std::string& s : o.set) {
-      const auto eq = s.find('=');
-      config.parameters.emplace_back(s.substr(0, eq), std::stod(s.substr(eq + 1)));
-    }
-  }
+  for (auto& p : ParseSetFlags(kind, o.set)) config.parameters.push_back(std::move(p));
+  // The walk takes round(duration / physics step) steps: at least one, and a count a long holds.
+  const double step_s = config.world.physics_step_s;
+  const double steps_exact = o.duration / step_s;
+  if (!(steps_exact >= 0.5) || steps_exact > kMaxWalkSteps)
+    throw UsageError(fmt::format("--duration {}: expected a walking time in [{}, {}] s (1 to {:.0f} physics steps of {} s)", o.duration,
+                                 0.5 * step_s, kMaxWalkSteps * step_s, kMaxWalkSteps, step_s));
 
   std::optional<world::CsvTraceSink> trace;
   if (!o.trace.empty()) trace.emplace();
@@ -77,7 +81,7 @@ int RunWalkCommand(const WalkOptions& o) {
   }
   world::Walker& walker = *made;
   if (trace) walker.SetTraceSink(&*trace, o.trace_period);
-  const long steps = std::lround(config.duration_s / config.world.physics_step_s);
+  const long steps = std::lround(steps_exact);
   for (long k = 0; k < steps && !walker.diverged(); ++k) walker.Step();
   world::WalkResult r;
   r.measures = walker.Measures();
@@ -86,8 +90,8 @@ int RunWalkCommand(const WalkOptions& o) {
   const world::WalkMeasures& m = r.measures;
 
   // With --json - the JSON owns standard output; the summary goes to standard error.
-  std::FILE* out = o.json == "-" ? stderr : stdout;
-  fmt::print(out, "gaitgen walk: {} CPG, {} gait, mode {}, seed {}, {} s walking\n", o.cpg, o.gait, o.mode, o.seed, o.duration);
+  std::FILE* out = IsStandardOutput(o.json) ? stderr : stdout;
+  fmt::print(out, "gaitgen walk: {} CPG, {} gait, mode {}, seed {}, {} s walking\n", o.cpg, o.gait, o.mode, seed, o.duration);
   if (config.mode == world::WalkMode::kLearnFirst)
     fmt::print(out, "  learned first    {} iterations = {:.1f} s robot time ({:.3f} s wall); frequency error {:.2f}%, order error {:.3f} rad\n",
                config.learn_iterations, m.learn_time_s, m.learn_wall_time_s, 100.0 * r.learning.frequency_error, r.learning.order_error);
@@ -122,7 +126,7 @@ Command AddWalkCommand(CLI::App& root) {
   app->add_option("--duration", o->duration, "Walking time, s (> 0; learning before it is not counted)")
       ->capture_default_str()
       ->check(PositiveFinite());
-  app->add_option("--seed", o->seed, "Seed of the controller's random initialisation")->capture_default_str();
+  app->add_option("--seed", o->seed, "Seed of the controller's random initialisation, an integer in [0, 2^64 - 1]")->capture_default_str();
   app->add_option("--mode", o->mode, "learn-first (learn standing, then walk) | online (learn while walking)")->capture_default_str();
   app->add_option("--learn-iterations", o->learn_iterations, "learn-first: controller steps before walking (> 0)")
       ->capture_default_str()
