@@ -2,6 +2,9 @@
 
 #include <fmt/core.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
 #include <vector>
@@ -46,7 +49,15 @@ int main(int argc, char** argv) {
   try {
     // The deepest chosen command runs (so `robustness merge` wins over `robustness`).
     for (auto it = commands.rbegin(); it != commands.rend(); ++it)
-      if (it->app->parsed()) return it->run();
+      if (it->app->parsed()) {
+        const int code = it->run();
+        // Standard output is buffered: a full disk or `> /dev/full` shows only here.
+        if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+          fmt::print(stderr, "gaitgen: error: writing standard output failed: {}\n", std::strerror(errno));
+          return code == 0 ? 1 : code;
+        }
+        return code;
+      }
   } catch (const UsageError& e) {
     fmt::print(stderr, "gaitgen: error: {}\n", e.what());
     return 2;
