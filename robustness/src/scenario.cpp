@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -58,6 +59,14 @@ constexpr std::array kEventKinds = {EventKind::kSetParameter, EventKind::kScaleP
                                     EventKind::kSetGait,      EventKind::kKick,           EventKind::kNoise,
                                     EventKind::kPush,         EventKind::kDisableLeg,     EventKind::kEnableLeg,
                                     EventKind::kFriction,     EventKind::kTerrain,        EventKind::kFault};
+
+// Limits of the world's events, checked before anything runs. Roughness: what
+// world::Walker::SetTerrain accepts (heights up to half a metre, about four times the robot's
+// standing height). Friction: no ground material has a Coulomb coefficient near 10. Push: ten
+// thousand newtons on a 1.94 kg robot is already far beyond anything it can recover from.
+constexpr double kMaxRoughnessM = 0.5;
+constexpr double kMaxFriction = 10.0;
+constexpr double kMaxPushForceN = 1e4;
 
 bool IsWorldEvent(EventKind k) {
   return k == EventKind::kPush || k == EventKind::kDisableLeg || k == EventKind::kEnableLeg ||
@@ -144,8 +153,9 @@ class Reader {
     char* end = nullptr;
     errno = 0;
     const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
-    if (s.empty() || s[0] == '-' || end != s.c_str() + s.size() || errno == ERANGE)
-      Fail(n, field, fmt::format("expected a seed (integer >= 0), got '{}'", s));
+    // Digits only: strtoull skips spaces and wraps " -1" to 2^64 - 1.
+    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || end != s.c_str() + s.size() || errno == ERANGE)
+      Fail(n, field, fmt::format("expected a seed (integer in [0, 18446744073709551615]), got '{}'", s));
     return v;
   }
   std::string String(const YAML::Node& n, const std::string& field) const {
@@ -186,8 +196,15 @@ class Reader {
         for (auto k : names) list += fmt::format("{}{}", list.empty() ? "" : ", ", k);
         Fail(kv.first, f, fmt::format("unknown parameter '{}' for the {} CPG (expected one of: {})", name, CpgName(kind), list));
       }
-      const bool must_be_positive = factors || name == "zeta" || name == "tau1" || name == "tau2" || name == "psi";
-      out.emplace_back(name, must_be_positive ? Positive(kv.second, f) : Number(kv.second, f));
+      if (factors) {
+        out.emplace_back(name, Positive(kv.second, f));
+        continue;
+      }
+      // The same ranges as SetParameter and `--set` (gaitgen::ParameterRanges).
+      const double value = Number(kv.second, f);
+      if (CheckParameter(kind, name, value) != ParameterCheck::kOk)
+        Fail(kv.second, f, fmt::format("{} is out of range (expected {} in {})", value, name, RangeText(*FindParameterRange(name))));
+      out.emplace_back(name, value);
     }
     return out;
   }
@@ -269,19 +286,30 @@ Event ParseEvent(const Reader& r, const YAML::Node& n, const std::string& field,
         r.AllowKeys(v, f, {"force", "duration"});
         const YAML::Node force = v["force"];
         if (!force || !force.IsSequence() || force.size() != 3) r.Fail(force ? force : v, f + ".force", "expected [x, y, z] in N");
-        for (std::size_t i = 0; i < 3; ++i) e.force[i] = r.Number(force[i], fmt::format("{}.force[{}]", f, i));
+        for (std::size_t i = 0; i < 3; ++i) {
+          e.force[i] = r.Number(force[i], fmt::format("{}.force[{}]", f, i));
+          if (std::abs(e.force[i]) > kMaxPushForceN)
+            r.Fail(force[i], fmt::format("{}.force[{}]", f, i), fmt::format("{} N is out of range (expected [-{}, {}] N)", e.force[i], kMaxPushForceN, kMaxPushForceN));
+        }
         if (!v["duration"]) r.Fail(v, f + ".duration", "missing (s)");
         e.duration = r.Positive(v["duration"], f + ".duration");
+        if (e.duration >= sc.duration)
+          r.Fail(v["duration"], f + ".duration", fmt::format("{} s is out of range (expected (0, {}) s, shorter than the run)", e.duration, sc.duration));
         break;
       }
       case EventKind::kDisableLeg:
       case EventKind::kEnableLeg: e.leg = static_cast<int>(r.Integer(v, f, 0, kLegs - 1)); break;
-      case EventKind::kFriction: e.value = r.Positive(v, f); break;
+      case EventKind::kFriction:
+        e.value = r.Positive(v, f);
+        if (e.value > kMaxFriction) r.Fail(v, f, fmt::format("{} is out of range (expected a friction coefficient in (0, {}])", e.value, kMaxFriction));
+        break;
       case EventKind::kTerrain:
         r.RequireMap(v, f);
         r.AllowKeys(v, f, {"roughness", "seed"});
         if (!v["roughness"]) r.Fail(v, f + ".roughness", "missing (m)");
         e.value = r.NonNegative(v["roughness"], f + ".roughness");
+        if (e.value > kMaxRoughnessM)
+          r.Fail(v["roughness"], f + ".roughness", fmt::format("{} m is out of range (expected [0, {}] m)", e.value, kMaxRoughnessM));
         if (v["seed"]) e.seed = r.Seed(v["seed"], f + ".seed");
         break;
       case EventKind::kFault:
@@ -336,6 +364,8 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
   }
   if (auto v = get("duration")) sc.duration = r.Positive(v, f + ".duration");
   if (auto v = get("dt")) sc.dt = r.Positive(v, f + ".dt");
+  if (sc.dt > sc.duration && !sc.world)
+    r.Fail(get("dt") ? get("dt") : n, f + ".dt", fmt::format("{} is larger than the duration {} (expected 0 < dt <= duration)", sc.dt, sc.duration));
   if (sc.duration / sc.dt > 1e8) r.Fail(get("duration"), f + ".duration", fmt::format("{} / dt {} is more than 1e8 steps", sc.duration, sc.dt));
   sc.cpg_time_per_second = DefaultCpgTimePerSecond(sc.cpg);
   if (auto v = get("cpg_time_per_second")) sc.cpg_time_per_second = r.Positive(v, f + ".cpg_time_per_second");
@@ -349,6 +379,8 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
       const std::uint64_t first = v["first"] ? r.Seed(v["first"], f + ".seeds.first") : 1;
       if (!v["count"]) r.Fail(v, f + ".seeds.count", "missing");
       const long count = r.Integer(v["count"], f + ".seeds.count", 1, 100000);
+      if (first > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(count - 1))
+        r.Fail(v, f + ".seeds", fmt::format("first {} + count {} runs past the largest seed 18446744073709551615", first, count));
       for (long i = 0; i < count; ++i) sc.seeds.push_back(first + static_cast<std::uint64_t>(i));
     } else {
       r.Fail(v, f + ".seeds", "expected a list of seeds or {first: N, count: M}");
@@ -396,9 +428,24 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
     if (!v.IsSequence()) r.Fail(v, f + ".events", fmt::format("expected a list of events, got {}", Reader::Show(v)));
     CpgKind kind = sc.cpg;
     double last = 0.0;
+    // The parameters as the run will have them (run.cpp starts the same way), so that a `scale`
+    // that leaves its parameter's range is found here and not mid-run.
+    const ControllerConfig config = DefaultConfig(sc.cpg, sc.gait, sc.preset);
+    AnyController probe = MakeController(sc.cpg, config, 1);
+    for (const auto& [name, value] : sc.initial_parameters) SetParameter(probe, name, value);
     for (std::size_t i = 0; i < v.size(); ++i) {
       const std::string ef = fmt::format("{}.events[{}]", f, i);
       Event e = ParseEvent(r, v[i], ef, sc, kind);
+      if (e.kind == EventKind::kSwitchCpg) SwitchCpg(probe, e.cpg, config);
+      if (e.kind == EventKind::kSetParameter)
+        for (const auto& [name, value] : e.parameters) SetParameter(probe, name, value);
+      if (e.kind == EventKind::kScaleParameter)
+        for (const auto& [name, factor] : e.parameters) {
+          const double old = *GetParameter(probe, name), now = old * factor;
+          if (!SetParameter(probe, name, now))
+            r.Fail(v[i]["scale"][name], fmt::format("{}.scale.{}", ef, name),
+                   fmt::format("{} × {} = {} is out of range (expected {} in {})", old, factor, now, name, RangeText(*FindParameterRange(name))));
+        }
       if (e.time < last) r.Fail(v[i]["at"], ef + ".at", fmt::format("{} is before the previous event at {} (list events in time order)", e.time, last));
       last = e.time;
       sc.events.push_back(std::move(e));

@@ -118,6 +118,47 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"not_a_mapping", "- 1\n- 2\n", "(top level): expected a mapping"}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
 
+// Numbers: seeds that are negative, padded or overflow, seed ranges that wrap, parameters outside
+// the range table SetParameter and --set use, world event values and dt, all before anything runs.
+INSTANTIATE_TEST_SUITE_P(
+    Numbers, BadSuite,
+    ::testing::Values(
+        BadCase{"seed_padded_negative", "suite: x\nscenarios:\n  - {name: a, cpg: vdp, seeds: [\" -1\"]}\n",
+                "bad.yaml:3: scenarios[0](a).seeds[0]: expected a seed (integer in [0, 18446744073709551615]), got ' -1'"},
+        BadCase{"seed_overflow", "suite: x\nscenarios:\n  - {name: a, cpg: vdp, seeds: [18446744073709551616]}\n",
+                "seeds[0]: expected a seed"},
+        BadCase{"seed_first_negative", "suite: x\nscenarios:\n  - {name: a, cpg: vdp, seeds: {first: -1, count: 2}}\n",
+                "seeds.first: expected a seed"},
+        BadCase{"seed_range_wraps", "suite: x\nscenarios:\n  - {name: a, cpg: vdp, seeds: {first: 18446744073709551615, count: 2}}\n",
+                "bad.yaml:3: scenarios[0](a).seeds: first 18446744073709551615 + count 2 runs past the largest seed"},
+        BadCase{"zeta_zero", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    events:\n      - {at: 5, set: {zeta: 0}}\n",
+                "bad.yaml:6: scenarios[0](a).events[0].set.zeta: 0 is out of range (expected zeta in (0, inf))"},
+        BadCase{"tau1_negative", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    set: {tau1: -1}\n",
+                "bad.yaml:5: scenarios[0](a).set.tau1: -1 is out of range (expected tau1 in (0, inf) time units)"},
+        BadCase{"psi_zero", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    set: {psi: 0}\n",
+                "set.psi: 0 is out of range (expected psi in (0, inf) 1/state^2)"},
+        BadCase{"threshold_above_one", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    set: {trigger_threshold: 1.5}\n",
+                "set.trigger_threshold: 1.5 is out of range (expected trigger_threshold in (0, 1))"},
+        BadCase{"scale_leaves_range", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    events:\n      - {at: 5, scale: {pulse_threshold: 2}}\n",
+                "bad.yaml:6: scenarios[0](a).events[0].scale.pulse_threshold: 0.9 × 2 = 1.8 is out of range (expected pulse_threshold in (0, 1))"},
+        BadCase{"dt_above_duration", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    duration: 1\n    dt: 2\n",
+                "bad.yaml:6: scenarios[0](a).dt: 2 is larger than the duration 1"},
+        BadCase{"terrain_too_rough", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n      - {at: 5, terrain: {roughness: 1000}}\n",
+                "bad.yaml:8: scenarios[0](a).events[0].terrain.roughness: 1000 m is out of range (expected [0, 0.5] m)"},
+        BadCase{"friction_absurd", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n      - {at: 5, friction: 1e9}\n",
+                "events[0].friction: 1000000000 is out of range"},
+        BadCase{"push_longer_than_run", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n      - {at: 5, push: {force: [1, 0, 0], duration: 50}}\n",
+                "push.duration: 50 s is out of range"}),
+    [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
+
+TEST(ParseSuite, ParameterRangesAreTheControllersRanges) {
+  // What the parser accepts, SetParameter accepts: the boundary values of the one table.
+  const Suite s = ParseSuite("suite: x\nscenarios:\n  - {name: a, cpg: coupled-matsuoka, set: {beta1: 0, coupling: 0, tonic: 0}}\n", "ok.yaml");
+  ASSERT_EQ(s.scenarios[0].initial_parameters.size(), 3u);
+  AnyController c = MakeController(CpgKind::kCoupledMatsuoka, DefaultConfig(CpgKind::kCoupledMatsuoka, Gait::kTripod), 1);
+  for (const auto& [name, value] : s.scenarios[0].initial_parameters) EXPECT_TRUE(SetParameter(c, name, value)) << name;
+}
+
 TEST(LoadSuite, MissingFileNamesThePath) {
   try {
     LoadSuite("/nonexistent/suite.yaml");
