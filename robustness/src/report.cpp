@@ -1,7 +1,12 @@
 #include "gaitgen/robustness/report.hpp"
 
 #include <fmt/format.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <algorithm>
 #include <atomic>
@@ -137,15 +142,44 @@ std::vector<ScenarioStats> Aggregate(const io::Json& results) {
   return out;
 }
 
-/// A Markdown table cell: '|' would end the cell.
+/// Text from a suite or a results file made inert in Markdown (GitHub's dialect): control
+/// characters (newlines included) become spaces, so nothing starts a new line, heading or table
+/// row; '|' cannot end a cell; '`', '[', ']', '*', '\\' and a leading '#' are backslash-escaped, so no
+/// code span, link, emphasis or heading opens; '<', '>' and '&' become entities, so no HTML tag
+/// reaches a renderer that allows some.
 std::string Md(const std::string& s) {
   std::string o;
-  for (char c : s) {
-    if (c == '|') o += "\\|";
-    else if (c == '\n') o += ' ';
-    else o += c;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c < 0x20 || c == 0x7f) o += ' ';
+    else if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '&') o += "&amp;";
+    else if (c == '|' || c == '`' || c == '[' || c == ']' || c == '*' || c == '\\' || (c == '#' && i == 0)) {
+      o += '\\';
+      o += static_cast<char>(c);
+    } else {
+      o += static_cast<char>(c);
+    }
   }
   return o;
+}
+
+/// A copy of a results document with every string passed through Md, so that every name, label
+/// and reason that reaches summary.md is escaped, whichever table shows it.
+io::Json MarkdownSafe(const io::Json& j) {
+  if (j.is_string()) return Md(j.get<std::string>());
+  if (j.is_array()) {
+    io::Json a = io::Json::array();
+    for (const io::Json& v : j) a.push_back(MarkdownSafe(v));
+    return a;
+  }
+  if (j.is_object()) {
+    io::Json o = io::Json::object();
+    for (const auto& [k, v] : j.items()) o[k] = MarkdownSafe(v);
+    return o;
+  }
+  return j;
 }
 
 std::string Verdict(bool pass) { return pass ? "PASS" : "FAIL"; }
@@ -208,8 +242,48 @@ std::string ReadAll(const fs::path& p) {
   return os.str();
 }
 
+/// A gnuplot string literal holding `s` as text. Single-quoted gnuplot strings are not subject to
+/// backquote command substitution or macro expansion; inside them only a single quote needs
+/// care (written twice) and a line break would end the command, so control characters become
+/// spaces. Nothing in the value can then run a gnuplot command (`system`, `!`, backquotes).
+std::string GnuplotString(const std::string& s) {
+  std::string o = "'";
+  for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) o += ' ';
+    else if (c == '\'') o += "''";
+    else o += c;
+  }
+  return o + "'";
+}
+
+/// Runs `gnuplot SCRIPT` in folder `dir` with an argument vector (no shell), its standard output
+/// and error going to `log`; returns its exit status (127 when it cannot be started, 128 + the
+/// signal when killed).
+int RunGnuplot(const fs::path& dir, const std::string& script, const std::string& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  std::string program = "gnuplot";
+  std::vector<char*> argv = {program.data(), const_cast<char*>(script.c_str()), nullptr};
+  pid_t pid = -1;
+  const int err = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (err != 0) return 127;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return 127;
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + WTERMSIG(status);
+}
+
 /// The plots of a report: each Plot() writes a gnuplot script and returns a placeholder; Render()
 /// runs gnuplot on all of them (several at once) and puts the inline SVGs in their places.
+/// gnuplot runs inside `dir` with relative file names only (the SVG beside its script, traces as
+/// `../traces/NAME`), so no output path the user chose ever appears in a script.
 struct Plotter {
   fs::path dir;
   int count = 0;
@@ -223,7 +297,7 @@ struct Plotter {
     const fs::path svg = dir / fmt::format("plot-{}.svg", count);
     std::ofstream out(script);
     out << "set terminal svg size 900," << height << " font 'sans,10' background '#ffffff'\n"
-        << "set encoding utf8\nset output '" << svg.string() << "'\nset datafile separator ','\n"
+        << "set encoding utf8\nset output " << GnuplotString(svg.filename().string()) << "\nset datafile separator ','\n"
         << "set grid\nset key outside right top\n"
         << body << "\nunset output\n";
     captions.push_back(caption);
@@ -247,8 +321,8 @@ struct Plotter {
     std::atomic<int> next{0};
     auto worker = [&] {
       for (int n = next++; n < count; n = next++) {
-        const fs::path script = dir / fmt::format("plot-{}.gp", n + 1);
-        rc[static_cast<std::size_t>(n)] = std::system(fmt::format("gnuplot '{0}' > '{0}.log' 2>&1", script.string()).c_str());
+        const std::string script = fmt::format("plot-{}.gp", n + 1);
+        rc[static_cast<std::size_t>(n)] = RunGnuplot(dir, script, (dir / (script + ".log")).string());
       }
     };
     const unsigned threads = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
@@ -271,11 +345,11 @@ struct Plotter {
   }
 };
 
-std::string Quote(const fs::path& p) { return fmt::format("'{}'", p.string()); }
+std::string Quote(const fs::path& p) { return GnuplotString(p.string()); }
 
 std::string LearningPlot(const fs::path& trace, double x0, double x1, const std::vector<double>& marks, const std::string& unit,
                          int every) {
-  std::string s = fmt::format("set xrange [{}:{}]\nset multiplot layout 3,1\nset xlabel 't ({})'\n", x0, x1, unit);
+  std::string s = fmt::format("set xrange [{}:{}]\nset multiplot layout 3,1\nset xlabel {}\n", x0, x1, GnuplotString("t (" + unit + ")"));
   for (double m : marks) s += fmt::format("set arrow from {0},graph 0 to {0},graph 1 nohead dt 2 lw 1.5 lc rgb '#cc0000'\n", m);
   s += fmt::format("set ylabel 'frequency (1/time)'\nplot {0} every ::1 using 1:2 with lines lw 1.5 title 'a (learned)', "
                    "'' every ::1 using 1:3 with lines dt 3 lw 1.5 title '1/T (measured)'\n", Quote(trace));
@@ -318,9 +392,10 @@ int ExpectedPlotCount(const io::Json& results) {
   return n;
 }
 
-std::string SummaryMarkdown(const io::Json& results) {
+std::string SummaryMarkdown(const io::Json& unescaped) {
+  const io::Json results = MarkdownSafe(unescaped);
   const auto st = Aggregate(results);
-  std::string md = fmt::format("# Robustness suite `{}`\n\n{}\n\n", results["suite"]["name"].get<std::string>(), Header(results));
+  std::string md = fmt::format("# Robustness suite {}\n\n{}\n\n", results["suite"]["name"].get<std::string>(), Header(results));
   int checks = 0, passed = 0;
   for (const auto& s : st) {
     ++checks;
@@ -345,7 +420,7 @@ std::string SummaryMarkdown(const io::Json& results) {
   for (const auto& s : st)
     for (const auto& e : s.events) {
       const double max_p = e.periods.empty() ? std::nan("") : *std::max_element(e.periods.begin(), e.periods.end());
-      md += fmt::format("| {} | {} | {} | {} | {} (≤ {} T) | {} | {} | {} | {} | {} → {} | {} → {} | {} | {} |\n", s.name, Md(e.label),
+      md += fmt::format("| {} | {} | {} | {} | {} (≤ {} T) | {} | {} | {} | {} | {} → {} | {} → {} | {} | {} |\n", s.name, e.label,
                         Fmt(e.at, 6), e.reconverged == 0 && e.reached > 0 ? "never (" + Percent(0, e.reached) + ")" : Percent(e.reconverged, e.reached),
                         Percent(e.within, e.runs), Fmt(e.max_periods, 6), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
                         Fmt(Median(e.seconds)), Fmt(e.icr_before), Fmt(e.icr_after), Fmt(Median(e.distance_before)),
@@ -353,7 +428,7 @@ std::string SummaryMarkdown(const io::Json& results) {
     }
   std::string failures;
   for (const auto& s : st)
-    for (const auto& f : s.failures) failures += fmt::format("- `{}` {}\n", s.name, f);
+    for (const auto& f : s.failures) failures += fmt::format("- {}: {}\n", s.name, f);
   if (!failures.empty()) md += "\n## Failed and diverged runs\n\n" + failures;
   return md;
 }
@@ -405,7 +480,8 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
     const std::string trace_name = r["trace"];
     if (trace_name.empty()) continue;
     const io::Json& sc = scenarios[r["scenario"]];
-    const fs::path trace = fs::absolute(dir / trace_name);
+    // Relative to the folder gnuplot runs in (Plotter): no user path in a script.
+    const fs::path trace = fs::path("..") / trace_name;
     const std::string unit = sc["time_unit"];
     const double duration = sc["duration"];
     if (r["scenario"] != current) {
