@@ -30,11 +30,13 @@ struct RobustnessOptions {
   std::string shard;
   double time_limit = 0.0;
   bool quiet = false;
+  bool force = false;
 };
 
 struct MergeOptions {
   std::vector<std::string> dirs;
   std::string out;
+  bool force = false;
 };
 
 void RequireOut(const std::string& out) {
@@ -62,14 +64,26 @@ int RunRobustness(const RobustnessOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
+  r.force = o.force;
   r.progress = !o.quiet && isatty(STDERR_FILENO);
+  try {
+    rb::CheckOutFolder(r.out, r.force, r.shard);  // before anything runs
+  } catch (const rb::OutFolderError& e) {
+    throw UsageError(e.what());
+  }
   const auto runs = rb::PlanRuns(suite);
   int mine = 0;
   for (const auto& p : runs) mine += p.index % r.shard.count == r.shard.index;
   if (!o.quiet)
     fmt::print("gaitgen robustness: suite '{}' ({}), {} of {} runs (shard {}/{}), {} job(s)\n", suite.name, suite_path.string(), mine,
                runs.size(), r.shard.index, r.shard.count, r.jobs);
-  const io::Json results = rb::RunSuite(suite, r);
+  io::Json results;
+  try {
+    results = rb::RunSuite(suite, r);
+  } catch (const rb::Interrupted& e) {
+    fmt::print(stderr, "gaitgen: {}\n", e.what());
+    return 128 + e.signal;
+  }
   int failed = 0, diverged = 0;
   for (const auto& run : results["runs"]) {
     failed += run["status"] == "failed";
@@ -89,7 +103,15 @@ int RunMerge(const MergeOptions& o) {
     if (!fs::exists(fs::path(d) / "results.json")) throw UsageError(fmt::format("merge: '{}' has no results.json", d));
     dirs.emplace_back(d);
   }
-  const io::Json merged = rb::MergeResults(dirs, o.out);
+  io::Json merged;
+  try {
+    merged = rb::MergeResults(dirs, o.out, o.force);
+  } catch (const rb::Interrupted& e) {
+    fmt::print(stderr, "gaitgen: {}\n", e.what());
+    return 128 + e.signal;
+  } catch (const std::invalid_argument& e) {  // a malformed input or an unusable --out: bad input
+    throw UsageError(e.what());
+  }
   fmt::print("gaitgen robustness merge: {} runs from {} folders; wrote {}/results.json, summary.md, report.html\n",
              merged["runs"].size(), dirs.size(), o.out);
   return 0;
@@ -108,12 +130,14 @@ std::vector<Command> AddRobustnessCommands(CLI::App& root) {
                   "JOB_COMPLETION_INDEX/GAITGEN_SHARD_COUNT, else 0/1");
   app->add_option("--time-limit", o->time_limit, "Per-run wall-clock limit, s (default: the suite's time_limit_s)")->check(PositiveFinite());
   app->add_flag("--quiet", o->quiet, "No progress or summary output");
+  app->add_flag("--force", o->force, "Replace --out even when it is neither empty nor a gaitgen report");
   app->require_subcommand(0, 1);
 
   auto m = std::make_shared<MergeOptions>();
   CLI::App* merge = app->add_subcommand("merge", "Merge the results of shard folders into one report");
   merge->add_option("dirs", m->dirs, "Shard output folders")->required();
-  merge->add_option("--out", m->out, "Output folder (required)");
+  merge->add_option("--out", m->out, "Output folder (required; not one of the inputs)");
+  merge->add_flag("--force", m->force, "Replace --out even when it is neither empty nor a gaitgen report");
   return {Command{app, [o] { return RunRobustness(*o); }}, Command{merge, [m] { return RunMerge(*m); }}};
 }
 

@@ -6,6 +6,7 @@ add_library(gaitgen_robustness
   src/scenario.cpp
   src/run.cpp
   src/suite_runner.cpp
+  src/results_schema.cpp
   src/report.cpp)
 add_library(gaitgen::robustness ALIAS gaitgen_robustness)
 target_include_directories(gaitgen_robustness PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -31,8 +32,14 @@ if(TARGET gaitgen::world AND EXISTS ${PROJECT_SOURCE_DIR}/lib/world/include/gait
   target_compile_definitions(gaitgen_robustness PUBLIC GAITGEN_HAVE_WORLD=1)
 endif()
 
-# libFuzzer target for the scenario parser (clang only; see fuzz/run-fuzz.sh).
+# libFuzzer targets for the scenario parser and the results.json reader that `merge` and the
+# report use (clang only; see fuzz/run-fuzz.sh).
 if(GAITGEN_BUILD_FUZZERS)
+  add_executable(robustness_results_fuzzer fuzz/results_fuzzer.cpp src/results_schema.cpp src/report.cpp)
+  target_include_directories(robustness_results_fuzzer PRIVATE include)
+  target_link_libraries(robustness_results_fuzzer PRIVATE gaitgen::io fmt::fmt)
+  target_compile_options(robustness_results_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(robustness_results_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
   add_executable(robustness_scenario_fuzzer fuzz/scenario_fuzzer.cpp src/scenario.cpp)
   target_include_directories(robustness_scenario_fuzzer PRIVATE include)
   target_link_libraries(robustness_scenario_fuzzer PRIVATE gaitgen::core yaml-cpp fmt::fmt)

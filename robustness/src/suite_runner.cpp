@@ -1,11 +1,17 @@
 #include "gaitgen/robustness/suite_runner.hpp"
 
 #include <fmt/format.h>
+#include <fcntl.h>
 #include <signal.h>
+#include <stdio.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <csignal>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -58,7 +64,7 @@ int ParseIndex(const std::string& text, const std::string& what) {
 }
 
 Shard Checked(Shard s, const std::string& what) {
-  if (s.count < 1 || s.index >= s.count)
+  if (s.count < 1 || s.index < 0 || s.index >= s.count)
     throw std::invalid_argument(fmt::format("{}: shard {}/{} is out of range (expected 0 <= I < N, N >= 1)", what, s.index, s.count));
   return s;
 }
@@ -88,7 +94,14 @@ io::Json SuiteJson(const Suite& suite) {
 }
 
 /// The child's side: run, write the result file, exit without running the parent's destructors.
-[[noreturn]] void ChildRun(const Suite& suite, const PlannedRun& p, const fs::path& out) {
+[[noreturn]] void ChildRun(const Suite& suite, const PlannedRun& p, const fs::path& out, pid_t parent) {
+  // Its own process group (the parent kills the group), dead with the parent even when the
+  // parent is killed with SIGKILL, and the default reaction to the signals the parent catches.
+  setpgid(0, 0);
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (getppid() != parent) _exit(3);  // the parent died before prctl took effect
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   int code = 0;
   try {
     const Scenario& sc = suite.scenarios[static_cast<std::size_t>(p.scenario)];
@@ -125,7 +138,155 @@ void Progress(bool on, std::size_t done, std::size_t total, int failing, Clock::
   std::fflush(stderr);
 }
 
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void OnStopSignal(int sig) { g_signal = sig; }
+
+/// SIGINT and SIGTERM set g_signal while it lives (no SA_RESTART: sleeps and waits return early);
+/// the previous handlers come back when it ends.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = OnStopSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  static int Pending() { return g_signal; }
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+/// Where `out` really is: a symbolic link to a folder is followed, so the link stays a link.
+fs::path RealOut(const fs::path& out) {
+  std::error_code ec;
+  if (fs::is_symlink(out, ec)) {
+    const fs::path target = fs::canonical(out, ec);
+    if (!ec) return target;
+  }
+  return fs::absolute(out);
+}
+
+/// A folder beside the output folder in which a report is assembled; removed unless Commit()
+/// moved it into place.
+class Staging {
+ public:
+  explicit Staging(const fs::path& out) : out_(RealOut(out)) {
+    static int counter = 0;
+    const fs::path parent = out_.parent_path();
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      const fs::path p = parent / fmt::format(".{}.staging-{}-{}", out_.filename().string(), getpid(), counter++);
+      if (::mkdir(p.c_str(), 0777) == 0) {
+        path_ = p;
+        return;
+      }
+      if (errno != EEXIST)
+        throw std::runtime_error(fmt::format("cannot create a staging folder beside '{}': {}", out.string(), std::strerror(errno)));
+    }
+    throw std::runtime_error(fmt::format("cannot create a staging folder beside '{}'", out.string()));
+  }
+  ~Staging() {
+    std::error_code ec;
+    if (!path_.empty()) fs::remove_all(path_, ec);
+  }
+  Staging(const Staging&) = delete;
+  Staging& operator=(const Staging&) = delete;
+  const fs::path& path() const { return path_; }
+
+  /// Moves the complete report into place: atomically exchanged with an existing folder (whose
+  /// old content is then removed), or renamed to a new one.
+  void Commit(const fs::path& flag_path, bool force, const std::optional<Shard>& shard) {
+    CheckOutFolder(flag_path, force, shard);  // again: another process may have written it meanwhile
+    std::error_code ec;
+    if (!fs::exists(out_, ec)) {
+      if (renameat2(AT_FDCWD, path_.c_str(), AT_FDCWD, out_.c_str(), RENAME_NOREPLACE) != 0)
+        throw std::runtime_error(fmt::format("cannot move the report into '{}': {}", flag_path.string(), std::strerror(errno)));
+      path_.clear();
+      return;
+    }
+    if (renameat2(AT_FDCWD, path_.c_str(), AT_FDCWD, out_.c_str(), RENAME_EXCHANGE) != 0) {
+      // A file system without exchange: move the old folder aside first.
+      const fs::path aside = path_.string() + ".old";
+      if (::rename(out_.c_str(), aside.c_str()) != 0 || ::rename(path_.c_str(), out_.c_str()) != 0)
+        throw std::runtime_error(fmt::format("cannot move the report into '{}': {}", flag_path.string(), std::strerror(errno)));
+      fs::remove_all(aside, ec);
+      path_.clear();
+      return;
+    }
+    // path_ now holds the old report; the destructor removes it.
+  }
+
+ private:
+  fs::path out_;
+  fs::path path_;
+};
+
+/// Kills the process group of every running child and reaps them.
+void KillAll(std::vector<Child>& running) {
+  for (const Child& c : running) kill(-c.pid, SIGKILL);
+  for (const Child& c : running) {
+    int status = 0;
+    while (waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+  }
+  running.clear();
+}
+
 }  // namespace
+
+Interrupted::Interrupted(int sig)
+    : std::runtime_error(fmt::format("interrupted by {}; every run was stopped and the output folder left as it was",
+                                     sig == SIGINT ? "SIGINT" : (sig == SIGTERM ? "SIGTERM" : SignalName(sig)))),
+      signal(sig) {}
+
+void CheckOutFolder(const fs::path& out, bool force, const std::optional<Shard>& shard, const std::string& flag) {
+  auto fail = [&](const std::string& problem) { throw OutFolderError(fmt::format("{} '{}': {}", flag, out.string(), problem)); };
+  if (out.empty()) fail("empty path");
+  std::error_code ec;
+  const fs::path real = RealOut(out);
+  const fs::path parent = real.parent_path();
+  if (!fs::is_directory(parent, ec)) fail(fmt::format("folder '{}' does not exist", parent.string()));
+  if (::access(parent.c_str(), W_OK | X_OK) != 0) fail(fmt::format("folder '{}' is not writable (the report is staged beside it)", parent.string()));
+  const auto status = fs::symlink_status(real, ec);
+  if (status.type() == fs::file_type::not_found) return;
+  if (status.type() != fs::file_type::directory) fail("exists and is not a folder");
+  if (fs::is_empty(real, ec)) return;
+  // A gaitgen report: results.json, a regular file, whose format field says so.
+  io::Json existing;
+  const fs::path results = real / "results.json";
+  if (fs::symlink_status(results, ec).type() == fs::file_type::regular) {
+    try {
+      existing = io::Json::parse(ReadFile(results));
+    } catch (const std::exception&) {
+      existing = nullptr;
+    }
+  }
+  const bool report = existing.is_object() && existing.contains("format") && existing["format"] == kResultsFormat;
+  if (!report) {
+    if (force) return;
+    fail("is neither empty nor a gaitgen report (no results.json with format " + std::string(kResultsFormat) +
+         "); refusing to replace it (give --force to replace it whole)");
+  }
+  // One shard of a sharded run: another shard must not replace it.
+  if (!shard) return;
+  const io::Json ex = existing.value("execution", io::Json::object());
+  const io::Json shards = ex.is_object() ? ex.value("shards", io::Json::array()) : io::Json::array();
+  if (shards.is_array() && shards.size() == 1 && shards[0].is_object()) {
+    const io::Json& s = shards[0];
+    const int index = s.value("index", -1), count = s.value("count", -1);
+    if (count > 1 && (index != shard->index || count != shard->count))
+      fail(fmt::format("holds shard {}/{} of a sharded run; this is shard {}/{}. Write each shard to its own folder, then merge them",
+                       index, count, shard->index, shard->count));
+  }
+}
 
 Shard ParseShard(const std::string& text) {
   const auto slash = text.find('/');
@@ -142,7 +303,12 @@ std::optional<Shard> ShardFromEnvironment() {
       throw std::invalid_argument("SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not (expected both)");
     // Arrays that do not start at 0 are rebased by SLURM_ARRAY_TASK_MIN when Slurm sets it.
     int id = ParseIndex(slurm_id, "SLURM_ARRAY_TASK_ID");
-    if (const char* min = std::getenv("SLURM_ARRAY_TASK_MIN")) id -= ParseIndex(min, "SLURM_ARRAY_TASK_MIN");
+    if (const char* min = std::getenv("SLURM_ARRAY_TASK_MIN")) {
+      const int lowest = ParseIndex(min, "SLURM_ARRAY_TASK_MIN");
+      if (id < lowest)
+        throw std::invalid_argument(fmt::format("SLURM_ARRAY_TASK_ID {} is below SLURM_ARRAY_TASK_MIN {} (expected MIN <= ID)", id, lowest));
+      id -= lowest;
+    }
     return Checked({id, ParseIndex(slurm_count, "SLURM_ARRAY_TASK_COUNT")}, "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT");
   }
   const char* k8s = std::getenv("JOB_COMPLETION_INDEX");
@@ -164,8 +330,12 @@ io::Json RunSuite(const Suite& suite, const RunnerOptions& o) {
   for (const PlannedRun& p : all)
     if (p.index % o.shard.count == o.shard.index) mine.push_back(p);
 
-  fs::create_directories(o.out / ".runs");
-  fs::create_directories(o.out / "traces");
+  CheckOutFolder(o.out, o.force, o.shard);
+  const StopSignals signals;
+  Staging staging(o.out);
+  const fs::path work = staging.path();
+  fs::create_directories(work / ".runs");
+  fs::create_directories(work / "traces");
   const auto start = Clock::now();
   std::map<int, io::Json> results;
   std::map<int, double> wall;
@@ -176,7 +346,7 @@ io::Json RunSuite(const Suite& suite, const RunnerOptions& o) {
 
   auto record = [&](const Child& c, const std::string& failure) {
     const Scenario& sc = suite.scenarios[static_cast<std::size_t>(c.run.scenario)];
-    const fs::path file = o.out / ".runs" / fmt::format("run-{}.json", c.run.index);
+    const fs::path file = work / ".runs" / fmt::format("run-{}.json", c.run.index);
     io::Json j;
     std::string why = failure;
     if (why.empty() && fs::exists(file)) {
@@ -198,12 +368,22 @@ io::Json RunSuite(const Suite& suite, const RunnerOptions& o) {
   };
 
   Progress(o.progress, 0, mine.size(), 0, start, false);
+  const pid_t self = getpid();
   while (next < mine.size() || !running.empty()) {
+    if (const int sig = StopSignals::Pending()) {
+      KillAll(running);
+      Progress(o.progress, results.size(), mine.size(), failing, start, true);
+      throw Interrupted(sig);
+    }
     while (next < mine.size() && static_cast<int>(running.size()) < o.jobs) {
       const PlannedRun p = mine[next++];
       const pid_t pid = fork();
-      if (pid < 0) throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
-      if (pid == 0) ChildRun(suite, p, o.out);
+      if (pid < 0) {
+        KillAll(running);
+        throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
+      }
+      if (pid == 0) ChildRun(suite, p, work, self);
+      setpgid(pid, pid);  // also here, so a kill of the group never races the child's own call
       running.push_back({pid, p, Clock::now()});
     }
     bool reaped = false;
@@ -222,7 +402,7 @@ io::Json RunSuite(const Suite& suite, const RunnerOptions& o) {
         continue;
       }
       if (!it->killed && std::chrono::duration<double>(Clock::now() - it->start).count() > limit) {
-        kill(it->pid, SIGKILL);
+        kill(-it->pid, SIGKILL);  // the whole group: nothing the run started outlives it
         it->killed = true;
       }
       ++it;
@@ -231,7 +411,7 @@ io::Json RunSuite(const Suite& suite, const RunnerOptions& o) {
   }
   Progress(o.progress, results.size(), mine.size(), failing, start, true);
   std::error_code ec;
-  fs::remove_all(o.out / ".runs", ec);
+  fs::remove_all(work / ".runs", ec);
 
   io::Json runs = io::Json::array();
   io::Json walls = io::Json::object();
@@ -252,7 +432,9 @@ io::Json RunSuite(const Suite& suite, const RunnerOptions& o) {
                               {"wall_time_s", std::chrono::duration<double>(Clock::now() - start).count()},
                               {"run_wall_time_s", walls}}}};
   if (o.progress) fmt::print(stderr, "robustness: writing results.json, summary.md and report.html (plots by gnuplot)\n");
-  WriteOutputs(doc, o.out);
+  WriteOutputs(doc, work);
+  if (const int sig = StopSignals::Pending()) throw Interrupted(sig);
+  staging.Commit(o.out, o.force, o.shard);
   return doc;
 }
 
@@ -262,25 +444,36 @@ io::Json ComparableResults(const io::Json& results) {
   return j;
 }
 
-io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out) {
-  if (dirs.empty()) throw std::runtime_error("merge: expected at least one results folder");
+io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out, bool force) {
+  if (dirs.empty()) throw ResultsError("merge: expected at least one results folder");
+  // --out must not be an input, nor hold one: it is replaced whole.
+  const fs::path real_out = fs::weakly_canonical(RealOut(out));
+  for (const fs::path& d : dirs) {
+    std::error_code ec;
+    const fs::path real_in = fs::weakly_canonical(fs::absolute(d), ec);
+    const auto [o_end, i_it] = std::mismatch(real_out.begin(), real_out.end(), real_in.begin(), real_in.end());
+    if (o_end == real_out.end())
+      throw OutFolderError(fmt::format("--out '{}': is the input folder '{}' or contains it (merge into a new folder)", out.string(), d.string()));
+  }
+  CheckOutFolder(out, force, std::nullopt);
+  const StopSignals signals;
+
+  // Every input is read and validated before anything is written.
+  std::vector<io::Json> inputs;
+  for (const fs::path& d : dirs) inputs.push_back(ReadResultsFolder(d));
+
   io::Json merged;
-  std::map<int, io::Json> runs;
-  std::map<int, std::string> from;
+  std::map<long, io::Json> runs;
+  std::map<long, std::string> from;
+  std::map<long, fs::path> trace_source;
   io::Json shards = io::Json::array();
   io::Json walls = io::Json::object();
   double wall = 0.0;
   std::string isa;
-  for (const fs::path& d : dirs) {
-    const fs::path file = d / "results.json";
-    io::Json j;
-    try {
-      j = io::Json::parse(ReadFile(file));
-    } catch (const io::Json::exception& e) {
-      throw std::runtime_error(fmt::format("merge: {}: not a results file ({})", file.string(), e.what()));
-    }
-    if (!j.contains("format") || j["format"] != "gaitgen-robustness/1")
-      throw std::runtime_error(fmt::format("merge: {}: not a gaitgen robustness results file (format field)", file.string()));
+  for (std::size_t n = 0; n < dirs.size(); ++n) {
+    const fs::path& d = dirs[n];
+    const std::string file = (d / "results.json").string();
+    const io::Json& j = inputs[n];
     if (merged.is_null()) {
       merged = j;
     } else {
@@ -288,27 +481,23 @@ io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out) {
       io::Json a = j["suite"], b = merged["suite"];
       a.erase("source");
       b.erase("source");
-      if (a != b)
-        throw std::runtime_error(fmt::format("merge: {} comes from a different suite than {}", file.string(), dirs.front().string()));
+      if (a != b) throw ResultsError(fmt::format("{}: suite: comes from a different suite than {}", file, dirs.front().string()));
       if (j["version"] != merged["version"] || j["commit"] != merged["commit"])
-        throw std::runtime_error(fmt::format("merge: {} comes from gaitgen {} ({}), {} from {} ({})", file.string(),
-                                             j["version"].dump(), j["commit"].dump(), dirs.front().string(),
-                                             merged["version"].dump(), merged["commit"].dump()));
+        throw ResultsError(fmt::format("{}: version: comes from gaitgen {} ({}), {} from {} ({})", file, j["version"].dump(),
+                                       j["commit"].dump(), dirs.front().string(), merged["version"].dump(), merged["commit"].dump()));
+      if (j["total_runs"] != merged["total_runs"])
+        throw ResultsError(fmt::format("{}: total_runs: {}, but {} has {}", file, j["total_runs"].dump(), dirs.front().string(),
+                                       merged["total_runs"].dump()));
     }
     for (const io::Json& r : j["runs"]) {
-      const int index = r["index"].get<int>();
-      if (runs.count(index))
-        throw std::runtime_error(fmt::format("merge: run {} is in both {} and {}", index, from[index], d.string()));
+      const long index = r["index"].get<long>();
+      if (runs.count(index)) throw ResultsError(fmt::format("{}: runs: run {} is also in {}", file, index, from[index]));
       runs[index] = r;
       from[index] = d.string();
-      if (!r["trace"].get<std::string>().empty()) {
-        const fs::path src = d / r["trace"].get<std::string>();
-        const fs::path dst = out / r["trace"].get<std::string>();
-        fs::create_directories(dst.parent_path());
-        io::WriteFileAtomically(dst, ReadFile(src));
-      }
+      const std::string trace = r["trace"];
+      if (!trace.empty()) trace_source[index] = d / trace;
     }
-    for (const io::Json& s : j["execution"]["shards"]) shards.push_back(s);
+    for (const io::Json& sh : j["execution"]["shards"]) shards.push_back(sh);
     // Shards run on different machines may have used different instruction sets (results then
     // differ in the last bits): the merged file says which, or "mixed".
     const std::string shard_isa = j["execution"].value("isa", std::string("unknown"));
@@ -316,16 +505,16 @@ io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out) {
     for (const auto& [k, v] : j["execution"]["run_wall_time_s"].items()) walls[k] = v;
     wall += j["execution"]["wall_time_s"].get<double>();
   }
-  const int total = merged["total_runs"].get<int>();
+  const long total = merged["total_runs"].get<long>();
   std::string missing;
-  int n_missing = 0;
-  for (int i = 0; i < total; ++i)
+  long n_missing = 0;
+  for (long i = 0; i < total; ++i)
     if (!runs.count(i)) {
       if (n_missing++ < 10) missing += fmt::format(" {}", i);
     }
   if (n_missing > 0)
-    throw std::runtime_error(fmt::format("merge: {} of {} runs are missing (runs{}{}); merge every shard", n_missing, total,
-                                         missing, n_missing > 10 ? " ..." : ""));
+    throw ResultsError(fmt::format("merge: {} of {} runs are missing (runs{}{}); merge every shard", n_missing, total, missing,
+                                   n_missing > 10 ? " ..." : ""));
   io::Json list = io::Json::array();
   for (auto& [i, r] : runs) list.push_back(r);
   merged["runs"] = list;
@@ -336,7 +525,16 @@ io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out) {
                          {"wall_time_s", wall},
                          {"run_wall_time_s", walls},
                          {"merged_from", dirs.size()}};
-  WriteOutputs(merged, out);
+
+  Staging staging(out);
+  fs::create_directories(staging.path() / "traces");
+  for (const auto& [index, src] : trace_source) {
+    const std::string trace = runs[index]["trace"];
+    io::WriteFileAtomically(staging.path() / trace, ReadFile(src));
+  }
+  WriteOutputs(merged, staging.path());
+  if (const int sig = StopSignals::Pending()) throw Interrupted(sig);
+  staging.Commit(out, force, std::nullopt);
   return merged;
 }
 

@@ -8,10 +8,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "gaitgen/io/json.hpp"
+#include "gaitgen/robustness/results_schema.hpp"
 #include "gaitgen/robustness/scenario.hpp"
 
 namespace gaitgen::robustness {
@@ -44,10 +46,33 @@ Shard ParseShard(const std::string& text);
 /// neither is set; throws std::invalid_argument for malformed or inconsistent values.
 std::optional<Shard> ShardFromEnvironment();
 
+/// The run was stopped by SIGINT or SIGTERM: every child was killed, the staging folder removed,
+/// and the output folder left as it was. Exit code 128 + signal.
+struct Interrupted : std::runtime_error {
+  explicit Interrupted(int sig);
+  int signal;
+};
+
+/// An output folder that must not be written (bad input; the message names the flag and why).
+struct OutFolderError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Checks an output folder before anything runs. It may be missing (its parent must be a
+/// writable folder), an empty folder, or a gaitgen report (a results.json whose `format` is
+/// kResultsFormat), which is then replaced whole; anything else is refused unless `force`. A
+/// report that holds one shard of a sharded run is refused when `shard` is another shard (two
+/// shards never share a folder). A symbolic link to a folder is followed. Throws OutFolderError
+/// "FLAG 'PATH': problem".
+void CheckOutFolder(const std::filesystem::path& out, bool force, const std::optional<Shard>& shard, const std::string& flag = "--out");
+
 /// How to run.
 struct RunnerOptions {
-  /// Output folder (created); results.json, summary.md, report.html and traces/ go there.
+  /// Output folder: the report is assembled in a staging folder beside it and moved into place
+  /// when complete (CheckOutFolder says what may be replaced).
   std::filesystem::path out;
+  /// Replace `out` even when it is neither empty nor a gaitgen report.
+  bool force = false;
   /// Child processes at once, ≥ 1.
   int jobs = 1;
   Shard shard{};
@@ -58,16 +83,23 @@ struct RunnerOptions {
 };
 
 /// Runs this shard's runs of `suite` and returns the results document (also written to
-/// out/results.json together with the report). Throws std::runtime_error for I/O failures.
+/// out/results.json together with the report). Each child runs in its own process group, dies
+/// with the parent (PR_SET_PDEATHSIG) and has its group killed at the time limit. SIGINT and
+/// SIGTERM kill every child and throw Interrupted, leaving `out` as it was. Throws
+/// OutFolderError before running anything for an unusable `out`, std::runtime_error for I/O
+/// failures.
 io::Json RunSuite(const Suite& suite, const RunnerOptions& options);
 
 /// The results document's parts that must agree between any two executions of the same suite
 /// (everything except "execution", which records jobs, shards and wall times).
 io::Json ComparableResults(const io::Json& results);
 
-/// Merges the results.json of shard folders `dirs` into `out` (results, traces, report).
-/// Throws std::runtime_error when they come from different suites or versions, overlap, or
-/// leave runs missing.
-io::Json MergeResults(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out);
+/// Merges the results.json of shard folders `dirs` into `out` (results, traces, report), assembled
+/// in a staging folder and moved into place only when complete: a failed merge leaves `out` as it
+/// was. Every input is validated first (ReadResultsFolder). Throws ResultsError (an
+/// std::invalid_argument) "FILE: FIELD: problem" for a malformed file, files from different
+/// suites or versions, overlapping or missing runs; OutFolderError for an unusable `out`,
+/// including one that is or contains an input.
+io::Json MergeResults(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out, bool force = false);
 
 }  // namespace gaitgen::robustness

@@ -1,0 +1,271 @@
+#include "gaitgen/robustness/results_schema.hpp"
+
+#include <fmt/format.h>
+#include <sys/stat.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string_view>
+#include <vector>
+
+namespace gaitgen::robustness {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Largest count of runs or scenarios a results file may claim (the nightly suite has 1515 runs).
+constexpr long kMaxRuns = 10000000;
+
+/// A short, printable form of a JSON value for messages (at most ~60 characters).
+std::string Show(const io::Json& v) {
+  std::string s = v.dump(-1, ' ', true, io::Json::error_handler_t::replace);
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+class Checker {
+ public:
+  explicit Checker(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const std::string& field, const std::string& problem) const {
+    throw ResultsError(fmt::format("{}: {}: {}", file_, field, problem));
+  }
+
+  const io::Json& Get(const io::Json& obj, const std::string& field, const char* key) const {
+    if (!obj.is_object()) Fail(field, fmt::format("expected an object, got {}", Show(obj)));
+    const auto it = obj.find(key);
+    if (it == obj.end()) Fail(Join(field, key), "missing");
+    return *it;
+  }
+  const io::Json& Object(const io::Json& obj, const std::string& field, const char* key) const {
+    const io::Json& v = Get(obj, field, key);
+    if (!v.is_object()) Fail(Join(field, key), fmt::format("expected an object, got {}", Show(v)));
+    return v;
+  }
+  const io::Json& Array(const io::Json& obj, const std::string& field, const char* key) const {
+    const io::Json& v = Get(obj, field, key);
+    if (!v.is_array()) Fail(Join(field, key), fmt::format("expected a list, got {}", Show(v)));
+    return v;
+  }
+  std::string String(const io::Json& obj, const std::string& field, const char* key) const {
+    const io::Json& v = Get(obj, field, key);
+    if (!v.is_string()) Fail(Join(field, key), fmt::format("expected a string, got {}", Show(v)));
+    return v.get<std::string>();
+  }
+  std::string OneOf(const io::Json& obj, const std::string& field, const char* key, const std::vector<std::string_view>& allowed) const {
+    const std::string s = String(obj, field, key);
+    for (auto a : allowed)
+      if (s == a) return s;
+    std::string list;
+    for (auto a : allowed) list += fmt::format("{}'{}'", list.empty() ? "" : ", ", a);
+    Fail(Join(field, key), fmt::format("expected one of {}, got {}", list, Show(Get(obj, field, key))));
+  }
+  bool Bool(const io::Json& obj, const std::string& field, const char* key) const {
+    const io::Json& v = Get(obj, field, key);
+    if (!v.is_boolean()) Fail(Join(field, key), fmt::format("expected true or false, got {}", Show(v)));
+    return v.get<bool>();
+  }
+  double Number(const io::Json& obj, const std::string& field, const char* key, double lo = -std::numeric_limits<double>::max(),
+                double hi = std::numeric_limits<double>::max()) const {
+    const io::Json& v = Get(obj, field, key);
+    if (!v.is_number()) Fail(Join(field, key), fmt::format("expected a number, got {}", Show(v)));
+    const double d = v.get<double>();
+    if (!std::isfinite(d) || d < lo || d > hi) Fail(Join(field, key), fmt::format("expected a number in [{}, {}], got {}", lo, hi, Show(v)));
+    return d;
+  }
+  /// A number, or null for "not measured" (NaN is written as null).
+  void NumberOrNull(const io::Json& obj, const std::string& field, const char* key) const {
+    const io::Json& v = Get(obj, field, key);
+    if (!v.is_null() && !v.is_number()) Fail(Join(field, key), fmt::format("expected a number or null, got {}", Show(v)));
+  }
+  long Integer(const io::Json& obj, const std::string& field, const char* key, long lo, long hi) const {
+    const io::Json& v = Get(obj, field, key);
+    if (!v.is_number_integer()) Fail(Join(field, key), fmt::format("expected an integer, got {}", Show(v)));
+    if (v.is_number_unsigned() ? v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi) : (v.get<std::int64_t>() < lo || v.get<std::int64_t>() > hi))
+      Fail(Join(field, key), fmt::format("expected an integer in [{}, {}], got {}", lo, hi, Show(v)));
+    return static_cast<long>(v.get<std::int64_t>());
+  }
+  void Seed(const io::Json& obj, const std::string& field, const char* key) const {
+    const io::Json& v = Get(obj, field, key);
+    if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<std::int64_t>() < 0))
+      Fail(Join(field, key), fmt::format("expected a seed (integer >= 0), got {}", Show(v)));
+  }
+
+  static std::string Join(const std::string& field, const char* key) { return field.empty() ? key : field + "." + key; }
+  static std::string At(const std::string& field, std::size_t i) { return fmt::format("{}[{}]", field, i); }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+bool PlainName(std::string_view s) {
+  return !s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.") == std::string_view::npos;
+}
+
+struct ScenarioShape {
+  std::size_t events = 0;
+};
+
+std::map<std::string, ScenarioShape> CheckSuite(const Checker& c, const io::Json& suite) {
+  c.String(suite, "suite", "name");
+  c.String(suite, "suite", "description");
+  c.String(suite, "suite", "source");
+  c.String(suite, "suite", "text");
+  c.Number(suite, "suite", "time_limit_s", 0.0);
+  const io::Json& list = c.Array(suite, "suite", "scenarios");
+  if (list.size() > static_cast<std::size_t>(kMaxRuns)) c.Fail("suite.scenarios", "too many scenarios");
+  std::map<std::string, ScenarioShape> shapes;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string f = Checker::At("suite.scenarios", i);
+    const io::Json& sc = list[i];
+    const std::string name = c.String(sc, f, "name");
+    if (!PlainName(name)) c.Fail(f + ".name", fmt::format("expected letters, digits, '-', '_' or '.', got {}", Show(sc["name"])));
+    if (shapes.count(name)) c.Fail(f + ".name", fmt::format("'{}' is used twice", name));
+    c.String(sc, f, "description");
+    c.OneOf(sc, f, "cpg", {"matsuoka", "vdp", "coupled-matsuoka"});
+    c.OneOf(sc, f, "gait", {"tripod", "transition", "wave"});
+    const std::string mode = c.OneOf(sc, f, "mode", {"controller", "world"});
+    c.OneOf(sc, f, "time_unit", {mode == "world" ? "s" : "CPG time units"});
+    c.Number(sc, f, "cpg_time_per_second", std::numeric_limits<double>::min());
+    c.Number(sc, f, "duration", std::numeric_limits<double>::min());
+    const io::Json& th = c.Object(sc, f, "thresholds");
+    c.Number(th, f + ".thresholds", "min_converged_fraction", 0.0, 1.0);
+    c.Number(th, f + ".thresholds", "min_reconverged_fraction", 0.0, 1.0);
+    c.Number(th, f + ".thresholds", "max_reconvergence_periods", 0.0);
+    const io::Json& window = c.Array(sc, f, "plot_window");
+    if (window.size() != 2 || !window[0].is_number() || !window[1].is_number())
+      c.Fail(f + ".plot_window", fmt::format("expected [before, after], got {}", Show(window)));
+    const io::Json& events = c.Array(sc, f, "events");
+    for (std::size_t k = 0; k < events.size(); ++k) {
+      const std::string ef = Checker::At(f + ".events", k);
+      c.String(events[k], ef, "label");
+      c.Number(events[k], ef, "at");
+    }
+    shapes[name] = {events.size()};
+  }
+  return shapes;
+}
+
+void CheckRun(const Checker& c, const io::Json& run, const std::string& f, long total,
+              const std::map<std::string, ScenarioShape>& shapes) {
+  c.Integer(run, f, "index", 0, total - 1);
+  const std::string scenario = c.String(run, f, "scenario");
+  const auto shape = shapes.find(scenario);
+  if (shape == shapes.end()) c.Fail(f + ".scenario", fmt::format("'{}' is not a scenario of the suite", scenario));
+  c.Seed(run, f, "seed");
+  c.OneOf(run, f, "status", {"ok", "diverged", "failed"});
+  c.String(run, f, "reason");
+  ValidateTraceName(c.String(run, f, "trace"), c.file(), f + ".trace");
+  c.Bool(run, f, "converged_initially");
+  for (const char* k : {"initial_convergence_time", "initial_convergence_periods", "initial_convergence_s"}) c.NumberOrNull(run, f, k);
+  const io::Json& events = c.Array(run, f, "events");
+  if (events.size() != shape->second.events)
+    c.Fail(f + ".events", fmt::format("{} events, but scenario '{}' has {}", events.size(), scenario, shape->second.events));
+  for (std::size_t k = 0; k < events.size(); ++k) {
+    const std::string ef = Checker::At(f + ".events", k);
+    const io::Json& e = events[k];
+    for (const char* b : {"reached", "reconverged", "fell_after"}) c.Bool(e, ef, b);
+    for (const char* icr : {"icr_before", "icr_after"}) c.Integer(c.Object(e, ef, icr), Checker::Join(ef, icr), "total", 0, std::numeric_limits<int>::max());
+    for (const char* n : {"reconvergence_time", "reconvergence_periods", "reconvergence_s", "distance_before_m", "distance_after_m"})
+      c.NumberOrNull(e, ef, n);
+    c.Number(e, ef, "window_end");
+  }
+}
+
+void CheckExecution(const Checker& c, const io::Json& ex) {
+  c.Integer(ex, "execution", "jobs", 1, 1000000);
+  if (ex.contains("isa")) c.String(ex, "execution", "isa");
+  const io::Json& shards = c.Array(ex, "execution", "shards");
+  if (shards.empty()) c.Fail("execution.shards", "expected at least one shard");
+  for (std::size_t i = 0; i < shards.size(); ++i) {
+    const std::string f = Checker::At("execution.shards", i);
+    const long count = c.Integer(shards[i], f, "count", 1, 1000000);
+    c.Integer(shards[i], f, "index", 0, count - 1);
+  }
+  c.Number(ex, "execution", "time_limit_s", 0.0);
+  c.Number(ex, "execution", "wall_time_s", 0.0);
+  const io::Json& walls = c.Object(ex, "execution", "run_wall_time_s");
+  for (const auto& [k, v] : walls.items())
+    if (!v.is_number()) c.Fail("execution.run_wall_time_s." + k, fmt::format("expected a number, got {}", Show(v)));
+}
+
+}  // namespace
+
+void ValidateTraceName(const std::string& trace, const std::string& file, const std::string& field) {
+  if (trace.empty()) return;
+  constexpr std::string_view prefix = "traces/";
+  const std::string name = trace.rfind(prefix, 0) == 0 ? trace.substr(prefix.size()) : std::string();
+  bool plain = !name.empty() && name != "." && name != ".." && name.find('/') == std::string::npos;
+  for (char ch : name) plain = plain && static_cast<unsigned char>(ch) >= 0x20 && ch != 0x7f;
+  if (!plain)
+    throw ResultsError(fmt::format("{}: {}: {} is not a plain file name inside traces/ (expected traces/NAME, NAME without '/' or "
+                                   "'..')",
+                                   file, field, Show(io::Json(trace))));
+}
+
+void ValidateResults(const io::Json& results, const std::string& file) {
+  const Checker c(file);
+  if (!results.is_object()) c.Fail("(top level)", fmt::format("expected an object, got {}", Show(results)));
+  const std::string format = c.String(results, "", "format");
+  if (format != kResultsFormat)
+    c.Fail("format", fmt::format("expected '{}' (a gaitgen robustness results file), got {}", kResultsFormat, Show(results["format"])));
+  c.String(results, "", "version");
+  c.String(results, "", "commit");
+  const long total = c.Integer(results, "", "total_runs", 0, kMaxRuns);
+  const auto shapes = CheckSuite(c, c.Object(results, "", "suite"));
+  const io::Json& runs = c.Array(results, "", "runs");
+  if (runs.size() > static_cast<std::size_t>(total)) c.Fail("runs", fmt::format("{} runs, more than total_runs = {}", runs.size(), total));
+  std::set<long> seen;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string f = Checker::At("runs", i);
+    CheckRun(c, runs[i], f, total, shapes);
+    if (!seen.insert(runs[i]["index"].get<long>()).second) c.Fail(f + ".index", fmt::format("run {} is listed twice", runs[i]["index"].get<long>()));
+  }
+  CheckExecution(c, c.Object(results, "", "execution"));
+}
+
+io::Json ReadResultsFolder(const fs::path& dir) {
+  const fs::path file = dir / "results.json";
+  const std::string name = file.string();
+  struct stat st {};
+  if (::lstat(file.c_str(), &st) != 0) throw ResultsError(fmt::format("{}: cannot read (no such file)", name));
+  if (!S_ISREG(st.st_mode)) throw ResultsError(fmt::format("{}: not a regular file (a link or a special file is refused)", name));
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ResultsError(fmt::format("{}: cannot read", name));
+  std::ostringstream os;
+  os << in.rdbuf();
+  io::Json j;
+  try {
+    j = io::Json::parse(os.str());
+  } catch (const io::Json::parse_error& e) {
+    throw ResultsError(fmt::format("{}: (syntax): not valid JSON at byte {}", name, e.byte));
+  }
+  ValidateResults(j, name);
+  bool any_trace = false;
+  for (std::size_t i = 0; i < j["runs"].size(); ++i) any_trace = any_trace || !j["runs"][i]["trace"].get<std::string>().empty();
+  if (!any_trace) return j;
+  struct stat ds {};
+  const fs::path traces = dir / "traces";
+  if (::lstat(traces.c_str(), &ds) != 0 || !S_ISDIR(ds.st_mode))
+    throw ResultsError(fmt::format("{}: runs: traces are named, but {} is not a folder (a link is refused)", name, traces.string()));
+  for (std::size_t i = 0; i < j["runs"].size(); ++i) {
+    const std::string trace = j["runs"][i]["trace"];
+    if (trace.empty()) continue;
+    const fs::path p = dir / trace;
+    struct stat ts {};
+    if (::lstat(p.c_str(), &ts) != 0)
+      throw ResultsError(fmt::format("{}: runs[{}].trace: {} does not exist", name, i, p.string()));
+    if (!S_ISREG(ts.st_mode))
+      throw ResultsError(fmt::format("{}: runs[{}].trace: {} is not a regular file (a link or a special file is refused)", name, i, p.string()));
+  }
+  return j;
+}
+
+}  // namespace gaitgen::robustness
