@@ -5,10 +5,11 @@ add_executable(robustness_tests
   run_test.cpp
   suite_runner_test.cpp
   report_test.cpp
+  results_schema_test.cpp
   slurm_test.cpp)
 target_link_libraries(robustness_tests PRIVATE gaitgen::robustness gaitgen::io GTest::gtest_main fmt::fmt gaitgen_warnings)
 add_dependencies(robustness_tests gaitgen)
 target_compile_definitions(robustness_tests PRIVATE
   GAITGEN_BINARY="$<TARGET_FILE:gaitgen>"
   GAITGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(robustness_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
+gtest_discover_tests(robustness_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240 LABELS robustness)

@@ -124,5 +124,76 @@ TEST(Report, ScreenshotIsNotBlank) {
   EXPECT_GT(fs::file_size(d / "shot.png"), 50000u);
 }
 
+// No shell, nothing injected: paths and values reach gnuplot as inert text.
+
+TEST(ReportSafety, OutPathsWithQuotesCommandsSpacesAndNonAsciiMakeAValidReport) {
+  const fs::path d = FreshDir("hostile-out");
+  WriteText(d / "s.yaml", "suite: s\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 60, seeds: [1], events: [{at: 30, gait: wave}]}\n");
+  for (const std::string out : {"x'$(touch PWNED)'x", "a b `touch PWNED` \"q\" é ü 日本", "x';system('touch PWNED');'"}) {
+    // Passed as one argument, with no shell in between, from inside d (where PWNED would appear).
+    ASSERT_EQ(RunGaitgenArgs({"robustness", "--quiet", "--suite", (d / "s.yaml").string(), "--out", out}, d, d / "log"), 0)
+        << out << "\n" << ReadText(d / "log");
+    EXPECT_FALSE(fs::exists(d / "PWNED")) << out;
+    EXPECT_FALSE(fs::exists(d / out / "PWNED")) << out;
+    const std::string html = ReadText(d / out / "report.html");
+    EXPECT_EQ(html.find("plot not made"), std::string::npos) << out;
+    std::size_t svgs = 0;
+    for (auto at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) ++svgs;
+    EXPECT_EQ(svgs, 2u) << out;  // the whole run and its event
+  }
+}
+
+TEST(ReportSafety, ATimeUnitWithACommandGivenToMergeRunsNothing) {
+  const fs::path d = FreshDir("hostile-unit");
+  WriteText(d / "s.yaml", "suite: s\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 60, seeds: [1, 2], events: [{at: 30, gait: wave}]}\n");
+  for (int i = 0; i < 2; ++i)
+    ASSERT_EQ(RunGaitgenArgs({"robustness", "--quiet", "--suite", (d / "s.yaml").string(), "--out", i == 0 ? "s0" : "s1", "--shard",
+                              i == 0 ? "0/2" : "1/2"},
+                             d, d / "log"),
+              0);
+  io::Json j = ReadJson(d / "s0" / "results.json");
+  j["suite"]["scenarios"][0]["time_unit"] = "x)'\nsystem 'touch PWNED'\nprint '`touch PWNED`";
+  WriteText(d / "s0" / "results.json", j.dump());
+  EXPECT_EQ(RunGaitgenArgs({"robustness", "merge", "s0", "s1", "--out", "m"}, d, d / "log"), 2);
+  EXPECT_NE(ReadText(d / "log").find("s0/results.json: suite.scenarios[0].time_unit"), std::string::npos) << ReadText(d / "log");
+  EXPECT_FALSE(fs::exists(d / "PWNED"));
+  EXPECT_FALSE(fs::exists(d / "m"));
+}
+
+TEST(ReportSafety, SummaryEscapesNamesLabelsAndReasons) {
+  const fs::path d = FreshDir("md-escape");
+  const char* suite = R"(suite: "x | y\n# z <b>bold</b> `code`"
+scenarios:
+  - name: a
+    cpg: matsuoka
+    duration: 40
+    seeds: [1]
+    events: [{at: 20, gait: wave, label: "l | m\n## heading [link](http://e) <img src=x>"}]
+)";
+  RunnerOptions o;
+  o.out = d / "o";
+  const io::Json j = RunSuite(ParseSuite(suite, "md.yaml"), o);
+  const std::string md = SummaryMarkdown(j);
+  EXPECT_EQ(md.find("<b>"), std::string::npos) << md;
+  EXPECT_EQ(md.find("<img"), std::string::npos) << md;
+  EXPECT_EQ(md.find("\n## heading"), std::string::npos) << md;
+  EXPECT_EQ(md.find("\n# z"), std::string::npos) << md;
+  EXPECT_EQ(md.find("[link]"), std::string::npos) << md;
+  EXPECT_NE(md.find("l \\| m"), std::string::npos) << md;
+  EXPECT_NE(md.find("\\`code\\`"), std::string::npos) << md;
+  // The event's row still has as many cells as the table's header.
+  const std::string row = EventRow(md, "a");
+  ASSERT_FALSE(row.empty()) << md;
+  const auto table = md.find("| Scenario | Event |");
+  ASSERT_NE(table, std::string::npos) << md;
+  const std::string header = md.substr(table, md.find('\n', table) - table);
+  auto cells = [](const std::string& line) {
+    int bars = 0;
+    for (std::size_t i = 0; i < line.size(); ++i) bars += line[i] == '|' && (i == 0 || line[i - 1] != '\\');
+    return bars;
+  };
+  EXPECT_EQ(cells(row), cells(header)) << row;
+}
+
 }  // namespace
 }  // namespace gaitgen::robustness

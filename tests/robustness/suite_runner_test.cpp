@@ -3,7 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
+#include <chrono>
 #include <cstdlib>
+#include <functional>
+#include <thread>
 
 #include "test_util.hpp"
 
@@ -216,7 +221,7 @@ TEST(ShardedRun, MergeRefusesShardsOfDifferentSuites) {
   ASSERT_EQ(Shell(g + (d / "b.yaml").string() + " --out " + (d / "s1").string() + " --shard 1/2"), 0);
   EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + (d / "m").string() +
                   " 2> " + (d / "err").string()),
-            1);
+            2);  // bad input
   EXPECT_NE(ReadText(d / "err").find("different suite"), std::string::npos) << ReadText(d / "err");
   EXPECT_FALSE(fs::exists(d / "m" / "results.json"));
 }
@@ -243,6 +248,263 @@ TEST(Cli, BadShardFlagIsAUsageError) {
   EXPECT_EQ(Shell(Gaitgen() + " robustness --shard 4/4 --out " + (d / "o").string() + " 2> " + (d / "err").string()), 2);
   EXPECT_NE(ReadText(d / "err").find("--shard"), std::string::npos);
   EXPECT_FALSE(fs::exists(d / "o"));
+}
+
+TEST_F(ShardEnvironment, SlurmIdBelowTheArraysMinimumIsAnError) {
+  setenv("SLURM_ARRAY_TASK_ID", "0", 1);
+  setenv("SLURM_ARRAY_TASK_COUNT", "2", 1);
+  setenv("SLURM_ARRAY_TASK_MIN", "1", 1);  // would be shard -1
+  try {
+    ShardFromEnvironment();
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("SLURM_ARRAY_TASK_ID 0 is below SLURM_ARRAY_TASK_MIN 1"), std::string::npos) << e.what();
+  }
+}
+
+// --out: staged beside, moved into place whole; what may be replaced.
+
+const char* kTinySuite = "suite: tiny\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 40, seeds: [1, 2], events: [{at: 20, gait: wave}]}\n";
+
+/// Runs the tiny suite into `out` with extra flags; the exit code, stderr in `err`.
+int RunTiny(const fs::path& d, const fs::path& out, const std::string& flags = "") {
+  if (!fs::exists(d / "tiny.yaml")) WriteText(d / "tiny.yaml", kTinySuite);
+  return Shell(Gaitgen() + " robustness --quiet --suite " + (d / "tiny.yaml").string() + " --out " + out.string() + " " + flags +
+               " 2> " + (d / "err").string());
+}
+
+/// Names in `dir` that start with `prefix` (staging folders left behind).
+int CountStartingWith(const fs::path& dir, const std::string& prefix) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().rfind(prefix, 0) == 0;
+  return n;
+}
+
+TEST(OutFolder, AFolderThatIsNeitherEmptyNorAReportIsRefusedUnlessForced) {
+  const fs::path d = FreshDir("out-foreign");
+  fs::create_directories(d / "photos");
+  WriteText(d / "photos" / "cat.jpg", "meow");
+  EXPECT_EQ(RunTiny(d, d / "photos"), 2);
+  EXPECT_NE(ReadText(d / "err").find("--out '" + (d / "photos").string() + "': is neither empty nor a gaitgen report"), std::string::npos)
+      << ReadText(d / "err");
+  EXPECT_EQ(ReadText(d / "photos" / "cat.jpg"), "meow");
+  EXPECT_FALSE(fs::exists(d / "photos" / "results.json"));
+  ASSERT_EQ(RunTiny(d, d / "photos", "--force"), 0) << ReadText(d / "err");
+  EXPECT_TRUE(fs::exists(d / "photos" / "results.json"));
+  EXPECT_FALSE(fs::exists(d / "photos" / "cat.jpg"));  // replaced whole
+  EXPECT_EQ(CountStartingWith(d, ".photos.staging"), 0);
+}
+
+TEST(OutFolder, AnExistingReportIsReplacedWholeWithNoStaleTrace) {
+  const fs::path d = FreshDir("out-replace");
+  ASSERT_EQ(RunTiny(d, d / "o"), 0) << ReadText(d / "err");
+  WriteText(d / "o" / "traces" / "stale-seed9.csv", "old");
+  ASSERT_EQ(RunTiny(d, d / "o"), 0) << ReadText(d / "err");
+  EXPECT_FALSE(fs::exists(d / "o" / "traces" / "stale-seed9.csv"));
+  EXPECT_TRUE(fs::exists(d / "o" / "traces" / "a-seed1.csv"));
+  EXPECT_EQ(CountStartingWith(d, ".o.staging"), 0);
+}
+
+TEST(OutFolder, ASymlinkToAFolderIsFollowedAndStaysALink) {
+  const fs::path d = FreshDir("out-link");
+  fs::create_directories(d / "real");
+  fs::create_directory_symlink(d / "real", d / "link");
+  ASSERT_EQ(RunTiny(d, d / "link"), 0) << ReadText(d / "err");
+  EXPECT_TRUE(fs::is_symlink(d / "link"));
+  EXPECT_TRUE(fs::exists(d / "real" / "results.json"));
+}
+
+TEST(OutFolder, AnOutThatIsAFileIsRefusedBeforeAnythingRuns) {
+  const fs::path d = FreshDir("out-file");
+  WriteText(d / "f", "x");
+  EXPECT_EQ(RunTiny(d, d / "f"), 2);
+  EXPECT_NE(ReadText(d / "err").find("--out"), std::string::npos);
+  EXPECT_EQ(ReadText(d / "f"), "x");
+  EXPECT_EQ(RunTiny(d, d / "missing" / "o"), 2);
+  EXPECT_NE(ReadText(d / "err").find("does not exist"), std::string::npos) << ReadText(d / "err");
+}
+
+TEST(OutFolder, TwoShardsInOneFolderAreRefused) {
+  const fs::path d = FreshDir("out-shards");
+  ASSERT_EQ(RunTiny(d, d / "o", "--shard 0/2"), 0) << ReadText(d / "err");
+  const std::string first = ReadText(d / "o" / "results.json");
+  EXPECT_EQ(RunTiny(d, d / "o", "--shard 1/2"), 2);
+  EXPECT_NE(ReadText(d / "err").find("holds shard 0/2"), std::string::npos) << ReadText(d / "err");
+  EXPECT_EQ(ReadText(d / "o" / "results.json"), first);
+  EXPECT_EQ(RunTiny(d, d / "o", "--shard 0/2"), 0);  // the same shard again replaces it
+}
+
+TEST(Merge, AFailedMergeLeavesOutUntouchedAndOutMayNotBeAnInput) {
+  const fs::path d = FreshDir("merge-untouched");
+  ASSERT_EQ(RunTiny(d, d / "s0", "--shard 0/2"), 0);
+  ASSERT_EQ(RunTiny(d, d / "s1", "--shard 1/2"), 0);
+  ASSERT_EQ(Shell(Gaitgen() + " robustness merge " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + (d / "m").string() +
+                  " > /dev/null"),
+            0);
+  const std::string before = ReadText(d / "m" / "results.json");
+  // s1 alone leaves runs missing: refused, m as it was.
+  EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + (d / "s1").string() + " --out " + (d / "m").string() + " 2> " + (d / "err").string()), 2);
+  EXPECT_EQ(ReadText(d / "m" / "results.json"), before);
+  EXPECT_EQ(CountStartingWith(d, ".m.staging"), 0);
+  // --out equal to an input, or holding one.
+  EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + (d / "s0").string() +
+                  " 2> " + (d / "err").string()),
+            2);
+  EXPECT_NE(ReadText(d / "err").find("is the input folder"), std::string::npos) << ReadText(d / "err");
+  EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + d.string() +
+                  " --force 2> " + (d / "err").string()),
+            2);
+  EXPECT_TRUE(fs::exists(d / "s0" / "results.json"));
+}
+
+/// A shard folder whose results.json has had `edit` applied.
+fs::path Tampered(const fs::path& d, const std::string& name, const std::function<void(io::Json&)>& edit) {
+  const fs::path dir = d / name;
+  fs::create_directories(dir);
+  fs::copy(d / "s0", dir, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  io::Json j = ReadJson(dir / "results.json");
+  edit(j);
+  WriteText(dir / "results.json", j.dump());
+  return dir;
+}
+
+TEST(Merge, TracePathsMustStayInsideTheShardsTracesFolder) {
+  const fs::path d = FreshDir("merge-traces");
+  ASSERT_EQ(RunTiny(d, d / "s0", "--shard 0/2"), 0);
+  ASSERT_EQ(RunTiny(d, d / "s1", "--shard 1/2"), 0);
+  WriteText(d / "secret.txt", "secret");
+  for (const std::string bad : {"../secret.txt", "traces/../../secret.txt", "/etc/passwd", "traces/sub/x.csv", "traces/"}) {
+    const fs::path dir = Tampered(d, "bad", [&](io::Json& j) { j["runs"][0]["trace"] = bad; });
+    fs::remove_all(d / "m");
+    EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + dir.string() + " " + (d / "s1").string() + " --out " + (d / "m").string() + " 2> " +
+                    (d / "err").string()),
+              2)
+        << bad;
+    const std::string err = ReadText(d / "err");
+    EXPECT_NE(err.find((dir / "results.json").string() + ": runs[0].trace:"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(d / "m")) << bad;
+    fs::remove_all(dir);
+  }
+  // A trace that is a symbolic link (to a file outside) is refused too.
+  const fs::path dir = Tampered(d, "link", [](io::Json&) {});
+  fs::remove(dir / "traces" / "a-seed1.csv");
+  fs::create_symlink(d / "secret.txt", dir / "traces" / "a-seed1.csv");
+  EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + dir.string() + " " + (d / "s1").string() + " --out " + (d / "m").string() + " 2> " +
+                  (d / "err").string()),
+            2);
+  EXPECT_NE(ReadText(d / "err").find("is not a regular file"), std::string::npos) << ReadText(d / "err");
+  EXPECT_FALSE(fs::exists(d / "m"));
+}
+
+TEST(Merge, MalformedFilesNameTheFileAndTheField) {
+  const fs::path d = FreshDir("merge-malformed");
+  ASSERT_EQ(RunTiny(d, d / "s0", "--shard 0/2"), 0);
+  ASSERT_EQ(RunTiny(d, d / "s1", "--shard 1/2"), 0);
+  struct Case {
+    std::function<void(io::Json&)> edit;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {[](io::Json& j) { j["runs"] = 5; }, "runs: expected a list, got 5"},
+      {[](io::Json& j) { j["runs"][0]["index"] = "zero"; }, "runs[0].index: expected an integer"},
+      {[](io::Json& j) { j["runs"][0]["events"][0].erase("reached"); }, "runs[0].events[0].reached: missing"},
+      {[](io::Json& j) { j["suite"]["scenarios"][0]["time_unit"] = "CPG time units\nsystem 'touch PWNED'"; },
+       "suite.scenarios[0].time_unit: expected one of"},
+      {[](io::Json& j) { j["execution"]["shards"][0]["index"] = -1; }, "execution.shards[0].index: expected an integer in"},
+      {[](io::Json& j) { j["format"] = "other/1"; }, "format: expected 'gaitgen-robustness/1'"},
+  };
+  for (const Case& c : cases) {
+    const fs::path dir = Tampered(d, "bad", c.edit);
+    EXPECT_EQ(RunGaitgenArgs({"robustness", "merge", dir.string(), (d / "s1").string(), "--out", (d / "m").string()}, d, d / "err"), 2)
+        << c.expected;
+    const std::string err = ReadText(d / "err");
+    EXPECT_NE(err.find((dir / "results.json").string() + ": " + c.expected), std::string::npos) << err;
+    EXPECT_EQ(err.find("json.exception"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(d / "m"));
+    EXPECT_FALSE(fs::exists(d / "PWNED"));
+    fs::remove_all(dir);
+  }
+  WriteText(d / "s1" / "results.json", "{\"format\": ");
+  EXPECT_EQ(RunGaitgenArgs({"robustness", "merge", (d / "s0").string(), (d / "s1").string(), "--out", (d / "m").string()}, d, d / "err"), 2);
+  EXPECT_NE(ReadText(d / "err").find((d / "s1" / "results.json").string() + ": (syntax): not valid JSON"), std::string::npos)
+      << ReadText(d / "err");
+}
+
+// Signals: every child stopped within a second, --out as it was, exit 128 + signal.
+
+const char* kHangSuite = "suite: hang\ntime_limit_s: 120\nscenarios:\n  - {name: h, cpg: matsuoka, duration: 60, seeds: [1, 2, 3], "
+                         "traced_seeds: 0, events: [{at: 1, fault: hang}]}\n";
+
+/// Starts the hang suite into `out` with two jobs and waits until both children run.
+pid_t StartHanging(const fs::path& d, const fs::path& out, std::vector<pid_t>& children) {
+  WriteText(d / "hang.yaml", kHangSuite);
+  const pid_t pid = SpawnGaitgen({"robustness", "--quiet", "--suite", (d / "hang.yaml").string(), "--out", out.string(), "--jobs", "2"}, d,
+                                 d / "log");
+  for (int i = 0; i < 1000 && children.size() < 2; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    children = ChildrenOf(pid);
+  }
+  return pid;
+}
+
+bool AllDeadWithin(const std::vector<pid_t>& pids, std::chrono::milliseconds limit) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  for (;;) {
+    bool all = true;
+    for (pid_t p : pids) all = all && Dead(p);
+    if (all) return true;
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+class Signals : public ::testing::TestWithParam<int> {};
+
+TEST_P(Signals, StopEveryChildAndLeaveOutAsItWas) {
+  const int sig = GetParam();
+  const fs::path d = FreshDir("signal-" + std::to_string(sig));
+  ASSERT_EQ(RunTiny(d, d / "o"), 0);
+  const std::string before = ReadText(d / "o" / "results.json");
+  std::vector<pid_t> children;
+  const pid_t pid = StartHanging(d, d / "o", children);
+  ASSERT_EQ(children.size(), 2u) << ReadText(d / "log");
+  ASSERT_EQ(kill(pid, sig), 0);
+  EXPECT_TRUE(AllDeadWithin(children, std::chrono::milliseconds(1000)));
+  EXPECT_EQ(WaitExit(pid), 128 + sig) << ReadText(d / "log");
+  EXPECT_NE(ReadText(d / "log").find("interrupted by"), std::string::npos) << ReadText(d / "log");
+  EXPECT_EQ(ReadText(d / "o" / "results.json"), before);
+  EXPECT_EQ(CountStartingWith(d, ".o.staging"), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(IntAndTerm, Signals, ::testing::Values(SIGINT, SIGTERM),
+                         [](const ::testing::TestParamInfo<int>& i) { return std::string(i.param == SIGINT ? "SIGINT" : "SIGTERM"); });
+
+TEST(SignalsKill, AHangingChildDiesWithItsParentEvenUnderSigkill) {
+  const fs::path d = FreshDir("signal-kill");
+  std::vector<pid_t> children;
+  const pid_t pid = StartHanging(d, d / "o", children);
+  ASSERT_EQ(children.size(), 2u) << ReadText(d / "log");
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  EXPECT_EQ(WaitExit(pid), 128 + SIGKILL);
+  EXPECT_TRUE(AllDeadWithin(children, std::chrono::milliseconds(1000)));
+  EXPECT_FALSE(fs::exists(d / "o"));  // never committed
+}
+
+TEST(RunSuite, ATimedOutChildsWholeProcessGroupIsKilled) {
+  const fs::path d = FreshDir("timeout-group");
+  WriteText(d / "hang.yaml", kHangSuite);
+  const pid_t pid = SpawnGaitgen({"robustness", "--quiet", "--suite", (d / "hang.yaml").string(), "--out", (d / "o").string(), "--jobs",
+                                  "1", "--time-limit", "1"},
+                                 d, d / "log");
+  std::vector<pid_t> children;
+  for (int i = 0; i < 500 && children.empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    children = ChildrenOf(pid);
+  }
+  ASSERT_EQ(children.size(), 1u);
+  EXPECT_EQ(getpgid(children[0]), children[0]);  // its own process group
+  EXPECT_TRUE(AllDeadWithin(children, std::chrono::milliseconds(3000)));
+  EXPECT_LT(WaitExit(pid), 128) << ReadText(d / "log");  // timeouts are failed runs; the parent ends normally
 }
 
 }  // namespace

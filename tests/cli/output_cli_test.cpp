@@ -1,0 +1,148 @@
+// Output files: what `--json` and `--trace` may replace, what they write as a stream, and what
+// they refuse, checked before the run (lib/io/files.hpp states the rules).
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "cli_runner.hpp"
+
+namespace gaitgen::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path Fresh(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("gaitgen-out-" + std::to_string(::getpid()) + "-" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string Read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+const char* kShort = "learn --iterations 200 ";
+
+TEST(OutputFiles, DevNullIsWrittenAsAStreamAndStaysADevice) {
+  struct stat before {}, after {};
+  ASSERT_EQ(stat("/dev/null", &before), 0);
+  const CliResult r = RunGaitgen(std::string(kShort) + "--json /dev/null --trace /dev/zero");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(stat("/dev/null", &after), 0);
+  EXPECT_TRUE(S_ISCHR(after.st_mode));
+  EXPECT_EQ(before.st_ino, after.st_ino);  // not replaced (as root it used to be)
+  EXPECT_EQ(before.st_rdev, after.st_rdev);
+}
+
+TEST(OutputFiles, DevStdoutCarriesTheJsonAndTheSummaryMovesToStderr) {
+  const CliResult r = RunGaitgen(std::string(kShort) + "--json /dev/stdout");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::accept(r.out)) << r.out;
+  EXPECT_NE(r.err.find("learned a"), std::string::npos) << r.err;
+}
+
+TEST(OutputFiles, DevNullWorksForAnotherUser) {
+  if (::geteuid() != 0 || std::system("command -v setpriv > /dev/null") != 0) GTEST_SKIP() << "needs root and setpriv";
+  const CliResult r = RunGaitgen(std::string(kShort) + "--json /dev/null");  // warm-up: the binary path is readable
+  ASSERT_EQ(r.exit_code, 0);
+  const int rc = std::system(("setpriv --reuid=65534 --regid=65534 --clear-groups " + std::string(GAITGEN_BINARY) +
+                              " learn --iterations 200 --json /dev/null > /dev/null 2>&1")
+                                 .c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 0);
+}
+
+TEST(OutputFiles, AFifoIsWrittenInPlace) {
+  const fs::path d = Fresh("fifo");
+  const fs::path fifo = d / "pipe";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  std::string got;
+  std::thread reader([&] { got = Read(fifo); });
+  const CliResult r = RunGaitgen(std::string(kShort) + "--json " + fifo.string());
+  reader.join();
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::accept(got)) << got;
+  struct stat st {};
+  ASSERT_EQ(lstat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+  fs::remove_all(d);
+}
+
+TEST(OutputFiles, ASymlinkIsFollowedAndStaysALink) {
+  const fs::path d = Fresh("link");
+  { std::ofstream(d / "target.json") << "old"; }
+  fs::permissions(d / "target.json", fs::perms(0640));
+  fs::create_symlink("target.json", d / "link.json");
+  const CliResult r = RunGaitgen(std::string(kShort) + "--json " + (d / "link.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(d / "link.json"));
+  EXPECT_TRUE(nlohmann::json::accept(Read(d / "target.json")));
+  EXPECT_EQ(fs::status(d / "target.json").permissions() & fs::perms::all, fs::perms(0640));  // the mode is kept
+  fs::remove_all(d);
+}
+
+struct Refused {
+  std::string name;
+  std::string flags;  // {d} is the test's folder
+  std::string must_mention;
+};
+
+class OutputRefused : public ::testing::TestWithParam<Refused> {};
+
+TEST_P(OutputRefused, BeforeTheRunWithExitTwoNamingTheFlag) {
+  const fs::path d = Fresh("refused-" + GetParam().name);
+  fs::create_directories(d / "folder");
+  fs::create_symlink(d / "nowhere" / "x.json", d / "dangling.json");
+  std::string flags = GetParam().flags;
+  for (auto at = flags.find("{d}"); at != std::string::npos; at = flags.find("{d}")) flags.replace(at, 3, d.string());
+  // A long run: a refusal after the run would take seconds; before it, it is immediate.
+  const CliResult r = RunGaitgen("learn --iterations 100000000 " + flags);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(GetParam().must_mention), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "nowhere"));
+  EXPECT_FALSE(fs::exists(d / "same.json"));
+  fs::remove_all(d);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Paths, OutputRefused,
+    ::testing::Values(Refused{"same_path", "--json {d}/same.json --trace {d}/same.json", "are the same file"},
+                      Refused{"same_stdout", "--json - --trace /dev/stdout", "are the same file"},
+                      Refused{"folder", "--json {d}/folder", "--json '"},
+                      Refused{"missing_folder", "--trace {d}/nowhere/t.csv", "--trace '"},
+                      Refused{"dangling_link", "--json {d}/dangling.json", "symbolic link to something that does not exist"}),
+    [](const auto& test_info) { return test_info.param.name; });
+
+TEST(OutputFiles, AFileOfAnotherUserIsNotReplaced) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to give a file away";
+  const fs::path d = Fresh("owner");
+  { std::ofstream(d / "theirs.json") << "theirs"; }
+  ASSERT_EQ(chown((d / "theirs.json").c_str(), 65534, 65534), 0);
+  const CliResult r = RunGaitgen(std::string(kShort) + "--json " + (d / "theirs.json").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("owned by another user"), std::string::npos) << r.err;
+  EXPECT_EQ(Read(d / "theirs.json"), "theirs");
+  fs::remove_all(d);
+}
+
+TEST(OutputFiles, AWriteErrorOnStandardOutputExitsNonZero) {
+  for (const char* cmd : {"learn --iterations 200 > /dev/full", "learn --iterations 200 --json - > /dev/full",
+                          "walk --duration 0.5 --learn-iterations 200 > /dev/full"}) {
+    const CliResult r = RunGaitgen(cmd);
+    EXPECT_EQ(r.exit_code, 1) << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << cmd << "\n" << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace gaitgen::testing
