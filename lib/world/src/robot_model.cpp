@@ -124,6 +124,26 @@ RobotModel ParseRobotModel(const std::string& xml, const std::filesystem::path& 
     link.inertial.origin = ToIsometry(in.origin);
     link.inertial.inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
     if (auto problem = InertiaProblem(link.inertial.inertia)) Fail(source, fmt::format("link '{}': {}", l->name, *problem));
+    for (const urdf::VisualSharedPtr& v : l->visual_array) {
+      if (!v || !v->geometry) continue;
+      CollisionShape shape;
+      shape.origin = ToIsometry(v->origin);
+      if (v->geometry->type == urdf::Geometry::SPHERE) {
+        shape.type = CollisionShape::Type::kSphere;
+        shape.size = {static_cast<const urdf::Sphere&>(*v->geometry).radius, 0.0, 0.0};
+      } else if (v->geometry->type == urdf::Geometry::BOX) {
+        const auto& b = static_cast<const urdf::Box&>(*v->geometry);
+        shape.type = CollisionShape::Type::kBox;
+        shape.size = {b.dim.x, b.dim.y, b.dim.z};
+      } else if (v->geometry->type == urdf::Geometry::CYLINDER) {
+        const auto& cy = static_cast<const urdf::Cylinder&>(*v->geometry);
+        shape.type = CollisionShape::Type::kCylinder;
+        shape.size = {cy.radius, cy.length, 0.0};
+      } else {
+        continue;  // a mesh: nothing to draw it with
+      }
+      if (shape.size.allFinite() && shape.size.maxCoeff() > 0.0 && shape.size.minCoeff() >= 0.0) link.visuals.push_back(shape);
+    }
     for (const urdf::CollisionSharedPtr& c : l->collision_array) {
       if (!c || !c->geometry) continue;
       CollisionShape shape;

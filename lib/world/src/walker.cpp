@@ -557,6 +557,8 @@ BodyState Walker::body() const { return ToBodyState(impl_->BodyPose()); }
 std::uint8_t Walker::contacts() const { return impl_->contacts; }
 std::uint8_t Walker::swinging() const { return impl_->Swinging(); }
 bool Walker::diverged() const { return impl_->diverged; }
+const std::array<const char*, kLegs>& LegUrdfNames() { return kLegNames; }
+
 std::array<double, 18> Walker::joint_angles() const { return impl_->JointAngles(); }
 const LearningEvaluation& Walker::learning_at_start() const { return impl_->learning; }
 const WalkConfig& Walker::config() const { return impl_->config; }

@@ -34,6 +34,9 @@ struct RobotLink {
   int parent_joint = -1;
   LinkInertial inertial;
   std::vector<CollisionShape> collisions;
+  /// The link's <visual> primitives (sphere, box, cylinder; a mesh visual is skipped), for
+  /// drawing it (the replay); the simulation uses only `collisions`.
+  std::vector<CollisionShape> visuals;
 };
 
 /// A joint between two links. `origin` places the child link frame in the parent link frame at

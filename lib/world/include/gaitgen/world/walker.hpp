@@ -127,6 +127,10 @@ WalkConfig MakeWalkConfig(CpgKind cpg, Gait gait, std::uint64_t seed = 1);
 /// 2.8 (T ≈ 3.1).
 double DefaultCpgTimePerSecond(CpgKind cpg);
 
+/// The URDF name of each leg (its links `<name>_coxa`, ... and joints `<name>_coxa_joint`, ...),
+/// in the controller's leg order (index 0 = the paper's leg 1).
+const std::array<const char*, kLegs>& LegUrdfNames();
+
 /// models/phantomx/phantomx.urdf: under $GAITGEN_MODELS_DIR when set, else in the source tree
 /// this was built from.
 std::filesystem::path DefaultUrdfPath();
