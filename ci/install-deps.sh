@@ -14,8 +14,8 @@ packages=(
   clang libclang-rt-14-dev
   # performance gate and reports
   valgrind gnuplot-nox python3
-  # report rendering test and distributed runs
-  chromium slurm-wlm munge
+  # report rendering test and distributed runs; three.js for the reports' 3D replay
+  chromium slurm-wlm munge libjs-three
 )
 
 missing=()

@@ -15,6 +15,7 @@ add_library(gaitgen_world
   src/gait_monitor.cpp
   src/walker.cpp
   src/trace_csv.cpp
+  src/replay.cpp
   # The world's JSON lives with io's JSON but needs the world's types, so it is built here
   # (io itself stays free of Bullet).
   ${PROJECT_SOURCE_DIR}/lib/io/src/world_json.cpp)
@@ -26,3 +27,28 @@ target_compile_definitions(gaitgen_world PUBLIC ${BULLET_DEFINITIONS}
 target_link_libraries(gaitgen_world
   PUBLIC gaitgen::core gaitgen::io ${BULLET_LIBRARIES}
   PRIVATE urdfdom::urdfdom_model fmt::fmt gaitgen_warnings)
+
+# The replay (replay.hpp) inlines three.js from Debian's libjs-three and the player script; both are
+# compiled in as strings. Without libjs-three a replay says it is not available.
+find_file(GAITGEN_THREE_JS three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH)
+if(GAITGEN_THREE_JS)
+  set(embed_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  foreach(js three_js replay_player_js)
+    if(js STREQUAL "three_js")
+      set(input ${GAITGEN_THREE_JS})
+      set(symbol kGaitgenThreeJs)
+    else()
+      set(input ${CMAKE_CURRENT_SOURCE_DIR}/src/replay_player.js)
+      set(symbol kGaitgenReplayPlayerJs)
+    endif()
+    add_custom_command(OUTPUT ${embed_dir}/${js}.cpp
+      COMMAND ${CMAKE_COMMAND} -DINPUT=${input} -DOUT=${embed_dir}/${js}.cpp -DNAME=${symbol}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/src/embed_js.cmake
+      DEPENDS ${input} ${CMAKE_CURRENT_SOURCE_DIR}/src/embed_js.cmake
+      COMMENT "Inlining ${js}")
+    target_sources(gaitgen_world PRIVATE ${embed_dir}/${js}.cpp)
+  endforeach()
+  target_compile_definitions(gaitgen_world PRIVATE GAITGEN_HAVE_THREE_JS=1)
+else()
+  message(STATUS "three.js not found (Debian package libjs-three): replays will say they are not available")
+endif()
