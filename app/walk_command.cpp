@@ -14,6 +14,7 @@
 #include "gaitgen/core/simd.hpp"
 #include "gaitgen/io/files.hpp"
 #include "gaitgen/io/world_json.hpp"
+#include "gaitgen/world/replay.hpp"
 #include "gaitgen/world/trace_csv.hpp"
 #include "gaitgen/world/walker.hpp"
 #include "options.hpp"
@@ -24,6 +25,16 @@ namespace {
 
 /// Longest walk, physics steps (1e9 steps of 0.01 s is about 116 days of robot time).
 constexpr double kMaxWalkSteps = 1e9;
+
+/// Sends each trace row to both sinks (the CSV trace and the replay), either of which may be absent.
+struct BothSinks : world::TraceSink {
+  world::TraceSink* first = nullptr;
+  world::TraceSink* second = nullptr;
+  void Write(const world::TraceRow& row) override {
+    if (first) first->Write(row);
+    if (second) second->Write(row);
+  }
+};
 
 struct WalkOptions {
   std::string cpg = "matsuoka";
@@ -39,6 +50,7 @@ struct WalkOptions {
   std::string urdf;
   std::string json;
   std::string trace;
+  std::string replay;
   double trace_period = 0.01;
   std::vector<std::string> set;
 };
@@ -49,7 +61,7 @@ int RunWalkCommand(const WalkOptions& o) {
   const auto mode = world::ParseWalkMode(o.mode);
   if (!mode) throw UsageError(fmt::format("--mode '{}': expected learn-first or online", o.mode));
   const std::uint64_t seed = ParseSeedFlag(o.seed);
-  CheckOutputFlags({{"--json", o.json}, {"--trace", o.trace}});
+  CheckOutputFlags({{"--json", o.json}, {"--trace", o.trace}, {"--replay", o.replay}});
   world::WalkConfig config = world::MakeWalkConfig(kind, gait, seed);
   config.controller = world::WalkControllerConfig(kind, gait, ParsePresetFlag(o.preset));
   if (o.ordering) config.controller.learner.ordering.form = ParseOrderingFlag(*o.ordering);
@@ -70,6 +82,19 @@ int RunWalkCommand(const WalkOptions& o) {
 
   std::optional<world::CsvTraceSink> trace;
   if (!o.trace.empty()) trace.emplace();
+  std::optional<world::ReplayRecorder> replay;
+  io::Json robot;
+  if (!o.replay.empty()) {
+    replay.emplace();
+    try {
+      robot = world::ReplayRobotJson(world::LoadRobotModel(config.urdf));
+    } catch (const std::runtime_error& e) {
+      throw UsageError(fmt::format("--replay: {}", e.what()));
+    }
+  }
+  BothSinks sinks;
+  if (trace) sinks.first = &*trace;
+  if (replay) sinks.second = &*replay;
   // A bad model file or configuration value is bad input (exit 2), reported with its file/field.
   std::unique_ptr<world::Walker> made;
   try {
@@ -80,7 +105,7 @@ int RunWalkCommand(const WalkOptions& o) {
     throw UsageError(e.what());
   }
   world::Walker& walker = *made;
-  if (trace) walker.SetTraceSink(&*trace, o.trace_period);
+  if (trace || replay) walker.SetTraceSink(&sinks, o.trace_period);
   const long steps = std::lround(steps_exact);
   for (long k = 0; k < steps && !walker.diverged(); ++k) walker.Step();
   world::WalkResult r;
@@ -113,6 +138,17 @@ int RunWalkCommand(const WalkOptions& o) {
     io::WriteFileAtomically(o.json, j.dump(2) + "\n");
   }
   if (trace) io::WriteFileAtomically(o.trace, trace->text());
+  if (replay) {
+    world::Replay& rp = replay->replay();
+    rp.title = fmt::format("{} CPG, {} gait, seed {}", o.cpg, o.gait, seed);
+    if (m.transient_s < m.sim_time_s) rp.events.push_back({m.transient_s, "end of the transient: the gait measures start"});
+    if (m.fell) rp.events.push_back({m.fall_time_s, "the robot fell"});
+    const std::string note = fmt::format(
+        "gaitgen {} walk: {} CPG, {} gait, mode {}, seed {}, {:.2f} s walked, {:.3f} m forward{}. Feet turn orange while they touch "
+        "the ground. The ground is drawn flat.",
+        GAITGEN_VERSION, o.cpg, o.gait, o.mode, seed, m.sim_time_s, m.distance_m, m.fell ? ", fell" : "");
+    io::WriteFileAtomically(o.replay, world::ReplayPage(rp, robot, "gaitgen walk replay: " + rp.title, note));
+  }
   return m.diverged ? 3 : 0;
 }
 
@@ -140,7 +176,10 @@ Command AddWalkCommand(CLI::App& root) {
   app->add_option("--urdf", o->urdf, "Robot URDF (default models/phantomx/phantomx.urdf)");
   app->add_option("--json", o->json, "Write the measures as JSON to FILE (- for standard output)");
   app->add_option("--trace", o->trace, "Write a CSV of body pose, joint angles, contacts and triggers to FILE");
-  app->add_option("--trace-period", o->trace_period, "Trace sample period, s (> 0)")->capture_default_str()->check(PositiveFinite());
+  app->add_option("--replay", o->replay,
+                  "Write a self-contained HTML page with a 3D replay of the walk to FILE (frames at least 0.04 s apart, from the trace "
+                  "sampling)");
+  app->add_option("--trace-period", o->trace_period, "Trace sample period, s (> 0; also the replay's when above 0.04)")->capture_default_str()->check(PositiveFinite());
   app->add_option("--set", o->set, "Set a controller parameter, NAME=VALUE (repeatable; applied before learning)");
   return Command{app, [o] { return RunWalkCommand(*o); }};
 }
