@@ -7,7 +7,8 @@ add_library(gaitgen_robustness
   src/run.cpp
   src/suite_runner.cpp
   src/results_schema.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/replay.cpp)
 add_library(gaitgen::robustness ALIAS gaitgen_robustness)
 target_include_directories(gaitgen_robustness PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gaitgen_robustness PUBLIC gaitgen::core gaitgen::io PRIVATE yaml-cpp fmt::fmt gaitgen_warnings)
@@ -35,7 +36,7 @@ endif()
 # libFuzzer targets for the scenario parser and the results.json reader that `merge` and the
 # report use (clang only; see fuzz/run-fuzz.sh).
 if(GAITGEN_BUILD_FUZZERS)
-  add_executable(robustness_results_fuzzer fuzz/results_fuzzer.cpp src/results_schema.cpp src/report.cpp)
+  add_executable(robustness_results_fuzzer fuzz/results_fuzzer.cpp src/results_schema.cpp src/report.cpp src/replay.cpp)
   target_include_directories(robustness_results_fuzzer PRIVATE include)
   target_link_libraries(robustness_results_fuzzer PRIVATE gaitgen::io fmt::fmt)
   target_compile_options(robustness_results_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "gaitgen/io/files.hpp"
+#include "gaitgen/robustness/replay.hpp"
 
 namespace gaitgen::robustness {
 
@@ -476,6 +477,7 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
   std::map<std::string, io::Json> scenarios;
   for (const io::Json& sc : results["suite"]["scenarios"]) scenarios[sc["name"]] = sc;
   std::string current;
+  int replays = 0;
   for (const io::Json& r : results["runs"]) {
     const std::string trace_name = r["trace"];
     if (trace_name.empty()) continue;
@@ -516,7 +518,9 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
     }
     if (sc["mode"] == "world")
       h += plotter.Plot(PathPlot(trace), fmt::format("{} seed {}: body path seen from above", current, r["seed"].dump()), 420);
+    if (sc["mode"] == "world") h += RunReplayHtml(sc, r, dir, ++replays);  // the 3D replay (replay.cpp)
   }
+  if (replays > 0) h += ReplayScriptsHtml();
   h += fmt::format("<h2>Reproduce</h2><p>Suite file <code>{}</code>; every run's configuration and seed are in results.json.</p>\n"
                    "<details><summary>Suite file</summary><pre>{}</pre></details>\n</body></html>\n",
                    Html(results["suite"]["source"]), Html(results["suite"]["text"]));

@@ -137,7 +137,14 @@ struct TraceWriter {
   bool world = false;
   void Header() {
     text = "t,a,inv_period,epsilon,phi1,phi2,phi3,phi4,phi5,phi6,frequency_error,order_error,timing_error,triggers";
-    if (world) text += ",x,y,contacts";
+    // World runs: the body's path and feet for the plots, then its height, orientation and the
+    // joint angles for the report's 3D replay (positions 0.01 mm, angles 0.1 mrad: enough to
+    // draw, and a fifth of the row of full precision).
+    if (world) {
+      text += ",x,y,contacts,z,roll,pitch,yaw";
+      for (int i = 1; i <= kLegs; ++i)
+        for (const char* j : {"coxa", "femur", "tibia"}) text += fmt::format(",q{}_{}", i, j);
+    }
     text += "\n";
   }
 };
@@ -349,7 +356,9 @@ struct WorldBackend {
   bool Fell() const { return w.Measures().fell; }
   void TraceWorld(std::string& out) const {
     const world::BodyState b = w.body();
-    fmt::format_to(std::back_inserter(out), ",{:.5f},{:.5f},{}", b.position.x(), b.position.y(), w.contacts());
+    fmt::format_to(std::back_inserter(out), ",{:.5f},{:.5f},{},{:.5f},{:.4f},{:.4f},{:.4f}", b.position.x(), b.position.y(), w.contacts(),
+                   b.position.z(), b.roll, b.pitch, b.yaw);
+    for (double q : w.joint_angles()) fmt::format_to(std::back_inserter(out), ",{:.4f}", q);
   }
   void Finish(RunResult& r) const {
     io::Json m = io::WalkMeasuresJson(w.Measures());
