@@ -6,7 +6,8 @@ add_executable(robustness_tests
   suite_runner_test.cpp
   report_test.cpp
   results_schema_test.cpp
-  slurm_test.cpp)
+  slurm_test.cpp
+  replay_test.cpp)
 target_link_libraries(robustness_tests PRIVATE gaitgen::robustness gaitgen::io GTest::gtest_main fmt::fmt gaitgen_warnings)
 add_dependencies(robustness_tests gaitgen)
 target_compile_definitions(robustness_tests PRIVATE

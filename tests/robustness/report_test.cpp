@@ -70,7 +70,17 @@ TEST(Report, HtmlIsSelfContained) {
   const fs::path d = FreshDir("selfcontained");
   RunSmall(d);
   const std::string html = ReadText(d / "report.html");
-  EXPECT_EQ(html.find("<script"), std::string::npos);
+  // Scripts only inline (the 3D replay of the world run): three.js, the player and JSON data.
+  std::size_t opened = 0, closed = 0;
+  for (auto at = html.find("<script"); at != std::string::npos; at = html.find("<script", at + 1)) {
+    ++opened;
+    EXPECT_TRUE(html.compare(at, 8, "<script>") == 0 || html.compare(at, 37, "<script type=\"application/json\" class") == 0 ||
+                html.compare(at, 34, "<script type=\"application/json\" id") == 0)
+        << html.substr(at, 60);
+  }
+  for (auto at = html.find("</script"); at != std::string::npos; at = html.find("</script", at + 1)) ++closed;
+  EXPECT_EQ(opened, closed);
+  EXPECT_EQ(opened, HaveWorld() ? 4u : 0u);
   EXPECT_EQ(html.find("<link"), std::string::npos);
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);
   EXPECT_EQ(html.find("href=\"http"), std::string::npos);

@@ -1,0 +1,65 @@
+// Inserted last into a page under test (replay_test.cpp): uses the first replay as a user would
+// (Play, wait, Pause, drag the time slider) and writes what it saw into <pre id="replay-test">
+// as JSON, for `chromium --dump-dom` to hand back: the canvas's content at two moments of play and
+// after a scrub, the replay times, and the errors replay_errors.js recorded.
+(function () {
+  var result = { errors: window.gaitgenTestErrors, steps: [] };
+  function record() {
+    var out = document.createElement('pre');
+    out.id = 'replay-test';
+    out.textContent = JSON.stringify(result);
+    document.body.appendChild(out);
+  }
+  var section = document.querySelector('.gaitgen-replay');
+  var canvas = section && section.querySelector('.replay-view canvas');
+  result.canvas = !!canvas;
+  if (!canvas) { record(); return; }
+  var slider = section.querySelector('.replay-scrub'), button = section.querySelector('.replay-play');
+  // The canvas's pixels (the renderer keeps its drawing buffer), with how many distinct colours
+  // they hold (a blank canvas holds one).
+  function grab(name) {
+    var c = document.createElement('canvas');
+    c.width = canvas.width;
+    c.height = canvas.height;
+    var g = c.getContext('2d');
+    g.drawImage(canvas, 0, 0);
+    var d = g.getImageData(0, 0, c.width, c.height).data, colours = {}, count = 0;
+    for (var i = 0; i < d.length; i += 4) {
+      var key = (d[i] >> 3) + ',' + (d[i + 1] >> 3) + ',' + (d[i + 2] >> 3);
+      if (!colours[key]) { colours[key] = true; ++count; }
+    }
+    var step = { name: name, time: parseFloat(slider.value), button: button.textContent, colours: count, width: c.width, height: c.height };
+    result.steps.push(step);
+    return d;
+  }
+  function changed(a, b) {
+    var n = 0;
+    for (var i = 0; i < a.length; i += 4)
+      if (Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2]) > 24) ++n;
+    return n;
+  }
+  try {
+    var before = grab('loaded');
+    button.click();
+    setTimeout(function () {
+      try {
+        var first = grab('playing-1');
+        setTimeout(function () {
+          try {
+            var second = grab('playing-2');
+            button.click();
+            grab('paused');
+            slider.value = String(0.5 * parseFloat(slider.max));
+            slider.dispatchEvent(new Event('input'));
+            var scrubbed = grab('scrubbed');
+            result.changed_while_playing = changed(first, second);
+            result.changed_by_scrub = changed(second, scrubbed);
+            result.changed_from_load = changed(before, first);
+            result.duration = parseFloat(slider.max);
+          } catch (e) { result.exception = String(e); }
+          record();
+        }, 2000);
+      } catch (e) { result.exception = String(e); record(); }
+    }, 2000);
+  } catch (e) { result.exception = String(e); record(); }
+})();
