@@ -10,6 +10,7 @@ add_executable(core_tests
   measures_test.cpp
   phase_organizer_test.cpp
   pivot_neuron_test.cpp
+  random_test.cpp
   rbf_layer_test.cpp
   simd_test.cpp)
 target_link_libraries(core_tests PRIVATE gaitgen::core GTest::gtest_main gaitgen_warnings)
