@@ -63,10 +63,10 @@ TEST(Rng, NextSeedDrawsArePinned) {
 
 TEST(Rng, Uniform01DrawsArePinned) {
   const auto draw = [](Rng& r) { return r.Uniform01(); };
-  ExpectSame(FirstDraws(1, draw), {0x1.122deafddb434p-3, 0x1.175c928118c7cp-3, 0x1.ce0b479deb99p-2, 0x1.5876015e4d7p-6,
-                                   0x1.6751d5cbb3f18p-2});
-  ExpectSame(FirstDraws(42, draw), {0x1.82a3befaddcbcp-1, 0x1.472f1f73724ap-1, 0x1.81192cfe1cbcfp-1,
-                                    0x1.171621fc50d68p-3, 0x1.ce79451c9a6c3p-1});
+  ExpectSame(FirstDraws(1, draw),
+             {0x1.122deafddb434p-3, 0x1.175c928118c7cp-3, 0x1.ce0b479deb99p-2, 0x1.5876015e4d7p-6, 0x1.6751d5cbb3f18p-2});
+  ExpectSame(FirstDraws(42, draw),
+             {0x1.82a3befaddcbcp-1, 0x1.472f1f73724ap-1, 0x1.81192cfe1cbcfp-1, 0x1.171621fc50d68p-3, 0x1.ce79451c9a6c3p-1});
 }
 
 TEST(Rng, Uniform01IsTheTop53BitsOfTheEngineOutput) {
@@ -81,19 +81,19 @@ TEST(Rng, Uniform01IsTheTop53BitsOfTheEngineOutput) {
 TEST(Rng, UniformDrawsArePinned) {
   // Uniform(−0.5, 0.5): the box the Matsuoka learner's centres start in.
   const auto draw = [](Rng& r) { return r.Uniform(-0.5, 0.5); };
-  ExpectSame(FirstDraws(1, draw), {-0x1.76e90a81125e6p-2, -0x1.7451b6bf739c2p-2, -0x1.8fa5c310a338p-5,
-                                   -0x1.ea789fea1b29p-2, -0x1.315c5468981dp-3});
-  ExpectSame(FirstDraws(42, draw), {0x1.05477df5bb978p-2, 0x1.1cbc7dcdc928p-3, 0x1.023259fc3979ep-2,
-                                    -0x1.7474ef01d794cp-2, 0x1.9cf28a3934d86p-2});
+  ExpectSame(FirstDraws(1, draw),
+             {-0x1.76e90a81125e6p-2, -0x1.7451b6bf739c2p-2, -0x1.8fa5c310a338p-5, -0x1.ea789fea1b29p-2, -0x1.315c5468981dp-3});
+  ExpectSame(FirstDraws(42, draw),
+             {0x1.05477df5bb978p-2, 0x1.1cbc7dcdc928p-3, 0x1.023259fc3979ep-2, -0x1.7474ef01d794cp-2, 0x1.9cf28a3934d86p-2});
 }
 
 TEST(Rng, NormalDrawsArePinned) {
   // Box–Muller: each Normal consumes two Uniform01 draws.
   const auto draw = [](Rng& r) { return r.Normal(); };
-  ExpectSame(FirstDraws(1, draw), {0x1.676a93ccea5p-2, 0x1.16007c53e018dp+0, 0x1.94108d1f8799fp-1,
-                                   0x1.01c9a344df5dfp+0, -0x1.b7153fc0ca37bp-1});
-  ExpectSame(FirstDraws(42, draw), {-0x1.13c1b5ffc24acp+0, 0x1.183273ea220c2p+0, 0x1.cb7388d1af94dp+0,
-                                    -0x1.d3021182b3742p-1, -0x1.3c0fd70de384bp-1});
+  ExpectSame(FirstDraws(1, draw),
+             {0x1.676a93ccea5p-2, 0x1.16007c53e018dp+0, 0x1.94108d1f8799fp-1, 0x1.01c9a344df5dfp+0, -0x1.b7153fc0ca37bp-1});
+  ExpectSame(FirstDraws(42, draw),
+             {-0x1.13c1b5ffc24acp+0, 0x1.183273ea220c2p+0, 0x1.cb7388d1af94dp+0, -0x1.d3021182b3742p-1, -0x1.3c0fd70de384bp-1});
 }
 
 TEST(Rng, DrawsShareOneStreamInCallOrder) {
