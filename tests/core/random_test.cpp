@@ -1,7 +1,7 @@
 // Pins Rng's draws bit for bit, as random.hpp promises.
 //
-// Every seeded result of gaitgen starts here: the learner's random centres and phases, random
-// kicks, observation noise and the seeds of a sweep are all drawn from an Rng. The numbers below
+// Every seeded result of gaitgen starts here: the learner's random centres and phases, a random
+// CPG start, random kicks, observation noise and rough terrain are all drawn from an Rng. The numbers below
 // were recorded from this implementation (seeds 1 and 42) and are compared exactly. If one of them
 // changes, every seeded run changes with it: the README's tables, the robustness baselines, the
 // perf-gate workloads and any results.json someone kept to reproduce. Such a change is a change of
