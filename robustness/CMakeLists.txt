@@ -1,4 +1,4 @@
-# The robustness suite (SPEC §3): scenario files, the event timeline, the runner (jobs, shards,
+# The robustness suite (docs/robustness.md): scenario files, the event timeline, the runner (jobs, shards,
 # merge, per-run isolation), re-convergence measures and the report writers.
 find_package(yaml-cpp REQUIRED)
 

@@ -4,7 +4,7 @@
 //   bench_perf_workload --list          prints the workload names, one a line
 //
 // Each workload is deterministic (fixed seed, no clock, no threads), so the number of instructions
-// valgrind counts inside MeasuredRegion is a function of the code and the toolchain only. The gate
+// valgrind counts inside gaitgen_perf_measured_region is a function of the code and the toolchain only. The gate
 // counts only that region (callgrind --toggle-collect=gaitgen_perf_measured_region): process
 // start-up, argument parsing and printing are not part of a workload.
 //

@@ -1,4 +1,5 @@
-// The shared checks of SPEC §5, run over every CPG (the parameterised suite), plus the paper's
+// The checks of a learned controller (frequency, order, timing, one lift-off per period, centres
+// on the cycle), run over every CPG (the parameterised suite), plus the paper's
 // own values where they fail.
 
 #include "gaitgen/core/controller.hpp"

@@ -10,7 +10,7 @@ namespace {
 const std::filesystem::path kPhantomX = std::filesystem::path(GAITGEN_TEST_MODELS_DIR) / "phantomx" / "phantomx.urdf";
 const std::filesystem::path kPendulum = std::filesystem::path(GAITGEN_TEST_DATA_DIR) / "pendulum.urdf";
 
-/// SPEC §2: total mass of a PhantomX Mark III-class robot, kg.
+/// Total mass of a PhantomX Mark III-class robot, kg (public figure; models/README.md).
 constexpr double kMinMass = 1.6, kMaxMass = 2.0;
 
 /// Runs `f`, expects a std::runtime_error, returns its message.

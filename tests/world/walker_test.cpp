@@ -11,7 +11,7 @@
 namespace gaitgen::world {
 namespace {
 
-/// The expected-behaviour runs of issue 3: every gait walks this long.
+/// The walks the README's world figures are about: every gait walks this long.
 constexpr double kWalkSeconds = 60.0;
 /// Shorter runs for the perturbation checks, s.
 constexpr double kShortSeconds = 12.0;
@@ -44,7 +44,7 @@ const WalkResult& SixtySeconds(Gait gait) {
 constexpr Gait kGaits[] = {Gait::kTripod, Gait::kTransition, Gait::kWave};
 
 /// One 60 s walk per gait: forward without falling, at the gait's duty factor, without ICR
-/// violations after the transient (issue 3, "Expected behaviour").
+/// violations after the transient (the README's "In the world" finding; lib/world/README.md).
 class SixtySecondWalk : public ::testing::TestWithParam<Gait> {};
 
 TEST_P(SixtySecondWalk, GoesForwardWithoutFalling) {
@@ -55,7 +55,7 @@ TEST_P(SixtySecondWalk, GoesForwardWithoutFalling) {
   EXPECT_NEAR(m.sim_time_s, kWalkSeconds, 1e-6);
   EXPECT_GT(m.distance_m, kMinDistance);
   EXPECT_NEAR(m.mean_speed_mps, m.distance_m / m.sim_time_s, 1e-12);
-  // Standing height of the body (SPEC: 0.08–0.09 m) kept while walking.
+  // Standing height of the body (PhantomX class: 0.08–0.09 m; models/README.md) kept while walking.
   EXPECT_GT(m.body_height_m, 0.08);
   EXPECT_LT(m.body_height_m, 0.09);
   EXPECT_GT(m.cost_of_transport, 0.0);

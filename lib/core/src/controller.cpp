@@ -79,7 +79,8 @@ ControllerConfig DefaultConfig(CpgKind kind, Gait gait, Preset preset) {
   ControllerConfig c;
   c.learner.gait = MakeGaitPattern(gait);
   // ψ, the state-space RBF width, scales with the limit cycle: the Matsuoka cycle spans about
-  // one state unit, the Van der Pol cycle (ζ = 3) about 2 × 9. See README "Parameters".
+  // one state unit, the Van der Pol cycle (ζ = 3) about 4 × 10. See docs/choices.md (ψ) and the
+  // README's "What the paper leaves open, and what we chose".
   switch (kind) {
     case CpgKind::kMatsuoka:
     case CpgKind::kCoupledMatsuoka:

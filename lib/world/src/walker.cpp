@@ -28,7 +28,7 @@ namespace gaitgen::world {
 
 namespace {
 
-/// Leg names in the URDF, in the controller's leg order (SPEC §1 numbering).
+/// Leg names in the URDF, in the controller's leg order (gait_pattern.hpp's numbering).
 constexpr std::array<const char*, kLegs> kLegNames{"front_left", "front_right", "hind_left",
                                                    "hind_right", "middle_left", "middle_right"};
 /// A foot counts as touching when a contact point is closer than this, m (Bullet keeps contact

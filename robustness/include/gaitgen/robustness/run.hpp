@@ -16,7 +16,7 @@ namespace gaitgen::robustness {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// Inter-leg coordination rule violations (SPEC §2): (i) two consecutive ipsilateral legs in the
+/// Inter-leg coordination rule violations (ICR, paper §3): (i) two consecutive ipsilateral legs in the
 /// air at once, (iii) a contralateral pair in the air at once, (ii) lift-offs out of order.
 /// Controller-only runs count them on virtual feet: each lift-off trigger starts a swing lasting
 /// Δφ/2π of the estimated period 1/a; an overlap counts once when it lasts longer than

@@ -1,6 +1,6 @@
 #pragma once
 /// \file scenario.hpp
-/// Robustness scenarios as data (SPEC §3): a suite file lists scenarios; each names a CPG, a gait,
+/// Robustness scenarios as data (docs/robustness.md): a suite file lists scenarios; each names a CPG, a gait,
 /// controller-only or world mode, a duration, the seeds it sweeps and a timeline of events. The
 /// one loader is `LoadSuite`/`ParseSuite`; every error names the file, the line and the field.
 ///

@@ -1,6 +1,7 @@
 #pragma once
 /// \file convergence.hpp
-/// Streaming, allocation-free (re-)convergence detection of a running controller (SPEC §3).
+/// Streaming, allocation-free (re-)convergence detection of a running controller: what the
+/// robustness suite measures after each event (docs/robustness.md).
 ///
 /// Once per CPG cycle — at each upward crossing that PeriodMeter reports — three errors are
 /// checked against stated tolerances:

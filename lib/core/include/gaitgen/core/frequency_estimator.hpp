@@ -12,18 +12,20 @@ enum class ResetMode {
   /// settles at 1/(T − pulse width) rather than 1/T.
   kLevel,
   /// Only on the rising edge of the pulse, like eq. 9's slope update. s descends through the
-  /// pulse, so `a` settles at 1/T. Default (SPEC §1 asks for a = 1/T).
+  /// pulse, so `a` settles at 1/T. Default (docs/choices.md, "When eq. 8 resets s").
   kEdge,
 };
 
 /// Parameters of the frequency estimator (no update law).
 struct FrequencyEstimatorParams {
-  /// κ: slope learning rate (eq. 9), dimensionless, > 0, κ·T < 2 for stability. Paper: 0.02.
+  /// κ: slope learning rate (eq. 9), 1/time (the unit of a; s is dimensionless), > 0, κ·T < 2 for
+  /// stability, < 1 for no overshoot. Paper: 0.02; default preset 0.05 (docs/choices.md).
   double kappa = 0.02;
   /// ξ: reset rate of s (eq. 8), 1/time, > 0. Not given by the paper ("large enough"). 100 with
-  /// dt = 0.01 makes ξ·dt = 1, so one Euler step resets s exactly to 1; ξ·dt > 2 would overshoot.
+  /// dt = 0.01 makes ξ·dt = 1, so one Euler step resets s exactly to 1; ξ·dt > 1 overshoots past 1
+  /// and ξ·dt > 2 diverges.
   double xi = 100.0;
-  /// Threshold θ for "p_sig ≈ 1" (eqs. 8–9), in (0, 1). Not given by the paper; see README.
+  /// Threshold θ for "p_sig ≈ 1" (eqs. 8–9), in (0, 1). Not given by the paper; docs/choices.md.
   double pulse_threshold = 0.9;
   /// A pulse ends only when p_sig falls below this, in (0, θ]: hysteresis, so noise on the state
   /// that makes p_sig flicker around θ does not count as several pulses. θ itself = no hysteresis.

@@ -21,7 +21,7 @@ using LegMatrix = Eigen::Matrix<double, kLegs, kLegs>;
 /// The three gaits of Table 1.
 enum class Gait { kTripod, kTransition, kWave };
 
-/// Leg numbering (paper Fig. 1, as read in SPEC §1). Index = paper number − 1.
+/// Leg numbering (paper Fig. 1, as docs/choices.md reads it). Index = paper number − 1.
 /// Contralateral pairs (1,2), (3,4), (5,6); 1 and 2 front, 3 and 4 hind, 5 and 6 middle;
 /// 1, 3, 5 on one side (left), 2, 4, 6 on the other (right).
 enum Leg : int { kFrontLeft = 0, kFrontRight = 1, kHindLeft = 2, kHindRight = 3, kMiddleLeft = 4, kMiddleRight = 5 };
@@ -80,7 +80,7 @@ std::string_view GaitName(Gait gait);
 std::optional<Gait> ParseGait(std::string_view name);
 
 /// Largest |wrap(φ_i − φ_j − Δ_ij)| over the relations with α_ij > 0, rad, in [0, π]:
-/// 0 when the phases meet the pattern exactly (SPEC §5).
+/// 0 when the phases meet the pattern exactly (the "order error" of the README and docs/glossary.md).
 double OrderError(const GaitPattern& pattern, const LegVector& phases);
 
 }  // namespace gaitgen

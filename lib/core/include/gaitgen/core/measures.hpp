@@ -1,6 +1,7 @@
 #pragma once
 /// \file measures.hpp
-/// Controller-level measures (SPEC §5): the CPG period measured from the CPG signal itself
+/// Controller-level measures (the checks of a learned controller; docs/glossary.md): the CPG
+/// period measured from the CPG signal itself
 /// (independent of a), the leg outputs' peak timing, and the evaluation of a learning run.
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 #pragma once
 /// \file gait_monitor.hpp
 /// Gait measures from the feet's real contacts: per-leg duty factor and the inter-leg coordination
-/// rule (ICR) violations of SPEC §2, counted per gait cycle. Pure computation on a stream of
+/// rule (ICR, paper §3) violations, counted per gait cycle. Pure computation on a stream of
 /// contact bitmasks; no Bullet.
 ///
 /// Definitions (all after `transient_s`):
@@ -48,7 +48,7 @@ struct IcrViolations {
   long Total() const { return contralateral + ipsilateral + order; }
 };
 
-/// The contralateral pairs and consecutive ipsilateral pairs (leg indices, SPEC §1 numbering).
+/// The contralateral pairs and consecutive ipsilateral pairs (leg indices as in gait_pattern.hpp).
 inline constexpr std::array<std::array<int, 2>, 3> kContralateralPairs{{{0, 1}, {2, 3}, {4, 5}}};
 inline constexpr std::array<std::array<int, 2>, 4> kIpsilateralPairs{{{2, 4}, {4, 0}, {3, 5}, {5, 1}}};
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file leg_stepper.hpp
-/// The predefined foot trajectory of one leg (SPEC §2): a lift-off trigger starts a swing (foot
+/// The predefined foot trajectory of one leg (paper §5): a lift-off trigger starts a swing (foot
 /// raised and carried forward to the front of its stride), then a stance (foot on the ground,
 /// pushed back at constant speed) lasts until the next trigger. Body frame, x forward, z up.
 

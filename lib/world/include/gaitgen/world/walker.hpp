@@ -1,6 +1,6 @@
 #pragma once
 /// \file walker.hpp
-/// One walk of the simulated PhantomX-class hexapod driven by the CPG-RBF controller (SPEC §2):
+/// One walk of the simulated PhantomX-class hexapod driven by the CPG-RBF controller:
 /// a fresh Bullet world per run, the controller's lift-off triggers start predefined swings and
 /// stances, per-leg IK turns them into joint targets for position servos with the torque and speed
 /// limits of Dynamixel AX-18A servos, and the run is measured from the feet's real contacts.
@@ -54,7 +54,7 @@ struct WorldParams {
   /// Time constant of the servo's position loop, s, ≥ physics_step_s: the commanded joint speed
   /// is (target − angle) / this, plus the target's own speed, clamped to the no-load speed.
   double servo_time_constant_s = 0.02;
-  /// Standing height of the body centre above the ground, m (SPEC: 0.08–0.09).
+  /// Standing height of the body centre above the ground, m (PhantomX class: 0.08–0.09; models/README.md).
   double standing_height_m = 0.085;
   /// Neutral foot distance from the coxa axis, m, horizontally along the leg's mounting direction.
   double foot_reach_m = 0.15;
