@@ -12,6 +12,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # fuzzing (libFuzzer) and sanitizers
   clang libclang-rt-14-dev
+  # formatting and static checks (ci/lint)
+  clang-format clang-tidy
   # performance gate and reports
   valgrind gnuplot-nox python3
   # report rendering test and distributed runs
