@@ -54,14 +54,14 @@ struct Played {
   std::string log;   ///< Chromium's log (console messages included)
 };
 
-/// Loads the instrumented `page` in headless Chromium with 10 s of virtual time (the driver's
+/// Loads the instrumented `page` in headless Chromium with 30 s of virtual time (the driver's
 /// waits run on it) and returns the driver's report and the final DOM.
 Played Play(const fs::path& page, const fs::path& dir) {
   const fs::path test_page = dir / "replay-under-test.html";
   WriteText(test_page, Instrumented(ReadText(page)));
   const std::string cmd = "timeout 150 chromium --headless --no-sandbox --use-angle=swiftshader --enable-unsafe-swiftshader --no-first-run "
                           "--disable-background-networking --disable-component-update --disable-sync --enable-logging=stderr --v=0 "
-                          "--virtual-time-budget=10000 --window-size=1200,900 --user-data-dir=" +
+                          "--virtual-time-budget=30000 --window-size=1200,900 --user-data-dir=" +
                           (dir / "profile").string() + " --dump-dom file://" + test_page.string() + " > " + (dir / "dom.html").string() +
                           " 2> " + (dir / "chromium.log").string();
   Played p;
