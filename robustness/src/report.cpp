@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "gaitgen/io/files.hpp"
+#include "gaitgen/robustness/checks.hpp"
 
 namespace gaitgen::robustness {
 
@@ -45,8 +46,7 @@ struct EventStats {
   double icr_before = 0, icr_after = 0;  // mean per reached run
   std::vector<double> distance_before, distance_after;  // world runs, m
   int falls = 0;
-  double min_fraction = 0, max_periods = 0;
-  bool pass = false;
+  double max_periods = 0;
 };
 
 struct ScenarioStats {
@@ -54,8 +54,6 @@ struct ScenarioStats {
   double cpg_time_per_second = 1;
   int runs = 0, ok = 0, diverged = 0, failed = 0, converged = 0;
   std::vector<double> conv_times, conv_periods, conv_seconds;
-  double min_fraction = 0;
-  bool pass = false;
   std::vector<EventStats> events;
   std::vector<std::string> failures;
 };
@@ -72,12 +70,10 @@ std::vector<ScenarioStats> Aggregate(const io::Json& results) {
     s.mode = sc["mode"];
     s.time_unit = sc["time_unit"];
     s.cpg_time_per_second = sc["cpg_time_per_second"];
-    s.min_fraction = sc["thresholds"]["min_converged_fraction"];
     for (const io::Json& e : sc["events"]) {
       EventStats es;
       es.label = e["label"];
       es.at = e["at"];
-      es.min_fraction = sc["thresholds"]["min_reconverged_fraction"];
       es.max_periods = sc["thresholds"]["max_reconvergence_periods"];
       s.events.push_back(es);
     }
@@ -124,16 +120,13 @@ std::vector<ScenarioStats> Aggregate(const io::Json& results) {
       }
     }
   }
-  for (ScenarioStats& s : out) {
-    s.pass = s.runs > 0 && s.converged >= s.min_fraction * s.runs && s.failed == 0;
-    for (EventStats& es : s.events) {
+  // Verdicts are not computed here: checks.cpp evaluates every check once (EvaluateChecks).
+  for (ScenarioStats& s : out)
+    for (EventStats& es : s.events)
       if (es.reached > 0) {
         es.icr_before /= es.reached;
         es.icr_after /= es.reached;
       }
-      es.pass = es.runs > 0 && es.within >= es.min_fraction * es.runs;
-    }
-  }
   return out;
 }
 
@@ -148,7 +141,40 @@ std::string Md(const std::string& s) {
   return o;
 }
 
-std::string Verdict(bool pass) { return pass ? "PASS" : "FAIL"; }
+/// A verdict cell: the outcome's name and its CSS class.
+struct VerdictCell {
+  std::string text, css;
+};
+
+std::string Css(Outcome o) {
+  switch (o) {
+    case Outcome::kPass: return "pass";
+    case Outcome::kXfail: return "xfail";
+    case Outcome::kPending: return "pending";
+    case Outcome::kFail:
+    case Outcome::kXpass: return "fail";
+  }
+  return "fail";
+}
+
+/// One check's cell ("—" when the evaluation has no such check).
+VerdictCell CheckCell(const Evaluation& ev, const std::string& scenario, const std::string& check) {
+  const Check* c = ev.Find(scenario, check);
+  if (!c) return {"—", ""};
+  return {std::string(OutcomeName(c->outcome)), Css(c->outcome)};
+}
+
+/// The convergence table's cell: the convergence check, and the run checks when they do not pass.
+VerdictCell ScenarioCell(const Evaluation& ev, const std::string& scenario) {
+  VerdictCell cell = CheckCell(ev, scenario, std::string(kConvergenceCheck));
+  for (std::string_view run_check : {kRunsCompletedCheck, kDivergenceCheck}) {
+    const Check* c = ev.Find(scenario, std::string(run_check));
+    if (!c || c->outcome == Outcome::kPass) continue;
+    cell.text += fmt::format("; {} {}", run_check, OutcomeName(c->outcome));
+    if (Fails(c->outcome)) cell.css = "fail";
+  }
+  return cell;
+}
 
 /// Convergence fraction by CPG × gait over the controller-only runs (how often a random start
 /// reaches the gait before the first event).
@@ -320,36 +346,37 @@ int ExpectedPlotCount(const io::Json& results) {
 
 std::string SummaryMarkdown(const io::Json& results) {
   const auto st = Aggregate(results);
+  const Evaluation ev = EvaluateChecks(results);
   std::string md = fmt::format("# Robustness suite `{}`\n\n{}\n\n", results["suite"]["name"].get<std::string>(), Header(results));
-  int checks = 0, passed = 0;
-  for (const auto& s : st) {
-    ++checks;
-    passed += s.pass;
-    for (const auto& e : s.events) {
-      ++checks;
-      passed += e.pass;
-    }
-  }
-  md += fmt::format("**{} of {} checks pass.** {}\n\n", passed, checks, kTimeNote);
+  md += fmt::format("**{}** {}\n\n", ev.Headline(), kTimeNote);
+  std::string listed;
+  for (const Check& c : ev.checks)
+    if (c.outcome != Outcome::kPass)
+      listed += fmt::format("| {} | {} | {} | {} |\n", Md(c.scenario), Md(c.name), OutcomeName(c.outcome), Md(c.reason));
+  if (!listed.empty())
+    md += "## Checks that did not pass\n\nFAIL and XPASS fail the run; XFAIL is a known finding marked `expect: fail` in the suite.\n\n"
+          "| Scenario | Check | Verdict | Reason |\n|---|---|---|---|\n" + listed + "\n";
   md += "## Convergence from a random start\n\n| Scenario | CPG | Gait | Mode | Runs | Converged | Median time (CPG units) | Median periods | "
         "Median s | Diverged | Failed | Verdict |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : st)
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", s.name, s.cpg, s.gait, s.mode, s.runs,
                       Percent(s.converged, s.runs), Fmt(Median(s.conv_times)), Fmt(Median(s.conv_periods)), Fmt(Median(s.conv_seconds)),
-                      s.diverged, s.failed, Verdict(s.pass));
+                      s.diverged, s.failed, ScenarioCell(ev, s.name).text);
   md += "\n## How often random initialisations reach each gait\n\n| CPG | Gait | Converged runs |\n|---|---|---|\n";
   for (const auto& [key, c] : ReachTable(st)) md += fmt::format("| {} | {} | {} |\n", key.first, key.second, Percent(c.first, c.second));
   md += "\n## Re-convergence after each event\n\n| Scenario | Event | At | Re-converged | Within limit | Median time (CPG units) | "
         "Median periods | Max periods | Median s | ICR/run before → after | Distance before → after (m) | Falls | Verdict |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : st)
-    for (const auto& e : s.events) {
+    for (std::size_t k = 0; k < s.events.size(); ++k) {
+      const auto& e = s.events[k];
+      const std::string verdict = CheckCell(ev, s.name, ReconvergenceCheckName(static_cast<int>(k), e.label)).text;
       const double max_p = e.periods.empty() ? std::nan("") : *std::max_element(e.periods.begin(), e.periods.end());
       md += fmt::format("| {} | {} | {} | {} | {} (≤ {} T) | {} | {} | {} | {} | {} → {} | {} → {} | {} | {} |\n", s.name, Md(e.label),
                         Fmt(e.at, 6), e.reconverged == 0 && e.reached > 0 ? "never (" + Percent(0, e.reached) + ")" : Percent(e.reconverged, e.reached),
                         Percent(e.within, e.runs), Fmt(e.max_periods, 6), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
                         Fmt(Median(e.seconds)), Fmt(e.icr_before), Fmt(e.icr_after), Fmt(Median(e.distance_before)),
-                        Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", Verdict(e.pass));
+                        Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", verdict);
     }
   std::string failures;
   for (const auto& s : st)
@@ -360,14 +387,16 @@ std::string SummaryMarkdown(const io::Json& results) {
 
 std::string ReportHtml(const io::Json& results, const fs::path& dir) {
   const auto st = Aggregate(results);
+  const Evaluation ev = EvaluateChecks(results);
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>gaitgen robustness report</title>\n<style>"
                   "body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse;margin:1em 0}"
                   "td,th{border:1px solid #bbb;padding:3px 8px;font-size:90%}th{background:#eee}.pass{color:#fff;background:#2a7a2a}"
-                  ".fail{color:#fff;background:#b22}figure{margin:1em 0;border:1px solid #ddd;padding:4px}"
+                  ".fail{color:#fff;background:#b22}.xfail{color:#000;background:#f0c040}.pending{color:#000;background:#ccc}figure{margin:1em 0;border:1px solid #ddd;padding:4px}"
                   "figcaption{font-size:90%;color:#333}</style></head><body>\n";
   h += fmt::format("<h1>Robustness suite <code>{}</code></h1>\n<p>{}</p>\n<p>{}</p>\n<p>{}</p>\n",
                    Html(results["suite"]["name"]), Html(results["suite"]["description"]), Html(Header(results)), Html(kTimeNote));
-  auto cell = [](bool pass) { return fmt::format("<td class=\"{}\">{}</td>", pass ? "pass" : "fail", Verdict(pass)); };
+  h += fmt::format("<p id=\"headline\" class=\"{}\"><b>{}</b></p>\n", ev.Passed() ? "pass" : "fail", Html(ev.Headline()));
+  auto cell = [](const VerdictCell& v) { return fmt::format("<td class=\"{}\">{}</td>", v.css, Html(v.text)); };
   h += "<h2>Convergence from a random start</h2>\n<table id=\"summary\"><tr><th>Scenario</th><th>CPG</th><th>Gait</th><th>Mode</th>"
        "<th>Runs</th><th>Converged</th><th>Median time (CPG units)</th><th>Median periods</th><th>Median s</th><th>Diverged</th>"
        "<th>Failed</th><th>Verdict</th></tr>\n";
@@ -375,7 +404,7 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
     h += fmt::format("<tr><td><a href=\"#{0}\">{0}</a></td><td>{1}</td><td>{2}</td><td>{3}</td><td>{4}</td><td>{5}</td><td>{6}</td>"
                      "<td>{7}</td><td>{8}</td><td>{9}</td><td>{10}</td>{11}</tr>\n",
                      Html(s.name), s.cpg, s.gait, s.mode, s.runs, Percent(s.converged, s.runs), Fmt(Median(s.conv_times)),
-                     Fmt(Median(s.conv_periods)), Fmt(Median(s.conv_seconds)), s.diverged, s.failed, cell(s.pass));
+                     Fmt(Median(s.conv_periods)), Fmt(Median(s.conv_seconds)), s.diverged, s.failed, cell(ScenarioCell(ev, s.name)));
   h += "</table>\n<h2>How often random initialisations reach each gait</h2>\n<table><tr><th>CPG</th><th>Gait</th><th>Converged runs</th></tr>\n";
   for (const auto& [key, c] : ReachTable(st))
     h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", key.first, key.second, Percent(c.first, c.second));
@@ -383,15 +412,23 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
        "<th>Re-converged</th><th>Within limit</th><th>Median time (CPG units)</th><th>Median periods</th><th>Max periods</th>"
        "<th>Median s</th><th>ICR/run before → after</th><th>Distance before → after (m)</th><th>Falls</th><th>Verdict</th></tr>\n";
   for (const auto& s : st)
-    for (const auto& e : s.events) {
+    for (std::size_t k = 0; k < s.events.size(); ++k) {
+      const auto& e = s.events[k];
+      const VerdictCell verdict = CheckCell(ev, s.name, ReconvergenceCheckName(static_cast<int>(k), e.label));
       const double max_p = e.periods.empty() ? std::nan("") : *std::max_element(e.periods.begin(), e.periods.end());
       h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} (≤ {} T)</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
                        "<td>{} → {}</td><td>{} → {}</td><td>{}</td>{}</tr>\n",
                        Html(s.name), Html(e.label), Fmt(e.at, 6), e.reconverged == 0 && e.reached > 0 ? "never" : Percent(e.reconverged, e.reached),
                        Percent(e.within, e.runs), Fmt(e.max_periods, 6), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
                        Fmt(Median(e.seconds)), Fmt(e.icr_before), Fmt(e.icr_after), Fmt(Median(e.distance_before)),
-                       Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", cell(e.pass));
+                       Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", cell(verdict));
     }
+  h += "</table>\n<h2>Checks</h2>\n<p>FAIL and XPASS fail the run; XFAIL is a known finding marked <code>expect: fail</code> in the "
+       "suite; PENDING is decided when the shards are merged.</p>\n<table id=\"checks\"><tr><th>Scenario</th><th>Check</th>"
+       "<th>Verdict</th><th>Reason</th></tr>\n";
+  for (const Check& c : ev.checks)
+    h += fmt::format("<tr><td>{}</td><td>{}</td>{}<td>{}</td></tr>\n", Html(c.scenario), Html(c.name),
+                     cell({std::string(OutcomeName(c.outcome)), Css(c.outcome)}), Html(c.reason));
   h += "</table>\n";
 
   // Plots of the traced runs.

@@ -1,5 +1,7 @@
 #include "gaitgen/robustness/run.hpp"
 
+#include "gaitgen/robustness/checks.hpp"
+
 #include <fmt/format.h>
 
 #include <chrono>
@@ -511,6 +513,7 @@ io::Json ToJson(const Scenario& s) {
       case EventKind::kTerrain: j["roughness_m"] = e.value; j["seed"] = e.seed; break;
       case EventKind::kFault: j["fault"] = e.fault; break;
     }
+    j.update(ToJson(e.expect));  // expect/reason of an expected failure, nothing otherwise
     events.push_back(j);
   }
   ControllerConfig config = DefaultConfig(s.cpg, s.gait, s.preset);
@@ -534,9 +537,7 @@ io::Json ToJson(const Scenario& s) {
                           {"order", s.tolerances.order},
                           {"timing", s.tolerances.timing},
                           {"hold_periods", s.tolerances.hold_periods}}},
-          {"thresholds", {{"min_converged_fraction", s.thresholds.min_converged_fraction},
-                          {"max_reconvergence_periods", s.thresholds.max_reconvergence_periods},
-                          {"min_reconverged_fraction", s.thresholds.min_reconverged_fraction}}},
+          {"thresholds", ToJson(s.thresholds)},
           {"traced_seeds", s.traced_seeds},
           {"plot_window", {s.plot_before, s.plot_after}},
           {"events", events},

@@ -169,6 +169,25 @@ class Reader {
     Fail(n, field, fmt::format("unknown gait '{}' (expected tripod, transition or wave)", s));
   }
 
+  /// `expect: pass | fail` and `reason` of a check, from the mapping `n` (an event or thresholds).
+  Expectation Expect(const YAML::Node& n, const std::string& field) const {
+    Expectation x;
+    if (const YAML::Node v = n["expect"]) {
+      const std::string s = String(v, field + ".expect");
+      if (s == "fail") x.fail = true;
+      else if (s != "pass") Fail(v, field + ".expect", fmt::format("expected pass or fail, got '{}'", s));
+    }
+    if (const YAML::Node v = n["reason"]) {
+      x.reason = String(v, field + ".reason");
+      if (x.reason.find_first_not_of(" \t\r\n") == std::string::npos)
+        Fail(v, field + ".reason", "is empty (say why the check is expected to fail, with the measured figure)");
+      if (!x.fail) Fail(v, field + ".reason", "given without 'expect: fail' (a reason explains an expected failure)");
+    } else if (x.fail) {
+      Fail(n["expect"], field + ".reason", "missing: 'expect: fail' needs a reason (why it fails, with the measured figure)");
+    }
+    return x;
+  }
+
   /// A {name: value} mapping of controller parameters valid for `kind`.
   std::vector<std::pair<std::string, double>> Parameters(const YAML::Node& n, const std::string& field, CpgKind kind,
                                                          bool factors) const {
@@ -208,10 +227,32 @@ const std::vector<std::string_view> kScenarioKeys = {
     "learn_iterations", "seeds", "set", "init", "random_cpg_state", "tolerances", "thresholds", "traced_seeds",
     "plot_window", "events"};
 
+const std::vector<std::string_view> kThresholdKeys = {"min_converged_fraction", "max_reconvergence_periods",
+                                                      "min_reconverged_fraction", "max_diverged_fraction", "expect", "reason"};
+
+const std::vector<std::string_view> kCompareKeys = {"alpha", "fraction_drop", "periods_increase_pct", "periods_increase",
+                                                    "distance_increase_pct", "distance_increase_m"};
+
+CompareThresholds ParseCompare(const Reader& r, const YAML::Node& v) {
+  CompareThresholds c;
+  r.RequireMap(v, "compare");
+  r.AllowKeys(v, "compare", kCompareKeys);
+  if (v["alpha"]) {
+    c.alpha = r.Number(v["alpha"], "compare.alpha");
+    if (!(c.alpha > 0.0 && c.alpha < 1.0)) r.Fail(v["alpha"], "compare.alpha", fmt::format("expected a level in (0, 1), got {}", c.alpha));
+  }
+  if (v["fraction_drop"]) c.fraction_drop = r.Fraction(v["fraction_drop"], "compare.fraction_drop");
+  if (v["periods_increase_pct"]) c.periods_increase_pct = r.NonNegative(v["periods_increase_pct"], "compare.periods_increase_pct");
+  if (v["periods_increase"]) c.periods_increase = r.NonNegative(v["periods_increase"], "compare.periods_increase");
+  if (v["distance_increase_pct"]) c.distance_increase_pct = r.NonNegative(v["distance_increase_pct"], "compare.distance_increase_pct");
+  if (v["distance_increase_m"]) c.distance_increase_m = r.NonNegative(v["distance_increase_m"], "compare.distance_increase_m");
+  return c;
+}
+
 Event ParseEvent(const Reader& r, const YAML::Node& n, const std::string& field, const Scenario& sc, CpgKind& kind) {
   r.RequireMap(n, field);
   r.AllowKeys(n, field, {"at", "label", "set", "scale", "switch_cpg", "gait", "kick", "noise", "push", "disable_leg",
-                         "enable_leg", "friction", "terrain", "fault"});
+                         "enable_leg", "friction", "terrain", "fault", "expect", "reason"});
   Event e;
   e.line = n.Mark().line + 1;
   if (!n["at"]) r.Fail(n, field + ".at", "missing (the event's time)");
@@ -294,6 +335,7 @@ Event ParseEvent(const Reader& r, const YAML::Node& n, const std::string& field,
   if (actions != 1)
     r.Fail(n, field, fmt::format("expected exactly one action (set, scale, switch_cpg, gait, kick, noise, push, "
                                  "disable_leg, enable_leg, friction, terrain, fault), got {}", actions));
+  e.expect = r.Expect(n, field);
   if (n["label"]) {
     e.label = r.String(n["label"], field + ".label");
   } else {
@@ -379,13 +421,22 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
     if (v["timing"]) sc.tolerances.timing = r.Positive(v["timing"], f + ".tolerances.timing");
     if (v["hold_periods"]) sc.tolerances.hold_periods = static_cast<int>(r.Integer(v["hold_periods"], f + ".tolerances.hold_periods", 1, 10000));
   }
-  if (auto v = get("thresholds")) {
-    r.RequireMap(v, f + ".thresholds");
-    r.AllowKeys(v, f + ".thresholds", {"min_converged_fraction", "max_reconvergence_periods", "min_reconverged_fraction"});
-    if (v["min_converged_fraction"]) sc.thresholds.min_converged_fraction = r.Fraction(v["min_converged_fraction"], f + ".thresholds.min_converged_fraction");
-    if (v["max_reconvergence_periods"]) sc.thresholds.max_reconvergence_periods = r.Positive(v["max_reconvergence_periods"], f + ".thresholds.max_reconvergence_periods");
-    if (v["min_reconverged_fraction"]) sc.thresholds.min_reconverged_fraction = r.Fraction(v["min_reconverged_fraction"], f + ".thresholds.min_reconverged_fraction");
+  // Thresholds key by key: the suite's defaults, then the scenario's own (a scenario that sets one
+  // threshold keeps the suite's others). The expectation belongs to the scenario alone.
+  const std::pair<YAML::Node, std::string> threshold_sources[] = {
+      {defaults.IsDefined() && defaults.IsMap() && defaults["thresholds"] ? defaults["thresholds"] : YAML::Node(YAML::NodeType::Undefined),
+       "defaults.thresholds"},
+      {n["thresholds"] ? n["thresholds"] : YAML::Node(YAML::NodeType::Undefined), f + ".thresholds"}};
+  for (const auto& [v, tf] : threshold_sources) {
+    if (!v) continue;
+    r.RequireMap(v, tf);
+    r.AllowKeys(v, tf, kThresholdKeys);
+    if (v["min_converged_fraction"]) sc.thresholds.min_converged_fraction = r.Fraction(v["min_converged_fraction"], tf + ".min_converged_fraction");
+    if (v["max_reconvergence_periods"]) sc.thresholds.max_reconvergence_periods = r.Positive(v["max_reconvergence_periods"], tf + ".max_reconvergence_periods");
+    if (v["min_reconverged_fraction"]) sc.thresholds.min_reconverged_fraction = r.Fraction(v["min_reconverged_fraction"], tf + ".min_reconverged_fraction");
+    if (v["max_diverged_fraction"]) sc.thresholds.max_diverged_fraction = r.Fraction(v["max_diverged_fraction"], tf + ".max_diverged_fraction");
   }
+  if (auto v = n["thresholds"]) sc.thresholds.convergence = r.Expect(v, f + ".thresholds");
   if (auto v = get("traced_seeds")) sc.traced_seeds = static_cast<int>(r.Integer(v, f + ".traced_seeds", 0, 100));
   if (auto v = get("plot_window")) {
     if (!v.IsSequence() || v.size() != 2) r.Fail(v, f + ".plot_window", "expected [before, after] in the scenario's time unit");
@@ -422,16 +473,20 @@ Suite ParseSuite(const std::string& text, const std::string& source) {
     s.source = source;
     s.text = text;
     if (!root.IsMap()) r.Fail(root, "(top level)", fmt::format("expected a mapping with 'scenarios', got {}", Reader::Show(root)));
-    r.AllowKeys(root, "", {"suite", "description", "time_limit_s", "defaults", "scenarios"});
+    r.AllowKeys(root, "", {"suite", "description", "time_limit_s", "compare", "defaults", "scenarios"});
     if (!root["suite"]) r.Fail(root, "suite", "missing (the suite's name)");
     s.name = r.String(root["suite"], "suite");
     if (root["description"]) s.description = r.String(root["description"], "description");
     if (root["time_limit_s"]) s.time_limit_s = r.Positive(root["time_limit_s"], "time_limit_s");
+    if (root["compare"]) s.compare = ParseCompare(r, root["compare"]);
     const YAML::Node defaults = root["defaults"];
     if (defaults) {
       r.RequireMap(defaults, "defaults");
       r.AllowKeys(defaults, "defaults", kScenarioKeys);
       if (defaults["name"] || defaults["events"]) r.Fail(defaults, "defaults", "'name' and 'events' belong to each scenario");
+      if (const YAML::Node t = defaults["thresholds"]; t && t.IsMap() && (t["expect"] || t["reason"]))
+        r.Fail(t["expect"] ? t["expect"] : t["reason"], "defaults.thresholds.expect",
+               "an expected failure belongs to one scenario's thresholds, not to the defaults");
     }
     const YAML::Node list = root["scenarios"];
     if (!list || !list.IsSequence() || list.size() == 0)
@@ -445,6 +500,17 @@ Suite ParseSuite(const std::string& text, const std::string& source) {
     return s;
   } catch (const YAML::Exception& e) {
     // Anything yaml-cpp rejects while reading (e.g. a bad conversion) still names the line.
+    r.Fail(e.mark.line + 1, "(yaml)", e.msg);
+  }
+}
+
+CompareThresholds ParseCompareThresholds(const std::string& text, const std::string& source) {
+  const Reader r(source);
+  try {
+    const YAML::Node root = YAML::Load(text);
+    if (!root.IsMap() || !root["compare"]) return {};
+    return ParseCompare(r, root["compare"]);
+  } catch (const YAML::Exception& e) {
     r.Fail(e.mark.line + 1, "(yaml)", e.msg);
   }
 }

@@ -44,6 +44,17 @@ enum class EventKind {
 /// "set", "scale", "switch_cpg", ... (the YAML key).
 std::string_view EventKindName(EventKind kind);
 
+/// What a suite file expects of one check, as pytest's xfail(strict=True): by default a check is
+/// expected to pass; `expect: fail` with a `reason` marks a known finding. The check is then
+/// reported XFAIL while it fails (the run still passes) and XPASS once it passes (the run fails, so
+/// the fix is noticed and the mark removed). See checks.hpp.
+struct Expectation {
+  /// `expect: fail` (false: `expect: pass`, the default).
+  bool fail = false;
+  /// Why it is expected to fail (required with `expect: fail`), e.g. the measured figure.
+  std::string reason;
+};
+
 /// One timeline entry.
 struct Event {
   /// When, in the scenario's time unit (CPG time units or seconds), in (0, duration).
@@ -74,11 +85,13 @@ struct Event {
   std::uint64_t seed = 1;
   /// fault: "abort", "segv" or "hang".
   std::string fault;
+  /// The re-convergence check of this event: `expect: fail` and `reason` on the event.
+  Expectation expect;
   /// Line of the event in its file (1-based), for messages.
   int line = 0;
 };
 
-/// Pass/fail thresholds of a scenario (the report's verdicts).
+/// Pass/fail thresholds of a scenario (the report's verdicts; checks.hpp evaluates them).
 struct Thresholds {
   /// Fraction of runs that must converge from their random start before the first event, [0, 1].
   double min_converged_fraction = 0.8;
@@ -86,6 +99,27 @@ struct Thresholds {
   double max_reconvergence_periods = 100.0;
   /// Fraction of runs in which each event must pass, [0, 1].
   double min_reconverged_fraction = 0.8;
+  /// Fraction of runs allowed to end as diverged (NaN or blow-up), [0, 1]. 0, the default, says the
+  /// scenario does not expect divergence; a scenario that probes a blow-up says how often it may.
+  double max_diverged_fraction = 0.0;
+  /// The convergence check's expectation (`thresholds: {expect: fail, reason: ...}`).
+  Expectation convergence;
+};
+
+/// Thresholds of the comparison of two results of one suite (`gaitgen robustness compare`): a
+/// change is a regression when it is significant (p < alpha) and larger than the minimum effect.
+/// A suite states them in its top-level `compare:` mapping; the command line overrides them.
+struct CompareThresholds {
+  /// Significance level of every test (Fisher's exact test, Mann-Whitney U), (0, 1).
+  double alpha = 0.01;
+  /// Drop of a converged / re-converged fraction that counts, [0, 1].
+  double fraction_drop = 0.1;
+  /// Rise of the median (re-)convergence periods that counts: both relative (%) and absolute.
+  double periods_increase_pct = 25.0;
+  double periods_increase = 2.0;
+  /// Rise of the median distance lost against the control run (world runs): % and metres.
+  double distance_increase_pct = 25.0;
+  double distance_increase_m = 0.1;
 };
 
 /// One scenario: a configuration swept over seeds, with a timeline.
@@ -137,11 +171,18 @@ struct Suite {
   std::string text;
   /// Per-run wall-clock limit, s, > 0: a run taking longer is killed and recorded as failed.
   double time_limit_s = 120.0;
+  /// The `compare:` mapping (thresholds of `gaitgen robustness compare`).
+  CompareThresholds compare;
   std::vector<Scenario> scenarios;
 };
 
 /// Parses a suite from `text`; `source` names it in messages. Throws ScenarioError.
 Suite ParseSuite(const std::string& text, const std::string& source);
+
+/// The `compare:` mapping of a suite's text (defaults when it has none); `source` names it in
+/// messages. Reads nothing else of the suite, so it works on the text kept in any results.json.
+/// Throws ScenarioError.
+CompareThresholds ParseCompareThresholds(const std::string& text, const std::string& source);
 
 /// Reads and parses the suite file at `path`. Throws ScenarioError (also for an unreadable file).
 Suite LoadSuite(const std::filesystem::path& path);

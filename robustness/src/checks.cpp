@@ -1,0 +1,258 @@
+#include "gaitgen/robustness/checks.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <map>
+
+#include "results_fields.hpp"
+
+namespace gaitgen::robustness {
+
+std::string_view OutcomeName(Outcome o) {
+  switch (o) {
+    case Outcome::kPass: return "PASS";
+    case Outcome::kFail: return "FAIL";
+    case Outcome::kXfail: return "XFAIL";
+    case Outcome::kXpass: return "XPASS";
+    case Outcome::kPending: return "PENDING";
+  }
+  return "?";
+}
+
+bool Fails(Outcome o) { return o == Outcome::kFail || o == Outcome::kXpass; }
+
+std::string ReconvergenceCheckName(int event_index, const std::string& label) {
+  return fmt::format("re-convergence after event {} ({})", event_index + 1, label);
+}
+
+io::Json ToJson(const Expectation& e) {
+  if (!e.fail) return io::Json::object();
+  return {{"expect", "fail"}, {"reason", e.reason}};
+}
+
+io::Json ToJson(const Thresholds& t) {
+  io::Json j{{"min_converged_fraction", t.min_converged_fraction},
+             {"max_reconvergence_periods", t.max_reconvergence_periods},
+             {"min_reconverged_fraction", t.min_reconverged_fraction},
+             {"max_diverged_fraction", t.max_diverged_fraction}};
+  j.update(ToJson(t.convergence));
+  return j;
+}
+
+namespace {
+
+Expectation ReadExpectation(const fields::Reader& r, const io::Json& obj, const std::string& where) {
+  Expectation e;
+  if (!obj.contains("expect")) return e;
+  const std::string x = r.String(obj, "expect", where);
+  if (x != "fail" && x != "pass") r.Fail(where + ".expect", fmt::format("expected \"pass\" or \"fail\", got \"{}\"", x));
+  e.fail = x == "fail";
+  if (e.fail) e.reason = r.String(obj, "reason", where);
+  return e;
+}
+
+/// The scenario's configuration without what does not change its runs.
+io::Json Definition(const io::Json& sc) {
+  io::Json d = sc;
+  for (const char* k : {"description", "line", "thresholds", "traced_seeds", "plot_window", "controller"}) d.erase(k);
+  if (d.contains("events") && d["events"].is_array())
+    for (io::Json& e : d["events"])
+      if (e.is_object())
+        for (const char* k : {"label", "line", "expect", "reason"}) e.erase(k);
+  return d;
+}
+
+std::string Share(int k, int n) { return n > 0 ? fmt::format("{}/{} ({:.0f}%)", k, n, 100.0 * k / n) : fmt::format("{}/{}", k, n); }
+
+bool AtLeast(int k, double fraction, int n) { return static_cast<double>(k) >= fraction * static_cast<double>(n) - 1e-9; }
+
+Check Decide(const std::string& scenario, std::string name, int event, bool met, const Expectation& expect, const std::string& measured) {
+  Check c{scenario, std::move(name), event, Outcome::kPass, measured};
+  if (!expect.fail) {
+    c.outcome = met ? Outcome::kPass : Outcome::kFail;
+  } else if (met) {
+    c.outcome = Outcome::kXpass;
+    c.reason = fmt::format("{} — passes, but is marked 'expect: fail' ({}): remove the mark", measured, expect.reason);
+  } else {
+    c.outcome = Outcome::kXfail;
+    c.reason = fmt::format("{} — expected to fail: {}", measured, expect.reason);
+  }
+  return c;
+}
+
+}  // namespace
+
+bool IsPartial(const io::Json& results) {
+  if (!results.is_object() || !results.contains("runs") || !results.contains("total_runs")) return false;
+  if (!results["runs"].is_array() || !results["total_runs"].is_number_integer()) return false;
+  return static_cast<long>(results["runs"].size()) < results["total_runs"].get<long>();
+}
+
+std::vector<ScenarioSample> ReadSamples(const io::Json& results, const std::string& source) {
+  const fields::Reader r(source);
+  const io::Json& suite = r.At(results, "suite", "");
+  const io::Json& scenarios = r.Array(suite, "scenarios", "suite");
+  std::vector<ScenarioSample> out;
+  std::map<std::string, std::size_t> by_name;
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    const io::Json& sc = scenarios[i];
+    const std::string where = fmt::format("suite.scenarios[{}]", i);
+    ScenarioSample s;
+    s.name = r.String(sc, "name", where);
+    s.mode = r.String(sc, "mode", where);
+    const io::Json& t = r.At(sc, "thresholds", where);
+    const std::string tw = where + ".thresholds";
+    s.thresholds.min_converged_fraction = r.Number(t, "min_converged_fraction", tw);
+    s.thresholds.max_reconvergence_periods = r.Number(t, "max_reconvergence_periods", tw);
+    s.thresholds.min_reconverged_fraction = r.Number(t, "min_reconverged_fraction", tw);
+    // Results written before divergence had a threshold expected none.
+    s.thresholds.max_diverged_fraction = t.contains("max_diverged_fraction") ? r.Number(t, "max_diverged_fraction", tw) : 0.0;
+    s.thresholds.convergence = ReadExpectation(r, t, tw);
+    const io::Json& events = r.Array(sc, "events", where);
+    for (std::size_t k = 0; k < events.size(); ++k) {
+      const std::string ew = fmt::format("{}.events[{}]", where, k);
+      EventSample e;
+      e.label = r.String(events[k], "label", ew);
+      e.at = r.Number(events[k], "at", ew);
+      e.expect = ReadExpectation(r, events[k], ew);
+      s.events.push_back(std::move(e));
+    }
+    s.definition = Definition(sc);
+    if (!by_name.emplace(s.name, out.size()).second) r.Fail(where + ".name", fmt::format("\"{}\" is used twice", s.name));
+    out.push_back(std::move(s));
+  }
+  const io::Json& runs = r.Array(results, "runs", "");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const io::Json& run = runs[i];
+    const std::string where = fmt::format("runs[{}]", i);
+    const std::string name = r.String(run, "scenario", where);
+    const auto it = by_name.find(name);
+    if (it == by_name.end()) r.Fail(where + ".scenario", fmt::format("\"{}\" is not a scenario of the suite", name));
+    ScenarioSample& s = out[it->second];
+    ++s.runs;
+    const std::string status = r.String(run, "status", where);
+    const std::string seed = r.At(run, "seed", where).dump();
+    if (status == "ok") {
+      ++s.ok;
+    } else if (status == "diverged") {
+      ++s.diverged;
+      s.failures.push_back(fmt::format("seed {}: diverged — {}", seed, r.String(run, "reason", where)));
+    } else if (status == "failed") {
+      ++s.failed;
+      s.failures.push_back(fmt::format("seed {}: {}", seed, r.String(run, "reason", where)));
+    } else {
+      r.Fail(where + ".status", fmt::format("expected \"ok\", \"diverged\" or \"failed\", got \"{}\"", status));
+    }
+    if (r.Bool(run, "converged_initially", where)) {
+      ++s.converged;
+      const double p = r.NumberOrNaN(run, "initial_convergence_periods", where);
+      if (std::isfinite(p)) s.convergence_periods.push_back(p);
+    }
+    const io::Json& events = r.Array(run, "events", where);
+    for (std::size_t k = 0; k < s.events.size() && k < events.size(); ++k) {
+      const std::string ew = fmt::format("{}.events[{}]", where, k);
+      EventSample& e = s.events[k];
+      ++e.runs;
+      if (!r.Bool(events[k], "reached", ew)) continue;
+      ++e.reached;
+      if (r.Bool(events[k], "reconverged", ew)) {
+        ++e.reconverged;
+        const double p = r.NumberOrNaN(events[k], "reconvergence_periods", ew);
+        if (std::isfinite(p)) {
+          e.periods.push_back(p);
+          if (p <= s.thresholds.max_reconvergence_periods) ++e.within;
+        }
+      }
+      const double lost = r.OptionalNumber(events[k], "distance_lost_m", ew);
+      if (std::isfinite(lost)) e.distance_lost.push_back(lost);
+    }
+  }
+  return out;
+}
+
+Evaluation EvaluateChecks(const io::Json& results, const std::string& source) {
+  Evaluation ev;
+  ev.partial = IsPartial(results);
+  for (const ScenarioSample& s : ReadSamples(results, source)) {
+    const Expectation none;
+    auto failures = [&](const char* what) {
+      std::string list;
+      int shown = 0;
+      for (const std::string& f : s.failures) {
+        if ((f.find("diverged") != std::string::npos) != (std::string_view(what) == "diverged")) continue;
+        if (shown++ < 3) list += (list.empty() ? ": " : "; ") + f;
+      }
+      return list + (shown > 3 ? fmt::format("; and {} more", shown - 3) : "");
+    };
+    if (s.runs == 0) {
+      // Only in one shard's results: this shard has none of the scenario's runs.
+      for (std::string_view n : {kRunsCompletedCheck, kDivergenceCheck, kConvergenceCheck})
+        ev.checks.push_back({s.name, std::string(n), -1, Outcome::kPending, "no runs of this scenario in these results"});
+      for (std::size_t k = 0; k < s.events.size(); ++k)
+        ev.checks.push_back({s.name, ReconvergenceCheckName(static_cast<int>(k), s.events[k].label), static_cast<int>(k),
+                             Outcome::kPending, "no runs of this scenario in these results"});
+      continue;
+    }
+    // Runs that broke are never a finding: the check cannot be marked as expected to fail.
+    ev.checks.push_back(Decide(s.name, std::string(kRunsCompletedCheck), -1, s.failed == 0, none,
+                               s.failed == 0 ? fmt::format("{} of {} runs completed", s.runs, s.runs)
+                                             : fmt::format("{} of {} runs failed{}", s.failed, s.runs, failures("failed"))));
+    const double allowed = s.thresholds.max_diverged_fraction;
+    const std::string diverged = fmt::format("{} diverged (NaN or blow-up); allowed: {:.0f}%{}", Share(s.diverged, s.runs), 100.0 * allowed,
+                                             failures("diverged"));
+    if (ev.partial && s.diverged > 0 && allowed > 0)
+      ev.checks.push_back({s.name, std::string(kDivergenceCheck), -1, Outcome::kPending, diverged + " (decided over all shards)"});
+    else
+      ev.checks.push_back(Decide(s.name, std::string(kDivergenceCheck), -1,
+                                 static_cast<double>(s.diverged) <= allowed * static_cast<double>(s.runs) + 1e-9, none, diverged));
+    const std::string converged = fmt::format("{} converged from the start; required: {:.0f}%", Share(s.converged, s.runs),
+                                              100.0 * s.thresholds.min_converged_fraction);
+    if (ev.partial)
+      ev.checks.push_back({s.name, std::string(kConvergenceCheck), -1, Outcome::kPending, converged + " in this shard (decided when merged)"});
+    else
+      ev.checks.push_back(Decide(s.name, std::string(kConvergenceCheck), -1, AtLeast(s.converged, s.thresholds.min_converged_fraction, s.runs),
+                                 s.thresholds.convergence, converged));
+    for (std::size_t k = 0; k < s.events.size(); ++k) {
+      const EventSample& e = s.events[k];
+      const int index = static_cast<int>(k);
+      const std::string measured = fmt::format("{} re-converged within {:g} periods; required: {:.0f}%", Share(e.within, e.runs),
+                                               s.thresholds.max_reconvergence_periods, 100.0 * s.thresholds.min_reconverged_fraction);
+      if (ev.partial)
+        ev.checks.push_back({s.name, ReconvergenceCheckName(index, e.label), index, Outcome::kPending, measured + " in this shard (decided when merged)"});
+      else
+        ev.checks.push_back(Decide(s.name, ReconvergenceCheckName(index, e.label), index,
+                                   e.runs > 0 && AtLeast(e.within, s.thresholds.min_reconverged_fraction, e.runs), e.expect, measured));
+    }
+  }
+  return ev;
+}
+
+int Evaluation::Count(Outcome o) const {
+  int n = 0;
+  for (const Check& c : checks) n += c.outcome == o;
+  return n;
+}
+
+bool Evaluation::Passed() const {
+  for (const Check& c : checks)
+    if (Fails(c.outcome)) return false;
+  return true;
+}
+
+const Check* Evaluation::Find(const std::string& scenario, const std::string& name) const {
+  for (const Check& c : checks)
+    if (c.scenario == scenario && c.name == name) return &c;
+  return nullptr;
+}
+
+std::string Evaluation::Headline() const {
+  const int pass = Count(Outcome::kPass), xfail = Count(Outcome::kXfail), fail = Count(Outcome::kFail), xpass = Count(Outcome::kXpass),
+            pending = Count(Outcome::kPending);
+  std::string s = fmt::format("{} of {} checks pass ({} PASS, {} XFAIL); {} FAIL, {} XPASS", pass + xfail, checks.size() - pending, pass,
+                              xfail, fail, xpass);
+  if (pending > 0) s += fmt::format("; {} PENDING until the shards are merged", pending);
+  return s + ".";
+}
+
+}  // namespace gaitgen::robustness
