@@ -1,16 +1,26 @@
 // gaitgen robustness: run a robustness suite (scenarios × seeds, events mid-run) and write
-// results.json, summary.md and report.html; `robustness merge` joins shard folders.
+// results.json, summary.md and report.html; `robustness merge` joins shard folders;
+// `robustness compare` tests two results against each other. Exit codes: exit_codes.hpp.
 
 #include <fmt/core.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "gaitgen/io/files.hpp"
+#include "gaitgen/robustness/checks.hpp"
+#include "gaitgen/robustness/compare.hpp"
+#include "gaitgen/robustness/exit_codes.hpp"
+#include "gaitgen/robustness/junit.hpp"
 #include "gaitgen/robustness/report.hpp"
 #include "gaitgen/robustness/scenario.hpp"
 #include "gaitgen/robustness/suite_runner.hpp"
@@ -23,6 +33,14 @@ namespace {
 namespace fs = std::filesystem;
 namespace rb = gaitgen::robustness;
 
+constexpr const char* kExitCodesHelp =
+    "Exit codes (robustness, merge, compare):\n"
+    "  0    every check passed (XFAIL counts as a pass) and every run completed; compare: no regression\n"
+    "  1    a check FAILed or XPASSed; a run crashed, timed out or diverged where the scenario does not allow it;\n"
+    "       an output could not be written; compare: a significant regression, or a failed run in NEW\n"
+    "  2    bad input (a flag, the suite file, a results file; compare: different suites), nothing run\n"
+    "  130  interrupted by SIGINT, 143 by SIGTERM (128 + the signal)";
+
 struct RobustnessOptions {
   std::string suite;
   std::string out;
@@ -30,28 +48,86 @@ struct RobustnessOptions {
   std::string shard;
   double time_limit = 0.0;
   bool quiet = false;
+  std::string junit;
 };
 
 struct MergeOptions {
   std::vector<std::string> dirs;
   std::string out;
+  std::string junit;
 };
+
+struct CompareCommandOptions {
+  std::string old_path, new_path, out;
+  bool allow_suite_change = false;
+  rb::CompareOverrides overrides;
+};
+
+/// What a command ended with; `ExitCode` is the one mapping of outcomes to exit codes.
+enum class Verdict { kPassed, kFailed };
+
+/// Runs `body` and maps how it ended to the exit code (exit_codes.hpp): its verdict, an
+/// interruption (128 + signal), bad input (2: thrown on as UsageError, which main reports) or any
+/// other failure, such as an output that could not be written (1: main reports it).
+int ExitCode(const std::function<Verdict()>& body) {
+  try {
+    return body() == Verdict::kPassed ? rb::kExitPassed : rb::kExitFailed;
+  } catch (const rb::Interrupted& e) {
+    fmt::print(stderr, "gaitgen: interrupted: {}\n", e.what());
+    return rb::InterruptedExitCode(e.signal);
+  } catch (const rb::ScenarioError& e) {
+    throw UsageError(e.what());
+  } catch (const rb::ResultsError& e) {
+    throw UsageError(e.what());
+  } catch (const rb::SuiteMismatch& e) {
+    throw UsageError(e.what());
+  }
+}
 
 void RequireOut(const std::string& out) {
   if (out.empty()) throw UsageError("--out DIR is required (the folder for results.json, summary.md and report.html)");
   if (fs::exists(out) && !fs::is_directory(out)) throw UsageError(fmt::format("--out '{}': exists and is not a folder", out));
 }
 
-int RunRobustness(const RobustnessOptions& o) {
+/// An output file given by `flag`: checked before anything runs (its folder exists, it is not a folder).
+void RequireOutputFile(const std::string& path, const std::string& flag) {
+  if (path.empty()) return;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw UsageError(fmt::format("{} '{}': is a folder (expected a file to write)", flag, path));
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent, ec))
+    throw UsageError(fmt::format("{} '{}': the folder '{}' does not exist", flag, path, parent.string()));
+}
+
+/// Appends `markdown` to $GITHUB_STEP_SUMMARY when it is set (GitHub Actions' job summary).
+void AppendStepSummary(const std::string& markdown) {
+  const char* path = std::getenv("GITHUB_STEP_SUMMARY");
+  if (!path || !*path) return;
+  std::ofstream out(path, std::ios::binary | std::ios::app);
+  out << markdown << "\n";
+  out.flush();
+  if (!out) throw std::runtime_error(fmt::format("GITHUB_STEP_SUMMARY '{}': cannot append the summary", path));
+}
+
+/// The checks' verdict of a results document, with the JUnit file and the job summary written.
+Verdict Judge(const io::Json& results, const std::string& out, const std::string& junit, bool quiet) {
+  const rb::Evaluation ev = rb::EvaluateChecks(results, (fs::path(out) / "results.json").string());
+  if (!junit.empty()) io::WriteFileAtomically(junit, rb::JunitXml(ev, results["suite"]["name"].get<std::string>()));
+  AppendStepSummary(rb::SummaryMarkdown(results));
+  if (!quiet) {
+    fmt::print("  {}\n", ev.Headline());
+    for (const rb::Check& c : ev.checks)
+      if (rb::Fails(c.outcome)) fmt::print("  {} {}: {}: {}\n", rb::OutcomeName(c.outcome), c.scenario, c.name, c.reason);
+  }
+  return ev.Passed() ? Verdict::kPassed : Verdict::kFailed;
+}
+
+Verdict RunRobustness(const RobustnessOptions& o) {
   RequireOut(o.out);
+  RequireOutputFile(o.junit, "--junit");
   if (o.jobs < 1) throw UsageError(fmt::format("--jobs {}: expected an integer >= 1", o.jobs));
   const fs::path suite_path = o.suite.empty() ? rb::DefaultSuitePath() : fs::path(o.suite);
-  rb::Suite suite;
-  try {
-    suite = rb::LoadSuite(suite_path);
-  } catch (const rb::ScenarioError& e) {
-    throw UsageError(e.what());
-  }
+  const rb::Suite suite = rb::LoadSuite(suite_path);
   rb::RunnerOptions r;
   r.out = o.out;
   r.jobs = o.jobs;
@@ -78,11 +154,12 @@ int RunRobustness(const RobustnessOptions& o) {
   if (!o.quiet)
     fmt::print("  {} runs: {} failed, {} diverged; wrote {}/results.json, summary.md, report.html\n", results["runs"].size(), failed,
                diverged, o.out);
-  return 0;
+  return Judge(results, o.out, o.junit, o.quiet);
 }
 
-int RunMerge(const MergeOptions& o) {
+Verdict RunMerge(const MergeOptions& o) {
   RequireOut(o.out);
+  RequireOutputFile(o.junit, "--junit");
   if (o.dirs.empty()) throw UsageError("merge: expected one or more shard folders (each with a results.json)");
   std::vector<fs::path> dirs;
   for (const auto& d : o.dirs) {
@@ -92,7 +169,32 @@ int RunMerge(const MergeOptions& o) {
   const io::Json merged = rb::MergeResults(dirs, o.out);
   fmt::print("gaitgen robustness merge: {} runs from {} folders; wrote {}/results.json, summary.md, report.html\n",
              merged["runs"].size(), dirs.size(), o.out);
-  return 0;
+  return Judge(merged, o.out, o.junit, false);
+}
+
+Verdict RunCompare(const CompareCommandOptions& o) {
+  if (!o.out.empty()) RequireOut(o.out);
+  const io::Json old_results = rb::ReadResults(o.old_path);
+  const io::Json new_results = rb::ReadResults(o.new_path);
+  rb::CompareOptions options;
+  options.overrides = o.overrides;
+  options.allow_suite_change = o.allow_suite_change;
+  const rb::Comparison c = rb::CompareResults(old_results, o.old_path, new_results, o.new_path, options);
+  const std::string md = rb::CompareMarkdown(c);
+  if (!o.out.empty()) {
+    fs::create_directories(o.out);
+    io::WriteFileAtomically(fs::path(o.out) / "compare.md", md);
+    io::WriteFileAtomically(fs::path(o.out) / "compare.html", rb::CompareHtml(c));
+  }
+  AppendStepSummary(md);
+  std::fwrite(md.data(), 1, md.size(), stdout);
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) throw std::runtime_error("standard output: write failed");
+  return c.Passed() ? Verdict::kPassed : Verdict::kFailed;
+}
+
+/// A threshold flag of compare: an optional number in [lo, hi].
+void AddThreshold(CLI::App* app, const std::string& flag, std::optional<double>& target, const std::string& help) {
+  app->add_option_function<double>(flag, [&target](double v) { target = v; }, help)->check(FiniteNumber())->check(CLI::NonNegativeNumber);
 }
 
 }  // namespace
@@ -107,14 +209,45 @@ std::vector<Command> AddRobustnessCommands(CLI::App& root) {
                   "Run shard I of N (I/N, 0-based); default from SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT or "
                   "JOB_COMPLETION_INDEX/GAITGEN_SHARD_COUNT, else 0/1");
   app->add_option("--time-limit", o->time_limit, "Per-run wall-clock limit, s (default: the suite's time_limit_s)")->check(PositiveFinite());
+  app->add_option("--junit", o->junit, "Also write the checks as JUnit XML to FILE (one testcase per check)");
   app->add_flag("--quiet", o->quiet, "No progress or summary output");
+  app->footer(std::string(kExitCodesHelp) +
+              "\nWith GITHUB_STEP_SUMMARY set, summary.md (compare: the comparison) is appended to that file.");
   app->require_subcommand(0, 1);
 
   auto m = std::make_shared<MergeOptions>();
   CLI::App* merge = app->add_subcommand("merge", "Merge the results of shard folders into one report");
   merge->add_option("dirs", m->dirs, "Shard output folders")->required();
   merge->add_option("--out", m->out, "Output folder (required)");
-  return {Command{app, [o] { return RunRobustness(*o); }}, Command{merge, [m] { return RunMerge(*m); }}};
+  merge->add_option("--junit", m->junit, "Also write the checks as JUnit XML to FILE");
+  merge->footer(kExitCodesHelp);
+
+  auto c = std::make_shared<CompareCommandOptions>();
+  const rb::CompareThresholds d;
+  CLI::App* compare = app->add_subcommand("compare", "Compare two results of one suite (OLD, NEW): fractions by Fisher's exact test, "
+                                                     "periods and distance lost by Mann-Whitney U; exit 1 on a regression");
+  compare->add_option("old", c->old_path, "OLD results: a results folder or its results.json")->required();
+  compare->add_option("new", c->new_path, "NEW results: a results folder or its results.json")->required();
+  compare->add_option("--out", c->out, "Also write compare.md and compare.html into this folder");
+  compare->add_flag("--allow-suite-change", c->allow_suite_change,
+                    "Compare the scenarios both results have with the same definition, instead of refusing different suites");
+  AddThreshold(compare, "--alpha", c->overrides.alpha, fmt::format("Significance level of every test (default {:g})", d.alpha));
+  AddThreshold(compare, "--fraction-drop", c->overrides.fraction_drop,
+               fmt::format("Drop of a converged / re-converged fraction that is a regression (default {:g})", d.fraction_drop));
+  AddThreshold(compare, "--periods-increase-pct", c->overrides.periods_increase_pct,
+               fmt::format("Rise of the median periods, % of OLD's, that is a regression (default {:g})", d.periods_increase_pct));
+  AddThreshold(compare, "--periods-increase", c->overrides.periods_increase,
+               fmt::format("... and in periods (default {:g})", d.periods_increase));
+  AddThreshold(compare, "--distance-increase-pct", c->overrides.distance_increase_pct,
+               fmt::format("Rise of the median distance lost, % of OLD's, that is a regression (default {:g})", d.distance_increase_pct));
+  AddThreshold(compare, "--distance-increase-m", c->overrides.distance_increase_m,
+               fmt::format("... and in metres (default {:g})", d.distance_increase_m));
+  compare->footer(std::string(kExitCodesHelp) +
+                  "\nThresholds: the defaults above, then the NEW suite's `compare:` mapping, then these flags.");
+
+  return {Command{app, [o] { return ExitCode([&] { return RunRobustness(*o); }); }},
+          Command{merge, [m] { return ExitCode([&] { return RunMerge(*m); }); }},
+          Command{compare, [c] { return ExitCode([&] { return RunCompare(*c); }); }}};
 }
 
 }  // namespace gaitgen::app

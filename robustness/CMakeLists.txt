@@ -6,7 +6,11 @@ add_library(gaitgen_robustness
   src/scenario.cpp
   src/run.cpp
   src/suite_runner.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/checks.cpp
+  src/compare.cpp
+  src/statistics.cpp
+  src/junit.cpp)
 add_library(gaitgen::robustness ALIAS gaitgen_robustness)
 target_include_directories(gaitgen_robustness PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gaitgen_robustness PUBLIC gaitgen::core gaitgen::io PRIVATE yaml-cpp fmt::fmt gaitgen_warnings)

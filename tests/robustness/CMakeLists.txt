@@ -5,7 +5,13 @@ add_executable(robustness_tests
   run_test.cpp
   suite_runner_test.cpp
   report_test.cpp
-  slurm_test.cpp)
+  slurm_test.cpp
+  statistics_test.cpp
+  checks_test.cpp
+  compare_test.cpp
+  junit_test.cpp
+  expect_test.cpp
+  exit_code_test.cpp)
 target_link_libraries(robustness_tests PRIVATE gaitgen::robustness gaitgen::io GTest::gtest_main fmt::fmt gaitgen_warnings)
 add_dependencies(robustness_tests gaitgen)
 target_compile_definitions(robustness_tests PRIVATE

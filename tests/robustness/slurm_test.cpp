@@ -13,7 +13,7 @@ namespace {
 using namespace gaitgen::robustness::testing;
 
 const char* kSuite = R"(suite: slurm
-defaults: {cpg: matsuoka, duration: 150}
+defaults: {cpg: matsuoka, duration: 150, thresholds: {min_converged_fraction: 0, min_reconverged_fraction: 0}}
 scenarios:
   - {name: gait, seeds: [1, 2, 3], events: [{at: 80, gait: wave}]}
   - {name: vdp, cpg: vdp, seeds: [4, 5], events: [{at: 80, set: {zeta: 1}}]}

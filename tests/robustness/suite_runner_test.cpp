@@ -14,7 +14,7 @@ using namespace gaitgen::robustness::testing;
 
 /// A small suite: three scenarios, 7 runs, two traced, with events of several kinds.
 const char* kSmallSuite = R"(suite: small
-defaults: {duration: 120}
+defaults: {duration: 120, thresholds: {min_converged_fraction: 0, min_reconverged_fraction: 0}}
 scenarios:
   - name: vdp
     cpg: vdp

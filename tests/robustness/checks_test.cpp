@@ -1,0 +1,142 @@
+#include "gaitgen/robustness/checks.hpp"
+
+#include <gtest/gtest.h>
+
+#include "results_builder.hpp"
+
+namespace gaitgen::robustness {
+namespace {
+
+using testing::FakeRun;
+using testing::ResultsBuilder;
+
+const Check& Get(const Evaluation& ev, const std::string& scenario, const std::string& name) {
+  const Check* c = ev.Find(scenario, name);
+  if (!c) throw std::runtime_error("no check " + scenario + " / " + name);
+  return *c;
+}
+
+TEST(Checks, EveryScenarioHasRunAndConvergenceChecksAndOnePerEvent) {
+  ResultsBuilder b;
+  b.Scenario("s", {"gait → wave", "gait → tripod"});
+  b.Runs("s", 10, 10, 20.0, 2);
+  const Evaluation ev = EvaluateChecks(b.doc());
+  ASSERT_EQ(ev.checks.size(), 5u);
+  EXPECT_EQ(ev.checks[0].name, "runs completed");
+  EXPECT_EQ(ev.checks[1].name, "divergence");
+  EXPECT_EQ(ev.checks[2].name, "convergence");
+  EXPECT_EQ(ev.checks[3].name, "re-convergence after event 1 (gait → wave)");
+  EXPECT_EQ(ev.checks[4].event, 1);
+  EXPECT_EQ(ev.Count(Outcome::kPass), 5);
+  EXPECT_TRUE(ev.Passed());
+  EXPECT_EQ(ev.Headline(), "5 of 5 checks pass (5 PASS, 0 XFAIL); 0 FAIL, 0 XPASS.");
+}
+
+TEST(Checks, FractionsAgainstTheThresholdAtTheBoundary) {
+  ResultsBuilder b;
+  b.Scenario("at", {"e"});
+  b.Runs("at", 10, 8);  // 8/10 = 0.8: meets min_reconverged_fraction 0.8
+  b.Scenario("below", {"e"});
+  b.Runs("below", 10, 7);
+  const Evaluation ev = EvaluateChecks(b.doc());
+  EXPECT_EQ(Get(ev, "at", ReconvergenceCheckName(0, "e")).outcome, Outcome::kPass);
+  const Check& below = Get(ev, "below", ReconvergenceCheckName(0, "e"));
+  EXPECT_EQ(below.outcome, Outcome::kFail);
+  EXPECT_EQ(below.reason, "7/10 (70%) re-converged within 100 periods; required: 80%");
+  EXPECT_FALSE(ev.Passed());
+}
+
+TEST(Checks, ReconvergenceBeyondTheLimitDoesNotCount) {
+  ResultsBuilder b;
+  b.Scenario("slow", {"e"})["thresholds"]["max_reconvergence_periods"] = 10.0;
+  b.Runs("slow", 10, 10, 20.0);  // every run re-converges, after 20 periods: none within 10
+  EXPECT_EQ(Get(EvaluateChecks(b.doc()), "slow", ReconvergenceCheckName(0, "e")).outcome, Outcome::kFail);
+}
+
+TEST(Checks, ExpectedFailureIsXfailWhileItFailsAndXpassOnceItPasses) {
+  for (const int good : {2, 9}) {
+    ResultsBuilder b;
+    io::Json& sc = b.Scenario("vdp", {"zeta 3 -> 1"});
+    sc["events"][0]["expect"] = "fail";
+    sc["events"][0]["reason"] = "re-converges in 4 of 20 runs";
+    b.Runs("vdp", 10, good);
+    const Evaluation ev = EvaluateChecks(b.doc());
+    const Check& c = Get(ev, "vdp", ReconvergenceCheckName(0, "zeta 3 -> 1"));
+    if (good == 2) {
+      EXPECT_EQ(c.outcome, Outcome::kXfail);
+      EXPECT_NE(c.reason.find("expected to fail: re-converges in 4 of 20 runs"), std::string::npos) << c.reason;
+      EXPECT_TRUE(ev.Passed());
+      EXPECT_EQ(ev.Headline(), "4 of 4 checks pass (3 PASS, 1 XFAIL); 0 FAIL, 0 XPASS.");
+    } else {
+      EXPECT_EQ(c.outcome, Outcome::kXpass);
+      EXPECT_NE(c.reason.find("remove the mark"), std::string::npos) << c.reason;
+      EXPECT_FALSE(ev.Passed());
+    }
+  }
+}
+
+TEST(Checks, ConvergenceExpectationLivesOnTheThresholds) {
+  ResultsBuilder b;
+  io::Json& sc = b.Scenario("reach", {});
+  sc["thresholds"]["expect"] = "fail";
+  sc["thresholds"]["reason"] = "half the starts end twisted";
+  for (int i = 0; i < 10; ++i) b.Run("reach", FakeRun{"ok", i < 5, 30.0, {}});
+  EXPECT_EQ(Get(EvaluateChecks(b.doc()), "reach", "convergence").outcome, Outcome::kXfail);
+}
+
+TEST(Checks, FailedRunsFailAndCannotBeExpected) {
+  ResultsBuilder b;
+  io::Json& sc = b.Scenario("crash", {"e"});
+  sc["events"][0]["expect"] = "fail";
+  sc["events"][0]["reason"] = "known";
+  b.Runs("crash", 9, 0);
+  b.Run("crash", FakeRun{"failed", false, 0.0, {{false, 0.0}}});
+  const Evaluation ev = EvaluateChecks(b.doc());
+  const Check& c = Get(ev, "crash", "runs completed");
+  EXPECT_EQ(c.outcome, Outcome::kFail);
+  EXPECT_EQ(c.reason, "1 of 10 runs failed: seed 10: crashed: signal 11");
+  EXPECT_FALSE(ev.Passed());
+}
+
+TEST(Checks, DivergenceFailsUnlessTheScenarioAllowsIt) {
+  for (const double allowed : {0.0, 0.2}) {
+    ResultsBuilder b;
+    b.Scenario("blow", {})["thresholds"]["max_diverged_fraction"] = allowed;
+    for (int i = 0; i < 10; ++i) b.Run("blow", FakeRun{i < 2 ? "diverged" : "ok", true, 30.0, {}});
+    const Evaluation ev = EvaluateChecks(b.doc());
+    const Check& c = Get(ev, "blow", "divergence");
+    EXPECT_EQ(c.outcome, allowed > 0 ? Outcome::kPass : Outcome::kFail) << allowed;
+    EXPECT_NE(c.reason.find("2/10 (20%) diverged"), std::string::npos) << c.reason;
+  }
+}
+
+TEST(Checks, OneShardsResultsLeaveTheFractionsPending) {
+  ResultsBuilder b;
+  b.Scenario("s", {"e"});
+  b.Runs("s", 4, 0);
+  b.doc()["total_runs"] = 8;  // the other shard holds the rest
+  const Evaluation ev = EvaluateChecks(b.doc());
+  EXPECT_TRUE(ev.partial);
+  EXPECT_EQ(Get(ev, "s", "runs completed").outcome, Outcome::kPass);
+  EXPECT_EQ(Get(ev, "s", "convergence").outcome, Outcome::kPending);
+  EXPECT_EQ(Get(ev, "s", ReconvergenceCheckName(0, "e")).outcome, Outcome::kPending);
+  EXPECT_TRUE(ev.Passed());
+}
+
+TEST(Checks, MalformedResultsNameTheField) {
+  ResultsBuilder b;
+  b.Scenario("s", {"e"});
+  b.Runs("s", 2, 2);
+  b.doc()["runs"][1]["events"][0]["reconverged"] = "yes";
+  try {
+    EvaluateChecks(b.doc(), "night.json");
+    FAIL() << "accepted a string for a boolean";
+  } catch (const ResultsError& e) {
+    EXPECT_STREQ(e.what(), "night.json: runs[1].events[0].reconverged: expected true or false, got string");
+  }
+  b.doc()["runs"][1]["scenario"] = "other";
+  EXPECT_THROW(EvaluateChecks(b.doc()), ResultsError);
+}
+
+}  // namespace
+}  // namespace gaitgen::robustness
