@@ -21,7 +21,14 @@ scenarios:
     set: {zeta: 3}
     plot_window: [60, 300]
     events:
-      - {at: 500, set: {zeta: 1}, label: "zeta 3 -> 1"}
+      - at: 500
+        set: {zeta: 1}
+        label: "zeta 3 -> 1"
+        # A known finding (README, "What we found"): remove the mark when a fix makes it pass.
+        expect: fail
+        reason: >-
+          re-converges within 100 periods in 4 of 20 runs (20%, threshold 80%): the pivot sits on a point of the
+          zeta = 3 cycle that the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time
       - {at: 1000, set: {zeta: 3}, label: "zeta 1 -> 3"}
   - name: matsuoka-to-coupled-network
     description: Paper scenario 2. Matsuoka learns alone, then is coupled to four other Matsuoka oscillators; later decoupled.
