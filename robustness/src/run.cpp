@@ -107,6 +107,16 @@ CpgVector RandomUnit(Rng& rng, int dim) {
   return v / norm;
 }
 
+#ifdef GAITGEN_INJECTED_RECOVERY_REGRESSION
+/// Test builds only (tests/ci: gaitgen_recovery_regressed, the robustness gate's own test; never
+/// the normal build): a controller that recovers worse. Every event also cuts the frequency
+/// estimator's gain kappa to a third, so after an event that changes the rhythm the learned
+/// frequency follows it about three times slower; the start is unchanged.
+void InjectRecoveryRegression(AnyController& c) {
+  if (const auto kappa = GetParameter(c, "kappa")) SetParameter(c, "kappa", *kappa / 3.0);
+}
+#endif
+
 /// Applies the controller part of an event (all kinds except world ones and faults).
 void ApplyToController(const Event& e, AnyController& c, const ControllerConfig& config, Rng& rng, double& sigma) {
   switch (e.kind) {
@@ -205,6 +215,9 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
         distance_at_event = b.Distance();
       }
       ApplyToController(ev, b.Controller(), config, rng, sigma);
+#ifdef GAITGEN_INJECTED_RECOVERY_REGRESSION
+      InjectRecoveryRegression(b.Controller());
+#endif
       b.ApplyWorld(ev);
       event_ct[next] = b.ControllerTime();
       d.Restart(event_ct[next]);

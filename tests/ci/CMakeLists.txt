@@ -17,3 +17,28 @@ if(GAITGEN_BUILD_BENCHMARKS)
   add_dependencies(ci_tests bench_perf_workload perf_workload_slowed)
   gtest_discover_tests(ci_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ci TIMEOUT 120)
 endif()
+
+# gaitgen with a recovery regression compiled in (robustness/src/run.cpp under
+# GAITGEN_INJECTED_RECOVERY_REGRESSION: every event also cuts kappa to a third), for the robustness
+# gate's test (robustness_gate_test.cpp). Its run.cpp object takes the place of the library's; the
+# app sources compile with gaitgen's own flags.
+add_library(robustness_run_regressed OBJECT ${PROJECT_SOURCE_DIR}/robustness/src/run.cpp)
+target_compile_definitions(robustness_run_regressed PRIVATE GAITGEN_INJECTED_RECOVERY_REGRESSION=1)
+target_link_libraries(robustness_run_regressed PRIVATE gaitgen::robustness fmt::fmt gaitgen_warnings)
+get_target_property(gaitgen_app_sources gaitgen SOURCES)
+list(TRANSFORM gaitgen_app_sources PREPEND ${PROJECT_SOURCE_DIR}/app/)
+add_executable(gaitgen_recovery_regressed ${gaitgen_app_sources} $<TARGET_OBJECTS:robustness_run_regressed>)
+get_target_property(gaitgen_app_definitions gaitgen COMPILE_DEFINITIONS)
+get_target_property(gaitgen_app_libraries gaitgen LINK_LIBRARIES)
+target_compile_definitions(gaitgen_recovery_regressed PRIVATE ${gaitgen_app_definitions})
+target_link_libraries(gaitgen_recovery_regressed PRIVATE ${gaitgen_app_libraries})
+
+add_executable(robustness_gate_tests robustness_gate_test.cpp)
+target_link_libraries(robustness_gate_tests PRIVATE gaitgen::robustness gaitgen::io GTest::gtest_main fmt::fmt gaitgen_warnings)
+target_compile_definitions(robustness_gate_tests PRIVATE
+  GAITGEN_BINARY="$<TARGET_FILE:gaitgen>"
+  GAITGEN_REGRESSED_BINARY="$<TARGET_FILE:gaitgen_recovery_regressed>"
+  GAITGEN_ROBUSTNESS_GATE="${PROJECT_SOURCE_DIR}/ci/robustness-gate"
+  GAITGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(robustness_gate_tests gaitgen gaitgen_recovery_regressed)
+gtest_discover_tests(robustness_gate_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ci TIMEOUT 600)
