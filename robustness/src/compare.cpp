@@ -123,8 +123,7 @@ std::string Md(const std::string& s) {
   for (char c : s) {
     if (c == '|') o += "\\|";
     else if (c == '\n' || c == '\r') o += ' ';
-    else if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
+    else if (c == '<') o += "&lt;";  // no HTML in a job summary
     else if (c == '`') o += "\\`";
     else o += c;
   }

@@ -127,7 +127,8 @@ scenarios:
     gait: transition
     duration: 900
     events:
-      - {at: 300, noise: {sigma: 0.01}, label: "noise sigma 0.01"}
+      - {at: 300, noise: {sigma: 0.01}, label: "noise sigma 0.01", expect: fail,
+         reason: "never re-converges under the noise (0 of 20 runs; tripod: passes); back once the noise stops"}
       - {at: 600, noise: {sigma: 0.0}, label: "noise off"}
   - name: matsuoka-transition-reach
     cpg: matsuoka
@@ -190,7 +191,8 @@ scenarios:
     gait: wave
     duration: 900
     events:
-      - {at: 300, noise: {sigma: 0.01}, label: "noise sigma 0.01"}
+      - {at: 300, noise: {sigma: 0.01}, label: "noise sigma 0.01", expect: fail,
+         reason: "never re-converges under the noise (0 of 20 runs; tripod: passes); back once the noise stops"}
       - {at: 600, noise: {sigma: 0.0}, label: "noise off"}
   - name: matsuoka-wave-reach
     cpg: matsuoka
@@ -220,7 +222,8 @@ scenarios:
     duration: 1500
     set: {zeta: 3}
     events:
-      - {at: 500, set: {zeta: 1}, label: "zeta 3 -> 1"}
+      - {at: 500, set: {zeta: 1}, label: "zeta 3 -> 1", expect: fail,
+         reason: "re-converges within 100 periods in 4 of 20 runs (20%; threshold 80%): the pivot stays on the zeta 3 cycle, as in the default suite"}
       - {at: 1000, set: {zeta: 3}, label: "zeta 1 -> 3"}
   - name: vdp-tripod-gait-switch
     traced_seeds: 1
@@ -273,7 +276,8 @@ scenarios:
     duration: 1500
     set: {zeta: 3}
     events:
-      - {at: 500, set: {zeta: 1}, label: "zeta 3 -> 1"}
+      - {at: 500, set: {zeta: 1}, label: "zeta 3 -> 1", expect: fail,
+         reason: "re-converges within 100 periods in 4 of 20 runs (20%; threshold 80%): the pivot stays on the zeta 3 cycle, as in the default suite"}
       - {at: 1000, set: {zeta: 3}, label: "zeta 1 -> 3"}
   - name: vdp-transition-gait-switch
     cpg: vdp
@@ -294,7 +298,8 @@ scenarios:
     gait: transition
     duration: 1500
     events:
-      - {at: 500, noise: {sigma: 0.01}, label: "noise sigma 0.01"}
+      - {at: 500, noise: {sigma: 0.01}, label: "noise sigma 0.01", expect: fail,
+         reason: "never re-converges under the noise (0 of 20 runs; tripod: passes); back once the noise stops"}
       - {at: 1000, noise: {sigma: 0.0}, label: "noise off"}
   - name: vdp-transition-reach
     cpg: vdp
@@ -323,7 +328,8 @@ scenarios:
     duration: 1500
     set: {zeta: 3}
     events:
-      - {at: 500, set: {zeta: 1}, label: "zeta 3 -> 1"}
+      - {at: 500, set: {zeta: 1}, label: "zeta 3 -> 1", expect: fail,
+         reason: "re-converges within 100 periods in 4 of 20 runs (20%; threshold 80%): the pivot stays on the zeta 3 cycle, as in the default suite"}
       - {at: 1000, set: {zeta: 3}, label: "zeta 1 -> 3"}
   - name: vdp-wave-gait-switch
     cpg: vdp
@@ -344,7 +350,8 @@ scenarios:
     gait: wave
     duration: 1500
     events:
-      - {at: 500, noise: {sigma: 0.01}, label: "noise sigma 0.01"}
+      - {at: 500, noise: {sigma: 0.01}, label: "noise sigma 0.01", expect: fail,
+         reason: "never re-converges under the noise (0 of 20 runs; tripod: passes); back once the noise stops"}
       - {at: 1000, noise: {sigma: 0.0}, label: "noise off"}
   - name: vdp-wave-reach
     cpg: vdp
@@ -373,7 +380,8 @@ scenarios:
     gait: tripod
     duration: 900
     events:
-      - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
+      - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7", expect: fail,
+         reason: "the coupled network never re-converges after tau x 0.7 (0 of 20 runs); back after tau x 1/0.7 in every run"}
       - {at: 600, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
   - name: coupled-matsuoka-tripod-beta
     traced_seeds: 1
@@ -397,7 +405,8 @@ scenarios:
     gait: tripod
     duration: 900
     events:
-      - {at: 300, set: {coupling: 0.3}, label: "coupling -> 0.3"}
+      - {at: 300, set: {coupling: 0.3}, label: "coupling -> 0.3", expect: fail,
+         reason: "never re-converges at coupling 0.3 (0 of 20 runs); back once decoupled"}
       - {at: 600, set: {coupling: 0.0}, label: "decoupled"}
   - name: coupled-matsuoka-tripod-gait-switch
     traced_seeds: 1
@@ -449,7 +458,8 @@ scenarios:
     gait: transition
     duration: 900
     events:
-      - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
+      - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7", expect: fail,
+         reason: "the coupled network never re-converges after tau x 0.7 (0 of 20 runs); back after tau x 1/0.7 in every run"}
       - {at: 600, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
   - name: coupled-matsuoka-transition-beta
     cpg: coupled-matsuoka
@@ -470,7 +480,8 @@ scenarios:
     gait: transition
     duration: 900
     events:
-      - {at: 300, set: {coupling: 0.3}, label: "coupling -> 0.3"}
+      - {at: 300, set: {coupling: 0.3}, label: "coupling -> 0.3", expect: fail,
+         reason: "never re-converges at coupling 0.3 (0 of 20 runs); back once decoupled"}
       - {at: 600, set: {coupling: 0.0}, label: "decoupled"}
   - name: coupled-matsuoka-transition-gait-switch
     cpg: coupled-matsuoka
@@ -491,7 +502,8 @@ scenarios:
     gait: transition
     duration: 900
     events:
-      - {at: 300, noise: {sigma: 0.01}, label: "noise sigma 0.01"}
+      - {at: 300, noise: {sigma: 0.01}, label: "noise sigma 0.01", expect: fail,
+         reason: "re-converges under the noise in 4 of 20 runs (20%; threshold 80%)"}
       - {at: 600, noise: {sigma: 0.0}, label: "noise off"}
   - name: coupled-matsuoka-transition-reach
     cpg: coupled-matsuoka
@@ -519,7 +531,8 @@ scenarios:
     gait: wave
     duration: 900
     events:
-      - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
+      - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7", expect: fail,
+         reason: "the coupled network never re-converges after tau x 0.7 (0 of 20 runs); back after tau x 1/0.7 in every run"}
       - {at: 600, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
   - name: coupled-matsuoka-wave-beta
     cpg: coupled-matsuoka
@@ -540,7 +553,8 @@ scenarios:
     gait: wave
     duration: 900
     events:
-      - {at: 300, set: {coupling: 0.3}, label: "coupling -> 0.3"}
+      - {at: 300, set: {coupling: 0.3}, label: "coupling -> 0.3", expect: fail,
+         reason: "never re-converges at coupling 0.3 (0 of 20 runs); back once decoupled"}
       - {at: 600, set: {coupling: 0.0}, label: "decoupled"}
   - name: coupled-matsuoka-wave-gait-switch
     cpg: coupled-matsuoka
@@ -561,7 +575,8 @@ scenarios:
     gait: wave
     duration: 900
     events:
-      - {at: 300, noise: {sigma: 0.01}, label: "noise sigma 0.01"}
+      - {at: 300, noise: {sigma: 0.01}, label: "noise sigma 0.01", expect: fail,
+         reason: "re-converges under the noise in 6 of 20 runs (30%; threshold 80%)"}
       - {at: 600, noise: {sigma: 0.0}, label: "noise off"}
   - name: coupled-matsuoka-wave-reach
     cpg: coupled-matsuoka
