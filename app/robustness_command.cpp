@@ -174,6 +174,10 @@ Verdict RunMerge(const MergeOptions& o) {
 
 Verdict RunCompare(const CompareCommandOptions& o) {
   if (!o.out.empty()) RequireOut(o.out);
+  if (const auto a = o.overrides.alpha; a && !(*a > 0.0 && *a < 1.0))
+    throw UsageError(fmt::format("--alpha {}: expected a significance level in (0, 1)", *a));
+  if (const auto f = o.overrides.fraction_drop; f && *f > 1.0)
+    throw UsageError(fmt::format("--fraction-drop {}: expected a fraction in [0, 1]", *f));
   const io::Json old_results = rb::ReadResults(o.old_path);
   const io::Json new_results = rb::ReadResults(o.new_path);
   rb::CompareOptions options;

@@ -1,5 +1,6 @@
 // The exit codes of `gaitgen robustness`, `merge` and `compare` (exit_codes.hpp), --junit and
 // GITHUB_STEP_SUMMARY, through the real binary.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "gaitgen/robustness/exit_codes.hpp"
@@ -99,8 +100,8 @@ TEST(ExitCode, MergeJudgesTheMergedResults) {
   const fs::path d = FreshDir("exit-merge");
   WriteText(d / "suite.yaml", kPassing);
   for (int i = 0; i < 2; ++i)
-    ASSERT_EQ(Shell(Gaitgen() + " robustness --quiet --suite " + (d / "suite.yaml").string() + " --out " + (d / ("s" + std::to_string(i))).string() +
-                    " --shard " + std::to_string(i) + "/2 > /dev/null"),
+    ASSERT_EQ(Shell(fmt::format("{} robustness --quiet --suite {} --out {} --shard {}/2 > /dev/null", Gaitgen(), (d / "suite.yaml").string(),
+                                (d / fmt::format("s{}", i)).string(), i)),
               kExitPassed);
   EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + (d / "m").string() +
                   " --junit " + (d / "m.xml").string() + " > /dev/null"),
@@ -148,6 +149,8 @@ TEST(ExitCode, CompareExitsOneOnARegressionAndTwoOnBadInput) {
   EXPECT_EQ(Shell(g + old.string() + " " + (d / "junk.json").string() + " 2> " + (d / "err").string()), kExitBadInput);
   EXPECT_NE(ReadText(d / "err").find("junk.json: format:"), std::string::npos) << ReadText(d / "err");
   EXPECT_EQ(Shell(g + old.string() + " " + same.string() + " --alpha -1 > /dev/null 2>&1"), kExitBadInput);
+  EXPECT_EQ(Shell(g + old.string() + " " + same.string() + " --alpha 0 > /dev/null 2> " + (d / "err").string()), kExitBadInput);
+  EXPECT_NE(ReadText(d / "err").find("--alpha 0: expected a significance level in (0, 1)"), std::string::npos) << ReadText(d / "err");
   // An output that cannot be written: the job summary on a full disk.
   EXPECT_EQ(Shell("GITHUB_STEP_SUMMARY=/dev/full " + g + old.string() + " " + same.string() + " > /dev/null 2>&1"), kExitFailed);
 }
