@@ -137,10 +137,10 @@ std::vector<ScenarioSample> ReadSamples(const io::Json& results, const std::stri
       ++s.ok;
     } else if (status == "diverged") {
       ++s.diverged;
-      s.failures.push_back(fmt::format("seed {}: diverged — {}", seed, r.String(run, "reason", where)));
+      s.diverged_runs.push_back(fmt::format("seed {}: {}", seed, r.String(run, "reason", where)));
     } else if (status == "failed") {
       ++s.failed;
-      s.failures.push_back(fmt::format("seed {}: {}", seed, r.String(run, "reason", where)));
+      s.failed_runs.push_back(fmt::format("seed {}: {}", seed, r.String(run, "reason", where)));
     } else {
       r.Fail(where + ".status", fmt::format("expected \"ok\", \"diverged\" or \"failed\", got \"{}\"", status));
     }
@@ -176,14 +176,11 @@ Evaluation EvaluateChecks(const io::Json& results, const std::string& source) {
   ev.partial = IsPartial(results);
   for (const ScenarioSample& s : ReadSamples(results, source)) {
     const Expectation none;
-    auto failures = [&](const char* what) {
+    // The first three runs of a list, for a reason.
+    auto first_runs = [](const std::vector<std::string>& runs) {
       std::string list;
-      int shown = 0;
-      for (const std::string& f : s.failures) {
-        if ((f.find("diverged") != std::string::npos) != (std::string_view(what) == "diverged")) continue;
-        if (shown++ < 3) list += (list.empty() ? ": " : "; ") + f;
-      }
-      return list + (shown > 3 ? fmt::format("; and {} more", shown - 3) : "");
+      for (std::size_t i = 0; i < runs.size() && i < 3; ++i) list += (i == 0 ? ": " : "; ") + runs[i];
+      return list + (runs.size() > 3 ? fmt::format("; and {} more", runs.size() - 3) : "");
     };
     if (s.runs == 0) {
       // Only in one shard's results: this shard has none of the scenario's runs.
@@ -197,10 +194,10 @@ Evaluation EvaluateChecks(const io::Json& results, const std::string& source) {
     // Runs that broke are never a finding: the check cannot be marked as expected to fail.
     ev.checks.push_back(Decide(s.name, std::string(kRunsCompletedCheck), -1, s.failed == 0, none,
                                s.failed == 0 ? fmt::format("{} of {} runs completed", s.runs, s.runs)
-                                             : fmt::format("{} of {} runs failed{}", s.failed, s.runs, failures("failed"))));
+                                             : fmt::format("{} of {} runs failed{}", s.failed, s.runs, first_runs(s.failed_runs))));
     const double allowed = s.thresholds.max_diverged_fraction;
     const std::string diverged = fmt::format("{} diverged (NaN or blow-up); allowed: {:.0f}%{}", Share(s.diverged, s.runs), 100.0 * allowed,
-                                             failures("diverged"));
+                                             first_runs(s.diverged_runs));
     if (ev.partial && s.diverged > 0 && allowed > 0)
       ev.checks.push_back({s.name, std::string(kDivergenceCheck), -1, Outcome::kPending, diverged + " (decided over all shards)"});
     else

@@ -239,8 +239,7 @@ Comparison CompareResults(const io::Json& old_results, const std::string& old_so
     const auto it = old_by_name.find(n.name);
     if (it == old_by_name.end() || it->second->definition != n.definition) continue;
     const ScenarioSample& s = *it->second;
-    for (const std::string& f : n.failures)
-      if (f.find("diverged") == std::string::npos) c.new_failed_runs.push_back(n.name + " " + f);
+    for (const std::string& f : n.failed_runs) c.new_failed_runs.push_back(n.name + " " + f);
     auto add = [&](CompareRow r, const std::string& row) {
       r.scenario = n.name;
       r.row = row;

@@ -354,7 +354,8 @@ std::string SummaryMarkdown(const io::Json& results) {
     if (c.outcome != Outcome::kPass)
       listed += fmt::format("| {} | {} | {} | {} |\n", Md(c.scenario), Md(c.name), OutcomeName(c.outcome), Md(c.reason));
   if (!listed.empty())
-    md += "## Checks that did not pass\n\nFAIL and XPASS fail the run; XFAIL is a known finding marked `expect: fail` in the suite.\n\n"
+    md += "## Checks other than PASS\n\nFAIL and XPASS fail the run; XFAIL is a known finding marked `expect: fail` in the suite; "
+          "PENDING is decided when the shards are merged.\n\n"
           "| Scenario | Check | Verdict | Reason |\n|---|---|---|---|\n" + listed + "\n";
   md += "## Convergence from a random start\n\n| Scenario | CPG | Gait | Mode | Runs | Converged | Median time (CPG units) | Median periods | "
         "Median s | Diverged | Failed | Verdict |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";

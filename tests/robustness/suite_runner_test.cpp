@@ -223,7 +223,7 @@ TEST(ShardedRun, MergeRefusesShardsOfDifferentSuites) {
 
 TEST(Cli, ProgressOnlyOnATerminal) {
   const fs::path d = FreshDir("progress");
-  WriteText(d / "s.yaml", "suite: p\nscenarios:\n  - {name: x, cpg: matsuoka, duration: 30, seeds: [1, 2, 3]}\n");
+  WriteText(d / "s.yaml", "suite: p\nscenarios:\n  - {name: x, cpg: matsuoka, duration: 30, seeds: [1, 2, 3], thresholds: {min_converged_fraction: 0}}\n");
   const std::string run = Gaitgen() + " robustness --suite " + (d / "s.yaml").string() + " --out " + (d / "o").string();
   // Not a terminal: no progress lines on stderr.
   ASSERT_EQ(Shell(run + " > /dev/null 2> " + (d / "plain.err").string()), 0);

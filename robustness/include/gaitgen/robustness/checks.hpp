@@ -62,8 +62,8 @@ struct ScenarioSample {
   int runs = 0, ok = 0, diverged = 0, failed = 0, converged = 0;
   /// Periods to converge from the start, of the runs that converged.
   std::vector<double> convergence_periods;
-  /// "seed N: reason" of every failed or diverged run.
-  std::vector<std::string> failures;
+  /// "seed N: reason" of every failed run (crash, timeout, exception) and every diverged run.
+  std::vector<std::string> failed_runs, diverged_runs;
   std::vector<EventSample> events;
   /// The fields that define the scenario's runs (what two results must share to be compared):
   /// everything of its configuration except the description, thresholds, plots and labels.
