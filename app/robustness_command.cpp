@@ -48,12 +48,14 @@ struct RobustnessOptions {
   std::string shard;
   double time_limit = 0.0;
   bool quiet = false;
+  bool force = false;
   std::string junit;
 };
 
 struct MergeOptions {
   std::vector<std::string> dirs;
   std::string out;
+  bool force = false;
   std::string junit;
 };
 
@@ -73,7 +75,7 @@ int ExitCode(const std::function<Verdict()>& body) {
   try {
     return body() == Verdict::kPassed ? rb::kExitPassed : rb::kExitFailed;
   } catch (const rb::Interrupted& e) {
-    fmt::print(stderr, "gaitgen: interrupted: {}\n", e.what());
+    fmt::print(stderr, "gaitgen: {}\n", e.what());
     return rb::InterruptedExitCode(e.signal);
   } catch (const rb::ScenarioError& e) {
     throw UsageError(e.what());
@@ -138,7 +140,13 @@ Verdict RunRobustness(const RobustnessOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
+  r.force = o.force;
   r.progress = !o.quiet && isatty(STDERR_FILENO);
+  try {
+    rb::CheckOutFolder(r.out, r.force, r.shard);  // before anything runs
+  } catch (const rb::OutFolderError& e) {
+    throw UsageError(e.what());
+  }
   const auto runs = rb::PlanRuns(suite);
   int mine = 0;
   for (const auto& p : runs) mine += p.index % r.shard.count == r.shard.index;
@@ -166,7 +174,12 @@ Verdict RunMerge(const MergeOptions& o) {
     if (!fs::exists(fs::path(d) / "results.json")) throw UsageError(fmt::format("merge: '{}' has no results.json", d));
     dirs.emplace_back(d);
   }
-  const io::Json merged = rb::MergeResults(dirs, o.out);
+  io::Json merged;
+  try {
+    merged = rb::MergeResults(dirs, o.out, o.force);
+  } catch (const std::invalid_argument& e) {  // a malformed input or an unusable --out: bad input
+    throw UsageError(e.what());
+  }
   fmt::print("gaitgen robustness merge: {} runs from {} folders; wrote {}/results.json, summary.md, report.html\n",
              merged["runs"].size(), dirs.size(), o.out);
   return Judge(merged, o.out, o.junit, false);
@@ -215,6 +228,7 @@ std::vector<Command> AddRobustnessCommands(CLI::App& root) {
   app->add_option("--time-limit", o->time_limit, "Per-run wall-clock limit, s (default: the suite's time_limit_s)")->check(PositiveFinite());
   app->add_option("--junit", o->junit, "Also write the checks as JUnit XML to FILE (one testcase per check)");
   app->add_flag("--quiet", o->quiet, "No progress or summary output");
+  app->add_flag("--force", o->force, "Replace --out even when it is neither empty nor a gaitgen report");
   app->footer(std::string(kExitCodesHelp) +
               "\nWith GITHUB_STEP_SUMMARY set, summary.md (compare: the comparison) is appended to that file.");
   app->require_subcommand(0, 1);
@@ -222,7 +236,8 @@ std::vector<Command> AddRobustnessCommands(CLI::App& root) {
   auto m = std::make_shared<MergeOptions>();
   CLI::App* merge = app->add_subcommand("merge", "Merge the results of shard folders into one report");
   merge->add_option("dirs", m->dirs, "Shard output folders")->required();
-  merge->add_option("--out", m->out, "Output folder (required)");
+  merge->add_option("--out", m->out, "Output folder (required; not one of the inputs)");
+  merge->add_flag("--force", m->force, "Replace --out even when it is neither empty nor a gaitgen report");
   merge->add_option("--junit", m->junit, "Also write the checks as JUnit XML to FILE");
   merge->footer(kExitCodesHelp);
 

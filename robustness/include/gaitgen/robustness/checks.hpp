@@ -25,14 +25,10 @@
 #include <vector>
 
 #include "gaitgen/io/json.hpp"
+#include "gaitgen/robustness/results_schema.hpp"  // ResultsError: "FILE: FIELD: problem"
 #include "gaitgen/robustness/scenario.hpp"
 
 namespace gaitgen::robustness {
-
-/// A results document that does not have the form gaitgen writes: "FILE: FIELD: problem".
-struct ResultsError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 enum class Outcome { kPass, kFail, kXfail, kXpass, kPending };
 

@@ -8,22 +8,13 @@
 ///  128 + signal (130 SIGINT, 143 SIGTERM) when interrupted.
 /// The command line maps outcomes to these in one function (app/robustness_command.cpp).
 
-#include <stdexcept>
-#include <string>
-
 namespace gaitgen::robustness {
 
 inline constexpr int kExitPassed = 0;
 inline constexpr int kExitFailed = 1;
 inline constexpr int kExitBadInput = 2;
 
-/// Thrown when SIGINT or SIGTERM stopped a suite run or a merge; `signal` is the signal's number.
-struct Interrupted : std::runtime_error {
-  Interrupted(int sig, const std::string& what) : std::runtime_error(what), signal(sig) {}
-  int signal;
-};
-
-/// 128 + the signal, as a shell reports a process killed by it.
+/// 128 + the signal (Interrupted::signal, suite_runner.hpp), as a shell reports a process killed by it.
 inline int InterruptedExitCode(int signal) { return 128 + signal; }
 
 }  // namespace gaitgen::robustness
