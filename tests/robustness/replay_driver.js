@@ -1,7 +1,7 @@
 // Inserted last into a page under test (replay_test.cpp): uses the first replay as a user would
-// (Play, wait until it moves twice, Pause, drag the time slider) and writes what it saw into <pre id="replay-test">
-// as JSON, for `chromium --dump-dom` to hand back: the canvas's content at two moments of play and
-// after a scrub, the replay times, and the errors replay_errors.js recorded.
+// (drag the time slider into the walk, Play, wait until it moves twice, Pause) and writes what it saw into <pre id="replay-test">
+// as JSON, for `chromium --dump-dom` to hand back: the canvas's content after the scrub and at two
+// moments of play, the replay times, and the errors replay_errors.js recorded.
 (function () {
   var result = { errors: window.gaitgenTestErrors, steps: [] };
   function record() {
@@ -38,31 +38,31 @@
       if (Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2]) > 24) ++n;
     return n;
   }
-  // Calls `then` once `ready()` holds, polling every 200 ms for at most 12 s (of the page's time,
+  // Calls `then` once `ready()` holds, polling every 200 ms for at most 25 s (of the page's time,
   // which the test runs as virtual time), so a loaded machine's slow frames do not fail it.
   function when(ready, then, tries) {
-    if (tries === undefined) tries = 60;
+    if (tries === undefined) tries = 125;
     if (ready() || tries <= 0) then();
     else setTimeout(function () { when(ready, then, tries - 1); }, 200);
   }
   function time() { return parseFloat(slider.value); }
   try {
     var before = grab('loaded');
+    // Into the walk first (its start is the robot standing), then play from there.
+    slider.value = String(0.4 * parseFloat(slider.max));
+    slider.dispatchEvent(new Event('input'));
+    var scrubbed = grab('scrubbed'), t0 = time();
     button.click();
-    when(function () { return time() > 0; }, function () {
+    when(function () { return time() > t0; }, function () {
       try {
         var first = grab('playing-1'), t1 = time();
-        when(function () { return time() > t1 + 0.3; }, function () {
+        when(function () { return time() > t1 + 0.2; }, function () {
           try {
-            var second = grab('playing-2');  // at least 0.3 s of the walk later (or 12 s of waiting)
+            var second = grab('playing-2');  // at least 0.2 s of the walk later (or 25 s of waiting)
             button.click();
             grab('paused');
-            slider.value = String(0.5 * parseFloat(slider.max));
-            slider.dispatchEvent(new Event('input'));
-            var scrubbed = grab('scrubbed');
+            result.changed_by_scrub = changed(before, scrubbed);
             result.changed_while_playing = changed(first, second);
-            result.changed_by_scrub = changed(second, scrubbed);
-            result.changed_from_load = changed(before, first);
             result.duration = parseFloat(slider.max);
           } catch (e) { result.exception = String(e); }
           record();

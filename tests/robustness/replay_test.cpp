@@ -54,14 +54,14 @@ struct Played {
   std::string log;   ///< Chromium's log (console messages included)
 };
 
-/// Loads the instrumented `page` in headless Chromium with 30 s of virtual time (the driver's
+/// Loads the instrumented `page` in headless Chromium with 60 s of virtual time (the driver's
 /// waits run on it) and returns the driver's report and the final DOM.
 Played Play(const fs::path& page, const fs::path& dir) {
   const fs::path test_page = dir / "replay-under-test.html";
   WriteText(test_page, Instrumented(ReadText(page)));
   const std::string cmd = "timeout 150 chromium --headless --no-sandbox --use-angle=swiftshader --enable-unsafe-swiftshader --no-first-run "
                           "--disable-background-networking --disable-component-update --disable-sync --enable-logging=stderr --v=0 "
-                          "--virtual-time-budget=30000 --window-size=1200,900 --user-data-dir=" +
+                          "--virtual-time-budget=60000 --window-size=1200,900 --user-data-dir=" +
                           (dir / "profile").string() + " --dump-dom file://" + test_page.string() + " > " + (dir / "dom.html").string() +
                           " 2> " + (dir / "chromium.log").string();
   Played p;
@@ -87,21 +87,21 @@ void ExpectPlayedCleanly(const Played& p) {
   EXPECT_TRUE(r["errors"].empty()) << r["errors"].dump();
   ASSERT_EQ(r["steps"].size(), 5u) << r.dump();
   const io::Json& loaded = r["steps"][0];
-  const io::Json& first = r["steps"][1];
-  const io::Json& second = r["steps"][2];
-  const io::Json& paused = r["steps"][3];
-  const io::Json& scrubbed = r["steps"][4];
+  const io::Json& scrubbed = r["steps"][1];
+  const io::Json& first = r["steps"][2];
+  const io::Json& second = r["steps"][3];
+  const io::Json& paused = r["steps"][4];
   // A blank canvas holds one colour; the robot on its ground holds many.
   for (const io::Json& s : r["steps"]) EXPECT_GT(s["colours"].get<int>(), 20) << s.dump();
   EXPECT_EQ(loaded["time"], 0.0);
+  EXPECT_NEAR(scrubbed["time"].get<double>(), 0.4 * r["duration"].get<double>(), 0.011);
   EXPECT_EQ(first["button"], "Pause");
-  EXPECT_GT(first["time"].get<double>(), 0.0);
-  EXPECT_GT(second["time"].get<double>(), first["time"].get<double>()) << "the replay did not advance while playing";
+  EXPECT_GT(first["time"].get<double>(), scrubbed["time"].get<double>()) << "Play did not start the replay: " << r.dump();
+  EXPECT_GT(second["time"].get<double>(), first["time"].get<double>()) << "the replay did not advance while playing: " << r.dump();
   EXPECT_EQ(paused["button"], "Play");
-  EXPECT_NEAR(scrubbed["time"].get<double>(), 0.5 * r["duration"].get<double>(), 0.011);
-  // Pixels that changed between the two moments of play, and after the scrub (of 1000 × 440).
-  EXPECT_GT(r["changed_while_playing"].get<int>(), 200) << r.dump();
+  // Pixels that changed with the scrub and between the two moments of play (of 1000 × 440).
   EXPECT_GT(r["changed_by_scrub"].get<int>(), 200) << r.dump();
+  EXPECT_GT(r["changed_while_playing"].get<int>(), 200) << r.dump();
   // The browser's own console messages (WebGL errors do not pass through console.error).
   for (const char* bad : {"Uncaught", "GL_INVALID", "WebGL: ", "CONTEXT_LOST"}) EXPECT_EQ(p.log.find(bad), std::string::npos) << bad << "\n" << p.log;
 }

@@ -239,10 +239,8 @@
   function tick(stamp) {
     if (!playing) return;
     var r = active.replay;
-    if (lastStamp !== null) {
-      var speed = parseFloat(active.querySelector('.replay-speed').value) || 1;
-      setTime(active, r.time + Math.min(0.25, (stamp - lastStamp) / 1000) * speed);
-    }
+    var speed = parseFloat(active.querySelector('.replay-speed').value) || 1;
+    setTime(active, r.time + Math.min(0.25, Math.max(0, stamp - lastStamp) / 1000) * speed);
     lastStamp = stamp;
     if (r.time >= r.duration) pause();
     else requestAnimationFrame(tick);
@@ -253,7 +251,7 @@
     var r = section.replay;
     if (r.time >= r.duration) setTime(section, 0);
     playing = true;
-    lastStamp = null;
+    lastStamp = performance.now();  // the first frame already advances by the time since Play
     section.querySelector('.replay-play').textContent = 'Pause';
     requestAnimationFrame(tick);
   }
