@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <limits>
-#include <numbers>
 
 #include "gaitgen/core/circle.hpp"
 
@@ -10,8 +9,6 @@ namespace gaitgen::world {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-/// A leg that has not lifted off within this many cycles breaks every relation it is in.
-constexpr double kStaleCycles = 1.5;
 
 bool InAir(std::uint8_t stance, int leg) { return ((stance >> leg) & 1u) == 0u; }
 }  // namespace
@@ -67,21 +64,7 @@ void GaitMonitor::Update(double t, double h, std::uint8_t raw, bool cycle_end, c
     // (ii) order, judged on the cycle that just ended.
     ++cycles_;
     const double period = t - cycle_start_;
-    // Each relation is judged in the direction the pattern defines it (α_ij > 0).
-    auto judge = [&](int a, int b) {
-      const bool forward = pattern.alpha(a, b) > 0.0;
-      if (!forward && !(pattern.alpha(b, a) > 0.0)) return false;
-      const int i = forward ? a : b, j = forward ? b : a;
-      const double ti = last_lift_off_[static_cast<std::size_t>(i)], tj = last_lift_off_[static_cast<std::size_t>(j)];
-      const double stale = t - kStaleCycles * period;
-      if (std::isnan(ti) || std::isnan(tj) || ti < stale || tj < stale) return true;
-      const double measured = 2.0 * std::numbers::pi * (ti - tj) / period;
-      return std::abs(WrapPi(measured - pattern.delta(i, j))) > 0.5 * pattern.phase_offset;
-    };
-    for (const auto& p : kContralateralPairs)
-      if (judge(p[0], p[1])) ++violations_.order;
-    for (const auto& p : kIpsilateralPairs)
-      if (judge(p[0], p[1])) ++violations_.order;
+    violations_.order += OrderViolations(pattern, last_lift_off_, t, period);
   }
   cycle_start_ = t;
   contra_flagged_.fill(false);

@@ -7,19 +7,20 @@
 /// Definitions (all after `transient_s`):
 /// - Contacts are debounced: a foot changes between stance and air only after the raw contact
 ///   has held the new value for `debounce_s`; the change is dated to when the raw value changed.
-/// - A gait cycle is the interval between two pivot pulses of the controller (one per CPG period).
+/// - A gait cycle is one measured CPG period (gaitgen/core/icr.hpp): the caller passes
+///   `cycle_end` at each upward crossing of the CPG signal that PeriodMeter reports.
 /// - (iii) contralateral: a pair (0,1), (2,3), (4,5) both in the air for longer than
 ///   `overlap_tolerance_s` at a stretch; at most one count per pair and cycle.
 /// - (i) ipsilateral: the same for consecutive legs on a side, (2,4), (4,0), (3,5), (5,1).
-/// - (ii) order: at each cycle end, for each of the 7 relations above, the measured lift-off phase
-///   difference 2π (t_i − t_j) / T_cycle of the legs' latest lift-offs differs from the gait's
-///   Δ_ij by more than half the slot spacing Δφ / 2 (the lift-off then sits in another leg's slot),
-///   or one of the two legs has not lifted off within the last 1.5 cycles.
+/// - (ii) order: at each cycle end, gaitgen::OrderViolations on the 7 relations above with the
+///   legs' latest (debounced) lift-offs: a phase difference more than Δφ/2 from Δ_ij, or a leg that
+///   has not lifted off within the last 1.5 cycles.
 
 #include <array>
 #include <cstdint>
 
 #include "gaitgen/core/gait_pattern.hpp"
+#include "gaitgen/core/icr.hpp"
 
 namespace gaitgen::world {
 
@@ -37,20 +38,10 @@ struct GaitMonitorParams {
   double transient_s = 5.0;
 };
 
-/// Counts of ICR violations.
-struct IcrViolations {
-  /// (iii) contralateral pair in the air together.
-  long contralateral = 0;
-  /// (i) consecutive ipsilateral legs in the air together.
-  long ipsilateral = 0;
-  /// (ii) lift-offs out of the gait's order.
-  long order = 0;
-  long Total() const { return contralateral + ipsilateral + order; }
-};
-
-/// The contralateral pairs and consecutive ipsilateral pairs (leg indices, SPEC §1 numbering).
-inline constexpr std::array<std::array<int, 2>, 3> kContralateralPairs{{{0, 1}, {2, 3}, {4, 5}}};
-inline constexpr std::array<std::array<int, 2>, 4> kIpsilateralPairs{{{2, 4}, {4, 0}, {3, 5}, {5, 1}}};
+/// The one ICR count type and leg-pair tables of the library (gaitgen/core/icr.hpp).
+using gaitgen::IcrViolations;
+using gaitgen::kContralateralPairs;
+using gaitgen::kIpsilateralPairs;
 
 /// Streaming gait measures. Fixed size; no allocation.
 class GaitMonitor {
