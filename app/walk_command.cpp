@@ -99,7 +99,7 @@ int RunWalkCommand(const WalkOptions& o) {
   fmt::print(out, "  duty factor      {:.3f}\n", fmt::join(m.duty_factor, " "));
   fmt::print(out, "  ICR violations   contralateral {}, ipsilateral {}, order {} over {} cycles after {} s\n", m.icr_violations.contralateral,
              m.icr_violations.ipsilateral, m.icr_violations.order, m.cycles_counted, m.transient_s);
-  fmt::print(out, "  triggers         {} ({} repeats within a swing ignored)\n", m.triggers, m.ignored_triggers);
+  fmt::print(out, "  triggers         {}\n", m.triggers);
   fmt::print(out, "  cost of transport {:.3f} ({:.2f} J)\n", m.cost_of_transport, m.energy_J);
   fmt::print(out, "  simulated {:.2f} s in {:.3f} s wall ({:.0f}x real time)\n", m.sim_time_s, m.wall_time_s,
              m.wall_time_s > 0.0 ? m.sim_time_s / m.wall_time_s : 0.0);

@@ -22,7 +22,6 @@ Json WalkMeasuresJson(const world::WalkMeasures& m) {
                 {"total", m.icr_violations.Total()}}},
               {"cycles_counted", m.cycles_counted},
               {"triggers", m.triggers},
-              {"ignored_triggers", m.ignored_triggers},
               {"energy_J", Number(m.energy_J)},
               {"cost_of_transport", Number(m.cost_of_transport)},
               {"transient_s", Number(m.transient_s)},

@@ -38,8 +38,6 @@ constexpr double kContactDistance = 1e-3;
 constexpr double kMaxDistance = 1e4, kMaxSpeed = 100.0;
 /// The controller state is checked for NaN and blow-up every this many physics steps.
 constexpr int kControllerCheckEvery = 50;
-/// A trigger before this fraction of the leg's current swing is a repeat of the same peak.
-constexpr double kRetriggerProgress = 0.5;
 /// Heightfield terrain: side of the square (m) and cell size (m).
 constexpr double kTerrainSide = 24.0, kTerrainCell = 0.05;
 
@@ -91,13 +89,16 @@ BodyState ToBodyState(const Eigen::Isometry3d& pose) {
   return b;
 }
 
-struct LearnerFlags {
-  std::uint8_t triggers = 0;
-  bool pulse = false;
-};
+std::uint8_t Triggers(const AnyController& c) {
+  return std::visit([](const auto& ctl) { return ctl.state.learner.triggers; }, c);
+}
 
-LearnerFlags Flags(const AnyController& c) {
-  return std::visit([](const auto& ctl) { return LearnerFlags{ctl.state.learner.triggers, ctl.state.learner.pulse}; }, c);
+/// PeriodSignal of the controller's observed CPG state, without a whole snapshot.
+double CpgSignal(const AnyController& c) {
+  return std::visit([](const auto& ctl) {
+    using C = std::decay_t<decltype(ctl)>;
+    return static_cast<double>(C::CpgType::Observe(ctl.state.cpg)[0]);
+  }, c);
 }
 
 double LearnedA(const AnyController& c) {
@@ -123,11 +124,7 @@ double DefaultCpgTimePerSecond(CpgKind cpg) {
   return 2.0;
 }
 
-ControllerConfig WalkControllerConfig(CpgKind cpg, Gait gait, Preset preset) {
-  ControllerConfig c = DefaultConfig(cpg, gait, preset);
-  c.learner.trigger_threshold = kWalkTriggerThreshold;
-  return c;
-}
+ControllerConfig WalkControllerConfig(CpgKind cpg, Gait gait, Preset preset) { return DefaultConfig(cpg, gait, preset); }
 
 WalkConfig MakeWalkConfig(CpgKind cpg, Gait gait, std::uint64_t seed) {
   WalkConfig c;
@@ -172,6 +169,7 @@ struct Walker::Impl {
   // Controller and gait.
   AnyController controller;
   double cpg_time_debt = 0.0;  // CPG time not yet stepped, units
+  long controller_steps = 0;   // controller steps while walking
   std::array<LegStepper, kLegs> steppers;
   std::array<LegAngles, kLegs> previous_targets;
   LearningEvaluation learning;
@@ -188,6 +186,10 @@ struct Walker::Impl {
   TraceSink* sink = nullptr;
   double trace_period = 0.01, next_trace = 0.0;
   std::uint8_t trace_triggers = 0;
+  std::uint8_t step_triggers = 0;  // OR of the controller's triggers in the last physics step
+  PeriodMeter cycle_meter;         // gait cycles: measured CPG periods, at every controller step
+  long cycles_ended = 0;
+  bool cycle_end = false;
 
   // Measures.
   BodyState start;
@@ -398,26 +400,26 @@ struct Walker::Impl {
     // Controller: as many whole steps as the elapsed CPG time allows.
     cpg_time_debt += h * cpt;
     std::uint8_t triggers = 0;
-    bool pulse = false;
+    bool cycle = false;
     while (cpg_time_debt >= config.controller_dt) {
       gaitgen::Step(controller, config.controller_dt);
-      const LearnerFlags f = Flags(controller);
-      triggers |= f.triggers;
-      pulse = pulse || f.pulse;
+      triggers |= Triggers(controller);
+      ++controller_steps;
+      cycle = cycle_meter.Update(CpgSignal(controller), static_cast<double>(controller_steps) * config.controller_dt) || cycle;
       cpg_time_debt -= config.controller_dt;
     }
+    step_triggers = triggers;
+    cycle_end = cycle;
+    cycles_ended += cycle;
     if (triggers != 0) {
+      // The swing follows the gait and the period in force now, so a gait switch or a new rhythm
+      // mid-walk changes the next swings.
       const double period = EstimatedPeriodSeconds();
       const double swing = LearnerParamsOf(controller).gait.SwingFraction();
       for (int i = 0; i < kLegs; ++i) {
         if (((triggers >> i) & 1u) == 0u) continue;
-        LegStepper& leg = steppers[static_cast<std::size_t>(i)];
-        if (leg.swinging() && leg.swing_progress() < kRetriggerProgress) {
-          ++m.ignored_triggers;
-          continue;
-        }
         ++m.triggers;
-        leg.Trigger(swing * period, (1.0 - swing) * period, config.world.step);
+        steppers[static_cast<std::size_t>(i)].Trigger(swing * period, (1.0 - swing) * period, config.world.step);
       }
     }
     trace_triggers |= triggers;
@@ -446,7 +448,7 @@ struct Walker::Impl {
     const BodyState b = ToBodyState(pose);
     yaw_unwrapped += WrapPi(b.yaw - last_yaw);
     last_yaw = b.yaw;
-    monitor.Update(t, h, contacts, pulse, LearnerParamsOf(controller).gait);
+    monitor.Update(t, h, contacts, cycle, LearnerParamsOf(controller).gait);
     if ((body_contact || std::abs(b.roll) > config.world.fall_tilt_rad || std::abs(b.pitch) > config.world.fall_tilt_rad) && !m.fell) {
       m.fell = true;
       m.fall_time_s = t;
@@ -556,6 +558,9 @@ WalkMeasures Walker::Measures() const { return impl_->Measures(); }
 BodyState Walker::body() const { return ToBodyState(impl_->BodyPose()); }
 std::uint8_t Walker::contacts() const { return impl_->contacts; }
 std::uint8_t Walker::swinging() const { return impl_->Swinging(); }
+std::uint8_t Walker::triggers() const { return impl_->step_triggers; }
+long Walker::cycles() const { return impl_->cycles_ended; }
+bool Walker::cycle_ended() const { return impl_->cycle_end; }
 bool Walker::diverged() const { return impl_->diverged; }
 std::array<double, 18> Walker::joint_angles() const { return impl_->JointAngles(); }
 const LearningEvaluation& Walker::learning_at_start() const { return impl_->learning; }

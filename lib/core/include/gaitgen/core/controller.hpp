@@ -35,8 +35,16 @@ struct LearnerParams {
   /// The gait's relations Δ_ij, α_ij and offset Δφ (§4.1, Table 1).
   GaitPattern gait = MakeGaitPattern(Gait::kTripod);
   /// A leg output's local maximum triggers lift-off only if it reaches this height, in (0, 1).
-  /// Not in the paper, which triggers on "peaks"; the floor keeps small ripples of an unlearned
-  /// centre from triggering.
+  /// Not in the paper, which triggers on "peaks". This is the one lift-off rule of the project:
+  /// the controller's triggers drive the world's legs and the robustness suite's virtual feet and
+  /// convergence checks; nothing detects peaks again with a threshold of its own.
+  /// Why 0.5: an output exp(−ψd²) reaches ½ when the state passes within the RBF's half-width
+  /// √(ln 2/ψ) of the centre (0.26 state units for Matsuoka, 0.83 for Van der Pol), i.e. when the
+  /// state passes through the neuron's receptive field. A learned centre peaks at ≈ 1 (min 0.976
+  /// over the README's learning table), far above; an unlearned centre's ripples stay below.
+  /// A higher floor (the world used 0.8) would hide the side peaks of wrongly learned centres —
+  /// a second local maximum of ≈ 0.5–0.7 where the cycle passes near a centre twice — which
+  /// then drive a real leg; at 0.5 they show as extra lift-offs, timing errors and ICR violations.
   double trigger_threshold = 0.5;
   /// After a trigger, a leg triggers again only once its output has fallen below this, in
   /// [0, trigger_threshold]: a Schmitt trigger, so noise on the state that ripples the output

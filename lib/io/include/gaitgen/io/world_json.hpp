@@ -11,8 +11,7 @@ namespace gaitgen::io {
 
 /// The measures of a walk: distance_m, mean_speed_mps, lateral_drift_m, heading_change_rad, fell,
 /// fall_time_s, max_roll_rad, max_pitch_rad, body_height_m, duty_factor (six, paper leg order),
-/// icr_violations {contralateral, ipsilateral, order, total}, cycles_counted, triggers,
-/// ignored_triggers, energy_J,
+/// icr_violations {contralateral, ipsilateral, order, total}, cycles_counted, triggers, energy_J,
 /// cost_of_transport, transient_s, sim_time_s, wall_time_s, learn_time_s, learn_wall_time_s,
 /// diverged. NaN becomes null.
 Json WalkMeasuresJson(const world::WalkMeasures& m);

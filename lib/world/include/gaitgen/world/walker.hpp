@@ -11,9 +11,10 @@
 /// physics_step_s · cpg_time_per_second and the controller takes as many whole steps as fit
 /// (the remainder carries over), so any ratio is exact on average and deterministic.
 ///
-/// A trigger that arrives while the leg is in the first half of the swing its previous trigger
-/// started is ignored (and counted): it is the same output peak seen twice, a ripple on a flat
-/// peak (seen with the Van der Pol CPG: two maxima above the threshold 70 ms apart).
+/// Every lift-off trigger of the controller starts a swing, also one that arrives during a swing
+/// (a second output peak within a cycle is a second lift-off; the core's Schmitt re-arm already
+/// merges ripples on one peak). A gait cycle of the measures is one measured CPG period
+/// (gaitgen/core/icr.hpp), from a PeriodMeter on the CPG signal at every controller step.
 
 #include <array>
 #include <cstdint>
@@ -84,13 +85,9 @@ enum class WalkMode {
 std::string_view WalkModeName(WalkMode mode);
 std::optional<WalkMode> ParseWalkMode(std::string_view name);
 
-/// Leg outputs trigger lift-off in the world only from this peak height up. The learned outputs
-/// peak at ≈ 1 in their slot, but some (e.g. the hind legs in the transition gait) have a second
-/// local maximum of ≈ 0.5 elsewhere on the cycle, which the core's default threshold (0.5) lets
-/// through as a second lift-off per cycle.
-inline constexpr double kWalkTriggerThreshold = 0.8;
-
-/// gaitgen::DefaultConfig(cpg, gait, preset) with the world's trigger threshold.
+/// The controller configuration a walk uses: gaitgen::DefaultConfig(cpg, gait, preset). The world
+/// lifts a leg on exactly the controller's own lift-off triggers (the core's rule and threshold,
+/// LearnerParams::trigger_threshold): no threshold or filter of its own.
 ControllerConfig WalkControllerConfig(CpgKind cpg, Gait gait, Preset preset = Preset::kDefault);
 
 /// Everything that defines one walk.
@@ -160,10 +157,10 @@ struct WalkMeasures {
   /// Per-leg fraction of the time in stance after the transient.
   std::array<double, 6> duty_factor{};
   IcrViolations icr_violations;
-  /// Gait cycles (pivot pulses) counted after the transient.
+  /// Gait cycles (measured CPG periods) counted after the transient.
   long cycles_counted = 0;
-  /// Lift-off triggers accepted, and ignored as repeats within the first half of a swing (whole walk).
-  long triggers = 0, ignored_triggers = 0;
+  /// Lift-off triggers of the controller, each of which started a swing (whole walk).
+  long triggers = 0;
   /// Mechanical energy of the servos Σ∫|τ ω| dt, J.
   double energy_J = 0.0;
   /// energy_J / (m g distance_m); NaN when the robot did not move forward.
@@ -238,6 +235,14 @@ class Walker {
   std::uint8_t contacts() const;
   /// Bit i: leg i in its swing.
   std::uint8_t swinging() const;
+  /// Bit i: leg i's lift-off trigger fired in the last physics step — the OR of the controller's
+  /// own trigger bits over every controller step that physics step held (several when the time
+  /// map gives more than one controller step per physics step), so none is missed.
+  std::uint8_t triggers() const;
+  /// Gait cycles (measured CPG periods) ended so far, whole walk; bit set when one ended in the
+  /// last physics step.
+  long cycles() const;
+  bool cycle_ended() const;
   /// Whether NaN or blow-up was detected.
   bool diverged() const;
   /// Joint angles as in TraceRow::joints, rad.
