@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "gaitgen/core/circle.hpp"
 
@@ -132,6 +134,30 @@ TEST(ConvergenceDetector, LegThatStopsTriggeringFailsTheTimingCheck) {
   }
   EXPECT_FALSE(d.converged);
   EXPECT_TRUE(std::isnan(d.last.timing_error));
+}
+
+/// "Reaches the gait" includes exactly one lift-off per leg per period: a leg that lifts off a
+/// second time each cycle (a side peak 1.2 rad before its main one, so its last peak, which the
+/// timing check reads, is still on time) never counts as converged.
+TEST(ConvergenceDetector, ASecondLiftOffPerPeriodNeverConverges) {
+  auto run = [](bool side_peak) {
+    ConvergenceDetector d;
+    Synthetic x = PerfectTripod();
+    Synthetic side = PerfectTripod();
+    side.peak_phases[kFrontLeft] -= 1.2;
+    int extra = 0;
+    for (int k = 0; k < 4000; ++k) {
+      ControllerSnapshot s = x.Next();
+      const ControllerSnapshot o = side.Next();
+      if (side_peak) s.triggers |= o.triggers & (1u << kFrontLeft);
+      if (d.Update(s, kTripod, x.t, kDt)) extra = std::max(extra, d.last.extra_lift_offs);
+    }
+    EXPECT_LT(d.last.timing_error, 0.05);
+    EXPECT_LT(d.last.order_error, 1e-9);
+    return std::pair(d.converged, extra);
+  };
+  EXPECT_EQ(run(false), std::pair(true, 0));
+  EXPECT_EQ(run(true), std::pair(false, 1));
 }
 
 TEST(ConvergenceDetector, RestartMeasuresReconvergenceFromTheEvent) {

@@ -5,8 +5,13 @@
 namespace gaitgen {
 
 bool ConvergenceDetector::Update(const ControllerSnapshot& s, const GaitPattern& gait, double time, double dt) {
+  if (s.triggers != 0 && meter.period > 0.0)
+    for (int i = 0; i < kLegs; ++i)
+      if ((s.triggers & (1u << i)) && time - dt - peaks.last_peak[i] < kMinLiftOffIntervalPeriods * meter.period) ++extra_lift_offs;
   peaks.Update(s.triggers, time, dt);
   if (!meter.Update(PeriodSignal(s), time)) return false;
+  const int extra = extra_lift_offs;
+  extra_lift_offs = 0;
   const double period = meter.period;
   const double cycle_start = meter.last_crossing - period;
   if (cycle_start < ignore_before) return false;
@@ -19,9 +24,10 @@ bool ConvergenceDetector::Update(const ControllerSnapshot& s, const GaitPattern&
   bool fresh = peaks.Complete();
   for (int i = 0; i < kLegs && fresh; ++i) fresh = time - peaks.last_peak[i] <= kStalePeriods * period;
   if (fresh) c.timing_error = OrderError(gait, peaks.PeakPhases(period));
+  c.extra_lift_offs = extra;
   // NaN compares false, so an unmeasurable error fails the check.
   c.pass = c.frequency_error <= tolerances.frequency && c.order_error <= tolerances.order &&
-           c.timing_error <= tolerances.timing;
+           c.timing_error <= tolerances.timing && c.extra_lift_offs == 0;
   last = c;
   ++checks;
 

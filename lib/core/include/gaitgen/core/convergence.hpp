@@ -8,7 +8,13 @@
 ///    signal itself (independent of a);
 ///  - order: OrderError of the learned lift-off phases φ_i (rad);
 ///  - timing: OrderError of the phases at which each leg's output actually peaked (its lift-off
-///    trigger, tracked by PeakTracker), every leg having peaked within the last `kStalePeriods`·T.
+///    trigger, tracked by PeakTracker), every leg having peaked within the last `kStalePeriods`·T;
+///  - one lift-off per leg per period: no leg lifted off twice less than
+///    `kMinLiftOffIntervalPeriods`·T apart during the cycle (a second output peak, e.g. a side
+///    peak of a wrongly learned centre, is a second lift-off). With the staleness rule above, every
+///    leg lifts off about once per period, never twice.
+/// This is what "reaches the gait" means everywhere in the project (README, tests, the suite):
+/// all four checks passing for `hold_periods` consecutive cycles.
 /// The controller counts as converged once every check of `hold_periods` consecutive cycles
 /// passed; its convergence time is the time of the first check of that streak. `Restart(t)`
 /// (called at a perturbation event) clears the streak and ignores cycles that began before t, so
@@ -47,7 +53,10 @@ struct ConvergenceCheck {
   double order_error = std::numeric_limits<double>::quiet_NaN();
   /// OrderError of the peak phases, rad; NaN when some leg has not peaked within kStalePeriods·T.
   double timing_error = std::numeric_limits<double>::quiet_NaN();
-  /// All three within tolerance.
+  /// Lift-offs in this cycle that came less than kMinLiftOffIntervalPeriods·T after the same leg's
+  /// previous one, summed over the legs (0 when each leg lifts off once per period).
+  int extra_lift_offs = 0;
+  /// All four checks passed.
   bool pass = false;
 };
 
@@ -55,6 +64,10 @@ struct ConvergenceCheck {
 struct ConvergenceDetector {
   /// A leg whose last peak is older than this many periods counts as not triggering.
   static constexpr double kStalePeriods = 1.5;
+  /// Two lift-offs of one leg closer than this many periods are two lift-offs in one period. Half
+  /// a period: a converged leg lifts off every T (± one step); any second peak lies within T of
+  /// the first on one side or the other, so one of its two intervals is ≤ T/2.
+  static constexpr double kMinLiftOffIntervalPeriods = 0.5;
 
   ConvergenceTolerances tolerances{};
   PeriodMeter meter{};
@@ -71,6 +84,8 @@ struct ConvergenceDetector {
   bool converged = false;
   /// Time the current convergence began (streak_start of the streak that reached hold), or NaN.
   double converged_since = std::numeric_limits<double>::quiet_NaN();
+  /// Extra lift-offs (see ConvergenceCheck::extra_lift_offs) since the last check.
+  int extra_lift_offs = 0;
   /// Checks of cycles that began before this time are ignored (set by Restart), time units.
   double ignore_before = -std::numeric_limits<double>::infinity();
 
