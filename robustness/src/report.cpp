@@ -35,6 +35,11 @@ std::string Fmt(double v, int digits = 3) {
   return fmt::format("{:.{}g}", v, digits);
 }
 
+/// Violations per gait cycle pooled over runs; NaN without a whole cycle.
+double PerCycle(long violations, long cycles) {
+  return cycles > 0 ? static_cast<double>(violations) / static_cast<double>(cycles) : std::nan("");
+}
+
 std::string Percent(int k, int n) { return n > 0 ? fmt::format("{}/{} ({:.0f}%)", k, n, 100.0 * k / n) : "0/0"; }
 
 struct EventStats {
@@ -42,8 +47,11 @@ struct EventStats {
   double at = 0;
   int reached = 0, reconverged = 0, within = 0, runs = 0;
   std::vector<double> periods, times, seconds;
-  double icr_before = 0, icr_after = 0;  // mean per reached run
+  // ICR violations and gait cycles pooled over the reached runs: recovery (event → re-convergence)
+  // and after re-convergence (→ end of the window).
+  long icr_recovery = 0, cycles_recovery = 0, icr_reconverged = 0, cycles_reconverged = 0;
   std::vector<double> distance_before, distance_after;  // world runs, m
+  std::vector<double> speed_before, speed_after, distance_lost, distance_lost_percent;  // world runs
   int falls = 0;
   double min_fraction = 0, max_periods = 0;
   bool pass = false;
@@ -54,6 +62,8 @@ struct ScenarioStats {
   double cpg_time_per_second = 1;
   int runs = 0, ok = 0, diverged = 0, failed = 0, converged = 0;
   std::vector<double> conv_times, conv_periods, conv_seconds;
+  // ICR violations and gait cycles pooled over the runs: learning transient, converged gait.
+  long icr_transient = 0, cycles_transient = 0, icr_converged = 0, cycles_converged = 0;
   double min_fraction = 0;
   bool pass = false;
   std::vector<EventStats> events;
@@ -103,16 +113,28 @@ std::vector<ScenarioStats> Aggregate(const io::Json& results) {
       s.conv_periods.push_back(Num(r["initial_convergence_periods"]));
       s.conv_seconds.push_back(Num(r["initial_convergence_s"]));
     }
+    if (r.contains("icr_transient")) {
+      s.icr_transient += r["icr_transient"]["total"].get<long>();
+      s.cycles_transient += r["icr_transient"]["cycles"].get<long>();
+      s.icr_converged += r["icr_converged"]["total"].get<long>();
+      s.cycles_converged += r["icr_converged"]["cycles"].get<long>();
+    }
     for (std::size_t k = 0; k < s.events.size() && k < r["events"].size(); ++k) {
       const io::Json& e = r["events"][k];
       EventStats& es = s.events[k];
       ++es.runs;
       if (!e["reached"].get<bool>()) continue;
       ++es.reached;
-      es.icr_before += static_cast<double>(e["icr_before"]["total"].get<long>());
-      es.icr_after += static_cast<double>(e["icr_after"]["total"].get<long>());
+      es.icr_recovery += e["icr_recovery"]["total"].get<long>();
+      es.cycles_recovery += e["icr_recovery"]["cycles"].get<long>();
+      es.icr_reconverged += e["icr_reconverged"]["total"].get<long>();
+      es.cycles_reconverged += e["icr_reconverged"]["cycles"].get<long>();
       if (e["distance_before_m"].is_number()) es.distance_before.push_back(Num(e["distance_before_m"]));
       if (e["distance_after_m"].is_number()) es.distance_after.push_back(Num(e["distance_after_m"]));
+      if (e["speed_before_mps"].is_number()) es.speed_before.push_back(Num(e["speed_before_mps"]));
+      if (e["speed_after_mps"].is_number()) es.speed_after.push_back(Num(e["speed_after_mps"]));
+      if (e["distance_lost_m"].is_number()) es.distance_lost.push_back(Num(e["distance_lost_m"]));
+      if (e["distance_lost_percent"].is_number()) es.distance_lost_percent.push_back(Num(e["distance_lost_percent"]));
       es.falls += e["fell_after"].get<bool>();
       if (e["reconverged"].get<bool>()) {
         ++es.reconverged;
@@ -127,10 +149,6 @@ std::vector<ScenarioStats> Aggregate(const io::Json& results) {
   for (ScenarioStats& s : out) {
     s.pass = s.runs > 0 && s.converged >= s.min_fraction * s.runs && s.failed == 0;
     for (EventStats& es : s.events) {
-      if (es.reached > 0) {
-        es.icr_before /= es.reached;
-        es.icr_after /= es.reached;
-      }
       es.pass = es.runs > 0 && es.within >= es.min_fraction * es.runs;
     }
   }
@@ -185,9 +203,14 @@ constexpr const char* kTimeNote =
     "from the CPG signal after re-convergence. \"never\" = not back within tolerance before the next event or the "
     "end of the run. World runs: the controller is feed-forward (it does not sense the body), so a world event "
     "shows in the distance, ICR violations and falls rather than in re-convergence, which there measures only the "
-    "detector's latency of about one cycle. ICR violations: world runs count real foot contacts after the walk's "
-    "transient; controller-only runs count virtual feet (each lift-off trigger starts a swing of Δφ/2π of 1/a; "
-    "an overlap longer than 5% of the period counts once).";
+    "detector's latency of about one cycle, unless the event perturbs the CPG. ICR violations are counts per gait "
+    "cycle (one measured CPG period), pooled over the runs: violations / cycles of the stretch. World runs count real "
+    "foot contacts from the first step of walking; controller-only runs count virtual feet (each of the controller's "
+    "lift-off triggers starts a swing of Δφ/2π of 1/a; an overlap longer than 5% of the period counts once per pair "
+    "and cycle; order is judged at each cycle end). Stretches: learning transient (start → first convergence), "
+    "recovery (event → re-convergence, or its whole window if never) and after re-convergence (→ the next event or "
+    "the end). Distance lost = the paired control run's distance over the event's window (same seed and learned "
+    "start, no events) minus the run's.";
 
 std::string Html(const std::string& s) {
   std::string o;
@@ -302,6 +325,72 @@ std::string PathPlot(const fs::path& trace) {
 }
 
 
+/// Per event of the world runs, against the paired control runs (medians over the reached runs).
+struct WorldEventRow {
+  std::string scenario, label, reconverged, periods, seconds, icr_recovery, icr_after, speed, lost_m, lost_percent, falls;
+};
+
+std::vector<WorldEventRow> WorldEventRows(const std::vector<ScenarioStats>& st) {
+  std::vector<WorldEventRow> rows;
+  for (const ScenarioStats& s : st) {
+    if (s.mode != "world") continue;
+    for (const EventStats& e : s.events)
+      rows.push_back({s.name, e.label, Percent(e.reconverged, e.reached), Fmt(Median(e.periods)), Fmt(Median(e.seconds)),
+                      Fmt(PerCycle(e.icr_recovery, e.cycles_recovery)), Fmt(PerCycle(e.icr_reconverged, e.cycles_reconverged)),
+                      Fmt(Median(e.speed_before)) + " → " + Fmt(Median(e.speed_after)), Fmt(Median(e.distance_lost)),
+                      Fmt(Median(e.distance_lost_percent)), std::to_string(e.falls)});
+  }
+  return rows;
+}
+
+constexpr const char* kWorldEventColumns[] = {"Scenario", "Event", "Re-converged", "Median periods", "Median s",
+                                              "ICR/cycle recovery", "ICR/cycle after", "Speed before → after (m/s)",
+                                              "Distance lost vs control (m)", "Distance lost (%)", "Falls"};
+
+std::string WorldEventsMarkdown(const std::vector<ScenarioStats>& st) {
+  const auto rows = WorldEventRows(st);
+  if (rows.empty()) return "";
+  std::string md = "\n## World events against the paired control run\n\n|";
+  for (const char* c : kWorldEventColumns) md += fmt::format(" {} |", c);
+  md += "\n|";
+  for (std::size_t k = 0; k < std::size(kWorldEventColumns); ++k) md += "---|";
+  md += "\n";
+  for (const WorldEventRow& r : rows)
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", Md(r.scenario), Md(r.label), r.reconverged, r.periods,
+                      r.seconds, r.icr_recovery, r.icr_after, r.speed, r.lost_m, r.lost_percent, r.falls);
+  return md;
+}
+
+std::string WorldEventsHtml(const std::vector<ScenarioStats>& st) {
+  const auto rows = WorldEventRows(st);
+  if (rows.empty()) return "";
+  std::string h = "<h2>World events against the paired control run</h2>\n<table id=\"world-events\"><tr>";
+  for (const char* c : kWorldEventColumns) h += fmt::format("<th>{}</th>", c);
+  h += "</tr>\n";
+  for (const WorldEventRow& r : rows)
+    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+                     "<td>{}</td></tr>\n",
+                     Html(r.scenario), Html(r.label), r.reconverged, r.periods, r.seconds, r.icr_recovery, r.icr_after, r.speed, r.lost_m,
+                     r.lost_percent, r.falls);
+  return h + "</table>\n";
+}
+
+std::string IcrHtml(const std::vector<ScenarioStats>& st) {
+  std::string h = "<h2>ICR violations per gait cycle</h2>\n<table id=\"icr\"><tr><th>Scenario</th><th>Mode</th>"
+                  "<th>Learning transient</th><th>Recovery (all events)</th><th>Converged gait</th></tr>\n";
+  for (const ScenarioStats& s : st) {
+    long rec = 0, rec_cycles = 0;
+    for (const EventStats& e : s.events) {
+      rec += e.icr_recovery;
+      rec_cycles += e.cycles_recovery;
+    }
+    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{} ({} cycles)</td><td>{} ({} cycles)</td><td>{} ({} cycles)</td></tr>\n", Html(s.name),
+                     s.mode, Fmt(PerCycle(s.icr_transient, s.cycles_transient)), s.cycles_transient, Fmt(PerCycle(rec, rec_cycles)),
+                     rec_cycles, Fmt(PerCycle(s.icr_converged, s.cycles_converged)), s.cycles_converged);
+  }
+  return h + "</table>\n";
+}
+
 }  // namespace
 
 int ExpectedPlotCount(const io::Json& results) {
@@ -340,7 +429,7 @@ std::string SummaryMarkdown(const io::Json& results) {
   md += "\n## How often random initialisations reach each gait\n\n| CPG | Gait | Converged runs |\n|---|---|---|\n";
   for (const auto& [key, c] : ReachTable(st)) md += fmt::format("| {} | {} | {} |\n", key.first, key.second, Percent(c.first, c.second));
   md += "\n## Re-convergence after each event\n\n| Scenario | Event | At | Re-converged | Within limit | Median time (CPG units) | "
-        "Median periods | Max periods | Median s | ICR/run before → after | Distance before → after (m) | Falls | Verdict |\n"
+        "Median periods | Max periods | Median s | ICR/cycle recovery → after | Distance before → after (m) | Falls | Verdict |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : st)
     for (const auto& e : s.events) {
@@ -348,9 +437,22 @@ std::string SummaryMarkdown(const io::Json& results) {
       md += fmt::format("| {} | {} | {} | {} | {} (≤ {} T) | {} | {} | {} | {} | {} → {} | {} → {} | {} | {} |\n", s.name, Md(e.label),
                         Fmt(e.at, 6), e.reconverged == 0 && e.reached > 0 ? "never (" + Percent(0, e.reached) + ")" : Percent(e.reconverged, e.reached),
                         Percent(e.within, e.runs), Fmt(e.max_periods, 6), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
-                        Fmt(Median(e.seconds)), Fmt(e.icr_before), Fmt(e.icr_after), Fmt(Median(e.distance_before)),
+                        Fmt(Median(e.seconds)), Fmt(PerCycle(e.icr_recovery, e.cycles_recovery)), Fmt(PerCycle(e.icr_reconverged, e.cycles_reconverged)), Fmt(Median(e.distance_before)),
                         Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", Verdict(e.pass));
     }
+  md += "\n## ICR violations per gait cycle\n\n| Scenario | Mode | Learning transient | Recovery (all events) | Converged gait |\n"
+        "|---|---|---|---|---|\n";
+  for (const auto& s : st) {
+    long rec = 0, rec_cycles = 0;
+    for (const auto& e : s.events) {
+      rec += e.icr_recovery;
+      rec_cycles += e.cycles_recovery;
+    }
+    md += fmt::format("| {} | {} | {} ({} cycles) | {} ({} cycles) | {} ({} cycles) |\n", s.name, s.mode,
+                      Fmt(PerCycle(s.icr_transient, s.cycles_transient)), s.cycles_transient, Fmt(PerCycle(rec, rec_cycles)), rec_cycles,
+                      Fmt(PerCycle(s.icr_converged, s.cycles_converged)), s.cycles_converged);
+  }
+  md += WorldEventsMarkdown(st);
   std::string failures;
   for (const auto& s : st)
     for (const auto& f : s.failures) failures += fmt::format("- `{}` {}\n", s.name, f);
@@ -381,7 +483,7 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
     h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", key.first, key.second, Percent(c.first, c.second));
   h += "</table>\n<h2>Re-convergence after each event</h2>\n<table id=\"events\"><tr><th>Scenario</th><th>Event</th><th>At</th>"
        "<th>Re-converged</th><th>Within limit</th><th>Median time (CPG units)</th><th>Median periods</th><th>Max periods</th>"
-       "<th>Median s</th><th>ICR/run before → after</th><th>Distance before → after (m)</th><th>Falls</th><th>Verdict</th></tr>\n";
+       "<th>Median s</th><th>ICR/cycle recovery → after</th><th>Distance before → after (m)</th><th>Falls</th><th>Verdict</th></tr>\n";
   for (const auto& s : st)
     for (const auto& e : s.events) {
       const double max_p = e.periods.empty() ? std::nan("") : *std::max_element(e.periods.begin(), e.periods.end());
@@ -389,10 +491,12 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
                        "<td>{} → {}</td><td>{} → {}</td><td>{}</td>{}</tr>\n",
                        Html(s.name), Html(e.label), Fmt(e.at, 6), e.reconverged == 0 && e.reached > 0 ? "never" : Percent(e.reconverged, e.reached),
                        Percent(e.within, e.runs), Fmt(e.max_periods, 6), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
-                       Fmt(Median(e.seconds)), Fmt(e.icr_before), Fmt(e.icr_after), Fmt(Median(e.distance_before)),
+                       Fmt(Median(e.seconds)), Fmt(PerCycle(e.icr_recovery, e.cycles_recovery)), Fmt(PerCycle(e.icr_reconverged, e.cycles_reconverged)), Fmt(Median(e.distance_before)),
                        Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", cell(e.pass));
     }
   h += "</table>\n";
+  h += IcrHtml(st);
+  h += WorldEventsHtml(st);
 
   // Plots of the traced runs.
   const fs::path plot_dir = dir / ".plots";

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 
 #include "gaitgen/core/convergence.hpp"
@@ -24,58 +25,49 @@ namespace gaitgen::robustness {
 
 namespace {
 
-/// Virtual feet of a controller-only run (see IcrCounts).
+/// Virtual feet of a controller-only run (see run.hpp): the controller's own lift-off triggers
+/// start swings; overlaps count once per pair and cycle, order is judged at each cycle end.
 class VirtualFeet {
  public:
-  /// Pairs checked: contralateral (0,1),(2,3),(4,5); ipsilateral consecutive (2,4),(3,5),(4,0),(5,1).
-  static constexpr int kPairs[7][2] = {{0, 1}, {2, 3}, {4, 5}, {2, 4}, {3, 5}, {4, 0}, {5, 1}};
-  static constexpr int kContralateral = 3;
-
-  void Update(const ControllerSnapshot& s, double swing_fraction, double time, double dt, IcrCounts& counts) {
-    const double period = s.a > 0.0 ? 1.0 / s.a : 0.0;
+  void Update(std::uint8_t triggers, double a, double swing_fraction, double time, double dt, IcrViolations& counts) {
+    const double period = a > 0.0 ? 1.0 / a : 0.0;
     for (int i = 0; i < kLegs; ++i)
-      if (s.triggers & (1u << i)) swing_end_[i] = time - dt + swing_fraction * period;
-    for (int p = 0; p < 7; ++p) {
-      const bool both = swing_end_[kPairs[p][0]] > time && swing_end_[kPairs[p][1]] > time;
-      overlap_[p] = both ? overlap_[p] + dt : 0.0;
-      if (both && !counted_[p] && period > 0.0 && overlap_[p] > kIcrOverlapFraction * period) {
-        counted_[p] = true;
-        (p < kContralateral ? counts.contralateral : counts.ipsilateral) += 1;
+      if (triggers & (1u << i)) {
+        swing_end_[static_cast<std::size_t>(i)] = time - dt + swing_fraction * period;
+        last_lift_off_[static_cast<std::size_t>(i)] = time - dt;
       }
-      if (!both) counted_[p] = false;
-    }
+    auto overlap = [&](const auto& pairs, std::size_t first, long& count) {
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const std::size_t p = first + k;
+        const bool both = swing_end_[static_cast<std::size_t>(pairs[k][0])] > time && swing_end_[static_cast<std::size_t>(pairs[k][1])] > time;
+        overlap_[p] = both ? overlap_[p] + dt : 0.0;
+        if (both && !counted_[p] && period > 0.0 && overlap_[p] > kIcrOverlapFraction * period) {
+          counted_[p] = true;
+          ++count;
+        }
+      }
+    };
+    overlap(kContralateralPairs, 0, counts.contralateral);
+    overlap(kIpsilateralPairs, kContralateralPairs.size(), counts.ipsilateral);
+  }
+  /// A gait cycle of `period` ended at `time`.
+  void CycleEnd(const GaitPattern& pattern, double time, double period, IcrViolations& counts) {
+    if (period > 0.0) counts.order += OrderViolations(pattern, last_lift_off_, time, period);
+    counted_.fill(false);
   }
 
  private:
-  double swing_end_[kLegs] = {-1, -1, -1, -1, -1, -1};
-  double overlap_[7] = {};
-  bool counted_[7] = {};
+  static constexpr std::size_t kPairs = kContralateralPairs.size() + kIpsilateralPairs.size();
+  std::array<double, kLegs> swing_end_{-1, -1, -1, -1, -1, -1};
+  std::array<double, kLegs> last_lift_off_{kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
+  std::array<double, kPairs> overlap_{};
+  std::array<bool, kPairs> counted_{};
 };
 
-/// Peaks of the leg outputs between successive snapshots: bit i when output i rose to a value
-/// ≥ threshold and fell on this snapshot (the same rule as the controller's triggers).
-struct OutputPeaks {
-  LegVector previous = LegVector::Zero();
-  std::uint8_t rising = 0;
-  std::uint8_t Update(const LegVector& out, double threshold) {
-    std::uint8_t next_rising = 0, triggers = 0;
-    for (int i = 0; i < kLegs; ++i) {
-      const auto bit = static_cast<std::uint8_t>(1u << i);
-      if (out[i] > previous[i]) next_rising |= bit;
-      else if ((rising & bit) && previous[i] >= threshold) triggers |= bit;
-    }
-    rising = next_rising;
-    previous = out;
-    return triggers;
-  }
-};
-
-IcrCounts Minus(const IcrCounts& a, const IcrCounts& b) {
-  return {a.ipsilateral - b.ipsilateral, a.contralateral - b.contralateral, a.order - b.order};
-}
-
-io::Json IcrJson(const IcrCounts& c) {
-  return {{"ipsilateral", c.ipsilateral}, {"contralateral", c.contralateral}, {"order", c.order}, {"total", c.Total()}};
+io::Json IcrJson(const IcrTally& t) {
+  const IcrViolations& c = t.violations;
+  return {{"ipsilateral", c.ipsilateral}, {"contralateral", c.contralateral}, {"order", c.order},
+          {"total", c.Total()},          {"cycles", t.cycles},                {"per_cycle", io::Number(t.PerCycle())}};
 }
 
 [[noreturn]] void Fault(const std::string& what) {
@@ -143,6 +135,41 @@ struct TraceWriter {
 };
 
 
+/// Where the ICR violations of the current stretch of a run go (see run.hpp).
+struct IcrBook {
+  /// Cumulative violations and cycles at the start of the current stretch.
+  IcrTally mark;
+  /// The run-level tally of the current stretch, and the event's (nullptr: none).
+  IcrTally* run = nullptr;
+  IcrTally* event = nullptr;
+  /// Cumulative tallies at the last few convergence checks (a convergence is dated to the first
+  /// check of its streak, hold_periods checks before it is known).
+  std::vector<std::pair<double, IcrTally>> at_checks;
+  std::size_t next_check = 0;
+
+  static IcrTally Minus(const IcrTally& a, const IcrTally& b) { return {a.violations - b.violations, a.cycles - b.cycles}; }
+  /// Closes the current stretch at cumulative `now` and starts the next one there.
+  void Close(const IcrTally& now, IcrTally* next_run, IcrTally* next_event) {
+    const IcrTally d = Minus(now, mark);
+    if (run) *run += d;
+    if (event) *event += d;
+    mark = now;
+    run = next_run;
+    event = next_event;
+  }
+  void Check(double time, const IcrTally& now) {
+    if (at_checks.empty()) return;
+    at_checks[next_check] = {time, now};
+    next_check = (next_check + 1) % at_checks.size();
+  }
+  /// The cumulative tally at the check made at `time` (`fallback` if it is no longer kept).
+  IcrTally AtCheck(double time, const IcrTally& fallback) const {
+    for (const auto& [t, tally] : at_checks)
+      if (t == time) return tally;
+    return fallback;
+  }
+};
+
 template <class Backend>
 void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const ControllerConfig& config, RunResult& r,
              TraceWriter* trace) {
@@ -152,19 +179,23 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
   const int trace_every = static_cast<int>(std::max<long>(1, steps / 2000));
   ConvergenceDetector d(sc.tolerances);
   VirtualFeet feet;
-  IcrCounts icr;
-  IcrCounts icr_at_event;
+  IcrViolations icr;  // virtual feet (controller-only runs)
+  IcrBook book;
+  book.at_checks.assign(static_cast<std::size_t>(sc.tolerances.hold_periods) + 2, {kNaN, IcrTally{}});
+  book.run = &r.icr_transient;
   double sigma = 0.0;
   std::size_t next = 0;
   int current = -1;  // index of the last applied event
   std::uint8_t trace_triggers = 0;
-  double distance_at_event = 0.0;
+  double distance_at_event = 0.0, time_at_event = 0.0, control_at_event = 0.0;
   const double start_ct = b.ControllerTime();
   double last_ct = start_ct;
-  OutputPeaks peaks;
+  long last_crossings = 0;
   std::vector<double> event_ct(sc.events.size(), kNaN);
+  auto tally = [&] { return IcrTally{b.Icr(icr), b.Cycles(d)}; };
 
   auto close_event = [&](double end_time) {
+    book.Close(tally(), nullptr, nullptr);
     if (current < 0) return;
     EventResult& e = r.events[static_cast<std::size_t>(current)];
     e.window_end = end_time;
@@ -172,10 +203,15 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
     e.frequency_error_after = d.last.frequency_error;
     e.order_error_after = d.last.order_error;
     e.timing_error_after = d.last.timing_error;
-    e.icr_after = Minus(b.Icr(icr), icr_at_event);
     if (b.IsWorld()) {
       e.distance_after_m = b.Distance() - distance_at_event;
-      e.fell_after = b.Fell();
+      if (end_time > e.time) e.speed_after_mps = e.distance_after_m / (end_time - e.time);
+      e.fell_after = b.FellSince(e.time);
+      if (b.HasControl()) {
+        e.control_distance_m = b.ControlDistance() - control_at_event;
+        e.distance_lost_m = e.control_distance_m - e.distance_after_m;
+        if (std::abs(e.control_distance_m) > 0.0) e.distance_lost_percent = 100.0 * e.distance_lost_m / e.control_distance_m;
+      }
     }
   };
 
@@ -196,12 +232,15 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
       e.reached = true;
       e.converged_before = d.converged;
       e.period_before = d.meter.period;
-      e.icr_before = Minus(b.Icr(icr), icr_at_event);
-      icr_at_event = b.Icr(icr);
+      book.run = &r.icr_recovery;
+      book.event = &e.icr_recovery;
       if (b.IsWorld()) {
         e.distance_before_m = b.Distance() - distance_at_event;
+        if (t_prev > time_at_event) e.speed_before_mps = e.distance_before_m / (t_prev - time_at_event);
         distance_at_event = b.Distance();
+        if (b.HasControl()) control_at_event = b.ControlDistance();
       }
+      time_at_event = t_prev;
       ApplyToController(ev, b.Controller(), config, rng, sigma);
       b.ApplyWorld(ev);
       event_ct[next] = b.ControllerTime();
@@ -220,18 +259,25 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
       r.reason = fmt::format("NaN or blow-up detected at t = {:.4g}", t);
       r.diverged_at = t;
       close_event(t);
+      r.icr_total = tally();
       return;
     }
     if (controller_steps > 0) {
-      // Output peaks from the snapshots seen here (in world runs one physics step may hold
-      // several controller steps, so the controller's own one-step trigger bits can be missed).
+      // The controller's own lift-offs: in world runs the OR of its trigger bits over every
+      // controller step of this physics step (Walker::triggers), so none is missed.
       ControllerSnapshot seen = s;
-      seen.triggers = peaks.Update(s.outputs, LearnerParamsOf(b.Controller()).trigger_threshold);
+      seen.triggers = b.Triggers();
       const double ct = b.ControllerTime();
       const double step = ct - last_ct;
       last_ct = ct;
-      d.Update(seen, LearnerParamsOf(b.Controller()).gait, ct, step);
-      feet.Update(seen, LearnerParamsOf(b.Controller()).gait.SwingFraction(), ct, step, icr);
+      const GaitPattern& gait = LearnerParamsOf(b.Controller()).gait;
+      const bool checked = d.Update(seen, gait, ct, step);
+      if (!b.IsWorld()) {
+        feet.Update(seen.triggers, s.a, gait.SwingFraction(), ct, step, icr);
+        if (d.meter.crossings != last_crossings) feet.CycleEnd(gait, d.meter.last_crossing, d.meter.period, icr);
+      }
+      last_crossings = d.meter.crossings;
+      if (checked) book.Check(d.last.time, tally());
       trace_triggers |= seen.triggers;
     }
     // Initial convergence (before any event) and re-convergence after the current one.
@@ -242,8 +288,10 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
         r.initial_convergence_time = since - start_ct;
         r.initial_convergence_periods = r.initial_convergence_time / d.meter.period;
         r.initial_convergence_s = r.initial_convergence_time / sc.cpg_time_per_second;
-        // The first event's "before" counts from here: the learned gait, not the learning.
-        icr_at_event = b.Icr(icr);
+        // The learning transient ends where the converged streak began.
+        const IcrTally now = tally();
+        const IcrTally at = book.AtCheck(since, now);
+        book.Close(at, &r.icr_converged, nullptr);
       } else if (current >= 0) {
         EventResult& e = r.events[static_cast<std::size_t>(current)];
         if (!e.reconverged) {
@@ -251,6 +299,8 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
           e.reconvergence_time = since - event_ct[static_cast<std::size_t>(current)];
           e.reconvergence_periods = e.reconvergence_time / d.meter.period;
           e.reconvergence_s = e.reconvergence_time / sc.cpg_time_per_second;
+          const IcrTally now = tally();
+          book.Close(book.AtCheck(since, now), &r.icr_converged, &e.icr_reconverged);
         }
       }
     }
@@ -273,7 +323,7 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
   r.final_frequency_error = d.last.frequency_error;
   r.final_order_error = d.last.order_error;
   r.final_timing_error = d.last.timing_error;
-  r.icr_total = b.Icr(icr);
+  r.icr_total = tally();
   b.Finish(r);
 }
 
@@ -293,9 +343,15 @@ struct AloneBackend {
   bool Diverged() const { return false; }
   bool IsWorld() const { return false; }
   void ApplyWorld(const Event&) {}
-  IcrCounts Icr(const IcrCounts& virtual_feet) const { return virtual_feet; }
+  /// The controller's own trigger bits of its last step.
+  std::uint8_t Triggers() const { return Snapshot(c).triggers; }
+  /// Gait cycles: the periods the detector's meter measured.
+  long Cycles(const ConvergenceDetector& d) const { return d.meter.crossings; }
+  IcrViolations Icr(const IcrViolations& virtual_feet) const { return virtual_feet; }
   double Distance() const { return kNaN; }
-  bool Fell() const { return false; }
+  bool FellSince(double) const { return false; }
+  bool HasControl() const { return false; }
+  double ControlDistance() const { return kNaN; }
   void TraceWorld(std::string&) const {}
   void Finish(RunResult&) const {}
 };
@@ -320,13 +376,22 @@ AnyController MakeStartController(const Scenario& sc, std::uint64_t seed, Contro
 struct WorldBackend {
   world::Walker& w;
   double dt;
-  long steps_before = 0;
+  /// The paired control run (the same configuration, so the same learned start; no events),
+  /// stepped in lockstep; nullptr when the scenario has no events.
+  world::Walker* control = nullptr;
   double StepTime() const { return w.config().world.physics_step_s; }
   long Step(const CpgVector&) {
     const long before = Snapshot(w.controller()).steps;
     w.Step();
+    if (control) control->Step();
     return Snapshot(w.controller()).steps - before;
   }
+  /// The OR of the controller's trigger bits over the controller steps of the last physics step.
+  std::uint8_t Triggers() const { return w.triggers(); }
+  /// Gait cycles: the periods the walker's own meter measured (the cycles its GaitMonitor judges).
+  long Cycles(const ConvergenceDetector&) const { return w.cycles(); }
+  bool HasControl() const { return control != nullptr; }
+  double ControlDistance() const { return control ? control->Measures().distance_m : kNaN; }
   double ControllerTime() const { return static_cast<double>(Snapshot(w.controller()).steps) * dt; }
   AnyController& Controller() { return w.controller(); }
   bool Diverged() const { return w.diverged(); }
@@ -341,22 +406,27 @@ struct WorldBackend {
       default: break;
     }
   }
-  IcrCounts Icr(const IcrCounts&) const {
-    const auto v = w.Measures().icr_violations;
-    return {v.ipsilateral, v.contralateral, v.order};
-  }
+  IcrViolations Icr(const IcrViolations&) const { return w.Measures().icr_violations; }
   double Distance() const { return w.Measures().distance_m; }
-  bool Fell() const { return w.Measures().fell; }
+  /// Whether the robot fell at or after walking time `t`, s.
+  bool FellSince(double t) const {
+    const world::WalkMeasures m = w.Measures();
+    return m.fell && m.fall_time_s >= t - 1e-9;
+  }
   void TraceWorld(std::string& out) const {
     const world::BodyState b = w.body();
     fmt::format_to(std::back_inserter(out), ",{:.5f},{:.5f},{}", b.position.x(), b.position.y(), w.contacts());
   }
-  void Finish(RunResult& r) const {
-    io::Json m = io::WalkMeasuresJson(w.Measures());
+  static io::Json MeasuresJson(const world::Walker& x) {
+    io::Json m = io::WalkMeasuresJson(x.Measures());
     // Wall times are not deterministic; results must depend only on the suite.
     m.erase("wall_time_s");
     m.erase("learn_wall_time_s");
-    r.world = m;
+    return m;
+  }
+  void Finish(RunResult& r) const {
+    r.world = MeasuresJson(w);
+    if (control) r.control = MeasuresJson(*control);
   }
 };
 
@@ -382,8 +452,19 @@ void RunWorld(const Scenario& sc, std::uint64_t seed, AnyController c, const Con
   wc.learn_iterations = sc.learn_iterations;
   wc.controller_dt = sc.dt;
   wc.cpg_time_per_second = sc.cpg_time_per_second;
+  // ICR violations count from the first step of walking: the run splits them into the learning
+  // transient, recovery and the converged gait itself (run.hpp).
+  wc.world.monitor.transient_s = 0.0;
   world::Walker w(wc);
   WorldBackend b{w, sc.dt};
+  // Every world run with events is paired with a control run in the same process: the same
+  // configuration and seed give the same learned start (walks are deterministic), and the
+  // control simply gets no events. So the pairing never depends on jobs or shards.
+  std::optional<world::Walker> control;
+  if (!sc.events.empty()) {
+    control.emplace(wc);
+    b.control = &*control;
+  }
   RunLoop(sc, seed, b, wc.controller, r, trace);
 }
 #else
@@ -457,10 +538,15 @@ io::Json ToJson(const RunResult& r) {
                       {"frequency_error_after", Number(e.frequency_error_after)},
                       {"order_error_after", Number(e.order_error_after)},
                       {"timing_error_after", Number(e.timing_error_after)},
-                      {"icr_before", IcrJson(e.icr_before)},
-                      {"icr_after", IcrJson(e.icr_after)},
+                      {"icr_recovery", IcrJson(e.icr_recovery)},
+                      {"icr_reconverged", IcrJson(e.icr_reconverged)},
                       {"distance_before_m", Number(e.distance_before_m)},
                       {"distance_after_m", Number(e.distance_after_m)},
+                      {"speed_before_mps", Number(e.speed_before_mps)},
+                      {"speed_after_mps", Number(e.speed_after_mps)},
+                      {"control_distance_m", Number(e.control_distance_m)},
+                      {"distance_lost_m", Number(e.distance_lost_m)},
+                      {"distance_lost_percent", Number(e.distance_lost_percent)},
                       {"fell_after", e.fell_after}});
   }
   return {{"index", r.index},
@@ -480,7 +566,11 @@ io::Json ToJson(const RunResult& r) {
                      {"order_error", Number(r.final_order_error)},
                      {"timing_error", Number(r.final_timing_error)}}},
           {"icr_total", IcrJson(r.icr_total)},
+          {"icr_transient", IcrJson(r.icr_transient)},
+          {"icr_recovery", IcrJson(r.icr_recovery)},
+          {"icr_converged", IcrJson(r.icr_converged)},
           {"world", r.world},
+          {"control", r.control},
           {"events", events},
           {"trace", r.trace}};
 }

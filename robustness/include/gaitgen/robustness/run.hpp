@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "gaitgen/core/icr.hpp"
 #include "gaitgen/io/json.hpp"
 #include "gaitgen/robustness/scenario.hpp"
 
@@ -16,17 +17,19 @@ namespace gaitgen::robustness {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// Inter-leg coordination rule violations (SPEC §2): (i) two consecutive ipsilateral legs in the
-/// air at once, (iii) a contralateral pair in the air at once, (ii) lift-offs out of order.
-/// Controller-only runs count them on virtual feet: each lift-off trigger starts a swing lasting
-/// Δφ/2π of the estimated period 1/a; an overlap counts once when it lasts longer than
-/// kIcrOverlapFraction of the period. Order violations are counted in world runs only.
-struct IcrCounts {
-  long ipsilateral = 0;
-  long contralateral = 0;
-  long order = 0;
-  long Total() const { return ipsilateral + contralateral + order; }
-};
+/// ICR violations are gaitgen::IcrViolations (gaitgen/core/icr.hpp), tallied with the gait cycles
+/// (measured CPG periods) of the stretch they were counted in, so that every figure can be given
+/// per gait cycle. World runs count them from the feet's real contacts (world::GaitMonitor, from the
+/// first step of walking); controller-only runs on virtual feet: each of the controller's lift-off
+/// triggers starts a swing lasting Δφ/2π of the estimated period 1/a; an overlap of a pair counts
+/// once per cycle when it lasts longer than kIcrOverlapFraction of the period, and order is judged
+/// at each cycle end with gaitgen::OrderViolations on the triggers' times.
+/// A run's time splits into three stretches: the learning transient (start to the first
+/// convergence, or to the first event when it never converged), recovery (each event to its
+/// re-convergence, or to the end of its window when it never re-converged) and the converged gait
+/// (the first convergence to the first event, and each re-convergence to the end of its window).
+using gaitgen::IcrTally;
+using gaitgen::IcrViolations;
 
 /// Overlap of two swings that counts as a violation, fraction of the period, in (0, 1).
 inline constexpr double kIcrOverlapFraction = 0.05;
@@ -55,12 +58,19 @@ struct EventResult {
   double period_after = kNaN;
   /// Errors of the last convergence check of the window.
   double frequency_error_after = kNaN, order_error_after = kNaN, timing_error_after = kNaN;
-  /// ICR violations from the previous event (for the first event: from the initial convergence,
-  /// or the start if it never converged) to this one, and in this event's window.
-  IcrCounts icr_before, icr_after;
-  /// World runs: forward distance walked before and in the window (m), falls in the window.
+  /// ICR violations and gait cycles from the event to its re-convergence (the whole window when it
+  /// never re-converged), and from the re-convergence to the end of the window.
+  IcrTally icr_recovery, icr_reconverged;
+  /// World runs: forward distance walked before the event (from the previous event or the start
+  /// of walking) and in the window (m); mean speeds over the same stretches (m/s); whether the
+  /// robot fell in the window.
   double distance_before_m = kNaN, distance_after_m = kNaN;
+  double speed_before_mps = kNaN, speed_after_mps = kNaN;
   bool fell_after = false;
+  /// World runs with a paired control (the same seed and learned start, no events): distance the
+  /// control walked over the same window (m), and what the run lost against it: control − run, m
+  /// and % of the control's (negative: the run walked further).
+  double control_distance_m = kNaN, distance_lost_m = kNaN, distance_lost_percent = kNaN;
 };
 
 /// One run's result. `status`: "ok", "diverged" (NaN/blow-up detected: a result) or "failed"
@@ -82,9 +92,12 @@ struct RunResult {
   bool converged_at_end = false;
   double final_a = kNaN, final_period = kNaN;
   double final_frequency_error = kNaN, final_order_error = kNaN, final_timing_error = kNaN;
-  IcrCounts icr_total;
+  /// ICR violations over the whole run and split into the three stretches (see IcrTally above).
+  IcrTally icr_total, icr_transient, icr_recovery, icr_converged;
   /// World runs: the walker's measures at the end (JSON as the world writes them).
   io::Json world = nullptr;
+  /// World runs with events: the paired control run's measures at the end (same form), else null.
+  io::Json control = nullptr;
   std::vector<EventResult> events;
   /// Relative path of the trace CSV in the output folder ("" if not traced).
   std::string trace;
