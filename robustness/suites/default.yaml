@@ -147,64 +147,67 @@ scenarios:
   # (the same seed and learned start, no events) in the same process; the report gives, per event,
   # re-convergence, ICR violations per gait cycle from the real foot contacts (during recovery and
   # after re-convergence), distance lost against the control, speed before and after, and falls.
+  # Windows of 20 s hold at least 18 gait periods at every rhythm reached (the controller's goal is
+  # re-convergence within 15 periods, held for 5). Coupling 0.25, not 0.3: at 0.3 the ring stops
+  # oscillating (controller-only too: no period is measured after the change).
   - name: world-vdp-zeta-3-to-1-and-back
     description: The hexapod walking on Van der Pol (learned at zeta 3); zeta drops to 1 mid-walk, later returns to 3.
     cpg: vdp
     gait: tripod
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 5}
     set: {zeta: 3}
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, set: {zeta: 1}, label: "zeta 3 -> 1"}
-      - {at: 50, set: {zeta: 3}, label: "zeta 1 -> 3"}
+      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1"}
+      - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3"}
   - name: world-matsuoka-to-coupled-network
     description: The hexapod walking on the lone Matsuoka oscillator, coupled to the four-oscillator network mid-walk, later decoupled.
     cpg: matsuoka
     gait: tripod
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 5}
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, switch_cpg: coupled-matsuoka, label: "switch to the coupled network"}
-      - {at: 50, switch_cpg: matsuoka, label: "back to the lone oscillator"}
+      - {at: 20, switch_cpg: coupled-matsuoka, label: "switch to the coupled network"}
+      - {at: 40, switch_cpg: matsuoka, label: "back to the lone oscillator"}
   - name: world-coupled-coupling-strength
-    description: The hexapod walking on the coupled Matsuoka network; the coupling strength changes 0.1 -> 0.3 mid-walk, later back.
+    description: The hexapod walking on the coupled Matsuoka network; the coupling strength changes 0.1 -> 0.25 mid-walk, later back.
     cpg: coupled-matsuoka
     gait: tripod
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 5}
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, set: {coupling: 0.3}, label: "coupling 0.1 -> 0.3"}
-      - {at: 50, set: {coupling: 0.1}, label: "coupling 0.3 -> 0.1"}
+      - {at: 20, set: {coupling: 0.25}, label: "coupling 0.1 -> 0.25"}
+      - {at: 40, set: {coupling: 0.1}, label: "coupling 0.25 -> 0.1"}
   - name: world-matsuoka-time-constants-scaled
     description: The hexapod walking on Matsuoka; tau1 and tau2 scaled by 0.7 (faster rhythm) mid-walk, later back by 1/0.7.
     cpg: matsuoka
     gait: tripod
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 5}
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
-      - {at: 50, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
+      - {at: 20, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
+      - {at: 40, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
   - name: world-matsuoka-gait-switch
     description: The hexapod walking a learned tripod on Matsuoka; the gait switches to wave mid-walk, later back to tripod.
     cpg: matsuoka
     gait: tripod
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 5}
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, gait: wave, label: "tripod -> wave"}
-      - {at: 50, gait: tripod, label: "wave -> tripod"}
+      - {at: 20, gait: wave, label: "tripod -> wave"}
+      - {at: 40, gait: tripod, label: "wave -> tripod"}

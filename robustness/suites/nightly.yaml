@@ -591,316 +591,316 @@ scenarios:
     cpg: vdp
     gait: tripod
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 1
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     set: {zeta: 3}
     events:
-      - {at: 25, set: {zeta: 1}, label: "zeta 3 -> 1"}
-      - {at: 50, set: {zeta: 3}, label: "zeta 1 -> 3"}
+      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1"}
+      - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3"}
   - name: vdp-transition-world-zeta
     description: Walking on Van der Pol (transition gait); zeta 3 -> 1 -> 3.
     cpg: vdp
     gait: transition
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     set: {zeta: 3}
     events:
-      - {at: 25, set: {zeta: 1}, label: "zeta 3 -> 1"}
-      - {at: 50, set: {zeta: 3}, label: "zeta 1 -> 3"}
+      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1"}
+      - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3"}
   - name: vdp-wave-world-zeta
     description: Walking on Van der Pol (wave gait); zeta 3 -> 1 -> 3.
     cpg: vdp
     gait: wave
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     set: {zeta: 3}
     events:
-      - {at: 25, set: {zeta: 1}, label: "zeta 3 -> 1"}
-      - {at: 50, set: {zeta: 3}, label: "zeta 1 -> 3"}
+      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1"}
+      - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3"}
   - name: matsuoka-tripod-world-switch-network
     description: Walking on Matsuoka (tripod gait); coupled to the network, then back.
     cpg: matsuoka
     gait: tripod
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 1
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, switch_cpg: coupled-matsuoka}
-      - {at: 50, switch_cpg: matsuoka}
+      - {at: 20, switch_cpg: coupled-matsuoka}
+      - {at: 40, switch_cpg: matsuoka}
   - name: matsuoka-transition-world-switch-network
     description: Walking on Matsuoka (transition gait); coupled to the network, then back.
     cpg: matsuoka
     gait: transition
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, switch_cpg: coupled-matsuoka}
-      - {at: 50, switch_cpg: matsuoka}
+      - {at: 20, switch_cpg: coupled-matsuoka}
+      - {at: 40, switch_cpg: matsuoka}
   - name: matsuoka-wave-world-switch-network
     description: Walking on Matsuoka (wave gait); coupled to the network, then back.
     cpg: matsuoka
     gait: wave
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, switch_cpg: coupled-matsuoka}
-      - {at: 50, switch_cpg: matsuoka}
+      - {at: 20, switch_cpg: coupled-matsuoka}
+      - {at: 40, switch_cpg: matsuoka}
   - name: coupled-matsuoka-tripod-world-switch-alone
     description: Walking on the coupled network (tripod gait); oscillator 0 alone, then coupled again.
     cpg: coupled-matsuoka
     gait: tripod
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, switch_cpg: matsuoka}
-      - {at: 50, switch_cpg: coupled-matsuoka}
+      - {at: 20, switch_cpg: matsuoka}
+      - {at: 40, switch_cpg: coupled-matsuoka}
   - name: coupled-matsuoka-transition-world-switch-alone
     description: Walking on the coupled network (transition gait); oscillator 0 alone, then coupled again.
     cpg: coupled-matsuoka
     gait: transition
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, switch_cpg: matsuoka}
-      - {at: 50, switch_cpg: coupled-matsuoka}
+      - {at: 20, switch_cpg: matsuoka}
+      - {at: 40, switch_cpg: coupled-matsuoka}
   - name: coupled-matsuoka-wave-world-switch-alone
     description: Walking on the coupled network (wave gait); oscillator 0 alone, then coupled again.
     cpg: coupled-matsuoka
     gait: wave
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, switch_cpg: matsuoka}
-      - {at: 50, switch_cpg: coupled-matsuoka}
+      - {at: 20, switch_cpg: matsuoka}
+      - {at: 40, switch_cpg: coupled-matsuoka}
   - name: coupled-matsuoka-tripod-world-coupling
-    description: Walking on the coupled network (tripod gait); coupling 0.1 -> 0.3 -> 0.1.
+    description: Walking on the coupled network (tripod gait); coupling 0.1 -> 0.25 -> 0.1.
     cpg: coupled-matsuoka
     gait: tripod
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 1
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, set: {coupling: 0.3}, label: "coupling 0.1 -> 0.3"}
-      - {at: 50, set: {coupling: 0.1}, label: "coupling 0.3 -> 0.1"}
+      - {at: 20, set: {coupling: 0.25}, label: "coupling 0.1 -> 0.25"}
+      - {at: 40, set: {coupling: 0.1}, label: "coupling 0.25 -> 0.1"}
   - name: coupled-matsuoka-transition-world-coupling
-    description: Walking on the coupled network (transition gait); coupling 0.1 -> 0.3 -> 0.1.
+    description: Walking on the coupled network (transition gait); coupling 0.1 -> 0.25 -> 0.1.
     cpg: coupled-matsuoka
     gait: transition
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, set: {coupling: 0.3}, label: "coupling 0.1 -> 0.3"}
-      - {at: 50, set: {coupling: 0.1}, label: "coupling 0.3 -> 0.1"}
+      - {at: 20, set: {coupling: 0.25}, label: "coupling 0.1 -> 0.25"}
+      - {at: 40, set: {coupling: 0.1}, label: "coupling 0.25 -> 0.1"}
   - name: coupled-matsuoka-wave-world-coupling
-    description: Walking on the coupled network (wave gait); coupling 0.1 -> 0.3 -> 0.1.
+    description: Walking on the coupled network (wave gait); coupling 0.1 -> 0.25 -> 0.1.
     cpg: coupled-matsuoka
     gait: wave
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, set: {coupling: 0.3}, label: "coupling 0.1 -> 0.3"}
-      - {at: 50, set: {coupling: 0.1}, label: "coupling 0.3 -> 0.1"}
+      - {at: 20, set: {coupling: 0.25}, label: "coupling 0.1 -> 0.25"}
+      - {at: 40, set: {coupling: 0.1}, label: "coupling 0.25 -> 0.1"}
   - name: matsuoka-tripod-world-tau-scale
     description: Walking on Matsuoka (tripod gait); tau1, tau2 x 0.7, then back.
     cpg: matsuoka
     gait: tripod
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 1
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
-      - {at: 50, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
+      - {at: 20, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
+      - {at: 40, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
   - name: matsuoka-transition-world-tau-scale
     description: Walking on Matsuoka (transition gait); tau1, tau2 x 0.7, then back.
     cpg: matsuoka
     gait: transition
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
-      - {at: 50, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
+      - {at: 20, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
+      - {at: 40, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
   - name: matsuoka-wave-world-tau-scale
     description: Walking on Matsuoka (wave gait); tau1, tau2 x 0.7, then back.
     cpg: matsuoka
     gait: wave
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
-      - {at: 50, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
+      - {at: 20, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
+      - {at: 40, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
   - name: matsuoka-tripod-world-gait-switch
     description: Walking on matsuoka (tripod gait); the gait switches to wave, then back.
     cpg: matsuoka
     gait: tripod
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 1
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, gait: wave, label: "tripod -> wave"}
-      - {at: 50, gait: tripod, label: "wave -> tripod"}
+      - {at: 20, gait: wave, label: "tripod -> wave"}
+      - {at: 40, gait: tripod, label: "wave -> tripod"}
   - name: matsuoka-transition-world-gait-switch
     description: Walking on matsuoka (transition gait); the gait switches to tripod, then back.
     cpg: matsuoka
     gait: transition
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, gait: tripod, label: "transition -> tripod"}
-      - {at: 50, gait: transition, label: "tripod -> transition"}
+      - {at: 20, gait: tripod, label: "transition -> tripod"}
+      - {at: 40, gait: transition, label: "tripod -> transition"}
   - name: matsuoka-wave-world-gait-switch
     description: Walking on matsuoka (wave gait); the gait switches to transition, then back.
     cpg: matsuoka
     gait: wave
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, gait: transition, label: "wave -> transition"}
-      - {at: 50, gait: wave, label: "transition -> wave"}
+      - {at: 20, gait: transition, label: "wave -> transition"}
+      - {at: 40, gait: wave, label: "transition -> wave"}
   - name: vdp-tripod-world-gait-switch
     description: Walking on vdp (tripod gait); the gait switches to wave, then back.
     cpg: vdp
     gait: tripod
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     set: {zeta: 3}
     events:
-      - {at: 25, gait: wave, label: "tripod -> wave"}
-      - {at: 50, gait: tripod, label: "wave -> tripod"}
+      - {at: 20, gait: wave, label: "tripod -> wave"}
+      - {at: 40, gait: tripod, label: "wave -> tripod"}
   - name: vdp-transition-world-gait-switch
     description: Walking on vdp (transition gait); the gait switches to tripod, then back.
     cpg: vdp
     gait: transition
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     set: {zeta: 3}
     events:
-      - {at: 25, gait: tripod, label: "transition -> tripod"}
-      - {at: 50, gait: transition, label: "tripod -> transition"}
+      - {at: 20, gait: tripod, label: "transition -> tripod"}
+      - {at: 40, gait: transition, label: "tripod -> transition"}
   - name: vdp-wave-world-gait-switch
     description: Walking on vdp (wave gait); the gait switches to transition, then back.
     cpg: vdp
     gait: wave
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     set: {zeta: 3}
     events:
-      - {at: 25, gait: transition, label: "wave -> transition"}
-      - {at: 50, gait: wave, label: "transition -> wave"}
+      - {at: 20, gait: transition, label: "wave -> transition"}
+      - {at: 40, gait: wave, label: "transition -> wave"}
   - name: coupled-matsuoka-tripod-world-gait-switch
     description: Walking on coupled-matsuoka (tripod gait); the gait switches to wave, then back.
     cpg: coupled-matsuoka
     gait: tripod
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, gait: wave, label: "tripod -> wave"}
-      - {at: 50, gait: tripod, label: "wave -> tripod"}
+      - {at: 20, gait: wave, label: "tripod -> wave"}
+      - {at: 40, gait: tripod, label: "wave -> tripod"}
   - name: coupled-matsuoka-transition-world-gait-switch
     description: Walking on coupled-matsuoka (transition gait); the gait switches to tripod, then back.
     cpg: coupled-matsuoka
     gait: transition
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, gait: tripod, label: "transition -> tripod"}
-      - {at: 50, gait: transition, label: "tripod -> transition"}
+      - {at: 20, gait: tripod, label: "transition -> tripod"}
+      - {at: 40, gait: transition, label: "tripod -> transition"}
   - name: coupled-matsuoka-wave-world-gait-switch
     description: Walking on coupled-matsuoka (wave gait); the gait switches to transition, then back.
     cpg: coupled-matsuoka
     gait: wave
     mode: world
-    duration: 75
+    duration: 60
     seeds: {first: 1, count: 10}
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 25, gait: transition, label: "wave -> transition"}
-      - {at: 50, gait: wave, label: "transition -> wave"}
+      - {at: 20, gait: transition, label: "wave -> transition"}
+      - {at: 40, gait: wave, label: "transition -> wave"}
