@@ -198,6 +198,19 @@ TEST(RunScenario, WorldRunsArePairedWithAControlRunOfTheSameStart) {
   EXPECT_NEAR(static_cast<double>(r.icr_total.cycles), 20.0 / 1.1, 2.0);
 }
 
+/// The detector of a world run sees every lift-off although Van der Pol takes 8 controller steps
+/// per physics step (it reads the OR of the controller's trigger bits over each physics step): the
+/// learned walk converges, with every leg's lift-off timed (a missed leg makes the timing NaN).
+TEST(RunScenario, WorldDetectorSeesEveryLiftOffWithSeveralControllerStepsPerPhysicsStep) {
+  const Scenario sc = Parse("suite: t\nscenarios:\n  - {name: a, cpg: vdp, mode: world, duration: 15}\n");
+  const RunResult r = RunScenario(sc, 1, 0, "", "");
+  ASSERT_EQ(r.status, "ok") << r.reason;
+  EXPECT_TRUE(r.converged_initially);
+  EXPECT_TRUE(r.converged_at_end);
+  EXPECT_LT(r.final_timing_error, sc.tolerances.timing);
+  EXPECT_TRUE(r.control.is_null());  // no events, no control run
+}
+
 /// A CPG event in the world reaches the walking robot: τ × 0.7 mid-walk speeds the rhythm up, the
 /// controller re-converges on it, and the run walks a different distance from its control.
 TEST(RunScenario, WorldCpgEventIsMeasuredAgainstTheControl) {
