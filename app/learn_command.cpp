@@ -106,6 +106,7 @@ int RunLearn(const LearnOptions& o) {
     fmt::print(summary, "  order error      {:.4f} rad\n", e.order_error);
     fmt::print(summary, "  timing error     {:.4f} rad (phases of the leg outputs' peaks)\n", e.timing_error);
     fmt::print(summary, "  min peak         {:.3f} (trigger threshold {})\n", e.min_peak_activation, config.learner.trigger_threshold);
+    fmt::print(summary, "  lift-offs/period {:.2f}\n", fmt::join(e.lift_offs_per_period.data(), e.lift_offs_per_period.data() + kLegs, " "));
     fmt::print(summary, "  pivot ε          {:.5f}, {} pulses\n", s.epsilon, s.pulses);
   }
   if (!o.json.empty()) {

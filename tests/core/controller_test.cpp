@@ -111,6 +111,8 @@ TEST_P(EveryCpg, EachLegTriggersOncePerPeriod) {
     for (int i = 0; i < kLegs; ++i) count[i] += (t >> i) & 1;
   }
   for (int i = 0; i < kLegs; ++i) EXPECT_NEAR(count[i], periods, 1.0) << "leg " << i + 1;
+  // The evaluation counts the same triggers over whole periods: exactly one per leg.
+  EXPECT_EQ(e.lift_offs_per_period, LegVector::Ones());
 }
 
 TEST_P(EveryCpg, PivotEndsOnTheLimitCycleAndCentresNearIt) {

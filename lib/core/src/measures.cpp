@@ -95,6 +95,7 @@ LearningEvaluation Evaluate(const AnyController& c, double dt, int settle_period
   const long max_steps = static_cast<long>(std::ceil(1e3 / dt));
   int periods = 0;
   double sum = 0.0;
+  LegVector lift_offs = LegVector::Zero();
   for (long k = 0; k < max_steps && periods < settle_periods + kSkipped; ++k) {
     Step(x, dt);
     t += dt;
@@ -107,9 +108,14 @@ LearningEvaluation Evaluate(const AnyController& c, double dt, int settle_period
       if (periods >= kSkipped) sum += meter.period;
       ++periods;
     }
+    // The triggers of whole measured periods: from the crossing that ends the first counted period
+    // to the crossing that ends the last (settle_periods − 1 periods).
+    if (periods > kSkipped && periods < settle_periods + kSkipped)
+      for (int i = 0; i < kLegs; ++i) lift_offs[i] += (s.triggers >> i) & 1u;
   }
   if (periods < settle_periods + kSkipped) return e;  // no steady oscillation found: period stays NaN
   e.period_measured = sum / settle_periods;
+  if (settle_periods > 1) e.lift_offs_per_period = lift_offs / static_cast<double>(settle_periods - 1);
   e.frequency_error = std::abs(Snapshot(x).a * e.period_measured - 1.0);
   // One more period: where does each leg's output peak, and how high?
   const long n = static_cast<long>(std::ceil(e.period_measured / dt));

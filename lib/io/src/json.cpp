@@ -40,6 +40,7 @@ Json MetricsJson(const LearningEvaluation& e) {
               {"min_peak_activation", Number(e.min_peak_activation)},
               {"peak_phases", LegArray(e.peak_phases)},
               {"peak_heights", LegArray(e.peak_heights)},
+              {"lift_offs_per_period", LegArray(e.lift_offs_per_period)},
               {"diverged", e.diverged}};
 }
 

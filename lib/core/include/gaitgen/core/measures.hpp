@@ -75,6 +75,11 @@ struct LearningEvaluation {
   LegVector peak_phases = LegVector::Zero();
   /// Height of each leg's output peak within the period.
   LegVector peak_heights = LegVector::Zero();
+  /// Lift-off triggers of each leg per period, counted over the last settle_periods − 1 of the
+  /// measured periods (between upward crossings of the CPG signal): 1 for a leg that lifts off once
+  /// per period, as reaching the gait requires; 2 for a leg whose output has a second peak above
+  /// the trigger threshold that re-armed the trigger.
+  LegVector lift_offs_per_period = LegVector::Constant(std::numeric_limits<double>::quiet_NaN());
   /// True when the evaluation saw NaN, infinity or blow-up.
   bool diverged = false;
 };
