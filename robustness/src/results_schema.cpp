@@ -153,6 +153,14 @@ std::map<std::string, ScenarioShape> CheckSuite(const Checker& c, const io::Json
   return shapes;
 }
 
+/// An ICR tally (run.hpp): integer counts and gait cycles, per_cycle a number or null.
+void CheckIcr(const Checker& c, const io::Json& obj, const std::string& f, const char* key) {
+  const io::Json& t = c.Object(obj, f, key);
+  const std::string tf = Checker::Join(f, key);
+  for (const char* n : {"contralateral", "ipsilateral", "order", "total", "cycles"}) c.Integer(t, tf, n, 0, std::numeric_limits<int>::max());
+  c.NumberOrNull(t, tf, "per_cycle");
+}
+
 void CheckRun(const Checker& c, const io::Json& run, const std::string& f, long total,
               const std::map<std::string, ScenarioShape>& shapes) {
   c.Integer(run, f, "index", 0, total - 1);
@@ -165,6 +173,7 @@ void CheckRun(const Checker& c, const io::Json& run, const std::string& f, long 
   ValidateTraceName(c.String(run, f, "trace"), c.file(), f + ".trace");
   c.Bool(run, f, "converged_initially");
   for (const char* k : {"initial_convergence_time", "initial_convergence_periods", "initial_convergence_s"}) c.NumberOrNull(run, f, k);
+  for (const char* icr : {"icr_total", "icr_transient", "icr_recovery", "icr_converged"}) CheckIcr(c, run, f, icr);
   const io::Json& events = c.Array(run, f, "events");
   if (events.size() != shape->second.events)
     c.Fail(f + ".events", fmt::format("{} events, but scenario '{}' has {}", events.size(), scenario, shape->second.events));
@@ -172,8 +181,9 @@ void CheckRun(const Checker& c, const io::Json& run, const std::string& f, long 
     const std::string ef = Checker::At(f + ".events", k);
     const io::Json& e = events[k];
     for (const char* b : {"reached", "reconverged", "fell_after"}) c.Bool(e, ef, b);
-    for (const char* icr : {"icr_before", "icr_after"}) c.Integer(c.Object(e, ef, icr), Checker::Join(ef, icr), "total", 0, std::numeric_limits<int>::max());
-    for (const char* n : {"reconvergence_time", "reconvergence_periods", "reconvergence_s", "distance_before_m", "distance_after_m"})
+    for (const char* icr : {"icr_recovery", "icr_reconverged"}) CheckIcr(c, e, ef, icr);
+    for (const char* n : {"reconvergence_time", "reconvergence_periods", "reconvergence_s", "distance_before_m", "distance_after_m",
+                          "speed_before_mps", "speed_after_mps", "control_distance_m", "distance_lost_m", "distance_lost_percent"})
       c.NumberOrNull(e, ef, n);
     c.Number(e, ef, "window_end");
   }
