@@ -1,7 +1,7 @@
 #pragma once
 /// \file gait_monitor.hpp
 /// Gait measures from the feet's real contacts: per-leg duty factor and the inter-leg coordination
-/// rule (ICR) violations of SPEC §2, counted per gait cycle. Pure computation on a stream of
+/// rule (ICR, paper §3) violations, counted per gait cycle. Pure computation on a stream of
 /// contact bitmasks; no Bullet.
 ///
 /// Definitions (all after `transient_s`):
