@@ -3,15 +3,14 @@
 #include <fmt/core.h>
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
 
 #include "commands.hpp"
 #include "gaitgen/core/measures.hpp"
-#include "gaitgen/core/simd.hpp"
 #include "gaitgen/io/files.hpp"
 #include "gaitgen/io/json.hpp"
 #include "options.hpp"
@@ -73,25 +72,17 @@ int RunLearn(const LearnOptions& o) {
 
   std::string trace;
   if (!o.trace.empty()) trace = TraceHeader(DimensionOf(c));
-  const auto start = std::chrono::steady_clock::now();
-  bool diverged = false;
-  long diverged_at = -1;
-  for (int k = 0; k < o.iterations; ++k) {
-    Step(c, o.dt);
-    if (!o.trace.empty() && k % o.trace_every == 0) AppendTraceRow(trace, Snapshot(c), o.dt);
-    if (k % 100 == 99 || k + 1 == o.iterations) {
-      if (!IsFiniteSnapshot(Snapshot(c))) {
-        diverged = true;
-        diverged_at = k + 1;
-        break;
-      }
-    }
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const ControllerSnapshot s = Snapshot(c);
-  LearningEvaluation e;
-  if (!diverged) e = Evaluate(c, o.dt);
-  diverged = diverged || e.diverged;
+  std::function<void(const AnyController&, int)> tracer;
+  if (!o.trace.empty())
+    tracer = [&](const AnyController& now, int k) {
+      if (k % o.trace_every == 0) AppendTraceRow(trace, Snapshot(now), o.dt);
+    };
+  const io::LearningRun run = io::RunLearning(c, o.iterations, o.dt, tracer);
+  const bool diverged = run.diverged;
+  const long diverged_at = run.diverged_at;
+  const double wall = run.wall_time_s;
+  const ControllerSnapshot& s = run.learned;
+  const LearningEvaluation& e = run.evaluation;
 
   // The summary goes to stdout, or to stderr when stdout carries the JSON.
   std::FILE* summary = IsStandardOutput(o.json) ? stderr : stdout;
@@ -111,19 +102,7 @@ int RunLearn(const LearnOptions& o) {
     fmt::print(summary, "  pivot ε          {:.5f}, {} pulses\n", s.epsilon, s.pulses);
   }
   if (!o.json.empty()) {
-    io::Json j{{"command", "learn"},
-               {"version", GAITGEN_VERSION},
-               {"seed", seed},
-               {"iterations", o.iterations},
-               {"dt", o.dt},
-               {"preset", o.preset},
-               {"isa", SimdIsaName(ControllerIsa())},
-               {"config", io::ConfigJson(config, kind)},
-               {"diverged", diverged},
-               {"diverged_at_step", diverged_at},
-               {"learned", io::LearnedJson(s)},
-               {"metrics", io::MetricsJson(e)},
-               {"wall_time_s", wall}};
+    const io::Json j = io::LearnJson(run, config, kind, seed, o.iterations, o.dt, o.preset, GAITGEN_VERSION);
     io::WriteFileAtomically(o.json, j.dump(2) + "\n");
   }
   if (!o.trace.empty()) io::WriteFileAtomically(o.trace, trace);

@@ -1,6 +1,9 @@
 #include "gaitgen/io/json.hpp"
 
+#include <chrono>
 #include <cmath>
+
+#include "gaitgen/core/simd.hpp"
 
 namespace gaitgen::io {
 
@@ -80,6 +83,44 @@ Json ConfigJson(const ControllerConfig& c, CpgKind kind) {
       {"trigger_threshold", l.trigger_threshold},
       {"trigger_rearm", l.trigger_rearm},
       {"init", {{"a", c.init.a}, {"epsilon", c.init.epsilon}, {"center_spread", c.init.center_spread}, {"random_phases", c.init.random_phases}}}};
+}
+
+LearningRun RunLearning(AnyController& c, int iterations, double dt,
+                        const std::function<void(const AnyController&, int)>& after_step) {
+  LearningRun run;
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < iterations; ++k) {
+    Step(c, dt);
+    run.steps = k + 1;
+    if (after_step) after_step(c, k);
+    if ((k % 100 == 99 || k + 1 == iterations) && !IsFiniteSnapshot(Snapshot(c))) {
+      run.diverged = true;
+      run.diverged_at = k + 1;
+      break;
+    }
+  }
+  run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.learned = Snapshot(c);
+  if (!run.diverged) run.evaluation = Evaluate(c, dt);
+  run.diverged = run.diverged || run.evaluation.diverged;
+  return run;
+}
+
+Json LearnJson(const LearningRun& run, const ControllerConfig& config, CpgKind kind, std::uint64_t seed, int iterations,
+               double dt, const std::string& preset, const std::string& version) {
+  return Json{{"command", "learn"},
+              {"version", version},
+              {"seed", seed},
+              {"iterations", iterations},
+              {"dt", dt},
+              {"preset", preset},
+              {"isa", SimdIsaName(ControllerIsa())},
+              {"config", ConfigJson(config, kind)},
+              {"diverged", run.diverged},
+              {"diverged_at_step", run.diverged_at},
+              {"learned", LearnedJson(run.learned)},
+              {"metrics", MetricsJson(run.evaluation)},
+              {"wall_time_s", run.wall_time_s}};
 }
 
 }  // namespace gaitgen::io

@@ -3,7 +3,10 @@
 /// JSON forms of the core library's results and configuration: the one place they are written,
 /// so the CLI, the robustness suite, the report and the tests read the same numbers.
 
+#include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/measures.hpp"
@@ -26,5 +29,31 @@ Json ConfigJson(const ControllerConfig& c, CpgKind kind);
 
 /// JSON numbers cannot be NaN or infinite: those become null.
 Json Number(double v);
+
+/// What one learning run (`gaitgen learn`, `gaitgen.learn` in Python) gives.
+struct LearningRun {
+  /// Steps taken: `iterations`, or fewer when the state diverged.
+  int steps = 0;
+  /// Whether the state left the finite range (checked every 100 steps and at the end) or the
+  /// evaluation saw divergence; diverged_at is the step it was seen at, -1 if never.
+  bool diverged = false;
+  long diverged_at = -1;
+  /// Wall time of the steps, s (not deterministic).
+  double wall_time_s = 0.0;
+  ControllerSnapshot learned;
+  /// The evaluation after the run; default (NaN) when the steps diverged.
+  LearningEvaluation evaluation;
+};
+
+/// Runs `iterations` steps of `dt` on `c`, calling `after_step(c, k)` after step k (0-based) when
+/// given (the CLI's trace), then evaluates the result. The one learning loop the CLI and the
+/// Python module share.
+LearningRun RunLearning(AnyController& c, int iterations, double dt,
+                        const std::function<void(const AnyController&, int)>& after_step = {});
+
+/// The document `gaitgen learn --json` writes: command, version, seed, iterations, dt, preset,
+/// isa, config, diverged, diverged_at_step, learned, metrics, wall_time_s.
+Json LearnJson(const LearningRun& run, const ControllerConfig& config, CpgKind kind, std::uint64_t seed, int iterations,
+               double dt, const std::string& preset, const std::string& version);
 
 }  // namespace gaitgen::io
