@@ -30,6 +30,8 @@ if(GAITGEN_BUILD_WORLD)
 endif()
 add_subdirectory(robustness)
 add_subdirectory(app)
+# The Python package gaitgen (pybind11), when pybind11 is installed.
+add_subdirectory(python)
 
 if(GAITGEN_BUILD_TESTS)
   enable_testing()

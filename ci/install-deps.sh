@@ -14,6 +14,8 @@ packages=(
   clang libclang-rt-14-dev
   # performance gate and reports
   valgrind gnuplot-nox python3
+  # the Python module, its tests and tools/paper-figures
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-yaml
   # report rendering test and distributed runs
   chromium slurm-wlm munge
 )

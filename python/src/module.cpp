@@ -1,0 +1,499 @@
+// gaitgen._gaitgen: the compiled half of the Python package `gaitgen` (pybind11). It binds the
+// gait library's controller, the learning run behind `gaitgen learn --json` and the hexapod world
+// behind `gaitgen walk --json`; the pure-Python half (python/gaitgen/*.py) builds the public API
+// on top. Input is checked by the command line's own parsers (app/options.cpp), so a bad value
+// raises ValueError with the message the CLI prints.
+
+#include <fmt/format.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "commands.hpp"
+#include "gaitgen/core/controller.hpp"
+#include "gaitgen/core/measures.hpp"
+#include "gaitgen/core/simd.hpp"
+#include "gaitgen/io/json.hpp"
+#include "gaitgen/io/world_json.hpp"
+#include "gaitgen/world/walker.hpp"
+#include "options.hpp"
+
+namespace py = pybind11;
+
+namespace gaitgen::python {
+
+namespace {
+
+using app::UsageError;
+
+/// `--set NAME=VALUE` strings from a Python {name: value} mapping (values already str()).
+std::vector<std::string> SetStrings(const std::vector<std::pair<std::string, std::string>>& parameters) {
+  std::vector<std::string> out;
+  out.reserve(parameters.size());
+  for (const auto& [name, value] : parameters) out.push_back(name + "=" + value);
+  return out;
+}
+
+void CheckPositiveCount(long n, const char* flag) {
+  if (n <= 0) throw UsageError(fmt::format("{} {}: expected a positive integer", flag, n));
+}
+
+void CheckPositiveFinite(double v, const char* flag) {
+  if (!(v > 0.0) || !std::isfinite(v)) throw UsageError(fmt::format("{} {}: expected a finite number > 0", flag, v));
+}
+
+/// What the Python constructors share with `gaitgen learn`: CPG, gait, preset, ordering, ζ, a0.
+struct ControllerSpec {
+  CpgKind kind;
+  ControllerConfig config;
+  std::uint64_t seed;
+  std::string preset;
+};
+
+ControllerSpec MakeSpec(const std::string& cpg, const std::string& gait, const std::string& seed, const std::string& preset,
+                        const std::optional<std::string>& ordering, std::optional<double> zeta, std::optional<double> a0) {
+  ControllerSpec s{app::ParseCpgFlag(cpg), {}, app::ParseSeedFlag(seed), preset};
+  s.config = DefaultConfig(s.kind, app::ParseGaitFlag(gait), app::ParsePresetFlag(preset));
+  if (ordering) s.config.learner.ordering.form = app::ParseOrderingFlag(*ordering);
+  if (zeta) {
+    if (s.kind != CpgKind::kVanDerPol) throw UsageError(fmt::format("--zeta {} is a Van der Pol parameter; --cpg is '{}'", *zeta, cpg));
+    CheckPositiveFinite(*zeta, "--zeta");
+    s.config.vdp.zeta = *zeta;
+  }
+  if (a0) {
+    if (!std::isfinite(*a0)) throw UsageError(fmt::format("--a0 {}: expected a finite number", *a0));
+    s.config.init.a = *a0;
+  }
+  return s;
+}
+
+/// gaitgen learn --json, as a JSON string (the Python side parses it into a dict).
+std::string Learn(const std::string& cpg, const std::string& gait, long iterations, const std::string& seed, const std::string& preset,
+                  const std::optional<std::string>& ordering, std::optional<double> zeta, std::optional<double> a0, double dt,
+                  const std::vector<std::pair<std::string, std::string>>& parameters) {
+  ControllerSpec spec = MakeSpec(cpg, gait, seed, preset, ordering, zeta, a0);
+  CheckPositiveCount(iterations, "--iterations");
+  if (iterations > 2147483647L) throw UsageError(fmt::format("--iterations {}: expected at most 2147483647", iterations));
+  CheckPositiveFinite(dt, "--dt");
+  AnyController c = MakeController(spec.kind, spec.config, spec.seed);
+  app::ApplySetFlags(c, SetStrings(parameters));
+  io::LearningRun run;
+  {
+    py::gil_scoped_release unlocked;
+    run = io::RunLearning(c, static_cast<int>(iterations), dt);
+  }
+  return io::LearnJson(run, spec.config, spec.kind, spec.seed, static_cast<int>(iterations), dt, preset, GAITGEN_VERSION).dump();
+}
+
+py::array_t<double> LegsArray(const LegVector& v) {
+  py::array_t<double> a(kLegs);
+  for (int i = 0; i < kLegs; ++i) a.mutable_at(i) = v[i];
+  return a;
+}
+
+py::array_t<double> StateArray(const CpgVector& v, int dim) {
+  py::array_t<double> a(dim);
+  for (int k = 0; k < dim; ++k) a.mutable_at(k) = v[k];
+  return a;
+}
+
+/// The controller as Python sees it: an AnyController plus its dt and the names it was made from.
+class PyController {
+ public:
+  PyController(const std::string& cpg, const std::string& gait, const std::string& seed, const std::string& preset,
+               const std::optional<std::string>& ordering, std::optional<double> zeta, std::optional<double> a0, double dt,
+               const std::vector<std::pair<std::string, std::string>>& parameters)
+      : spec_(MakeSpec(cpg, gait, seed, preset, ordering, zeta, a0)), c_(MakeController(spec_.kind, spec_.config, spec_.seed)) {
+    CheckPositiveFinite(dt, "--dt");
+    dt_ = dt;
+    app::ApplySetFlags(c_, SetStrings(parameters));
+  }
+
+  /// n steps; outputs (n, 6) float64 and triggers (n, 6) bool.
+  py::tuple StepN(long n) {
+    CheckPositiveCount(n, "step n");
+    py::array_t<double> outputs({n, static_cast<long>(kLegs)});
+    py::array_t<bool> triggers({n, static_cast<long>(kLegs)});
+    double* out = outputs.mutable_data();
+    bool* trig = triggers.mutable_data();
+    {
+      py::gil_scoped_release unlocked;
+      std::visit(
+          [&](auto& ctl) {
+            for (long k = 0; k < n; ++k) {
+              ctl.Step(dt_);
+              const auto& l = ctl.state.learner;
+              for (int i = 0; i < kLegs; ++i) {
+                out[k * kLegs + i] = l.outputs[i];
+                trig[k * kLegs + i] = ((l.triggers >> i) & 1) != 0;
+              }
+            }
+          },
+          c_);
+    }
+    return py::make_tuple(outputs, triggers);
+  }
+
+  /// n steps recording every `every`th step's learning variables (for plots).
+  py::dict Record(long n, long every) {
+    CheckPositiveCount(n, "record n");
+    CheckPositiveCount(every, "record every");
+    const long rows = (n + every - 1) / every;
+    const int d = DimensionOf(c_);
+    py::array_t<double> step({rows}), a({rows}), s({rows}), eps({rows}), psig({rows}), phat({rows});
+    py::array_t<double> phases({rows, static_cast<long>(kLegs)}), outputs({rows, static_cast<long>(kLegs)});
+    py::array_t<bool> triggers({rows, static_cast<long>(kLegs)});
+    py::array_t<bool> pulse({rows});
+    py::array_t<double> y({rows, static_cast<long>(d)}), pivot({rows, static_cast<long>(d)});
+    py::array_t<double> centers({rows, static_cast<long>(kLegs), static_cast<long>(d)});
+    double *p_step = step.mutable_data(), *p_a = a.mutable_data(), *p_s = s.mutable_data(), *p_eps = eps.mutable_data();
+    double *p_psig = psig.mutable_data(), *p_phat = phat.mutable_data(), *p_ph = phases.mutable_data(), *p_out = outputs.mutable_data();
+    double *p_y = y.mutable_data(), *p_piv = pivot.mutable_data(), *p_c = centers.mutable_data();
+    bool *p_tr = triggers.mutable_data(), *p_pulse = pulse.mutable_data();
+    {
+      py::gil_scoped_release unlocked;
+      long r = 0;
+      std::uint8_t pending = 0;  // triggers between recorded rows are merged into the next row
+      for (long k = 0; k < n; ++k) {
+        Step(c_, dt_);
+        const ControllerSnapshot snap = Snapshot(c_);
+        pending |= snap.triggers;
+        if (k % every != 0) continue;
+        p_step[r] = static_cast<double>(snap.steps);
+        p_a[r] = snap.a;
+        p_s[r] = snap.s;
+        p_eps[r] = snap.epsilon;
+        p_psig[r] = snap.pivot_activation;
+        p_phat[r] = snap.phase_estimate;
+        p_pulse[r] = snap.pulse;
+        for (int i = 0; i < kLegs; ++i) {
+          p_ph[r * kLegs + i] = snap.phases[i];
+          p_out[r * kLegs + i] = snap.outputs[i];
+          p_tr[r * kLegs + i] = ((pending >> i) & 1) != 0;
+          for (int j = 0; j < d; ++j) p_c[(r * kLegs + i) * d + j] = snap.centers(j, i);
+        }
+        for (int j = 0; j < d; ++j) {
+          p_y[r * d + j] = snap.y[j];
+          p_piv[r * d + j] = snap.pivot_center[j];
+        }
+        pending = 0;
+        ++r;
+      }
+    }
+    py::dict out;
+    out["step"] = step;
+    out["a"] = a;
+    out["s"] = s;
+    out["epsilon"] = eps;
+    out["p_sig"] = psig;
+    out["phase_estimate"] = phat;
+    out["pulse"] = pulse;
+    out["phases"] = phases;
+    out["outputs"] = outputs;
+    out["triggers"] = triggers;
+    out["y"] = y;
+    out["pivot"] = pivot;
+    out["centers"] = centers;
+    return out;
+  }
+
+  void Set(const std::string& name, const std::string& value) { app::ApplySetFlags(c_, {name + "=" + value}); }
+
+  double Get(const std::string& name) const {
+    if (auto v = GetParameter(c_, name)) return *v;
+    throw UsageError(fmt::format("--set: unknown parameter '{}' for the {} CPG; expected one of {}", name, CpgName(KindOf(c_)),
+                                 NameList(KindOf(c_))));
+  }
+
+  std::vector<std::string> Names() const {
+    std::vector<std::string> out;
+    for (auto n : ParameterNames(KindOf(c_))) out.emplace_back(n);
+    return out;
+  }
+
+  void SwitchTo(const std::string& cpg) {
+    const CpgKind to = app::ParseCpgFlag(cpg, "switch_cpg");
+    ControllerConfig config = spec_.config;
+    if (!SwitchCpg(c_, to, config))
+      throw UsageError(fmt::format("switch_cpg '{}': the {} CPG's state has another dimension than the {} CPG's", cpg, CpgName(to),
+                                   CpgName(KindOf(c_))));
+  }
+
+  void Gait(const std::string& gait) { SetGait(c_, app::ParseGaitFlag(gait)); }
+
+  void Kick(const std::vector<double>& delta) {
+    const int d = DimensionOf(c_);
+    if (static_cast<int>(delta.size()) != d)
+      throw UsageError(fmt::format("kick: {} values; expected {} (the CPG's state dimension)", delta.size(), d));
+    CpgVector v = CpgVector::Zero();
+    for (int k = 0; k < d; ++k) v[k] = delta[static_cast<std::size_t>(k)];
+    KickCpg(c_, v);
+  }
+
+  std::string Evaluate() const { return io::MetricsJson(gaitgen::Evaluate(c_, dt_)).dump(); }
+
+  ControllerSnapshot Snap() const { return Snapshot(c_); }
+  std::string Kind() const { return std::string(CpgName(KindOf(c_))); }
+  double dt() const { return dt_; }
+
+ private:
+  static std::string NameList(CpgKind kind) {
+    std::string names;
+    for (auto n : ParameterNames(kind)) names += fmt::format("{}{}", names.empty() ? "" : ", ", n);
+    return names;
+  }
+  ControllerSpec spec_;
+  AnyController c_;
+  double dt_ = 0.01;
+};
+
+/// The hexapod world as Python sees it.
+class PyWalker {
+ public:
+  PyWalker(const std::string& cpg, const std::string& gait, const std::string& seed, const std::string& preset,
+           const std::optional<std::string>& ordering, const std::string& mode, long learn_iterations, double duration,
+           std::optional<double> cpg_time_per_second, std::optional<double> friction, const std::string& urdf,
+           const std::vector<std::pair<std::string, std::string>>& parameters) {
+    const CpgKind kind = app::ParseCpgFlag(cpg);
+    const Gait g = app::ParseGaitFlag(gait);
+    const auto m = world::ParseWalkMode(mode);
+    if (!m) throw UsageError(fmt::format("--mode '{}': expected learn-first or online", mode));
+    config_ = world::MakeWalkConfig(kind, g, app::ParseSeedFlag(seed));
+    config_.controller = world::WalkControllerConfig(kind, g, app::ParsePresetFlag(preset));
+    if (ordering) config_.controller.learner.ordering.form = app::ParseOrderingFlag(*ordering);
+    config_.mode = *m;
+    CheckPositiveCount(learn_iterations, "--learn-iterations");
+    if (learn_iterations > 2147483647L) throw UsageError(fmt::format("--learn-iterations {}: expected at most 2147483647", learn_iterations));
+    config_.learn_iterations = static_cast<int>(learn_iterations);
+    CheckPositiveFinite(duration, "--duration");
+    config_.duration_s = duration;
+    if (cpg_time_per_second) {
+      CheckPositiveFinite(*cpg_time_per_second, "--cpg-time-per-second");
+      config_.cpg_time_per_second = *cpg_time_per_second;
+    }
+    if (friction) {
+      CheckPositiveFinite(*friction, "--friction");
+      config_.world.ground_friction = *friction;
+    }
+    config_.urdf = urdf.empty() ? world::DefaultUrdfPath() : std::filesystem::path(urdf);
+    for (auto& p : app::ParseSetFlags(kind, SetStrings(parameters))) config_.parameters.push_back(std::move(p));
+    try {
+      py::gil_scoped_release unlocked;  // learn-first learns here
+      walker_ = std::make_unique<world::Walker>(config_);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    } catch (const std::runtime_error& e) {
+      throw UsageError(e.what());
+    }
+  }
+
+  /// n physics steps (fewer when the run diverges); returns the walking time.
+  double StepN(long n) {
+    CheckPositiveCount(n, "step n");
+    py::gil_scoped_release unlocked;
+    for (long k = 0; k < n && !walker_->diverged(); ++k) walker_->Step();
+    return walker_->time();
+  }
+
+  py::dict Observe() const {
+    const world::BodyState b = walker_->body();
+    py::array_t<double> position(3), rpy(3), joints({static_cast<long>(kLegs), 3L});
+    py::array_t<bool> contacts(kLegs), swinging(kLegs);
+    for (int k = 0; k < 3; ++k) position.mutable_at(k) = b.position[k];
+    rpy.mutable_at(0) = b.roll;
+    rpy.mutable_at(1) = b.pitch;
+    rpy.mutable_at(2) = b.yaw;
+    const auto q = walker_->joint_angles();
+    for (int i = 0; i < kLegs; ++i)
+      for (int j = 0; j < 3; ++j) joints.mutable_at(i, j) = q[static_cast<std::size_t>(3 * i + j)];
+    const std::uint8_t c = walker_->contacts(), s = walker_->swinging();
+    for (int i = 0; i < kLegs; ++i) {
+      contacts.mutable_at(i) = ((c >> i) & 1) != 0;
+      swinging.mutable_at(i) = ((s >> i) & 1) != 0;
+    }
+    py::dict out;
+    out["time"] = walker_->time();
+    out["position"] = position;
+    out["rpy"] = rpy;
+    out["joints"] = joints;
+    out["contacts"] = contacts;
+    out["swinging"] = swinging;
+    const ControllerSnapshot snap = Snapshot(walker_->controller());
+    out["a"] = snap.a;
+    out["phase_estimate"] = snap.phase_estimate;
+    out["outputs"] = LegsArray(snap.outputs);
+    out["diverged"] = walker_->diverged();
+    return out;
+  }
+
+  /// The `gaitgen walk --json` document as a JSON string.
+  std::string MeasuresJson() const {
+    world::WalkResult r;
+    r.measures = walker_->Measures();
+    r.controller = Snapshot(walker_->controller());
+    r.learning = walker_->learning_at_start();
+    io::Json j{{"command", "walk"}, {"version", GAITGEN_VERSION}, {"isa", SimdIsaName(ControllerIsa())}};
+    j.update(io::WalkResultJson(config_, r));
+    return j.dump();
+  }
+
+  void Push(const std::vector<double>& force, double duration) {
+    if (force.size() != 3) throw UsageError(fmt::format("push: force has {} values; expected 3 (x, y, z in N)", force.size()));
+    for (double f : force)
+      if (!std::isfinite(f) || std::abs(f) > 1e4) throw UsageError(fmt::format("push: force {}: expected a finite value in [-1e4, 1e4] N", f));
+    CheckPositiveFinite(duration, "push: duration");
+    walker_->Push(Eigen::Vector3d(force[0], force[1], force[2]), duration);
+  }
+
+  void SetLeg(int leg, bool enabled) {
+    if (leg < 0 || leg >= kLegs)
+      throw UsageError(fmt::format("{}: leg {}: expected an index in [0, {}]", enabled ? "enable_leg" : "disable_leg", leg, kLegs - 1));
+    walker_->SetLegEnabled(leg, enabled);
+  }
+
+  void Friction(double mu) {
+    if (!(mu > 0.0) || !(mu <= 10.0)) throw UsageError(fmt::format("friction {}: expected a coefficient in (0, 10]", mu));
+    walker_->SetGroundFriction(mu);
+  }
+
+  void Terrain(double roughness, const std::string& seed) {
+    if (!(roughness >= 0.0) || !(roughness <= 0.5)) throw UsageError(fmt::format("terrain: roughness {}: expected a height in [0, 0.5] m", roughness));
+    walker_->SetTerrain(roughness, app::ParseSeedFlag(seed, "terrain: seed"));
+  }
+
+  void SetControllerParameter(const std::string& name, const std::string& value) {
+    app::ApplySetFlags(walker_->controller(), {name + "=" + value});
+  }
+
+  double GetControllerParameter(const std::string& name) const {
+    if (auto v = GetParameter(walker_->controller(), name)) return *v;
+    throw UsageError(fmt::format("--set: unknown parameter '{}' for the {} CPG", name, CpgName(KindOf(walker_->controller()))));
+  }
+
+  double time() const { return walker_->time(); }
+  bool diverged() const { return walker_->diverged(); }
+  double physics_step() const { return config_.world.physics_step_s; }
+  double fall_tilt() const { return config_.world.fall_tilt_rad; }
+  std::string Kind() const { return std::string(CpgName(config_.cpg)); }
+  ControllerSnapshot Snap() const { return Snapshot(walker_->controller()); }
+
+ private:
+  world::WalkConfig config_;
+  std::unique_ptr<world::Walker> walker_;
+};
+
+py::dict SnapshotDict(const ControllerSnapshot& s) {
+  py::array_t<double> centers({static_cast<long>(kLegs), static_cast<long>(s.dim)});
+  for (int i = 0; i < kLegs; ++i)
+    for (int k = 0; k < s.dim; ++k) centers.mutable_at(i, k) = s.centers(k, i);
+  py::array_t<bool> triggers(kLegs);
+  for (int i = 0; i < kLegs; ++i) triggers.mutable_at(i) = ((s.triggers >> i) & 1) != 0;
+  py::dict d;
+  d["kind"] = std::string(CpgName(s.kind));
+  d["dim"] = s.dim;
+  d["steps"] = s.steps;
+  d["y"] = StateArray(s.y, s.dim);
+  d["pivot"] = StateArray(s.pivot_center, s.dim);
+  d["centers"] = centers;
+  d["epsilon"] = s.epsilon;
+  d["s"] = s.s;
+  d["a"] = s.a;
+  d["p_sig"] = s.pivot_activation;
+  d["phase_estimate"] = s.phase_estimate;
+  d["pulses"] = s.pulses;
+  d["pulse"] = s.pulse;
+  d["phases"] = LegsArray(s.phases);
+  d["targets"] = LegsArray(s.targets);
+  d["outputs"] = LegsArray(s.outputs);
+  d["triggers"] = triggers;
+  return d;
+}
+
+py::list ParameterTable() {
+  py::list out;
+  for (const ParameterRange& r : ParameterRanges()) {
+    py::dict d;
+    d["name"] = std::string(r.name);
+    d["lo"] = r.lo;
+    d["lo_open"] = r.lo_open;
+    d["hi"] = r.hi;
+    d["hi_open"] = r.hi_open;
+    d["unit"] = std::string(r.unit);
+    d["text"] = RangeText(r);
+    py::list kinds;
+    for (CpgKind k : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka})
+      if (CheckParameter(k, r.name, 0.0) != ParameterCheck::kUnknownName) kinds.append(std::string(CpgName(k)));
+    d["cpgs"] = kinds;
+    out.append(d);
+  }
+  return out;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_gaitgen, m) {
+  m.doc() = "The compiled part of gaitgen (pybind11). Use the `gaitgen` package, not this module directly.";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const UsageError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  m.attr("version") = GAITGEN_VERSION;
+  m.def("isa", [] { return std::string(SimdIsaName(ControllerIsa())); }, "The SIMD path the controller step runs (as `isa` in JSON).");
+  m.def("learn", &Learn, py::arg("cpg"), py::arg("gait"), py::arg("iterations"), py::arg("seed"), py::arg("preset"), py::arg("ordering"),
+        py::arg("zeta"), py::arg("a0"), py::arg("dt"), py::arg("parameters"),
+        "One learning run; returns the `gaitgen learn --json` document as a JSON string.");
+  m.def("parameter_table", &ParameterTable, "Every named parameter with its valid range and the CPGs that have it.");
+
+  py::class_<PyController>(m, "Controller", "A CPG-RBF controller (see gaitgen.Controller).")
+      .def(py::init<const std::string&, const std::string&, const std::string&, const std::string&, const std::optional<std::string>&,
+                    std::optional<double>, std::optional<double>, double, const std::vector<std::pair<std::string, std::string>>&>(),
+           py::arg("cpg"), py::arg("gait"), py::arg("seed"), py::arg("preset"), py::arg("ordering"), py::arg("zeta"), py::arg("a0"),
+           py::arg("dt"), py::arg("parameters"))
+      .def("step", &PyController::StepN, py::arg("n"), "n steps; (outputs, triggers), each of shape (n, 6).")
+      .def("record", &PyController::Record, py::arg("n"), py::arg("every"), "n steps, recording every `every`th.")
+      .def("set", &PyController::Set, py::arg("name"), py::arg("value"), "Sets a named parameter (value as text).")
+      .def("get", &PyController::Get, py::arg("name"), "A named parameter's value.")
+      .def("names", &PyController::Names, "The parameter names of this CPG kind.")
+      .def("switch_cpg", &PyController::SwitchTo, py::arg("cpg"), "Switches the CPG kind, keeping the learned state.")
+      .def("set_gait", &PyController::Gait, py::arg("gait"), "Replaces the gait pattern.")
+      .def("kick", &PyController::Kick, py::arg("delta"), "Adds delta to the CPG state.")
+      .def("evaluate", &PyController::Evaluate, "The learning evaluation (the `metrics` of learn --json) as a JSON string.")
+      .def("snapshot", [](const PyController& c) { return SnapshotDict(c.Snap()); }, "The learned state and last signals.")
+      .def_property_readonly("kind", &PyController::Kind, "The CPG kind's name.")
+      .def_property_readonly("dt", &PyController::dt, "The Euler step, time units.");
+
+  py::class_<PyWalker>(m, "Walker", "A walk of the simulated hexapod (see gaitgen.Walker).")
+      .def(py::init<const std::string&, const std::string&, const std::string&, const std::string&, const std::optional<std::string>&,
+                    const std::string&, long, double, std::optional<double>, std::optional<double>, const std::string&,
+                    const std::vector<std::pair<std::string, std::string>>&>(),
+           py::arg("cpg"), py::arg("gait"), py::arg("seed"), py::arg("preset"), py::arg("ordering"), py::arg("mode"),
+           py::arg("learn_iterations"), py::arg("duration"), py::arg("cpg_time_per_second"), py::arg("friction"), py::arg("urdf"),
+           py::arg("parameters"))
+      .def("step", &PyWalker::StepN, py::arg("n"), "n physics steps; returns the walking time, s.")
+      .def("observe", &PyWalker::Observe, "Body pose, joint angles, contacts.")
+      .def("measures", &PyWalker::MeasuresJson, "The `gaitgen walk --json` document as a JSON string.")
+      .def("push", &PyWalker::Push, py::arg("force"), py::arg("duration"), "Pushes the body.")
+      .def("set_leg_enabled", &PyWalker::SetLeg, py::arg("leg"), py::arg("enabled"), "Disables or enables a leg's servos.")
+      .def("set_friction", &PyWalker::Friction, py::arg("mu"), "Sets the ground friction.")
+      .def("set_terrain", &PyWalker::Terrain, py::arg("roughness"), py::arg("seed"), "Replaces the ground.")
+      .def("set", &PyWalker::SetControllerParameter, py::arg("name"), py::arg("value"), "Sets a controller parameter.")
+      .def("get", &PyWalker::GetControllerParameter, py::arg("name"), "A controller parameter's value.")
+      .def("snapshot", [](const PyWalker& w) { return SnapshotDict(w.Snap()); }, "The controller's learned state.")
+      .def_property_readonly("time", &PyWalker::time, "Walking time, s.")
+      .def_property_readonly("diverged", &PyWalker::diverged, "Whether the run diverged.")
+      .def_property_readonly("physics_step", &PyWalker::physics_step, "The physics step, s.")
+      .def_property_readonly("fall_tilt", &PyWalker::fall_tilt, "Roll or pitch beyond which the robot has fallen, rad.")
+      .def_property_readonly("kind", &PyWalker::Kind, "The CPG kind's name.");
+}
+
+}  // namespace gaitgen::python
