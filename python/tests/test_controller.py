@@ -1,0 +1,108 @@
+"""gaitgen.Controller: steps in C++, NumPy outputs, the learned state, parameters by name."""
+
+import numpy as np
+import pytest
+
+import gaitgen
+from conftest import cli_message
+
+
+def test_step_returns_outputs_and_triggers_of_shape_n_by_legs():
+    c = gaitgen.Controller("matsuoka", "tripod", seed=1)
+    outputs, triggers = c.step(500)
+    assert outputs.shape == (500, 6) and outputs.dtype == np.float64
+    assert triggers.shape == (500, 6) and triggers.dtype == np.bool_
+    assert np.all((outputs > 0) & (outputs <= 1))
+    assert c.steps == 500
+    one_out, one_trig = c.step()
+    assert one_out.shape == (1, 6) and one_trig.shape == (1, 6)
+
+
+def test_stepping_in_pieces_equals_one_call_and_the_learning_run(cli_json):
+    a = gaitgen.Controller("vdp", "wave", seed=5)
+    b = gaitgen.Controller("vdp", "wave", seed=5)
+    out_a, trig_a = a.step(4000)
+    pieces = [b.step(n) for n in (1, 999, 3000)]
+    assert np.array_equal(out_a, np.concatenate([p[0] for p in pieces]))
+    assert np.array_equal(trig_a, np.concatenate([p[1] for p in pieces]))
+    doc = cli_json("learn", "--cpg", "vdp", "--gait", "wave", "--iterations", "4000", "--seed", "5")
+    assert a.a == doc["learned"]["a"]
+    assert a.epsilon == doc["learned"]["epsilon"]
+    assert a.phases.tolist() == doc["learned"]["phases"]
+    assert a.centers.tolist() == doc["learned"]["centers"]
+    assert a.pivot.tolist() == doc["learned"]["pivot"]
+
+
+def test_learned_state_shapes_and_a_learned_gait_triggers_each_leg_once_per_period():
+    c = gaitgen.Controller("matsuoka", "wave", seed=2)
+    c.step(20000)
+    assert c.centers.shape == (6, 4) and c.pivot.shape == (4,) and c.phases.shape == (6,)
+    assert c.epsilon > 0
+    assert c.dim == 4 and c.kind == "matsuoka"
+    periods = 10
+    n = int(round(periods / c.a / c.dt))
+    _, triggers = c.step(n)
+    per_leg = triggers.sum(axis=0)
+    assert np.all(np.abs(per_leg - periods) <= 1), per_leg
+
+
+def test_record_gives_the_learning_variables():
+    c = gaitgen.Controller("vdp", "tripod", seed=1)
+    r = c.record(1000, every=10)
+    assert r["a"].shape == (100,) and r["phases"].shape == (100, 6)
+    assert r["y"].shape == (100, 2) and r["pivot"].shape == (100, 2) and r["centers"].shape == (100, 6, 2)
+    assert r["step"][0] == 1 and r["step"][-1] == 991
+    assert c.steps == 1000
+
+
+def test_set_and_get_use_the_cli_names_and_ranges(cli):
+    c = gaitgen.Controller("matsuoka", "tripod")
+    c.set("kappa", 0.03)
+    assert c.get("kappa") == 0.03
+    assert "tau1" in c.parameter_names and "zeta" not in c.parameter_names
+    before = c.get("pulse_threshold")
+    with pytest.raises(ValueError) as e:
+        c.set("pulse_threshold", 5)
+    assert str(e.value) in cli_message(cli("learn", "--iterations", "1", "--set", "pulse_threshold=5"))
+    assert c.get("pulse_threshold") == before
+    with pytest.raises(ValueError) as e:
+        c.set("zeta", 1.0)
+    assert str(e.value) in cli_message(cli("learn", "--iterations", "1", "--set", "zeta=1.0"))
+    with pytest.raises(ValueError, match="unknown parameter 'nosuch'"):
+        c.get("nosuch")
+
+
+def test_parameters_given_at_construction_take_effect():
+    c = gaitgen.Controller("vdp", "tripod", zeta=1.0, psi=2.0)
+    assert c.get("zeta") == 1.0 and c.get("psi") == 2.0
+
+
+def test_switch_to_the_coupled_network_keeps_the_learned_state():
+    c = gaitgen.Controller("matsuoka", "transition", seed=1)
+    c.step(20000)
+    a, phases = c.a, c.phases
+    c.switch_cpg("coupled-matsuoka")
+    assert c.kind == "coupled-matsuoka" and c.a == a and np.array_equal(c.phases, phases)
+    with pytest.raises(ValueError, match="dimension"):
+        c.switch_cpg("vdp")
+
+
+def test_evaluate_kick_and_gait():
+    c = gaitgen.Controller("matsuoka", "tripod", seed=1)
+    c.step(20000)
+    m = c.evaluate()
+    assert m["frequency_error"] < 0.01
+    c.kick([0.5, 0, 0, 0])
+    with pytest.raises(ValueError, match="kick"):
+        c.kick([1.0])
+    c.set_gait("wave")
+    with pytest.raises(ValueError, match="--gait 'x'"):
+        c.set_gait("x")
+
+
+def test_bad_counts_raise():
+    c = gaitgen.Controller()
+    with pytest.raises(ValueError):
+        c.step(0)
+    with pytest.raises(ValueError):
+        c.step(-3)
