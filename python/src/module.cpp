@@ -63,7 +63,8 @@ ControllerSpec MakeSpec(const std::string& cpg, const std::string& gait, const s
   s.config = DefaultConfig(s.kind, app::ParseGaitFlag(gait), app::ParsePresetFlag(preset));
   if (ordering) s.config.learner.ordering.form = app::ParseOrderingFlag(*ordering);
   if (zeta) {
-    if (s.kind != CpgKind::kVanDerPol) throw UsageError(fmt::format("--zeta {} is a Van der Pol parameter; --cpg is '{}'", *zeta, cpg));
+    if (s.kind != CpgKind::kVanDerPol)
+      throw UsageError(fmt::format("--zeta {} is a Van der Pol parameter; --cpg is '{}'", *zeta, cpg));
     CheckPositiveFinite(*zeta, "--zeta");
     s.config.vdp.zeta = *zeta;
   }
@@ -75,9 +76,9 @@ ControllerSpec MakeSpec(const std::string& cpg, const std::string& gait, const s
 }
 
 /// gaitgen learn --json, as a JSON string (the Python side parses it into a dict).
-std::string Learn(const std::string& cpg, const std::string& gait, long iterations, const std::string& seed, const std::string& preset,
-                  const std::optional<std::string>& ordering, std::optional<double> zeta, std::optional<double> a0, double dt,
-                  const std::vector<std::pair<std::string, std::string>>& parameters) {
+std::string Learn(const std::string& cpg, const std::string& gait, long iterations, const std::string& seed,
+                  const std::string& preset, const std::optional<std::string>& ordering, std::optional<double> zeta,
+                  std::optional<double> a0, double dt, const std::vector<std::pair<std::string, std::string>>& parameters) {
   ControllerSpec spec = MakeSpec(cpg, gait, seed, preset, ordering, zeta, a0);
   CheckPositiveCount(iterations, "--iterations");
   if (iterations > 2147483647L) throw UsageError(fmt::format("--iterations {}: expected at most 2147483647", iterations));
@@ -154,7 +155,8 @@ class PyController {
     py::array_t<double> y({rows, static_cast<long>(d)}), pivot({rows, static_cast<long>(d)});
     py::array_t<double> centers({rows, static_cast<long>(kLegs), static_cast<long>(d)});
     double *p_step = step.mutable_data(), *p_a = a.mutable_data(), *p_s = s.mutable_data(), *p_eps = eps.mutable_data();
-    double *p_psig = psig.mutable_data(), *p_phat = phat.mutable_data(), *p_ph = phases.mutable_data(), *p_out = outputs.mutable_data();
+    double *p_psig = psig.mutable_data(), *p_phat = phat.mutable_data(), *p_ph = phases.mutable_data(),
+           *p_out = outputs.mutable_data();
     double *p_y = y.mutable_data(), *p_piv = pivot.mutable_data(), *p_c = centers.mutable_data();
     bool *p_tr = triggers.mutable_data(), *p_pulse = pulse.mutable_data();
     {
@@ -222,8 +224,8 @@ class PyController {
     const CpgKind to = app::ParseCpgFlag(cpg, "switch_cpg");
     ControllerConfig config = spec_.config;
     if (!SwitchCpg(c_, to, config))
-      throw UsageError(fmt::format("switch_cpg '{}': the {} CPG's state has another dimension than the {} CPG's", cpg, CpgName(to),
-                                   CpgName(KindOf(c_))));
+      throw UsageError(fmt::format("switch_cpg '{}': the {} CPG's state has another dimension than the {} CPG's", cpg,
+                                   CpgName(to), CpgName(KindOf(c_))));
   }
 
   void Gait(const std::string& gait) { SetGait(c_, app::ParseGaitFlag(gait)); }
@@ -270,7 +272,8 @@ class PyWalker {
     if (ordering) config_.controller.learner.ordering.form = app::ParseOrderingFlag(*ordering);
     config_.mode = *m;
     CheckPositiveCount(learn_iterations, "--learn-iterations");
-    if (learn_iterations > 2147483647L) throw UsageError(fmt::format("--learn-iterations {}: expected at most 2147483647", learn_iterations));
+    if (learn_iterations > 2147483647L)
+      throw UsageError(fmt::format("--learn-iterations {}: expected at most 2147483647", learn_iterations));
     config_.learn_iterations = static_cast<int>(learn_iterations);
     CheckPositiveFinite(duration, "--duration");
     config_.duration_s = duration;
@@ -347,14 +350,16 @@ class PyWalker {
   void Push(const std::vector<double>& force, double duration) {
     if (force.size() != 3) throw UsageError(fmt::format("push: force has {} values; expected 3 (x, y, z in N)", force.size()));
     for (double f : force)
-      if (!std::isfinite(f) || std::abs(f) > 1e4) throw UsageError(fmt::format("push: force {}: expected a finite value in [-1e4, 1e4] N", f));
+      if (!std::isfinite(f) || std::abs(f) > 1e4)
+        throw UsageError(fmt::format("push: force {}: expected a finite value in [-1e4, 1e4] N", f));
     CheckPositiveFinite(duration, "push: duration");
     walker_->Push(Eigen::Vector3d(force[0], force[1], force[2]), duration);
   }
 
   void SetLeg(int leg, bool enabled) {
     if (leg < 0 || leg >= kLegs)
-      throw UsageError(fmt::format("{}: leg {}: expected an index in [0, {}]", enabled ? "enable_leg" : "disable_leg", leg, kLegs - 1));
+      throw UsageError(
+          fmt::format("{}: leg {}: expected an index in [0, {}]", enabled ? "enable_leg" : "disable_leg", leg, kLegs - 1));
     walker_->SetLegEnabled(leg, enabled);
   }
 
@@ -364,7 +369,8 @@ class PyWalker {
   }
 
   void Terrain(double roughness, const std::string& seed) {
-    if (!(roughness >= 0.0) || !(roughness <= 0.5)) throw UsageError(fmt::format("terrain: roughness {}: expected a height in [0, 0.5] m", roughness));
+    if (!(roughness >= 0.0) || !(roughness <= 0.5))
+      throw UsageError(fmt::format("terrain: roughness {}: expected a height in [0, 0.5] m", roughness));
     walker_->SetTerrain(roughness, app::ParseSeedFlag(seed, "terrain: seed"));
   }
 
@@ -448,17 +454,20 @@ PYBIND11_MODULE(_gaitgen, m) {
     }
   });
   m.attr("version") = GAITGEN_VERSION;
-  m.def("isa", [] { return std::string(SimdIsaName(ControllerIsa())); }, "The SIMD path the controller step runs (as `isa` in JSON).");
-  m.def("learn", &Learn, py::arg("cpg"), py::arg("gait"), py::arg("iterations"), py::arg("seed"), py::arg("preset"), py::arg("ordering"),
-        py::arg("zeta"), py::arg("a0"), py::arg("dt"), py::arg("parameters"),
+  m.def(
+      "isa", [] { return std::string(SimdIsaName(ControllerIsa())); },
+      "The SIMD path the controller step runs (as `isa` in JSON).");
+  m.def("learn", &Learn, py::arg("cpg"), py::arg("gait"), py::arg("iterations"), py::arg("seed"), py::arg("preset"),
+        py::arg("ordering"), py::arg("zeta"), py::arg("a0"), py::arg("dt"), py::arg("parameters"),
         "One learning run; returns the `gaitgen learn --json` document as a JSON string.");
   m.def("parameter_table", &ParameterTable, "Every named parameter with its valid range and the CPGs that have it.");
 
   py::class_<PyController>(m, "Controller", "A CPG-RBF controller (see gaitgen.Controller).")
-      .def(py::init<const std::string&, const std::string&, const std::string&, const std::string&, const std::optional<std::string>&,
-                    std::optional<double>, std::optional<double>, double, const std::vector<std::pair<std::string, std::string>>&>(),
-           py::arg("cpg"), py::arg("gait"), py::arg("seed"), py::arg("preset"), py::arg("ordering"), py::arg("zeta"), py::arg("a0"),
-           py::arg("dt"), py::arg("parameters"))
+      .def(py::init<const std::string&, const std::string&, const std::string&, const std::string&,
+                    const std::optional<std::string>&, std::optional<double>, std::optional<double>, double,
+                    const std::vector<std::pair<std::string, std::string>>&>(),
+           py::arg("cpg"), py::arg("gait"), py::arg("seed"), py::arg("preset"), py::arg("ordering"), py::arg("zeta"),
+           py::arg("a0"), py::arg("dt"), py::arg("parameters"))
       .def("step", &PyController::StepN, py::arg("n"), "n steps; (outputs, triggers), each of shape (n, 6).")
       .def("record", &PyController::Record, py::arg("n"), py::arg("every"), "n steps, recording every `every`th.")
       .def("set", &PyController::Set, py::arg("name"), py::arg("value"), "Sets a named parameter (value as text).")
@@ -468,14 +477,15 @@ PYBIND11_MODULE(_gaitgen, m) {
       .def("set_gait", &PyController::Gait, py::arg("gait"), "Replaces the gait pattern.")
       .def("kick", &PyController::Kick, py::arg("delta"), "Adds delta to the CPG state.")
       .def("evaluate", &PyController::Evaluate, "The learning evaluation (the `metrics` of learn --json) as a JSON string.")
-      .def("snapshot", [](const PyController& c) { return SnapshotDict(c.Snap()); }, "The learned state and last signals.")
+      .def(
+          "snapshot", [](const PyController& c) { return SnapshotDict(c.Snap()); }, "The learned state and last signals.")
       .def_property_readonly("kind", &PyController::Kind, "The CPG kind's name.")
       .def_property_readonly("dt", &PyController::dt, "The Euler step, time units.");
 
   py::class_<PyWalker>(m, "Walker", "A walk of the simulated hexapod (see gaitgen.Walker).")
-      .def(py::init<const std::string&, const std::string&, const std::string&, const std::string&, const std::optional<std::string>&,
-                    const std::string&, long, double, std::optional<double>, std::optional<double>, const std::string&,
-                    const std::vector<std::pair<std::string, std::string>>&>(),
+      .def(py::init<const std::string&, const std::string&, const std::string&, const std::string&,
+                    const std::optional<std::string>&, const std::string&, long, double, std::optional<double>,
+                    std::optional<double>, const std::string&, const std::vector<std::pair<std::string, std::string>>&>(),
            py::arg("cpg"), py::arg("gait"), py::arg("seed"), py::arg("preset"), py::arg("ordering"), py::arg("mode"),
            py::arg("learn_iterations"), py::arg("duration"), py::arg("cpg_time_per_second"), py::arg("friction"), py::arg("urdf"),
            py::arg("parameters"))
@@ -488,7 +498,8 @@ PYBIND11_MODULE(_gaitgen, m) {
       .def("set_terrain", &PyWalker::Terrain, py::arg("roughness"), py::arg("seed"), "Replaces the ground.")
       .def("set", &PyWalker::SetControllerParameter, py::arg("name"), py::arg("value"), "Sets a controller parameter.")
       .def("get", &PyWalker::GetControllerParameter, py::arg("name"), "A controller parameter's value.")
-      .def("snapshot", [](const PyWalker& w) { return SnapshotDict(w.Snap()); }, "The controller's learned state.")
+      .def(
+          "snapshot", [](const PyWalker& w) { return SnapshotDict(w.Snap()); }, "The controller's learned state.")
       .def_property_readonly("time", &PyWalker::time, "Walking time, s.")
       .def_property_readonly("diverged", &PyWalker::diverged, "Whether the run diverged.")
       .def_property_readonly("physics_step", &PyWalker::physics_step, "The physics step, s.")
