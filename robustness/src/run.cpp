@@ -1,5 +1,7 @@
 #include "gaitgen/robustness/run.hpp"
 
+#include "gaitgen/robustness/checks.hpp"
+
 #include <fmt/format.h>
 
 #include <chrono>
@@ -105,6 +107,16 @@ CpgVector RandomUnit(Rng& rng, int dim) {
   return v / norm;
 }
 
+#ifdef GAITGEN_INJECTED_RECOVERY_REGRESSION
+/// Test builds only (tests/ci: gaitgen_recovery_regressed, the robustness gate's own test; never
+/// the normal build): a controller that recovers worse. Every event also cuts the frequency
+/// estimator's gain kappa to a third, so after an event that changes the rhythm the learned
+/// frequency follows it about three times slower; the start is unchanged.
+void InjectRecoveryRegression(AnyController& c) {
+  if (const auto kappa = GetParameter(c, "kappa")) SetParameter(c, "kappa", *kappa / 3.0);
+}
+#endif
+
 /// Applies the controller part of an event (all kinds except world ones and faults).
 void ApplyToController(const Event& e, AnyController& c, const ControllerConfig& config, Rng& rng, double& sigma) {
   switch (e.kind) {
@@ -203,6 +215,9 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
         distance_at_event = b.Distance();
       }
       ApplyToController(ev, b.Controller(), config, rng, sigma);
+#ifdef GAITGEN_INJECTED_RECOVERY_REGRESSION
+      InjectRecoveryRegression(b.Controller());
+#endif
       b.ApplyWorld(ev);
       event_ct[next] = b.ControllerTime();
       d.Restart(event_ct[next]);
@@ -511,6 +526,7 @@ io::Json ToJson(const Scenario& s) {
       case EventKind::kTerrain: j["roughness_m"] = e.value; j["seed"] = e.seed; break;
       case EventKind::kFault: j["fault"] = e.fault; break;
     }
+    j.update(ToJson(e.expect));  // expect/reason of an expected failure, nothing otherwise
     events.push_back(j);
   }
   ControllerConfig config = DefaultConfig(s.cpg, s.gait, s.preset);
@@ -534,9 +550,7 @@ io::Json ToJson(const Scenario& s) {
                           {"order", s.tolerances.order},
                           {"timing", s.tolerances.timing},
                           {"hold_periods", s.tolerances.hold_periods}}},
-          {"thresholds", {{"min_converged_fraction", s.thresholds.min_converged_fraction},
-                          {"max_reconvergence_periods", s.thresholds.max_reconvergence_periods},
-                          {"min_reconverged_fraction", s.thresholds.min_reconverged_fraction}}},
+          {"thresholds", ToJson(s.thresholds)},
           {"traced_seeds", s.traced_seeds},
           {"plot_window", {s.plot_before, s.plot_after}},
           {"events", events},

@@ -128,7 +128,7 @@ TEST(Report, ScreenshotIsNotBlank) {
 
 TEST(ReportSafety, OutPathsWithQuotesCommandsSpacesAndNonAsciiMakeAValidReport) {
   const fs::path d = FreshDir("hostile-out");
-  WriteText(d / "s.yaml", "suite: s\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 60, seeds: [1], events: [{at: 30, gait: wave}]}\n");
+  WriteText(d / "s.yaml", "suite: s\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 60, thresholds: {min_converged_fraction: 0, min_reconverged_fraction: 0}, seeds: [1], events: [{at: 30, gait: wave}]}\n");
   for (const std::string out : {"x'$(touch PWNED)'x", "a b `touch PWNED` \"q\" é ü 日本", "x';system('touch PWNED');'"}) {
     // Passed as one argument, with no shell in between, from inside d (where PWNED would appear).
     ASSERT_EQ(RunGaitgenArgs({"robustness", "--quiet", "--suite", (d / "s.yaml").string(), "--out", out}, d, d / "log"), 0)
@@ -145,7 +145,7 @@ TEST(ReportSafety, OutPathsWithQuotesCommandsSpacesAndNonAsciiMakeAValidReport) 
 
 TEST(ReportSafety, ATimeUnitWithACommandGivenToMergeRunsNothing) {
   const fs::path d = FreshDir("hostile-unit");
-  WriteText(d / "s.yaml", "suite: s\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 60, seeds: [1, 2], events: [{at: 30, gait: wave}]}\n");
+  WriteText(d / "s.yaml", "suite: s\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 60, thresholds: {min_converged_fraction: 0, min_reconverged_fraction: 0}, seeds: [1, 2], events: [{at: 30, gait: wave}]}\n");
   for (int i = 0; i < 2; ++i)
     ASSERT_EQ(RunGaitgenArgs({"robustness", "--quiet", "--suite", (d / "s.yaml").string(), "--out", i == 0 ? "s0" : "s1", "--shard",
                               i == 0 ? "0/2" : "1/2"},
