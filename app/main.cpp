@@ -25,7 +25,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"best", "generic", "avx2", "avx512"}));
   std::vector<Command> commands;
   commands.push_back(AddLearnCommand(root));
+#ifdef GAITGEN_APP_HAVE_WALK
   commands.push_back(AddWalkCommand(root));
+#endif
   for (Command& c : AddRobustnessCommands(root)) commands.push_back(std::move(c));
   try {
     root.parse(argc, argv);

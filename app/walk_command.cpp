@@ -13,7 +13,7 @@
 #include "commands.hpp"
 #include "gaitgen/core/simd.hpp"
 #include "gaitgen/io/files.hpp"
-#include "gaitgen/io/world_json.hpp"
+#include "gaitgen/world/world_json.hpp"
 #include "gaitgen/world/trace_csv.hpp"
 #include "gaitgen/world/walker.hpp"
 #include "options.hpp"
@@ -105,7 +105,7 @@ int RunWalkCommand(const WalkOptions& o) {
              m.wall_time_s > 0.0 ? m.sim_time_s / m.wall_time_s : 0.0);
   if (!o.json.empty()) {
     io::Json j{{"command", "walk"}, {"version", GAITGEN_VERSION}, {"isa", SimdIsaName(ControllerIsa())}};
-    j.update(io::WalkResultJson(config, r));
+    j.update(world::WalkResultJson(config, r));
     io::WriteFileAtomically(o.json, j.dump(2) + "\n");
   }
   if (trace) io::WriteFileAtomically(o.trace, trace->text());

@@ -4,7 +4,7 @@
 find_package(Bullet REQUIRED)
 find_package(urdfdom REQUIRED)
 
-# Bullet's config gives paths relative to its root.
+# Bullet's config gives paths relative to its root and no imported targets.
 set(GAITGEN_BULLET_INCLUDE "${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR}")
 
 add_library(gaitgen_world
@@ -15,14 +15,15 @@ add_library(gaitgen_world
   src/gait_monitor.cpp
   src/walker.cpp
   src/trace_csv.cpp
-  # The world's JSON lives with io's JSON but needs the world's types, so it is built here
-  # (io itself stays free of Bullet).
-  ${PROJECT_SOURCE_DIR}/lib/io/src/world_json.cpp)
+  src/world_json.cpp)
 add_library(gaitgen::world ALIAS gaitgen_world)
-target_include_directories(gaitgen_world PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+set_target_properties(gaitgen_world PROPERTIES EXPORT_NAME world)
+target_include_directories(gaitgen_world PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# multibody.hpp, a public header, includes Bullet's.
 target_include_directories(gaitgen_world SYSTEM PUBLIC ${GAITGEN_BULLET_INCLUDE})
-target_compile_definitions(gaitgen_world PUBLIC ${BULLET_DEFINITIONS}
-  PRIVATE GAITGEN_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+target_compile_definitions(gaitgen_world PUBLIC ${BULLET_DEFINITIONS})
 target_link_libraries(gaitgen_world
   PUBLIC gaitgen::core gaitgen::io ${BULLET_LIBRARIES}
-  PRIVATE urdfdom::urdfdom_model fmt::fmt gaitgen_warnings)
+  PRIVATE urdfdom::urdfdom_model fmt::fmt $<BUILD_INTERFACE:gaitgen_warnings>)

@@ -16,7 +16,7 @@
 #include "gaitgen/io/files.hpp"
 
 #ifdef GAITGEN_HAVE_WORLD
-#include "gaitgen/io/world_json.hpp"
+#include "gaitgen/world/world_json.hpp"
 #include "gaitgen/world/walker.hpp"
 #endif
 
@@ -352,7 +352,7 @@ struct WorldBackend {
     fmt::format_to(std::back_inserter(out), ",{:.5f},{:.5f},{}", b.position.x(), b.position.y(), w.contacts());
   }
   void Finish(RunResult& r) const {
-    io::Json m = io::WalkMeasuresJson(w.Measures());
+    io::Json m = world::WalkMeasuresJson(w.Measures());
     // Wall times are not deterministic; results must depend only on the suite.
     m.erase("wall_time_s");
     m.erase("learn_wall_time_s");

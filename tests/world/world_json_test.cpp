@@ -1,12 +1,12 @@
-#include "gaitgen/io/world_json.hpp"
+#include "gaitgen/world/world_json.hpp"
 
 #include <gtest/gtest.h>
 
-namespace gaitgen::io {
+namespace gaitgen::world {
 namespace {
 
 TEST(WorldJson, MeasuresCarryEveryFieldTheWalkCommandPromises) {
-  world::WalkMeasures m;
+  WalkMeasures m;
   m.distance_m = 3.5;
   m.duty_factor = {0.5, 0.51, 0.52, 0.53, 0.54, 0.55};
   m.icr_violations.contralateral = 1;
@@ -28,8 +28,8 @@ TEST(WorldJson, MeasuresCarryEveryFieldTheWalkCommandPromises) {
 }
 
 TEST(WorldJson, ResultHasConfigAndMeasuresAtTheTop) {
-  const world::WalkConfig c = world::MakeWalkConfig(CpgKind::kVanDerPol, Gait::kWave, 9);
-  world::WalkResult r;
+  const WalkConfig c = MakeWalkConfig(CpgKind::kVanDerPol, Gait::kWave, 9);
+  WalkResult r;
   r.measures.distance_m = 1.0;
   const Json j = WalkResultJson(c, r);
   EXPECT_DOUBLE_EQ(j["distance_m"].get<double>(), 1.0);
@@ -41,4 +41,4 @@ TEST(WorldJson, ResultHasConfigAndMeasuresAtTheTop) {
 }
 
 }  // namespace
-}  // namespace gaitgen::io
+}  // namespace gaitgen::world

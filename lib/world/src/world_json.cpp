@@ -1,8 +1,10 @@
-#include "gaitgen/io/world_json.hpp"
+#include "gaitgen/world/world_json.hpp"
 
-namespace gaitgen::io {
+namespace gaitgen::world {
 
-Json WalkMeasuresJson(const world::WalkMeasures& m) {
+using io::Number;
+
+Json WalkMeasuresJson(const WalkMeasures& m) {
   Json duty = Json::array();
   for (double d : m.duty_factor) duty.push_back(Number(d));
   return Json{{"distance_m", Number(m.distance_m)},
@@ -33,15 +35,15 @@ Json WalkMeasuresJson(const world::WalkMeasures& m) {
               {"diverged", m.diverged}};
 }
 
-Json WorldConfigJson(const world::WalkConfig& c) {
-  const world::WorldParams& w = c.world;
+Json WorldConfigJson(const WalkConfig& c) {
+  const WorldParams& w = c.world;
   Json parameters = Json::object();
   for (const auto& [name, value] : c.parameters) parameters[name] = Number(value);
   return Json{{"cpg", std::string(CpgName(c.cpg))},
               {"gait", std::string(GaitName(c.gait))},
               {"seed", c.seed},
               {"duration_s", Number(c.duration_s)},
-              {"mode", std::string(world::WalkModeName(c.mode))},
+              {"mode", std::string(WalkModeName(c.mode))},
               {"learn_iterations", c.learn_iterations},
               {"controller_dt", Number(c.controller_dt)},
               {"cpg_time_per_second", Number(c.cpg_time_per_second)},
@@ -71,13 +73,13 @@ Json WorldConfigJson(const world::WalkConfig& c) {
                 {"transient_s", Number(w.monitor.transient_s)}}}};
 }
 
-Json WalkResultJson(const world::WalkConfig& c, const world::WalkResult& r) {
+Json WalkResultJson(const WalkConfig& c, const WalkResult& r) {
   Json j = WalkMeasuresJson(r.measures);
   j["config"] = WorldConfigJson(c);
-  j["controller_config"] = ConfigJson(c.controller, c.cpg);
-  j["learning_at_start"] = MetricsJson(r.learning);
-  j["learned_at_end"] = LearnedJson(r.controller);
+  j["controller_config"] = io::ConfigJson(c.controller, c.cpg);
+  j["learning_at_start"] = io::MetricsJson(r.learning);
+  j["learned_at_end"] = io::LearnedJson(r.controller);
   return j;
 }
 
-}  // namespace gaitgen::io
+}  // namespace gaitgen::world
