@@ -276,17 +276,14 @@ class ControllerBatch {
   }
 
   // One function per code path; each inlines the whole step for its vector width, so the
-  // compiler generates it for that instruction set.
-  __attribute__((noinline)) void StepGeneric(double dt) {
-    StepAll<batch_detail::Vec<2>>(dt);
-  }
+  // compiler generates it for that instruction set. Defined in src/controller_batch.cpp for the
+  // three CPGs (explicit instantiations below): the 32- and 64-byte vector code is compiled once,
+  // in the library, with the library's flags, and never in a program that includes this header
+  // (whose compiler would otherwise note, under -Wpsabi, that such vectors changed ABI in GCC 4.6).
+  __attribute__((noinline)) void StepGeneric(double dt);
 #if defined(__x86_64__) && defined(__GNUC__)
-  __attribute__((noinline, target("avx2,fma"))) void StepAvx2(double dt) {
-    StepAll<batch_detail::Vec<4>>(dt);
-  }
-  __attribute__((noinline, target("avx512f,avx512dq"))) void StepAvx512(double dt) {
-    StepAll<batch_detail::Vec<8>>(dt);
-  }
+  __attribute__((noinline, target("avx2,fma"))) void StepAvx2(double dt);
+  __attribute__((noinline, target("avx512f,avx512dq"))) void StepAvx512(double dt);
 #endif
 
   template <class V>
@@ -439,6 +436,11 @@ class ControllerBatch {
   std::vector<Block> blocks_;
   BatchIsa isa_ = BestBatchIsa();
 };
+
+// The step functions exist for these CPGs (src/controller_batch.cpp).
+extern template class ControllerBatch<Matsuoka>;
+extern template class ControllerBatch<VanDerPol>;
+extern template class ControllerBatch<CoupledMatsuoka>;
 
 }  // namespace gaitgen
 

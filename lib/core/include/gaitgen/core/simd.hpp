@@ -24,8 +24,14 @@
 #include "gaitgen/core/gait_pattern.hpp"
 
 // Vectors wider than 16 bytes pass between the always-inlined helpers below only inside
-// ISA-specific functions, never across a call boundary, so GCC's note that their ABI changed in
-// GCC 4.6 does not apply; lib/core/CMakeLists.txt turns it off (-Wno-psabi) for every includer.
+// ISA-specific functions, never across a call boundary, so GCC's warning that their ABI changed in
+// GCC 4.6 does not apply. It is silenced here, for this header only, so a program that includes
+// it needs no flag; the pragma covers the helpers defined below, and the templates over wide
+// vectors are instantiated only in the library (src/learner.cpp, src/controller_batch.cpp).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
 
 #define GAITGEN_SIMD_INLINE inline __attribute__((always_inline))
 
@@ -363,3 +369,7 @@ using GenericVec = Vec<2>;
 
 }  // namespace simd
 }  // namespace gaitgen
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
