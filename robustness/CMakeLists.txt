@@ -8,22 +8,17 @@ add_library(gaitgen_robustness
   src/suite_runner.cpp
   src/report.cpp)
 add_library(gaitgen::robustness ALIAS gaitgen_robustness)
-target_include_directories(gaitgen_robustness PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(gaitgen_robustness PUBLIC gaitgen::core gaitgen::io PRIVATE yaml-cpp fmt::fmt gaitgen_warnings)
+set_target_properties(gaitgen_robustness PROPERTIES EXPORT_NAME robustness)
+target_include_directories(gaitgen_robustness PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(gaitgen_robustness PUBLIC gaitgen::core gaitgen::io
+  PRIVATE yaml-cpp fmt::fmt $<BUILD_INTERFACE:gaitgen_warnings>)
 
-# The commit results name (results.json "commit"), taken at every build, not at configure time.
-set(GAITGEN_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
-add_custom_target(gaitgen_git_commit
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${GAITGEN_GENERATED_DIR}/gaitgen/git_commit.hpp
-          -P ${PROJECT_SOURCE_DIR}/cmake/write_git_commit.cmake
-  BYPRODUCTS ${GAITGEN_GENERATED_DIR}/gaitgen/git_commit.hpp
-  COMMENT "Recording the source commit")
+# The commit results name (results.json "commit"): gaitgen_git_commit (top-level CMakeLists.txt).
 add_dependencies(gaitgen_robustness gaitgen_git_commit)
-target_include_directories(gaitgen_robustness PRIVATE ${GAITGEN_GENERATED_DIR})
-# Where `gaitgen robustness` finds its default suite when run from the build tree.
-target_compile_definitions(gaitgen_robustness PRIVATE
-  GAITGEN_VERSION="${PROJECT_VERSION}"
-  GAITGEN_SOURCE_SUITES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/suites")
+target_include_directories(gaitgen_robustness PRIVATE ${GAITGEN_COMMIT_INCLUDE_DIR})
+target_compile_definitions(gaitgen_robustness PRIVATE GAITGEN_VERSION="${PROJECT_VERSION}")
 
 # World scenarios need the Bullet world when it is built.
 if(TARGET gaitgen::world AND EXISTS ${PROJECT_SOURCE_DIR}/lib/world/include/gaitgen/world/walker.hpp)

@@ -15,6 +15,8 @@
 #include <set>
 #include <sstream>
 
+#include "gaitgen/io/data_dir.hpp"
+
 namespace gaitgen::robustness {
 
 std::string_view EventKindName(EventKind kind) {
@@ -458,19 +460,9 @@ Suite LoadSuite(const std::filesystem::path& path) {
 }
 
 std::filesystem::path DefaultSuitePath() {
-  namespace fs = std::filesystem;
-  if (const char* dir = std::getenv("GAITGEN_SUITES_DIR")) return fs::path(dir) / "default.yaml";
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share" / "gaitgen" / "suites" / "default.yaml";
-    if (fs::exists(installed)) return installed;
-  }
-#ifdef GAITGEN_SOURCE_SUITES_DIR
-  return fs::path(GAITGEN_SOURCE_SUITES_DIR) / "default.yaml";
-#else
-  return fs::path("robustness/suites/default.yaml");
-#endif
+  if (const char* dir = std::getenv("GAITGEN_SUITES_DIR"); dir != nullptr && *dir != '\0')
+    return std::filesystem::path(dir) / "default.yaml";
+  return io::DataDir() / "suites" / "default.yaml";
 }
 
 }  // namespace gaitgen::robustness

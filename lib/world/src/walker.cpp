@@ -16,13 +16,11 @@
 
 #include "gaitgen/core/circle.hpp"
 #include "gaitgen/core/random.hpp"
+#include "gaitgen/io/data_dir.hpp"
 #include "gaitgen/world/leg_kinematics.hpp"
 #include "gaitgen/world/multibody.hpp"
 #include "gaitgen/world/robot_model.hpp"
 
-#ifndef GAITGEN_MODELS_DIR
-#define GAITGEN_MODELS_DIR "models"
-#endif
 
 namespace gaitgen::world {
 
@@ -142,7 +140,7 @@ WalkConfig MakeWalkConfig(CpgKind cpg, Gait gait, std::uint64_t seed) {
 std::filesystem::path DefaultUrdfPath() {
   if (const char* dir = std::getenv("GAITGEN_MODELS_DIR"); dir != nullptr && *dir != '\0')
     return std::filesystem::path(dir) / "phantomx" / "phantomx.urdf";
-  return std::filesystem::path(GAITGEN_MODELS_DIR) / "phantomx" / "phantomx.urdf";
+  return io::DataDir() / "models" / "phantomx" / "phantomx.urdf";
 }
 
 struct Walker::Impl {

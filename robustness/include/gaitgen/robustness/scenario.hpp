@@ -155,7 +155,8 @@ double DefaultCpgTimePerSecond(CpgKind cpg);
 bool HaveWorld();
 
 /// The suite `gaitgen robustness` runs without --suite: $GAITGEN_SUITES_DIR/default.yaml, else
-/// next to the binary (../share/gaitgen/suites or the source tree it was built from).
+/// suites/default.yaml of the data folder next to the running program (io::DataDir:
+/// <prefix>/share/gaitgen, which the build tree mirrors).
 std::filesystem::path DefaultSuitePath();
 
 }  // namespace gaitgen::robustness

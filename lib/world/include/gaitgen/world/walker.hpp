@@ -127,8 +127,9 @@ WalkConfig MakeWalkConfig(CpgKind cpg, Gait gait, std::uint64_t seed = 1);
 /// 2.8 (T ≈ 3.1).
 double DefaultCpgTimePerSecond(CpgKind cpg);
 
-/// models/phantomx/phantomx.urdf: under $GAITGEN_MODELS_DIR when set, else in the source tree
-/// this was built from.
+/// phantomx/phantomx.urdf: under $GAITGEN_MODELS_DIR when set, else under models/ of the data
+/// folder next to the running program (io::DataDir: <prefix>/share/gaitgen, which the build tree
+/// mirrors).
 std::filesystem::path DefaultUrdfPath();
 
 /// Body pose: position of the body frame origin (m, world) and roll, pitch, yaw (rad, ZYX).
