@@ -1,7 +1,20 @@
 # One test folder per layer; each registers its tests with gtest_discover_tests.
 add_subdirectory(core)
-foreach(dir world robustness cli ci)
+if(TARGET gaitgen::world)
+  add_subdirectory(world)
+endif()
+foreach(dir robustness cli ci)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Install to a temporary prefix, run the installed `gaitgen` with the source tree hidden, and build
+# examples/ against it with find_package and with pkg-config (tests/packaging/run-packaging-test).
+# Reuses this build; needs the install rules and the examples' sources.
+if(GAITGEN_INSTALL)
+  add_test(NAME packaging
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/run-packaging-test ${PROJECT_BINARY_DIR}
+            ${PROJECT_BINARY_DIR}/packaging-test ${CMAKE_CXX_COMPILER})
+  set_tests_properties(packaging PROPERTIES LABELS packaging TIMEOUT 900 RUN_SERIAL ON)
+endif()

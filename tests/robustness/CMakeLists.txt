@@ -11,4 +11,4 @@ add_dependencies(robustness_tests gaitgen)
 target_compile_definitions(robustness_tests PRIVATE
   GAITGEN_BINARY="$<TARGET_FILE:gaitgen>"
   GAITGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(robustness_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
+gtest_discover_tests(robustness_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS robustness TIMEOUT 240)
