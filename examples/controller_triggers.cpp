@@ -2,7 +2,7 @@
 // allocation per step, what a robot's control loop would hold) learns for 20000 steps, then runs
 // two more gait periods while the lift-off triggers of the six legs are collected. Each trigger
 // is the moment a leg's RBF output peaked (reported one step late); in a tripod gait legs
-// 1, 4, 5 lift off together and half a period later 2, 3, 6. Uses gaitgen::core only.
+// 1, 3, 6 (left front, left hind, right middle) lift off together and half a period later 2, 4, 5. Uses gaitgen::core only.
 
 #include <cstdint>
 #include <cstdio>
