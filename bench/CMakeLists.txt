@@ -22,3 +22,13 @@ if(GAITGEN_BENCH_WORLD)
   add_executable(bench_world world_bench.cpp)
   target_link_libraries(bench_world PRIVATE gaitgen::world gaitgen::core benchmark::benchmark gaitgen_warnings)
 endif()
+
+# Each record names what it was measured on (bench/bench_context.hpp): the commit, the build type
+# and, at run time, the instruction set and the machine.
+foreach(bench bench_core bench_world)
+  if(TARGET ${bench})
+    add_dependencies(${bench} gaitgen_git_commit)
+    target_include_directories(${bench} PRIVATE ${GAITGEN_COMMIT_INCLUDE_DIR})
+    target_compile_definitions(${bench} PRIVATE GAITGEN_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+  endif()
+endforeach()

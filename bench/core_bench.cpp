@@ -20,6 +20,7 @@
 #include "gaitgen/core/phase_organizer.hpp"
 #include "gaitgen/core/pivot_neuron.hpp"
 #include "gaitgen/core/rbf_layer.hpp"
+#include "bench_context.hpp"
 
 namespace gaitgen::bench {
 namespace {
@@ -314,6 +315,7 @@ int main(int argc, char** argv) {
   gaitgen::bench::RegisterAll();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  gaitgen::bench::AddGaitgenContext();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include "gaitgen/world/walker.hpp"
+#include "bench_context.hpp"
 
 namespace gaitgen::bench {
 namespace {
@@ -64,6 +65,7 @@ int main(int argc, char** argv) {
   gaitgen::bench::RegisterAll();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  gaitgen::bench::AddGaitgenContext();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -52,7 +52,8 @@ class PerfGateTest : public ::testing::Test {
   /// Flags every run shares: this build, a temporary baseline file, one workload, no benchmarks.
   static std::string Common() {
     return std::string("--build-dir ") + GAITGEN_BUILD_DIR + " --baselines " + baselines_ + " --workloads " +
-           kWorkload + " --no-bench --allow-non-release";
+           kWorkload + " --no-bench --allow-non-release --history " + (dir_ / "history").string() + " --out " +
+           (dir_ / "gate").string() + " --json " + (dir_ / "gate.json").string();
   }
   static inline fs::path dir_;
   static inline std::string baselines_;
@@ -88,6 +89,40 @@ TEST_F(PerfGateTest, FailsOnAnInjectedSlowdown) {
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("perf-gate: FAIL " + std::string(kWorkload)), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("perf-gate: FAILED"), std::string::npos) << r.output;
+}
+
+std::string ReadAll(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST_F(PerfGateTest, AFailureKeepsTheProfilesAndNamesTheFunctionsThatGrew) {
+  ASSERT_EQ(Update().exit_code, 0) << Update().output;
+  const RunResult r = RunGate(Common() + " --workload-binary " + GAITGEN_PERF_WORKLOAD_SLOWED + " --reference-binary " +
+                              GAITGEN_PERF_WORKLOAD);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("functions whose counts grew most"), std::string::npos) << r.output;
+  // The injected regression is a full Snapshot of the controller per step: that function grew.
+  const auto table = r.output.find("functions whose counts grew most");
+  EXPECT_NE(r.output.find("Snapshot", table), std::string::npos) << r.output;
+  const fs::path profiles = dir_ / "gate" / "callgrind";
+  EXPECT_TRUE(fs::exists(profiles / (std::string(kWorkload) + ".now.callgrind.out")));
+  EXPECT_TRUE(fs::exists(profiles / (std::string(kWorkload) + ".reference.callgrind.out")));
+  // The table as JSON: the verdict, the workload's counts and the grown functions.
+  const std::string json = ReadAll(dir_ / "gate.json");
+  EXPECT_NE(json.find("\"verdict\": \"fail\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"workload\": \"" + std::string(kWorkload) + "\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"grown_functions\""), std::string::npos) << json;
+}
+
+TEST_F(PerfGateTest, APassWritesTheJsonTableAndKeepsTheProfileAsTheNextReference) {
+  ASSERT_EQ(Update().exit_code, 0) << Update().output;
+  const RunResult r = RunGate(Common() + " --workload-binary " + GAITGEN_PERF_WORKLOAD);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string json = ReadAll(dir_ / "gate.json");
+  EXPECT_NE(json.find("\"verdict\": \"pass\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"change_pct\": 0.0"), std::string::npos) << json;
+  EXPECT_TRUE(fs::exists(dir_ / "history" / "callgrind" / (std::string(kWorkload) + ".callgrind.out")));
 }
 
 TEST_F(PerfGateTest, AThresholdAboveTheSlowdownPasses) {
