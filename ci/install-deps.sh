@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   # build
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config ccache
   # libraries
   libeigen3-dev libfmt-dev libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
   libbullet-dev liburdfdom-dev
@@ -14,6 +14,8 @@ packages=(
   clang libclang-rt-14-dev
   # performance gate and reports
   valgrind gnuplot-nox python3
+  # the CI templates test (ci/examples/ parsed as YAML)
+  python3-yaml
   # report rendering test and distributed runs
   chromium slurm-wlm munge
 )

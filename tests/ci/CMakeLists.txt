@@ -17,3 +17,13 @@ if(GAITGEN_BUILD_BENCHMARKS)
   add_dependencies(ci_tests bench_perf_workload perf_workload_slowed)
   gtest_discover_tests(ci_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ci TIMEOUT 120)
 endif()
+
+# The CI templates (ci/examples/) parse and call only commands the repository has; a broken pair
+# of templates must fail the same check.
+add_test(NAME ci.templates COMMAND ${PROJECT_SOURCE_DIR}/tests/ci/check-ci-templates ${PROJECT_SOURCE_DIR})
+add_test(NAME ci.templates_broken_are_rejected
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/ci/check-ci-templates ${CMAKE_CURRENT_SOURCE_DIR}/data/broken-templates)
+set_tests_properties(ci.templates_broken_are_rejected PROPERTIES WILL_FAIL TRUE)
+# ci/perf/history: the benchmark trend page, checked in headless Chromium.
+add_test(NAME ci.perf_history COMMAND ${PROJECT_SOURCE_DIR}/tests/ci/check-perf-history ${CMAKE_CURRENT_BINARY_DIR}/perf-history-test)
+set_tests_properties(ci.templates ci.templates_broken_are_rejected ci.perf_history PROPERTIES LABELS ci TIMEOUT 180)
