@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "gaitgen/robustness/history.hpp"
 #include "gaitgen/robustness/report.hpp"
 #include "gaitgen/robustness/scenario.hpp"
 #include "gaitgen/robustness/suite_runner.hpp"
@@ -114,7 +115,26 @@ std::vector<Command> AddRobustnessCommands(CLI::App& root) {
   CLI::App* merge = app->add_subcommand("merge", "Merge the results of shard folders into one report");
   merge->add_option("dirs", m->dirs, "Shard output folders")->required();
   merge->add_option("--out", m->out, "Output folder (required)");
-  return {Command{app, [o] { return RunRobustness(*o); }}, Command{merge, [m] { return RunMerge(*m); }}};
+  // `robustness history DIR... --out DIR`: results of several nights side by side (history.hpp).
+  auto h = std::make_shared<MergeOptions>();
+  CLI::App* history = app->add_subcommand("history", "Trend page over the results folders of several nights or commits, in order");
+  history->add_option("dirs", h->dirs, "Results folders (each with a results.json), oldest first")->required();
+  history->add_option("--out", h->out, "Output folder for index.html (required)");
+  auto run_history = [h] {
+    RequireOut(h->out);
+    std::vector<fs::path> dirs(h->dirs.begin(), h->dirs.end());
+    std::vector<rb::NightTrend> nights;
+    try {
+      nights = rb::LoadHistory(dirs);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+    rb::WriteHistory(nights, h->out);
+    fmt::print("gaitgen robustness history: {} nights; wrote {}/index.html\n", nights.size(), h->out);
+    return 0;
+  };
+  return {Command{app, [o] { return RunRobustness(*o); }}, Command{merge, [m] { return RunMerge(*m); }},
+          Command{history, run_history}};
 }
 
 }  // namespace gaitgen::app

@@ -6,7 +6,8 @@ add_library(gaitgen_robustness
   src/scenario.cpp
   src/run.cpp
   src/suite_runner.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/history.cpp)
 add_library(gaitgen::robustness ALIAS gaitgen_robustness)
 set_target_properties(gaitgen_robustness PROPERTIES EXPORT_NAME robustness)
 target_include_directories(gaitgen_robustness PUBLIC

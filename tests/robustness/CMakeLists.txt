@@ -5,6 +5,7 @@ add_executable(robustness_tests
   run_test.cpp
   suite_runner_test.cpp
   report_test.cpp
+  history_test.cpp
   slurm_test.cpp)
 target_link_libraries(robustness_tests PRIVATE gaitgen::robustness gaitgen::io GTest::gtest_main fmt::fmt gaitgen_warnings)
 add_dependencies(robustness_tests gaitgen)

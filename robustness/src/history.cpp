@@ -1,0 +1,241 @@
+#include "gaitgen/robustness/history.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "gaitgen/io/files.hpp"
+
+namespace gaitgen::robustness {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void Bad(const std::string& label, const std::string& field, const std::string& expected) {
+  throw std::invalid_argument(fmt::format("{}: {}: expected {}", label, field, expected));
+}
+
+const io::Json& Field(const io::Json& j, const char* key, const std::string& label, const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) Bad(label, where + key, "a field '" + std::string(key) + "'");
+  return j[key];
+}
+
+std::string Text(const io::Json& j, const char* key, const std::string& label, const std::string& where) {
+  const io::Json& v = Field(j, key, label, where);
+  if (!v.is_string()) Bad(label, where + key, "a string");
+  return v.get<std::string>();
+}
+
+bool Flag(const io::Json& j, const char* key, const std::string& label, const std::string& where) {
+  const io::Json& v = Field(j, key, label, where);
+  if (!v.is_boolean()) Bad(label, where + key, "true or false");
+  return v.get<bool>();
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string Escape(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string Fraction(int k, int n) { return n > 0 ? fmt::format("{}/{} ({:.0f}%)", k, n, 100.0 * k / n) : "—"; }
+
+std::string Number(double v) { return std::isfinite(v) ? fmt::format("{:.3g}", v) : "—"; }
+
+/// The series of one scenario over the nights: converged fraction, then one per event.
+struct Series {
+  std::string name;
+  std::vector<double> values;  // per night; NaN where the night lacks it
+};
+
+/// An inline SVG line plot of fractions in [0, 1] over the nights.
+std::string FractionPlot(const std::vector<Series>& series, std::size_t nights) {
+  constexpr double kW = 560, kH = 170, kLeft = 40, kRight = 150, kTop = 12, kBottom = 24;
+  static constexpr const char* kColours[] = {"#2c3e50", "#c0392b", "#27ae60", "#8e44ad", "#d35400", "#16a085"};
+  const double span = nights > 1 ? static_cast<double>(nights - 1) : 1.0;
+  auto x = [&](std::size_t k) { return kLeft + (kW - kLeft - kRight) * static_cast<double>(k) / span; };
+  auto y = [&](double v) { return kTop + (kH - kTop - kBottom) * (1.0 - v); };
+  std::string svg = fmt::format(
+      "<svg class=\"trend\" xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
+      "role=\"img\"><rect x=\"0\" y=\"0\" width=\"{0}\" height=\"{1}\" fill=\"#fff\" stroke=\"#ccc\"/>",
+      kW, kH);
+  for (double v : {0.0, 0.5, 1.0})
+    svg += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.1f}\" y2=\"{2:.1f}\" stroke=\"#eee\"/><text x=\"4\" y=\"{3:.1f}\" "
+                       "font-size=\"10\">{4:.0f}%</text>",
+                       kLeft, kW - kRight, y(v), y(v) + 3, 100 * v);
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    const char* colour = kColours[s % std::size(kColours)];
+    std::string path;
+    for (std::size_t k = 0; k < series[s].values.size(); ++k) {
+      const double v = series[s].values[k];
+      if (!std::isfinite(v)) continue;
+      path += fmt::format("{}{:.1f},{:.1f} ", path.empty() ? "M" : "L", x(k), y(v));
+      svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2.5\" fill=\"{}\"/>", x(k), y(v), colour);
+    }
+    if (!path.empty()) svg += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\"/>", path, colour);
+    svg += fmt::format("<text x=\"{}\" y=\"{:.1f}\" font-size=\"10\" fill=\"{}\">{}</text>", kW - kRight + 8,
+                       kTop + 12.0 * static_cast<double>(s + 1), colour, Escape(series[s].name));
+  }
+  return svg + "</svg>";
+}
+
+}  // namespace
+
+NightTrend SummarizeNight(const io::Json& results, const std::string& label) {
+  NightTrend night;
+  night.label = label;
+  night.commit = Text(results, "commit", label, "");
+  night.version = Text(results, "version", label, "");
+  const io::Json& suite = Field(results, "suite", label, "");
+  night.suite = Text(suite, "name", label, "suite.");
+  const io::Json& scenarios = Field(suite, "scenarios", label, "suite.");
+  if (!scenarios.is_array()) Bad(label, "suite.scenarios", "an array");
+  std::map<std::string, std::size_t> index;
+  std::vector<std::vector<std::vector<double>>> periods;  // scenario, event, runs
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    const std::string where = fmt::format("suite.scenarios[{}].", i);
+    ScenarioTrend s;
+    s.name = Text(scenarios[i], "name", label, where);
+    const io::Json& events = Field(scenarios[i], "events", label, where);
+    if (!events.is_array()) Bad(label, where + "events", "an array");
+    for (std::size_t k = 0; k < events.size(); ++k)
+      s.events.push_back(EventTrend{Text(events[k], "label", label, fmt::format("{}events[{}].", where, k))});
+    index[s.name] = night.scenarios.size();
+    periods.emplace_back(s.events.size());
+    night.scenarios.push_back(std::move(s));
+  }
+  const io::Json& runs = Field(results, "runs", label, "");
+  if (!runs.is_array()) Bad(label, "runs", "an array");
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const std::string where = fmt::format("runs[{}].", r);
+    const std::string name = Text(runs[r], "scenario", label, where);
+    const auto it = index.find(name);
+    if (it == index.end()) Bad(label, where + "scenario", fmt::format("a scenario of the suite, not '{}'", name));
+    ScenarioTrend& s = night.scenarios[it->second];
+    ++s.runs;
+    s.converged += Flag(runs[r], "converged_initially", label, where);
+    const io::Json& events = Field(runs[r], "events", label, where);
+    if (!events.is_array()) Bad(label, where + "events", "an array");
+    for (std::size_t k = 0; k < s.events.size() && k < events.size(); ++k) {
+      const std::string ew = fmt::format("{}events[{}].", where, k);
+      EventTrend& e = s.events[k];
+      ++e.runs;
+      if (!Flag(events[k], "reached", label, ew)) continue;
+      ++e.reached;
+      if (!Flag(events[k], "reconverged", label, ew)) continue;
+      ++e.reconverged;
+      const io::Json& p = Field(events[k], "reconvergence_periods", label, ew);
+      if (p.is_number()) periods[it->second][k].push_back(p.get<double>());
+    }
+  }
+  for (std::size_t i = 0; i < night.scenarios.size(); ++i)
+    for (std::size_t k = 0; k < night.scenarios[i].events.size(); ++k)
+      night.scenarios[i].events[k].median_periods = Median(periods[i][k]);
+  return night;
+}
+
+std::vector<NightTrend> LoadHistory(const std::vector<fs::path>& dirs) {
+  std::vector<NightTrend> nights;
+  for (const fs::path& dir : dirs) {
+    const fs::path file = dir / "results.json";
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec))
+      throw std::invalid_argument(fmt::format("history: '{}' has no results.json (expected a folder written by gaitgen robustness)",
+                                              dir.string()));
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    io::Json j = io::Json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
+    if (j.is_discarded()) throw std::invalid_argument(fmt::format("history: {}: not valid JSON", file.string()));
+    const std::string label = dir.filename().empty() ? dir.parent_path().filename().string() : dir.filename().string();
+    nights.push_back(SummarizeNight(j, label.empty() ? dir.string() : label));
+  }
+  return nights;
+}
+
+std::string HistoryHtml(const std::vector<NightTrend>& nights) {
+  // Scenarios and events in order of first appearance; a night without one leaves its cells empty.
+  std::vector<std::string> names;
+  std::map<std::string, std::vector<std::string>> events;
+  for (const NightTrend& n : nights)
+    for (const ScenarioTrend& s : n.scenarios) {
+      if (!events.count(s.name)) names.push_back(s.name);
+      auto& labels = events[s.name];
+      for (const EventTrend& e : s.events)
+        if (std::find(labels.begin(), labels.end(), e.label) == labels.end()) labels.push_back(e.label);
+    }
+  std::string head = "<tr><th></th>";
+  for (const NightTrend& n : nights)
+    head += fmt::format("<th>{}<br>{}<br>{} {}</th>", Escape(n.label), Escape(n.commit), Escape(n.suite), Escape(n.version));
+  head += "</tr>";
+
+  std::string body;
+  for (const std::string& name : names) {
+    std::vector<Series> series{{"converged", {}}};
+    std::string converged = "<tr><th>converged</th>";
+    std::vector<std::string> fraction_rows, median_rows;
+    for (const std::string& label : events[name]) {
+      series.push_back({label, {}});
+      fraction_rows.push_back(fmt::format("<tr><th>{}: re-converged</th>", Escape(label)));
+      median_rows.push_back(fmt::format("<tr><th>{}: median periods</th>", Escape(label)));
+    }
+    for (const NightTrend& n : nights) {
+      const auto s = std::find_if(n.scenarios.begin(), n.scenarios.end(), [&](const ScenarioTrend& x) { return x.name == name; });
+      const bool has = s != n.scenarios.end();
+      converged += "<td>" + (has ? Fraction(s->converged, s->runs) : std::string()) + "</td>";
+      series[0].values.push_back(has && s->runs > 0 ? static_cast<double>(s->converged) / s->runs : std::nan(""));
+      for (std::size_t k = 0; k < events[name].size(); ++k) {
+        const EventTrend* e = nullptr;
+        if (has)
+          for (const EventTrend& x : s->events)
+            if (x.label == events[name][k]) e = &x;
+        fraction_rows[k] += "<td>" + (e ? Fraction(e->reconverged, e->reached) : std::string()) + "</td>";
+        median_rows[k] += "<td>" + (e ? Number(e->median_periods) : std::string()) + "</td>";
+        series[k + 1].values.push_back(e && e->reached > 0 ? static_cast<double>(e->reconverged) / e->reached : std::nan(""));
+      }
+    }
+    std::string rows = converged + "</tr>";
+    for (std::size_t k = 0; k < fraction_rows.size(); ++k) rows += fraction_rows[k] + "</tr>" + median_rows[k] + "</tr>";
+    body += fmt::format("<section class=\"scenario\"><h2>{}</h2>{}<table>{}{}</table></section>", Escape(name),
+                        FractionPlot(series, nights.size()), head, rows);
+  }
+  return fmt::format(
+      "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>gaitgen robustness history</title><style>"
+      "body{{font-family:sans-serif;margin:1.5em;color:#222}}table{{border-collapse:collapse;font-size:12px}}"
+      "td,th{{border:1px solid #ccc;padding:3px 6px;text-align:right;vertical-align:top}}section{{margin-bottom:2em}}"
+      "</style></head><body><h1>gaitgen robustness history</h1><p id=\"about\">{} nights, {} scenarios, in the order given. "
+      "Converged: runs that reached the gait before the first event, of all runs. Re-converged: runs that re-converged "
+      "after the event, of those that reached it; median periods: the median re-convergence time in gait periods of "
+      "those that re-converged (the columns of summary.md).</p>{}</body></html>\n",
+      nights.size(), names.size(), body);
+}
+
+void WriteHistory(const std::vector<NightTrend>& nights, const fs::path& out) {
+  fs::create_directories(out);
+  io::WriteFileAtomically(out / "index.html", HistoryHtml(nights));
+}
+
+}  // namespace gaitgen::robustness

@@ -1,0 +1,114 @@
+// `gaitgen robustness history`: results of several nights side by side. The figures are checked
+// against results documents whose counts are known by construction; the page against headless
+// Chromium, as the report is.
+
+#include "gaitgen/robustness/history.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "test_util.hpp"
+
+namespace gaitgen::robustness {
+namespace {
+
+using namespace gaitgen::robustness::testing;
+
+/// A results document of one scenario ("switch", one event "zeta 3->1") with `runs` runs, of
+/// which `converged` converged initially and `reconverged` re-converged after `periods[i]`.
+io::Json Night(const std::string& commit, int runs, int converged, const std::vector<double>& periods) {
+  io::Json results{{"format", "gaitgen-robustness/1"}, {"version", "0.1.0"}, {"commit", commit}};
+  results["suite"] = {{"name", "nightly"},
+                      {"scenarios", io::Json::array({{{"name", "switch"}, {"events", io::Json::array({{{"label", "zeta 3->1"}}})}}})}};
+  io::Json list = io::Json::array();
+  for (int i = 0; i < runs; ++i) {
+    const bool re = i < static_cast<int>(periods.size());
+    io::Json event{{"reached", i < converged}, {"reconverged", re}, {"reconvergence_periods", re ? io::Json(periods[i]) : io::Json()}};
+    list.push_back({{"scenario", "switch"}, {"seed", i + 1}, {"status", "ok"}, {"converged_initially", i < converged},
+                    {"events", io::Json::array({event})}});
+  }
+  results["runs"] = list;
+  return results;
+}
+
+TEST(History, CountsAndMediansFollowTheDocument) {
+  const NightTrend n = SummarizeNight(Night("abc1234", 4, 3, {5.0, 2.0, 9.0}), "night-1");
+  ASSERT_EQ(n.scenarios.size(), 1u);
+  const ScenarioTrend& s = n.scenarios[0];
+  EXPECT_EQ(s.runs, 4);
+  EXPECT_EQ(s.converged, 3);
+  ASSERT_EQ(s.events.size(), 1u);
+  EXPECT_EQ(s.events[0].reached, 3);
+  EXPECT_EQ(s.events[0].reconverged, 3);
+  EXPECT_DOUBLE_EQ(s.events[0].median_periods, 5.0);  // median of 2, 5, 9
+  // No run re-converged: the median is undefined, not 0.
+  EXPECT_TRUE(std::isnan(SummarizeNight(Night("x", 2, 2, {}), "n").scenarios[0].events[0].median_periods));
+}
+
+TEST(History, ADocumentWithoutAFieldIsRejectedNamingIt) {
+  io::Json j = Night("abc", 2, 2, {1.0});
+  j["runs"][1].erase("converged_initially");
+  try {
+    SummarizeNight(j, "night-7");
+    FAIL() << "accepted a run without converged_initially";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("night-7: runs[1].converged_initially"), std::string::npos) << e.what();
+  }
+}
+
+TEST(History, CommandWritesOnePageOverTheNightsInOrder) {
+  const fs::path d = FreshDir("history-command");
+  fs::create_directories(d / "n1");
+  fs::create_directories(d / "n2");
+  WriteText(d / "n1" / "results.json", Night("aaaa111", 4, 4, {3.0, 4.0, 5.0, 6.0}).dump());
+  WriteText(d / "n2" / "results.json", Night("bbbb222", 4, 2, {7.0}).dump());
+  ASSERT_EQ(Shell(Gaitgen() + " robustness history " + (d / "n1").string() + " " + (d / "n2").string() + " --out " +
+                  (d / "out").string() + " > " + (d / "log").string() + " 2>&1"),
+            0)
+      << ReadText(d / "log");
+  const std::string html = ReadText(d / "out" / "index.html");
+  const auto first = html.find("aaaa111"), second = html.find("bbbb222");
+  ASSERT_NE(first, std::string::npos);
+  ASSERT_NE(second, std::string::npos);
+  EXPECT_LT(first, second);
+  EXPECT_NE(html.find("4/4 (100%)"), std::string::npos);  // night 1 converged
+  EXPECT_NE(html.find("2/4 (50%)"), std::string::npos);   // night 2 converged
+  EXPECT_NE(html.find("1/2 (50%)"), std::string::npos);   // night 2 re-converged of reached
+  EXPECT_NE(html.find("<td>4.5</td>"), std::string::npos);  // night 1 median of 3, 4, 5, 6
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));  // only the SVG namespace
+}
+
+TEST(History, AFolderWithoutResultsIsAUsageError) {
+  const fs::path d = FreshDir("history-bad");
+  fs::create_directories(d / "empty");
+  const int code = Shell(Gaitgen() + " robustness history " + (d / "empty").string() + " --out " + (d / "out").string() +
+                         " > " + (d / "log").string() + " 2>&1");
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(ReadText(d / "log").find("has no results.json"), std::string::npos) << ReadText(d / "log");
+  EXPECT_FALSE(fs::exists(d / "out" / "index.html"));
+}
+
+TEST(History, RendersInHeadlessChromium) {
+  if (Shell("command -v chromium > /dev/null 2>&1") != 0) GTEST_SKIP() << "chromium is not installed (Debian package chromium)";
+  const fs::path d = FreshDir("history-chromium");
+  std::vector<NightTrend> nights{SummarizeNight(Night("aaaa111", 4, 4, {3.0, 4.0}), "n1"),
+                                 SummarizeNight(Night("bbbb222", 4, 2, {7.0}), "n2")};
+  WriteHistory(nights, d / "out");
+  const std::string cmd = "timeout 90 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+                          "--disable-background-networking --disable-component-update --disable-sync --user-data-dir=" +
+                          (d / "profile").string() + " --dump-dom file://" + (d / "out" / "index.html").string() + " > " +
+                          (d / "dom.html").string() + " 2> " + (d / "chromium.log").string();
+  ASSERT_EQ(Shell(cmd), 0) << ReadText(d / "chromium.log");
+  const std::string dom = ReadText(d / "dom.html");
+  ASSERT_NE(dom.find("id=\"about\""), std::string::npos) << "the page did not render";
+  const auto svg = dom.find("<svg class=\"trend\"");
+  ASSERT_NE(svg, std::string::npos) << "no trend plot";
+  EXPECT_NE(dom.find("<path", svg), std::string::npos) << "the trend plot draws no line";
+  EXPECT_NE(dom.find("<circle", svg), std::string::npos) << "the trend plot marks no night";
+}
+
+}  // namespace
+}  // namespace gaitgen::robustness
