@@ -14,7 +14,6 @@ endforeach()
 # Reuses this build; needs the install rules and the examples' sources.
 if(GAITGEN_INSTALL)
   add_test(NAME packaging
-    COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/run-packaging-test ${PROJECT_BINARY_DIR}
-            ${PROJECT_BINARY_DIR}/packaging-test ${CMAKE_CXX_COMPILER})
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/run-packaging-test ${PROJECT_BINARY_DIR} ${CMAKE_CXX_COMPILER})
   set_tests_properties(packaging PROPERTIES LABELS packaging TIMEOUT 900 RUN_SERIAL ON)
 endif()
