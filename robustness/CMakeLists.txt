@@ -24,7 +24,8 @@ target_compile_definitions(gaitgen_robustness PRIVATE GAITGEN_VERSION="${PROJECT
 # World scenarios need the Bullet world when it is built.
 if(TARGET gaitgen::world AND EXISTS ${PROJECT_SOURCE_DIR}/lib/world/include/gaitgen/world/walker.hpp)
   target_link_libraries(gaitgen_robustness PUBLIC gaitgen::world)
-  target_compile_definitions(gaitgen_robustness PUBLIC GAITGEN_HAVE_WORLD=1)
+  # Read by the suite's own sources only (HaveWorld() tells the rest), so not pushed onto users.
+  target_compile_definitions(gaitgen_robustness PRIVATE GAITGEN_HAVE_WORLD=1)
 endif()
 
 # libFuzzer target for the scenario parser (clang only; see fuzz/run-fuzz.sh).

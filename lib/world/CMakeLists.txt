@@ -4,8 +4,13 @@
 find_package(Bullet REQUIRED)
 find_package(urdfdom REQUIRED)
 
-# Bullet's config gives paths relative to its root and no imported targets.
-set(GAITGEN_BULLET_INCLUDE "${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR}")
+# No imported targets for Bullet. CMake's FindBullet gives absolute paths; Bullet's own config
+# gives them relative to its root.
+if(IS_ABSOLUTE "${BULLET_INCLUDE_DIR}")
+  set(GAITGEN_BULLET_INCLUDE "${BULLET_INCLUDE_DIR}")
+else()
+  set(GAITGEN_BULLET_INCLUDE "${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR}")
+endif()
 
 add_library(gaitgen_world
   src/robot_model.cpp
