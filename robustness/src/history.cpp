@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "gaitgen/io/files.hpp"
+#include "gaitgen/robustness/results_schema.hpp"
 
 namespace gaitgen::robustness {
 
@@ -107,6 +108,8 @@ std::string FractionPlot(const std::vector<Series>& series, std::size_t nights) 
 NightTrend SummarizeNight(const io::Json& results, const std::string& label) {
   NightTrend night;
   night.label = label;
+  // Every field read below is checked here; the rest of the document is not needed.
+  if (Text(results, "format", label, "") != kResultsFormat) Bad(label, "format", fmt::format("\"{}\"", kResultsFormat));
   night.commit = Text(results, "commit", label, "");
   night.version = Text(results, "version", label, "");
   const io::Json& suite = Field(results, "suite", label, "");

@@ -58,6 +58,12 @@ TEST(History, ADocumentWithoutAFieldIsRejectedNamingIt) {
   }
 }
 
+TEST(History, ADocumentOfAnotherFormatIsRejected) {
+  io::Json j = Night("abc", 2, 2, {1.0});
+  j["format"] = "something-else/9";
+  EXPECT_THROW(SummarizeNight(j, "n"), std::invalid_argument);
+}
+
 TEST(History, CommandWritesOnePageOverTheNightsInOrder) {
   const fs::path d = FreshDir("history-command");
   fs::create_directories(d / "n1");
