@@ -8,6 +8,10 @@ add_library(gaitgen_robustness
   src/suite_runner.cpp
   src/results_schema.cpp
   src/report.cpp
+  src/checks.cpp
+  src/compare.cpp
+  src/statistics.cpp
+  src/junit.cpp
   src/history.cpp)
 add_library(gaitgen::robustness ALIAS gaitgen_robustness)
 set_target_properties(gaitgen_robustness PROPERTIES EXPORT_NAME robustness)

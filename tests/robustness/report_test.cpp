@@ -12,9 +12,10 @@ namespace {
 
 using namespace gaitgen::robustness::testing;
 
-/// Two scenarios with opposite verdicts: the same event, a generous and an impossible limit.
+/// Two scenarios with opposite verdicts: the same event, a generous and an impossible limit
+/// (seeds 3 and 4 re-converge after the switch to the wave; seeds 1 and 2 lose it, issue 10).
 const char* kVerdictSuite = R"(suite: verdicts
-defaults: {cpg: matsuoka, duration: 500, seeds: [1, 2]}
+defaults: {cpg: matsuoka, duration: 500, seeds: [3, 4]}
 scenarios:
   - name: generous
     thresholds: {min_converged_fraction: 0.5, max_reconvergence_periods: 1000, min_reconverged_fraction: 0.5}
@@ -128,7 +129,7 @@ TEST(Report, ScreenshotIsNotBlank) {
 
 TEST(ReportSafety, OutPathsWithQuotesCommandsSpacesAndNonAsciiMakeAValidReport) {
   const fs::path d = FreshDir("hostile-out");
-  WriteText(d / "s.yaml", "suite: s\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 60, seeds: [1], events: [{at: 30, gait: wave}]}\n");
+  WriteText(d / "s.yaml", "suite: s\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 60, thresholds: {min_converged_fraction: 0, min_reconverged_fraction: 0}, seeds: [1], events: [{at: 30, gait: wave}]}\n");
   for (const std::string out : {"x'$(touch PWNED)'x", "a b `touch PWNED` \"q\" é ü 日本", "x';system('touch PWNED');'"}) {
     // Passed as one argument, with no shell in between, from inside d (where PWNED would appear).
     ASSERT_EQ(RunGaitgenArgs({"robustness", "--quiet", "--suite", (d / "s.yaml").string(), "--out", out}, d, d / "log"), 0)
@@ -145,7 +146,7 @@ TEST(ReportSafety, OutPathsWithQuotesCommandsSpacesAndNonAsciiMakeAValidReport) 
 
 TEST(ReportSafety, ATimeUnitWithACommandGivenToMergeRunsNothing) {
   const fs::path d = FreshDir("hostile-unit");
-  WriteText(d / "s.yaml", "suite: s\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 60, seeds: [1, 2], events: [{at: 30, gait: wave}]}\n");
+  WriteText(d / "s.yaml", "suite: s\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 60, thresholds: {min_converged_fraction: 0, min_reconverged_fraction: 0}, seeds: [1, 2], events: [{at: 30, gait: wave}]}\n");
   for (int i = 0; i < 2; ++i)
     ASSERT_EQ(RunGaitgenArgs({"robustness", "--quiet", "--suite", (d / "s.yaml").string(), "--out", i == 0 ? "s0" : "s1", "--shard",
                               i == 0 ? "0/2" : "1/2"},

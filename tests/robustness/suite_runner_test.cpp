@@ -19,7 +19,7 @@ using namespace gaitgen::robustness::testing;
 
 /// A small suite: three scenarios, 7 runs, two traced, with events of several kinds.
 const char* kSmallSuite = R"(suite: small
-defaults: {duration: 120}
+defaults: {duration: 120, thresholds: {min_converged_fraction: 0, min_reconverged_fraction: 0}}
 scenarios:
   - name: vdp
     cpg: vdp
@@ -228,7 +228,7 @@ TEST(ShardedRun, MergeRefusesShardsOfDifferentSuites) {
 
 TEST(Cli, ProgressOnlyOnATerminal) {
   const fs::path d = FreshDir("progress");
-  WriteText(d / "s.yaml", "suite: p\nscenarios:\n  - {name: x, cpg: matsuoka, duration: 30, seeds: [1, 2, 3]}\n");
+  WriteText(d / "s.yaml", "suite: p\nscenarios:\n  - {name: x, cpg: matsuoka, duration: 30, seeds: [1, 2, 3], thresholds: {min_converged_fraction: 0}}\n");
   const std::string run = Gaitgen() + " robustness --suite " + (d / "s.yaml").string() + " --out " + (d / "o").string();
   // Not a terminal: no progress lines on stderr.
   ASSERT_EQ(Shell(run + " > /dev/null 2> " + (d / "plain.err").string()), 0);
@@ -264,7 +264,7 @@ TEST_F(ShardEnvironment, SlurmIdBelowTheArraysMinimumIsAnError) {
 
 // --out: staged beside, moved into place whole; what may be replaced.
 
-const char* kTinySuite = "suite: tiny\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 40, seeds: [1, 2], events: [{at: 20, gait: wave}]}\n";
+const char* kTinySuite = "suite: tiny\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 40, thresholds: {min_converged_fraction: 0, min_reconverged_fraction: 0}, seeds: [1, 2], events: [{at: 20, gait: wave}]}\n";
 
 /// Runs the tiny suite into `out` with extra flags; the exit code, stderr in `err`.
 int RunTiny(const fs::path& d, const fs::path& out, const std::string& flags = "") {
