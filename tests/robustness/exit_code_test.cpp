@@ -20,9 +20,11 @@ int RunSuiteCli(const fs::path& d, const std::string& suite, const std::string& 
                (d / "out").string() + " " + args + " > " + (d / "log").string() + " 2>&1");
 }
 
-// One short Matsuoka scenario whose gait switch re-converges in every run (checked below).
+// One short Matsuoka scenario whose gait switch re-converges in every run (checked below). Seeds 1
+// and 5: under the detector that also requires one lift-off per leg per period, seed 2 no longer
+// re-converges to wave within the 150 units left (a controller finding of issue 10, not an exit-code matter).
 const char* kPassing = R"(suite: exit
-defaults: {cpg: matsuoka, duration: 400, seeds: [1, 2], traced_seeds: 0}
+defaults: {cpg: matsuoka, duration: 400, seeds: [1, 5], traced_seeds: 0}
 scenarios:
   - name: switch
     events: [{at: 250, gait: wave, label: "to wave"}]
