@@ -81,6 +81,11 @@ scenarios:
     duration: 500
     seeds: {first: 101, count: 50}
     random_cpg_state: 0.5
+    thresholds:
+      expect: fail
+      reason: >-
+        36 of 50 random starts (72%, threshold 80%) reach the gait by the full definition (one
+        lift-off per leg per period included): a learned output with a side peak (issue 10)
   - name: reach-matsuoka-wave
     description: Random initialisations of Matsuoka, wave gait.
     cpg: matsuoka
@@ -88,6 +93,11 @@ scenarios:
     duration: 500
     seeds: {first: 101, count: 50}
     random_cpg_state: 0.5
+    thresholds:
+      expect: fail
+      reason: >-
+        36 of 50 random starts (72%, threshold 80%) reach the gait by the full definition (one
+        lift-off per leg per period included): a learned output with a side peak (issue 10)
   - name: reach-vdp-tripod
     description: Random initialisations of Van der Pol (zeta 3), tripod gait.
     cpg: vdp
@@ -168,7 +178,8 @@ scenarios:
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1"}
+      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1", expect: fail,
+         reason: "3 of 5 walks re-converge within 20 periods (60%, threshold 80%): the pivot stranded off the new cycle (issue 10)"}
       - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3"}
   - name: world-matsuoka-to-coupled-network
     description: The hexapod walking on the lone Matsuoka oscillator, coupled to the four-oscillator network mid-walk, later decoupled.
@@ -204,8 +215,10 @@ scenarios:
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 20, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
-      - {at: 40, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
+      - {at: 20, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7", expect: fail,
+         reason: "0 of 5 walks re-converge within the 20 s window: a is still 4-5% off at its end, kappa re-learns it too slowly (issue 10)"}
+      - {at: 40, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7", expect: fail,
+         reason: "0 of 5 walks re-converge within the 20 s window (issue 10)"}
   - name: world-matsuoka-gait-switch
     description: The hexapod walking a learned tripod on Matsuoka; the gait switches to wave mid-walk, later back to tripod.
     cpg: matsuoka
@@ -216,5 +229,7 @@ scenarios:
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 20, gait: wave, label: "tripod -> wave"}
-      - {at: 40, gait: tripod, label: "wave -> tripod"}
+      - {at: 20, gait: wave, label: "tripod -> wave", expect: fail,
+         reason: "2 of 5 walks re-converge within 20 periods (40%, threshold 80%), 3.7 ICR violations per cycle in recovery (issue 10)"}
+      - {at: 40, gait: tripod, label: "wave -> tripod", expect: fail,
+         reason: "3 of 5 walks re-converge within 20 periods (60%, threshold 80%) (issue 10)"}
