@@ -11,6 +11,7 @@
 #include "gaitgen/robustness/checks.hpp"
 #include "gaitgen/robustness/statistics.hpp"
 #include "results_fields.hpp"
+#include "html_escape.hpp"
 
 namespace gaitgen::robustness {
 
@@ -130,18 +131,6 @@ std::string Md(const std::string& s) {
   return o;
 }
 
-std::string Html(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else if (c == '\'') o += "&#39;";
-    else o += c;
-  }
-  return o;
-}
 
 std::string VerdictName(Change c) {
   switch (c) {

@@ -20,6 +20,7 @@
 
 #include "gaitgen/io/files.hpp"
 #include "gaitgen/robustness/checks.hpp"
+#include "html_escape.hpp"
 
 namespace gaitgen::robustness {
 
@@ -270,17 +271,6 @@ constexpr const char* kTimeNote =
     "the end). Distance lost = the paired control run's distance over the event's window (same seed and learned "
     "start, no events) minus the run's.";
 
-std::string Html(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
 
 std::string ReadAll(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
