@@ -30,6 +30,15 @@ int main(int argc, char** argv) {
   commands.push_back(AddLearnCommand(root));
 #ifdef GAITGEN_APP_HAVE_WALK
   commands.push_back(AddWalkCommand(root));
+#else
+  // A build without the world still knows the word, so that `gaitgen walk` says why it cannot.
+  CLI::App* walk = root.add_subcommand("walk", "(not in this build: it has no Bullet world)");
+  walk->fallthrough(false);
+  walk->prefix_command();  // takes every argument after it unparsed
+  commands.push_back({walk, []() -> int {
+                        throw UsageError("walk needs the Bullet world, and this gaitgen was built without it "
+                                         "(GAITGEN_BUILD_WORLD=OFF); rebuild with the world to walk");
+                      }});
 #endif
   for (Command& c : AddRobustnessCommands(root)) commands.push_back(std::move(c));
   try {

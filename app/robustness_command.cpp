@@ -3,6 +3,7 @@
 // `robustness compare` tests two results against each other. Exit codes: exit_codes.hpp.
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -154,6 +155,9 @@ Verdict RunRobustness(const RobustnessOptions& o) {
   if (!o.quiet)
     fmt::print("gaitgen robustness: suite '{}' ({}), {} of {} runs (shard {}/{}), {} job(s)\n", suite.name, suite_path.string(), mine,
                runs.size(), r.shard.index, r.shard.count, r.jobs);
+  if (!suite.skipped_world_scenarios.empty())
+    fmt::print(stderr, "gaitgen robustness: left out {} world scenario(s), this build has no Bullet world: {}\n",
+               suite.skipped_world_scenarios.size(), fmt::join(suite.skipped_world_scenarios, ", "));
   const io::Json results = rb::RunSuite(suite, r);
   int failed = 0, diverged = 0;
   for (const auto& run : results["runs"]) {

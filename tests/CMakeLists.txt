@@ -15,5 +15,6 @@ endforeach()
 if(GAITGEN_INSTALL)
   add_test(NAME packaging
     COMMAND ${PROJECT_SOURCE_DIR}/tests/packaging/run-packaging-test ${PROJECT_BINARY_DIR} ${CMAKE_CXX_COMPILER})
-  set_tests_properties(packaging PROPERTIES LABELS packaging TIMEOUT 900 RUN_SERIAL ON)
+  set_tests_properties(packaging PROPERTIES LABELS packaging TIMEOUT 900 RUN_SERIAL ON
+                       ENVIRONMENT "GAITGEN_PACKAGING_WORLD=$<BOOL:${GAITGEN_BUILD_WORLD}>")
 endif()

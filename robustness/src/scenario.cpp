@@ -404,7 +404,6 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
     const std::string s = r.String(v, f + ".mode");
     if (s == "world") sc.world = true;
     else if (s != "controller") r.Fail(v, f + ".mode", fmt::format("unknown mode '{}' (expected controller or world)", s));
-    if (sc.world && !HaveWorld()) r.Fail(v, f + ".mode", "world runs need the Bullet world, which this build does not have");
   }
   if (auto v = get("duration")) sc.duration = r.Positive(v, f + ".duration");
   if (auto v = get("dt")) sc.dt = r.Positive(v, f + ".dt");
@@ -544,8 +543,13 @@ Suite ParseSuite(const std::string& text, const std::string& source) {
     for (std::size_t i = 0; i < list.size(); ++i) {
       Scenario sc = ParseScenario(r, list[i], defaults, fmt::format("scenarios[{}]", i));
       if (!names.insert(sc.name).second) r.Fail(list[i]["name"], fmt::format("scenarios[{}].name", i), fmt::format("'{}' is used twice", sc.name));
-      s.scenarios.push_back(std::move(sc));
+      // A build without the Bullet world still checks a world scenario's fields, then sets it
+      // aside: the rest of the suite runs, and the runner says what it left out.
+      if (sc.world && !HaveWorld()) s.skipped_world_scenarios.push_back(sc.name);
+      else s.scenarios.push_back(std::move(sc));
     }
+    if (s.scenarios.empty())
+      r.Fail(list, "scenarios", fmt::format("all {} scenarios run in the world, which this build does not have (built with GAITGEN_BUILD_WORLD=OFF)", list.size()));
     return s;
   } catch (const YAML::Exception& e) {
     // Anything yaml-cpp rejects while reading (e.g. a bad conversion) still names the line.

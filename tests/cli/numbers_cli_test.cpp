@@ -21,6 +21,7 @@ struct BadNumber {
 class NumbersCli : public ::testing::TestWithParam<BadNumber> {};
 
 TEST_P(NumbersCli, ExitsTwoNamingFlagValueAndRange) {
+  if (!GAITGEN_CLI_HAS_WALK && GetParam().args.rfind("walk ", 0) == 0) GTEST_SKIP() << "this build has no world, so no walk";
   const CliResult r = RunGaitgen(GetParam().args);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find(GetParam().must_mention), std::string::npos) << r.err;

@@ -138,10 +138,18 @@ TEST(OutputFiles, AFileOfAnotherUserIsNotReplaced) {
 TEST(OutputFiles, AWriteErrorOnStandardOutputExitsNonZero) {
   for (const char* cmd : {"learn --iterations 200 > /dev/full", "learn --iterations 200 --json - > /dev/full",
                           "walk --duration 0.5 --learn-iterations 200 > /dev/full"}) {
+    if (!GAITGEN_CLI_HAS_WALK && std::string(cmd).rfind("walk ", 0) == 0) continue;  // no world, no walk
     const CliResult r = RunGaitgen(cmd);
     EXPECT_EQ(r.exit_code, 1) << cmd << "\n" << r.err;
     EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << cmd << "\n" << r.err;
   }
+}
+
+TEST(WorldlessBuild, WalkSaysTheBuildHasNoWorld) {
+  if (GAITGEN_CLI_HAS_WALK) GTEST_SKIP() << "this build has the world";
+  const CliResult r = RunGaitgen("walk --duration 3");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("GAITGEN_BUILD_WORLD=OFF"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 namespace gaitgen::robustness {
 namespace {
@@ -172,6 +173,30 @@ TEST(LoadSuite, ShippedSuitesParse) {
   for (const char* name : {"default.yaml", "nightly.yaml"}) {
     const Suite s = LoadSuite(std::string(GAITGEN_SOURCE_DIR) + "/robustness/suites/" + name);
     EXPECT_FALSE(s.scenarios.empty()) << name;
+    // Both shipped suites have world scenarios: a build without the world sets them aside.
+    EXPECT_EQ(s.skipped_world_scenarios.empty(), HaveWorld()) << name;
+  }
+}
+
+TEST(ParseSuite, WorldScenariosAreCheckedAndSetAsideWithoutTheWorld) {
+  const std::string head = "suite: s\nscenarios:\n  - {name: c, cpg: matsuoka, duration: 10}\n";
+  const Suite s = ParseSuite(head + "  - {name: w, cpg: matsuoka, mode: world, duration: 12}\n", "s.yaml");
+  if (HaveWorld()) {
+    ASSERT_EQ(s.scenarios.size(), 2u);
+    EXPECT_TRUE(s.skipped_world_scenarios.empty());
+  } else {
+    ASSERT_EQ(s.scenarios.size(), 1u);
+    EXPECT_EQ(s.skipped_world_scenarios, std::vector<std::string>{"w"});
+  }
+  // A world scenario's fields are checked either way.
+  EXPECT_THROW(ParseSuite(head + "  - {name: w, cpg: matsuoka, mode: world, duration: -1}\n", "s.yaml"), ScenarioError);
+  if (!HaveWorld()) {
+    try {
+      ParseSuite("suite: s\nscenarios:\n  - {name: w, cpg: matsuoka, mode: world, duration: 12}\n", "s.yaml");
+      FAIL() << "a suite of world scenarios only parsed without the world";
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find("GAITGEN_BUILD_WORLD=OFF"), std::string::npos) << e.what();
+    }
   }
 }
 

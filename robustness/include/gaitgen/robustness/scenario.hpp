@@ -174,6 +174,9 @@ struct Suite {
   /// The `compare:` mapping (thresholds of `gaitgen robustness compare`).
   CompareThresholds compare;
   std::vector<Scenario> scenarios;
+  /// Names of the world scenarios left out because this build has no Bullet world (their fields
+  /// were still checked). Empty in a build with the world.
+  std::vector<std::string> skipped_world_scenarios;
 };
 
 /// Parses a suite from `text`; `source` names it in messages. Throws ScenarioError.
