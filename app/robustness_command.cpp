@@ -3,6 +3,7 @@
 // `robustness compare` tests two results against each other. Exit codes: exit_codes.hpp.
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -20,6 +21,7 @@
 #include "gaitgen/robustness/checks.hpp"
 #include "gaitgen/robustness/compare.hpp"
 #include "gaitgen/robustness/exit_codes.hpp"
+#include "gaitgen/robustness/history.hpp"
 #include "gaitgen/robustness/junit.hpp"
 #include "gaitgen/robustness/report.hpp"
 #include "gaitgen/robustness/scenario.hpp"
@@ -153,6 +155,9 @@ Verdict RunRobustness(const RobustnessOptions& o) {
   if (!o.quiet)
     fmt::print("gaitgen robustness: suite '{}' ({}), {} of {} runs (shard {}/{}), {} job(s)\n", suite.name, suite_path.string(), mine,
                runs.size(), r.shard.index, r.shard.count, r.jobs);
+  if (!suite.skipped_world_scenarios.empty())
+    fmt::print(stderr, "gaitgen robustness: left out {} world scenario(s), this build has no Bullet world: {}\n",
+               suite.skipped_world_scenarios.size(), fmt::join(suite.skipped_world_scenarios, ", "));
   const io::Json results = rb::RunSuite(suite, r);
   int failed = 0, diverged = 0;
   for (const auto& run : results["runs"]) {
@@ -264,9 +269,30 @@ std::vector<Command> AddRobustnessCommands(CLI::App& root) {
   compare->footer(std::string(kExitCodesHelp) +
                   "\nThresholds: the defaults above, then the NEW suite's `compare:` mapping, then these flags.");
 
+
+  // `robustness history DIR... --out DIR`: results of several nights side by side (history.hpp).
+  auto h = std::make_shared<MergeOptions>();
+  CLI::App* history = app->add_subcommand("history", "Trend page over the results folders of several nights or commits, in order");
+  history->add_option("dirs", h->dirs, "Results folders (each with a results.json), oldest first")->required();
+  history->add_option("--out", h->out, "Output folder for index.html (required)");
+  history->footer(kExitCodesHelp);
+  auto run_history = [h]() -> Verdict {
+    RequireOut(h->out);
+    std::vector<fs::path> dirs(h->dirs.begin(), h->dirs.end());
+    std::vector<rb::NightTrend> nights;
+    try {
+      nights = rb::LoadHistory(dirs);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+    rb::WriteHistory(nights, h->out);
+    fmt::print("gaitgen robustness history: {} nights; wrote {}/index.html\n", nights.size(), h->out);
+    return Verdict::kPassed;
+  };
   return {Command{app, [o] { return ExitCode([&] { return RunRobustness(*o); }); }},
           Command{merge, [m] { return ExitCode([&] { return RunMerge(*m); }); }},
-          Command{compare, [c] { return ExitCode([&] { return RunCompare(*c); }); }}};
+          Command{compare, [c] { return ExitCode([&] { return RunCompare(*c); }); }},
+          Command{history, [run_history] { return ExitCode(run_history); }}};
 }
 
 }  // namespace gaitgen::app

@@ -13,7 +13,7 @@
 #include "commands.hpp"
 #include "gaitgen/core/simd.hpp"
 #include "gaitgen/io/files.hpp"
-#include "gaitgen/io/world_json.hpp"
+#include "gaitgen/world/world_json.hpp"
 #include "gaitgen/world/trace_csv.hpp"
 #include "gaitgen/world/walker.hpp"
 #include "options.hpp"
@@ -103,13 +103,13 @@ int RunWalkCommand(const WalkOptions& o) {
   fmt::print(out, "  duty factor      {:.3f}\n", fmt::join(m.duty_factor, " "));
   fmt::print(out, "  ICR violations   contralateral {}, ipsilateral {}, order {} over {} cycles after {} s\n", m.icr_violations.contralateral,
              m.icr_violations.ipsilateral, m.icr_violations.order, m.cycles_counted, m.transient_s);
-  fmt::print(out, "  triggers         {} ({} repeats within a swing ignored)\n", m.triggers, m.ignored_triggers);
+  fmt::print(out, "  triggers         {}\n", m.triggers);
   fmt::print(out, "  cost of transport {:.3f} ({:.2f} J)\n", m.cost_of_transport, m.energy_J);
   fmt::print(out, "  simulated {:.2f} s in {:.3f} s wall ({:.0f}x real time)\n", m.sim_time_s, m.wall_time_s,
              m.wall_time_s > 0.0 ? m.sim_time_s / m.wall_time_s : 0.0);
   if (!o.json.empty()) {
     io::Json j{{"command", "walk"}, {"version", GAITGEN_VERSION}, {"isa", SimdIsaName(ControllerIsa())}};
-    j.update(io::WalkResultJson(config, r));
+    j.update(world::WalkResultJson(config, r));
     io::WriteFileAtomically(o.json, j.dump(2) + "\n");
   }
   if (trace) io::WriteFileAtomically(o.trace, trace->text());

@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   # build
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config ccache
   # libraries
   libeigen3-dev libfmt-dev libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
   libbullet-dev liburdfdom-dev
@@ -16,7 +16,7 @@ packages=(
   clang-format clang-tidy
   # performance gate and reports
   valgrind gnuplot-nox python3
-  # the Python module, its tests and tools/paper-figures
+  # the Python module, its tests and tools/paper-figures; python3-yaml also for the CI templates test
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-yaml
   # report rendering test and distributed runs
   chromium slurm-wlm munge

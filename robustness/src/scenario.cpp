@@ -16,6 +16,8 @@
 #include <set>
 #include <sstream>
 
+#include "gaitgen/io/data_dir.hpp"
+
 namespace gaitgen::robustness {
 
 std::string_view EventKindName(EventKind kind) {
@@ -402,7 +404,6 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
     const std::string s = r.String(v, f + ".mode");
     if (s == "world") sc.world = true;
     else if (s != "controller") r.Fail(v, f + ".mode", fmt::format("unknown mode '{}' (expected controller or world)", s));
-    if (sc.world && !HaveWorld()) r.Fail(v, f + ".mode", "world runs need the Bullet world, which this build does not have");
   }
   if (auto v = get("duration")) sc.duration = r.Positive(v, f + ".duration");
   if (auto v = get("dt")) sc.dt = r.Positive(v, f + ".dt");
@@ -542,8 +543,13 @@ Suite ParseSuite(const std::string& text, const std::string& source) {
     for (std::size_t i = 0; i < list.size(); ++i) {
       Scenario sc = ParseScenario(r, list[i], defaults, fmt::format("scenarios[{}]", i));
       if (!names.insert(sc.name).second) r.Fail(list[i]["name"], fmt::format("scenarios[{}].name", i), fmt::format("'{}' is used twice", sc.name));
-      s.scenarios.push_back(std::move(sc));
+      // A build without the Bullet world still checks a world scenario's fields, then sets it
+      // aside: the rest of the suite runs, and the runner says what it left out.
+      if (sc.world && !HaveWorld()) s.skipped_world_scenarios.push_back(sc.name);
+      else s.scenarios.push_back(std::move(sc));
     }
+    if (s.scenarios.empty())
+      r.Fail(list, "scenarios", fmt::format("all {} scenarios run in the world, which this build does not have (built with GAITGEN_BUILD_WORLD=OFF)", list.size()));
     return s;
   } catch (const YAML::Exception& e) {
     // Anything yaml-cpp rejects while reading (e.g. a bad conversion) still names the line.
@@ -571,19 +577,9 @@ Suite LoadSuite(const std::filesystem::path& path) {
 }
 
 std::filesystem::path DefaultSuitePath() {
-  namespace fs = std::filesystem;
-  if (const char* dir = std::getenv("GAITGEN_SUITES_DIR")) return fs::path(dir) / "default.yaml";
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share" / "gaitgen" / "suites" / "default.yaml";
-    if (fs::exists(installed)) return installed;
-  }
-#ifdef GAITGEN_SOURCE_SUITES_DIR
-  return fs::path(GAITGEN_SOURCE_SUITES_DIR) / "default.yaml";
-#else
-  return fs::path("robustness/suites/default.yaml");
-#endif
+  if (const char* dir = std::getenv("GAITGEN_SUITES_DIR"); dir != nullptr && *dir != '\0')
+    return std::filesystem::path(dir) / "default.yaml";
+  return io::DataDir() / "suites" / "default.yaml";
 }
 
 }  // namespace gaitgen::robustness

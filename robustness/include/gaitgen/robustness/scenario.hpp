@@ -174,6 +174,9 @@ struct Suite {
   /// The `compare:` mapping (thresholds of `gaitgen robustness compare`).
   CompareThresholds compare;
   std::vector<Scenario> scenarios;
+  /// Names of the world scenarios left out because this build has no Bullet world (their fields
+  /// were still checked). Empty in a build with the world.
+  std::vector<std::string> skipped_world_scenarios;
 };
 
 /// Parses a suite from `text`; `source` names it in messages. Throws ScenarioError.
@@ -196,7 +199,8 @@ double DefaultCpgTimePerSecond(CpgKind cpg);
 bool HaveWorld();
 
 /// The suite `gaitgen robustness` runs without --suite: $GAITGEN_SUITES_DIR/default.yaml, else
-/// next to the binary (../share/gaitgen/suites or the source tree it was built from).
+/// suites/default.yaml of the data folder next to the running program (io::DataDir:
+/// <prefix>/share/gaitgen, which the build tree mirrors).
 std::filesystem::path DefaultSuitePath();
 
 }  // namespace gaitgen::robustness
