@@ -19,7 +19,7 @@
 #include "gaitgen/io/files.hpp"
 
 #ifdef GAITGEN_HAVE_WORLD
-#include "gaitgen/io/world_json.hpp"
+#include "gaitgen/world/world_json.hpp"
 #include "gaitgen/world/walker.hpp"
 #endif
 
@@ -442,7 +442,7 @@ struct WorldBackend {
     for (double q : w.joint_angles()) fmt::format_to(std::back_inserter(out), ",{:.4f}", q);
   }
   static io::Json MeasuresJson(const world::Walker& x) {
-    io::Json m = io::WalkMeasuresJson(x.Measures());
+    io::Json m = world::WalkMeasuresJson(x.Measures());
     // Wall times are not deterministic; results must depend only on the suite.
     m.erase("wall_time_s");
     m.erase("learn_wall_time_s");

@@ -13,7 +13,8 @@ add_executable(robustness_tests
   compare_test.cpp
   junit_test.cpp
   expect_test.cpp
-  exit_code_test.cpp)
+  exit_code_test.cpp
+  history_test.cpp)
 target_link_libraries(robustness_tests PRIVATE gaitgen::robustness gaitgen::io GTest::gtest_main fmt::fmt gaitgen_warnings)
 add_dependencies(robustness_tests gaitgen)
 target_compile_definitions(robustness_tests PRIVATE

@@ -128,8 +128,9 @@ double DefaultCpgTimePerSecond(CpgKind cpg);
 /// in the controller's leg order (index 0 = the paper's leg 1).
 const std::array<const char*, kLegs>& LegUrdfNames();
 
-/// models/phantomx/phantomx.urdf: under $GAITGEN_MODELS_DIR when set, else in the source tree
-/// this was built from.
+/// phantomx/phantomx.urdf: under $GAITGEN_MODELS_DIR when set, else under models/ of the data
+/// folder next to the running program (io::DataDir: <prefix>/share/gaitgen, which the build tree
+/// mirrors).
 std::filesystem::path DefaultUrdfPath();
 
 /// Body pose: position of the body frame origin (m, world) and roll, pitch, yaw (rad, ZYX).
