@@ -17,7 +17,7 @@ AnyController MakeTyped(const typename Cpg::Params& cpg, const ControllerConfig&
   c.params.cpg = cpg;
   c.params.learner = config.learner;
   Rng rng(seed);
-  c.state.learner = InitialLearnerState<Cpg::kDim>(config.init, rng);
+  c.state.learner = InitialLearnerState<Cpg::kDim>(config.init, rng, config.learner.gait.n_legs);
   return c;
 }
 
@@ -80,8 +80,12 @@ std::optional<Preset> ParsePreset(std::string_view name) {
 }
 
 ControllerConfig DefaultConfig(CpgKind kind, Gait gait, Preset preset) {
+  return DefaultConfig(kind, MakeGaitPattern(gait), preset);
+}
+
+ControllerConfig DefaultConfig(CpgKind kind, const GaitPattern& pattern, Preset preset) {
   ControllerConfig c;
-  c.learner.gait = MakeGaitPattern(gait);
+  c.learner.gait = pattern;
   // ψ, the state-space RBF width, scales with the limit cycle: the Matsuoka cycle spans about
   // one state unit, the Van der Pol cycle (ζ = 3) about 4 × 10. See docs/choices.md (ψ) and the
   // README's "What the paper leaves open, and what we chose".
@@ -339,6 +343,21 @@ void KickCpg(AnyController& c, const CpgVector& delta) {
       c);
 }
 
-void SetGait(AnyController& c, Gait gait) { LearnerParamsOf(c).gait = MakeGaitPattern(gait); }
+bool SetGait(AnyController& c, Gait gait) {
+  GaitPattern& g = LearnerParamsOf(c).gait;
+  const auto intact = MakeNamedGaitPattern(g.n_legs, gait);
+  if (!intact) return false;
+  g = MaskGaitPattern(*intact, g.active);
+  return true;
+}
+
+void SetLegMask(AnyController& c, LegMask active) {
+  GaitPattern& g = LearnerParamsOf(c).gait;
+  g = MaskGaitPattern(g, active);
+}
+
+LegMask LegMaskOf(const AnyController& c) { return LearnerParamsOf(c).gait.active; }
+
+int LegCountOf(const AnyController& c) { return LearnerParamsOf(c).gait.n_legs; }
 
 }  // namespace gaitgen

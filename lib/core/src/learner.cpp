@@ -1,22 +1,23 @@
 // StepLearner: the learning step of controller.hpp, compiled once per instruction set and
 // chosen at run time (SetControllerIsa, simd.hpp), like ControllerBatch's step. The leg quantities run on
 // vectors of legs of the path's width (simd::Legs): three SSE2 vectors, two AVX2 vectors or one
-// AVX-512 vector hold the six legs.
+// AVX-512 vector hold six legs. Robots of up to six legs run the six-lane body, seven or eight
+// legs the eight-lane one (four, two or one vectors): one predictable branch per step.
 
 #include "gaitgen/core/controller.hpp"
 
 namespace gaitgen {
 namespace {
 
-template <int D, class V>
+template <int D, class V, int L>
 GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y,
                                          double dt) {
   // Lift-off ordering (eq. 3) first: it needs only the phases, and the phases' dependency chain
   // from one step to the next is the step's longest, so it should start as early as it can.
-  simd::Legs<V> phases = simd::LoadLegs<V>(s.phases.data());
-  const simd::Legs<V> velocity = p.ordering.form == OrderingForm::kSine
-                                     ? SinePhaseVelocity<V>(p.ordering, p.gait, phases)
-                                     : simd::LoadLegs<V>(PhaseVelocity(p.ordering, p.gait, s.phases).data());
+  simd::Legs<V, L> phases = simd::LoadLegs<V, L>(s.phases.data());
+  const simd::Legs<V, L> velocity = p.ordering.form == OrderingForm::kSine
+                                        ? SinePhaseVelocity<V, L>(p.ordering, p.gait, phases)
+                                        : simd::LoadLegs<V, L>(PhaseVelocity(p.ordering, p.gait, s.phases).data());
   AdvancePhases<V>(phases, velocity, dt);
   simd::StoreLegs<V>(s.phases.data(), phases);
   // Pivot neuron and its pulse (eqs. 4–7), frequency and phase estimate (eqs. 8–10).
@@ -25,16 +26,16 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   s.pulse = StepFrequencyEstimator(p.frequency, s.frequency, s.pivot_activation, dt);
   s.phase_estimate = EstimatedPhase(s.frequency);
   // Target signals (eq. 2) and Grossberg learning (eq. 1).
-  const simd::Legs<V> targets = TargetSignalLanes<V>(p.rbf, s.phase_estimate, phases);
+  const simd::Legs<V, L> targets = TargetSignalLanes<V>(p.rbf, s.phase_estimate, phases);
   simd::StoreLegs<V>(s.targets.data(), targets);
-  CenterRows<V, D> rows = LoadCenterRows<V, D>(s.centers);
+  CenterRows<V, D, L> rows = LoadCenterRows<V, D, L>(s.centers);
   GrossbergLanes<V, D>(p.rbf, rows, y, targets, dt);
   StoreCenterRows<V, D>(s.centers, rows);
   // Leg outputs and their peaks.
-  LegVector out;
+  LegVector out = s.outputs;
   simd::StoreLegs<V>(out.data(), LegOutputLanes<V, D>(p.rbf, rows, y));
   std::uint8_t rising = 0, triggers = 0, armed = s.armed;
-  for (int i = 0; i < kLegs; ++i) {
+  for (int i = 0; i < L; ++i) {
     const auto bit = static_cast<std::uint8_t>(1u << i);
     if (out[i] > s.outputs[i]) rising |= bit;
     else if ((s.rising & bit) && (armed & bit) && s.outputs[i] >= p.trigger_threshold) {
@@ -44,7 +45,8 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
     if (out[i] < p.trigger_rearm) armed |= bit;
   }
   s.rising = rising;
-  s.triggers = triggers;
+  // Legs outside the pattern's mask (lost, or past its leg count) never trigger.
+  s.triggers = static_cast<std::uint8_t>(triggers & p.gait.active);
   s.armed = armed;
   s.outputs = out;
 }
@@ -52,19 +54,22 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
 template <int D>
 __attribute__((noinline)) void StepLearnerGeneric(const LearnerParams& p, LearnerState<D>& s,
                                                   const Eigen::Matrix<double, D, 1>& y, double dt) {
-  StepLearnerBody<D, simd::Vec<2>>(p, s, y, dt);
+  if (p.gait.n_legs <= 6) StepLearnerBody<D, simd::Vec<2>, 6>(p, s, y, dt);
+  else StepLearnerBody<D, simd::Vec<2>, 8>(p, s, y, dt);
 }
 #if defined(__x86_64__) && defined(__GNUC__)
 template <int D>
 __attribute__((noinline, target("avx2,fma"))) void StepLearnerAvx2(const LearnerParams& p, LearnerState<D>& s,
                                                                    const Eigen::Matrix<double, D, 1>& y, double dt) {
-  StepLearnerBody<D, simd::Vec<4>>(p, s, y, dt);
+  if (p.gait.n_legs <= 6) StepLearnerBody<D, simd::Vec<4>, 6>(p, s, y, dt);
+  else StepLearnerBody<D, simd::Vec<4>, 8>(p, s, y, dt);
 }
 template <int D>
 __attribute__((noinline, target("avx512f,avx512dq"))) void StepLearnerAvx512(const LearnerParams& p, LearnerState<D>& s,
                                                                              const Eigen::Matrix<double, D, 1>& y,
                                                                              double dt) {
-  StepLearnerBody<D, simd::Vec<8>>(p, s, y, dt);
+  if (p.gait.n_legs <= 6) StepLearnerBody<D, simd::Vec<8>, 6>(p, s, y, dt);
+  else StepLearnerBody<D, simd::Vec<8>, 8>(p, s, y, dt);
 }
 #endif
 

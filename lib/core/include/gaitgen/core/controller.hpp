@@ -118,14 +118,15 @@ struct ControllerState {
   std::int64_t steps = 0;
 };
 
-/// Draws the learner's initial state from `rng` as `init` describes.
+/// Draws the learner's initial state for `n_legs` legs from `rng` as `init` describes (legs at or
+/// past n_legs stay zero). The draws of legs 0..5 do not depend on n_legs.
 template <int D>
-LearnerState<D> InitialLearnerState(const LearnerInit& init, Rng& rng) {
+LearnerState<D> InitialLearnerState(const LearnerInit& init, Rng& rng, int n_legs = kLegs) {
   LearnerState<D> s;
   s.frequency.a = init.a;
   s.pivot.epsilon = init.epsilon;
   for (int k = 0; k < D; ++k) s.pivot.w[k] = rng.Uniform(-init.center_spread, init.center_spread);
-  for (int i = 0; i < kLegs; ++i) {
+  for (int i = 0; i < n_legs && i < kMaxLegs; ++i) {
     for (int k = 0; k < D; ++k) s.centers(k, i) = rng.Uniform(-init.center_spread, init.center_spread);
     s.phases[i] = init.random_phases ? rng.Uniform(0.0, kTwoPi) : 0.0;
   }
@@ -181,7 +182,7 @@ struct ControllerSnapshot {
   std::int64_t steps = 0;
   CpgVector y = CpgVector::Zero();
   CpgVector pivot_center = CpgVector::Zero();
-  Eigen::Matrix<double, kMaxCpgDim, kLegs> centers = Eigen::Matrix<double, kMaxCpgDim, kLegs>::Zero();
+  Eigen::Matrix<double, kMaxCpgDim, kMaxLegs> centers = Eigen::Matrix<double, kMaxCpgDim, kMaxLegs>::Zero();
   double epsilon = 0.0, s = 0.0, a = 0.0, pivot_activation = 0.0, phase_estimate = 0.0;
   long pulses = 0;
   bool pulse = false;
@@ -212,6 +213,8 @@ std::optional<Preset> ParsePreset(std::string_view name);
 
 /// The configuration of `preset` for `kind` and `gait` (ψ depends on the CPG's scale).
 ControllerConfig DefaultConfig(CpgKind kind, Gait gait, Preset preset = Preset::kDefault);
+/// The same with any pattern (N legs, a duty factor, a leg mask: gait_pattern.hpp).
+ControllerConfig DefaultConfig(CpgKind kind, const GaitPattern& pattern, Preset preset = Preset::kDefault);
 
 /// A controller of `kind` with its learner drawn from `seed`.
 AnyController MakeController(CpgKind kind, const ControllerConfig& config, std::uint64_t seed);
@@ -274,6 +277,23 @@ std::span<const std::string_view> ParameterNames(CpgKind kind);
 void KickCpg(AnyController& c, const CpgVector& delta);
 
 /// Replaces the gait pattern (Δφ switch); phases keep their values and re-order from there.
-void SetGait(AnyController& c, Gait gait);
+/// Keeps the robot's leg count and leg mask: the new pattern is MaskGaitPattern of the named gait
+/// on the pattern's n_legs (a gait the leg count has no name for leaves `c` unchanged and returns
+/// false; every six-leg name exists for six legs).
+bool SetGait(AnyController& c, Gait gait);
+
+/// Tells the controller which legs carry load: bit i set = leg i takes part (the indices of the
+/// suite's `disable_leg` and of LegVector). The gait pattern becomes
+/// MaskGaitPattern(current pattern, active) — the subset's gait, by the rule in gait_pattern.hpp —
+/// and the phases keep their values and re-order from there under eq. 3 (no reset, no jump: the
+/// relations change, the state does not). From the next step on, legs outside `active` never
+/// trigger (their trigger bits are 0) and take part in no relation. SetLegMask(c, AllLegs(n_legs))
+/// returns to the intact pattern (the duty factor the robot started with). Bits at or above the
+/// pattern's n_legs are ignored. Not a per-step call, but allocation-free.
+void SetLegMask(AnyController& c, LegMask active);
+/// The legs `c`'s pattern uses (GaitPattern::active).
+LegMask LegMaskOf(const AnyController& c);
+/// The number of legs `c` drives (GaitPattern::n_legs).
+int LegCountOf(const AnyController& c);
 
 }  // namespace gaitgen

@@ -54,44 +54,51 @@ struct PhaseOrganizerParams {
 ///                                     + sin φ_i Σ_j (A_ij sin φ_j − B_ij cos φ_j),
 /// one vectorised sin/cos of the six phases and a dense multiply-add over j, instead of one sine
 /// per relation. Zero weights (no relation) add exactly zero.
-static_assert(kLegs == 6, "the sums below add six terms");
-template <class V, int... J>
-GAITGEN_SIMD_INLINE simd::Legs<V> SinePhaseVelocityOf(const PhaseOrganizerParams& p, const GaitPattern& g,
-                                                     const simd::Legs<V>& phi, std::integer_sequence<int, J...>) {
-  using Legs = simd::Legs<V>;
+/// The first L legs (L = 6 or 8) take part; weights of legs past L must be zero.
+template <class V, int L, int... J>
+GAITGEN_SIMD_INLINE simd::Legs<V, L> SinePhaseVelocityOf(const PhaseOrganizerParams& p, const GaitPattern& g,
+                                                        const simd::Legs<V, L>& phi, std::integer_sequence<int, J...>) {
+  using Legs = simd::Legs<V, L>;
   Legs sin_phi, cos_phi;
   for (int c = 0; c < Legs::kChunks; ++c) simd::SinCos<V>(phi.chunk[c], sin_phi.chunk[c], cos_phi.chunk[c]);
   // Each leg's sin φ_j and cos φ_j in every lane, by register shuffles (not a store and reloads:
   // the phases' dependency chain from one step to the next runs through here).
-  const std::array<V, kLegs> sn = {simd::BroadcastLeg<J, V>(sin_phi)...};
-  const std::array<V, kLegs> cs = {simd::BroadcastLeg<J, V>(cos_phi)...};
+  const std::array<V, L> sn = {simd::BroadcastLeg<J, V, L>(sin_phi)...};
+  const std::array<V, L> cs = {simd::BroadcastLeg<J, V, L>(cos_phi)...};
   Legs out;
   for (int c = 0; c < Legs::kChunks; ++c) {
-    // The six terms of each sum independently, then added as a tree (depth, not count, matters).
-    std::array<V, kLegs> u, v;
-    for (int j = 0; j < kLegs; ++j) {
+    // The L terms of each sum independently, then added as a tree (depth, not count, matters).
+    std::array<V, L> u, v;
+    for (int j = 0; j < L; ++j) {
       const V a = simd::LoadPaddedChunk<V>(g.sin_weight[j], c);
       const V b = simd::LoadPaddedChunk<V>(g.cos_weight[j], c);
       u[j] = a * cs[j] + b * sn[j];
       v[j] = a * sn[j] - b * cs[j];
     }
-    const V u_sum = ((u[0] + u[1]) + (u[2] + u[3])) + (u[4] + u[5]);
-    const V v_sum = ((v[0] + v[1]) + (v[2] + v[3])) + (v[4] + v[5]);
+    V u_sum, v_sum;
+    if constexpr (L == 6) {
+      u_sum = ((u[0] + u[1]) + (u[2] + u[3])) + (u[4] + u[5]);
+      v_sum = ((v[0] + v[1]) + (v[2] + v[3])) + (v[4] + v[5]);
+    } else {
+      u_sum = ((u[0] + u[1]) + (u[2] + u[3])) + ((u[4] + u[5]) + (u[6] + u[7]));
+      v_sum = ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
+    }
     out.chunk[c] = p.gain * (cos_phi.chunk[c] * u_sum + sin_phi.chunk[c] * v_sum);
   }
   return out;
 }
 
-template <class V>
-GAITGEN_SIMD_INLINE simd::Legs<V> SinePhaseVelocity(const PhaseOrganizerParams& p, const GaitPattern& g,
-                                                   const simd::Legs<V>& phi) {
-  return SinePhaseVelocityOf<V>(p, g, phi, std::make_integer_sequence<int, kLegs>{});
+template <class V, int L>
+GAITGEN_SIMD_INLINE simd::Legs<V, L> SinePhaseVelocity(const PhaseOrganizerParams& p, const GaitPattern& g,
+                                                      const simd::Legs<V, L>& phi) {
+  return SinePhaseVelocityOf<V, L>(p, g, phi, std::make_integer_sequence<int, L>{});
 }
 
 /// φ̇ of eq. 3 for every leg, rad/time.
 inline LegVector PhaseVelocity(const PhaseOrganizerParams& p, const GaitPattern& g, const LegVector& phi) {
   if (p.form == OrderingForm::kSine)
-    return simd::ToLegVector(SinePhaseVelocity<simd::GenericVec>(p, g, simd::LoadLegs<simd::GenericVec>(phi.data())));
+    return simd::ToLegVector(
+        SinePhaseVelocity<simd::GenericVec>(p, g, simd::LoadLegs<simd::GenericVec, kMaxLegs>(phi.data())));
   LegVector sum = LegVector::Zero();
   for (int r = 0; r < g.relation_count; ++r) {
     const PhaseRelation& rel = g.relations[r];
@@ -109,16 +116,16 @@ inline LegVector PhaseVelocity(const PhaseOrganizerParams& p, const GaitPattern&
 }
 
 /// φ ← wrap(φ + dt·φ̇) on vectors of legs: into [0, 2π).
-template <class V>
-GAITGEN_SIMD_INLINE void AdvancePhases(simd::Legs<V>& phi, const simd::Legs<V>& dphi, double dt) {
-  for (int c = 0; c < simd::Legs<V>::kChunks; ++c) phi.chunk[c] = simd::WrapTwoPi<V>(phi.chunk[c] + dt * dphi.chunk[c]);
+template <class V, int L>
+GAITGEN_SIMD_INLINE void AdvancePhases(simd::Legs<V, L>& phi, const simd::Legs<V, L>& dphi, double dt) {
+  for (int c = 0; c < simd::Legs<V, L>::kChunks; ++c) phi.chunk[c] = simd::WrapTwoPi<V>(phi.chunk[c] + dt * dphi.chunk[c]);
 }
 
 /// One Euler step of eq. 3; phases stay in [0, 2π).
 inline void StepPhaseOrganizer(const PhaseOrganizerParams& p, const GaitPattern& g, LegVector& phi, double dt) {
   using V = simd::GenericVec;
-  auto lanes = simd::LoadLegs<V>(phi.data());
-  AdvancePhases<V>(lanes, simd::LoadLegs<V>(PhaseVelocity(p, g, phi).data()), dt);
+  auto lanes = simd::LoadLegs<V, kMaxLegs>(phi.data());
+  AdvancePhases<V>(lanes, simd::LoadLegs<V, kMaxLegs>(PhaseVelocity(p, g, phi).data()), dt);
   simd::StoreLegs<V>(phi.data(), lanes);
 }
 

@@ -28,29 +28,29 @@ struct RbfLayerParams {
 /// The leg centres w_i, one column per leg (eq. 1), state units. Stored row by row, so each
 /// state component of the six centres is one contiguous vector of legs (simd::Legs).
 template <int D>
-using LegCenters = Eigen::Matrix<double, D, kLegs, Eigen::RowMajor>;
+using LegCenters = Eigen::Matrix<double, D, kMaxLegs, Eigen::RowMajor>;
 
-/// The rows of LegCenters as vectors of legs: component k of the six centres.
-template <class V, int D>
-using CenterRows = std::array<simd::Legs<V>, D>;
+/// The rows of LegCenters as vectors of the first L legs: component k of the centres.
+template <class V, int D, int L = kLegs>
+using CenterRows = std::array<simd::Legs<V, L>, D>;
 
-template <class V, int D>
-GAITGEN_SIMD_INLINE CenterRows<V, D> LoadCenterRows(const LegCenters<D>& w) {
-  CenterRows<V, D> rows;
-  for (int k = 0; k < D; ++k) rows[k] = simd::LoadLegs<V>(w.data() + k * kLegs);
+template <class V, int D, int L = kLegs>
+GAITGEN_SIMD_INLINE CenterRows<V, D, L> LoadCenterRows(const LegCenters<D>& w) {
+  CenterRows<V, D, L> rows;
+  for (int k = 0; k < D; ++k) rows[k] = simd::LoadLegs<V, L>(w.data() + k * kMaxLegs);
   return rows;
 }
-template <class V, int D>
-GAITGEN_SIMD_INLINE void StoreCenterRows(LegCenters<D>& w, const CenterRows<V, D>& rows) {
-  for (int k = 0; k < D; ++k) simd::StoreLegs<V>(w.data() + k * kLegs, rows[k]);
+template <class V, int D, int L>
+GAITGEN_SIMD_INLINE void StoreCenterRows(LegCenters<D>& w, const CenterRows<V, D, L>& rows) {
+  for (int k = 0; k < D; ++k) simd::StoreLegs<V, L>(w.data() + k * kMaxLegs, rows[k]);
 }
 
 /// Eq. 2 on vectors of legs: p_i = exp(−ψ_φ ‖φ̂ − φ_i‖²), circle metric, any finite phases.
-template <class V>
-GAITGEN_SIMD_INLINE simd::Legs<V> TargetSignalLanes(const RbfLayerParams& p, double phase_estimate,
-                                                   const simd::Legs<V>& phases) {
-  simd::Legs<V> out;
-  for (int c = 0; c < simd::Legs<V>::kChunks; ++c) {
+template <class V, int L>
+GAITGEN_SIMD_INLINE simd::Legs<V, L> TargetSignalLanes(const RbfLayerParams& p, double phase_estimate,
+                                                      const simd::Legs<V, L>& phases) {
+  simd::Legs<V, L> out;
+  for (int c = 0; c < simd::Legs<V, L>::kChunks; ++c) {
     // ‖φ̂ − φ_i‖² is the square of the signed shorter arc: no absolute value needed.
     const V d = simd::SignedArc<V>(simd::Splat<V>(phase_estimate), phases.chunk[c]);
     out.chunk[c] = simd::ExpUpTo709<V>(-p.psi_phase * d * d);
@@ -59,22 +59,22 @@ GAITGEN_SIMD_INLINE simd::Legs<V> TargetSignalLanes(const RbfLayerParams& p, dou
 }
 
 /// Eq. 1, one Euler step, on vectors of legs: w_i += dt·rate·p_i·(y − w_i).
-template <class V, int D>
-GAITGEN_SIMD_INLINE void GrossbergLanes(const RbfLayerParams& p, CenterRows<V, D>& rows, const Eigen::Matrix<double, D, 1>& y,
-                                        const simd::Legs<V>& target, double dt) {
+template <class V, int D, int L>
+GAITGEN_SIMD_INLINE void GrossbergLanes(const RbfLayerParams& p, CenterRows<V, D, L>& rows,
+                                        const Eigen::Matrix<double, D, 1>& y, const simd::Legs<V, L>& target, double dt) {
   const double rate = dt * p.learning_rate;
-  for (int c = 0; c < simd::Legs<V>::kChunks; ++c) {
+  for (int c = 0; c < simd::Legs<V, L>::kChunks; ++c) {
     const V gain = rate * target.chunk[c];
     for (int k = 0; k < D; ++k) rows[k].chunk[c] += gain * (y[k] - rows[k].chunk[c]);
   }
 }
 
 /// φ(y; w_i) = exp(−ψ‖y − w_i‖²) on vectors of legs.
-template <class V, int D>
-GAITGEN_SIMD_INLINE simd::Legs<V> LegOutputLanes(const RbfLayerParams& p, const CenterRows<V, D>& rows,
-                                                const Eigen::Matrix<double, D, 1>& y) {
-  simd::Legs<V> out;
-  for (int c = 0; c < simd::Legs<V>::kChunks; ++c) {
+template <class V, int D, int L>
+GAITGEN_SIMD_INLINE simd::Legs<V, L> LegOutputLanes(const RbfLayerParams& p, const CenterRows<V, D, L>& rows,
+                                                   const Eigen::Matrix<double, D, 1>& y) {
+  simd::Legs<V, L> out;
+  for (int c = 0; c < simd::Legs<V, L>::kChunks; ++c) {
     V norm2{};
     for (int k = 0; k < D; ++k) {
       const V off = y[k] - rows[k].chunk[c];
@@ -88,7 +88,7 @@ GAITGEN_SIMD_INLINE simd::Legs<V> LegOutputLanes(const RbfLayerParams& p, const 
 /// p_i = exp(−ψ_φ ‖φ̂ − φ_i‖²) of eq. 2 with the circle metric; any finite phases.
 inline LegVector TargetSignals(const RbfLayerParams& p, double phase_estimate, const LegVector& phases) {
   using V = simd::GenericVec;
-  return simd::ToLegVector(TargetSignalLanes<V>(p, phase_estimate, simd::LoadLegs<V>(phases.data())));
+  return simd::ToLegVector(TargetSignalLanes<V>(p, phase_estimate, simd::LoadLegs<V, kMaxLegs>(phases.data())));
 }
 
 /// One Euler step of eq. 1, ẇ_i = (y − w_i) p_i.
@@ -96,8 +96,8 @@ template <int D>
 void StepGrossberg(const RbfLayerParams& p, LegCenters<D>& w, const Eigen::Matrix<double, D, 1>& y, const LegVector& target,
                    double dt) {
   using V = simd::GenericVec;
-  CenterRows<V, D> rows = LoadCenterRows<V, D>(w);
-  GrossbergLanes<V, D>(p, rows, y, simd::LoadLegs<V>(target.data()), dt);
+  CenterRows<V, D, kMaxLegs> rows = LoadCenterRows<V, D, kMaxLegs>(w);
+  GrossbergLanes<V, D>(p, rows, y, simd::LoadLegs<V, kMaxLegs>(target.data()), dt);
   StoreCenterRows<V, D>(w, rows);
 }
 
@@ -105,7 +105,7 @@ void StepGrossberg(const RbfLayerParams& p, LegCenters<D>& w, const Eigen::Matri
 template <int D>
 LegVector LegOutputs(const RbfLayerParams& p, const LegCenters<D>& w, const Eigen::Matrix<double, D, 1>& y) {
   using V = simd::GenericVec;
-  return simd::ToLegVector(LegOutputLanes<V, D>(p, LoadCenterRows<V, D>(w), y));
+  return simd::ToLegVector(LegOutputLanes<V, D>(p, LoadCenterRows<V, D, kMaxLegs>(w), y));
 }
 
 }  // namespace gaitgen

@@ -288,14 +288,18 @@ GAITGEN_SIMD_INLINE V SignedArc(V a, V b) {
   return x - RoundToInt<V>(x * (1.0 / kTwoPi)) * kTwoPi;
 }
 
-/// A value per leg in vectors V of W lanes: ⌈kLegs/W⌉ chunks (SSE2: three of 2 legs, AVX2: two
-/// of 4, AVX-512: one of 8), lanes past kLegs padding (zero on load). The learner's code path
-/// for an instruction set uses the vectors of that width, so no operation is split or wasted
-/// beyond the padding.
-template <class V>
+/// A value per leg in vectors V of W lanes, for the first L legs (L = 6 or kMaxLegs = 8):
+/// ⌈L/W⌉ chunks (six legs: SSE2 three of 2 legs, AVX2 two of 4, AVX-512 one of 8; eight legs:
+/// four, two, one), lanes past L padding (zero on load). The learner's code path for an
+/// instruction set uses the vectors of that width, so no operation is split or wasted beyond the
+/// padding; robots of up to six legs run the L = 6 code, which is the six-legged robot's code of
+/// before the leg count became a run-time value, instruction for instruction.
+template <class V, int L = kLegs>
 struct Legs {
+  static_assert(L == 6 || L == 8, "leg lanes come in the six-leg and the eight-leg form");
   static constexpr int kWidth = kWidthOf<V>;
-  static constexpr int kChunks = (kLegs + kWidth - 1) / kWidth;
+  static constexpr int kLanes = L;
+  static constexpr int kChunks = (L + kWidth - 1) / kWidth;
   std::array<V, kChunks> chunk;
 };
 
@@ -307,43 +311,42 @@ GAITGEN_SIMD_INLINE Vec<8> Join(Vec<4> lo, Vec<2> hi) {
 }
 GAITGEN_SIMD_INLINE Vec<4> Widen(Vec<2> v) { return __builtin_shufflevector(v, Vec<2>{}, 0, 1, 2, 3); }
 
-/// kLegs consecutive doubles at p (no read past them), padding lanes zero.
-template <class V>
-GAITGEN_SIMD_INLINE Legs<V> LoadLegs(const double* p) {
-  static_assert(kLegs == 6, "the pieces below are for six legs");
-  Legs<V> out;
-  if constexpr (kWidthOf<V> == 8) {
+/// L consecutive doubles at p (no read past them), padding lanes zero.
+template <class V, int L = kLegs>
+GAITGEN_SIMD_INLINE Legs<V, L> LoadLegs(const double* p) {
+  Legs<V, L> out;
+  if constexpr (L == 6 && kWidthOf<V> == 8) {
     out.chunk[0] = Join(Load<Vec<4>>(p), Load<Vec<2>>(p + 4));
-  } else if constexpr (kWidthOf<V> == 4) {
+  } else if constexpr (L == 6 && kWidthOf<V> == 4) {
     out.chunk[0] = Load<Vec<4>>(p);
     out.chunk[1] = Widen(Load<Vec<2>>(p + 4));
   } else {
-    for (int c = 0; c < Legs<V>::kChunks; ++c) out.chunk[c] = Load<V>(p + c * kWidthOf<V>);
+    for (int c = 0; c < Legs<V, L>::kChunks; ++c) out.chunk[c] = Load<V>(p + c * kWidthOf<V>);
   }
   return out;
 }
-/// The kLegs legs of `legs` to p (no write past them).
-template <class V>
-GAITGEN_SIMD_INLINE void StoreLegs(double* p, const Legs<V>& legs) {
-  if constexpr (kWidthOf<V> == 8) {
+/// The L legs of `legs` to p (no write past them).
+template <class V, int L>
+GAITGEN_SIMD_INLINE void StoreLegs(double* p, const Legs<V, L>& legs) {
+  if constexpr (L == 6 && kWidthOf<V> == 8) {
     Store<Vec<4>>(p, __builtin_shufflevector(legs.chunk[0], legs.chunk[0], 0, 1, 2, 3));
     Store<Vec<2>>(p + 4, __builtin_shufflevector(legs.chunk[0], legs.chunk[0], 4, 5));
-  } else if constexpr (kWidthOf<V> == 4) {
+  } else if constexpr (L == 6 && kWidthOf<V> == 4) {
     Store<Vec<4>>(p, legs.chunk[0]);
     Store<Vec<2>>(p + 4, __builtin_shufflevector(legs.chunk[1], legs.chunk[1], 0, 1));
   } else {
-    for (int c = 0; c < Legs<V>::kChunks; ++c) Store<V>(p + c * kWidthOf<V>, legs.chunk[c]);
+    for (int c = 0; c < Legs<V, L>::kChunks; ++c) Store<V>(p + c * kWidthOf<V>, legs.chunk[c]);
   }
 }
 /// Every lane set to leg J's value.
-template <int J, class V>
-GAITGEN_SIMD_INLINE V BroadcastLeg(const Legs<V>& legs) {
+template <int J, class V, int L>
+GAITGEN_SIMD_INLINE V BroadcastLeg(const Legs<V, L>& legs) {
   constexpr int W = kWidthOf<V>;
-  constexpr int L = J % W;
+  constexpr int K = J % W;
   const V v = legs.chunk[J / W];
-  if constexpr (W == 8) return __builtin_shufflevector(v, v, L, L, L, L, L, L, L, L);
-  else if constexpr (W == 4) return __builtin_shufflevector(v, v, L, L, L, L);
-  else return __builtin_shufflevector(v, v, L, L);
+  if constexpr (W == 8) return __builtin_shufflevector(v, v, K, K, K, K, K, K, K, K);
+  else if constexpr (W == 4) return __builtin_shufflevector(v, v, K, K, K, K);
+  else return __builtin_shufflevector(v, v, K, K);
 }
 
 /// Chunk c of a padded column (kPaddedLegs doubles: every chunk a full load).
@@ -351,10 +354,10 @@ template <class V>
 GAITGEN_SIMD_INLINE V LoadPaddedChunk(const PaddedLegColumn& column, int c) {
   return Load<V>(column.data() + c * kWidthOf<V>);
 }
-template <class V>
-GAITGEN_SIMD_INLINE LegVector ToLegVector(const Legs<V>& legs) {
-  LegVector out;
-  StoreLegs<V>(out.data(), legs);
+template <class V, int L>
+GAITGEN_SIMD_INLINE LegVector ToLegVector(const Legs<V, L>& legs) {
+  LegVector out = LegVector::Zero();
+  StoreLegs<V, L>(out.data(), legs);
   return out;
 }
 
