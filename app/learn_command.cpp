@@ -22,7 +22,10 @@ namespace {
 
 struct LearnOptions {
   std::string cpg = "matsuoka";
-  std::string gait = "tripod";
+  int legs = kLegs;
+  std::optional<std::string> gait;  // default: β = 1/2 (tripod on six legs, trot on four)
+  std::optional<double> duty;
+  std::optional<std::string> legs_lost;
   std::optional<std::string> ordering;  // default: the preset's
   std::string preset = "default";
   std::optional<double> zeta;
@@ -36,11 +39,11 @@ struct LearnOptions {
   std::vector<std::string> set;
 };
 
-std::string TraceHeader(int dim) {
+std::string TraceHeader(int dim, int n_legs) {
   std::string h = "step,t,a,s,epsilon,p_sig,phase_estimate";
-  for (int i = 1; i <= kLegs; ++i) h += fmt::format(",phi{}", i);
-  for (int i = 1; i <= kLegs; ++i) h += fmt::format(",out{}", i);
-  for (int i = 1; i <= kLegs; ++i) h += fmt::format(",trigger{}", i);
+  for (int i = 1; i <= n_legs; ++i) h += fmt::format(",phi{}", i);
+  for (int i = 1; i <= n_legs; ++i) h += fmt::format(",out{}", i);
+  for (int i = 1; i <= n_legs; ++i) h += fmt::format(",trigger{}", i);
   for (int k = 1; k <= dim; ++k) h += fmt::format(",y{}", k);
   return h + "\n";
 }
@@ -48,20 +51,20 @@ std::string TraceHeader(int dim) {
 void AppendTraceRow(std::string& out, const ControllerSnapshot& s, double dt) {
   fmt::format_to(std::back_inserter(out), "{},{:.4f},{:.8g},{:.8g},{:.8g},{:.6g},{:.6g}", s.steps,
                  static_cast<double>(s.steps) * dt, s.a, s.s, s.epsilon, s.pivot_activation, s.phase_estimate);
-  for (int i = 0; i < kLegs; ++i) fmt::format_to(std::back_inserter(out), ",{:.6g}", s.phases[i]);
-  for (int i = 0; i < kLegs; ++i) fmt::format_to(std::back_inserter(out), ",{:.6g}", s.outputs[i]);
-  for (int i = 0; i < kLegs; ++i) fmt::format_to(std::back_inserter(out), ",{}", (s.triggers >> i) & 1);
+  for (int i = 0; i < s.n_legs; ++i) fmt::format_to(std::back_inserter(out), ",{:.6g}", s.phases[i]);
+  for (int i = 0; i < s.n_legs; ++i) fmt::format_to(std::back_inserter(out), ",{:.6g}", s.outputs[i]);
+  for (int i = 0; i < s.n_legs; ++i) fmt::format_to(std::back_inserter(out), ",{}", (s.triggers >> i) & 1);
   for (int k = 0; k < s.dim; ++k) fmt::format_to(std::back_inserter(out), ",{:.8g}", s.y[k]);
   out += '\n';
 }
 
 int RunLearn(const LearnOptions& o) {
   const CpgKind kind = ParseCpgFlag(o.cpg);
-  const Gait gait = ParseGaitFlag(o.gait);
+  const GaitPattern pattern = ParseGaitPatternFlags(o.legs, o.gait, o.duty, o.legs_lost);
   const Preset preset = ParsePresetFlag(o.preset);
   const std::uint64_t seed = ParseSeedFlag(o.seed);
   CheckOutputFlags({{"--json", o.json}, {"--trace", o.trace}});
-  ControllerConfig config = DefaultConfig(kind, gait, preset);
+  ControllerConfig config = DefaultConfig(kind, pattern, preset);
   if (o.ordering) config.learner.ordering.form = ParseOrderingFlag(*o.ordering);
   if (o.zeta) {
     if (kind != CpgKind::kVanDerPol) throw UsageError(fmt::format("--zeta {} is a Van der Pol parameter; --cpg is '{}'", *o.zeta, o.cpg));
@@ -72,7 +75,7 @@ int RunLearn(const LearnOptions& o) {
   ApplySetFlags(c, o.set);
 
   std::string trace;
-  if (!o.trace.empty()) trace = TraceHeader(DimensionOf(c));
+  if (!o.trace.empty()) trace = TraceHeader(DimensionOf(c), pattern.n_legs);
   const auto start = std::chrono::steady_clock::now();
   bool diverged = false;
   long diverged_at = -1;
@@ -95,8 +98,13 @@ int RunLearn(const LearnOptions& o) {
 
   // The summary goes to stdout, or to stderr when stdout carries the JSON.
   std::FILE* summary = IsStandardOutput(o.json) ? stderr : stdout;
-  fmt::print(summary, "gaitgen learn: {} CPG, {} gait, {} ordering, preset {}, seed {}\n", o.cpg, o.gait,
+  std::string lost;
+  for (int i = 0; i < pattern.n_legs; ++i)
+    if (!HasLeg(pattern.active, i)) lost += fmt::format("{}{}", lost.empty() ? "" : ",", i);
+  fmt::print(summary, "gaitgen learn: {} CPG, {} gait, {} ordering, preset {}, seed {}\n", o.cpg, GaitName(pattern.gait),
              OrderingName(config.learner.ordering.form), o.preset, seed);
+  fmt::print(summary, "  {} legs{}, duty factor {:.4f}, at least {} feet down\n", pattern.n_legs,
+             lost.empty() ? std::string() : fmt::format(" ({} lost)", lost), pattern.DutyFactor(), pattern.min_feet_down);
   fmt::print(summary, "  {} iterations of dt {} ({:.3f} s wall)\n", diverged ? diverged_at : o.iterations, o.dt, wall);
   if (diverged) {
     fmt::print(summary, "  DIVERGED: the state left the finite range at step {}\n", diverged_at);
@@ -104,11 +112,11 @@ int RunLearn(const LearnOptions& o) {
     fmt::print(summary, "  learned a        {:.6f}   (1/T measured {:.6f}, error {:.3f}%)\n", s.a, 1.0 / e.period_measured,
                100.0 * e.frequency_error);
     fmt::print(summary, "  period measured  {:.4f} time units ({:.1f} steps)\n", e.period_measured, e.period_measured / o.dt);
-    fmt::print(summary, "  phases (rad)     {:.3f}\n", fmt::join(s.phases.data(), s.phases.data() + kLegs, " "));
+    fmt::print(summary, "  phases (rad)     {:.3f}\n", fmt::join(s.phases.data(), s.phases.data() + s.n_legs, " "));
     fmt::print(summary, "  order error      {:.4f} rad\n", e.order_error);
     fmt::print(summary, "  timing error     {:.4f} rad (phases of the leg outputs' peaks)\n", e.timing_error);
     fmt::print(summary, "  min peak         {:.3f} (trigger threshold {})\n", e.min_peak_activation, config.learner.trigger_threshold);
-    fmt::print(summary, "  lift-offs/period {:.2f}\n", fmt::join(e.lift_offs_per_period.data(), e.lift_offs_per_period.data() + kLegs, " "));
+    fmt::print(summary, "  lift-offs/period {:.2f}\n", fmt::join(e.lift_offs_per_period.data(), e.lift_offs_per_period.data() + e.n_legs, " "));
     fmt::print(summary, "  pivot ε          {:.5f}, {} pulses\n", s.epsilon, s.pulses);
   }
   if (!o.json.empty()) {
@@ -137,7 +145,10 @@ Command AddLearnCommand(CLI::App& root) {
   auto o = std::make_shared<LearnOptions>();
   CLI::App* app = root.add_subcommand("learn", "Run the self-organizing learning and report what it learned");
   app->add_option("--cpg", o->cpg, "CPG: matsuoka | vdp | coupled-matsuoka")->capture_default_str();
-  app->add_option("--gait", o->gait, "Gait: tripod | transition | wave")->capture_default_str();
+  app->add_option("--legs", o->legs, "Number of legs: even, 4..8")->capture_default_str();
+  app->add_option("--gait", o->gait, "Gait: tripod | transition | wave (six legs), trot | walk (four), wave (any); default β = 1/2");
+  app->add_option("--duty", o->duty, "Duty factor β in [0.5, 1) instead of a named gait (Δφ = 2π(1 − β))");
+  app->add_option("--legs-lost", o->legs_lost, "Legs that carry no load, I,J,... (indices 0..N−1 as the suite's disable_leg)");
   app->add_option("--ordering", o->ordering, "Phase organizer (eq. 3) form: paper (as printed) | wrapped | sine (default preset: sine; paper preset: paper)");
   app->add_option("--preset", o->preset, "Parameter preset: default | paper")->capture_default_str();
   app->add_option("--zeta", o->zeta, "Van der Pol damping ζ (> 0; default 3)")->check(PositiveFinite());

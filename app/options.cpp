@@ -15,7 +15,8 @@ CpgKind ParseCpgFlag(const std::string& value, const std::string& flag) {
 }
 
 Gait ParseGaitFlag(const std::string& value, const std::string& flag) {
-  if (auto g = ParseGait(value)) return *g;
+  // Six legs (walk, the suite): the names Table 1 has.
+  if (auto g = ParseGait(value); g && NamedDutyFactor(*g, kLegs)) return *g;
   throw UsageError(fmt::format("{} '{}': expected one of tripod, transition, wave", flag, value));
 }
 
@@ -105,6 +106,57 @@ CLI::Validator NumberCheck(bool positive) {
       positive ? "POSITIVE" : "FINITE");
 }
 }  // namespace
+
+GaitPattern ParseGaitPatternFlags(int n_legs, const std::optional<std::string>& gait, const std::optional<double>& duty,
+                                  const std::optional<std::string>& legs_lost) {
+  if (!ValidLegCount(n_legs))
+    throw UsageError(fmt::format("--legs {}: expected an even number of legs from 4 to {}", n_legs, kMaxLegs));
+  if (gait && duty)
+    throw UsageError(fmt::format("--gait '{}' and --duty {}: give one of them (a named gait has its own duty factor)", *gait, *duty));
+  GaitPattern intact;
+  if (duty) {
+    if (!ValidDutyFactor(*duty))
+      throw UsageError(fmt::format("--duty {}: expected a duty factor (fraction of the cycle a foot is down) in [0.5, 1)", *duty));
+    intact = MakeGaitPattern(n_legs, *duty);
+  } else {
+    const std::string name = gait.value_or(n_legs == 6 ? "tripod" : n_legs == 4 ? "trot" : "");
+    std::string names;
+    for (Gait g : {Gait::kTripod, Gait::kTransition, Gait::kWave, Gait::kTrot, Gait::kWalk})
+      if (NamedDutyFactor(g, n_legs)) names += fmt::format("{}{}", names.empty() ? "" : ", ", GaitName(g));
+    if (name.empty()) intact = MakeGaitPattern(n_legs, 0.5);
+    else {
+      const auto parsed = ParseGait(name);
+      const auto named = parsed ? MakeNamedGaitPattern(n_legs, *parsed) : std::nullopt;
+      if (!named)
+        throw UsageError(fmt::format("--gait '{}': expected one of {} for {} legs (or --duty β)", name, names, n_legs));
+      intact = *named;
+    }
+  }
+  LegMask active = AllLegs(n_legs);
+  if (legs_lost) {
+    const std::string& text = *legs_lost;
+    auto bad = [&](const std::string& why) {
+      return UsageError(fmt::format("--legs-lost '{}': {}; expected distinct leg indices 0..{} separated by commas", text, why, n_legs - 1));
+    };
+    std::size_t at = 0;
+    while (true) {
+      const std::size_t comma = text.find(',', at);
+      const std::string item = text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+      int leg = -1;
+      const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), leg);
+      if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos || ec != std::errc() ||
+          end != item.data() + item.size())
+        throw bad(fmt::format("'{}' is not a leg index", item));
+      if (leg >= n_legs) throw bad(fmt::format("leg {} does not exist on {} legs", leg, n_legs));
+      if (!HasLeg(active, leg)) throw bad(fmt::format("leg {} is listed twice", leg));
+      active = static_cast<LegMask>(active & ~(1u << leg));
+      if (comma == std::string::npos) break;
+      at = comma + 1;
+    }
+    if (active == 0) throw bad("no leg would be left");
+  }
+  return MaskGaitPattern(intact, active);
+}
 
 CLI::Validator FiniteNumber() { return NumberCheck(false); }
 CLI::Validator PositiveFinite() { return NumberCheck(true); }

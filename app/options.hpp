@@ -4,6 +4,7 @@
 /// messages that name the flag, the value and what was expected.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,6 +36,13 @@ void CheckOutputFlags(const std::vector<std::pair<std::string, std::string>>& fl
 
 /// Whether `path` ("-", /dev/stdout, ...) is this process's standard output.
 bool IsStandardOutput(const std::string& path);
+
+/// The gait pattern of `--legs N`, `--gait NAME` or `--duty β` (not both), `--legs-lost I,J,...`
+/// (leg indices as the suite's `disable_leg`: 0..N−1, each at most once, at least one leg left).
+/// Neither --gait nor --duty: β = 1/2 (tripod for six legs, trot for four). Throws UsageError
+/// naming the flag, the value and what was expected.
+GaitPattern ParseGaitPatternFlags(int n_legs, const std::optional<std::string>& gait, const std::optional<double>& duty,
+                                  const std::optional<std::string>& legs_lost);
 
 /// A CLI11 check that rejects NaN and infinities.
 CLI::Validator FiniteNumber();

@@ -7,6 +7,7 @@ add_executable(core_tests
   cpg_test.cpp
   frequency_estimator_test.cpp
   gait_pattern_test.cpp
+  legs_test.cpp
   measures_test.cpp
   phase_organizer_test.cpp
   pivot_neuron_test.cpp

@@ -113,7 +113,9 @@ TEST_P(EveryCpg, EachLegTriggersOncePerPeriod) {
   }
   for (int i = 0; i < kLegs; ++i) EXPECT_NEAR(count[i], periods, 1.0) << "leg " << i + 1;
   // The evaluation counts the same triggers over whole periods: exactly one per leg.
-  EXPECT_EQ(e.lift_offs_per_period, LegVector::Ones());
+  EXPECT_EQ(e.lift_offs_per_period.head<kLegs>(), (Eigen::Matrix<double, kLegs, 1>::Ones()));
+  // Legs the robot does not have are not counted.
+  EXPECT_TRUE(std::isnan(e.lift_offs_per_period[kLegs]));
 }
 
 TEST_P(EveryCpg, PivotEndsOnTheLimitCycleAndCentresNearIt) {
@@ -286,7 +288,7 @@ TEST(ObservationNoise, WithoutHysteresisPulsesAndLiftOffsMultiply) {
   const NoisyCount n = RunNoisy(0.9, 0.5, periods);
   EXPECT_GT(n.pulses, 2 * periods);          // a is pushed to about twice the frequency
   EXPECT_GT(n.frequency_error, 0.5);
-  EXPECT_GT(n.triggers.minCoeff(), 3 * periods);
+  EXPECT_GT(n.triggers.head<kLegs>().minCoeff(), 3 * periods);
 }
 
 // Mid-run changes (the robustness suite's events), on the plain value types.

@@ -66,6 +66,8 @@ ControllerSnapshot Snapshot(const AnyController& c) {
         s.targets = l.targets;
         s.outputs = l.outputs;
         s.triggers = l.triggers;
+        s.n_legs = x.params.learner.gait.n_legs;
+        s.active = x.params.learner.gait.active;
         return s;
       },
       c);

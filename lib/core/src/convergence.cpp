@@ -6,7 +6,7 @@ namespace gaitgen {
 
 bool ConvergenceDetector::Update(const ControllerSnapshot& s, const GaitPattern& gait, double time, double dt) {
   if (s.triggers != 0 && meter.period > 0.0)
-    for (int i = 0; i < kLegs; ++i)
+    for (int i = 0; i < kMaxLegs; ++i)
       if ((s.triggers & (1u << i)) && time - dt - peaks.last_peak[i] < kMinLiftOffIntervalPeriods * meter.period) ++extra_lift_offs;
   peaks.Update(s.triggers, time, dt);
   if (!meter.Update(PeriodSignal(s), time)) return false;
@@ -21,8 +21,9 @@ bool ConvergenceDetector::Update(const ControllerSnapshot& s, const GaitPattern&
   c.period = period;
   c.frequency_error = std::abs(s.a * period - 1.0);
   c.order_error = OrderError(gait, s.phases);
-  bool fresh = peaks.Complete();
-  for (int i = 0; i < kLegs && fresh; ++i) fresh = time - peaks.last_peak[i] <= kStalePeriods * period;
+  bool fresh = peaks.Complete(gait.active);
+  for (int i = 0; i < kMaxLegs && fresh; ++i)
+    if (HasLeg(gait.active, i)) fresh = time - peaks.last_peak[i] <= kStalePeriods * period;
   if (fresh) c.timing_error = OrderError(gait, peaks.PeakPhases(period));
   c.extra_lift_offs = extra;
   // NaN compares false, so an unmeasurable error fails the check.

@@ -248,14 +248,22 @@ GaitPattern MaskGaitPattern(const GaitPattern& intact, LegMask active) {
   std::array<int, kMaxLegs> compact{};
   for (const Side& s : {l, r})
     for (int k = 0; k < s.count; ++k) compact[static_cast<std::size_t>(s.legs[static_cast<std::size_t>(k)])] = k;
-  // The ladder: the intact β, then β = 1 − k/N above it, k = N/2 .. 1.
-  std::array<double, kMaxLegs / 2 + 1> ladder{};
+  // The ladder: the intact β, then β = 1 − k/N above it (k = N/2 .. 1) and, when the active legs
+  // make a smaller robot of M legs, its own rungs 1 − k/M too; ascending, without repeats.
+  std::array<double, kMaxLegs + 1> ladder{};
   int rungs = 0;
   ladder[static_cast<std::size_t>(rungs++)] = beta0;
-  for (int k = n / 2; k >= 1; --k) {
-    const double b = 1.0 - static_cast<double>(k) / n;
-    if (b > beta0 + 1e-12) ladder[static_cast<std::size_t>(rungs++)] = b;
-  }
+  auto add_rungs = [&](int legs) {
+    for (int k = legs / 2; k >= 1; --k) {
+      const double b = 1.0 - static_cast<double>(k) / legs;
+      bool known = false;
+      for (int q = 0; q < rungs; ++q) known = known || std::abs(ladder[static_cast<std::size_t>(q)] - b) < 1e-12;
+      if (b > beta0 + 1e-12 && !known) ladder[static_cast<std::size_t>(rungs++)] = b;
+    }
+  };
+  add_rungs(n);
+  if (pairs) add_rungs(2 * l.count);
+  std::sort(ladder.begin() + 1, ladder.begin() + rungs);
   GaitPattern fallback;
   for (int k = 0; k < rungs; ++k) {
     const double beta = ladder[static_cast<std::size_t>(k)];

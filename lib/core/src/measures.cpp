@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace gaitgen {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
 
 bool PeriodMeter::Update(double value, double time) {
   bool measured = false;
@@ -62,18 +67,22 @@ bool PeriodMeter::Update(double value, double time) {
 
 void PeakTracker::Update(std::uint8_t triggers, double time, double dt) {
   if (triggers == 0) return;
-  for (int i = 0; i < kLegs; ++i)
+  for (int i = 0; i < kMaxLegs; ++i)
     if (triggers & (1u << i)) last_peak[i] = time - dt;
 }
 
 
 LegVector PeakTracker::PeakPhases(double period) const {
   LegVector phases;
-  for (int i = 0; i < kLegs; ++i) phases[i] = WrapTwoPi(kTwoPi * last_peak[i] / period);
+  for (int i = 0; i < kMaxLegs; ++i) phases[i] = WrapTwoPi(kTwoPi * last_peak[i] / period);
   return phases;
 }
 
-bool PeakTracker::Complete() const { return last_peak.allFinite(); }
+bool PeakTracker::Complete(LegMask legs) const {
+  for (int i = 0; i < kMaxLegs; ++i)
+    if (HasLeg(legs, i) && !std::isfinite(last_peak[i])) return false;
+  return true;
+}
 
 bool IsFiniteSnapshot(const ControllerSnapshot& s, double limit) {
   auto ok = [limit](double v) { return std::isfinite(v) && std::abs(v) <= limit; };
@@ -86,6 +95,8 @@ bool IsFiniteSnapshot(const ControllerSnapshot& s, double limit) {
 LearningEvaluation Evaluate(const AnyController& c, double dt, int settle_periods) {
   LearningEvaluation e;
   AnyController x = c;
+  const LegMask legs = LearnerParamsOf(x).gait.active;
+  e.n_legs = LearnerParamsOf(x).gait.n_legs;
   e.order_error = OrderError(LearnerParamsOf(x).gait, Snapshot(x).phases);
   // Measure the period over `settle_periods` cycles. The meter's first two periods are read at
   // levels taken from partial cycles, so they are skipped.
@@ -111,11 +122,13 @@ LearningEvaluation Evaluate(const AnyController& c, double dt, int settle_period
     // The triggers of whole measured periods: from the crossing that ends the first counted period
     // to the crossing that ends the last (settle_periods − 1 periods).
     if (periods > kSkipped && periods < settle_periods + kSkipped)
-      for (int i = 0; i < kLegs; ++i) lift_offs[i] += (s.triggers >> i) & 1u;
+      for (int i = 0; i < kMaxLegs; ++i) lift_offs[i] += (s.triggers >> i) & 1u;
   }
   if (periods < settle_periods + kSkipped) return e;  // no steady oscillation found: period stays NaN
   e.period_measured = sum / settle_periods;
   if (settle_periods > 1) e.lift_offs_per_period = lift_offs / static_cast<double>(settle_periods - 1);
+  for (int i = 0; i < kMaxLegs; ++i)
+    if (!HasLeg(legs, i)) e.lift_offs_per_period[i] = kNaN;
   e.frequency_error = std::abs(Snapshot(x).a * e.period_measured - 1.0);
   // One more period: where does each leg's output peak, and how high?
   const long n = static_cast<long>(std::ceil(e.period_measured / dt));
@@ -124,15 +137,20 @@ LearningEvaluation Evaluate(const AnyController& c, double dt, int settle_period
   for (long k = 0; k < n; ++k) {
     Step(x, dt);
     const ControllerSnapshot s = Snapshot(x);
-    for (int i = 0; i < kLegs; ++i)
+    for (int i = 0; i < kMaxLegs; ++i)
       if (s.outputs[i] > best[i]) {
         best[i] = s.outputs[i];
         best_t[i] = static_cast<double>(k) * dt;
       }
   }
-  for (int i = 0; i < kLegs; ++i) e.peak_phases[i] = WrapTwoPi(kTwoPi * best_t[i] / e.period_measured);
-  e.peak_heights = best;
-  e.min_peak_activation = best.minCoeff();
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < kMaxLegs; ++i) {
+    const bool used = HasLeg(legs, i);
+    e.peak_phases[i] = used ? WrapTwoPi(kTwoPi * best_t[i] / e.period_measured) : kNaN;
+    e.peak_heights[i] = used ? best[i] : kNaN;
+    if (used) lowest = std::min(lowest, best[i]);
+  }
+  e.min_peak_activation = lowest;
   e.timing_error = OrderError(LearnerParamsOf(x).gait, e.peak_phases);
   return e;
 }

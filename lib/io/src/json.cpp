@@ -6,9 +6,9 @@ namespace gaitgen::io {
 
 Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
-Json LegArray(const LegVector& v) {
+Json LegArray(const LegVector& v, int n_legs) {
   Json a = Json::array();
-  for (int i = 0; i < kLegs; ++i) a.push_back(Number(v[i]));
+  for (int i = 0; i < n_legs && i < kMaxLegs; ++i) a.push_back(Number(v[i]));
   return a;
 }
 
@@ -18,13 +18,20 @@ Json VectorJson(const CpgVector& v, int dim) {
   for (int k = 0; k < dim; ++k) a.push_back(Number(v[k]));
   return a;
 }
+// Indices of the robot's legs outside the pattern's mask.
+Json LostLegs(const GaitPattern& g) {
+  Json a = Json::array();
+  for (int i = 0; i < g.n_legs; ++i)
+    if (!HasLeg(g.active, i)) a.push_back(i);
+  return a;
+}
 }  // namespace
 
 Json LearnedJson(const ControllerSnapshot& s) {
   Json centers = Json::array();
-  for (int i = 0; i < kLegs; ++i) centers.push_back(VectorJson(s.centers.col(i), s.dim));
+  for (int i = 0; i < s.n_legs && i < kMaxLegs; ++i) centers.push_back(VectorJson(s.centers.col(i), s.dim));
   return Json{{"a", Number(s.a)},
-              {"phases", LegArray(s.phases)},
+              {"phases", LegArray(s.phases, s.n_legs)},
               {"centers", centers},
               {"pivot", VectorJson(s.pivot_center, s.dim)},
               {"epsilon", Number(s.epsilon)},
@@ -38,9 +45,9 @@ Json MetricsJson(const LearningEvaluation& e) {
               {"order_error", Number(e.order_error)},
               {"timing_error", Number(e.timing_error)},
               {"min_peak_activation", Number(e.min_peak_activation)},
-              {"peak_phases", LegArray(e.peak_phases)},
-              {"peak_heights", LegArray(e.peak_heights)},
-              {"lift_offs_per_period", LegArray(e.lift_offs_per_period)},
+              {"peak_phases", LegArray(e.peak_phases, e.n_legs)},
+              {"peak_heights", LegArray(e.peak_heights, e.n_legs)},
+              {"lift_offs_per_period", LegArray(e.lift_offs_per_period, e.n_legs)},
               {"diverged", e.diverged}};
 }
 
@@ -65,6 +72,11 @@ Json ConfigJson(const ControllerConfig& c, CpgKind kind) {
       {"cpg_params", cpg},
       {"gait", GaitName(l.gait.gait)},
       {"phase_offset", l.gait.phase_offset},
+      {"legs", l.gait.n_legs},
+      {"duty_factor", l.gait.DutyFactor()},
+      {"intact_duty_factor", l.gait.intact_duty_factor},
+      {"legs_lost", LostLegs(l.gait)},
+      {"min_feet_down", l.gait.min_feet_down},
       {"ordering", OrderingName(l.ordering.form)},
       {"ordering_gain", l.ordering.gain},
       {"psi", l.rbf.psi},

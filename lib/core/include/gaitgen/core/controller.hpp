@@ -188,6 +188,9 @@ struct ControllerSnapshot {
   bool pulse = false;
   LegVector phases = LegVector::Zero(), targets = LegVector::Zero(), outputs = LegVector::Zero();
   std::uint8_t triggers = 0;
+  /// The pattern's leg count and the legs it uses (GaitPattern::n_legs, active).
+  int n_legs = kLegs;
+  LegMask active = AllLegs(kLegs);
 };
 ControllerSnapshot Snapshot(const AnyController& c);
 

@@ -198,14 +198,16 @@ class ControllerBatch {
     x.pulse = b.pulse[l] != 0.0;
     // p_i of eq. 2 from the stored φ̂ and φ_i, by the scalar controller's formula (its generic path).
     if (b.steps[l] == b.set_steps[l]) {
-      for (int i_leg = 0; i_leg < kLegs; ++i_leg) x.targets[i_leg] = b.set_targets[i_leg][l];
+      for (int i_leg = 0; i_leg < kMaxLegs; ++i_leg) x.targets[i_leg] = b.set_targets[i_leg][l];
     } else {
       x.targets = TargetSignals(params_.learner.rbf, x.phase_estimate, PhasesOf(b, l));
+      // Legs the step does not run keep the targets they were set with, as in the scalar state.
+      for (int i_leg = LegLanes(); i_leg < kMaxLegs; ++i_leg) x.targets[i_leg] = b.set_targets[i_leg][l];
     }
     x.rising = 0;
     x.triggers = 0;
     x.armed = 0;
-    for (int i_leg = 0; i_leg < kLegs; ++i_leg) {
+    for (int i_leg = 0; i_leg < kMaxLegs; ++i_leg) {
       x.phases[i_leg] = b.phases[i_leg][l];
       x.outputs[i_leg] = b.outputs[i_leg][l];
       for (int k = 0; k < kDim; ++k) x.centers(k, i_leg) = b.centers[i_leg][k][l];
@@ -214,8 +216,10 @@ class ControllerBatch {
       if (b.triggers[i_leg][l] != 0.0) x.triggers |= bit;
       if (b.armed[i_leg][l] != 0.0) x.armed |= bit;
     }
-    // Bits of legs beyond kLegs stay set, as in a freshly made scalar state.
-    x.armed |= static_cast<std::uint8_t>(0xFFu << kLegs);
+    // Bits of legs the step does not run (past the pattern's lanes) stay set, as in a freshly
+    // made scalar state; legs outside the pattern's mask never trigger (as StepLearner).
+    if (LegLanes() < kMaxLegs) x.armed |= static_cast<std::uint8_t>(0xFFu << LegLanes());
+    x.triggers = static_cast<std::uint8_t>(x.triggers & params_.learner.gait.active);
     return s;
   }
 
@@ -232,6 +236,10 @@ class ControllerBatch {
   using Lane = batch_detail::Lane;
   static constexpr int L = kBatchLanes;
 
+  /// Legs the step runs: six for robots of up to six legs (the six-leg code of before the leg count
+  /// became a run-time value), eight otherwise.
+  int LegLanes() const { return params_.learner.gait.n_legs <= 6 ? 6 : kMaxLegs; }
+
   /// kBatchLanes controllers; every quantity an array over them (flags are 0.0 or 1.0).
   struct alignas(64) Block {
     batch_detail::CpgLanes<Cpg> cpg;
@@ -239,14 +247,14 @@ class ControllerBatch {
     Lane epsilon, s, a, in_pulse, pulses, pivot_activation, phase_estimate, pulse;
     // No targets p_i per step: they are a function of φ̂ and the updated φ_i, recomputed by Get.
     // Until a controller is stepped after Set, Get returns the targets it was set with.
-    std::array<Lane, kLegs> phases, outputs, rising, triggers, armed, set_targets;
-    std::array<std::array<Lane, kDim>, kLegs> centers;  // w_i, [leg][component]
+    std::array<Lane, kMaxLegs> phases, outputs, rising, triggers, armed, set_targets;
+    std::array<std::array<Lane, kDim>, kMaxLegs> centers;  // w_i, [leg][component]
     std::array<std::int64_t, kBatchLanes> steps, set_steps;
   };
 
   static LegVector PhasesOf(const Block& b, int l) {
     LegVector phases;
-    for (int i = 0; i < kLegs; ++i) phases[i] = b.phases[i][l];
+    for (int i = 0; i < kMaxLegs; ++i) phases[i] = b.phases[i][l];
     return phases;
   }
 
@@ -264,7 +272,7 @@ class ControllerBatch {
     b.pivot_activation[l] = x.pivot_activation;
     b.phase_estimate[l] = x.phase_estimate;
     b.pulse[l] = x.pulse ? 1.0 : 0.0;
-    for (int i = 0; i < kLegs; ++i) {
+    for (int i = 0; i < kMaxLegs; ++i) {
       b.phases[i][l] = x.phases[i];
       b.outputs[i][l] = x.outputs[i];
       b.set_targets[i][l] = x.targets[i];
@@ -291,13 +299,19 @@ class ControllerBatch {
 
   template <class V>
   GAITGEN_SIMD_INLINE void StepAll(double dt) {
-    for (Block& b : blocks_)
-      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V>(b, l, dt);
+    if (LegLanes() == 6) {
+      for (Block& b : blocks_)
+        for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, 6>(b, l, dt);
+    } else {
+      for (Block& b : blocks_)
+        for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, kMaxLegs>(b, l, dt);
+    }
   }
 
   /// One controller step of the controllers at l .. l + width − 1 of block b, in the order of
-  /// StepController (controller.hpp); each `if` of the scalar code is a Select here.
-  template <class V>
+  /// StepController (controller.hpp); each `if` of the scalar code is a Select here. NL: the legs
+  /// run (LegLanes).
+  template <class V, int NL>
   GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt) const {
     using batch_detail::ExpUpTo709;  // every exponent here is −ψ·d² ≤ 0
     using batch_detail::Flag;
@@ -367,14 +381,14 @@ class ControllerBatch {
     Store<V>(&b.phase_estimate[l], phase_estimate);
 
     // Phase organizer, eq. 3 (PhaseVelocity, StepPhaseOrganizer).
-    std::array<V, kLegs> phi, sum, sin_phi, cos_phi;
-    for (int i = 0; i < kLegs; ++i) {
+    std::array<V, NL> phi, sum, sin_phi, cos_phi;
+    for (int i = 0; i < NL; ++i) {
       phi[i] = Load<V>(&b.phases[i][l]);
       sum[i] = Splat<V>(0.0);
     }
     const OrderingForm form = lp.ordering.form;
     if (form == OrderingForm::kSine)
-      for (int i = 0; i < kLegs; ++i) batch_detail::SinCos<V>(phi[i], sin_phi[i], cos_phi[i]);
+      for (int i = 0; i < NL; ++i) batch_detail::SinCos<V>(phi[i], sin_phi[i], cos_phi[i]);
     for (int n = 0; n < lp.gait.relation_count; ++n) {
       const PhaseRelation& rn = lp.gait.relations[n];
       switch (form) {
@@ -398,7 +412,7 @@ class ControllerBatch {
       }
     }
     const double gain = lp.ordering.gain;
-    for (int i = 0; i < kLegs; ++i) {
+    for (int i = 0; i < NL; ++i) {
       phi[i] = batch_detail::WrapTwoPi<V>(phi[i] + dt * (gain * sum[i]));
       Store<V>(&b.phases[i][l], phi[i]);
     }
@@ -406,7 +420,7 @@ class ControllerBatch {
     // Targets (eq. 2), Grossberg learning (eq. 1), leg outputs and their peaks.
     const RbfLayerParams& rp = lp.rbf;
     const double rate0 = dt * rp.learning_rate;
-    for (int i = 0; i < kLegs; ++i) {
+    for (int i = 0; i < NL; ++i) {
       const V d = batch_detail::SignedArc<V>(phase_estimate, phi[i]);  // squared below: no |·| needed
       const V target = ExpUpTo709<V>(-rp.psi_phase * d * d);
       const V rate = rate0 * target;

@@ -13,8 +13,10 @@
 /// re-convergence times are expressed in. It does not depend on what the controller has learned
 /// (a lost pivot neuron that no longer pulses still leaves the cycles counted).
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 
 #include "gaitgen/core/circle.hpp"
 #include "gaitgen/core/gait_pattern.hpp"
@@ -57,7 +59,9 @@ struct IcrTally {
 };
 
 /// The contralateral pairs and the consecutive ipsilateral pairs (hind–middle, middle–front on
-/// each side), leg indices in the paper's numbering minus one (gait_pattern.hpp).
+/// each side) of the six-legged robot with every leg, leg indices in the paper's numbering minus
+/// one (gait_pattern.hpp). For any leg count and leg mask the pattern itself lists its pairs
+/// (GaitPattern::contralateral_pairs, ipsilateral_pairs); for six legs with all legs they are these.
 inline constexpr std::array<std::array<int, 2>, 3> kContralateralPairs{{{0, 1}, {2, 3}, {4, 5}}};
 inline constexpr std::array<std::array<int, 2>, 4> kIpsilateralPairs{{{2, 4}, {4, 0}, {3, 5}, {5, 1}}};
 
@@ -69,7 +73,8 @@ inline constexpr double kIcrStaleCycles = 1.5;
 /// unit; NaN = never) is more than Δφ/2, half a slot, away from the gait's Δ_ij, or one of the legs
 /// has not lifted off within kIcrStaleCycles cycles. The relation is judged in the direction the
 /// pattern defines it (α_ij > 0); a pair the pattern does not relate is never violated.
-inline bool OrderViolated(const GaitPattern& pattern, int a, int b, const std::array<double, kLegs>& last_lift_off, double now,
+template <std::size_t N>
+inline bool OrderViolated(const GaitPattern& pattern, int a, int b, const std::array<double, N>& last_lift_off, double now,
                           double period) {
   const bool forward = pattern.alpha(a, b) > 0.0;
   if (!forward && !(pattern.alpha(b, a) > 0.0)) return false;
@@ -81,11 +86,19 @@ inline bool OrderViolated(const GaitPattern& pattern, int a, int b, const std::a
   return std::abs(WrapPi(measured - pattern.delta(i, j))) > 0.5 * pattern.phase_offset;
 }
 
-/// Rule (ii) on all seven relations: the number violated.
-inline long OrderViolations(const GaitPattern& pattern, const std::array<double, kLegs>& last_lift_off, double now, double period) {
+/// Rule (ii) on the pattern's pairs (seven for six legs: three contralateral, four ipsilateral):
+/// the number violated. `last_lift_off` holds at least the pattern's n_legs legs.
+template <std::size_t N>
+inline long OrderViolations(const GaitPattern& pattern, const std::array<double, N>& last_lift_off, double now, double period) {
   long n = 0;
-  for (const auto& p : kContralateralPairs) n += OrderViolated(pattern, p[0], p[1], last_lift_off, now, period);
-  for (const auto& p : kIpsilateralPairs) n += OrderViolated(pattern, p[0], p[1], last_lift_off, now, period);
+  for (int k = 0; k < pattern.contralateral_count; ++k) {
+    const auto& p = pattern.contralateral_pairs[static_cast<std::size_t>(k)];
+    if (static_cast<std::size_t>(std::max(p[0], p[1])) < N) n += OrderViolated(pattern, p[0], p[1], last_lift_off, now, period);
+  }
+  for (int k = 0; k < pattern.ipsilateral_count; ++k) {
+    const auto& p = pattern.ipsilateral_pairs[static_cast<std::size_t>(k)];
+    if (static_cast<std::size_t>(std::max(p[0], p[1])) < N) n += OrderViolated(pattern, p[0], p[1], last_lift_off, now, period);
+  }
   return n;
 }
 

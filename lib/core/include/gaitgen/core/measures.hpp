@@ -56,8 +56,8 @@ struct PeakTracker {
   void Update(std::uint8_t triggers, double time, double dt);
   /// Phase of each leg's last peak at period T, rad in [0, 2π); meaningful in differences only.
   LegVector PeakPhases(double period) const;
-  /// Whether every leg has peaked at least once.
-  bool Complete() const;
+  /// Whether every leg of `legs` has peaked at least once (default: the six of the hexapod).
+  bool Complete(LegMask legs = AllLegs(kLegs)) const;
 };
 
 /// What a learning run's result is judged by (the `metrics` of `gaitgen learn --json`).
@@ -70,9 +70,10 @@ struct LearningEvaluation {
   double order_error = std::numeric_limits<double>::quiet_NaN();
   /// OrderError of the phases at which each leg's output actually peaks within one period, rad.
   double timing_error = std::numeric_limits<double>::quiet_NaN();
-  /// Smallest per-leg output peak within that period, in (0, 1].
+  /// Smallest per-leg output peak within that period over the pattern's active legs, in (0, 1].
   double min_peak_activation = std::numeric_limits<double>::quiet_NaN();
-  /// Phase of each leg's output peak within the period (from its start), rad.
+  /// Phase of each leg's output peak within the period (from its start), rad. Here and below,
+  /// entries of legs outside the pattern's active legs are NaN.
   LegVector peak_phases = LegVector::Zero();
   /// Height of each leg's output peak within the period.
   LegVector peak_heights = LegVector::Zero();
@@ -83,6 +84,8 @@ struct LearningEvaluation {
   LegVector lift_offs_per_period = LegVector::Constant(std::numeric_limits<double>::quiet_NaN());
   /// True when the evaluation saw NaN, infinity or blow-up.
   bool diverged = false;
+  /// The pattern's leg count (how many entries of the per-leg vectors mean something).
+  int n_legs = kLegs;
 };
 
 /// Whether every quantity of `s` is finite and bounded by `limit` in magnitude (blow-up check).

@@ -13,7 +13,7 @@ namespace gaitgen::io {
 using Json = nlohmann::ordered_json;
 
 /// Six leg values as a JSON array in the paper's numbering (index 0 = leg 1).
-Json LegArray(const LegVector& v);
+Json LegArray(const LegVector& v, int n_legs = kLegs);
 
 /// The learned quantities of a controller: a, phases, centres, pivot, ε, s.
 Json LearnedJson(const ControllerSnapshot& s);
