@@ -121,7 +121,7 @@ GaitPattern ParseGaitPatternFlags(int n_legs, const std::optional<std::string>& 
   } else {
     const std::string name = gait.value_or(n_legs == 6 ? "tripod" : n_legs == 4 ? "trot" : "");
     std::string names;
-    for (Gait g : {Gait::kTripod, Gait::kTransition, Gait::kWave, Gait::kTrot, Gait::kWalk})
+    for (Gait g : {Gait::kTripod, Gait::kTransition, Gait::kTrot, Gait::kWalk, Gait::kWave})
       if (NamedDutyFactor(g, n_legs)) names += fmt::format("{}{}", names.empty() ? "" : ", ", GaitName(g));
     if (name.empty()) intact = MakeGaitPattern(n_legs, 0.5);
     else {

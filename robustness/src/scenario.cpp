@@ -175,7 +175,8 @@ class Reader {
   }
   Gait GaitOf(const YAML::Node& n, const std::string& field) const {
     const std::string s = String(n, field);
-    if (auto g = ParseGait(s)) return *g;
+    // The suite's robots have six legs: the names of Table 1 (trot and walk are four-legged).
+    if (auto g = ParseGait(s); g && NamedDutyFactor(*g, kLegs)) return *g;
     Fail(n, field, fmt::format("unknown gait '{}' (expected tripod, transition or wave)", s));
   }
 

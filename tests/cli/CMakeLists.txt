@@ -1,5 +1,5 @@
 # End-to-end tests of the `gaitgen` command line: exit codes, messages, JSON and CSV outputs.
-add_executable(cli_tests learn_cli_test.cpp output_cli_test.cpp numbers_cli_test.cpp)
+add_executable(cli_tests learn_cli_test.cpp legs_cli_test.cpp output_cli_test.cpp numbers_cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json gaitgen_warnings)
 target_compile_definitions(cli_tests PRIVATE GAITGEN_BINARY="$<TARGET_FILE:gaitgen>")
 add_dependencies(cli_tests gaitgen)

@@ -7,6 +7,7 @@
 #include <new>
 
 #include "gaitgen/core/controller.hpp"
+#include "gaitgen/core/convergence.hpp"
 #include "gaitgen/core/measures.hpp"
 
 namespace {
@@ -37,6 +38,23 @@ TEST(Allocation, ControllerStepsAllocateNothing) {
       peaks.Update(s.triggers, k * 0.01, 0.01);
     }
     EXPECT_EQ(g_allocations.load() - before, 0) << CpgName(kind);
+  }
+}
+
+TEST(Allocation, NLegControllersAndLegMasksAllocateNothing) {
+  // Four and eight legs, and a leg mask set and cleared between steps (what the world does when a
+  // leg fails and comes back), with the convergence detector judging every step.
+  for (const GaitPattern& pattern : {*MakeNamedGaitPattern(4, Gait::kWalk), *MakeNamedGaitPattern(8, Gait::kWave)}) {
+    AnyController x = MakeController(CpgKind::kMatsuoka, DefaultConfig(CpgKind::kMatsuoka, pattern), 1);
+    ConvergenceDetector d;
+    const long before = g_allocations.load();
+    for (int k = 0; k < 6000; ++k) {
+      if (k == 2000) SetLegMask(x, static_cast<LegMask>(AllLegs(pattern.n_legs) & ~1u));
+      if (k == 4000) SetLegMask(x, AllLegs(pattern.n_legs));
+      Step(x, 0.01);
+      d.Update(Snapshot(x), LearnerParamsOf(x).gait, k * 0.01, 0.01);
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << pattern.n_legs << " legs";
   }
 }
 

@@ -159,9 +159,8 @@ TEST(Legs, RandomStartsReachEveryPattern) {
                 kSeeds, latest);
     // Measured (AVX2 path, seeds 1..10): 10 of 10 for trot, tripod, β = 1/2 on eight legs with and
     // without a lost leg; 9 for walk, β = 3/4 on eight legs, the hexapod without its middles; 8 for
-    // transition, wave, the hexapod without leg 4; 7 for the eight-legged wave. The starts that
-    // fail are the learner's failures of issue 10 (transition and wave fail at a similar rate on
-    // six legs), not the leg count's.
+    // transition, wave, the hexapod without leg 4; 7 for the eight-legged wave. The misses are not
+    // traced here; six-leg transition and wave miss at a similar rate in the suite (issue 10).
     EXPECT_GE(n, 7) << c.n_legs << " legs " << c.gait;
     total += kSeeds;
     reached += n;
