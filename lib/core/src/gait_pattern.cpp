@@ -166,6 +166,11 @@ GaitPattern MakeGaitPattern(Gait gait) {
   return MakeGaitPattern(kLegs, NamedDutyFactor(gait, kLegs).value_or(0.5), NamedDutyFactor(gait, kLegs) ? gait : Gait::kTripod);
 }
 
+const GaitPattern& TripodPattern() {
+  static const GaitPattern tripod = MakeGaitPattern(Gait::kTripod);
+  return tripod;
+}
+
 std::optional<GaitPattern> MakeNamedGaitPattern(int n_legs, Gait gait) {
   const auto beta = NamedDutyFactor(gait, n_legs);
   if (!beta) return std::nullopt;

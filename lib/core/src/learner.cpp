@@ -4,6 +4,8 @@
 // AVX-512 vector hold six legs. Robots of up to six legs run the six-lane body, seven or eight
 // legs the eight-lane one (four, two or one vectors): one predictable branch per step.
 
+#include <array>
+
 #include "gaitgen/core/controller.hpp"
 
 namespace gaitgen {
@@ -32,8 +34,9 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   GrossbergLanes<V, D>(p.rbf, rows, y, targets, dt);
   StoreCenterRows<V, D>(s.centers, rows);
   // Leg outputs and their peaks.
-  LegVector out = s.outputs;
-  simd::StoreLegs<V>(out.data(), LegOutputLanes<V, D>(p.rbf, rows, y));
+  const simd::Legs<V, L> out_lanes = LegOutputLanes<V, D>(p.rbf, rows, y);
+  std::array<double, kPaddedLegs> out;
+  simd::StoreLegs<V>(out.data(), out_lanes);
   std::uint8_t rising = 0, triggers = 0, armed = s.armed;
   for (int i = 0; i < L; ++i) {
     const auto bit = static_cast<std::uint8_t>(1u << i);
@@ -48,28 +51,27 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   // Legs outside the pattern's mask (lost, or past its leg count) never trigger.
   s.triggers = static_cast<std::uint8_t>(triggers & p.gait.active);
   s.armed = armed;
-  s.outputs = out;
+  simd::StoreLegs<V>(s.outputs.data(), out_lanes);
 }
 
-template <int D>
+// One function per instruction set and lane count, so the six-lane body is compiled on its own
+// as it was before the eight-lane one existed.
+template <int D, int L>
 __attribute__((noinline)) void StepLearnerGeneric(const LearnerParams& p, LearnerState<D>& s,
                                                   const Eigen::Matrix<double, D, 1>& y, double dt) {
-  if (p.gait.n_legs <= 6) StepLearnerBody<D, simd::Vec<2>, 6>(p, s, y, dt);
-  else StepLearnerBody<D, simd::Vec<2>, 8>(p, s, y, dt);
+  StepLearnerBody<D, simd::Vec<2>, L>(p, s, y, dt);
 }
 #if defined(__x86_64__) && defined(__GNUC__)
-template <int D>
+template <int D, int L>
 __attribute__((noinline, target("avx2,fma"))) void StepLearnerAvx2(const LearnerParams& p, LearnerState<D>& s,
                                                                    const Eigen::Matrix<double, D, 1>& y, double dt) {
-  if (p.gait.n_legs <= 6) StepLearnerBody<D, simd::Vec<4>, 6>(p, s, y, dt);
-  else StepLearnerBody<D, simd::Vec<4>, 8>(p, s, y, dt);
+  StepLearnerBody<D, simd::Vec<4>, L>(p, s, y, dt);
 }
-template <int D>
+template <int D, int L>
 __attribute__((noinline, target("avx512f,avx512dq"))) void StepLearnerAvx512(const LearnerParams& p, LearnerState<D>& s,
                                                                              const Eigen::Matrix<double, D, 1>& y,
                                                                              double dt) {
-  if (p.gait.n_legs <= 6) StepLearnerBody<D, simd::Vec<8>, 6>(p, s, y, dt);
-  else StepLearnerBody<D, simd::Vec<8>, 8>(p, s, y, dt);
+  StepLearnerBody<D, simd::Vec<8>, L>(p, s, y, dt);
 }
 #endif
 
@@ -77,14 +79,16 @@ __attribute__((noinline, target("avx512f,avx512dq"))) void StepLearnerAvx512(con
 
 template <int D>
 void StepLearner(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y, double dt) {
+  const bool six = p.gait.n_legs <= 6;
 #if defined(__x86_64__) && defined(__GNUC__)
   switch (ControllerIsa()) {
-    case SimdIsa::kAvx512: return StepLearnerAvx512<D>(p, s, y, dt);
-    case SimdIsa::kAvx2: return StepLearnerAvx2<D>(p, s, y, dt);
+    case SimdIsa::kAvx512: return six ? StepLearnerAvx512<D, 6>(p, s, y, dt) : StepLearnerAvx512<D, 8>(p, s, y, dt);
+    case SimdIsa::kAvx2: return six ? StepLearnerAvx2<D, 6>(p, s, y, dt) : StepLearnerAvx2<D, 8>(p, s, y, dt);
     case SimdIsa::kGeneric: break;
   }
 #endif
-  StepLearnerGeneric<D>(p, s, y, dt);
+  if (six) StepLearnerGeneric<D, 6>(p, s, y, dt);
+  else StepLearnerGeneric<D, 8>(p, s, y, dt);
 }
 
 template void StepLearner<2>(const LearnerParams&, LearnerState<2>&, const Eigen::Matrix<double, 2, 1>&, double);

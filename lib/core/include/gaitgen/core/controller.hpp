@@ -34,7 +34,7 @@ struct LearnerParams {
   PhaseOrganizerParams ordering;
   RbfLayerParams rbf;
   /// The gait's relations Δ_ij, α_ij and offset Δφ (§4.1, Table 1).
-  GaitPattern gait = MakeGaitPattern(Gait::kTripod);
+  GaitPattern gait = TripodPattern();
   /// A leg output's local maximum triggers lift-off only if it reaches this height, in (0, 1).
   /// Not in the paper, which triggers on "peaks". This is the one lift-off rule of the project:
   /// the controller's triggers drive the world's legs and the robustness suite's virtual feet and

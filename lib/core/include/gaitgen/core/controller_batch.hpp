@@ -283,29 +283,31 @@ class ControllerBatch {
     }
   }
 
-  // One function per code path; each inlines the whole step for its vector width, so the
-  // compiler generates it for that instruction set.
-  __attribute__((noinline)) void StepGeneric(double dt) {
-    StepAll<batch_detail::Vec<2>>(dt);
+  // One function per code path and leg lane count; each inlines the whole step for its vector
+  // width, so the compiler generates it for that instruction set, and the six-leg body is
+  // compiled on its own as it was before the eight-leg one existed.
+  void StepGeneric(double dt) { LegLanes() == 6 ? StepGenericLegs<6>(dt) : StepGenericLegs<kMaxLegs>(dt); }
+  template <int NL>
+  __attribute__((noinline)) void StepGenericLegs(double dt) {
+    StepAll<batch_detail::Vec<2>, NL>(dt);
   }
 #if defined(__x86_64__) && defined(__GNUC__)
-  __attribute__((noinline, target("avx2,fma"))) void StepAvx2(double dt) {
-    StepAll<batch_detail::Vec<4>>(dt);
+  void StepAvx2(double dt) { LegLanes() == 6 ? StepAvx2Legs<6>(dt) : StepAvx2Legs<kMaxLegs>(dt); }
+  void StepAvx512(double dt) { LegLanes() == 6 ? StepAvx512Legs<6>(dt) : StepAvx512Legs<kMaxLegs>(dt); }
+  template <int NL>
+  __attribute__((noinline, target("avx2,fma"))) void StepAvx2Legs(double dt) {
+    StepAll<batch_detail::Vec<4>, NL>(dt);
   }
-  __attribute__((noinline, target("avx512f,avx512dq"))) void StepAvx512(double dt) {
-    StepAll<batch_detail::Vec<8>>(dt);
+  template <int NL>
+  __attribute__((noinline, target("avx512f,avx512dq"))) void StepAvx512Legs(double dt) {
+    StepAll<batch_detail::Vec<8>, NL>(dt);
   }
 #endif
 
-  template <class V>
+  template <class V, int NL>
   GAITGEN_SIMD_INLINE void StepAll(double dt) {
-    if (LegLanes() == 6) {
-      for (Block& b : blocks_)
-        for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, 6>(b, l, dt);
-    } else {
-      for (Block& b : blocks_)
-        for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, kMaxLegs>(b, l, dt);
-    }
+    for (Block& b : blocks_)
+      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, NL>(b, l, dt);
   }
 
   /// One controller step of the controllers at l .. l + width − 1 of block b, in the order of

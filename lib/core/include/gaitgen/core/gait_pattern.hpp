@@ -149,6 +149,10 @@ constexpr bool ValidDutyFactor(double beta) { return beta >= 0.5 && beta < 1.0; 
 /// Exactly MakeGaitPattern(6, NamedDutyFactor(gait, 6), gait).
 GaitPattern MakeGaitPattern(Gait gait);
 
+/// MakeGaitPattern(Gait::kTripod), built once: the default of every LearnerParams (a controller's
+/// parameters are default-constructed often, and a pattern takes microseconds to build).
+const GaitPattern& TripodPattern();
+
 /// The pattern for `n_legs` legs (ValidLegCount) with duty factor `beta` (ValidDutyFactor),
 /// Δφ = 2π(1 − β): every contralateral pair in antiphase (Δ_{left,right} = π, Δ_{right,left} = −π);
 /// along each side the target phase falls by Δφ from one leg to the next, front to back
