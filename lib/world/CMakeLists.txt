@@ -13,6 +13,7 @@ add_library(gaitgen_world
   src/leg_kinematics.cpp
   src/leg_stepper.cpp
   src/gait_monitor.cpp
+  src/leg_loss.cpp
   src/walker.cpp
   src/trace_csv.cpp
   # The world's JSON lives with io's JSON but needs the world's types, so it is built here

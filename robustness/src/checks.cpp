@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "results_fields.hpp"
@@ -24,6 +25,14 @@ bool Fails(Outcome o) { return o == Outcome::kFail || o == Outcome::kXpass; }
 
 std::string ReconvergenceCheckName(int event_index, const std::string& label) {
   return fmt::format("re-convergence after event {} ({})", event_index + 1, label);
+}
+
+std::string SpeedCheckName(int event_index, const std::string& label) {
+  return fmt::format("speed after event {} ({})", event_index + 1, label);
+}
+
+std::string FallCheckName(int event_index, const std::string& label) {
+  return fmt::format("no fall after event {} ({})", event_index + 1, label);
 }
 
 io::Json ToJson(const Expectation& e) {
@@ -59,7 +68,11 @@ io::Json Definition(const io::Json& sc) {
   if (d.contains("events") && d["events"].is_array())
     for (io::Json& e : d["events"])
       if (e.is_object())
-        for (const char* k : {"label", "line", "expect", "reason"}) e.erase(k);
+        for (const char* k : {"label", "line", "expect", "reason"}) {
+          e.erase(k);
+          for (const char* t : {"speed_target", "no_fall"})
+            if (e.contains(t) && e[t].is_object()) e[t].erase(k);
+        }
   return d;
 }
 
@@ -116,6 +129,21 @@ std::vector<ScenarioSample> ReadSamples(const io::Json& results, const std::stri
       e.label = r.String(events[k], "label", ew);
       e.at = r.Number(events[k], "at", ew);
       e.expect = ReadExpectation(r, events[k], ew);
+      if (events[k].contains("speed_target")) {
+        const io::Json& target = r.At(events[k], "speed_target", ew);
+        const std::string sw = ew + ".speed_target";
+        e.speed_target.set = true;
+        e.speed_target.fraction = r.Number(target, "fraction", sw);
+        const double cycles = r.Number(target, "cycles", sw);
+        if (!(cycles >= 1 && cycles <= 1000 && cycles == std::floor(cycles)))
+          r.Fail(sw + ".cycles", fmt::format("expected a whole number of cycles in [1, 1000], got {}", cycles));
+        e.speed_target.cycles = static_cast<int>(cycles);
+        e.speed_target.expect = ReadExpectation(r, target, sw);
+      }
+      if (events[k].contains("no_fall")) {
+        e.no_fall.set = true;
+        e.no_fall.expect = ReadExpectation(r, r.At(events[k], "no_fall", ew), ew + ".no_fall");
+      }
       s.events.push_back(std::move(e));
     }
     s.definition = Definition(sc);
@@ -166,6 +194,8 @@ std::vector<ScenarioSample> ReadSamples(const io::Json& results, const std::stri
       }
       const double lost = r.OptionalNumber(events[k], "distance_lost_m", ew);
       if (std::isfinite(lost)) e.distance_lost.push_back(lost);
+      if (e.speed_target.set) e.speed_fractions.push_back(r.OptionalNumber(events[k], "speed_fraction", ew));
+      if (e.no_fall.set && events[k].contains("fell_after") && r.Bool(events[k], "fell_after", ew)) ++e.fell;
     }
   }
   return out;
@@ -186,9 +216,15 @@ Evaluation EvaluateChecks(const io::Json& results, const std::string& source) {
       // Only in one shard's results: this shard has none of the scenario's runs.
       for (std::string_view n : {kRunsCompletedCheck, kDivergenceCheck, kConvergenceCheck})
         ev.checks.push_back({s.name, std::string(n), -1, Outcome::kPending, "no runs of this scenario in these results"});
-      for (std::size_t k = 0; k < s.events.size(); ++k)
-        ev.checks.push_back({s.name, ReconvergenceCheckName(static_cast<int>(k), s.events[k].label), static_cast<int>(k),
-                             Outcome::kPending, "no runs of this scenario in these results"});
+      for (std::size_t k = 0; k < s.events.size(); ++k) {
+        const int index = static_cast<int>(k);
+        const std::string& label = s.events[k].label;
+        ev.checks.push_back({s.name, ReconvergenceCheckName(index, label), index, Outcome::kPending, "no runs of this scenario in these results"});
+        if (s.events[k].speed_target.set)
+          ev.checks.push_back({s.name, SpeedCheckName(index, label), index, Outcome::kPending, "no runs of this scenario in these results"});
+        if (s.events[k].no_fall.set)
+          ev.checks.push_back({s.name, FallCheckName(index, label), index, Outcome::kPending, "no runs of this scenario in these results"});
+      }
       continue;
     }
     // Runs that broke are never a finding: the check cannot be marked as expected to fail.
@@ -220,6 +256,30 @@ Evaluation EvaluateChecks(const io::Json& results, const std::string& source) {
       else
         ev.checks.push_back(Decide(s.name, ReconvergenceCheckName(index, e.label), index,
                                    e.runs > 0 && AtLeast(e.within, s.thresholds.min_reconverged_fraction, e.runs), e.expect, measured));
+      if (e.speed_target.set) {
+        int met = 0;
+        double lowest = std::numeric_limits<double>::infinity();
+        for (double f : e.speed_fractions) {
+          met += f >= e.speed_target.fraction;  // NaN (window shorter than the cycles) misses
+          if (f < lowest) lowest = f;
+        }
+        const std::string m = fmt::format("{} kept at least {:.0f}% of the control's speed after {} gait cycles (lowest {}); "
+                                          "required: every run",
+                                          Share(met, e.reached), 100.0 * e.speed_target.fraction, e.speed_target.cycles,
+                                          std::isinf(lowest) ? std::string("n/a") : fmt::format("{:.0f}%", 100.0 * lowest));
+        if (ev.partial)
+          ev.checks.push_back({s.name, SpeedCheckName(index, e.label), index, Outcome::kPending, m + " in this shard (decided when merged)"});
+        else
+          ev.checks.push_back(Decide(s.name, SpeedCheckName(index, e.label), index, e.reached > 0 && met == e.reached,
+                                     e.speed_target.expect, m));
+      }
+      if (e.no_fall.set) {
+        const std::string m = fmt::format("{} fell after the event; required: none", Share(e.fell, e.reached));
+        if (ev.partial)
+          ev.checks.push_back({s.name, FallCheckName(index, e.label), index, Outcome::kPending, m + " in this shard (decided when merged)"});
+        else
+          ev.checks.push_back(Decide(s.name, FallCheckName(index, e.label), index, e.reached > 0 && e.fell == 0, e.no_fall.expect, m));
+      }
     }
   }
   return ev;

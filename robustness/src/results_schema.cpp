@@ -143,10 +143,18 @@ std::map<std::string, ScenarioShape> CheckSuite(const Checker& c, const io::Json
     if (window.size() != 2 || !window[0].is_number() || !window[1].is_number())
       c.Fail(f + ".plot_window", fmt::format("expected [before, after], got {}", Show(window)));
     const io::Json& events = c.Array(sc, f, "events");
+    // Results written before leg adaptation have no `adapt` and no event targets.
+    if (sc.contains("adapt")) c.OneOf(sc, f, "adapt", {"off", "told", "detect"});
     for (std::size_t k = 0; k < events.size(); ++k) {
       const std::string ef = Checker::At(f + ".events", k);
       c.String(events[k], ef, "label");
       c.Number(events[k], ef, "at");
+      if (events[k].contains("speed_target")) {
+        const io::Json& t = c.Object(events[k], ef, "speed_target");
+        c.Number(t, ef + ".speed_target", "fraction", std::numeric_limits<double>::min(), 10.0);
+        c.Integer(t, ef + ".speed_target", "cycles", 1, 1000);
+      }
+      if (events[k].contains("no_fall")) c.Object(events[k], ef, "no_fall");
     }
     shapes[name] = {events.size()};
   }
@@ -186,6 +194,13 @@ void CheckRun(const Checker& c, const io::Json& run, const std::string& f, long 
                           "speed_before_mps", "speed_after_mps", "control_distance_m", "distance_lost_m", "distance_lost_percent"})
       c.NumberOrNull(e, ef, n);
     c.Number(e, ef, "window_end");
+    // Leg-loss measures (absent from results written before them; typed when present).
+    for (const char* n : {"cycles_distance_m", "cycles_time_s", "cycles_control_distance_m", "transition_speed_fraction",
+                          "settled_distance_m", "settled_control_distance_m", "speed_fraction", "margin_min_before_m",
+                          "margin_positive_before", "margin_min_after_m", "margin_positive_after", "load_change_delay_s"})
+      if (e.contains(n)) c.NumberOrNull(e, ef, n);
+    if (e.contains("speed_cycles")) c.Integer(e, ef, "speed_cycles", 1, 1000);
+    if (e.contains("load_mask_after")) c.Integer(e, ef, "load_mask_after", 0, 63);
   }
 }
 

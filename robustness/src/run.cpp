@@ -205,6 +205,11 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
   long last_crossings = 0;
   std::vector<double> event_ct(sc.events.size(), kNaN);
   auto tally = [&] { return IcrTally{b.Icr(icr), b.Cycles(d)}; };
+  // World runs: the speed window of the current event and its load mask at the event.
+  long cycles_at_event = 0;
+  bool speed_pending = false, settled = false;
+  double distance_at_cycles = 0.0, control_at_cycles = 0.0;
+  int mask_at_event = 63;
 
   auto close_event = [&](double end_time) {
     book.Close(tally(), nullptr, nullptr);
@@ -219,6 +224,16 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
       e.distance_after_m = b.Distance() - distance_at_event;
       if (end_time > e.time) e.speed_after_mps = e.distance_after_m / (end_time - e.time);
       e.fell_after = b.FellSince(e.time);
+      e.margin_min_after_m = b.MarginMin();
+      e.margin_positive_after = b.MarginPositive();
+      e.load_mask_after = b.LoadMask();
+      speed_pending = false;
+      if (settled) {
+        settled = false;
+        e.settled_distance_m = b.Distance() - distance_at_cycles;
+        e.settled_control_distance_m = b.ControlDistance() - control_at_cycles;
+        if (std::abs(e.settled_control_distance_m) > 0.0) e.speed_fraction = e.settled_distance_m / e.settled_control_distance_m;
+      }
       if (b.HasControl()) {
         e.control_distance_m = b.ControlDistance() - control_at_event;
         e.distance_lost_m = e.control_distance_m - e.distance_after_m;
@@ -251,13 +266,21 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
         if (t_prev > time_at_event) e.speed_before_mps = e.distance_before_m / (t_prev - time_at_event);
         distance_at_event = b.Distance();
         if (b.HasControl()) control_at_event = b.ControlDistance();
+        e.margin_min_before_m = b.MarginMin();
+        e.margin_positive_before = b.MarginPositive();
+        b.StartMarginWindow();
+        cycles_at_event = b.Cycles(d);
+        e.speed_cycles = ev.speed_target.set ? ev.speed_target.cycles : 5;
+        speed_pending = b.HasControl();
       }
       time_at_event = t_prev;
       ApplyToController(ev, b.Controller(), config, rng, sigma);
 #ifdef GAITGEN_INJECTED_RECOVERY_REGRESSION
       InjectRecoveryRegression(b.Controller());
 #endif
+      mask_at_event = b.LoadMask();
       b.ApplyWorld(ev);
+      if (b.IsWorld() && b.LoadMask() != mask_at_event) e.load_change_delay_s = 0.0;
       event_ct[next] = b.ControllerTime();
       d.Restart(event_ct[next]);
       current = static_cast<int>(next);
@@ -268,6 +291,20 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
       for (int i = 0; i < DimensionOf(b.Controller()); ++i) offset[i] = sigma * rng.Normal();
     const long controller_steps = b.Step(offset);
     const double t = static_cast<double>(k) * step_time;
+    if (b.IsWorld() && current >= 0) {
+      EventResult& e = r.events[static_cast<std::size_t>(current)];
+      if (std::isnan(e.load_change_delay_s) && b.LoadMask() != mask_at_event) e.load_change_delay_s = t - e.time;
+      if (speed_pending && b.Cycles(d) - cycles_at_event >= e.speed_cycles) {
+        speed_pending = false;
+        e.cycles_time_s = t - time_at_event;
+        e.cycles_distance_m = b.Distance() - distance_at_event;
+        e.cycles_control_distance_m = b.ControlDistance() - control_at_event;
+        if (std::abs(e.cycles_control_distance_m) > 0.0) e.transition_speed_fraction = e.cycles_distance_m / e.cycles_control_distance_m;
+        distance_at_cycles = b.Distance();
+        control_at_cycles = b.ControlDistance();
+        settled = true;
+      }
+    }
     const ControllerSnapshot s = Snapshot(b.Controller());
     if (!IsFiniteSnapshot(s) || b.Diverged()) {
       r.status = "diverged";
@@ -369,6 +406,10 @@ struct AloneBackend {
   double ControlDistance() const { return kNaN; }
   void TraceWorld(std::string&) const {}
   void Finish(RunResult&) const {}
+  double MarginMin() const { return kNaN; }
+  double MarginPositive() const { return kNaN; }
+  void StartMarginWindow() {}
+  int LoadMask() const { return 63; }
 };
 
 AnyController MakeStartController(const Scenario& sc, std::uint64_t seed, ControllerConfig& config) {
@@ -422,6 +463,10 @@ struct WorldBackend {
     }
   }
   IcrViolations Icr(const IcrViolations&) const { return w.Measures().icr_violations; }
+  double MarginMin() const { return w.stability_window().Min(); }
+  double MarginPositive() const { return w.stability_window().PositiveFraction(); }
+  void StartMarginWindow() { w.StartStabilityWindow(); }
+  int LoadMask() const { return w.load_mask(); }
   double Distance() const { return w.Measures().distance_m; }
   /// Whether the robot fell at or after walking time `t`, s.
   bool FellSince(double t) const {
@@ -470,6 +515,7 @@ void RunWorld(const Scenario& sc, std::uint64_t seed, AnyController c, const Con
   // ICR violations count from the first step of walking: the run splits them into the learning
   // transient, recovery and the converged gait itself (run.hpp).
   wc.world.monitor.transient_s = 0.0;
+  wc.adapt = world::ParseLegAdapt(sc.adapt).value_or(world::LegAdapt::kOff);
   world::Walker w(wc);
   WorldBackend b{w, sc.dt};
   // Every world run with events is paired with a control run in the same process: the same
@@ -562,7 +608,21 @@ io::Json ToJson(const RunResult& r) {
                       {"control_distance_m", Number(e.control_distance_m)},
                       {"distance_lost_m", Number(e.distance_lost_m)},
                       {"distance_lost_percent", Number(e.distance_lost_percent)},
-                      {"fell_after", e.fell_after}});
+                      {"fell_after", e.fell_after},
+                      {"speed_cycles", e.speed_cycles},
+                      {"cycles_distance_m", Number(e.cycles_distance_m)},
+                      {"cycles_time_s", Number(e.cycles_time_s)},
+                      {"cycles_control_distance_m", Number(e.cycles_control_distance_m)},
+                      {"transition_speed_fraction", Number(e.transition_speed_fraction)},
+                      {"settled_distance_m", Number(e.settled_distance_m)},
+                      {"settled_control_distance_m", Number(e.settled_control_distance_m)},
+                      {"speed_fraction", Number(e.speed_fraction)},
+                      {"margin_min_before_m", Number(e.margin_min_before_m)},
+                      {"margin_positive_before", Number(e.margin_positive_before)},
+                      {"margin_min_after_m", Number(e.margin_min_after_m)},
+                      {"margin_positive_after", Number(e.margin_positive_after)},
+                      {"load_mask_after", e.load_mask_after},
+                      {"load_change_delay_s", Number(e.load_change_delay_s)}});
   }
   return {{"index", r.index},
           {"scenario", r.scenario},
@@ -617,6 +677,12 @@ io::Json ToJson(const Scenario& s) {
       case EventKind::kFault: j["fault"] = e.fault; break;
     }
     j.update(ToJson(e.expect));  // expect/reason of an expected failure, nothing otherwise
+    if (e.speed_target.set) {
+      io::Json t{{"fraction", e.speed_target.fraction}, {"cycles", e.speed_target.cycles}};
+      t.update(ToJson(e.speed_target.expect));
+      j["speed_target"] = t;
+    }
+    if (e.no_fall.set) j["no_fall"] = ToJson(e.no_fall.expect);
     events.push_back(j);
   }
   ControllerConfig config = DefaultConfig(s.cpg, s.gait, s.preset);
@@ -628,6 +694,7 @@ io::Json ToJson(const Scenario& s) {
           {"gait", std::string(GaitName(s.gait))},
           {"preset", std::string(PresetName(s.preset))},
           {"mode", s.world ? "world" : "controller"},
+          {"adapt", s.adapt},
           {"time_unit", s.world ? "s" : "CPG time units"},
           {"duration", s.duration},
           {"dt", s.dt},

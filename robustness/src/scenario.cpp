@@ -242,7 +242,7 @@ YAML::Node Field(const YAML::Node& scenario, const YAML::Node& defaults, const c
 const std::vector<std::string_view> kScenarioKeys = {
     "name", "description", "cpg", "gait", "preset", "mode", "duration", "dt", "cpg_time_per_second",
     "learn_iterations", "seeds", "set", "init", "random_cpg_state", "tolerances", "thresholds", "traced_seeds",
-    "plot_window", "events"};
+    "plot_window", "events", "adapt"};
 
 const std::vector<std::string_view> kThresholdKeys = {"min_converged_fraction", "max_reconvergence_periods",
                                                       "min_reconverged_fraction", "max_diverged_fraction", "expect", "reason"};
@@ -269,7 +269,7 @@ CompareThresholds ParseCompare(const Reader& r, const YAML::Node& v) {
 Event ParseEvent(const Reader& r, const YAML::Node& n, const std::string& field, const Scenario& sc, CpgKind& kind) {
   r.RequireMap(n, field);
   r.AllowKeys(n, field, {"at", "label", "set", "scale", "switch_cpg", "gait", "kick", "noise", "push", "disable_leg",
-                         "enable_leg", "friction", "terrain", "fault", "expect", "reason"});
+                         "enable_leg", "friction", "terrain", "fault", "expect", "reason", "speed_target", "no_fall"});
   Event e;
   e.line = n.Mark().line + 1;
   if (!n["at"]) r.Fail(n, field + ".at", "missing (the event's time)");
@@ -364,6 +364,31 @@ Event ParseEvent(const Reader& r, const YAML::Node& n, const std::string& field,
     r.Fail(n, field, fmt::format("expected exactly one action (set, scale, switch_cpg, gait, kick, noise, push, "
                                  "disable_leg, enable_leg, friction, terrain, fault), got {}", actions));
   e.expect = r.Expect(n, field);
+  if (const YAML::Node v = n["speed_target"]) {
+    const std::string f = field + ".speed_target";
+    if (!sc.world) r.Fail(v, f, "is a world target; this scenario runs the controller alone (set mode: world)");
+    r.RequireMap(v, f);
+    r.AllowKeys(v, f, {"fraction", "cycles", "expect", "reason"});
+    e.speed_target.set = true;
+    if (v["fraction"]) {
+      e.speed_target.fraction = r.Positive(v["fraction"], f + ".fraction");
+      if (e.speed_target.fraction > 10.0)
+        r.Fail(v["fraction"], f + ".fraction", fmt::format("{} is out of range (expected a fraction of the control's distance in (0, 10])", e.speed_target.fraction));
+    }
+    if (v["cycles"]) e.speed_target.cycles = static_cast<int>(r.Integer(v["cycles"], f + ".cycles", 1, 1000));
+    e.speed_target.expect = r.Expect(v, f);
+  }
+  if (const YAML::Node v = n["no_fall"]) {
+    const std::string f = field + ".no_fall";
+    if (!sc.world) r.Fail(v, f, "is a world target; this scenario runs the controller alone (set mode: world)");
+    if (v.IsMap()) {
+      r.AllowKeys(v, f, {"expect", "reason"});
+      e.no_fall.set = true;
+      e.no_fall.expect = r.Expect(v, f);
+    } else if (r.Bool(v, f)) {
+      e.no_fall.set = true;
+    }
+  }
   if (n["label"]) {
     e.label = r.String(n["label"], field + ".label");
   } else {
@@ -403,6 +428,13 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
     if (s == "world") sc.world = true;
     else if (s != "controller") r.Fail(v, f + ".mode", fmt::format("unknown mode '{}' (expected controller or world)", s));
     if (sc.world && !HaveWorld()) r.Fail(v, f + ".mode", "world runs need the Bullet world, which this build does not have");
+  }
+  if (auto v = get("adapt"); v && (sc.world || n["adapt"])) {  // a suite-wide default applies to world scenarios
+    sc.adapt = r.String(v, f + ".adapt");
+    if (sc.adapt != "off" && sc.adapt != "told" && sc.adapt != "detect")
+      r.Fail(v, f + ".adapt", fmt::format("unknown value '{}' (expected off, told or detect)", sc.adapt));
+    if (!sc.world && sc.adapt != "off")
+      r.Fail(v, f + ".adapt", fmt::format("'{}' applies to world runs (set mode: world); a controller-only run has no legs to lose", sc.adapt));
   }
   if (auto v = get("duration")) sc.duration = r.Positive(v, f + ".duration");
   if (auto v = get("dt")) sc.dt = r.Positive(v, f + ".dt");

@@ -8,7 +8,8 @@ add_executable(world_tests
   gait_monitor_test.cpp
   trace_csv_test.cpp
   world_json_test.cpp
-  walker_test.cpp)
+  walker_test.cpp
+  leg_loss_test.cpp)
 target_link_libraries(world_tests PRIVATE gaitgen::world GTest::gtest_main fmt::fmt gaitgen_warnings)
 target_compile_definitions(world_tests PRIVATE
   GAITGEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -33,7 +33,7 @@ TEST(TraceCsv, RowsHaveTheHeadersColumnsAndBitsPerLeg) {
   std::getline(text, row_line);
   const auto header = Split(header_line), cells = Split(row_line);
   ASSERT_EQ(header.size(), cells.size());
-  EXPECT_EQ(header.size(), 7u + 18u + 18u + 2u);
+  EXPECT_EQ(header.size(), 7u + 18u + 18u + 2u + 6u + 1u);
   auto cell = [&](const std::string& name) {
     for (std::size_t k = 0; k < header.size(); ++k)
       if (header[k] == name) return cells[k];

@@ -29,7 +29,13 @@ Json WalkMeasuresJson(const world::WalkMeasures& m) {
               {"wall_time_s", Number(m.wall_time_s)},
               {"learn_time_s", Number(m.learn_time_s)},
               {"learn_wall_time_s", Number(m.learn_wall_time_s)},
-              {"diverged", m.diverged}};
+              {"diverged", m.diverged},
+              {"stability_margin_min_m", Number(m.stability_margin_min_m)},
+              {"stability_margin_mean_m", Number(m.stability_margin_mean_m)},
+              {"stability_positive_fraction", Number(m.stability_positive_fraction)},
+              {"load_mask", m.load_mask},
+              {"legs_dropped", m.legs_dropped},
+              {"false_drops", m.false_drops}};
 }
 
 Json WorldConfigJson(const world::WalkConfig& c) {
@@ -41,6 +47,7 @@ Json WorldConfigJson(const world::WalkConfig& c) {
               {"seed", c.seed},
               {"duration_s", Number(c.duration_s)},
               {"mode", std::string(world::WalkModeName(c.mode))},
+              {"adapt", std::string(world::LegAdaptName(c.adapt))},
               {"learn_iterations", c.learn_iterations},
               {"controller_dt", Number(c.controller_dt)},
               {"cpg_time_per_second", Number(c.cpg_time_per_second)},
@@ -67,7 +74,15 @@ Json WorldConfigJson(const world::WalkConfig& c) {
                 {"max_period_s", Number(w.max_period_s)},
                 {"contact_debounce_s", Number(w.monitor.debounce_s)},
                 {"overlap_tolerance_s", Number(w.monitor.overlap_tolerance_s)},
-                {"transient_s", Number(w.monitor.transient_s)}}}};
+                {"transient_s", Number(w.monitor.transient_s)},
+                {"loss",
+                 {{"lost_error_rad", Number(w.loss.lost_error_rad)},
+                  {"lost_after_s", Number(w.loss.lost_after_s)},
+                  {"recovered_error_rad", Number(w.loss.recovered_error_rad)},
+                  {"recovered_after_s", Number(w.loss.recovered_after_s)},
+                  {"neighbour_shift", Number(w.loss.neighbour_shift)},
+                  {"body_shift_m", Number(w.loss.body_shift_m)},
+                  {"lift_height_m", Number(w.loss.lift_height_m)}}}}}};
 }
 
 Json WalkResultJson(const world::WalkConfig& c, const world::WalkResult& r) {

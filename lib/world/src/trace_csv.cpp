@@ -12,7 +12,9 @@ std::string TraceCsvHeader() {
     for (const char* j : {"coxa", "femur", "tibia"}) h += fmt::format(",q{}_{}", i, j);
   for (const char* what : {"contact", "trigger", "swing"})
     for (int i = 1; i <= kLegs; ++i) h += fmt::format(",{}{}", what, i);
-  return h + ",a,phase_estimate\n";
+  h += ",a,phase_estimate";
+  for (int i = 1; i <= kLegs; ++i) h += fmt::format(",load{}", i);
+  return h + ",stability_margin\n";
 }
 
 void AppendTraceCsv(std::string& out, const TraceRow& r) {
@@ -22,7 +24,9 @@ void AppendTraceCsv(std::string& out, const TraceRow& r) {
   for (double q : r.joints) fmt::format_to(it, ",{:.5f}", q);
   for (std::uint8_t bits : {r.contacts, r.triggers, r.swinging})
     for (int i = 0; i < kLegs; ++i) fmt::format_to(it, ",{}", (bits >> i) & 1);
-  fmt::format_to(it, ",{:.6g},{:.5f}\n", r.a, r.phase_estimate);
+  fmt::format_to(it, ",{:.6g},{:.5f}", r.a, r.phase_estimate);
+  for (int i = 0; i < kLegs; ++i) fmt::format_to(it, ",{}", (r.load >> i) & 1);
+  fmt::format_to(it, ",{:.5f}\n", r.stability_margin);
 }
 
 }  // namespace gaitgen::world

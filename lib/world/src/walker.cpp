@@ -77,6 +77,18 @@ void Validate(const WalkConfig& c) {
   Require(w.monitor.debounce_s >= 0.0, "world.monitor.debounce_s", w.monitor.debounce_s, ">= 0");
   Require(w.monitor.overlap_tolerance_s >= 0.0, "world.monitor.overlap_tolerance_s", w.monitor.overlap_tolerance_s, ">= 0");
   Require(w.monitor.transient_s >= 0.0, "world.monitor.transient_s", w.monitor.transient_s, ">= 0");
+  const LegLossParams& l = w.loss;
+  Require(l.lost_error_rad > 0.0, "world.loss.lost_error_rad", l.lost_error_rad, "> 0");
+  Require(l.lost_after_s > 0.0, "world.loss.lost_after_s", l.lost_after_s, "> 0");
+  Require(l.recovered_error_rad > 0.0, "world.loss.recovered_error_rad", l.recovered_error_rad, "> 0");
+  Require(l.recovered_after_s > 0.0, "world.loss.recovered_after_s", l.recovered_after_s, "> 0");
+  Require(l.neighbour_shift >= 0.0 && l.neighbour_shift < 1.0, "world.loss.neighbour_shift", l.neighbour_shift, "in [0, 1)");
+  Require(l.body_shift_m >= 0.0 && l.body_shift_m <= 0.05, "world.loss.body_shift_m", l.body_shift_m, "in [0, 0.05]");
+  Require(l.lift_height_m >= 0.0 && l.lift_height_m <= 0.1, "world.loss.lift_height_m", l.lift_height_m, "in [0, 0.1]");
+  Require(l.max_stride_scale >= 1.0 && l.max_stride_scale <= 3.0, "world.loss.max_stride_scale", l.max_stride_scale, "in [1, 3]");
+  Require(l.heading_gain >= 0.0 && std::isfinite(l.heading_gain), "world.loss.heading_gain", l.heading_gain, ">= 0");
+  Require(l.max_heading_correction >= 0.0 && l.max_heading_correction < 1.0, "world.loss.max_heading_correction",
+          l.max_heading_correction, "in [0, 1)");
 }
 
 BodyState ToBodyState(const Eigen::Isometry3d& pose) {
@@ -87,6 +99,11 @@ BodyState ToBodyState(const Eigen::Isometry3d& pose) {
   b.pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
   b.roll = std::atan2(r(2, 1), r(2, 2));
   return b;
+}
+
+/// Tells the controller which legs carry load (bit i = leg i): it re-orders its phases for them.
+void TellControllerLoad(AnyController& c, std::uint8_t load_mask) {
+  SetLegMask(c, load_mask);
 }
 
 std::uint8_t Triggers(const AnyController& c) {
@@ -148,7 +165,9 @@ struct Walker::Impl {
   double cpt = 0.0;  // CPG time units per second
   RobotModel model;
   std::array<LegGeometry, kLegs> legs;
-  std::array<Eigen::Vector3d, kLegs> neutral;  // neutral foot centre, body frame
+  std::array<Eigen::Vector3d, kLegs> six_leg_neutral;  // neutral foot centre of the six-leg stance, body frame
+  std::array<Eigen::Vector3d, kLegs> neutral;          // the one each leg walks around now
+  std::array<Eigen::Vector3d, kLegs> next_neutral;     // the one it takes at its next lift-off
   std::vector<int> foot_of_link;               // model link → leg (−1: not a foot)
 
   // Bullet world (members destroyed in reverse order: robot first, then the world).
@@ -173,6 +192,16 @@ struct Walker::Impl {
   std::array<LegStepper, kLegs> steppers;
   std::array<LegAngles, kLegs> previous_targets;
   LearningEvaluation learning;
+
+  // Which legs carry load (leg_loss.hpp).
+  std::uint8_t load_mask = kAllLegs;
+  LegLossDetector detector;
+  std::array<double, kLegs> tracking_error{};
+  double margin = 0.0;
+  double intact_swing = 0.5;  // swing fraction of the pattern walked on all legs (last seen)
+  double yaw_at_loss = 0.0;   // unwrapped yaw when the load mask last left all legs, rad
+  StabilityTally stability;         // after the transient
+  StabilityTally stability_window;  // since StartStabilityWindow
 
   // Run state.
   double t = 0.0;
@@ -199,7 +228,8 @@ struct Walker::Impl {
   long height_samples = 0;
   double wall = 0.0;
 
-  explicit Impl(const WalkConfig& c) : config(c), controller(MakeController(c.cpg, c.controller, c.seed)), monitor(c.world.monitor) {
+  explicit Impl(const WalkConfig& c)
+      : config(c), controller(MakeController(c.cpg, c.controller, c.seed)), detector(c.world.loss), monitor(c.world.monitor) {
     Validate(config);
     for (const auto& [name, value] : config.parameters)
       if (!std::isfinite(value) || !SetParameter(controller, name, value))
@@ -222,6 +252,8 @@ struct Walker::Impl {
                           -(config.world.standing_height_m - foot_radius));
       enabled[static_cast<std::size_t>(i)] = true;
     }
+    six_leg_neutral = neutral;
+    next_neutral = neutral;
     BuildWorld();
     m.transient_s = config.world.monitor.transient_s;
 
@@ -416,10 +448,28 @@ struct Walker::Impl {
       // mid-walk changes the next swings.
       const double period = EstimatedPeriodSeconds();
       const double swing = LearnerParamsOf(controller).gait.SwingFraction();
+      if (load_mask == kAllLegs) intact_swing = swing;
+      // While a leg is lost: strides that keep the stance speed of the gait walked before, and
+      // steer against the turn the side with fewer feet makes (leg_loss.hpp).
+      double speed_scale = 1.0, steer = 0.0;
+      if (load_mask != kAllLegs) {
+        const LegLossParams& lp = config.world.loss;
+        speed_scale = std::clamp((1.0 - swing) / (1.0 - intact_swing), 1.0 / lp.max_stride_scale, lp.max_stride_scale);
+        steer = std::clamp(lp.heading_gain * (yaw_unwrapped - yaw_at_loss), -lp.max_heading_correction, lp.max_heading_correction);
+      }
       for (int i = 0; i < kLegs; ++i) {
         if (((triggers >> i) & 1u) == 0u) continue;
         ++m.triggers;
-        steppers[static_cast<std::size_t>(i)].Trigger(swing * period, (1.0 - swing) * period, config.world.step);
+        const auto idx = static_cast<std::size_t>(i);
+        // A leg the controller was told carries no load stays lifted out of the gait.
+        if (((load_mask >> i) & 1u) == 0u) continue;
+        if (next_neutral[idx] != neutral[idx]) {
+          // A new stance takes effect at lift-off: the swing carries the foot to the new point.
+          steppers[idx].Rebase(next_neutral[idx] - neutral[idx]);
+          neutral[idx] = next_neutral[idx];
+        }
+        const double stride_scale = load_mask == kAllLegs ? 1.0 : speed_scale * (1.0 + (IsLeftLeg(i) ? steer : -steer));
+        steppers[idx].Trigger(swing * period, (1.0 - swing) * period, config.world.step, stride_scale);
       }
     }
     trace_triggers |= triggers;
@@ -433,6 +483,8 @@ struct Walker::Impl {
     t += h;
     ++steps;
     ReadContacts();
+    UpdateTrackingErrors();
+    if (config.adapt == LegAdapt::kDetect) SetLoadMask(detector.Update(h, tracking_error));
 
     // Divergence.
     const Eigen::Isometry3d pose = BodyPose();
@@ -449,6 +501,9 @@ struct Walker::Impl {
     yaw_unwrapped += WrapPi(b.yaw - last_yaw);
     last_yaw = b.yaw;
     monitor.Update(t, h, contacts, cycle, LearnerParamsOf(controller).gait);
+    margin = CurrentStabilityMargin();
+    stability_window.Add(margin);
+    if (t > config.world.monitor.transient_s) stability.Add(margin);
     if ((body_contact || std::abs(b.roll) > config.world.fall_tilt_rad || std::abs(b.pitch) > config.world.fall_tilt_rad) && !m.fell) {
       m.fell = true;
       m.fall_time_s = t;
@@ -474,10 +529,62 @@ struct Walker::Impl {
       row.swinging = Swinging();
       row.a = LearnedA(controller);
       row.phase_estimate = std::visit([](const auto& ctl) { return ctl.state.learner.phase_estimate; }, controller);
+      row.load = load_mask;
+      row.stability_margin = margin;
       sink->Write(row);
       trace_triggers = 0;
       next_trace += trace_period;
     }
+  }
+
+  /// The load mask changed (told or detected): the controller is told, lost legs lift out of the
+  /// gait, and the remaining legs take the adapted stance at their next lift-off.
+  void SetLoadMask(std::uint8_t mask) {
+    if (mask == load_mask) return;
+    if (load_mask == kAllLegs) yaw_at_loss = yaw_unwrapped;
+    for (int i = 0; i < kLegs; ++i) {
+      const auto idx = static_cast<std::size_t>(i);
+      const bool was = (load_mask >> i) & 1u, now = (mask >> i) & 1u;
+      if (was && !now) {
+        ++m.legs_dropped;
+        if (enabled[idx]) ++m.false_drops;
+        steppers[idx].Lift(config.world.loss.lift_height_m);
+      }
+    }
+    load_mask = mask;
+    TellControllerLoad(controller, mask);
+    next_neutral = AdaptedNeutral(six_leg_neutral, mask, config.world.loss);
+  }
+
+  void UpdateTrackingErrors() {
+    const btMultiBody& mb = *robot.body;
+    for (std::size_t i = 0; i < kLegs; ++i) {
+      double e = 0.0;
+      for (std::size_t k = 0; k < 3; ++k) e = std::max(e, std::abs(previous_targets[i][static_cast<Eigen::Index>(k)] - mb.getJointPos(legs[i].joints[k])));
+      tracking_error[i] = e;
+    }
+  }
+
+  /// Stability margin of the current state: the whole robot's centre of mass against the feet in
+  /// stance (debounced, as the gait measures) of the legs whose servos hold.
+  double CurrentStabilityMargin() const {
+    const btMultiBody& mb = *robot.body;
+    Eigen::Vector3d weighted = static_cast<double>(mb.getBaseMass()) * ToEigen(mb.getBasePos());
+    double mass = mb.getBaseMass();
+    for (int l = 0; l < mb.getNumLinks(); ++l) {
+      const double ml = mb.getLinkMass(l);
+      weighted += ml * ToEigen(mb.localPosToWorld(l, btVector3(0, 0, 0)));
+      mass += ml;
+    }
+    const Eigen::Vector2d com = (weighted / mass).head<2>();
+    std::array<Eigen::Vector2d, kLegs> feet;
+    std::uint8_t support = 0;
+    for (int i = 0; i < kLegs; ++i) {
+      const auto idx = static_cast<std::size_t>(i);
+      feet[idx] = LinkPose(robot, legs[idx].foot_link).translation().head<2>();
+      if (enabled[idx] && ((monitor.stance() >> i) & 1u)) support = static_cast<std::uint8_t>(support | (1u << i));
+    }
+    return StabilityMargin(com, feet, support);
   }
 
   std::array<double, 18> JointAngles() const {
@@ -511,6 +618,10 @@ struct Walker::Impl {
     const double work_scale = robot.mass * config.world.gravity_mps2 * out.distance_m;
     out.cost_of_transport = out.distance_m > 1e-3 ? out.energy_J / work_scale : std::numeric_limits<double>::quiet_NaN();
     out.wall_time_s = wall;
+    out.stability_margin_min_m = stability.Min();
+    out.stability_margin_mean_m = stability.Mean();
+    out.stability_positive_fraction = stability.PositiveFraction();
+    out.load_mask = load_mask;
     return out;
   }
 };
@@ -538,10 +649,21 @@ void Walker::Push(const Eigen::Vector3d& force_N, double duration_s) {
 void Walker::SetLegEnabled(int leg, bool enabled) {
   if (leg < 0 || leg >= kLegs) throw std::invalid_argument(fmt::format("SetLegEnabled: leg {} out of range; expected 0..5", leg));
   bool& current = impl_->enabled[static_cast<std::size_t>(leg)];
-  if (current == enabled) return;
-  current = enabled;
-  impl_->SetLimits(leg, !enabled);
+  if (current != enabled) {
+    current = enabled;
+    impl_->SetLimits(leg, !enabled);
+  }
+  if (impl_->config.adapt == LegAdapt::kTold) {
+    const auto bit = static_cast<std::uint8_t>(1u << leg);
+    impl_->SetLoadMask(static_cast<std::uint8_t>(enabled ? impl_->load_mask | bit : impl_->load_mask & ~bit));
+  }
 }
+
+std::uint8_t Walker::load_mask() const { return impl_->load_mask; }
+const std::array<double, kLegs>& Walker::tracking_errors() const { return impl_->tracking_error; }
+double Walker::stability_margin() const { return impl_->margin; }
+void Walker::StartStabilityWindow() { impl_->stability_window = StabilityTally{}; }
+const StabilityTally& Walker::stability_window() const { return impl_->stability_window; }
 
 void Walker::SetGroundFriction(double mu) {
   if (!std::isfinite(mu) || !(mu > 0.0)) throw std::invalid_argument(fmt::format("SetGroundFriction: mu = {}; expected > 0", mu));

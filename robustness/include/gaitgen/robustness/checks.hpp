@@ -13,6 +13,10 @@
 ///    before the first event.
 ///  - per event, `re-convergence after event K (LABEL)`: in at least `min_reconverged_fraction` of
 ///    the runs the event re-converged within `max_reconvergence_periods` periods.
+///  - per world event with a `speed_target`, `speed after event K (LABEL)`: in every run that
+///    reached it, speed_fraction ≥ the target's fraction (a run whose window ended before the
+///    target's cycles misses it); with `no_fall`, `no fall after event K (LABEL)`: no run fell in
+///    the event's window. Each with its own expectation.
 ///
 /// Outcomes, as pytest's xfail(strict=True): a check expected to pass is PASS or FAIL; one marked
 /// `expect: fail` (with a reason) is XFAIL while it fails and XPASS once it passes. FAIL and XPASS
@@ -49,6 +53,12 @@ struct EventSample {
   std::vector<double> periods;
   /// World runs: distance lost against the run's control, m (`distance_lost_m`, when present).
   std::vector<double> distance_lost;
+  /// The event's targets (world events; scenario.hpp) and what they measured: speed fractions of
+  /// the runs that reached the event (NaN when the window ended before its cycles), falls.
+  SpeedTarget speed_target;
+  FallTarget no_fall;
+  std::vector<double> speed_fractions;
+  int fell = 0;
 };
 
 /// One scenario of a results document: its thresholds and what its runs measured.
@@ -104,6 +114,9 @@ inline constexpr std::string_view kDivergenceCheck = "divergence";
 inline constexpr std::string_view kConvergenceCheck = "convergence";
 /// "re-convergence after event K (LABEL)", K 1-based.
 std::string ReconvergenceCheckName(int event_index, const std::string& label);
+/// "speed after event K (LABEL)" and "no fall after event K (LABEL)", K 1-based.
+std::string SpeedCheckName(int event_index, const std::string& label);
+std::string FallCheckName(int event_index, const std::string& label);
 
 /// Evaluates every check of `results` (a document gaitgen wrote; throws ResultsError otherwise).
 Evaluation EvaluateChecks(const io::Json& results, const std::string& source = "results.json");

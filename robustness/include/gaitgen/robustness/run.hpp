@@ -71,6 +71,25 @@ struct EventResult {
   /// control walked over the same window (m), and what the run lost against it: control − run, m
   /// and % of the control's (negative: the run walked further).
   double control_distance_m = kNaN, distance_lost_m = kNaN, distance_lost_percent = kNaN;
+  /// World runs with a control: the event's first `speed_cycles` gait cycles (its speed_target
+  /// cycles, else 5): from the event to the speed_cycles-th end of a gait cycle (measured CPG
+  /// period) after it, the time (s), the distance walked and the control's over the same time (m),
+  /// and their ratio `transition_speed_fraction`. Then `speed_fraction`: the distance walked from
+  /// there to the end of the window over the control's (the speed the run settled to within
+  /// speed_cycles cycles, against the intact gait). NaN when the window ended first.
+  int speed_cycles = 5;
+  double cycles_time_s = kNaN, cycles_distance_m = kNaN, cycles_control_distance_m = kNaN, transition_speed_fraction = kNaN;
+  double settled_distance_m = kNaN, settled_control_distance_m = kNaN, speed_fraction = kNaN;
+  /// World runs: static stability margin (gaitgen/world/leg_loss.hpp) at every physics step from
+  /// the previous event (or the start) to this one and over this event's window: smallest (m) and
+  /// the fraction of steps it was positive.
+  double margin_min_before_m = kNaN, margin_positive_before = kNaN;
+  double margin_min_after_m = kNaN, margin_positive_after = kNaN;
+  /// World runs: the legs the controller was told carry load at the end of the window (bit i =
+  /// leg i; 63 = all six), and the time from the event to the first change of that mask in the
+  /// window, s (0 when told at once; NaN when it never changed).
+  int load_mask_after = 63;
+  double load_change_delay_s = kNaN;
 };
 
 /// One run's result. `status`: "ok", "diverged" (NaN/blow-up detected: a result) or "failed"

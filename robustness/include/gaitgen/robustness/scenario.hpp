@@ -55,6 +55,28 @@ struct Expectation {
   std::string reason;
 };
 
+/// A walking-speed target of a world event (`speed_target: {fraction: F, cycles: K}`): within K
+/// gait cycles (measured CPG periods) of the event the run settles to at least F of the speed of
+/// its paired control run (no events: the gait walked before, intact): from the K-th cycle end
+/// after the event to the end of its window it walks at least F of the control's distance over
+/// the same time (run.hpp, speed_fraction). One check per event, over every run ("speed after
+/// event N").
+struct SpeedTarget {
+  bool set = false;
+  /// Fraction of the control's distance, in (0, 10].
+  double fraction = 0.6;
+  /// Gait cycles after the event, 1..1000.
+  int cycles = 5;
+  Expectation expect;
+};
+
+/// `no_fall: true` (or `no_fall: {expect: fail, reason: ...}`) on a world event: no run falls
+/// from the event to the end of its window ("no fall after event N").
+struct FallTarget {
+  bool set = false;
+  Expectation expect;
+};
+
 /// One timeline entry.
 struct Event {
   /// When, in the scenario's time unit (CPG time units or seconds), in (0, duration).
@@ -87,6 +109,9 @@ struct Event {
   std::string fault;
   /// The re-convergence check of this event: `expect: fail` and `reason` on the event.
   Expectation expect;
+  /// World events: targets checked over the runs (checks.hpp).
+  SpeedTarget speed_target;
+  FallTarget no_fall;
   /// Line of the event in its file (1-based), for messages.
   int line = 0;
 };
@@ -131,6 +156,9 @@ struct Scenario {
   Preset preset = Preset::kDefault;
   /// Runs in the Bullet world (true) or the controller alone (false).
   bool world = false;
+  /// World runs: how the controller learns which legs carry load: "off", "told" or "detect"
+  /// (gaitgen::world::LegAdapt).
+  std::string adapt = "off";
   /// Length of each run, scenario time unit, > 0.
   double duration = 600.0;
   /// Controller step, CPG time units, > 0 (paper: 0.01).

@@ -30,9 +30,19 @@ class LegStepper {
  public:
   /// Starts a swing of `swing_s` seconds from wherever the foot is now (relative to neutral); the
   /// stance that follows moves the foot back a whole stride in `stance_s` seconds. Both > 0.
-  void Trigger(double swing_s, double stance_s, const StepParams& p);
+  /// `stride_scale` > 0 scales this step's stride (and so its stance speed); 1 is StepParams' own.
+  void Trigger(double swing_s, double stance_s, const StepParams& p, double stride_scale = 1.0);
   /// Advances by `h` s and returns the foot target relative to the leg's neutral stance point.
   Eigen::Vector3d Advance(double h, const StepParams& p);
+  /// Takes the leg out of the gait: its foot rises to `height_m` above the neutral point (at the
+  /// neutral x and y) at a swing's pace and is held there until the next Trigger, whose swing
+  /// starts from up there.
+  void Lift(double height_m);
+  /// Whether the leg is lifted out of the gait.
+  bool lifted() const { return lifted_; }
+  /// Moves the neutral point the offsets are measured from by `shift` (body frame, m): the foot
+  /// target stays where it is in the body, expressed against the new neutral point.
+  void Rebase(const Eigen::Vector3d& shift) { offset_ -= shift; }
   /// Whether the leg is in its swing (including the wait on the ground at its end).
   bool swinging() const { return swinging_; }
   /// Fraction of the current swing done, in [0, 1] (1 when not swinging).
@@ -42,7 +52,9 @@ class LegStepper {
 
  private:
   bool swinging_ = false;
-  double t_ = 0.0, swing_s_ = 1.0, stance_speed_ = 0.0;
+  bool lifted_ = false;
+  double lift_height_ = 0.0;
+  double t_ = 0.0, swing_s_ = 1.0, stance_speed_ = 0.0, stride_scale_ = 1.0;
   Eigen::Vector3d start_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d offset_ = Eigen::Vector3d::Zero();
 };

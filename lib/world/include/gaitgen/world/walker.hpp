@@ -31,6 +31,7 @@
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/measures.hpp"
 #include "gaitgen/world/gait_monitor.hpp"
+#include "gaitgen/world/leg_loss.hpp"
 #include "gaitgen/world/leg_stepper.hpp"
 
 namespace gaitgen::world {
@@ -70,6 +71,8 @@ struct WorldParams {
   double min_period_s = 0.3, max_period_s = 5.0;
   /// Tolerances and transient of the gait measures.
   GaitMonitorParams monitor{};
+  /// Detection of a failed leg and the stance of the remaining legs (leg_loss.hpp).
+  LegLossParams loss{};
 };
 
 /// How learning and walking are combined.
@@ -101,6 +104,9 @@ struct WalkConfig {
   /// Walking time, s, > 0 (settling and learning before it are not counted).
   double duration_s = 60.0;
   WalkMode mode = WalkMode::kLearnFirst;
+  /// How the controller learns which legs carry load (leg_loss.hpp): off (never), told (by
+  /// SetLegEnabled) or detect (from the joint tracking errors).
+  LegAdapt adapt = LegAdapt::kOff;
   /// Learn-first: controller steps before walking, ≥ 0 (paper: 20000).
   int learn_iterations = 20000;
   /// Controller step, CPG time units, > 0 (paper: 0.01).
@@ -176,6 +182,16 @@ struct WalkMeasures {
   double learn_time_s = 0.0, learn_wall_time_s = 0.0;
   /// True when the simulation or the controller produced NaN or blew up (the run stopped there).
   bool diverged = false;
+  /// Static stability margin (leg_loss.hpp) at every physics step after the transient: smallest
+  /// and mean, m, and the fraction of those steps it was positive.
+  double stability_margin_min_m = std::numeric_limits<double>::quiet_NaN();
+  double stability_margin_mean_m = std::numeric_limits<double>::quiet_NaN();
+  double stability_positive_fraction = std::numeric_limits<double>::quiet_NaN();
+  /// Legs the controller was told carry load at the end (bit i = leg i).
+  std::uint8_t load_mask = kAllLegs;
+  /// Times a leg was taken out of the load mask (told or detected), whole walk, and how many of
+  /// those took out a leg whose servos were holding (a false alarm; possible only in detect mode).
+  long legs_dropped = 0, false_drops = 0;
 };
 
 /// One sample of a walk for a trace: body pose, joint angles, contacts and triggers.
@@ -192,6 +208,10 @@ struct TraceRow {
   std::uint8_t swinging = 0;
   /// The controller's learned frequency a (1/CPG time unit) and phase estimate φ̂ (rad).
   double a = 0.0, phase_estimate = 0.0;
+  /// Bit i: leg i carries load as the controller was told (leg_loss.hpp).
+  std::uint8_t load = kAllLegs;
+  /// Static stability margin this step, m (NaN with no foot down).
+  double stability_margin = 0.0;
 };
 
 /// Receives trace rows.
@@ -221,8 +241,19 @@ class Walker {
   const AnyController& controller() const;
   /// Applies `force_N` (world frame) to the body centre for the next `duration_s` seconds.
   void Push(const Eigen::Vector3d& force_N, double duration_s);
-  /// false: leg's three servos go limp (zero torque); true: they hold again.
+  /// false: leg's three servos go limp (zero torque); true: they hold again. With adapt = told the
+  /// controller is told at once (the load mask follows); otherwise only the physics changes.
   void SetLegEnabled(int leg, bool enabled);
+  /// Bit i: leg i carries load as the controller was told (all six with adapt = off).
+  std::uint8_t load_mask() const;
+  /// Each leg's joint tracking error of the last step: the largest |commanded − measured angle|
+  /// over its three joints, rad (what adapt = detect sees).
+  const std::array<double, kLegs>& tracking_errors() const;
+  /// Static stability margin of the last step, m (leg_loss.hpp; NaN with no foot down).
+  double stability_margin() const;
+  /// Stability margins of every step since the last StartStabilityWindow (or the start).
+  void StartStabilityWindow();
+  const StabilityTally& stability_window() const;
   /// Sets the ground's Coulomb friction μ (> 0).
   void SetGroundFriction(double mu);
   /// Replaces the ground: `roughness_m` > 0 gives a heightfield (24 m square around the robot,
