@@ -228,12 +228,7 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
       e.margin_positive_after = b.MarginPositive();
       e.load_mask_after = b.LoadMask();
       speed_pending = false;
-      if (settled) {
-        settled = false;
-        e.settled_distance_m = b.Distance() - distance_at_cycles;
-        e.settled_control_distance_m = b.ControlDistance() - control_at_cycles;
-        if (std::abs(e.settled_control_distance_m) > 0.0) e.speed_fraction = e.settled_distance_m / e.settled_control_distance_m;
-      }
+      settled = false;
       if (b.HasControl()) {
         e.control_distance_m = b.ControlDistance() - control_at_event;
         e.distance_lost_m = e.control_distance_m - e.distance_after_m;
@@ -303,6 +298,12 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
         distance_at_cycles = b.Distance();
         control_at_cycles = b.ControlDistance();
         settled = true;
+      }
+      if (settled && b.Cycles(d) - cycles_at_event >= 2 * e.speed_cycles) {
+        settled = false;
+        e.settled_distance_m = b.Distance() - distance_at_cycles;
+        e.settled_control_distance_m = b.ControlDistance() - control_at_cycles;
+        if (std::abs(e.settled_control_distance_m) > 0.0) e.speed_fraction = e.settled_distance_m / e.settled_control_distance_m;
       }
     }
     const ControllerSnapshot s = Snapshot(b.Controller());

@@ -74,9 +74,10 @@ struct EventResult {
   /// World runs with a control: the event's first `speed_cycles` gait cycles (its speed_target
   /// cycles, else 5): from the event to the speed_cycles-th end of a gait cycle (measured CPG
   /// period) after it, the time (s), the distance walked and the control's over the same time (m),
-  /// and their ratio `transition_speed_fraction`. Then `speed_fraction`: the distance walked from
-  /// there to the end of the window over the control's (the speed the run settled to within
-  /// speed_cycles cycles, against the intact gait). NaN when the window ended first.
+  /// and their ratio `transition_speed_fraction`. Then `speed_fraction`: the distance walked over
+  /// the next speed_cycles gait cycles over the control's in the same time (the speed the run has
+  /// settled to within speed_cycles cycles, against the intact gait). NaN when the window ended
+  /// first.
   int speed_cycles = 5;
   double cycles_time_s = kNaN, cycles_distance_m = kNaN, cycles_control_distance_m = kNaN, transition_speed_fraction = kNaN;
   double settled_distance_m = kNaN, settled_control_distance_m = kNaN, speed_fraction = kNaN;

@@ -57,9 +57,9 @@ struct Expectation {
 
 /// A walking-speed target of a world event (`speed_target: {fraction: F, cycles: K}`): within K
 /// gait cycles (measured CPG periods) of the event the run settles to at least F of the speed of
-/// its paired control run (no events: the gait walked before, intact): from the K-th cycle end
-/// after the event to the end of its window it walks at least F of the control's distance over
-/// the same time (run.hpp, speed_fraction). One check per event, over every run ("speed after
+/// its paired control run (no events: the gait walked before, intact): from the K-th to the
+/// 2K-th gait-cycle end after the event it walks at least F of the control's distance over the
+/// same time (run.hpp, speed_fraction). One check per event, over every run ("speed after
 /// event N").
 struct SpeedTarget {
   bool set = false;
