@@ -57,6 +57,25 @@ TEST(Allocation, WalkingStepsAllocateNothingAfterWarmUp) {
   }
 }
 
+TEST(Allocation, WalkingOnFiveLegsAllocatesNothingToldOrDetected) {
+  // A leg lost mid-walk: telling the controller (SetLegMask), the detector, the adapted stance and
+  // the stability margin run in the per-step path.
+  for (LegAdapt adapt : {LegAdapt::kTold, LegAdapt::kDetect}) {
+    WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
+    c.adapt = adapt;
+    Walker w(c);
+    const double h = w.config().world.physics_step_s;
+    for (long k = 0; k < std::lround(4.0 / h); ++k) w.Step();
+    w.SetLegEnabled(kMiddleLeft, false);
+    // The limp leg's links meet the ground in new ways: Bullet's contact pools grow for a while.
+    for (long k = 0; k < std::lround(3.0 * kWarmUp / h); ++k) w.Step();
+    const long before = g_allocations.load();
+    for (long k = 0; k < std::lround(kCounted / h); ++k) w.Step();
+    EXPECT_EQ(g_allocations.load() - before, 0) << LegAdaptName(adapt);
+    EXPECT_NE(w.load_mask(), kAllLegs) << LegAdaptName(adapt);
+  }
+}
+
 TEST(Allocation, TheCountersSeeAllocations) {
   // The proof above means something only if this binary's counters work, for both kinds.
   long before = g_allocations.load();
