@@ -9,6 +9,7 @@
 #include <cerrno>
 
 #include <algorithm>
+#include <limits>
 #include <atomic>
 #include <thread>
 #include <cmath>
@@ -61,10 +62,15 @@ struct EventStats {
   std::vector<double> speed_before, speed_after, distance_lost, distance_lost_percent;  // world runs
   int falls = 0;
   double max_periods = 0;
+  // Leg loss (world events with a speed target; run.hpp): speed kept after the target's cycles,
+  // during them, stability margin over the window, and the delay until the load mask changed.
+  bool speed_target = false;
+  int speed_cycles = 5;
+  std::vector<double> speed_fraction, transition_fraction, margin_min, margin_positive, margin_positive_before, delay;
 };
 
 struct ScenarioStats {
-  std::string name, description, cpg, gait, mode, time_unit;
+  std::string name, description, cpg, gait, mode, time_unit, adapt = "off";
   double cpg_time_per_second = 1;
   int runs = 0, ok = 0, diverged = 0, failed = 0, converged = 0;
   std::vector<double> conv_times, conv_periods, conv_seconds;
@@ -86,8 +92,13 @@ std::vector<ScenarioStats> Aggregate(const io::Json& results) {
     s.mode = sc["mode"];
     s.time_unit = sc["time_unit"];
     s.cpg_time_per_second = sc["cpg_time_per_second"];
+    if (sc.contains("adapt")) s.adapt = sc["adapt"];
     for (const io::Json& e : sc["events"]) {
       EventStats es;
+      if (e.contains("speed_target")) {
+        es.speed_target = true;
+        es.speed_cycles = e["speed_target"]["cycles"];
+      }
       es.label = e["label"];
       es.at = e["at"];
       es.max_periods = sc["thresholds"]["max_reconvergence_periods"];
@@ -138,6 +149,15 @@ std::vector<ScenarioStats> Aggregate(const io::Json& results) {
       if (e["distance_lost_m"].is_number()) es.distance_lost.push_back(Num(e["distance_lost_m"]));
       if (e["distance_lost_percent"].is_number()) es.distance_lost_percent.push_back(Num(e["distance_lost_percent"]));
       es.falls += e["fell_after"].get<bool>();
+      auto keep = [&](const char* key, std::vector<double>& v) {
+        if (e.contains(key) && e[key].is_number()) v.push_back(Num(e[key]));
+      };
+      keep("speed_fraction", es.speed_fraction);
+      keep("transition_speed_fraction", es.transition_fraction);
+      keep("margin_min_after_m", es.margin_min);
+      keep("margin_positive_after", es.margin_positive);
+      keep("margin_positive_before", es.margin_positive_before);
+      keep("load_change_delay_s", es.delay);
       if (e["reconverged"].get<bool>()) {
         ++es.reconverged;
         const double p = Num(e["reconvergence_periods"]);
@@ -396,10 +416,10 @@ std::string LearningPlot(const fs::path& trace, double x0, double x1, const std:
   return s;
 }
 
-std::string GaitDiagram(const fs::path& trace, double b0, double b1, double a0, double a1) {
+std::string GaitDiagram(const fs::path& trace, double b0, double b1, double a0, double a1, const std::string& after_title = "end of the window") {
   std::string s = "set multiplot layout 1,2\nset yrange [0.5:6.5]\nset ytics 1\nset ylabel 'leg (paper number)'\nset xlabel 't (s)'\n";
   for (int pass = 0; pass < 2; ++pass) {
-    s += fmt::format("set title '{}'\nset xrange [{}:{}]\n", pass == 0 ? "before the event" : "end of the window",
+    s += fmt::format("set title {}\nset xrange [{}:{}]\n", GnuplotString(pass == 0 ? std::string("before the event") : after_title),
                      pass == 0 ? b0 : a0, pass == 0 ? b1 : a1);
     s += fmt::format("plot for [i=0:5] {0} every ::1 using 1:((int($17)/(2**i))%2 == 1 ? i+1 : 1/0) with points pt 5 ps 0.35 "
                      "notitle\n", Quote(trace));
@@ -460,6 +480,64 @@ std::string WorldEventsHtml(const std::vector<ScenarioStats>& st) {
                      "<td>{}</td></tr>\n",
                      Html(r.scenario), Html(r.label), r.reconverged, r.periods, r.seconds, r.icr_recovery, r.icr_after, r.speed, r.lost_m,
                      r.lost_percent, r.falls);
+  return h + "</table>\n";
+}
+
+/// Leg loss: one row per world event with a speed target (README "the hexapod world").
+struct LegLossRow {
+  std::string scenario, label, adapt, kept, transition, margin_min, positive, delay, falls;
+};
+
+std::vector<LegLossRow> LegLossRows(const std::vector<ScenarioStats>& st) {
+  std::vector<LegLossRow> rows;
+  auto lowest = [](const std::vector<double>& v) {
+    return v.empty() ? std::string("–") : Fmt(*std::min_element(v.begin(), v.end()));
+  };
+  auto percent = [](double f) { return std::isfinite(f) ? fmt::format("{:.0f}%", 100.0 * f) : std::string("–"); };
+  for (const ScenarioStats& s : st)
+    for (const EventStats& e : s.events) {
+      if (!e.speed_target) continue;
+      const double lo = e.speed_fraction.empty() ? std::numeric_limits<double>::quiet_NaN() : *std::min_element(e.speed_fraction.begin(), e.speed_fraction.end());
+      rows.push_back({s.name, e.label, s.adapt,
+                      fmt::format("{} (lowest {}; {} of {} runs measured)", percent(Median(e.speed_fraction)), percent(lo),
+                                  e.speed_fraction.size(), e.reached),
+                      percent(Median(e.transition_fraction)), lowest(e.margin_min),
+                      percent(Median(e.margin_positive_before)) + " → " + percent(Median(e.margin_positive)), Fmt(Median(e.delay)),
+                      std::to_string(e.falls)});
+    }
+  return rows;
+}
+
+constexpr const char* kLegLossColumns[] = {"Scenario", "Event", "Adapt", "Speed kept, cycles K..2K (median)", "Speed in cycles 0..K",
+                                           "Lowest stability margin after (m)", "Margin positive before → after",
+                                           "Load mask changed after (s)", "Falls"};
+
+std::string LegLossMarkdown(const std::vector<ScenarioStats>& st) {
+  const auto rows = LegLossRows(st);
+  if (rows.empty()) return "";
+  std::string md = "\n## Leg loss against the paired control run\n\nSpeed kept: distance walked over gait cycles K..2K after the "
+                   "event over the control's in the same time (K = the target's cycles, 5). Stability margin: centre of mass to the "
+                   "edge of the support polygon, every physics step.\n\n|";
+  for (const char* c : kLegLossColumns) md += fmt::format(" {} |", c);
+  md += "\n|";
+  for (std::size_t k = 0; k < std::size(kLegLossColumns); ++k) md += "---|";
+  md += "\n";
+  for (const LegLossRow& r : rows)
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", Md(r.scenario), Md(r.label), r.adapt, r.kept, r.transition,
+                      r.margin_min, r.positive, r.delay, r.falls);
+  return md;
+}
+
+std::string LegLossHtml(const std::vector<ScenarioStats>& st) {
+  const auto rows = LegLossRows(st);
+  if (rows.empty()) return "";
+  std::string h = "<h2>Leg loss against the paired control run</h2>\n<table id=\"leg-loss\"><tr>";
+  for (const char* c : kLegLossColumns) h += fmt::format("<th>{}</th>", Html(c));
+  h += "</tr>\n";
+  for (const LegLossRow& r : rows)
+    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                     Html(r.scenario), Html(r.label), Html(r.adapt), Html(r.kept), Html(r.transition), Html(r.margin_min),
+                     Html(r.positive), Html(r.delay), Html(r.falls));
   return h + "</table>\n";
 }
 
@@ -545,6 +623,7 @@ std::string SummaryMarkdown(const io::Json& unescaped) {
                       Fmt(PerCycle(s.icr_converged, s.cycles_converged)), s.cycles_converged);
   }
   md += WorldEventsMarkdown(st);
+  md += LegLossMarkdown(st);
   std::string failures;
   for (const auto& s : st)
     for (const auto& f : s.failures) failures += fmt::format("- {}: {}\n", s.name, f);
@@ -599,6 +678,7 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
   h += "</table>\n";
   h += IcrHtml(st);
   h += WorldEventsHtml(st);
+  h += LegLossHtml(st);
 
   // Plots of the traced runs.
   const fs::path plot_dir = dir / ".plots";
@@ -639,7 +719,15 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
                         620);
       if (sc["mode"] == "world") {
         const double end = er["window_end"];
-        h += plotter.Plot(GaitDiagram(trace, std::max(0.0, at - before), at, std::max(at, end - before), end),
+        // A leg loss: the gait walked after it, on the legs the controller was told carry load.
+        std::string after_title = "end of the window";
+        if (er.contains("load_mask_after") && er["load_mask_after"].is_number_integer() && er["load_mask_after"].get<int>() != 63) {
+          std::string legs;
+          for (int i = 0; i < 6; ++i)
+            if ((er["load_mask_after"].get<int>() >> i) & 1) legs += fmt::format("{}{}", legs.empty() ? "" : ",", i + 1);
+          after_title = fmt::format("after: walking on legs {}", legs);
+        }
+        h += plotter.Plot(GaitDiagram(trace, std::max(0.0, at - before), at, std::max(at, end - before), end, after_title),
                           fmt::format("{} seed {}: feet on the ground (squares) before '{}' and at the end of its window", current,
                                       r["seed"].dump(), e["label"].get<std::string>()),
                           360);
