@@ -233,3 +233,84 @@ scenarios:
          reason: "2 of 5 walks re-converge within 20 periods (40%, threshold 80%), 3.7 ICR violations per cycle in recovery (issue 10)"}
       - {at: 40, gait: tripod, label: "wave -> tripod", expect: fail,
          reason: "3 of 5 walks re-converge within 20 periods (60%, threshold 80%) (issue 10)"}
+  # Losing a leg, in the world (issue 11): the same loss three ways, side by side. off: the
+  # controller keeps its six-leg pattern; told: the event tells the world which leg failed;
+  # detect: the world finds it from the joint tracking errors alone. Each run is paired with a
+  # control (the same learned start, intact). Targets per run: no fall, and over gait cycles 5..10
+  # after the loss at least 60% of the control's distance in the same time. The marks below are the
+  # measured misses (gaitgen robustness --out DIR; table "Leg loss" of summary.md).
+  - name: world-leg-loss-off
+    description: >-
+      Side by side with the other two world-leg-loss scenarios: the hexapod walks a tripod; at 10 s the middle-left leg (paper leg 5) goes limp; adapt: off.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: off
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 1
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 4
+        label: "middle-left leg limp"
+        speed_target:
+          fraction: 0.6
+          cycles: 5
+          expect: fail
+          reason: >-
+            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 31%); required: every run
+        no_fall: true
+  - name: world-leg-loss-told
+    description: >-
+      Side by side with the other two world-leg-loss scenarios: the hexapod walks a tripod; at 10 s the middle-left leg (paper leg 5) goes limp; adapt: told.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: told
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 1
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 4
+        label: "middle-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target:
+          fraction: 0.6
+          cycles: 5
+          expect: fail
+          reason: >-
+            measured: 1/3 (33%) kept at least 60% of the control's speed after 5 gait cycles (lowest 42%); required: every run
+        no_fall: true
+  - name: world-leg-loss-detect
+    description: >-
+      Side by side with the other two world-leg-loss scenarios: the hexapod walks a tripod; at 10 s the middle-left leg (paper leg 5) goes limp; adapt: detect.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: detect
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 1
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 4
+        label: "middle-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target:
+          fraction: 0.6
+          cycles: 5
+          expect: fail
+          reason: >-
+            measured: 1/3 (33%) kept at least 60% of the control's speed after 5 gait cycles (lowest 41%); required: every run
+        no_fall: true

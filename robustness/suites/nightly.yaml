@@ -919,3 +919,729 @@ scenarios:
     events:
       - {at: 20, gait: transition, label: "wave -> transition"}
       - {at: 40, gait: wave, label: "transition -> wave"}
+  # Losing a leg, in the world (issue 11): each of the six legs, and both middles, told and
+  # detected, from the tripod and the transition gait, 3 seeds each; targets as in the default
+  # suite's world-leg-loss scenarios; the marks are the measured misses.
+  - name: world-tripod-lose-front-left-told
+    description: >-
+      Tripod/transition leg loss: walking the tripod gait, the front-left leg (index 0) goes limp at 10 s; adapt: told.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: told
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 0
+        label: "front-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-tripod-lose-front-right-told
+    description: >-
+      Tripod/transition leg loss: walking the tripod gait, the front-right leg (index 1) goes limp at 10 s; adapt: told.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: told
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 1
+        label: "front-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-tripod-lose-hind-left-told
+    description: >-
+      Tripod/transition leg loss: walking the tripod gait, the hind-left leg (index 2) goes limp at 10 s; adapt: told.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: told
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 2
+        label: "hind-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-tripod-lose-hind-right-told
+    description: >-
+      Tripod/transition leg loss: walking the tripod gait, the hind-right leg (index 3) goes limp at 10 s; adapt: told.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: told
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 3
+        label: "hind-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 2/3 (67%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-tripod-lose-middle-left-told
+    description: >-
+      Tripod/transition leg loss: walking the tripod gait, the middle-left leg (index 4) goes limp at 10 s; adapt: told.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: told
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 4
+        label: "middle-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target:
+          fraction: 0.6
+          cycles: 5
+          expect: fail
+          reason: >-
+            measured: 1/3 (33%) kept at least 60% of the control's speed after 5 gait cycles (lowest 42%); required: every run
+        no_fall: true
+  - name: world-tripod-lose-middle-right-told
+    description: >-
+      Tripod/transition leg loss: walking the tripod gait, the middle-right leg (index 5) goes limp at 10 s; adapt: told.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: told
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 5
+        label: "middle-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target:
+          fraction: 0.6
+          cycles: 5
+          expect: fail
+          reason: >-
+            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 39%); required: every run
+        no_fall: true
+  - name: world-tripod-lose-both-middles-told
+    description: >-
+      Both middle legs go limp (10 s and 10.5 s) while walking the tripod gait: the hexapod walks on its four corner legs; adapt: told.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: told
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 4
+        label: "middle-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+      - at: 10.5
+        disable_leg: 5
+        label: "middle-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 2/3 (67%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-tripod-lose-front-left-detect
+    description: >-
+      Tripod/transition leg loss: walking the tripod gait, the front-left leg (index 0) goes limp at 10 s; adapt: detect.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: detect
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 0
+        label: "front-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-tripod-lose-front-right-detect
+    description: >-
+      Tripod/transition leg loss: walking the tripod gait, the front-right leg (index 1) goes limp at 10 s; adapt: detect.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: detect
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 1
+        label: "front-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-tripod-lose-hind-left-detect
+    description: >-
+      Tripod/transition leg loss: walking the tripod gait, the hind-left leg (index 2) goes limp at 10 s; adapt: detect.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: detect
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 2
+        label: "hind-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 2/3 (67%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-tripod-lose-hind-right-detect
+    description: >-
+      Tripod/transition leg loss: walking the tripod gait, the hind-right leg (index 3) goes limp at 10 s; adapt: detect.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: detect
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 3
+        label: "hind-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-tripod-lose-middle-left-detect
+    description: >-
+      Tripod/transition leg loss: walking the tripod gait, the middle-left leg (index 4) goes limp at 10 s; adapt: detect.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: detect
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 4
+        label: "middle-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target:
+          fraction: 0.6
+          cycles: 5
+          expect: fail
+          reason: >-
+            measured: 1/3 (33%) kept at least 60% of the control's speed after 5 gait cycles (lowest 41%); required: every run
+        no_fall: true
+  - name: world-tripod-lose-middle-right-detect
+    description: >-
+      Tripod/transition leg loss: walking the tripod gait, the middle-right leg (index 5) goes limp at 10 s; adapt: detect.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: detect
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 5
+        label: "middle-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target:
+          fraction: 0.6
+          cycles: 5
+          expect: fail
+          reason: >-
+            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 38%); required: every run
+        no_fall: true
+  - name: world-tripod-lose-both-middles-detect
+    description: >-
+      Both middle legs go limp (10 s and 10.5 s) while walking the tripod gait: the hexapod walks on its four corner legs; adapt: detect.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    adapt: detect
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds: {max_reconvergence_periods: 20}
+    events:
+      - at: 10
+        disable_leg: 4
+        label: "middle-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+      - at: 10.5
+        disable_leg: 5
+        label: "middle-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 2/3 (67%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target:
+          fraction: 0.6
+          cycles: 5
+          expect: fail
+          reason: >-
+            measured: 1/3 (33%) kept at least 60% of the control's speed after 5 gait cycles (lowest 56%); required: every run
+        no_fall: true
+  - name: world-transition-lose-front-left-told
+    description: >-
+      Tripod/transition leg loss: walking the transition gait, the front-left leg (index 0) goes limp at 10 s; adapt: told.
+    cpg: matsuoka
+    gait: transition
+    mode: world
+    adapt: told
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds:
+      max_reconvergence_periods: 20
+      expect: fail
+      reason: >-
+        measured: 1/3 (33%) converged from the start; required: 80%. Matsuoka transition starts with side peaks at seeds 1 and 2 (issue 10)
+    events:
+      - at: 10
+        disable_leg: 0
+        label: "front-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target:
+          fraction: 0.6
+          cycles: 5
+          expect: fail
+          reason: >-
+            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 60%); required: every run
+        no_fall: true
+  - name: world-transition-lose-front-right-told
+    description: >-
+      Tripod/transition leg loss: walking the transition gait, the front-right leg (index 1) goes limp at 10 s; adapt: told.
+    cpg: matsuoka
+    gait: transition
+    mode: world
+    adapt: told
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds:
+      max_reconvergence_periods: 20
+      expect: fail
+      reason: >-
+        measured: 1/3 (33%) converged from the start; required: 80%. Matsuoka transition starts with side peaks at seeds 1 and 2 (issue 10)
+    events:
+      - at: 10
+        disable_leg: 1
+        label: "front-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-transition-lose-hind-left-told
+    description: >-
+      Tripod/transition leg loss: walking the transition gait, the hind-left leg (index 2) goes limp at 10 s; adapt: told.
+    cpg: matsuoka
+    gait: transition
+    mode: world
+    adapt: told
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds:
+      max_reconvergence_periods: 20
+      expect: fail
+      reason: >-
+        measured: 1/3 (33%) converged from the start; required: 80%. Matsuoka transition starts with side peaks at seeds 1 and 2 (issue 10)
+    events:
+      - at: 10
+        disable_leg: 2
+        label: "hind-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-transition-lose-hind-right-told
+    description: >-
+      Tripod/transition leg loss: walking the transition gait, the hind-right leg (index 3) goes limp at 10 s; adapt: told.
+    cpg: matsuoka
+    gait: transition
+    mode: world
+    adapt: told
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds:
+      max_reconvergence_periods: 20
+      expect: fail
+      reason: >-
+        measured: 1/3 (33%) converged from the start; required: 80%. Matsuoka transition starts with side peaks at seeds 1 and 2 (issue 10)
+    events:
+      - at: 10
+        disable_leg: 3
+        label: "hind-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-transition-lose-middle-left-told
+    description: >-
+      Tripod/transition leg loss: walking the transition gait, the middle-left leg (index 4) goes limp at 10 s; adapt: told.
+    cpg: matsuoka
+    gait: transition
+    mode: world
+    adapt: told
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds:
+      max_reconvergence_periods: 20
+      expect: fail
+      reason: >-
+        measured: 1/3 (33%) converged from the start; required: 80%. Matsuoka transition starts with side peaks at seeds 1 and 2 (issue 10)
+    events:
+      - at: 10
+        disable_leg: 4
+        label: "middle-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target:
+          fraction: 0.6
+          cycles: 5
+          expect: fail
+          reason: >-
+            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 58%); required: every run
+        no_fall: true
+  - name: world-transition-lose-middle-right-told
+    description: >-
+      Tripod/transition leg loss: walking the transition gait, the middle-right leg (index 5) goes limp at 10 s; adapt: told.
+    cpg: matsuoka
+    gait: transition
+    mode: world
+    adapt: told
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds:
+      max_reconvergence_periods: 20
+      expect: fail
+      reason: >-
+        measured: 1/3 (33%) converged from the start; required: 80%. Matsuoka transition starts with side peaks at seeds 1 and 2 (issue 10)
+    events:
+      - at: 10
+        disable_leg: 5
+        label: "middle-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target:
+          fraction: 0.6
+          cycles: 5
+          expect: fail
+          reason: >-
+            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 55%); required: every run
+        no_fall: true
+  - name: world-transition-lose-both-middles-told
+    description: >-
+      Both middle legs go limp (10 s and 10.5 s) while walking the transition gait: the hexapod walks on its four corner legs; adapt: told.
+    cpg: matsuoka
+    gait: transition
+    mode: world
+    adapt: told
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds:
+      max_reconvergence_periods: 20
+      expect: fail
+      reason: >-
+        measured: 1/3 (33%) converged from the start; required: 80%. Matsuoka transition starts with side peaks at seeds 1 and 2 (issue 10)
+    events:
+      - at: 10
+        disable_leg: 4
+        label: "middle-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+      - at: 10.5
+        disable_leg: 5
+        label: "middle-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target:
+          fraction: 0.6
+          cycles: 5
+          expect: fail
+          reason: >-
+            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 55%); required: every run
+        no_fall: true
+  - name: world-transition-lose-front-left-detect
+    description: >-
+      Tripod/transition leg loss: walking the transition gait, the front-left leg (index 0) goes limp at 10 s; adapt: detect.
+    cpg: matsuoka
+    gait: transition
+    mode: world
+    adapt: detect
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds:
+      max_reconvergence_periods: 20
+      expect: fail
+      reason: >-
+        measured: 1/3 (33%) converged from the start; required: 80%. Matsuoka transition starts with side peaks at seeds 1 and 2 (issue 10)
+    events:
+      - at: 10
+        disable_leg: 0
+        label: "front-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-transition-lose-front-right-detect
+    description: >-
+      Tripod/transition leg loss: walking the transition gait, the front-right leg (index 1) goes limp at 10 s; adapt: detect.
+    cpg: matsuoka
+    gait: transition
+    mode: world
+    adapt: detect
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds:
+      max_reconvergence_periods: 20
+      expect: fail
+      reason: >-
+        measured: 1/3 (33%) converged from the start; required: 80%. Matsuoka transition starts with side peaks at seeds 1 and 2 (issue 10)
+    events:
+      - at: 10
+        disable_leg: 1
+        label: "front-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-transition-lose-hind-left-detect
+    description: >-
+      Tripod/transition leg loss: walking the transition gait, the hind-left leg (index 2) goes limp at 10 s; adapt: detect.
+    cpg: matsuoka
+    gait: transition
+    mode: world
+    adapt: detect
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds:
+      max_reconvergence_periods: 20
+      expect: fail
+      reason: >-
+        measured: 1/3 (33%) converged from the start; required: 80%. Matsuoka transition starts with side peaks at seeds 1 and 2 (issue 10)
+    events:
+      - at: 10
+        disable_leg: 2
+        label: "hind-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-transition-lose-hind-right-detect
+    description: >-
+      Tripod/transition leg loss: walking the transition gait, the hind-right leg (index 3) goes limp at 10 s; adapt: detect.
+    cpg: matsuoka
+    gait: transition
+    mode: world
+    adapt: detect
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds:
+      max_reconvergence_periods: 20
+      expect: fail
+      reason: >-
+        measured: 1/3 (33%) converged from the start; required: 80%. Matsuoka transition starts with side peaks at seeds 1 and 2 (issue 10)
+    events:
+      - at: 10
+        disable_leg: 3
+        label: "hind-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-transition-lose-middle-left-detect
+    description: >-
+      Tripod/transition leg loss: walking the transition gait, the middle-left leg (index 4) goes limp at 10 s; adapt: detect.
+    cpg: matsuoka
+    gait: transition
+    mode: world
+    adapt: detect
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds:
+      max_reconvergence_periods: 20
+      expect: fail
+      reason: >-
+        measured: 1/3 (33%) converged from the start; required: 80%. Matsuoka transition starts with side peaks at seeds 1 and 2 (issue 10)
+    events:
+      - at: 10
+        disable_leg: 4
+        label: "middle-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target: {fraction: 0.6, cycles: 5}
+        no_fall: true
+  - name: world-transition-lose-middle-right-detect
+    description: >-
+      Tripod/transition leg loss: walking the transition gait, the middle-right leg (index 5) goes limp at 10 s; adapt: detect.
+    cpg: matsuoka
+    gait: transition
+    mode: world
+    adapt: detect
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds:
+      max_reconvergence_periods: 20
+      expect: fail
+      reason: >-
+        measured: 1/3 (33%) converged from the start; required: 80%. Matsuoka transition starts with side peaks at seeds 1 and 2 (issue 10)
+    events:
+      - at: 10
+        disable_leg: 5
+        label: "middle-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target:
+          fraction: 0.6
+          cycles: 5
+          expect: fail
+          reason: >-
+            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 56%); required: every run
+        no_fall: true
+  - name: world-transition-lose-both-middles-detect
+    description: >-
+      Both middle legs go limp (10 s and 10.5 s) while walking the transition gait: the hexapod walks on its four corner legs; adapt: detect.
+    cpg: matsuoka
+    gait: transition
+    mode: world
+    adapt: detect
+    duration: 30
+    seeds: [1, 2, 3]
+    traced_seeds: 0
+    plot_window: [6, 14]
+    thresholds:
+      max_reconvergence_periods: 20
+      expect: fail
+      reason: >-
+        measured: 1/3 (33%) converged from the start; required: 80%. Matsuoka transition starts with side peaks at seeds 1 and 2 (issue 10)
+    events:
+      - at: 10
+        disable_leg: 4
+        label: "middle-left leg limp"
+        expect: fail
+        reason: >-
+          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+      - at: 10.5
+        disable_leg: 5
+        label: "middle-right leg limp"
+        expect: fail
+        reason: >-
+          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+        speed_target:
+          fraction: 0.6
+          cycles: 5
+          expect: fail
+          reason: >-
+            measured: 1/3 (33%) kept at least 60% of the control's speed after 5 gait cycles (lowest 48%); required: every run
+        no_fall: true
