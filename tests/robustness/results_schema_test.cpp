@@ -80,7 +80,18 @@ INSTANTIATE_TEST_SUITE_P(
         Tamper{"shard_count_zero", [](io::Json& j) { j["execution"]["shards"][0]["count"] = 0; }, "execution.shards[0].count: expected an integer in [1"},
         Tamper{"wall_not_number", [](io::Json& j) { j["execution"]["wall_time_s"] = "fast"; }, "execution.wall_time_s: expected a number"},
         Tamper{"trace_traversal", [](io::Json& j) { j["runs"][0]["trace"] = "../../etc/passwd"; }, "runs[0].trace: "},
-        Tamper{"trace_absolute", [](io::Json& j) { j["runs"][0]["trace"] = "/etc/passwd"; }, "runs[0].trace: "}),
+        Tamper{"trace_absolute", [](io::Json& j) { j["runs"][0]["trace"] = "/etc/passwd"; }, "runs[0].trace: "},
+        // Leg loss (typed when present; results written before them have none).
+        Tamper{"adapt_unknown", [](io::Json& j) { j["suite"]["scenarios"][0]["adapt"] = "sometimes"; },
+               "suite.scenarios[0].adapt: expected one of"},
+        Tamper{"speed_target_cycles", [](io::Json& j) { j["suite"]["scenarios"][0]["events"][0]["speed_target"] = {{"fraction", 0.6}, {"cycles", 0}}; },
+               "suite.scenarios[0].events[0].speed_target.cycles: expected an integer in [1, 1000]"},
+        Tamper{"speed_target_fraction", [](io::Json& j) { j["suite"]["scenarios"][0]["events"][0]["speed_target"] = {{"fraction", "fast"}, {"cycles", 5}}; },
+               "suite.scenarios[0].events[0].speed_target.fraction: expected a number"},
+        Tamper{"speed_fraction_text", [](io::Json& j) { j["runs"][0]["events"][0]["speed_fraction"] = "most"; },
+               "runs[0].events[0].speed_fraction: expected a number"},
+        Tamper{"load_mask_range", [](io::Json& j) { j["runs"][0]["events"][0]["load_mask_after"] = 64; },
+               "runs[0].events[0].load_mask_after: expected an integer in [0, 63]"}),
     [](const ::testing::TestParamInfo<Tamper>& i) { return std::string(i.param.name); });
 
 TEST(ValidateTraceName, OnlyPlainNamesInsideTraces) {

@@ -151,6 +151,70 @@ INSTANTIATE_TEST_SUITE_P(
                 "push.duration: 50 s is out of range"}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
 
+// Leg loss: adapt and the per-event targets, each message naming the field, the value and what
+// was expected.
+INSTANTIATE_TEST_SUITE_P(
+    LegLoss, BadSuite,
+    ::testing::Values(
+        BadCase{"adapt_unknown", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    adapt: sometimes\n",
+                "bad.yaml:6: scenarios[0](a).adapt: unknown value 'sometimes' (expected off, told or detect)"},
+        BadCase{"adapt_controller_only", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    adapt: told\n",
+                "bad.yaml:5: scenarios[0](a).adapt: 'told' applies to world runs"},
+        BadCase{"speed_fraction_zero", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
+                "      - {at: 5, disable_leg: 4, speed_target: {fraction: 0}}\n",
+                "bad.yaml:8: scenarios[0](a).events[0].speed_target.fraction: expected a number > 0, got 0"},
+        BadCase{"speed_cycles_zero", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
+                "      - {at: 5, disable_leg: 4, speed_target: {cycles: 0}}\n",
+                "events[0].speed_target.cycles"},
+        BadCase{"speed_target_unknown_key", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
+                "      - {at: 5, disable_leg: 4, speed_target: {fraktion: 0.6}}\n",
+                "events[0].speed_target.fraktion: unknown field"},
+        BadCase{"speed_target_fail_without_reason", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
+                "      - {at: 5, disable_leg: 4, speed_target: {expect: fail}}\n",
+                "events[0].speed_target.reason: missing"},
+        BadCase{"no_fall_controller_only", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    duration: 10\n    events:\n"
+                "      - {at: 5, gait: wave, no_fall: true}\n",
+                "events[0].no_fall: is a world target"},
+        BadCase{"no_fall_not_bool", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
+                "      - {at: 5, disable_leg: 4, no_fall: maybe}\n",
+                "events[0].no_fall: expected true or false, got 'maybe'"}),
+    [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
+
+TEST(ParseSuite, ReadsAdaptAndTheLegLossTargets) {
+  const Suite s = ParseSuite(R"(suite: t
+defaults:
+  adapt: detect
+scenarios:
+  - name: w
+    cpg: matsuoka
+    mode: world
+    duration: 30
+    events:
+      - {at: 10, disable_leg: 4, speed_target: {fraction: 0.6, cycles: 5}, no_fall: true}
+      - at: 20
+        enable_leg: 4
+        speed_target: {fraction: 0.9, cycles: 3, expect: fail, reason: measured 0.5}
+        no_fall: {expect: fail, reason: measured 1 fall}
+  - name: c
+    cpg: matsuoka
+    duration: 30
+)",
+                             "t.yaml");
+  const Scenario& w = s.scenarios[0];
+  EXPECT_EQ(w.adapt, "detect");
+  EXPECT_EQ(s.scenarios[1].adapt, "off");  // the suite's default applies to world scenarios only
+  ASSERT_EQ(w.events.size(), 2u);
+  EXPECT_TRUE(w.events[0].speed_target.set);
+  EXPECT_EQ(w.events[0].speed_target.fraction, 0.6);
+  EXPECT_EQ(w.events[0].speed_target.cycles, 5);
+  EXPECT_FALSE(w.events[0].speed_target.expect.fail);
+  EXPECT_TRUE(w.events[0].no_fall.set);
+  EXPECT_TRUE(w.events[1].speed_target.expect.fail);
+  EXPECT_EQ(w.events[1].speed_target.expect.reason, "measured 0.5");
+  EXPECT_TRUE(w.events[1].no_fall.expect.fail);
+  EXPECT_FALSE(w.events[1].expect.fail);  // the re-convergence check keeps its own expectation
+}
+
 TEST(ParseSuite, ParameterRangesAreTheControllersRanges) {
   // What the parser accepts, SetParameter accepts: the boundary values of the one table.
   const Suite s = ParseSuite("suite: x\nscenarios:\n  - {name: a, cpg: coupled-matsuoka, set: {beta1: 0, coupling: 0, tonic: 0}}\n", "ok.yaml");
