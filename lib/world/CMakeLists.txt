@@ -18,6 +18,7 @@ add_library(gaitgen_world
   src/leg_kinematics.cpp
   src/leg_stepper.cpp
   src/gait_monitor.cpp
+  src/leg_loss.cpp
   src/walker.cpp
   src/trace_csv.cpp
   src/replay.cpp
