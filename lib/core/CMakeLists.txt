@@ -1,5 +1,7 @@
 add_library(gaitgen_core
   src/controller.cpp
+  src/controller_variants.cpp
+  src/reference_controller.cpp
   src/convergence.cpp
   src/cpg.cpp
   src/gait_pattern.cpp

@@ -3,6 +3,8 @@ add_executable(core_tests
   circle_test.cpp
   controller_batch_test.cpp
   controller_test.cpp
+  controller_variants_test.cpp
+  reference_controller_test.cpp
   convergence_test.cpp
   cpg_test.cpp
   frequency_estimator_test.cpp

@@ -1,0 +1,81 @@
+#include "gaitgen/core/controller_variants.hpp"
+
+#include <array>
+
+namespace gaitgen {
+
+std::string_view ControllerMethodName(ControllerMethod method) {
+  return method == ControllerMethod::kHandSet ? "hand-set" : "self-organizing";
+}
+
+ControllerConfig PaperVariantConfig(CpgKind kind, Gait gait) {
+  ControllerConfig c = DefaultConfig(kind, gait, Preset::kPaper);
+  c.learner.frequency.reset = ResetMode::kLevel;
+  c.learner.frequency.pulse_release = c.learner.frequency.pulse_threshold;
+  c.learner.trigger_rearm = c.learner.trigger_threshold;
+  return c;
+}
+
+namespace {
+
+ControllerConfig PaperSineConfig(CpgKind kind, Gait gait) {
+  ControllerConfig c = PaperVariantConfig(kind, gait);
+  c.learner.ordering.form = OrderingForm::kSine;
+  return c;
+}
+
+ControllerConfig DefaultVariantConfig(CpgKind kind, Gait gait) { return DefaultConfig(kind, gait, Preset::kDefault); }
+
+// The table. Descriptions and departures are what the report and the README show; keep each to
+// one line and say what the row does, not how well (the suite measures that).
+constexpr std::array kVariants = {
+    ControllerVariant{
+        "paper", ControllerMethod::kSelfOrganizing, false,
+        "the paper's method with its values and its equations as printed",
+        "none the code can express; where the paper is silent (psi, psi_phase, xi, theta, the lift-off floor 0.5, "
+        "initial values) it uses our choices",
+        &PaperVariantConfig},
+    ControllerVariant{
+        "paper-sine", ControllerMethod::kSelfOrganizing, false,
+        "the paper variant with eq. 3 in the sine form, the one change without which no random start reaches a gait",
+        "eq. 3: sin(Delta_ij - (phi_i - phi_j)) instead of the printed sawtooth, whose fixed points repel",
+        &PaperSineConfig},
+    ControllerVariant{
+        "default", ControllerMethod::kSelfOrganizing, false,
+        "today's default controller (gaitgen learn --preset default)",
+        "eq. 3 sine form; kappa 0.05 (paper 0.02); sigma2 0.2 (paper 2); eq. 8 resets on the pulse's rising edge; "
+        "pulse hysteresis (ends below 0.5); lift-off re-armed below 0.25",
+        &DefaultVariantConfig},
+    ControllerVariant{
+        "reference", ControllerMethod::kHandSet, false,
+        "hand-set CPG-RBF: measures the period once, places the centres on the CPG states at the gait's phases, never learns",
+        "not the paper's method: no pivot, no frequency learning, no phase ordering, no Grossberg rule; keeps its centres "
+        "and a after an event (a new gait re-places the centres on the old period)",
+        &DefaultVariantConfig},
+    ControllerVariant{
+        "reference-told", ControllerMethod::kHandSet, true,
+        "the reference, told after every event to measure the period and place its centres again (a supervisor's oracle)",
+        "as reference, plus a supervisor who knows when the CPG changed",
+        &DefaultVariantConfig},
+};
+
+}  // namespace
+
+std::span<const ControllerVariant> ControllerVariants() { return kVariants; }
+
+const ControllerVariant* FindControllerVariant(std::string_view name) {
+  for (const ControllerVariant& v : kVariants)
+    if (v.name == name) return &v;
+  return nullptr;
+}
+
+std::string ControllerVariantNames() {
+  std::string s;
+  for (const ControllerVariant& v : kVariants) {
+    if (!s.empty()) s += ", ";
+    s += v.name;
+  }
+  return s;
+}
+
+}  // namespace gaitgen
