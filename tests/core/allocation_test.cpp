@@ -8,6 +8,7 @@
 
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/measures.hpp"
+#include "gaitgen/core/reference_controller.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -37,6 +38,21 @@ TEST(Allocation, ControllerStepsAllocateNothing) {
       peaks.Update(s.triggers, k * 0.01, 0.01);
     }
     EXPECT_EQ(g_allocations.load() - before, 0) << CpgName(kind);
+  }
+}
+
+TEST(Allocation, ReferenceControllerStepsAllocateNothing) {
+  for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
+    ReferenceController r = MakeReferenceController(kind, DefaultConfig(kind, Gait::kWave), 1);
+    const long before = g_allocations.load();
+    // Through every stage: measuring, placing, placed, a gait switch and a recalibration.
+    for (int k = 0; k < 12000; ++k) {
+      if (k == 6000) SetGait(r.controller, Gait::kTripod);
+      if (k == 8000) Recalibrate(r);
+      StepReference(r, 0.01, CpgVector::Constant(1e-3));
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << CpgName(kind);
+    EXPECT_GE(r.state.placements, 2) << CpgName(kind);
   }
 }
 

@@ -4,6 +4,7 @@
 // AVX-512 vector hold the six legs.
 
 #include "gaitgen/core/controller.hpp"
+#include "gaitgen/core/lift_off.hpp"
 
 namespace gaitgen {
 namespace {
@@ -33,19 +34,7 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   // Leg outputs and their peaks.
   LegVector out;
   simd::StoreLegs<V>(out.data(), LegOutputLanes<V, D>(p.rbf, rows, y));
-  std::uint8_t rising = 0, triggers = 0, armed = s.armed;
-  for (int i = 0; i < kLegs; ++i) {
-    const auto bit = static_cast<std::uint8_t>(1u << i);
-    if (out[i] > s.outputs[i]) rising |= bit;
-    else if ((s.rising & bit) && (armed & bit) && s.outputs[i] >= p.trigger_threshold) {
-      triggers |= bit;
-      armed = static_cast<std::uint8_t>(armed & ~bit);
-    }
-    if (out[i] < p.trigger_rearm) armed |= bit;
-  }
-  s.rising = rising;
-  s.triggers = triggers;
-  s.armed = armed;
+  s.triggers = StepLiftOffTriggers(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising, s.armed);
   s.outputs = out;
 }
 

@@ -1,0 +1,35 @@
+#pragma once
+/// \file lift_off.hpp
+/// The lift-off rule of the project, shared by every controller that drives legs (the
+/// self-organising learner and the hand-set reference), so a trigger means the same thing for both:
+/// a leg lifts off at a local maximum of its output that reaches `threshold`, reported one step
+/// late (a peak is known only once it has passed); after a trigger the leg triggers again only once
+/// its output has fallen below `rearm` (a Schmitt trigger). The reasons for both values are at
+/// LearnerParams::trigger_threshold and trigger_rearm (controller.hpp).
+
+#include <cstdint>
+
+#include "gaitgen/core/gait_pattern.hpp"
+
+namespace gaitgen {
+
+/// One step of the rule for the outputs `out` (this step) after `previous` (the last step).
+/// `rising` (bit i: leg i's output rose on the last step) and `armed` (bit i: leg i may trigger)
+/// are the rule's state and are updated. Returns the trigger bits.
+inline std::uint8_t StepLiftOffTriggers(double threshold, double rearm, const LegVector& previous, const LegVector& out,
+                                        std::uint8_t& rising, std::uint8_t& armed) {
+  std::uint8_t now_rising = 0, triggers = 0;
+  for (int i = 0; i < kLegs; ++i) {
+    const auto bit = static_cast<std::uint8_t>(1u << i);
+    if (out[i] > previous[i]) now_rising |= bit;
+    else if ((rising & bit) && (armed & bit) && previous[i] >= threshold) {
+      triggers |= bit;
+      armed = static_cast<std::uint8_t>(armed & ~bit);
+    }
+    if (out[i] < rearm) armed |= bit;
+  }
+  rising = now_rising;
+  return triggers;
+}
+
+}  // namespace gaitgen
