@@ -13,8 +13,10 @@
 #include <optional>
 #include <stdexcept>
 
+#include "gaitgen/core/controller_variants.hpp"
 #include "gaitgen/core/convergence.hpp"
 #include "gaitgen/core/measures.hpp"
+#include "gaitgen/core/reference_controller.hpp"
 #include "gaitgen/core/random.hpp"
 #include "gaitgen/io/files.hpp"
 
@@ -258,6 +260,7 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
       InjectRecoveryRegression(b.Controller());
 #endif
       b.ApplyWorld(ev);
+      b.AfterEvent();
       event_ct[next] = b.ControllerTime();
       d.Restart(event_ct[next]);
       current = static_cast<int>(next);
@@ -358,6 +361,7 @@ struct AloneBackend {
   bool Diverged() const { return false; }
   bool IsWorld() const { return false; }
   void ApplyWorld(const Event&) {}
+  void AfterEvent() {}
   /// The controller's own trigger bits of its last step.
   std::uint8_t Triggers() const { return Snapshot(c).triggers; }
   /// Gait cycles: the periods the detector's meter measured.
@@ -371,9 +375,26 @@ struct AloneBackend {
   void Finish(RunResult&) const {}
 };
 
+/// Controller-only backend of the hand-set reference (reference_controller.hpp): the same loop,
+/// events and measures; its step is the reference's rule. A variant told of events measures and
+/// places again after each one.
+struct ReferenceBackend : AloneBackend {
+  ReferenceController r;
+  bool told = false;
+  long Step(const CpgVector& offset) {
+    StepReference(r, dt, offset);
+    ++steps;
+    return 1;
+  }
+  AnyController& Controller() { return r.controller; }
+  std::uint8_t Triggers() const { return Snapshot(r.controller).triggers; }
+  void AfterEvent() {
+    if (told) Recalibrate(r);
+  }
+};
+
 AnyController MakeStartController(const Scenario& sc, std::uint64_t seed, ControllerConfig& config) {
-  config = DefaultConfig(sc.cpg, sc.gait, sc.preset);
-  config.init = sc.init;
+  config = ScenarioConfig(sc);
   AnyController c = MakeController(sc.cpg, config, seed);
   for (const auto& [name, value] : sc.initial_parameters)
     if (!SetParameter(c, name, value)) throw std::runtime_error(fmt::format("parameter '{}' does not exist for the {} CPG", name, CpgName(sc.cpg)));
@@ -411,6 +432,7 @@ struct WorldBackend {
   AnyController& Controller() { return w.controller(); }
   bool Diverged() const { return w.diverged(); }
   bool IsWorld() const { return true; }
+  void AfterEvent() {}
   void ApplyWorld(const Event& e) {
     switch (e.kind) {
       case EventKind::kPush: w.Push(Eigen::Vector3d(e.force[0], e.force[1], e.force[2]), e.duration); break;
@@ -460,8 +482,13 @@ void ParamsToConfig(const AnyController& c, ControllerConfig& config) {
 
 void RunWorld(const Scenario& sc, std::uint64_t seed, AnyController c, const ControllerConfig&, RunResult& r, TraceWriter* trace) {
   world::WalkConfig wc = world::MakeWalkConfig(sc.cpg, sc.gait, seed);
-  wc.controller = world::WalkControllerConfig(sc.cpg, sc.gait, sc.preset);
-  wc.controller.init = sc.init;
+  if (sc.variant.empty()) {
+    wc.controller = world::WalkControllerConfig(sc.cpg, sc.gait, sc.preset);
+    wc.controller.init = sc.init;
+  } else {
+    // A self-organising variant (the parser refuses hand-set variants in the world).
+    wc.controller = ScenarioConfig(sc);
+  }
   ParamsToConfig(c, wc.controller);
   wc.duration_s = sc.duration;
   wc.learn_iterations = sc.learn_iterations;
@@ -521,8 +548,17 @@ RunResult RunScenario(const Scenario& sc, std::uint64_t seed, int index, const s
   trace.world = sc.world;
   trace.Header();
   TraceWriter* tp = trace_path.empty() ? nullptr : &trace;
+  const ControllerVariant* variant = sc.variant.empty() ? nullptr : FindControllerVariant(sc.variant);
+  if (!sc.variant.empty() && !variant) throw std::runtime_error(fmt::format("unknown controller variant '{}'", sc.variant));
   if (sc.world) {
+    if (variant && variant->method != ControllerMethod::kSelfOrganizing)
+      throw std::runtime_error(fmt::format("variant '{}' runs controller-only", sc.variant));
     RunWorld(sc, seed, std::move(c), config, r, tp);
+  } else if (variant && variant->method == ControllerMethod::kHandSet) {
+    // The same start as a learning run of this seed (CPG state, parameters set by name), with the
+    // learner replaced by the reference's rule.
+    ReferenceBackend b{{AnyController{}, sc.dt}, AdoptAsReference(std::move(c)), variant->told_of_events};
+    RunLoop(sc, seed, b, config, r, tp);
   } else {
     AloneBackend b{std::move(c), sc.dt};
     RunLoop(sc, seed, b, config, r, tp);
@@ -619,9 +655,13 @@ io::Json ToJson(const Scenario& s) {
     j.update(ToJson(e.expect));  // expect/reason of an expected failure, nothing otherwise
     events.push_back(j);
   }
-  ControllerConfig config = DefaultConfig(s.cpg, s.gait, s.preset);
-  config.init = s.init;
-  return {{"name", s.name},
+  const ControllerConfig config = ScenarioConfig(s);
+  io::Json variant = nullptr;
+  if (const ControllerVariant* v = s.variant.empty() ? nullptr : FindControllerVariant(s.variant))
+    variant = {{"name", s.variant}, {"group", s.group}, {"method", std::string(ControllerMethodName(v->method))},
+               {"told_of_events", v->told_of_events}, {"description", std::string(v->description)},
+               {"departures", std::string(v->departures)}};
+  io::Json j = {{"name", s.name},
           {"description", s.description},
           {"line", s.line},
           {"cpg", std::string(CpgName(s.cpg))},
@@ -645,6 +685,9 @@ io::Json ToJson(const Scenario& s) {
           {"plot_window", {s.plot_before, s.plot_after}},
           {"events", events},
           {"controller", io::ConfigJson(config, s.cpg)}};
+  // Only scenarios made from `variants:` have one (results of suites without variants keep their form).
+  if (!variant.is_null()) j["variant"] = variant;
+  return j;
 }
 
 }  // namespace gaitgen::robustness

@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 #include <unistd.h>
+
+#include "gaitgen/core/controller_variants.hpp"
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -242,7 +244,7 @@ YAML::Node Field(const YAML::Node& scenario, const YAML::Node& defaults, const c
 const std::vector<std::string_view> kScenarioKeys = {
     "name", "description", "cpg", "gait", "preset", "mode", "duration", "dt", "cpg_time_per_second",
     "learn_iterations", "seeds", "set", "init", "random_cpg_state", "tolerances", "thresholds", "traced_seeds",
-    "plot_window", "events"};
+    "plot_window", "events", "variants", "variant_expect"};
 
 const std::vector<std::string_view> kThresholdKeys = {"min_converged_fraction", "max_reconvergence_periods",
                                                       "min_reconverged_fraction", "max_diverged_fraction", "expect", "reason"};
@@ -377,7 +379,16 @@ Event ParseEvent(const Reader& r, const YAML::Node& n, const std::string& field,
   return e;
 }
 
-Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& defaults, const std::string& field) {
+/// The configuration of `sc`'s variant, or without one of its preset (before `init:`).
+ControllerConfig BaseConfig(const Scenario& sc) {
+  const ControllerVariant* v = sc.variant.empty() ? nullptr : FindControllerVariant(sc.variant);
+  return v ? v->config(sc.cpg, sc.gait) : DefaultConfig(sc.cpg, sc.gait, sc.preset);
+}
+
+/// One scenario of the suite; `variant` ("" for none) is the controller variant it runs (the
+/// caller checked the name and gives each variant its own call).
+Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& defaults, const std::string& field,
+                       const std::string& variant = "") {
   r.RequireMap(n, field);
   r.AllowKeys(n, field, kScenarioKeys);
   Scenario sc;
@@ -386,6 +397,8 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
   sc.name = r.String(n["name"], field + ".name");
   if (sc.name.empty() || sc.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.") != std::string::npos)
     r.Fail(n["name"], field + ".name", fmt::format("'{}' must be non-empty letters, digits, '-', '_' or '.' (it names files)", sc.name));
+  sc.group = sc.name;
+  sc.variant = variant;
   const std::string f = field + "(" + sc.name + ")";
   auto get = [&](const char* key) { return Field(n, defaults, key); };
   if (auto v = get("description")) sc.description = r.String(v, f + ".description");
@@ -393,6 +406,8 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
   else r.Fail(n, f + ".cpg", "missing (matsuoka, vdp or coupled-matsuoka)");
   if (auto v = get("gait")) sc.gait = r.GaitOf(v, f + ".gait");
   if (auto v = get("preset")) {
+    if (!variant.empty())
+      r.Fail(v, f + ".preset", "cannot be combined with 'variants' (each variant has its own configuration; list 'default' or 'paper' among the variants)");
     const std::string s = r.String(v, f + ".preset");
     auto p = ParsePreset(s);
     if (!p) r.Fail(v, f + ".preset", fmt::format("unknown preset '{}' (expected default or paper)", s));
@@ -404,6 +419,10 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
     else if (s != "controller") r.Fail(v, f + ".mode", fmt::format("unknown mode '{}' (expected controller or world)", s));
     if (sc.world && !HaveWorld()) r.Fail(v, f + ".mode", "world runs need the Bullet world, which this build does not have");
   }
+  if (!variant.empty() && sc.world && FindControllerVariant(variant)->method == ControllerMethod::kHandSet)
+    r.Fail(n["variants"], f + ".variants",
+           fmt::format("variant '{}' is the hand-set reference, which runs controller-only (expected mode: controller, or a "
+                       "self-organizing variant; the walker steps its own learning controller)", variant));
   if (auto v = get("duration")) sc.duration = r.Positive(v, f + ".duration");
   if (auto v = get("dt")) sc.dt = r.Positive(v, f + ".dt");
   if (sc.dt > sc.duration && !sc.world)
@@ -432,7 +451,7 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
     if (unique.size() != sc.seeds.size()) r.Fail(v, f + ".seeds", "a seed is listed twice");
   }
   if (auto v = get("set")) sc.initial_parameters = r.Parameters(v, f + ".set", sc.cpg, false);
-  sc.init = DefaultConfig(sc.cpg, sc.gait, sc.preset).init;
+  sc.init = BaseConfig(sc).init;
   if (auto v = get("init")) {
     r.RequireMap(v, f + ".init");
     r.AllowKeys(v, f + ".init", {"a", "epsilon", "center_spread", "random_phases"});
@@ -481,7 +500,8 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
     double last = 0.0;
     // The parameters as the run will have them (run.cpp starts the same way), so that a `scale`
     // that leaves its parameter's range is found here and not mid-run.
-    const ControllerConfig config = DefaultConfig(sc.cpg, sc.gait, sc.preset);
+    ControllerConfig config = BaseConfig(sc);
+    config.init = sc.init;
     AnyController probe = MakeController(sc.cpg, config, 1);
     for (const auto& [name, value] : sc.initial_parameters) SetParameter(probe, name, value);
     for (std::size_t i = 0; i < v.size(); ++i) {
@@ -505,7 +525,90 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
   return sc;
 }
 
+/// A scenario with `variants: [a, b, ...]`: one Scenario per variant, named NAME.VARIANT, with the
+/// expected failures of `variant_expect` (marks on the scenario's own events or thresholds would
+/// not say which variant they are about, so they are refused here).
+std::vector<Scenario> ParseVariants(const Reader& r, const YAML::Node& n, const YAML::Node& defaults, const std::string& field) {
+  r.RequireMap(n, field);
+  r.AllowKeys(n, field, kScenarioKeys);
+  const std::string name = n["name"] && n["name"].IsScalar() ? n["name"].Scalar() : "";
+  const std::string f = field + "(" + name + ")";
+  const YAML::Node list = n["variants"];
+  if (!list) r.Fail(n["variant_expect"], f + ".variant_expect", "given without 'variants' (expected variants: [NAME, ...] first)");
+  if (!list.IsSequence() || list.size() == 0)
+    r.Fail(list, f + ".variants", fmt::format("expected a non-empty list of controller variants ({}), got {}", ControllerVariantNames(), Reader::Show(list)));
+  std::vector<std::string> variants;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string vf = fmt::format("{}.variants[{}]", f, k);
+    const std::string v = r.String(list[k], vf);
+    if (!FindControllerVariant(v)) r.Fail(list[k], vf, fmt::format("unknown controller variant '{}' (expected one of: {})", v, ControllerVariantNames()));
+    if (std::find(variants.begin(), variants.end(), v) != variants.end()) r.Fail(list[k], vf, fmt::format("'{}' is listed twice", v));
+    variants.push_back(v);
+  }
+  // Expected failures belong to one variant.
+  const char* per_variant = "with 'variants', mark an expected failure for one variant under variant_expect.VARIANT";
+  if (const YAML::Node t = n["thresholds"]; t && t.IsMap() && (t["expect"] || t["reason"]))
+    r.Fail(t["expect"] ? t["expect"] : t["reason"], f + ".thresholds.expect", per_variant);
+  const YAML::Node events = n["events"];
+  if (events && events.IsSequence())
+    for (std::size_t k = 0; k < events.size(); ++k)
+      if (events[k].IsMap() && (events[k]["expect"] || events[k]["reason"]))
+        r.Fail(events[k]["expect"] ? events[k]["expect"] : events[k]["reason"], fmt::format("{}.events[{}].expect", f, k), per_variant);
+  const YAML::Node marks = n["variant_expect"];
+  if (marks) {
+    r.RequireMap(marks, f + ".variant_expect");
+    std::vector<std::string_view> keys(variants.begin(), variants.end());
+    for (const auto& kv : marks) {
+      const std::string v = kv.first.Scalar();
+      if (std::find(variants.begin(), variants.end(), v) == variants.end()) {
+        std::string allowed;
+        for (const auto& x : variants) allowed += fmt::format("{}{}", allowed.empty() ? "" : ", ", x);
+        r.Fail(kv.first, f + ".variant_expect." + v, fmt::format("'{}' is not one of this scenario's variants (expected one of: {})", v, allowed));
+      }
+    }
+    r.AllowKeys(marks, f + ".variant_expect", keys);
+  }
+  std::vector<Scenario> out;
+  for (const std::string& v : variants) {
+    Scenario sc = ParseScenario(r, n, defaults, field, v);
+    sc.name = sc.group + "." + v;
+    if (marks && marks[v]) {
+      const YAML::Node m = marks[v];
+      const std::string mf = f + ".variant_expect." + v;
+      r.RequireMap(m, mf);
+      r.AllowKeys(m, mf, {"convergence", "events"});
+      if (m["convergence"]) {
+        r.RequireMap(m["convergence"], mf + ".convergence");
+        r.AllowKeys(m["convergence"], mf + ".convergence", {"expect", "reason"});
+        sc.thresholds.convergence = r.Expect(m["convergence"], mf + ".convergence");
+      }
+      if (const YAML::Node em = m["events"]) {
+        r.RequireMap(em, mf + ".events");
+        std::set<long> seen;
+        for (const auto& kv : em) {
+          const std::string ef = mf + ".events." + kv.first.Scalar();
+          if (sc.events.empty()) r.Fail(kv.first, ef, "the scenario has no events");
+          // Numbered as in the check names: 1 is the first event.
+          const long number = r.Integer(kv.first, ef, 1, static_cast<long>(sc.events.size()));
+          if (!seen.insert(number).second) r.Fail(kv.first, ef, "given twice");
+          r.RequireMap(kv.second, ef);
+          r.AllowKeys(kv.second, ef, {"expect", "reason"});
+          sc.events[static_cast<std::size_t>(number - 1)].expect = r.Expect(kv.second, ef);
+        }
+      }
+    }
+    out.push_back(std::move(sc));
+  }
+  return out;
+}
+
 }  // namespace
+
+ControllerConfig ScenarioConfig(const Scenario& sc) {
+  ControllerConfig c = BaseConfig(sc);
+  c.init = sc.init;
+  return c;
+}
 
 Suite ParseSuite(const std::string& text, const std::string& source) {
   const Reader r(source);
@@ -540,7 +643,16 @@ Suite ParseSuite(const std::string& text, const std::string& source) {
       r.Fail(list ? list : root, "scenarios", "expected a non-empty list of scenarios");
     std::set<std::string> names;
     for (std::size_t i = 0; i < list.size(); ++i) {
-      Scenario sc = ParseScenario(r, list[i], defaults, fmt::format("scenarios[{}]", i));
+      const std::string field = fmt::format("scenarios[{}]", i);
+      if (list[i].IsMap() && (list[i]["variants"] || list[i]["variant_expect"])) {
+        for (Scenario& sc : ParseVariants(r, list[i], defaults, field)) {
+          if (!names.insert(sc.name).second)
+            r.Fail(list[i]["variants"], field + ".variants", fmt::format("'{}' (scenario '{}' with variant '{}') is used twice", sc.name, sc.group, sc.variant));
+          s.scenarios.push_back(std::move(sc));
+        }
+        continue;
+      }
+      Scenario sc = ParseScenario(r, list[i], defaults, field);
       if (!names.insert(sc.name).second) r.Fail(list[i]["name"], fmt::format("scenarios[{}].name", i), fmt::format("'{}' is used twice", sc.name));
       s.scenarios.push_back(std::move(sc));
     }

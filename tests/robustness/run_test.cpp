@@ -231,3 +231,46 @@ TEST(RunScenario, WorldCpgEventIsMeasuredAgainstTheControl) {
 
 }  // namespace
 }  // namespace gaitgen::robustness
+
+namespace gaitgen::robustness {
+namespace {
+
+// One scenario, three controllers: the hand-set reference reaches the gait first, keeps its
+// zeta = 3 period after zeta 3 -> 1 and never re-converges, and re-converges when told.
+TEST(RunScenario, VariantsRunTheirOwnControllerOnOneTimeline) {
+  const Suite s = ParseSuite(R"(suite: t
+scenarios:
+  - name: z
+    cpg: vdp
+    set: {zeta: 3}
+    duration: 600
+    variants: [default, reference, reference-told]
+    events: [{at: 300, set: {zeta: 1}}]
+)",
+                             "t.yaml");
+  ASSERT_EQ(s.scenarios.size(), 3u);
+  const RunResult learned = RunScenario(s.scenarios[0], 1, 0, "", "");
+  const RunResult reference = RunScenario(s.scenarios[1], 1, 1, "", "");
+  const RunResult told = RunScenario(s.scenarios[2], 1, 2, "", "");
+  for (const RunResult* r : {&learned, &reference, &told}) {
+    ASSERT_EQ(r->status, "ok") << r->scenario << ": " << r->reason;
+    ASSERT_TRUE(r->converged_initially) << r->scenario;
+  }
+  EXPECT_EQ(reference.scenario, "z.reference");
+  // No learning: a gait after the first measured periods (the default learns for about 9).
+  EXPECT_LT(reference.initial_convergence_periods, 6.0);
+  EXPECT_GT(learned.initial_convergence_periods, reference.initial_convergence_periods);
+  EXPECT_FALSE(reference.events[0].reconverged);
+  EXPECT_GT(reference.events[0].frequency_error_after, 0.2);  // a is still 1/T of zeta = 3
+  ASSERT_TRUE(told.events[0].reconverged);
+  EXPECT_LT(told.events[0].reconvergence_periods, 6.0);
+  // The scenario's JSON says which variant it ran.
+  const io::Json j = ToJson(s.scenarios[1]);
+  EXPECT_EQ(j["variant"]["name"], "reference");
+  EXPECT_EQ(j["variant"]["group"], "z");
+  EXPECT_EQ(j["variant"]["method"], "hand-set");
+  EXPECT_FALSE(ToJson(ParseSuite("suite: t\nscenarios:\n  - {name: a, cpg: vdp}\n", "t.yaml").scenarios[0]).contains("variant"));
+}
+
+}  // namespace
+}  // namespace gaitgen::robustness

@@ -151,6 +151,84 @@ INSTANTIATE_TEST_SUITE_P(
                 "push.duration: 50 s is out of range"}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
 
+// `variants:` runs one scenario per controller variant; expected failures are per variant.
+INSTANTIATE_TEST_SUITE_P(
+    Variants, BadSuite,
+    ::testing::Values(
+        BadCase{"unknown_variant", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [default, hopf]\n",
+                "bad.yaml:5: scenarios[0](a).variants[1]: unknown controller variant 'hopf' (expected one of: paper, "},
+        BadCase{"variant_twice", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [default, default]\n",
+                "scenarios[0](a).variants[1]: 'default' is listed twice"},
+        BadCase{"variants_empty", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: []\n",
+                "scenarios[0](a).variants: expected a non-empty list of controller variants"},
+        BadCase{"variants_not_a_list", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: default\n",
+                "scenarios[0](a).variants: expected a non-empty list of controller variants (paper, "},
+        BadCase{"variants_and_preset", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    preset: paper\n    variants: [default]\n",
+                "bad.yaml:5: scenarios[0](a).preset: cannot be combined with 'variants'"},
+        BadCase{"hand_set_in_the_world", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    mode: world\n    duration: 10\n    variants: [default, reference]\n",
+                "bad.yaml:7: scenarios[0](a).variants: variant 'reference' is the hand-set reference, which runs controller-only"},
+        BadCase{"mark_on_the_shared_event", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper, default]\n    events:\n      - {at: 5, set: {zeta: 1}, expect: fail, reason: r}\n",
+                "bad.yaml:7: scenarios[0](a).events[0].expect: with 'variants', mark an expected failure for one variant under variant_expect.VARIANT"},
+        BadCase{"mark_on_the_shared_thresholds", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper]\n    thresholds: {expect: fail, reason: r}\n",
+                "scenarios[0](a).thresholds.expect: with 'variants'"},
+        BadCase{"expect_for_an_unlisted_variant", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper, default]\n    variant_expect:\n      reference: {convergence: {expect: fail, reason: r}}\n",
+                "bad.yaml:7: scenarios[0](a).variant_expect.reference: 'reference' is not one of this scenario's variants (expected one of: paper, default)"},
+        BadCase{"expect_without_variants", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variant_expect: {paper: {}}\n",
+                "scenarios[0](a).variant_expect: given without 'variants'"},
+        BadCase{"expect_event_out_of_range", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper]\n    events:\n      - {at: 5, set: {zeta: 1}}\n    variant_expect:\n      paper: {events: {2: {expect: fail, reason: r}}}\n",
+                "bad.yaml:9: scenarios[0](a).variant_expect.paper.events.2: expected an integer in [1, 1], got 2"},
+        BadCase{"expect_without_reason", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper]\n    variant_expect:\n      paper: {convergence: {expect: fail}}\n",
+                "scenarios[0](a).variant_expect.paper.convergence.reason: missing"},
+        BadCase{"expect_unknown_check", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper]\n    variant_expect:\n      paper: {divergence: {expect: fail, reason: r}}\n",
+                "scenarios[0](a).variant_expect.paper.divergence: unknown field (expected one of: convergence, events)"},
+        BadCase{"expanded_name_clash", "suite: x\nscenarios:\n  - {name: a.paper, cpg: vdp}\n  - {name: a, cpg: vdp, variants: [paper]}\n",
+                "bad.yaml:4: scenarios[1].variants: 'a.paper' (scenario 'a' with variant 'paper') is used twice"}),
+    [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
+
+TEST(ParseSuite, VariantsMakeOneScenarioPerVariantWithItsOwnExpectations) {
+  const Suite s = ParseSuite(R"(suite: x
+scenarios:
+  - name: zeta
+    cpg: vdp
+    set: {zeta: 3}
+    duration: 100
+    variants: [paper, default, reference]
+    events:
+      - {at: 20, set: {zeta: 1}}
+      - {at: 40, set: {zeta: 3}}
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: eq. 3 as printed}
+      reference:
+        events: {1: {expect: fail, reason: keeps a}}
+  - {name: plain, cpg: matsuoka, preset: paper}
+)",
+                             "ok.yaml");
+  ASSERT_EQ(s.scenarios.size(), 4u);
+  const char* names[] = {"zeta.paper", "zeta.default", "zeta.reference", "plain"};
+  const char* variants[] = {"paper", "default", "reference", ""};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(s.scenarios[i].name, names[i]);
+    EXPECT_EQ(s.scenarios[i].variant, variants[i]);
+    EXPECT_EQ(s.scenarios[i].group, i < 3 ? "zeta" : "plain");
+  }
+  EXPECT_TRUE(s.scenarios[0].thresholds.convergence.fail);
+  EXPECT_EQ(s.scenarios[0].thresholds.convergence.reason, "eq. 3 as printed");
+  EXPECT_FALSE(s.scenarios[0].events[0].expect.fail);
+  EXPECT_FALSE(s.scenarios[1].thresholds.convergence.fail);
+  EXPECT_FALSE(s.scenarios[1].events[0].expect.fail);
+  EXPECT_TRUE(s.scenarios[2].events[0].expect.fail);
+  EXPECT_FALSE(s.scenarios[2].events[1].expect.fail);
+  // Each variant starts from its own configuration; without variants, the preset's.
+  EXPECT_EQ(ScenarioConfig(s.scenarios[0]).learner.ordering.form, OrderingForm::kPaper);
+  EXPECT_EQ(ScenarioConfig(s.scenarios[0]).learner.frequency.reset, ResetMode::kLevel);
+  EXPECT_EQ(ScenarioConfig(s.scenarios[1]).learner.ordering.form, OrderingForm::kSine);
+  EXPECT_EQ(ScenarioConfig(s.scenarios[3]).learner.ordering.form, OrderingForm::kPaper);
+  EXPECT_EQ(ScenarioConfig(s.scenarios[3]).learner.frequency.reset, ResetMode::kEdge);  // the preset's values only
+  // The CPG's own scale still sets the initial spread.
+  EXPECT_EQ(s.scenarios[0].init.center_spread, 1.0);
+}
+
 TEST(ParseSuite, ParameterRangesAreTheControllersRanges) {
   // What the parser accepts, SetParameter accepts: the boundary values of the one table.
   const Suite s = ParseSuite("suite: x\nscenarios:\n  - {name: a, cpg: coupled-matsuoka, set: {beta1: 0, coupling: 0, tonic: 0}}\n", "ok.yaml");

@@ -129,6 +129,14 @@ struct Scenario {
   CpgKind cpg = CpgKind::kMatsuoka;
   Gait gait = Gait::kTripod;
   Preset preset = Preset::kDefault;
+  /// The controller variant (controller_variants.hpp) this scenario runs, "" for none: then the
+  /// controller is the self-organising one with `preset`. A suite scenario with
+  /// `variants: [a, b, ...]` becomes one scenario per variant, named `NAME.VARIANT`, each with its
+  /// variant here and `NAME` in `group`.
+  std::string variant;
+  /// The suite scenario this one was made from (its name; = `name` without variants). The report
+  /// shows the scenarios of one group side by side.
+  std::string group;
   /// Runs in the Bullet world (true) or the controller alone (false).
   bool world = false;
   /// Length of each run, scenario time unit, > 0.
@@ -175,6 +183,10 @@ struct Suite {
   CompareThresholds compare;
   std::vector<Scenario> scenarios;
 };
+
+/// The controller configuration a run of `sc` starts from: its variant's (ControllerVariant::config)
+/// or, without a variant, DefaultConfig(cpg, gait, preset); with the scenario's `init`.
+ControllerConfig ScenarioConfig(const Scenario& sc);
 
 /// Parses a suite from `text`; `source` names it in messages. Throws ScenarioError.
 Suite ParseSuite(const std::string& text, const std::string& source);
