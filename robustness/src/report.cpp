@@ -59,12 +59,16 @@ struct EventStats {
   long icr_recovery = 0, cycles_recovery = 0, icr_reconverged = 0, cycles_reconverged = 0;
   std::vector<double> distance_before, distance_after;  // world runs, m
   std::vector<double> speed_before, speed_after, distance_lost, distance_lost_percent;  // world runs
+  // Errors of the last convergence check of each reached run's window (frequency |aT - 1|, timing rad).
+  std::vector<double> frequency_after, timing_after;
   int falls = 0;
   double max_periods = 0;
 };
 
 struct ScenarioStats {
   std::string name, description, cpg, gait, mode, time_unit;
+  /// Scenarios made from `variants:`: the controller variant and the suite scenario (group).
+  std::string variant, group;
   double cpg_time_per_second = 1;
   int runs = 0, ok = 0, diverged = 0, failed = 0, converged = 0;
   std::vector<double> conv_times, conv_periods, conv_seconds;
@@ -86,6 +90,10 @@ std::vector<ScenarioStats> Aggregate(const io::Json& results) {
     s.mode = sc["mode"];
     s.time_unit = sc["time_unit"];
     s.cpg_time_per_second = sc["cpg_time_per_second"];
+    if (sc.contains("variant") && sc["variant"].is_object()) {
+      s.variant = sc["variant"]["name"];
+      s.group = sc["variant"]["group"];
+    }
     for (const io::Json& e : sc["events"]) {
       EventStats es;
       es.label = e["label"];
@@ -138,6 +146,8 @@ std::vector<ScenarioStats> Aggregate(const io::Json& results) {
       if (e["distance_lost_m"].is_number()) es.distance_lost.push_back(Num(e["distance_lost_m"]));
       if (e["distance_lost_percent"].is_number()) es.distance_lost_percent.push_back(Num(e["distance_lost_percent"]));
       es.falls += e["fell_after"].get<bool>();
+      if (e.contains("frequency_error_after") && e["frequency_error_after"].is_number()) es.frequency_after.push_back(Num(e["frequency_error_after"]));
+      if (e.contains("timing_error_after") && e["timing_error_after"].is_number()) es.timing_after.push_back(Num(e["timing_error_after"]));
       if (e["reconverged"].get<bool>()) {
         ++es.reconverged;
         const double p = Num(e["reconvergence_periods"]);
@@ -463,6 +473,143 @@ std::string WorldEventsHtml(const std::vector<ScenarioStats>& st) {
   return h + "</table>\n";
 }
 
+/// One row of the side-by-side table: one check (the start or an event) of one variant of a
+/// suite scenario, and its difference from the group's base variant.
+struct SideBySideRow {
+  std::string group, check, variant, result, median, worst, lost, errors, difference;
+  VerdictCell verdict;
+};
+
+/// The measured figures of one row, kept as numbers for the differences.
+struct SideFigures {
+  double fraction = std::nan(""), median = std::nan(""), worst = std::nan(""), lost = std::nan("");
+};
+
+std::string Signed(double v, const char* unit, int digits = 3) {
+  if (!std::isfinite(v)) return "";
+  return fmt::format("{}{}{}", v > 0 ? "+" : (v < 0 ? "−" : "±"), Fmt(std::abs(v), digits), unit);
+}
+
+/// "+40 pp; −3.1 T median; +2 T worst; +0.2 m lost" against the base row.
+std::string Difference(const SideFigures& v, const SideFigures& base) {
+  std::string d;
+  auto add = [&](double a, double b, const char* unit, double scale) {
+    if (!std::isfinite(a) || !std::isfinite(b)) return;
+    const std::string part = Signed((a - b) * scale, unit);
+    if (!part.empty()) d += (d.empty() ? "" : "; ") + part;
+  };
+  add(v.fraction, base.fraction, " pp", 100.0);
+  add(v.median, base.median, " T median", 1.0);
+  add(v.worst, base.worst, " T worst", 1.0);
+  add(v.lost, base.lost, " m lost", 1.0);
+  return d.empty() ? "—" : d;
+}
+
+double Max(const std::vector<double>& v) { return v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end()); }
+
+/// The scenarios made from `variants:`, side by side: per suite scenario and check (the start,
+/// then each event), one row per variant with what it measured and its difference from the
+/// group's base variant (`default` when the group has it, else the first listed). Verdicts are
+/// the evaluation's (checks.cpp).
+std::vector<SideBySideRow> SideBySideRows(const std::vector<ScenarioStats>& st, const Evaluation& ev) {
+  std::vector<std::string> groups;
+  for (const ScenarioStats& s : st)
+    if (!s.variant.empty() && std::find(groups.begin(), groups.end(), s.group) == groups.end()) groups.push_back(s.group);
+  std::vector<SideBySideRow> rows;
+  for (const std::string& g : groups) {
+    std::vector<const ScenarioStats*> members;
+    for (const ScenarioStats& s : st)
+      if (!s.variant.empty() && s.group == g) members.push_back(&s);
+    const ScenarioStats* base = members.front();
+    for (const ScenarioStats* m : members)
+      if (m->variant == "default") base = m;
+    const std::size_t events = base->events.size();
+    for (std::size_t k = 0; k <= events; ++k) {  // k = 0: from the start; k > 0: event k
+      auto figures = [&](const ScenarioStats& s) {
+        SideFigures f;
+        if (k == 0) {
+          if (s.runs > 0) f.fraction = static_cast<double>(s.converged) / s.runs;
+          f.median = Median(s.conv_periods);
+          f.worst = Max(s.conv_periods);
+        } else if (k - 1 < s.events.size()) {
+          const EventStats& e = s.events[k - 1];
+          if (e.runs > 0) f.fraction = static_cast<double>(e.within) / e.runs;
+          f.median = Median(e.periods);
+          f.worst = Max(e.periods);
+          f.lost = Median(e.distance_lost);
+        }
+        return f;
+      };
+      const SideFigures bf = figures(*base);
+      for (const ScenarioStats* m : members) {
+        if (k > 0 && k - 1 >= m->events.size()) continue;
+        const SideFigures f = figures(*m);
+        SideBySideRow r;
+        r.group = g;
+        r.variant = m->variant;
+        if (k == 0) {
+          r.check = "from the start";
+          r.result = Percent(m->converged, m->runs);
+          r.verdict = ScenarioCell(ev, m->name);
+          r.errors = "—";
+        } else {
+          const EventStats& e = m->events[k - 1];
+          r.check = fmt::format("event {}: {}", k, e.label);
+          r.result = Percent(e.within, e.runs);
+          r.verdict = CheckCell(ev, m->name, ReconvergenceCheckName(static_cast<int>(k - 1), e.label));
+          r.errors = Fmt(Median(e.frequency_after)) + " / " + Fmt(Median(e.timing_after));
+        }
+        r.median = Fmt(f.median);
+        r.worst = Fmt(f.worst);
+        r.lost = Fmt(f.lost);
+        r.difference = m == base ? "(base)" : Difference(f, bf);
+        rows.push_back(std::move(r));
+      }
+    }
+  }
+  return rows;
+}
+
+constexpr const char* kSideBySideColumns[] = {"Scenario", "Check", "Variant", "Reached (within limit)", "Median periods",
+                                              "Worst periods", "Distance lost (m)", "End errors: frequency / timing (rad)",
+                                              "Verdict", "Difference from the base variant"};
+
+constexpr const char* kSideBySideNote =
+    "Each scenario listed with `variants:` runs once per controller variant on the same seeds and timeline. "
+    "\"From the start\": runs that reached the gait before the first event and in how many CPG periods; \"event K\": runs "
+    "that re-converged within the scenario's limit, and in how many periods (of those that did). Distance lost: world runs, "
+    "median against the paired control. End errors: medians, over the runs, of the last convergence check in each event's window (frequency: the relative error of a against 1/T; timing: the order error of the lift-off phases, rad). The base "
+    "variant is `default` where the scenario runs it, else the first listed; differences are variant − base (pp = "
+    "percentage points).";
+
+std::string SideBySideMarkdown(const std::vector<ScenarioStats>& st, const Evaluation& ev) {
+  const auto rows = SideBySideRows(st, ev);
+  if (rows.empty()) return "";
+  std::string md = fmt::format("\n## Controller variants side by side\n\n{}\n\n|", kSideBySideNote);
+  for (const char* c : kSideBySideColumns) md += fmt::format(" {} |", c);
+  md += "\n|";
+  for (std::size_t k = 0; k < std::size(kSideBySideColumns); ++k) md += "---|";
+  md += "\n";
+  for (const SideBySideRow& r : rows)
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.group, r.check, r.variant, r.result, r.median, r.worst,
+                      r.lost, r.errors, r.verdict.text, r.difference);  // names and labels escaped by MarkdownSafe
+  return md;
+}
+
+std::string SideBySideHtml(const std::vector<ScenarioStats>& st, const Evaluation& ev) {
+  const auto rows = SideBySideRows(st, ev);
+  if (rows.empty()) return "";
+  std::string h = fmt::format("<h2>Controller variants side by side</h2>\n<p>{}</p>\n<table id=\"variants\"><tr>", Html(kSideBySideNote));
+  for (const char* c : kSideBySideColumns) h += fmt::format("<th>{}</th>", Html(c));
+  h += "</tr>\n";
+  for (const SideBySideRow& r : rows)
+    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"{}\">{}</td>"
+                     "<td>{}</td></tr>\n",
+                     Html(r.group), Html(r.check), Html(r.variant), r.result, r.median, r.worst, r.lost, r.errors, r.verdict.css,
+                     Html(r.verdict.text), Html(r.difference));
+  return h + "</table>\n";
+}
+
 std::string IcrHtml(const std::vector<ScenarioStats>& st) {
   std::string h = "<h2>ICR violations per gait cycle</h2>\n<table id=\"icr\"><tr><th>Scenario</th><th>Mode</th>"
                   "<th>Learning transient</th><th>Recovery (all events)</th><th>Converged gait</th></tr>\n";
@@ -532,6 +679,7 @@ std::string SummaryMarkdown(const io::Json& unescaped) {
                         Fmt(Median(e.seconds)), Fmt(PerCycle(e.icr_recovery, e.cycles_recovery)), Fmt(PerCycle(e.icr_reconverged, e.cycles_reconverged)), Fmt(Median(e.distance_before)),
                         Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", verdict);
     }
+  md += SideBySideMarkdown(st, ev);
   md += "\n## ICR violations per gait cycle\n\n| Scenario | Mode | Learning transient | Recovery (all events) | Converged gait |\n"
         "|---|---|---|---|---|\n";
   for (const auto& s : st) {
@@ -590,7 +738,9 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
                        Fmt(Median(e.seconds)), Fmt(PerCycle(e.icr_recovery, e.cycles_recovery)), Fmt(PerCycle(e.icr_reconverged, e.cycles_reconverged)), Fmt(Median(e.distance_before)),
                        Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", cell(verdict));
     }
-  h += "</table>\n<h2>Checks</h2>\n<p>FAIL and XPASS fail the run; XFAIL is a known finding marked <code>expect: fail</code> in the "
+  h += "</table>\n";
+  h += SideBySideHtml(st, ev);
+  h += "<h2>Checks</h2>\n<p>FAIL and XPASS fail the run; XFAIL is a known finding marked <code>expect: fail</code> in the "
        "suite; PENDING is decided when the shards are merged.</p>\n<table id=\"checks\"><tr><th>Scenario</th><th>Check</th>"
        "<th>Verdict</th><th>Reason</th></tr>\n";
   for (const Check& c : ev.checks)

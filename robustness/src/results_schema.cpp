@@ -148,6 +148,21 @@ std::map<std::string, ScenarioShape> CheckSuite(const Checker& c, const io::Json
       c.String(events[k], ef, "label");
       c.Number(events[k], ef, "at");
     }
+    // A scenario made from `variants:` (scenario.hpp): its variant and the group it belongs to.
+    if (sc.contains("variant")) {
+      const std::string vf = f + ".variant";
+      const io::Json& v = c.Object(sc, f, "variant");
+      const std::string variant = c.String(v, vf, "name");
+      const std::string group = c.String(v, vf, "group");
+      if (!PlainName(variant)) c.Fail(vf + ".name", fmt::format("expected letters, digits, '-', '_' or '.', got {}", Show(v["name"])));
+      if (!PlainName(group)) c.Fail(vf + ".group", fmt::format("expected letters, digits, '-', '_' or '.', got {}", Show(v["group"])));
+      if (name != group + "." + variant)
+        c.Fail(vf, fmt::format("scenario '{}' is not named GROUP.VARIANT for group '{}' and variant '{}'", name, group, variant));
+      c.OneOf(v, vf, "method", {"self-organizing", "hand-set"});
+      c.Bool(v, vf, "told_of_events");
+      c.String(v, vf, "description");
+      c.String(v, vf, "departures");
+    }
     shapes[name] = {events.size()};
   }
   return shapes;

@@ -1,8 +1,10 @@
 #include "gaitgen/robustness/report.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 
+#include "gaitgen/robustness/checks.hpp"
 #include "gaitgen/robustness/scenario.hpp"
 #include "gaitgen/robustness/suite_runner.hpp"
 #include "test_util.hpp"
@@ -194,6 +196,75 @@ scenarios:
     return bars;
   };
   EXPECT_EQ(cells(row), cells(header)) << row;
+}
+
+}  // namespace
+}  // namespace gaitgen::robustness
+
+namespace gaitgen::robustness {
+namespace {
+
+using namespace gaitgen::robustness::testing;
+
+/// A scenario run for three variants: the reference reaches the gait and keeps the zeta = 3 period
+/// after zeta 3 -> 1 (re-converges in no run); told, it re-converges in every run.
+io::Json RunVariants(const fs::path& out) {
+  RunnerOptions o;
+  o.out = out;
+  o.jobs = 2;
+  return RunSuite(ParseSuite(R"(suite: side
+scenarios:
+  - name: zeta
+    cpg: vdp
+    set: {zeta: 3}
+    duration: 400
+    seeds: [1, 2]
+    traced_seeds: 0
+    variants: [reference, default, reference-told]
+    events: [{at: 200, set: {zeta: 1}, label: "zeta 3 -> 1"}]
+  - {name: plain, cpg: matsuoka, duration: 100, seeds: [1], traced_seeds: 0}
+)",
+                             "side.yaml"),
+                  o);
+}
+
+/// The Markdown row of the side-by-side table for `check` of `variant`.
+std::string SideRow(const std::string& md, const std::string& check, const std::string& variant) {
+  const auto at = md.find("## Controller variants side by side");
+  if (at == std::string::npos) return "";
+  const std::string key = fmt::format("| zeta | {} | {} |", check, variant);
+  const auto row = md.find(key, at);
+  return row == std::string::npos ? "" : md.substr(row, md.find('\n', row) - row);
+}
+
+TEST(Report, VariantsSideBySidePerEventWithTheDifferenceFromTheDefault) {
+  const fs::path out = FreshDir("report-variants");
+  const io::Json results = RunVariants(out);
+  const std::string md = SummaryMarkdown(results);
+  const std::string base = SideRow(md, "event 1: zeta 3 -&gt; 1", "default");
+  const std::string reference = SideRow(md, "event 1: zeta 3 -&gt; 1", "reference");
+  const std::string told = SideRow(md, "event 1: zeta 3 -&gt; 1", "reference-told");
+  ASSERT_FALSE(base.empty()) << md;
+  ASSERT_FALSE(reference.empty()) << md;
+  ASSERT_FALSE(told.empty()) << md;
+  // The default is the base even though the scenario lists it second.
+  EXPECT_NE(base.find("(base)"), std::string::npos) << base;
+  // The reference never re-converges; its verdict is the evaluation's (checks.cpp).
+  EXPECT_NE(reference.find("| 0/2 (0%) |"), std::string::npos) << reference;
+  EXPECT_NE(reference.find("| FAIL |"), std::string::npos) << reference;
+  EXPECT_EQ(EvaluateChecks(results).Find("zeta.reference", ReconvergenceCheckName(0, "zeta 3 -> 1"))->outcome, Outcome::kFail);
+  EXPECT_NE(told.find("| 2/2 (100%) |"), std::string::npos) << told;
+  EXPECT_NE(told.find("| PASS |"), std::string::npos) << told;
+  // From the start: the reference's periods against the default's, as a difference.
+  const std::string start = SideRow(md, "from the start", "reference");
+  EXPECT_NE(start.find("T median"), std::string::npos) << start;
+  // A scenario without variants is not in the table.
+  const auto section = md.find("## Controller variants side by side");
+  const std::string table = md.substr(section, md.find("\n## ", section + 1) - section);
+  EXPECT_EQ(table.find("| plain |"), std::string::npos) << table;
+  const std::string html = ReportHtml(results, out);
+  EXPECT_NE(html.find("<table id=\"variants\">"), std::string::npos);
+  EXPECT_NE(html.find("<td>reference-told</td>"), std::string::npos);
 }
 
 }  // namespace

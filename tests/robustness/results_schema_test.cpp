@@ -83,6 +83,51 @@ INSTANTIATE_TEST_SUITE_P(
         Tamper{"trace_absolute", [](io::Json& j) { j["runs"][0]["trace"] = "/etc/passwd"; }, "runs[0].trace: "}),
     [](const ::testing::TestParamInfo<Tamper>& i) { return std::string(i.param.name); });
 
+/// A real results document of a scenario run for two variants.
+const io::Json& RealVariants() {
+  static const io::Json j = [] {
+    RunnerOptions o;
+    o.out = FreshDir("schema-variants");
+    return RunSuite(ParseSuite("suite: s\nscenarios:\n  - {name: a, cpg: vdp, duration: 60, seeds: [1], traced_seeds: 0, "
+                               "variants: [default, reference], events: [{at: 30, set: {zeta: 1}}]}\n",
+                               "s.yaml"),
+                    o);
+  }();
+  return j;
+}
+
+class ValidateTamperedVariants : public ::testing::TestWithParam<Tamper> {};
+
+TEST_P(ValidateTamperedVariants, NamesTheFileAndTheField) {
+  io::Json j = RealVariants();
+  ASSERT_EQ(ErrorOf(j), "");
+  GetParam().edit(j);
+  const std::string msg = ErrorOf(j);
+  EXPECT_NE(msg.find(std::string("r.json: ") + GetParam().expected), std::string::npos) << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Variants, ValidateTamperedVariants,
+    ::testing::Values(
+        Tamper{"variant_not_an_object", [](io::Json& j) { j["suite"]["scenarios"][1]["variant"] = "reference"; },
+               "suite.scenarios[1].variant: expected an object"},
+        Tamper{"variant_name_path", [](io::Json& j) { j["suite"]["scenarios"][1]["variant"]["name"] = "../x"; },
+               "suite.scenarios[1].variant.name: expected letters"},
+        Tamper{"group_does_not_match", [](io::Json& j) { j["suite"]["scenarios"][1]["variant"]["group"] = "b"; },
+               "suite.scenarios[1].variant: scenario 'a.reference' is not named GROUP.VARIANT for group 'b'"},
+        Tamper{"unknown_method", [](io::Json& j) { j["suite"]["scenarios"][1]["variant"]["method"] = "magic"; },
+               "suite.scenarios[1].variant.method: expected one of 'self-organizing', 'hand-set'"},
+        Tamper{"told_not_bool", [](io::Json& j) { j["suite"]["scenarios"][0]["variant"]["told_of_events"] = 1; },
+               "suite.scenarios[0].variant.told_of_events: expected true or false"},
+        Tamper{"description_missing", [](io::Json& j) { j["suite"]["scenarios"][0]["variant"].erase("description"); },
+               "suite.scenarios[0].variant.description: missing"}),
+    [](const ::testing::TestParamInfo<Tamper>& i) { return std::string(i.param.name); });
+
+TEST(ValidateResults, AVariantsDocumentCanBeReportedWithoutAnyException) {
+  EXPECT_EQ(RealVariants()["suite"]["scenarios"][1]["name"], "a.reference");
+  EXPECT_NO_THROW(SummaryMarkdown(RealVariants()));
+}
+
 TEST(ValidateTraceName, OnlyPlainNamesInsideTraces) {
   for (const char* ok : {"", "traces/a-seed1.csv", "traces/x y.csv"}) EXPECT_NO_THROW(ValidateTraceName(ok, "f", "t")) << ok;
   for (const char* bad : {"a.csv", "traces/", "traces/..", "traces/.", "traces/a/b.csv", "/traces/a.csv", "traces/a\nb", "./traces/a.csv"})
