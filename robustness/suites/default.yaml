@@ -233,3 +233,150 @@ scenarios:
          reason: "2 of 5 walks re-converge within 20 periods (40%, threshold 80%), 3.7 ICR violations per cycle in recovery (issue 10)"}
       - {at: 40, gait: tripod, label: "wave -> tripod", expect: fail,
          reason: "3 of 5 walks re-converge within 20 periods (60%, threshold 80%) (issue 10)"}
+  # Controller variants side by side (README, "Side by side"): each scenario below runs once per
+  # variant of the table in lib/core/include/gaitgen/core/controller_variants.hpp, on the same
+  # seeds and timeline; summary.md's "Controller variants side by side" compares them per event.
+  # Expected failures are marked per variant (variant_expect), each with its measured figure.
+  - name: side-vdp-zeta
+    description: Paper scenario 1 (Van der Pol zeta 3 -> 1, later back to 3) for every controller variant.
+    cpg: vdp
+    gait: tripod
+    duration: 1500
+    seeds: {first: 1, count: 5}
+    set: {zeta: 3}
+    plot_window: [60, 300]
+    variants: [paper, paper-sine, default, reference, reference-told]
+    events:
+      - {at: 500, set: {zeta: 1}, label: "zeta 3 -> 1"}
+      - {at: 1000, set: {zeta: 3}, label: "zeta 1 -> 3"}
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 5 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end of the first event's window)"}
+        events:
+          1: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end)"}
+          2: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.9 rad at the end)"}
+      paper-sine:
+        convergence: {expect: fail, reason: "0 of 5 runs reach the gait from the start (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.095 at the end of the first event's window (tolerance 0.05), timing error 0.22 rad"}
+        events:
+          1: {expect: fail, reason: "3 of 5 runs re-converge within 100 periods (60%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.095 at the end (tolerance 0.05), timing error 0.22 rad"}
+          2: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.3 at the end (tolerance 0.05), timing error 0.64 rad"}
+      default:
+        events:
+          1: {expect: fail, reason: "3 of 5 runs re-converge within 100 periods (60%, threshold 80%): issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time"}
+      reference:
+        events:
+          1: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): the hand-set reference keeps the a and centres of the old cycle unless told: median |aT - 1| = 0.26 at the end (tolerance 0.05), timing error 0.0061 rad"}
+  - name: side-matsuoka-tau
+    description: Matsuoka tau1 and tau2 scaled by 0.7 (faster rhythm), later back by 1/0.7, wave gait, for every controller variant.
+    cpg: matsuoka
+    gait: wave
+    duration: 900
+    seeds: {first: 1, count: 5}
+    traced_seeds: 0
+    variants: [paper, paper-sine, default, reference, reference-told]
+    events:
+      - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
+      - {at: 600, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 5 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.4 rad at the end of the first event's window)"}
+        events:
+          1: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.4 rad at the end)"}
+          2: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.5 rad at the end)"}
+      paper-sine:
+        convergence: {expect: fail, reason: "2 of 5 runs reach the gait from the start (40%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.098 at the end of the first event's window (tolerance 0.05), timing error 1.3 rad"}
+        events:
+          2: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.1 at the end (tolerance 0.05), timing error 1.2 rad"}
+      default:
+        events:
+          2: {expect: fail, reason: "3 of 5 runs re-converge within 100 periods (60%, threshold 80%): issue 10: slow or partial recovery after tau scaling, as in matsuoka-time-constants-scaled"}
+      reference:
+        events:
+          1: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): the hand-set reference keeps the a and centres of the old cycle unless told: median |aT - 1| = 0.3 at the end (tolerance 0.05), timing error 0.056 rad"}
+  - name: side-matsuoka-network
+    description: Paper scenario 2 (Matsuoka coupled to the four-oscillator network, later decoupled) for every controller variant.
+    cpg: matsuoka
+    gait: transition
+    duration: 900
+    seeds: {first: 1, count: 5}
+    traced_seeds: 0
+    variants: [paper, paper-sine, default, reference, reference-told]
+    events:
+      - {at: 300, switch_cpg: coupled-matsuoka, label: "switch to the coupled network"}
+      - {at: 600, switch_cpg: matsuoka, label: "back to the lone oscillator"}
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 5 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end of the first event's window)"}
+        events:
+          1: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end)"}
+          2: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.5 rad at the end)"}
+      paper-sine:
+        convergence: {expect: fail, reason: "2 of 5 runs reach the gait from the start (40%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.085 at the end of the first event's window (tolerance 0.05), timing error 0.33 rad"}
+        events:
+          1: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.085 at the end (tolerance 0.05), timing error 0.33 rad"}
+      reference:
+        events:
+          1: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): the hand-set reference keeps the a and centres of the old cycle unless told: median |aT - 1| = 0.1 at the end (tolerance 0.05), timing error 0.87 rad"}
+  - name: side-matsuoka-gait-switch
+    description: Tripod learned on Matsuoka, then the gait switches to wave and to transition, for every controller variant.
+    cpg: matsuoka
+    gait: tripod
+    duration: 900
+    seeds: {first: 1, count: 5}
+    traced_seeds: 0
+    variants: [paper, paper-sine, default, reference, reference-told]
+    events:
+      - {at: 300, gait: wave, label: "tripod -> wave"}
+      - {at: 600, gait: transition, label: "wave -> transition"}
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 5 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end of the first event's window)"}
+        events:
+          1: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end)"}
+          2: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end)"}
+      paper-sine:
+        events:
+          1: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.1 at the end (tolerance 0.05), timing error 1.3 rad"}
+          2: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.1 at the end (tolerance 0.05), timing error 1.2 rad"}
+  - name: side-reach-matsuoka-wave
+    description: Random initialisations (centres, phases and CPG state) of Matsuoka, wave gait, for every controller variant.
+    cpg: matsuoka
+    gait: wave
+    duration: 500
+    seeds: {first: 101, count: 10}
+    random_cpg_state: 0.5
+    traced_seeds: 0
+    variants: [paper, paper-sine, default, reference]
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 10 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end)"}
+      paper-sine:
+        convergence: {expect: fail, reason: "6 of 10 runs reach the gait from the start (60%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.1 at the end (tolerance 0.05), timing error 0.29 rad"}
+  - name: side-world-vdp-zeta
+    description: The hexapod walking on Van der Pol (learned at zeta 3); zeta 3 -> 1 mid-walk, later back, for the self-organizing variants.
+    cpg: vdp
+    gait: tripod
+    mode: world
+    duration: 60
+    seeds: {first: 1, count: 3}
+    set: {zeta: 3}
+    traced_seeds: 0
+    thresholds: {max_reconvergence_periods: 20}
+    variants: [paper, paper-sine, default]
+    events:
+      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1"}
+      - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3"}
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 3 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 3 rad at the end of the first event's window)"}
+        events:
+          1: {expect: fail, reason: "0 of 3 runs re-converge within 20 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 3 rad at the end)"}
+          2: {expect: fail, reason: "0 of 3 runs re-converge within 20 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 3 rad at the end)"}
+      paper-sine:
+        convergence: {expect: fail, reason: "0 of 3 runs reach the gait from the start (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.087 at the end of the first event's window (tolerance 0.05), timing error 0.22 rad"}
+        events:
+          1: {expect: fail, reason: "2 of 3 runs re-converge within 20 periods (67%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.087 at the end (tolerance 0.05), timing error 0.22 rad"}
+          2: {expect: fail, reason: "0 of 3 runs re-converge within 20 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.31 at the end (tolerance 0.05), timing error 0.6 rad"}
+      default:
+        events:
+          1: {expect: fail, reason: "2 of 3 runs re-converge within 20 periods (67%, threshold 80%): issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time"}

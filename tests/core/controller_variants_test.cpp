@@ -3,8 +3,11 @@
 
 #include "gaitgen/core/controller_variants.hpp"
 
+#include "gaitgen/core/measures.hpp"
+
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <set>
 #include <string>
 
@@ -87,6 +90,25 @@ TEST(ControllerVariants, PaperSineDiffersFromPaperOnlyInEquation3) {
   EXPECT_EQ(s.learner.frequency.reset, p.learner.frequency.reset);
   EXPECT_EQ(s.learner.frequency.pulse_release, p.learner.frequency.pulse_release);
   EXPECT_EQ(s.learner.trigger_rearm, p.learner.trigger_rearm);
+}
+
+// What keeps the paper-sine variant off the frequency: eq. 8 read as printed. With the sine form
+// of eq. 3 and every other paper value, the level-wise reset leaves a about 10% off after 60000
+// steps (it settles at 1/(T - pulse width)); the rising-edge reset alone brings it within 1%.
+TEST(ControllerVariants, PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset) {
+  for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol}) {
+    ControllerConfig config = FindControllerVariant("paper-sine")->config(kind, Gait::kWave);
+    double error[2] = {0, 0};
+    for (int edge = 0; edge < 2; ++edge) {
+      config.learner.frequency.reset = edge ? ResetMode::kEdge : ResetMode::kLevel;
+      AnyController c = MakeController(kind, config, 1);
+      for (int k = 0; k < 60000; ++k) Step(c, 0.01);
+      error[edge] = Evaluate(c, 0.01).frequency_error;
+    }
+    std::printf("%s paper-sine |aT - 1|: level-wise reset %.4f, rising-edge reset %.4f\n", std::string(CpgName(kind)).c_str(), error[0], error[1]);
+    EXPECT_GT(error[0], 0.05) << CpgName(kind);
+    EXPECT_LT(error[1], 0.01) << CpgName(kind);
+  }
 }
 
 TEST(ControllerVariants, EveryConfigurationIsInsideTheParameterRanges) {
