@@ -919,3 +919,240 @@ scenarios:
     events:
       - {at: 20, gait: transition, label: "wave -> transition"}
       - {at: 40, gait: wave, label: "transition -> wave"}
+  # Controller variants side by side (README, "Side by side"), 50 seeds per row: each scenario
+  # below runs once per variant of lib/core/include/gaitgen/core/controller_variants.hpp on the same
+  # seeds and timeline; summary.md's "Controller variants side by side" compares them per event.
+  # Expected failures are marked per variant (variant_expect), each with its measured figure.
+  - name: side-vdp-zeta
+    description: Paper scenario 1 (Van der Pol zeta 3 -> 1, later back to 3) for every controller variant.
+    cpg: vdp
+    gait: tripod
+    duration: 1500
+    seeds: {first: 1, count: 50}
+    set: {zeta: 3}
+    variants: [paper, paper-sine, default, reference, reference-told]
+    events:
+      - {at: 500, set: {zeta: 1}, label: "zeta 3 -> 1"}
+      - {at: 1000, set: {zeta: 3}, label: "zeta 1 -> 3"}
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 50 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end of the first event's window)"}
+        events:
+          1: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end)"}
+          2: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end)"}
+      paper-sine:
+        convergence: {expect: fail, reason: "0 of 50 runs reach the gait from the start (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.094 at the end of the first event's window (tolerance 0.05), timing error 0.25 rad"}
+        events:
+          2: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.3 at the end (tolerance 0.05), timing error 0.68 rad"}
+      default:
+        events:
+          1: {expect: fail, reason: "12 of 50 runs re-converge within 100 periods (24%, threshold 80%): issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time"}
+      reference:
+        events:
+          1: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): the hand-set reference keeps the a and centres of the old cycle unless told: median |aT - 1| = 0.26 at the end (tolerance 0.05), timing error 0.0061 rad"}
+  - name: side-matsuoka-tau
+    description: Matsuoka tau1 and tau2 scaled by 0.7 (faster rhythm), later back by 1/0.7, wave gait, for every controller variant.
+    cpg: matsuoka
+    gait: wave
+    duration: 900
+    seeds: {first: 1, count: 50}
+    variants: [paper, paper-sine, default, reference, reference-told]
+    events:
+      - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
+      - {at: 600, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 50 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.4 rad at the end of the first event's window)"}
+        events:
+          1: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.4 rad at the end)"}
+          2: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.7 rad at the end)"}
+      paper-sine:
+        convergence: {expect: fail, reason: "17 of 50 runs reach the gait from the start (34%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.097 at the end of the first event's window (tolerance 0.05), timing error 0.34 rad"}
+        events:
+          1: {expect: fail, reason: "30 of 50 runs re-converge within 100 periods (60%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.097 at the end (tolerance 0.05), timing error 0.34 rad"}
+          2: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.1 at the end (tolerance 0.05), timing error 0.48 rad"}
+      reference:
+        events:
+          1: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): the hand-set reference keeps the a and centres of the old cycle unless told: median |aT - 1| = 0.3 at the end (tolerance 0.05), timing error 0.056 rad"}
+  - name: side-matsuoka-network
+    description: Paper scenario 2 (Matsuoka coupled to the four-oscillator network, later decoupled) for every controller variant.
+    cpg: matsuoka
+    gait: transition
+    duration: 900
+    seeds: {first: 1, count: 50}
+    variants: [paper, paper-sine, default, reference, reference-told]
+    events:
+      - {at: 300, switch_cpg: coupled-matsuoka, label: "switch to the coupled network"}
+      - {at: 600, switch_cpg: matsuoka, label: "back to the lone oscillator"}
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 50 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end of the first event's window)"}
+        events:
+          1: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end)"}
+          2: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.6 rad at the end)"}
+      paper-sine:
+        convergence: {expect: fail, reason: "17 of 50 runs reach the gait from the start (34%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.085 at the end of the first event's window (tolerance 0.05), timing error 0.3 rad"}
+        events:
+          1: {expect: fail, reason: "2 of 50 runs re-converge within 100 periods (4%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.085 at the end (tolerance 0.05), timing error 0.3 rad"}
+      reference:
+        events:
+          1: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): the hand-set reference keeps the a and centres of the old cycle unless told: median |aT - 1| = 0.1 at the end (tolerance 0.05), timing error 0.87 rad"}
+  - name: side-matsuoka-gait-switch
+    description: Tripod learned on Matsuoka, then the gait switches to wave and to transition, for every controller variant.
+    cpg: matsuoka
+    gait: tripod
+    duration: 900
+    seeds: {first: 1, count: 50}
+    variants: [paper, paper-sine, default, reference, reference-told]
+    events:
+      - {at: 300, gait: wave, label: "tripod -> wave"}
+      - {at: 600, gait: transition, label: "wave -> transition"}
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 50 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end of the first event's window)"}
+        events:
+          1: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end)"}
+          2: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.7 rad at the end)"}
+      paper-sine:
+        events:
+          1: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.1 at the end (tolerance 0.05), timing error 0.48 rad"}
+          2: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.1 at the end (tolerance 0.05), timing error 0.41 rad"}
+  - name: side-matsuoka-kick-and-noise
+    description: A kick of the CPG state in a random direction, then observation noise (sigma 0.02), tripod, for every controller variant.
+    cpg: matsuoka
+    gait: tripod
+    duration: 900
+    seeds: {first: 1, count: 50}
+    variants: [paper, paper-sine, default, reference, reference-told]
+    events:
+      - {at: 300, kick: {magnitude: 0.5}, label: "kick of norm 0.5"}
+      - {at: 600, noise: {sigma: 0.02}, label: "noise sigma 0.02"}
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 50 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.9 rad at the end of the first event's window)"}
+        events:
+          1: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.9 rad at the end)"}
+          2: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.9 rad at the end)"}
+      paper-sine:
+        events:
+          1: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.1 at the end (tolerance 0.05), timing error 0.28 rad"}
+          2: {expect: fail, reason: "0 of 50 runs re-converge within 100 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 1.6 at the end (tolerance 0.05), timing error 0.6 rad"}
+      default:
+        events:
+          2: {expect: fail, reason: "39 of 50 runs re-converge within 100 periods (78%, threshold 80%): issue 10: under observation noise sigma = 0.02 the gait does not hold in every run"}
+      reference-told:
+        events:
+          2: {expect: fail, reason: "30 of 50 runs re-converge within 100 periods (60%, threshold 80%): told after the noise starts, it measures the period and places its centres on the noisy signal"}
+  - name: side-reach-matsuoka-tripod
+    description: Random initialisations (centres, phases and CPG state) of Matsuoka, tripod gait, for every controller variant.
+    cpg: matsuoka
+    gait: tripod
+    duration: 500
+    seeds: {first: 101, count: 50}
+    random_cpg_state: 0.5
+    variants: [paper, paper-sine, default, reference]
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 50 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.7 rad at the end)"}
+  - name: side-reach-matsuoka-transition
+    description: Random initialisations of Matsuoka, transition gait, for every controller variant.
+    cpg: matsuoka
+    gait: transition
+    duration: 500
+    seeds: {first: 101, count: 50}
+    random_cpg_state: 0.5
+    variants: [paper, paper-sine, default, reference]
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 50 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.4 rad at the end)"}
+      paper-sine:
+        convergence: {expect: fail, reason: "22 of 50 runs reach the gait from the start (44%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.099 at the end (tolerance 0.05), timing error 0.41 rad"}
+      default:
+        convergence: {expect: fail, reason: "36 of 50 runs reach the gait from the start (72%, threshold 80%): issue 10: a learned output with a side peak lifts a leg twice per period (as in the reach-matsuoka-* scenarios)"}
+  - name: side-reach-matsuoka-wave
+    description: Random initialisations of Matsuoka, wave gait, for every controller variant.
+    cpg: matsuoka
+    gait: wave
+    duration: 500
+    seeds: {first: 101, count: 50}
+    random_cpg_state: 0.5
+    variants: [paper, paper-sine, default, reference]
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 50 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.6 rad at the end)"}
+      paper-sine:
+        convergence: {expect: fail, reason: "22 of 50 runs reach the gait from the start (44%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.099 at the end (tolerance 0.05), timing error 0.38 rad"}
+      default:
+        convergence: {expect: fail, reason: "36 of 50 runs reach the gait from the start (72%, threshold 80%): issue 10: a learned output with a side peak lifts a leg twice per period (as in the reach-matsuoka-* scenarios)"}
+  - name: side-reach-vdp-tripod
+    description: Random initialisations of Van der Pol (zeta 3), tripod gait, for every controller variant.
+    cpg: vdp
+    gait: tripod
+    duration: 800
+    seeds: {first: 101, count: 50}
+    random_cpg_state: 0.5
+    variants: [paper, paper-sine, default, reference]
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 50 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end)"}
+      paper-sine:
+        convergence: {expect: fail, reason: "2 of 50 runs reach the gait from the start (4%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.3 at the end (tolerance 0.05), timing error 0.67 rad"}
+  - name: side-reach-coupled-tripod
+    description: Random initialisations of the coupled Matsuoka network, tripod gait, for every controller variant.
+    cpg: coupled-matsuoka
+    gait: tripod
+    duration: 500
+    seeds: {first: 101, count: 50}
+    random_cpg_state: 0.5
+    variants: [paper, paper-sine, default, reference]
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 50 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.9 rad at the end)"}
+  - name: side-world-vdp-zeta
+    description: The hexapod walking on Van der Pol (learned at zeta 3); zeta 3 -> 1 mid-walk, later back, for the self-organizing variants.
+    cpg: vdp
+    gait: tripod
+    mode: world
+    duration: 60
+    seeds: {first: 1, count: 10}
+    set: {zeta: 3}
+    thresholds: {max_reconvergence_periods: 20}
+    variants: [paper, paper-sine, default]
+    events:
+      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1"}
+      - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3"}
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 10 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.9 rad at the end of the first event's window)"}
+        events:
+          1: {expect: fail, reason: "0 of 10 runs re-converge within 20 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.9 rad at the end)"}
+          2: {expect: fail, reason: "0 of 10 runs re-converge within 20 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end)"}
+      paper-sine:
+        convergence: {expect: fail, reason: "0 of 10 runs reach the gait from the start (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.087 at the end of the first event's window (tolerance 0.05), timing error 0.22 rad"}
+        events:
+          2: {expect: fail, reason: "0 of 10 runs re-converge within 20 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.31 at the end (tolerance 0.05), timing error 0.77 rad"}
+      default:
+        events:
+          1: {expect: fail, reason: "3 of 10 runs re-converge within 20 periods (30%, threshold 80%): issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time"}
+  - name: side-world-matsuoka-network
+    description: The hexapod walking on Matsuoka, coupled to the network mid-walk, later decoupled, for the self-organizing variants.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    duration: 60
+    seeds: {first: 1, count: 10}
+    thresholds: {max_reconvergence_periods: 20}
+    variants: [paper, paper-sine, default]
+    events:
+      - {at: 20, switch_cpg: coupled-matsuoka, label: "switch to the coupled network"}
+      - {at: 40, switch_cpg: matsuoka, label: "back to the lone oscillator"}
+    variant_expect:
+      paper:
+        convergence: {expect: fail, reason: "0 of 10 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 3 rad at the end of the first event's window)"}
+        events:
+          1: {expect: fail, reason: "0 of 10 runs re-converge within 20 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 3 rad at the end)"}
+          2: {expect: fail, reason: "0 of 10 runs re-converge within 20 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end)"}
+      paper-sine:
+        convergence: {expect: fail, reason: "0 of 10 runs reach the gait from the start (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.13 at the end of the first event's window (tolerance 0.05), timing error 0.36 rad"}
+        events:
+          1: {expect: fail, reason: "0 of 10 runs re-converge within 20 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.13 at the end (tolerance 0.05), timing error 0.36 rad"}
