@@ -146,8 +146,10 @@ std::vector<ScenarioStats> Aggregate(const io::Json& results) {
       if (e["distance_lost_m"].is_number()) es.distance_lost.push_back(Num(e["distance_lost_m"]));
       if (e["distance_lost_percent"].is_number()) es.distance_lost_percent.push_back(Num(e["distance_lost_percent"]));
       es.falls += e["fell_after"].get<bool>();
-      if (e.contains("frequency_error_after") && e["frequency_error_after"].is_number()) es.frequency_after.push_back(Num(e["frequency_error_after"]));
-      if (e.contains("timing_error_after") && e["timing_error_after"].is_number()) es.timing_after.push_back(Num(e["timing_error_after"]));
+      if (e.contains("frequency_error_after") && e["frequency_error_after"].is_number())
+        es.frequency_after.push_back(Num(e["frequency_error_after"]));
+      if (e.contains("timing_error_after") && e["timing_error_after"].is_number())
+        es.timing_after.push_back(Num(e["timing_error_after"]));
       if (e["reconverged"].get<bool>()) {
         ++es.reconverged;
         const double p = Num(e["reconvergence_periods"]);
@@ -570,15 +572,18 @@ std::vector<SideBySideRow> SideBySideRows(const std::vector<ScenarioStats>& st, 
   return rows;
 }
 
-constexpr const char* kSideBySideColumns[] = {"Scenario", "Check", "Variant", "Reached (within limit)", "Median periods",
-                                              "Worst periods", "Distance lost (m)", "End errors: frequency / timing (rad)",
-                                              "Verdict", "Difference from the base variant"};
+constexpr const char* kSideBySideColumns[] = {"Scenario",          "Check",
+                                              "Variant",           "Reached (within limit)",
+                                              "Median periods",    "Worst periods",
+                                              "Distance lost (m)", "End errors: frequency / timing (rad)",
+                                              "Verdict",           "Difference from the base variant"};
 
 constexpr const char* kSideBySideNote =
     "Each scenario listed with `variants:` runs once per controller variant on the same seeds and timeline. "
     "\"From the start\": runs that reached the gait before the first event and in how many CPG periods; \"event K\": runs "
     "that re-converged within the scenario's limit, and in how many periods (of those that did). Distance lost: world runs, "
-    "median against the paired control. End errors: medians, over the runs, of the last convergence check in each event's window (frequency: the relative error of a against 1/T; timing: the order error of the lift-off phases, rad). The base "
+    "median against the paired control. End errors: medians, over the runs, of the last convergence check in each event's window "
+    "(frequency: the relative error of a against 1/T; timing: the order error of the lift-off phases, rad). The base "
     "variant is `default` where the scenario runs it, else the first listed; differences are variant − base (pp = "
     "percentage points).";
 
@@ -591,22 +596,24 @@ std::string SideBySideMarkdown(const std::vector<ScenarioStats>& st, const Evalu
   for (std::size_t k = 0; k < std::size(kSideBySideColumns); ++k) md += "---|";
   md += "\n";
   for (const SideBySideRow& r : rows)
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.group, r.check, r.variant, r.result, r.median, r.worst,
-                      r.lost, r.errors, r.verdict.text, r.difference);  // names and labels escaped by MarkdownSafe
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.group, r.check, r.variant, r.result, r.median,
+                      r.worst, r.lost, r.errors, r.verdict.text, r.difference);  // names and labels escaped by MarkdownSafe
   return md;
 }
 
 std::string SideBySideHtml(const std::vector<ScenarioStats>& st, const Evaluation& ev) {
   const auto rows = SideBySideRows(st, ev);
   if (rows.empty()) return "";
-  std::string h = fmt::format("<h2>Controller variants side by side</h2>\n<p>{}</p>\n<table id=\"variants\"><tr>", Html(kSideBySideNote));
+  std::string h =
+      fmt::format("<h2>Controller variants side by side</h2>\n<p>{}</p>\n<table id=\"variants\"><tr>", Html(kSideBySideNote));
   for (const char* c : kSideBySideColumns) h += fmt::format("<th>{}</th>", Html(c));
   h += "</tr>\n";
   for (const SideBySideRow& r : rows)
-    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"{}\">{}</td>"
-                     "<td>{}</td></tr>\n",
-                     Html(r.group), Html(r.check), Html(r.variant), r.result, r.median, r.worst, r.lost, r.errors, r.verdict.css,
-                     Html(r.verdict.text), Html(r.difference));
+    h += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"{}\">{}</td>"
+        "<td>{}</td></tr>\n",
+        Html(r.group), Html(r.check), Html(r.variant), r.result, r.median, r.worst, r.lost, r.errors, r.verdict.css,
+        Html(r.verdict.text), Html(r.difference));
   return h + "</table>\n";
 }
 

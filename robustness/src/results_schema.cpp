@@ -154,8 +154,10 @@ std::map<std::string, ScenarioShape> CheckSuite(const Checker& c, const io::Json
       const io::Json& v = c.Object(sc, f, "variant");
       const std::string variant = c.String(v, vf, "name");
       const std::string group = c.String(v, vf, "group");
-      if (!PlainName(variant)) c.Fail(vf + ".name", fmt::format("expected letters, digits, '-', '_' or '.', got {}", Show(v["name"])));
-      if (!PlainName(group)) c.Fail(vf + ".group", fmt::format("expected letters, digits, '-', '_' or '.', got {}", Show(v["group"])));
+      if (!PlainName(variant))
+        c.Fail(vf + ".name", fmt::format("expected letters, digits, '-', '_' or '.', got {}", Show(v["name"])));
+      if (!PlainName(group))
+        c.Fail(vf + ".group", fmt::format("expected letters, digits, '-', '_' or '.', got {}", Show(v["group"])));
       if (name != group + "." + variant)
         c.Fail(vf, fmt::format("scenario '{}' is not named GROUP.VARIANT for group '{}' and variant '{}'", name, group, variant));
       c.OneOf(v, vf, "method", {"self-organizing", "hand-set"});

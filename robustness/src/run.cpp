@@ -16,8 +16,8 @@
 #include "gaitgen/core/controller_variants.hpp"
 #include "gaitgen/core/convergence.hpp"
 #include "gaitgen/core/measures.hpp"
-#include "gaitgen/core/reference_controller.hpp"
 #include "gaitgen/core/random.hpp"
+#include "gaitgen/core/reference_controller.hpp"
 #include "gaitgen/io/files.hpp"
 
 #ifdef GAITGEN_HAVE_WORLD
@@ -658,33 +658,37 @@ io::Json ToJson(const Scenario& s) {
   const ControllerConfig config = ScenarioConfig(s);
   io::Json variant = nullptr;
   if (const ControllerVariant* v = s.variant.empty() ? nullptr : FindControllerVariant(s.variant))
-    variant = {{"name", s.variant}, {"group", s.group}, {"method", std::string(ControllerMethodName(v->method))},
-               {"told_of_events", v->told_of_events}, {"description", std::string(v->description)},
+    variant = {{"name", s.variant},
+               {"group", s.group},
+               {"method", std::string(ControllerMethodName(v->method))},
+               {"told_of_events", v->told_of_events},
+               {"description", std::string(v->description)},
                {"departures", std::string(v->departures)}};
   io::Json j = {{"name", s.name},
-          {"description", s.description},
-          {"line", s.line},
-          {"cpg", std::string(CpgName(s.cpg))},
-          {"gait", std::string(GaitName(s.gait))},
-          {"preset", std::string(PresetName(s.preset))},
-          {"mode", s.world ? "world" : "controller"},
-          {"time_unit", s.world ? "s" : "CPG time units"},
-          {"duration", s.duration},
-          {"dt", s.dt},
-          {"cpg_time_per_second", s.cpg_time_per_second},
-          {"learn_iterations", s.learn_iterations},
-          {"seeds", s.seeds},
-          {"set", params(s.initial_parameters)},
-          {"random_cpg_state", s.random_cpg_state},
-          {"tolerances", {{"frequency", s.tolerances.frequency},
-                          {"order", s.tolerances.order},
-                          {"timing", s.tolerances.timing},
-                          {"hold_periods", s.tolerances.hold_periods}}},
-          {"thresholds", ToJson(s.thresholds)},
-          {"traced_seeds", s.traced_seeds},
-          {"plot_window", {s.plot_before, s.plot_after}},
-          {"events", events},
-          {"controller", io::ConfigJson(config, s.cpg)}};
+                {"description", s.description},
+                {"line", s.line},
+                {"cpg", std::string(CpgName(s.cpg))},
+                {"gait", std::string(GaitName(s.gait))},
+                {"preset", std::string(PresetName(s.preset))},
+                {"mode", s.world ? "world" : "controller"},
+                {"time_unit", s.world ? "s" : "CPG time units"},
+                {"duration", s.duration},
+                {"dt", s.dt},
+                {"cpg_time_per_second", s.cpg_time_per_second},
+                {"learn_iterations", s.learn_iterations},
+                {"seeds", s.seeds},
+                {"set", params(s.initial_parameters)},
+                {"random_cpg_state", s.random_cpg_state},
+                {"tolerances",
+                 {{"frequency", s.tolerances.frequency},
+                  {"order", s.tolerances.order},
+                  {"timing", s.tolerances.timing},
+                  {"hold_periods", s.tolerances.hold_periods}}},
+                {"thresholds", ToJson(s.thresholds)},
+                {"traced_seeds", s.traced_seeds},
+                {"plot_window", {s.plot_before, s.plot_after}},
+                {"events", events},
+                {"controller", io::ConfigJson(config, s.cpg)}};
   // Only scenarios made from `variants:` have one (results of suites without variants keep their form).
   if (!variant.is_null()) j["variant"] = variant;
   return j;

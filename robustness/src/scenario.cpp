@@ -7,8 +7,8 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include "gaitgen/core/controller_variants.hpp"
 #include <yaml-cpp/yaml.h>
+#include "gaitgen/core/controller_variants.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -241,10 +241,27 @@ YAML::Node Field(const YAML::Node& scenario, const YAML::Node& defaults, const c
   return YAML::Node(YAML::NodeType::Undefined);
 }
 
-const std::vector<std::string_view> kScenarioKeys = {
-    "name", "description", "cpg", "gait", "preset", "mode", "duration", "dt", "cpg_time_per_second",
-    "learn_iterations", "seeds", "set", "init", "random_cpg_state", "tolerances", "thresholds", "traced_seeds",
-    "plot_window", "events", "variants", "variant_expect"};
+const std::vector<std::string_view> kScenarioKeys = {"name",
+                                                     "description",
+                                                     "cpg",
+                                                     "gait",
+                                                     "preset",
+                                                     "mode",
+                                                     "duration",
+                                                     "dt",
+                                                     "cpg_time_per_second",
+                                                     "learn_iterations",
+                                                     "seeds",
+                                                     "set",
+                                                     "init",
+                                                     "random_cpg_state",
+                                                     "tolerances",
+                                                     "thresholds",
+                                                     "traced_seeds",
+                                                     "plot_window",
+                                                     "events",
+                                                     "variants",
+                                                     "variant_expect"};
 
 const std::vector<std::string_view> kThresholdKeys = {"min_converged_fraction", "max_reconvergence_periods",
                                                       "min_reconverged_fraction", "max_diverged_fraction", "expect", "reason"};
@@ -407,7 +424,9 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
   if (auto v = get("gait")) sc.gait = r.GaitOf(v, f + ".gait");
   if (auto v = get("preset")) {
     if (!variant.empty())
-      r.Fail(v, f + ".preset", "cannot be combined with 'variants' (each variant has its own configuration; list 'default' or 'paper' among the variants)");
+      r.Fail(v, f + ".preset",
+             "cannot be combined with 'variants' (each variant has its own configuration; list 'default' or 'paper' among the "
+             "variants)");
     const std::string s = r.String(v, f + ".preset");
     auto p = ParsePreset(s);
     if (!p) r.Fail(v, f + ".preset", fmt::format("unknown preset '{}' (expected default or paper)", s));
@@ -422,7 +441,8 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
   if (!variant.empty() && sc.world && FindControllerVariant(variant)->method == ControllerMethod::kHandSet)
     r.Fail(n["variants"], f + ".variants",
            fmt::format("variant '{}' is the hand-set reference, which runs controller-only (expected mode: controller, or a "
-                       "self-organizing variant; the walker steps its own learning controller)", variant));
+                       "self-organizing variant; the walker steps its own learning controller)",
+                       variant));
   if (auto v = get("duration")) sc.duration = r.Positive(v, f + ".duration");
   if (auto v = get("dt")) sc.dt = r.Positive(v, f + ".dt");
   if (sc.dt > sc.duration && !sc.world)
@@ -534,15 +554,20 @@ std::vector<Scenario> ParseVariants(const Reader& r, const YAML::Node& n, const 
   const std::string name = n["name"] && n["name"].IsScalar() ? n["name"].Scalar() : "";
   const std::string f = field + "(" + name + ")";
   const YAML::Node list = n["variants"];
-  if (!list) r.Fail(n["variant_expect"], f + ".variant_expect", "given without 'variants' (expected variants: [NAME, ...] first)");
+  if (!list)
+    r.Fail(n["variant_expect"], f + ".variant_expect", "given without 'variants' (expected variants: [NAME, ...] first)");
   if (!list.IsSequence() || list.size() == 0)
-    r.Fail(list, f + ".variants", fmt::format("expected a non-empty list of controller variants ({}), got {}", ControllerVariantNames(), Reader::Show(list)));
+    r.Fail(list, f + ".variants",
+           fmt::format("expected a non-empty list of controller variants ({}), got {}", ControllerVariantNames(),
+                       Reader::Show(list)));
   std::vector<std::string> variants;
   for (std::size_t k = 0; k < list.size(); ++k) {
     const std::string vf = fmt::format("{}.variants[{}]", f, k);
     const std::string v = r.String(list[k], vf);
-    if (!FindControllerVariant(v)) r.Fail(list[k], vf, fmt::format("unknown controller variant '{}' (expected one of: {})", v, ControllerVariantNames()));
-    if (std::find(variants.begin(), variants.end(), v) != variants.end()) r.Fail(list[k], vf, fmt::format("'{}' is listed twice", v));
+    if (!FindControllerVariant(v))
+      r.Fail(list[k], vf, fmt::format("unknown controller variant '{}' (expected one of: {})", v, ControllerVariantNames()));
+    if (std::find(variants.begin(), variants.end(), v) != variants.end())
+      r.Fail(list[k], vf, fmt::format("'{}' is listed twice", v));
     variants.push_back(v);
   }
   // Expected failures belong to one variant.
@@ -553,7 +578,8 @@ std::vector<Scenario> ParseVariants(const Reader& r, const YAML::Node& n, const 
   if (events && events.IsSequence())
     for (std::size_t k = 0; k < events.size(); ++k)
       if (events[k].IsMap() && (events[k]["expect"] || events[k]["reason"]))
-        r.Fail(events[k]["expect"] ? events[k]["expect"] : events[k]["reason"], fmt::format("{}.events[{}].expect", f, k), per_variant);
+        r.Fail(events[k]["expect"] ? events[k]["expect"] : events[k]["reason"], fmt::format("{}.events[{}].expect", f, k),
+               per_variant);
   const YAML::Node marks = n["variant_expect"];
   if (marks) {
     r.RequireMap(marks, f + ".variant_expect");
@@ -563,7 +589,8 @@ std::vector<Scenario> ParseVariants(const Reader& r, const YAML::Node& n, const 
       if (std::find(variants.begin(), variants.end(), v) == variants.end()) {
         std::string allowed;
         for (const auto& x : variants) allowed += fmt::format("{}{}", allowed.empty() ? "" : ", ", x);
-        r.Fail(kv.first, f + ".variant_expect." + v, fmt::format("'{}' is not one of this scenario's variants (expected one of: {})", v, allowed));
+        r.Fail(kv.first, f + ".variant_expect." + v,
+               fmt::format("'{}' is not one of this scenario's variants (expected one of: {})", v, allowed));
       }
     }
     r.AllowKeys(marks, f + ".variant_expect", keys);
@@ -647,7 +674,8 @@ Suite ParseSuite(const std::string& text, const std::string& source) {
       if (list[i].IsMap() && (list[i]["variants"] || list[i]["variant_expect"])) {
         for (Scenario& sc : ParseVariants(r, list[i], defaults, field)) {
           if (!names.insert(sc.name).second)
-            r.Fail(list[i]["variants"], field + ".variants", fmt::format("'{}' (scenario '{}' with variant '{}') is used twice", sc.name, sc.group, sc.variant));
+            r.Fail(list[i]["variants"], field + ".variants",
+                   fmt::format("'{}' (scenario '{}' with variant '{}') is used twice", sc.name, sc.group, sc.variant));
           s.scenarios.push_back(std::move(sc));
         }
         continue;

@@ -105,7 +105,8 @@ TEST(ControllerVariants, PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset) {
       for (int k = 0; k < 60000; ++k) Step(c, 0.01);
       error[edge] = Evaluate(c, 0.01).frequency_error;
     }
-    std::printf("%s paper-sine |aT - 1|: level-wise reset %.4f, rising-edge reset %.4f\n", std::string(CpgName(kind)).c_str(), error[0], error[1]);
+    std::printf("%s paper-sine |aT - 1|: level-wise reset %.4f, rising-edge reset %.4f\n", std::string(CpgName(kind)).c_str(),
+                error[0], error[1]);
     EXPECT_GT(error[0], 0.05) << CpgName(kind);
     EXPECT_LT(error[1], 0.01) << CpgName(kind);
   }

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-
 #include "gaitgen/robustness/checks.hpp"
 #include "gaitgen/robustness/scenario.hpp"
 #include "gaitgen/robustness/suite_runner.hpp"

@@ -108,19 +108,19 @@ TEST_P(ValidateTamperedVariants, NamesTheFileAndTheField) {
 
 INSTANTIATE_TEST_SUITE_P(
     Variants, ValidateTamperedVariants,
-    ::testing::Values(
-        Tamper{"variant_not_an_object", [](io::Json& j) { j["suite"]["scenarios"][1]["variant"] = "reference"; },
-               "suite.scenarios[1].variant: expected an object"},
-        Tamper{"variant_name_path", [](io::Json& j) { j["suite"]["scenarios"][1]["variant"]["name"] = "../x"; },
-               "suite.scenarios[1].variant.name: expected letters"},
-        Tamper{"group_does_not_match", [](io::Json& j) { j["suite"]["scenarios"][1]["variant"]["group"] = "b"; },
-               "suite.scenarios[1].variant: scenario 'a.reference' is not named GROUP.VARIANT for group 'b'"},
-        Tamper{"unknown_method", [](io::Json& j) { j["suite"]["scenarios"][1]["variant"]["method"] = "magic"; },
-               "suite.scenarios[1].variant.method: expected one of 'self-organizing', 'hand-set'"},
-        Tamper{"told_not_bool", [](io::Json& j) { j["suite"]["scenarios"][0]["variant"]["told_of_events"] = 1; },
-               "suite.scenarios[0].variant.told_of_events: expected true or false"},
-        Tamper{"description_missing", [](io::Json& j) { j["suite"]["scenarios"][0]["variant"].erase("description"); },
-               "suite.scenarios[0].variant.description: missing"}),
+    ::testing::Values(Tamper{"variant_not_an_object", [](io::Json& j) { j["suite"]["scenarios"][1]["variant"] = "reference"; },
+                             "suite.scenarios[1].variant: expected an object"},
+                      Tamper{"variant_name_path", [](io::Json& j) { j["suite"]["scenarios"][1]["variant"]["name"] = "../x"; },
+                             "suite.scenarios[1].variant.name: expected letters"},
+                      Tamper{"group_does_not_match", [](io::Json& j) { j["suite"]["scenarios"][1]["variant"]["group"] = "b"; },
+                             "suite.scenarios[1].variant: scenario 'a.reference' is not named GROUP.VARIANT for group 'b'"},
+                      Tamper{"unknown_method", [](io::Json& j) { j["suite"]["scenarios"][1]["variant"]["method"] = "magic"; },
+                             "suite.scenarios[1].variant.method: expected one of 'self-organizing', 'hand-set'"},
+                      Tamper{"told_not_bool", [](io::Json& j) { j["suite"]["scenarios"][0]["variant"]["told_of_events"] = 1; },
+                             "suite.scenarios[0].variant.told_of_events: expected true or false"},
+                      Tamper{"description_missing",
+                             [](io::Json& j) { j["suite"]["scenarios"][0]["variant"].erase("description"); },
+                             "suite.scenarios[0].variant.description: missing"}),
     [](const ::testing::TestParamInfo<Tamper>& i) { return std::string(i.param.name); });
 
 TEST(ValidateResults, AVariantsDocumentCanBeReportedWithoutAnyException) {

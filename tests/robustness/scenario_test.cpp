@@ -163,25 +163,44 @@ INSTANTIATE_TEST_SUITE_P(
                 "scenarios[0](a).variants: expected a non-empty list of controller variants"},
         BadCase{"variants_not_a_list", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: default\n",
                 "scenarios[0](a).variants: expected a non-empty list of controller variants (paper, "},
-        BadCase{"variants_and_preset", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    preset: paper\n    variants: [default]\n",
+        BadCase{"variants_and_preset",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    preset: paper\n    variants: [default]\n",
                 "bad.yaml:5: scenarios[0](a).preset: cannot be combined with 'variants'"},
-        BadCase{"hand_set_in_the_world", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    mode: world\n    duration: 10\n    variants: [default, reference]\n",
-                "bad.yaml:7: scenarios[0](a).variants: variant 'reference' is the hand-set reference, which runs controller-only"},
-        BadCase{"mark_on_the_shared_event", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper, default]\n    events:\n      - {at: 5, set: {zeta: 1}, expect: fail, reason: r}\n",
-                "bad.yaml:7: scenarios[0](a).events[0].expect: with 'variants', mark an expected failure for one variant under variant_expect.VARIANT"},
-        BadCase{"mark_on_the_shared_thresholds", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper]\n    thresholds: {expect: fail, reason: r}\n",
-                "scenarios[0](a).thresholds.expect: with 'variants'"},
-        BadCase{"expect_for_an_unlisted_variant", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper, default]\n    variant_expect:\n      reference: {convergence: {expect: fail, reason: r}}\n",
-                "bad.yaml:7: scenarios[0](a).variant_expect.reference: 'reference' is not one of this scenario's variants (expected one of: paper, default)"},
+        BadCase{
+            "hand_set_in_the_world",
+            "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    mode: world\n    duration: 10\n    variants: [default, "
+            "reference]\n",
+            "bad.yaml:7: scenarios[0](a).variants: variant 'reference' is the hand-set reference, which runs controller-only"},
+        BadCase{"mark_on_the_shared_event",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper, default]\n    events:\n      - {at: 5, "
+                "set: {zeta: 1}, expect: fail, reason: r}\n",
+                "bad.yaml:7: scenarios[0](a).events[0].expect: with 'variants', mark an expected failure for one variant under "
+                "variant_expect.VARIANT"},
+        BadCase{
+            "mark_on_the_shared_thresholds",
+            "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper]\n    thresholds: {expect: fail, reason: r}\n",
+            "scenarios[0](a).thresholds.expect: with 'variants'"},
+        BadCase{"expect_for_an_unlisted_variant",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper, default]\n    variant_expect:\n      "
+                "reference: {convergence: {expect: fail, reason: r}}\n",
+                "bad.yaml:7: scenarios[0](a).variant_expect.reference: 'reference' is not one of this scenario's variants "
+                "(expected one of: paper, default)"},
         BadCase{"expect_without_variants", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variant_expect: {paper: {}}\n",
                 "scenarios[0](a).variant_expect: given without 'variants'"},
-        BadCase{"expect_event_out_of_range", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper]\n    events:\n      - {at: 5, set: {zeta: 1}}\n    variant_expect:\n      paper: {events: {2: {expect: fail, reason: r}}}\n",
+        BadCase{"expect_event_out_of_range",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper]\n    events:\n      - {at: 5, set: "
+                "{zeta: 1}}\n    variant_expect:\n      paper: {events: {2: {expect: fail, reason: r}}}\n",
                 "bad.yaml:9: scenarios[0](a).variant_expect.paper.events.2: expected an integer in [1, 1], got 2"},
-        BadCase{"expect_without_reason", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper]\n    variant_expect:\n      paper: {convergence: {expect: fail}}\n",
+        BadCase{"expect_without_reason",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper]\n    variant_expect:\n      paper: "
+                "{convergence: {expect: fail}}\n",
                 "scenarios[0](a).variant_expect.paper.convergence.reason: missing"},
-        BadCase{"expect_unknown_check", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper]\n    variant_expect:\n      paper: {divergence: {expect: fail, reason: r}}\n",
+        BadCase{"expect_unknown_check",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper]\n    variant_expect:\n      paper: "
+                "{divergence: {expect: fail, reason: r}}\n",
                 "scenarios[0](a).variant_expect.paper.divergence: unknown field (expected one of: convergence, events)"},
-        BadCase{"expanded_name_clash", "suite: x\nscenarios:\n  - {name: a.paper, cpg: vdp}\n  - {name: a, cpg: vdp, variants: [paper]}\n",
+        BadCase{"expanded_name_clash",
+                "suite: x\nscenarios:\n  - {name: a.paper, cpg: vdp}\n  - {name: a, cpg: vdp, variants: [paper]}\n",
                 "bad.yaml:4: scenarios[1].variants: 'a.paper' (scenario 'a' with variant 'paper') is used twice"}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
 

@@ -29,23 +29,20 @@ ControllerConfig DefaultVariantConfig(CpgKind kind, Gait gait) { return DefaultC
 // The table. Descriptions and departures are what the report and the README show; keep each to
 // one line and say what the row does, not how well (the suite measures that).
 constexpr std::array kVariants = {
-    ControllerVariant{
-        "paper", ControllerMethod::kSelfOrganizing, false,
-        "the paper's method with its values and its equations as printed",
-        "none the code can express; where the paper is silent (psi, psi_phase, xi, theta, the lift-off floor 0.5, "
-        "initial values) it uses our choices",
-        &PaperVariantConfig},
+    ControllerVariant{"paper", ControllerMethod::kSelfOrganizing, false,
+                      "the paper's method with its values and its equations as printed",
+                      "none the code can express; where the paper is silent (psi, psi_phase, xi, theta, the lift-off floor 0.5, "
+                      "initial values) it uses our choices",
+                      &PaperVariantConfig},
     ControllerVariant{
         "paper-sine", ControllerMethod::kSelfOrganizing, false,
         "the paper variant with eq. 3 in the sine form, the one change without which no random start reaches a gait",
-        "eq. 3: sin(Delta_ij - (phi_i - phi_j)) instead of the printed sawtooth, whose fixed points repel",
-        &PaperSineConfig},
-    ControllerVariant{
-        "default", ControllerMethod::kSelfOrganizing, false,
-        "today's default controller (gaitgen learn --preset default)",
-        "eq. 3 sine form; kappa 0.05 (paper 0.02); sigma2 0.2 (paper 2); eq. 8 resets on the pulse's rising edge; "
-        "pulse hysteresis (ends below 0.5); lift-off re-armed below 0.25",
-        &DefaultVariantConfig},
+        "eq. 3: sin(Delta_ij - (phi_i - phi_j)) instead of the printed sawtooth, whose fixed points repel", &PaperSineConfig},
+    ControllerVariant{"default", ControllerMethod::kSelfOrganizing, false,
+                      "today's default controller (gaitgen learn --preset default)",
+                      "eq. 3 sine form; kappa 0.05 (paper 0.02); sigma2 0.2 (paper 2); eq. 8 resets on the pulse's rising edge; "
+                      "pulse hysteresis (ends below 0.5); lift-off re-armed below 0.25",
+                      &DefaultVariantConfig},
     ControllerVariant{
         "reference", ControllerMethod::kHandSet, false,
         "hand-set CPG-RBF: measures the period once, places the centres on the CPG states at the gait's phases, never learns",
@@ -55,8 +52,7 @@ constexpr std::array kVariants = {
     ControllerVariant{
         "reference-told", ControllerMethod::kHandSet, true,
         "the reference, told after every event to measure the period and place its centres again (a supervisor's oracle)",
-        "as reference, plus a supervisor who knows when the CPG changed",
-        &DefaultVariantConfig},
+        "as reference, plus a supervisor who knows when the CPG changed", &DefaultVariantConfig},
 };
 
 }  // namespace
