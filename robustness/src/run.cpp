@@ -549,12 +549,13 @@ RunResult RunScenario(const Scenario& sc, std::uint64_t seed, int index, const s
   trace.Header();
   TraceWriter* tp = trace_path.empty() ? nullptr : &trace;
   const ControllerVariant* variant = sc.variant.empty() ? nullptr : FindControllerVariant(sc.variant);
-  if (!sc.variant.empty() && !variant) throw std::runtime_error(fmt::format("unknown controller variant '{}'", sc.variant));
+  if (!sc.variant.empty() && variant == nullptr)
+    throw std::runtime_error(fmt::format("unknown controller variant '{}'", sc.variant));
   if (sc.world) {
-    if (variant && variant->method != ControllerMethod::kSelfOrganizing)
+    if (variant != nullptr && variant->method != ControllerMethod::kSelfOrganizing)
       throw std::runtime_error(fmt::format("variant '{}' runs controller-only", sc.variant));
     RunWorld(sc, seed, std::move(c), config, r, tp);
-  } else if (variant && variant->method == ControllerMethod::kHandSet) {
+  } else if (variant != nullptr && variant->method == ControllerMethod::kHandSet) {
     // The same start as a learning run of this seed (CPG state, parameters set by name), with the
     // learner replaced by the reference's rule.
     ReferenceBackend b{{AnyController{}, sc.dt}, AdoptAsReference(std::move(c)), variant->told_of_events};

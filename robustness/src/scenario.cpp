@@ -399,7 +399,7 @@ Event ParseEvent(const Reader& r, const YAML::Node& n, const std::string& field,
 /// The configuration of `sc`'s variant, or without one of its preset (before `init:`).
 ControllerConfig BaseConfig(const Scenario& sc) {
   const ControllerVariant* v = sc.variant.empty() ? nullptr : FindControllerVariant(sc.variant);
-  return v ? v->config(sc.cpg, sc.gait) : DefaultConfig(sc.cpg, sc.gait, sc.preset);
+  return v != nullptr ? v->config(sc.cpg, sc.gait) : DefaultConfig(sc.cpg, sc.gait, sc.preset);
 }
 
 /// One scenario of the suite; `variant` ("" for none) is the controller variant it runs (the
@@ -564,7 +564,7 @@ std::vector<Scenario> ParseVariants(const Reader& r, const YAML::Node& n, const 
   for (std::size_t k = 0; k < list.size(); ++k) {
     const std::string vf = fmt::format("{}.variants[{}]", f, k);
     const std::string v = r.String(list[k], vf);
-    if (!FindControllerVariant(v))
+    if (FindControllerVariant(v) == nullptr)
       r.Fail(list[k], vf, fmt::format("unknown controller variant '{}' (expected one of: {})", v, ControllerVariantNames()));
     if (std::find(variants.begin(), variants.end(), v) != variants.end())
       r.Fail(list[k], vf, fmt::format("'{}' is listed twice", v));

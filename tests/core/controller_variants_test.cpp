@@ -100,7 +100,7 @@ TEST(ControllerVariants, PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset) {
     ControllerConfig config = FindControllerVariant("paper-sine")->config(kind, Gait::kWave);
     double error[2] = {0, 0};
     for (int edge = 0; edge < 2; ++edge) {
-      config.learner.frequency.reset = edge ? ResetMode::kEdge : ResetMode::kLevel;
+      config.learner.frequency.reset = edge == 1 ? ResetMode::kEdge : ResetMode::kLevel;
       AnyController c = MakeController(kind, config, 1);
       for (int k = 0; k < 60000; ++k) Step(c, 0.01);
       error[edge] = Evaluate(c, 0.01).frequency_error;

@@ -56,7 +56,7 @@ void StepRule(const ReferenceParams& p, ReferenceState& st, const LearnerParams&
     const double elapsed = t - st.place_from;
     for (int i = 0; i < kLegs; ++i) {
       const auto bit = static_cast<std::uint8_t>(1u << i);
-      if ((st.pending & bit) && elapsed >= l.phases[i] / kTwoPi * st.period) {
+      if ((st.pending & bit) != 0 && elapsed >= l.phases[i] / kTwoPi * st.period) {
         l.centers.col(i) = y;
         st.pending = static_cast<std::uint8_t>(st.pending & ~bit);
         st.placed |= bit;
@@ -84,7 +84,7 @@ void StepRule(const ReferenceParams& p, ReferenceState& st, const LearnerParams&
   // 4. Drive: outputs of the placed legs, and the one lift-off rule.
   LegVector out = LegOutputs<D>(lp.rbf, l.centers, y);
   for (int i = 0; i < kLegs; ++i)
-    if (!(st.placed & (1u << i))) out[i] = 0.0;
+    if ((st.placed & (1u << i)) == 0) out[i] = 0.0;
   l.triggers = StepLiftOffTriggers(lp.trigger_threshold, lp.trigger_rearm, l.outputs, out, l.rising, l.armed);
   l.outputs = out;
 }

@@ -22,7 +22,7 @@ inline std::uint8_t StepLiftOffTriggers(double threshold, double rearm, const Le
   for (int i = 0; i < kLegs; ++i) {
     const auto bit = static_cast<std::uint8_t>(1u << i);
     if (out[i] > previous[i]) now_rising |= bit;
-    else if ((rising & bit) && (armed & bit) && previous[i] >= threshold) {
+    else if ((rising & bit) != 0 && (armed & bit) != 0 && previous[i] >= threshold) {
       triggers |= bit;
       armed = static_cast<std::uint8_t>(armed & ~bit);
     }
