@@ -7,6 +7,7 @@
 #include <array>
 
 #include "gaitgen/core/controller.hpp"
+#include "gaitgen/core/lift_off.hpp"
 
 namespace gaitgen {
 namespace {
@@ -37,20 +38,10 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   const simd::Legs<V, L> out_lanes = LegOutputLanes<V, D>(p.rbf, rows, y);
   std::array<double, kPaddedLegs> out;
   simd::StoreLegs<V>(out.data(), out_lanes);
-  std::uint8_t rising = 0, triggers = 0, armed = s.armed;
-  for (int i = 0; i < L; ++i) {
-    const auto bit = static_cast<std::uint8_t>(1u << i);
-    if (out[i] > s.outputs[i]) rising |= bit;
-    else if ((s.rising & bit) && (armed & bit) && s.outputs[i] >= p.trigger_threshold) {
-      triggers |= bit;
-      armed = static_cast<std::uint8_t>(armed & ~bit);
-    }
-    if (out[i] < p.trigger_rearm) armed |= bit;
-  }
-  s.rising = rising;
-  // Legs outside the pattern's mask (lost, or past its leg count) never trigger.
-  s.triggers = static_cast<std::uint8_t>(triggers & p.gait.active);
-  s.armed = armed;
+  // The one lift-off rule (lift_off.hpp); legs outside the pattern's mask (lost, or past its leg
+  // count) never trigger.
+  s.triggers = static_cast<std::uint8_t>(
+      StepLiftOffTriggers<L>(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising, s.armed) & p.gait.active);
   simd::StoreLegs<V>(s.outputs.data(), out_lanes);
 }
 

@@ -154,6 +154,14 @@ struct Scenario {
   CpgKind cpg = CpgKind::kMatsuoka;
   Gait gait = Gait::kTripod;
   Preset preset = Preset::kDefault;
+  /// The controller variant (controller_variants.hpp) this scenario runs, "" for none: then the
+  /// controller is the self-organising one with `preset`. A suite scenario with
+  /// `variants: [a, b, ...]` becomes one scenario per variant, named `NAME.VARIANT`, each with its
+  /// variant here and `NAME` in `group`.
+  std::string variant;
+  /// The suite scenario this one was made from (its name; = `name` without variants). The report
+  /// shows the scenarios of one group side by side.
+  std::string group;
   /// Runs in the Bullet world (true) or the controller alone (false).
   bool world = false;
   /// World runs: how the controller learns which legs carry load: "off", "told" or "detect"
@@ -206,6 +214,10 @@ struct Suite {
   /// were still checked). Empty in a build with the world.
   std::vector<std::string> skipped_world_scenarios;
 };
+
+/// The controller configuration a run of `sc` starts from: its variant's (ControllerVariant::config)
+/// or, without a variant, DefaultConfig(cpg, gait, preset); with the scenario's `init`.
+ControllerConfig ScenarioConfig(const Scenario& sc);
 
 /// Parses a suite from `text`; `source` names it in messages. Throws ScenarioError.
 Suite ParseSuite(const std::string& text, const std::string& source);
