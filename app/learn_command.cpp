@@ -27,6 +27,7 @@ struct LearnOptions {
   std::string preset = "default";
   std::optional<double> zeta;
   std::optional<double> a0;
+  double random_cpg_state = 0.0;
   int iterations = 20000;
   double dt = 0.01;
   std::string seed = "1";
@@ -70,6 +71,7 @@ int RunLearn(const LearnOptions& o) {
   if (o.a0) config.init.a = *o.a0;
   AnyController c = MakeController(kind, config, seed);
   ApplySetFlags(c, o.set);
+  RandomizeCpgState(c, o.random_cpg_state, seed);
 
   std::string trace;
   if (!o.trace.empty()) trace = TraceHeader(DimensionOf(c));
@@ -95,8 +97,9 @@ int RunLearn(const LearnOptions& o) {
 
   // The summary goes to stdout, or to stderr when stdout carries the JSON.
   std::FILE* summary = IsStandardOutput(o.json) ? stderr : stdout;
-  fmt::print(summary, "gaitgen learn: {} CPG, {} gait, {} ordering, preset {}, seed {}\n", o.cpg, o.gait,
-             OrderingName(config.learner.ordering.form), o.preset, seed);
+  fmt::print(summary, "gaitgen learn: {} CPG, {} gait, {} ordering, preset {}, seed {}{}\n", o.cpg, o.gait,
+             OrderingName(config.learner.ordering.form), o.preset, seed,
+             o.random_cpg_state > 0.0 ? fmt::format(", random CPG state ±{}", o.random_cpg_state) : std::string());
   fmt::print(summary, "  {} iterations of dt {} ({:.3f} s wall)\n", diverged ? diverged_at : o.iterations, o.dt, wall);
   if (diverged) {
     fmt::print(summary, "  DIVERGED: the state left the finite range at step {}\n", diverged_at);
@@ -118,6 +121,7 @@ int RunLearn(const LearnOptions& o) {
                {"iterations", o.iterations},
                {"dt", o.dt},
                {"preset", o.preset},
+               {"random_cpg_state", o.random_cpg_state},
                {"isa", SimdIsaName(ControllerIsa())},
                {"config", io::ConfigJson(config, kind)},
                {"diverged", diverged},
@@ -142,6 +146,11 @@ Command AddLearnCommand(CLI::App& root) {
   app->add_option("--preset", o->preset, "Parameter preset: default | paper")->capture_default_str();
   app->add_option("--zeta", o->zeta, "Van der Pol damping ζ (> 0; default 3)")->check(PositiveFinite());
   app->add_option("--a0", o->a0, "Initial learned frequency a (default −0.4, the paper's)")->check(FiniteNumber());
+  app->add_option("--random-cpg-state", o->random_cpg_state,
+                  "Start the CPG at a random state: add an offset uniform in [-R, R] to each component, drawn "
+                  "from --seed as the robustness suite's random_cpg_state draws it (R >= 0; default 0, the fixed start)")
+      ->capture_default_str()
+      ->check(NonNegativeFinite());
   app->add_option("--iterations", o->iterations, "Euler steps of learning (> 0)")->capture_default_str()->check(PositiveFinite());
   app->add_option("--dt", o->dt, "Euler step, time units (> 0)")->capture_default_str()->check(PositiveFinite());
   app->add_option("--seed", o->seed, "Seed of the random initialisation, an integer in [0, 2^64 - 1]")->capture_default_str();

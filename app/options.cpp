@@ -89,9 +89,10 @@ void CheckOutputFlags(const std::vector<std::pair<std::string, std::string>>& fl
 bool IsStandardOutput(const std::string& path) { return !path.empty() && io::SameOutput(path, "-"); }
 
 namespace {
-CLI::Validator NumberCheck(bool positive) {
+enum class Sign { kAny, kPositive, kNonNegative };
+CLI::Validator NumberCheck(Sign sign) {
   return CLI::Validator(
-      [positive](std::string& input) -> std::string {
+      [sign](std::string& input) -> std::string {
         double v = 0.0;
         const auto [end, ec] = std::from_chars(input.data(), input.data() + input.size(), v);
         if (ec == std::errc::result_out_of_range || (ec == std::errc() && v != 0.0 && std::isfinite(v) && !std::isnormal(v)))
@@ -99,14 +100,17 @@ CLI::Validator NumberCheck(bool positive) {
         if (ec != std::errc() || end != input.data() + input.size() || input.empty())
           return fmt::format("value '{}' is not a number", input);
         if (!std::isfinite(v)) return fmt::format("value '{}' is not finite", input);
-        if (positive && !(v > 0.0)) return fmt::format("value '{}' is not positive (expected > 0)", input);
+        if (sign == Sign::kPositive && !(v > 0.0)) return fmt::format("value '{}' is not positive (expected > 0)", input);
+        if (sign == Sign::kNonNegative && !(v >= 0.0))
+          return fmt::format("value '{}' is negative (expected >= 0)", input);
         return {};
       },
-      positive ? "POSITIVE" : "FINITE");
+      sign == Sign::kPositive ? "POSITIVE" : (sign == Sign::kNonNegative ? "NON-NEGATIVE" : "FINITE"));
 }
 }  // namespace
 
-CLI::Validator FiniteNumber() { return NumberCheck(false); }
-CLI::Validator PositiveFinite() { return NumberCheck(true); }
+CLI::Validator FiniteNumber() { return NumberCheck(Sign::kAny); }
+CLI::Validator PositiveFinite() { return NumberCheck(Sign::kPositive); }
+CLI::Validator NonNegativeFinite() { return NumberCheck(Sign::kNonNegative); }
 
 }  // namespace gaitgen::app

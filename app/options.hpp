@@ -38,6 +38,8 @@ bool IsStandardOutput(const std::string& path);
 
 /// A CLI11 check that rejects NaN and infinities.
 CLI::Validator FiniteNumber();
+/// A CLI11 check that accepts only finite numbers >= 0.
+CLI::Validator NonNegativeFinite();
 /// A CLI11 check that accepts only finite numbers > 0 (rejects NaN, which CLI::PositiveNumber lets through).
 CLI::Validator PositiveFinite();
 

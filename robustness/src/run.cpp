@@ -377,12 +377,7 @@ AnyController MakeStartController(const Scenario& sc, std::uint64_t seed, Contro
   AnyController c = MakeController(sc.cpg, config, seed);
   for (const auto& [name, value] : sc.initial_parameters)
     if (!SetParameter(c, name, value)) throw std::runtime_error(fmt::format("parameter '{}' does not exist for the {} CPG", name, CpgName(sc.cpg)));
-  if (sc.random_cpg_state > 0.0) {
-    Rng rng(seed ^ 0xC2B2AE3D27D4EB4Full);
-    CpgVector kick = CpgVector::Zero();
-    for (int k = 0; k < DimensionOf(c); ++k) kick[k] = rng.Uniform(-sc.random_cpg_state, sc.random_cpg_state);
-    KickCpg(c, kick);
-  }
+  RandomizeCpgState(c, sc.random_cpg_state, seed);
   return c;
 }
 

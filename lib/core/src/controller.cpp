@@ -339,6 +339,14 @@ void KickCpg(AnyController& c, const CpgVector& delta) {
       c);
 }
 
+void RandomizeCpgState(AnyController& c, double half_width, std::uint64_t seed) {
+  if (!(half_width > 0.0)) return;
+  Rng rng(seed ^ 0xC2B2AE3D27D4EB4Full);
+  CpgVector kick = CpgVector::Zero();
+  for (int k = 0; k < DimensionOf(c); ++k) kick[k] = rng.Uniform(-half_width, half_width);
+  KickCpg(c, kick);
+}
+
 void SetGait(AnyController& c, Gait gait) { LearnerParamsOf(c).gait = MakeGaitPattern(gait); }
 
 }  // namespace gaitgen

@@ -273,6 +273,14 @@ std::span<const std::string_view> ParameterNames(CpgKind kind);
 /// oscillator 0.
 void KickCpg(AnyController& c, const CpgVector& delta);
 
+/// A random start of the CPG: kicks `c`'s CPG state (KickCpg) by an offset uniform in
+/// [−half_width, half_width] in each of its D components, drawn from a stream of its own derived
+/// from `seed` (the seed with a fixed constant xor-ed in), so the same seed still draws the same
+/// learner start in MakeController. The robustness suite's `random_cpg_state` and `gaitgen learn
+/// --random-cpg-state` both call this, so one failing start of the suite reproduces from the
+/// command line. half_width ≥ 0, state units; 0 leaves the state as it is.
+void RandomizeCpgState(AnyController& c, double half_width, std::uint64_t seed);
+
 /// Replaces the gait pattern (Δφ switch); phases keep their values and re-order from there.
 void SetGait(AnyController& c, Gait gait);
 
