@@ -71,11 +71,19 @@ ControllerSnapshot Snapshot(const AnyController& c) {
       c);
 }
 
-std::string_view PresetName(Preset preset) { return preset == Preset::kPaper ? "paper" : "default"; }
+std::string_view PresetName(Preset preset) {
+  switch (preset) {
+    case Preset::kPaper: return "paper";
+    case Preset::kDefault: return "default";
+    case Preset::kRobust: return "robust";
+  }
+  return "default";
+}
 
 std::optional<Preset> ParsePreset(std::string_view name) {
   if (name == "paper") return Preset::kPaper;
   if (name == "default") return Preset::kDefault;
+  if (name == "robust") return Preset::kRobust;
   return std::nullopt;
 }
 
@@ -110,6 +118,12 @@ ControllerConfig DefaultConfig(CpgKind kind, Gait gait, Preset preset) {
     // ends circling inside the cycle behind the state, with no pulse ever (a never learns).
     // σ2 = 0.2 grows ε ten times slower, so w_sig reaches the cycle first, for every CPG.
     c.learner.pivot.sigma2 = 0.2;
+  }
+  if (preset == Preset::kRobust) {
+    // The mechanisms of issue 10, each with its reason at its field and in docs/choices.md.
+    c.learner.trigger_dominance = 0.8;
+    c.learner.pivot.reanchor_periods = 2.0;
+    c.learner.frequency.kappa_relative = 0.5;
   }
   return c;
 }
@@ -176,6 +190,9 @@ double* LearnerField(LearnerParams& p, std::string_view name) {
   if (name == "learning_rate") return &p.rbf.learning_rate;
   if (name == "ordering_gain") return &p.ordering.gain;
   if (name == "trigger_threshold") return &p.trigger_threshold;
+  if (name == "trigger_dominance") return &p.trigger_dominance;
+  if (name == "reanchor_periods") return &p.pivot.reanchor_periods;
+  if (name == "kappa_relative") return &p.frequency.kappa_relative;
   return nullptr;
 }
 
@@ -209,7 +226,8 @@ double* Field(AnyController& c, std::string_view name) {
 
 constexpr std::string_view kLearnerNames[] = {"kappa",     "xi",         "pulse_threshold", "pulse_release",
                                               "sigma1",    "sigma2",     "psi",             "psi_phase",
-                                              "learning_rate", "ordering_gain", "trigger_threshold", "trigger_rearm"};
+                                              "learning_rate", "ordering_gain", "trigger_threshold", "trigger_rearm",
+                                              "trigger_dominance", "reanchor_periods", "kappa_relative"};
 template <std::size_t N>
 constexpr auto WithLearnerNames(std::array<std::string_view, N> cpg) {
   std::array<std::string_view, N + std::size(kLearnerNames)> all{};
@@ -231,7 +249,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // ordering, an uncoupled network), the range includes 0. Pairs that must also be ordered
 // (pulse_release <= pulse_threshold, trigger_rearm <= trigger_threshold) are checked each on its
 // own range here.
-constexpr std::array<ParameterRange, 19> kRanges = {{
+constexpr std::array<ParameterRange, 22> kRanges = {{
     {"tau1", 0.0, true, kInf, true, "time units"},
     {"tau2", 0.0, true, kInf, true, "time units"},
     {"beta1", 0.0, false, kInf, true, ""},
@@ -251,6 +269,10 @@ constexpr std::array<ParameterRange, 19> kRanges = {{
     {"ordering_gain", 0.0, false, kInf, true, "1/time"},
     {"trigger_threshold", 0.0, true, 1.0, true, ""},
     {"trigger_rearm", 0.0, false, 1.0, true, ""},
+    // The mechanisms of the robust preset (issue 10); 0 switches each off.
+    {"trigger_dominance", 0.0, false, 1.0, false, ""},
+    {"reanchor_periods", 0.0, false, kInf, true, "periods"},
+    {"kappa_relative", 0.0, false, 1.0, false, ""},
 }};
 
 constexpr bool EveryNameHasARange() {

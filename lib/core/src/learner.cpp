@@ -24,6 +24,11 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   const double d2 = StepPivotNeuron(p.pivot, s.pivot, y, dt);
   s.pivot_activation = simd::ExpUpTo709<simd::Vec<2>>(simd::Splat<simd::Vec<2>>(-p.rbf.psi * d2))[0];
   s.pulse = StepFrequencyEstimator(p.frequency, s.frequency, s.pivot_activation, dt);
+  // Pulses overdue by reanchor_periods: the pivot sits where the cycle no longer passes.
+  if (s.frequency.s < 1.0 - p.pivot.reanchor_periods && p.pivot.reanchor_periods > 0.0) {
+    ReanchorPivot(s.pivot, s.frequency, y);
+    s.pulse = false;
+  }
   s.phase_estimate = EstimatedPhase(s.frequency);
   // Target signals (eq. 2) and Grossberg learning (eq. 1).
   const simd::Legs<V> targets = TargetSignalLanes<V>(p.rbf, s.phase_estimate, phases);
@@ -34,7 +39,8 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   // Leg outputs and their peaks.
   LegVector out;
   simd::StoreLegs<V>(out.data(), LegOutputLanes<V, D>(p.rbf, rows, y));
-  s.triggers = StepLiftOffTriggers(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising, s.armed);
+  s.triggers =
+      StepLiftOffTriggers(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising, s.armed, p.trigger_dominance);
   s.outputs = out;
 }
 

@@ -80,6 +80,9 @@ Json ConfigJson(const ControllerConfig& c, CpgKind kind) {
       {"reset", l.frequency.reset == ResetMode::kEdge ? "edge" : "level"},
       {"trigger_threshold", l.trigger_threshold},
       {"trigger_rearm", l.trigger_rearm},
+      {"trigger_dominance", l.trigger_dominance},
+      {"reanchor_periods", l.pivot.reanchor_periods},
+      {"kappa_relative", l.frequency.kappa_relative},
       {"init", {{"a", c.init.a}, {"epsilon", c.init.epsilon}, {"center_spread", c.init.center_spread}, {"random_phases", c.init.random_phases}}}};
 }
 

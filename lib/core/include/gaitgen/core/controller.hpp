@@ -51,6 +51,18 @@ struct LearnerParams {
   /// [0, trigger_threshold]: a Schmitt trigger, so noise on the state that ripples the output
   /// around its peak gives one lift-off, not several.
   double trigger_rearm = 0.25;
+  /// Lift-off by the winning neuron only, in [0, 1]; 0 = off (the paper's rule). A leg's peak
+  /// triggers only if its output is at least this fraction of the largest of the six outputs at
+  /// that step. Not in the paper. Why: with one isotropic width ψ, a centre on a slow stretch of
+  /// the limit cycle lies close (in state space) to the centre of the leg a phase step further on,
+  /// so its output has a side peak of ≈ 0.6 where that neighbour peaks at ≈ 1 (issue 10: Matsuoka
+  /// from random CPG states; the neighbour is 0.2 state units away, exp(−10·0.046) = 0.63). That
+  /// side peak reaches the trigger floor before the leg's own peak and, not falling below the
+  /// re-arm level in between, takes the leg's one lift-off 1–1.4 rad early. At its own peak a
+  /// learned leg's output is ≈ 1 and every other output is lower (their centres are elsewhere),
+  /// so the rule keeps the own peak and drops the side peak. 0.8 lets legs that share a phase
+  /// (tripod: three) all trigger and drops side peaks below 80% of the winner (measured 0.58/0.98).
+  double trigger_dominance = 0.0;
 };
 
 /// How the learned quantities start (paper: "randomly initialised", a = −0.4).
@@ -206,6 +218,10 @@ enum class Preset {
   /// Our defaults: `kPaper` with the departures the README lists, chosen so every CPG learns
   /// a within 1% of 1/T in 20000 iterations from a = −0.4.
   kDefault,
+  /// `kDefault` plus the mechanisms that keep the gait (issue 10): lift-off by the winning neuron
+  /// (trigger_dominance), re-anchoring a pivot whose pulses stopped (reanchor_periods) and a
+  /// frequency learning rate proportional to the frequency (kappa_relative).
+  kRobust,
 };
 std::string_view PresetName(Preset preset);
 std::optional<Preset> ParsePreset(std::string_view name);

@@ -193,6 +193,7 @@ class ControllerBatch {
     x.frequency.a = b.a[l];
     x.frequency.in_pulse = b.in_pulse[l] != 0.0;
     x.frequency.pulses = static_cast<long>(b.pulses[l]);
+    x.frequency.reanchors = static_cast<long>(b.reanchors[l]);
     x.pivot_activation = b.pivot_activation[l];
     x.phase_estimate = b.phase_estimate[l];
     x.pulse = b.pulse[l] != 0.0;
@@ -236,7 +237,7 @@ class ControllerBatch {
   struct alignas(64) Block {
     batch_detail::CpgLanes<Cpg> cpg;
     std::array<Lane, kDim> w;  // w_sig
-    Lane epsilon, s, a, in_pulse, pulses, pivot_activation, phase_estimate, pulse;
+    Lane epsilon, s, a, in_pulse, pulses, reanchors, pivot_activation, phase_estimate, pulse;
     // No targets p_i per step: they are a function of φ̂ and the updated φ_i, recomputed by Get.
     // Until a controller is stepped after Set, Get returns the targets it was set with.
     std::array<Lane, kLegs> phases, outputs, rising, triggers, armed, set_targets;
@@ -261,6 +262,7 @@ class ControllerBatch {
     b.a[l] = x.frequency.a;
     b.in_pulse[l] = x.frequency.in_pulse ? 1.0 : 0.0;
     b.pulses[l] = static_cast<double>(x.frequency.pulses);
+    b.reanchors[l] = static_cast<double>(x.frequency.reanchors);
     b.pivot_activation[l] = x.pivot_activation;
     b.phase_estimate[l] = x.phase_estimate;
     b.pulse[l] = x.pulse ? 1.0 : 0.0;
@@ -348,20 +350,34 @@ class ControllerBatch {
     const V pulse_flag = Select<V>(rising, Splat<V>(1.0), Select<V>(p_sig < fp.pulse_release, Splat<V>(0.0), in_before));
     const VI pulse = pulse_flag > 0.0;
     const V s0 = Load<V>(&b.s[l]), a0 = Load<V>(&b.a[l]);
+    // Eq. 9's rate max(κ, g·a) (FrequencyEstimatorParams::kappa_relative).
+    const V relative = fp.kappa_relative * a0;
+    const V kappa = Select<V>(relative > fp.kappa, relative, Splat<V>(fp.kappa));
     V s1, a1;
     if (fp.reset == ResetMode::kEdge) {
       // s(t−) first; eq. 9 reads it on the rising edge, then eq. 8 resets.
       const V s_minus = s0 - dt * a0;
-      a1 = Select<V>(rising, a0 + fp.kappa * s_minus, a0);
+      a1 = Select<V>(rising, a0 + kappa * s_minus, a0);
       s1 = Select<V>(rising, s_minus + dt * (1.0 - s_minus) * fp.xi, s_minus);
     } else {
-      a1 = Select<V>(rising, a0 + fp.kappa * s0, a0);
+      a1 = Select<V>(rising, a0 + kappa * s0, a0);
       s1 = Select<V>(pulse, s0 + dt * (1.0 - s0) * fp.xi, s0 - dt * a1);
+    }
+    V pulse_out = pulse_flag;
+    V rising_out = Flag<V>(rising);
+    if (pp.reanchor_periods > 0.0) {
+      // Pulses overdue: re-anchor the pivot on the state (ReanchorPivot).
+      const VI lost = s1 < 1.0 - pp.reanchor_periods;
+      for (int k = 0; k < kDim; ++k) Store<V>(&b.w[k][l], Select<V>(lost, y[k], Load<V>(&b.w[k][l])));
+      s1 = Select<V>(lost, Splat<V>(1.0), s1);
+      pulse_out = Select<V>(lost, Splat<V>(1.0), pulse_out);
+      rising_out = Select<V>(lost, Splat<V>(0.0), rising_out);
+      Store<V>(&b.reanchors[l], Load<V>(&b.reanchors[l]) + Flag<V>(lost));
     }
     Store<V>(&b.a[l], a1);
     Store<V>(&b.s[l], s1);
-    Store<V>(&b.in_pulse[l], pulse_flag);
-    Store<V>(&b.pulse[l], Flag<V>(rising));
+    Store<V>(&b.in_pulse[l], pulse_out);
+    Store<V>(&b.pulse[l], rising_out);
     Store<V>(&b.pulses[l], Load<V>(&b.pulses[l]) + Flag<V>(rising));
     const V phase_estimate = batch_detail::WrapTwoPi<V>(kTwoPi * (1.0 - s1));
     Store<V>(&b.phase_estimate[l], phase_estimate);
@@ -406,6 +422,15 @@ class ControllerBatch {
     // Targets (eq. 2), Grossberg learning (eq. 1), leg outputs and their peaks.
     const RbfLayerParams& rp = lp.rbf;
     const double rate0 = dt * rp.learning_rate;
+    // The trigger floor: the threshold, or trigger_dominance times the largest output of the last
+    // step if that is higher (StepLiftOffTriggers).
+    V largest = Load<V>(&b.outputs[0][l]);
+    for (int i = 1; i < kLegs; ++i) {
+      const V o = Load<V>(&b.outputs[i][l]);
+      largest = Select<V>(o > largest, o, largest);
+    }
+    const V dominant = lp.trigger_dominance * largest;
+    const V floor = Select<V>(dominant > lp.trigger_threshold, dominant, Splat<V>(lp.trigger_threshold));
     for (int i = 0; i < kLegs; ++i) {
       const V d = batch_detail::SignedArc<V>(phase_estimate, phi[i]);  // squared below: no |·| needed
       const V target = ExpUpTo709<V>(-rp.psi_phase * d * d);
@@ -423,7 +448,7 @@ class ControllerBatch {
       // Rising now; a trigger where it was rising, is not any more, peaked high enough and was
       // armed; it re-arms once the output falls below trigger_rearm (Schmitt trigger).
       const V up = Select<V>(out > previous, Splat<V>(1.0), Splat<V>(0.0));
-      const V high = Select<V>(previous >= lp.trigger_threshold, Splat<V>(1.0), Splat<V>(0.0));
+      const V high = Select<V>(previous >= floor, Splat<V>(1.0), Splat<V>(0.0));
       const V armed = Load<V>(&b.armed[i][l]);
       const V peaked = (1.0 - up) * Load<V>(&b.rising[i][l]) * high * armed;  // products of 0/1 flags
       Store<V>(&b.rising[i][l], up);

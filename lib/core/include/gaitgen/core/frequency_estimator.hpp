@@ -32,6 +32,14 @@ struct FrequencyEstimatorParams {
   double pulse_release = 0.5;
   /// How the reset of eq. 8 is applied.
   ResetMode reset = ResetMode::kEdge;
+  /// g: a learning rate proportional to the learned frequency, dimensionless, in [0, 1]; 0 = off
+  /// (eq. 9 as printed, rate κ). Eq. 9 uses the rate max(κ, g·a). Not in the paper. Why: the
+  /// error of a shrinks by 1 − κT per period (docs/choices.md, κ), so a fixed κ is slow for a
+  /// short period: Matsuoka (T = 2.2, κ = 0.05) keeps 89% of its error each period and needs ≈ 25
+  /// periods to re-learn a after τ × 0.7 (issue 10). With the rate g·a ≈ g/T the error shrinks
+  /// by 1 − g per period whatever the period; κ stays the floor while a is small or negative (a
+  /// starts at −0.4). Stable while g·a·T < 2, i.e. for a up to 2/(gT).
+  double kappa_relative = 0.0;
 };
 
 /// State of the frequency estimator.
@@ -44,6 +52,8 @@ struct FrequencyEstimatorState {
   bool in_pulse = false;
   /// Number of pivot pulses seen (rising edges), for diagnostics.
   long pulses = 0;
+  /// Number of times the pivot was re-anchored (ReanchorPivot), for diagnostics.
+  long reanchors = 0;
 };
 
 /// One step of eqs. 8–9 with pivot activation p_sig ∈ [0, 1]. Returns true on a pulse's rising
@@ -55,19 +65,20 @@ inline bool StepFrequencyEstimator(const FrequencyEstimatorParams& p, FrequencyE
   else if (p_sig < p.pulse_release) s.in_pulse = false;
   const bool pulse = s.in_pulse;
   if (rising) ++s.pulses;
+  const double kappa = p.kappa_relative * s.a > p.kappa ? p.kappa_relative * s.a : p.kappa;
   if (p.reset == ResetMode::kEdge) {
     // s(t−): s descended through this step up to the pulse; eq. 9 reads it, then eq. 8 resets.
     // Reading the value before this step's descent instead would bias a by one step per period.
     const double s_minus = s.s - dt * s.a;
     if (rising) {
-      s.a += p.kappa * s_minus;
+      s.a += kappa * s_minus;
       s.s = s_minus + dt * (1.0 - s_minus) * p.xi;
     } else {
       s.s = s_minus;
     }
   } else {
     // As printed: eq. 9 on the rising edge with the previous value, eq. 8 branch by branch.
-    if (rising) s.a += p.kappa * s.s;
+    if (rising) s.a += kappa * s.s;
     if (pulse)
       s.s += dt * (1.0 - s.s) * p.xi;
     else

@@ -16,13 +16,18 @@ namespace gaitgen {
 /// One step of the rule for the outputs `out` (this step) after `previous` (the last step).
 /// `rising` (bit i: leg i's output rose on the last step) and `armed` (bit i: leg i may trigger)
 /// are the rule's state and are updated. Returns the trigger bits.
+/// `dominance` in [0, 1] (LearnerParams::trigger_dominance): a peak triggers only if it is at least
+/// `dominance` times the largest of the six outputs at that step (0: every peak may trigger).
 inline std::uint8_t StepLiftOffTriggers(double threshold, double rearm, const LegVector& previous, const LegVector& out,
-                                        std::uint8_t& rising, std::uint8_t& armed) {
+                                        std::uint8_t& rising, std::uint8_t& armed, double dominance = 0.0) {
+  double largest = previous[0];
+  for (int i = 1; i < kLegs; ++i) largest = previous[i] > largest ? previous[i] : largest;
+  const double floor = threshold > dominance * largest ? threshold : dominance * largest;
   std::uint8_t now_rising = 0, triggers = 0;
   for (int i = 0; i < kLegs; ++i) {
     const auto bit = static_cast<std::uint8_t>(1u << i);
     if (out[i] > previous[i]) now_rising |= bit;
-    else if ((rising & bit) && (armed & bit) && previous[i] >= threshold) {
+    else if ((rising & bit) && (armed & bit) && previous[i] >= floor) {
       triggers |= bit;
       armed = static_cast<std::uint8_t>(armed & ~bit);
     }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <Eigen/Core>
 
+#include "gaitgen/core/frequency_estimator.hpp"
+
 namespace gaitgen {
 
 /// Parameters of the pivot neuron (no update law).
@@ -18,6 +20,15 @@ struct PivotNeuronParams {
   /// and Euler steps can push it to 0 or below, after which eq. 6 divides by zero. The floor is
   /// far below any limit cycle's scale and never binds on a converged run.
   double epsilon_min = 1e-6;
+  /// Re-anchoring the pivot when its pulses stop, in learned periods 1/a, ≥ 0; 0 = off (the
+  /// paper's eqs. 4–7 alone). Not in the paper. When s has descended to 1 − reanchor_periods, no
+  /// pulse has come for that many periods at the learned rate: w_sig sits where the state no
+  /// longer passes (issue 10: Van der Pol ζ 3 → 1, the ζ = 1 cycle misses the pivot left on the
+  /// ζ = 3 cycle). Eqs. 4–5 attract w_sig only while the state is within ε, and ε, converged to
+  /// ≈ 0.01 and growing as σ2 ε² (eq. 7), needs thousands of time units to reach the new cycle:
+  /// it cannot recover by itself. The pivot then re-anchors on the current state (ReanchorPivot).
+  /// 2: a missed pulse after a kick, or a period up to twice the learned one, does not fire it.
+  double reanchor_periods = 0.0;
 };
 
 /// State of the pivot neuron: the learned centre and radius (both have update laws).
@@ -52,6 +63,20 @@ inline __attribute__((always_inline)) double StepPivotNeuron(const PivotNeuronPa
   s.epsilon += dt * x * x * x * gamma;
   if (s.epsilon < p.epsilon_min) s.epsilon = p.epsilon_min;
   return d2;
+}
+
+/// Re-anchors a pivot whose pulses have stopped (PivotNeuronParams::reanchor_periods) on the
+/// current state y: w_sig = y, and the frequency estimator counts this as the start of a pulse
+/// (s = 1, in a pulse until p_sig falls below the release) without updating a, because the
+/// interval since the last pulse measured a lost pivot, not the period. ε keeps its value: the
+/// state returns to within a pulse's reach of w_sig one period later if y was on the cycle.
+template <int D>
+inline void ReanchorPivot(PivotNeuronState<D>& pivot, FrequencyEstimatorState& frequency,
+                          const Eigen::Matrix<double, D, 1>& y) {
+  pivot.w = y;
+  frequency.s = 1.0;
+  frequency.in_pulse = true;
+  ++frequency.reanchors;
 }
 
 }  // namespace gaitgen
