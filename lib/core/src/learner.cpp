@@ -25,7 +25,7 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   s.pivot_activation = simd::ExpUpTo709<simd::Vec<2>>(simd::Splat<simd::Vec<2>>(-p.rbf.psi * d2))[0];
   s.pulse = StepFrequencyEstimator(p.frequency, s.frequency, s.pivot_activation, dt);
   // Pulses overdue by reanchor_periods: the pivot sits where the cycle no longer passes.
-  if (s.frequency.s < 1.0 - p.pivot.reanchor_periods && p.pivot.reanchor_periods > 0.0) {
+  if (s.frequency.s < 1.0 - p.pivot.reanchor_periods * s.frequency.reanchor_backoff && p.pivot.reanchor_periods > 0.0) {
     ReanchorPivot(s.pivot, s.frequency, y);
     s.pulse = false;
   }

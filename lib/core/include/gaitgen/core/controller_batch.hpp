@@ -194,6 +194,7 @@ class ControllerBatch {
     x.frequency.in_pulse = b.in_pulse[l] != 0.0;
     x.frequency.pulses = static_cast<long>(b.pulses[l]);
     x.frequency.reanchors = static_cast<long>(b.reanchors[l]);
+    x.frequency.reanchor_backoff = b.reanchor_backoff[l];
     x.pivot_activation = b.pivot_activation[l];
     x.phase_estimate = b.phase_estimate[l];
     x.pulse = b.pulse[l] != 0.0;
@@ -237,7 +238,7 @@ class ControllerBatch {
   struct alignas(64) Block {
     batch_detail::CpgLanes<Cpg> cpg;
     std::array<Lane, kDim> w;  // w_sig
-    Lane epsilon, s, a, in_pulse, pulses, reanchors, pivot_activation, phase_estimate, pulse;
+    Lane epsilon, s, a, in_pulse, pulses, reanchors, reanchor_backoff, pivot_activation, phase_estimate, pulse;
     // No targets p_i per step: they are a function of φ̂ and the updated φ_i, recomputed by Get.
     // Until a controller is stepped after Set, Get returns the targets it was set with.
     std::array<Lane, kLegs> phases, outputs, rising, triggers, armed, set_targets;
@@ -263,6 +264,7 @@ class ControllerBatch {
     b.in_pulse[l] = x.frequency.in_pulse ? 1.0 : 0.0;
     b.pulses[l] = static_cast<double>(x.frequency.pulses);
     b.reanchors[l] = static_cast<double>(x.frequency.reanchors);
+    b.reanchor_backoff[l] = x.frequency.reanchor_backoff;
     b.pivot_activation[l] = x.pivot_activation;
     b.phase_estimate[l] = x.phase_estimate;
     b.pulse[l] = x.pulse ? 1.0 : 0.0;
@@ -350,30 +352,39 @@ class ControllerBatch {
     const V pulse_flag = Select<V>(rising, Splat<V>(1.0), Select<V>(p_sig < fp.pulse_release, Splat<V>(0.0), in_before));
     const VI pulse = pulse_flag > 0.0;
     const V s0 = Load<V>(&b.s[l]), a0 = Load<V>(&b.a[l]);
-    // Eq. 9's rate max(κ, g·a) (FrequencyEstimatorParams::kappa_relative).
-    const V relative = fp.kappa_relative * a0;
-    const V kappa = Select<V>(relative > fp.kappa, relative, Splat<V>(fp.kappa));
+    // Eq. 9 (LearnedSlope): a + κ s(t−), or its relative form while g·a > κ.
+    const double g = fp.kappa_relative;
+    const auto slope = [&](const V& s_at_pulse) {
+      const V additive = a0 + fp.kappa * s_at_pulse;
+      if (g == 0.0) return additive;
+      const V gs = g * s_at_pulse;
+      const V relative = Select<V>(gs >= 0.0, a0 * (1.0 + gs), a0 / (1.0 - Select<V>(gs >= 0.0, Splat<V>(0.0), gs)));
+      return Select<V>(g * a0 > fp.kappa, relative, additive);
+    };
     V s1, a1;
     if (fp.reset == ResetMode::kEdge) {
       // s(t−) first; eq. 9 reads it on the rising edge, then eq. 8 resets.
       const V s_minus = s0 - dt * a0;
-      a1 = Select<V>(rising, a0 + kappa * s_minus, a0);
+      a1 = Select<V>(rising, slope(s_minus), a0);
       s1 = Select<V>(rising, s_minus + dt * (1.0 - s_minus) * fp.xi, s_minus);
     } else {
-      a1 = Select<V>(rising, a0 + kappa * s0, a0);
+      a1 = Select<V>(rising, slope(s0), a0);
       s1 = Select<V>(pulse, s0 + dt * (1.0 - s0) * fp.xi, s0 - dt * a1);
     }
     V pulse_out = pulse_flag;
     V rising_out = Flag<V>(rising);
+    V backoff = Select<V>(rising, Splat<V>(1.0), Load<V>(&b.reanchor_backoff[l]));
     if (pp.reanchor_periods > 0.0) {
       // Pulses overdue: re-anchor the pivot on the state (ReanchorPivot).
-      const VI lost = s1 < 1.0 - pp.reanchor_periods;
+      const VI lost = s1 < 1.0 - pp.reanchor_periods * backoff;
+      backoff = Select<V>(lost, 2.0 * backoff, backoff);
       for (int k = 0; k < kDim; ++k) Store<V>(&b.w[k][l], Select<V>(lost, y[k], Load<V>(&b.w[k][l])));
       s1 = Select<V>(lost, Splat<V>(1.0), s1);
       pulse_out = Select<V>(lost, Splat<V>(1.0), pulse_out);
       rising_out = Select<V>(lost, Splat<V>(0.0), rising_out);
       Store<V>(&b.reanchors[l], Load<V>(&b.reanchors[l]) + Flag<V>(lost));
     }
+    Store<V>(&b.reanchor_backoff[l], backoff);
     Store<V>(&b.a[l], a1);
     Store<V>(&b.s[l], s1);
     Store<V>(&b.in_pulse[l], pulse_out);

@@ -32,13 +32,15 @@ struct FrequencyEstimatorParams {
   double pulse_release = 0.5;
   /// How the reset of eq. 8 is applied.
   ResetMode reset = ResetMode::kEdge;
-  /// g: a learning rate proportional to the learned frequency, dimensionless, in [0, 1]; 0 = off
-  /// (eq. 9 as printed, rate κ). Eq. 9 uses the rate max(κ, g·a). Not in the paper. Why: the
-  /// error of a shrinks by 1 − κT per period (docs/choices.md, κ), so a fixed κ is slow for a
-  /// short period: Matsuoka (T = 2.2, κ = 0.05) keeps 89% of its error each period and needs ≈ 25
-  /// periods to re-learn a after τ × 0.7 (issue 10). With the rate g·a ≈ g/T the error shrinks
-  /// by 1 − g per period whatever the period; κ stays the floor while a is small or negative (a
-  /// starts at −0.4). Stable while g·a·T < 2, i.e. for a up to 2/(gT).
+  /// g: eq. 9 with a rate proportional to the learned frequency, dimensionless, in [0, 1]; 0 = off
+  /// (eq. 9 as printed, rate κ). Not in the paper. While g·a > κ, eq. 9 becomes
+  /// a ← a·(1 + g·s(t−)) for s(t−) ≥ 0 and a ← a/(1 − g·s(t−)) for s(t−) < 0 (the same slope
+  /// g·a at s = 0; g = 1 and s < 0 give exactly a ← 1/T, since 1 − s(t−) = aT); otherwise the
+  /// printed a ← a + κ s(t−). Why: the error of a shrinks by 1 − κT per period (docs/choices.md,
+  /// κ), so a fixed κ is slow for a short period: Matsuoka (T = 2.2, κ = 0.05) keeps 89% of its
+  /// error each period and needs ≈ 25 periods to re-learn a after τ × 0.7 (issue 10). Here the
+  /// error shrinks by about 1 − g per period whatever the period, a stays positive however late
+  /// a pulse comes, and κ still moves a while it is small or negative (it starts at −0.4).
   double kappa_relative = 0.0;
 };
 
@@ -54,7 +56,18 @@ struct FrequencyEstimatorState {
   long pulses = 0;
   /// Number of times the pivot was re-anchored (ReanchorPivot), for diagnostics.
   long reanchors = 0;
+  /// The pivot re-anchors once s < 1 − reanchor_periods·backoff (PivotNeuronParams::
+  /// reanchor_periods): 1 after a pulse, doubled by each re-anchor that no pulse followed.
+  double reanchor_backoff = 1.0;
 };
+
+/// Eq. 9's update of a from s(t−) at a pulse: a + κ s(t−), or the relative form of
+/// FrequencyEstimatorParams::kappa_relative.
+inline double LearnedSlope(const FrequencyEstimatorParams& p, double a, double s_minus) {
+  const double g = p.kappa_relative;
+  if (!(g * a > p.kappa)) return a + p.kappa * s_minus;
+  return s_minus >= 0.0 ? a * (1.0 + g * s_minus) : a / (1.0 - g * s_minus);
+}
 
 /// One step of eqs. 8–9 with pivot activation p_sig ∈ [0, 1]. Returns true on a pulse's rising
 /// edge (the step at which eq. 9 updates a).
@@ -64,21 +77,23 @@ inline bool StepFrequencyEstimator(const FrequencyEstimatorParams& p, FrequencyE
   if (rising) s.in_pulse = true;
   else if (p_sig < p.pulse_release) s.in_pulse = false;
   const bool pulse = s.in_pulse;
-  if (rising) ++s.pulses;
-  const double kappa = p.kappa_relative * s.a > p.kappa ? p.kappa_relative * s.a : p.kappa;
+  if (rising) {
+    ++s.pulses;
+    s.reanchor_backoff = 1.0;
+  }
   if (p.reset == ResetMode::kEdge) {
     // s(t−): s descended through this step up to the pulse; eq. 9 reads it, then eq. 8 resets.
     // Reading the value before this step's descent instead would bias a by one step per period.
     const double s_minus = s.s - dt * s.a;
     if (rising) {
-      s.a += kappa * s_minus;
+      s.a = LearnedSlope(p, s.a, s_minus);
       s.s = s_minus + dt * (1.0 - s_minus) * p.xi;
     } else {
       s.s = s_minus;
     }
   } else {
     // As printed: eq. 9 on the rising edge with the previous value, eq. 8 branch by branch.
-    if (rising) s.a += kappa * s.s;
+    if (rising) s.a = LearnedSlope(p, s.a, s.s);
     if (pulse)
       s.s += dt * (1.0 - s.s) * p.xi;
     else

@@ -26,7 +26,8 @@ struct PivotNeuronParams {
   /// longer passes (issue 10: Van der Pol ζ 3 → 1, the ζ = 1 cycle misses the pivot left on the
   /// ζ = 3 cycle). Eqs. 4–5 attract w_sig only while the state is within ε, and ε, converged to
   /// ≈ 0.01 and growing as σ2 ε² (eq. 7), needs thousands of time units to reach the new cycle:
-  /// it cannot recover by itself. The pivot then re-anchors on the current state (ReanchorPivot).
+  /// it cannot recover by itself. The pivot then re-anchors on the current state (ReanchorPivot),
+  /// waiting twice as long after each re-anchor that no pulse followed.
   /// 2: a missed pulse after a kick, or a period up to twice the learned one, does not fire it.
   double reanchor_periods = 0.0;
 };
@@ -70,6 +71,10 @@ inline __attribute__((always_inline)) double StepPivotNeuron(const PivotNeuronPa
 /// (s = 1, in a pulse until p_sig falls below the release) without updating a, because the
 /// interval since the last pulse measured a lost pivot, not the period. ε keeps its value: the
 /// state returns to within a pulse's reach of w_sig one period later if y was on the cycle.
+/// Each re-anchor that no pulse follows doubles the wait for the next (reanchor_backoff): when
+/// `a` is too large (s falls fast), the pivot is not lost but the pulse is only later than `a`
+/// says, and the doubled wait lets it arrive (a 4× overestimate after the first pulse of a Van der
+/// Pol start otherwise re-anchored the pivot every half period, forever).
 template <int D>
 inline void ReanchorPivot(PivotNeuronState<D>& pivot, FrequencyEstimatorState& frequency,
                           const Eigen::Matrix<double, D, 1>& y) {
@@ -77,6 +82,7 @@ inline void ReanchorPivot(PivotNeuronState<D>& pivot, FrequencyEstimatorState& f
   frequency.s = 1.0;
   frequency.in_pulse = true;
   ++frequency.reanchors;
+  frequency.reanchor_backoff *= 2.0;
 }
 
 }  // namespace gaitgen
