@@ -125,5 +125,43 @@ TEST(LearnCli, UnwritableJsonPathFailsWithItsName) {
   EXPECT_NE(r.err.find("/nonexistent-dir/x.json"), std::string::npos) << r.err;
 }
 
+// One random start of the suite reproduces from the command line: the suite's run of a scenario
+// with random_cpg_state and learn --random-cpg-state with the same seed and step count end with
+// the same learned a, bit for bit; without the flag learn starts elsewhere.
+TEST(LearnCli, RandomCpgStateReproducesTheSuitesRun) {
+  const fs::path dir = TempDir() / "random-cpg-state";
+  fs::create_directories(dir);
+  const fs::path suite = dir / "suite.yaml";
+  std::ofstream(suite) << "suite: one\nscenarios:\n  - name: one\n    cpg: matsuoka\n    gait: transition\n"
+                          "    duration: 20\n    seeds: {first: 106, count: 1}\n    random_cpg_state: 0.5\n";
+  const fs::path out = dir / "out";
+  fs::remove_all(out);
+  const CliResult suite_run = RunGaitgen("robustness --suite " + suite.string() + " --out " + out.string());
+  ASSERT_NE(suite_run.exit_code, 2) << suite_run.err;  // the run's verdict does not matter here
+  std::ifstream results(out / "results.json");
+  const auto j = nlohmann::json::parse(results);
+  const double suite_a = j["runs"][0]["final"]["a"];
+
+  const std::string learn = "learn --cpg matsuoka --gait transition --seed 106 --iterations 2000 --json -";
+  const CliResult kicked = RunGaitgen(learn + " --random-cpg-state 0.5");
+  ASSERT_EQ(kicked.exit_code, 0) << kicked.err;
+  const auto k = nlohmann::json::parse(kicked.out);
+  EXPECT_EQ(k["learned"]["a"].get<double>(), suite_a);
+  EXPECT_EQ(k["random_cpg_state"], 0.5);
+  EXPECT_NE(kicked.err.find("random CPG state"), std::string::npos) << kicked.err;
+  const CliResult fixed = RunGaitgen(learn);
+  ASSERT_EQ(fixed.exit_code, 0) << fixed.err;
+  EXPECT_NE(nlohmann::json::parse(fixed.out)["learned"]["a"].get<double>(), suite_a);
+  fs::remove_all(dir);
+}
+
+TEST(LearnCli, RandomCpgStateMustBeAFiniteNonNegativeNumber) {
+  for (const char* bad : {"-1", "nan", "inf", "x"}) {
+    const CliResult r = RunGaitgen(std::string("learn --random-cpg-state ") + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.err.find("--random-cpg-state"), std::string::npos) << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace gaitgen::testing

@@ -5,6 +5,7 @@ add_executable(core_tests
   controller_test.cpp
   controller_variants_test.cpp
   reference_controller_test.cpp
+  robust_preset_test.cpp
   convergence_test.cpp
   cpg_test.cpp
   frequency_estimator_test.cpp

@@ -25,6 +25,7 @@ ControllerConfig PaperSineConfig(CpgKind kind, Gait gait) {
 }
 
 ControllerConfig DefaultVariantConfig(CpgKind kind, Gait gait) { return DefaultConfig(kind, gait, Preset::kDefault); }
+ControllerConfig RobustVariantConfig(CpgKind kind, Gait gait) { return DefaultConfig(kind, gait, Preset::kRobust); }
 
 // The table. Descriptions and departures are what the report and the README show; keep each to
 // one line and say what the row does, not how well (the suite measures that).
@@ -46,6 +47,13 @@ constexpr std::array kVariants = {
         "eq. 3 sine form; kappa 0.05 (paper 0.02); sigma2 0.2 (paper 2); eq. 8 resets on the pulse's rising edge; "
         "pulse hysteresis (ends below 0.5); lift-off re-armed below 0.25",
         &DefaultVariantConfig},
+    ControllerVariant{
+        "robust", ControllerMethod::kSelfOrganizing, false,
+        "default plus the mechanisms of issue 10 (gaitgen learn --preset robust)",
+        "as default, plus: a peak lifts its leg only if it is at least 0.8 of the largest leg output (trigger_dominance); "
+        "the pivot re-anchors on the state after 2 learned periods without a pulse (reanchor_periods); eq. 9 at a rate "
+        "proportional to a, 0.5 a (kappa_relative)",
+        &RobustVariantConfig},
     ControllerVariant{
         "reference", ControllerMethod::kHandSet, false,
         "hand-set CPG-RBF: measures the period once, places the centres on the CPG states at the gait's phases, never learns",

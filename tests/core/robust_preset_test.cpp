@@ -1,0 +1,210 @@
+// The root causes of the controller failures of issue 10, each shown on the default preset, and
+// the robust preset's mechanism that removes it (each mechanism alone, the others off):
+//  - a side peak takes a leg's lift-off (trigger_dominance);
+//  - a pivot stranded after Van der Pol ζ 3 → 1 never pulses again (reanchor_periods);
+//  - a fixed κ re-learns a slowly after τ × 0.7 (kappa_relative).
+// "Reaches the gait" is the ConvergenceDetector's definition, as in the robustness suite.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+
+#include "gaitgen/core/controller.hpp"
+#include "gaitgen/core/convergence.hpp"
+
+namespace gaitgen {
+namespace {
+
+constexpr double kDt = 0.01;
+
+/// A controller of `kind` and `gait` under `config`, started like the suite's reach scenarios
+/// (learner drawn from `seed`, CPG state kicked by up to ±0.5 per component).
+AnyController RandomStart(CpgKind kind, const ControllerConfig& config, std::uint64_t seed) {
+  AnyController c = MakeController(kind, config, seed);
+  RandomizeCpgState(c, 0.5, seed);
+  return c;
+}
+
+/// Steps `c` for `steps` steps from time `t0`, feeding `d`; returns the end time.
+double RunFor(AnyController& c, ConvergenceDetector& d, double t0, long steps) {
+  double t = t0;
+  for (long k = 0; k < steps; ++k) {
+    Step(c, kDt);
+    t += kDt;
+    d.Update(Snapshot(c), LearnerParamsOf(c).gait, t, kDt);
+  }
+  return t;
+}
+
+ConvergenceTolerances GoalTolerances() {
+  ConvergenceTolerances t;
+  t.frequency = 0.01;
+  t.timing = 0.3;
+  return t;
+}
+
+TEST(RandomCpgState, IsTheSuitesDrawAndLeavesTheLearnerStartAsItIs) {
+  const ControllerConfig config = DefaultConfig(CpgKind::kMatsuoka, Gait::kTripod);
+  AnyController plain = MakeController(CpgKind::kMatsuoka, config, 7);
+  AnyController kicked = RandomStart(CpgKind::kMatsuoka, config, 7);
+  AnyController again = RandomStart(CpgKind::kMatsuoka, config, 7);
+  const ControllerSnapshot p = Snapshot(plain), k = Snapshot(kicked), a = Snapshot(again);
+  EXPECT_EQ(k.pivot_center, p.pivot_center);  // the learner's draws are unchanged
+  EXPECT_EQ(k.phases, p.phases);
+  EXPECT_EQ(k.y, a.y);  // deterministic
+  const CpgVector offset = k.y - p.y;
+  EXPECT_GT(offset.norm(), 0.0);
+  for (int i = 0; i < 4; ++i) EXPECT_LE(std::abs(offset[i]), 0.5);
+  AnyController zero = MakeController(CpgKind::kMatsuoka, config, 7);
+  RandomizeCpgState(zero, 0.0, 7);
+  EXPECT_EQ(Snapshot(zero).y, p.y);
+}
+
+// Seed 106 of reach-matsuoka-transition: the phases are ordered and a is right, but leg 1's
+// output has a side peak (≈ 0.58) where another leg peaks at ≈ 1; it reaches the trigger floor
+// first and, never falling below the re-arm level before the leg's own peak, takes the lift-off.
+TEST(SidePeak, TakesTheLiftOffOfARandomMatsuokaStartUnlessTheWinningNeuronTriggers) {
+  ControllerConfig config = DefaultConfig(CpgKind::kMatsuoka, Gait::kTransition);
+  ASSERT_EQ(config.learner.trigger_dominance, 0.0);
+  for (double dominance : {0.0, 0.8}) {
+    config.learner.trigger_dominance = dominance;
+    AnyController c = RandomStart(CpgKind::kMatsuoka, config, 106);
+    ConvergenceDetector d(GoalTolerances());
+    double t = RunFor(c, d, 0.0, 50000);
+    // The root cause, seen in the outputs: at leg 1's first trigger of the next period, is it the
+    // winner, or is another leg's output far higher?
+    double other_at_trigger = 0.0;
+    double own_at_trigger = 0.0;
+    ControllerSnapshot before = Snapshot(c);
+    for (int k = 0; k < 300 && own_at_trigger == 0.0; ++k) {
+      Step(c, kDt);
+      t += kDt;
+      const ControllerSnapshot s = Snapshot(c);
+      d.Update(s, config.learner.gait, t, kDt);
+      if (s.triggers & 1u) {
+        own_at_trigger = before.outputs[0];  // the trigger reports the last step's peak
+        for (int i = 1; i < kLegs; ++i) other_at_trigger = std::max(other_at_trigger, before.outputs[i]);
+      }
+      before = s;
+    }
+    RunFor(c, d, t, 2000);
+    EXPECT_LT(d.last.order_error, 1e-6) << dominance;
+    EXPECT_LT(d.last.frequency_error, 0.01) << dominance;
+    if (dominance == 0.0) {
+      EXPECT_LT(own_at_trigger, 0.7);     // a side peak …
+      EXPECT_GT(other_at_trigger, 0.9);   // … where another leg peaks
+      EXPECT_GT(d.last.timing_error, 1.0);
+      EXPECT_FALSE(d.converged);
+    } else {
+      EXPECT_GT(own_at_trigger, 0.95);
+      EXPECT_LT(d.last.timing_error, 0.1);
+      EXPECT_TRUE(d.converged);
+    }
+  }
+}
+
+/// A Van der Pol tripod controller learned at ζ = 3 for 600 time units, then run at ζ = 1 for
+/// 600 more; returns the detector (restarted at the change) and the pulses after it.
+struct ZetaDrop {
+  ConvergenceDetector detector;
+  long pulses_after = 0;
+  long reanchors = 0;
+};
+ZetaDrop DropZeta(const ControllerConfig& config, std::uint64_t seed) {
+  AnyController c = MakeController(CpgKind::kVanDerPol, config, seed);
+  ZetaDrop z{ConvergenceDetector(GoalTolerances())};
+  double t = RunFor(c, z.detector, 0.0, 60000);
+  EXPECT_TRUE(z.detector.converged);
+  const long pulses_before = Snapshot(c).pulses;
+  EXPECT_TRUE(SetParameter(c, "zeta", 1.0));
+  z.detector.Restart(t);
+  RunFor(c, z.detector, t, 60000);
+  z.pulses_after = Snapshot(c).pulses - pulses_before;
+  z.reanchors = std::get<Controller<VanDerPol>>(c).state.learner.frequency.reanchors;
+  return z;
+}
+
+// Seed 3 of vdp-zeta-3-to-1-and-back (one of the 16 of 20 runs that do not re-converge).
+TEST(StrandedPivot, NeverPulsesAfterVanDerPolZeta3To1UnlessItReanchors) {
+  ControllerConfig config = DefaultConfig(CpgKind::kVanDerPol, Gait::kTripod);
+  ASSERT_EQ(config.learner.pivot.reanchor_periods, 0.0);
+  const ZetaDrop stranded = DropZeta(config, 3);
+  // 600 time units at ζ = 1 are about 90 periods: not one pulse, so a keeps the ζ = 3 rhythm.
+  EXPECT_EQ(stranded.pulses_after, 0);
+  EXPECT_FALSE(stranded.detector.converged);
+  EXPECT_GT(stranded.detector.last.frequency_error, 0.2);
+
+  config.learner.pivot.reanchor_periods = 2.0;
+  const ZetaDrop reanchored = DropZeta(config, 3);
+  EXPECT_GE(reanchored.reanchors, 1);
+  EXPECT_GT(reanchored.pulses_after, 80);
+  EXPECT_TRUE(reanchored.detector.converged);
+  EXPECT_LT(reanchored.detector.last.frequency_error, 0.01);
+}
+
+// Seed 105 of reach-vdp-tripod: the first pulse comes 40 time units after the start and eq. 9
+// lifts a from −0.4 to 0.40, four times 1/T. s then falls below −1 within half a period: without
+// the back-off the pivot re-anchored every half period and never pulsed again.
+TEST(StrandedPivot, AnOverestimatedADoesNotKeepTheSoundPivotReanchoring) {
+  ControllerConfig config = DefaultConfig(CpgKind::kVanDerPol, Gait::kTripod);
+  config.learner.pivot.reanchor_periods = 2.0;
+  AnyController c = RandomStart(CpgKind::kVanDerPol, config, 105);
+  ConvergenceDetector d(GoalTolerances());
+  RunFor(c, d, 0.0, 80000);
+  EXPECT_TRUE(d.converged);
+  EXPECT_LT(d.last.frequency_error, 0.01);
+  EXPECT_GT(Snapshot(c).pulses, 70);
+}
+
+/// Periods (of the new rhythm) from τ × 0.7 until |a·T − 1| stays within 1%.
+double PeriodsToRelearnA(const ControllerConfig& config) {
+  AnyController c = MakeController(CpgKind::kMatsuoka, config, 3);
+  ConvergenceDetector d(GoalTolerances());
+  double t = RunFor(c, d, 0.0, 30000);
+  EXPECT_TRUE(d.converged);
+  SetParameter(c, "tau1", *GetParameter(c, "tau1") * 0.7);
+  SetParameter(c, "tau2", *GetParameter(c, "tau2") * 0.7);
+  const double change = t;
+  double settled = -1.0;
+  for (int k = 0; k < 30000; ++k) {
+    t = RunFor(c, d, t, 1);
+    const ControllerSnapshot s = Snapshot(c);
+    if (d.meter.period > 0.0 && d.last.time > change + 2.0 * d.meter.period) {
+      const bool within = std::abs(s.a * d.meter.period - 1.0) < 0.01;
+      if (within && settled < 0.0) settled = t;
+      if (!within) settled = -1.0;
+    }
+  }
+  return settled < 0.0 ? 1e9 : (settled - change) / d.meter.period;
+}
+
+TEST(SlowFrequencyLearning, AFixedKappaNeedsMoreThanFifteenPeriodsAfterTauTimes07) {
+  ControllerConfig config = DefaultConfig(CpgKind::kMatsuoka, Gait::kWave);
+  ASSERT_EQ(config.learner.frequency.kappa_relative, 0.0);
+  // The error shrinks by 1 − κT = 1 − 0.05·1.55 per period: 30% → 1% takes ≈ 43 periods.
+  EXPECT_GT(PeriodsToRelearnA(config), 15.0);
+  config.learner.frequency.kappa_relative = 0.5;
+  // By 1 − g = ½ per period: 30% → 1% in about five.
+  EXPECT_LT(PeriodsToRelearnA(config), 8.0);
+}
+
+TEST(RobustPreset, HasEveryMechanismOnAndTheOtherPresetsNone) {
+  for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
+    const ControllerConfig r = DefaultConfig(kind, Gait::kWave, Preset::kRobust);
+    EXPECT_EQ(r.learner.trigger_dominance, 0.8);
+    EXPECT_EQ(r.learner.pivot.reanchor_periods, 2.0);
+    EXPECT_EQ(r.learner.frequency.kappa_relative, 0.5);
+    for (Preset p : {Preset::kPaper, Preset::kDefault}) {
+      const ControllerConfig c = DefaultConfig(kind, Gait::kWave, p);
+      EXPECT_EQ(c.learner.trigger_dominance, 0.0);
+      EXPECT_EQ(c.learner.pivot.reanchor_periods, 0.0);
+      EXPECT_EQ(c.learner.frequency.kappa_relative, 0.0);
+    }
+  }
+  EXPECT_EQ(ParsePreset("robust"), Preset::kRobust);
+  EXPECT_EQ(PresetName(Preset::kRobust), "robust");
+}
+
+}  // namespace
+}  // namespace gaitgen
