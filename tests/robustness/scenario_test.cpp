@@ -169,7 +169,7 @@ TEST(LoadSuite, MissingFileNamesThePath) {
 }
 
 TEST(LoadSuite, ShippedSuitesParse) {
-  for (const char* name : {"default.yaml", "nightly.yaml"}) {
+  for (const char* name : {"default.yaml", "nightly.yaml", "issue10.yaml"}) {
     const Suite s = LoadSuite(std::string(GAITGEN_SOURCE_DIR) + "/robustness/suites/" + name);
     EXPECT_FALSE(s.scenarios.empty()) << name;
   }
