@@ -27,17 +27,30 @@ namespace {
 
 TEST(Allocation, ControllerStepsAllocateNothing) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
-    AnyController x = MakeController(kind, DefaultConfig(kind, Gait::kWave), 1);
-    PeriodMeter meter;
-    PeakTracker peaks;
-    const long before = g_allocations.load();
-    for (int k = 0; k < 5000; ++k) {
-      Step(x, 0.01, CpgVector::Constant(1e-3));
-      const ControllerSnapshot s = Snapshot(x);
-      meter.Update(PeriodSignal(s), k * 0.01);
-      peaks.Update(s.triggers, k * 0.01, 0.01);
+    for (Preset preset : {Preset::kDefault, Preset::kRobust}) {
+      AnyController x = MakeController(kind, DefaultConfig(kind, Gait::kWave, preset), 1);
+      // Van der Pol learns first and then drops ζ to 1, so the robust preset's pivot re-anchors
+      // inside the counted steps (seed 3 strands its pivot; tests/core/robust_preset_test.cpp).
+      const bool drop = kind == CpgKind::kVanDerPol;
+      if (drop) {
+        x = MakeController(kind, DefaultConfig(kind, Gait::kWave, preset), 3);
+        for (int k = 0; k < 60000; ++k) Step(x, 0.01);
+        SetParameter(x, "zeta", 1.0);
+      }
+      PeriodMeter meter;
+      PeakTracker peaks;
+      const long before = g_allocations.load();
+      for (int k = 0; k < (drop ? 20000 : 5000); ++k) {
+        Step(x, 0.01, CpgVector::Constant(1e-3));
+        const ControllerSnapshot s = Snapshot(x);
+        meter.Update(PeriodSignal(s), k * 0.01);
+        peaks.Update(s.triggers, k * 0.01, 0.01);
+      }
+      EXPECT_EQ(g_allocations.load() - before, 0) << CpgName(kind) << " " << PresetName(preset);
+      if (drop && preset == Preset::kRobust) {
+        EXPECT_GE(std::get<Controller<VanDerPol>>(x).state.learner.frequency.reanchors, 1);
+      }
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << CpgName(kind);
   }
 }
 
