@@ -147,6 +147,29 @@ TYPED_TEST(ControllerBatchTest, LearnedFrequencyOfAWholeRunMatches) {
   }
 }
 
+TYPED_TEST(ControllerBatchTest, RobustPresetMatches) {
+  // The robust preset (trigger_dominance, the relative eq. 9, reanchor_periods): every trigger,
+  // the learned frequency and the re-anchor count of a whole learning run from a fresh start.
+  auto scalars = MakeScalars<TypeParam>(DefaultConfig(TypeParam::kKind, Gait::kWave, Preset::kRobust), kBatchLanes);
+  auto batch = MakeBatch(scalars);
+  long mismatches = 0, triggers = 0;
+  for (int k = 0; k < kLearningSteps; ++k) {
+    batch.Step(kDt);
+    for (int i = 0; i < kBatchLanes; ++i) {
+      scalars[i].Step(kDt);
+      const std::uint8_t t = scalars[i].state.learner.triggers;
+      triggers += __builtin_popcount(t);
+      if (batch.Get(i).learner.triggers != t) ++mismatches;
+    }
+  }
+  EXPECT_GT(triggers, 0);
+  EXPECT_EQ(mismatches, 0);
+  for (int i = 0; i < kBatchLanes; ++i) {
+    EXPECT_NEAR(batch.Get(i).learner.frequency.a, scalars[i].state.learner.frequency.a, kLearnedFrequencyTolerance) << i;
+    EXPECT_EQ(batch.Get(i).learner.frequency.reanchors, scalars[i].state.learner.frequency.reanchors) << i;
+  }
+}
+
 TYPED_TEST(ControllerBatchTest, EveryOrderingFormMatches) {
   for (OrderingForm form : {OrderingForm::kPaper, OrderingForm::kWrapped, OrderingForm::kSine}) {
     ControllerConfig config = DefaultConfig(TypeParam::kKind, Gait::kTransition);

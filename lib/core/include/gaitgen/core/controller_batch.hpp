@@ -373,9 +373,10 @@ class ControllerBatch {
     }
     V pulse_out = pulse_flag;
     V rising_out = Flag<V>(rising);
-    V backoff = Select<V>(rising, Splat<V>(1.0), Load<V>(&b.reanchor_backoff[l]));
     if (pp.reanchor_periods > 0.0) {
-      // Pulses overdue: re-anchor the pivot on the state (ReanchorPivot).
+      // Pulses overdue: re-anchor the pivot on the state (ReanchorPivot). The back-off is read
+      // only here, so with re-anchoring off it is left as it was set (the scalar's stays 1).
+      V backoff = Select<V>(rising, Splat<V>(1.0), Load<V>(&b.reanchor_backoff[l]));
       const VI lost = s1 < 1.0 - pp.reanchor_periods * backoff;
       backoff = Select<V>(lost, 2.0 * backoff, backoff);
       for (int k = 0; k < kDim; ++k) Store<V>(&b.w[k][l], Select<V>(lost, y[k], Load<V>(&b.w[k][l])));
@@ -383,8 +384,8 @@ class ControllerBatch {
       pulse_out = Select<V>(lost, Splat<V>(1.0), pulse_out);
       rising_out = Select<V>(lost, Splat<V>(0.0), rising_out);
       Store<V>(&b.reanchors[l], Load<V>(&b.reanchors[l]) + Flag<V>(lost));
+      Store<V>(&b.reanchor_backoff[l], backoff);
     }
-    Store<V>(&b.reanchor_backoff[l], backoff);
     Store<V>(&b.a[l], a1);
     Store<V>(&b.s[l], s1);
     Store<V>(&b.in_pulse[l], pulse_out);
@@ -435,13 +436,16 @@ class ControllerBatch {
     const double rate0 = dt * rp.learning_rate;
     // The trigger floor: the threshold, or trigger_dominance times the largest output of the last
     // step if that is higher (StepLiftOffTriggers).
-    V largest = Load<V>(&b.outputs[0][l]);
-    for (int i = 1; i < kLegs; ++i) {
-      const V o = Load<V>(&b.outputs[i][l]);
-      largest = Select<V>(o > largest, o, largest);
+    V floor = Splat<V>(lp.trigger_threshold);
+    if (lp.trigger_dominance > 0.0) {
+      V largest = Load<V>(&b.outputs[0][l]);
+      for (int i = 1; i < kLegs; ++i) {
+        const V o = Load<V>(&b.outputs[i][l]);
+        largest = Select<V>(o > largest, o, largest);
+      }
+      const V dominant = lp.trigger_dominance * largest;
+      floor = Select<V>(dominant > floor, dominant, floor);
     }
-    const V dominant = lp.trigger_dominance * largest;
-    const V floor = Select<V>(dominant > lp.trigger_threshold, dominant, Splat<V>(lp.trigger_threshold));
     for (int i = 0; i < kLegs; ++i) {
       const V d = batch_detail::SignedArc<V>(phase_estimate, phi[i]);  // squared below: no |·| needed
       const V target = ExpUpTo709<V>(-rp.psi_phase * d * d);
