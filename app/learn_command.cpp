@@ -29,6 +29,7 @@ struct LearnOptions {
   std::string preset = "default";
   std::optional<double> zeta;
   std::optional<double> a0;
+  double random_cpg_state = 0.0;
   int iterations = 20000;
   double dt = 0.01;
   std::string seed = "1";
@@ -72,6 +73,7 @@ int RunLearn(const LearnOptions& o) {
   if (o.a0) config.init.a = *o.a0;
   AnyController c = MakeController(kind, config, seed);
   ApplySetFlags(c, o.set);
+  RandomizeCpgState(c, o.random_cpg_state, seed);
 
   std::string trace;
   if (!o.trace.empty()) trace = TraceHeader(DimensionOf(c), pattern.n_legs);
@@ -92,8 +94,9 @@ int RunLearn(const LearnOptions& o) {
   std::string lost;
   for (int i = 0; i < pattern.n_legs; ++i)
     if (!HasLeg(pattern.active, i)) lost += fmt::format("{}{}", lost.empty() ? "" : ",", i);
-  fmt::print(summary, "gaitgen learn: {} CPG, {} gait, {} ordering, preset {}, seed {}\n", o.cpg, GaitName(pattern.gait),
-             OrderingName(config.learner.ordering.form), o.preset, seed);
+  fmt::print(summary, "gaitgen learn: {} CPG, {} gait, {} ordering, preset {}, seed {}{}\n", o.cpg, GaitName(pattern.gait),
+             OrderingName(config.learner.ordering.form), o.preset, seed,
+             o.random_cpg_state > 0.0 ? fmt::format(", random CPG state ±{}", o.random_cpg_state) : std::string());
   fmt::print(summary, "  {} legs{}, duty factor {:.4f}, at least {} feet down\n", pattern.n_legs,
              lost.empty() ? std::string() : fmt::format(" ({} lost)", lost), pattern.DutyFactor(), pattern.min_feet_down);
   fmt::print(summary, "  {} iterations of dt {} ({:.3f} s wall)\n", diverged ? diverged_at : o.iterations, o.dt, wall);
@@ -111,7 +114,8 @@ int RunLearn(const LearnOptions& o) {
     fmt::print(summary, "  pivot ε          {:.5f}, {} pulses\n", s.epsilon, s.pulses);
   }
   if (!o.json.empty()) {
-    const io::Json j = io::LearnJson(run, config, kind, seed, o.iterations, o.dt, o.preset, GAITGEN_VERSION);
+    io::Json j = io::LearnJson(run, config, kind, seed, o.iterations, o.dt, o.preset, GAITGEN_VERSION);
+    j["random_cpg_state"] = o.random_cpg_state;
     io::WriteFileAtomically(o.json, j.dump(2) + "\n");
   }
   if (!o.trace.empty()) io::WriteFileAtomically(o.trace, trace);
@@ -132,6 +136,11 @@ Command AddLearnCommand(CLI::App& root) {
   app->add_option("--preset", o->preset, "Parameter preset: default | paper")->capture_default_str();
   app->add_option("--zeta", o->zeta, "Van der Pol damping ζ (> 0; default 3)")->check(PositiveFinite());
   app->add_option("--a0", o->a0, "Initial learned frequency a (default −0.4, the paper's)")->check(FiniteNumber());
+  app->add_option("--random-cpg-state", o->random_cpg_state,
+                  "Start the CPG at a random state: add an offset uniform in [-R, R] to each component, drawn "
+                  "from --seed as the robustness suite's random_cpg_state draws it (R >= 0; default 0, the fixed start)")
+      ->capture_default_str()
+      ->check(NonNegativeFinite());
   app->add_option("--iterations", o->iterations, "Euler steps of learning (> 0)")->capture_default_str()->check(PositiveFinite());
   app->add_option("--dt", o->dt, "Euler step, time units (> 0)")->capture_default_str()->check(PositiveFinite());
   app->add_option("--seed", o->seed, "Seed of the random initialisation, an integer in [0, 2^64 - 1]")->capture_default_str();

@@ -46,6 +46,8 @@ GaitPattern ParseGaitPatternFlags(int n_legs, const std::optional<std::string>& 
 
 /// A CLI11 check that rejects NaN and infinities.
 CLI::Validator FiniteNumber();
+/// A CLI11 check that accepts only finite numbers >= 0.
+CLI::Validator NonNegativeFinite();
 /// A CLI11 check that accepts only finite numbers > 0 (rejects NaN, which CLI::PositiveNumber lets through).
 CLI::Validator PositiveFinite();
 

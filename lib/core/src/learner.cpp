@@ -27,6 +27,11 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   const double d2 = StepPivotNeuron(p.pivot, s.pivot, y, dt);
   s.pivot_activation = simd::ExpUpTo709<simd::Vec<2>>(simd::Splat<simd::Vec<2>>(-p.rbf.psi * d2))[0];
   s.pulse = StepFrequencyEstimator(p.frequency, s.frequency, s.pivot_activation, dt);
+  // Pulses overdue by reanchor_periods: the pivot sits where the cycle no longer passes.
+  if (s.frequency.s < 1.0 - p.pivot.reanchor_periods * s.frequency.reanchor_backoff && p.pivot.reanchor_periods > 0.0) {
+    ReanchorPivot(s.pivot, s.frequency, y);
+    s.pulse = false;
+  }
   s.phase_estimate = EstimatedPhase(s.frequency);
   // Target signals (eq. 2) and Grossberg learning (eq. 1).
   const simd::Legs<V, L> targets = TargetSignalLanes<V>(p.rbf, s.phase_estimate, phases);
@@ -41,7 +46,8 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   // The one lift-off rule (lift_off.hpp); legs outside the pattern's mask (lost, or past its leg
   // count) never trigger.
   s.triggers = static_cast<std::uint8_t>(
-      StepLiftOffTriggers<L>(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising, s.armed) & p.gait.active);
+      StepLiftOffTriggers<L>(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising, s.armed,
+                             p.trigger_dominance) & p.gait.active);
   simd::StoreLegs<V>(s.outputs.data(), out_lanes);
 }
 

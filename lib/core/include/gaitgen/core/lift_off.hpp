@@ -17,15 +17,20 @@ namespace gaitgen {
 /// `rising` (bit i: leg i's output rose on the last step) and `armed` (bit i: leg i may trigger)
 /// are the rule's state and are updated. Returns the trigger bits of legs 0 .. L − 1 (`L`: the
 /// lanes the caller computes, 6 or kMaxLegs; `out` holds at least L values).
+/// `dominance` in [0, 1] (LearnerParams::trigger_dominance): a peak triggers only if it is at least
+/// `dominance` times the largest of the L outputs at that step (0: every peak may trigger).
 template <int L = kLegs, class Outputs = LegVector>
 inline std::uint8_t StepLiftOffTriggers(double threshold, double rearm, const LegVector& previous, const Outputs& out,
-                                        std::uint8_t& rising, std::uint8_t& armed) {
+                                        std::uint8_t& rising, std::uint8_t& armed, double dominance = 0.0) {
   static_assert(L <= kMaxLegs, "more lanes than legs");
+  double largest = previous[0];
+  for (int i = 1; i < L; ++i) largest = previous[i] > largest ? previous[i] : largest;
+  const double floor = threshold > dominance * largest ? threshold : dominance * largest;
   std::uint8_t now_rising = 0, triggers = 0;
   for (int i = 0; i < L; ++i) {
     const auto bit = static_cast<std::uint8_t>(1u << i);
     if (out[i] > previous[i]) now_rising |= bit;
-    else if ((rising & bit) != 0 && (armed & bit) != 0 && previous[i] >= threshold) {
+    else if ((rising & bit) != 0 && (armed & bit) != 0 && previous[i] >= floor) {
       triggers |= bit;
       armed = static_cast<std::uint8_t>(armed & ~bit);
     }
