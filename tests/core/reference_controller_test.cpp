@@ -95,7 +95,7 @@ TEST(ReferenceController, EachCentreIsTheCpgStateAtItsPhase) {
     Step(probe, kDt);  // the learner steps too, but the CPG does not depend on it
     for (int i = 0; i < kLegs; ++i) nearest[i] = std::min(nearest[i], (Snapshot(probe).y - s.centers.col(i)).norm());
   }
-  const double worst = nearest.maxCoeff();
+  const double worst = nearest.head<kLegs>().maxCoeff();  // the hexapod's six (LegVector holds kMaxLegs)
   // One step of the Van der Pol cycle moves the state by at most |ẏ|·dt ≈ 0.1 at ζ = 3.
   EXPECT_LT(worst, 0.1);
 }

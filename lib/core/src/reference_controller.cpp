@@ -83,8 +83,9 @@ void StepRule(const ReferenceParams& p, ReferenceState& st, const LearnerParams&
 
   // 4. Drive: outputs of the placed legs, and the one lift-off rule.
   LegVector out = LegOutputs<D>(lp.rbf, l.centers, y);
-  for (int i = 0; i < kLegs; ++i)
-    if ((st.placed & (1u << i)) == 0) out[i] = 0.0;
+  // Legs not placed yet, and lanes past the hexapod's six (LegVector holds kMaxLegs), stay silent.
+  for (int i = 0; i < kMaxLegs; ++i)
+    if (i >= kLegs || (st.placed & (1u << i)) == 0) out[i] = 0.0;
   l.triggers = StepLiftOffTriggers(lp.trigger_threshold, lp.trigger_rearm, l.outputs, out, l.rising, l.armed);
   l.outputs = out;
 }
