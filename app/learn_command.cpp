@@ -114,8 +114,7 @@ int RunLearn(const LearnOptions& o) {
     fmt::print(summary, "  pivot ε          {:.5f}, {} pulses\n", s.epsilon, s.pulses);
   }
   if (!o.json.empty()) {
-    io::Json j = io::LearnJson(run, config, kind, seed, o.iterations, o.dt, o.preset, GAITGEN_VERSION);
-    j["random_cpg_state"] = o.random_cpg_state;
+    const io::Json j = io::LearnJson(run, config, kind, seed, o.iterations, o.dt, o.preset, o.random_cpg_state, GAITGEN_VERSION);
     io::WriteFileAtomically(o.json, j.dump(2) + "\n");
   }
   if (!o.trace.empty()) io::WriteFileAtomically(o.trace, trace);

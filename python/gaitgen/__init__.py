@@ -87,22 +87,24 @@ def _count(value, flag):
 
 
 def learn(cpg="matsuoka", gait="tripod", iterations=20000, seed=1, preset="default", *, ordering=None, zeta=None,
-          a0=None, dt=0.01, **parameters):
+          a0=None, dt=0.01, random_cpg_state=0.0, **parameters):
     """Runs one learning run and returns the document ``gaitgen learn --json`` writes, as a dict.
 
     The arguments are the command's flags: ``cpg`` ("matsuoka", "vdp", "coupled-matsuoka"),
     ``gait`` ("tripod", "transition", "wave"), ``iterations`` (Euler steps), ``seed`` (integer in
     [0, 2^64 - 1]), ``preset`` ("default" or "paper"), ``ordering`` ("paper", "wrapped", "sine";
-    default the preset's), ``zeta`` (Van der Pol only), ``a0`` (initial a), ``dt``, and any
+    default the preset's), ``zeta`` (Van der Pol only), ``a0`` (initial a), ``dt``, ``random_cpg_state`` (``--random-cpg-state``: a random CPG start
+    drawn from the seed, as the robustness suite's), and any
     parameter ``--set`` accepts as a keyword (``kappa=0.05``). The keys are ``command``,
     ``version``, ``seed``, ``iterations``, ``dt``, ``preset``, ``isa``, ``config``, ``diverged``,
-    ``diverged_at_step``, ``learned`` (``a``, ``phases``, ``centers``, ``pivot``, ``epsilon``,
+    ``diverged_at_step``, ``random_cpg_state``, ``learned`` (``a``, ``phases``, ``centers``, ``pivot``, ``epsilon``,
     ``s``, ``pulses``), ``metrics`` and ``wall_time_s``; a diverged run is reported in
     ``diverged``, not raised. Raises ValueError for bad input, with the CLI's message.
     """
     text = _gaitgen.learn(str(cpg), str(gait), _count(iterations, "--iterations"), _seed_text(seed), str(preset),
                           ordering, _optional_float(zeta, "--zeta"), _optional_float(a0, "--a0"),
-                          _optional_float(dt, "--dt"), _parameter_list(parameters))
+                          _optional_float(dt, "--dt"), _optional_float(random_cpg_state, "--random-cpg-state"),
+                          _parameter_list(parameters))
     return _json.loads(text)
 
 

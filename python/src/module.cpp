@@ -78,19 +78,25 @@ ControllerSpec MakeSpec(const std::string& cpg, const std::string& gait, const s
 /// gaitgen learn --json, as a JSON string (the Python side parses it into a dict).
 std::string Learn(const std::string& cpg, const std::string& gait, long iterations, const std::string& seed,
                   const std::string& preset, const std::optional<std::string>& ordering, std::optional<double> zeta,
-                  std::optional<double> a0, double dt, const std::vector<std::pair<std::string, std::string>>& parameters) {
+                  std::optional<double> a0, double dt, double random_cpg_state,
+                  const std::vector<std::pair<std::string, std::string>>& parameters) {
   ControllerSpec spec = MakeSpec(cpg, gait, seed, preset, ordering, zeta, a0);
   CheckPositiveCount(iterations, "--iterations");
   if (iterations > 2147483647L) throw UsageError(fmt::format("--iterations {}: expected at most 2147483647", iterations));
   CheckPositiveFinite(dt, "--dt");
   AnyController c = MakeController(spec.kind, spec.config, spec.seed);
   app::ApplySetFlags(c, SetStrings(parameters));
+  if (!(random_cpg_state >= 0.0) || !std::isfinite(random_cpg_state))
+    throw UsageError(fmt::format("--random-cpg-state {}: expected a finite number >= 0", random_cpg_state));
+  RandomizeCpgState(c, random_cpg_state, spec.seed);
   io::LearningRun run;
   {
     py::gil_scoped_release unlocked;
     run = io::RunLearning(c, static_cast<int>(iterations), dt);
   }
-  return io::LearnJson(run, spec.config, spec.kind, spec.seed, static_cast<int>(iterations), dt, preset, GAITGEN_VERSION).dump();
+  return io::LearnJson(run, spec.config, spec.kind, spec.seed, static_cast<int>(iterations), dt, preset, random_cpg_state,
+                        GAITGEN_VERSION)
+      .dump();
 }
 
 py::array_t<double> LegsArray(const LegVector& v) {
@@ -458,8 +464,8 @@ PYBIND11_MODULE(_gaitgen, m) {
       "isa", [] { return std::string(SimdIsaName(ControllerIsa())); },
       "The SIMD path the controller step runs (as `isa` in JSON).");
   m.def("learn", &Learn, py::arg("cpg"), py::arg("gait"), py::arg("iterations"), py::arg("seed"), py::arg("preset"),
-        py::arg("ordering"), py::arg("zeta"), py::arg("a0"), py::arg("dt"), py::arg("parameters"),
-        "One learning run; returns the `gaitgen learn --json` document as a JSON string.");
+        py::arg("ordering"), py::arg("zeta"), py::arg("a0"), py::arg("dt"), py::arg("random_cpg_state"),
+        py::arg("parameters"), "One learning run; returns the `gaitgen learn --json` document as a JSON string.");
   m.def("parameter_table", &ParameterTable, "Every named parameter with its valid range and the CPGs that have it.");
 
   py::class_<PyController>(m, "Controller", "A CPG-RBF controller (see gaitgen.Controller).")

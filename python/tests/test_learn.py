@@ -69,3 +69,13 @@ def test_parameter_ranges_are_the_cli_table():
     assert "zeta" in table and table["zeta"]["cpgs"] == ["vdp"]
     for r in table.values():
         assert r["lo"] <= r["hi"] and r["text"]
+
+
+def test_a_random_cpg_start_equals_the_cli_json(cli_json):
+    got = gaitgen.learn("matsuoka", "transition", iterations=3000, seed=7, random_cpg_state=0.5)
+    want = cli_json("learn", "--cpg", "matsuoka", "--gait", "transition", "--iterations", "3000", "--seed", "7",
+                     "--random-cpg-state", "0.5")
+    assert got["random_cpg_state"] == 0.5
+    assert _without_wall_time(got) == _without_wall_time(want)
+    # A different start learns to a different state.
+    assert got["learned"]["a"] != gaitgen.learn("matsuoka", "transition", iterations=3000, seed=7)["learned"]["a"]

@@ -123,13 +123,14 @@ LearningRun RunLearning(AnyController& c, int iterations, double dt,
 }
 
 Json LearnJson(const LearningRun& run, const ControllerConfig& config, CpgKind kind, std::uint64_t seed, int iterations,
-               double dt, const std::string& preset, const std::string& version) {
+               double dt, const std::string& preset, double random_cpg_state, const std::string& version) {
   return Json{{"command", "learn"},
               {"version", version},
               {"seed", seed},
               {"iterations", iterations},
               {"dt", dt},
               {"preset", preset},
+              {"random_cpg_state", random_cpg_state},
               {"isa", SimdIsaName(ControllerIsa())},
               {"config", ConfigJson(config, kind)},
               {"diverged", run.diverged},

@@ -54,6 +54,6 @@ LearningRun RunLearning(AnyController& c, int iterations, double dt,
 /// The document `gaitgen learn --json` writes: command, version, seed, iterations, dt, preset,
 /// isa, config, diverged, diverged_at_step, learned, metrics, wall_time_s.
 Json LearnJson(const LearningRun& run, const ControllerConfig& config, CpgKind kind, std::uint64_t seed, int iterations,
-               double dt, const std::string& preset, const std::string& version);
+               double dt, const std::string& preset, double random_cpg_state, const std::string& version);
 
 }  // namespace gaitgen::io
