@@ -464,6 +464,24 @@ std::vector<WorldEventRow> WorldEventRows(const std::vector<ScenarioStats>& st) 
   return rows;
 }
 
+/// A Markdown table's header row and its separator, for the column names `columns`.
+template <std::size_t N>
+std::string MarkdownHeader(const char* const (&columns)[N]) {
+  std::string md = "|";
+  for (const char* c : columns) md += fmt::format(" {} |", c);
+  md += "\n|";
+  for (std::size_t k = 0; k < N; ++k) md += "---|";
+  return md + "\n";
+}
+
+/// The `<th>` cells of an HTML table's header row for the column names `columns`.
+template <std::size_t N>
+std::string HtmlHeaderCells(const char* const (&columns)[N]) {
+  std::string h;
+  for (const char* c : columns) h += fmt::format("<th>{}</th>", Html(c));
+  return h;
+}
+
 constexpr const char* kWorldEventColumns[] = {"Scenario", "Event", "Re-converged", "Median periods", "Median s",
                                               "ICR/cycle recovery", "ICR/cycle after", "Speed before → after (m/s)",
                                               "Distance lost vs control (m)", "Distance lost (%)", "Falls"};
@@ -471,11 +489,8 @@ constexpr const char* kWorldEventColumns[] = {"Scenario", "Event", "Re-converged
 std::string WorldEventsMarkdown(const std::vector<ScenarioStats>& st) {
   const auto rows = WorldEventRows(st);
   if (rows.empty()) return "";
-  std::string md = "\n## World events against the paired control run\n\n|";
-  for (const char* c : kWorldEventColumns) md += fmt::format(" {} |", c);
-  md += "\n|";
-  for (std::size_t k = 0; k < std::size(kWorldEventColumns); ++k) md += "---|";
-  md += "\n";
+  std::string md = "\n## World events against the paired control run\n\n";
+  md += MarkdownHeader(kWorldEventColumns);
   for (const WorldEventRow& r : rows)
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", Md(r.scenario), Md(r.label), r.reconverged, r.periods,
                       r.seconds, r.icr_recovery, r.icr_after, r.speed, r.lost_m, r.lost_percent, r.falls);
@@ -486,7 +501,7 @@ std::string WorldEventsHtml(const std::vector<ScenarioStats>& st) {
   const auto rows = WorldEventRows(st);
   if (rows.empty()) return "";
   std::string h = "<h2>World events against the paired control run</h2>\n<table id=\"world-events\"><tr>";
-  for (const char* c : kWorldEventColumns) h += fmt::format("<th>{}</th>", c);
+  h += HtmlHeaderCells(kWorldEventColumns);
   h += "</tr>\n";
   for (const WorldEventRow& r : rows)
     h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
@@ -530,11 +545,8 @@ std::string LegLossMarkdown(const std::vector<ScenarioStats>& st) {
   if (rows.empty()) return "";
   std::string md = "\n## Leg loss against the paired control run\n\nSpeed kept: distance walked over gait cycles K..2K after the "
                    "event over the control's in the same time (K = the target's cycles, 5). Stability margin: centre of mass to the "
-                   "edge of the support polygon, every physics step.\n\n|";
-  for (const char* c : kLegLossColumns) md += fmt::format(" {} |", c);
-  md += "\n|";
-  for (std::size_t k = 0; k < std::size(kLegLossColumns); ++k) md += "---|";
-  md += "\n";
+                   "edge of the support polygon, every physics step.\n\n";
+  md += MarkdownHeader(kLegLossColumns);
   for (const LegLossRow& r : rows)
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", Md(r.scenario), Md(r.label), r.adapt, r.kept, r.transition,
                       r.margin_min, r.positive, r.delay, r.falls);
@@ -545,7 +557,7 @@ std::string LegLossHtml(const std::vector<ScenarioStats>& st) {
   const auto rows = LegLossRows(st);
   if (rows.empty()) return "";
   std::string h = "<h2>Leg loss against the paired control run</h2>\n<table id=\"leg-loss\"><tr>";
-  for (const char* c : kLegLossColumns) h += fmt::format("<th>{}</th>", Html(c));
+  h += HtmlHeaderCells(kLegLossColumns);
   h += "</tr>\n";
   for (const LegLossRow& r : rows)
     h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
@@ -669,11 +681,8 @@ constexpr const char* kSideBySideNote =
 std::string SideBySideMarkdown(const std::vector<ScenarioStats>& st, const Evaluation& ev) {
   const auto rows = SideBySideRows(st, ev);
   if (rows.empty()) return "";
-  std::string md = fmt::format("\n## Controller variants side by side\n\n{}\n\n|", kSideBySideNote);
-  for (const char* c : kSideBySideColumns) md += fmt::format(" {} |", c);
-  md += "\n|";
-  for (std::size_t k = 0; k < std::size(kSideBySideColumns); ++k) md += "---|";
-  md += "\n";
+  std::string md = fmt::format("\n## Controller variants side by side\n\n{}\n\n", kSideBySideNote);
+  md += MarkdownHeader(kSideBySideColumns);
   for (const SideBySideRow& r : rows)
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.group, r.check, r.variant, r.result, r.median,
                       r.worst, r.lost, r.errors, r.verdict.text, r.difference);  // names and labels escaped by MarkdownSafe
@@ -685,7 +694,7 @@ std::string SideBySideHtml(const std::vector<ScenarioStats>& st, const Evaluatio
   if (rows.empty()) return "";
   std::string h =
       fmt::format("<h2>Controller variants side by side</h2>\n<p>{}</p>\n<table id=\"variants\"><tr>", Html(kSideBySideNote));
-  for (const char* c : kSideBySideColumns) h += fmt::format("<th>{}</th>", Html(c));
+  h += HtmlHeaderCells(kSideBySideColumns);
   h += "</tr>\n";
   for (const SideBySideRow& r : rows)
     h += fmt::format(
