@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "gaitgen/core/controller.hpp"
@@ -46,6 +47,23 @@ ControllerBatch<Cpg> MakeBatch(const std::vector<Controller<Cpg>>& scalars) {
   ControllerBatch<Cpg> batch(scalars.front().params, static_cast<int>(scalars.size()));
   for (int i = 0; i < static_cast<int>(scalars.size()); ++i) batch.Set(i, scalars[i].state);
   return batch;
+}
+
+/// Steps the batch and each scalar controller `steps` times, comparing every lane's lift-off
+/// triggers after each step. Returns {triggers the scalars produced, steps × lanes that differ}.
+template <class Cpg>
+std::pair<long, long> StepBothComparingTriggers(ControllerBatch<Cpg>& batch, std::vector<Controller<Cpg>>& scalars, int steps) {
+  long mismatches = 0, triggers = 0;
+  for (int k = 0; k < steps; ++k) {
+    batch.Step(kDt);
+    for (int i = 0; i < static_cast<int>(scalars.size()); ++i) {
+      scalars[i].Step(kDt);
+      const std::uint8_t t = scalars[i].state.learner.triggers;
+      triggers += __builtin_popcount(t);
+      if (batch.Get(i).learner.triggers != t) ++mismatches;
+    }
+  }
+  return {triggers, mismatches};
 }
 
 /// Largest difference between two controller states over every continuous quantity.
@@ -120,16 +138,7 @@ TYPED_TEST(ControllerBatchTest, EveryTriggerOfARunMatches) {
   // The lift-off triggers are what the world consumes: compare them on every step.
   auto scalars = MakeScalars<TypeParam>(DefaultConfig(TypeParam::kKind, Gait::kWave), kBatchLanes);
   auto batch = MakeBatch(scalars);
-  long mismatches = 0, triggers = 0;
-  for (int k = 0; k < kSteps; ++k) {
-    batch.Step(kDt);
-    for (int i = 0; i < kBatchLanes; ++i) {
-      scalars[i].Step(kDt);
-      const std::uint8_t t = scalars[i].state.learner.triggers;
-      triggers += __builtin_popcount(t);
-      if (batch.Get(i).learner.triggers != t) ++mismatches;
-    }
-  }
+  const auto [triggers, mismatches] = StepBothComparingTriggers(batch, scalars, kSteps);
   EXPECT_GT(triggers, 0) << "the run must produce triggers for the comparison to mean anything";
   EXPECT_EQ(mismatches, 0);
 }
@@ -152,16 +161,7 @@ TYPED_TEST(ControllerBatchTest, RobustPresetMatches) {
   // the learned frequency and the re-anchor count of a whole learning run from a fresh start.
   auto scalars = MakeScalars<TypeParam>(DefaultConfig(TypeParam::kKind, Gait::kWave, Preset::kRobust), kBatchLanes);
   auto batch = MakeBatch(scalars);
-  long mismatches = 0, triggers = 0;
-  for (int k = 0; k < kLearningSteps; ++k) {
-    batch.Step(kDt);
-    for (int i = 0; i < kBatchLanes; ++i) {
-      scalars[i].Step(kDt);
-      const std::uint8_t t = scalars[i].state.learner.triggers;
-      triggers += __builtin_popcount(t);
-      if (batch.Get(i).learner.triggers != t) ++mismatches;
-    }
-  }
+  const auto [triggers, mismatches] = StepBothComparingTriggers(batch, scalars, kLearningSteps);
   EXPECT_GT(triggers, 0);
   EXPECT_EQ(mismatches, 0);
   for (int i = 0; i < kBatchLanes; ++i) {
