@@ -1,5 +1,5 @@
 # Google Benchmark binaries (build/<preset>/bin/bench_*) and the fixed workloads the CI perf gate
-# counts instructions of (bench_perf_workload, sources in ci/perf/). See ci/README-perf.md.
+# counts instructions of (bench_perf_workload, sources in bench/workloads/). See ci/README-perf.md.
 
 add_executable(bench_core core_bench.cpp)
 target_link_libraries(bench_core PRIVATE gaitgen::core benchmark::benchmark gaitgen_warnings)
@@ -12,10 +12,10 @@ endif()
 
 # The gate's workloads: deterministic programs, no timing, no threads, so valgrind's instruction
 # count is a function of the code and the toolchain only.
-add_executable(bench_perf_workload ${PROJECT_SOURCE_DIR}/ci/perf/workload.cpp)
+add_executable(bench_perf_workload ${CMAKE_CURRENT_SOURCE_DIR}/workloads/workload.cpp)
 target_link_libraries(bench_perf_workload PRIVATE gaitgen::core gaitgen_warnings)
 if(GAITGEN_BENCH_WORLD)
-  target_sources(bench_perf_workload PRIVATE ${PROJECT_SOURCE_DIR}/ci/perf/walk_workload.cpp)
+  target_sources(bench_perf_workload PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/workloads/walk_workload.cpp)
   target_link_libraries(bench_perf_workload PRIVATE gaitgen::world)
   target_compile_definitions(bench_perf_workload PRIVATE GAITGEN_PERF_HAVE_WORLD=1)
 

@@ -2,8 +2,8 @@
 # slowdown and pass on the unchanged build. Needs the gate's workload program, so only with the
 # benchmarks (bench/CMakeLists.txt defines bench_perf_workload; the Release preset builds them).
 if(GAITGEN_BUILD_BENCHMARKS)
-  # The same workloads with a deliberate regression compiled in (ci/perf/workload.cpp).
-  add_executable(perf_workload_slowed ${PROJECT_SOURCE_DIR}/ci/perf/workload.cpp)
+  # The same workloads with a deliberate regression compiled in (bench/workloads/workload.cpp).
+  add_executable(perf_workload_slowed ${PROJECT_SOURCE_DIR}/bench/workloads/workload.cpp)
   target_compile_definitions(perf_workload_slowed PRIVATE GAITGEN_PERF_INJECTED_SLOWDOWN=1)
   target_link_libraries(perf_workload_slowed PRIVATE gaitgen::core gaitgen_warnings)
 
