@@ -218,9 +218,9 @@ void BM_ControllerStepIsa(benchmark::State& st, SimdIsa isa) {
 
 void BM_AnyControllerStep(benchmark::State& st, CpgKind kind) {
   AnyController c = MakeController(kind, DefaultConfig(kind, Gait::kTripod), kSeed);
-  for (int k = 0; k < kWarmupSteps; ++k) Step(c, kDt);
+  for (int k = 0; k < kWarmupSteps; ++k) StepController(c, kDt);
   for (auto _ : st) {
-    Step(c, kDt);
+    StepController(c, kDt);
     benchmark::DoNotOptimize(c);
   }
   st.SetItemsProcessed(st.iterations());

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   const gaitgen::CpgKind cpg = gaitgen::CpgKind::kMatsuoka;
   gaitgen::AnyController controller = gaitgen::MakeController(cpg, gaitgen::DefaultConfig(cpg, *gait), /*seed=*/1);
   constexpr double kDt = 0.01;
-  for (int i = 0; i < 20000; ++i) gaitgen::Step(controller, kDt);
+  for (int i = 0; i < 20000; ++i) gaitgen::StepController(controller, kDt);
 
   const gaitgen::ControllerSnapshot s = gaitgen::Snapshot(controller);
   const gaitgen::LearningEvaluation e = gaitgen::Evaluate(controller, kDt);

@@ -40,7 +40,7 @@ constexpr std::uint64_t kSeed = 1;
 
 /// One controller step as the workloads take it; the slowed build adds the injected regression.
 void StepOnce(gaitgen::AnyController& c) {
-  gaitgen::Step(c, kDt);
+  gaitgen::StepController(c, kDt);
 #ifdef GAITGEN_PERF_INJECTED_SLOWDOWN
   volatile double sink = gaitgen::Snapshot(c).a;
   (void)sink;
@@ -79,7 +79,7 @@ double BatchRun() {
 }  // namespace
 
 #ifdef GAITGEN_PERF_HAVE_WORLD
-/// A short walk in the Bullet world (ci/perf/walk_workload.cpp).
+/// A short walk in the Bullet world (bench/workloads/walk_workload.cpp).
 double ShortWalk();
 #endif
 

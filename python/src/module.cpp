@@ -170,7 +170,7 @@ class PyController {
       long r = 0;
       std::uint8_t pending = 0;  // triggers between recorded rows are merged into the next row
       for (long k = 0; k < n; ++k) {
-        Step(c_, dt_);
+        StepController(c_, dt_);
         const ControllerSnapshot snap = Snapshot(c_);
         pending |= snap.triggers;
         if (k % every != 0) continue;

@@ -397,7 +397,7 @@ struct AloneBackend {
   long steps = 0;
   double StepTime() const { return dt; }
   long Step(const CpgVector& offset) {
-    gaitgen::Step(c, dt, offset);
+    StepController(c, dt, offset);
     ++steps;
     return 1;
   }

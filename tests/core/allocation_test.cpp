@@ -35,14 +35,14 @@ TEST(Allocation, ControllerStepsAllocateNothing) {
       const bool drop = kind == CpgKind::kVanDerPol;
       if (drop) {
         x = MakeController(kind, DefaultConfig(kind, Gait::kWave, preset), 3);
-        for (int k = 0; k < 60000; ++k) Step(x, 0.01);
+        for (int k = 0; k < 60000; ++k) StepController(x, 0.01);
         SetParameter(x, "zeta", 1.0);
       }
       PeriodMeter meter;
       PeakTracker peaks;
       const long before = g_allocations.load();
       for (int k = 0; k < (drop ? 20000 : 5000); ++k) {
-        Step(x, 0.01, CpgVector::Constant(1e-3));
+        StepController(x, 0.01, CpgVector::Constant(1e-3));
         const ControllerSnapshot s = Snapshot(x);
         meter.Update(PeriodSignal(s), k * 0.01);
         peaks.Update(s.triggers, k * 0.01, 0.01);
@@ -65,7 +65,7 @@ TEST(Allocation, NLegControllersAndLegMasksAllocateNothing) {
     for (int k = 0; k < 6000; ++k) {
       if (k == 2000) SetLegMask(x, static_cast<LegMask>(AllLegs(pattern.n_legs) & ~1u));
       if (k == 4000) SetLegMask(x, AllLegs(pattern.n_legs));
-      Step(x, 0.01);
+      StepController(x, 0.01);
       d.Update(Snapshot(x), LearnerParamsOf(x).gait, k * 0.01, 0.01);
     }
     EXPECT_EQ(g_allocations.load() - before, 0) << pattern.n_legs << " legs";

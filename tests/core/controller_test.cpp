@@ -44,7 +44,7 @@ AnyController Learned(const CpgCase& c, Gait gait, std::uint64_t seed, double a0
   ControllerConfig config = ConfigFor(c, gait);
   config.init.a = a0;
   AnyController x = MakeController(c.kind, config, seed);
-  for (int k = 0; k < kIterations; ++k) Step(x, kDt);
+  for (int k = 0; k < kIterations; ++k) StepController(x, kDt);
   return x;
 }
 
@@ -52,7 +52,7 @@ AnyController Learned(const CpgCase& c, Gait gait, std::uint64_t seed, double a0
 std::vector<CpgVector> CycleSamples(AnyController x, int steps) {
   std::vector<CpgVector> ys;
   for (int k = 0; k < steps; ++k) {
-    Step(x, kDt);
+    StepController(x, kDt);
     ys.push_back(Snapshot(x).y);
   }
   return ys;
@@ -107,7 +107,7 @@ TEST_P(EveryCpg, EachLegTriggersOncePerPeriod) {
   const int steps = static_cast<int>(periods * e.period_measured / kDt);
   LegVector count = LegVector::Zero();
   for (int k = 0; k < steps; ++k) {
-    Step(x, kDt);
+    StepController(x, kDt);
     const std::uint8_t t = Snapshot(x).triggers;
     for (int i = 0; i < kLegs; ++i) count[i] += (t >> i) & 1;
   }
@@ -138,8 +138,8 @@ TEST_P(EveryCpg, SameSeedSameRunDifferentSeedDifferentStart) {
   const AnyController z = MakeController(c.kind, config, 43);
   EXPECT_NE(Snapshot(x).phases, Snapshot(z).phases);
   for (int k = 0; k < 3000; ++k) {
-    Step(x, kDt);
-    Step(y, kDt);
+    StepController(x, kDt);
+    StepController(y, kDt);
   }
   const ControllerSnapshot a = Snapshot(x), b = Snapshot(y);
   EXPECT_EQ(a.a, b.a);
@@ -153,7 +153,7 @@ TEST_P(EveryCpg, DivergenceIsDetectedNotCrashedOn) {
   AnyController x = MakeController(c.kind, ConfigFor(c, Gait::kTripod), 1);
   bool finite = true;
   for (int k = 0; k < 2000 && finite; ++k) {
-    Step(x, 5.0);  // far beyond explicit Euler's stability
+    StepController(x, 5.0);  // far beyond explicit Euler's stability
     finite = IsFiniteSnapshot(Snapshot(x));
   }
   EXPECT_FALSE(finite);
@@ -171,7 +171,7 @@ TEST_P(EveryCpg, EveryInstructionSetPathLearnsTheSameRunToRounding) {
     SetControllerIsa(isa);
     AnyController x = MakeController(c.kind, config, 7);
     for (int k = 0; k < 5000; ++k) {
-      Step(x, kDt);
+      StepController(x, kDt);
       triggers.push_back(Snapshot(x).triggers);
     }
     return Snapshot(x);
@@ -208,11 +208,11 @@ TEST(PaperPreset, KappaOf002DoesNotSettleWithin1PercentIn20000Iterations) {
   ControllerConfig config = DefaultConfig(CpgKind::kMatsuoka, Gait::kTransition, Preset::kDefault);
   config.learner.frequency.kappa = 0.02;
   AnyController x = MakeController(CpgKind::kMatsuoka, config, 1);
-  for (int k = 0; k < kIterations; ++k) Step(x, kDt);
+  for (int k = 0; k < kIterations; ++k) StepController(x, kDt);
   const double after_20000 = Evaluate(x, kDt).frequency_error;
   EXPECT_GT(after_20000, 0.02);
   EXPECT_LT(after_20000, 0.04);
-  for (int k = 0; k < 2 * kIterations; ++k) Step(x, kDt);
+  for (int k = 0; k < 2 * kIterations; ++k) StepController(x, kDt);
   EXPECT_LT(Evaluate(x, kDt).frequency_error, kFrequencyTolerance);
 }
 
@@ -223,7 +223,7 @@ TEST(PaperPreset, PivotNeverLocksOnTheVanDerPolZeta1Cycle) {
   config.vdp.zeta = 1.0;
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     AnyController x = MakeController(CpgKind::kVanDerPol, config, seed);
-    for (int k = 0; k < kIterations; ++k) Step(x, kDt);
+    for (int k = 0; k < kIterations; ++k) StepController(x, kDt);
     const ControllerSnapshot s = Snapshot(x);
     EXPECT_LE(s.pulses, 2) << "seed " << seed;
     EXPECT_GT(s.epsilon, 1.0) << "seed " << seed;  // ε spans the cycle
@@ -236,7 +236,7 @@ TEST(PaperPreset, ZetaThreeLearnsTheFrequencyButNotTheGait) {
   // printed never orders the phases.
   ControllerConfig config = DefaultConfig(CpgKind::kVanDerPol, Gait::kTransition, Preset::kPaper);
   AnyController x = MakeController(CpgKind::kVanDerPol, config, 1);
-  for (int k = 0; k < kIterations; ++k) Step(x, kDt);
+  for (int k = 0; k < kIterations; ++k) StepController(x, kDt);
   const LearningEvaluation e = Evaluate(x, kDt);
   EXPECT_LT(e.frequency_error, 0.05);
   EXPECT_GT(e.order_error, 0.5);
@@ -256,7 +256,7 @@ NoisyCount RunNoisy(double pulse_release, double trigger_rearm, int periods) {
   config.learner.frequency.pulse_release = pulse_release;
   config.learner.trigger_rearm = trigger_rearm;
   AnyController x = MakeController(CpgKind::kMatsuoka, config, 7);
-  for (int k = 0; k < kIterations; ++k) Step(x, kDt);
+  for (int k = 0; k < kIterations; ++k) StepController(x, kDt);
   const double period = Evaluate(x, kDt).period_measured;
   Rng rng(99);
   NoisyCount n;
@@ -265,7 +265,7 @@ NoisyCount RunNoisy(double pulse_release, double trigger_rearm, int periods) {
   for (int k = 0; k < steps; ++k) {
     CpgVector noise = CpgVector::Zero();
     for (int j = 0; j < Matsuoka::kDim; ++j) noise[j] = 0.02 * rng.Normal();
-    Step(x, kDt, noise);
+    StepController(x, kDt, noise);
     const std::uint8_t t = Snapshot(x).triggers;
     for (int i = 0; i < kLegs; ++i) n.triggers[i] += (t >> i) & 1;
   }
@@ -296,7 +296,7 @@ TEST(ObservationNoise, WithoutHysteresisPulsesAndLiftOffsMultiply) {
 TEST(MidRun, VanDerPolZetaThreeToOneReconverges) {
   AnyController x = Learned(CpgCase{CpgKind::kVanDerPol, 3.0, "vdp"}, Gait::kTransition, 1);
   ASSERT_TRUE(SetParameter(x, "zeta", 1.0));
-  for (int k = 0; k < kIterations; ++k) Step(x, kDt);
+  for (int k = 0; k < kIterations; ++k) StepController(x, kDt);
   const LearningEvaluation e = Evaluate(x, kDt);
   EXPECT_LT(e.period_measured, 7.0);  // the new, faster rhythm
   EXPECT_LT(e.frequency_error, kFrequencyTolerance);
@@ -314,7 +314,7 @@ TEST(MidRun, SwitchToTheCoupledNetworkKeepsTheLearnedStateAndReconverges) {
   EXPECT_EQ(after.centers, before.centers);
   EXPECT_EQ(after.a, before.a);
   EXPECT_EQ(after.y, before.y);
-  for (int k = 0; k < kIterations; ++k) Step(x, kDt);
+  for (int k = 0; k < kIterations; ++k) StepController(x, kDt);
   const LearningEvaluation e = Evaluate(x, kDt);
   EXPECT_LT(e.frequency_error, kFrequencyTolerance);
   EXPECT_LT(e.timing_error, kTimingTolerance);
@@ -332,7 +332,7 @@ TEST(MidRun, GaitSwitchReordersThePhases) {
   AnyController x = Learned(CpgCase{CpgKind::kMatsuoka, 3.0, "m"}, Gait::kTripod, 2);
   SetGait(x, Gait::kWave);
   EXPECT_GT(OrderError(LearnerParamsOf(x).gait, Snapshot(x).phases), 1.0);
-  for (int k = 0; k < kIterations; ++k) Step(x, kDt);
+  for (int k = 0; k < kIterations; ++k) StepController(x, kDt);
   const LearningEvaluation e = Evaluate(x, kDt);
   EXPECT_LT(e.order_error, kOrderTolerance);
   EXPECT_LT(e.timing_error, kTimingTolerance);

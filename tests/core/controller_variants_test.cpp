@@ -102,7 +102,7 @@ TEST(ControllerVariants, PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset) {
     for (int edge = 0; edge < 2; ++edge) {
       config.learner.frequency.reset = edge == 1 ? ResetMode::kEdge : ResetMode::kLevel;
       AnyController c = MakeController(kind, config, 1);
-      for (int k = 0; k < 60000; ++k) Step(c, 0.01);
+      for (int k = 0; k < 60000; ++k) StepController(c, 0.01);
       error[edge] = Evaluate(c, 0.01).frequency_error;
     }
     std::printf("%s paper-sine |aT - 1|: level-wise reset %.4f, rising-edge reset %.4f\n", std::string(CpgName(kind)).c_str(),

@@ -212,7 +212,7 @@ TEST(ConvergenceDetector, LearnedMatsuokaControllerConverges) {
   constexpr double kRunTime = 600.0;
   const long steps = static_cast<long>(kRunTime / kDt);
   for (long k = 1; k <= steps && !d.converged; ++k) {
-    Step(c, kDt);
+    StepController(c, kDt);
     d.Update(Snapshot(c), LearnerParamsOf(c).gait, static_cast<double>(k) * kDt, kDt);
   }
   ASSERT_TRUE(d.converged);

@@ -41,7 +41,7 @@ bool Reaches(AnyController c, double& time) {
   ConvergenceDetector d;
   const long steps = kLearnSteps + static_cast<long>(kJudgeTime / kDt);
   for (long k = 1; k <= steps; ++k) {
-    Step(c, kDt);
+    StepController(c, kDt);
     d.Update(Snapshot(c), LearnerParamsOf(c).gait, static_cast<double>(k) * kDt, kDt);
   }
   time = d.converged_since;
@@ -53,7 +53,7 @@ TEST(Legs, SixLegStepIsTheSameWhateverTheMaximumLegCount) {
   AnyController c = MakeController(CpgKind::kMatsuoka, DefaultConfig(CpgKind::kMatsuoka, Gait::kTripod), 3);
   std::uint8_t seen = 0;
   for (int k = 0; k < 5000; ++k) {
-    Step(c, kDt);
+    StepController(c, kDt);
     seen |= Snapshot(c).triggers;
   }
   EXPECT_EQ(seen, AllLegs(6));
@@ -65,14 +65,14 @@ TEST(Legs, SixLegStepIsTheSameWhateverTheMaximumLegCount) {
 
 TEST(Legs, LostLegsNeverTriggerAndEnablingThemRestoresTheIntactPattern) {
   AnyController c = MakeController(CpgKind::kMatsuoka, DefaultConfig(CpgKind::kMatsuoka, Gait::kTripod), 2);
-  for (int k = 0; k < 20000; ++k) Step(c, kDt);
+  for (int k = 0; k < 20000; ++k) StepController(c, kDt);
   const GaitPattern intact = LearnerParamsOf(c).gait;
   SetLegMask(c, static_cast<LegMask>(AllLegs(6) & ~(1u << kMiddleLeft)));
   EXPECT_EQ(LegMaskOf(c), 0b101111);
   EXPECT_NEAR(LearnerParamsOf(c).gait.DutyFactor(), 2.0 / 3.0, 1e-15);
   std::uint8_t seen = 0;
   for (int k = 0; k < 10000; ++k) {
-    Step(c, kDt);
+    StepController(c, kDt);
     seen |= Snapshot(c).triggers;
   }
   EXPECT_EQ(seen, 0b101111);

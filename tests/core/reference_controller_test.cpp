@@ -92,7 +92,7 @@ TEST(ReferenceController, EachCentreIsTheCpgStateAtItsPhase) {
   const ControllerSnapshot s = Snapshot(r.controller);
   LegVector nearest = LegVector::Constant(1e9);
   for (int k = 0; k < static_cast<int>(r.state.period / kDt) + 2; ++k) {
-    Step(probe, kDt);  // the learner steps too, but the CPG does not depend on it
+    StepController(probe, kDt);  // the learner steps too, but the CPG does not depend on it
     for (int i = 0; i < kLegs; ++i) nearest[i] = std::min(nearest[i], (Snapshot(probe).y - s.centers.col(i)).norm());
   }
   const double worst = nearest.head<kLegs>().maxCoeff();  // the hexapod's six (LegVector holds kMaxLegs)

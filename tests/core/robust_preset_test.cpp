@@ -30,7 +30,7 @@ AnyController RandomStart(CpgKind kind, const ControllerConfig& config, std::uin
 double RunFor(AnyController& c, ConvergenceDetector& d, double t0, long steps) {
   double t = t0;
   for (long k = 0; k < steps; ++k) {
-    Step(c, kDt);
+    StepController(c, kDt);
     t += kDt;
     d.Update(Snapshot(c), LearnerParamsOf(c).gait, t, kDt);
   }
@@ -78,7 +78,7 @@ TEST(SidePeak, TakesTheLiftOffOfARandomMatsuokaStartUnlessTheWinningNeuronTrigge
     double own_at_trigger = 0.0;
     ControllerSnapshot before = Snapshot(c);
     for (int k = 0; k < 300 && own_at_trigger == 0.0; ++k) {
-      Step(c, kDt);
+      StepController(c, kDt);
       t += kDt;
       const ControllerSnapshot s = Snapshot(c);
       d.Update(s, config.learner.gait, t, kDt);

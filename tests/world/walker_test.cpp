@@ -105,7 +105,7 @@ WalkMeasures WalkWithFrozenPhases(Gait gait, const LegVector& phases) {
   Walker w(c);
   if (!SetParameter(w.controller(), "ordering_gain", 0.0)) ADD_FAILURE() << "no ordering_gain";
   std::visit([&](auto& ctl) { ctl.state.learner.phases = phases; }, w.controller());
-  for (int k = 0; k < 20000; ++k) Step(w.controller(), c.controller_dt);
+  for (int k = 0; k < 20000; ++k) StepController(w.controller(), c.controller_dt);
   const long steps = std::lround(30.0 / c.world.physics_step_s);
   for (long k = 0; k < steps; ++k) w.Step();
   return w.Measures();
@@ -277,7 +277,7 @@ TEST(Walker, LiftsOffOnExactlyTheControllersTriggersEvenWithSeveralControllerSte
       multi_step += n > 1;
       std::uint8_t expected = 0;
       for (std::int64_t j = 0; j < n; ++j) {
-        Step(copy, c.controller_dt);
+        StepController(copy, c.controller_dt);
         expected |= Snapshot(copy).triggers;
       }
       ASSERT_EQ(w.triggers(), expected) << CpgName(kind) << " physics step " << k;

@@ -31,7 +31,7 @@ int DimensionOf(const AnyController& c) {
   return std::visit([](const auto& x) { return std::decay_t<decltype(x)>::kDim; }, c);
 }
 
-void Step(AnyController& c, double dt, const CpgVector& observation_offset) {
+void StepController(AnyController& c, double dt, const CpgVector& observation_offset) {
   std::visit(
       [&](auto& x) {
         constexpr int D = std::decay_t<decltype(x)>::kDim;

@@ -108,7 +108,7 @@ LearningEvaluation Evaluate(const AnyController& c, double dt, int settle_period
   double sum = 0.0;
   LegVector lift_offs = LegVector::Zero();
   for (long k = 0; k < max_steps && periods < settle_periods + kSkipped; ++k) {
-    Step(x, dt);
+    StepController(x, dt);
     t += dt;
     const ControllerSnapshot s = Snapshot(x);
     if (!IsFiniteSnapshot(s)) {
@@ -135,7 +135,7 @@ LearningEvaluation Evaluate(const AnyController& c, double dt, int settle_period
   LegVector best = LegVector::Constant(-1.0);
   LegVector best_t = LegVector::Zero();
   for (long k = 0; k < n; ++k) {
-    Step(x, dt);
+    StepController(x, dt);
     const ControllerSnapshot s = Snapshot(x);
     for (int i = 0; i < kMaxLegs; ++i)
       if (s.outputs[i] > best[i]) {

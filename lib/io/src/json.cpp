@@ -106,7 +106,7 @@ LearningRun RunLearning(AnyController& c, int iterations, double dt,
   LearningRun run;
   const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < iterations; ++k) {
-    Step(c, dt);
+    StepController(c, dt);
     run.steps = k + 1;
     if (after_step) after_step(c, k);
     if ((k % 100 == 99 || k + 1 == iterations) && !IsFiniteSnapshot(Snapshot(c))) {

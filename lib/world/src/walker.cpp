@@ -258,7 +258,7 @@ struct Walker::Impl {
     // Learn first (the robot stands; its physics is not needed for that), then settle.
     if (config.mode == WalkMode::kLearnFirst) {
       const auto t0 = std::chrono::steady_clock::now();
-      for (int k = 0; k < config.learn_iterations; ++k) gaitgen::Step(controller, config.controller_dt);
+      for (int k = 0; k < config.learn_iterations; ++k) gaitgen::StepController(controller, config.controller_dt);
       m.learn_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       m.learn_time_s = config.learn_iterations * config.controller_dt / cpt;
     }
@@ -432,7 +432,7 @@ struct Walker::Impl {
     std::uint8_t triggers = 0;
     bool cycle = false;
     while (cpg_time_debt >= config.controller_dt) {
-      gaitgen::Step(controller, config.controller_dt);
+      gaitgen::StepController(controller, config.controller_dt);
       triggers |= Triggers(controller);
       ++controller_steps;
       cycle = cycle_meter.Update(CpgSignal(controller), static_cast<double>(controller_steps) * config.controller_dt) || cycle;

@@ -183,9 +183,10 @@ CpgKind KindOf(const AnyController& c);
 /// Dimension D of the state y that `c`'s RBF neurons see.
 int DimensionOf(const AnyController& c);
 
-/// One step of whichever controller `c` holds. `observation_offset` (first D entries used) is
-/// added to the state the learner sees.
-void Step(AnyController& c, double dt, const CpgVector& observation_offset = CpgVector::Zero());
+/// One step of whichever controller `c` holds (StepController of its kind). `observation_offset`
+/// (first D entries used) is added to the state the learner sees. Not named `Step`: inside a class
+/// with a Step member (a backend, a binding) an unqualified call would find the member instead.
+void StepController(AnyController& c, double dt, const CpgVector& observation_offset = CpgVector::Zero());
 
 /// A copy of the quantities every controller has, padded to kMaxCpgDim (entries ≥ D are 0).
 struct ControllerSnapshot {
