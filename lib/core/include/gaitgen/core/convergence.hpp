@@ -26,7 +26,8 @@
 
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/gait_pattern.hpp"
-#include "gaitgen/core/measures.hpp"
+#include "gaitgen/core/peak_tracker.hpp"
+#include "gaitgen/core/period_meter.hpp"
 
 namespace gaitgen {
 

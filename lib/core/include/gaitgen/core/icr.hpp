@@ -9,7 +9,7 @@
 ///
 /// A gait cycle, everywhere ICR violations are counted or divided by cycles, is one period of the
 /// CPG signal as PeriodMeter measures it (upward crossings of the mid-range of the first state
-/// component, measures.hpp): the same period the convergence detector checks once per cycle and
+/// component, period_meter.hpp): the same period the convergence detector checks once per cycle and
 /// re-convergence times are expressed in. It does not depend on what the controller has learned
 /// (a lost pivot neuron that no longer pulses still leaves the cycles counted).
 
