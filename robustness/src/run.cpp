@@ -30,20 +30,24 @@ namespace gaitgen::robustness {
 namespace {
 
 /// Virtual feet of a controller-only run (see run.hpp): the controller's own lift-off triggers
-/// start swings; overlaps count once per pair and cycle, order is judged at each cycle end.
+/// start swings; overlaps count once per pair and cycle, order is judged at each cycle end. The
+/// pairs are the gait pattern's own (GaitPattern::contralateral_pairs, ipsilateral_pairs), the
+/// same the order rule and the world's GaitMonitor judge.
 class VirtualFeet {
  public:
-  void Update(std::uint8_t triggers, double a, double swing_fraction, double time, double dt, IcrViolations& counts) {
+  void Update(std::uint8_t triggers, const GaitPattern& pattern, double a, double time, double dt, IcrViolations& counts) {
     const double period = a > 0.0 ? 1.0 / a : 0.0;
+    const double swing_fraction = pattern.SwingFraction();
     for (int i = 0; i < kLegs; ++i)
-      if (triggers & (1u << i)) {
+      if ((triggers & (1u << i)) != 0u) {
         swing_end_[static_cast<std::size_t>(i)] = time - dt + swing_fraction * period;
         last_lift_off_[static_cast<std::size_t>(i)] = time - dt;
       }
-    auto overlap = [&](const auto& pairs, std::size_t first, long& count) {
-      for (std::size_t k = 0; k < pairs.size(); ++k) {
-        const std::size_t p = first + k;
-        const bool both = swing_end_[static_cast<std::size_t>(pairs[k][0])] > time && swing_end_[static_cast<std::size_t>(pairs[k][1])] > time;
+    auto overlap = [&](const auto& pairs, int n_pairs, std::size_t first, long& count) {
+      for (int k = 0; k < n_pairs; ++k) {
+        const auto& pair = pairs[static_cast<std::size_t>(k)];
+        const std::size_t p = first + static_cast<std::size_t>(k);
+        const bool both = InAir(pair[0], time) && InAir(pair[1], time);
         overlap_[p] = both ? overlap_[p] + dt : 0.0;
         if (both && !counted_[p] && period > 0.0 && overlap_[p] > kIcrOverlapFraction * period) {
           counted_[p] = true;
@@ -51,8 +55,8 @@ class VirtualFeet {
         }
       }
     };
-    overlap(kContralateralPairs, 0, counts.contralateral);
-    overlap(kIpsilateralPairs, kContralateralPairs.size(), counts.ipsilateral);
+    overlap(pattern.contralateral_pairs, pattern.contralateral_count, 0, counts.contralateral);
+    overlap(pattern.ipsilateral_pairs, pattern.ipsilateral_count, pattern.contralateral_pairs.size(), counts.ipsilateral);
   }
   /// A gait cycle of `period` ended at `time`.
   void CycleEnd(const GaitPattern& pattern, double time, double period, IcrViolations& counts) {
@@ -61,7 +65,9 @@ class VirtualFeet {
   }
 
  private:
-  static constexpr std::size_t kPairs = kContralateralPairs.size() + kIpsilateralPairs.size();
+  bool InAir(int leg, double time) const { return leg < kLegs && swing_end_[static_cast<std::size_t>(leg)] > time; }
+  static constexpr std::size_t kPairs = std::tuple_size_v<decltype(GaitPattern::contralateral_pairs)> +
+                                        std::tuple_size_v<decltype(GaitPattern::ipsilateral_pairs)>;
   std::array<double, kLegs> swing_end_{-1, -1, -1, -1, -1, -1};
   std::array<double, kLegs> last_lift_off_{kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
   std::array<double, kPairs> overlap_{};
@@ -336,7 +342,7 @@ void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const Controlle
       const GaitPattern& gait = LearnerParamsOf(b.Controller()).gait;
       const bool checked = d.Update(seen, gait, ct, step);
       if (!b.IsWorld()) {
-        feet.Update(seen.triggers, s.a, gait.SwingFraction(), ct, step, icr);
+        feet.Update(seen.triggers, gait, s.a, ct, step, icr);
         if (d.meter.crossings != last_crossings) feet.CycleEnd(gait, d.meter.last_crossing, d.meter.period, icr);
       }
       last_crossings = d.meter.crossings;

@@ -44,8 +44,8 @@ void GaitMonitor::Update(double t, double h, std::uint8_t raw, bool cycle_end, c
   for (int i = 0; i < kLegs; ++i)
     if (!InAir(stance_, i)) stance_time_[static_cast<std::size_t>(i)] += h;
   // (iii) and (i): both legs of a pair in the air for longer than the tolerance.
-  auto overlap = [&](const auto& pairs, auto& air, auto& flagged, long& count) {
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
+  auto overlap = [&](const auto& pairs, int n_pairs, auto& air, auto& flagged, long& count) {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(n_pairs) && k < air.size(); ++k) {
       if (InAir(stance_, pairs[k][0]) && InAir(stance_, pairs[k][1])) {
         air[k] += h;
         if (air[k] > params_.overlap_tolerance_s && !flagged[k]) {
@@ -57,8 +57,11 @@ void GaitMonitor::Update(double t, double h, std::uint8_t raw, bool cycle_end, c
       }
     }
   };
-  overlap(kContralateralPairs, contra_air_, contra_flagged_, violations_.contralateral);
-  overlap(kIpsilateralPairs, ipsi_air_, ipsi_flagged_, violations_.ipsilateral);
+  // The pairs of the six-legged robot with every leg (any six-leg pattern without a leg mask
+  // lists them): a limp leg's foot still touches and leaves the ground, so its pairs still count.
+  const GaitPattern& whole = TripodPattern();
+  overlap(whole.contralateral_pairs, whole.contralateral_count, contra_air_, contra_flagged_, violations_.contralateral);
+  overlap(whole.ipsilateral_pairs, whole.ipsilateral_count, ipsi_air_, ipsi_flagged_, violations_.ipsilateral);
   if (!cycle_end) return;
   if (cycle_start_ >= 0.0) {
     // (ii) order, judged on the cycle that just ended.

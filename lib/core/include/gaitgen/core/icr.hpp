@@ -1,8 +1,10 @@
 #pragma once
 /// \file icr.hpp
-/// The inter-leg coordination rules (ICR) a hexapod gait must keep, as counts and as the leg pairs
-/// they are judged on. One definition for every counter: the world's real foot contacts
-/// (gaitgen::world::GaitMonitor) and the virtual feet of controller-only robustness runs.
+/// The inter-leg coordination rules (ICR) a hexapod gait must keep, as counts. One definition for
+/// every counter: the world's real foot contacts (gaitgen::world::GaitMonitor) and the virtual feet
+/// of controller-only robustness runs. The leg pairs the rules are judged on are the gait pattern's
+/// (GaitPattern::contralateral_pairs, ipsilateral_pairs: for six legs with every leg (0,1), (4,5),
+/// (2,3) and (2,4), (4,0), (3,5), (5,1)), the one list every counter reads.
 ///
 /// The rules: (i) two consecutive ipsilateral legs are not in the air together; (iii) the two legs
 /// of a contralateral pair are not in the air together; (ii) the legs lift off in the gait's order.
@@ -57,13 +59,6 @@ struct IcrTally {
     return *this;
   }
 };
-
-/// The contralateral pairs and the consecutive ipsilateral pairs (hind–middle, middle–front on
-/// each side) of the six-legged robot with every leg, leg indices in the paper's numbering minus
-/// one (gait_pattern.hpp). For any leg count and leg mask the pattern itself lists its pairs
-/// (GaitPattern::contralateral_pairs, ipsilateral_pairs); for six legs with all legs they are these.
-inline constexpr std::array<std::array<int, 2>, 3> kContralateralPairs{{{0, 1}, {2, 3}, {4, 5}}};
-inline constexpr std::array<std::array<int, 2>, 4> kIpsilateralPairs{{{2, 4}, {4, 0}, {3, 5}, {5, 1}}};
 
 /// A leg that has not lifted off within this many cycles breaks every order relation it is in.
 inline constexpr double kIcrStaleCycles = 1.5;

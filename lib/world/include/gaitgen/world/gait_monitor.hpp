@@ -38,10 +38,9 @@ struct GaitMonitorParams {
   double transient_s = 5.0;
 };
 
-/// The one ICR count type and leg-pair tables of the library (gaitgen/core/icr.hpp).
+/// The one ICR count type of the library (gaitgen/core/icr.hpp); the leg pairs are the gait
+/// pattern's (GaitPattern::contralateral_pairs, ipsilateral_pairs).
 using gaitgen::IcrViolations;
-using gaitgen::kContralateralPairs;
-using gaitgen::kIpsilateralPairs;
 
 /// Streaming gait measures. Fixed size; no allocation.
 class GaitMonitor {
