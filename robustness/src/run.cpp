@@ -1,17 +1,14 @@
 #include "gaitgen/robustness/run.hpp"
 
-#include "gaitgen/robustness/checks.hpp"
-
 #include <fmt/format.h>
 
 #include <chrono>
-#include <csignal>
-#include <thread>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
-#include <fstream>
 #include <optional>
 #include <stdexcept>
+#include <thread>
 
 #include "gaitgen/core/controller_variants.hpp"
 #include "gaitgen/core/convergence.hpp"
@@ -19,6 +16,8 @@
 #include "gaitgen/core/random.hpp"
 #include "gaitgen/core/reference_controller.hpp"
 #include "gaitgen/io/files.hpp"
+#include "gaitgen/robustness/checks.hpp"
+#include "run_backend.hpp"
 
 #ifdef GAITGEN_HAVE_WORLD
 #include "gaitgen/world/world_json.hpp"
@@ -197,256 +196,362 @@ struct IcrBook {
   }
 };
 
-template <class Backend>
-void RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const ControllerConfig& config, RunResult& r,
-             TraceWriter* trace) {
-  Rng rng(seed ^ 0x9E3779B97F4A7C15ull);  // events' own stream, distinct from the initialisation's
-  const double step_time = b.StepTime();
-  const long steps = static_cast<long>(std::llround(sc.duration / step_time));
-  const int trace_every = static_cast<int>(std::max<long>(1, steps / 2000));
-  ConvergenceDetector d(sc.tolerances);
-  VirtualFeet feet;
-  IcrViolations icr;  // virtual feet (controller-only runs)
-  IcrBook book;
-  book.at_checks.assign(static_cast<std::size_t>(sc.tolerances.hold_periods) + 2, {kNaN, IcrTally{}});
-  book.run = &r.icr_transient;
-  double sigma = 0.0;
-  std::size_t next = 0;
-  int current = -1;  // index of the last applied event
-  std::uint8_t trace_triggers = 0;
-  double distance_at_event = 0.0, time_at_event = 0.0, control_at_event = 0.0;
-  const double start_ct = b.ControllerTime();
-  double last_ct = start_ct;
-  long last_crossings = 0;
-  std::vector<double> event_ct(sc.events.size(), kNaN);
-  auto tally = [&] { return IcrTally{b.Icr(icr), b.Cycles(d)}; };
-  // World runs: the speed window of the current event and its load mask at the event.
-  long cycles_at_event = 0;
-  bool speed_pending = false, settled = false;
-  double distance_at_cycles = 0.0, control_at_cycles = 0.0;
-  int mask_at_event = 63;
-
-  auto close_event = [&](double end_time) {
-    book.Close(tally(), nullptr, nullptr);
-    if (current < 0) return;
-    EventResult& e = r.events[static_cast<std::size_t>(current)];
-    e.window_end = end_time;
-    e.period_after = d.meter.period;
-    e.frequency_error_after = d.last.frequency_error;
-    e.order_error_after = d.last.order_error;
-    e.timing_error_after = d.last.timing_error;
-    if (b.IsWorld()) {
-      e.distance_after_m = b.Distance() - distance_at_event;
-      if (end_time > e.time) e.speed_after_mps = e.distance_after_m / (end_time - e.time);
-      e.fell_after = b.FellSince(e.time);
-      e.margin_min_after_m = b.MarginMin();
-      e.margin_positive_after = b.MarginPositive();
-      e.load_mask_after = b.LoadMask();
-      speed_pending = false;
-      settled = false;
-      if (b.HasControl()) {
-        e.control_distance_m = b.ControlDistance() - control_at_event;
-        e.distance_lost_m = e.control_distance_m - e.distance_after_m;
-        if (std::abs(e.control_distance_m) > 0.0) e.distance_lost_percent = 100.0 * e.distance_lost_m / e.control_distance_m;
-      }
-    }
-  };
-
-  for (const Event& ev : sc.events) {
-    EventResult e;
-    e.time = ev.time;
-    e.label = ev.label;
-    e.kind = std::string(EventKindName(ev.kind));
-    r.events.push_back(e);
-  }
-
-  for (long k = 1; k <= steps; ++k) {
-    const double t_prev = static_cast<double>(k - 1) * step_time;
-    while (next < sc.events.size() && sc.events[next].time <= t_prev + 1e-9) {
-      const Event& ev = sc.events[next];
-      close_event(t_prev);
-      EventResult& e = r.events[next];
-      e.reached = true;
-      e.converged_before = d.converged;
-      e.period_before = d.meter.period;
-      book.run = &r.icr_recovery;
-      book.event = &e.icr_recovery;
-      if (b.IsWorld()) {
-        e.distance_before_m = b.Distance() - distance_at_event;
-        if (t_prev > time_at_event) e.speed_before_mps = e.distance_before_m / (t_prev - time_at_event);
-        distance_at_event = b.Distance();
-        if (b.HasControl()) control_at_event = b.ControlDistance();
-        e.margin_min_before_m = b.MarginMin();
-        e.margin_positive_before = b.MarginPositive();
-        b.StartMarginWindow();
-        cycles_at_event = b.Cycles(d);
-        e.speed_cycles = ev.speed_target.set ? ev.speed_target.cycles : 5;
-        speed_pending = b.HasControl();
-      }
-      time_at_event = t_prev;
-      ApplyToController(ev, b.Controller(), config, rng, sigma);
-#ifdef GAITGEN_INJECTED_RECOVERY_REGRESSION
-      InjectRecoveryRegression(b.Controller());
-#endif
-      mask_at_event = b.LoadMask();
-      b.ApplyWorld(ev);
-      if (b.IsWorld() && b.LoadMask() != mask_at_event) e.load_change_delay_s = 0.0;
-      b.AfterEvent();
-      event_ct[next] = b.ControllerTime();
-      d.Restart(event_ct[next]);
-      current = static_cast<int>(next);
-      ++next;
-    }
-    CpgVector offset = CpgVector::Zero();
-    if (sigma > 0.0)
-      for (int i = 0; i < DimensionOf(b.Controller()); ++i) offset[i] = sigma * rng.Normal();
-    const long controller_steps = b.Step(offset);
-    const double t = static_cast<double>(k) * step_time;
-    if (b.IsWorld() && current >= 0) {
-      EventResult& e = r.events[static_cast<std::size_t>(current)];
-      if (std::isnan(e.load_change_delay_s) && b.LoadMask() != mask_at_event) e.load_change_delay_s = t - e.time;
-      if (speed_pending && b.Cycles(d) - cycles_at_event >= e.speed_cycles) {
-        speed_pending = false;
-        e.cycles_time_s = t - time_at_event;
-        e.cycles_distance_m = b.Distance() - distance_at_event;
-        e.cycles_control_distance_m = b.ControlDistance() - control_at_event;
-        if (std::abs(e.cycles_control_distance_m) > 0.0) e.transition_speed_fraction = e.cycles_distance_m / e.cycles_control_distance_m;
-        distance_at_cycles = b.Distance();
-        control_at_cycles = b.ControlDistance();
-        settled = true;
-      }
-      if (settled && b.Cycles(d) - cycles_at_event >= 2 * e.speed_cycles) {
-        settled = false;
-        e.settled_distance_m = b.Distance() - distance_at_cycles;
-        e.settled_control_distance_m = b.ControlDistance() - control_at_cycles;
-        if (std::abs(e.settled_control_distance_m) > 0.0) e.speed_fraction = e.settled_distance_m / e.settled_control_distance_m;
-      }
-    }
-    const ControllerSnapshot s = Snapshot(b.Controller());
-    if (!IsFiniteSnapshot(s) || b.Diverged()) {
-      r.status = "diverged";
-      r.reason = fmt::format("NaN or blow-up detected at t = {:.4g}", t);
-      r.diverged_at = t;
-      close_event(t);
-      r.icr_total = tally();
-      return;
-    }
-    if (controller_steps > 0) {
-      // The controller's own lift-offs: in world runs the OR of its trigger bits over every
-      // controller step of this physics step (Walker::triggers), so none is missed.
-      ControllerSnapshot seen = s;
-      seen.triggers = b.Triggers();
-      const double ct = b.ControllerTime();
-      const double step = ct - last_ct;
-      last_ct = ct;
-      const GaitPattern& gait = LearnerParamsOf(b.Controller()).gait;
-      const bool checked = d.Update(seen, gait, ct, step);
-      if (!b.IsWorld()) {
-        feet.Update(seen.triggers, gait, s.a, ct, step, icr);
-        if (d.meter.crossings != last_crossings) feet.CycleEnd(gait, d.meter.last_crossing, d.meter.period, icr);
-      }
-      last_crossings = d.meter.crossings;
-      if (checked) book.Check(d.last.time, tally());
-      trace_triggers |= seen.triggers;
-    }
-    // Initial convergence (before any event) and re-convergence after the current one.
-    if (d.converged) {
-      const double since = d.converged_since;  // CPG time
-      if (current < 0 && !r.converged_initially) {
-        r.converged_initially = true;
-        r.initial_convergence_time = since - start_ct;
-        r.initial_convergence_periods = r.initial_convergence_time / d.meter.period;
-        r.initial_convergence_s = r.initial_convergence_time / sc.cpg_time_per_second;
-        // The learning transient ends where the converged streak began.
-        const IcrTally now = tally();
-        const IcrTally at = book.AtCheck(since, now);
-        book.Close(at, &r.icr_converged, nullptr);
-      } else if (current >= 0) {
-        EventResult& e = r.events[static_cast<std::size_t>(current)];
-        if (!e.reconverged) {
-          e.reconverged = true;
-          e.reconvergence_time = since - event_ct[static_cast<std::size_t>(current)];
-          e.reconvergence_periods = e.reconvergence_time / d.meter.period;
-          e.reconvergence_s = e.reconvergence_time / sc.cpg_time_per_second;
-          const IcrTally now = tally();
-          book.Close(book.AtCheck(since, now), &r.icr_converged, &e.icr_reconverged);
-        }
-      }
-    }
-    if (trace && k % trace_every == 0) {
-      fmt::format_to(std::back_inserter(trace->text), "{:.5g},{:.6g},{:.6g},{:.6g}", t, s.a,
-                     d.meter.period > 0 ? 1.0 / d.meter.period : kNaN, s.epsilon);
-      for (int i = 0; i < kLegs; ++i) fmt::format_to(std::back_inserter(trace->text), ",{:.4f}", s.phases[i]);
-      fmt::format_to(std::back_inserter(trace->text), ",{:.5g},{:.5g},{:.5g},{}", d.last.frequency_error,
-                     d.last.order_error, d.last.timing_error, trace_triggers);
-      if (trace->world) b.TraceWorld(trace->text);
-      trace->text += '\n';
-      trace_triggers = 0;
-    }
-  }
-  close_event(static_cast<double>(steps) * step_time);
-  const ControllerSnapshot s = Snapshot(b.Controller());
-  r.converged_at_end = d.converged;
-  r.final_a = s.a;
-  r.final_period = d.meter.period;
-  r.final_frequency_error = d.last.frequency_error;
-  r.final_order_error = d.last.order_error;
-  r.final_timing_error = d.last.timing_error;
-  r.icr_total = tally();
-  b.Finish(r);
+/// An event's result before the run reaches it.
+EventResult NewEventResult(const Event& ev) {
+  EventResult e;
+  e.time = ev.time;
+  e.label = ev.label;
+  e.kind = std::string(EventKindName(ev.kind));
+  return e;
 }
 
-/// Controller-only backend: one loop step = one controller step of dt.
+/// The events of a run in time order: which is due next and which is in force.
+struct EventSchedule {
+  const std::vector<Event>& events;
+  /// Index of the next event to apply.
+  std::size_t next = 0;
+  /// Index of the last applied event, −1 before the first.
+  int current = -1;
+  /// Controller time at which each event was applied (NaN until then), CPG time units.
+  std::vector<double> controller_time;
+
+  explicit EventSchedule(const std::vector<Event>& list) : events(list), controller_time(list.size(), kNaN) {}
+  /// The next event if its time has come by loop time `t`, else nullptr.
+  const Event* Due(double t) const { return next < events.size() && events[next].time <= t + 1e-9 ? &events[next] : nullptr; }
+};
+
+/// Gaussian noise on the state the learner observes (the `noise` event), drawn from the events'
+/// stream: σ = 0 (the start) draws nothing.
+struct ObservationNoise {
+  double sigma = 0.0;
+  CpgVector Draw(Rng& rng, int dim) const {
+    CpgVector offset = CpgVector::Zero();
+    if (sigma > 0.0)
+      for (int i = 0; i < dim; ++i) offset[i] = sigma * rng.Normal();
+    return offset;
+  }
+};
+
+/// The world measures of the current event's window (EventResult, run.hpp): distance and speed
+/// since the previous event, the stability margin, the load mask's first change, and the speed of
+/// the event's first speed_cycles gait cycles and of the next speed_cycles against the control walk.
+struct WorldEventWindow {
+  double distance_at_event = 0.0, time_at_event = 0.0, control_at_event = 0.0;
+  long cycles_at_event = 0;
+  /// The first speed_cycles cycles are under way; then the next speed_cycles (`settled`).
+  bool speed_pending = false, settled = false;
+  double distance_at_cycles = 0.0, control_at_cycles = 0.0;
+  /// The load mask just before the event's world part was applied.
+  int mask_at_event = 63;
+
+  /// Before event `ev` (result `e`) is applied at loop time `t`, `cycles` gait cycles into the run:
+  /// closes the stretch before it and starts its window.
+  template <WorldRunBackend B>
+  void Open(B& b, const Event& ev, EventResult& e, double t, long cycles) {
+    e.distance_before_m = b.Distance() - distance_at_event;
+    if (t > time_at_event) e.speed_before_mps = e.distance_before_m / (t - time_at_event);
+    distance_at_event = b.Distance();
+    if (b.HasControl()) control_at_event = b.ControlDistance();
+    e.margin_min_before_m = b.MarginMin();
+    e.margin_positive_before = b.MarginPositive();
+    b.StartMarginWindow();
+    cycles_at_event = cycles;
+    e.speed_cycles = ev.speed_target.set ? ev.speed_target.cycles : 5;
+    speed_pending = b.HasControl();
+    time_at_event = t;
+  }
+  /// Applies the world part of `ev` and notes whether it changed the load mask at once.
+  template <WorldRunBackend B>
+  void Apply(B& b, const Event& ev, EventResult& e) {
+    mask_at_event = b.LoadMask();
+    b.ApplyWorld(ev);
+    if (b.LoadMask() != mask_at_event) e.load_change_delay_s = 0.0;
+  }
+  /// After the loop step that ended at time `t`, `cycles` gait cycles into the run.
+  template <WorldRunBackend B>
+  void Update(const B& b, EventResult& e, double t, long cycles) {
+    if (std::isnan(e.load_change_delay_s) && b.LoadMask() != mask_at_event) e.load_change_delay_s = t - e.time;
+    if (speed_pending && cycles - cycles_at_event >= e.speed_cycles) {
+      speed_pending = false;
+      e.cycles_time_s = t - time_at_event;
+      e.cycles_distance_m = b.Distance() - distance_at_event;
+      e.cycles_control_distance_m = b.ControlDistance() - control_at_event;
+      if (std::abs(e.cycles_control_distance_m) > 0.0) e.transition_speed_fraction = e.cycles_distance_m / e.cycles_control_distance_m;
+      distance_at_cycles = b.Distance();
+      control_at_cycles = b.ControlDistance();
+      settled = true;
+    }
+    if (settled && cycles - cycles_at_event >= 2 * e.speed_cycles) {
+      settled = false;
+      e.settled_distance_m = b.Distance() - distance_at_cycles;
+      e.settled_control_distance_m = b.ControlDistance() - control_at_cycles;
+      if (std::abs(e.settled_control_distance_m) > 0.0) e.speed_fraction = e.settled_distance_m / e.settled_control_distance_m;
+    }
+  }
+  /// The window of event `e` ends at `end_time`.
+  template <WorldRunBackend B>
+  void Close(const B& b, EventResult& e, double end_time) {
+    e.distance_after_m = b.Distance() - distance_at_event;
+    if (end_time > e.time) e.speed_after_mps = e.distance_after_m / (end_time - e.time);
+    e.fell_after = b.FellSince(e.time);
+    e.margin_min_after_m = b.MarginMin();
+    e.margin_positive_after = b.MarginPositive();
+    e.load_mask_after = b.LoadMask();
+    speed_pending = false;
+    settled = false;
+    if (b.HasControl()) {
+      e.control_distance_m = b.ControlDistance() - control_at_event;
+      e.distance_lost_m = e.control_distance_m - e.distance_after_m;
+      if (std::abs(e.control_distance_m) > 0.0) e.distance_lost_percent = 100.0 * e.distance_lost_m / e.control_distance_m;
+    }
+  }
+};
+
+/// One run's loop: one backend step at a time, and around each step the run's jobs, each a
+/// member below: the events whose time has come (ApplyDueEvents), observation noise
+/// (ObservationNoise), divergence (Diverged), the convergence detector, the virtual feet and the
+/// ICR book (Observe), initial and re-convergence (RecordConvergence), the world's per-event
+/// measures (WorldEventWindow) and the trace (TraceRow). Nothing in a step allocates.
+template <RunBackend Backend>
+class RunLoop {
+ public:
+  static constexpr bool kWorld = Backend::kWorld;
+
+  RunLoop(const Scenario& sc, std::uint64_t seed, Backend& b, const ControllerConfig& config, RunResult& r, TraceWriter* trace)
+      : sc_(sc),
+        b_(b),
+        config_(config),
+        r_(r),
+        trace_(trace),
+        rng_(seed ^ 0x9E3779B97F4A7C15ull),  // events' own stream, distinct from the initialisation's
+        detector_(sc.tolerances),
+        schedule_(sc.events),
+        start_ct_(b.ControllerTime()),
+        last_ct_(start_ct_) {
+    book_.at_checks.assign(static_cast<std::size_t>(sc.tolerances.hold_periods) + 2, {kNaN, IcrTally{}});
+    book_.run = &r.icr_transient;
+    for (const Event& ev : sc.events) r.events.push_back(NewEventResult(ev));
+  }
+
+  void Run() {
+    const double step_time = b_.StepTime();
+    const long steps = static_cast<long>(std::llround(sc_.duration / step_time));
+    const int trace_every = static_cast<int>(std::max<long>(1, steps / 2000));
+    for (long k = 1; k <= steps; ++k) {
+      ApplyDueEvents(static_cast<double>(k - 1) * step_time);
+      const long controller_steps = b_.Step(noise_.Draw(rng_, DimensionOf(b_.Controller())));
+      const double t = static_cast<double>(k) * step_time;
+      if constexpr (kWorld)
+        if (schedule_.current >= 0) window_.Update(b_, CurrentEvent(), t, b_.Cycles(detector_));
+      const ControllerSnapshot s = Snapshot(b_.Controller());
+      if (Diverged(s, t)) return;
+      if (controller_steps > 0) Observe(s);
+      RecordConvergence();
+      if (trace_ != nullptr && k % trace_every == 0) TraceRow(t, s);
+    }
+    Finish(static_cast<double>(steps) * step_time);
+  }
+
+ private:
+  EventResult& CurrentEvent() { return r_.events[static_cast<std::size_t>(schedule_.current)]; }
+  IcrTally Tally() const { return {b_.Icr(icr_), b_.Cycles(detector_)}; }
+
+  /// Applies, between two steps, every event due by loop time `t`: closes the window of the one in
+  /// force, measures what the new one's result needs from before it, acts on the controller (and
+  /// the world), and restarts the convergence detector at the event.
+  void ApplyDueEvents(double t) {
+    while (const Event* ev = schedule_.Due(t)) {
+      CloseEvent(t);
+      EventResult& e = r_.events[schedule_.next];
+      e.reached = true;
+      e.converged_before = detector_.converged;
+      e.period_before = detector_.meter.period;
+      book_.run = &r_.icr_recovery;
+      book_.event = &e.icr_recovery;
+      if constexpr (kWorld) window_.Open(b_, *ev, e, t, b_.Cycles(detector_));
+      ApplyToController(*ev, b_.Controller(), config_, rng_, noise_.sigma);
+#ifdef GAITGEN_INJECTED_RECOVERY_REGRESSION
+      InjectRecoveryRegression(b_.Controller());
+#endif
+      if constexpr (kWorld) window_.Apply(b_, *ev, e);
+      b_.AfterEvent();
+      const double ct = b_.ControllerTime();
+      schedule_.controller_time[schedule_.next] = ct;
+      detector_.Restart(ct);
+      schedule_.current = static_cast<int>(schedule_.next);
+      ++schedule_.next;
+    }
+  }
+
+  /// Ends the current stretch of ICR counts and, if an event is in force, its window at `end_time`.
+  void CloseEvent(double end_time) {
+    book_.Close(Tally(), nullptr, nullptr);
+    if (schedule_.current < 0) return;
+    EventResult& e = CurrentEvent();
+    e.window_end = end_time;
+    e.period_after = detector_.meter.period;
+    e.frequency_error_after = detector_.last.frequency_error;
+    e.order_error_after = detector_.last.order_error;
+    e.timing_error_after = detector_.last.timing_error;
+    if constexpr (kWorld) window_.Close(b_, e, end_time);
+  }
+
+  /// A non-finite or blown-up controller, or the backend's own check, ends the run as "diverged"
+  /// at time `t` (a result).
+  bool Diverged(const ControllerSnapshot& s, double t) {
+    if (IsFiniteSnapshot(s) && !b_.Diverged()) return false;
+    r_.status = "diverged";
+    r_.reason = fmt::format("NaN or blow-up detected at t = {:.4g}", t);
+    r_.diverged_at = t;
+    CloseEvent(t);
+    r_.icr_total = Tally();
+    return true;
+  }
+
+  /// After a loop step with controller steps: the detector, the virtual feet (controller-only)
+  /// and the ICR book read the controller's own lift-offs (in the world the OR of its trigger bits
+  /// over the physics step, so none is missed).
+  void Observe(const ControllerSnapshot& s) {
+    ControllerSnapshot seen = s;
+    seen.triggers = b_.Triggers();
+    const double ct = b_.ControllerTime();
+    const double step = ct - last_ct_;
+    last_ct_ = ct;
+    const GaitPattern& gait = LearnerParamsOf(b_.Controller()).gait;
+    const bool checked = detector_.Update(seen, gait, ct, step);
+    if constexpr (!kWorld) {
+      feet_.Update(seen.triggers, gait, s.a, ct, step, icr_);
+      if (detector_.meter.crossings != last_crossings_)
+        feet_.CycleEnd(gait, detector_.meter.last_crossing, detector_.meter.period, icr_);
+    }
+    last_crossings_ = detector_.meter.crossings;
+    if (checked) book_.Check(detector_.last.time, Tally());
+    trace_triggers_ |= seen.triggers;
+  }
+
+  /// Initial convergence (before any event) and re-convergence after the event in force, each
+  /// dated to the start of its streak; the ICR book's stretch changes there.
+  void RecordConvergence() {
+    if (!detector_.converged) return;
+    const double since = detector_.converged_since;  // CPG time
+    if (schedule_.current < 0 && !r_.converged_initially) {
+      r_.converged_initially = true;
+      r_.initial_convergence_time = since - start_ct_;
+      r_.initial_convergence_periods = r_.initial_convergence_time / detector_.meter.period;
+      r_.initial_convergence_s = r_.initial_convergence_time / sc_.cpg_time_per_second;
+      // The learning transient ends where the converged streak began.
+      book_.Close(book_.AtCheck(since, Tally()), &r_.icr_converged, nullptr);
+    } else if (schedule_.current >= 0) {
+      EventResult& e = CurrentEvent();
+      if (e.reconverged) return;
+      e.reconverged = true;
+      e.reconvergence_time = since - schedule_.controller_time[static_cast<std::size_t>(schedule_.current)];
+      e.reconvergence_periods = e.reconvergence_time / detector_.meter.period;
+      e.reconvergence_s = e.reconvergence_time / sc_.cpg_time_per_second;
+      book_.Close(book_.AtCheck(since, Tally()), &r_.icr_converged, &e.icr_reconverged);
+    }
+  }
+
+  /// One trace row at time `t` (columns: TraceWriter::Header); the triggers are those since the
+  /// last row.
+  void TraceRow(double t, const ControllerSnapshot& s) {
+    std::string& out = trace_->text;
+    const ConvergenceDetector& d = detector_;
+    fmt::format_to(std::back_inserter(out), "{:.5g},{:.6g},{:.6g},{:.6g}", t, s.a, d.meter.period > 0 ? 1.0 / d.meter.period : kNaN,
+                   s.epsilon);
+    for (int i = 0; i < kLegs; ++i) fmt::format_to(std::back_inserter(out), ",{:.4f}", s.phases[i]);
+    fmt::format_to(std::back_inserter(out), ",{:.5g},{:.5g},{:.5g},{}", d.last.frequency_error, d.last.order_error,
+                   d.last.timing_error, trace_triggers_);
+    if constexpr (kWorld) b_.TraceWorld(out);
+    out += '\n';
+    trace_triggers_ = 0;
+  }
+
+  /// The run reached its end at `end_time`.
+  void Finish(double end_time) {
+    CloseEvent(end_time);
+    const ControllerSnapshot s = Snapshot(b_.Controller());
+    r_.converged_at_end = detector_.converged;
+    r_.final_a = s.a;
+    r_.final_period = detector_.meter.period;
+    r_.final_frequency_error = detector_.last.frequency_error;
+    r_.final_order_error = detector_.last.order_error;
+    r_.final_timing_error = detector_.last.timing_error;
+    r_.icr_total = Tally();
+    b_.Finish(r_);
+  }
+
+  const Scenario& sc_;
+  Backend& b_;
+  const ControllerConfig& config_;
+  RunResult& r_;
+  TraceWriter* trace_;
+  Rng rng_;
+  ConvergenceDetector detector_;
+  EventSchedule schedule_;
+  ObservationNoise noise_;
+  VirtualFeet feet_;
+  IcrViolations icr_;  // virtual feet (controller-only runs)
+  IcrBook book_;
+  WorldEventWindow window_;
+  const double start_ct_;
+  double last_ct_;
+  long last_crossings_ = 0;
+  std::uint8_t trace_triggers_ = 0;
+};
+
+/// Controller-only backend of the learning controller: one loop step = one controller step of dt.
 struct AloneBackend {
+  static constexpr bool kWorld = false;
   AnyController c;
   double dt;
   long steps = 0;
   double StepTime() const { return dt; }
   long Step(const CpgVector& offset) {
-    StepController(c, dt, offset);
+    gaitgen::StepController(c, dt, offset);
     ++steps;
     return 1;
   }
   double ControllerTime() const { return static_cast<double>(steps) * dt; }
   AnyController& Controller() { return c; }
-  bool Diverged() const { return false; }
-  bool IsWorld() const { return false; }
-  void ApplyWorld(const Event&) {}
-  void AfterEvent() {}
   /// The controller's own trigger bits of its last step.
   std::uint8_t Triggers() const { return Snapshot(c).triggers; }
   /// Gait cycles: the periods the detector's meter measured.
   long Cycles(const ConvergenceDetector& d) const { return d.meter.crossings; }
   IcrViolations Icr(const IcrViolations& virtual_feet) const { return virtual_feet; }
-  double Distance() const { return kNaN; }
-  bool FellSince(double) const { return false; }
-  bool HasControl() const { return false; }
-  double ControlDistance() const { return kNaN; }
-  void TraceWorld(std::string&) const {}
+  bool Diverged() const { return false; }
+  void AfterEvent() {}
   void Finish(RunResult&) const {}
-  double MarginMin() const { return kNaN; }
-  double MarginPositive() const { return kNaN; }
-  void StartMarginWindow() {}
-  int LoadMask() const { return 63; }
 };
+static_assert(RunBackend<AloneBackend>);
 
 /// Controller-only backend of the hand-set reference (reference_controller.hpp): the same loop,
 /// events and measures; its step is the reference's rule. A variant told of events measures and
 /// places again after each one.
-struct ReferenceBackend : AloneBackend {
+struct ReferenceBackend {
+  static constexpr bool kWorld = false;
   ReferenceController r;
+  double dt;
   bool told = false;
+  long steps = 0;
+  double StepTime() const { return dt; }
   long Step(const CpgVector& offset) {
     StepReference(r, dt, offset);
     ++steps;
     return 1;
   }
+  double ControllerTime() const { return static_cast<double>(steps) * dt; }
   AnyController& Controller() { return r.controller; }
   std::uint8_t Triggers() const { return Snapshot(r.controller).triggers; }
+  long Cycles(const ConvergenceDetector& d) const { return d.meter.crossings; }
+  IcrViolations Icr(const IcrViolations& virtual_feet) const { return virtual_feet; }
+  bool Diverged() const { return false; }
   void AfterEvent() {
     if (told) Recalibrate(r);
   }
+  void Finish(RunResult&) const {}
 };
+static_assert(RunBackend<ReferenceBackend>);
 
 AnyController MakeStartController(const Scenario& sc, std::uint64_t seed, ControllerConfig& config) {
   config = ScenarioConfig(sc);
@@ -457,9 +562,11 @@ AnyController MakeStartController(const Scenario& sc, std::uint64_t seed, Contro
   return c;
 }
 
+
 #ifdef GAITGEN_HAVE_WORLD
 /// World backend: one loop step = one physics step; the controller steps inside the walker.
 struct WorldBackend {
+  static constexpr bool kWorld = true;
   world::Walker& w;
   double dt;
   /// The paired control run (the same configuration, so the same learned start; no events),
@@ -481,7 +588,6 @@ struct WorldBackend {
   double ControllerTime() const { return static_cast<double>(Snapshot(w.controller()).steps) * dt; }
   AnyController& Controller() { return w.controller(); }
   bool Diverged() const { return w.diverged(); }
-  bool IsWorld() const { return true; }
   void AfterEvent() {}
   void ApplyWorld(const Event& e) {
     switch (e.kind) {
@@ -522,6 +628,8 @@ struct WorldBackend {
     if (control) r.control = MeasuresJson(*control);
   }
 };
+
+static_assert(WorldRunBackend<WorldBackend>);
 
 /// Copies the parameters of `c` (after SetParameter calls) back into `config`.
 void ParamsToConfig(const AnyController& c, ControllerConfig& config) {
@@ -564,7 +672,7 @@ void RunWorld(const Scenario& sc, std::uint64_t seed, AnyController c, const Con
     control.emplace(wc);
     b.control = &*control;
   }
-  RunLoop(sc, seed, b, wc.controller, r, trace);
+  RunLoop(sc, seed, b, wc.controller, r, trace).Run();
 }
 #else
 void RunWorld(const Scenario& sc, std::uint64_t, AnyController, const ControllerConfig&, RunResult&, TraceWriter*) {
@@ -583,13 +691,7 @@ RunResult FailedRun(const Scenario& scenario, std::uint64_t seed, int index, con
   r.seed = seed;
   r.status = "failed";
   r.reason = reason;
-  for (const Event& ev : scenario.events) {
-    EventResult e;
-    e.time = ev.time;
-    e.label = ev.label;
-    e.kind = std::string(EventKindName(ev.kind));
-    r.events.push_back(e);
-  }
+  for (const Event& ev : scenario.events) r.events.push_back(NewEventResult(ev));
   return r;
 }
 
@@ -615,11 +717,11 @@ RunResult RunScenario(const Scenario& sc, std::uint64_t seed, int index, const s
   } else if (variant != nullptr && variant->method == ControllerMethod::kHandSet) {
     // The same start as a learning run of this seed (CPG state, parameters set by name), with the
     // learner replaced by the reference's rule.
-    ReferenceBackend b{{AnyController{}, sc.dt}, AdoptAsReference(std::move(c)), variant->told_of_events};
-    RunLoop(sc, seed, b, config, r, tp);
+    ReferenceBackend b{AdoptAsReference(std::move(c)), sc.dt, variant->told_of_events};
+    RunLoop(sc, seed, b, config, r, tp).Run();
   } else {
     AloneBackend b{std::move(c), sc.dt};
-    RunLoop(sc, seed, b, config, r, tp);
+    RunLoop(sc, seed, b, config, r, tp).Run();
   }
   if (tp) {
     io::WriteFileAtomically(trace_path, trace.text);
