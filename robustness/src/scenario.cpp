@@ -289,6 +289,139 @@ CompareThresholds ParseCompare(const Reader& r, const YAML::Node& v) {
   return c;
 }
 
+/// `switch_cpg`: only between the two Matsuoka kinds (the state dimensions must agree); `kind` is
+/// the CPG in force before the event and becomes the new one.
+void ParseSwitchCpg(const Reader& r, const YAML::Node& v, const std::string& f, CpgKind& kind, Event& e) {
+  e.cpg = r.Cpg(v, f);
+  if (e.cpg == kind) r.Fail(v, f, fmt::format("the CPG is already {} at this time", CpgName(kind)));
+  const bool matsuoka_pair = (e.cpg == CpgKind::kVanDerPol) == (kind == CpgKind::kVanDerPol);
+  if (!matsuoka_pair)
+    r.Fail(v, f, fmt::format("cannot switch {} to {} (state dimensions differ; only matsuoka <-> coupled-matsuoka)", CpgName(kind),
+                             CpgName(e.cpg)));
+  kind = e.cpg;
+}
+
+/// `kick`: an explicit Δy (a list, at most the state dimension of `kind`) or {magnitude: M}.
+void ParseKick(const Reader& r, const YAML::Node& v, const std::string& f, CpgKind kind, Event& e) {
+  if (v.IsSequence()) {
+    const int dim = kind == CpgKind::kVanDerPol ? 2 : 4;
+    if (v.size() == 0 || static_cast<int>(v.size()) > dim)
+      r.Fail(v, f, fmt::format("expected 1 to {} numbers (the {} CPG's state), got {}", dim, CpgName(kind), v.size()));
+    for (std::size_t i = 0; i < v.size(); ++i) e.kick[static_cast<int>(i)] = r.Number(v[i], fmt::format("{}[{}]", f, i));
+    return;
+  }
+  r.RequireMap(v, f);
+  r.AllowKeys(v, f, {"magnitude"});
+  if (!v["magnitude"]) r.Fail(v, f + ".magnitude", "missing (or give the kick as a list)");
+  e.random_magnitude = r.Positive(v["magnitude"], f + ".magnitude");
+}
+
+/// `push`: {force: [x, y, z] N, duration: s}, shorter than the run.
+void ParsePush(const Reader& r, const YAML::Node& v, const std::string& f, const Scenario& sc, Event& e) {
+  r.RequireMap(v, f);
+  r.AllowKeys(v, f, {"force", "duration"});
+  const YAML::Node force = v["force"];
+  if (!force || !force.IsSequence() || force.size() != 3) r.Fail(force ? force : v, f + ".force", "expected [x, y, z] in N");
+  for (std::size_t i = 0; i < 3; ++i) {
+    e.force[i] = r.Number(force[i], fmt::format("{}.force[{}]", f, i));
+    if (std::abs(e.force[i]) > kMaxPushForceN)
+      r.Fail(force[i], fmt::format("{}.force[{}]", f, i),
+             fmt::format("{} N is out of range (expected [-{}, {}] N)", e.force[i], kMaxPushForceN, kMaxPushForceN));
+  }
+  if (!v["duration"]) r.Fail(v, f + ".duration", "missing (s)");
+  e.duration = r.Positive(v["duration"], f + ".duration");
+  if (e.duration >= sc.duration)
+    r.Fail(v["duration"], f + ".duration",
+           fmt::format("{} s is out of range (expected (0, {}) s, shorter than the run)", e.duration, sc.duration));
+}
+
+/// `terrain`: {roughness: m, seed: N}.
+void ParseTerrain(const Reader& r, const YAML::Node& v, const std::string& f, Event& e) {
+  r.RequireMap(v, f);
+  r.AllowKeys(v, f, {"roughness", "seed"});
+  if (!v["roughness"]) r.Fail(v, f + ".roughness", "missing (m)");
+  e.value = r.NonNegative(v["roughness"], f + ".roughness");
+  if (e.value > kMaxRoughnessM)
+    r.Fail(v["roughness"], f + ".roughness", fmt::format("{} m is out of range (expected [0, {}] m)", e.value, kMaxRoughnessM));
+  if (v["seed"]) e.seed = r.Seed(v["seed"], f + ".seed");
+}
+
+/// The action `v` of kind `k` (YAML key `f`) into `e`; `kind` is the CPG in force at the event.
+void ParseAction(const Reader& r, EventKind k, const YAML::Node& v, const std::string& f, const Scenario& sc, CpgKind& kind, Event& e) {
+  if (k == EventKind::kNoise && sc.world)
+    r.Fail(v, f, "observation noise applies to controller-only runs (the walker has no observation input)");
+  if (IsWorldEvent(k) && !sc.world) r.Fail(v, f, "is a world event; this scenario runs the controller alone (set mode: world)");
+  switch (k) {
+    case EventKind::kSetParameter: e.parameters = r.Parameters(v, f, kind, false); break;
+    case EventKind::kScaleParameter: e.parameters = r.Parameters(v, f, kind, true); break;
+    case EventKind::kSwitchCpg: ParseSwitchCpg(r, v, f, kind, e); break;
+    case EventKind::kSetGait: e.gait = r.GaitOf(v, f); break;
+    case EventKind::kKick: ParseKick(r, v, f, kind, e); break;
+    case EventKind::kNoise:
+      r.RequireMap(v, f);
+      r.AllowKeys(v, f, {"sigma"});
+      if (!v["sigma"]) r.Fail(v, f + ".sigma", "missing");
+      e.sigma = r.NonNegative(v["sigma"], f + ".sigma");
+      break;
+    case EventKind::kPush: ParsePush(r, v, f, sc, e); break;
+    case EventKind::kDisableLeg:
+    case EventKind::kEnableLeg: e.leg = static_cast<int>(r.Integer(v, f, 0, kLegs - 1)); break;
+    case EventKind::kFriction:
+      e.value = r.Positive(v, f);
+      if (e.value > kMaxFriction)
+        r.Fail(v, f, fmt::format("{} is out of range (expected a friction coefficient in (0, {}])", e.value, kMaxFriction));
+      break;
+    case EventKind::kTerrain: ParseTerrain(r, v, f, e); break;
+    case EventKind::kFault:
+      e.fault = r.String(v, f);
+      if (e.fault != "abort" && e.fault != "segv" && e.fault != "hang")
+        r.Fail(v, f, fmt::format("unknown fault '{}' (expected abort, segv or hang)", e.fault));
+      break;
+  }
+}
+
+/// A world event's own checks: `speed_target: {fraction, cycles}` and `no_fall`, each with its own
+/// expect/reason.
+void ParseWorldTargets(const Reader& r, const YAML::Node& n, const std::string& field, const Scenario& sc, Event& e) {
+  if (const YAML::Node v = n["speed_target"]) {
+    const std::string f = field + ".speed_target";
+    if (!sc.world) r.Fail(v, f, "is a world target; this scenario runs the controller alone (set mode: world)");
+    r.RequireMap(v, f);
+    r.AllowKeys(v, f, {"fraction", "cycles", "expect", "reason"});
+    e.speed_target.set = true;
+    if (v["fraction"]) {
+      e.speed_target.fraction = r.Positive(v["fraction"], f + ".fraction");
+      if (e.speed_target.fraction > 10.0)
+        r.Fail(v["fraction"], f + ".fraction",
+               fmt::format("{} is out of range (expected a fraction of the control's distance in (0, 10])", e.speed_target.fraction));
+    }
+    if (v["cycles"]) e.speed_target.cycles = static_cast<int>(r.Integer(v["cycles"], f + ".cycles", 1, 1000));
+    e.speed_target.expect = r.Expect(v, f);
+  }
+  if (const YAML::Node v = n["no_fall"]) {
+    const std::string f = field + ".no_fall";
+    if (!sc.world) r.Fail(v, f, "is a world target; this scenario runs the controller alone (set mode: world)");
+    if (v.IsMap()) {
+      r.AllowKeys(v, f, {"expect", "reason"});
+      e.no_fall.set = true;
+      e.no_fall.expect = r.Expect(v, f);
+    } else if (r.Bool(v, f)) {
+      e.no_fall.set = true;
+    }
+  }
+}
+
+/// The label of an event without one: its kind and what it sets ("set zeta=1", "switch_cpg →
+/// coupled-matsuoka").
+std::string DefaultLabel(const Event& e) {
+  std::ostringstream os;
+  os << EventKindName(e.kind);
+  for (const auto& [name, value] : e.parameters) os << ' ' << name << (e.kind == EventKind::kScaleParameter ? "×" : "=") << value;
+  if (e.kind == EventKind::kSwitchCpg) os << " → " << CpgName(e.cpg);
+  if (e.kind == EventKind::kSetGait) os << " → " << GaitName(e.gait);
+  return os.str();
+}
+
 Event ParseEvent(const Reader& r, const YAML::Node& n, const std::string& field, const Scenario& sc, CpgKind& kind) {
   r.RequireMap(n, field);
   r.AllowKeys(n, field, {"at", "label", "set", "scale", "switch_cpg", "gait", "kick", "noise", "push", "disable_leg",
@@ -306,122 +439,14 @@ Event ParseEvent(const Reader& r, const YAML::Node& n, const std::string& field,
     if (!n[key]) continue;
     ++actions;
     e.kind = k;
-    const YAML::Node v = n[key];
-    const std::string f = field + "." + key;
-    if (k == EventKind::kNoise && sc.world)
-      r.Fail(v, f, "observation noise applies to controller-only runs (the walker has no observation input)");
-    if (IsWorldEvent(k) && !sc.world)
-      r.Fail(v, f, "is a world event; this scenario runs the controller alone (set mode: world)");
-    switch (k) {
-      case EventKind::kSetParameter: e.parameters = r.Parameters(v, f, kind, false); break;
-      case EventKind::kScaleParameter: e.parameters = r.Parameters(v, f, kind, true); break;
-      case EventKind::kSwitchCpg: {
-        e.cpg = r.Cpg(v, f);
-        if (e.cpg == kind) r.Fail(v, f, fmt::format("the CPG is already {} at this time", CpgName(kind)));
-        const bool matsuoka_pair = (e.cpg == CpgKind::kVanDerPol) == (kind == CpgKind::kVanDerPol);
-        if (!matsuoka_pair)
-          r.Fail(v, f, fmt::format("cannot switch {} to {} (state dimensions differ; only matsuoka <-> coupled-matsuoka)",
-                                   CpgName(kind), CpgName(e.cpg)));
-        kind = e.cpg;
-        break;
-      }
-      case EventKind::kSetGait: e.gait = r.GaitOf(v, f); break;
-      case EventKind::kKick:
-        if (v.IsSequence()) {
-          const int dim = kind == CpgKind::kVanDerPol ? 2 : 4;
-          if (v.size() == 0 || static_cast<int>(v.size()) > dim)
-            r.Fail(v, f, fmt::format("expected 1 to {} numbers (the {} CPG's state), got {}", dim, CpgName(kind), v.size()));
-          for (std::size_t i = 0; i < v.size(); ++i) e.kick[static_cast<int>(i)] = r.Number(v[i], fmt::format("{}[{}]", f, i));
-        } else {
-          r.RequireMap(v, f);
-          r.AllowKeys(v, f, {"magnitude"});
-          if (!v["magnitude"]) r.Fail(v, f + ".magnitude", "missing (or give the kick as a list)");
-          e.random_magnitude = r.Positive(v["magnitude"], f + ".magnitude");
-        }
-        break;
-      case EventKind::kNoise:
-        r.RequireMap(v, f);
-        r.AllowKeys(v, f, {"sigma"});
-        if (!v["sigma"]) r.Fail(v, f + ".sigma", "missing");
-        e.sigma = r.NonNegative(v["sigma"], f + ".sigma");
-        break;
-      case EventKind::kPush: {
-        r.RequireMap(v, f);
-        r.AllowKeys(v, f, {"force", "duration"});
-        const YAML::Node force = v["force"];
-        if (!force || !force.IsSequence() || force.size() != 3) r.Fail(force ? force : v, f + ".force", "expected [x, y, z] in N");
-        for (std::size_t i = 0; i < 3; ++i) {
-          e.force[i] = r.Number(force[i], fmt::format("{}.force[{}]", f, i));
-          if (std::abs(e.force[i]) > kMaxPushForceN)
-            r.Fail(force[i], fmt::format("{}.force[{}]", f, i), fmt::format("{} N is out of range (expected [-{}, {}] N)", e.force[i], kMaxPushForceN, kMaxPushForceN));
-        }
-        if (!v["duration"]) r.Fail(v, f + ".duration", "missing (s)");
-        e.duration = r.Positive(v["duration"], f + ".duration");
-        if (e.duration >= sc.duration)
-          r.Fail(v["duration"], f + ".duration", fmt::format("{} s is out of range (expected (0, {}) s, shorter than the run)", e.duration, sc.duration));
-        break;
-      }
-      case EventKind::kDisableLeg:
-      case EventKind::kEnableLeg: e.leg = static_cast<int>(r.Integer(v, f, 0, kLegs - 1)); break;
-      case EventKind::kFriction:
-        e.value = r.Positive(v, f);
-        if (e.value > kMaxFriction) r.Fail(v, f, fmt::format("{} is out of range (expected a friction coefficient in (0, {}])", e.value, kMaxFriction));
-        break;
-      case EventKind::kTerrain:
-        r.RequireMap(v, f);
-        r.AllowKeys(v, f, {"roughness", "seed"});
-        if (!v["roughness"]) r.Fail(v, f + ".roughness", "missing (m)");
-        e.value = r.NonNegative(v["roughness"], f + ".roughness");
-        if (e.value > kMaxRoughnessM)
-          r.Fail(v["roughness"], f + ".roughness", fmt::format("{} m is out of range (expected [0, {}] m)", e.value, kMaxRoughnessM));
-        if (v["seed"]) e.seed = r.Seed(v["seed"], f + ".seed");
-        break;
-      case EventKind::kFault:
-        e.fault = r.String(v, f);
-        if (e.fault != "abort" && e.fault != "segv" && e.fault != "hang")
-          r.Fail(v, f, fmt::format("unknown fault '{}' (expected abort, segv or hang)", e.fault));
-        break;
-    }
+    ParseAction(r, k, n[key], field + "." + key, sc, kind, e);
   }
   if (actions != 1)
     r.Fail(n, field, fmt::format("expected exactly one action (set, scale, switch_cpg, gait, kick, noise, push, "
                                  "disable_leg, enable_leg, friction, terrain, fault), got {}", actions));
   e.expect = r.Expect(n, field);
-  if (const YAML::Node v = n["speed_target"]) {
-    const std::string f = field + ".speed_target";
-    if (!sc.world) r.Fail(v, f, "is a world target; this scenario runs the controller alone (set mode: world)");
-    r.RequireMap(v, f);
-    r.AllowKeys(v, f, {"fraction", "cycles", "expect", "reason"});
-    e.speed_target.set = true;
-    if (v["fraction"]) {
-      e.speed_target.fraction = r.Positive(v["fraction"], f + ".fraction");
-      if (e.speed_target.fraction > 10.0)
-        r.Fail(v["fraction"], f + ".fraction", fmt::format("{} is out of range (expected a fraction of the control's distance in (0, 10])", e.speed_target.fraction));
-    }
-    if (v["cycles"]) e.speed_target.cycles = static_cast<int>(r.Integer(v["cycles"], f + ".cycles", 1, 1000));
-    e.speed_target.expect = r.Expect(v, f);
-  }
-  if (const YAML::Node v = n["no_fall"]) {
-    const std::string f = field + ".no_fall";
-    if (!sc.world) r.Fail(v, f, "is a world target; this scenario runs the controller alone (set mode: world)");
-    if (v.IsMap()) {
-      r.AllowKeys(v, f, {"expect", "reason"});
-      e.no_fall.set = true;
-      e.no_fall.expect = r.Expect(v, f);
-    } else if (r.Bool(v, f)) {
-      e.no_fall.set = true;
-    }
-  }
-  if (n["label"]) {
-    e.label = r.String(n["label"], field + ".label");
-  } else {
-    std::ostringstream os;
-    os << EventKindName(e.kind);
-    for (const auto& [name, value] : e.parameters) os << ' ' << name << (e.kind == EventKind::kScaleParameter ? "×" : "=") << value;
-    if (e.kind == EventKind::kSwitchCpg) os << " → " << CpgName(e.cpg);
-    if (e.kind == EventKind::kSetGait) os << " → " << GaitName(e.gait);
-    e.label = os.str();
-  }
+  ParseWorldTargets(r, n, field, sc, e);
+  e.label = n["label"] ? r.String(n["label"], field + ".label") : DefaultLabel(e);
   return e;
 }
 
@@ -431,26 +456,19 @@ ControllerConfig BaseConfig(const Scenario& sc) {
   return v != nullptr ? v->config(sc.cpg, sc.gait) : DefaultConfig(sc.cpg, sc.gait, sc.preset);
 }
 
-/// One scenario of the suite; `variant` ("" for none) is the controller variant it runs (the
-/// caller checked the name and gives each variant its own call).
-Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& defaults, const std::string& field,
-                       const std::string& variant = "") {
-  r.RequireMap(n, field);
-  r.AllowKeys(n, field, kScenarioKeys);
-  Scenario sc;
-  sc.line = n.Mark().line + 1;
-  if (!n["name"]) r.Fail(n, field + ".name", "missing");
-  sc.name = r.String(n["name"], field + ".name");
-  if (sc.name.empty() || sc.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.") != std::string::npos)
-    r.Fail(n["name"], field + ".name", fmt::format("'{}' must be non-empty letters, digits, '-', '_' or '.' (it names files)", sc.name));
-  sc.group = sc.name;
-  sc.variant = variant;
-  const std::string f = field + "(" + sc.name + ")";
-  auto get = [&](const char* key) { return Field(n, defaults, key); };
-  if (auto v = get("description")) sc.description = r.String(v, f + ".description");
-  if (auto v = get("cpg")) sc.cpg = r.Cpg(v, f + ".cpg");
-  else r.Fail(n, f + ".cpg", "missing (matsuoka, vdp or coupled-matsuoka)");
-  if (auto v = get("gait")) sc.gait = r.GaitOf(v, f + ".gait");
+/// A scenario's field `key`, its own or the suite's default (Field), with the field's name for
+/// messages.
+struct ScenarioFields {
+  const YAML::Node& n;
+  const YAML::Node& defaults;
+  /// "scenarios[i](name)": the prefix of every message about this scenario.
+  std::string f;
+  YAML::Node operator()(const char* key) const { return Field(n, defaults, key); }
+};
+
+/// `preset`, `mode` and `adapt`, and whether `variant` may run in that mode.
+void ParseMode(const Reader& r, const ScenarioFields& get, const std::string& variant, Scenario& sc) {
+  const std::string& f = get.f;
   if (auto v = get("preset")) {
     if (!variant.empty())
       r.Fail(v, f + ".preset",
@@ -466,7 +484,7 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
     if (s == "world") sc.world = true;
     else if (s != "controller") r.Fail(v, f + ".mode", fmt::format("unknown mode '{}' (expected controller or world)", s));
   }
-  if (auto v = get("adapt"); v && (sc.world || n["adapt"])) {  // a suite-wide default applies to world scenarios
+  if (auto v = get("adapt"); v && (sc.world || get.n["adapt"])) {  // a suite-wide default applies to world scenarios
     sc.adapt = r.String(v, f + ".adapt");
     if (sc.adapt != "off" && sc.adapt != "told" && sc.adapt != "detect")
       r.Fail(v, f + ".adapt", fmt::format("unknown value '{}' (expected off, told or detect)", sc.adapt));
@@ -474,37 +492,51 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
       r.Fail(v, f + ".adapt", fmt::format("'{}' applies to world runs (set mode: world); a controller-only run has no legs to lose", sc.adapt));
   }
   if (!variant.empty() && sc.world && FindControllerVariant(variant)->method == ControllerMethod::kHandSet)
-    r.Fail(n["variants"], f + ".variants",
+    r.Fail(get.n["variants"], f + ".variants",
            fmt::format("variant '{}' is the hand-set reference, which runs controller-only (expected mode: controller, or a "
                        "self-organizing variant; the walker steps its own learning controller)",
                        variant));
+}
+
+/// `duration`, `dt`, `cpg_time_per_second` and `learn_iterations`.
+void ParseTiming(const Reader& r, const ScenarioFields& get, Scenario& sc) {
+  const std::string& f = get.f;
   if (auto v = get("duration")) sc.duration = r.Positive(v, f + ".duration");
   if (auto v = get("dt")) sc.dt = r.Positive(v, f + ".dt");
   if (sc.dt > sc.duration && !sc.world)
-    r.Fail(get("dt") ? get("dt") : n, f + ".dt", fmt::format("{} is larger than the duration {} (expected 0 < dt <= duration)", sc.dt, sc.duration));
+    r.Fail(get("dt") ? get("dt") : get.n, f + ".dt",
+           fmt::format("{} is larger than the duration {} (expected 0 < dt <= duration)", sc.dt, sc.duration));
   if (sc.duration / sc.dt > 1e8) r.Fail(get("duration"), f + ".duration", fmt::format("{} / dt {} is more than 1e8 steps", sc.duration, sc.dt));
   sc.cpg_time_per_second = DefaultCpgTimePerSecond(sc.cpg);
   if (auto v = get("cpg_time_per_second")) sc.cpg_time_per_second = r.Positive(v, f + ".cpg_time_per_second");
   if (auto v = get("learn_iterations")) sc.learn_iterations = static_cast<int>(r.Integer(v, f + ".learn_iterations", 0, 100000000));
-  if (auto v = get("seeds")) {
-    sc.seeds.clear();
-    if (v.IsSequence()) {
-      for (std::size_t i = 0; i < v.size(); ++i) sc.seeds.push_back(r.Seed(v[i], fmt::format("{}.seeds[{}]", f, i)));
-    } else if (v.IsMap()) {
-      r.AllowKeys(v, f + ".seeds", {"first", "count"});
-      const std::uint64_t first = v["first"] ? r.Seed(v["first"], f + ".seeds.first") : 1;
-      if (!v["count"]) r.Fail(v, f + ".seeds.count", "missing");
-      const long count = r.Integer(v["count"], f + ".seeds.count", 1, 100000);
-      if (first > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(count - 1))
-        r.Fail(v, f + ".seeds", fmt::format("first {} + count {} runs past the largest seed 18446744073709551615", first, count));
-      for (long i = 0; i < count; ++i) sc.seeds.push_back(first + static_cast<std::uint64_t>(i));
-    } else {
-      r.Fail(v, f + ".seeds", "expected a list of seeds or {first: N, count: M}");
-    }
-    if (sc.seeds.empty()) r.Fail(v, f + ".seeds", "expected at least one seed");
-    std::set<std::uint64_t> unique(sc.seeds.begin(), sc.seeds.end());
-    if (unique.size() != sc.seeds.size()) r.Fail(v, f + ".seeds", "a seed is listed twice");
+}
+
+/// `seeds`: a list of seeds or {first: N, count: M}; at least one, none twice.
+std::vector<std::uint64_t> ParseSeeds(const Reader& r, const YAML::Node& v, const std::string& f) {
+  std::vector<std::uint64_t> seeds;
+  if (v.IsSequence()) {
+    for (std::size_t i = 0; i < v.size(); ++i) seeds.push_back(r.Seed(v[i], fmt::format("{}.seeds[{}]", f, i)));
+  } else if (v.IsMap()) {
+    r.AllowKeys(v, f + ".seeds", {"first", "count"});
+    const std::uint64_t first = v["first"] ? r.Seed(v["first"], f + ".seeds.first") : 1;
+    if (!v["count"]) r.Fail(v, f + ".seeds.count", "missing");
+    const long count = r.Integer(v["count"], f + ".seeds.count", 1, 100000);
+    if (first > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(count - 1))
+      r.Fail(v, f + ".seeds", fmt::format("first {} + count {} runs past the largest seed 18446744073709551615", first, count));
+    for (long i = 0; i < count; ++i) seeds.push_back(first + static_cast<std::uint64_t>(i));
+  } else {
+    r.Fail(v, f + ".seeds", "expected a list of seeds or {first: N, count: M}");
   }
+  if (seeds.empty()) r.Fail(v, f + ".seeds", "expected at least one seed");
+  const std::set<std::uint64_t> unique(seeds.begin(), seeds.end());
+  if (unique.size() != seeds.size()) r.Fail(v, f + ".seeds", "a seed is listed twice");
+  return seeds;
+}
+
+/// `set`, `init` (over the variant's or preset's initialisation) and `random_cpg_state`.
+void ParseStart(const Reader& r, const ScenarioFields& get, Scenario& sc) {
+  const std::string& f = get.f;
   if (auto v = get("set")) sc.initial_parameters = r.Parameters(v, f + ".set", sc.cpg, false);
   sc.init = BaseConfig(sc).init;
   if (auto v = get("init")) {
@@ -519,20 +551,26 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
     sc.random_cpg_state = r.NonNegative(v, f + ".random_cpg_state");
     if (sc.world && sc.random_cpg_state > 0) r.Fail(v, f + ".random_cpg_state", "applies to controller-only runs");
   }
-  if (auto v = get("tolerances")) {
-    r.RequireMap(v, f + ".tolerances");
-    r.AllowKeys(v, f + ".tolerances", {"frequency", "order", "timing", "hold_periods"});
-    if (v["frequency"]) sc.tolerances.frequency = r.Positive(v["frequency"], f + ".tolerances.frequency");
-    if (v["order"]) sc.tolerances.order = r.Positive(v["order"], f + ".tolerances.order");
-    if (v["timing"]) sc.tolerances.timing = r.Positive(v["timing"], f + ".tolerances.timing");
-    if (v["hold_periods"]) sc.tolerances.hold_periods = static_cast<int>(r.Integer(v["hold_periods"], f + ".tolerances.hold_periods", 1, 10000));
-  }
-  // Thresholds key by key: the suite's defaults, then the scenario's own (a scenario that sets one
-  // threshold keeps the suite's others). The expectation belongs to the scenario alone.
+}
+
+/// `tolerances` of the convergence check.
+void ParseTolerances(const Reader& r, const YAML::Node& v, const std::string& f, ConvergenceTolerances& t) {
+  r.RequireMap(v, f + ".tolerances");
+  r.AllowKeys(v, f + ".tolerances", {"frequency", "order", "timing", "hold_periods"});
+  if (v["frequency"]) t.frequency = r.Positive(v["frequency"], f + ".tolerances.frequency");
+  if (v["order"]) t.order = r.Positive(v["order"], f + ".tolerances.order");
+  if (v["timing"]) t.timing = r.Positive(v["timing"], f + ".tolerances.timing");
+  if (v["hold_periods"]) t.hold_periods = static_cast<int>(r.Integer(v["hold_periods"], f + ".tolerances.hold_periods", 1, 10000));
+}
+
+/// Thresholds key by key: the suite's defaults, then the scenario's own (a scenario that sets one
+/// threshold keeps the suite's others). The expectation belongs to the scenario alone.
+void ParseThresholds(const Reader& r, const ScenarioFields& get, Scenario& sc) {
+  const YAML::Node& defaults = get.defaults;
   const std::pair<YAML::Node, std::string> threshold_sources[] = {
       {defaults.IsDefined() && defaults.IsMap() && defaults["thresholds"] ? defaults["thresholds"] : YAML::Node(YAML::NodeType::Undefined),
        "defaults.thresholds"},
-      {n["thresholds"] ? n["thresholds"] : YAML::Node(YAML::NodeType::Undefined), f + ".thresholds"}};
+      {get.n["thresholds"] ? get.n["thresholds"] : YAML::Node(YAML::NodeType::Undefined), get.f + ".thresholds"}};
   for (const auto& [v, tf] : threshold_sources) {
     if (!v) continue;
     r.RequireMap(v, tf);
@@ -542,41 +580,74 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
     if (v["min_reconverged_fraction"]) sc.thresholds.min_reconverged_fraction = r.Fraction(v["min_reconverged_fraction"], tf + ".min_reconverged_fraction");
     if (v["max_diverged_fraction"]) sc.thresholds.max_diverged_fraction = r.Fraction(v["max_diverged_fraction"], tf + ".max_diverged_fraction");
   }
-  if (auto v = n["thresholds"]) sc.thresholds.convergence = r.Expect(v, f + ".thresholds");
+  if (auto v = get.n["thresholds"]) sc.thresholds.convergence = r.Expect(v, get.f + ".thresholds");
+}
+
+/// `events`, in time order, each checked against the parameters as the run will have them at
+/// its time.
+void ParseEvents(const Reader& r, const YAML::Node& v, const std::string& f, Scenario& sc) {
+  if (!v.IsSequence()) r.Fail(v, f + ".events", fmt::format("expected a list of events, got {}", Reader::Show(v)));
+  CpgKind kind = sc.cpg;
+  double last = 0.0;
+  // The parameters as the run will have them (run.cpp starts the same way), so that a `scale`
+  // that leaves its parameter's range is found here and not mid-run.
+  ControllerConfig config = BaseConfig(sc);
+  config.init = sc.init;
+  AnyController probe = MakeController(sc.cpg, config, 1);
+  for (const auto& [name, value] : sc.initial_parameters) SetParameter(probe, name, value);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string ef = fmt::format("{}.events[{}]", f, i);
+    Event e = ParseEvent(r, v[i], ef, sc, kind);
+    if (e.kind == EventKind::kSwitchCpg) SwitchCpg(probe, e.cpg, config);
+    if (e.kind == EventKind::kSetParameter)
+      for (const auto& [name, value] : e.parameters) SetParameter(probe, name, value);
+    if (e.kind == EventKind::kScaleParameter)
+      for (const auto& [name, factor] : e.parameters) {
+        const double old = *GetParameter(probe, name), now = old * factor;
+        if (!SetParameter(probe, name, now))
+          r.Fail(v[i]["scale"][name], fmt::format("{}.scale.{}", ef, name),
+                 fmt::format("{} × {} = {} is out of range (expected {} in {})", old, factor, now, name, RangeText(*FindParameterRange(name))));
+      }
+    if (e.time < last) r.Fail(v[i]["at"], ef + ".at", fmt::format("{} is before the previous event at {} (list events in time order)", e.time, last));
+    last = e.time;
+    sc.events.push_back(std::move(e));
+  }
+}
+
+/// One scenario of the suite; `variant` ("" for none) is the controller variant it runs (the
+/// caller checked the name and gives each variant its own call). The fields are read in an order
+/// where each check can rely on the ones before it (mode before timing, the start before events).
+Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& defaults, const std::string& field,
+                       const std::string& variant = "") {
+  r.RequireMap(n, field);
+  r.AllowKeys(n, field, kScenarioKeys);
+  Scenario sc;
+  sc.line = n.Mark().line + 1;
+  if (!n["name"]) r.Fail(n, field + ".name", "missing");
+  sc.name = r.String(n["name"], field + ".name");
+  if (sc.name.empty() || sc.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.") != std::string::npos)
+    r.Fail(n["name"], field + ".name", fmt::format("'{}' must be non-empty letters, digits, '-', '_' or '.' (it names files)", sc.name));
+  sc.group = sc.name;
+  sc.variant = variant;
+  const ScenarioFields get{n, defaults, field + "(" + sc.name + ")"};
+  const std::string& f = get.f;
+  if (auto v = get("description")) sc.description = r.String(v, f + ".description");
+  if (auto v = get("cpg")) sc.cpg = r.Cpg(v, f + ".cpg");
+  else r.Fail(n, f + ".cpg", "missing (matsuoka, vdp or coupled-matsuoka)");
+  if (auto v = get("gait")) sc.gait = r.GaitOf(v, f + ".gait");
+  ParseMode(r, get, variant, sc);
+  ParseTiming(r, get, sc);
+  if (auto v = get("seeds")) sc.seeds = ParseSeeds(r, v, f);
+  ParseStart(r, get, sc);
+  if (auto v = get("tolerances")) ParseTolerances(r, v, f, sc.tolerances);
+  ParseThresholds(r, get, sc);
   if (auto v = get("traced_seeds")) sc.traced_seeds = static_cast<int>(r.Integer(v, f + ".traced_seeds", 0, 100));
   if (auto v = get("plot_window")) {
     if (!v.IsSequence() || v.size() != 2) r.Fail(v, f + ".plot_window", "expected [before, after] in the scenario's time unit");
     sc.plot_before = r.Positive(v[0], f + ".plot_window[0]");
     sc.plot_after = r.Positive(v[1], f + ".plot_window[1]");
   }
-  if (auto v = n["events"]) {
-    if (!v.IsSequence()) r.Fail(v, f + ".events", fmt::format("expected a list of events, got {}", Reader::Show(v)));
-    CpgKind kind = sc.cpg;
-    double last = 0.0;
-    // The parameters as the run will have them (run.cpp starts the same way), so that a `scale`
-    // that leaves its parameter's range is found here and not mid-run.
-    ControllerConfig config = BaseConfig(sc);
-    config.init = sc.init;
-    AnyController probe = MakeController(sc.cpg, config, 1);
-    for (const auto& [name, value] : sc.initial_parameters) SetParameter(probe, name, value);
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      const std::string ef = fmt::format("{}.events[{}]", f, i);
-      Event e = ParseEvent(r, v[i], ef, sc, kind);
-      if (e.kind == EventKind::kSwitchCpg) SwitchCpg(probe, e.cpg, config);
-      if (e.kind == EventKind::kSetParameter)
-        for (const auto& [name, value] : e.parameters) SetParameter(probe, name, value);
-      if (e.kind == EventKind::kScaleParameter)
-        for (const auto& [name, factor] : e.parameters) {
-          const double old = *GetParameter(probe, name), now = old * factor;
-          if (!SetParameter(probe, name, now))
-            r.Fail(v[i]["scale"][name], fmt::format("{}.scale.{}", ef, name),
-                   fmt::format("{} × {} = {} is out of range (expected {} in {})", old, factor, now, name, RangeText(*FindParameterRange(name))));
-        }
-      if (e.time < last) r.Fail(v[i]["at"], ef + ".at", fmt::format("{} is before the previous event at {} (list events in time order)", e.time, last));
-      last = e.time;
-      sc.events.push_back(std::move(e));
-    }
-  }
+  if (auto v = n["events"]) ParseEvents(r, v, f, sc);
   return sc;
 }
 
