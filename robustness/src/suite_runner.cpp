@@ -240,6 +240,102 @@ void KillAll(std::vector<Child>& running) {
   running.clear();
 }
 
+/// The results of a shard's runs as they come back, in index order.
+struct Collected {
+  std::map<int, io::Json> results;
+  /// Each run's wall time from fork to reaping, s.
+  std::map<int, double> wall;
+  /// Runs whose status is not "ok".
+  int failing = 0;
+};
+
+/// Reads the result file child `c` wrote into `work`/.runs (or makes a failed result with
+/// `failure`, or with why the file is missing or unreadable) and removes the file.
+void Collect(const Suite& suite, const fs::path& work, const Child& c, const std::string& failure, Collected& out) {
+  const Scenario& sc = suite.scenarios[static_cast<std::size_t>(c.run.scenario)];
+  const fs::path file = work / ".runs" / fmt::format("run-{}.json", c.run.index);
+  io::Json j;
+  std::string why = failure;
+  if (why.empty() && fs::exists(file)) {
+    try {
+      j = io::Json::parse(ReadFile(file));
+    } catch (const std::exception& e) {
+      why = fmt::format("the run's result file is unreadable ({})", e.what());
+    }
+  }
+  if (!why.empty() || j.is_null())
+    j = ToJson(FailedRun(sc, c.run.seed, c.run.index, why.empty() ? "the run exited without a result" : why));
+  if (j["status"] != "ok") ++out.failing;
+  out.results[c.run.index] = std::move(j);
+  out.wall[c.run.index] = std::chrono::duration<double>(Clock::now() - c.start).count();
+  std::error_code ec;
+  fs::remove(file, ec);
+}
+
+/// Why a reaped child failed ("" when it exited with 0): killed at the limit, a signal, an exit code.
+std::string ChildFailure(const Child& c, int status, double limit) {
+  if (c.killed) return fmt::format("timeout: still running after the {} s limit (killed)", limit);
+  if (WIFSIGNALED(status)) return fmt::format("crashed: {}", SignalName(WTERMSIG(status)));
+  if (WIFEXITED(status) && WEXITSTATUS(status) != 0) return fmt::format("exited with code {}", WEXITSTATUS(status));
+  return "";
+}
+
+/// Reaps the children of `running` that ended, into `out` (with a progress line each, of `total`
+/// runs); kills the group of any past the time limit. Returns whether any was reaped.
+bool ReapChildren(const Suite& suite, const fs::path& work, const RunnerOptions& o, double limit, std::size_t total,
+                  Clock::time_point start, std::vector<Child>& running, Collected& out) {
+  bool reaped = false;
+  for (auto it = running.begin(); it != running.end();) {
+    int status = 0;
+    if (waitpid(it->pid, &status, WNOHANG) == it->pid) {
+      Collect(suite, work, *it, ChildFailure(*it, status, limit), out);
+      it = running.erase(it);
+      reaped = true;
+      Progress(o.progress, out.results.size(), total, out.failing, start, false);
+      continue;
+    }
+    if (!it->killed && std::chrono::duration<double>(Clock::now() - it->start).count() > limit) {
+      kill(-it->pid, SIGKILL);  // the whole group: nothing the run started outlives it
+      it->killed = true;
+    }
+    ++it;
+  }
+  return reaped;
+}
+
+/// Runs `mine` in child processes, up to o.jobs at once, each under `limit`; a stop signal kills
+/// every child and throws Interrupted.
+Collected RunChildren(const Suite& suite, const std::vector<PlannedRun>& mine, const fs::path& work, const RunnerOptions& o, double limit,
+                      Clock::time_point start) {
+  Collected out;
+  std::vector<Child> running;
+  std::size_t next = 0;
+  std::fflush(nullptr);  // nothing buffered may be written twice by a child
+  Progress(o.progress, 0, mine.size(), 0, start, false);
+  const pid_t self = getpid();
+  while (next < mine.size() || !running.empty()) {
+    if (const int sig = StopSignals::Pending()) {
+      KillAll(running);
+      Progress(o.progress, out.results.size(), mine.size(), out.failing, start, true);
+      throw Interrupted(sig);
+    }
+    while (next < mine.size() && static_cast<int>(running.size()) < o.jobs) {
+      const PlannedRun p = mine[next++];
+      const pid_t pid = fork();
+      if (pid < 0) {
+        KillAll(running);
+        throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
+      }
+      if (pid == 0) ChildRun(suite, p, work, self);
+      setpgid(pid, pid);  // also here, so a kill of the group never races the child's own call
+      running.push_back({pid, p, Clock::now()});
+    }
+    if (!ReapChildren(suite, work, o, limit, mine.size(), start, running, out)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  Progress(o.progress, out.results.size(), mine.size(), out.failing, start, true);
+  return out;
+}
+
 }  // namespace
 
 Interrupted::Interrupted(int sig)
@@ -337,87 +433,15 @@ io::Json RunSuite(const Suite& suite, const RunnerOptions& o) {
   fs::create_directories(work / ".runs");
   fs::create_directories(work / "traces");
   const auto start = Clock::now();
-  std::map<int, io::Json> results;
-  std::map<int, double> wall;
-  std::vector<Child> running;
-  std::size_t next = 0;
-  int failing = 0;
-  std::fflush(nullptr);  // nothing buffered may be written twice by a child
-
-  auto record = [&](const Child& c, const std::string& failure) {
-    const Scenario& sc = suite.scenarios[static_cast<std::size_t>(c.run.scenario)];
-    const fs::path file = work / ".runs" / fmt::format("run-{}.json", c.run.index);
-    io::Json j;
-    std::string why = failure;
-    if (why.empty() && fs::exists(file)) {
-      try {
-        j = io::Json::parse(ReadFile(file));
-      } catch (const std::exception& e) {
-        why = fmt::format("the run's result file is unreadable ({})", e.what());
-      }
-    }
-    if (!why.empty() || j.is_null()) {
-      const std::string& failure_reason = why;
-      j = ToJson(FailedRun(sc, c.run.seed, c.run.index, failure_reason.empty() ? "the run exited without a result" : failure_reason));
-    }
-    if (j["status"] != "ok") ++failing;
-    results[c.run.index] = std::move(j);
-    wall[c.run.index] = std::chrono::duration<double>(Clock::now() - c.start).count();
-    std::error_code ec;
-    fs::remove(file, ec);
-  };
-
-  Progress(o.progress, 0, mine.size(), 0, start, false);
-  const pid_t self = getpid();
-  while (next < mine.size() || !running.empty()) {
-    if (const int sig = StopSignals::Pending()) {
-      KillAll(running);
-      Progress(o.progress, results.size(), mine.size(), failing, start, true);
-      throw Interrupted(sig);
-    }
-    while (next < mine.size() && static_cast<int>(running.size()) < o.jobs) {
-      const PlannedRun p = mine[next++];
-      const pid_t pid = fork();
-      if (pid < 0) {
-        KillAll(running);
-        throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
-      }
-      if (pid == 0) ChildRun(suite, p, work, self);
-      setpgid(pid, pid);  // also here, so a kill of the group never races the child's own call
-      running.push_back({pid, p, Clock::now()});
-    }
-    bool reaped = false;
-    for (auto it = running.begin(); it != running.end();) {
-      int status = 0;
-      const pid_t r = waitpid(it->pid, &status, WNOHANG);
-      if (r == it->pid) {
-        std::string failure;
-        if (it->killed) failure = fmt::format("timeout: still running after the {} s limit (killed)", limit);
-        else if (WIFSIGNALED(status)) failure = fmt::format("crashed: {}", SignalName(WTERMSIG(status)));
-        else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) failure = fmt::format("exited with code {}", WEXITSTATUS(status));
-        record(*it, failure);
-        it = running.erase(it);
-        reaped = true;
-        Progress(o.progress, results.size(), mine.size(), failing, start, false);
-        continue;
-      }
-      if (!it->killed && std::chrono::duration<double>(Clock::now() - it->start).count() > limit) {
-        kill(-it->pid, SIGKILL);  // the whole group: nothing the run started outlives it
-        it->killed = true;
-      }
-      ++it;
-    }
-    if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  Progress(o.progress, results.size(), mine.size(), failing, start, true);
+  const Collected collected = RunChildren(suite, mine, work, o, limit, start);
   std::error_code ec;
   fs::remove_all(work / ".runs", ec);
 
   io::Json runs = io::Json::array();
   io::Json walls = io::Json::object();
-  for (auto& [index, j] : results) {
+  for (const auto& [index, j] : collected.results) {
     runs.push_back(j);
-    walls[std::to_string(index)] = wall[index];
+    walls[std::to_string(index)] = collected.wall.at(index);
   }
   io::Json doc{{"format", "gaitgen-robustness/1"},
                {"version", GAITGEN_VERSION},
