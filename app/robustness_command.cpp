@@ -167,6 +167,7 @@ Verdict RunRobustness(const RobustnessOptions& o) {
   if (!o.quiet)
     fmt::print("  {} runs: {} failed, {} diverged; wrote {}/results.json, summary.md, report.html\n", results["runs"].size(), failed,
                diverged, o.out);
+  if (!o.quiet) fmt::print("  {}\n", rb::WallTimeText(results));
   return Judge(results, o.out, o.junit, o.quiet);
 }
 

@@ -284,9 +284,9 @@ std::string Header(const io::Json& results) {
   std::string shards;
   for (const io::Json& s : results["execution"]["shards"])
     shards += fmt::format("{}{}/{}", shards.empty() ? "" : ", ", s["index"].get<int>(), s["count"].get<int>());
-  return fmt::format("{} of {} runs (shards {}): {} ok, {} diverged, {} failed. gaitgen {} ({}).",
-                     results["runs"].size(), results["total_runs"].get<int>(), shards, ok, diverged, failed,
-                     results["version"].get<std::string>(), results["commit"].get<std::string>());
+  return fmt::format("{} of {} runs (shards {}): {} ok, {} diverged, {} failed. gaitgen {} ({}). {}", results["runs"].size(),
+                     results["total_runs"].get<int>(), shards, ok, diverged, failed, results["version"].get<std::string>(),
+                     results["commit"].get<std::string>(), WallTimeText(results));
 }
 
 constexpr const char* kTimeNote =
@@ -722,6 +722,19 @@ std::string IcrHtml(const std::vector<ScenarioStats>& st) {
 }
 
 }  // namespace
+
+std::string WallTimeText(const io::Json& results) {
+  const io::Json& ex = results["execution"];
+  const double wall = ex["wall_time_s"].get<double>();
+  const std::size_t runs = results["runs"].size();
+  const double per_second = wall > 0.0 ? static_cast<double>(runs) / wall : std::numeric_limits<double>::quiet_NaN();
+  const std::string rate = per_second < 10.0 ? fmt::format("{:.2f}", per_second) : fmt::format("{:.1f}", per_second);
+  if (ex["shards"].size() > 1)
+    return fmt::format("Wall time {:.1f} s for {} runs, summed over {} shards: {} runs per second of shard time.", wall, runs,
+                       ex["shards"].size(), rate);
+  const int jobs = ex["jobs"].get<int>();
+  return fmt::format("Wall time {:.1f} s for {} runs with {} job{}: {} runs per second.", wall, runs, jobs, jobs == 1 ? "" : "s", rate);
+}
 
 int ExpectedPlotCount(const io::Json& results) {
   int n = 0;

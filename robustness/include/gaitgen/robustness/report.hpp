@@ -11,6 +11,12 @@
 
 namespace gaitgen::robustness {
 
+/// How long the suite took: "Wall time 44.1 s for 736 runs with 2 jobs: 16.7 runs per second." (the
+/// results' execution.wall_time_s, from the start of the first run to the last result; for merged
+/// shards the sum of the shards' wall times, said so). summary.md, report.html and the command's
+/// stdout print this same sentence.
+std::string WallTimeText(const io::Json& results);
+
 /// The summary.md text of a results document.
 std::string SummaryMarkdown(const io::Json& results);
 
