@@ -85,101 +85,111 @@ struct ScenarioStats {
   std::vector<std::string> failures;
 };
 
+/// A scenario's figures before any run is added: its description from the results' suite.
+ScenarioStats NewScenarioStats(const io::Json& sc) {
+  ScenarioStats s;
+  s.name = sc["name"];
+  s.description = sc["description"];
+  s.cpg = sc["cpg"];
+  s.gait = sc["gait"];
+  s.mode = sc["mode"];
+  s.time_unit = sc["time_unit"];
+  s.cpg_time_per_second = sc["cpg_time_per_second"];
+  if (sc.contains("adapt")) s.adapt = sc["adapt"];
+  if (sc.contains("variant") && sc["variant"].is_object()) {
+    s.variant = sc["variant"]["name"];
+    s.group = sc["variant"]["group"];
+  }
+  for (const io::Json& e : sc["events"]) {
+    EventStats es;
+    if (e.contains("speed_target")) {
+      es.speed_target = true;
+      es.speed_cycles = e["speed_target"]["cycles"];
+    }
+    es.label = e["label"];
+    es.at = e["at"];
+    es.max_periods = sc["thresholds"]["max_reconvergence_periods"];
+    s.events.push_back(es);
+  }
+  return s;
+}
+
+/// Adds event `e` of one run to its figures `es`.
+void AddEventRun(const io::Json& e, EventStats& es) {
+  ++es.runs;
+  if (!e["reached"].get<bool>()) return;
+  ++es.reached;
+  es.icr_recovery += e["icr_recovery"]["total"].get<long>();
+  es.cycles_recovery += e["icr_recovery"]["cycles"].get<long>();
+  es.icr_reconverged += e["icr_reconverged"]["total"].get<long>();
+  es.cycles_reconverged += e["icr_reconverged"]["cycles"].get<long>();
+  if (e["distance_before_m"].is_number()) es.distance_before.push_back(Num(e["distance_before_m"]));
+  if (e["distance_after_m"].is_number()) es.distance_after.push_back(Num(e["distance_after_m"]));
+  if (e["speed_before_mps"].is_number()) es.speed_before.push_back(Num(e["speed_before_mps"]));
+  if (e["speed_after_mps"].is_number()) es.speed_after.push_back(Num(e["speed_after_mps"]));
+  if (e["distance_lost_m"].is_number()) es.distance_lost.push_back(Num(e["distance_lost_m"]));
+  if (e["distance_lost_percent"].is_number()) es.distance_lost_percent.push_back(Num(e["distance_lost_percent"]));
+  es.falls += e["fell_after"].get<bool>();
+  auto keep = [&](const char* key, std::vector<double>& v) {
+    if (e.contains(key) && e[key].is_number()) v.push_back(Num(e[key]));
+  };
+  keep("speed_fraction", es.speed_fraction);
+  keep("transition_speed_fraction", es.transition_fraction);
+  keep("margin_min_after_m", es.margin_min);
+  keep("margin_positive_after", es.margin_positive);
+  keep("margin_positive_before", es.margin_positive_before);
+  keep("load_change_delay_s", es.delay);
+  if (e.contains("frequency_error_after") && e["frequency_error_after"].is_number())
+    es.frequency_after.push_back(Num(e["frequency_error_after"]));
+  if (e.contains("timing_error_after") && e["timing_error_after"].is_number())
+    es.timing_after.push_back(Num(e["timing_error_after"]));
+  if (e["reconverged"].get<bool>()) {
+    ++es.reconverged;
+    const double p = Num(e["reconvergence_periods"]);
+    es.periods.push_back(p);
+    es.times.push_back(Num(e["reconvergence_time"]));
+    es.seconds.push_back(Num(e["reconvergence_s"]));
+    if (p <= es.max_periods) ++es.within;
+  }
+}
+
+/// Adds run `r` of the scenario to its figures `s`.
+void AddRun(const io::Json& r, ScenarioStats& s) {
+  ++s.runs;
+  const std::string status = r["status"];
+  if (status == "ok") ++s.ok;
+  if (status == "diverged") ++s.diverged;
+  if (status == "failed") {
+    ++s.failed;
+    s.failures.push_back(fmt::format("seed {}: {}", r["seed"].dump(), r["reason"].get<std::string>()));
+  }
+  if (status == "diverged") s.failures.push_back(fmt::format("seed {}: diverged — {}", r["seed"].dump(), r["reason"].get<std::string>()));
+  if (r["converged_initially"].get<bool>()) {
+    ++s.converged;
+    s.conv_times.push_back(Num(r["initial_convergence_time"]));
+    s.conv_periods.push_back(Num(r["initial_convergence_periods"]));
+    s.conv_seconds.push_back(Num(r["initial_convergence_s"]));
+  }
+  if (r.contains("icr_transient")) {
+    s.icr_transient += r["icr_transient"]["total"].get<long>();
+    s.cycles_transient += r["icr_transient"]["cycles"].get<long>();
+    s.icr_converged += r["icr_converged"]["total"].get<long>();
+    s.cycles_converged += r["icr_converged"]["cycles"].get<long>();
+  }
+  for (std::size_t k = 0; k < s.events.size() && k < r["events"].size(); ++k) AddEventRun(r["events"][k], s.events[k]);
+}
+
 std::vector<ScenarioStats> Aggregate(const io::Json& results) {
   std::vector<ScenarioStats> out;
   std::map<std::string, std::size_t> by_name;
   for (const io::Json& sc : results["suite"]["scenarios"]) {
-    ScenarioStats s;
-    s.name = sc["name"];
-    s.description = sc["description"];
-    s.cpg = sc["cpg"];
-    s.gait = sc["gait"];
-    s.mode = sc["mode"];
-    s.time_unit = sc["time_unit"];
-    s.cpg_time_per_second = sc["cpg_time_per_second"];
-    if (sc.contains("adapt")) s.adapt = sc["adapt"];
-    if (sc.contains("variant") && sc["variant"].is_object()) {
-      s.variant = sc["variant"]["name"];
-      s.group = sc["variant"]["group"];
-    }
-    for (const io::Json& e : sc["events"]) {
-      EventStats es;
-      if (e.contains("speed_target")) {
-        es.speed_target = true;
-        es.speed_cycles = e["speed_target"]["cycles"];
-      }
-      es.label = e["label"];
-      es.at = e["at"];
-      es.max_periods = sc["thresholds"]["max_reconvergence_periods"];
-      s.events.push_back(es);
-    }
+    ScenarioStats s = NewScenarioStats(sc);
     by_name[s.name] = out.size();
     out.push_back(std::move(s));
   }
   for (const io::Json& r : results["runs"]) {
     auto it = by_name.find(r["scenario"].get<std::string>());
-    if (it == by_name.end()) continue;
-    ScenarioStats& s = out[it->second];
-    ++s.runs;
-    const std::string status = r["status"];
-    if (status == "ok") ++s.ok;
-    if (status == "diverged") ++s.diverged;
-    if (status == "failed") {
-      ++s.failed;
-      s.failures.push_back(fmt::format("seed {}: {}", r["seed"].dump(), r["reason"].get<std::string>()));
-    }
-    if (status == "diverged") s.failures.push_back(fmt::format("seed {}: diverged — {}", r["seed"].dump(), r["reason"].get<std::string>()));
-    if (r["converged_initially"].get<bool>()) {
-      ++s.converged;
-      s.conv_times.push_back(Num(r["initial_convergence_time"]));
-      s.conv_periods.push_back(Num(r["initial_convergence_periods"]));
-      s.conv_seconds.push_back(Num(r["initial_convergence_s"]));
-    }
-    if (r.contains("icr_transient")) {
-      s.icr_transient += r["icr_transient"]["total"].get<long>();
-      s.cycles_transient += r["icr_transient"]["cycles"].get<long>();
-      s.icr_converged += r["icr_converged"]["total"].get<long>();
-      s.cycles_converged += r["icr_converged"]["cycles"].get<long>();
-    }
-    for (std::size_t k = 0; k < s.events.size() && k < r["events"].size(); ++k) {
-      const io::Json& e = r["events"][k];
-      EventStats& es = s.events[k];
-      ++es.runs;
-      if (!e["reached"].get<bool>()) continue;
-      ++es.reached;
-      es.icr_recovery += e["icr_recovery"]["total"].get<long>();
-      es.cycles_recovery += e["icr_recovery"]["cycles"].get<long>();
-      es.icr_reconverged += e["icr_reconverged"]["total"].get<long>();
-      es.cycles_reconverged += e["icr_reconverged"]["cycles"].get<long>();
-      if (e["distance_before_m"].is_number()) es.distance_before.push_back(Num(e["distance_before_m"]));
-      if (e["distance_after_m"].is_number()) es.distance_after.push_back(Num(e["distance_after_m"]));
-      if (e["speed_before_mps"].is_number()) es.speed_before.push_back(Num(e["speed_before_mps"]));
-      if (e["speed_after_mps"].is_number()) es.speed_after.push_back(Num(e["speed_after_mps"]));
-      if (e["distance_lost_m"].is_number()) es.distance_lost.push_back(Num(e["distance_lost_m"]));
-      if (e["distance_lost_percent"].is_number()) es.distance_lost_percent.push_back(Num(e["distance_lost_percent"]));
-      es.falls += e["fell_after"].get<bool>();
-      auto keep = [&](const char* key, std::vector<double>& v) {
-        if (e.contains(key) && e[key].is_number()) v.push_back(Num(e[key]));
-      };
-      keep("speed_fraction", es.speed_fraction);
-      keep("transition_speed_fraction", es.transition_fraction);
-      keep("margin_min_after_m", es.margin_min);
-      keep("margin_positive_after", es.margin_positive);
-      keep("margin_positive_before", es.margin_positive_before);
-      keep("load_change_delay_s", es.delay);
-      if (e.contains("frequency_error_after") && e["frequency_error_after"].is_number())
-        es.frequency_after.push_back(Num(e["frequency_error_after"]));
-      if (e.contains("timing_error_after") && e["timing_error_after"].is_number())
-        es.timing_after.push_back(Num(e["timing_error_after"]));
-      if (e["reconverged"].get<bool>()) {
-        ++es.reconverged;
-        const double p = Num(e["reconvergence_periods"]);
-        es.periods.push_back(p);
-        es.times.push_back(Num(e["reconvergence_time"]));
-        es.seconds.push_back(Num(e["reconvergence_s"]));
-        if (p <= es.max_periods) ++es.within;
-      }
-    }
+    if (it != by_name.end()) AddRun(r, out[it->second]);
   }
   // Verdicts are not computed here: checks.cpp evaluates every check once (EvaluateChecks).
   return out;
@@ -721,6 +731,135 @@ std::string IcrHtml(const std::vector<ScenarioStats>& st) {
   return h + "</table>\n";
 }
 
+/// A verdict as a table cell, coloured by its outcome.
+std::string HtmlCell(const VerdictCell& v) { return fmt::format("<td class=\"{}\">{}</td>", v.css, Html(v.text)); }
+
+/// The table of convergence from a random start, one row per scenario.
+std::string ConvergenceHtml(const std::vector<ScenarioStats>& st, const Evaluation& ev) {
+  std::string h;
+  h += "<h2>Convergence from a random start</h2>\n<table id=\"summary\"><tr><th>Scenario</th><th>CPG</th><th>Gait</th><th>Mode</th>"
+       "<th>Runs</th><th>Converged</th><th>Median time (CPG units)</th><th>Median periods</th><th>Median s</th><th>Diverged</th>"
+       "<th>Failed</th><th>Verdict</th></tr>\n";
+  for (const auto& s : st)
+    h += fmt::format("<tr><td><a href=\"#{0}\">{0}</a></td><td>{1}</td><td>{2}</td><td>{3}</td><td>{4}</td><td>{5}</td><td>{6}</td>"
+                     "<td>{7}</td><td>{8}</td><td>{9}</td><td>{10}</td>{11}</tr>\n",
+                     Html(s.name), s.cpg, s.gait, s.mode, s.runs, Percent(s.converged, s.runs), Fmt(Median(s.conv_times)),
+                     Fmt(Median(s.conv_periods)), Fmt(Median(s.conv_seconds)), s.diverged, s.failed, HtmlCell(ScenarioCell(ev, s.name)));
+  return h + "</table>\n";
+}
+
+/// How often random initialisations reach each gait, per CPG and gait.
+std::string ReachHtml(const std::vector<ScenarioStats>& st) {
+  std::string h = "<h2>How often random initialisations reach each gait</h2>\n<table><tr><th>CPG</th><th>Gait</th><th>Converged runs</th></tr>\n";
+  for (const auto& [key, c] : ReachTable(st))
+    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", key.first, key.second, Percent(c.first, c.second));
+  return h + "</table>\n";
+}
+
+/// Re-convergence after each event, one row per scenario and event.
+std::string EventsHtml(const std::vector<ScenarioStats>& st, const Evaluation& ev) {
+  std::string h = "<h2>Re-convergence after each event</h2>\n<table id=\"events\"><tr><th>Scenario</th><th>Event</th><th>At</th>"
+       "<th>Re-converged</th><th>Within limit</th><th>Median time (CPG units)</th><th>Median periods</th><th>Max periods</th>"
+       "<th>Median s</th><th>ICR/cycle recovery → after</th><th>Distance before → after (m)</th><th>Falls</th><th>Verdict</th></tr>\n";
+  for (const auto& s : st)
+    for (std::size_t k = 0; k < s.events.size(); ++k) {
+      const auto& e = s.events[k];
+      const VerdictCell verdict = CheckCell(ev, s.name, ReconvergenceCheckName(static_cast<int>(k), e.label));
+      const double max_p = e.periods.empty() ? std::nan("") : *std::max_element(e.periods.begin(), e.periods.end());
+      h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} (≤ {} T)</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+                       "<td>{} → {}</td><td>{} → {}</td><td>{}</td>{}</tr>\n",
+                       Html(s.name), Html(e.label), Fmt(e.at, 6), e.reconverged == 0 && e.reached > 0 ? "never" : Percent(e.reconverged, e.reached),
+                       Percent(e.within, e.runs), Fmt(e.max_periods, 6), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
+                       Fmt(Median(e.seconds)), Fmt(PerCycle(e.icr_recovery, e.cycles_recovery)), Fmt(PerCycle(e.icr_reconverged, e.cycles_reconverged)), Fmt(Median(e.distance_before)),
+                       Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", HtmlCell(verdict));
+    }
+  return h + "</table>\n";
+}
+
+/// Every check with its verdict and reason.
+std::string ChecksHtml(const Evaluation& ev) {
+  std::string h;
+  h += "<h2>Checks</h2>\n<p>FAIL and XPASS fail the run; XFAIL is a known finding marked <code>expect: fail</code> in the "
+       "suite; PENDING is decided when the shards are merged.</p>\n<table id=\"checks\"><tr><th>Scenario</th><th>Check</th>"
+       "<th>Verdict</th><th>Reason</th></tr>\n";
+  for (const Check& c : ev.checks)
+    h += fmt::format("<tr><td>{}</td><td>{}</td>{}<td>{}</td></tr>\n", Html(c.scenario), Html(c.name),
+                     HtmlCell({std::string(OutcomeName(c.outcome)), Css(c.outcome)}), Html(c.reason));
+  h += "</table>\n";
+  return h;
+}
+
+/// The plots around each event of traced run `r` of scenario `sc` (`current` is its name, `trace`
+/// its trace relative to the plots' folder).
+std::string EventPlotsHtml(Plotter& plotter, const io::Json& sc, const io::Json& r, const std::string& current, const fs::path& trace) {
+  const std::string unit = sc["time_unit"];
+  const double duration = sc["duration"];
+  std::string h;
+    const double before = sc["plot_window"][0], after = sc["plot_window"][1];
+    for (std::size_t k = 0; k < sc["events"].size(); ++k) {
+      const io::Json& e = sc["events"][k];
+      const io::Json& er = r["events"][k];
+      const double at = e["at"];
+      const std::string outcome = er["reconverged"].get<bool>()
+                                      ? fmt::format("re-converged after {} {} ({} periods)", Fmt(Num(er["reconvergence_time"])), unit,
+                                                    Fmt(Num(er["reconvergence_periods"])))
+                                      : (er["reached"].get<bool>() ? "never re-converged within its window" : "not reached");
+      h += plotter.Plot(LearningPlot(trace, std::max(0.0, at - before), std::min(duration, at + after), {at}, unit, 3),
+                        fmt::format("{} seed {}: around '{}' at {} {} — {}", current, r["seed"].dump(), e["label"].get<std::string>(),
+                                    Fmt(at), unit, outcome),
+                        620);
+      if (sc["mode"] == "world") {
+        const double end = er["window_end"];
+        // A leg loss: the gait walked after it, on the legs the controller was told carry load.
+        std::string after_title = "end of the window";
+        if (er.contains("load_mask_after") && er["load_mask_after"].is_number_integer() && er["load_mask_after"].get<int>() != 63) {
+          std::string legs;
+          for (int i = 0; i < 6; ++i)
+            if ((er["load_mask_after"].get<int>() >> i) & 1) legs += fmt::format("{}{}", legs.empty() ? "" : ",", i + 1);
+          after_title = fmt::format("after: walking on legs {}", legs);
+        }
+        h += plotter.Plot(GaitDiagram(trace, std::max(0.0, at - before), at, std::max(at, end - before), end, after_title),
+                          fmt::format("{} seed {}: feet on the ground (squares) before '{}' and at the end of its window", current,
+                                      r["seed"].dump(), e["label"].get<std::string>()),
+                          360);
+      }
+    }
+  return h;
+}
+
+/// The plots of every traced run (placeholders that Plotter::Render replaces) and the 3D replays
+/// of world runs.
+std::string RunPlotsHtml(const io::Json& results, const fs::path& dir, Plotter& plotter) {
+  std::map<std::string, io::Json> scenarios;
+  for (const io::Json& sc : results["suite"]["scenarios"]) scenarios[sc["name"]] = sc;
+  std::string h, current;
+  int replays = 0;
+  for (const io::Json& r : results["runs"]) {
+    const std::string trace_name = r["trace"];
+    if (trace_name.empty()) continue;
+    const io::Json& sc = scenarios[r["scenario"]];
+    // Relative to the folder gnuplot runs in (Plotter): no user path in a script.
+    const fs::path trace = fs::path("..") / trace_name;
+    const std::string unit = sc["time_unit"];
+    const double duration = sc["duration"];
+    if (r["scenario"] != current) {
+      current = r["scenario"];
+      h += fmt::format("<h2 id=\"{0}\">Scenario {0}</h2>\n<p>{1}</p>\n", Html(current), Html(sc["description"]));
+    }
+    std::vector<double> marks;
+    for (const io::Json& e : sc["events"]) marks.push_back(e["at"]);
+    h += fmt::format("<h3>Seed {} — status {}</h3>\n", r["seed"].dump(), Html(r["status"]));
+    h += plotter.Plot(LearningPlot(trace, 0, duration, marks, unit, 10),
+                      fmt::format("{} seed {}: the whole run (events dashed red)", current, r["seed"].dump()), 620);
+    h += EventPlotsHtml(plotter, sc, r, current, trace);
+    if (sc["mode"] == "world")
+      h += plotter.Plot(PathPlot(trace), fmt::format("{} seed {}: body path seen from above", current, r["seed"].dump()), 420);
+    if (sc["mode"] == "world") h += RunReplayHtml(sc, r, dir, ++replays);  // the 3D replay (replay.cpp)
+  }
+  if (replays > 0) h += ReplayScriptsHtml();
+  return h;
+}
+
 }  // namespace
 
 std::string WallTimeText(const io::Json& results) {
@@ -820,105 +959,19 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
   h += fmt::format("<h1>Robustness suite <code>{}</code></h1>\n<p>{}</p>\n<p>{}</p>\n<p>{}</p>\n",
                    Html(results["suite"]["name"]), Html(results["suite"]["description"]), Html(Header(results)), Html(kTimeNote));
   h += fmt::format("<p id=\"headline\" class=\"{}\"><b>{}</b></p>\n", ev.Passed() ? "pass" : "fail", Html(ev.Headline()));
-  auto cell = [](const VerdictCell& v) { return fmt::format("<td class=\"{}\">{}</td>", v.css, Html(v.text)); };
-  h += "<h2>Convergence from a random start</h2>\n<table id=\"summary\"><tr><th>Scenario</th><th>CPG</th><th>Gait</th><th>Mode</th>"
-       "<th>Runs</th><th>Converged</th><th>Median time (CPG units)</th><th>Median periods</th><th>Median s</th><th>Diverged</th>"
-       "<th>Failed</th><th>Verdict</th></tr>\n";
-  for (const auto& s : st)
-    h += fmt::format("<tr><td><a href=\"#{0}\">{0}</a></td><td>{1}</td><td>{2}</td><td>{3}</td><td>{4}</td><td>{5}</td><td>{6}</td>"
-                     "<td>{7}</td><td>{8}</td><td>{9}</td><td>{10}</td>{11}</tr>\n",
-                     Html(s.name), s.cpg, s.gait, s.mode, s.runs, Percent(s.converged, s.runs), Fmt(Median(s.conv_times)),
-                     Fmt(Median(s.conv_periods)), Fmt(Median(s.conv_seconds)), s.diverged, s.failed, cell(ScenarioCell(ev, s.name)));
-  h += "</table>\n<h2>How often random initialisations reach each gait</h2>\n<table><tr><th>CPG</th><th>Gait</th><th>Converged runs</th></tr>\n";
-  for (const auto& [key, c] : ReachTable(st))
-    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", key.first, key.second, Percent(c.first, c.second));
-  h += "</table>\n<h2>Re-convergence after each event</h2>\n<table id=\"events\"><tr><th>Scenario</th><th>Event</th><th>At</th>"
-       "<th>Re-converged</th><th>Within limit</th><th>Median time (CPG units)</th><th>Median periods</th><th>Max periods</th>"
-       "<th>Median s</th><th>ICR/cycle recovery → after</th><th>Distance before → after (m)</th><th>Falls</th><th>Verdict</th></tr>\n";
-  for (const auto& s : st)
-    for (std::size_t k = 0; k < s.events.size(); ++k) {
-      const auto& e = s.events[k];
-      const VerdictCell verdict = CheckCell(ev, s.name, ReconvergenceCheckName(static_cast<int>(k), e.label));
-      const double max_p = e.periods.empty() ? std::nan("") : *std::max_element(e.periods.begin(), e.periods.end());
-      h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} (≤ {} T)</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-                       "<td>{} → {}</td><td>{} → {}</td><td>{}</td>{}</tr>\n",
-                       Html(s.name), Html(e.label), Fmt(e.at, 6), e.reconverged == 0 && e.reached > 0 ? "never" : Percent(e.reconverged, e.reached),
-                       Percent(e.within, e.runs), Fmt(e.max_periods, 6), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
-                       Fmt(Median(e.seconds)), Fmt(PerCycle(e.icr_recovery, e.cycles_recovery)), Fmt(PerCycle(e.icr_reconverged, e.cycles_reconverged)), Fmt(Median(e.distance_before)),
-                       Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", cell(verdict));
-    }
-  h += "</table>\n";
+  h += ConvergenceHtml(st, ev);
+  h += ReachHtml(st);
+  h += EventsHtml(st, ev);
   h += SideBySideHtml(st, ev);
-  h += "<h2>Checks</h2>\n<p>FAIL and XPASS fail the run; XFAIL is a known finding marked <code>expect: fail</code> in the "
-       "suite; PENDING is decided when the shards are merged.</p>\n<table id=\"checks\"><tr><th>Scenario</th><th>Check</th>"
-       "<th>Verdict</th><th>Reason</th></tr>\n";
-  for (const Check& c : ev.checks)
-    h += fmt::format("<tr><td>{}</td><td>{}</td>{}<td>{}</td></tr>\n", Html(c.scenario), Html(c.name),
-                     cell({std::string(OutcomeName(c.outcome)), Css(c.outcome)}), Html(c.reason));
-  h += "</table>\n";
+  h += ChecksHtml(ev);
   h += IcrHtml(st);
   h += WorldEventsHtml(st);
   h += LegLossHtml(st);
-
   // Plots of the traced runs.
   const fs::path plot_dir = dir / ".plots";
   fs::create_directories(plot_dir);
   Plotter plotter{plot_dir, 0, {}};
-  std::map<std::string, io::Json> scenarios;
-  for (const io::Json& sc : results["suite"]["scenarios"]) scenarios[sc["name"]] = sc;
-  std::string current;
-  int replays = 0;
-  for (const io::Json& r : results["runs"]) {
-    const std::string trace_name = r["trace"];
-    if (trace_name.empty()) continue;
-    const io::Json& sc = scenarios[r["scenario"]];
-    // Relative to the folder gnuplot runs in (Plotter): no user path in a script.
-    const fs::path trace = fs::path("..") / trace_name;
-    const std::string unit = sc["time_unit"];
-    const double duration = sc["duration"];
-    if (r["scenario"] != current) {
-      current = r["scenario"];
-      h += fmt::format("<h2 id=\"{0}\">Scenario {0}</h2>\n<p>{1}</p>\n", Html(current), Html(sc["description"]));
-    }
-    std::vector<double> marks;
-    for (const io::Json& e : sc["events"]) marks.push_back(e["at"]);
-    h += fmt::format("<h3>Seed {} — status {}</h3>\n", r["seed"].dump(), Html(r["status"]));
-    h += plotter.Plot(LearningPlot(trace, 0, duration, marks, unit, 10),
-                      fmt::format("{} seed {}: the whole run (events dashed red)", current, r["seed"].dump()), 620);
-    const double before = sc["plot_window"][0], after = sc["plot_window"][1];
-    for (std::size_t k = 0; k < sc["events"].size(); ++k) {
-      const io::Json& e = sc["events"][k];
-      const io::Json& er = r["events"][k];
-      const double at = e["at"];
-      const std::string outcome = er["reconverged"].get<bool>()
-                                      ? fmt::format("re-converged after {} {} ({} periods)", Fmt(Num(er["reconvergence_time"])), unit,
-                                                    Fmt(Num(er["reconvergence_periods"])))
-                                      : (er["reached"].get<bool>() ? "never re-converged within its window" : "not reached");
-      h += plotter.Plot(LearningPlot(trace, std::max(0.0, at - before), std::min(duration, at + after), {at}, unit, 3),
-                        fmt::format("{} seed {}: around '{}' at {} {} — {}", current, r["seed"].dump(), e["label"].get<std::string>(),
-                                    Fmt(at), unit, outcome),
-                        620);
-      if (sc["mode"] == "world") {
-        const double end = er["window_end"];
-        // A leg loss: the gait walked after it, on the legs the controller was told carry load.
-        std::string after_title = "end of the window";
-        if (er.contains("load_mask_after") && er["load_mask_after"].is_number_integer() && er["load_mask_after"].get<int>() != 63) {
-          std::string legs;
-          for (int i = 0; i < 6; ++i)
-            if ((er["load_mask_after"].get<int>() >> i) & 1) legs += fmt::format("{}{}", legs.empty() ? "" : ",", i + 1);
-          after_title = fmt::format("after: walking on legs {}", legs);
-        }
-        h += plotter.Plot(GaitDiagram(trace, std::max(0.0, at - before), at, std::max(at, end - before), end, after_title),
-                          fmt::format("{} seed {}: feet on the ground (squares) before '{}' and at the end of its window", current,
-                                      r["seed"].dump(), e["label"].get<std::string>()),
-                          360);
-      }
-    }
-    if (sc["mode"] == "world")
-      h += plotter.Plot(PathPlot(trace), fmt::format("{} seed {}: body path seen from above", current, r["seed"].dump()), 420);
-    if (sc["mode"] == "world") h += RunReplayHtml(sc, r, dir, ++replays);  // the 3D replay (replay.cpp)
-  }
-  if (replays > 0) h += ReplayScriptsHtml();
+  h += RunPlotsHtml(results, dir, plotter);
   h += fmt::format("<h2>Reproduce</h2><p>Suite file <code>{}</code>; every run's configuration and seed are in results.json.</p>\n"
                    "<details><summary>Suite file</summary><pre>{}</pre></details>\n</body></html>\n",
                    Html(results["suite"]["source"]), Html(results["suite"]["text"]));
