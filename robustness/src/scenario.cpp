@@ -654,6 +654,76 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
 /// A scenario with `variants: [a, b, ...]`: one Scenario per variant, named NAME.VARIANT, with the
 /// expected failures of `variant_expect` (marks on the scenario's own events or thresholds would
 /// not say which variant they are about, so they are refused here).
+/// The names of `variants:` (`list`), each a known controller variant, none twice.
+std::vector<std::string> ParseVariantList(const Reader& r, const YAML::Node& list, const std::string& f) {
+  std::vector<std::string> variants;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string vf = fmt::format("{}.variants[{}]", f, k);
+    const std::string v = r.String(list[k], vf);
+    if (FindControllerVariant(v) == nullptr)
+      r.Fail(list[k], vf, fmt::format("unknown controller variant '{}' (expected one of: {})", v, ControllerVariantNames()));
+    if (std::find(variants.begin(), variants.end(), v) != variants.end())
+      r.Fail(list[k], vf, fmt::format("'{}' is listed twice", v));
+    variants.push_back(v);
+  }
+  return variants;
+}
+
+/// With `variants`, an expected failure on the scenario's own thresholds or events would not say
+/// which variant it is about: refused (variant_expect says it).
+void RefuseSharedMarks(const Reader& r, const YAML::Node& n, const std::string& f) {
+  const char* per_variant = "with 'variants', mark an expected failure for one variant under variant_expect.VARIANT";
+  if (const YAML::Node t = n["thresholds"]; t && t.IsMap() && (t["expect"] || t["reason"]))
+    r.Fail(t["expect"] ? t["expect"] : t["reason"], f + ".thresholds.expect", per_variant);
+  const YAML::Node events = n["events"];
+  if (events && events.IsSequence())
+    for (std::size_t k = 0; k < events.size(); ++k)
+      if (events[k].IsMap() && (events[k]["expect"] || events[k]["reason"]))
+        r.Fail(events[k]["expect"] ? events[k]["expect"] : events[k]["reason"], fmt::format("{}.events[{}].expect", f, k),
+               per_variant);
+}
+
+/// `variant_expect` names only variants of the list.
+void CheckVariantMarks(const Reader& r, const YAML::Node& marks, const std::string& f, const std::vector<std::string>& variants) {
+  r.RequireMap(marks, f + ".variant_expect");
+  std::vector<std::string_view> keys(variants.begin(), variants.end());
+  for (const auto& kv : marks) {
+    const std::string v = kv.first.Scalar();
+    if (std::find(variants.begin(), variants.end(), v) == variants.end()) {
+      std::string allowed;
+      for (const auto& x : variants) allowed += fmt::format("{}{}", allowed.empty() ? "" : ", ", x);
+      r.Fail(kv.first, f + ".variant_expect." + v,
+             fmt::format("'{}' is not one of this scenario's variants (expected one of: {})", v, allowed));
+    }
+  }
+  r.AllowKeys(marks, f + ".variant_expect", keys);
+}
+
+/// The expected failures `m` (field `mf`) of one variant, on its scenario `sc`.
+void ApplyVariantMarks(const Reader& r, const YAML::Node& m, const std::string& mf, Scenario& sc) {
+  r.RequireMap(m, mf);
+  r.AllowKeys(m, mf, {"convergence", "events"});
+  if (m["convergence"]) {
+    r.RequireMap(m["convergence"], mf + ".convergence");
+    r.AllowKeys(m["convergence"], mf + ".convergence", {"expect", "reason"});
+    sc.thresholds.convergence = r.Expect(m["convergence"], mf + ".convergence");
+  }
+  if (const YAML::Node em = m["events"]) {
+    r.RequireMap(em, mf + ".events");
+    std::set<long> seen;
+    for (const auto& kv : em) {
+      const std::string ef = mf + ".events." + kv.first.Scalar();
+      if (sc.events.empty()) r.Fail(kv.first, ef, "the scenario has no events");
+      // Numbered as in the check names: 1 is the first event.
+      const long number = r.Integer(kv.first, ef, 1, static_cast<long>(sc.events.size()));
+      if (!seen.insert(number).second) r.Fail(kv.first, ef, "given twice");
+      r.RequireMap(kv.second, ef);
+      r.AllowKeys(kv.second, ef, {"expect", "reason"});
+      sc.events[static_cast<std::size_t>(number - 1)].expect = r.Expect(kv.second, ef);
+    }
+  }
+}
+
 std::vector<Scenario> ParseVariants(const Reader& r, const YAML::Node& n, const YAML::Node& defaults, const std::string& field) {
   r.RequireMap(n, field);
   r.AllowKeys(n, field, kScenarioKeys);
@@ -666,70 +736,15 @@ std::vector<Scenario> ParseVariants(const Reader& r, const YAML::Node& n, const 
     r.Fail(list, f + ".variants",
            fmt::format("expected a non-empty list of controller variants ({}), got {}", ControllerVariantNames(),
                        Reader::Show(list)));
-  std::vector<std::string> variants;
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    const std::string vf = fmt::format("{}.variants[{}]", f, k);
-    const std::string v = r.String(list[k], vf);
-    if (FindControllerVariant(v) == nullptr)
-      r.Fail(list[k], vf, fmt::format("unknown controller variant '{}' (expected one of: {})", v, ControllerVariantNames()));
-    if (std::find(variants.begin(), variants.end(), v) != variants.end())
-      r.Fail(list[k], vf, fmt::format("'{}' is listed twice", v));
-    variants.push_back(v);
-  }
-  // Expected failures belong to one variant.
-  const char* per_variant = "with 'variants', mark an expected failure for one variant under variant_expect.VARIANT";
-  if (const YAML::Node t = n["thresholds"]; t && t.IsMap() && (t["expect"] || t["reason"]))
-    r.Fail(t["expect"] ? t["expect"] : t["reason"], f + ".thresholds.expect", per_variant);
-  const YAML::Node events = n["events"];
-  if (events && events.IsSequence())
-    for (std::size_t k = 0; k < events.size(); ++k)
-      if (events[k].IsMap() && (events[k]["expect"] || events[k]["reason"]))
-        r.Fail(events[k]["expect"] ? events[k]["expect"] : events[k]["reason"], fmt::format("{}.events[{}].expect", f, k),
-               per_variant);
+  const std::vector<std::string> variants = ParseVariantList(r, list, f);
+  RefuseSharedMarks(r, n, f);
   const YAML::Node marks = n["variant_expect"];
-  if (marks) {
-    r.RequireMap(marks, f + ".variant_expect");
-    std::vector<std::string_view> keys(variants.begin(), variants.end());
-    for (const auto& kv : marks) {
-      const std::string v = kv.first.Scalar();
-      if (std::find(variants.begin(), variants.end(), v) == variants.end()) {
-        std::string allowed;
-        for (const auto& x : variants) allowed += fmt::format("{}{}", allowed.empty() ? "" : ", ", x);
-        r.Fail(kv.first, f + ".variant_expect." + v,
-               fmt::format("'{}' is not one of this scenario's variants (expected one of: {})", v, allowed));
-      }
-    }
-    r.AllowKeys(marks, f + ".variant_expect", keys);
-  }
+  if (marks) CheckVariantMarks(r, marks, f, variants);
   std::vector<Scenario> out;
   for (const std::string& v : variants) {
     Scenario sc = ParseScenario(r, n, defaults, field, v);
     sc.name = sc.group + "." + v;
-    if (marks && marks[v]) {
-      const YAML::Node m = marks[v];
-      const std::string mf = f + ".variant_expect." + v;
-      r.RequireMap(m, mf);
-      r.AllowKeys(m, mf, {"convergence", "events"});
-      if (m["convergence"]) {
-        r.RequireMap(m["convergence"], mf + ".convergence");
-        r.AllowKeys(m["convergence"], mf + ".convergence", {"expect", "reason"});
-        sc.thresholds.convergence = r.Expect(m["convergence"], mf + ".convergence");
-      }
-      if (const YAML::Node em = m["events"]) {
-        r.RequireMap(em, mf + ".events");
-        std::set<long> seen;
-        for (const auto& kv : em) {
-          const std::string ef = mf + ".events." + kv.first.Scalar();
-          if (sc.events.empty()) r.Fail(kv.first, ef, "the scenario has no events");
-          // Numbered as in the check names: 1 is the first event.
-          const long number = r.Integer(kv.first, ef, 1, static_cast<long>(sc.events.size()));
-          if (!seen.insert(number).second) r.Fail(kv.first, ef, "given twice");
-          r.RequireMap(kv.second, ef);
-          r.AllowKeys(kv.second, ef, {"expect", "reason"});
-          sc.events[static_cast<std::size_t>(number - 1)].expect = r.Expect(kv.second, ef);
-        }
-      }
-    }
+    if (marks && marks[v]) ApplyVariantMarks(r, marks[v], f + ".variant_expect." + v, sc);
     out.push_back(std::move(sc));
   }
   return out;
