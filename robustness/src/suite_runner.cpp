@@ -468,9 +468,10 @@ io::Json ComparableResults(const io::Json& results) {
   return j;
 }
 
-io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out, bool force) {
-  if (dirs.empty()) throw ResultsError("merge: expected at least one results folder");
-  // --out must not be an input, nor hold one: it is replaced whole.
+namespace {
+
+/// `out` must not be an input folder, nor hold one: it is replaced whole.
+void RefuseOutAmongInputs(const std::vector<fs::path>& dirs, const fs::path& out) {
   const fs::path real_out = fs::weakly_canonical(RealOut(out));
   for (const fs::path& d : dirs) {
     std::error_code ec;
@@ -479,6 +480,41 @@ io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out, bo
     if (o_end == real_out.end())
       throw OutFolderError(fmt::format("--out '{}': is the input folder '{}' or contains it (merge into a new folder)", out.string(), d.string()));
   }
+}
+
+/// Results `j` (from `file`) come from the same suite, version and plan as `merged` (from `first`).
+void CheckSameSuite(const io::Json& j, const io::Json& merged, const std::string& file, const fs::path& first) {
+  // The same suite may be read from different paths on different machines: compare the rest.
+  io::Json a = j["suite"], b = merged["suite"];
+  a.erase("source");
+  b.erase("source");
+  if (a != b) throw ResultsError(fmt::format("{}: suite: comes from a different suite than {}", file, first.string()));
+  if (j["version"] != merged["version"] || j["commit"] != merged["commit"])
+    throw ResultsError(fmt::format("{}: version: comes from gaitgen {} ({}), {} from {} ({})", file, j["version"].dump(),
+                                   j["commit"].dump(), first.string(), merged["version"].dump(), merged["commit"].dump()));
+  if (j["total_runs"] != merged["total_runs"])
+    throw ResultsError(fmt::format("{}: total_runs: {}, but {} has {}", file, j["total_runs"].dump(), first.string(),
+                                   merged["total_runs"].dump()));
+}
+
+/// Every run of the suite's `total` is among `runs`; else the missing ones are named (the first ten).
+void RequireEveryRun(const std::map<long, io::Json>& runs, long total) {
+  std::string missing;
+  long n_missing = 0;
+  for (long i = 0; i < total; ++i)
+    if (!runs.count(i)) {
+      if (n_missing++ < 10) missing += fmt::format(" {}", i);
+    }
+  if (n_missing > 0)
+    throw ResultsError(fmt::format("merge: {} of {} runs are missing (runs{}{}); merge every shard", n_missing, total, missing,
+                                   n_missing > 10 ? " ..." : ""));
+}
+
+}  // namespace
+
+io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out, bool force) {
+  if (dirs.empty()) throw ResultsError("merge: expected at least one results folder");
+  RefuseOutAmongInputs(dirs, out);
   CheckOutFolder(out, force, std::nullopt);
   const StopSignals signals;
 
@@ -501,17 +537,7 @@ io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out, bo
     if (merged.is_null()) {
       merged = j;
     } else {
-      // The same suite may be read from different paths on different machines: compare the rest.
-      io::Json a = j["suite"], b = merged["suite"];
-      a.erase("source");
-      b.erase("source");
-      if (a != b) throw ResultsError(fmt::format("{}: suite: comes from a different suite than {}", file, dirs.front().string()));
-      if (j["version"] != merged["version"] || j["commit"] != merged["commit"])
-        throw ResultsError(fmt::format("{}: version: comes from gaitgen {} ({}), {} from {} ({})", file, j["version"].dump(),
-                                       j["commit"].dump(), dirs.front().string(), merged["version"].dump(), merged["commit"].dump()));
-      if (j["total_runs"] != merged["total_runs"])
-        throw ResultsError(fmt::format("{}: total_runs: {}, but {} has {}", file, j["total_runs"].dump(), dirs.front().string(),
-                                       merged["total_runs"].dump()));
+      CheckSameSuite(j, merged, file, dirs.front());
     }
     for (const io::Json& r : j["runs"]) {
       const long index = r["index"].get<long>();
@@ -530,15 +556,7 @@ io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out, bo
     wall += j["execution"]["wall_time_s"].get<double>();
   }
   const long total = merged["total_runs"].get<long>();
-  std::string missing;
-  long n_missing = 0;
-  for (long i = 0; i < total; ++i)
-    if (!runs.count(i)) {
-      if (n_missing++ < 10) missing += fmt::format(" {}", i);
-    }
-  if (n_missing > 0)
-    throw ResultsError(fmt::format("merge: {} of {} runs are missing (runs{}{}); merge every shard", n_missing, total, missing,
-                                   n_missing > 10 ? " ..." : ""));
+  RequireEveryRun(runs, total);
   io::Json list = io::Json::array();
   for (auto& [i, r] : runs) list.push_back(r);
   merged["runs"] = list;
