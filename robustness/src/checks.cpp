@@ -76,11 +76,14 @@ io::Json Definition(const io::Json& sc) {
   return d;
 }
 
-std::string Share(int k, int n) { return n > 0 ? fmt::format("{}/{} ({:.0f}%)", k, n, 100.0 * k / n) : fmt::format("{}/{}", k, n); }
+std::string Share(int k, int n) {
+  return n > 0 ? fmt::format("{}/{} ({:.0f}%)", k, n, 100.0 * k / n) : fmt::format("{}/{}", k, n);
+}
 
 bool AtLeast(int k, double fraction, int n) { return static_cast<double>(k) >= fraction * static_cast<double>(n) - 1e-9; }
 
-Check Decide(const std::string& scenario, std::string name, int event, bool met, const Expectation& expect, const std::string& measured) {
+Check Decide(const std::string& scenario, std::string name, int event, bool met, const Expectation& expect,
+             const std::string& measured) {
   Check c{scenario, std::move(name), event, Outcome::kPass, measured};
   if (!expect.fail) {
     c.outcome = met ? Outcome::kPass : Outcome::kFail;
@@ -142,7 +145,8 @@ ScenarioSample ReadScenarioSample(const fields::Reader& r, const io::Json& sc, c
   s.thresholds.max_diverged_fraction = t.contains("max_diverged_fraction") ? r.Number(t, "max_diverged_fraction", tw) : 0.0;
   s.thresholds.convergence = ReadExpectation(r, t, tw);
   const io::Json& events = r.Array(sc, "events", where);
-  for (std::size_t k = 0; k < events.size(); ++k) s.events.push_back(ReadEventSample(r, events[k], fmt::format("{}.events[{}]", where, k)));
+  for (std::size_t k = 0; k < events.size(); ++k)
+    s.events.push_back(ReadEventSample(r, events[k], fmt::format("{}.events[{}]", where, k)));
   s.definition = Definition(sc);
   return s;
 }
@@ -235,11 +239,14 @@ void PendingChecks(const ScenarioSample& s, Evaluation& ev) {
   for (std::size_t k = 0; k < s.events.size(); ++k) {
     const int index = static_cast<int>(k);
     const std::string& label = s.events[k].label;
-    ev.checks.push_back({s.name, ReconvergenceCheckName(index, label), index, Outcome::kPending, "no runs of this scenario in these results"});
+    ev.checks.push_back(
+        {s.name, ReconvergenceCheckName(index, label), index, Outcome::kPending, "no runs of this scenario in these results"});
     if (s.events[k].speed_target.set)
-      ev.checks.push_back({s.name, SpeedCheckName(index, label), index, Outcome::kPending, "no runs of this scenario in these results"});
+      ev.checks.push_back(
+          {s.name, SpeedCheckName(index, label), index, Outcome::kPending, "no runs of this scenario in these results"});
     if (s.events[k].no_fall.set)
-      ev.checks.push_back({s.name, FallCheckName(index, label), index, Outcome::kPending, "no runs of this scenario in these results"});
+      ev.checks.push_back(
+          {s.name, FallCheckName(index, label), index, Outcome::kPending, "no runs of this scenario in these results"});
   }
 }
 
@@ -249,10 +256,12 @@ void EventChecks(const ScenarioSample& s, int index, Evaluation& ev) {
   const std::string measured = fmt::format("{} re-converged within {:g} periods; required: {:.0f}%", Share(e.within, e.runs),
                                            s.thresholds.max_reconvergence_periods, 100.0 * s.thresholds.min_reconverged_fraction);
   if (ev.partial)
-    ev.checks.push_back({s.name, ReconvergenceCheckName(index, e.label), index, Outcome::kPending, measured + " in this shard (decided when merged)"});
+    ev.checks.push_back({s.name, ReconvergenceCheckName(index, e.label), index, Outcome::kPending,
+                         measured + " in this shard (decided when merged)"});
   else
     ev.checks.push_back(Decide(s.name, ReconvergenceCheckName(index, e.label), index,
-                               e.runs > 0 && AtLeast(e.within, s.thresholds.min_reconverged_fraction, e.runs), e.expect, measured));
+                               e.runs > 0 && AtLeast(e.within, s.thresholds.min_reconverged_fraction, e.runs), e.expect,
+                               measured));
   if (e.speed_target.set) {
     int met = 0;
     double lowest = std::numeric_limits<double>::infinity();
@@ -260,22 +269,26 @@ void EventChecks(const ScenarioSample& s, int index, Evaluation& ev) {
       met += f >= e.speed_target.fraction;  // NaN (window shorter than the cycles) misses
       if (f < lowest) lowest = f;
     }
-    const std::string m = fmt::format("{} kept at least {:.0f}% of the control's speed after {} gait cycles (lowest {}); "
-                                      "required: every run",
-                                      Share(met, e.reached), 100.0 * e.speed_target.fraction, e.speed_target.cycles,
-                                      std::isinf(lowest) ? std::string("n/a") : fmt::format("{:.0f}%", 100.0 * lowest));
+    const std::string m = fmt::format(
+        "{} kept at least {:.0f}% of the control's speed after {} gait cycles (lowest {}); "
+        "required: every run",
+        Share(met, e.reached), 100.0 * e.speed_target.fraction, e.speed_target.cycles,
+        std::isinf(lowest) ? std::string("n/a") : fmt::format("{:.0f}%", 100.0 * lowest));
     if (ev.partial)
-      ev.checks.push_back({s.name, SpeedCheckName(index, e.label), index, Outcome::kPending, m + " in this shard (decided when merged)"});
+      ev.checks.push_back(
+          {s.name, SpeedCheckName(index, e.label), index, Outcome::kPending, m + " in this shard (decided when merged)"});
     else
-      ev.checks.push_back(Decide(s.name, SpeedCheckName(index, e.label), index, e.reached > 0 && met == e.reached,
-                                 e.speed_target.expect, m));
+      ev.checks.push_back(
+          Decide(s.name, SpeedCheckName(index, e.label), index, e.reached > 0 && met == e.reached, e.speed_target.expect, m));
   }
   if (e.no_fall.set) {
     const std::string m = fmt::format("{} fell after the event; required: none", Share(e.fell, e.reached));
     if (ev.partial)
-      ev.checks.push_back({s.name, FallCheckName(index, e.label), index, Outcome::kPending, m + " in this shard (decided when merged)"});
+      ev.checks.push_back(
+          {s.name, FallCheckName(index, e.label), index, Outcome::kPending, m + " in this shard (decided when merged)"});
     else
-      ev.checks.push_back(Decide(s.name, FallCheckName(index, e.label), index, e.reached > 0 && e.fell == 0, e.no_fall.expect, m));
+      ev.checks.push_back(
+          Decide(s.name, FallCheckName(index, e.label), index, e.reached > 0 && e.fell == 0, e.no_fall.expect, m));
   }
 }
 
@@ -287,8 +300,8 @@ void ScenarioChecks(const ScenarioSample& s, Evaluation& ev) {
                              s.failed == 0 ? fmt::format("{} of {} runs completed", s.runs, s.runs)
                                            : fmt::format("{} of {} runs failed{}", s.failed, s.runs, FirstRuns(s.failed_runs))));
   const double allowed = s.thresholds.max_diverged_fraction;
-  const std::string diverged = fmt::format("{} diverged (NaN or blow-up); allowed: {:.0f}%{}", Share(s.diverged, s.runs), 100.0 * allowed,
-                                           FirstRuns(s.diverged_runs));
+  const std::string diverged = fmt::format("{} diverged (NaN or blow-up); allowed: {:.0f}%{}", Share(s.diverged, s.runs),
+                                           100.0 * allowed, FirstRuns(s.diverged_runs));
   if (ev.partial && s.diverged > 0 && allowed > 0)
     ev.checks.push_back({s.name, std::string(kDivergenceCheck), -1, Outcome::kPending, diverged + " (decided over all shards)"});
   else
@@ -297,10 +310,12 @@ void ScenarioChecks(const ScenarioSample& s, Evaluation& ev) {
   const std::string converged = fmt::format("{} converged from the start; required: {:.0f}%", Share(s.converged, s.runs),
                                             100.0 * s.thresholds.min_converged_fraction);
   if (ev.partial)
-    ev.checks.push_back({s.name, std::string(kConvergenceCheck), -1, Outcome::kPending, converged + " in this shard (decided when merged)"});
+    ev.checks.push_back(
+        {s.name, std::string(kConvergenceCheck), -1, Outcome::kPending, converged + " in this shard (decided when merged)"});
   else
-    ev.checks.push_back(Decide(s.name, std::string(kConvergenceCheck), -1, AtLeast(s.converged, s.thresholds.min_converged_fraction, s.runs),
-                               s.thresholds.convergence, converged));
+    ev.checks.push_back(Decide(s.name, std::string(kConvergenceCheck), -1,
+                               AtLeast(s.converged, s.thresholds.min_converged_fraction, s.runs), s.thresholds.convergence,
+                               converged));
   for (std::size_t k = 0; k < s.events.size(); ++k) EventChecks(s, static_cast<int>(k), ev);
 }
 
@@ -335,10 +350,10 @@ const Check* Evaluation::Find(const std::string& scenario, const std::string& na
 }
 
 std::string Evaluation::Headline() const {
-  const int pass = Count(Outcome::kPass), xfail = Count(Outcome::kXfail), fail = Count(Outcome::kFail), xpass = Count(Outcome::kXpass),
-            pending = Count(Outcome::kPending);
-  std::string s = fmt::format("{} of {} checks pass ({} PASS, {} XFAIL); {} FAIL, {} XPASS", pass + xfail, checks.size() - pending, pass,
-                              xfail, fail, xpass);
+  const int pass = Count(Outcome::kPass), xfail = Count(Outcome::kXfail), fail = Count(Outcome::kFail),
+            xpass = Count(Outcome::kXpass), pending = Count(Outcome::kPending);
+  std::string s = fmt::format("{} of {} checks pass ({} PASS, {} XFAIL); {} FAIL, {} XPASS", pass + xfail,
+                              checks.size() - pending, pass, xfail, fail, xpass);
   if (pending > 0) s += fmt::format("; {} PENDING until the shards are merged", pending);
   return s + ".";
 }

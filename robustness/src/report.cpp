@@ -1,7 +1,7 @@
 #include "gaitgen/robustness/report.hpp"
 
-#include <fmt/format.h>
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -9,14 +9,14 @@
 #include <cerrno>
 
 #include <algorithm>
-#include <limits>
 #include <atomic>
-#include <thread>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "gaitgen/io/files.hpp"
@@ -59,7 +59,7 @@ struct EventStats {
   // ICR violations and gait cycles pooled over the reached runs: recovery (event → re-convergence)
   // and after re-convergence (→ end of the window).
   long icr_recovery = 0, cycles_recovery = 0, icr_reconverged = 0, cycles_reconverged = 0;
-  std::vector<double> distance_before, distance_after;  // world runs, m
+  std::vector<double> distance_before, distance_after;                                  // world runs, m
   std::vector<double> speed_before, speed_after, distance_lost, distance_lost_percent;  // world runs
   // Errors of the last convergence check of each reached run's window (frequency |aT - 1|, timing rad).
   std::vector<double> frequency_after, timing_after;
@@ -163,7 +163,8 @@ void AddRun(const io::Json& r, ScenarioStats& s) {
     ++s.failed;
     s.failures.push_back(fmt::format("seed {}: {}", r["seed"].dump(), r["reason"].get<std::string>()));
   }
-  if (status == "diverged") s.failures.push_back(fmt::format("seed {}: diverged — {}", r["seed"].dump(), r["reason"].get<std::string>()));
+  if (status == "diverged")
+    s.failures.push_back(fmt::format("seed {}: diverged — {}", r["seed"].dump(), r["reason"].get<std::string>()));
   if (r["converged_initially"].get<bool>()) {
     ++s.converged;
     s.conv_times.push_back(Num(r["initial_convergence_time"]));
@@ -314,7 +315,6 @@ constexpr const char* kTimeNote =
     "the end). Distance lost = the paired control run's distance over the event's window (same seed and learned "
     "start, no events) minus the run's.";
 
-
 std::string ReadAll(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream os;
@@ -390,9 +390,9 @@ struct Plotter {
     const auto start = text.find("<svg");
     std::string figure = fmt::format("<figure class=\"plot\" id=\"plot-{}\">", n);
     if (rc != 0 || start == std::string::npos)
-      figure += fmt::format("<p class=\"fail\">plot not made: gnuplot failed (exit {}): {}</p>", rc, Html(ReadAll(script.string() + ".log")));
-    else
-      figure += text.substr(start);
+      figure += fmt::format("<p class=\"fail\">plot not made: gnuplot failed (exit {}): {}</p>", rc,
+                            Html(ReadAll(script.string() + ".log")));
+    else figure += text.substr(start);
     return figure + fmt::format("<figcaption>{}</figcaption></figure>\n", Html(captions[static_cast<std::size_t>(n - 1)]));
   }
 
@@ -429,32 +429,44 @@ std::string Quote(const fs::path& p) { return GnuplotString(p.string()); }
 
 std::string LearningPlot(const fs::path& trace, double x0, double x1, const std::vector<double>& marks, const std::string& unit,
                          int every) {
-  std::string s = fmt::format("set xrange [{}:{}]\nset multiplot layout 3,1\nset xlabel {}\n", x0, x1, GnuplotString("t (" + unit + ")"));
+  std::string s =
+      fmt::format("set xrange [{}:{}]\nset multiplot layout 3,1\nset xlabel {}\n", x0, x1, GnuplotString("t (" + unit + ")"));
   for (double m : marks) s += fmt::format("set arrow from {0},graph 0 to {0},graph 1 nohead dt 2 lw 1.5 lc rgb '#cc0000'\n", m);
-  s += fmt::format("set ylabel 'frequency (1/time)'\nplot {0} every ::1 using 1:2 with lines lw 1.5 title 'a (learned)', "
-                   "'' every ::1 using 1:3 with lines dt 3 lw 1.5 title '1/T (measured)'\n", Quote(trace));
-  s += fmt::format("set ylabel 'ε'\nset logscale y\nplot {0} every ::1 using 1:4 with lines lw 1.5 title 'ε'\nunset logscale y\n", Quote(trace));
-  s += fmt::format("set ylabel 'φ_i (rad)'\nset yrange [0:6.3]\nplot for [i=5:10] {0} every {1}::1 using 1:i with points pt 7 ps 0.2 "
-                   "title sprintf('φ_%d', i-4)\nunset multiplot\n", Quote(trace), every);
+  s += fmt::format(
+      "set ylabel 'frequency (1/time)'\nplot {0} every ::1 using 1:2 with lines lw 1.5 title 'a (learned)', "
+      "'' every ::1 using 1:3 with lines dt 3 lw 1.5 title '1/T (measured)'\n",
+      Quote(trace));
+  s += fmt::format("set ylabel 'ε'\nset logscale y\nplot {0} every ::1 using 1:4 with lines lw 1.5 title 'ε'\nunset logscale y\n",
+                   Quote(trace));
+  s += fmt::format(
+      "set ylabel 'φ_i (rad)'\nset yrange [0:6.3]\nplot for [i=5:10] {0} every {1}::1 using 1:i with points pt 7 ps 0.2 "
+      "title sprintf('φ_%d', i-4)\nunset multiplot\n",
+      Quote(trace), every);
   return s;
 }
 
-std::string GaitDiagram(const fs::path& trace, double b0, double b1, double a0, double a1, const std::string& after_title = "end of the window") {
-  std::string s = "set multiplot layout 1,2\nset yrange [0.5:6.5]\nset ytics 1\nset ylabel 'leg (paper number)'\nset xlabel 't (s)'\n";
+std::string GaitDiagram(const fs::path& trace, double b0, double b1, double a0, double a1,
+                        const std::string& after_title = "end of the window") {
+  std::string s =
+      "set multiplot layout 1,2\nset yrange [0.5:6.5]\nset ytics 1\nset ylabel 'leg (paper number)'\nset xlabel 't (s)'\n";
   for (int pass = 0; pass < 2; ++pass) {
-    s += fmt::format("set title {}\nset xrange [{}:{}]\n", GnuplotString(pass == 0 ? std::string("before the event") : after_title),
-                     pass == 0 ? b0 : a0, pass == 0 ? b1 : a1);
-    s += fmt::format("plot for [i=0:5] {0} every ::1 using 1:((int($17)/(2**i))%2 == 1 ? i+1 : 1/0) with points pt 5 ps 0.35 "
-                     "notitle\n", Quote(trace));
+    s += fmt::format("set title {}\nset xrange [{}:{}]\n",
+                     GnuplotString(pass == 0 ? std::string("before the event") : after_title), pass == 0 ? b0 : a0,
+                     pass == 0 ? b1 : a1);
+    s += fmt::format(
+        "plot for [i=0:5] {0} every ::1 using 1:((int($17)/(2**i))%2 == 1 ? i+1 : 1/0) with points pt 5 ps 0.35 "
+        "notitle\n",
+        Quote(trace));
   }
   return s + "unset multiplot\n";
 }
 
 std::string PathPlot(const fs::path& trace) {
-  return fmt::format("set size ratio -1\nset xlabel 'x (m)'\nset ylabel 'y (m)'\nplot {0} every ::1 using 15:16 with lines lw 2 "
-                     "title 'body path'\n", Quote(trace));
+  return fmt::format(
+      "set size ratio -1\nset xlabel 'x (m)'\nset ylabel 'y (m)'\nplot {0} every ::1 using 15:16 with lines lw 2 "
+      "title 'body path'\n",
+      Quote(trace));
 }
-
 
 /// Per event of the world runs, against the paired control runs (medians over the reached runs).
 struct WorldEventRow {
@@ -492,9 +504,17 @@ std::string HtmlHeaderCells(const char* const (&columns)[N]) {
   return h;
 }
 
-constexpr const char* kWorldEventColumns[] = {"Scenario", "Event", "Re-converged", "Median periods", "Median s",
-                                              "ICR/cycle recovery", "ICR/cycle after", "Speed before → after (m/s)",
-                                              "Distance lost vs control (m)", "Distance lost (%)", "Falls"};
+constexpr const char* kWorldEventColumns[] = {"Scenario",
+                                              "Event",
+                                              "Re-converged",
+                                              "Median periods",
+                                              "Median s",
+                                              "ICR/cycle recovery",
+                                              "ICR/cycle after",
+                                              "Speed before → after (m/s)",
+                                              "Distance lost vs control (m)",
+                                              "Distance lost (%)",
+                                              "Falls"};
 
 std::string WorldEventsMarkdown(const std::vector<ScenarioStats>& st) {
   const auto rows = WorldEventRows(st);
@@ -502,8 +522,8 @@ std::string WorldEventsMarkdown(const std::vector<ScenarioStats>& st) {
   std::string md = "\n## World events against the paired control run\n\n";
   md += MarkdownHeader(kWorldEventColumns);
   for (const WorldEventRow& r : rows)
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", Md(r.scenario), Md(r.label), r.reconverged, r.periods,
-                      r.seconds, r.icr_recovery, r.icr_after, r.speed, r.lost_m, r.lost_percent, r.falls);
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", Md(r.scenario), Md(r.label), r.reconverged,
+                      r.periods, r.seconds, r.icr_recovery, r.icr_after, r.speed, r.lost_m, r.lost_percent, r.falls);
   return md;
 }
 
@@ -514,10 +534,11 @@ std::string WorldEventsHtml(const std::vector<ScenarioStats>& st) {
   h += HtmlHeaderCells(kWorldEventColumns);
   h += "</tr>\n";
   for (const WorldEventRow& r : rows)
-    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-                     "<td>{}</td></tr>\n",
-                     Html(r.scenario), Html(r.label), r.reconverged, r.periods, r.seconds, r.icr_recovery, r.icr_after, r.speed, r.lost_m,
-                     r.lost_percent, r.falls);
+    h += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+        "<td>{}</td></tr>\n",
+        Html(r.scenario), Html(r.label), r.reconverged, r.periods, r.seconds, r.icr_recovery, r.icr_after, r.speed, r.lost_m,
+        r.lost_percent, r.falls);
   return h + "</table>\n";
 }
 
@@ -535,31 +556,39 @@ std::vector<LegLossRow> LegLossRows(const std::vector<ScenarioStats>& st) {
   for (const ScenarioStats& s : st)
     for (const EventStats& e : s.events) {
       if (!e.speed_target) continue;
-      const double lo = e.speed_fraction.empty() ? std::numeric_limits<double>::quiet_NaN() : *std::min_element(e.speed_fraction.begin(), e.speed_fraction.end());
+      const double lo = e.speed_fraction.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                                 : *std::min_element(e.speed_fraction.begin(), e.speed_fraction.end());
       rows.push_back({s.name, e.label, s.adapt,
                       fmt::format("{} (lowest {}; {} of {} runs measured)", percent(Median(e.speed_fraction)), percent(lo),
                                   e.speed_fraction.size(), e.reached),
                       percent(Median(e.transition_fraction)), lowest(e.margin_min),
-                      percent(Median(e.margin_positive_before)) + " → " + percent(Median(e.margin_positive)), Fmt(Median(e.delay)),
-                      std::to_string(e.falls)});
+                      percent(Median(e.margin_positive_before)) + " → " + percent(Median(e.margin_positive)),
+                      Fmt(Median(e.delay)), std::to_string(e.falls)});
     }
   return rows;
 }
 
-constexpr const char* kLegLossColumns[] = {"Scenario", "Event", "Adapt", "Speed kept, cycles K..2K (median)", "Speed in cycles 0..K",
-                                           "Lowest stability margin after (m)", "Margin positive before → after",
-                                           "Load mask changed after (s)", "Falls"};
+constexpr const char* kLegLossColumns[] = {"Scenario",
+                                           "Event",
+                                           "Adapt",
+                                           "Speed kept, cycles K..2K (median)",
+                                           "Speed in cycles 0..K",
+                                           "Lowest stability margin after (m)",
+                                           "Margin positive before → after",
+                                           "Load mask changed after (s)",
+                                           "Falls"};
 
 std::string LegLossMarkdown(const std::vector<ScenarioStats>& st) {
   const auto rows = LegLossRows(st);
   if (rows.empty()) return "";
-  std::string md = "\n## Leg loss against the paired control run\n\nSpeed kept: distance walked over gait cycles K..2K after the "
-                   "event over the control's in the same time (K = the target's cycles, 5). Stability margin: centre of mass to the "
-                   "edge of the support polygon, every physics step.\n\n";
+  std::string md =
+      "\n## Leg loss against the paired control run\n\nSpeed kept: distance walked over gait cycles K..2K after the "
+      "event over the control's in the same time (K = the target's cycles, 5). Stability margin: centre of mass to the "
+      "edge of the support polygon, every physics step.\n\n";
   md += MarkdownHeader(kLegLossColumns);
   for (const LegLossRow& r : rows)
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", Md(r.scenario), Md(r.label), r.adapt, r.kept, r.transition,
-                      r.margin_min, r.positive, r.delay, r.falls);
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", Md(r.scenario), Md(r.label), r.adapt, r.kept,
+                      r.transition, r.margin_min, r.positive, r.delay, r.falls);
   return md;
 }
 
@@ -570,9 +599,10 @@ std::string LegLossHtml(const std::vector<ScenarioStats>& st) {
   h += HtmlHeaderCells(kLegLossColumns);
   h += "</tr>\n";
   for (const LegLossRow& r : rows)
-    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                     Html(r.scenario), Html(r.label), Html(r.adapt), Html(r.kept), Html(r.transition), Html(r.margin_min),
-                     Html(r.positive), Html(r.delay), Html(r.falls));
+    h += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+        Html(r.scenario), Html(r.label), Html(r.adapt), Html(r.kept), Html(r.transition), Html(r.margin_min), Html(r.positive),
+        Html(r.delay), Html(r.falls));
   return h + "</table>\n";
 }
 
@@ -716,17 +746,19 @@ std::string SideBySideHtml(const std::vector<ScenarioStats>& st, const Evaluatio
 }
 
 std::string IcrHtml(const std::vector<ScenarioStats>& st) {
-  std::string h = "<h2>ICR violations per gait cycle</h2>\n<table id=\"icr\"><tr><th>Scenario</th><th>Mode</th>"
-                  "<th>Learning transient</th><th>Recovery (all events)</th><th>Converged gait</th></tr>\n";
+  std::string h =
+      "<h2>ICR violations per gait cycle</h2>\n<table id=\"icr\"><tr><th>Scenario</th><th>Mode</th>"
+      "<th>Learning transient</th><th>Recovery (all events)</th><th>Converged gait</th></tr>\n";
   for (const ScenarioStats& s : st) {
     long rec = 0, rec_cycles = 0;
     for (const EventStats& e : s.events) {
       rec += e.icr_recovery;
       rec_cycles += e.cycles_recovery;
     }
-    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{} ({} cycles)</td><td>{} ({} cycles)</td><td>{} ({} cycles)</td></tr>\n", Html(s.name),
-                     s.mode, Fmt(PerCycle(s.icr_transient, s.cycles_transient)), s.cycles_transient, Fmt(PerCycle(rec, rec_cycles)),
-                     rec_cycles, Fmt(PerCycle(s.icr_converged, s.cycles_converged)), s.cycles_converged);
+    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{} ({} cycles)</td><td>{} ({} cycles)</td><td>{} ({} cycles)</td></tr>\n",
+                     Html(s.name), s.mode, Fmt(PerCycle(s.icr_transient, s.cycles_transient)), s.cycles_transient,
+                     Fmt(PerCycle(rec, rec_cycles)), rec_cycles, Fmt(PerCycle(s.icr_converged, s.cycles_converged)),
+                     s.cycles_converged);
   }
   return h + "</table>\n";
 }
@@ -737,20 +769,24 @@ std::string HtmlCell(const VerdictCell& v) { return fmt::format("<td class=\"{}\
 /// The table of convergence from a random start, one row per scenario.
 std::string ConvergenceHtml(const std::vector<ScenarioStats>& st, const Evaluation& ev) {
   std::string h;
-  h += "<h2>Convergence from a random start</h2>\n<table id=\"summary\"><tr><th>Scenario</th><th>CPG</th><th>Gait</th><th>Mode</th>"
+  h += "<h2>Convergence from a random start</h2>\n<table "
+       "id=\"summary\"><tr><th>Scenario</th><th>CPG</th><th>Gait</th><th>Mode</th>"
        "<th>Runs</th><th>Converged</th><th>Median time (CPG units)</th><th>Median periods</th><th>Median s</th><th>Diverged</th>"
        "<th>Failed</th><th>Verdict</th></tr>\n";
   for (const auto& s : st)
-    h += fmt::format("<tr><td><a href=\"#{0}\">{0}</a></td><td>{1}</td><td>{2}</td><td>{3}</td><td>{4}</td><td>{5}</td><td>{6}</td>"
-                     "<td>{7}</td><td>{8}</td><td>{9}</td><td>{10}</td>{11}</tr>\n",
-                     Html(s.name), s.cpg, s.gait, s.mode, s.runs, Percent(s.converged, s.runs), Fmt(Median(s.conv_times)),
-                     Fmt(Median(s.conv_periods)), Fmt(Median(s.conv_seconds)), s.diverged, s.failed, HtmlCell(ScenarioCell(ev, s.name)));
+    h += fmt::format(
+        "<tr><td><a href=\"#{0}\">{0}</a></td><td>{1}</td><td>{2}</td><td>{3}</td><td>{4}</td><td>{5}</td><td>{6}</td>"
+        "<td>{7}</td><td>{8}</td><td>{9}</td><td>{10}</td>{11}</tr>\n",
+        Html(s.name), s.cpg, s.gait, s.mode, s.runs, Percent(s.converged, s.runs), Fmt(Median(s.conv_times)),
+        Fmt(Median(s.conv_periods)), Fmt(Median(s.conv_seconds)), s.diverged, s.failed, HtmlCell(ScenarioCell(ev, s.name)));
   return h + "</table>\n";
 }
 
 /// How often random initialisations reach each gait, per CPG and gait.
 std::string ReachHtml(const std::vector<ScenarioStats>& st) {
-  std::string h = "<h2>How often random initialisations reach each gait</h2>\n<table><tr><th>CPG</th><th>Gait</th><th>Converged runs</th></tr>\n";
+  std::string h =
+      "<h2>How often random initialisations reach each gait</h2>\n<table><tr><th>CPG</th><th>Gait</th><th>Converged "
+      "runs</th></tr>\n";
   for (const auto& [key, c] : ReachTable(st))
     h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n", key.first, key.second, Percent(c.first, c.second));
   return h + "</table>\n";
@@ -758,20 +794,25 @@ std::string ReachHtml(const std::vector<ScenarioStats>& st) {
 
 /// Re-convergence after each event, one row per scenario and event.
 std::string EventsHtml(const std::vector<ScenarioStats>& st, const Evaluation& ev) {
-  std::string h = "<h2>Re-convergence after each event</h2>\n<table id=\"events\"><tr><th>Scenario</th><th>Event</th><th>At</th>"
-       "<th>Re-converged</th><th>Within limit</th><th>Median time (CPG units)</th><th>Median periods</th><th>Max periods</th>"
-       "<th>Median s</th><th>ICR/cycle recovery → after</th><th>Distance before → after (m)</th><th>Falls</th><th>Verdict</th></tr>\n";
+  std::string h =
+      "<h2>Re-convergence after each event</h2>\n<table id=\"events\"><tr><th>Scenario</th><th>Event</th><th>At</th>"
+      "<th>Re-converged</th><th>Within limit</th><th>Median time (CPG units)</th><th>Median periods</th><th>Max periods</th>"
+      "<th>Median s</th><th>ICR/cycle recovery → after</th><th>Distance before → after "
+      "(m)</th><th>Falls</th><th>Verdict</th></tr>\n";
   for (const auto& s : st)
     for (std::size_t k = 0; k < s.events.size(); ++k) {
       const auto& e = s.events[k];
       const VerdictCell verdict = CheckCell(ev, s.name, ReconvergenceCheckName(static_cast<int>(k), e.label));
       const double max_p = e.periods.empty() ? std::nan("") : *std::max_element(e.periods.begin(), e.periods.end());
-      h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} (≤ {} T)</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-                       "<td>{} → {}</td><td>{} → {}</td><td>{}</td>{}</tr>\n",
-                       Html(s.name), Html(e.label), Fmt(e.at, 6), e.reconverged == 0 && e.reached > 0 ? "never" : Percent(e.reconverged, e.reached),
-                       Percent(e.within, e.runs), Fmt(e.max_periods, 6), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
-                       Fmt(Median(e.seconds)), Fmt(PerCycle(e.icr_recovery, e.cycles_recovery)), Fmt(PerCycle(e.icr_reconverged, e.cycles_reconverged)), Fmt(Median(e.distance_before)),
-                       Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", HtmlCell(verdict));
+      h += fmt::format(
+          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} (≤ {} T)</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+          "<td>{} → {}</td><td>{} → {}</td><td>{}</td>{}</tr>\n",
+          Html(s.name), Html(e.label), Fmt(e.at, 6),
+          e.reconverged == 0 && e.reached > 0 ? "never" : Percent(e.reconverged, e.reached), Percent(e.within, e.runs),
+          Fmt(e.max_periods, 6), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p), Fmt(Median(e.seconds)),
+          Fmt(PerCycle(e.icr_recovery, e.cycles_recovery)), Fmt(PerCycle(e.icr_reconverged, e.cycles_reconverged)),
+          Fmt(Median(e.distance_before)), Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—",
+          HtmlCell(verdict));
     }
   return h + "</table>\n";
 }
@@ -791,39 +832,40 @@ std::string ChecksHtml(const Evaluation& ev) {
 
 /// The plots around each event of traced run `r` of scenario `sc` (`current` is its name, `trace`
 /// its trace relative to the plots' folder).
-std::string EventPlotsHtml(Plotter& plotter, const io::Json& sc, const io::Json& r, const std::string& current, const fs::path& trace) {
+std::string EventPlotsHtml(Plotter& plotter, const io::Json& sc, const io::Json& r, const std::string& current,
+                           const fs::path& trace) {
   const std::string unit = sc["time_unit"];
   const double duration = sc["duration"];
   std::string h;
-    const double before = sc["plot_window"][0], after = sc["plot_window"][1];
-    for (std::size_t k = 0; k < sc["events"].size(); ++k) {
-      const io::Json& e = sc["events"][k];
-      const io::Json& er = r["events"][k];
-      const double at = e["at"];
-      const std::string outcome = er["reconverged"].get<bool>()
-                                      ? fmt::format("re-converged after {} {} ({} periods)", Fmt(Num(er["reconvergence_time"])), unit,
-                                                    Fmt(Num(er["reconvergence_periods"])))
-                                      : (er["reached"].get<bool>() ? "never re-converged within its window" : "not reached");
-      h += plotter.Plot(LearningPlot(trace, std::max(0.0, at - before), std::min(duration, at + after), {at}, unit, 3),
-                        fmt::format("{} seed {}: around '{}' at {} {} — {}", current, r["seed"].dump(), e["label"].get<std::string>(),
-                                    Fmt(at), unit, outcome),
-                        620);
-      if (sc["mode"] == "world") {
-        const double end = er["window_end"];
-        // A leg loss: the gait walked after it, on the legs the controller was told carry load.
-        std::string after_title = "end of the window";
-        if (er.contains("load_mask_after") && er["load_mask_after"].is_number_integer() && er["load_mask_after"].get<int>() != 63) {
-          std::string legs;
-          for (int i = 0; i < 6; ++i)
-            if ((er["load_mask_after"].get<int>() >> i) & 1) legs += fmt::format("{}{}", legs.empty() ? "" : ",", i + 1);
-          after_title = fmt::format("after: walking on legs {}", legs);
-        }
-        h += plotter.Plot(GaitDiagram(trace, std::max(0.0, at - before), at, std::max(at, end - before), end, after_title),
-                          fmt::format("{} seed {}: feet on the ground (squares) before '{}' and at the end of its window", current,
-                                      r["seed"].dump(), e["label"].get<std::string>()),
-                          360);
+  const double before = sc["plot_window"][0], after = sc["plot_window"][1];
+  for (std::size_t k = 0; k < sc["events"].size(); ++k) {
+    const io::Json& e = sc["events"][k];
+    const io::Json& er = r["events"][k];
+    const double at = e["at"];
+    const std::string outcome = er["reconverged"].get<bool>()
+                                    ? fmt::format("re-converged after {} {} ({} periods)", Fmt(Num(er["reconvergence_time"])),
+                                                  unit, Fmt(Num(er["reconvergence_periods"])))
+                                    : (er["reached"].get<bool>() ? "never re-converged within its window" : "not reached");
+    h += plotter.Plot(LearningPlot(trace, std::max(0.0, at - before), std::min(duration, at + after), {at}, unit, 3),
+                      fmt::format("{} seed {}: around '{}' at {} {} — {}", current, r["seed"].dump(),
+                                  e["label"].get<std::string>(), Fmt(at), unit, outcome),
+                      620);
+    if (sc["mode"] == "world") {
+      const double end = er["window_end"];
+      // A leg loss: the gait walked after it, on the legs the controller was told carry load.
+      std::string after_title = "end of the window";
+      if (er.contains("load_mask_after") && er["load_mask_after"].is_number_integer() && er["load_mask_after"].get<int>() != 63) {
+        std::string legs;
+        for (int i = 0; i < 6; ++i)
+          if ((er["load_mask_after"].get<int>() >> i) & 1) legs += fmt::format("{}{}", legs.empty() ? "" : ",", i + 1);
+        after_title = fmt::format("after: walking on legs {}", legs);
       }
+      h += plotter.Plot(GaitDiagram(trace, std::max(0.0, at - before), at, std::max(at, end - before), end, after_title),
+                        fmt::format("{} seed {}: feet on the ground (squares) before '{}' and at the end of its window", current,
+                                    r["seed"].dump(), e["label"].get<std::string>()),
+                        360);
     }
+  }
   return h;
 }
 
@@ -872,7 +914,8 @@ std::string WallTimeText(const io::Json& results) {
     return fmt::format("Wall time {:.1f} s for {} runs, summed over {} shards: {} runs per second of shard time.", wall, runs,
                        ex["shards"].size(), rate);
   const int jobs = ex["jobs"].get<int>();
-  return fmt::format("Wall time {:.1f} s for {} runs with {} job{}: {} runs per second.", wall, runs, jobs, jobs == 1 ? "" : "s", rate);
+  return fmt::format("Wall time {:.1f} s for {} runs with {} job{}: {} runs per second.", wall, runs, jobs, jobs == 1 ? "" : "s",
+                     rate);
 }
 
 int ExpectedPlotCount(const io::Json& results) {
@@ -901,34 +944,44 @@ std::string SummaryMarkdown(const io::Json& unescaped) {
     if (c.outcome != Outcome::kPass)
       listed += fmt::format("| {} | {} | {} | {} |\n", c.scenario, c.name, OutcomeName(c.outcome), c.reason);  // escaped above
   if (!listed.empty())
-    md += "## Checks other than PASS\n\nFAIL and XPASS fail the run; XFAIL is a known finding marked `expect: fail` in the suite; "
-          "PENDING is decided when the shards are merged.\n\n"
-          "| Scenario | Check | Verdict | Reason |\n|---|---|---|---|\n" + listed + "\n";
-  md += "## Convergence from a random start\n\n| Scenario | CPG | Gait | Mode | Runs | Converged | Median time (CPG units) | Median periods | "
-        "Median s | Diverged | Failed | Verdict |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md +=
+        "## Checks other than PASS\n\nFAIL and XPASS fail the run; XFAIL is a known finding marked `expect: fail` in the suite; "
+        "PENDING is decided when the shards are merged.\n\n"
+        "| Scenario | Check | Verdict | Reason |\n|---|---|---|---|\n" +
+        listed + "\n";
+  md +=
+      "## Convergence from a random start\n\n| Scenario | CPG | Gait | Mode | Runs | Converged | Median time (CPG units) | "
+      "Median periods | "
+      "Median s | Diverged | Failed | Verdict |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : st)
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", s.name, s.cpg, s.gait, s.mode, s.runs,
-                      Percent(s.converged, s.runs), Fmt(Median(s.conv_times)), Fmt(Median(s.conv_periods)), Fmt(Median(s.conv_seconds)),
-                      s.diverged, s.failed, ScenarioCell(ev, s.name).text);
+                      Percent(s.converged, s.runs), Fmt(Median(s.conv_times)), Fmt(Median(s.conv_periods)),
+                      Fmt(Median(s.conv_seconds)), s.diverged, s.failed, ScenarioCell(ev, s.name).text);
   md += "\n## How often random initialisations reach each gait\n\n| CPG | Gait | Converged runs |\n|---|---|---|\n";
-  for (const auto& [key, c] : ReachTable(st)) md += fmt::format("| {} | {} | {} |\n", key.first, key.second, Percent(c.first, c.second));
-  md += "\n## Re-convergence after each event\n\n| Scenario | Event | At | Re-converged | Within limit | Median time (CPG units) | "
-        "Median periods | Max periods | Median s | ICR/cycle recovery → after | Distance before → after (m) | Falls | Verdict |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [key, c] : ReachTable(st))
+    md += fmt::format("| {} | {} | {} |\n", key.first, key.second, Percent(c.first, c.second));
+  md +=
+      "\n## Re-convergence after each event\n\n| Scenario | Event | At | Re-converged | Within limit | Median time (CPG units) | "
+      "Median periods | Max periods | Median s | ICR/cycle recovery → after | Distance before → after (m) | Falls | Verdict |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : st)
     for (std::size_t k = 0; k < s.events.size(); ++k) {
       const auto& e = s.events[k];
       const std::string verdict = CheckCell(ev, s.name, ReconvergenceCheckName(static_cast<int>(k), e.label)).text;
       const double max_p = e.periods.empty() ? std::nan("") : *std::max_element(e.periods.begin(), e.periods.end());
-      md += fmt::format("| {} | {} | {} | {} | {} (≤ {} T) | {} | {} | {} | {} | {} → {} | {} → {} | {} | {} |\n", s.name, e.label,
-                        Fmt(e.at, 6), e.reconverged == 0 && e.reached > 0 ? "never (" + Percent(0, e.reached) + ")" : Percent(e.reconverged, e.reached),
-                        Percent(e.within, e.runs), Fmt(e.max_periods, 6), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
-                        Fmt(Median(e.seconds)), Fmt(PerCycle(e.icr_recovery, e.cycles_recovery)), Fmt(PerCycle(e.icr_reconverged, e.cycles_reconverged)), Fmt(Median(e.distance_before)),
-                        Fmt(Median(e.distance_after)), s.mode == "world" ? std::to_string(e.falls) : "—", verdict);
+      md += fmt::format(
+          "| {} | {} | {} | {} | {} (≤ {} T) | {} | {} | {} | {} | {} → {} | {} → {} | {} | {} |\n", s.name, e.label,
+          Fmt(e.at, 6),
+          e.reconverged == 0 && e.reached > 0 ? "never (" + Percent(0, e.reached) + ")" : Percent(e.reconverged, e.reached),
+          Percent(e.within, e.runs), Fmt(e.max_periods, 6), Fmt(Median(e.times)), Fmt(Median(e.periods)), Fmt(max_p),
+          Fmt(Median(e.seconds)), Fmt(PerCycle(e.icr_recovery, e.cycles_recovery)),
+          Fmt(PerCycle(e.icr_reconverged, e.cycles_reconverged)), Fmt(Median(e.distance_before)), Fmt(Median(e.distance_after)),
+          s.mode == "world" ? std::to_string(e.falls) : "—", verdict);
     }
   md += SideBySideMarkdown(st, ev);
-  md += "\n## ICR violations per gait cycle\n\n| Scenario | Mode | Learning transient | Recovery (all events) | Converged gait |\n"
-        "|---|---|---|---|---|\n";
+  md +=
+      "\n## ICR violations per gait cycle\n\n| Scenario | Mode | Learning transient | Recovery (all events) | Converged gait |\n"
+      "|---|---|---|---|---|\n";
   for (const auto& s : st) {
     long rec = 0, rec_cycles = 0;
     for (const auto& e : s.events) {
@@ -936,8 +989,8 @@ std::string SummaryMarkdown(const io::Json& unescaped) {
       rec_cycles += e.cycles_recovery;
     }
     md += fmt::format("| {} | {} | {} ({} cycles) | {} ({} cycles) | {} ({} cycles) |\n", s.name, s.mode,
-                      Fmt(PerCycle(s.icr_transient, s.cycles_transient)), s.cycles_transient, Fmt(PerCycle(rec, rec_cycles)), rec_cycles,
-                      Fmt(PerCycle(s.icr_converged, s.cycles_converged)), s.cycles_converged);
+                      Fmt(PerCycle(s.icr_transient, s.cycles_transient)), s.cycles_transient, Fmt(PerCycle(rec, rec_cycles)),
+                      rec_cycles, Fmt(PerCycle(s.icr_converged, s.cycles_converged)), s.cycles_converged);
   }
   md += WorldEventsMarkdown(st);
   md += LegLossMarkdown(st);
@@ -951,13 +1004,15 @@ std::string SummaryMarkdown(const io::Json& unescaped) {
 std::string ReportHtml(const io::Json& results, const fs::path& dir) {
   const auto st = Aggregate(results);
   const Evaluation ev = EvaluateChecks(results);
-  std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>gaitgen robustness report</title>\n<style>"
-                  "body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse;margin:1em 0}"
-                  "td,th{border:1px solid #bbb;padding:3px 8px;font-size:90%}th{background:#eee}.pass{color:#fff;background:#2a7a2a}"
-                  ".fail{color:#fff;background:#b22}.xfail{color:#000;background:#f0c040}.pending{color:#000;background:#ccc}figure{margin:1em 0;border:1px solid #ddd;padding:4px}"
-                  "figcaption{font-size:90%;color:#333}</style></head><body>\n";
-  h += fmt::format("<h1>Robustness suite <code>{}</code></h1>\n<p>{}</p>\n<p>{}</p>\n<p>{}</p>\n",
-                   Html(results["suite"]["name"]), Html(results["suite"]["description"]), Html(Header(results)), Html(kTimeNote));
+  std::string h =
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>gaitgen robustness report</title>\n<style>"
+      "body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse;margin:1em 0}"
+      "td,th{border:1px solid #bbb;padding:3px 8px;font-size:90%}th{background:#eee}.pass{color:#fff;background:#2a7a2a}"
+      ".fail{color:#fff;background:#b22}.xfail{color:#000;background:#f0c040}.pending{color:#000;background:#ccc}figure{margin:"
+      "1em 0;border:1px solid #ddd;padding:4px}"
+      "figcaption{font-size:90%;color:#333}</style></head><body>\n";
+  h += fmt::format("<h1>Robustness suite <code>{}</code></h1>\n<p>{}</p>\n<p>{}</p>\n<p>{}</p>\n", Html(results["suite"]["name"]),
+                   Html(results["suite"]["description"]), Html(Header(results)), Html(kTimeNote));
   h += fmt::format("<p id=\"headline\" class=\"{}\"><b>{}</b></p>\n", ev.Passed() ? "pass" : "fail", Html(ev.Headline()));
   h += ConvergenceHtml(st, ev);
   h += ReachHtml(st);
@@ -972,9 +1027,10 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
   fs::create_directories(plot_dir);
   Plotter plotter{plot_dir, 0, {}};
   h += RunPlotsHtml(results, dir, plotter);
-  h += fmt::format("<h2>Reproduce</h2><p>Suite file <code>{}</code>; every run's configuration and seed are in results.json.</p>\n"
-                   "<details><summary>Suite file</summary><pre>{}</pre></details>\n</body></html>\n",
-                   Html(results["suite"]["source"]), Html(results["suite"]["text"]));
+  h += fmt::format(
+      "<h2>Reproduce</h2><p>Suite file <code>{}</code>; every run's configuration and seed are in results.json.</p>\n"
+      "<details><summary>Suite file</summary><pre>{}</pre></details>\n</body></html>\n",
+      Html(results["suite"]["source"]), Html(results["suite"]["text"]));
   plotter.Render(h);
   std::error_code ec;
   fs::remove_all(plot_dir, ec);

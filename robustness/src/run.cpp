@@ -20,8 +20,8 @@
 #include "run_backend.hpp"
 
 #ifdef GAITGEN_HAVE_WORLD
-#include "gaitgen/world/world_json.hpp"
 #include "gaitgen/world/walker.hpp"
+#include "gaitgen/world/world_json.hpp"
 #endif
 
 namespace gaitgen::robustness {
@@ -65,8 +65,8 @@ class VirtualFeet {
 
  private:
   bool InAir(int leg, double time) const { return leg < kLegs && swing_end_[static_cast<std::size_t>(leg)] > time; }
-  static constexpr std::size_t kPairs = std::tuple_size_v<decltype(GaitPattern::contralateral_pairs)> +
-                                        std::tuple_size_v<decltype(GaitPattern::ipsilateral_pairs)>;
+  static constexpr std::size_t kPairs =
+      std::tuple_size_v<decltype(GaitPattern::contralateral_pairs)> + std::tuple_size_v<decltype(GaitPattern::ipsilateral_pairs)>;
   std::array<double, kLegs> swing_end_{-1, -1, -1, -1, -1, -1};
   std::array<double, kLegs> last_lift_off_{kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
   std::array<double, kPairs> overlap_{};
@@ -75,8 +75,8 @@ class VirtualFeet {
 
 io::Json IcrJson(const IcrTally& t) {
   const IcrViolations& c = t.violations;
-  return {{"ipsilateral", c.ipsilateral}, {"contralateral", c.contralateral}, {"order", c.order},
-          {"total", c.Total()},          {"cycles", t.cycles},                {"per_cycle", io::Number(t.PerCycle())}};
+  return {{"ipsilateral", c.ipsilateral}, {"contralateral", c.contralateral},     {"order", c.order}, {"total", c.Total()},
+          {"cycles", t.cycles},           {"per_cycle", io::Number(t.PerCycle())}};
 }
 
 [[noreturn]] void Fault(const std::string& what) {
@@ -121,7 +121,8 @@ void ApplyToController(const Event& e, AnyController& c, const ControllerConfig&
   switch (e.kind) {
     case EventKind::kSetParameter:
       for (const auto& [name, value] : e.parameters)
-        if (!SetParameter(c, name, value)) throw std::runtime_error(fmt::format("parameter '{}' does not exist for the {} CPG", name, CpgName(KindOf(c))));
+        if (!SetParameter(c, name, value))
+          throw std::runtime_error(fmt::format("parameter '{}' does not exist for the {} CPG", name, CpgName(KindOf(c))));
       break;
     case EventKind::kScaleParameter:
       for (const auto& [name, factor] : e.parameters) {
@@ -159,7 +160,6 @@ struct TraceWriter {
     text += "\n";
   }
 };
-
 
 /// Where the ICR violations of the current stretch of a run go (see run.hpp).
 struct IcrBook {
@@ -276,7 +276,8 @@ struct WorldEventWindow {
       e.cycles_time_s = t - time_at_event;
       e.cycles_distance_m = b.Distance() - distance_at_event;
       e.cycles_control_distance_m = b.ControlDistance() - control_at_event;
-      if (std::abs(e.cycles_control_distance_m) > 0.0) e.transition_speed_fraction = e.cycles_distance_m / e.cycles_control_distance_m;
+      if (std::abs(e.cycles_control_distance_m) > 0.0)
+        e.transition_speed_fraction = e.cycles_distance_m / e.cycles_control_distance_m;
       distance_at_cycles = b.Distance();
       control_at_cycles = b.ControlDistance();
       settled = true;
@@ -457,8 +458,8 @@ class RunLoop {
   void TraceRow(double t, const ControllerSnapshot& s) {
     std::string& out = trace_->text;
     const ConvergenceDetector& d = detector_;
-    fmt::format_to(std::back_inserter(out), "{:.5g},{:.6g},{:.6g},{:.6g}", t, s.a, d.meter.period > 0 ? 1.0 / d.meter.period : kNaN,
-                   s.epsilon);
+    fmt::format_to(std::back_inserter(out), "{:.5g},{:.6g},{:.6g},{:.6g}", t, s.a,
+                   d.meter.period > 0 ? 1.0 / d.meter.period : kNaN, s.epsilon);
     for (int i = 0; i < kLegs; ++i) fmt::format_to(std::back_inserter(out), ",{:.4f}", s.phases[i]);
     fmt::format_to(std::back_inserter(out), ",{:.5g},{:.5g},{:.5g},{}", d.last.frequency_error, d.last.order_error,
                    d.last.timing_error, trace_triggers_);
@@ -557,11 +558,11 @@ AnyController MakeStartController(const Scenario& sc, std::uint64_t seed, Contro
   config = ScenarioConfig(sc);
   AnyController c = MakeController(sc.cpg, config, seed);
   for (const auto& [name, value] : sc.initial_parameters)
-    if (!SetParameter(c, name, value)) throw std::runtime_error(fmt::format("parameter '{}' does not exist for the {} CPG", name, CpgName(sc.cpg)));
+    if (!SetParameter(c, name, value))
+      throw std::runtime_error(fmt::format("parameter '{}' does not exist for the {} CPG", name, CpgName(sc.cpg)));
   RandomizeCpgState(c, sc.random_cpg_state, seed);
   return c;
 }
-
 
 #ifdef GAITGEN_HAVE_WORLD
 /// World backend: one loop step = one physics step; the controller steps inside the walker.
@@ -612,8 +613,8 @@ struct WorldBackend {
   }
   void TraceWorld(std::string& out) const {
     const world::BodyState b = w.body();
-    fmt::format_to(std::back_inserter(out), ",{:.5f},{:.5f},{},{:.5f},{:.4f},{:.4f},{:.4f}", b.position.x(), b.position.y(), w.contacts(),
-                   b.position.z(), b.roll, b.pitch, b.yaw);
+    fmt::format_to(std::back_inserter(out), ",{:.5f},{:.5f},{},{:.5f},{:.4f},{:.4f},{:.4f}", b.position.x(), b.position.y(),
+                   w.contacts(), b.position.z(), b.roll, b.pitch, b.yaw);
     for (double q : w.joint_angles()) fmt::format_to(std::back_inserter(out), ",{:.4f}", q);
   }
   static io::Json MeasuresJson(const world::Walker& x) {
@@ -644,7 +645,8 @@ void ParamsToConfig(const AnyController& c, ControllerConfig& config) {
       c);
 }
 
-void RunWorld(const Scenario& sc, std::uint64_t seed, AnyController c, const ControllerConfig&, RunResult& r, TraceWriter* trace) {
+void RunWorld(const Scenario& sc, std::uint64_t seed, AnyController c, const ControllerConfig&, RunResult& r,
+              TraceWriter* trace) {
   world::WalkConfig wc = world::MakeWalkConfig(sc.cpg, sc.gait, seed);
   if (sc.variant.empty()) {
     wc.controller = world::WalkControllerConfig(sc.cpg, sc.gait, sc.preset);
@@ -785,11 +787,12 @@ io::Json ToJson(const RunResult& r) {
           {"initial_convergence_periods", Number(r.initial_convergence_periods)},
           {"initial_convergence_s", Number(r.initial_convergence_s)},
           {"converged_at_end", r.converged_at_end},
-          {"final", {{"a", Number(r.final_a)},
-                     {"period", Number(r.final_period)},
-                     {"frequency_error", Number(r.final_frequency_error)},
-                     {"order_error", Number(r.final_order_error)},
-                     {"timing_error", Number(r.final_timing_error)}}},
+          {"final",
+           {{"a", Number(r.final_a)},
+            {"period", Number(r.final_period)},
+            {"frequency_error", Number(r.final_frequency_error)},
+            {"order_error", Number(r.final_order_error)},
+            {"timing_error", Number(r.final_timing_error)}}},
           {"icr_total", IcrJson(r.icr_total)},
           {"icr_transient", IcrJson(r.icr_transient)},
           {"icr_recovery", IcrJson(r.icr_recovery)},
@@ -819,11 +822,17 @@ io::Json ToJson(const Scenario& s) {
         else j["delta"] = {e.kick[0], e.kick[1], e.kick[2], e.kick[3]};
         break;
       case EventKind::kNoise: j["sigma"] = e.sigma; break;
-      case EventKind::kPush: j["force_N"] = {e.force[0], e.force[1], e.force[2]}; j["duration_s"] = e.duration; break;
+      case EventKind::kPush:
+        j["force_N"] = {e.force[0], e.force[1], e.force[2]};
+        j["duration_s"] = e.duration;
+        break;
       case EventKind::kDisableLeg:
       case EventKind::kEnableLeg: j["leg"] = e.leg; break;
       case EventKind::kFriction: j["mu"] = e.value; break;
-      case EventKind::kTerrain: j["roughness_m"] = e.value; j["seed"] = e.seed; break;
+      case EventKind::kTerrain:
+        j["roughness_m"] = e.value;
+        j["seed"] = e.seed;
+        break;
       case EventKind::kFault: j["fault"] = e.fault; break;
     }
     j.update(ToJson(e.expect));  // expect/reason of an expected failure, nothing otherwise

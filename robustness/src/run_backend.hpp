@@ -70,18 +70,17 @@ concept RunBackend = requires(B& b, const B& cb, const CpgVector& offset, const 
 /// - `LoadMask()`: the legs the controller is told carry load (bit i = leg i).
 /// - `TraceWorld(row)`: appends the world's columns of a trace row (run.cpp's header).
 template <class B>
-concept WorldRunBackend = RunBackend<B> && B::kWorld &&
-                          requires(B& b, const B& cb, const Event& e, double t, std::string& row) {
-                            b.ApplyWorld(e);
-                            { cb.Distance() } -> std::same_as<double>;
-                            { cb.HasControl() } -> std::same_as<bool>;
-                            { cb.ControlDistance() } -> std::same_as<double>;
-                            { cb.FellSince(t) } -> std::same_as<bool>;
-                            { cb.MarginMin() } -> std::same_as<double>;
-                            { cb.MarginPositive() } -> std::same_as<double>;
-                            b.StartMarginWindow();
-                            { cb.LoadMask() } -> std::same_as<int>;
-                            cb.TraceWorld(row);
-                          };
+concept WorldRunBackend = RunBackend<B> && B::kWorld && requires(B& b, const B& cb, const Event& e, double t, std::string& row) {
+  b.ApplyWorld(e);
+  { cb.Distance() } -> std::same_as<double>;
+  { cb.HasControl() } -> std::same_as<bool>;
+  { cb.ControlDistance() } -> std::same_as<double>;
+  { cb.FellSince(t) } -> std::same_as<bool>;
+  { cb.MarginMin() } -> std::same_as<double>;
+  { cb.MarginPositive() } -> std::same_as<double>;
+  b.StartMarginWindow();
+  { cb.LoadMask() } -> std::same_as<int>;
+  cb.TraceWorld(row);
+};
 
 }  // namespace gaitgen::robustness

@@ -73,8 +73,8 @@ constexpr double kMaxFriction = 10.0;
 constexpr double kMaxPushForceN = 1e4;
 
 bool IsWorldEvent(EventKind k) {
-  return k == EventKind::kPush || k == EventKind::kDisableLeg || k == EventKind::kEnableLeg ||
-         k == EventKind::kFriction || k == EventKind::kTerrain;
+  return k == EventKind::kPush || k == EventKind::kDisableLeg || k == EventKind::kEnableLeg || k == EventKind::kFriction ||
+         k == EventKind::kTerrain;
 }
 
 /// Parses one node with messages "source:line: field: ...".
@@ -267,11 +267,15 @@ const std::vector<std::string_view> kScenarioKeys = {"name",
                                                      "variant_expect",
                                                      "adapt"};
 
-const std::vector<std::string_view> kThresholdKeys = {"min_converged_fraction", "max_reconvergence_periods",
-                                                      "min_reconverged_fraction", "max_diverged_fraction", "expect", "reason"};
+const std::vector<std::string_view> kThresholdKeys = {"min_converged_fraction",
+                                                      "max_reconvergence_periods",
+                                                      "min_reconverged_fraction",
+                                                      "max_diverged_fraction",
+                                                      "expect",
+                                                      "reason"};
 
-const std::vector<std::string_view> kCompareKeys = {"alpha", "fraction_drop", "periods_increase_pct", "periods_increase",
-                                                    "distance_increase_pct", "distance_increase_m"};
+const std::vector<std::string_view> kCompareKeys = {
+    "alpha", "fraction_drop", "periods_increase_pct", "periods_increase", "distance_increase_pct", "distance_increase_m"};
 
 CompareThresholds ParseCompare(const Reader& r, const YAML::Node& v) {
   CompareThresholds c;
@@ -279,12 +283,15 @@ CompareThresholds ParseCompare(const Reader& r, const YAML::Node& v) {
   r.AllowKeys(v, "compare", kCompareKeys);
   if (v["alpha"]) {
     c.alpha = r.Number(v["alpha"], "compare.alpha");
-    if (!(c.alpha > 0.0 && c.alpha < 1.0)) r.Fail(v["alpha"], "compare.alpha", fmt::format("expected a level in (0, 1), got {}", c.alpha));
+    if (!(c.alpha > 0.0 && c.alpha < 1.0))
+      r.Fail(v["alpha"], "compare.alpha", fmt::format("expected a level in (0, 1), got {}", c.alpha));
   }
   if (v["fraction_drop"]) c.fraction_drop = r.Fraction(v["fraction_drop"], "compare.fraction_drop");
-  if (v["periods_increase_pct"]) c.periods_increase_pct = r.NonNegative(v["periods_increase_pct"], "compare.periods_increase_pct");
+  if (v["periods_increase_pct"])
+    c.periods_increase_pct = r.NonNegative(v["periods_increase_pct"], "compare.periods_increase_pct");
   if (v["periods_increase"]) c.periods_increase = r.NonNegative(v["periods_increase"], "compare.periods_increase");
-  if (v["distance_increase_pct"]) c.distance_increase_pct = r.NonNegative(v["distance_increase_pct"], "compare.distance_increase_pct");
+  if (v["distance_increase_pct"])
+    c.distance_increase_pct = r.NonNegative(v["distance_increase_pct"], "compare.distance_increase_pct");
   if (v["distance_increase_m"]) c.distance_increase_m = r.NonNegative(v["distance_increase_m"], "compare.distance_increase_m");
   return c;
 }
@@ -296,8 +303,9 @@ void ParseSwitchCpg(const Reader& r, const YAML::Node& v, const std::string& f, 
   if (e.cpg == kind) r.Fail(v, f, fmt::format("the CPG is already {} at this time", CpgName(kind)));
   const bool matsuoka_pair = (e.cpg == CpgKind::kVanDerPol) == (kind == CpgKind::kVanDerPol);
   if (!matsuoka_pair)
-    r.Fail(v, f, fmt::format("cannot switch {} to {} (state dimensions differ; only matsuoka <-> coupled-matsuoka)", CpgName(kind),
-                             CpgName(e.cpg)));
+    r.Fail(v, f,
+           fmt::format("cannot switch {} to {} (state dimensions differ; only matsuoka <-> coupled-matsuoka)", CpgName(kind),
+                       CpgName(e.cpg)));
   kind = e.cpg;
 }
 
@@ -347,7 +355,8 @@ void ParseTerrain(const Reader& r, const YAML::Node& v, const std::string& f, Ev
 }
 
 /// The action `v` of kind `k` (YAML key `f`) into `e`; `kind` is the CPG in force at the event.
-void ParseAction(const Reader& r, EventKind k, const YAML::Node& v, const std::string& f, const Scenario& sc, CpgKind& kind, Event& e) {
+void ParseAction(const Reader& r, EventKind k, const YAML::Node& v, const std::string& f, const Scenario& sc, CpgKind& kind,
+                 Event& e) {
   if (k == EventKind::kNoise && sc.world)
     r.Fail(v, f, "observation noise applies to controller-only runs (the walker has no observation input)");
   if (IsWorldEvent(k) && !sc.world) r.Fail(v, f, "is a world event; this scenario runs the controller alone (set mode: world)");
@@ -393,7 +402,8 @@ void ParseWorldTargets(const Reader& r, const YAML::Node& n, const std::string& 
       e.speed_target.fraction = r.Positive(v["fraction"], f + ".fraction");
       if (e.speed_target.fraction > 10.0)
         r.Fail(v["fraction"], f + ".fraction",
-               fmt::format("{} is out of range (expected a fraction of the control's distance in (0, 10])", e.speed_target.fraction));
+               fmt::format("{} is out of range (expected a fraction of the control's distance in (0, 10])",
+                           e.speed_target.fraction));
     }
     if (v["cycles"]) e.speed_target.cycles = static_cast<int>(r.Integer(v["cycles"], f + ".cycles", 1, 1000));
     e.speed_target.expect = r.Expect(v, f);
@@ -424,15 +434,17 @@ std::string DefaultLabel(const Event& e) {
 
 Event ParseEvent(const Reader& r, const YAML::Node& n, const std::string& field, const Scenario& sc, CpgKind& kind) {
   r.RequireMap(n, field);
-  r.AllowKeys(n, field, {"at", "label", "set", "scale", "switch_cpg", "gait", "kick", "noise", "push", "disable_leg",
-                         "enable_leg", "friction", "terrain", "fault", "expect", "reason", "speed_target", "no_fall"});
+  r.AllowKeys(n, field,
+              {"at", "label", "set", "scale", "switch_cpg", "gait", "kick", "noise", "push", "disable_leg", "enable_leg",
+               "friction", "terrain", "fault", "expect", "reason", "speed_target", "no_fall"});
   Event e;
   e.line = n.Mark().line + 1;
   if (!n["at"]) r.Fail(n, field + ".at", "missing (the event's time)");
   e.time = r.Number(n["at"], field + ".at");
   const char* unit = sc.world ? "s" : "CPG time units";
   if (!(e.time > 0.0 && e.time < sc.duration))
-    r.Fail(n["at"], field + ".at", fmt::format("{} is outside the run (expected 0 < at < duration = {} {})", e.time, sc.duration, unit));
+    r.Fail(n["at"], field + ".at",
+           fmt::format("{} is outside the run (expected 0 < at < duration = {} {})", e.time, sc.duration, unit));
   int actions = 0;
   for (EventKind k : kEventKinds) {
     const std::string key(EventKindName(k));
@@ -442,8 +454,10 @@ Event ParseEvent(const Reader& r, const YAML::Node& n, const std::string& field,
     ParseAction(r, k, n[key], field + "." + key, sc, kind, e);
   }
   if (actions != 1)
-    r.Fail(n, field, fmt::format("expected exactly one action (set, scale, switch_cpg, gait, kick, noise, push, "
-                                 "disable_leg, enable_leg, friction, terrain, fault), got {}", actions));
+    r.Fail(n, field,
+           fmt::format("expected exactly one action (set, scale, switch_cpg, gait, kick, noise, push, "
+                       "disable_leg, enable_leg, friction, terrain, fault), got {}",
+                       actions));
   e.expect = r.Expect(n, field);
   ParseWorldTargets(r, n, field, sc, e);
   e.label = n["label"] ? r.String(n["label"], field + ".label") : DefaultLabel(e);
@@ -489,7 +503,8 @@ void ParseMode(const Reader& r, const ScenarioFields& get, const std::string& va
     if (sc.adapt != "off" && sc.adapt != "told" && sc.adapt != "detect")
       r.Fail(v, f + ".adapt", fmt::format("unknown value '{}' (expected off, told or detect)", sc.adapt));
     if (!sc.world && sc.adapt != "off")
-      r.Fail(v, f + ".adapt", fmt::format("'{}' applies to world runs (set mode: world); a controller-only run has no legs to lose", sc.adapt));
+      r.Fail(v, f + ".adapt",
+             fmt::format("'{}' applies to world runs (set mode: world); a controller-only run has no legs to lose", sc.adapt));
   }
   if (!variant.empty() && sc.world && FindControllerVariant(variant)->method == ControllerMethod::kHandSet)
     r.Fail(get.n["variants"], f + ".variants",
@@ -506,10 +521,12 @@ void ParseTiming(const Reader& r, const ScenarioFields& get, Scenario& sc) {
   if (sc.dt > sc.duration && !sc.world)
     r.Fail(get("dt") ? get("dt") : get.n, f + ".dt",
            fmt::format("{} is larger than the duration {} (expected 0 < dt <= duration)", sc.dt, sc.duration));
-  if (sc.duration / sc.dt > 1e8) r.Fail(get("duration"), f + ".duration", fmt::format("{} / dt {} is more than 1e8 steps", sc.duration, sc.dt));
+  if (sc.duration / sc.dt > 1e8)
+    r.Fail(get("duration"), f + ".duration", fmt::format("{} / dt {} is more than 1e8 steps", sc.duration, sc.dt));
   sc.cpg_time_per_second = DefaultCpgTimePerSecond(sc.cpg);
   if (auto v = get("cpg_time_per_second")) sc.cpg_time_per_second = r.Positive(v, f + ".cpg_time_per_second");
-  if (auto v = get("learn_iterations")) sc.learn_iterations = static_cast<int>(r.Integer(v, f + ".learn_iterations", 0, 100000000));
+  if (auto v = get("learn_iterations"))
+    sc.learn_iterations = static_cast<int>(r.Integer(v, f + ".learn_iterations", 0, 100000000));
 }
 
 /// `seeds`: a list of seeds or {first: N, count: M}; at least one, none twice.
@@ -560,7 +577,8 @@ void ParseTolerances(const Reader& r, const YAML::Node& v, const std::string& f,
   if (v["frequency"]) t.frequency = r.Positive(v["frequency"], f + ".tolerances.frequency");
   if (v["order"]) t.order = r.Positive(v["order"], f + ".tolerances.order");
   if (v["timing"]) t.timing = r.Positive(v["timing"], f + ".tolerances.timing");
-  if (v["hold_periods"]) t.hold_periods = static_cast<int>(r.Integer(v["hold_periods"], f + ".tolerances.hold_periods", 1, 10000));
+  if (v["hold_periods"])
+    t.hold_periods = static_cast<int>(r.Integer(v["hold_periods"], f + ".tolerances.hold_periods", 1, 10000));
 }
 
 /// Thresholds key by key: the suite's defaults, then the scenario's own (a scenario that sets one
@@ -568,17 +586,22 @@ void ParseTolerances(const Reader& r, const YAML::Node& v, const std::string& f,
 void ParseThresholds(const Reader& r, const ScenarioFields& get, Scenario& sc) {
   const YAML::Node& defaults = get.defaults;
   const std::pair<YAML::Node, std::string> threshold_sources[] = {
-      {defaults.IsDefined() && defaults.IsMap() && defaults["thresholds"] ? defaults["thresholds"] : YAML::Node(YAML::NodeType::Undefined),
+      {defaults.IsDefined() && defaults.IsMap() && defaults["thresholds"] ? defaults["thresholds"]
+                                                                          : YAML::Node(YAML::NodeType::Undefined),
        "defaults.thresholds"},
       {get.n["thresholds"] ? get.n["thresholds"] : YAML::Node(YAML::NodeType::Undefined), get.f + ".thresholds"}};
   for (const auto& [v, tf] : threshold_sources) {
     if (!v) continue;
     r.RequireMap(v, tf);
     r.AllowKeys(v, tf, kThresholdKeys);
-    if (v["min_converged_fraction"]) sc.thresholds.min_converged_fraction = r.Fraction(v["min_converged_fraction"], tf + ".min_converged_fraction");
-    if (v["max_reconvergence_periods"]) sc.thresholds.max_reconvergence_periods = r.Positive(v["max_reconvergence_periods"], tf + ".max_reconvergence_periods");
-    if (v["min_reconverged_fraction"]) sc.thresholds.min_reconverged_fraction = r.Fraction(v["min_reconverged_fraction"], tf + ".min_reconverged_fraction");
-    if (v["max_diverged_fraction"]) sc.thresholds.max_diverged_fraction = r.Fraction(v["max_diverged_fraction"], tf + ".max_diverged_fraction");
+    if (v["min_converged_fraction"])
+      sc.thresholds.min_converged_fraction = r.Fraction(v["min_converged_fraction"], tf + ".min_converged_fraction");
+    if (v["max_reconvergence_periods"])
+      sc.thresholds.max_reconvergence_periods = r.Positive(v["max_reconvergence_periods"], tf + ".max_reconvergence_periods");
+    if (v["min_reconverged_fraction"])
+      sc.thresholds.min_reconverged_fraction = r.Fraction(v["min_reconverged_fraction"], tf + ".min_reconverged_fraction");
+    if (v["max_diverged_fraction"])
+      sc.thresholds.max_diverged_fraction = r.Fraction(v["max_diverged_fraction"], tf + ".max_diverged_fraction");
   }
   if (auto v = get.n["thresholds"]) sc.thresholds.convergence = r.Expect(v, get.f + ".thresholds");
 }
@@ -606,9 +629,12 @@ void ParseEvents(const Reader& r, const YAML::Node& v, const std::string& f, Sce
         const double old = *GetParameter(probe, name), now = old * factor;
         if (!SetParameter(probe, name, now))
           r.Fail(v[i]["scale"][name], fmt::format("{}.scale.{}", ef, name),
-                 fmt::format("{} × {} = {} is out of range (expected {} in {})", old, factor, now, name, RangeText(*FindParameterRange(name))));
+                 fmt::format("{} × {} = {} is out of range (expected {} in {})", old, factor, now, name,
+                             RangeText(*FindParameterRange(name))));
       }
-    if (e.time < last) r.Fail(v[i]["at"], ef + ".at", fmt::format("{} is before the previous event at {} (list events in time order)", e.time, last));
+    if (e.time < last)
+      r.Fail(v[i]["at"], ef + ".at",
+             fmt::format("{} is before the previous event at {} (list events in time order)", e.time, last));
     last = e.time;
     sc.events.push_back(std::move(e));
   }
@@ -625,8 +651,10 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
   sc.line = n.Mark().line + 1;
   if (!n["name"]) r.Fail(n, field + ".name", "missing");
   sc.name = r.String(n["name"], field + ".name");
-  if (sc.name.empty() || sc.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.") != std::string::npos)
-    r.Fail(n["name"], field + ".name", fmt::format("'{}' must be non-empty letters, digits, '-', '_' or '.' (it names files)", sc.name));
+  if (sc.name.empty() ||
+      sc.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.") != std::string::npos)
+    r.Fail(n["name"], field + ".name",
+           fmt::format("'{}' must be non-empty letters, digits, '-', '_' or '.' (it names files)", sc.name));
   sc.group = sc.name;
   sc.variant = variant;
   const ScenarioFields get{n, defaults, field + "(" + sc.name + ")"};
@@ -770,7 +798,8 @@ Suite ParseSuite(const std::string& text, const std::string& source) {
     Suite s;
     s.source = source;
     s.text = text;
-    if (!root.IsMap()) r.Fail(root, "(top level)", fmt::format("expected a mapping with 'scenarios', got {}", Reader::Show(root)));
+    if (!root.IsMap())
+      r.Fail(root, "(top level)", fmt::format("expected a mapping with 'scenarios', got {}", Reader::Show(root)));
     r.AllowKeys(root, "", {"suite", "description", "time_limit_s", "compare", "defaults", "scenarios"});
     if (!root["suite"]) r.Fail(root, "suite", "missing (the suite's name)");
     s.name = r.String(root["suite"], "suite");
@@ -802,14 +831,17 @@ Suite ParseSuite(const std::string& text, const std::string& source) {
         continue;
       }
       Scenario sc = ParseScenario(r, list[i], defaults, field);
-      if (!names.insert(sc.name).second) r.Fail(list[i]["name"], fmt::format("scenarios[{}].name", i), fmt::format("'{}' is used twice", sc.name));
+      if (!names.insert(sc.name).second)
+        r.Fail(list[i]["name"], fmt::format("scenarios[{}].name", i), fmt::format("'{}' is used twice", sc.name));
       // A build without the Bullet world still checks a world scenario's fields, then sets it
       // aside: the rest of the suite runs, and the runner says what it left out.
       if (sc.world && !HaveWorld()) s.skipped_world_scenarios.push_back(sc.name);
       else s.scenarios.push_back(std::move(sc));
     }
     if (s.scenarios.empty())
-      r.Fail(list, "scenarios", fmt::format("all {} scenarios run in the world, which this build does not have (built with GAITGEN_BUILD_WORLD=OFF)", list.size()));
+      r.Fail(list, "scenarios",
+             fmt::format("all {} scenarios run in the world, which this build does not have (built with GAITGEN_BUILD_WORLD=OFF)",
+                         list.size()));
     return s;
   } catch (const YAML::Exception& e) {
     // Anything yaml-cpp rejects while reading (e.g. a bad conversion) still names the line.

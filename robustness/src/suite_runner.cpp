@@ -1,7 +1,7 @@
 #include "gaitgen/robustness/suite_runner.hpp"
 
-#include <fmt/format.h>
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <signal.h>
 #include <stdio.h>
 #include <sys/prctl.h>
@@ -11,8 +11,8 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <csignal>
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -65,7 +65,8 @@ int ParseIndex(const std::string& text, const std::string& what) {
 
 Shard Checked(Shard s, const std::string& what) {
   if (s.count < 1 || s.index < 0 || s.index >= s.count)
-    throw std::invalid_argument(fmt::format("{}: shard {}/{} is out of range (expected 0 <= I < N, N >= 1)", what, s.index, s.count));
+    throw std::invalid_argument(
+        fmt::format("{}: shard {}/{} is out of range (expected 0 <= I < N, N >= 1)", what, s.index, s.count));
   return s;
 }
 
@@ -85,12 +86,9 @@ std::string SignalName(int sig) {
 io::Json SuiteJson(const Suite& suite) {
   io::Json scenarios = io::Json::array();
   for (const Scenario& s : suite.scenarios) scenarios.push_back(ToJson(s));
-  return {{"name", suite.name},
-          {"description", suite.description},
-          {"source", suite.source},
-          {"time_limit_s", suite.time_limit_s},
-          {"text", suite.text},
-          {"scenarios", scenarios}};
+  return {{"name", suite.name},     {"description", suite.description},
+          {"source", suite.source}, {"time_limit_s", suite.time_limit_s},
+          {"text", suite.text},     {"scenarios", scenarios}};
 }
 
 /// The child's side: run, write the result file, exit without running the parent's destructors.
@@ -162,7 +160,8 @@ class StopSignals {
   static int Pending() { return g_signal; }
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 /// Where `out` really is: a symbolic link to a folder is followed, so the link stays a link.
@@ -189,7 +188,8 @@ class Staging {
         return;
       }
       if (errno != EEXIST)
-        throw std::runtime_error(fmt::format("cannot create a staging folder beside '{}': {}", out.string(), std::strerror(errno)));
+        throw std::runtime_error(
+            fmt::format("cannot create a staging folder beside '{}': {}", out.string(), std::strerror(errno)));
     }
     throw std::runtime_error(fmt::format("cannot create a staging folder beside '{}'", out.string()));
   }
@@ -305,8 +305,8 @@ bool ReapChildren(const Suite& suite, const fs::path& work, const RunnerOptions&
 
 /// Runs `mine` in child processes, up to o.jobs at once, each under `limit`; a stop signal kills
 /// every child and throws Interrupted.
-Collected RunChildren(const Suite& suite, const std::vector<PlannedRun>& mine, const fs::path& work, const RunnerOptions& o, double limit,
-                      Clock::time_point start) {
+Collected RunChildren(const Suite& suite, const std::vector<PlannedRun>& mine, const fs::path& work, const RunnerOptions& o,
+                      double limit, Clock::time_point start) {
   Collected out;
   std::vector<Child> running;
   std::size_t next = 0;
@@ -330,7 +330,8 @@ Collected RunChildren(const Suite& suite, const std::vector<PlannedRun>& mine, c
       setpgid(pid, pid);  // also here, so a kill of the group never races the child's own call
       running.push_back({pid, p, Clock::now()});
     }
-    if (!ReapChildren(suite, work, o, limit, mine.size(), start, running, out)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (!ReapChildren(suite, work, o, limit, mine.size(), start, running, out))
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   Progress(o.progress, out.results.size(), mine.size(), out.failing, start, true);
   return out;
@@ -350,7 +351,8 @@ void CheckOutFolder(const fs::path& out, bool force, const std::optional<Shard>&
   const fs::path real = RealOut(out);
   const fs::path parent = real.parent_path();
   if (!fs::is_directory(parent, ec)) fail(fmt::format("folder '{}' does not exist", parent.string()));
-  if (::access(parent.c_str(), W_OK | X_OK) != 0) fail(fmt::format("folder '{}' is not writable (the report is staged beside it)", parent.string()));
+  if (::access(parent.c_str(), W_OK | X_OK) != 0)
+    fail(fmt::format("folder '{}' is not writable (the report is staged beside it)", parent.string()));
   const auto status = fs::symlink_status(real, ec);
   if (status.type() == fs::file_type::not_found) return;
   if (status.type() != fs::file_type::directory) fail("exists and is not a folder");
@@ -379,8 +381,9 @@ void CheckOutFolder(const fs::path& out, bool force, const std::optional<Shard>&
     const io::Json& s = shards[0];
     const int index = s.value("index", -1), count = s.value("count", -1);
     if (count > 1 && (index != shard->index || count != shard->count))
-      fail(fmt::format("holds shard {}/{} of a sharded run; this is shard {}/{}. Write each shard to its own folder, then merge them",
-                       index, count, shard->index, shard->count));
+      fail(fmt::format(
+          "holds shard {}/{} of a sharded run; this is shard {}/{}. Write each shard to its own folder, then merge them", index,
+          count, shard->index, shard->count));
   }
 }
 
@@ -402,7 +405,8 @@ std::optional<Shard> ShardFromEnvironment() {
     if (const char* min = std::getenv("SLURM_ARRAY_TASK_MIN")) {
       const int lowest = ParseIndex(min, "SLURM_ARRAY_TASK_MIN");
       if (id < lowest)
-        throw std::invalid_argument(fmt::format("SLURM_ARRAY_TASK_ID {} is below SLURM_ARRAY_TASK_MIN {} (expected MIN <= ID)", id, lowest));
+        throw std::invalid_argument(
+            fmt::format("SLURM_ARRAY_TASK_ID {} is below SLURM_ARRAY_TASK_MIN {} (expected MIN <= ID)", id, lowest));
       id -= lowest;
     }
     return Checked({id, ParseIndex(slurm_count, "SLURM_ARRAY_TASK_COUNT")}, "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT");
@@ -449,12 +453,13 @@ io::Json RunSuite(const Suite& suite, const RunnerOptions& o) {
                {"suite", SuiteJson(suite)},
                {"total_runs", all.size()},
                {"runs", runs},
-               {"execution", {{"jobs", o.jobs},
-                              {"isa", SimdIsaName(ControllerIsa())},
-                              {"shards", io::Json::array({{{"index", o.shard.index}, {"count", o.shard.count}}})},
-                              {"time_limit_s", limit},
-                              {"wall_time_s", std::chrono::duration<double>(Clock::now() - start).count()},
-                              {"run_wall_time_s", walls}}}};
+               {"execution",
+                {{"jobs", o.jobs},
+                 {"isa", SimdIsaName(ControllerIsa())},
+                 {"shards", io::Json::array({{{"index", o.shard.index}, {"count", o.shard.count}}})},
+                 {"time_limit_s", limit},
+                 {"wall_time_s", std::chrono::duration<double>(Clock::now() - start).count()},
+                 {"run_wall_time_s", walls}}}};
   if (o.progress) fmt::print(stderr, "robustness: writing results.json, summary.md and report.html (plots by gnuplot)\n");
   WriteOutputs(doc, work);
   if (const int sig = StopSignals::Pending()) throw Interrupted(sig);
@@ -478,7 +483,8 @@ void RefuseOutAmongInputs(const std::vector<fs::path>& dirs, const fs::path& out
     const fs::path real_in = fs::weakly_canonical(fs::absolute(d), ec);
     const auto [o_end, i_it] = std::mismatch(real_out.begin(), real_out.end(), real_in.begin(), real_in.end());
     if (o_end == real_out.end())
-      throw OutFolderError(fmt::format("--out '{}': is the input folder '{}' or contains it (merge into a new folder)", out.string(), d.string()));
+      throw OutFolderError(
+          fmt::format("--out '{}': is the input folder '{}' or contains it (merge into a new folder)", out.string(), d.string()));
   }
 }
 
