@@ -66,6 +66,21 @@ TEST(Report, VerdictsFollowTheThresholds) {
   EXPECT_NE(impossible.find("FAIL"), std::string::npos) << impossible;
   // Both rows see the same runs: the same re-convergence fraction.
   EXPECT_NE(generous.find("2/2 (100%)"), std::string::npos) << generous;
+  // The suite's wall time and runs per second, in the header of both reports.
+  EXPECT_NE(md.find(WallTimeText(j)), std::string::npos) << md.substr(0, 400);
+  EXPECT_NE(ReadText(d / "report.html").find(WallTimeText(j)), std::string::npos);
+}
+
+TEST(Report, WallTimeGivesRunsPerSecond) {
+  io::Json r = {{"runs", io::Json::array({1, 2, 3, 4, 5})},
+                {"execution", {{"jobs", 2}, {"wall_time_s", 10.0}, {"shards", io::Json::array({{{"index", 0}, {"count", 1}}})}}}};
+  EXPECT_EQ(WallTimeText(r), "Wall time 10.0 s for 5 runs with 2 jobs: 0.50 runs per second.");
+  r["execution"]["wall_time_s"] = 0.4;
+  EXPECT_EQ(WallTimeText(r), "Wall time 0.4 s for 5 runs with 2 jobs: 12.5 runs per second.");
+  // Merged shards: the wall times were added up, so the rate is per second of shard time.
+  r["execution"]["shards"].push_back({{"index", 1}, {"count", 2}});
+  r["execution"]["wall_time_s"] = 20.0;
+  EXPECT_EQ(WallTimeText(r), "Wall time 20.0 s for 5 runs, summed over 2 shards: 0.25 runs per second of shard time.");
 }
 
 TEST(Report, HtmlIsSelfContained) {
