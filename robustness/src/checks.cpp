@@ -266,7 +266,7 @@ void EventChecks(const ScenarioSample& s, int index, Evaluation& ev) {
     int met = 0;
     double lowest = std::numeric_limits<double>::infinity();
     for (double f : e.speed_fractions) {
-      met += f >= e.speed_target.fraction;  // NaN (window shorter than the cycles) misses
+      met += f >= e.speed_target.fraction ? 1 : 0;  // NaN (window shorter than the cycles) misses
       if (f < lowest) lowest = f;
     }
     const std::string m = fmt::format(
