@@ -129,7 +129,7 @@ void AddEventRun(const io::Json& e, EventStats& es) {
   if (e["speed_after_mps"].is_number()) es.speed_after.push_back(Num(e["speed_after_mps"]));
   if (e["distance_lost_m"].is_number()) es.distance_lost.push_back(Num(e["distance_lost_m"]));
   if (e["distance_lost_percent"].is_number()) es.distance_lost_percent.push_back(Num(e["distance_lost_percent"]));
-  es.falls += e["fell_after"].get<bool>();
+  es.falls += e["fell_after"].get<bool>() ? 1 : 0;
   auto keep = [&](const char* key, std::vector<double>& v) {
     if (e.contains(key) && e[key].is_number()) v.push_back(Num(e[key]));
   };
@@ -857,7 +857,7 @@ std::string EventPlotsHtml(Plotter& plotter, const io::Json& sc, const io::Json&
       if (er.contains("load_mask_after") && er["load_mask_after"].is_number_integer() && er["load_mask_after"].get<int>() != 63) {
         std::string legs;
         for (int i = 0; i < 6; ++i)
-          if ((er["load_mask_after"].get<int>() >> i) & 1) legs += fmt::format("{}{}", legs.empty() ? "" : ",", i + 1);
+          if (((er["load_mask_after"].get<int>() >> i) & 1) != 0) legs += fmt::format("{}{}", legs.empty() ? "" : ",", i + 1);
         after_title = fmt::format("after: walking on legs {}", legs);
       }
       h += plotter.Plot(GaitDiagram(trace, std::max(0.0, at - before), at, std::max(at, end - before), end, after_title),
