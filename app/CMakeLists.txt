@@ -3,6 +3,7 @@ add_executable(gaitgen
   main.cpp
   options.cpp
   learn_command.cpp
+  parameters_command.cpp
   robustness_command.cpp)
 target_compile_definitions(gaitgen PRIVATE GAITGEN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gaitgen PRIVATE gaitgen::core gaitgen::io CLI11::CLI11 fmt::fmt gaitgen_warnings)

@@ -24,6 +24,8 @@ struct UsageError : std::runtime_error {
 };
 
 Command AddLearnCommand(CLI::App& root);
+/// `gaitgen parameters`: the registry as the README's table.
+Command AddParametersCommand(CLI::App& root);
 Command AddWalkCommand(CLI::App& root);
 /// Registers `robustness` and its `merge` subcommand; may return several commands.
 std::vector<Command> AddRobustnessCommands(CLI::App& root);

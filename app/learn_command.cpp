@@ -64,15 +64,17 @@ int RunLearn(const LearnOptions& o) {
   const Preset preset = ParsePresetFlag(o.preset);
   const std::uint64_t seed = ParseSeedFlag(o.seed);
   CheckOutputFlags({{"--json", o.json}, {"--trace", o.trace}});
-  ControllerConfig config = DefaultConfig(kind, pattern, preset);
+  ControllerConfig config = MakeConfig(kind, pattern, preset);
   if (o.ordering) config.learner.ordering.form = ParseOrderingFlag(*o.ordering);
   if (o.zeta) {
-    if (kind != CpgKind::kVanDerPol) throw UsageError(fmt::format("--zeta {} is a Van der Pol parameter; --cpg is '{}'", *o.zeta, o.cpg));
+    if (kind != CpgKind::kVanDerPol)
+      throw UsageError(fmt::format("--zeta {} is a Van der Pol parameter; --cpg is '{}'", *o.zeta, o.cpg));
     config.vdp.zeta = *o.zeta;
   }
   if (o.a0) config.init.a = *o.a0;
+  // Into the configuration, not only the controller: the JSON's `config` records them.
+  ApplySetFlags(config, kind, o.set);
   AnyController c = MakeController(kind, config, seed);
-  ApplySetFlags(c, o.set);
   RandomizeCpgState(c, o.random_cpg_state, seed);
 
   std::string trace;
@@ -109,8 +111,10 @@ int RunLearn(const LearnOptions& o) {
     fmt::print(summary, "  phases (rad)     {:.3f}\n", fmt::join(s.phases.data(), s.phases.data() + s.n_legs, " "));
     fmt::print(summary, "  order error      {:.4f} rad\n", e.order_error);
     fmt::print(summary, "  timing error     {:.4f} rad (phases of the leg outputs' peaks)\n", e.timing_error);
-    fmt::print(summary, "  min peak         {:.3f} (trigger threshold {})\n", e.min_peak_activation, config.learner.trigger_threshold);
-    fmt::print(summary, "  lift-offs/period {:.2f}\n", fmt::join(e.lift_offs_per_period.data(), e.lift_offs_per_period.data() + e.n_legs, " "));
+    fmt::print(summary, "  min peak         {:.3f} (trigger threshold {})\n", e.min_peak_activation,
+               config.learner.trigger_threshold);
+    fmt::print(summary, "  lift-offs/period {:.2f}\n",
+               fmt::join(e.lift_offs_per_period.data(), e.lift_offs_per_period.data() + e.n_legs, " "));
     fmt::print(summary, "  pivot ε          {:.5f}, {} pulses\n", s.epsilon, s.pulses);
   }
   if (!o.json.empty()) {
@@ -128,11 +132,14 @@ Command AddLearnCommand(CLI::App& root) {
   CLI::App* app = root.add_subcommand("learn", "Run the self-organizing learning and report what it learned");
   app->add_option("--cpg", o->cpg, "CPG: matsuoka | vdp | coupled-matsuoka")->capture_default_str();
   app->add_option("--legs", o->legs, "Number of legs: even, 4..8")->capture_default_str();
-  app->add_option("--gait", o->gait, "Gait: tripod | transition | wave (six legs), trot | walk (four), wave (any); default β = 1/2");
+  app->add_option("--gait", o->gait,
+                  "Gait: tripod | transition | wave (six legs), trot | walk (four), wave (any); default β = 1/2");
   app->add_option("--duty", o->duty, "Duty factor β in [0.5, 1) instead of a named gait (Δφ = 2π(1 − β))");
   app->add_option("--legs-lost", o->legs_lost, "Legs that carry no load, I,J,... (indices 0..N−1 as the suite's disable_leg)");
-  app->add_option("--ordering", o->ordering, "Phase organizer (eq. 3) form: paper (as printed) | wrapped | sine (default preset: sine; paper preset: paper)");
-  app->add_option("--preset", o->preset, "Parameter preset: default | paper")->capture_default_str();
+  app->add_option(
+      "--ordering", o->ordering,
+      "Phase organizer (eq. 3) form: paper (as printed) | wrapped | sine (default preset: sine; paper preset: paper)");
+  app->add_option("--preset", o->preset, PresetHelp())->capture_default_str();
   app->add_option("--zeta", o->zeta, "Van der Pol damping ζ (> 0; default 3)")->check(PositiveFinite());
   app->add_option("--a0", o->a0, "Initial learned frequency a (default −0.4, the paper's)")->check(FiniteNumber());
   app->add_option("--random-cpg-state", o->random_cpg_state,
@@ -145,8 +152,10 @@ Command AddLearnCommand(CLI::App& root) {
   app->add_option("--seed", o->seed, "Seed of the random initialisation, an integer in [0, 2^64 - 1]")->capture_default_str();
   app->add_option("--json", o->json, "Write the result as JSON to FILE (- for standard output)");
   app->add_option("--trace", o->trace, "Write a CSV of the learning variables over time to FILE");
-  app->add_option("--trace-every", o->trace_every, "Write every Nth step to the trace")->capture_default_str()->check(PositiveFinite());
-  app->add_option("--set", o->set, "Set a parameter, NAME=VALUE (repeatable; e.g. kappa=0.05)");
+  app->add_option("--trace-every", o->trace_every, "Write every Nth step to the trace")
+      ->capture_default_str()
+      ->check(PositiveFinite());
+  app->add_option("--set", o->set, SetFlagHelp());
   return Command{app, [o] { return RunLearn(*o); }};
 }
 

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"best", "generic", "avx2", "avx512"}));
   std::vector<Command> commands;
   commands.push_back(AddLearnCommand(root));
+  commands.push_back(AddParametersCommand(root));
 #ifdef GAITGEN_APP_HAVE_WALK
   commands.push_back(AddWalkCommand(root));
 #else

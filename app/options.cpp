@@ -27,7 +27,7 @@ OrderingForm ParseOrderingFlag(const std::string& value, const std::string& flag
 
 Preset ParsePresetFlag(const std::string& value, const std::string& flag) {
   if (auto p = ParsePreset(value)) return *p;
-  throw UsageError(fmt::format("{} '{}': expected default or paper", flag, value));
+  throw UsageError(fmt::format("{} '{}': expected one of {}", flag, value, PresetNames()));
 }
 
 std::vector<std::pair<std::string, double>> ParseSetFlags(CpgKind kind, const std::vector<std::string>& sets) {
@@ -36,22 +36,21 @@ std::vector<std::pair<std::string, double>> ParseSetFlags(CpgKind kind, const st
     const auto eq = s.find('=');
     if (eq == std::string::npos) throw UsageError(fmt::format("--set '{}': expected NAME=VALUE", s));
     const std::string name = s.substr(0, eq), text = s.substr(eq + 1);
-    const ParameterRange* range = FindParameterRange(name);
-    if (CheckParameter(kind, name, 0.0) == ParameterCheck::kUnknownName || range == nullptr) {
-      std::string names;
-      for (auto n : ParameterNames(kind)) names += fmt::format("{}{}", names.empty() ? "" : ", ", n);
-      throw UsageError(fmt::format("--set: unknown parameter '{}' for the {} CPG; expected one of {}", name, CpgName(kind), names));
-    }
+    // Names, ranges and messages are the registry's (parameters.hpp), as in suite files and the API.
+    if (CheckParameter(kind, name, 1.0) == ParameterCheck::kUnknownName)
+      throw UsageError(fmt::format("--set {}: {}", s, UnknownParameterMessage(kind, name)));
+    const ParameterRange& range = *FindParameterRange(name);
     double value = 0.0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
     // Subnormal values (below 2.2e-308 in magnitude) lose precision: refused like overflow.
-    if (ec == std::errc::result_out_of_range || (ec == std::errc() && value != 0.0 && std::isfinite(value) && !std::isnormal(value)))
-      throw UsageError(fmt::format("--set {}={}: value '{}' is too small or too large for a double; expected {} in {}", name, text, text, name,
-                                   RangeText(*range)));
+    if (ec == std::errc::result_out_of_range ||
+        (ec == std::errc() && value != 0.0 && std::isfinite(value) && !std::isnormal(value)))
+      throw UsageError(fmt::format("--set {}: value '{}' is too small or too large for a double; expected {} in {}", s, text,
+                                   name, RangeText(range)));
     if (ec != std::errc() || end != text.data() + text.size() || text.empty())
-      throw UsageError(fmt::format("--set {}={}: value '{}' is not a number; expected {} in {}", name, text, text, name, RangeText(*range)));
-    if (CheckParameter(kind, name, value) != ParameterCheck::kOk)
-      throw UsageError(fmt::format("--set {}={}: value {} is out of range; expected {} in {}", name, text, text, name, RangeText(*range)));
+      throw UsageError(fmt::format("--set {}: value '{}' is not a number; expected {} in {}", s, text, name, RangeText(range)));
+    if (const std::string problem = ParameterProblem(kind, name, value); !problem.empty())
+      throw UsageError(fmt::format("--set {}: {}", s, problem));
     out.emplace_back(name, value);
   }
   return out;
@@ -59,14 +58,28 @@ std::vector<std::pair<std::string, double>> ParseSetFlags(CpgKind kind, const st
 
 void ApplySetFlags(AnyController& c, const std::vector<std::string>& sets) {
   for (const auto& [name, value] : ParseSetFlags(KindOf(c), sets))
-    if (!SetParameter(c, name, value)) throw UsageError(fmt::format("--set {}={}: rejected by the controller", name, value));
+    if (!SetParameter(c, name, value))
+      throw UsageError(fmt::format("--set {}={}: {}", name, ValueText(value), ParameterProblem(KindOf(c), name, value)));
+}
+
+void ApplySetFlags(ControllerConfig& config, CpgKind kind, const std::vector<std::string>& sets) {
+  for (const auto& [name, value] : ParseSetFlags(kind, sets)) *FieldIn(*FindParameter(name), config, kind) = value;
+}
+
+std::string PresetHelp() {
+  return fmt::format(
+      "Parameter preset, one of {}: default = the project's values (the paper's except kappa 0.05, sigma2 0.2 and eq. 3's "
+      "sine form); paper = the paper's values where it prints one, eq. 3 as printed; robust = default plus the "
+      "mechanisms that keep the gait (`gaitgen parameters` lists every value)",
+      PresetNames());
 }
 
 std::uint64_t ParseSeedFlag(const std::string& text, const std::string& flag) {
   // Digits only: strtoull would accept " -1" and wrap it to 2^64 - 1.
   std::uint64_t v = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || ec != std::errc() || end != text.data() + text.size())
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || ec != std::errc() ||
+      end != text.data() + text.size())
     throw UsageError(fmt::format("{} '{}': expected an integer in [0, 18446744073709551615]", flag, text));
   return v;
 }
@@ -102,8 +115,7 @@ CLI::Validator NumberCheck(Sign sign) {
           return fmt::format("value '{}' is not a number", input);
         if (!std::isfinite(v)) return fmt::format("value '{}' is not finite", input);
         if (sign == Sign::kPositive && !(v > 0.0)) return fmt::format("value '{}' is not positive (expected > 0)", input);
-        if (sign == Sign::kNonNegative && !(v >= 0.0))
-          return fmt::format("value '{}' is negative (expected >= 0)", input);
+        if (sign == Sign::kNonNegative && !(v >= 0.0)) return fmt::format("value '{}' is negative (expected >= 0)", input);
         return {};
       },
       sign == Sign::kPositive ? "POSITIVE" : (sign == Sign::kNonNegative ? "NON-NEGATIVE" : "FINITE"));
@@ -115,11 +127,13 @@ GaitPattern ParseGaitPatternFlags(int n_legs, const std::optional<std::string>& 
   if (!ValidLegCount(n_legs))
     throw UsageError(fmt::format("--legs {}: expected an even number of legs from 4 to {}", n_legs, kMaxLegs));
   if (gait && duty)
-    throw UsageError(fmt::format("--gait '{}' and --duty {}: give one of them (a named gait has its own duty factor)", *gait, *duty));
+    throw UsageError(
+        fmt::format("--gait '{}' and --duty {}: give one of them (a named gait has its own duty factor)", *gait, *duty));
   GaitPattern intact;
   if (duty) {
     if (!ValidDutyFactor(*duty))
-      throw UsageError(fmt::format("--duty {}: expected a duty factor (fraction of the cycle a foot is down) in [0.5, 1)", *duty));
+      throw UsageError(
+          fmt::format("--duty {}: expected a duty factor (fraction of the cycle a foot is down) in [0.5, 1)", *duty));
     intact = MakeGaitPattern(n_legs, *duty);
   } else {
     const std::string name = gait.value_or(n_legs == 6 ? "tripod" : n_legs == 4 ? "trot" : "");
@@ -130,8 +144,7 @@ GaitPattern ParseGaitPatternFlags(int n_legs, const std::optional<std::string>& 
     else {
       const auto parsed = ParseGait(name);
       const auto named = parsed ? MakeNamedGaitPattern(n_legs, *parsed) : std::nullopt;
-      if (!named)
-        throw UsageError(fmt::format("--gait '{}': expected one of {} for {} legs (or --duty β)", name, names, n_legs));
+      if (!named) throw UsageError(fmt::format("--gait '{}': expected one of {} for {} legs (or --duty β)", name, names, n_legs));
       intact = *named;
     }
   }
@@ -139,7 +152,8 @@ GaitPattern ParseGaitPatternFlags(int n_legs, const std::optional<std::string>& 
   if (legs_lost) {
     const std::string& text = *legs_lost;
     auto bad = [&](const std::string& why) {
-      return UsageError(fmt::format("--legs-lost '{}': {}; expected distinct leg indices 0..{} separated by commas", text, why, n_legs - 1));
+      return UsageError(
+          fmt::format("--legs-lost '{}': {}; expected distinct leg indices 0..{} separated by commas", text, why, n_legs - 1));
     };
     std::size_t at = 0;
     while (true) {

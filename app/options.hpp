@@ -19,13 +19,19 @@ Gait ParseGaitFlag(const std::string& value, const std::string& flag = "--gait")
 OrderingForm ParseOrderingFlag(const std::string& value, const std::string& flag = "--ordering");
 Preset ParsePresetFlag(const std::string& value, const std::string& flag = "--preset");
 
-/// Parses `--set NAME=VALUE` flags for a controller of `kind`, checking each value against the
-/// parameter's range (gaitgen::ParameterRanges, the table the suite parser uses too); throws
-/// UsageError naming the flag, the value and the range.
+/// Parses `--set NAME=VALUE` flags for a controller of `kind`, checking each name and value
+/// against the registry (parameters.hpp, which the suite parser and SetParameter use too); throws
+/// UsageError with the flag and the registry's message (the name, the value, the range).
 std::vector<std::pair<std::string, double>> ParseSetFlags(CpgKind kind, const std::vector<std::string>& sets);
 
 /// Applies `--set NAME=VALUE` flags to `c`; throws UsageError for an unknown name or bad value.
 void ApplySetFlags(AnyController& c, const std::vector<std::string>& sets);
+/// Applies `--set NAME=VALUE` flags to the configuration of a `kind` controller (so the JSON's
+/// `config` records them); throws UsageError for an unknown name or bad value.
+void ApplySetFlags(ControllerConfig& config, CpgKind kind, const std::vector<std::string>& sets);
+
+/// The help of `--preset`: each preset's name and what it is.
+std::string PresetHelp();
 
 /// A seed flag's value: decimal digits only, in [0, 2^64 - 1] (no sign, no space, no wrap).
 std::uint64_t ParseSeedFlag(const std::string& text, const std::string& flag = "--seed");

@@ -6,17 +6,17 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <stdexcept>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "commands.hpp"
 #include "gaitgen/core/simd.hpp"
 #include "gaitgen/io/files.hpp"
-#include "gaitgen/world/world_json.hpp"
 #include "gaitgen/world/replay.hpp"
 #include "gaitgen/world/trace_csv.hpp"
 #include "gaitgen/world/walker.hpp"
+#include "gaitgen/world/world_json.hpp"
 #include "options.hpp"
 
 namespace gaitgen::app {
@@ -77,8 +77,8 @@ int RunWalkCommand(const WalkOptions& o) {
   const double step_s = config.world.physics_step_s;
   const double steps_exact = o.duration / step_s;
   if (!(steps_exact >= 0.5) || steps_exact > kMaxWalkSteps)
-    throw UsageError(fmt::format("--duration {}: expected a walking time in [{}, {}] s (1 to {:.0f} physics steps of {} s)", o.duration,
-                                 0.5 * step_s, kMaxWalkSteps * step_s, kMaxWalkSteps, step_s));
+    throw UsageError(fmt::format("--duration {}: expected a walking time in [{}, {}] s (1 to {:.0f} physics steps of {} s)",
+                                 o.duration, 0.5 * step_s, kMaxWalkSteps * step_s, kMaxWalkSteps, step_s));
 
   std::optional<world::CsvTraceSink> trace;
   if (!o.trace.empty()) trace.emplace();
@@ -118,16 +118,21 @@ int RunWalkCommand(const WalkOptions& o) {
   std::FILE* out = IsStandardOutput(o.json) ? stderr : stdout;
   fmt::print(out, "gaitgen walk: {} CPG, {} gait, mode {}, seed {}, {} s walking\n", o.cpg, o.gait, o.mode, seed, o.duration);
   if (config.mode == world::WalkMode::kLearnFirst)
-    fmt::print(out, "  learned first    {} iterations = {:.1f} s robot time ({:.3f} s wall); frequency error {:.2f}%, order error {:.3f} rad\n",
-               config.learn_iterations, m.learn_time_s, m.learn_wall_time_s, 100.0 * r.learning.frequency_error, r.learning.order_error);
+    fmt::print(out,
+               "  learned first    {} iterations = {:.1f} s robot time ({:.3f} s wall); frequency error {:.2f}%, order error "
+               "{:.3f} rad\n",
+               config.learn_iterations, m.learn_time_s, m.learn_wall_time_s, 100.0 * r.learning.frequency_error,
+               r.learning.order_error);
   if (m.diverged) fmt::print(out, "  DIVERGED after {:.2f} s of walking\n", m.sim_time_s);
   fmt::print(out, "  distance         {:.3f} m  (mean speed {:.4f} m/s)\n", m.distance_m, m.mean_speed_mps);
   fmt::print(out, "  lateral drift    {:.3f} m, heading change {:.3f} rad\n", m.lateral_drift_m, m.heading_change_rad);
   fmt::print(out, "  fell             {}{}\n", m.fell ? "yes" : "no", m.fell ? fmt::format(" (at {:.2f} s)", m.fall_time_s) : "");
-  fmt::print(out, "  body height      {:.4f} m, max roll {:.3f} rad, max pitch {:.3f} rad\n", m.body_height_m, m.max_roll_rad, m.max_pitch_rad);
+  fmt::print(out, "  body height      {:.4f} m, max roll {:.3f} rad, max pitch {:.3f} rad\n", m.body_height_m, m.max_roll_rad,
+             m.max_pitch_rad);
   fmt::print(out, "  duty factor      {:.3f}\n", fmt::join(m.duty_factor, " "));
-  fmt::print(out, "  ICR violations   contralateral {}, ipsilateral {}, order {} over {} cycles after {} s\n", m.icr_violations.contralateral,
-             m.icr_violations.ipsilateral, m.icr_violations.order, m.cycles_counted, m.transient_s);
+  fmt::print(out, "  ICR violations   contralateral {}, ipsilateral {}, order {} over {} cycles after {} s\n",
+             m.icr_violations.contralateral, m.icr_violations.ipsilateral, m.icr_violations.order, m.cycles_counted,
+             m.transient_s);
   fmt::print(out, "  triggers         {}\n", m.triggers);
   fmt::print(out, "  cost of transport {:.3f} ({:.2f} J)\n", m.cost_of_transport, m.energy_J);
   fmt::print(out, "  simulated {:.2f} s in {:.3f} s wall ({:.0f}x real time)\n", m.sim_time_s, m.wall_time_s,
@@ -144,7 +149,8 @@ int RunWalkCommand(const WalkOptions& o) {
     if (m.transient_s < m.sim_time_s) rp.events.push_back({m.transient_s, "end of the transient: the gait measures start"});
     if (m.fell) rp.events.push_back({m.fall_time_s, "the robot fell"});
     const std::string note = fmt::format(
-        "gaitgen {} walk: {} CPG, {} gait, mode {}, seed {}, {:.2f} s walked, {:.3f} m forward{}. Feet turn orange while they touch "
+        "gaitgen {} walk: {} CPG, {} gait, mode {}, seed {}, {:.2f} s walked, {:.3f} m forward{}. Feet turn orange while they "
+        "touch "
         "the ground. The ground is drawn flat.",
         GAITGEN_VERSION, o.cpg, o.gait, o.mode, seed, m.sim_time_s, m.distance_m, m.fell ? ", fell" : "");
     io::WriteFileAtomically(o.replay, world::ReplayPage(rp, robot, "gaitgen walk replay: " + rp.title, note));
@@ -162,8 +168,10 @@ Command AddWalkCommand(CLI::App& root) {
   app->add_option("--duration", o->duration, "Walking time, s (> 0; learning before it is not counted)")
       ->capture_default_str()
       ->check(PositiveFinite());
-  app->add_option("--seed", o->seed, "Seed of the controller's random initialisation, an integer in [0, 2^64 - 1]")->capture_default_str();
-  app->add_option("--mode", o->mode, "learn-first (learn standing, then walk) | online (learn while walking)")->capture_default_str();
+  app->add_option("--seed", o->seed, "Seed of the controller's random initialisation, an integer in [0, 2^64 - 1]")
+      ->capture_default_str();
+  app->add_option("--mode", o->mode, "learn-first (learn standing, then walk) | online (learn while walking)")
+      ->capture_default_str();
   app->add_option("--learn-iterations", o->learn_iterations, "learn-first: controller steps before walking (> 0)")
       ->capture_default_str()
       ->check(PositiveFinite());
@@ -172,15 +180,18 @@ Command AddWalkCommand(CLI::App& root) {
       ->check(PositiveFinite());
   app->add_option("--friction", o->friction, "Ground friction coefficient μ (> 0; default 0.9)")->check(PositiveFinite());
   app->add_option("--ordering", o->ordering, "Phase organizer form: paper | wrapped | sine (default: the preset's)");
-  app->add_option("--preset", o->preset, "Parameter preset: default | paper")->capture_default_str();
+  app->add_option("--preset", o->preset, PresetHelp())->capture_default_str();
   app->add_option("--urdf", o->urdf, "Robot URDF (default models/phantomx/phantomx.urdf)");
   app->add_option("--json", o->json, "Write the measures as JSON to FILE (- for standard output)");
   app->add_option("--trace", o->trace, "Write a CSV of body pose, joint angles, contacts and triggers to FILE");
-  app->add_option("--replay", o->replay,
-                  "Write a self-contained HTML page with a 3D replay of the walk to FILE (frames at least 0.04 s apart, from the trace "
-                  "sampling)");
-  app->add_option("--trace-period", o->trace_period, "Trace sample period, s (> 0; also the replay's when above 0.04)")->capture_default_str()->check(PositiveFinite());
-  app->add_option("--set", o->set, "Set a controller parameter, NAME=VALUE (repeatable; applied before learning)");
+  app->add_option(
+      "--replay", o->replay,
+      "Write a self-contained HTML page with a 3D replay of the walk to FILE (frames at least 0.04 s apart, from the trace "
+      "sampling)");
+  app->add_option("--trace-period", o->trace_period, "Trace sample period, s (> 0; also the replay's when above 0.04)")
+      ->capture_default_str()
+      ->check(PositiveFinite());
+  app->add_option("--set", o->set, SetFlagHelp() + "\nApplied before learning.");
   return Command{app, [o] { return RunWalkCommand(*o); }};
 }
 

@@ -13,7 +13,8 @@
 
 int main() {
   using Ctl = gaitgen::Controller<gaitgen::Matsuoka>;
-  const gaitgen::ControllerConfig config = gaitgen::DefaultConfig(gaitgen::CpgKind::kMatsuoka, gaitgen::Gait::kTripod);
+  const gaitgen::ControllerConfig config =
+      gaitgen::MakeConfig(gaitgen::CpgKind::kMatsuoka, gaitgen::Gait::kTripod, gaitgen::Preset::kProject);
   // MakeController returns the variant; take the fixed-size controller out of it.
   Ctl c = std::get<Ctl>(gaitgen::MakeController(gaitgen::CpgKind::kMatsuoka, config, /*seed=*/1));
   constexpr double kDt = 0.01;

@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const gaitgen::CpgKind cpg = gaitgen::CpgKind::kMatsuoka;
-  gaitgen::AnyController controller = gaitgen::MakeController(cpg, gaitgen::DefaultConfig(cpg, *gait), /*seed=*/1);
+  gaitgen::AnyController controller =
+      gaitgen::MakeController(cpg, gaitgen::MakeConfig(cpg, *gait, gaitgen::Preset::kProject), /*seed=*/1);
   constexpr double kDt = 0.01;
   for (int i = 0; i < 20000; ++i) gaitgen::Step(controller, kDt);
 

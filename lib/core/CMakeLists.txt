@@ -1,5 +1,6 @@
 add_library(gaitgen_core
   src/controller.cpp
+  src/parameters.cpp
   src/controller_batch.cpp
   src/controller_variants.cpp
   src/reference_controller.cpp

@@ -36,8 +36,10 @@ def isa():
 
 def parameter_ranges():
     """Every parameter ``--set`` (and :meth:`Controller.set`) accepts, as a list of dicts with
-    ``name``, ``lo``, ``lo_open``, ``hi``, ``hi_open``, ``unit``, ``text`` (the range as messages
-    write it) and ``cpgs`` (the CPG kinds that have it). The one table the C++ checks use."""
+    ``name``, ``symbol``, ``doc``, ``field``, ``lo``, ``lo_open``, ``hi``, ``hi_open``, ``unit``,
+    ``text`` (the range as messages write it), ``paper`` (the paper's value, or None) and
+    ``paper_note``, ``cpgs`` (the CPG kinds that have it) and ``presets`` (per CPG kind, each
+    preset's value). The one registry the C++ checks use (``gaitgen parameters`` prints it)."""
     return list(_gaitgen.parameter_table())
 
 
@@ -92,7 +94,7 @@ def learn(cpg="matsuoka", gait="tripod", iterations=20000, seed=1, preset="defau
 
     The arguments are the command's flags: ``cpg`` ("matsuoka", "vdp", "coupled-matsuoka"),
     ``gait`` ("tripod", "transition", "wave"), ``iterations`` (Euler steps), ``seed`` (integer in
-    [0, 2^64 - 1]), ``preset`` ("default" or "paper"), ``ordering`` ("paper", "wrapped", "sine";
+    [0, 2^64 - 1]), ``preset`` ("default", "paper" or "robust"), ``ordering`` ("paper", "wrapped", "sine";
     default the preset's), ``zeta`` (Van der Pol only), ``a0`` (initial a), ``dt``, ``random_cpg_state`` (``--random-cpg-state``: a random CPG start
     drawn from the seed, as the robustness suite's), and any
     parameter ``--set`` accepts as a keyword (``kappa=0.05``). The keys are ``command``,

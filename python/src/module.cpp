@@ -60,7 +60,7 @@ struct ControllerSpec {
 ControllerSpec MakeSpec(const std::string& cpg, const std::string& gait, const std::string& seed, const std::string& preset,
                         const std::optional<std::string>& ordering, std::optional<double> zeta, std::optional<double> a0) {
   ControllerSpec s{app::ParseCpgFlag(cpg), {}, app::ParseSeedFlag(seed), preset};
-  s.config = DefaultConfig(s.kind, app::ParseGaitFlag(gait), app::ParsePresetFlag(preset));
+  s.config = MakeConfig(s.kind, app::ParseGaitFlag(gait), app::ParsePresetFlag(preset));
   if (ordering) s.config.learner.ordering.form = app::ParseOrderingFlag(*ordering);
   if (zeta) {
     if (s.kind != CpgKind::kVanDerPol)
@@ -84,8 +84,9 @@ std::string Learn(const std::string& cpg, const std::string& gait, long iteratio
   CheckPositiveCount(iterations, "--iterations");
   if (iterations > 2147483647L) throw UsageError(fmt::format("--iterations {}: expected at most 2147483647", iterations));
   CheckPositiveFinite(dt, "--dt");
+  // Into the configuration, as `gaitgen learn` does: the document's `config` records them.
+  app::ApplySetFlags(spec.config, spec.kind, SetStrings(parameters));
   AnyController c = MakeController(spec.kind, spec.config, spec.seed);
-  app::ApplySetFlags(c, SetStrings(parameters));
   if (!(random_cpg_state >= 0.0) || !std::isfinite(random_cpg_state))
     throw UsageError(fmt::format("--random-cpg-state {}: expected a finite number >= 0", random_cpg_state));
   RandomizeCpgState(c, random_cpg_state, spec.seed);
@@ -216,8 +217,7 @@ class PyController {
 
   double Get(const std::string& name) const {
     if (auto v = GetParameter(c_, name)) return *v;
-    throw UsageError(fmt::format("--set: unknown parameter '{}' for the {} CPG; expected one of {}", name, CpgName(KindOf(c_)),
-                                 NameList(KindOf(c_))));
+    throw UsageError(fmt::format("--set {}: {}", name, UnknownParameterMessage(KindOf(c_), name)));
   }
 
   std::vector<std::string> Names() const {
@@ -252,11 +252,6 @@ class PyController {
   double dt() const { return dt_; }
 
  private:
-  static std::string NameList(CpgKind kind) {
-    std::string names;
-    for (auto n : ParameterNames(kind)) names += fmt::format("{}{}", names.empty() ? "" : ", ", n);
-    return names;
-  }
   ControllerSpec spec_;
   AnyController c_;
   double dt_ = 0.01;
@@ -430,19 +425,31 @@ py::dict SnapshotDict(const ControllerSnapshot& s) {
 
 py::list ParameterTable() {
   py::list out;
-  for (const ParameterRange& r : ParameterRanges()) {
+  for (const Parameter& p : Parameters()) {
     py::dict d;
-    d["name"] = std::string(r.name);
-    d["lo"] = r.lo;
-    d["lo_open"] = r.lo_open;
-    d["hi"] = r.hi;
-    d["hi_open"] = r.hi_open;
-    d["unit"] = std::string(r.unit);
-    d["text"] = RangeText(r);
+    d["name"] = std::string(p.name);
+    d["symbol"] = std::string(p.symbol);
+    d["doc"] = std::string(p.doc);
+    d["field"] = std::string(p.field_name);
+    d["lo"] = p.lo;
+    d["lo_open"] = p.lo_open;
+    d["hi"] = p.hi;
+    d["hi_open"] = p.hi_open;
+    d["unit"] = std::string(p.unit);
+    d["text"] = RangeText(p);
+    d["paper"] = p.paper ? py::object(py::float_(*p.paper)) : py::object(py::none());
+    d["paper_note"] = std::string(p.paper_note);
     py::list kinds;
-    for (CpgKind k : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka})
-      if (CheckParameter(k, r.name, 0.0) != ParameterCheck::kUnknownName) kinds.append(std::string(CpgName(k)));
+    py::dict presets;
+    for (CpgKind k : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
+      if (!AppliesTo(p, k)) continue;
+      kinds.append(std::string(CpgName(k)));
+      py::dict values;
+      for (Preset preset : Presets()) values[py::str(std::string(PresetName(preset)))] = PresetValue(p, preset, k);
+      presets[py::str(std::string(CpgName(k)))] = values;
+    }
     d["cpgs"] = kinds;
+    d["presets"] = presets;
     out.append(d);
   }
   return out;
@@ -466,7 +473,8 @@ PYBIND11_MODULE(_gaitgen, m) {
   m.def("learn", &Learn, py::arg("cpg"), py::arg("gait"), py::arg("iterations"), py::arg("seed"), py::arg("preset"),
         py::arg("ordering"), py::arg("zeta"), py::arg("a0"), py::arg("dt"), py::arg("random_cpg_state"),
         py::arg("parameters"), "One learning run; returns the `gaitgen learn --json` document as a JSON string.");
-  m.def("parameter_table", &ParameterTable, "Every named parameter with its valid range and the CPGs that have it.");
+  m.def("parameter_table", &ParameterTable,
+        "Every registered parameter: range, unit, doc, the paper's value, each preset's value, the CPGs that have it.");
 
   py::class_<PyController>(m, "Controller", "A CPG-RBF controller (see gaitgen.Controller).")
       .def(py::init<const std::string&, const std::string&, const std::string&, const std::string&,

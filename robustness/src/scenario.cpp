@@ -209,25 +209,19 @@ class Reader {
     RequireMap(n, field);
     if (n.size() == 0) Fail(n, field, "expected at least one parameter");
     std::vector<std::pair<std::string, double>> out;
-    const auto names = ParameterNames(kind);
     std::set<std::string> seen;
     for (const auto& kv : n) {
       const std::string name = kv.first.Scalar();
       const std::string f = field + "." + name;
       if (!seen.insert(name).second) Fail(kv.first, f, "given twice (YAML keys must be unique)");
-      if (std::find(names.begin(), names.end(), name) == names.end()) {
-        std::string list;
-        for (auto k : names) list += fmt::format("{}{}", list.empty() ? "" : ", ", k);
-        Fail(kv.first, f, fmt::format("unknown parameter '{}' for the {} CPG (expected one of: {})", name, CpgName(kind), list));
-      }
+      // The registry's names, ranges and messages, as SetParameter and `--set` (parameters.hpp).
+      if (CheckParameter(kind, name, 1.0) == ParameterCheck::kUnknownName) Fail(kv.first, f, UnknownParameterMessage(kind, name));
       if (factors) {
         out.emplace_back(name, Positive(kv.second, f));
         continue;
       }
-      // The same ranges as SetParameter and `--set` (gaitgen::ParameterRanges).
       const double value = Number(kv.second, f);
-      if (CheckParameter(kind, name, value) != ParameterCheck::kOk)
-        Fail(kv.second, f, fmt::format("{} is out of range (expected {} in {})", value, name, RangeText(*FindParameterRange(name))));
+      if (const std::string problem = ParameterProblem(kind, name, value); !problem.empty()) Fail(kv.second, f, problem);
       out.emplace_back(name, value);
     }
     return out;
@@ -458,7 +452,7 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
              "variants)");
     const std::string s = r.String(v, f + ".preset");
     auto p = ParsePreset(s);
-    if (!p) r.Fail(v, f + ".preset", fmt::format("unknown preset '{}' (expected default or paper)", s));
+    if (!p) r.Fail(v, f + ".preset", fmt::format("unknown preset '{}' (expected one of {})", s, PresetNames()));
     sc.preset = *p;
   }
   if (auto v = get("mode")) {
@@ -570,7 +564,7 @@ Scenario ParseScenario(const Reader& r, const YAML::Node& n, const YAML::Node& d
           const double old = *GetParameter(probe, name), now = old * factor;
           if (!SetParameter(probe, name, now))
             r.Fail(v[i]["scale"][name], fmt::format("{}.scale.{}", ef, name),
-                   fmt::format("{} × {} = {} is out of range (expected {} in {})", old, factor, now, name, RangeText(*FindParameterRange(name))));
+                   fmt::format("{} × {} = {}", old, factor, OutOfRangeMessage(*FindParameterRange(name), now)));
         }
       if (e.time < last) r.Fail(v[i]["at"], ef + ".at", fmt::format("{} is before the previous event at {} (list events in time order)", e.time, last));
       last = e.time;

@@ -34,8 +34,8 @@ struct CpgCase {
   std::string name;
 };
 
-ControllerConfig ConfigFor(const CpgCase& c, Gait gait, Preset preset = Preset::kDefault) {
-  ControllerConfig config = DefaultConfig(c.kind, gait, preset);
+ControllerConfig ConfigFor(const CpgCase& c, Gait gait, Preset preset = Preset::kProject) {
+  ControllerConfig config = MakeConfig(c.kind, gait, preset);
   config.vdp.zeta = c.zeta;
   return config;
 }
@@ -205,7 +205,7 @@ TEST(PaperPreset, KappaOf002DoesNotSettleWithin1PercentIn20000Iterations) {
   // From a = −0.4 the error shrinks by 1 − κT per period (T ≈ 2.2 for Matsuoka: 4.4%), and the
   // pivot needs ~25 periods to lock first. After 20000 iterations a is still 2–4% off; 60000
   // bring it within 1%. The default preset uses κ = 0.05.
-  ControllerConfig config = DefaultConfig(CpgKind::kMatsuoka, Gait::kTransition, Preset::kDefault);
+  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTransition, Preset::kProject);
   config.learner.frequency.kappa = 0.02;
   AnyController x = MakeController(CpgKind::kMatsuoka, config, 1);
   for (int k = 0; k < kIterations; ++k) Step(x, kDt);
@@ -219,7 +219,7 @@ TEST(PaperPreset, KappaOf002DoesNotSettleWithin1PercentIn20000Iterations) {
 TEST(PaperPreset, PivotNeverLocksOnTheVanDerPolZeta1Cycle) {
   // σ2 = 2: ε grows like ε̇ ∝ ε², swallows the near-circular ζ = 1 cycle before w_sig reaches
   // it, and w_sig ends circling inside the cycle behind the state: no pulse, a never moves.
-  ControllerConfig config = DefaultConfig(CpgKind::kVanDerPol, Gait::kTransition, Preset::kPaper);
+  ControllerConfig config = MakeConfig(CpgKind::kVanDerPol, Gait::kTransition, Preset::kPaper);
   config.vdp.zeta = 1.0;
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     AnyController x = MakeController(CpgKind::kVanDerPol, config, seed);
@@ -234,7 +234,7 @@ TEST(PaperPreset, PivotNeverLocksOnTheVanDerPolZeta1Cycle) {
 TEST(PaperPreset, ZetaThreeLearnsTheFrequencyButNotTheGait) {
   // With σ2 = 2 the elongated ζ = 3 cycle is caught, a converges (slowly), but eq. 3 as
   // printed never orders the phases.
-  ControllerConfig config = DefaultConfig(CpgKind::kVanDerPol, Gait::kTransition, Preset::kPaper);
+  ControllerConfig config = MakeConfig(CpgKind::kVanDerPol, Gait::kTransition, Preset::kPaper);
   AnyController x = MakeController(CpgKind::kVanDerPol, config, 1);
   for (int k = 0; k < kIterations; ++k) Step(x, kDt);
   const LearningEvaluation e = Evaluate(x, kDt);
@@ -252,7 +252,7 @@ struct NoisyCount {
 };
 
 NoisyCount RunNoisy(double pulse_release, double trigger_rearm, int periods) {
-  ControllerConfig config = DefaultConfig(CpgKind::kMatsuoka, Gait::kTripod);
+  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject);
   config.learner.frequency.pulse_release = pulse_release;
   config.learner.trigger_rearm = trigger_rearm;
   AnyController x = MakeController(CpgKind::kMatsuoka, config, 7);
@@ -307,7 +307,7 @@ TEST(MidRun, VanDerPolZetaThreeToOneReconverges) {
 TEST(MidRun, SwitchToTheCoupledNetworkKeepsTheLearnedStateAndReconverges) {
   AnyController x = Learned(CpgCase{CpgKind::kMatsuoka, 3.0, "m"}, Gait::kTransition, 1);
   const ControllerSnapshot before = Snapshot(x);
-  const ControllerConfig config = DefaultConfig(CpgKind::kCoupledMatsuoka, Gait::kTransition);
+  const ControllerConfig config = MakeConfig(CpgKind::kCoupledMatsuoka, Gait::kTransition, Preset::kProject);
   ASSERT_TRUE(SwitchCpg(x, CpgKind::kCoupledMatsuoka, config));
   EXPECT_EQ(KindOf(x), CpgKind::kCoupledMatsuoka);
   const ControllerSnapshot after = Snapshot(x);
@@ -318,13 +318,13 @@ TEST(MidRun, SwitchToTheCoupledNetworkKeepsTheLearnedStateAndReconverges) {
   const LearningEvaluation e = Evaluate(x, kDt);
   EXPECT_LT(e.frequency_error, kFrequencyTolerance);
   EXPECT_LT(e.timing_error, kTimingTolerance);
-  ASSERT_TRUE(SwitchCpg(x, CpgKind::kMatsuoka, DefaultConfig(CpgKind::kMatsuoka, Gait::kTransition)));
+  ASSERT_TRUE(SwitchCpg(x, CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTransition, Preset::kProject)));
   EXPECT_EQ(KindOf(x), CpgKind::kMatsuoka);
 }
 
 TEST(MidRun, SwitchBetweenStateDimensionsIsRefused) {
-  AnyController x = MakeController(CpgKind::kVanDerPol, DefaultConfig(CpgKind::kVanDerPol, Gait::kTripod), 1);
-  EXPECT_FALSE(SwitchCpg(x, CpgKind::kMatsuoka, DefaultConfig(CpgKind::kMatsuoka, Gait::kTripod)));
+  AnyController x = MakeController(CpgKind::kVanDerPol, MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kProject), 1);
+  EXPECT_FALSE(SwitchCpg(x, CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject)));
   EXPECT_EQ(KindOf(x), CpgKind::kVanDerPol);
 }
 
@@ -339,7 +339,7 @@ TEST(MidRun, GaitSwitchReordersThePhases) {
 }
 
 TEST(MidRun, KickMovesTheCpgStateOnly) {
-  AnyController x = MakeController(CpgKind::kMatsuoka, DefaultConfig(CpgKind::kMatsuoka, Gait::kTripod), 1);
+  AnyController x = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject), 1);
   const ControllerSnapshot before = Snapshot(x);
   KickCpg(x, CpgVector(0.5, 0.0, 0.0, -0.25));
   const ControllerSnapshot after = Snapshot(x);
@@ -350,7 +350,7 @@ TEST(MidRun, KickMovesTheCpgStateOnly) {
 
 TEST(Parameters, EveryListedNameCanBeReadAndSet) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
-    AnyController x = MakeController(kind, DefaultConfig(kind, Gait::kTripod), 1);
+    AnyController x = MakeController(kind, MakeConfig(kind, Gait::kTripod, Preset::kProject), 1);
     for (std::string_view name : ParameterNames(kind)) {
       ASSERT_TRUE(GetParameter(x, name).has_value()) << name;
       ASSERT_TRUE(SetParameter(x, name, 0.123)) << name;
@@ -359,15 +359,15 @@ TEST(Parameters, EveryListedNameCanBeReadAndSet) {
     EXPECT_FALSE(SetParameter(x, "no_such_parameter", 1.0));
     EXPECT_FALSE(GetParameter(x, "no_such_parameter").has_value());
   }
-  AnyController v = MakeController(CpgKind::kVanDerPol, DefaultConfig(CpgKind::kVanDerPol, Gait::kTripod), 1);
+  AnyController v = MakeController(CpgKind::kVanDerPol, MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kProject), 1);
   EXPECT_FALSE(SetParameter(v, "tau1", 1.0));  // not a Van der Pol parameter
 }
 
 TEST(Parameters, EveryNameHasOneRangeAndSetParameterEnforcesIt) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka})
     for (std::string_view name : ParameterNames(kind)) ASSERT_NE(FindParameterRange(name), nullptr) << name;
-  AnyController v = MakeController(CpgKind::kVanDerPol, DefaultConfig(CpgKind::kVanDerPol, Gait::kTripod), 1);
-  AnyController m = MakeController(CpgKind::kMatsuoka, DefaultConfig(CpgKind::kMatsuoka, Gait::kTripod), 1);
+  AnyController v = MakeController(CpgKind::kVanDerPol, MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kProject), 1);
+  AnyController m = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject), 1);
   // Rejected values leave the parameter as it was.
   EXPECT_FALSE(SetParameter(v, "zeta", 0.0));
   EXPECT_EQ(*GetParameter(v, "zeta"), 3.0);
@@ -389,9 +389,9 @@ TEST(Parameters, EveryNameHasOneRangeAndSetParameterEnforcesIt) {
 }
 
 TEST(Parameters, EveryDefaultValueIsInsideItsRange) {
-  for (Preset preset : {Preset::kDefault, Preset::kPaper})
+  for (Preset preset : {Preset::kProject, Preset::kPaper})
     for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
-      const AnyController c = MakeController(kind, DefaultConfig(kind, Gait::kWave, preset), 1);
+      const AnyController c = MakeController(kind, MakeConfig(kind, Gait::kWave, preset), 1);
       for (std::string_view name : ParameterNames(kind))
         EXPECT_TRUE(InRange(*FindParameterRange(name), *GetParameter(c, name))) << name << " = " << *GetParameter(c, name);
     }

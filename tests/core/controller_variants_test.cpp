@@ -39,7 +39,7 @@ TEST(ControllerVariants, DefaultIsTodaysDefaultConfig) {
   EXPECT_EQ(v.method, ControllerMethod::kSelfOrganizing);
   for (CpgKind kind : kKinds)
     for (Gait gait : kGaits) {
-      const ControllerConfig a = v.config(kind, gait), b = DefaultConfig(kind, gait);
+      const ControllerConfig a = v.config(kind, gait), b = MakeConfig(kind, gait, Preset::kProject);
       EXPECT_EQ(a.learner.ordering.form, b.learner.ordering.form);
       EXPECT_EQ(a.learner.frequency.kappa, b.learner.frequency.kappa);
       EXPECT_EQ(a.learner.frequency.reset, b.learner.frequency.reset);
@@ -57,7 +57,7 @@ TEST(ControllerVariants, PaperHasThePapersValuesAndPrintedForms) {
   EXPECT_EQ(v.method, ControllerMethod::kSelfOrganizing);
   for (CpgKind kind : kKinds)
     for (Gait gait : kGaits) {
-      const ControllerConfig p = v.config(kind, gait), d = DefaultConfig(kind, gait);
+      const ControllerConfig p = v.config(kind, gait), d = MakeConfig(kind, gait, Preset::kProject);
       // The paper's values (eq. 3 as printed, kappa, sigma1, sigma2, a0).
       EXPECT_EQ(p.learner.ordering.form, OrderingForm::kPaper);
       EXPECT_EQ(p.learner.frequency.kappa, 0.02);

@@ -1,10 +1,5 @@
 #include "gaitgen/core/controller.hpp"
 
-#include <algorithm>
-#include <array>
-#include <charconv>
-#include <cmath>
-#include <limits>
 #include <type_traits>
 
 namespace gaitgen {
@@ -73,64 +68,23 @@ ControllerSnapshot Snapshot(const AnyController& c) {
       c);
 }
 
-std::string_view PresetName(Preset preset) {
-  switch (preset) {
-    case Preset::kPaper: return "paper";
-    case Preset::kDefault: return "default";
-    case Preset::kRobust: return "robust";
-  }
-  return "default";
-}
+ControllerConfig MakeConfig(CpgKind kind, Gait gait, Preset preset) { return MakeConfig(kind, MakeGaitPattern(gait), preset); }
 
-std::optional<Preset> ParsePreset(std::string_view name) {
-  if (name == "paper") return Preset::kPaper;
-  if (name == "default") return Preset::kDefault;
-  if (name == "robust") return Preset::kRobust;
-  return std::nullopt;
-}
-
-ControllerConfig DefaultConfig(CpgKind kind, Gait gait, Preset preset) {
-  return DefaultConfig(kind, MakeGaitPattern(gait), preset);
-}
-
-ControllerConfig DefaultConfig(CpgKind kind, const GaitPattern& pattern, Preset preset) {
+ControllerConfig MakeConfig(CpgKind kind, const GaitPattern& pattern, Preset preset) {
   ControllerConfig c;
   c.learner.gait = pattern;
-  // ψ, the state-space RBF width, scales with the limit cycle: the Matsuoka cycle spans about
-  // one state unit, the Van der Pol cycle (ζ = 3) about 4 × 10. See docs/choices.md (ψ) and the
-  // README's "What the paper leaves open, and what we chose".
-  switch (kind) {
-    case CpgKind::kMatsuoka:
-    case CpgKind::kCoupledMatsuoka:
-      c.learner.rbf.psi = 10.0;
-      c.init.center_spread = 0.5;
-      break;
-    case CpgKind::kVanDerPol:
-      c.learner.rbf.psi = 1.0;
-      c.init.center_spread = 1.0;
-      break;
-  }
-  if (preset == Preset::kPaper) {
-    // Eq. 3 exactly as printed and the paper's κ and σ2.
-    c.learner.ordering.form = OrderingForm::kPaper;
-    c.learner.frequency.kappa = 0.02;
-    c.learner.pivot.sigma2 = 2.0;
-  } else {
-    // κ = 0.02 leaves a 1.5–3% error after 20000 iterations from a = −0.4 (the error shrinks by
-    // 1 − κT per period); 0.05 settles below 0.1% for every CPG and keeps κT < 1 (no overshoot).
-    c.learner.frequency.kappa = 0.05;
-    // σ2 = 2 makes ε̇ ∝ ε² blow up in finite time once the state is outside: on the near-circular
-    // Van der Pol ζ = 1 cycle ε then swallows the whole cycle before w_sig reaches it, and w_sig
-    // ends circling inside the cycle behind the state, with no pulse ever (a never learns).
-    // σ2 = 0.2 grows ε ten times slower, so w_sig reaches the cycle first, for every CPG.
-    c.learner.pivot.sigma2 = 0.2;
-  }
-  if (preset == Preset::kRobust) {
-    // The mechanisms of issue 10, each with its reason at its field and in docs/choices.md.
-    c.learner.trigger_dominance = 0.8;
-    c.learner.pivot.reanchor_periods = 2.0;
-    c.learner.frequency.kappa_relative = 0.5;
-  }
+  // Every registered parameter from the preset's column (the registry's reasons: parameters.cpp
+  // and docs/choices.md): the paper's κ = 0.02 and σ2 = 2 for kPaper, the project's 0.05 and 0.2
+  // otherwise, ψ by the CPG's scale, the robust mechanisms for kRobust.
+  ApplyPresetValues(c, kind, preset);
+  // The forms the registry's numbers do not cover: eq. 3 as printed for the paper's preset, the
+  // sine form otherwise (docs/choices.md, "The form of eq. 3"); eq. 8 resets on the pulse's rising
+  // edge in every preset (the printed reading is the `paper` controller variant's).
+  c.learner.ordering.form = preset == Preset::kPaper ? OrderingForm::kPaper : OrderingForm::kSine;
+  c.learner.frequency.reset = ResetMode::kEdge;
+  // The random centres start inside the cycle's box: about one state unit for the Matsuoka
+  // cycle, 4 × 10 for the Van der Pol cycle (ζ = 3).
+  c.init.center_spread = kind == CpgKind::kVanDerPol ? 1.0 : 0.5;
   return c;
 }
 
@@ -182,176 +136,42 @@ const LearnerParams& LearnerParamsOf(const AnyController& c) {
 
 namespace {
 
-// Learner parameters, common to every kind.
-double* LearnerField(LearnerParams& p, std::string_view name) {
-  if (name == "kappa") return &p.frequency.kappa;
-  if (name == "xi") return &p.frequency.xi;
-  if (name == "pulse_threshold") return &p.frequency.pulse_threshold;
-  if (name == "pulse_release") return &p.frequency.pulse_release;
-  if (name == "trigger_rearm") return &p.trigger_rearm;
-  if (name == "sigma1") return &p.pivot.sigma1;
-  if (name == "sigma2") return &p.pivot.sigma2;
-  if (name == "psi") return &p.rbf.psi;
-  if (name == "psi_phase") return &p.rbf.psi_phase;
-  if (name == "learning_rate") return &p.rbf.learning_rate;
-  if (name == "ordering_gain") return &p.ordering.gain;
-  if (name == "trigger_threshold") return &p.trigger_threshold;
-  if (name == "trigger_dominance") return &p.trigger_dominance;
-  if (name == "reanchor_periods") return &p.pivot.reanchor_periods;
-  if (name == "kappa_relative") return &p.frequency.kappa_relative;
-  return nullptr;
+// The field a registered parameter names in `c`, or nullptr when `c`'s kind lacks it. On the
+// network an oscillator parameter is oscillator 0's (the observed one).
+double* Field(const Parameter& p, Controller<Matsuoka>& c) {
+  if (p.field.learner != nullptr) return &p.field.learner(c.params.learner);
+  return p.field.oscillator != nullptr ? &(c.params.cpg.*p.field.oscillator) : nullptr;
 }
-
-double* MatsuokaField(MatsuokaParams& p, std::string_view name) {
-  if (name == "tau1") return &p.tau1;
-  if (name == "tau2") return &p.tau2;
-  if (name == "beta1") return &p.beta1;
-  if (name == "beta2") return &p.beta2;
-  if (name == "tonic") return &p.tonic;
-  return nullptr;
+double* Field(const Parameter& p, Controller<VanDerPol>& c) {
+  if (p.field.learner != nullptr) return &p.field.learner(c.params.learner);
+  return p.field.vdp != nullptr ? &(c.params.cpg.*p.field.vdp) : nullptr;
 }
-
-double* CpgField(Controller<Matsuoka>& c, std::string_view name) { return MatsuokaField(c.params.cpg, name); }
-double* CpgField(Controller<VanDerPol>& c, std::string_view name) {
-  return name == "zeta" ? &c.params.cpg.zeta : nullptr;
-}
-// On the network, a Matsuoka parameter name sets it on oscillator 0 (the observed one).
-double* CpgField(Controller<CoupledMatsuoka>& c, std::string_view name) {
-  if (name == "coupling") return &c.params.cpg.coupling;
-  return MatsuokaField(c.params.cpg.oscillators[0], name);
+double* Field(const Parameter& p, Controller<CoupledMatsuoka>& c) {
+  if (p.field.learner != nullptr) return &p.field.learner(c.params.learner);
+  if (p.field.network != nullptr) return &(c.params.cpg.*p.field.network);
+  return p.field.oscillator != nullptr ? &(c.params.cpg.oscillators[0].*p.field.oscillator) : nullptr;
 }
 
 double* Field(AnyController& c, std::string_view name) {
-  return std::visit(
-      [&](auto& x) -> double* {
-        if (double* f = CpgField(x, name)) return f;
-        return LearnerField(x.params.learner, name);
-      },
-      c);
+  const Parameter* p = FindParameter(name);
+  if (p == nullptr) return nullptr;
+  return std::visit([&](auto& x) { return Field(*p, x); }, c);
 }
-
-constexpr std::string_view kLearnerNames[] = {"kappa",     "xi",         "pulse_threshold", "pulse_release",
-                                              "sigma1",    "sigma2",     "psi",             "psi_phase",
-                                              "learning_rate", "ordering_gain", "trigger_threshold", "trigger_rearm",
-                                              "trigger_dominance", "reanchor_periods", "kappa_relative"};
-template <std::size_t N>
-constexpr auto WithLearnerNames(std::array<std::string_view, N> cpg) {
-  std::array<std::string_view, N + std::size(kLearnerNames)> all{};
-  for (std::size_t i = 0; i < N; ++i) all[i] = cpg[i];
-  for (std::size_t i = 0; i < std::size(kLearnerNames); ++i) all[N + i] = kLearnerNames[i];
-  return all;
-}
-constexpr auto kMatsuokaNames =
-    WithLearnerNames(std::array<std::string_view, 5>{"tau1", "tau2", "beta1", "beta2", "tonic"});
-constexpr auto kVdpNames = WithLearnerNames(std::array<std::string_view, 1>{"zeta"});
-constexpr auto kCoupledNames =
-    WithLearnerNames(std::array<std::string_view, 6>{"tau1", "tau2", "beta1", "beta2", "tonic", "coupling"});
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// The valid ranges, from each parameter's doc comment (cpg.hpp, frequency_estimator.hpp,
-// pivot_neuron.hpp, rbf_layer.hpp, phase_organizer.hpp, LearnerParams). Where a doc comment says
-// "> 0" but 0 is a meaningful setting for an experiment (no tonic drive, frozen centres, no
-// ordering, an uncoupled network), the range includes 0. Pairs that must also be ordered
-// (pulse_release <= pulse_threshold, trigger_rearm <= trigger_threshold) are checked each on its
-// own range here.
-constexpr std::array<ParameterRange, 22> kRanges = {{
-    {"tau1", 0.0, true, kInf, true, "time units"},
-    {"tau2", 0.0, true, kInf, true, "time units"},
-    {"beta1", 0.0, false, kInf, true, ""},
-    {"beta2", 0.0, false, kInf, true, ""},
-    {"tonic", 0.0, false, kInf, true, ""},
-    {"coupling", 0.0, false, kInf, true, ""},
-    {"zeta", 0.0, true, kInf, true, ""},
-    {"kappa", 0.0, true, kInf, true, ""},
-    {"xi", 0.0, true, kInf, true, "1/time"},
-    {"pulse_threshold", 0.0, true, 1.0, true, ""},
-    {"pulse_release", 0.0, true, 1.0, true, ""},
-    {"sigma1", 0.0, true, kInf, true, "1/time"},
-    {"sigma2", 0.0, true, kInf, true, "1/(state^2 time)"},
-    {"psi", 0.0, true, kInf, true, "1/state^2"},
-    {"psi_phase", 0.0, true, kInf, true, "1/rad^2"},
-    {"learning_rate", 0.0, false, kInf, true, "1/time"},
-    {"ordering_gain", 0.0, false, kInf, true, "1/time"},
-    {"trigger_threshold", 0.0, true, 1.0, true, ""},
-    {"trigger_rearm", 0.0, false, 1.0, true, ""},
-    // The mechanisms of the robust preset (issue 10); 0 switches each off.
-    {"trigger_dominance", 0.0, false, 1.0, false, ""},
-    {"reanchor_periods", 0.0, false, kInf, true, "periods"},
-    {"kappa_relative", 0.0, false, 1.0, false, ""},
-}};
-
-constexpr bool EveryNameHasARange() {
-  auto has = [](std::string_view n) {
-    for (const ParameterRange& r : kRanges)
-      if (r.name == n) return true;
-    return false;
-  };
-  for (auto n : kCoupledNames)
-    if (!has(n)) return false;
-  return has("zeta") && kRanges.size() == kCoupledNames.size() + 1;
-}
-static_assert(EveryNameHasARange(), "every name in ParameterNames needs exactly one entry in kRanges");
 
 }  // namespace
 
-std::span<const ParameterRange> ParameterRanges() { return kRanges; }
-
-const ParameterRange* FindParameterRange(std::string_view name) {
-  for (const ParameterRange& r : kRanges)
-    if (r.name == name) return &r;
-  return nullptr;
-}
-
-bool InRange(const ParameterRange& r, double v) {
-  if (!std::isfinite(v)) return false;
-  const bool above = r.lo_open ? v > r.lo : v >= r.lo;
-  const bool below = r.hi_open ? v < r.hi : v <= r.hi;
-  return above && below;
-}
-
-std::string RangeText(const ParameterRange& r) {
-  auto bound = [](double v) {
-    if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");
-    std::array<char, 32> buf{};
-    const auto end = std::to_chars(buf.data(), buf.data() + buf.size(), v).ptr;
-    return std::string(buf.data(), end);
-  };
-  std::string s;
-  s.append(r.lo_open ? "(" : "[").append(bound(r.lo)).append(", ").append(bound(r.hi)).append(r.hi_open ? ")" : "]");
-  if (!r.unit.empty()) s.append(" ").append(r.unit);
-  return s;
-}
-
-ParameterCheck CheckParameter(CpgKind kind, std::string_view name, double value) {
-  const auto names = ParameterNames(kind);
-  if (std::find(names.begin(), names.end(), name) == names.end()) return ParameterCheck::kUnknownName;
-  const ParameterRange* r = FindParameterRange(name);
-  return r != nullptr && InRange(*r, value) ? ParameterCheck::kOk : ParameterCheck::kOutOfRange;
-}
-
 bool SetParameter(AnyController& c, std::string_view name, double value) {
   double* f = Field(c, name);
-  if (f == nullptr) return false;
-  const ParameterRange* r = FindParameterRange(name);
-  if (r == nullptr || !InRange(*r, value)) return false;
+  if (f == nullptr || CheckParameter(KindOf(c), name, value) != ParameterCheck::kOk) return false;
   *f = value;
   return true;
 }
 
 std::optional<double> GetParameter(const AnyController& c, std::string_view name) {
-  double* f = Field(const_cast<AnyController&>(c), name);
+  // Field locates through mutable references; nothing is written here.
+  double* f = Field(const_cast<AnyController&>(c), name);  // NOLINT(cppcoreguidelines-pro-type-const-cast)
   if (f == nullptr) return std::nullopt;
   return *f;
-}
-
-std::span<const std::string_view> ParameterNames(CpgKind kind) {
-  switch (kind) {
-    case CpgKind::kMatsuoka: return kMatsuokaNames;
-    case CpgKind::kVanDerPol: return kVdpNames;
-    case CpgKind::kCoupledMatsuoka: return kCoupledNames;
-  }
-  return kMatsuokaNames;
 }
 
 void KickCpg(AnyController& c, const CpgVector& delta) {
@@ -359,10 +179,8 @@ void KickCpg(AnyController& c, const CpgVector& delta) {
       [&](auto& x) {
         using C = std::decay_t<decltype(x)>;
         constexpr int D = C::kDim;
-        if constexpr (std::is_same_v<typename C::CpgType, CoupledMatsuoka>)
-          x.state.cpg.y[0] += delta.template head<D>();
-        else
-          x.state.cpg.y += delta.template head<D>();
+        if constexpr (std::is_same_v<typename C::CpgType, CoupledMatsuoka>) x.state.cpg.y[0] += delta.template head<D>();
+        else x.state.cpg.y += delta.template head<D>();
       },
       c);
 }

@@ -9,7 +9,7 @@ std::string_view ControllerMethodName(ControllerMethod method) {
 }
 
 ControllerConfig PaperVariantConfig(CpgKind kind, Gait gait) {
-  ControllerConfig c = DefaultConfig(kind, gait, Preset::kPaper);
+  ControllerConfig c = MakeConfig(kind, gait, Preset::kPaper);
   c.learner.frequency.reset = ResetMode::kLevel;
   c.learner.frequency.pulse_release = c.learner.frequency.pulse_threshold;
   c.learner.trigger_rearm = c.learner.trigger_threshold;
@@ -24,8 +24,8 @@ ControllerConfig PaperSineConfig(CpgKind kind, Gait gait) {
   return c;
 }
 
-ControllerConfig DefaultVariantConfig(CpgKind kind, Gait gait) { return DefaultConfig(kind, gait, Preset::kDefault); }
-ControllerConfig RobustVariantConfig(CpgKind kind, Gait gait) { return DefaultConfig(kind, gait, Preset::kRobust); }
+ControllerConfig DefaultVariantConfig(CpgKind kind, Gait gait) { return MakeConfig(kind, gait, Preset::kProject); }
+ControllerConfig RobustVariantConfig(CpgKind kind, Gait gait) { return MakeConfig(kind, gait, Preset::kRobust); }
 
 // The table. Descriptions and departures are what the report and the README show; keep each to
 // one line and say what the row does, not how well (the suite measures that).

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "gaitgen/core/parameters.hpp"
 #include "gaitgen/core/simd.hpp"
 
 namespace gaitgen::io {
@@ -54,51 +55,53 @@ Json MetricsJson(const LearningEvaluation& e) {
               {"diverged", e.diverged}};
 }
 
+namespace {
+// The registry's oscillator parameters of one Matsuoka oscillator, in registry order.
+Json OscillatorJson(const MatsuokaParams& o) {
+  Json j = Json::object();
+  for (const Parameter& p : Parameters())
+    if (p.field.oscillator != nullptr) j[std::string(p.name)] = o.*p.field.oscillator;
+  return j;
+}
+}  // namespace
+
 Json ConfigJson(const ControllerConfig& c, CpgKind kind) {
   const LearnerParams& l = c.learner;
-  Json cpg;
+  Json cpg = Json::object();
   switch (kind) {
-    case CpgKind::kMatsuoka:
-      cpg = {{"tau1", c.matsuoka.tau1}, {"tau2", c.matsuoka.tau2}, {"beta1", c.matsuoka.beta1},
-             {"beta2", c.matsuoka.beta2}, {"tonic", c.matsuoka.tonic}};
+    case CpgKind::kMatsuoka: cpg = OscillatorJson(c.matsuoka); break;
+    case CpgKind::kVanDerPol:
+      for (const Parameter& p : Parameters())
+        if (p.field.vdp != nullptr) cpg[std::string(p.name)] = c.vdp.*p.field.vdp;
       break;
-    case CpgKind::kVanDerPol: cpg = {{"zeta", c.vdp.zeta}}; break;
     case CpgKind::kCoupledMatsuoka: {
+      for (const Parameter& p : Parameters())
+        if (p.field.network != nullptr) cpg[std::string(p.name)] = c.coupled.*p.field.network;
       Json osc = Json::array();
-      for (const auto& o : c.coupled.oscillators) osc.push_back({{"tau1", o.tau1}, {"tau2", o.tau2}, {"beta1", o.beta1}, {"beta2", o.beta2}, {"tonic", o.tonic}});
-      cpg = {{"coupling", c.coupled.coupling}, {"oscillators", osc}};
+      for (const auto& o : c.coupled.oscillators) osc.push_back(OscillatorJson(o));
+      cpg["oscillators"] = osc;
       break;
     }
   }
-  return Json{
-      {"cpg", CpgName(kind)},
-      {"cpg_params", cpg},
-      {"gait", GaitName(l.gait.gait)},
-      {"phase_offset", l.gait.phase_offset},
-      {"legs", l.gait.n_legs},
-      {"duty_factor", l.gait.DutyFactor()},
-      {"intact_duty_factor", l.gait.intact_duty_factor},
-      {"legs_lost", LostLegs(l.gait)},
-      {"min_feet_down", l.gait.min_feet_down},
-      {"ordering", OrderingName(l.ordering.form)},
-      {"ordering_gain", l.ordering.gain},
-      {"psi", l.rbf.psi},
-      {"psi_phase", l.rbf.psi_phase},
-      {"learning_rate", l.rbf.learning_rate},
-      {"sigma1", l.pivot.sigma1},
-      {"sigma2", l.pivot.sigma2},
-      {"epsilon_min", l.pivot.epsilon_min},
-      {"kappa", l.frequency.kappa},
-      {"xi", l.frequency.xi},
-      {"pulse_threshold", l.frequency.pulse_threshold},
-      {"pulse_release", l.frequency.pulse_release},
-      {"reset", l.frequency.reset == ResetMode::kEdge ? "edge" : "level"},
-      {"trigger_threshold", l.trigger_threshold},
-      {"trigger_rearm", l.trigger_rearm},
-      {"trigger_dominance", l.trigger_dominance},
-      {"reanchor_periods", l.pivot.reanchor_periods},
-      {"kappa_relative", l.frequency.kappa_relative},
-      {"init", {{"a", c.init.a}, {"epsilon", c.init.epsilon}, {"center_spread", c.init.center_spread}, {"random_phases", c.init.random_phases}}}};
+  Json j{{"cpg", CpgName(kind)},
+         {"cpg_params", cpg},
+         {"gait", GaitName(l.gait.gait)},
+         {"phase_offset", l.gait.phase_offset},
+         {"legs", l.gait.n_legs},
+         {"duty_factor", l.gait.DutyFactor()},
+         {"intact_duty_factor", l.gait.intact_duty_factor},
+         {"legs_lost", LostLegs(l.gait)},
+         {"min_feet_down", l.gait.min_feet_down},
+         {"ordering", OrderingName(l.ordering.form)},
+         {"reset", l.frequency.reset == ResetMode::kEdge ? "edge" : "level"}};
+  // Every learner parameter of the registry, by its name, in registry order.
+  for (const Parameter& p : Parameters())
+    if (p.field.learner != nullptr) j[std::string(p.name)] = *FieldIn(p, c, kind);
+  j["init"] = {{"a", c.init.a},
+               {"epsilon", c.init.epsilon},
+               {"center_spread", c.init.center_spread},
+               {"random_phases", c.init.random_phases}};
+  return j;
 }
 
 LearningRun RunLearning(AnyController& c, int iterations, double dt,

@@ -19,6 +19,7 @@
 #include "gaitgen/core/cpg.hpp"
 #include "gaitgen/core/frequency_estimator.hpp"
 #include "gaitgen/core/gait_pattern.hpp"
+#include "gaitgen/core/parameters.hpp"
 #include "gaitgen/core/phase_organizer.hpp"
 #include "gaitgen/core/pivot_neuron.hpp"
 #include "gaitgen/core/random.hpp"
@@ -27,7 +28,10 @@
 
 namespace gaitgen {
 
-/// Parameters of the learning dynamics and the lift-off trigger (no update law).
+/// Parameters of the learning dynamics and the lift-off trigger (no update law). Names, ranges,
+/// units, the paper's and each preset's values: the registry (parameters.hpp). The member
+/// initialisers are the Params structs' own and not a preset (κ is the paper's, σ2 and eq. 3's
+/// form the project's); a configuration comes from MakeConfig.
 struct LearnerParams {
   PivotNeuronParams pivot;
   FrequencyEstimatorParams frequency;
@@ -206,7 +210,7 @@ struct ControllerSnapshot {
 };
 ControllerSnapshot Snapshot(const AnyController& c);
 
-/// Every tunable of a controller, by kind.
+/// Every tunable of a controller, by kind. Build one with MakeConfig (a named preset).
 struct ControllerConfig {
   LearnerParams learner;
   LearnerInit init;
@@ -215,25 +219,24 @@ struct ControllerConfig {
   CoupledMatsuokaParams coupled;
 };
 
-/// Named parameter sets.
-enum class Preset {
-  /// The paper's values wherever it gives them, our choices where it is silent.
-  kPaper,
-  /// Our defaults: `kPaper` with the departures the README lists, chosen so every CPG learns
-  /// a within 1% of 1/T in 20000 iterations from a = −0.4.
-  kDefault,
-  /// `kDefault` plus the mechanisms that keep the gait (issue 10): lift-off by the winning neuron
-  /// (trigger_dominance), re-anchoring a pivot whose pulses stopped (reanchor_periods) and a
-  /// frequency learning rate proportional to the frequency (kappa_relative).
-  kRobust,
-};
-std::string_view PresetName(Preset preset);
-std::optional<Preset> ParsePreset(std::string_view name);
-
-/// The configuration of `preset` for `kind` and `gait` (ψ depends on the CPG's scale).
-ControllerConfig DefaultConfig(CpgKind kind, Gait gait, Preset preset = Preset::kDefault);
+/// The configuration of `preset` for `kind` and `gait`: every registered parameter
+/// (parameters.hpp) set from the preset's column of the registry, eq. 3's form the preset's
+/// (OrderingForm::kPaper for Preset::kPaper, kSine otherwise), and the initial spread of the
+/// centres the CPG's (0.5 for Matsuoka and the network, 1 for Van der Pol). The member
+/// initialisers of the Params structs are not a preset: LearnerParams{} holds the paper's κ but the
+/// project's σ2 and eq. 3 form; start from MakeConfig.
+ControllerConfig MakeConfig(CpgKind kind, Gait gait, Preset preset);
 /// The same with any pattern (N legs, a duty factor, a leg mask: gait_pattern.hpp).
-ControllerConfig DefaultConfig(CpgKind kind, const GaitPattern& pattern, Preset preset = Preset::kDefault);
+ControllerConfig MakeConfig(CpgKind kind, const GaitPattern& pattern, Preset preset);
+
+/// MakeConfig under the name it had before the presets were named; kept so code written against
+/// it still builds. New code calls MakeConfig with the preset it means.
+inline ControllerConfig DefaultConfig(CpgKind kind, Gait gait, Preset preset = Preset::kProject) {
+  return MakeConfig(kind, gait, preset);
+}
+inline ControllerConfig DefaultConfig(CpgKind kind, const GaitPattern& pattern, Preset preset = Preset::kProject) {
+  return MakeConfig(kind, pattern, preset);
+}
 
 /// A controller of `kind` with its learner drawn from `seed`.
 AnyController MakeController(CpgKind kind, const ControllerConfig& config, std::uint64_t seed);
@@ -247,49 +250,13 @@ bool SwitchCpg(AnyController& c, CpgKind to, const ControllerConfig& config);
 LearnerParams& LearnerParamsOf(AnyController& c);
 const LearnerParams& LearnerParamsOf(const AnyController& c);
 
-/// The valid range of one named parameter: the one table that SetParameter, the command line's
-/// `--set` and the suite parser check values against. `lo`/`hi` may be ±infinity; an open bound
-/// excludes its value. Every value must also be finite.
-struct ParameterRange {
-  std::string_view name;
-  double lo;
-  bool lo_open;
-  double hi;
-  bool hi_open;
-  /// Unit as written in the parameter's doc comment ("time units", "1/time", "" = dimensionless).
-  std::string_view unit;
-};
-
-/// Every named parameter of every kind with its range (constexpr data).
-std::span<const ParameterRange> ParameterRanges();
-
-/// The range of `name`, or nullptr when no kind has a parameter of that name.
-const ParameterRange* FindParameterRange(std::string_view name);
-
-/// Whether `value` is finite and inside `range`.
-bool InRange(const ParameterRange& range, double value);
-
-/// The range in interval notation with its unit, e.g. "(0, inf) time units", for messages.
-std::string RangeText(const ParameterRange& range);
-
-/// What CheckParameter found.
-enum class ParameterCheck {
-  kOk,
-  /// `kind` has no parameter of that name.
-  kUnknownName,
-  /// NaN, infinite or outside the name's ParameterRange.
-  kOutOfRange,
-};
-
-/// Checks a (name, value) pair for a controller of `kind` against ParameterRanges().
-ParameterCheck CheckParameter(CpgKind kind, std::string_view name, double value);
-
-/// Sets a named parameter (e.g. "zeta", "tau1", "coupling", "kappa", "psi"). Returns false, leaving
-/// `c` unchanged, for a name `c`'s kind does not have or a value outside its range
-/// (CheckParameter tells which). `ParameterNames` lists the valid names for a kind.
+/// Sets a registered parameter (parameters.hpp; e.g. "zeta", "tau1", "coupling", "kappa", "psi").
+/// Returns false, leaving `c` unchanged, for a name `c`'s kind does not have or a value outside
+/// its range; ParameterProblem(KindOf(c), name, value) gives the message. `ParameterNames` lists
+/// the valid names for a kind.
 bool SetParameter(AnyController& c, std::string_view name, double value);
+/// The value of a registered parameter, or std::nullopt for a name `c`'s kind does not have.
 std::optional<double> GetParameter(const AnyController& c, std::string_view name);
-std::span<const std::string_view> ParameterNames(CpgKind kind);
 
 /// Adds `delta` (first D entries) to the CPG state y (a kick); for the coupled network to
 /// oscillator 0.

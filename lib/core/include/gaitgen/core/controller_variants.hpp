@@ -56,7 +56,7 @@ const ControllerVariant* FindControllerVariant(std::string_view name);
 /// The names of every variant, comma-separated, for messages ("paper, paper-sine, default, ...").
 std::string ControllerVariantNames();
 
-/// The `paper` variant's configuration: `DefaultConfig(kind, gait, Preset::kPaper)` (eq. 3 as
+/// The `paper` variant's configuration: `MakeConfig(kind, gait, Preset::kPaper)` (eq. 3 as
 /// printed, κ = 0.02, σ2 = 2) plus the printed forms the preset leaves at our defaults: eq. 8 reset
 /// on every step with p_sig ≈ 1 (ResetMode::kLevel, reading s before the step as printed), no
 /// pulse hysteresis (a pulse ends as soon as p_sig < θ) and the lift-off trigger re-armed as soon
