@@ -72,6 +72,35 @@ def test_set_and_get_use_the_cli_names_and_ranges(cli):
         c.get("nosuch")
 
 
+def test_an_out_of_range_value_has_the_registrys_message_in_python_as_on_the_cli(cli):
+    c = gaitgen.Controller("vdp", "tripod")
+    with pytest.raises(ValueError) as e:
+        c.set("zeta", 0)
+    assert str(e.value) == "--set zeta=0: 0 is out of range (expected zeta in (0, inf))"
+    assert str(e.value) in cli_message(cli("learn", "--cpg", "vdp", "--iterations", "1", "--set", "zeta=0"))
+    assert c.get("zeta") == 3.0
+
+
+def test_the_parameter_table_is_the_registry():
+    table = {r["name"]: r for r in gaitgen.parameter_ranges()}
+    assert set(gaitgen.Controller("coupled-matsuoka", "tripod").parameter_names) == {
+        n for n, r in table.items() if "coupled-matsuoka" in r["cpgs"]}
+    kappa = table["kappa"]
+    assert kappa["paper"] == 0.02 and kappa["unit"] == "1/time" and kappa["text"] == "(0, inf) 1/time"
+    assert kappa["presets"]["matsuoka"] == {"default": 0.05, "paper": 0.02, "robust": 0.05}
+    assert table["psi"]["paper"] is None and table["psi"]["presets"]["vdp"]["default"] == 1.0
+    # Each preset's values are the values a controller made with that preset has.
+    for preset in ("default", "paper", "robust"):
+        c = gaitgen.Controller("vdp", "tripod", preset=preset)
+        for name in c.parameter_names:
+            assert c.get(name) == table[name]["presets"]["vdp"][preset], (preset, name)
+
+
+def test_learn_records_the_parameters_it_was_given():
+    doc = gaitgen.learn("matsuoka", "tripod", iterations=10, kappa=0.03, tau1=0.6)
+    assert doc["config"]["kappa"] == 0.03 and doc["config"]["cpg_params"]["tau1"] == 0.6
+
+
 def test_parameters_given_at_construction_take_effect():
     c = gaitgen.Controller("vdp", "tripod", zeta=1.0, psi=2.0)
     assert c.get("zeta") == 1.0 and c.get("psi") == 2.0
