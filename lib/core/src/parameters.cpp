@@ -292,7 +292,7 @@ std::string ValueText(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
   std::array<char, 32> buf{};
-  const auto end = std::to_chars(buf.data(), buf.data() + buf.size(), value).ptr;
+  auto* const end = std::to_chars(buf.data(), buf.data() + buf.size(), value).ptr;
   return {buf.data(), end};
 }
 
