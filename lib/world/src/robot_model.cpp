@@ -2,16 +2,16 @@
 
 #include <fmt/format.h>
 
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
 #include <cmath>
 #include <Eigen/Eigenvalues>
-#include <console_bridge/console.h>
 #include <fstream>
 #include <functional>
 #include <limits>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
-#include <urdf_parser/urdf_parser.h>
 
 namespace gaitgen::world {
 
@@ -76,20 +76,22 @@ std::optional<std::string> InertiaProblem(const Eigen::Matrix3d& inertia) {
   if (!inertia.allFinite()) return std::string("inertia has a non-finite entry");
   const double scale = inertia.cwiseAbs().maxCoeff();
   if (!(scale > 0.0)) return std::string("inertia is zero");
-  if ((inertia - inertia.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale)
-    return std::string("inertia is not symmetric");
+  if ((inertia - inertia.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) return std::string("inertia is not symmetric");
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(inertia);
   const Eigen::Vector3d m = eig.eigenvalues();  // ascending
   if (!(m[0] > 0.0))
     return fmt::format("inertia is not positive definite (principal moments {:.3g}, {:.3g}, {:.3g} kg·m²)", m[0], m[1], m[2]);
   // A real body's principal moments obey I1 + I2 ≥ I3 (equality for a flat plate).
   if (m[0] + m[1] < m[2] * (1.0 - 1e-9))
-    return fmt::format("principal moments {:.3g}, {:.3g}, {:.3g} kg·m² break the triangle inequality I1 + I2 ≥ I3", m[0],
-                       m[1], m[2]);
+    return fmt::format("principal moments {:.3g}, {:.3g}, {:.3g} kg·m² break the triangle inequality I1 + I2 ≥ I3", m[0], m[1],
+                       m[2]);
   return std::nullopt;
 }
 
-RobotModel ParseRobotModel(const std::string& xml, const std::filesystem::path& source) {
+namespace {
+
+/// urdfdom's model of `xml`, with its messages in the failure.
+urdf::ModelInterfaceSharedPtr ParseUrdfText(const std::string& xml, const std::filesystem::path& source) {
   urdf::ModelInterfaceSharedPtr urdf;
   std::string messages;
   {
@@ -107,7 +109,106 @@ RobotModel ParseRobotModel(const std::string& xml, const std::filesystem::path& 
   }
   if (!urdf) Fail(source, messages.empty() ? "does not parse as URDF" : "does not parse as URDF: " + messages);
   if (!urdf->getRoot()) Fail(source, "has no root link");
+  return urdf;
+}
 
+LinkInertial ReadInertial(const urdf::Link& l, const std::filesystem::path& source) {
+  if (!l.inertial) Fail(source, fmt::format("link '{}' has no <inertial> (every link needs a mass > 0)", l.name));
+  const urdf::Inertial& in = *l.inertial;
+  if (!(in.mass > 0.0) || !std::isfinite(in.mass))
+    Fail(source, fmt::format("link '{}' has mass {} kg; expected a finite mass > 0", l.name, in.mass));
+  LinkInertial li;
+  li.mass = in.mass;
+  li.origin = ToIsometry(in.origin);
+  li.inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  if (auto problem = InertiaProblem(li.inertia)) Fail(source, fmt::format("link '{}': {}", l.name, *problem));
+  return li;
+}
+
+/// A sphere, box or cylinder placed at `origin`; std::nullopt for any other geometry (a mesh).
+std::optional<CollisionShape> ReadShape(const urdf::Geometry& g, const urdf::Pose& origin) {
+  CollisionShape shape;
+  shape.origin = ToIsometry(origin);
+  switch (g.type) {
+    case urdf::Geometry::SPHERE:
+      shape.type = CollisionShape::Type::kSphere;
+      shape.size = {static_cast<const urdf::Sphere&>(g).radius, 0.0, 0.0};
+      return shape;
+    case urdf::Geometry::BOX: {
+      const auto& b = static_cast<const urdf::Box&>(g);
+      shape.type = CollisionShape::Type::kBox;
+      shape.size = {b.dim.x, b.dim.y, b.dim.z};
+      return shape;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& cy = static_cast<const urdf::Cylinder&>(g);
+      shape.type = CollisionShape::Type::kCylinder;
+      shape.size = {cy.radius, cy.length, 0.0};
+      return shape;
+    }
+    default: return std::nullopt;
+  }
+}
+
+/// The link's visuals it can draw (meshes and empty shapes are skipped) and its collision shapes
+/// (a mesh or a size ≤ 0 is an error).
+void ReadShapes(const urdf::Link& l, const std::filesystem::path& source, RobotLink& link) {
+  for (const urdf::VisualSharedPtr& v : l.visual_array) {
+    if (!v || !v->geometry) continue;
+    const std::optional<CollisionShape> shape = ReadShape(*v->geometry, v->origin);
+    if (shape && shape->size.allFinite() && shape->size.maxCoeff() > 0.0 && shape->size.minCoeff() >= 0.0)
+      link.visuals.push_back(*shape);
+  }
+  for (const urdf::CollisionSharedPtr& c : l.collision_array) {
+    if (!c || !c->geometry) continue;
+    const std::optional<CollisionShape> shape = ReadShape(*c->geometry, c->origin);
+    if (!shape)
+      Fail(source, fmt::format("link '{}' has a mesh collision geometry; only sphere, box and cylinder are supported", l.name));
+    const double smallest = shape->type == CollisionShape::Type::kBox      ? shape->size.minCoeff()
+                            : shape->type == CollisionShape::Type::kSphere ? shape->size[0]
+                                                                           : std::min(shape->size[0], shape->size[1]);
+    if (!(smallest > 0.0) || !shape->size.allFinite())
+      Fail(source, fmt::format("link '{}' has a collision shape with a size ≤ 0", l.name));
+    link.collisions.push_back(*shape);
+  }
+}
+
+/// Joint `uj` below link `parent_link`: its type, axis and limits (child_link is set by the caller).
+RobotJoint ReadJoint(const urdf::Joint& uj, int parent_link, const std::filesystem::path& source) {
+  RobotJoint j;
+  j.name = uj.name;
+  j.parent_link = parent_link;
+  j.origin = ToIsometry(uj.parent_to_joint_origin_transform);
+  const Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
+  switch (uj.type) {
+    case urdf::Joint::REVOLUTE:
+    case urdf::Joint::CONTINUOUS:
+      if (!(axis.norm() > 1e-9) || !axis.allFinite()) Fail(source, fmt::format("joint '{}' has a zero axis", uj.name));
+      j.axis = axis.normalized();
+      j.type = uj.type == urdf::Joint::REVOLUTE ? RobotJoint::Type::kRevolute : RobotJoint::Type::kContinuous;
+      break;
+    case urdf::Joint::FIXED: j.type = RobotJoint::Type::kFixed; break;
+    default: Fail(source, fmt::format("joint '{}' has an unsupported type (only revolute, continuous and fixed are)", uj.name));
+  }
+  j.lower = -std::numeric_limits<double>::infinity();
+  j.upper = std::numeric_limits<double>::infinity();
+  if (uj.limits) {
+    if (j.type == RobotJoint::Type::kRevolute) {
+      j.lower = uj.limits->lower;
+      j.upper = uj.limits->upper;
+      if (!(j.lower <= j.upper))
+        Fail(source, fmt::format("joint '{}' has limits lower {} > upper {}", uj.name, j.lower, j.upper));
+    }
+    j.effort = uj.limits->effort;
+    j.velocity = uj.limits->velocity;
+  }
+  return j;
+}
+
+}  // namespace
+
+RobotModel ParseRobotModel(const std::string& xml, const std::filesystem::path& source) {
+  const urdf::ModelInterfaceSharedPtr urdf = ParseUrdfText(xml, source);
   RobotModel model;
   model.name = urdf->getName();
   model.source = source;
@@ -116,106 +217,17 @@ RobotModel ParseRobotModel(const std::string& xml, const std::filesystem::path& 
     RobotLink link;
     link.name = l->name;
     link.parent_joint = parent_joint;
-    if (!l->inertial) Fail(source, fmt::format("link '{}' has no <inertial> (every link needs a mass > 0)", l->name));
-    const urdf::Inertial& in = *l->inertial;
-    if (!(in.mass > 0.0) || !std::isfinite(in.mass))
-      Fail(source, fmt::format("link '{}' has mass {} kg; expected a finite mass > 0", l->name, in.mass));
-    link.inertial.mass = in.mass;
-    link.inertial.origin = ToIsometry(in.origin);
-    link.inertial.inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-    if (auto problem = InertiaProblem(link.inertial.inertia)) Fail(source, fmt::format("link '{}': {}", l->name, *problem));
-    for (const urdf::VisualSharedPtr& v : l->visual_array) {
-      if (!v || !v->geometry) continue;
-      CollisionShape shape;
-      shape.origin = ToIsometry(v->origin);
-      if (v->geometry->type == urdf::Geometry::SPHERE) {
-        shape.type = CollisionShape::Type::kSphere;
-        shape.size = {static_cast<const urdf::Sphere&>(*v->geometry).radius, 0.0, 0.0};
-      } else if (v->geometry->type == urdf::Geometry::BOX) {
-        const auto& b = static_cast<const urdf::Box&>(*v->geometry);
-        shape.type = CollisionShape::Type::kBox;
-        shape.size = {b.dim.x, b.dim.y, b.dim.z};
-      } else if (v->geometry->type == urdf::Geometry::CYLINDER) {
-        const auto& cy = static_cast<const urdf::Cylinder&>(*v->geometry);
-        shape.type = CollisionShape::Type::kCylinder;
-        shape.size = {cy.radius, cy.length, 0.0};
-      } else {
-        continue;  // a mesh: nothing to draw it with
-      }
-      if (shape.size.allFinite() && shape.size.maxCoeff() > 0.0 && shape.size.minCoeff() >= 0.0) link.visuals.push_back(shape);
-    }
-    for (const urdf::CollisionSharedPtr& c : l->collision_array) {
-      if (!c || !c->geometry) continue;
-      CollisionShape shape;
-      shape.origin = ToIsometry(c->origin);
-      switch (c->geometry->type) {
-        case urdf::Geometry::SPHERE: {
-          shape.type = CollisionShape::Type::kSphere;
-          shape.size = {static_cast<const urdf::Sphere&>(*c->geometry).radius, 0.0, 0.0};
-          break;
-        }
-        case urdf::Geometry::BOX: {
-          const auto& b = static_cast<const urdf::Box&>(*c->geometry);
-          shape.type = CollisionShape::Type::kBox;
-          shape.size = {b.dim.x, b.dim.y, b.dim.z};
-          break;
-        }
-        case urdf::Geometry::CYLINDER: {
-          const auto& cy = static_cast<const urdf::Cylinder&>(*c->geometry);
-          shape.type = CollisionShape::Type::kCylinder;
-          shape.size = {cy.radius, cy.length, 0.0};
-          break;
-        }
-        default:
-          Fail(source, fmt::format("link '{}' has a mesh collision geometry; only sphere, box and cylinder are supported", l->name));
-      }
-      const double smallest = shape.type == CollisionShape::Type::kBox ? shape.size.minCoeff()
-                              : shape.type == CollisionShape::Type::kSphere ? shape.size[0]
-                                                                            : std::min(shape.size[0], shape.size[1]);
-      if (!(smallest > 0.0) || !shape.size.allFinite())
-        Fail(source, fmt::format("link '{}' has a collision shape with a size ≤ 0", l->name));
-      link.collisions.push_back(shape);
-    }
+    link.inertial = ReadInertial(*l, source);
+    ReadShapes(*l, source, link);
     const int index = static_cast<int>(model.links.size());
     model.links.push_back(std::move(link));
     for (const urdf::JointSharedPtr& uj : l->child_joints) {
-      RobotJoint j;
-      j.name = uj->name;
-      j.parent_link = index;
-      j.origin = ToIsometry(uj->parent_to_joint_origin_transform);
-      const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
-      switch (uj->type) {
-        case urdf::Joint::REVOLUTE:
-        case urdf::Joint::CONTINUOUS:
-          if (!(axis.norm() > 1e-9) || !axis.allFinite()) Fail(source, fmt::format("joint '{}' has a zero axis", uj->name));
-          j.axis = axis.normalized();
-          j.type = uj->type == urdf::Joint::REVOLUTE ? RobotJoint::Type::kRevolute : RobotJoint::Type::kContinuous;
-          break;
-        case urdf::Joint::FIXED:
-          j.type = RobotJoint::Type::kFixed;
-          break;
-        default:
-          Fail(source, fmt::format("joint '{}' has an unsupported type (only revolute, continuous and fixed are)", uj->name));
-      }
-      j.lower = -std::numeric_limits<double>::infinity();
-      j.upper = std::numeric_limits<double>::infinity();
-      if (uj->limits) {
-        if (j.type == RobotJoint::Type::kRevolute) {
-          j.lower = uj->limits->lower;
-          j.upper = uj->limits->upper;
-          if (!(j.lower <= j.upper))
-            Fail(source, fmt::format("joint '{}' has limits lower {} > upper {}", uj->name, j.lower, j.upper));
-        }
-        j.effort = uj->limits->effort;
-        j.velocity = uj->limits->velocity;
-      }
       const int joint_index = static_cast<int>(model.joints.size());
-      model.joints.push_back(j);
+      model.joints.push_back(ReadJoint(*uj, index, source));
       auto child = urdf->getLink(uj->child_link_name);
       if (!child) Fail(source, fmt::format("joint '{}' names a missing child link '{}'", uj->name, uj->child_link_name));
       // Make links[k].parent_joint == k − 1: the child is the next link added.
-      if (static_cast<int>(model.links.size()) != joint_index + 1)
-        Fail(source, "internal: link/joint numbering out of step");
+      if (static_cast<int>(model.links.size()) != joint_index + 1) Fail(source, "internal: link/joint numbering out of step");
       model.joints[static_cast<std::size_t>(joint_index)].child_link = joint_index + 1;
       add(child, joint_index);
     }
