@@ -23,6 +23,8 @@ constexpr double kMinDistance = 2.0;
 constexpr double kDutyNominalTol = 0.06;
 /// … and against the trajectory's own in-air time 1 − air_fraction·Δφ/2π within this.
 constexpr double kDutyTrajectoryTol = 0.03;
+/// Body height on ice against on grip, m: the same within a millimetre.
+constexpr double kIceHeightTol = 0.001;
 /// Learning counted as converged (checked before asserting zero violations).
 constexpr double kConvergedFrequencyError = 0.05, kConvergedOrderError = 0.1;
 
@@ -194,8 +196,11 @@ TEST(Walker, OnSlipperyGroundThePushSlidesTheRobotAndTheFeetSplay) {
   };
   const WalkMeasures grip = push(0.9), ice = push(0.05);
   EXPECT_GT(ice.lateral_drift_m - grip.lateral_drift_m, 0.1);
-  // Without friction to hold them the splayed feet slide outwards and the body sinks.
-  EXPECT_LT(ice.body_height_m, grip.body_height_m - 0.001);
+  // The servos hold the posture on ice too: the feet slide together and the body keeps its height.
+  // (It sank by 4 mm before the servo rows were warm-started: the unconverged solver let the
+  // servos sag, more so with sliding feet. The 2.5 ms reference of gaitgen world-accuracy keeps
+  // it within 0.01 mm.)
+  EXPECT_NEAR(ice.body_height_m, grip.body_height_m, kIceHeightTol);
   EXPECT_THROW(ShortWalk([](Walker& w) { w.SetGroundFriction(0.0); }), std::invalid_argument);
 }
 
@@ -342,7 +347,8 @@ TEST(Walker, FasterTimeConstantsMidWalkMakeTheLegsStepMoreOften) {
     return w.Measures().triggers - before;
   };
   const long slow = triggers_in(20.0);
-  for (const char* name : {"tau1", "tau2"}) ASSERT_TRUE(SetParameter(w.controller(), name, *GetParameter(w.controller(), name) * 0.7));
+  for (const char* name : {"tau1", "tau2"})
+    ASSERT_TRUE(SetParameter(w.controller(), name, *GetParameter(w.controller(), name) * 0.7));
   triggers_in(20.0);  // re-learning
   const long fast = triggers_in(20.0);
   EXPECT_NEAR(static_cast<double>(fast) / static_cast<double>(slow), 1.0 / 0.7, 0.1);

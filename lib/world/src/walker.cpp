@@ -21,7 +21,6 @@
 #include "gaitgen/world/multibody.hpp"
 #include "gaitgen/world/robot_model.hpp"
 
-
 namespace gaitgen::world {
 
 namespace {
@@ -53,6 +52,8 @@ void Validate(const WalkConfig& c) {
   Require(std::isfinite(w.physics_step_s) && w.physics_step_s > 0.0 && w.physics_step_s <= 0.05, "world.physics_step_s",
           w.physics_step_s, "in (0, 0.05]");
   Require(w.solver_iterations >= 1, "world.solver_iterations", w.solver_iterations, ">= 1");
+  Require(std::isfinite(w.solver_residual_threshold) && w.solver_residual_threshold >= 0.0, "world.solver_residual_threshold",
+          w.solver_residual_threshold, "a finite number >= 0");
   Require(std::isfinite(w.gravity_mps2) && w.gravity_mps2 > 0.0, "world.gravity_mps2", w.gravity_mps2, "> 0");
   Require(std::isfinite(w.ground_friction) && w.ground_friction > 0.0, "world.ground_friction", w.ground_friction, "> 0");
   Require(std::isfinite(w.servo_stall_torque_Nm) && w.servo_stall_torque_Nm > 0.0, "world.servo_stall_torque_Nm",
@@ -100,9 +101,7 @@ BodyState ToBodyState(const Eigen::Isometry3d& pose) {
 }
 
 /// Tells the controller which legs carry load (bit i = leg i): it re-orders its phases for them.
-void TellControllerLoad(AnyController& c, std::uint8_t load_mask) {
-  SetLegMask(c, load_mask);
-}
+void TellControllerLoad(AnyController& c, std::uint8_t load_mask) { SetLegMask(c, load_mask); }
 
 std::uint8_t Triggers(const AnyController& c) {
   return std::visit([](const auto& ctl) { return ctl.state.learner.triggers; }, c);
@@ -110,10 +109,12 @@ std::uint8_t Triggers(const AnyController& c) {
 
 /// PeriodSignal of the controller's observed CPG state, without a whole snapshot.
 double CpgSignal(const AnyController& c) {
-  return std::visit([](const auto& ctl) {
-    using C = std::decay_t<decltype(ctl)>;
-    return static_cast<double>(C::CpgType::Observe(ctl.state.cpg)[0]);
-  }, c);
+  return std::visit(
+      [](const auto& ctl) {
+        using C = std::decay_t<decltype(ctl)>;
+        return static_cast<double>(C::CpgType::Observe(ctl.state.cpg)[0]);
+      },
+      c);
 }
 
 double LearnedA(const AnyController& c) {
@@ -157,16 +158,58 @@ std::filesystem::path DefaultUrdfPath() {
   return io::DataDir() / "models" / "phantomx" / "phantomx.urdf";
 }
 
-struct Walker::Impl {
+/// The walk's fixed description, set up once from the configuration and never changed by a step
+/// (Pinocchio's Model beside its Data): the configuration with its defaults filled in, the robot
+/// as the URDF describes it, and each leg's geometry and neutral foot point.
+struct WalkModel {
   WalkConfig config;
   double h = 0.0;    // physics step, s
   double cpt = 0.0;  // CPG time units per second
-  RobotModel model;
+  RobotModel robot;
   std::array<LegGeometry, kLegs> legs;
   std::array<Eigen::Vector3d, kLegs> six_leg_neutral;  // neutral foot centre of the six-leg stance, body frame
-  std::array<Eigen::Vector3d, kLegs> neutral;          // the one each leg walks around now
-  std::array<Eigen::Vector3d, kLegs> next_neutral;     // the one it takes at its next lift-off
-  std::vector<int> foot_of_link;               // model link → leg (−1: not a foot)
+  std::vector<int> foot_of_link;                       // model link → leg (−1: not a foot)
+
+  explicit WalkModel(const WalkConfig& c) : config(c) {
+    Validate(config);
+    if (config.cpg_time_per_second == 0.0) config.cpg_time_per_second = DefaultCpgTimePerSecond(config.cpg);
+    if (config.urdf.empty()) config.urdf = DefaultUrdfPath();
+    h = config.world.physics_step_s;
+    cpt = config.cpg_time_per_second;
+    robot = LoadRobotModel(config.urdf);
+    foot_of_link.assign(robot.links.size(), -1);
+    for (int i = 0; i < kLegs; ++i) {
+      const auto idx = static_cast<std::size_t>(i);
+      legs[idx] = LegGeometryFromModel(robot, kLegNames[idx]);
+      const LegGeometry& g = legs[idx];
+      foot_of_link[static_cast<std::size_t>(g.foot_link)] = i;
+      six_leg_neutral[idx] = Eigen::Vector3d(g.mount.x() + config.world.foot_reach_m * std::cos(g.mount_yaw),
+                                             g.mount.y() + config.world.foot_reach_m * std::sin(g.mount_yaw),
+                                             -(config.world.standing_height_m - FootRadius(g.foot_link)));
+    }
+  }
+
+  double FootRadius(int link) const {
+    for (const CollisionShape& s : robot.links[static_cast<std::size_t>(link)].collisions)
+      if (s.type == CollisionShape::Type::kSphere) return s.size[0];
+    throw std::runtime_error(fmt::format("URDF {}: foot link '{}' has no sphere collision shape", robot.source.string(),
+                                         robot.links[static_cast<std::size_t>(link)].name));
+  }
+};
+
+/// One run: the fixed model, and below it the run's data (the Bullet world, the controller, the
+/// gait, the measures), which every stage of Step reads and writes.
+struct Walker::Impl {
+  const WalkModel model;
+  // Short names for the model's fields (read-only: a step cannot change the model).
+  const WalkConfig& config = model.config;
+  const double h = model.h, cpt = model.cpt;
+  const std::array<LegGeometry, kLegs>& legs = model.legs;
+  const std::array<Eigen::Vector3d, kLegs>& six_leg_neutral = model.six_leg_neutral;
+  const std::vector<int>& foot_of_link = model.foot_of_link;
+
+  std::array<Eigen::Vector3d, kLegs> neutral = model.six_leg_neutral;       // the one each leg walks around now
+  std::array<Eigen::Vector3d, kLegs> next_neutral = model.six_leg_neutral;  // the one it takes at its next lift-off
 
   // Bullet world (members destroyed in reverse order: robot first, then the world).
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
@@ -196,8 +239,8 @@ struct Walker::Impl {
   LegLossDetector detector;
   std::array<double, kLegs> tracking_error{};
   double margin = 0.0;
-  double intact_swing = 0.5;  // swing fraction of the pattern walked on all legs (last seen)
-  double yaw_at_loss = 0.0;   // unwrapped yaw when the load mask last left all legs, rad
+  double intact_swing = 0.5;        // swing fraction of the pattern walked on all legs (last seen)
+  double yaw_at_loss = 0.0;         // unwrapped yaw when the load mask last left all legs, rad
   StabilityTally stability;         // after the transient
   StabilityTally stability_window;  // since StartStabilityWindow
 
@@ -227,31 +270,12 @@ struct Walker::Impl {
   double wall = 0.0;
 
   explicit Impl(const WalkConfig& c)
-      : config(c), controller(MakeController(c.cpg, c.controller, c.seed)), detector(c.world.loss), monitor(c.world.monitor) {
-    Validate(config);
+      : model(c), controller(MakeController(c.cpg, c.controller, c.seed)), detector(c.world.loss), monitor(c.world.monitor) {
     for (const auto& [name, value] : config.parameters)
       if (!std::isfinite(value) || !SetParameter(controller, name, value))
-        throw std::invalid_argument(fmt::format("walk config: parameters: cannot set '{}' = {} on the {} controller", name, value,
-                                                CpgName(config.cpg)));
-    if (config.cpg_time_per_second == 0.0) config.cpg_time_per_second = DefaultCpgTimePerSecond(config.cpg);
-    if (config.urdf.empty()) config.urdf = DefaultUrdfPath();
-    h = config.world.physics_step_s;
-    cpt = config.cpg_time_per_second;
-    model = LoadRobotModel(config.urdf);
-    foot_of_link.assign(model.links.size(), -1);
-    for (int i = 0; i < kLegs; ++i) {
-      legs[static_cast<std::size_t>(i)] = LegGeometryFromModel(model, kLegNames[static_cast<std::size_t>(i)]);
-      const LegGeometry& g = legs[static_cast<std::size_t>(i)];
-      foot_of_link[static_cast<std::size_t>(g.foot_link)] = i;
-      const double foot_radius = FootRadius(g.foot_link);
-      neutral[static_cast<std::size_t>(i)] =
-          Eigen::Vector3d(g.mount.x() + config.world.foot_reach_m * std::cos(g.mount_yaw),
-                          g.mount.y() + config.world.foot_reach_m * std::sin(g.mount_yaw),
-                          -(config.world.standing_height_m - foot_radius));
-      enabled[static_cast<std::size_t>(i)] = true;
-    }
-    six_leg_neutral = neutral;
-    next_neutral = neutral;
+        throw std::invalid_argument(
+            fmt::format("walk config: parameters: cannot set '{}' = {} on the {} controller", name, value, CpgName(config.cpg)));
+    enabled.fill(true);
     BuildWorld();
     m.transient_s = config.world.monitor.transient_s;
 
@@ -292,13 +316,6 @@ struct Walker::Impl {
     }
   }
 
-  double FootRadius(int link) const {
-    for (const CollisionShape& s : model.links[static_cast<std::size_t>(link)].collisions)
-      if (s.type == CollisionShape::Type::kSphere) return s.size[0];
-    throw std::runtime_error(fmt::format("URDF {}: foot link '{}' has no sphere collision shape", model.source.string(),
-                                         model.links[static_cast<std::size_t>(link)].name));
-  }
-
   void BuildWorld() {
     collision_config = std::make_unique<btDefaultCollisionConfiguration>();
     dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
@@ -309,23 +326,25 @@ struct Walker::Impl {
     btContactSolverInfo& info = world->getSolverInfo();
     info.m_numIterations = config.world.solver_iterations;
     info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // deterministic order (the default, made explicit)
+    if (config.world.warm_start_servos) info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
+    info.m_leastSquaresResidualThreshold = btScalar(config.world.solver_residual_threshold);
     SetTerrainShape(0.0, 0);
 
     // The robot in its standing posture, feet at the neutral points.
     Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
     root.translation() = Eigen::Vector3d(0.0, 0.0, config.world.standing_height_m + config.world.step.press_m);
-    robot = BuildMultiBody(model, root, *world, 1.0);
+    robot = BuildMultiBody(model.robot, root, *world, 1.0, config.world.merge_fixed_links);
     btMultiBody& mb = *robot.body;
     mb.setLinearDamping(0.0);
     mb.setAngularDamping(0.0);
     max_impulse = config.world.servo_stall_torque_Nm * h;
     kp = h / config.world.servo_time_constant_s;
-    motors.resize(model.joints.size());
-    limits.resize(model.joints.size());
-    for (std::size_t j = 0; j < model.joints.size(); ++j) {
-      const RobotJoint& joint = model.joints[j];
+    motors.resize(model.robot.joints.size());
+    limits.resize(model.robot.joints.size());
+    for (std::size_t j = 0; j < model.robot.joints.size(); ++j) {
+      const RobotJoint& joint = model.robot.joints[j];
       if (joint.type == RobotJoint::Type::kFixed) continue;
-      const int link = static_cast<int>(j);
+      const int link = robot.joint_link[j];
       motors[j] = std::make_unique<btMultiBodyJointMotor>(&mb, link, 0, btScalar(0), btScalar(max_impulse));
       motors[j]->setRhsClamp(btScalar(config.world.servo_max_speed_radps));
       world->addMultiBodyConstraint(motors[j].get());
@@ -339,7 +358,8 @@ struct Walker::Impl {
       const auto idx = static_cast<std::size_t>(i);
       const LegAngles q = LegInverseKinematics(legs[idx], neutral[idx]).q;
       previous_targets[idx] = q;
-      for (int k = 0; k < 3; ++k) mb.setJointPos(legs[idx].joints[static_cast<std::size_t>(k)], btScalar(q[k]));
+      for (int k = 0; k < 3; ++k)
+        mb.setJointPos(robot.joint_link[static_cast<std::size_t>(legs[idx].joints[static_cast<std::size_t>(k)])], btScalar(q[k]));
     }
     btAlignedObjectArray<btQuaternion> scratch_q;
     btAlignedObjectArray<btVector3> scratch_m;
@@ -360,8 +380,8 @@ struct Walker::Impl {
       terrain_heights.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0f);
       Rng rng(seed);
       for (float& v : terrain_heights) v = static_cast<float>(-roughness * rng.Uniform01());
-      auto shape = std::make_unique<btHeightfieldTerrainShape>(n, n, terrain_heights.data(), btScalar(-roughness), btScalar(0.0), 2,
-                                                               false);
+      auto shape = std::make_unique<btHeightfieldTerrainShape>(n, n, terrain_heights.data(), btScalar(-roughness), btScalar(0.0),
+                                                               2, false);
       shape->setLocalScaling(btVector3(btScalar(kTerrainCell), btScalar(kTerrainCell), 1));
       ground_shape = std::move(shape);
       const Eigen::Vector3d centre = robot.body ? Eigen::Vector3d(BodyPose().translation()) : Eigen::Vector3d::Zero();
@@ -389,7 +409,8 @@ struct Walker::Impl {
   void CommandLegs(bool walking) {
     for (int i = 0; i < kLegs; ++i) {
       const auto idx = static_cast<std::size_t>(i);
-      const Eigen::Vector3d offset = walking ? steppers[idx].Advance(h, config.world.step) : Eigen::Vector3d(0, 0, -config.world.step.press_m);
+      const Eigen::Vector3d offset =
+          walking ? steppers[idx].Advance(h, config.world.step) : Eigen::Vector3d(0, 0, -config.world.step.press_m);
       const LegAngles q = LegInverseKinematics(legs[idx], neutral[idx] + offset).q;
       for (int k = 0; k < 3; ++k) {
         btMultiBodyJointMotor& motor = *motors[static_cast<std::size_t>(legs[idx].joints[static_cast<std::size_t>(k)])];
@@ -413,21 +434,43 @@ struct Walker::Impl {
       if (other == nullptr) continue;
       const auto* collider = btMultiBodyLinkCollider::upcast(other);
       if (collider == nullptr) continue;
-      bool touching = false;
-      for (int p = 0; p < man->getNumContacts(); ++p)
-        if (man->getContactPoint(p).getDistance() < btScalar(kContactDistance)) touching = true;
-      if (!touching) continue;
-      const int link = collider->m_link + 1;
-      if (link == 0) body = true;
-      else if (const int leg = foot_of_link[static_cast<std::size_t>(link)]; leg >= 0) c = static_cast<std::uint8_t>(c | (1u << leg));
+      const bool robot_is_a = other == a;
+      for (int p = 0; p < man->getNumContacts(); ++p) {
+        const btManifoldPoint& point = man->getContactPoint(p);
+        if (point.getDistance() >= btScalar(kContactDistance)) continue;
+        const int link = ContactLink(robot, collider->m_link, robot_is_a ? point.m_index0 : point.m_index1);
+        if (link == 0) body = true;
+        else if (const int leg = foot_of_link[static_cast<std::size_t>(link)]; leg >= 0)
+          c = static_cast<std::uint8_t>(c | (1u << leg));
+      }
     }
     contacts = c;
     body_contact = body;
   }
 
+  /// One physics step as its stages, in order (each reads what the stages before it left).
   void Step() {
     if (diverged) return;
-    // Controller: as many whole steps as the elapsed CPG time allows.
+    StepController();
+    StartSwings();
+    CommandLegs(/*walking=*/true);
+    ApplyPush();
+    world->stepSimulation(btScalar(h), 0);
+    t += h;
+    ++steps;
+    ReadContacts();
+    UpdateTrackingErrors();
+    if (config.adapt == LegAdapt::kDetect) SetLoadMask(detector.Update(h, tracking_error));
+    const Eigen::Isometry3d pose = BodyPose();
+    if (CheckDivergence(pose)) return;
+    const BodyState b = ToBodyState(pose);
+    UpdateMeasures(b);
+    SampleTrace(b);
+  }
+
+  /// The CPG time map: as many whole controller steps as the elapsed CPG time allows (the rest
+  /// carries over); their triggers are OR-ed, and a gait cycle ends when the CPG's period does.
+  void StepController() {
     cpg_time_debt += h * cpt;
     std::uint8_t triggers = 0;
     bool cycle = false;
@@ -441,68 +484,72 @@ struct Walker::Impl {
     step_triggers = triggers;
     cycle_end = cycle;
     cycles_ended += cycle;
-    if (triggers != 0) {
-      // The swing follows the gait and the period in force now, so a gait switch or a new rhythm
-      // mid-walk changes the next swings.
-      const double period = EstimatedPeriodSeconds();
-      const double swing = LearnerParamsOf(controller).gait.SwingFraction();
-      if (load_mask == kAllLegs) intact_swing = swing;
-      // While a leg is lost: strides that keep the stance speed of the gait walked before, and
-      // steer against the turn the side with fewer feet makes (leg_loss.hpp).
-      double speed_scale = 1.0, steer = 0.0;
-      if (load_mask != kAllLegs) {
-        const LegLossParams& lp = config.world.loss;
-        speed_scale = std::clamp((1.0 - swing) / (1.0 - intact_swing), 1.0 / lp.max_stride_scale, lp.max_stride_scale);
-        steer = std::clamp(lp.heading_gain * (yaw_unwrapped - yaw_at_loss), -lp.max_heading_correction, lp.max_heading_correction);
-      }
-      for (int i = 0; i < kLegs; ++i) {
-        if (((triggers >> i) & 1u) == 0u) continue;
-        ++m.triggers;
-        const auto idx = static_cast<std::size_t>(i);
-        // A leg the controller was told carries no load stays lifted out of the gait.
-        if (((load_mask >> i) & 1u) == 0u) continue;
-        if (next_neutral[idx] != neutral[idx]) {
-          // A new stance takes effect at lift-off: the swing carries the foot to the new point.
-          steppers[idx].Rebase(next_neutral[idx] - neutral[idx]);
-          neutral[idx] = next_neutral[idx];
-        }
-        const double stride_scale = load_mask == kAllLegs ? 1.0 : speed_scale * (1.0 + (IsLeftLeg(i) ? steer : -steer));
-        steppers[idx].Trigger(swing * period, (1.0 - swing) * period, config.world.step, stride_scale);
-      }
-    }
     trace_triggers |= triggers;
-    CommandLegs(/*walking=*/true);
-    btMultiBody& mb = *robot.body;
-    if (push_remaining > 0.0) {
-      mb.addBaseForce(ToBt(push_force));
-      push_remaining -= h;
-    }
-    world->stepSimulation(btScalar(h), 0);
-    t += h;
-    ++steps;
-    ReadContacts();
-    UpdateTrackingErrors();
-    if (config.adapt == LegAdapt::kDetect) SetLoadMask(detector.Update(h, tracking_error));
+  }
 
-    // Divergence.
-    const Eigen::Isometry3d pose = BodyPose();
-    const Eigen::Vector3d v = ToEigen(mb.getBaseVel());
+  /// Every lift-off trigger of this step starts a swing of that leg, and the stance after it.
+  void StartSwings() {
+    const std::uint8_t triggers = step_triggers;
+    if (triggers == 0) return;
+    // The swing follows the gait and the period in force now, so a gait switch or a new rhythm
+    // mid-walk changes the next swings.
+    const double period = EstimatedPeriodSeconds();
+    const double swing = LearnerParamsOf(controller).gait.SwingFraction();
+    if (load_mask == kAllLegs) intact_swing = swing;
+    // While a leg is lost: strides that keep the stance speed of the gait walked before, and
+    // steer against the turn the side with fewer feet makes (leg_loss.hpp).
+    double speed_scale = 1.0, steer = 0.0;
+    if (load_mask != kAllLegs) {
+      const LegLossParams& lp = config.world.loss;
+      speed_scale = std::clamp((1.0 - swing) / (1.0 - intact_swing), 1.0 / lp.max_stride_scale, lp.max_stride_scale);
+      steer = std::clamp(lp.heading_gain * (yaw_unwrapped - yaw_at_loss), -lp.max_heading_correction, lp.max_heading_correction);
+    }
+    for (int i = 0; i < kLegs; ++i) {
+      if (((triggers >> i) & 1u) == 0u) continue;
+      ++m.triggers;
+      const auto idx = static_cast<std::size_t>(i);
+      // A leg the controller was told carries no load stays lifted out of the gait.
+      if (((load_mask >> i) & 1u) == 0u) continue;
+      if (next_neutral[idx] != neutral[idx]) {
+        // A new stance takes effect at lift-off: the swing carries the foot to the new point.
+        steppers[idx].Rebase(next_neutral[idx] - neutral[idx]);
+        neutral[idx] = next_neutral[idx];
+      }
+      const double stride_scale = load_mask == kAllLegs ? 1.0 : speed_scale * (1.0 + (IsLeftLeg(i) ? steer : -steer));
+      steppers[idx].Trigger(swing * period, (1.0 - swing) * period, config.world.step, stride_scale);
+    }
+  }
+
+  /// A push (Walker::Push) acts on the body centre while its time lasts.
+  void ApplyPush() {
+    if (push_remaining <= 0.0) return;
+    robot.body->addBaseForce(ToBt(push_force));
+    push_remaining -= h;
+  }
+
+  /// NaN or blow-up of the body or the controller (checked every kControllerCheckEvery steps)
+  /// stops the run: it is a result, not a crash.
+  bool CheckDivergence(const Eigen::Isometry3d& pose) {
+    const Eigen::Vector3d v = ToEigen(robot.body->getBaseVel());
     if (!pose.matrix().allFinite() || !v.allFinite() || pose.translation().norm() > kMaxDistance || v.norm() > kMaxSpeed ||
         (steps % kControllerCheckEvery == 0 && !IsFiniteSnapshot(Snapshot(controller)))) {
       diverged = true;
       m.diverged = true;
-      return;
     }
+    return diverged;
+  }
 
-    // Measures.
-    const BodyState b = ToBodyState(pose);
+  /// Heading, gait measures, stability margin, falls, tilt, height and the servos' energy.
+  void UpdateMeasures(const BodyState& b) {
+    const btMultiBody& mb = *robot.body;
     yaw_unwrapped += WrapPi(b.yaw - last_yaw);
     last_yaw = b.yaw;
-    monitor.Update(t, h, contacts, cycle, LearnerParamsOf(controller).gait);
+    monitor.Update(t, h, contacts, cycle_end, LearnerParamsOf(controller).gait);
     margin = CurrentStabilityMargin();
     stability_window.Add(margin);
     if (t > config.world.monitor.transient_s) stability.Add(margin);
-    if ((body_contact || std::abs(b.roll) > config.world.fall_tilt_rad || std::abs(b.pitch) > config.world.fall_tilt_rad) && !m.fell) {
+    if ((body_contact || std::abs(b.roll) > config.world.fall_tilt_rad || std::abs(b.pitch) > config.world.fall_tilt_rad) &&
+        !m.fell) {
       m.fell = true;
       m.fall_time_s = t;
     }
@@ -515,24 +562,27 @@ struct Walker::Impl {
     for (std::size_t j = 0; j < motors.size(); ++j) {
       if (!motors[j]) continue;
       const double torque = motors[j]->getAppliedImpulse(0) / h;
-      m.energy_J += std::abs(torque * mb.getJointVel(static_cast<int>(j))) * h;
+      m.energy_J += std::abs(torque * mb.getJointVel(robot.joint_link[j])) * h;
     }
-    if (sink != nullptr && t + 1e-12 >= next_trace) {
-      TraceRow row;
-      row.t = t;
-      row.body = b;
-      row.joints = JointAngles();
-      row.contacts = contacts;
-      row.triggers = trace_triggers;
-      row.swinging = Swinging();
-      row.a = LearnedA(controller);
-      row.phase_estimate = std::visit([](const auto& ctl) { return ctl.state.learner.phase_estimate; }, controller);
-      row.load = load_mask;
-      row.stability_margin = margin;
-      sink->Write(row);
-      trace_triggers = 0;
-      next_trace += trace_period;
-    }
+  }
+
+  /// A trace row when one is due.
+  void SampleTrace(const BodyState& b) {
+    if (sink == nullptr || t + 1e-12 < next_trace) return;
+    TraceRow row;
+    row.t = t;
+    row.body = b;
+    row.joints = JointAngles();
+    row.contacts = contacts;
+    row.triggers = trace_triggers;
+    row.swinging = Swinging();
+    row.a = LearnedA(controller);
+    row.phase_estimate = std::visit([](const auto& ctl) { return ctl.state.learner.phase_estimate; }, controller);
+    row.load = load_mask;
+    row.stability_margin = margin;
+    sink->Write(row);
+    trace_triggers = 0;
+    next_trace += trace_period;
   }
 
   /// The load mask changed (told or detected): the controller is told, lost legs lift out of the
@@ -558,7 +608,9 @@ struct Walker::Impl {
     const btMultiBody& mb = *robot.body;
     for (std::size_t i = 0; i < kLegs; ++i) {
       double e = 0.0;
-      for (std::size_t k = 0; k < 3; ++k) e = std::max(e, std::abs(previous_targets[i][static_cast<Eigen::Index>(k)] - mb.getJointPos(legs[i].joints[k])));
+      for (std::size_t k = 0; k < 3; ++k)
+        e = std::max(e, std::abs(previous_targets[i][static_cast<Eigen::Index>(k)] -
+                                 mb.getJointPos(robot.joint_link[static_cast<std::size_t>(legs[i].joints[k])])));
       tracking_error[i] = e;
     }
   }
@@ -588,7 +640,8 @@ struct Walker::Impl {
   std::array<double, 18> JointAngles() const {
     std::array<double, 18> q{};
     for (std::size_t i = 0; i < kLegs; ++i)
-      for (std::size_t k = 0; k < 3; ++k) q[3 * i + k] = robot.body->getJointPos(legs[i].joints[k]);
+      for (std::size_t k = 0; k < 3; ++k)
+        q[3 * i + k] = robot.body->getJointPos(robot.joint_link[static_cast<std::size_t>(legs[i].joints[k])]);
     return q;
   }
 
@@ -609,7 +662,8 @@ struct Walker::Impl {
     out.heading_change_rad = yaw_unwrapped;
     out.sim_time_s = t;
     out.mean_speed_mps = t > 0.0 ? out.distance_m / t : 0.0;
-    out.body_height_m = height_samples > 0 ? height_sum / static_cast<double>(height_samples) : std::numeric_limits<double>::quiet_NaN();
+    out.body_height_m =
+        height_samples > 0 ? height_sum / static_cast<double>(height_samples) : std::numeric_limits<double>::quiet_NaN();
     for (int i = 0; i < kLegs; ++i) out.duty_factor[static_cast<std::size_t>(i)] = monitor.DutyFactor(i);
     out.icr_violations = monitor.violations();
     out.cycles_counted = monitor.cycles();

@@ -45,6 +45,17 @@ struct WorldParams {
   double physics_step_s = 1.0 / 100.0;
   /// Sequential-impulse solver iterations per step, ≥ 1.
   int solver_iterations = 10;
+  /// Links on fixed joints (the feet) become part of their parent's Bullet link (multibody.hpp):
+  /// the same rigid bodies with fewer links to pass over for every constraint row.
+  bool merge_fixed_links = true;
+  /// Each step's solver starts the servo rows from the impulses of the step before (Bullet's
+  /// articulated warm starting, factor 0.85 as for the contacts): the servos hold the body with
+  /// nearly the same torques from step to step, so fewer iterations reach them.
+  bool warm_start_servos = true;
+  /// The solver stops before `solver_iterations` once the squared sum of its last iteration's
+  /// impulse changes falls below this (Bullet's least-squares residual threshold), ≥ 0; 0 always
+  /// runs every iteration.
+  double solver_residual_threshold = 0.0;
   /// Gravity, m/s², > 0 (acts along −z).
   double gravity_mps2 = 9.81;
   /// Coulomb friction μ of the ground, > 0 (the robot's colliders have μ = 1; Bullet multiplies).
