@@ -25,6 +25,8 @@ struct UsageError : std::runtime_error {
 
 Command AddLearnCommand(CLI::App& root);
 Command AddWalkCommand(CLI::App& root);
+/// `world-accuracy`: the world's physics settings against a fine reference (needs the world).
+Command AddWorldAccuracyCommand(CLI::App& root);
 /// Registers `robustness` and its `merge` subcommand; may return several commands.
 std::vector<Command> AddRobustnessCommands(CLI::App& root);
 

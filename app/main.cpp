@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   commands.push_back(AddLearnCommand(root));
 #ifdef GAITGEN_APP_HAVE_WALK
   commands.push_back(AddWalkCommand(root));
+  commands.push_back(AddWorldAccuracyCommand(root));
 #else
   // A build without the world still knows the word, so that `gaitgen walk` says why it cannot.
   CLI::App* walk = root.add_subcommand("walk", "(not in this build: it has no Bullet world)");

@@ -22,7 +22,8 @@ add_library(gaitgen_world
   src/walker.cpp
   src/trace_csv.cpp
   src/replay.cpp
-  src/world_json.cpp)
+  src/world_json.cpp
+  src/accuracy.cpp)
 add_library(gaitgen::world ALIAS gaitgen_world)
 set_target_properties(gaitgen_world PROPERTIES EXPORT_NAME world)
 target_include_directories(gaitgen_world PUBLIC

@@ -10,7 +10,8 @@ add_executable(world_tests
   world_json_test.cpp
   walker_test.cpp
   replay_test.cpp
-  leg_loss_test.cpp)
+  leg_loss_test.cpp
+  accuracy_test.cpp)
 target_link_libraries(world_tests PRIVATE gaitgen::world GTest::gtest_main fmt::fmt gaitgen_warnings)
 target_compile_definitions(world_tests PRIVATE
   GAITGEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
