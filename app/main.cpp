@@ -37,8 +37,9 @@ int main(int argc, char** argv) {
   walk->fallthrough(false);
   walk->prefix_command();  // takes every argument after it unparsed
   commands.push_back({walk, []() -> int {
-                        throw UsageError("walk needs the Bullet world, and this gaitgen was built without it "
-                                         "(GAITGEN_BUILD_WORLD=OFF); rebuild with the world to walk");
+                        throw UsageError(
+                            "walk needs the Bullet world, and this gaitgen was built without it "
+                            "(GAITGEN_BUILD_WORLD=OFF); rebuild with the world to walk");
                       }});
 #endif
   for (Command& c : AddRobustnessCommands(root)) commands.push_back(std::move(c));
