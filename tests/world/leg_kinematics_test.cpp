@@ -67,7 +67,8 @@ TEST(LegKinematics, ForwardKinematicsAgreesWithTheSimulatedFootLink) {
   for (const char* name : kLegs) {
     const LegGeometry g = LegGeometryFromModel(m, name);
     const LegAngles q(rng.Uniform(-1.0, 1.0), rng.Uniform(-1.0, 1.0), rng.Uniform(-1.0, 1.0));
-    for (int k = 0; k < 3; ++k) r.body->setJointPos(g.joints[static_cast<std::size_t>(k)], btScalar(q[k]));
+    for (int k = 0; k < 3; ++k)
+      r.body->setJointPos(r.joint_link[static_cast<std::size_t>(g.joints[static_cast<std::size_t>(k)])], btScalar(q[k]));
     EXPECT_LT((LinkPose(r, g.foot_link).translation() - LegForwardKinematics(g, q)).norm(), kBulletTol) << name;
   }
   RemoveMultiBody(r, world);

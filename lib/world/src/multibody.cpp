@@ -112,6 +112,55 @@ Bodies GroupIntoBodies(const RobotModel& model, const std::vector<Eigen::Isometr
   return b;
 }
 
+/// Colliders: one per body with shapes (its own and its merged links'); a compound when there are
+/// several shapes or one is offset from the Bullet frame.
+void AddColliders(const RobotModel& model, const Bodies& bodies, const std::vector<Eigen::Isometry3d>& bullet_frames,
+                  double link_friction, btMultiBodyDynamicsWorld& world, MultiBodyRobot& robot) {
+  const std::size_t n = model.links.size();
+  btMultiBody& mb = *robot.body;
+  robot.colliders.resize(n);
+  robot.shape_link.resize(n);
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_m;
+  mb.forwardKinematics(scratch_q, scratch_m);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (bodies.body[k] != static_cast<int>(k)) continue;
+    std::vector<std::pair<int, const CollisionShape*>> shapes;  // (model link, shape)
+    for (std::size_t m = k; m < n; ++m)
+      if (bodies.body[m] == static_cast<int>(k))
+        for (const CollisionShape& c : model.links[m].collisions) shapes.emplace_back(static_cast<int>(m), &c);
+    if (shapes.empty()) continue;
+    const int link = robot.bullet_link[k];
+    btCollisionShape* shape = nullptr;
+    const auto placed = [&](const std::pair<int, const CollisionShape*>& s) {
+      return robot.link_to_urdf[static_cast<std::size_t>(s.first)] * s.second->origin;
+    };
+    const bool offset = !placed(shapes[0]).matrix().isApprox(Eigen::Matrix4d::Identity(), 1e-12);
+    if (shapes.size() == 1 && !offset) {
+      robot.shapes.push_back(MakeShape(*shapes[0].second));
+      shape = robot.shapes.back().get();
+      robot.shape_link[k] = {static_cast<int>(k)};
+    } else {
+      auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false, static_cast<int>(shapes.size()));
+      for (const auto& s : shapes) {
+        robot.shapes.push_back(MakeShape(*s.second));
+        compound->addChildShape(ToBt(placed(s)), robot.shapes.back().get());
+        robot.shape_link[k].push_back(s.first);
+      }
+      robot.shapes.push_back(std::move(compound));
+      shape = robot.shapes.back().get();
+    }
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(&mb, link);
+    collider->setCollisionShape(shape);
+    collider->setFriction(btScalar(link_friction));
+    collider->setWorldTransform(ToBt(bullet_frames[k]));
+    world.addCollisionObject(collider.get(), kRobotGroup, kGroundGroup);
+    if (link < 0) mb.setBaseCollider(collider.get());
+    else mb.getLink(link).m_collider = collider.get();
+    robot.colliders[k] = std::move(collider);
+  }
+}
+
 }  // namespace
 
 MultiBodyRobot BuildMultiBody(const RobotModel& model, const Eigen::Isometry3d& root_pose, btMultiBodyDynamicsWorld& world,
@@ -178,49 +227,7 @@ MultiBodyRobot BuildMultiBody(const RobotModel& model, const Eigen::Isometry3d& 
   mb.setHasSelfCollision(false);
   world.addMultiBody(&mb);
 
-  // Colliders: one per body with shapes (its own and its merged links'); a compound when there
-  // are several shapes or one is offset from the Bullet frame.
-  robot.colliders.resize(n);
-  robot.shape_link.resize(n);
-  btAlignedObjectArray<btQuaternion> scratch_q;
-  btAlignedObjectArray<btVector3> scratch_m;
-  mb.forwardKinematics(scratch_q, scratch_m);
-  for (std::size_t k = 0; k < n; ++k) {
-    if (bodies.body[k] != static_cast<int>(k)) continue;
-    std::vector<std::pair<int, const CollisionShape*>> shapes;  // (model link, shape)
-    for (std::size_t m = k; m < n; ++m)
-      if (bodies.body[m] == static_cast<int>(k))
-        for (const CollisionShape& c : model.links[m].collisions) shapes.emplace_back(static_cast<int>(m), &c);
-    if (shapes.empty()) continue;
-    const int link = robot.bullet_link[k];
-    btCollisionShape* shape = nullptr;
-    const auto placed = [&](const std::pair<int, const CollisionShape*>& s) {
-      return robot.link_to_urdf[static_cast<std::size_t>(s.first)] * s.second->origin;
-    };
-    const bool offset = !placed(shapes[0]).matrix().isApprox(Eigen::Matrix4d::Identity(), 1e-12);
-    if (shapes.size() == 1 && !offset) {
-      robot.shapes.push_back(MakeShape(*shapes[0].second));
-      shape = robot.shapes.back().get();
-      robot.shape_link[k] = {static_cast<int>(k)};
-    } else {
-      auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false, static_cast<int>(shapes.size()));
-      for (const auto& s : shapes) {
-        robot.shapes.push_back(MakeShape(*s.second));
-        compound->addChildShape(ToBt(placed(s)), robot.shapes.back().get());
-        robot.shape_link[k].push_back(s.first);
-      }
-      robot.shapes.push_back(std::move(compound));
-      shape = robot.shapes.back().get();
-    }
-    auto collider = std::make_unique<btMultiBodyLinkCollider>(&mb, link);
-    collider->setCollisionShape(shape);
-    collider->setFriction(btScalar(link_friction));
-    collider->setWorldTransform(ToBt(bullet_frames[k]));
-    world.addCollisionObject(collider.get(), kRobotGroup, kGroundGroup);
-    if (link < 0) mb.setBaseCollider(collider.get());
-    else mb.getLink(link).m_collider = collider.get();
-    robot.colliders[k] = std::move(collider);
-  }
+  AddColliders(model, bodies, bullet_frames, link_friction, world, robot);
   return robot;
 }
 
