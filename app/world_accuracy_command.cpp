@@ -166,9 +166,8 @@ std::string CsvRow(const std::string& setting, const world::AccuracyWalk& a, con
       1e6 * a.wall_per_step_s, within ? 1 : 0);
 }
 
-int RunWorldAccuracy(const AccuracyOptions& o) {
-  CheckOutputFlags({{"--json", o.json}, {"--csv", o.csv}});
-  const std::vector<std::uint64_t> seeds = ParseSeedList(o.seeds);
+/// The settings to compare: before, default and each --setting (labels unique).
+std::vector<world::WorldSetting> SettingsToCompare(const AccuracyOptions& o) {
   std::vector<world::WorldSetting> settings{world::BeforeSetting(), world::DefaultSetting()};
   for (const std::string& text : o.settings) {
     world::WorldSetting s = ParseSettingFlag(text);
@@ -176,6 +175,62 @@ int RunWorldAccuracy(const AccuracyOptions& o) {
       if (other.name == s.name) throw UsageError(fmt::format("--setting '{}': the label '{}' is used twice", text, s.name));
     settings.push_back(std::move(s));
   }
+  return settings;
+}
+
+io::Json TolerancesJson(const world::AccuracyTolerances& tol) {
+  return io::Json{{"distance_rel", tol.distance_rel},
+                  {"duty_abs", tol.duty_abs},
+                  {"height_abs_m", tol.height_abs_m},
+                  {"tilt_range_abs_rad", tol.tilt_range_abs_rad},
+                  {"lift_off_mean_abs_s", tol.lift_off_mean_abs_s},
+                  {"new_icr", 0},
+                  {"new_falls", 0}};
+}
+
+/// The table on standard output: the reference, then each setting's worst walk per figure.
+void PrintTable(const AccuracyOptions& o, std::size_t walks, const world::WorldSetting& reference,
+                const std::vector<world::AccuracyWalk>& ref, const std::vector<world::WorldSetting>& settings,
+                const std::vector<SettingSummary>& summaries, const world::AccuracyTolerances& tol) {
+  long ref_icr = 0, ref_falls = 0;
+  for (const auto& a : ref) {
+    ref_icr += a.icr_violations;
+    ref_falls += (a.fell || a.diverged) ? 1 : 0;
+  }
+  fmt::print(
+      "gaitgen world-accuracy: {} walks of {} s per setting (every CPG x gait, seeds {}) against the reference "
+      "(step {} ms, {} iterations)\n",
+      walks, o.duration, o.seeds, 1e3 * reference.world.physics_step_s, reference.world.solver_iterations);
+  fmt::print(
+      "tolerances per walk: distance {:.0f}%, duty {}, body height {} mm, roll/pitch range {} rad, mean lift-off {} ms, no new "
+      "ICR violations or falls\n\n",
+      100.0 * tol.distance_rel, tol.duty_abs, 1e3 * tol.height_abs_m, tol.tilt_range_abs_rad, 1e3 * tol.lift_off_mean_abs_s);
+  fmt::print(
+      "| setting | step ms | iterations | us/step | walks within | distance | duty | height mm | roll range | pitch range | "
+      "ICR | falls | lift-off ms mean (max) |\n");
+  fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<double> ref_walls;
+  for (const auto& a : ref) ref_walls.push_back(a.wall_per_step_s);
+  std::sort(ref_walls.begin(), ref_walls.end());
+  fmt::print("| reference | {} | {} | {:.1f} | - | - | - | - | - | - | {} | {} | - |\n", 1e3 * reference.world.physics_step_s,
+             reference.world.solver_iterations, 1e6 * ref_walls[ref_walls.size() / 2], ref_icr, ref_falls);
+  for (std::size_t k = 0; k < settings.size(); ++k) {
+    const SettingSummary& s = summaries[k];
+    const world::AccuracyDifference& w = s.worst;
+    fmt::print("| {} | {} | {} | {:.1f} | {}/{} | {:+.1f}% | {:.4f} | {:.2f} | {:.4f} | {:.4f} | {} | {} | {:.1f} ({:.1f}) |\n",
+               settings[k].name, 1e3 * settings[k].world.physics_step_s, settings[k].world.solver_iterations,
+               1e6 * s.wall_per_step_s, s.within, s.walks, 100.0 * w.distance_rel, w.duty_abs, 1e3 * w.height_abs_m,
+               w.roll_range_abs_rad, w.pitch_range_abs_rad, s.icr, s.falls, 1e3 * s.lift_off_mean_s, 1e3 * w.lift_off_max_abs_s);
+  }
+  fmt::print("\nThe worst walk of each figure; us/step is the median wall time of a physics step (not deterministic).\n");
+  for (std::size_t k = 0; k < settings.size(); ++k)
+    if (!summaries[k].first_failure.empty()) fmt::print("{}: outside, first: {}\n", settings[k].name, summaries[k].first_failure);
+}
+
+int RunWorldAccuracy(const AccuracyOptions& o) {
+  CheckOutputFlags({{"--json", o.json}, {"--csv", o.csv}});
+  const std::vector<std::uint64_t> seeds = ParseSeedList(o.seeds);
+  const std::vector<world::WorldSetting> settings = SettingsToCompare(o);
   const world::WorldSetting reference = world::ReferenceSetting();
   const std::vector<world::AccuracyCase> cases = world::AccuracyCases(seeds);
   const std::size_t total = cases.size() * (settings.size() + 1);
@@ -197,14 +252,7 @@ int RunWorldAccuracy(const AccuracyOptions& o) {
                {"version", GAITGEN_VERSION},
                {"duration_s", io::Number(o.duration)},
                {"seeds", seeds},
-               {"tolerances",
-                {{"distance_rel", tol.distance_rel},
-                 {"duty_abs", tol.duty_abs},
-                 {"height_abs_m", tol.height_abs_m},
-                 {"tilt_range_abs_rad", tol.tilt_range_abs_rad},
-                 {"lift_off_mean_abs_s", tol.lift_off_mean_abs_s},
-                 {"new_icr", 0},
-                 {"new_falls", 0}}}};
+               {"tolerances", TolerancesJson(tol)}};
   io::Json ref_walks = io::Json::array();
   for (const auto& a : ref) ref_walks.push_back(WalkJson(a));
   doc["reference"] = io::Json{{"name", reference.name}, {"world", WorldJson(reference.world)}, {"walks", ref_walks}};
@@ -214,11 +262,6 @@ int RunWorldAccuracy(const AccuracyOptions& o) {
       "abs_"
       "s,wall_per_step_us,within\n";
   for (std::size_t k = 0; k < ref.size(); ++k) csv += CsvRow(reference.name, ref[k], world::Compare(ref[k], ref[k]), true);
-  long ref_icr = 0, ref_falls = 0;
-  for (const auto& a : ref) {
-    ref_icr += a.icr_violations;
-    ref_falls += (a.fell || a.diverged) ? 1 : 0;
-  }
   std::vector<SettingSummary> summaries;
   io::Json setting_docs = io::Json::array();
   for (const world::WorldSetting& s : settings) {
@@ -246,34 +289,7 @@ int RunWorldAccuracy(const AccuracyOptions& o) {
   }
   doc["settings"] = setting_docs;
 
-  fmt::print(
-      "gaitgen world-accuracy: {} walks of {} s per setting (every CPG x gait, seeds {}) against the reference "
-      "(step {} ms, {} iterations)\n",
-      cases.size(), o.duration, o.seeds, 1e3 * reference.world.physics_step_s, reference.world.solver_iterations);
-  fmt::print(
-      "tolerances per walk: distance {:.0f}%, duty {}, body height {} mm, roll/pitch range {} rad, mean lift-off {} ms, no new "
-      "ICR violations or falls\n\n",
-      100.0 * tol.distance_rel, tol.duty_abs, 1e3 * tol.height_abs_m, tol.tilt_range_abs_rad, 1e3 * tol.lift_off_mean_abs_s);
-  fmt::print(
-      "| setting | step ms | iterations | us/step | walks within | distance | duty | height mm | roll range | pitch range | "
-      "ICR | falls | lift-off ms mean (max) |\n");
-  fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  std::vector<double> ref_walls;
-  for (const auto& a : ref) ref_walls.push_back(a.wall_per_step_s);
-  std::sort(ref_walls.begin(), ref_walls.end());
-  fmt::print("| reference | {} | {} | {:.1f} | - | - | - | - | - | - | {} | {} | - |\n", 1e3 * reference.world.physics_step_s,
-             reference.world.solver_iterations, 1e6 * ref_walls[ref_walls.size() / 2], ref_icr, ref_falls);
-  for (std::size_t k = 0; k < settings.size(); ++k) {
-    const SettingSummary& s = summaries[k];
-    const world::AccuracyDifference& w = s.worst;
-    fmt::print("| {} | {} | {} | {:.1f} | {}/{} | {:+.1f}% | {:.4f} | {:.2f} | {:.4f} | {:.4f} | {} | {} | {:.1f} ({:.1f}) |\n",
-               settings[k].name, 1e3 * settings[k].world.physics_step_s, settings[k].world.solver_iterations,
-               1e6 * s.wall_per_step_s, s.within, s.walks, 100.0 * w.distance_rel, w.duty_abs, 1e3 * w.height_abs_m,
-               w.roll_range_abs_rad, w.pitch_range_abs_rad, s.icr, s.falls, 1e3 * s.lift_off_mean_s, 1e3 * w.lift_off_max_abs_s);
-  }
-  fmt::print("\nThe worst walk of each figure; us/step is the median wall time of a physics step (not deterministic).\n");
-  for (std::size_t k = 0; k < settings.size(); ++k)
-    if (!summaries[k].first_failure.empty()) fmt::print("{}: outside, first: {}\n", settings[k].name, summaries[k].first_failure);
+  PrintTable(o, cases.size(), reference, ref, settings, summaries, tol);
   if (!o.json.empty()) io::WriteFileAtomically(o.json, doc.dump(2) + "\n");
   if (!o.csv.empty()) io::WriteFileAtomically(o.csv, csv);
   // The world's own defaults decide the exit code; the other settings are for comparison.
