@@ -27,6 +27,8 @@ Command AddLearnCommand(CLI::App& root);
 /// `gaitgen parameters`: the registry as the README's table.
 Command AddParametersCommand(CLI::App& root);
 Command AddWalkCommand(CLI::App& root);
+/// `world-accuracy`: the world's physics settings against a fine reference (needs the world).
+Command AddWorldAccuracyCommand(CLI::App& root);
 /// Registers `robustness` and its `merge` subcommand; may return several commands.
 std::vector<Command> AddRobustnessCommands(CLI::App& root);
 
