@@ -5,15 +5,19 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "cli_runner.hpp"
 
 namespace gaitgen::testing {
 namespace {
 
-nlohmann::json Learn(const std::string& args) {
-  const CliResult r = RunGaitgen("learn --cpg matsuoka " + args + " --json -");
-  EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.err;
+nlohmann::json Learn(const std::vector<std::string>& args) {
+  std::vector<std::string> all = {"learn", "--cpg", "matsuoka"};
+  all.insert(all.end(), args.begin(), args.end());
+  all.insert(all.end(), {"--json", "-"});
+  const CliResult r = RunGaitgen(all);
+  EXPECT_EQ(r.exit_code, 0) << ::testing::PrintToString(args) << "\n" << r.err;
   return nlohmann::json::parse(r.out);
 }
 
@@ -40,65 +44,68 @@ void ExpectLearned(const nlohmann::json& j, std::size_t legs, std::size_t lost) 
 }
 
 TEST(LegsCli, FourLegsTrotAndWalk) {
-  const auto trot = Learn("--legs 4 --gait trot");
+  const auto trot = Learn({"--legs", "4", "--gait", "trot"});
   ExpectLearned(trot, 4, 0);
   EXPECT_EQ(trot["config"]["gait"], "trot");
   EXPECT_EQ(trot["config"]["duty_factor"], 0.5);
   EXPECT_EQ(trot["config"]["min_feet_down"], 2);
-  const auto walk = Learn("--legs 4 --gait walk");
+  const auto walk = Learn({"--legs", "4", "--gait", "walk"});
   ExpectLearned(walk, 4, 0);
   EXPECT_EQ(walk["config"]["duty_factor"], 0.75);
   EXPECT_EQ(walk["config"]["min_feet_down"], 3);
 }
 
 TEST(LegsCli, EightLegsFromADutyFactor) {
-  const auto j = Learn("--legs 8 --duty 0.75");
+  const auto j = Learn({"--legs", "8", "--duty", "0.75"});
   ExpectLearned(j, 8, 0);
   EXPECT_EQ(j["config"]["gait"], "custom");
   EXPECT_NEAR(j["config"]["phase_offset"].get<double>(), 3.141592653589793 / 2.0, 1e-15);
 }
 
 TEST(LegsCli, SixLegsByDefaultAndTheDutyFactorOfTheNamedGait) {
-  const auto j = Learn("--gait wave");
+  const auto j = Learn({"--gait", "wave"});
   ExpectLearned(j, 6, 0);
   EXPECT_NEAR(j["config"]["duty_factor"].get<double>(), 5.0 / 6.0, 1e-15);
 }
 
 TEST(LegsCli, ALostLegGivesTheFiveLegPatternAndNoLiftOffs) {
-  const auto j = Learn("--gait tripod --legs-lost 4");
+  const auto j = Learn({"--gait", "tripod", "--legs-lost", "4"});
   ExpectLearned(j, 6, 1);
   EXPECT_EQ(j["config"]["legs_lost"][0], 4);
   EXPECT_NEAR(j["config"]["duty_factor"].get<double>(), 2.0 / 3.0, 1e-15);
   EXPECT_EQ(j["config"]["intact_duty_factor"], 0.5);
   EXPECT_EQ(j["config"]["min_feet_down"], 3);
   EXPECT_TRUE(j["metrics"]["lift_offs_per_period"][4].is_null());
-  const auto both = Learn("--legs-lost 4,5");
+  const auto both = Learn({"--legs-lost", "4,5"});
   ExpectLearned(both, 6, 2);
   EXPECT_EQ(both["config"]["duty_factor"], 0.75);
 }
 
 TEST(LegsCli, BadValuesNameTheFlagTheValueAndWhatWasExpected) {
   struct Bad {
-    std::string args, flag, value, expected;
+    std::vector<std::string> args;
+    std::string flag, value, expected;
   };
-  for (const Bad& b : {Bad{"--legs 5", "--legs", "5", "even number of legs from 4 to 8"},
-                       Bad{"--legs 10", "--legs", "10", "even number of legs from 4 to 8"},
-                       Bad{"--legs 4 --gait tripod", "--gait", "tripod", "trot, walk, wave for 4 legs"},
-                       Bad{"--duty 0.3", "--duty", "0.3", "[0.5, 1)"},
-                       Bad{"--duty 1", "--duty", "1", "[0.5, 1)"},
-                       Bad{"--gait wave --duty 0.7", "--duty", "0.7", "give one of them"},
-                       Bad{"--legs-lost 6", "--legs-lost", "6", "0..5"},
-                       Bad{"--legs 8 --legs-lost 8", "--legs-lost", "8", "0..7"},
-                       Bad{"--legs-lost 1,1", "--legs-lost", "1,1", "listed twice"},
-                       Bad{"--legs-lost 1,", "--legs-lost", "1,", "not a leg index"},
-                       Bad{"--legs-lost -1", "--legs-lost", "-1", "not a leg index"},
-                       Bad{"--legs 4 --legs-lost 0,1,2,3", "--legs-lost", "0,1,2,3", "no leg would be left"}}) {
-    const CliResult r = RunGaitgen("learn --iterations 10 " + b.args);
-    EXPECT_EQ(r.exit_code, 2) << b.args;
-    EXPECT_NE(r.err.find(b.flag), std::string::npos) << b.args << ": " << r.err;
-    EXPECT_NE(r.err.find(b.value), std::string::npos) << b.args << ": " << r.err;
-    EXPECT_NE(r.err.find(b.expected), std::string::npos) << b.args << ": " << r.err;
-    EXPECT_TRUE(r.out.empty()) << b.args;
+  for (const Bad& b : {Bad{{"--legs", "5"}, "--legs", "5", "even number of legs from 4 to 8"},
+                       Bad{{"--legs", "10"}, "--legs", "10", "even number of legs from 4 to 8"},
+                       Bad{{"--legs", "4", "--gait", "tripod"}, "--gait", "tripod", "trot, walk, wave for 4 legs"},
+                       Bad{{"--duty", "0.3"}, "--duty", "0.3", "[0.5, 1)"}, Bad{{"--duty", "1"}, "--duty", "1", "[0.5, 1)"},
+                       Bad{{"--gait", "wave", "--duty", "0.7"}, "--duty", "0.7", "give one of them"},
+                       Bad{{"--legs-lost", "6"}, "--legs-lost", "6", "0..5"},
+                       Bad{{"--legs", "8", "--legs-lost", "8"}, "--legs-lost", "8", "0..7"},
+                       Bad{{"--legs-lost", "1,1"}, "--legs-lost", "1,1", "listed twice"},
+                       Bad{{"--legs-lost", "1,"}, "--legs-lost", "1,", "not a leg index"},
+                       Bad{{"--legs-lost", "-1"}, "--legs-lost", "-1", "not a leg index"},
+                       Bad{{"--legs", "4", "--legs-lost", "0,1,2,3"}, "--legs-lost", "0,1,2,3", "no leg would be left"}}) {
+    std::vector<std::string> all = {"learn", "--iterations", "10"};
+    all.insert(all.end(), b.args.begin(), b.args.end());
+    const CliResult r = RunGaitgen(all);
+    const std::string args = ::testing::PrintToString(b.args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(b.flag), std::string::npos) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(b.value), std::string::npos) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(b.expected), std::string::npos) << args << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << args;
   }
 }
 

@@ -3,9 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "cli_runner.hpp"
 
@@ -14,14 +14,14 @@ namespace {
 
 struct BadNumber {
   std::string name;
-  std::string args;
+  std::vector<std::string> args;
   std::string must_mention;
 };
 
 class NumbersCli : public ::testing::TestWithParam<BadNumber> {};
 
 TEST_P(NumbersCli, ExitsTwoNamingFlagValueAndRange) {
-  if (!GAITGEN_CLI_HAS_WALK && GetParam().args.rfind("walk ", 0) == 0) GTEST_SKIP() << "this build has no world, so no walk";
+  if (!GAITGEN_CLI_HAS_WALK && GetParam().args.front() == "walk") GTEST_SKIP() << "this build has no world, so no walk";
   const CliResult r = RunGaitgen(GetParam().args);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find(GetParam().must_mention), std::string::npos) << r.err;
@@ -32,30 +32,35 @@ TEST_P(NumbersCli, ExitsTwoNamingFlagValueAndRange) {
 INSTANTIATE_TEST_SUITE_P(
     Flags, NumbersCli,
     ::testing::Values(
-        BadNumber{"SeedNegative", "learn --seed -1", "--seed '-1': expected an integer in [0, 18446744073709551615]"},
-        BadNumber{"SeedPaddedNegative", "learn --seed ' -1'", "--seed ' -1': expected an integer"},
-        BadNumber{"SeedOverflow", "learn --seed 18446744073709551616", "--seed '18446744073709551616'"},
-        BadNumber{"WalkSeedNegative", "walk --seed -1", "--seed '-1'"},
-        BadNumber{"ZetaZero", "learn --cpg vdp --set zeta=0", "--set zeta=0: 0 is out of range (expected zeta in (0, inf))"},
-        BadNumber{"Tau1Negative", "learn --set tau1=-1",
+        BadNumber{"SeedNegative", {"learn", "--seed", "-1"}, "--seed '-1': expected an integer in [0, 18446744073709551615]"},
+        BadNumber{"SeedPaddedNegative", {"learn", "--seed", " -1"}, "--seed ' -1': expected an integer"},
+        BadNumber{"SeedOverflow", {"learn", "--seed", "18446744073709551616"}, "--seed '18446744073709551616'"},
+        BadNumber{"WalkSeedNegative", {"walk", "--seed", "-1"}, "--seed '-1'"},
+        BadNumber{"ZetaZero",
+                  {"learn", "--cpg", "vdp", "--set", "zeta=0"},
+                  "--set zeta=0: 0 is out of range (expected zeta in (0, inf))"},
+        BadNumber{"Tau1Negative",
+                  {"learn", "--set", "tau1=-1"},
                   "--set tau1=-1: -1 is out of range (expected tau1 in (0, inf) time units)"},
-        BadNumber{"PsiZero", "learn --set psi=0", "expected psi in (0, inf)"},
-        BadNumber{"WalkKappaSubnormal", "walk --set kappa=1e-320",
+        BadNumber{"PsiZero", {"learn", "--set", "psi=0"}, "expected psi in (0, inf)"},
+        BadNumber{"WalkKappaSubnormal",
+                  {"walk", "--set", "kappa=1e-320"},
                   "--set kappa=1e-320: value '1e-320' is too small or too large for a double; expected kappa in (0, inf)"},
-        BadNumber{"WalkKappaOverflow", "walk --set kappa=1e400", "--set kappa=1e400: value '1e400' is too small or too large"},
-        BadNumber{"WalkZetaZero", "walk --cpg vdp --set zeta=0", "expected zeta in (0, inf)"},
-        BadNumber{"WalkDurationZeroSteps", "walk --duration 0.001", "--duration 0.001: expected a walking time in [0.005"},
-        BadNumber{"WalkDurationOverflow", "walk --duration 1e300", "--duration 1e+300: expected a walking time"},
-        BadNumber{"WalkDurationSubnormal", "walk --duration 1e-320", "--duration: value '1e-320' is too small or too large"}),
+        BadNumber{
+            "WalkKappaOverflow", {"walk", "--set", "kappa=1e400"}, "--set kappa=1e400: value '1e400' is too small or too large"},
+        BadNumber{"WalkZetaZero", {"walk", "--cpg", "vdp", "--set", "zeta=0"}, "expected zeta in (0, inf)"},
+        BadNumber{
+            "WalkDurationZeroSteps", {"walk", "--duration", "0.001"}, "--duration 0.001: expected a walking time in [0.005"},
+        BadNumber{"WalkDurationOverflow", {"walk", "--duration", "1e300"}, "--duration 1e+300: expected a walking time"},
+        BadNumber{
+            "WalkDurationSubnormal", {"walk", "--duration", "1e-320"}, "--duration: value '1e-320' is too small or too large"}),
     [](const auto& test_info) { return test_info.param.name; });
 
 TEST(NumbersCli, SlurmIndexBelowTheArraysMinimumIsBadInput) {
   const std::filesystem::path out = std::filesystem::temp_directory_path() / ("gaitgen-slurm-" + std::to_string(::getpid()));
-  setenv("SLURM_ARRAY_TASK_ID", "0", 1);
-  setenv("SLURM_ARRAY_TASK_COUNT", "2", 1);
-  setenv("SLURM_ARRAY_TASK_MIN", "1", 1);
-  const CliResult r = RunGaitgen("robustness --quiet --out " + out.string());
-  for (const char* v : {"SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_MIN"}) unsetenv(v);
+  CliOptions options;
+  options.env = {{"SLURM_ARRAY_TASK_ID", "0"}, {"SLURM_ARRAY_TASK_COUNT", "2"}, {"SLURM_ARRAY_TASK_MIN", "1"}};
+  const CliResult r = RunGaitgen({"robustness", "--quiet", "--out", out.string()}, options);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("SLURM_ARRAY_TASK_ID 0 is below SLURM_ARRAY_TASK_MIN 1"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));
