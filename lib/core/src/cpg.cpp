@@ -34,42 +34,24 @@ CoupledMatsuokaParams::CoupledMatsuokaParams() {
 
 CoupledMatsuoka::State::State() {
   // Start the oscillators at different points so synchronisation is something the network does.
-  for (int k = 0; k < kNetworkOscillators; ++k)
-    y[k] = Vector(0.1 + 0.05 * k, 0.02 * k, 0.0, 0.01 * k);
+  for (int k = 0; k < kNetworkOscillators; ++k) y[k] = Vector(0.1 + 0.05 * k, 0.02 * k, 0.0, 0.01 * k);
 }
 
 namespace {
 
-/// The ring's step: drives from the pre-step outputs, then every oscillator's Euler step. The ten
-/// rates 1/τ are one vectorisable loop of divisions (the divider, not the arithmetic, bounds
-/// this step).
-inline __attribute__((always_inline)) void StepRing(const CoupledMatsuokaParams& p, CoupledMatsuoka::State& s,
-                                                    double dt) {
-  constexpr int n = kNetworkOscillators;
-  std::array<double, 2 * n> tau, rate;
-  for (int k = 0; k < n; ++k) {
-    tau[k] = p.oscillators[k].tau1;
-    tau[n + k] = p.oscillators[k].tau2;
-  }
-  for (int i = 0; i < 2 * n; ++i) rate[i] = 1.0 / tau[i];
-  std::array<double, n> out{};
-  for (int k = 0; k < n; ++k) out[k] = Rectify(s.y[k][0]) - Rectify(s.y[k][1]);
-  std::array<Matsuoka::Vector, n> dy;
-  for (int k = 0; k < n; ++k) {
-    const int prev = (k + n - 1) % n;
-    const int next = (k + 1) % n;
-    const double drive = p.coupling * (out[prev] + out[next]);
-    dy[k] = Matsuoka::Derivative(p.oscillators[k], rate[k], rate[n + k], s.y[k], drive, -drive);
-  }
-  for (int k = 0; k < n; ++k) s.y[k] += dt * dy[k];
+/// The ring's step (CoupledRingEuler), inlined into one function per instruction set so the ten
+/// rates 1/τ are one vectorisable loop of divisions (the divider, not the arithmetic, bounds this
+/// step).
+inline __attribute__((always_inline)) void StepRing(const CoupledMatsuokaParams& p, CoupledMatsuoka::State& s, double dt) {
+  CoupledRingEuler<double>(p, RingRatesOf(p), s.y, dt);
 }
 
 __attribute__((noinline)) void StepRingGeneric(const CoupledMatsuokaParams& p, CoupledMatsuoka::State& s, double dt) {
   StepRing(p, s, dt);
 }
 #if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((noinline, target("avx2,fma"))) void StepRingAvx2(const CoupledMatsuokaParams& p,
-                                                                CoupledMatsuoka::State& s, double dt) {
+__attribute__((noinline, target("avx2,fma"))) void StepRingAvx2(const CoupledMatsuokaParams& p, CoupledMatsuoka::State& s,
+                                                                double dt) {
   StepRing(p, s, dt);
 }
 __attribute__((noinline, target("avx512f,avx512dq"))) void StepRingAvx512(const CoupledMatsuokaParams& p,

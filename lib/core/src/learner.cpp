@@ -25,13 +25,10 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   simd::StoreLegs<V>(s.phases.data(), phases);
   // Pivot neuron and its pulse (eqs. 4–7), frequency and phase estimate (eqs. 8–10).
   const double d2 = StepPivotNeuron(p.pivot, s.pivot, y, dt);
-  s.pivot_activation = simd::ExpUpTo709<simd::Vec<2>>(simd::Splat<simd::Vec<2>>(-p.rbf.psi * d2))[0];
+  s.pivot_activation = RbfActivation<double>(p.rbf.psi, d2);
   s.pulse = StepFrequencyEstimator(p.frequency, s.frequency, s.pivot_activation, dt);
   // Pulses overdue by reanchor_periods: the pivot sits where the cycle no longer passes.
-  if (s.frequency.s < 1.0 - p.pivot.reanchor_periods * s.frequency.reanchor_backoff && p.pivot.reanchor_periods > 0.0) {
-    ReanchorPivot(s.pivot, s.frequency, y);
-    s.pulse = false;
-  }
+  if (ReanchorPivot(p.pivot, s.pivot, s.frequency, y)) s.pulse = false;
   s.phase_estimate = EstimatedPhase(s.frequency);
   // Target signals (eq. 2) and Grossberg learning (eq. 1).
   const simd::Legs<V, L> targets = TargetSignalLanes<V>(p.rbf, s.phase_estimate, phases);
@@ -46,8 +43,8 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   // The one lift-off rule (lift_off.hpp); legs outside the pattern's mask (lost, or past its leg
   // count) never trigger.
   s.triggers = static_cast<std::uint8_t>(
-      StepLiftOffTriggers<L>(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising, s.armed,
-                             p.trigger_dominance) & p.gait.active);
+      StepLiftOffTriggers<L>(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising, s.armed, p.trigger_dominance) &
+      p.gait.active);
   simd::StoreLegs<V>(s.outputs.data(), out_lanes);
 }
 
@@ -66,8 +63,7 @@ __attribute__((noinline, target("avx2,fma"))) void StepLearnerAvx2(const Learner
 }
 template <int D, int L>
 __attribute__((noinline, target("avx512f,avx512dq"))) void StepLearnerAvx512(const LearnerParams& p, LearnerState<D>& s,
-                                                                             const Eigen::Matrix<double, D, 1>& y,
-                                                                             double dt) {
+                                                                             const Eigen::Matrix<double, D, 1>& y, double dt) {
   StepLearnerBody<D, simd::Vec<8>, L>(p, s, y, dt);
 }
 #endif

@@ -43,20 +43,16 @@ using namespace simd;  // NOLINT(google-build-using-namespace): a detail namespa
 /// One value per controller of a block.
 using Lane = std::array<double, kBatchLanes>;
 
-/// Eqs. 11–14 for the controllers at l with drive (d, −d), one Euler step; as Matsuoka::Derivative.
-template <class V>
-GAITGEN_SIMD_INLINE void MatsuokaEuler(const MatsuokaParams& p, std::array<Lane, 4>& y, int l, V drive, double dt) {
-  const V u1 = Load<V>(&y[0][l]), u2 = Load<V>(&y[1][l]), v1 = Load<V>(&y[2][l]), v2 = Load<V>(&y[3][l]);
-  const V h1 = Max0<V>(u1), h2 = Max0<V>(u2);
-  const double rate1 = 1.0 / p.tau1, rate2 = 1.0 / p.tau2;
-  const V d0 = (-u1 - h2 * p.beta1 - v1 * p.beta2 + p.tonic + drive) * rate2;
-  const V d1 = (-u2 - h1 * p.beta1 - v2 * p.beta2 + p.tonic + -drive) * rate2;
-  const V d2 = (h1 - v1) * rate1;
-  const V d3 = (h2 - v2) * rate1;
-  Store<V>(&y[0][l], u1 + dt * d0);
-  Store<V>(&y[1][l], u2 + dt * d1);
-  Store<V>(&y[2][l], v1 + dt * d2);
-  Store<V>(&y[3][l], v2 + dt * d3);
+/// The K arrays of `y` at lane l as vectors, and back.
+template <class V, std::size_t K>
+GAITGEN_SIMD_INLINE std::array<V, K> LoadAt(const std::array<Lane, K>& y, int l) {
+  std::array<V, K> out;
+  for (std::size_t k = 0; k < K; ++k) out[k] = Load<V>(&y[k][l]);
+  return out;
+}
+template <class V, std::size_t K>
+GAITGEN_SIMD_INLINE void StoreAt(std::array<Lane, K>& y, int l, const std::array<V, K>& v) {
+  for (std::size_t k = 0; k < K; ++k) Store<V>(&y[k][l], v[k]);
 }
 
 /// A CPG's state as arrays over a block's controllers; specialised per CPG type.
@@ -75,10 +71,12 @@ struct CpgLanes<Matsuoka> {
     for (int k = 0; k < 4; ++k) s.y[k] = y[k][l];
     return s;
   }
-  /// Advances the controllers at l .. l + width − 1.
+  /// Advances the controllers at l .. l + width − 1 (MatsuokaEuler, eqs. 11–14).
   template <class V>
   GAITGEN_SIMD_INLINE void Step(const MatsuokaParams& p, int l, double dt) {
-    MatsuokaEuler<V>(p, y, l, Splat<V>(0.0), dt);
+    std::array<V, 4> v = LoadAt<V>(y, l);
+    MatsuokaEuler<V>(p, 1.0 / p.tau1, 1.0 / p.tau2, v, Splat<V>(0.0), dt);
+    StoreAt<V>(y, l, v);
   }
   const std::array<Lane, 4>& Observe() const { return y; }
 };
@@ -95,13 +93,13 @@ struct CpgLanes<VanDerPol> {
     for (int k = 0; k < 2; ++k) s.y[k] = y[k][l];
     return s;
   }
-  /// Eqs. 16–17, one Euler step; as VanDerPol::Derivative.
+  /// Eqs. 16–17, one Euler step (VanDerPolEuler).
   template <class V>
   GAITGEN_SIMD_INLINE void Step(const VanDerPolParams& p, int l, double dt) {
-    const V u = Load<V>(&y[0][l]), v = Load<V>(&y[1][l]);
-    const V dv = p.zeta * (1.0 - u * u) * v - u;
-    Store<V>(&y[0][l], u + dt * v);
-    Store<V>(&y[1][l], v + dt * dv);
+    V u = Load<V>(&y[0][l]), v = Load<V>(&y[1][l]);
+    VanDerPolEuler<V>(p, u, v, dt);
+    Store<V>(&y[0][l], u);
+    Store<V>(&y[1][l], v);
   }
   const std::array<Lane, 2>& Observe() const { return y; }
 };
@@ -120,17 +118,13 @@ struct CpgLanes<CoupledMatsuoka> {
       for (int k = 0; k < 4; ++k) s.y[o][k] = y[o][k][l];
     return s;
   }
-  /// The ring of CoupledMatsuoka::Step: drives from the pre-step outputs, then every Euler step.
+  /// The ring of CoupledMatsuoka::Step (CoupledRingEuler).
   template <class V>
   GAITGEN_SIMD_INLINE void Step(const CoupledMatsuokaParams& p, int l, double dt) {
-    std::array<V, kNetworkOscillators> out;
-    for (int o = 0; o < kNetworkOscillators; ++o)
-      out[o] = Max0<V>(Load<V>(&y[o][0][l])) - Max0<V>(Load<V>(&y[o][1][l]));
-    for (int o = 0; o < kNetworkOscillators; ++o) {
-      const int prev = (o + kNetworkOscillators - 1) % kNetworkOscillators;
-      const int next = (o + 1) % kNetworkOscillators;
-      MatsuokaEuler<V>(p.oscillators[o], y[o], l, p.coupling * (out[prev] + out[next]), dt);
-    }
+    std::array<std::array<V, 4>, kNetworkOscillators> v;
+    for (int o = 0; o < kNetworkOscillators; ++o) v[o] = LoadAt<V>(y[o], l);
+    CoupledRingEuler<V>(p, RingRatesOf(p), v, dt);
+    for (int o = 0; o < kNetworkOscillators; ++o) StoreAt<V>(y[o], l, v[o]);
   }
   const std::array<Lane, 4>& Observe() const { return y[0]; }
 };
@@ -313,144 +307,117 @@ class ControllerBatch {
   }
 
   /// One controller step of the controllers at l .. l + width − 1 of block b, in the order of
-  /// StepController (controller.hpp); each `if` of the scalar code is a Select here. NL: the legs
-  /// run (LegLanes).
+  /// StepController (controller.hpp), each stage the library's one update law on vectors of
+  /// controllers; each `if` of a single controller is a select here. NL: the legs run (LegLanes).
   template <class V, int NL>
   GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt) const {
-    using batch_detail::ExpUpTo709;  // every exponent here is −ψ·d² ≤ 0
+    b.cpg.template Step<V>(params_.cpg, l, dt);
+    const std::array<V, kDim> y = batch_detail::LoadAt<V>(b.cpg.Observe(), l);
+    const V phase_estimate = StepPivotAndFrequency<V>(b, l, y, dt);
+    const std::array<V, NL> phi = StepPhases<V, NL>(b, l, dt);
+    StepLegs<V, NL>(b, l, y, phase_estimate, phi, dt);
+    for (int k = 0; k < batch_detail::kWidthOf<V>; ++k) ++b.steps[l + k];
+  }
+
+  /// Pivot neuron (eqs. 4–7, PivotNeuronEuler), its activation p_sig, the frequency estimator
+  /// (eqs. 8–9, FrequencyEstimatorEuler), re-anchoring (ReanchorLostPivot) and the phase
+  /// estimate (eq. 10), for the observed states y. Returns φ̂.
+  template <class V>
+  GAITGEN_SIMD_INLINE V StepPivotAndFrequency(Block& b, int l, const std::array<V, kDim>& y, double dt) const {
     using batch_detail::Flag;
     using batch_detail::Load;
-    using batch_detail::Select;
-    using batch_detail::Splat;
     using batch_detail::Store;
     using VI = batch_detail::MaskOf<V>;
     const LearnerParams& lp = params_.learner;
-
-    // CPG, then the observed state y.
-    b.cpg.template Step<V>(params_.cpg, l, dt);
-    std::array<V, kDim> y;
-    for (int k = 0; k < kDim; ++k) y[k] = Load<V>(&b.cpg.Observe()[k][l]);
-
-    // Pivot neuron, eqs. 4–7 (StepPivotNeuron).
-    const PivotNeuronParams& pp = lp.pivot;
-    std::array<V, kDim> w, diff;
-    V d2 = Splat<V>(0.0);
-    for (int k = 0; k < kDim; ++k) {
-      w[k] = Load<V>(&b.w[k][l]);
-      diff[k] = y[k] - w[k];
-      d2 = k == 0 ? diff[k] * diff[k] : d2 + diff[k] * diff[k];
-    }
-    const V eps = Load<V>(&b.epsilon[l]);
-    const V eps2 = eps * eps;
-    const V inv_eps = 1.0 / eps;
-    const V q = batch_detail::Sqrt<V>(d2) * inv_eps;
-    const V q0 = Select<V>(q < 0.0, Splat<V>(0.0), q);
-    const V r = Select<V>(q0 > 1.0, Splat<V>(1.0), q0);
-    const VI inside = d2 < eps2;
-    const V pull = dt * (1.0 - d2 * inv_eps * inv_eps);
-    for (int k = 0; k < kDim; ++k) Store<V>(&b.w[k][l], Select<V>(inside, w[k] + pull * diff[k], w[k]));
-    const V gamma = Select<V>(r < 0.5, Splat<V>(pp.sigma1), pp.sigma2 * eps2);
-    const V x = r - 0.5;
-    const V eps_next = eps + dt * x * x * x * gamma;
-    Store<V>(&b.epsilon[l], Select<V>(eps_next < pp.epsilon_min, Splat<V>(pp.epsilon_min), eps_next));
-    const V p_sig = ExpUpTo709<V>(-lp.rbf.psi * d2);
+    std::array<V, kDim> w = batch_detail::LoadAt<V>(b.w, l);
+    V eps = Load<V>(&b.epsilon[l]);
+    const V d2 = PivotNeuronEuler<V, kDim>(lp.pivot, w, eps, y, dt);
+    Store<V>(&b.epsilon[l], eps);
+    const V p_sig = RbfActivation<V>(lp.rbf.psi, d2);
     Store<V>(&b.pivot_activation[l], p_sig);
 
-    // Frequency estimator, eqs. 8–9 (StepFrequencyEstimator), and the phase estimate, eq. 10.
-    const FrequencyEstimatorParams& fp = lp.frequency;
-    // Flags as 0/1 values. A pulse starts at θ and ends below the release level (hysteresis).
-    const V in_before = Load<V>(&b.in_pulse[l]);
-    const V above = Select<V>(p_sig >= fp.pulse_threshold, Splat<V>(1.0), Splat<V>(0.0));
-    const V rising_flag = (1.0 - in_before) * above;
-    const VI rising = rising_flag > 0.0;
-    const V pulse_flag = Select<V>(rising, Splat<V>(1.0), Select<V>(p_sig < fp.pulse_release, Splat<V>(0.0), in_before));
-    const VI pulse = pulse_flag > 0.0;
-    const V s0 = Load<V>(&b.s[l]), a0 = Load<V>(&b.a[l]);
-    // Eq. 9 (LearnedSlope): a + κ s(t−), or its relative form while g·a > κ.
-    const double g = fp.kappa_relative;
-    const auto slope = [&](const V& s_at_pulse) {
-      const V additive = a0 + fp.kappa * s_at_pulse;
-      if (g == 0.0) return additive;
-      const V gs = g * s_at_pulse;
-      const V relative = Select<V>(gs >= 0.0, a0 * (1.0 + gs), a0 / (1.0 - Select<V>(gs >= 0.0, Splat<V>(0.0), gs)));
-      return Select<V>(g * a0 > fp.kappa, relative, additive);
-    };
-    V s1, a1;
-    if (fp.reset == ResetMode::kEdge) {
-      // s(t−) first; eq. 9 reads it on the rising edge, then eq. 8 resets.
-      const V s_minus = s0 - dt * a0;
-      a1 = Select<V>(rising, slope(s_minus), a0);
-      s1 = Select<V>(rising, s_minus + dt * (1.0 - s_minus) * fp.xi, s_minus);
-    } else {
-      a1 = Select<V>(rising, slope(s0), a0);
-      s1 = Select<V>(pulse, s0 + dt * (1.0 - s0) * fp.xi, s0 - dt * a1);
-    }
-    V pulse_out = pulse_flag;
-    V rising_out = Flag<V>(rising);
-    if (pp.reanchor_periods > 0.0) {
-      // Pulses overdue: re-anchor the pivot on the state (ReanchorPivot). The back-off is read
-      // only here, so with re-anchoring off it is left as it was set (the scalar's stays 1).
-      V backoff = Select<V>(rising, Splat<V>(1.0), Load<V>(&b.reanchor_backoff[l]));
-      const VI lost = s1 < 1.0 - pp.reanchor_periods * backoff;
-      backoff = Select<V>(lost, 2.0 * backoff, backoff);
-      for (int k = 0; k < kDim; ++k) Store<V>(&b.w[k][l], Select<V>(lost, y[k], Load<V>(&b.w[k][l])));
-      s1 = Select<V>(lost, Splat<V>(1.0), s1);
-      pulse_out = Select<V>(lost, Splat<V>(1.0), pulse_out);
-      rising_out = Select<V>(lost, Splat<V>(0.0), rising_out);
+    V s = Load<V>(&b.s[l]), a = Load<V>(&b.a[l]), backoff = Load<V>(&b.reanchor_backoff[l]);
+    VI in_pulse = Load<V>(&b.in_pulse[l]) > 0.0;
+    const VI rising = FrequencyEstimatorEuler<V>(lp.frequency, s, a, in_pulse, backoff, p_sig, dt);
+    VI pulse = rising;
+    if (lp.pivot.reanchor_periods > 0.0) {
+      // The back-off is stored only here, so with re-anchoring off it keeps the value it was set
+      // with (a single controller's is 1 then: reset by every pulse, never doubled).
+      const VI lost = ReanchorLostPivot<V, kDim>(lp.pivot, w, s, in_pulse, backoff, y);
+      pulse = batch_detail::AndNot<V>(rising, lost);
       Store<V>(&b.reanchors[l], Load<V>(&b.reanchors[l]) + Flag<V>(lost));
       Store<V>(&b.reanchor_backoff[l], backoff);
     }
-    Store<V>(&b.a[l], a1);
-    Store<V>(&b.s[l], s1);
-    Store<V>(&b.in_pulse[l], pulse_out);
-    Store<V>(&b.pulse[l], rising_out);
+    batch_detail::StoreAt<V>(b.w, l, w);
+    Store<V>(&b.a[l], a);
+    Store<V>(&b.s[l], s);
+    Store<V>(&b.in_pulse[l], Flag<V>(in_pulse));
+    Store<V>(&b.pulse[l], Flag<V>(pulse));
     Store<V>(&b.pulses[l], Load<V>(&b.pulses[l]) + Flag<V>(rising));
-    const V phase_estimate = batch_detail::WrapTwoPi<V>(kTwoPi * (1.0 - s1));
+    const V phase_estimate = PhaseEstimate<V>(s);
     Store<V>(&b.phase_estimate[l], phase_estimate);
+    return phase_estimate;
+  }
 
-    // Phase organizer, eq. 3 (PhaseVelocity, StepPhaseOrganizer).
-    std::array<V, NL> phi, sum, sin_phi, cos_phi;
-    for (int i = 0; i < NL; ++i) {
-      phi[i] = Load<V>(&b.phases[i][l]);
-      sum[i] = Splat<V>(0.0);
-    }
-    const OrderingForm form = lp.ordering.form;
-    if (form == OrderingForm::kSine)
+  /// The phase organizer, one Euler step of eq. 3 (SineOrderingVelocity, or OrderingTerm over the
+  /// relations), phases wrapped into [0, 2π). Returns the new phases.
+  template <class V, int NL>
+  GAITGEN_SIMD_INLINE std::array<V, NL> StepPhases(Block& b, int l, double dt) const {
+    const LearnerParams& lp = params_.learner;
+    const GaitPattern& g = lp.gait;
+    std::array<V, NL> phi, velocity;
+    for (int i = 0; i < NL; ++i) phi[i] = batch_detail::Load<V>(&b.phases[i][l]);
+    if (lp.ordering.form == OrderingForm::kSine) {
+      std::array<V, NL> sin_phi, cos_phi;
       for (int i = 0; i < NL; ++i) batch_detail::SinCos<V>(phi[i], sin_phi[i], cos_phi[i]);
-    for (int n = 0; n < lp.gait.relation_count; ++n) {
-      const PhaseRelation& rn = lp.gait.relations[n];
-      switch (form) {
-        case OrderingForm::kPaper: {
-          const V phase_diff = phi[rn.i] - phi[rn.j];
-          const V sign = Select<V>(phase_diff > 0.0, Splat<V>(1.0), Select<V>(phase_diff < 0.0, Splat<V>(-1.0), Splat<V>(0.0)));
-          sum[rn.i] += rn.alpha * (rn.delta + sign * batch_detail::Abs<V>(batch_detail::WrapPi<V>(phase_diff)));
-          break;
+      for (int i = 0; i < NL; ++i) {
+        std::array<double, NL> a, c;
+        for (int j = 0; j < NL; ++j) {
+          a[j] = g.sin_weight[j][i];
+          c[j] = g.cos_weight[j][i];
         }
-        case OrderingForm::kWrapped:
-          sum[rn.i] += rn.alpha * batch_detail::WrapPi<V>(rn.delta - (phi[rn.i] - phi[rn.j]));
-          break;
-        case OrderingForm::kSine: {
-          // sin(Δ − (φi − φj)) by the angle-difference identities from sin φ and cos φ of each
-          // leg: six sin/cos pairs per step instead of one sine per relation.
-          const V cos_d = cos_phi[rn.i] * cos_phi[rn.j] + sin_phi[rn.i] * sin_phi[rn.j];
-          const V sin_d = sin_phi[rn.i] * cos_phi[rn.j] - cos_phi[rn.i] * sin_phi[rn.j];
-          sum[rn.i] += rn.alpha * (rn.sin_delta * cos_d - rn.cos_delta * sin_d);
-          break;
-        }
+        velocity[i] = SineOrderingVelocity<V, double, NL>(lp.ordering.gain, a, c, sin_phi[i], cos_phi[i], sin_phi, cos_phi);
       }
+    } else {
+      std::array<V, NL> sum;
+      for (int i = 0; i < NL; ++i) sum[i] = batch_detail::Splat<V>(0.0);
+      for (int n = 0; n < g.relation_count; ++n) {
+        const PhaseRelation& rn = g.relations[n];
+        sum[rn.i] += OrderingTerm<V>(lp.ordering.form, rn, phi[rn.i], phi[rn.j]);
+      }
+      for (int i = 0; i < NL; ++i) velocity[i] = lp.ordering.gain * sum[i];
     }
-    const double gain = lp.ordering.gain;
     for (int i = 0; i < NL; ++i) {
-      phi[i] = batch_detail::WrapTwoPi<V>(phi[i] + dt * (gain * sum[i]));
-      Store<V>(&b.phases[i][l], phi[i]);
+      phi[i] = batch_detail::WrapTwoPi<V>(phi[i] + dt * velocity[i]);
+      batch_detail::Store<V>(&b.phases[i][l], phi[i]);
     }
+    return phi;
+  }
 
-    // Targets (eq. 2), Grossberg learning (eq. 1), leg outputs and their peaks.
-    const RbfLayerParams& rp = lp.rbf;
-    const double rate0 = dt * rp.learning_rate;
-    // The trigger floor: the threshold, or trigger_dominance times the largest output of the last
-    // step if that is higher (StepLiftOffTriggers).
-    V floor = Splat<V>(lp.trigger_threshold);
+  /// Per leg: the target p_i (eq. 2, TargetSignal), the Grossberg step of w_i (eq. 1,
+  /// GrossbergEuler), the output φ(y; w_i) (LegOutput) and its lift-off trigger.
+  template <class V, int NL>
+  GAITGEN_SIMD_INLINE void StepLegs(Block& b, int l, const std::array<V, kDim>& y, V phase_estimate, const std::array<V, NL>& phi,
+                                    double dt) const {
+    const RbfLayerParams& rp = params_.learner.rbf;
+    const V floor = TriggerFloor<V, NL>(b, l);
+    for (int i = 0; i < NL; ++i) {
+      const V target = TargetSignal<V>(rp, phase_estimate, phi[i]);
+      std::array<V, kDim> w = batch_detail::LoadAt<V>(b.centers[i], l);
+      for (int k = 0; k < kDim; ++k) w[k] = GrossbergEuler<V>(rp, target, w[k], y[k], dt);
+      batch_detail::StoreAt<V>(b.centers[i], l, w);
+      StepLiftOff<V>(b, l, i, LegOutput<V, kDim>(rp, w, y), floor);
+    }
+  }
+
+  /// The trigger floor: the threshold, or trigger_dominance times the largest output of the last
+  /// step if that is higher (as StepLiftOffTriggers, lift_off.hpp).
+  template <class V, int NL>
+  GAITGEN_SIMD_INLINE V TriggerFloor(const Block& b, int l) const {
+    using batch_detail::Load;
+    using batch_detail::Select;
+    const LearnerParams& lp = params_.learner;
+    V floor = batch_detail::Splat<V>(lp.trigger_threshold);
     if (lp.trigger_dominance > 0.0) {
       V largest = Load<V>(&b.outputs[0][l]);
       for (int i = 1; i < NL; ++i) {
@@ -460,32 +427,27 @@ class ControllerBatch {
       const V dominant = lp.trigger_dominance * largest;
       floor = Select<V>(dominant > floor, dominant, floor);
     }
-    for (int i = 0; i < NL; ++i) {
-      const V d = batch_detail::SignedArc<V>(phase_estimate, phi[i]);  // squared below: no |·| needed
-      const V target = ExpUpTo709<V>(-rp.psi_phase * d * d);
-      const V rate = rate0 * target;
-      V norm2 = Splat<V>(0.0);
-      for (int k = 0; k < kDim; ++k) {
-        const V wk = Load<V>(&b.centers[i][k][l]);
-        const V wk_next = wk + rate * (y[k] - wk);
-        Store<V>(&b.centers[i][k][l], wk_next);
-        const V off = y[k] - wk_next;
-        norm2 = k == 0 ? off * off : norm2 + off * off;
-      }
-      const V out = ExpUpTo709<V>(-rp.psi * norm2);
-      const V previous = Load<V>(&b.outputs[i][l]);
-      // Rising now; a trigger where it was rising, is not any more, peaked high enough and was
-      // armed; it re-arms once the output falls below trigger_rearm (Schmitt trigger).
-      const V up = Select<V>(out > previous, Splat<V>(1.0), Splat<V>(0.0));
-      const V high = Select<V>(previous >= floor, Splat<V>(1.0), Splat<V>(0.0));
-      const V armed = Load<V>(&b.armed[i][l]);
-      const V peaked = (1.0 - up) * Load<V>(&b.rising[i][l]) * high * armed;  // products of 0/1 flags
-      Store<V>(&b.rising[i][l], up);
-      Store<V>(&b.triggers[i][l], peaked);
-      Store<V>(&b.armed[i][l], Select<V>(out < lp.trigger_rearm, Splat<V>(1.0), armed * (1.0 - peaked)));
-      Store<V>(&b.outputs[i][l], out);
-    }
-    for (int k = 0; k < batch_detail::kWidthOf<V>; ++k) ++b.steps[l + k];
+    return floor;
+  }
+
+  /// The lift-off rule of lift_off.hpp for leg i on 0/1 flags: a trigger where the output was
+  /// rising, is not any more, peaked at least `floor` and was armed; it re-arms once the output
+  /// falls below trigger_rearm (a Schmitt trigger).
+  template <class V>
+  GAITGEN_SIMD_INLINE void StepLiftOff(Block& b, int l, int i, V out, V floor) const {
+    using batch_detail::Load;
+    using batch_detail::Select;
+    using batch_detail::Splat;
+    using batch_detail::Store;
+    const V previous = Load<V>(&b.outputs[i][l]);
+    const V up = Select<V>(out > previous, Splat<V>(1.0), Splat<V>(0.0));
+    const V high = Select<V>(previous >= floor, Splat<V>(1.0), Splat<V>(0.0));
+    const V armed = Load<V>(&b.armed[i][l]);
+    const V peaked = (1.0 - up) * Load<V>(&b.rising[i][l]) * high * armed;  // products of 0/1 flags
+    Store<V>(&b.rising[i][l], up);
+    Store<V>(&b.triggers[i][l], peaked);
+    Store<V>(&b.armed[i][l], Select<V>(out < params_.learner.trigger_rearm, Splat<V>(1.0), armed * (1.0 - peaked)));
+    Store<V>(&b.outputs[i][l], out);
   }
 
   ControllerParams<Cpg> params_;
@@ -500,4 +462,3 @@ extern template class ControllerBatch<VanDerPol>;
 extern template class ControllerBatch<CoupledMatsuoka>;
 
 }  // namespace gaitgen
-

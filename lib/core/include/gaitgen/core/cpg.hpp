@@ -13,6 +13,8 @@
 #include <optional>
 #include <string_view>
 
+#include "gaitgen/core/simd.hpp"
+
 namespace gaitgen {
 
 /// The closed set of CPG kinds.
@@ -40,6 +42,33 @@ struct MatsuokaParams {
   double tonic = 1.0;
 };
 
+/// ẏ of eqs. 11–14 (with h of eq. 15):
+///   τ2 u̇1 = −u1 − β1 h(u2) − β2 v1 + tonic + drive,   τ1 v̇1 = h(u1) − v1,
+///   τ2 u̇2 = −u2 − β1 h(u1) − β2 v2 + tonic − drive,   τ1 v̇2 = h(u2) − v2.
+/// The one Matsuoka law of the library: the oscillator, each oscillator of the coupled ring and
+/// the batch (ControllerBatch) call it, through MatsuokaEuler. T: `double` (one oscillator) or a
+/// simd::Vec (one oscillator per lane); `y` holds (u1, u2, v1, v2) as y[0..3] of type T (an Eigen
+/// vector or a std::array), dimensionless. rate1 = 1/τ1 and rate2 = 1/τ2, 1/time (passed in: the
+/// divisions are off the state's dependency chain, and the ring hoists them). drive: the coupling
+/// input to u1's equation, its negative to u2's, dimensionless (0 for the plain oscillator).
+/// Returns ẏ, 1/time.
+template <class T, class Y>
+GAITGEN_SIMD_INLINE std::array<T, 4> MatsuokaDerivative(const MatsuokaParams& p, double rate1, double rate2, const Y& y,
+                                                        T drive) {
+  const T u1 = y[0], u2 = y[1], v1 = y[2], v2 = y[3];
+  const T h1 = simd::Max0<T>(u1), h2 = simd::Max0<T>(u2);
+  return {(-u1 - h2 * p.beta1 - v1 * p.beta2 + p.tonic + drive) * rate2,
+          (-u2 - h1 * p.beta1 - v2 * p.beta2 + p.tonic - drive) * rate2, (h1 - v1) * rate1, (h2 - v2) * rate1};
+}
+
+/// One explicit Euler step of eqs. 11–14 in place: y ← y + dt·ẏ (MatsuokaDerivative; the same
+/// element type, units and arguments), dt in time units.
+template <class T, class Y>
+GAITGEN_SIMD_INLINE void MatsuokaEuler(const MatsuokaParams& p, double rate1, double rate2, Y& y, T drive, double dt) {
+  const std::array<T, 4> dy = MatsuokaDerivative<T>(p, rate1, rate2, y, drive);
+  for (int k = 0; k < 4; ++k) y[k] = T(y[k]) + dt * dy[k];
+}
+
 /// Matsuoka oscillator, y = (u1, u2, v1, v2).
 struct Matsuoka {
   static constexpr CpgKind kKind = CpgKind::kMatsuoka;
@@ -50,22 +79,13 @@ struct Matsuoka {
     /// y = (u1, u2, v1, v2): membrane potentials u and adaptation v.
     Vector y = Vector(0.1, 0.0, 0.0, 0.0);
   };
-  /// ẏ of eqs. 11–14 with the rates 1/τ1 and 1/τ2 given, and an extra input `drive_u` added to
-  /// the right-hand side of τ2 u̇ (zero for the plain oscillator; the coupled network uses it).
-  static inline __attribute__((always_inline)) Vector Derivative(const Params& p, double rate1, double rate2,
-                                                                 const Vector& y, double drive_u1, double drive_u2) {
-    const double h1 = Rectify(y[0]), h2 = Rectify(y[1]);
-    Vector dy;
-    dy[0] = (-y[0] - h2 * p.beta1 - y[2] * p.beta2 + p.tonic + drive_u1) * rate2;
-    dy[1] = (-y[1] - h1 * p.beta1 - y[3] * p.beta2 + p.tonic + drive_u2) * rate2;
-    dy[2] = (h1 - y[2]) * rate1;
-    dy[3] = (h2 - y[3]) * rate1;
-    return dy;
+  /// ẏ of eqs. 11–14 (MatsuokaDerivative without drive).
+  static Vector Derivative(const Params& p, const Vector& y) {
+    const std::array<double, 4> dy = MatsuokaDerivative<double>(p, 1.0 / p.tau1, 1.0 / p.tau2, y, 0.0);
+    return Vector(dy[0], dy[1], dy[2], dy[3]);
   }
-  /// ẏ of eqs. 11–14. Multiplies by the rates 1/τ: two divisions per step, off the state's
-  /// dependency chain, instead of four on it.
-  static Vector Derivative(const Params& p, const Vector& y) { return Derivative(p, 1.0 / p.tau1, 1.0 / p.tau2, y, 0.0, 0.0); }
-  static void Step(const Params& p, State& s, double dt) { s.y += dt * Derivative(p, s.y); }
+  /// One Euler step of eqs. 11–14 (MatsuokaEuler).
+  static void Step(const Params& p, State& s, double dt) { MatsuokaEuler<double>(p, 1.0 / p.tau1, 1.0 / p.tau2, s.y, 0.0, dt); }
   static const Vector& Observe(const State& s) { return s.y; }
 };
 
@@ -74,6 +94,22 @@ struct VanDerPolParams {
   /// ζ: damping strength (eq. 17), dimensionless, > 0. Paper: 3, then 1.
   double zeta = 3.0;
 };
+
+/// v̇ of eq. 17, v̇ = ζ(1 − u²)v − u (eq. 16 is u̇ = v). The one Van der Pol law (the oscillator
+/// and the batch call it, through VanDerPolEuler). T: `double` or a simd::Vec (one oscillator per
+/// lane); u, v dimensionless; returns 1/time.
+template <class T>
+GAITGEN_SIMD_INLINE T VanDerPolAcceleration(const VanDerPolParams& p, T u, T v) {
+  return p.zeta * (1.0 - u * u) * v - u;
+}
+
+/// One explicit Euler step of eqs. 16–17 in place: u ← u + dt·v, v ← v + dt·v̇. dt: time units.
+template <class T>
+GAITGEN_SIMD_INLINE void VanDerPolEuler(const VanDerPolParams& p, T& u, T& v, double dt) {
+  const T dv = VanDerPolAcceleration<T>(p, u, v);
+  u = u + dt * v;
+  v = v + dt * dv;
+}
 
 /// Van der Pol oscillator, y = (u, v).
 struct VanDerPol {
@@ -85,10 +121,12 @@ struct VanDerPol {
     /// y = (u, v).
     Vector y = Vector(2.0, 0.0);
   };
+  /// ẏ of eqs. 16–17.
   static Vector Derivative(const Params& p, const Vector& y) {
-    return Vector(y[1], p.zeta * (1.0 - y[0] * y[0]) * y[1] - y[0]);
+    return Vector(y[1], VanDerPolAcceleration<double>(p, y[0], y[1]));
   }
-  static void Step(const Params& p, State& s, double dt) { s.y += dt * Derivative(p, s.y); }
+  /// One Euler step of eqs. 16–17 (VanDerPolEuler).
+  static void Step(const Params& p, State& s, double dt) { VanDerPolEuler<double>(p, s.y[0], s.y[1], dt); }
   static const Vector& Observe(const State& s) { return s.y; }
 };
 
@@ -112,6 +150,35 @@ struct CoupledMatsuokaParams {
   double coupling = 0.1;
   CoupledMatsuokaParams();
 };
+
+/// The rates 1/τ1 and 1/τ2 of every oscillator of the ring, 1/time: ten divisions, computed once
+/// per step (or once per batch step) off the state's dependency chain.
+struct RingRates {
+  std::array<double, kNetworkOscillators> rate1, rate2;
+};
+/// RingRates of `p`.
+inline RingRates RingRatesOf(const CoupledMatsuokaParams& p) {
+  RingRates r;
+  for (int k = 0; k < kNetworkOscillators; ++k) r.rate1[k] = 1.0 / p.oscillators[k].tau1;
+  for (int k = 0; k < kNetworkOscillators; ++k) r.rate2[k] = 1.0 / p.oscillators[k].tau2;
+  return r;
+}
+
+/// One explicit Euler step of the coupled ring (our topology; CoupledMatsuokaParams): oscillator k
+/// gets the drive c·(o_{k−1} + o_{k+1}), o_j = h(u1_j) − h(u2_j) of the pre-step states, then
+/// every oscillator takes its MatsuokaEuler step. The one ring law (CoupledMatsuoka::Step and the
+/// batch call it). T: `double` or a simd::Vec (one network per lane); `y[k]` is oscillator k's
+/// (u1, u2, v1, v2) of type T, dimensionless; dt time units.
+template <class T, class Oscillators>
+GAITGEN_SIMD_INLINE void CoupledRingEuler(const CoupledMatsuokaParams& p, const RingRates& rates, Oscillators& y, double dt) {
+  constexpr int n = kNetworkOscillators;
+  std::array<T, n> out;
+  for (int k = 0; k < n; ++k) out[k] = simd::Max0<T>(T(y[k][0])) - simd::Max0<T>(T(y[k][1]));
+  for (int k = 0; k < n; ++k) {
+    const T drive = p.coupling * (out[(k + n - 1) % n] + out[(k + 1) % n]);
+    MatsuokaEuler<T>(p.oscillators[k], rates.rate1[k], rates.rate2[k], y[k], drive, dt);
+  }
+}
 
 /// Matsuoka oscillator 0 synchronised with four others; y = oscillator 0's (u1, u2, v1, v2).
 struct CoupledMatsuoka {

@@ -3,6 +3,7 @@
 /// Frequency learning from the pivot pulses (eqs. 8–9) and the phase estimate (eq. 10).
 
 #include "gaitgen/core/circle.hpp"
+#include "gaitgen/core/simd.hpp"
 
 namespace gaitgen {
 
@@ -61,49 +62,67 @@ struct FrequencyEstimatorState {
   double reanchor_backoff = 1.0;
 };
 
-/// Eq. 9's update of a from s(t−) at a pulse: a + κ s(t−), or the relative form of
-/// FrequencyEstimatorParams::kappa_relative.
-inline double LearnedSlope(const FrequencyEstimatorParams& p, double a, double s_minus) {
+/// Eq. 9's update of a from s(t−) at a pulse: a + κ s(t−), or, while g·a > κ
+/// (FrequencyEstimatorParams::kappa_relative = g > 0), a·(1 + g s(t−)) for s(t−) ≥ 0 and
+/// a/(1 − g s(t−)) for s(t−) < 0. The one slope law: the scalar estimator and the batch call it.
+/// T: `double` or a simd::Vec (one controller per lane); a in 1/time, s(t−) dimensionless; returns
+/// the new a, 1/time.
+template <class T = double>
+GAITGEN_SIMD_INLINE T LearnedSlope(const FrequencyEstimatorParams& p, T a, T s_minus) {
+  const T additive = a + p.kappa * s_minus;
   const double g = p.kappa_relative;
-  if (!(g * a > p.kappa)) return a + p.kappa * s_minus;
-  return s_minus >= 0.0 ? a * (1.0 + g * s_minus) : a / (1.0 - g * s_minus);
+  if (g == 0.0) return additive;
+  const T gs = g * s_minus;
+  const auto grows = gs >= 0.0;
+  // The divisor is 1 where gs ≥ 0, so the lanes that take the product never divide by ≤ 0.
+  const T relative = simd::Select<T>(grows, a * (1.0 + gs), a / (1.0 - simd::Select<T>(grows, simd::Splat<T>(0.0), gs)));
+  return simd::Select<T>(g * a > p.kappa, relative, additive);
 }
 
-/// One step of eqs. 8–9 with pivot activation p_sig ∈ [0, 1]. Returns true on a pulse's rising
-/// edge (the step at which eq. 9 updates a).
-inline bool StepFrequencyEstimator(const FrequencyEstimatorParams& p, FrequencyEstimatorState& s,
-                                   double p_sig, double dt) {
-  const bool rising = !s.in_pulse && p_sig >= p.pulse_threshold;
-  if (rising) s.in_pulse = true;
-  else if (p_sig < p.pulse_release) s.in_pulse = false;
-  const bool pulse = s.in_pulse;
-  if (rising) {
-    ++s.pulses;
-    s.reanchor_backoff = 1.0;
-  }
+/// One step of eqs. 8–9 with the pivot activation p_sig ∈ [0, 1], in place:
+///   eq. 8: ṡ = (1 − s)ξ while p_sig ≈ 1 (a pulse: p_sig ≥ θ, held until below the release
+///   level), ṡ = −a otherwise; under ResetMode::kEdge the reset applies on the pulse's rising edge
+///   only, after this step's descent;
+///   eq. 9: on the rising edge, a ← LearnedSlope(a, s(t−)).
+/// The one frequency law: StepFrequencyEstimator and the batch call it. T: `double` or a simd::Vec
+/// (one controller per lane); s dimensionless, a in 1/time, `in_pulse` the pulse flag (a mask),
+/// `backoff` the re-anchoring back-off (reset to 1 by a pulse), dt time units. Returns where a pulse
+/// rose (the caller counts pulses).
+template <class T>
+GAITGEN_SIMD_INLINE simd::MaskOf<T> FrequencyEstimatorEuler(const FrequencyEstimatorParams& p, T& s, T& a,
+                                                            simd::MaskOf<T>& in_pulse, T& backoff, T p_sig, double dt) {
+  const simd::MaskOf<T> rising = simd::AndNot<T>(p_sig >= p.pulse_threshold, in_pulse);
+  in_pulse = simd::Or<T>(rising, simd::AndNot<T>(in_pulse, p_sig < p.pulse_release));
+  backoff = simd::Select<T>(rising, simd::Splat<T>(1.0), backoff);
   if (p.reset == ResetMode::kEdge) {
     // s(t−): s descended through this step up to the pulse; eq. 9 reads it, then eq. 8 resets.
     // Reading the value before this step's descent instead would bias a by one step per period.
-    const double s_minus = s.s - dt * s.a;
-    if (rising) {
-      s.a = LearnedSlope(p, s.a, s_minus);
-      s.s = s_minus + dt * (1.0 - s_minus) * p.xi;
-    } else {
-      s.s = s_minus;
-    }
+    const T s_minus = s - dt * a;
+    a = simd::Select<T>(rising, LearnedSlope<T>(p, a, s_minus), a);
+    s = simd::Select<T>(rising, s_minus + dt * (1.0 - s_minus) * p.xi, s_minus);
   } else {
     // As printed: eq. 9 on the rising edge with the previous value, eq. 8 branch by branch.
-    if (rising) s.a = LearnedSlope(p, s.a, s.s);
-    if (pulse)
-      s.s += dt * (1.0 - s.s) * p.xi;
-    else
-      s.s -= dt * s.a;
+    a = simd::Select<T>(rising, LearnedSlope<T>(p, a, s), a);
+    s = simd::Select<T>(in_pulse, s + dt * (1.0 - s) * p.xi, s - dt * a);
   }
   return rising;
 }
 
+/// One step of eqs. 8–9 (FrequencyEstimatorEuler) with pivot activation p_sig ∈ [0, 1]. Returns
+/// true on a pulse's rising edge (the step at which eq. 9 updates a).
+inline bool StepFrequencyEstimator(const FrequencyEstimatorParams& p, FrequencyEstimatorState& s, double p_sig, double dt) {
+  const bool rising = FrequencyEstimatorEuler<double>(p, s.s, s.a, s.in_pulse, s.reanchor_backoff, p_sig, dt);
+  s.pulses += rising ? 1 : 0;
+  return rising;
+}
+
 /// φ̂ = 2π(1 − s) of eq. 10, wrapped into [0, 2π): when a is still too small, s falls below 0 or
-/// rises above 1 and the estimate wraps around the circle instead of leaving it.
-inline double EstimatedPhase(const FrequencyEstimatorState& s) { return WrapTwoPi(kTwoPi * (1.0 - s.s)); }
+/// rises above 1 and the estimate wraps around the circle instead of leaving it. The one phase
+/// estimate: T `double` (circle.hpp's exact wrap) or a simd::Vec (simd::WrapTwoPi); rad.
+template <class T>
+GAITGEN_SIMD_INLINE T PhaseEstimate(T s) {
+  return simd::WrapTwoPi<T>(kTwoPi * (1.0 - s));
+}
+inline double EstimatedPhase(const FrequencyEstimatorState& s) { return PhaseEstimate<double>(s.s); }
 
 }  // namespace gaitgen

@@ -48,16 +48,65 @@ struct PhaseOrganizerParams {
   double gain = 1.0;
 };
 
-/// φ̇ of eq. 3 in the sine form, on vectors V of legs. With A_ij = α_ij sin Δ_ij and
-/// B_ij = α_ij cos Δ_ij (GaitPattern::sin_weight, cos_weight) the angle-difference identities give
+/// One relation's term of eq. 3 in the paper's and the wrapped form (OrderingForm):
+///   paper:   α_ij (Δ_ij + sign(φ_i − φ_j) ‖φ_i − φ_j‖), circle metric ‖·‖;
+///   wrapped: α_ij wrap(Δ_ij − (φ_i − φ_j)), wrap into (−π, π].
+/// The one law of these forms: PhaseVelocity (a single controller) and the batch sum it over the
+/// pattern's relations. T: `double` or a simd::Vec (one controller per lane); phases in rad,
+/// α_ij in 1/time (with the gain); returns rad/time.
+template <class T>
+GAITGEN_SIMD_INLINE T OrderingTerm(OrderingForm form, const PhaseRelation& rel, T phi_i, T phi_j) {
+  const T diff = phi_i - phi_j;
+  if (form == OrderingForm::kPaper) {
+    const T sign =
+        simd::Select<T>(diff > 0.0, simd::Splat<T>(1.0), simd::Select<T>(diff < 0.0, simd::Splat<T>(-1.0), simd::Splat<T>(0.0)));
+    return rel.alpha * (rel.delta + sign * simd::Abs<T>(simd::WrapPi<T>(diff)));
+  }
+  return rel.alpha * simd::WrapPi<T>(rel.delta - diff);
+}
+
+/// φ̇_i of eq. 3 in the sine form, φ̇_i = gain Σ_j α_ij sin(Δ_ij − (φ_i − φ_j)). With
+/// A_ij = α_ij sin Δ_ij and B_ij = α_ij cos Δ_ij (GaitPattern::sin_weight, cos_weight) the
+/// angle-difference identities give
 ///   Σ_j α_ij sin(Δ_ij − (φ_i − φ_j)) = cos φ_i Σ_j (A_ij cos φ_j + B_ij sin φ_j)
 ///                                     + sin φ_i Σ_j (A_ij sin φ_j − B_ij cos φ_j),
-/// one vectorised sin/cos of the six phases and a dense multiply-add over j, instead of one sine
-/// per relation. Zero weights (no relation) add exactly zero.
-/// The first L legs (L = 6 or 8) take part; weights of legs past L must be zero.
+/// one sin/cos per leg and a dense multiply-add over j instead of one sine per relation; the L
+/// terms of each sum are added as a tree (depth, not count, matters), zero weights adding exactly
+/// zero. The one law of the sine form: the single controller (legs as lanes: T a vector of legs i,
+/// W the same vector of A_ij, sin φ_j broadcast) and the batch (controllers as lanes: T a vector of
+/// controllers, W = double, so a j with A_ij = B_ij = 0 is skipped, which adds the same zero).
+/// Phases in rad, gain·α_ij in 1/time; returns rad/time.
+template <class T, class W, int L>
+GAITGEN_SIMD_INLINE T SineOrderingVelocity(double gain, const std::array<W, L>& a, const std::array<W, L>& b, T sin_i, T cos_i,
+                                           const std::array<T, L>& sin_j, const std::array<T, L>& cos_j) {
+  static_assert(L == 6 || L == 8, "six or eight legs");
+  std::array<T, L> u, v;
+  for (int j = 0; j < L; ++j) {
+    if constexpr (simd::kIsScalar<W>) {
+      if (a[j] == 0.0 && b[j] == 0.0) {
+        u[j] = v[j] = simd::Splat<T>(0.0);
+        continue;
+      }
+    }
+    u[j] = a[j] * cos_j[j] + b[j] * sin_j[j];
+    v[j] = a[j] * sin_j[j] - b[j] * cos_j[j];
+  }
+  T u_sum, v_sum;
+  if constexpr (L == 6) {
+    u_sum = ((u[0] + u[1]) + (u[2] + u[3])) + (u[4] + u[5]);
+    v_sum = ((v[0] + v[1]) + (v[2] + v[3])) + (v[4] + v[5]);
+  } else {
+    u_sum = ((u[0] + u[1]) + (u[2] + u[3])) + ((u[4] + u[5]) + (u[6] + u[7]));
+    v_sum = ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
+  }
+  return gain * (cos_i * u_sum + sin_i * v_sum);
+}
+
+/// SineOrderingVelocity on vectors V of legs (the first L legs, L = 6 or 8; weights of legs past L
+/// must be zero).
 template <class V, int L, int... J>
 GAITGEN_SIMD_INLINE simd::Legs<V, L> SinePhaseVelocityOf(const PhaseOrganizerParams& p, const GaitPattern& g,
-                                                        const simd::Legs<V, L>& phi, std::integer_sequence<int, J...>) {
+                                                         const simd::Legs<V, L>& phi, std::integer_sequence<int, J...>) {
   using Legs = simd::Legs<V, L>;
   Legs sin_phi, cos_phi;
   for (int c = 0; c < Legs::kChunks; ++c) simd::SinCos<V>(phi.chunk[c], sin_phi.chunk[c], cos_phi.chunk[c]);
@@ -67,50 +116,30 @@ GAITGEN_SIMD_INLINE simd::Legs<V, L> SinePhaseVelocityOf(const PhaseOrganizerPar
   const std::array<V, L> cs = {simd::BroadcastLeg<J, V, L>(cos_phi)...};
   Legs out;
   for (int c = 0; c < Legs::kChunks; ++c) {
-    // The L terms of each sum independently, then added as a tree (depth, not count, matters).
-    std::array<V, L> u, v;
+    std::array<V, L> a, b;
     for (int j = 0; j < L; ++j) {
-      const V a = simd::LoadPaddedChunk<V>(g.sin_weight[j], c);
-      const V b = simd::LoadPaddedChunk<V>(g.cos_weight[j], c);
-      u[j] = a * cs[j] + b * sn[j];
-      v[j] = a * sn[j] - b * cs[j];
+      a[j] = simd::LoadPaddedChunk<V>(g.sin_weight[j], c);
+      b[j] = simd::LoadPaddedChunk<V>(g.cos_weight[j], c);
     }
-    V u_sum, v_sum;
-    if constexpr (L == 6) {
-      u_sum = ((u[0] + u[1]) + (u[2] + u[3])) + (u[4] + u[5]);
-      v_sum = ((v[0] + v[1]) + (v[2] + v[3])) + (v[4] + v[5]);
-    } else {
-      u_sum = ((u[0] + u[1]) + (u[2] + u[3])) + ((u[4] + u[5]) + (u[6] + u[7]));
-      v_sum = ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
-    }
-    out.chunk[c] = p.gain * (cos_phi.chunk[c] * u_sum + sin_phi.chunk[c] * v_sum);
+    out.chunk[c] = SineOrderingVelocity<V, V, L>(p.gain, a, b, sin_phi.chunk[c], cos_phi.chunk[c], sn, cs);
   }
   return out;
 }
 
 template <class V, int L>
 GAITGEN_SIMD_INLINE simd::Legs<V, L> SinePhaseVelocity(const PhaseOrganizerParams& p, const GaitPattern& g,
-                                                      const simd::Legs<V, L>& phi) {
+                                                       const simd::Legs<V, L>& phi) {
   return SinePhaseVelocityOf<V, L>(p, g, phi, std::make_integer_sequence<int, L>{});
 }
 
 /// φ̇ of eq. 3 for every leg, rad/time.
 inline LegVector PhaseVelocity(const PhaseOrganizerParams& p, const GaitPattern& g, const LegVector& phi) {
   if (p.form == OrderingForm::kSine)
-    return simd::ToLegVector(
-        SinePhaseVelocity<simd::GenericVec>(p, g, simd::LoadLegs<simd::GenericVec, kMaxLegs>(phi.data())));
+    return simd::ToLegVector(SinePhaseVelocity<simd::GenericVec>(p, g, simd::LoadLegs<simd::GenericVec, kMaxLegs>(phi.data())));
   LegVector sum = LegVector::Zero();
   for (int r = 0; r < g.relation_count; ++r) {
     const PhaseRelation& rel = g.relations[r];
-    const double diff = phi[rel.i] - phi[rel.j];
-    double term = 0.0;
-    if (p.form == OrderingForm::kPaper) {
-      const double sign = diff > 0.0 ? 1.0 : (diff < 0.0 ? -1.0 : 0.0);
-      term = rel.delta + sign * CircleDistance(phi[rel.i], phi[rel.j]);
-    } else {
-      term = WrapPi(rel.delta - diff);
-    }
-    sum[rel.i] += rel.alpha * term;
+    sum[rel.i] += OrderingTerm<double>(p.form, rel, phi[rel.i], phi[rel.j]);
   }
   return p.gain * sum;
 }

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "gaitgen/core/frequency_estimator.hpp"
+#include "gaitgen/core/simd.hpp"
 
 namespace gaitgen {
 
@@ -42,31 +43,69 @@ struct PivotNeuronState {
   double epsilon = 1.0;
 };
 
-/// clip(x) = min(1, max(0, x)), §4.2.
-inline double Clip01(double x) { return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x); }
+/// clip(x) = min(1, max(0, x)), §4.2; T: `double` or a simd::Vec.
+template <class T = double>
+GAITGEN_SIMD_INLINE T Clip01(T x) {
+  const T lower = simd::Select<T>(x < 0.0, simd::Splat<T>(0.0), x);
+  return simd::Select<T>(lower > 1.0, simd::Splat<T>(1.0), lower);
+}
 
-/// One Euler step of eqs. 4–7 for CPG state y. Returns ‖y − w_sig‖² before the step (the
-/// squared distance the pivot activation p_sig = exp(−ψ‖y − w_sig‖²) is computed from).
-template <int D>
-inline __attribute__((always_inline)) double StepPivotNeuron(const PivotNeuronParams& p, PivotNeuronState<D>& s,
-                       const Eigen::Matrix<double, D, 1>& y, double dt) {
-  const Eigen::Matrix<double, D, 1> diff = y - s.w;
-  const double d2 = diff.squaredNorm();
-  const double eps2 = s.epsilon * s.epsilon;
-  // One division, shared by d/ε and d²/ε² (ControllerBatch computes both the same way).
-  const double inv_eps = 1.0 / s.epsilon;
-  const double r = Clip01(std::sqrt(d2) * inv_eps);
+/// ‖x‖² of D components in a fixed order: pairs (0, 2) and (1, 3) first, then the pair sums, as
+/// Eigen's vectorised squaredNorm of a 4-vector adds them (so a single controller on the generic
+/// path keeps the bits it had when it called Eigen); D = 2: x0² + x1². T: `double` or a simd::Vec.
+template <class T, int D>
+GAITGEN_SIMD_INLINE T SquaredNorm(const std::array<T, D>& x) {
+  static_assert(D == 2 || D == 4, "the CPGs' state dimensions");
+  if constexpr (D == 2) return x[0] * x[0] + x[1] * x[1];
+  else return (x[0] * x[0] + x[2] * x[2]) + (x[1] * x[1] + x[3] * x[3]);
+}
+
+/// One explicit Euler step of eqs. 4–7 for the observed CPG state y, in place:
+///   eqs. 4–5: ẇ_sig = (1 − d²/ε²)(y − w_sig) while d = ‖y − w_sig‖ < ε, else 0;
+///   eqs. 6–7: ε̇ = γ (clip(d/ε) − ½)³ with γ = σ1 when clip(d/ε) < ½ (contract fast), σ2 ε²
+///   otherwise (expand slowly); ε then floored at epsilon_min.
+/// The one pivot law: StepPivotNeuron (a single controller) and the batch call it. T: `double` or a
+/// simd::Vec (one controller per lane); `w` (w_sig) and `y` hold D components of type T (an Eigen
+/// vector or a std::array), state units; ε state units; dt time units. Returns d² = ‖y − w_sig‖²
+/// before the step, state units² (p_sig = exp(−ψ d²) is computed from it: PivotActivation).
+template <class T, int D, class W, class Y>
+GAITGEN_SIMD_INLINE T PivotNeuronEuler(const PivotNeuronParams& p, W& w, T& epsilon, const Y& y, double dt) {
+  std::array<T, D> diff;
+  for (int k = 0; k < D; ++k) diff[k] = T(y[k]) - T(w[k]);
+  const T d2 = SquaredNorm<T, D>(diff);
+  const T eps = epsilon;
+  const T eps2 = eps * eps;
+  // One division, shared by d/ε and d²/ε².
+  const T inv_eps = 1.0 / eps;
+  const T r = Clip01<T>(simd::Sqrt<T>(d2) * inv_eps);
   // Eqs. 4–5: attraction inside the ε-neighbourhood, weighted by 1 − d²/ε².
-  if (d2 < eps2) s.w += dt * (1.0 - d2 * inv_eps * inv_eps) * diff;
+  const auto inside = d2 < eps2;
+  const T pull = dt * (1.0 - d2 * inv_eps * inv_eps);
+  for (int k = 0; k < D; ++k) w[k] = simd::Select<T>(inside, T(w[k]) + pull * diff[k], T(w[k]));
   // Eqs. 6–7: contract fast when y is within ε/2, expand slowly (∝ ε²) otherwise.
-  const double gamma = r < 0.5 ? p.sigma1 : p.sigma2 * eps2;
-  const double x = r - 0.5;
-  s.epsilon += dt * x * x * x * gamma;
-  if (s.epsilon < p.epsilon_min) s.epsilon = p.epsilon_min;
+  const T gamma = simd::Select<T>(r < 0.5, simd::Splat<T>(p.sigma1), p.sigma2 * eps2);
+  const T x = r - 0.5;
+  const T eps_next = eps + dt * x * x * x * gamma;
+  epsilon = simd::Select<T>(eps_next < p.epsilon_min, simd::Splat<T>(p.epsilon_min), eps_next);
   return d2;
 }
 
-/// Re-anchors a pivot whose pulses have stopped (PivotNeuronParams::reanchor_periods) on the
+/// One Euler step of eqs. 4–7 for CPG state y (PivotNeuronEuler). Returns ‖y − w_sig‖² before the
+/// step (the squared distance the pivot activation p_sig = exp(−ψ‖y − w_sig‖²) is computed from).
+template <int D>
+inline __attribute__((always_inline)) double StepPivotNeuron(const PivotNeuronParams& p, PivotNeuronState<D>& s,
+                                                             const Eigen::Matrix<double, D, 1>& y, double dt) {
+  return PivotNeuronEuler<double, D>(p, s.w, s.epsilon, y, dt);
+}
+
+/// p_sig = exp(−ψ d²) of §4.2 (and every leg output φ(y; w_i), §3), in (0, 1]: the RBF of the
+/// squared state distance d² (state units², ≥ 0), ψ in 1/state². T: `double` or a simd::Vec.
+template <class T>
+GAITGEN_SIMD_INLINE T RbfActivation(double psi, T d2) {
+  return simd::ExpUpTo709<T>(-psi * d2);  // argument ≤ 0
+}
+
+/// Re-anchoring a pivot whose pulses have stopped (PivotNeuronParams::reanchor_periods) on the
 /// current state y: w_sig = y, and the frequency estimator counts this as the start of a pulse
 /// (s = 1, in a pulse until p_sig falls below the release) without updating a, because the
 /// interval since the last pulse measured a lost pivot, not the period. ε keeps its value: the
@@ -75,14 +114,31 @@ inline __attribute__((always_inline)) double StepPivotNeuron(const PivotNeuronPa
 /// `a` is too large (s falls fast), the pivot is not lost but the pulse is only later than `a`
 /// says, and the doubled wait lets it arrive (a 4× overestimate after the first pulse of a Van der
 /// Pol start otherwise re-anchored the pivot every half period, forever).
+/// Where s has descended below 1 − reanchor_periods·backoff (no pulse for that many learned
+/// periods; PivotNeuronParams::reanchor_periods > 0, the caller checks): w_sig = y, s = 1, in a
+/// pulse, the back-off doubled. The one re-anchoring law: ReanchorPivot and the batch call it. T: `double` or a simd::Vec; w, y
+/// state units, s and backoff dimensionless. Returns where it re-anchored (the caller counts it and
+/// reports no pulse there).
+template <class T, int D, class W, class Y>
+GAITGEN_SIMD_INLINE simd::MaskOf<T> ReanchorLostPivot(const PivotNeuronParams& p, W& w, T& s, simd::MaskOf<T>& in_pulse,
+                                                      T& backoff, const Y& y) {
+  const simd::MaskOf<T> lost = s < 1.0 - p.reanchor_periods * backoff;
+  for (int k = 0; k < D; ++k) w[k] = simd::Select<T>(lost, T(y[k]), T(w[k]));
+  s = simd::Select<T>(lost, simd::Splat<T>(1.0), s);
+  in_pulse = simd::Or<T>(in_pulse, lost);
+  backoff = simd::Select<T>(lost, 2.0 * backoff, backoff);
+  return lost;
+}
+
+/// ReanchorLostPivot on a single controller's states when re-anchoring is on; counts the re-anchor.
+/// Returns whether it re-anchored.
 template <int D>
-inline void ReanchorPivot(PivotNeuronState<D>& pivot, FrequencyEstimatorState& frequency,
+inline bool ReanchorPivot(const PivotNeuronParams& p, PivotNeuronState<D>& pivot, FrequencyEstimatorState& frequency,
                           const Eigen::Matrix<double, D, 1>& y) {
-  pivot.w = y;
-  frequency.s = 1.0;
-  frequency.in_pulse = true;
-  ++frequency.reanchors;
-  frequency.reanchor_backoff *= 2.0;
+  if (!(p.reanchor_periods > 0.0)) return false;
+  const bool lost = ReanchorLostPivot<double, D>(p, pivot.w, frequency.s, frequency.in_pulse, frequency.reanchor_backoff, y);
+  frequency.reanchors += lost ? 1 : 0;
+  return lost;
 }
 
 }  // namespace gaitgen

@@ -45,42 +45,65 @@ GAITGEN_SIMD_INLINE void StoreCenterRows(LegCenters<D>& w, const CenterRows<V, D
   for (int k = 0; k < D; ++k) simd::StoreLegs<V, L>(w.data() + k * kMaxLegs, rows[k]);
 }
 
-/// Eq. 2 on vectors of legs: p_i = exp(−ψ_φ ‖φ̂ − φ_i‖²), circle metric, any finite phases.
+/// Eq. 2: p_i = exp(−ψ_φ ‖φ̂ − φ_i‖²), circle metric, for any finite phases (rad); ψ_φ in 1/rad²;
+/// in (0, 1]. The one target law: the single controller (legs as lanes) and the batch
+/// (controllers as lanes) call it. T: `double` or a simd::Vec; φ̂ may be a double (broadcast).
+template <class T, class E>
+GAITGEN_SIMD_INLINE T TargetSignal(const RbfLayerParams& p, E phase_estimate, T phase) {
+  // ‖φ̂ − φ_i‖² is the square of the signed shorter arc: no absolute value needed.
+  const T d = simd::SignedArc<T>(simd::Broadcast<T>(phase_estimate), phase);
+  return simd::ExpUpTo709<T>(-p.psi_phase * d * d);
+}
+
+/// Eq. 1, one explicit Euler step of ẇ_i = learning_rate · p_i (y − w_i) for one component of a
+/// leg centre: returns w_i + dt·learning_rate·p_i·(y − w_i), state units. The one Grossberg law
+/// (single controller and batch). T: `double` or a simd::Vec; `y` a T or a double (broadcast);
+/// p_i in (0, 1]; dt time units.
+template <class T, class Y>
+GAITGEN_SIMD_INLINE T GrossbergEuler(const RbfLayerParams& p, T target, T w, Y y, double dt) {
+  const T gain = (dt * p.learning_rate) * target;
+  return w + gain * (y - w);
+}
+
+/// φ(y; w_i) = exp(−ψ‖y − w_i‖²) of §3, a leg's output, in (0, 1]: ψ in 1/state², y and w_i D
+/// components in state units (w[k] of type T, y[k] a T or a double), the squared distance summed
+/// in component order. The one output law (single controller, batch, hand-set reference).
+template <class T, int D, class W, class Y>
+GAITGEN_SIMD_INLINE T LegOutput(const RbfLayerParams& p, const W& w, const Y& y) {
+  T norm2 = simd::Splat<T>(0.0);
+  for (int k = 0; k < D; ++k) {
+    const T off = y[k] - w[k];
+    norm2 = k == 0 ? off * off : norm2 + off * off;
+  }
+  return simd::ExpUpTo709<T>(-p.psi * norm2);  // argument ≤ 0
+}
+
+/// Eq. 2 on vectors of legs (TargetSignal).
 template <class V, int L>
 GAITGEN_SIMD_INLINE simd::Legs<V, L> TargetSignalLanes(const RbfLayerParams& p, double phase_estimate,
-                                                      const simd::Legs<V, L>& phases) {
+                                                       const simd::Legs<V, L>& phases) {
   simd::Legs<V, L> out;
-  for (int c = 0; c < simd::Legs<V, L>::kChunks; ++c) {
-    // ‖φ̂ − φ_i‖² is the square of the signed shorter arc: no absolute value needed.
-    const V d = simd::SignedArc<V>(simd::Splat<V>(phase_estimate), phases.chunk[c]);
-    out.chunk[c] = simd::ExpUpTo709<V>(-p.psi_phase * d * d);
-  }
+  for (int c = 0; c < simd::Legs<V, L>::kChunks; ++c) out.chunk[c] = TargetSignal<V>(p, phase_estimate, phases.chunk[c]);
   return out;
 }
 
-/// Eq. 1, one Euler step, on vectors of legs: w_i += dt·rate·p_i·(y − w_i).
+/// Eq. 1 on vectors of legs (GrossbergEuler).
 template <class V, int D, int L>
-GAITGEN_SIMD_INLINE void GrossbergLanes(const RbfLayerParams& p, CenterRows<V, D, L>& rows,
-                                        const Eigen::Matrix<double, D, 1>& y, const simd::Legs<V, L>& target, double dt) {
-  const double rate = dt * p.learning_rate;
-  for (int c = 0; c < simd::Legs<V, L>::kChunks; ++c) {
-    const V gain = rate * target.chunk[c];
-    for (int k = 0; k < D; ++k) rows[k].chunk[c] += gain * (y[k] - rows[k].chunk[c]);
-  }
+GAITGEN_SIMD_INLINE void GrossbergLanes(const RbfLayerParams& p, CenterRows<V, D, L>& rows, const Eigen::Matrix<double, D, 1>& y,
+                                        const simd::Legs<V, L>& target, double dt) {
+  for (int c = 0; c < simd::Legs<V, L>::kChunks; ++c)
+    for (int k = 0; k < D; ++k) rows[k].chunk[c] = GrossbergEuler<V>(p, target.chunk[c], rows[k].chunk[c], y[k], dt);
 }
 
-/// φ(y; w_i) = exp(−ψ‖y − w_i‖²) on vectors of legs.
+/// φ(y; w_i) on vectors of legs (LegOutput).
 template <class V, int D, int L>
 GAITGEN_SIMD_INLINE simd::Legs<V, L> LegOutputLanes(const RbfLayerParams& p, const CenterRows<V, D, L>& rows,
-                                                   const Eigen::Matrix<double, D, 1>& y) {
+                                                    const Eigen::Matrix<double, D, 1>& y) {
   simd::Legs<V, L> out;
   for (int c = 0; c < simd::Legs<V, L>::kChunks; ++c) {
-    V norm2{};
-    for (int k = 0; k < D; ++k) {
-      const V off = y[k] - rows[k].chunk[c];
-      norm2 += off * off;
-    }
-    out.chunk[c] = simd::ExpUpTo709<V>(-p.psi * norm2);  // argument ≤ 0
+    std::array<V, D> w;
+    for (int k = 0; k < D; ++k) w[k] = rows[k].chunk[c];
+    out.chunk[c] = LegOutput<V, D>(p, w, y);
   }
   return out;
 }

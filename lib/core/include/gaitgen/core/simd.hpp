@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "gaitgen/core/circle.hpp"
 #include "gaitgen/core/gait_pattern.hpp"
@@ -124,9 +125,22 @@ using MaskOf = decltype(V{} < V{});
 template <class V>
 inline constexpr int kWidthOf = static_cast<int>(sizeof(V) / sizeof(double));
 
+/// Element types: `double` (one value; its mask type is bool) or a Vec<W>. The helpers below
+/// accept both, so an update law written once over the element type runs on a single controller
+/// (T = double), on vectors of legs and on vectors of controllers.
+template <class V>
+inline constexpr bool kIsScalar = std::is_same_v<V, double>;
+
 template <class V>
 GAITGEN_SIMD_INLINE V Splat(double x) {
-  return V{} + x;
+  if constexpr (kIsScalar<V>) return x;
+  else return V{} + x;
+}
+/// x as a V: Splat of a double, a V itself unchanged.
+template <class V, class E>
+GAITGEN_SIMD_INLINE V Broadcast(E x) {
+  if constexpr (std::is_same_v<E, double>) return Splat<V>(x);
+  else return x;
 }
 template <class V>
 GAITGEN_SIMD_INLINE V Load(const double* p) {
@@ -146,7 +160,20 @@ GAITGEN_SIMD_INLINE V Select(MaskOf<V> m, V a, V b) {
 /// 1.0 where m is set, 0.0 elsewhere (a bitwise and: one instruction).
 template <class V>
 GAITGEN_SIMD_INLINE V Flag(MaskOf<V> m) {
-  return std::bit_cast<V>(m & std::bit_cast<MaskOf<V>>(Splat<V>(1.0)));
+  if constexpr (kIsScalar<V>) return m ? 1.0 : 0.0;
+  else return std::bit_cast<V>(m & std::bit_cast<MaskOf<V>>(Splat<V>(1.0)));
+}
+/// Per lane: a and not b (masks).
+template <class V>
+GAITGEN_SIMD_INLINE MaskOf<V> AndNot(MaskOf<V> a, MaskOf<V> b) {
+  if constexpr (kIsScalar<V>) return a && !b;
+  else return a & ~b;
+}
+/// Per lane: a or b (masks).
+template <class V>
+GAITGEN_SIMD_INLINE MaskOf<V> Or(MaskOf<V> a, MaskOf<V> b) {
+  if constexpr (kIsScalar<V>) return a || b;
+  else return a | b;
 }
 /// c where m is set, 0.0 elsewhere.
 template <class V>
@@ -165,9 +192,13 @@ GAITGEN_SIMD_INLINE V Abs(V x) {
 /// (lib/core/CMakeLists.txt), so this is one vector square root, not a call per lane.
 template <class V>
 GAITGEN_SIMD_INLINE V Sqrt(V x) {
-  V r;
-  for (int k = 0; k < kWidthOf<V>; ++k) r[k] = std::sqrt(x[k]);
-  return r;
+  if constexpr (kIsScalar<V>) {
+    return std::sqrt(x);
+  } else {
+    V r;
+    for (int k = 0; k < kWidthOf<V>; ++k) r[k] = std::sqrt(x[k]);
+    return r;
+  }
 }
 /// Round to nearest integer (ties to even) by the 1.5·2^52 trick, |x| < 2^51.
 template <class V>
@@ -182,7 +213,7 @@ GAITGEN_SIMD_INLINE V RoundToInt(V x) {
 /// −708, x is clamped to −708 (e^−708 ≈ 3e-308 stands in for smaller values: every argument in
 /// the controller is −ψ·d² ≤ 0); NaN in, NaN out. Above 709 the result is meaningless: use Exp.
 template <class V>
-GAITGEN_SIMD_INLINE V ExpUpTo709(V x) {
+GAITGEN_SIMD_INLINE V ExpUpTo709Lanes(V x) {
   using VI = MaskOf<V>;
   constexpr double kLog2e = 1.4426950408889634074;
   constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 trailing zero bits: k·kLn2Hi exact
@@ -213,6 +244,13 @@ GAITGEN_SIMD_INLINE V ExpUpTo709(V x) {
   // 2^k from the low bits of t, which hold k.
   const VI ki = std::bit_cast<VI>(t) - std::bit_cast<VI>(Splat<V>(kRound));
   return p * std::bit_cast<V>((ki + 1023) << 52);
+}
+template <class V>
+GAITGEN_SIMD_INLINE V ExpUpTo709(V x) {
+  // One value: lane 0 of the two-lane polynomial, so a single controller gets the same bits as
+  // a lane of a vector.
+  if constexpr (kIsScalar<V>) return ExpUpTo709Lanes<Vec<2>>(Splat<Vec<2>>(x))[0];
+  else return ExpUpTo709Lanes<V>(x);
 }
 
 /// exp(x) for any x: ExpUpTo709 with x first clamped to 709 as well (e^709 ≈ 8e307).
@@ -272,18 +310,25 @@ GAITGEN_SIMD_INLINE V WrapTwoPiNear(V x) {
 /// WrapTwoPi of circle.hpp for any x (|x| < 2^50): x − 2π·round(x/2π), plus 2π if negative,
 /// minus 2π if that rounds up to 2π. Identical to the scalar on [−2π, 4π): there the multiple is
 /// −1, 0, 1 or 2, each product is exact and x − 2π·k is exact (Sterbenz) or the same single
-/// rounding the scalar does; elsewhere within an ulp of x of fmod's result.
+/// rounding the scalar does; elsewhere within an ulp of x of fmod's result. For one value
+/// (V = double) it is circle.hpp's WrapTwoPi itself (fmod: exact everywhere).
 template <class V>
 GAITGEN_SIMD_INLINE V WrapTwoPi(V x) {
-  const V r0 = x - RoundToInt<V>(x * (1.0 / kTwoPi)) * kTwoPi;
-  const V r = r0 + Masked<V>(r0 < 0.0, kTwoPi);
-  return r - Masked<V>(r >= kTwoPi, kTwoPi);
+  if constexpr (kIsScalar<V>) {
+    return ::gaitgen::WrapTwoPi(x);
+  } else {
+    const V r0 = x - RoundToInt<V>(x * (1.0 / kTwoPi)) * kTwoPi;
+    const V r = r0 + Masked<V>(r0 < 0.0, kTwoPi);
+    return r - Masked<V>(r >= kTwoPi, kTwoPi);
+  }
 }
 
 /// WrapPi of circle.hpp for x in (−3π, 3π]: into (−π, π].
+/// For one value (V = double): circle.hpp's WrapPi (any x).
 template <class V>
 GAITGEN_SIMD_INLINE V WrapPi(V x) {
-  return kPi - WrapTwoPiNear<V>(kPi - x);
+  if constexpr (kIsScalar<V>) return ::gaitgen::WrapPi(x);
+  else return kPi - WrapTwoPiNear<V>(kPi - x);
 }
 
 /// a − b wrapped into [−π, π] as x − 2π·round(x/2π), x = a − b, |x| < 2^50: the signed shorter
