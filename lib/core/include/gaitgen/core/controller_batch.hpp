@@ -28,6 +28,7 @@
 #include "gaitgen/core/circle.hpp"
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/cpg.hpp"
+#include "gaitgen/core/lift_off.hpp"
 #include "gaitgen/core/simd.hpp"
 
 namespace gaitgen {
@@ -359,8 +360,9 @@ class ControllerBatch {
     return phase_estimate;
   }
 
-  /// The phase organizer, one Euler step of eq. 3 (SineOrderingVelocity, or OrderingTerm over the
-  /// relations), phases wrapped into [0, 2π). Returns the new phases.
+  /// The phase organizer, one Euler step of eq. 3 (the sine form's SineOrderingPair summed over
+  /// the relations and SineOrderingVelocity, or OrderingTerm over the relations), phases wrapped
+  /// into [0, 2π). Returns the new phases.
   template <class V, int NL>
   GAITGEN_SIMD_INLINE std::array<V, NL> StepPhases(Block& b, int l, double dt) const {
     const LearnerParams& lp = params_.learner;
@@ -370,14 +372,16 @@ class ControllerBatch {
     if (lp.ordering.form == OrderingForm::kSine) {
       std::array<V, NL> sin_phi, cos_phi;
       for (int i = 0; i < NL; ++i) batch_detail::SinCos<V>(phi[i], sin_phi[i], cos_phi[i]);
-      for (int i = 0; i < NL; ++i) {
-        std::array<double, NL> a, c;
-        for (int j = 0; j < NL; ++j) {
-          a[j] = g.sin_weight[j][i];
-          c[j] = g.cos_weight[j][i];
-        }
-        velocity[i] = SineOrderingVelocity<V, double, NL>(lp.ordering.gain, a, c, sin_phi[i], cos_phi[i], sin_phi, cos_phi);
+      std::array<V, NL> u, v;
+      for (int i = 0; i < NL; ++i) u[i] = v[i] = batch_detail::Splat<V>(0.0);
+      for (int n = 0; n < g.relation_count; ++n) {
+        const PhaseRelation& rn = g.relations[n];
+        V du, dv;
+        SineOrderingPair<V, double>(g.sin_weight[rn.j][rn.i], g.cos_weight[rn.j][rn.i], sin_phi[rn.j], cos_phi[rn.j], du, dv);
+        u[rn.i] += du;
+        v[rn.i] += dv;
       }
+      for (int i = 0; i < NL; ++i) velocity[i] = SineOrderingVelocity<V>(lp.ordering.gain, sin_phi[i], cos_phi[i], u[i], v[i]);
     } else {
       std::array<V, NL> sum;
       for (int i = 0; i < NL; ++i) sum[i] = batch_detail::Splat<V>(0.0);
@@ -430,23 +434,18 @@ class ControllerBatch {
     return floor;
   }
 
-  /// The lift-off rule of lift_off.hpp for leg i on 0/1 flags: a trigger where the output was
-  /// rising, is not any more, peaked at least `floor` and was armed; it re-arms once the output
-  /// falls below trigger_rearm (a Schmitt trigger).
+  /// The lift-off rule (LiftOffTrigger, lift_off.hpp) for leg i; its flags are stored as 0/1.
   template <class V>
   GAITGEN_SIMD_INLINE void StepLiftOff(Block& b, int l, int i, V out, V floor) const {
+    using batch_detail::Flag;
     using batch_detail::Load;
-    using batch_detail::Select;
-    using batch_detail::Splat;
     using batch_detail::Store;
-    const V previous = Load<V>(&b.outputs[i][l]);
-    const V up = Select<V>(out > previous, Splat<V>(1.0), Splat<V>(0.0));
-    const V high = Select<V>(previous >= floor, Splat<V>(1.0), Splat<V>(0.0));
-    const V armed = Load<V>(&b.armed[i][l]);
-    const V peaked = (1.0 - up) * Load<V>(&b.rising[i][l]) * high * armed;  // products of 0/1 flags
-    Store<V>(&b.rising[i][l], up);
-    Store<V>(&b.triggers[i][l], peaked);
-    Store<V>(&b.armed[i][l], Select<V>(out < params_.learner.trigger_rearm, Splat<V>(1.0), armed * (1.0 - peaked)));
+    using VI = batch_detail::MaskOf<V>;
+    VI rising = Load<V>(&b.rising[i][l]) > 0.0, armed = Load<V>(&b.armed[i][l]) > 0.0;
+    const VI trigger = LiftOffTrigger<V>(out, Load<V>(&b.outputs[i][l]), floor, params_.learner.trigger_rearm, rising, armed);
+    Store<V>(&b.rising[i][l], Flag<V>(rising));
+    Store<V>(&b.triggers[i][l], Flag<V>(trigger));
+    Store<V>(&b.armed[i][l], Flag<V>(armed));
     Store<V>(&b.outputs[i][l], out);
   }
 

@@ -65,44 +65,28 @@ GAITGEN_SIMD_INLINE T OrderingTerm(OrderingForm form, const PhaseRelation& rel, 
   return rel.alpha * simd::WrapPi<T>(rel.delta - diff);
 }
 
-/// φ̇_i of eq. 3 in the sine form, φ̇_i = gain Σ_j α_ij sin(Δ_ij − (φ_i − φ_j)). With
-/// A_ij = α_ij sin Δ_ij and B_ij = α_ij cos Δ_ij (GaitPattern::sin_weight, cos_weight) the
-/// angle-difference identities give
+/// Eq. 3 in the sine form, φ̇_i = gain Σ_j α_ij sin(Δ_ij − (φ_i − φ_j)), by the angle-difference
+/// identities: with A_ij = α_ij sin Δ_ij and B_ij = α_ij cos Δ_ij (GaitPattern::sin_weight,
+/// cos_weight),
 ///   Σ_j α_ij sin(Δ_ij − (φ_i − φ_j)) = cos φ_i Σ_j (A_ij cos φ_j + B_ij sin φ_j)
 ///                                     + sin φ_i Σ_j (A_ij sin φ_j − B_ij cos φ_j),
-/// one sin/cos per leg and a dense multiply-add over j instead of one sine per relation; the L
-/// terms of each sum are added as a tree (depth, not count, matters), zero weights adding exactly
-/// zero. The one law of the sine form: the single controller (legs as lanes: T a vector of legs i,
-/// W the same vector of A_ij, sin φ_j broadcast) and the batch (controllers as lanes: T a vector of
-/// controllers, W = double, so a j with A_ij = B_ij = 0 is skipped, which adds the same zero).
-/// Phases in rad, gain·α_ij in 1/time; returns rad/time.
-template <class T, class W, int L>
-GAITGEN_SIMD_INLINE T SineOrderingVelocity(double gain, const std::array<W, L>& a, const std::array<W, L>& b, T sin_i, T cos_i,
-                                           const std::array<T, L>& sin_j, const std::array<T, L>& cos_j) {
-  static_assert(L == 6 || L == 8, "six or eight legs");
-  std::array<T, L> u, v;
-  for (int j = 0; j < L; ++j) {
-    if constexpr (simd::kIsScalar<W>) {
-      if (a[j] == 0.0 && b[j] == 0.0) {
-        u[j] = v[j] = simd::Splat<T>(0.0);
-        continue;
-      }
-    }
-    u[j] = a[j] * cos_j[j] + b[j] * sin_j[j];
-    v[j] = a[j] * sin_j[j] - b[j] * cos_j[j];
-  }
-  T u_sum, v_sum;
-  if constexpr (L == 6) {
-    u_sum = ((u[0] + u[1]) + (u[2] + u[3])) + (u[4] + u[5]);
-    v_sum = ((v[0] + v[1]) + (v[2] + v[3])) + (v[4] + v[5]);
-  } else {
-    u_sum = ((u[0] + u[1]) + (u[2] + u[3])) + ((u[4] + u[5]) + (u[6] + u[7]));
-    v_sum = ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
-  }
+/// one sin/cos per leg instead of one sine per relation. The law in two parts, called by the
+/// single controller (legs as lanes: a dense sum over every j, as a tree) and by the batch
+/// (controllers as lanes: a sum over the pattern's relations, the j with A_ij or B_ij ≠ 0):
+/// SineOrderingPair is the (i, j) term of both sums, SineOrderingVelocity combines the sums.
+/// T: `double` or a simd::Vec; W: the weights' type (a T, or a double broadcast), 1/time.
+template <class T, class W>
+GAITGEN_SIMD_INLINE void SineOrderingPair(W a, W b, T sin_j, T cos_j, T& u, T& v) {
+  u = a * cos_j + b * sin_j;
+  v = a * sin_j - b * cos_j;
+}
+/// φ̇_i = gain (cos φ_i · u + sin φ_i · v) from the sums u and v of SineOrderingPair; rad/time.
+template <class T>
+GAITGEN_SIMD_INLINE T SineOrderingVelocity(double gain, T sin_i, T cos_i, T u_sum, T v_sum) {
   return gain * (cos_i * u_sum + sin_i * v_sum);
 }
 
-/// SineOrderingVelocity on vectors V of legs (the first L legs, L = 6 or 8; weights of legs past L
+/// Eq. 3's sine form on vectors V of legs (the first L legs, L = 6 or 8; weights of legs past L
 /// must be zero).
 template <class V, int L, int... J>
 GAITGEN_SIMD_INLINE simd::Legs<V, L> SinePhaseVelocityOf(const PhaseOrganizerParams& p, const GaitPattern& g,
@@ -116,12 +100,21 @@ GAITGEN_SIMD_INLINE simd::Legs<V, L> SinePhaseVelocityOf(const PhaseOrganizerPar
   const std::array<V, L> cs = {simd::BroadcastLeg<J, V, L>(cos_phi)...};
   Legs out;
   for (int c = 0; c < Legs::kChunks; ++c) {
-    std::array<V, L> a, b;
-    for (int j = 0; j < L; ++j) {
-      a[j] = simd::LoadPaddedChunk<V>(g.sin_weight[j], c);
-      b[j] = simd::LoadPaddedChunk<V>(g.cos_weight[j], c);
+    // The L terms of each sum independently, then added as a tree (depth, not count, matters);
+    // zero weights (no relation) add exactly zero.
+    std::array<V, L> u, v;
+    for (int j = 0; j < L; ++j)
+      SineOrderingPair<V, V>(simd::LoadPaddedChunk<V>(g.sin_weight[j], c), simd::LoadPaddedChunk<V>(g.cos_weight[j], c), sn[j],
+                             cs[j], u[j], v[j]);
+    V u_sum, v_sum;
+    if constexpr (L == 6) {
+      u_sum = ((u[0] + u[1]) + (u[2] + u[3])) + (u[4] + u[5]);
+      v_sum = ((v[0] + v[1]) + (v[2] + v[3])) + (v[4] + v[5]);
+    } else {
+      u_sum = ((u[0] + u[1]) + (u[2] + u[3])) + ((u[4] + u[5]) + (u[6] + u[7]));
+      v_sum = ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
     }
-    out.chunk[c] = SineOrderingVelocity<V, V, L>(p.gain, a, b, sin_phi.chunk[c], cos_phi.chunk[c], sn, cs);
+    out.chunk[c] = SineOrderingVelocity<V>(p.gain, sin_phi.chunk[c], cos_phi.chunk[c], u_sum, v_sum);
   }
   return out;
 }

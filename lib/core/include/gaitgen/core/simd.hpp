@@ -169,6 +169,12 @@ GAITGEN_SIMD_INLINE MaskOf<V> AndNot(MaskOf<V> a, MaskOf<V> b) {
   if constexpr (kIsScalar<V>) return a && !b;
   else return a & ~b;
 }
+/// Per lane: a and b (masks).
+template <class V>
+GAITGEN_SIMD_INLINE MaskOf<V> And(MaskOf<V> a, MaskOf<V> b) {
+  if constexpr (kIsScalar<V>) return a && b;
+  else return a & b;
+}
 /// Per lane: a or b (masks).
 template <class V>
 GAITGEN_SIMD_INLINE MaskOf<V> Or(MaskOf<V> a, MaskOf<V> b) {
