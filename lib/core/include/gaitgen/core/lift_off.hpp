@@ -17,8 +17,8 @@ namespace gaitgen {
 /// The rule for one leg: a trigger where the output was rising (`rising`), is not any more
 /// (out ≤ previous), peaked at least `floor` and was `armed`; the leg disarms on its trigger and
 /// re-arms once its output is below `rearm`. Updates `rising` and `armed`, returns the trigger.
-/// The one lift-off law: StepLiftOffTriggers (T = double, one leg at a time) and the batch (T a
-/// vector of controllers) call it. Outputs, floor and rearm are output levels in (0, 1].
+/// The lift-off law on masks: the batch calls it on vectors of controllers; StepLiftOffTriggers
+/// applies the same rule to bit sets of legs. Outputs, floor and rearm are output levels in (0, 1].
 template <class T>
 GAITGEN_SIMD_INLINE simd::MaskOf<T> LiftOffTrigger(T out, T previous, T floor, double rearm, simd::MaskOf<T>& rising,
                                                    simd::MaskOf<T>& armed) {
@@ -42,16 +42,20 @@ inline std::uint8_t StepLiftOffTriggers(double threshold, double rearm, const Le
   double largest = previous[0];
   for (int i = 1; i < L; ++i) largest = previous[i] > largest ? previous[i] : largest;
   const double floor = threshold > dominance * largest ? threshold : dominance * largest;
-  std::uint8_t now_rising = 0, now_armed = armed, triggers = 0;
+  // LiftOffTrigger on bit sets, one leg per bit: the same rule (the batch agreement tests compare
+  // every trigger), written on bits because converting each leg's bits to masks and back cost
+  // 13–17% of the learning run's instructions (the perf gate's learn workloads).
+  std::uint8_t now_rising = 0, triggers = 0;
   for (int i = 0; i < L; ++i) {
     const auto bit = static_cast<std::uint8_t>(1u << i);
-    bool leg_rising = (rising & bit) != 0, leg_armed = (armed & bit) != 0;
-    if (LiftOffTrigger<double>(out[i], previous[i], floor, rearm, leg_rising, leg_armed)) triggers |= bit;
-    if (leg_rising) now_rising |= bit;
-    now_armed = static_cast<std::uint8_t>(leg_armed ? (now_armed | bit) : (now_armed & ~bit));
+    if (out[i] > previous[i]) now_rising |= bit;
+    else if ((rising & bit) != 0 && (armed & bit) != 0 && previous[i] >= floor) {
+      triggers |= bit;
+      armed = static_cast<std::uint8_t>(armed & ~bit);
+    }
+    if (out[i] < rearm) armed |= bit;
   }
   rising = now_rising;
-  armed = now_armed;
   return triggers;
 }
 
