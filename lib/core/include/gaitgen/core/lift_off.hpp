@@ -10,8 +10,24 @@
 #include <cstdint>
 
 #include "gaitgen/core/gait_pattern.hpp"
+#include "gaitgen/core/simd.hpp"
 
 namespace gaitgen {
+
+/// The rule for one leg: a trigger where the output was rising (`rising`), is not any more
+/// (out ≤ previous), peaked at least `floor` and was `armed`; the leg disarms on its trigger and
+/// re-arms once its output is below `rearm`. Updates `rising` and `armed`, returns the trigger.
+/// The lift-off law on masks: the batch calls it on vectors of controllers; StepLiftOffTriggers
+/// applies the same rule to bit sets of legs. Outputs, floor and rearm are output levels in (0, 1].
+template <class T>
+GAITGEN_SIMD_INLINE simd::MaskOf<T> LiftOffTrigger(T out, T previous, T floor, double rearm, simd::MaskOf<T>& rising,
+                                                   simd::MaskOf<T>& armed) {
+  const simd::MaskOf<T> up = out > previous;
+  const simd::MaskOf<T> trigger = simd::AndNot<T>(simd::And<T>(simd::And<T>(rising, armed), previous >= floor), up);
+  armed = simd::Or<T>(out < rearm, simd::AndNot<T>(armed, trigger));
+  rising = up;
+  return trigger;
+}
 
 /// One step of the rule for the outputs `out` (this step) after `previous` (the last step).
 /// `rising` (bit i: leg i's output rose on the last step) and `armed` (bit i: leg i may trigger)
@@ -26,6 +42,9 @@ inline std::uint8_t StepLiftOffTriggers(double threshold, double rearm, const Le
   double largest = previous[0];
   for (int i = 1; i < L; ++i) largest = previous[i] > largest ? previous[i] : largest;
   const double floor = threshold > dominance * largest ? threshold : dominance * largest;
+  // LiftOffTrigger on bit sets, one leg per bit: the same rule (the batch agreement tests compare
+  // every trigger), written on bits because converting each leg's bits to masks and back cost
+  // 13–17% of the learning run's instructions (the perf gate's learn workloads).
   std::uint8_t now_rising = 0, triggers = 0;
   for (int i = 0; i < L; ++i) {
     const auto bit = static_cast<std::uint8_t>(1u << i);
