@@ -41,7 +41,7 @@ constexpr std::uint64_t kSeed = 1;
 template <class Cpg>
 Controller<Cpg> MakeWarmController(std::uint64_t seed, int warmup) {
   const CpgKind kind = Cpg::kKind;
-  AnyController any = MakeController(kind, DefaultConfig(kind, Gait::kTripod), seed);
+  AnyController any = MakeController(kind, MakeConfig(kind, Gait::kTripod, Preset::kProject), seed);
   auto c = std::get<Controller<Cpg>>(any);
   for (int k = 0; k < warmup; ++k) c.Step(kDt);
   return c;
@@ -217,7 +217,7 @@ void BM_ControllerStepIsa(benchmark::State& st, SimdIsa isa) {
 }
 
 void BM_AnyControllerStep(benchmark::State& st, CpgKind kind) {
-  AnyController c = MakeController(kind, DefaultConfig(kind, Gait::kTripod), kSeed);
+  AnyController c = MakeController(kind, MakeConfig(kind, Gait::kTripod, Preset::kProject), kSeed);
   for (int k = 0; k < kWarmupSteps; ++k) StepController(c, kDt);
   for (auto _ : st) {
     StepController(c, kDt);
@@ -244,7 +244,7 @@ void BM_LearningRun(benchmark::State& st) {
 template <class Cpg>
 void BM_ControllerBatchOf(benchmark::State& st, int n, BatchIsa isa) {
   const CpgKind kind = Cpg::kKind;
-  const ControllerConfig config = DefaultConfig(kind, Gait::kTripod);
+  const ControllerConfig config = MakeConfig(kind, Gait::kTripod, Preset::kProject);
   ControllerBatch<Cpg> batch(std::get<Controller<Cpg>>(MakeController(kind, config, kSeed)).params, n);
   batch.set_isa(isa);
   st.SetLabel(BatchIsaName(batch.isa()));

@@ -461,7 +461,7 @@ Event ParseEvent(const Reader& r, const YAML::Node& n, const std::string& field,
 /// The configuration of `sc`'s variant, or without one of its preset (before `init:`).
 ControllerConfig BaseConfig(const Scenario& sc) {
   const ControllerVariant* v = sc.variant.empty() ? nullptr : FindControllerVariant(sc.variant);
-  return v != nullptr ? v->config(sc.cpg, sc.gait) : DefaultConfig(sc.cpg, sc.gait, sc.preset);
+  return v != nullptr ? v->config(sc.cpg, sc.gait) : MakeConfig(sc.cpg, sc.gait, sc.preset);
 }
 
 /// A scenario's field `key`, its own or the suite's default (Field), with the field's name for

@@ -28,13 +28,13 @@ namespace {
 
 TEST(Allocation, ControllerStepsAllocateNothing) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
-    for (Preset preset : {Preset::kDefault, Preset::kRobust}) {
-      AnyController x = MakeController(kind, DefaultConfig(kind, Gait::kWave, preset), 1);
+    for (Preset preset : {Preset::kProject, Preset::kRobust}) {
+      AnyController x = MakeController(kind, MakeConfig(kind, Gait::kWave, preset), 1);
       // Van der Pol learns first and then drops ζ to 1, so the robust preset's pivot re-anchors
       // inside the counted steps (seed 3 strands its pivot; tests/core/robust_preset_test.cpp).
       const bool drop = kind == CpgKind::kVanDerPol;
       if (drop) {
-        x = MakeController(kind, DefaultConfig(kind, Gait::kWave, preset), 3);
+        x = MakeController(kind, MakeConfig(kind, Gait::kWave, preset), 3);
         for (int k = 0; k < 60000; ++k) StepController(x, 0.01);
         SetParameter(x, "zeta", 1.0);
       }
@@ -59,7 +59,7 @@ TEST(Allocation, NLegControllersAndLegMasksAllocateNothing) {
   // Four and eight legs, and a leg mask set and cleared between steps (what the world does when a
   // leg fails and comes back), with the convergence detector judging every step.
   for (const GaitPattern& pattern : {*MakeNamedGaitPattern(4, Gait::kWalk), *MakeNamedGaitPattern(8, Gait::kWave)}) {
-    AnyController x = MakeController(CpgKind::kMatsuoka, DefaultConfig(CpgKind::kMatsuoka, pattern), 1);
+    AnyController x = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, pattern, Preset::kProject), 1);
     ConvergenceDetector d;
     const long before = g_allocations.load();
     for (int k = 0; k < 6000; ++k) {
@@ -74,7 +74,7 @@ TEST(Allocation, NLegControllersAndLegMasksAllocateNothing) {
 
 TEST(Allocation, ReferenceControllerStepsAllocateNothing) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
-    ReferenceController r = MakeReferenceController(kind, DefaultConfig(kind, Gait::kWave), 1);
+    ReferenceController r = MakeReferenceController(kind, MakeConfig(kind, Gait::kWave, Preset::kProject), 1);
     const long before = g_allocations.load();
     // Through every stage: measuring, placing, placed, a gait switch and a recalibration.
     for (int k = 0; k < 12000; ++k) {

@@ -179,7 +179,7 @@ TEST(RunScenario, IcrViolationsAreSplitIntoTransientRecoveryAndConvergedGait) {
 /// A world run with events is paired with a control run: the same seed and learned start, no
 /// events. An event that changes nothing (κ set to its own value) loses exactly nothing.
 TEST(RunScenario, WorldRunsArePairedWithAControlRunOfTheSameStart) {
-  const double kappa = DefaultConfig(CpgKind::kMatsuoka, Gait::kTripod).learner.frequency.kappa;
+  const double kappa = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject).learner.frequency.kappa;
   const Scenario sc = Parse(fmt::format("suite: t\nscenarios:\n  - {{name: a, cpg: matsuoka, mode: world, duration: 20, "
                                         "events: [{{at: 10, set: {{kappa: {}}}}}]}}\n", kappa));
   const RunResult r = RunScenario(sc, 2, 0, "", "");

@@ -317,7 +317,7 @@ TEST(ParseSuite, ParameterRangesAreTheControllersRanges) {
   // What the parser accepts, SetParameter accepts: the boundary values of the one table.
   const Suite s = ParseSuite("suite: x\nscenarios:\n  - {name: a, cpg: coupled-matsuoka, set: {beta1: 0, coupling: 0, tonic: 0}}\n", "ok.yaml");
   ASSERT_EQ(s.scenarios[0].initial_parameters.size(), 3u);
-  AnyController c = MakeController(CpgKind::kCoupledMatsuoka, DefaultConfig(CpgKind::kCoupledMatsuoka, Gait::kTripod), 1);
+  AnyController c = MakeController(CpgKind::kCoupledMatsuoka, MakeConfig(CpgKind::kCoupledMatsuoka, Gait::kTripod, Preset::kProject), 1);
   for (const auto& [name, value] : s.scenarios[0].initial_parameters) EXPECT_TRUE(SetParameter(c, name, value)) << name;
 }
 

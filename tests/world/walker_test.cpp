@@ -302,7 +302,7 @@ TEST(Walker, LiftsOffOnExactlyTheControllersTriggersEvenWithSeveralControllerSte
 
 /// One threshold: the world's controller has the core's trigger rule unchanged.
 TEST(Walker, UsesTheCoresTriggerThreshold) {
-  const ControllerConfig core = DefaultConfig(CpgKind::kMatsuoka, Gait::kTransition);
+  const ControllerConfig core = MakeConfig(CpgKind::kMatsuoka, Gait::kTransition, Preset::kProject);
   const WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTransition, 1);
   EXPECT_EQ(c.controller.learner.trigger_threshold, core.learner.trigger_threshold);
   EXPECT_EQ(c.controller.learner.trigger_rearm, core.learner.trigger_rearm);

@@ -140,7 +140,7 @@ double DefaultCpgTimePerSecond(CpgKind cpg) {
   return 2.0;
 }
 
-ControllerConfig WalkControllerConfig(CpgKind cpg, Gait gait, Preset preset) { return DefaultConfig(cpg, gait, preset); }
+ControllerConfig WalkControllerConfig(CpgKind cpg, Gait gait, Preset preset) { return MakeConfig(cpg, gait, preset); }
 
 WalkConfig MakeWalkConfig(CpgKind cpg, Gait gait, std::uint64_t seed) {
   WalkConfig c;

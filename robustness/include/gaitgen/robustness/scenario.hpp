@@ -153,7 +153,7 @@ struct Scenario {
   std::string description;
   CpgKind cpg = CpgKind::kMatsuoka;
   Gait gait = Gait::kTripod;
-  Preset preset = Preset::kDefault;
+  Preset preset = Preset::kProject;
   /// The controller variant (controller_variants.hpp) this scenario runs, "" for none: then the
   /// controller is the self-organising one with `preset`. A suite scenario with
   /// `variants: [a, b, ...]` becomes one scenario per variant, named `NAME.VARIANT`, each with its
@@ -216,7 +216,7 @@ struct Suite {
 };
 
 /// The controller configuration a run of `sc` starts from: its variant's (ControllerVariant::config)
-/// or, without a variant, DefaultConfig(cpg, gait, preset); with the scenario's `init`.
+/// or, without a variant, MakeConfig(cpg, gait, preset); with the scenario's `init`.
 ControllerConfig ScenarioConfig(const Scenario& sc);
 
 /// Parses a suite from `text`; `source` names it in messages. Throws ScenarioError.

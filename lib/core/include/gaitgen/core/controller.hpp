@@ -230,15 +230,6 @@ ControllerConfig MakeConfig(CpgKind kind, Gait gait, Preset preset);
 /// The same with any pattern (N legs, a duty factor, a leg mask: gait_pattern.hpp).
 ControllerConfig MakeConfig(CpgKind kind, const GaitPattern& pattern, Preset preset);
 
-/// MakeConfig under the name it had before the presets were named; kept so code written against
-/// it still builds. New code calls MakeConfig with the preset it means.
-inline ControllerConfig DefaultConfig(CpgKind kind, Gait gait, Preset preset = Preset::kProject) {
-  return MakeConfig(kind, gait, preset);
-}
-inline ControllerConfig DefaultConfig(CpgKind kind, const GaitPattern& pattern, Preset preset = Preset::kProject) {
-  return MakeConfig(kind, pattern, preset);
-}
-
 /// A controller of `kind` with its learner drawn from `seed`.
 AnyController MakeController(CpgKind kind, const ControllerConfig& config, std::uint64_t seed);
 

@@ -38,9 +38,6 @@ enum class Preset {
   /// kProject plus the mechanisms that keep the gait (trigger_dominance 0.8, reanchor_periods 2,
   /// kappa_relative 0.5; docs/choices.md, "The robust preset").
   kRobust,
-  /// The name kProject had before the registry; kept so code written against it still builds.
-  /// New code says kProject.
-  kDefault = kProject,
 };
 
 /// The name a command line, a suite file and a JSON document use: "paper", "default", "robust".

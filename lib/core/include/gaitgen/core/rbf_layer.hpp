@@ -17,7 +17,7 @@ namespace gaitgen {
 struct RbfLayerParams {
   /// ψ: state-space RBF width of φ(y; w) (§3), 1/state², > 0. Used by the leg outputs and by the
   /// pivot activation p_sig. Not given by the paper; the default depends on the CPG's scale
-  /// (DefaultConfig in controller.hpp; docs/choices.md).
+  /// (the parameter registry, parameters.hpp; docs/choices.md).
   double psi = 10.0;
   /// ψ_φ: phase-space width of the target signals p_i (eq. 2), 1/rad², > 0. Not given by the paper.
   double psi_phase = 20.0;

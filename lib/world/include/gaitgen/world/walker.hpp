@@ -99,10 +99,10 @@ enum class WalkMode {
 std::string_view WalkModeName(WalkMode mode);
 std::optional<WalkMode> ParseWalkMode(std::string_view name);
 
-/// The controller configuration a walk uses: gaitgen::DefaultConfig(cpg, gait, preset). The world
+/// The controller configuration a walk uses: gaitgen::MakeConfig(cpg, gait, preset). The world
 /// lifts a leg on exactly the controller's own lift-off triggers (the core's rule and threshold,
 /// LearnerParams::trigger_threshold): no threshold or filter of its own.
-ControllerConfig WalkControllerConfig(CpgKind cpg, Gait gait, Preset preset = Preset::kDefault);
+ControllerConfig WalkControllerConfig(CpgKind cpg, Gait gait, Preset preset = Preset::kProject);
 
 /// Everything that defines one walk.
 struct WalkConfig {
