@@ -58,7 +58,7 @@ add_subdirectory(lib/io)
 if(GAITGEN_BUILD_WORLD)
   add_subdirectory(lib/world)
 endif()
-add_subdirectory(robustness)
+add_subdirectory(lib/robustness)
 add_subdirectory(app)
 # The Python package gaitgen (pybind11), when pybind11 is installed.
 add_subdirectory(python)

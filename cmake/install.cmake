@@ -25,7 +25,7 @@ install(TARGETS ${GAITGEN_EXPORTED_TARGETS} EXPORT gaitgenTargets
 install(TARGETS gaitgen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 
 # Public headers, one tree per layer, and the generated version header.
-set(GAITGEN_HEADER_DIRS lib/core/include lib/io/include robustness/include)
+set(GAITGEN_HEADER_DIRS lib/core/include lib/io/include lib/robustness/include)
 if(GAITGEN_HAVE_WORLD)
   list(APPEND GAITGEN_HEADER_DIRS lib/world/include)
 endif()

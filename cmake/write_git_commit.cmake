@@ -1,6 +1,6 @@
 # Writes OUT, a header defining GAITGEN_GIT_COMMIT as the source tree's commit (short hash, with
 # "+dirty" when the work tree has uncommitted changes, "unknown" outside git). Run at every build
-# (robustness/CMakeLists.txt), so results name the commit they were built from, not the one CMake
+# (lib/robustness/CMakeLists.txt), so results name the commit they were built from, not the one CMake
 # was configured at; the file is rewritten only when the text changes, so nothing recompiles then.
 execute_process(COMMAND git -C "${SOURCE_DIR}" describe --always --dirty=+dirty --abbrev=7
   OUTPUT_VARIABLE commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE status)

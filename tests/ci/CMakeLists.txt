@@ -28,11 +28,11 @@ set_tests_properties(ci.templates_broken_are_rejected PROPERTIES WILL_FAIL TRUE)
 add_test(NAME ci.perf_history COMMAND ${PROJECT_SOURCE_DIR}/tests/ci/check-perf-history ${CMAKE_CURRENT_BINARY_DIR}/perf-history-test)
 set_tests_properties(ci.templates ci.templates_broken_are_rejected ci.perf_history PROPERTIES LABELS ci TIMEOUT 180)
 
-# gaitgen with a recovery regression compiled in (robustness/src/run.cpp under
+# gaitgen with a recovery regression compiled in (lib/robustness/src/run.cpp under
 # GAITGEN_INJECTED_RECOVERY_REGRESSION: every event also cuts kappa to a third), for the robustness
 # gate's test (robustness_gate_test.cpp). Its run.cpp object takes the place of the library's; the
 # app sources compile with gaitgen's own flags.
-add_library(robustness_run_regressed OBJECT ${PROJECT_SOURCE_DIR}/robustness/src/run.cpp)
+add_library(robustness_run_regressed OBJECT ${PROJECT_SOURCE_DIR}/lib/robustness/src/run.cpp)
 target_compile_definitions(robustness_run_regressed PRIVATE GAITGEN_INJECTED_RECOVERY_REGRESSION=1)
 target_link_libraries(robustness_run_regressed PRIVATE gaitgen::robustness fmt::fmt gaitgen_warnings)
 get_target_property(gaitgen_app_sources gaitgen SOURCES)

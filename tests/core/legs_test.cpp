@@ -23,7 +23,7 @@ constexpr long kLearnSteps = 20000;
 constexpr double kJudgeTime = 400.0;
 
 /// A Matsuoka controller on `pattern` from `seed`, its CPG state kicked uniformly in ±0.5 per
-/// component as the suite's `random_cpg_state: 0.5` does (robustness/src/run.cpp).
+/// component as the suite's `random_cpg_state: 0.5` does (lib/robustness/src/run.cpp).
 AnyController RandomStart(const GaitPattern& pattern, std::uint64_t seed) {
   AnyController c = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, pattern, Preset::kProject), seed);
   Rng rng(seed ^ 0xC2B2AE3D27D4EB4Full);

@@ -1,6 +1,6 @@
 // libFuzzer target for the scenario parser: any input must either parse or throw ScenarioError
 // (with a "source:line:" message); anything else — another exception, a crash, a sanitizer
-// report — is a bug. Build and run: robustness/fuzz/run-fuzz.sh SECONDS.
+// report — is a bug. Build and run: lib/robustness/fuzz/run-fuzz.sh SECONDS.
 
 #include <cstddef>
 #include <cstdint>

@@ -1,7 +1,7 @@
 // libFuzzer target for the results.json reader that `merge` and the report use: any input must
 // either fail to parse as JSON, or be rejected by ValidateResults with a "fuzz.json:" message, or
 // pass and then be summarised without any exception. Anything else (another exception, a crash,
-// a sanitizer report) is a bug. Build and run: robustness/fuzz/run-fuzz.sh SECONDS.
+// a sanitizer report) is a bug. Build and run: lib/robustness/fuzz/run-fuzz.sh SECONDS.
 
 #include <cstddef>
 #include <cstdint>

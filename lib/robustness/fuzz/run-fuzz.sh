@@ -1,13 +1,13 @@
 #!/bin/bash
 # Builds the fuzzers with clang (libFuzzer + ASan + UBSan) and runs them, splitting the time:
 # the scenario parser (suite YAML) and the results.json reader (what `merge` and the report read).
-#   robustness/fuzz/run-fuzz.sh [SECONDS=60] [BUILD_DIR=build/fuzz]
+#   lib/robustness/fuzz/run-fuzz.sh [SECONDS=60] [BUILD_DIR=build/fuzz]
 # SECONDS is the total; each target gets half. Seeds the corpora with the shipped suites and a
 # real results.json; exits non-zero when a fuzzer finds a crash (the reproducer is left in
 # BUILD_DIR/fuzz-artifacts/).
 set -euo pipefail
 seconds=${1:-60}
-root=$(cd "$(dirname "$0")/../.." && pwd)
+root=$(cd "$(dirname "$0")/../../.." && pwd)
 build=${2:-$root/build/fuzz}
 cxx=${CXX_FUZZ:-$(command -v clang++-14 || command -v clang++ || true)}
 cc=${CC_FUZZ:-$(command -v clang-14 || command -v clang || true)}
@@ -24,7 +24,7 @@ artifacts=$build/fuzz-artifacts
 mkdir -p "$artifacts" "$build/fuzz-corpus" "$build/fuzz-corpus-results"
 cp "$root"/robustness/suites/*.yaml "$build/fuzz-corpus"/
 # A small real results.json (a controller-only suite, one traced run with an event).
-cp "$root"/robustness/fuzz/corpus-results/*.json "$build/fuzz-corpus-results"/
+cp "$root"/lib/robustness/fuzz/corpus-results/*.json "$build/fuzz-corpus-results"/
 
 echo "run-fuzz.sh: scenario parser, $half s"
 "$build/bin/robustness_scenario_fuzzer" -max_total_time="$half" -max_len=8192 -timeout=10 \
