@@ -1,4 +1,10 @@
 # One test folder per layer; each registers its tests with gtest_discover_tests.
+
+# tests/common/spawn.hpp: starting programs from an argument vector (no shell), for every test
+# folder that runs a binary (cli, ci, robustness).
+add_library(gaitgen_test_spawn INTERFACE)
+target_include_directories(gaitgen_test_spawn INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+
 add_subdirectory(core)
 if(TARGET gaitgen::world)
   add_subdirectory(world)

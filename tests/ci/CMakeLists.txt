@@ -8,7 +8,7 @@ if(GAITGEN_BUILD_BENCHMARKS)
   target_link_libraries(perf_workload_slowed PRIVATE gaitgen::core gaitgen_warnings)
 
   add_executable(ci_tests perf_gate_test.cpp)
-  target_link_libraries(ci_tests PRIVATE GTest::gtest_main gaitgen_warnings)
+  target_link_libraries(ci_tests PRIVATE GTest::gtest_main gaitgen_test_spawn gaitgen_warnings)
   target_compile_definitions(ci_tests PRIVATE
     GAITGEN_PERF_GATE="${PROJECT_SOURCE_DIR}/ci/perf-gate"
     GAITGEN_BUILD_DIR="${CMAKE_BINARY_DIR}"
@@ -44,7 +44,8 @@ target_compile_definitions(gaitgen_recovery_regressed PRIVATE ${gaitgen_app_defi
 target_link_libraries(gaitgen_recovery_regressed PRIVATE ${gaitgen_app_libraries})
 
 add_executable(robustness_gate_tests robustness_gate_test.cpp)
-target_link_libraries(robustness_gate_tests PRIVATE gaitgen::robustness gaitgen::io GTest::gtest_main fmt::fmt gaitgen_warnings)
+target_link_libraries(robustness_gate_tests PRIVATE gaitgen::robustness gaitgen::io GTest::gtest_main fmt::fmt gaitgen_test_spawn
+                      gaitgen_warnings)
 target_compile_definitions(robustness_gate_tests PRIVATE
   GAITGEN_BINARY="$<TARGET_FILE:gaitgen>"
   GAITGEN_REGRESSED_BINARY="$<TARGET_FILE:gaitgen_recovery_regressed>"

@@ -3,7 +3,7 @@ add_executable(cli_tests learn_cli_test.cpp legs_cli_test.cpp output_cli_test.cp
 # parameters_cli_test.cpp compares the command line's messages and JSON with the registry's and
 # the suite parser's.
 target_link_libraries(cli_tests PRIVATE gaitgen::core gaitgen::io gaitgen::robustness GTest::gtest_main nlohmann_json::nlohmann_json
-                      gaitgen_warnings)
+                      gaitgen_test_spawn gaitgen_warnings)
 target_compile_definitions(cli_tests PRIVATE GAITGEN_BINARY="$<TARGET_FILE:gaitgen>"
                            GAITGEN_CLI_HAS_WALK=$<BOOL:${GAITGEN_BUILD_WORLD}>)
 add_dependencies(cli_tests gaitgen)

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "cli_runner.hpp"
+#include "spawn.hpp"
 
 namespace gaitgen::testing {
 namespace {
@@ -23,7 +23,7 @@ fs::path TempDir() {
 }
 
 TEST(LearnCli, JsonHasTheDocumentedFieldsAndAConvergedResult) {
-  const CliResult r = RunGaitgen({"learn", "--cpg", "matsuoka", "--gait", "transition", "--seed", "3", "--json", "-"});
+  const ProgramResult r = RunGaitgen({"learn", "--cpg", "matsuoka", "--gait", "transition", "--seed", "3", "--json", "-"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_TRUE(j["learned"]["a"].is_number());
@@ -43,7 +43,7 @@ TEST(LearnCli, JsonHasTheDocumentedFieldsAndAConvergedResult) {
 }
 
 TEST(LearnCli, ZetaReachesTheVanDerPolOscillator) {
-  const CliResult r = RunGaitgen({"learn", "--cpg", "vdp", "--zeta", "1", "--json", "-"});
+  const ProgramResult r = RunGaitgen({"learn", "--cpg", "vdp", "--zeta", "1", "--json", "-"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["config"]["cpg_params"]["zeta"], 1.0);
@@ -51,7 +51,7 @@ TEST(LearnCli, ZetaReachesTheVanDerPolOscillator) {
 }
 
 TEST(LearnCli, PaperPresetAndOrderingAreRecorded) {
-  const CliResult r = RunGaitgen({"learn", "--preset", "paper", "--json", "-"});
+  const ProgramResult r = RunGaitgen({"learn", "--preset", "paper", "--json", "-"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["config"]["ordering"], "paper");
@@ -60,12 +60,12 @@ TEST(LearnCli, PaperPresetAndOrderingAreRecorded) {
 }
 
 TEST(LearnCli, IsaIsRecordedAndEveryPathLearnsTheSameToRounding) {
-  const CliResult generic = RunGaitgen({"learn", "--isa", "generic", "--seed", "5", "--json", "-"});
+  const ProgramResult generic = RunGaitgen({"learn", "--isa", "generic", "--seed", "5", "--json", "-"});
   ASSERT_EQ(generic.exit_code, 0) << generic.err;
   const auto g = nlohmann::json::parse(generic.out);
   EXPECT_EQ(g["isa"], "generic");
   for (const char* isa : {"best", "avx2", "avx512"}) {
-    const CliResult r = RunGaitgen({"learn", "--isa", isa, "--seed", "5", "--json", "-"});
+    const ProgramResult r = RunGaitgen({"learn", "--isa", isa, "--seed", "5", "--json", "-"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_TRUE(j["isa"] == "generic" || j["isa"] == "avx2" || j["isa"] == "avx512") << j["isa"];
@@ -76,7 +76,7 @@ TEST(LearnCli, IsaIsRecordedAndEveryPathLearnsTheSameToRounding) {
 
 TEST(LearnCli, TraceIsACsvWithOneRowPerStep) {
   const fs::path trace = TempDir() / "trace.csv";
-  const CliResult r = RunGaitgen({"learn", "--iterations", "500", "--trace", trace.string()});
+  const ProgramResult r = RunGaitgen({"learn", "--iterations", "500", "--trace", trace.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(trace);
   std::string header;
@@ -105,7 +105,7 @@ TEST_P(LearnCliBadInput, ExitsTwoNamingFlagAndValueAndWritesNothing) {
   std::vector<std::string> args = {"learn"};
   args.insert(args.end(), GetParam().args.begin(), GetParam().args.end());
   args.insert(args.end(), {"--json", out.string()});
-  const CliResult r = RunGaitgen(args);
+  const ProgramResult r = RunGaitgen(args);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(GetParam().must_mention), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
@@ -128,7 +128,7 @@ INSTANTIATE_TEST_SUITE_P(Flags, LearnCliBadInput,
                          [](const auto& test_info) { return test_info.param.name; });
 
 TEST(LearnCli, UnwritableJsonPathFailsWithItsName) {
-  const CliResult r = RunGaitgen({"learn", "--iterations", "10", "--json", "/nonexistent-dir/x.json"});
+  const ProgramResult r = RunGaitgen({"learn", "--iterations", "10", "--json", "/nonexistent-dir/x.json"});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("/nonexistent-dir/x.json"), std::string::npos) << r.err;
 }
@@ -144,7 +144,7 @@ TEST(LearnCli, RandomCpgStateReproducesTheSuitesRun) {
                           "    duration: 20\n    seeds: {first: 106, count: 1}\n    random_cpg_state: 0.5\n";
   const fs::path out = dir / "out";
   fs::remove_all(out);
-  const CliResult suite_run = RunGaitgen({"robustness", "--suite", suite.string(), "--out", out.string()});
+  const ProgramResult suite_run = RunGaitgen({"robustness", "--suite", suite.string(), "--out", out.string()});
   ASSERT_NE(suite_run.exit_code, 2) << suite_run.err;  // the run's verdict does not matter here
   std::ifstream results(out / "results.json");
   const auto j = nlohmann::json::parse(results);
@@ -154,13 +154,13 @@ TEST(LearnCli, RandomCpgStateReproducesTheSuitesRun) {
                                           "106",   "--iterations", "2000",     "--json", "-"};
   std::vector<std::string> kicked_args = learn;
   kicked_args.insert(kicked_args.end(), {"--random-cpg-state", "0.5"});
-  const CliResult kicked = RunGaitgen(kicked_args);
+  const ProgramResult kicked = RunGaitgen(kicked_args);
   ASSERT_EQ(kicked.exit_code, 0) << kicked.err;
   const auto k = nlohmann::json::parse(kicked.out);
   EXPECT_EQ(k["learned"]["a"].get<double>(), suite_a);
   EXPECT_EQ(k["random_cpg_state"], 0.5);
   EXPECT_NE(kicked.err.find("random CPG state"), std::string::npos) << kicked.err;
-  const CliResult fixed = RunGaitgen(learn);
+  const ProgramResult fixed = RunGaitgen(learn);
   ASSERT_EQ(fixed.exit_code, 0) << fixed.err;
   EXPECT_NE(nlohmann::json::parse(fixed.out)["learned"]["a"].get<double>(), suite_a);
   fs::remove_all(dir);
@@ -168,7 +168,7 @@ TEST(LearnCli, RandomCpgStateReproducesTheSuitesRun) {
 
 TEST(LearnCli, RandomCpgStateMustBeAFiniteNonNegativeNumber) {
   for (const char* bad : {"-1", "nan", "inf", "x"}) {
-    const CliResult r = RunGaitgen({"learn", "--random-cpg-state", bad});
+    const ProgramResult r = RunGaitgen({"learn", "--random-cpg-state", bad});
     EXPECT_EQ(r.exit_code, 2) << bad;
     EXPECT_NE(r.err.find("--random-cpg-state"), std::string::npos) << r.err;
   }

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "cli_runner.hpp"
+#include "spawn.hpp"
 
 namespace gaitgen::testing {
 namespace {
@@ -16,7 +16,7 @@ nlohmann::json Learn(const std::vector<std::string>& args) {
   std::vector<std::string> all = {"learn", "--cpg", "matsuoka"};
   all.insert(all.end(), args.begin(), args.end());
   all.insert(all.end(), {"--json", "-"});
-  const CliResult r = RunGaitgen(all);
+  const ProgramResult r = RunGaitgen(all);
   EXPECT_EQ(r.exit_code, 0) << ::testing::PrintToString(args) << "\n" << r.err;
   return nlohmann::json::parse(r.out);
 }
@@ -99,7 +99,7 @@ TEST(LegsCli, BadValuesNameTheFlagTheValueAndWhatWasExpected) {
                        Bad{{"--legs", "4", "--legs-lost", "0,1,2,3"}, "--legs-lost", "0,1,2,3", "no leg would be left"}}) {
     std::vector<std::string> all = {"learn", "--iterations", "10"};
     all.insert(all.end(), b.args.begin(), b.args.end());
-    const CliResult r = RunGaitgen(all);
+    const ProgramResult r = RunGaitgen(all);
     const std::string args = ::testing::PrintToString(b.args);
     EXPECT_EQ(r.exit_code, 2) << args;
     EXPECT_NE(r.err.find(b.flag), std::string::npos) << args << ": " << r.err;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "cli_runner.hpp"
+#include "spawn.hpp"
 
 namespace gaitgen::testing {
 namespace {
@@ -22,7 +22,7 @@ class NumbersCli : public ::testing::TestWithParam<BadNumber> {};
 
 TEST_P(NumbersCli, ExitsTwoNamingFlagValueAndRange) {
   if (!GAITGEN_CLI_HAS_WALK && GetParam().args.front() == "walk") GTEST_SKIP() << "this build has no world, so no walk";
-  const CliResult r = RunGaitgen(GetParam().args);
+  const ProgramResult r = RunGaitgen(GetParam().args);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find(GetParam().must_mention), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("stod"), std::string::npos) << r.err;
@@ -58,9 +58,9 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(NumbersCli, SlurmIndexBelowTheArraysMinimumIsBadInput) {
   const std::filesystem::path out = std::filesystem::temp_directory_path() / ("gaitgen-slurm-" + std::to_string(::getpid()));
-  CliOptions options;
+  ProgramOptions options;
   options.env = {{"SLURM_ARRAY_TASK_ID", "0"}, {"SLURM_ARRAY_TASK_COUNT", "2"}, {"SLURM_ARRAY_TASK_MIN", "1"}};
-  const CliResult r = RunGaitgen({"robustness", "--quiet", "--out", out.string()}, options);
+  const ProgramResult r = RunGaitgen({"robustness", "--quiet", "--out", out.string()}, options);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("SLURM_ARRAY_TASK_ID 0 is below SLURM_ARRAY_TASK_MIN 1"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));

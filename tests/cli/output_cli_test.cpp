@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "cli_runner.hpp"
+#include "spawn.hpp"
 
 namespace gaitgen::testing {
 namespace {
@@ -44,7 +44,7 @@ TEST(OutputFiles, DevNullIsWrittenAsAStreamAndStaysADevice) {
   struct stat before {
   }, after{};
   ASSERT_EQ(stat("/dev/null", &before), 0);
-  const CliResult r = RunGaitgen(Short({"--json", "/dev/null", "--trace", "/dev/zero"}));
+  const ProgramResult r = RunGaitgen(Short({"--json", "/dev/null", "--trace", "/dev/zero"}));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   ASSERT_EQ(stat("/dev/null", &after), 0);
   EXPECT_TRUE(S_ISCHR(after.st_mode));
@@ -53,7 +53,7 @@ TEST(OutputFiles, DevNullIsWrittenAsAStreamAndStaysADevice) {
 }
 
 TEST(OutputFiles, DevStdoutCarriesTheJsonAndTheSummaryMovesToStderr) {
-  const CliResult r = RunGaitgen(Short({"--json", "/dev/stdout"}));
+  const ProgramResult r = RunGaitgen(Short({"--json", "/dev/stdout"}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(nlohmann::json::accept(r.out)) << r.out;
   EXPECT_NE(r.err.find("learned a"), std::string::npos) << r.err;
@@ -62,10 +62,10 @@ TEST(OutputFiles, DevStdoutCarriesTheJsonAndTheSummaryMovesToStderr) {
 TEST(OutputFiles, DevNullWorksForAnotherUser) {
   const fs::path setpriv = FindOnPath("setpriv");
   if (::geteuid() != 0 || setpriv.empty()) GTEST_SKIP() << "needs root and setpriv";
-  const CliResult r = RunGaitgen(Short({"--json", "/dev/null"}));  // warm-up: the binary path is readable
+  const ProgramResult r = RunGaitgen(Short({"--json", "/dev/null"}));  // warm-up: the binary path is readable
   ASSERT_EQ(r.exit_code, 0);
-  const CliResult other = RunProgram({setpriv.string(), "--reuid=65534", "--regid=65534", "--clear-groups", GAITGEN_BINARY,
-                                      "learn", "--iterations", "200", "--json", "/dev/null"});
+  const ProgramResult other = RunProgram({setpriv.string(), "--reuid=65534", "--regid=65534", "--clear-groups", GAITGEN_BINARY,
+                                          "learn", "--iterations", "200", "--json", "/dev/null"});
   EXPECT_EQ(other.exit_code, 0) << other.err;
 }
 
@@ -75,7 +75,7 @@ TEST(OutputFiles, AFifoIsWrittenInPlace) {
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
   std::string got;
   std::thread reader([&] { got = Read(fifo); });
-  const CliResult r = RunGaitgen(Short({"--json", fifo.string()}));
+  const ProgramResult r = RunGaitgen(Short({"--json", fifo.string()}));
   reader.join();
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(nlohmann::json::accept(got)) << got;
@@ -90,7 +90,7 @@ TEST(OutputFiles, ASymlinkIsFollowedAndStaysALink) {
   { std::ofstream(d / "target.json") << "old"; }
   fs::permissions(d / "target.json", fs::perms(0640));
   fs::create_symlink("target.json", d / "link.json");
-  const CliResult r = RunGaitgen(Short({"--json", (d / "link.json").string()}));
+  const ProgramResult r = RunGaitgen(Short({"--json", (d / "link.json").string()}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::is_symlink(d / "link.json"));
   EXPECT_TRUE(nlohmann::json::accept(Read(d / "target.json")));
@@ -103,9 +103,9 @@ TEST(OutputFiles, ASymlinkIsFollowedAndStaysALink) {
 TEST(OutputFiles, ShellMetacharactersInAPathAreTakenLiterally) {
   const fs::path d = Fresh("metachars");
   const std::string name = "a;touch PWNED $(touch PWNED2) `touch PWNED3` | touch PWNED4 > x.json";
-  CliOptions in_d;
+  ProgramOptions in_d;
   in_d.cwd = d;
-  const CliResult r = RunGaitgen(Short({"--json", name}), in_d);
+  const ProgramResult r = RunGaitgen(Short({"--json", name}), in_d);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(nlohmann::json::accept(Read(d / name))) << Read(d / name);
   std::vector<std::string> files;
@@ -132,7 +132,7 @@ TEST_P(OutputRefused, BeforeTheRunWithExitTwoNamingTheFlag) {
     args.push_back(flag);
   }
   // A long run: a refusal after the run would take seconds; before it, it is immediate.
-  const CliResult r = RunGaitgen(args);
+  const ProgramResult r = RunGaitgen(args);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find(GetParam().must_mention), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(d / "nowhere"));
@@ -155,7 +155,7 @@ TEST(OutputFiles, AFileOfAnotherUserIsNotReplaced) {
   const fs::path d = Fresh("owner");
   { std::ofstream(d / "theirs.json") << "theirs"; }
   ASSERT_EQ(chown((d / "theirs.json").c_str(), 65534, 65534), 0);
-  const CliResult r = RunGaitgen(Short({"--json", (d / "theirs.json").string()}));
+  const ProgramResult r = RunGaitgen(Short({"--json", (d / "theirs.json").string()}));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("owned by another user"), std::string::npos) << r.err;
   EXPECT_EQ(Read(d / "theirs.json"), "theirs");
@@ -163,14 +163,14 @@ TEST(OutputFiles, AFileOfAnotherUserIsNotReplaced) {
 }
 
 TEST(OutputFiles, AWriteErrorOnStandardOutputExitsNonZero) {
-  CliOptions to_full;
+  ProgramOptions to_full;
   to_full.stdout_path = "/dev/full";
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"learn", "--iterations", "200"},
         std::vector<std::string>{"learn", "--iterations", "200", "--json", "-"},
         std::vector<std::string>{"walk", "--duration", "0.5", "--learn-iterations", "200"}}) {
     if (!GAITGEN_CLI_HAS_WALK && args.front() == "walk") continue;  // no world, no walk
-    const CliResult r = RunGaitgen(args, to_full);
+    const ProgramResult r = RunGaitgen(args, to_full);
     const std::string cmd = ::testing::PrintToString(args) + " > /dev/full";
     EXPECT_EQ(r.exit_code, 1) << cmd << "\n" << r.err;
     EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << cmd << "\n" << r.err;
@@ -179,7 +179,7 @@ TEST(OutputFiles, AWriteErrorOnStandardOutputExitsNonZero) {
 
 TEST(WorldlessBuild, WalkSaysTheBuildHasNoWorld) {
   if (GAITGEN_CLI_HAS_WALK) GTEST_SKIP() << "this build has the world";
-  const CliResult r = RunGaitgen({"walk", "--duration", "3"});
+  const ProgramResult r = RunGaitgen({"walk", "--duration", "3"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("GAITGEN_BUILD_WORLD=OFF"), std::string::npos) << r.err;
 }

@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "cli_runner.hpp"
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/parameters.hpp"
 #include "gaitgen/io/json.hpp"
 #include "gaitgen/robustness/scenario.hpp"
+#include "spawn.hpp"
 
 namespace gaitgen::testing {
 namespace {
@@ -58,7 +58,7 @@ TEST_P(OneMessage, OnTheCommandLineInASuiteAndThroughTheApi) {
   ASSERT_FALSE(message.empty());
   EXPECT_NE(message.find(b.name), std::string::npos) << message;
   // The command line: exit 2 before anything runs, the flag and then the same message.
-  const CliResult r = RunGaitgen({"learn", "--cpg", std::string(CpgName(b.kind)), "--set", b.name + "=" + b.value});
+  const ProgramResult r = RunGaitgen({"learn", "--cpg", std::string(CpgName(b.kind)), "--set", b.name + "=" + b.value});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("--set " + b.name + "=" + b.value + ": " + message + "\n"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
@@ -107,7 +107,7 @@ TEST(ParametersJson, EverySetFlagReachesTheLearnJson) {
     std::vector<std::string> args = {"learn", "--cpg", std::string(CpgName(kind)), "--iterations", "1", "--json", "-"};
     for (const Parameter& p : Parameters())
       if (AppliesTo(p, kind)) args.insert(args.end(), {"--set", std::string(p.name) + "=" + ValueText(InsideValue(p))});
-    const CliResult r = RunGaitgen(args);
+    const ProgramResult r = RunGaitgen(args);
     ASSERT_EQ(r.exit_code == 0 || r.exit_code == 3, true) << r.err;  // 3: one step of odd values may diverge
     const nlohmann::json j = nlohmann::json::parse(r.out);
     for (const Parameter& p : Parameters())
@@ -118,14 +118,14 @@ TEST(ParametersJson, EverySetFlagReachesTheLearnJson) {
 }
 
 TEST(ParametersCli, TheSetHelpIsTheRegistrys) {
-  const CliResult r = RunGaitgen({"learn", "--help"});
+  const ProgramResult r = RunGaitgen({"learn", "--help"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   for (const Parameter& p : Parameters())
     EXPECT_NE(r.out.find(std::string(p.name) + " in " + RangeText(p)), std::string::npos) << p.name;
 }
 
 TEST(ParametersCli, TheParametersCommandPrintsTheRegistrysTable) {
-  const CliResult r = RunGaitgen({"parameters"});
+  const ProgramResult r = RunGaitgen({"parameters"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, ParameterTableMarkdown());
 }
