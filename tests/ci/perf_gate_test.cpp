@@ -3,18 +3,19 @@
 // Only the learn-matsuoka workload, to keep the test fast (valgrind runs it in about a second).
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
+#include <unistd.h>
 
-#include <array>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
+
+#include "spawn.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using Args = std::vector<std::string>;
 
 /// The workload every test runs.
 constexpr const char* kWorkload = "learn-matsuoka";
@@ -24,19 +25,24 @@ struct RunResult {
   std::string output;  // stdout and stderr
 };
 
-RunResult RunGate(const std::string& args) {
-  const std::string cmd = std::string(GAITGEN_PERF_GATE) + " " + args + " 2>&1";
-  RunResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr) r.output += buffer.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+/// Runs ci/perf-gate with `args` (each one argument, no shell); its exit code and combined output.
+RunResult RunGate(const Args& args) {
+  Args argv = {GAITGEN_PERF_GATE};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const gaitgen::testing::ProgramResult r = gaitgen::testing::RunProgram(argv, {.stderr_to_stdout = true});
+  return {r.exit_code, r.out};
 }
 
-bool HaveValgrind() { return std::system("valgrind --version > /dev/null 2>&1") == 0; }
+/// `a` followed by `b`.
+Args operator+(Args a, const Args& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+bool HaveValgrind() {
+  return gaitgen::testing::RunProgram({"valgrind", "--version"}, {.stdout_path = "/dev/null", .stderr_to_stdout = true})
+             .exit_code == 0;
+}
 
 class PerfGateTest : public ::testing::Test {
  protected:
@@ -50,16 +56,20 @@ class PerfGateTest : public ::testing::Test {
     if (!HaveValgrind()) GTEST_SKIP() << "valgrind not installed (Debian package valgrind)";
   }
   /// Flags every run shares: this build, a temporary baseline file, one workload, no benchmarks.
-  static std::string Common() {
-    return std::string("--build-dir ") + GAITGEN_BUILD_DIR + " --baselines " + baselines_ + " --workloads " +
-           kWorkload + " --no-bench --allow-non-release --history " + (dir_ / "history").string() + " --out " +
-           (dir_ / "gate").string() + " --json " + (dir_ / "gate.json").string();
+  static Args Common() {
+    return {"--build-dir", GAITGEN_BUILD_DIR,
+            "--baselines", baselines_,
+            "--workloads", kWorkload,
+            "--no-bench",  "--allow-non-release",
+            "--history",   (dir_ / "history").string(),
+            "--out",       (dir_ / "gate").string(),
+            "--json",      (dir_ / "gate.json").string()};
   }
   static inline fs::path dir_;
   static inline std::string baselines_;
   /// Writes the baselines from the unchanged binary, once per process, for the tests that need them.
   static const RunResult& Update() {
-    static const RunResult r = RunGate(Common() + " --workload-binary " + GAITGEN_PERF_WORKLOAD + " --update");
+    static const RunResult r = RunGate(Common() + Args{"--workload-binary", GAITGEN_PERF_WORKLOAD, "--update"});
     return r;
   }
 };
@@ -74,7 +84,7 @@ TEST_F(PerfGateTest, UpdateWritesTheBaseline) {
 
 TEST_F(PerfGateTest, PassesOnTheUnchangedBuild) {
   ASSERT_EQ(Update().exit_code, 0) << Update().output;
-  const RunResult r = RunGate(Common() + " --workload-binary " + GAITGEN_PERF_WORKLOAD);
+  const RunResult r = RunGate(Common() + Args{"--workload-binary", GAITGEN_PERF_WORKLOAD});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("perf-gate: PASS"), std::string::npos) << r.output;
   // The table: header, then the workload with a zero change (instruction counts are exact).
@@ -85,7 +95,7 @@ TEST_F(PerfGateTest, PassesOnTheUnchangedBuild) {
 
 TEST_F(PerfGateTest, FailsOnAnInjectedSlowdown) {
   ASSERT_EQ(Update().exit_code, 0) << Update().output;
-  const RunResult r = RunGate(Common() + " --workload-binary " + GAITGEN_PERF_WORKLOAD_SLOWED);
+  const RunResult r = RunGate(Common() + Args{"--workload-binary", GAITGEN_PERF_WORKLOAD_SLOWED});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("perf-gate: FAIL " + std::string(kWorkload)), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("perf-gate: FAILED"), std::string::npos) << r.output;
@@ -98,8 +108,8 @@ std::string ReadAll(const fs::path& p) {
 
 TEST_F(PerfGateTest, AFailureKeepsTheProfilesAndNamesTheFunctionsThatGrew) {
   ASSERT_EQ(Update().exit_code, 0) << Update().output;
-  const RunResult r = RunGate(Common() + " --workload-binary " + GAITGEN_PERF_WORKLOAD_SLOWED + " --reference-binary " +
-                              GAITGEN_PERF_WORKLOAD);
+  const RunResult r =
+      RunGate(Common() + Args{"--workload-binary", GAITGEN_PERF_WORKLOAD_SLOWED, "--reference-binary", GAITGEN_PERF_WORKLOAD});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("functions whose counts grew most"), std::string::npos) << r.output;
   // The injected regression is a full Snapshot of the controller per step: that function grew.
@@ -117,7 +127,7 @@ TEST_F(PerfGateTest, AFailureKeepsTheProfilesAndNamesTheFunctionsThatGrew) {
 
 TEST_F(PerfGateTest, APassWritesTheJsonTableAndKeepsTheProfileAsTheNextReference) {
   ASSERT_EQ(Update().exit_code, 0) << Update().output;
-  const RunResult r = RunGate(Common() + " --workload-binary " + GAITGEN_PERF_WORKLOAD);
+  const RunResult r = RunGate(Common() + Args{"--workload-binary", GAITGEN_PERF_WORKLOAD});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string json = ReadAll(dir_ / "gate.json");
   EXPECT_NE(json.find("\"verdict\": \"pass\""), std::string::npos) << json;
@@ -129,25 +139,25 @@ TEST_F(PerfGateTest, AThresholdAboveTheSlowdownPasses) {
   // The same regression measured against a threshold larger than it: the verdict follows the
   // threshold, so the failure above is the comparison's, not an error of running.
   ASSERT_EQ(Update().exit_code, 0) << Update().output;
-  const RunResult r = RunGate(Common() + " --threshold 99.9 --workload-binary " + GAITGEN_PERF_WORKLOAD_SLOWED);
+  const RunResult r = RunGate(Common() + Args{"--threshold", "99.9", "--workload-binary", GAITGEN_PERF_WORKLOAD_SLOWED});
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
 TEST_F(PerfGateTest, BadInputIsAUsageError) {
-  RunResult r = RunGate(Common() + " --threshold -1");
+  RunResult r = RunGate(Common() + Args{"--threshold", "-1"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--threshold -1"), std::string::npos) << r.output;
 
-  r = RunGate(std::string("--build-dir ") + (dir_ / "no-such-build").string() + " --no-bench");
+  r = RunGate({"--build-dir", (dir_ / "no-such-build").string(), "--no-bench"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--build-dir"), std::string::npos) << r.output;
 
-  r = RunGate(std::string("--build-dir ") + GAITGEN_BUILD_DIR + " --allow-non-release --no-bench --baselines " +
-          (dir_ / "missing.json").string());
+  r = RunGate(
+      {"--build-dir", GAITGEN_BUILD_DIR, "--allow-non-release", "--no-bench", "--baselines", (dir_ / "missing.json").string()});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--update"), std::string::npos) << r.output;
 
-  r = RunGate(Common() + " --workloads no-such-workload");
+  r = RunGate(Common() + Args{"--workloads", "no-such-workload"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("no-such-workload"), std::string::npos) << r.output;
 }
