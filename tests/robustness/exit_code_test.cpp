@@ -3,6 +3,10 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "gaitgen/robustness/exit_codes.hpp"
 #include "results_builder.hpp"
 #include "test_util.hpp"
@@ -14,10 +18,15 @@ using namespace gaitgen::robustness::testing;
 
 /// Runs `gaitgen robustness ARGS` on `suite` (written to DIR/suite.yaml) with --out DIR/out;
 /// stdout and stderr go to DIR/log.
-int RunSuiteCli(const fs::path& d, const std::string& suite, const std::string& args = "", const std::string& env = "") {
+int RunSuiteCli(const fs::path& d, const std::string& suite, const std::vector<std::string>& args = {},
+                const std::vector<std::pair<std::string, std::string>>& env = {}) {
   WriteText(d / "suite.yaml", suite);
-  return Shell(env + " " + Gaitgen() + " robustness --quiet --jobs 2 --suite " + (d / "suite.yaml").string() + " --out " +
-               (d / "out").string() + " " + args + " > " + (d / "log").string() + " 2>&1");
+  std::vector<std::string> all = {"robustness", "--quiet",           "--jobs", "2", "--suite", (d / "suite.yaml").string(),
+                                  "--out",      (d / "out").string()};
+  all.insert(all.end(), args.begin(), args.end());
+  ProgramOptions o = ToLog(d / "log");
+  o.env = env;
+  return RunGaitgen(all, o).exit_code;
 }
 
 // One short Matsuoka scenario whose gait switch re-converges in every run (checked below). Seeds 1
@@ -33,12 +42,14 @@ scenarios:
 TEST(ExitCode, ZeroWhenEveryCheckPassesWithJunitAndStepSummary) {
   const fs::path d = FreshDir("exit-pass");
   WriteText(d / "step-summary.md", "earlier step\n");
-  ASSERT_EQ(RunSuiteCli(d, kPassing, "--junit " + (d / "checks.xml").string(), "GITHUB_STEP_SUMMARY=" + (d / "step-summary.md").string()),
+  ASSERT_EQ(RunSuiteCli(d, kPassing, {"--junit", (d / "checks.xml").string()},
+                        {{"GITHUB_STEP_SUMMARY", (d / "step-summary.md").string()}}),
             kExitPassed)
       << ReadText(d / "log");
   const std::string xml = ReadText(d / "checks.xml");
   EXPECT_NE(xml.find("tests=\"4\" failures=\"0\""), std::string::npos) << xml;
-  EXPECT_NE(xml.find("<testcase classname=\"switch\" name=\"re-convergence after event 1 (to wave)\">"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<testcase classname=\"switch\" name=\"re-convergence after event 1 (to wave)\">"), std::string::npos)
+      << xml;
   // Appended, not replaced: the earlier step's text stays, then summary.md.
   EXPECT_EQ(ReadText(d / "step-summary.md"), "earlier step\n" + ReadText(d / "out" / "summary.md") + "\n");
 }
@@ -47,9 +58,10 @@ TEST(ExitCode, OneWhenACheckFails) {
   const fs::path d = FreshDir("exit-fail");
   std::string suite = kPassing;
   suite += "    thresholds: {max_reconvergence_periods: 0.001}\n";
-  ASSERT_EQ(RunSuiteCli(d, suite, "--junit " + (d / "checks.xml").string()), kExitFailed) << ReadText(d / "log");
+  ASSERT_EQ(RunSuiteCli(d, suite, {"--junit", (d / "checks.xml").string()}), kExitFailed) << ReadText(d / "log");
   EXPECT_NE(ReadText(d / "checks.xml").find("<failure type=\"FAIL\""), std::string::npos);
-  EXPECT_NE(ReadText(d / "out" / "summary.md").find("| switch | re-convergence after event 1 (to wave) | FAIL |"), std::string::npos);
+  EXPECT_NE(ReadText(d / "out" / "summary.md").find("| switch | re-convergence after event 1 (to wave) | FAIL |"),
+            std::string::npos);
 }
 
 TEST(ExitCode, XfailPassesAndXpassFails) {
@@ -58,27 +70,30 @@ TEST(ExitCode, XfailPassesAndXpassFails) {
   const std::string xfail = std::string(kPassing).replace(std::string(kPassing).find("label: \"to wave\"}"), 17,
                                                           "label: \"to wave\", expect: fail, reason: \"known\"}") +
                             "    thresholds: {max_reconvergence_periods: 0.001}\n";
-  ASSERT_EQ(RunSuiteCli(d, xfail, "--junit " + (d / "checks.xml").string()), kExitPassed) << ReadText(d / "log");
+  ASSERT_EQ(RunSuiteCli(d, xfail, {"--junit", (d / "checks.xml").string()}), kExitPassed) << ReadText(d / "log");
   EXPECT_NE(ReadText(d / "checks.xml").find("<skipped message=\"XFAIL: "), std::string::npos);
   // Expected to fail but passing: XPASS, exit 1.
   const std::string xpass = std::string(kPassing).replace(std::string(kPassing).find("label: \"to wave\"}"), 17,
                                                           "label: \"to wave\", expect: fail, reason: \"known\"}");
-  ASSERT_EQ(RunSuiteCli(d, xpass, "--junit " + (d / "checks.xml").string()), kExitFailed) << ReadText(d / "log");
+  ASSERT_EQ(RunSuiteCli(d, xpass, {"--junit", (d / "checks.xml").string()}), kExitFailed) << ReadText(d / "log");
   EXPECT_NE(ReadText(d / "checks.xml").find("<failure type=\"XPASS\""), std::string::npos);
 }
 
 TEST(ExitCode, OneWhenARunCrashesOrDiverges) {
   const fs::path d = FreshDir("exit-crash");
-  ASSERT_EQ(RunSuiteCli(d, "suite: c\ndefaults: {cpg: matsuoka, duration: 60, seeds: [1], traced_seeds: 0,\n"
-                           "  thresholds: {min_converged_fraction: 0, min_reconverged_fraction: 0}}\n"
-                           "scenarios:\n  - {name: segv, events: [{at: 10, fault: segv}]}\n"),
+  ASSERT_EQ(RunSuiteCli(d,
+                        "suite: c\ndefaults: {cpg: matsuoka, duration: 60, seeds: [1], traced_seeds: 0,\n"
+                        "  thresholds: {min_converged_fraction: 0, min_reconverged_fraction: 0}}\n"
+                        "scenarios:\n  - {name: segv, events: [{at: 10, fault: segv}]}\n"),
             kExitFailed)
       << ReadText(d / "log");
-  EXPECT_NE(ReadText(d / "out" / "summary.md").find("| segv | runs completed | FAIL |"), std::string::npos) << ReadText(d / "out" / "summary.md");
+  EXPECT_NE(ReadText(d / "out" / "summary.md").find("| segv | runs completed | FAIL |"), std::string::npos)
+      << ReadText(d / "out" / "summary.md");
   // tau2 = 0.001 at dt = 0.01 makes explicit Euler blow up: diverged, not expected by default...
-  const std::string diverging = "suite: d\ndefaults: {cpg: matsuoka, duration: 200, seeds: [1], traced_seeds: 0,\n"
-                                "  thresholds: {min_converged_fraction: 0, min_reconverged_fraction: 0}}\n"
-                                "scenarios:\n  - {name: blow, events: [{at: 100, set: {tau2: 0.001}}]}\n";
+  const std::string diverging =
+      "suite: d\ndefaults: {cpg: matsuoka, duration: 200, seeds: [1], traced_seeds: 0,\n"
+      "  thresholds: {min_converged_fraction: 0, min_reconverged_fraction: 0}}\n"
+      "scenarios:\n  - {name: blow, events: [{at: 100, set: {tau2: 0.001}}]}\n";
   ASSERT_EQ(RunSuiteCli(d, diverging), kExitFailed) << ReadText(d / "log");
   EXPECT_NE(ReadText(d / "out" / "summary.md").find("| blow | divergence | FAIL |"), std::string::npos);
   // ... and allowed with max_diverged_fraction.
@@ -90,10 +105,11 @@ TEST(ExitCode, OneWhenARunCrashesOrDiverges) {
 TEST(ExitCode, TwoOnBadInputWithNothingRun) {
   const fs::path d = FreshDir("exit-bad");
   EXPECT_EQ(RunSuiteCli(d, "suite: b\nscenarios:\n  - {name: a, cpg: hopf}\n"), kExitBadInput);
-  EXPECT_NE(ReadText(d / "log").find("suite.yaml:3: scenarios[0](a).cpg: unknown CPG 'hopf'"), std::string::npos) << ReadText(d / "log");
+  EXPECT_NE(ReadText(d / "log").find("suite.yaml:3: scenarios[0](a).cpg: unknown CPG 'hopf'"), std::string::npos)
+      << ReadText(d / "log");
   EXPECT_FALSE(fs::exists(d / "out"));
   fs::create_directories(d / "a-folder");
-  EXPECT_EQ(RunSuiteCli(d, kPassing, "--junit " + (d / "a-folder").string()), kExitBadInput);
+  EXPECT_EQ(RunSuiteCli(d, kPassing, {"--junit", (d / "a-folder").string()}), kExitBadInput);
   EXPECT_NE(ReadText(d / "log").find("--junit"), std::string::npos) << ReadText(d / "log");
   EXPECT_FALSE(fs::exists(d / "out"));
 }
@@ -112,17 +128,18 @@ TEST(ExitCode, MergeJudgesTheMergedResults) {
   const fs::path d = FreshDir("exit-merge");
   WriteText(d / "suite.yaml", kPassing);
   for (int i = 0; i < 2; ++i)
-    ASSERT_EQ(Shell(fmt::format("{} robustness --quiet --suite {} --out {} --shard {}/2 > /dev/null", Gaitgen(), (d / "suite.yaml").string(),
-                                (d / fmt::format("s{}", i)).string(), i)),
+    ASSERT_EQ(RunGaitgen({"robustness", "--quiet", "--suite", (d / "suite.yaml").string(), "--out",
+                          (d / fmt::format("s{}", i)).string(), "--shard", fmt::format("{}/2", i)})
+                  .exit_code,
               kExitPassed);
-  EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + (d / "m").string() +
-                  " --junit " + (d / "m.xml").string() + " > /dev/null"),
+  EXPECT_EQ(RunGaitgen({"robustness", "merge", (d / "s0").string(), (d / "s1").string(), "--out", (d / "m").string(), "--junit",
+                        (d / "m.xml").string()})
+                .exit_code,
             kExitPassed);
   EXPECT_NE(ReadText(d / "m.xml").find("tests=\"4\" failures=\"0\""), std::string::npos) << ReadText(d / "m.xml");
   // A shard's results hold half the runs: its fraction checks are pending, not judged.
   EXPECT_NE(ReadText(d / "s0" / "summary.md").find("PENDING"), std::string::npos);
-  EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + (d / "nowhere").string() + " --out " + (d / "m2").string() + " 2> /dev/null"),
-            kExitBadInput);
+  EXPECT_EQ(RunGaitgen({"robustness", "merge", (d / "nowhere").string(), "--out", (d / "m2").string()}).exit_code, kExitBadInput);
 }
 
 /// Writes a fake night's results.json into DIR/name and returns the folder.
@@ -138,39 +155,47 @@ fs::path Night(const fs::path& d, const std::string& name, int reconverged, doub
 TEST(ExitCode, CompareExitsOneOnARegressionAndTwoOnBadInput) {
   const fs::path d = FreshDir("exit-compare");
   const fs::path old = Night(d, "old", 19, 20), same = Night(d, "same", 19, 20), worse = Night(d, "worse", 6, 20);
-  const std::string g = Gaitgen() + " robustness compare ";
-  EXPECT_EQ(Shell(g + old.string() + " " + same.string() + " > " + (d / "same.md").string()), kExitPassed);
+  // `gaitgen robustness compare ARGS...` with `o`; its exit code.
+  const auto compare = [](std::vector<std::string> args, const ProgramOptions& o = {}) {
+    args.insert(args.begin(), {"robustness", "compare"});
+    return RunGaitgen(args, o).exit_code;
+  };
+  const ProgramOptions err_file = {.stderr_path = d / "err"};
+  EXPECT_EQ(compare({old.string(), same.string()}, {.stdout_path = d / "same.md"}), kExitPassed);
   EXPECT_NE(ReadText(d / "same.md").find("**PASS: 0 regression(s)"), std::string::npos) << ReadText(d / "same.md");
-  EXPECT_EQ(Shell(g + old.string() + " " + (worse / "results.json").string() + " --out " + (d / "cmp").string() + " > /dev/null"),
-            kExitFailed);
+  EXPECT_EQ(compare({old.string(), (worse / "results.json").string(), "--out", (d / "cmp").string()}), kExitFailed);
   EXPECT_NE(ReadText(d / "cmp" / "compare.md").find("| tau | event 1: tau x 0.7 | re-converged fraction |"), std::string::npos);
   EXPECT_NE(ReadText(d / "cmp" / "compare.html").find("class=\"regression\""), std::string::npos);
   // A threshold from the command line turns the verdict.
-  EXPECT_EQ(Shell(g + old.string() + " " + worse.string() + " --fraction-drop 0.9 > /dev/null"), kExitPassed);
+  EXPECT_EQ(compare({old.string(), worse.string(), "--fraction-drop", "0.9"}), kExitPassed);
   // Different suites: refused with a message, unless --allow-suite-change.
   ResultsBuilder other("night");
   other.Scenario("tau", {"tau x 0.7"}, 900);
   other.Runs("tau", 20, 19, 20);
   fs::create_directories(d / "other");
   WriteText(d / "other" / "results.json", other.doc().dump());
-  EXPECT_EQ(Shell(g + old.string() + " " + (d / "other").string() + " > /dev/null 2> " + (d / "err").string()), kExitBadInput);
+  EXPECT_EQ(compare({old.string(), (d / "other").string()}, err_file), kExitBadInput);
   EXPECT_NE(ReadText(d / "err").find("different suites"), std::string::npos) << ReadText(d / "err");
-  EXPECT_EQ(Shell(g + old.string() + " " + (d / "other").string() + " --allow-suite-change > /dev/null"), kExitPassed);
+  EXPECT_EQ(compare({old.string(), (d / "other").string(), "--allow-suite-change"}), kExitPassed);
   // Not a results file; a bad flag value.
   WriteText(d / "junk.json", "{\"format\": 1}");
-  EXPECT_EQ(Shell(g + old.string() + " " + (d / "junk.json").string() + " 2> " + (d / "err").string()), kExitBadInput);
+  EXPECT_EQ(compare({old.string(), (d / "junk.json").string()}, err_file), kExitBadInput);
   EXPECT_NE(ReadText(d / "err").find("junk.json: format:"), std::string::npos) << ReadText(d / "err");
-  EXPECT_EQ(Shell(g + old.string() + " " + same.string() + " --alpha -1 > /dev/null 2>&1"), kExitBadInput);
-  EXPECT_EQ(Shell(g + old.string() + " " + same.string() + " --alpha 0 > /dev/null 2> " + (d / "err").string()), kExitBadInput);
-  EXPECT_NE(ReadText(d / "err").find("--alpha 0: expected a significance level in (0, 1)"), std::string::npos) << ReadText(d / "err");
+  EXPECT_EQ(compare({old.string(), same.string(), "--alpha", "-1"}), kExitBadInput);
+  EXPECT_EQ(compare({old.string(), same.string(), "--alpha", "0"}, err_file), kExitBadInput);
+  EXPECT_NE(ReadText(d / "err").find("--alpha 0: expected a significance level in (0, 1)"), std::string::npos)
+      << ReadText(d / "err");
   // An output that cannot be written: the job summary on a full disk.
-  EXPECT_EQ(Shell("GITHUB_STEP_SUMMARY=/dev/full " + g + old.string() + " " + same.string() + " > /dev/null 2>&1"), kExitFailed);
+  EXPECT_EQ(compare({old.string(), same.string()}, {.env = {{"GITHUB_STEP_SUMMARY", "/dev/full"}}}), kExitFailed);
 }
 
 TEST(ExitCode, HelpDocumentsTheCodes) {
   const fs::path d = FreshDir("exit-help");
-  for (const char* sub : {"", " merge", " compare"}) {
-    ASSERT_EQ(Shell(Gaitgen() + " robustness" + sub + " --help > " + (d / "help").string()), 0);
+  for (const std::string sub : {"", "merge", "compare"}) {
+    std::vector<std::string> args = {"robustness"};
+    if (!sub.empty()) args.push_back(sub);
+    args.push_back("--help");
+    ASSERT_EQ(RunGaitgen(args, {.stdout_path = d / "help"}).exit_code, 0);
     const std::string help = ReadText(d / "help");
     EXPECT_NE(help.find("Exit codes"), std::string::npos) << sub;
     EXPECT_NE(help.find("130"), std::string::npos) << sub;

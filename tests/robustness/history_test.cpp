@@ -20,13 +20,18 @@ using namespace gaitgen::robustness::testing;
 /// which `converged` converged initially and `reconverged` re-converged after `periods[i]`.
 io::Json Night(const std::string& commit, int runs, int converged, const std::vector<double>& periods) {
   io::Json results{{"format", "gaitgen-robustness/1"}, {"version", "0.1.0"}, {"commit", commit}};
-  results["suite"] = {{"name", "nightly"},
-                      {"scenarios", io::Json::array({{{"name", "switch"}, {"events", io::Json::array({{{"label", "zeta 3->1"}}})}}})}};
+  results["suite"] = {
+      {"name", "nightly"},
+      {"scenarios", io::Json::array({{{"name", "switch"}, {"events", io::Json::array({{{"label", "zeta 3->1"}}})}}})}};
   io::Json list = io::Json::array();
   for (int i = 0; i < runs; ++i) {
     const bool re = i < static_cast<int>(periods.size());
-    io::Json event{{"reached", i < converged}, {"reconverged", re}, {"reconvergence_periods", re ? io::Json(periods[i]) : io::Json()}};
-    list.push_back({{"scenario", "switch"}, {"seed", i + 1}, {"status", "ok"}, {"converged_initially", i < converged},
+    io::Json event{
+        {"reached", i < converged}, {"reconverged", re}, {"reconvergence_periods", re ? io::Json(periods[i]) : io::Json()}};
+    list.push_back({{"scenario", "switch"},
+                    {"seed", i + 1},
+                    {"status", "ok"},
+                    {"converged_initially", i < converged},
                     {"events", io::Json::array({event})}});
   }
   results["runs"] = list;
@@ -70,8 +75,8 @@ TEST(History, CommandWritesOnePageOverTheNightsInOrder) {
   fs::create_directories(d / "n2");
   WriteText(d / "n1" / "results.json", Night("aaaa111", 4, 4, {3.0, 4.0, 5.0, 6.0}).dump());
   WriteText(d / "n2" / "results.json", Night("bbbb222", 4, 2, {7.0}).dump());
-  ASSERT_EQ(Shell(Gaitgen() + " robustness history " + (d / "n1").string() + " " + (d / "n2").string() + " --out " +
-                  (d / "out").string() + " > " + (d / "log").string() + " 2>&1"),
+  ASSERT_EQ(RunGaitgenArgs({"robustness", "history", (d / "n1").string(), (d / "n2").string(), "--out", (d / "out").string()}, {},
+                           d / "log"),
             0)
       << ReadText(d / "log");
   const std::string html = ReadText(d / "out" / "index.html");
@@ -79,9 +84,9 @@ TEST(History, CommandWritesOnePageOverTheNightsInOrder) {
   ASSERT_NE(first, std::string::npos);
   ASSERT_NE(second, std::string::npos);
   EXPECT_LT(first, second);
-  EXPECT_NE(html.find("4/4 (100%)"), std::string::npos);  // night 1 converged
-  EXPECT_NE(html.find("2/4 (50%)"), std::string::npos);   // night 2 converged
-  EXPECT_NE(html.find("1/2 (50%)"), std::string::npos);   // night 2 re-converged of reached
+  EXPECT_NE(html.find("4/4 (100%)"), std::string::npos);    // night 1 converged
+  EXPECT_NE(html.find("2/4 (50%)"), std::string::npos);     // night 2 converged
+  EXPECT_NE(html.find("1/2 (50%)"), std::string::npos);     // night 2 re-converged of reached
   EXPECT_NE(html.find("<td>4.5</td>"), std::string::npos);  // night 1 median of 3, 4, 5, 6
   EXPECT_EQ(html.find("<script"), std::string::npos);
   EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));  // only the SVG namespace
@@ -90,24 +95,35 @@ TEST(History, CommandWritesOnePageOverTheNightsInOrder) {
 TEST(History, AFolderWithoutResultsIsAUsageError) {
   const fs::path d = FreshDir("history-bad");
   fs::create_directories(d / "empty");
-  const int code = Shell(Gaitgen() + " robustness history " + (d / "empty").string() + " --out " + (d / "out").string() +
-                         " > " + (d / "log").string() + " 2>&1");
+  const int code =
+      RunGaitgenArgs({"robustness", "history", (d / "empty").string(), "--out", (d / "out").string()}, {}, d / "log");
   EXPECT_EQ(code, 2);
   EXPECT_NE(ReadText(d / "log").find("has no results.json"), std::string::npos) << ReadText(d / "log");
   EXPECT_FALSE(fs::exists(d / "out" / "index.html"));
 }
 
 TEST(History, RendersInHeadlessChromium) {
-  if (Shell("command -v chromium > /dev/null 2>&1") != 0) GTEST_SKIP() << "chromium is not installed (Debian package chromium)";
+  if (FindOnPath("chromium").empty()) GTEST_SKIP() << "chromium is not installed (Debian package chromium)";
   const fs::path d = FreshDir("history-chromium");
   std::vector<NightTrend> nights{SummarizeNight(Night("aaaa111", 4, 4, {3.0, 4.0}), "n1"),
                                  SummarizeNight(Night("bbbb222", 4, 2, {7.0}), "n2")};
   WriteHistory(nights, d / "out");
-  const std::string cmd = "timeout 90 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
-                          "--disable-background-networking --disable-component-update --disable-sync --user-data-dir=" +
-                          (d / "profile").string() + " --dump-dom file://" + (d / "out" / "index.html").string() + " > " +
-                          (d / "dom.html").string() + " 2> " + (d / "chromium.log").string();
-  ASSERT_EQ(Shell(cmd), 0) << ReadText(d / "chromium.log");
+  const std::vector<std::string> argv = {"timeout",
+                                         "90",
+                                         "chromium",
+                                         "--headless",
+                                         "--no-sandbox",
+                                         "--disable-gpu",
+                                         "--disable-quic",
+                                         "--no-first-run",
+                                         "--disable-background-networking",
+                                         "--disable-component-update",
+                                         "--disable-sync",
+                                         "--user-data-dir=" + (d / "profile").string(),
+                                         "--dump-dom",
+                                         "file://" + (d / "out" / "index.html").string()};
+  ASSERT_EQ(RunProgram(argv, {.stdout_path = d / "dom.html", .stderr_path = d / "chromium.log"}).exit_code, 0)
+      << ReadText(d / "chromium.log");
   const std::string dom = ReadText(d / "dom.html");
   ASSERT_NE(dom.find("id=\"about\""), std::string::npos) << "the page did not render";
   const auto svg = dom.find("<svg class=\"trend\"");

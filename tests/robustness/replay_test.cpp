@@ -27,7 +27,7 @@ scenarios:
     events: [{at: 4, push: {force: [0, 10, 0], duration: 0.2}, label: "</script><script>document.title='PWNED'</script> <!-- \u2028 x"}]
 )";
 
-bool HaveChromium() { return Shell("command -v chromium > /dev/null 2>&1") == 0; }
+bool HaveChromium() { return !FindOnPath("chromium").empty(); }
 
 /// `page` with tests/robustness/replay_errors.js first in its <head> and replay_driver.js last in
 /// its <body>: the page itself is unchanged in between.
@@ -43,15 +43,16 @@ std::string Instrumented(const std::string& page) {
 }
 
 std::string Unescape(std::string s) {
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&amp;", "&"}})
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&amp;", "&"}})
     for (auto at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
   return s;
 }
 
 struct Played {
-  io::Json result;   ///< what replay_driver.js saw
-  std::string dom;   ///< the page's DOM after it
-  std::string log;   ///< Chromium's log (console messages included)
+  io::Json result;  ///< what replay_driver.js saw
+  std::string dom;  ///< the page's DOM after it
+  std::string log;  ///< Chromium's log (console messages included)
 };
 
 /// Loads the instrumented `page` in headless Chromium with 60 s of virtual time (the driver's
@@ -59,13 +60,26 @@ struct Played {
 Played Play(const fs::path& page, const fs::path& dir) {
   const fs::path test_page = dir / "replay-under-test.html";
   WriteText(test_page, Instrumented(ReadText(page)));
-  const std::string cmd = "timeout 150 chromium --headless --no-sandbox --use-angle=swiftshader --enable-unsafe-swiftshader --no-first-run "
-                          "--disable-background-networking --disable-component-update --disable-sync --enable-logging=stderr --v=0 "
-                          "--virtual-time-budget=60000 --window-size=1200,900 --user-data-dir=" +
-                          (dir / "profile").string() + " --dump-dom file://" + test_page.string() + " > " + (dir / "dom.html").string() +
-                          " 2> " + (dir / "chromium.log").string();
+  const std::vector<std::string> argv = {"timeout",
+                                         "150",
+                                         "chromium",
+                                         "--headless",
+                                         "--no-sandbox",
+                                         "--use-angle=swiftshader",
+                                         "--enable-unsafe-swiftshader",
+                                         "--no-first-run",
+                                         "--disable-background-networking",
+                                         "--disable-component-update",
+                                         "--disable-sync",
+                                         "--enable-logging=stderr",
+                                         "--v=0",
+                                         "--virtual-time-budget=60000",
+                                         "--window-size=1200,900",
+                                         "--user-data-dir=" + (dir / "profile").string(),
+                                         "--dump-dom",
+                                         "file://" + test_page.string()};
   Played p;
-  Shell(cmd);
+  RunProgram(argv, {.stdout_path = dir / "dom.html", .stderr_path = dir / "chromium.log"});  // judged by what the page shows
   p.dom = ReadText(dir / "dom.html");
   p.log = ReadText(dir / "chromium.log");
   const std::string open = "<pre id=\"replay-test\">";
@@ -97,13 +111,15 @@ void ExpectPlayedCleanly(const Played& p) {
   EXPECT_NEAR(scrubbed["time"].get<double>(), 0.4 * r["duration"].get<double>(), 0.011);
   EXPECT_EQ(first["button"], "Pause");
   EXPECT_GT(first["time"].get<double>(), scrubbed["time"].get<double>()) << "Play did not start the replay: " << r.dump();
-  EXPECT_GT(second["time"].get<double>(), first["time"].get<double>()) << "the replay did not advance while playing: " << r.dump();
+  EXPECT_GT(second["time"].get<double>(), first["time"].get<double>())
+      << "the replay did not advance while playing: " << r.dump();
   EXPECT_EQ(paused["button"], "Play");
   // Pixels that changed with the scrub and between the two moments of play (of 1000 × 440).
   EXPECT_GT(r["changed_by_scrub"].get<int>(), 200) << r.dump();
   EXPECT_GT(r["changed_while_playing"].get<int>(), 200) << r.dump();
   // The browser's own console messages (WebGL errors do not pass through console.error).
-  for (const char* bad : {"Uncaught", "GL_INVALID", "WebGL: ", "CONTEXT_LOST"}) EXPECT_EQ(p.log.find(bad), std::string::npos) << bad << "\n" << p.log;
+  for (const char* bad : {"Uncaught", "GL_INVALID", "WebGL: ", "CONTEXT_LOST"})
+    EXPECT_EQ(p.log.find(bad), std::string::npos) << bad << "\n" << p.log;
 }
 
 TEST(Replay, WorldTraceHoldsThePoseAndEveryJointAngle) {
@@ -152,7 +168,8 @@ TEST(Replay, WalkReplayPlaysInHeadlessChromium) {
   if (!HaveWorld()) GTEST_SKIP() << "built without the world";
   if (!HaveChromium()) GTEST_SKIP() << "chromium is not installed (Debian package chromium)";
   const fs::path d = FreshDir("replay-walk");
-  ASSERT_EQ(RunGaitgenArgs({"walk", "--duration", "6", "--replay", "walk.html"}, d, d / "walk.log"), 0) << ReadText(d / "walk.log");
+  ASSERT_EQ(RunGaitgenArgs({"walk", "--duration", "6", "--replay", "walk.html"}, d, d / "walk.log"), 0)
+      << ReadText(d / "walk.log");
   const std::string page = ReadText(d / "walk.html");
   ASSERT_NE(page.find("class=\"replay-data\""), std::string::npos);
   ExpectPlayedCleanly(Play(d / "walk.html", d));
@@ -163,7 +180,8 @@ TEST(Replay, WalkReplayPathIsCheckedWithTheOtherOutputsBeforeTheRun) {
   const fs::path d = FreshDir("replay-paths");
   // A walk of a day: refused at once, or the test times out.
   EXPECT_EQ(RunGaitgenArgs({"walk", "--duration", "86400", "--json", "same.html", "--replay", "same.html"}, d, d / "log"), 2);
-  EXPECT_NE(ReadText(d / "log").find("--json 'same.html' and --replay 'same.html' are the same file"), std::string::npos) << ReadText(d / "log");
+  EXPECT_NE(ReadText(d / "log").find("--json 'same.html' and --replay 'same.html' are the same file"), std::string::npos)
+      << ReadText(d / "log");
   EXPECT_EQ(RunGaitgenArgs({"walk", "--duration", "86400", "--replay", "nowhere/r.html"}, d, d / "log"), 2);
   EXPECT_NE(ReadText(d / "log").find("--replay 'nowhere/r.html'"), std::string::npos) << ReadText(d / "log");
   EXPECT_FALSE(fs::exists(d / "same.html"));

@@ -106,7 +106,7 @@ TEST(Report, HtmlIsSelfContained) {
 }
 
 /// Whether headless Chromium is installed.
-bool HaveChromium() { return Shell("command -v chromium > /dev/null 2>&1") == 0; }
+bool HaveChromium() { return !FindOnPath("chromium").empty(); }
 
 TEST(Report, RendersInHeadlessChromiumWithEveryPlot) {
   if (!HaveChromium()) GTEST_SKIP() << "chromium is not installed (Debian package chromium)";
@@ -116,11 +116,22 @@ TEST(Report, RendersInHeadlessChromiumWithEveryPlot) {
   // The traced run of 'generous': whole run + its event; the walk: whole run, event, gait diagram, path.
   ASSERT_EQ(expected, HaveWorld() ? 6 : 2);
   const std::string profile = (d / "profile").string();
-  const std::string cmd = "timeout 90 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
-                          "--disable-background-networking --disable-component-update --disable-sync --user-data-dir=" +
-                          profile + " --dump-dom file://" + (d / "report.html").string() + " > " + (d / "dom.html").string() +
-                          " 2> " + (d / "chromium.log").string();
-  ASSERT_EQ(Shell(cmd), 0) << ReadText(d / "chromium.log");
+  const std::vector<std::string> argv = {"timeout",
+                                         "90",
+                                         "chromium",
+                                         "--headless",
+                                         "--no-sandbox",
+                                         "--disable-gpu",
+                                         "--disable-quic",
+                                         "--no-first-run",
+                                         "--disable-background-networking",
+                                         "--disable-component-update",
+                                         "--disable-sync",
+                                         "--user-data-dir=" + profile,
+                                         "--dump-dom",
+                                         "file://" + (d / "report.html").string()};
+  ASSERT_EQ(RunProgram(argv, {.stdout_path = d / "dom.html", .stderr_path = d / "chromium.log"}).exit_code, 0)
+      << ReadText(d / "chromium.log");
   const std::string dom = ReadText(d / "dom.html");
   ASSERT_NE(dom.find("id=\"summary\""), std::string::npos) << "the summary table did not render";
   // Every figure holds an SVG with drawn paths, as laid out by the browser's DOM.
@@ -141,11 +152,22 @@ TEST(Report, ScreenshotIsNotBlank) {
   if (!HaveChromium()) GTEST_SKIP() << "chromium is not installed (Debian package chromium)";
   const fs::path d = FreshDir("screenshot");
   RunSmall(d);
-  const std::string cmd = "cd " + d.string() + " && timeout 90 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
-                          "--disable-background-networking --disable-component-update --disable-sync --user-data-dir=" +
-                          (d / "profile").string() + " --window-size=1200,3000 --screenshot=" + (d / "shot.png").string() +
-                          " file://" + (d / "report.html").string() + " > /dev/null 2>&1";
-  ASSERT_EQ(Shell(cmd), 0);
+  const std::vector<std::string> argv = {"timeout",
+                                         "90",
+                                         "chromium",
+                                         "--headless",
+                                         "--no-sandbox",
+                                         "--disable-gpu",
+                                         "--disable-quic",
+                                         "--no-first-run",
+                                         "--disable-background-networking",
+                                         "--disable-component-update",
+                                         "--disable-sync",
+                                         "--user-data-dir=" + (d / "profile").string(),
+                                         "--window-size=1200,3000",
+                                         "--screenshot=" + (d / "shot.png").string(),
+                                         "file://" + (d / "report.html").string()};
+  ASSERT_EQ(RunProgram(argv, {.cwd = d, .stderr_to_stdout = true}).exit_code, 0);
   ASSERT_TRUE(fs::exists(d / "shot.png"));
   // A rendered page full of plots compresses far less than a blank one.
   EXPECT_GT(fs::file_size(d / "shot.png"), 50000u);
@@ -155,11 +177,14 @@ TEST(Report, ScreenshotIsNotBlank) {
 
 TEST(ReportSafety, OutPathsWithQuotesCommandsSpacesAndNonAsciiMakeAValidReport) {
   const fs::path d = FreshDir("hostile-out");
-  WriteText(d / "s.yaml", "suite: s\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 60, thresholds: {min_converged_fraction: 0, min_reconverged_fraction: 0}, seeds: [1], events: [{at: 30, gait: wave}]}\n");
+  WriteText(d / "s.yaml",
+            "suite: s\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 60, thresholds: {min_converged_fraction: 0, "
+            "min_reconverged_fraction: 0}, seeds: [1], events: [{at: 30, gait: wave}]}\n");
   for (const std::string out : {"x'$(touch PWNED)'x", "a b `touch PWNED` \"q\" é ü 日本", "x';system('touch PWNED');'"}) {
     // Passed as one argument, with no shell in between, from inside d (where PWNED would appear).
     ASSERT_EQ(RunGaitgenArgs({"robustness", "--quiet", "--suite", (d / "s.yaml").string(), "--out", out}, d, d / "log"), 0)
-        << out << "\n" << ReadText(d / "log");
+        << out << "\n"
+        << ReadText(d / "log");
     EXPECT_FALSE(fs::exists(d / "PWNED")) << out;
     EXPECT_FALSE(fs::exists(d / out / "PWNED")) << out;
     const std::string html = ReadText(d / out / "report.html");
@@ -172,10 +197,12 @@ TEST(ReportSafety, OutPathsWithQuotesCommandsSpacesAndNonAsciiMakeAValidReport) 
 
 TEST(ReportSafety, ATimeUnitWithACommandGivenToMergeRunsNothing) {
   const fs::path d = FreshDir("hostile-unit");
-  WriteText(d / "s.yaml", "suite: s\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 60, thresholds: {min_converged_fraction: 0, min_reconverged_fraction: 0}, seeds: [1, 2], events: [{at: 30, gait: wave}]}\n");
+  WriteText(d / "s.yaml",
+            "suite: s\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 60, thresholds: {min_converged_fraction: 0, "
+            "min_reconverged_fraction: 0}, seeds: [1, 2], events: [{at: 30, gait: wave}]}\n");
   for (int i = 0; i < 2; ++i)
-    ASSERT_EQ(RunGaitgenArgs({"robustness", "--quiet", "--suite", (d / "s.yaml").string(), "--out", i == 0 ? "s0" : "s1", "--shard",
-                              i == 0 ? "0/2" : "1/2"},
+    ASSERT_EQ(RunGaitgenArgs({"robustness", "--quiet", "--suite", (d / "s.yaml").string(), "--out", i == 0 ? "s0" : "s1",
+                              "--shard", i == 0 ? "0/2" : "1/2"},
                              d, d / "log"),
               0);
   io::Json j = ReadJson(d / "s0" / "results.json");

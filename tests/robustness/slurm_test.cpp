@@ -21,18 +21,22 @@ scenarios:
 
 TEST(Slurm, JobArrayShardsMergeToTheUnshardedRun) {
   if (geteuid() != 0) GTEST_SKIP() << "starting slurmctld/slurmd/munged needs root";
-  if (Shell("command -v slurmctld > /dev/null && command -v sbatch > /dev/null && command -v munged > /dev/null") != 0)
+  if (FindOnPath("slurmctld").empty() || FindOnPath("sbatch").empty() || FindOnPath("munged").empty())
     GTEST_SKIP() << "slurm-wlm or munge is not installed";
   const fs::path d = FreshDir("slurm");
   const std::string src = GAITGEN_SOURCE_DIR;
-  const int up = Shell("GAITGEN_SLURM_START_TIMEOUT=90 timeout 120 " + src + "/ci/slurm/start-single-node.sh > " + (d / "start.log").string() +
-                       " 2>&1");
+  ProgramOptions start = ToLog(d / "start.log");
+  start.env = {{"GAITGEN_SLURM_START_TIMEOUT", "90"}};
+  const int up = RunProgram({"timeout", "120", src + "/ci/slurm/start-single-node.sh"}, start).exit_code;
   if (up != 0) GTEST_SKIP() << "a single-node Slurm could not be started here (exit " << up << "): " << ReadText(d / "start.log");
 
   WriteText(d / "suite.yaml", kSuite);
-  const std::string env = "GAITGEN=" + Gaitgen() + " SUITE=" + (d / "suite.yaml").string() + " OUT=" + (d / "array").string() +
-                          " GAITGEN_SLURM_WAIT=180 ";
-  ASSERT_EQ(Shell(env + src + "/ci/slurm/run-array.sh > " + (d / "array.log").string() + " 2>&1"), 0) << ReadText(d / "array.log");
+  ProgramOptions array = ToLog(d / "array.log");
+  array.env = {{"GAITGEN", Gaitgen()},
+               {"SUITE", (d / "suite.yaml").string()},
+               {"OUT", (d / "array").string()},
+               {"GAITGEN_SLURM_WAIT", "180"}};
+  ASSERT_EQ(RunProgram({src + "/ci/slurm/run-array.sh"}, array).exit_code, 0) << ReadText(d / "array.log");
   for (int i = 0; i < 4; ++i) {
     const fs::path r = d / "array" / ("shard-" + std::to_string(i)) / "results.json";
     ASSERT_TRUE(fs::exists(r)) << r;
@@ -40,7 +44,9 @@ TEST(Slurm, JobArrayShardsMergeToTheUnshardedRun) {
     EXPECT_EQ(j["execution"]["shards"][0]["index"], i);
     EXPECT_EQ(j["execution"]["shards"][0]["count"], 4);
   }
-  ASSERT_EQ(Shell(Gaitgen() + " robustness --quiet --suite " + (d / "suite.yaml").string() + " --out " + (d / "whole").string()), 0);
+  ASSERT_EQ(
+      RunGaitgen({"robustness", "--quiet", "--suite", (d / "suite.yaml").string(), "--out", (d / "whole").string()}).exit_code,
+      0);
   EXPECT_EQ(ComparableResults(ReadJson(d / "whole" / "results.json")),
             ComparableResults(ReadJson(d / "array" / "merged" / "results.json")));
 }

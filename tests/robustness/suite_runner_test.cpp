@@ -1,5 +1,5 @@
-#include "gaitgen/core/simd.hpp"
 #include "gaitgen/robustness/suite_runner.hpp"
+#include "gaitgen/core/simd.hpp"
 
 #include <gtest/gtest.h>
 
@@ -41,7 +41,8 @@ TEST(ParseShard, AcceptsIOverNAndRejectsTheRest) {
   const Shard s = ParseShard("2/5");
   EXPECT_EQ(s.index, 2);
   EXPECT_EQ(s.count, 5);
-  for (const char* bad : {"5/5", "1", "a/2", "-1/3", "1/0", "1/2/3", ""}) EXPECT_THROW(ParseShard(bad), std::invalid_argument) << bad;
+  for (const char* bad : {"5/5", "1", "a/2", "-1/3", "1/0", "1/2/3", ""})
+    EXPECT_THROW(ParseShard(bad), std::invalid_argument) << bad;
 }
 
 class ShardEnvironment : public ::testing::Test {
@@ -49,7 +50,8 @@ class ShardEnvironment : public ::testing::Test {
   void SetUp() override { Clear(); }
   void TearDown() override { Clear(); }
   static void Clear() {
-    for (const char* v : {"SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_MIN", "JOB_COMPLETION_INDEX", "GAITGEN_SHARD_COUNT"})
+    for (const char* v :
+         {"SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_MIN", "JOB_COMPLETION_INDEX", "GAITGEN_SHARD_COUNT"})
       unsetenv(v);
   }
 };
@@ -94,17 +96,20 @@ TEST(PlanRuns, IndexesScenarioThenSeedAndTracesTheFirstSeeds) {
 TEST(ShardedRun, MergedShardsEqualTheUnshardedRunExactly) {
   const fs::path d = FreshDir("sharded");
   WriteText(d / "small.yaml", kSmallSuite);
-  const std::string g = Gaitgen();
-  ASSERT_EQ(Shell(g + " robustness --quiet --suite " + (d / "small.yaml").string() + " --out " + (d / "whole").string() + " --jobs 2"), 0);
+  ASSERT_EQ(RunGaitgen(
+                {"robustness", "--quiet", "--suite", (d / "small.yaml").string(), "--out", (d / "whole").string(), "--jobs", "2"})
+                .exit_code,
+            0);
   // Three shards, each its own process, started together; then merged.
-  std::string cmd;
+  std::vector<Process> shards;
   for (int i = 0; i < 3; ++i)
-    cmd += g + " robustness --quiet --suite " + (d / "small.yaml").string() + " --out " + (d / ("s" + std::to_string(i))).string() +
-           " --shard " + std::to_string(i) + "/3 & ";
-  ASSERT_EQ(Shell(cmd + "wait"), 0);
+    shards.push_back(StartGaitgen({"robustness", "--quiet", "--suite", (d / "small.yaml").string(), "--out",
+                                   (d / ("s" + std::to_string(i))).string(), "--shard", std::to_string(i) + "/3"}));
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(shards[i].Wait().exit_code, 0) << i;
   for (int i = 0; i < 3; ++i) ASSERT_TRUE(fs::exists(d / ("s" + std::to_string(i)) / "results.json")) << i;
-  ASSERT_EQ(Shell(g + " robustness merge " + (d / "s2").string() + " " + (d / "s0").string() + " " + (d / "s1").string() + " --out " +
-                  (d / "merged").string() + " > /dev/null"),
+  ASSERT_EQ(RunGaitgen({"robustness", "merge", (d / "s2").string(), (d / "s0").string(), (d / "s1").string(), "--out",
+                        (d / "merged").string()})
+                .exit_code,
             0);
   const io::Json whole = ReadJson(d / "whole" / "results.json");
   const io::Json merged = ReadJson(d / "merged" / "results.json");
@@ -124,15 +129,16 @@ TEST(ShardedRun, MergedShardsEqualTheUnshardedRunExactly) {
 TEST(ShardedRun, MergedShardsSayWhetherTheyRanOnOneInstructionSet) {
   const fs::path d = FreshDir("isa");
   WriteText(d / "small.yaml", kSmallSuite);
-  const std::string g = Gaitgen();
-  for (int i = 0; i < 2; ++i)
-    ASSERT_EQ(Shell(g + " robustness --quiet --suite " + (d / "small.yaml").string() + " --out " +
-                    (d / ("s" + std::to_string(i))).string() + " --shard " + std::to_string(i) + "/2" +
-                    (i == 0 ? " --isa generic" : "")),
-              0);
+  for (int i = 0; i < 2; ++i) {
+    std::vector<std::string> args = {"robustness", "--quiet",
+                                     "--suite",    (d / "small.yaml").string(),
+                                     "--out",      (d / ("s" + std::to_string(i))).string(),
+                                     "--shard",    std::to_string(i) + "/2"};
+    if (i == 0) args.insert(args.end(), {"--isa", "generic"});
+    ASSERT_EQ(RunGaitgen(args).exit_code, 0);
+  }
   EXPECT_EQ(ReadJson(d / "s0" / "results.json")["execution"]["isa"], "generic");
-  ASSERT_EQ(Shell(g + " robustness merge " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + (d / "m").string() +
-                  " > /dev/null"),
+  ASSERT_EQ(RunGaitgen({"robustness", "merge", (d / "s0").string(), (d / "s1").string(), "--out", (d / "m").string()}).exit_code,
             0);
   const bool one_isa = BestSimdIsa() == SimdIsa::kGeneric;
   EXPECT_EQ(ReadJson(d / "m" / "results.json")["execution"]["isa"], one_isa ? "generic" : "mixed");
@@ -141,8 +147,9 @@ TEST(ShardedRun, MergedShardsSayWhetherTheyRanOnOneInstructionSet) {
 TEST(ShardedRun, ShardComesFromTheSlurmEnvironment) {
   const fs::path d = FreshDir("slurm-env");
   WriteText(d / "small.yaml", kSmallSuite);
-  ASSERT_EQ(Shell("SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=2 " + Gaitgen() + " robustness --quiet --suite " +
-                  (d / "small.yaml").string() + " --out " + (d / "o").string()),
+  ASSERT_EQ(RunGaitgen({"robustness", "--quiet", "--suite", (d / "small.yaml").string(), "--out", (d / "o").string()},
+                       {.env = {{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "2"}}})
+                .exit_code,
             0);
   const io::Json j = ReadJson(d / "o" / "results.json");
   EXPECT_EQ(j["execution"]["shards"][0]["index"], 1);
@@ -154,12 +161,13 @@ TEST(ShardedRun, ShardComesFromTheSlurmEnvironment) {
 TEST(ShardedRun, MergeRefusesMissingRuns) {
   const fs::path d = FreshDir("merge-missing");
   WriteText(d / "small.yaml", kSmallSuite);
-  ASSERT_EQ(Shell(Gaitgen() + " robustness --quiet --suite " + (d / "small.yaml").string() + " --out " + (d / "s0").string() +
-                  " --shard 0/2"),
+  ASSERT_EQ(RunGaitgen(
+                {"robustness", "--quiet", "--suite", (d / "small.yaml").string(), "--out", (d / "s0").string(), "--shard", "0/2"})
+                .exit_code,
             0);
-  EXPECT_NE(Shell(Gaitgen() + " robustness merge " + (d / "s0").string() + " --out " + (d / "m").string() + " 2> " +
-                  (d / "err").string()),
-            0);
+  EXPECT_NE(
+      RunGaitgen({"robustness", "merge", (d / "s0").string(), "--out", (d / "m").string()}, {.stderr_path = d / "err"}).exit_code,
+      0);
   EXPECT_NE(ReadText(d / "err").find("runs are missing"), std::string::npos) << ReadText(d / "err");
   EXPECT_FALSE(fs::exists(d / "m" / "results.json"));
 }
@@ -203,9 +211,12 @@ TEST(RunSuite, ResultsDoNotDependOnJobs) {
 
 TEST(Cli, BadSuiteFileExitsNonZeroNamingLineAndFieldAndWritesNothing) {
   const fs::path d = FreshDir("bad-cli");
-  WriteText(d / "bad.yaml", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    duration: 100\n    events:\n      - {at: 700, set: {zeta: 1}}\n");
-  const int rc = Shell(Gaitgen() + " robustness --suite " + (d / "bad.yaml").string() + " --out " + (d / "out").string() + " 2> " +
-                       (d / "err").string());
+  WriteText(
+      d / "bad.yaml",
+      "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    duration: 100\n    events:\n      - {at: 700, set: {zeta: 1}}\n");
+  const int rc =
+      RunGaitgen({"robustness", "--suite", (d / "bad.yaml").string(), "--out", (d / "out").string()}, {.stderr_path = d / "err"})
+          .exit_code;
   EXPECT_EQ(rc, 2);
   const std::string err = ReadText(d / "err");
   EXPECT_NE(err.find("bad.yaml:7: scenarios[0](a).events[0].at: 700 is outside the run"), std::string::npos) << err;
@@ -216,11 +227,17 @@ TEST(ShardedRun, MergeRefusesShardsOfDifferentSuites) {
   const fs::path d = FreshDir("merge-different");
   WriteText(d / "a.yaml", "suite: a\nscenarios:\n  - {name: x, cpg: vdp, duration: 30, seeds: [1, 2]}\n");
   WriteText(d / "b.yaml", "suite: a\nscenarios:\n  - {name: x, cpg: vdp, duration: 31, seeds: [1, 2]}\n");
-  const std::string g = Gaitgen() + " robustness --quiet --suite ";
-  ASSERT_EQ(Shell(g + (d / "a.yaml").string() + " --out " + (d / "s0").string() + " --shard 0/2"), 0);
-  ASSERT_EQ(Shell(g + (d / "b.yaml").string() + " --out " + (d / "s1").string() + " --shard 1/2"), 0);
-  EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + (d / "m").string() +
-                  " 2> " + (d / "err").string()),
+  ASSERT_EQ(
+      RunGaitgen({"robustness", "--quiet", "--suite", (d / "a.yaml").string(), "--out", (d / "s0").string(), "--shard", "0/2"})
+          .exit_code,
+      0);
+  ASSERT_EQ(
+      RunGaitgen({"robustness", "--quiet", "--suite", (d / "b.yaml").string(), "--out", (d / "s1").string(), "--shard", "1/2"})
+          .exit_code,
+      0);
+  EXPECT_EQ(RunGaitgen({"robustness", "merge", (d / "s0").string(), (d / "s1").string(), "--out", (d / "m").string()},
+                       {.stderr_path = d / "err"})
+                .exit_code,
             2);  // bad input
   EXPECT_NE(ReadText(d / "err").find("different suite"), std::string::npos) << ReadText(d / "err");
   EXPECT_FALSE(fs::exists(d / "m" / "results.json"));
@@ -228,24 +245,28 @@ TEST(ShardedRun, MergeRefusesShardsOfDifferentSuites) {
 
 TEST(Cli, ProgressOnlyOnATerminal) {
   const fs::path d = FreshDir("progress");
-  WriteText(d / "s.yaml", "suite: p\nscenarios:\n  - {name: x, cpg: matsuoka, duration: 30, seeds: [1, 2, 3], thresholds: {min_converged_fraction: 0}}\n");
-  const std::string run = Gaitgen() + " robustness --suite " + (d / "s.yaml").string() + " --out " + (d / "o").string();
+  WriteText(d / "s.yaml",
+            "suite: p\nscenarios:\n  - {name: x, cpg: matsuoka, duration: 30, seeds: [1, 2, 3], thresholds: "
+            "{min_converged_fraction: 0}}\n");
+  const std::vector<std::string> run = {"robustness", "--suite", (d / "s.yaml").string(), "--out", (d / "o").string()};
   // Not a terminal: no progress lines on stderr.
-  ASSERT_EQ(Shell(run + " > /dev/null 2> " + (d / "plain.err").string()), 0);
+  ASSERT_EQ(RunGaitgen(run, {.stderr_path = d / "plain.err"}).exit_code, 0);
   EXPECT_EQ(ReadText(d / "plain.err").find("runs done"), std::string::npos) << ReadText(d / "plain.err");
-  if (Shell("command -v script > /dev/null") != 0) GTEST_SKIP() << "util-linux 'script' (a pseudo-terminal) is not installed";
   // On a pseudo-terminal: runs done, failing and time left; --quiet silences it.
-  ASSERT_EQ(Shell("script -qec '" + run + "' /dev/null > " + (d / "tty.out").string()), 0);
-  const std::string tty = ReadText(d / "tty.out");
-  EXPECT_NE(tty.find("3/3 runs done, 0 failing"), std::string::npos) << tty;
-  EXPECT_NE(tty.find("s left"), std::string::npos) << tty;
-  ASSERT_EQ(Shell("script -qec '" + run + " --quiet' /dev/null > " + (d / "quiet.out").string()), 0);
-  EXPECT_EQ(ReadText(d / "quiet.out").find("runs done"), std::string::npos);
+  const gaitgen::testing::ProgramResult tty = RunGaitgen(run, {.terminal = true});
+  ASSERT_EQ(tty.exit_code, 0) << tty.out;
+  EXPECT_NE(tty.out.find("3/3 runs done, 0 failing"), std::string::npos) << tty.out;
+  EXPECT_NE(tty.out.find("s left"), std::string::npos) << tty.out;
+  std::vector<std::string> quiet = run;
+  quiet.push_back("--quiet");
+  const gaitgen::testing::ProgramResult quiet_tty = RunGaitgen(quiet, {.terminal = true});
+  ASSERT_EQ(quiet_tty.exit_code, 0) << quiet_tty.out;
+  EXPECT_EQ(quiet_tty.out.find("runs done"), std::string::npos) << quiet_tty.out;
 }
 
 TEST(Cli, BadShardFlagIsAUsageError) {
   const fs::path d = FreshDir("bad-shard");
-  EXPECT_EQ(Shell(Gaitgen() + " robustness --shard 4/4 --out " + (d / "o").string() + " 2> " + (d / "err").string()), 2);
+  EXPECT_EQ(RunGaitgen({"robustness", "--shard", "4/4", "--out", (d / "o").string()}, {.stderr_path = d / "err"}).exit_code, 2);
   EXPECT_NE(ReadText(d / "err").find("--shard"), std::string::npos);
   EXPECT_FALSE(fs::exists(d / "o"));
 }
@@ -264,13 +285,16 @@ TEST_F(ShardEnvironment, SlurmIdBelowTheArraysMinimumIsAnError) {
 
 // --out: staged beside, moved into place whole; what may be replaced.
 
-const char* kTinySuite = "suite: tiny\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 40, thresholds: {min_converged_fraction: 0, min_reconverged_fraction: 0}, seeds: [1, 2], events: [{at: 20, gait: wave}]}\n";
+const char* kTinySuite =
+    "suite: tiny\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 40, thresholds: {min_converged_fraction: 0, "
+    "min_reconverged_fraction: 0}, seeds: [1, 2], events: [{at: 20, gait: wave}]}\n";
 
 /// Runs the tiny suite into `out` with extra flags; the exit code, stderr in `err`.
-int RunTiny(const fs::path& d, const fs::path& out, const std::string& flags = "") {
+int RunTiny(const fs::path& d, const fs::path& out, const std::vector<std::string>& flags = {}) {
   if (!fs::exists(d / "tiny.yaml")) WriteText(d / "tiny.yaml", kTinySuite);
-  return Shell(Gaitgen() + " robustness --quiet --suite " + (d / "tiny.yaml").string() + " --out " + out.string() + " " + flags +
-               " 2> " + (d / "err").string());
+  std::vector<std::string> args = {"robustness", "--quiet", "--suite", (d / "tiny.yaml").string(), "--out", out.string()};
+  args.insert(args.end(), flags.begin(), flags.end());
+  return RunGaitgen(args, {.stderr_path = d / "err"}).exit_code;
 }
 
 /// Names in `dir` that start with `prefix` (staging folders left behind).
@@ -285,11 +309,12 @@ TEST(OutFolder, AFolderThatIsNeitherEmptyNorAReportIsRefusedUnlessForced) {
   fs::create_directories(d / "photos");
   WriteText(d / "photos" / "cat.jpg", "meow");
   EXPECT_EQ(RunTiny(d, d / "photos"), 2);
-  EXPECT_NE(ReadText(d / "err").find("--out '" + (d / "photos").string() + "': is neither empty nor a gaitgen report"), std::string::npos)
+  EXPECT_NE(ReadText(d / "err").find("--out '" + (d / "photos").string() + "': is neither empty nor a gaitgen report"),
+            std::string::npos)
       << ReadText(d / "err");
   EXPECT_EQ(ReadText(d / "photos" / "cat.jpg"), "meow");
   EXPECT_FALSE(fs::exists(d / "photos" / "results.json"));
-  ASSERT_EQ(RunTiny(d, d / "photos", "--force"), 0) << ReadText(d / "err");
+  ASSERT_EQ(RunTiny(d, d / "photos", {"--force"}), 0) << ReadText(d / "err");
   EXPECT_TRUE(fs::exists(d / "photos" / "results.json"));
   EXPECT_FALSE(fs::exists(d / "photos" / "cat.jpg"));  // replaced whole
   EXPECT_EQ(CountStartingWith(d, ".photos.staging"), 0);
@@ -326,33 +351,36 @@ TEST(OutFolder, AnOutThatIsAFileIsRefusedBeforeAnythingRuns) {
 
 TEST(OutFolder, TwoShardsInOneFolderAreRefused) {
   const fs::path d = FreshDir("out-shards");
-  ASSERT_EQ(RunTiny(d, d / "o", "--shard 0/2"), 0) << ReadText(d / "err");
+  ASSERT_EQ(RunTiny(d, d / "o", {"--shard", "0/2"}), 0) << ReadText(d / "err");
   const std::string first = ReadText(d / "o" / "results.json");
-  EXPECT_EQ(RunTiny(d, d / "o", "--shard 1/2"), 2);
+  EXPECT_EQ(RunTiny(d, d / "o", {"--shard", "1/2"}), 2);
   EXPECT_NE(ReadText(d / "err").find("holds shard 0/2"), std::string::npos) << ReadText(d / "err");
   EXPECT_EQ(ReadText(d / "o" / "results.json"), first);
-  EXPECT_EQ(RunTiny(d, d / "o", "--shard 0/2"), 0);  // the same shard again replaces it
+  EXPECT_EQ(RunTiny(d, d / "o", {"--shard", "0/2"}), 0);  // the same shard again replaces it
 }
 
 TEST(Merge, AFailedMergeLeavesOutUntouchedAndOutMayNotBeAnInput) {
   const fs::path d = FreshDir("merge-untouched");
-  ASSERT_EQ(RunTiny(d, d / "s0", "--shard 0/2"), 0);
-  ASSERT_EQ(RunTiny(d, d / "s1", "--shard 1/2"), 0);
-  ASSERT_EQ(Shell(Gaitgen() + " robustness merge " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + (d / "m").string() +
-                  " > /dev/null"),
+  ASSERT_EQ(RunTiny(d, d / "s0", {"--shard", "0/2"}), 0);
+  ASSERT_EQ(RunTiny(d, d / "s1", {"--shard", "1/2"}), 0);
+  ASSERT_EQ(RunGaitgen({"robustness", "merge", (d / "s0").string(), (d / "s1").string(), "--out", (d / "m").string()}).exit_code,
             0);
   const std::string before = ReadText(d / "m" / "results.json");
   // s1 alone leaves runs missing: refused, m as it was.
-  EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + (d / "s1").string() + " --out " + (d / "m").string() + " 2> " + (d / "err").string()), 2);
+  EXPECT_EQ(
+      RunGaitgen({"robustness", "merge", (d / "s1").string(), "--out", (d / "m").string()}, {.stderr_path = d / "err"}).exit_code,
+      2);
   EXPECT_EQ(ReadText(d / "m" / "results.json"), before);
   EXPECT_EQ(CountStartingWith(d, ".m.staging"), 0);
   // --out equal to an input, or holding one.
-  EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + (d / "s0").string() +
-                  " 2> " + (d / "err").string()),
+  EXPECT_EQ(RunGaitgen({"robustness", "merge", (d / "s0").string(), (d / "s1").string(), "--out", (d / "s0").string()},
+                       {.stderr_path = d / "err"})
+                .exit_code,
             2);
   EXPECT_NE(ReadText(d / "err").find("is the input folder"), std::string::npos) << ReadText(d / "err");
-  EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + (d / "s0").string() + " " + (d / "s1").string() + " --out " + d.string() +
-                  " --force 2> " + (d / "err").string()),
+  EXPECT_EQ(RunGaitgen({"robustness", "merge", (d / "s0").string(), (d / "s1").string(), "--out", d.string(), "--force"},
+                       {.stderr_path = d / "err"})
+                .exit_code,
             2);
   EXPECT_TRUE(fs::exists(d / "s0" / "results.json"));
 }
@@ -370,14 +398,15 @@ fs::path Tampered(const fs::path& d, const std::string& name, const std::functio
 
 TEST(Merge, TracePathsMustStayInsideTheShardsTracesFolder) {
   const fs::path d = FreshDir("merge-traces");
-  ASSERT_EQ(RunTiny(d, d / "s0", "--shard 0/2"), 0);
-  ASSERT_EQ(RunTiny(d, d / "s1", "--shard 1/2"), 0);
+  ASSERT_EQ(RunTiny(d, d / "s0", {"--shard", "0/2"}), 0);
+  ASSERT_EQ(RunTiny(d, d / "s1", {"--shard", "1/2"}), 0);
   WriteText(d / "secret.txt", "secret");
   for (const std::string bad : {"../secret.txt", "traces/../../secret.txt", "/etc/passwd", "traces/sub/x.csv", "traces/"}) {
     const fs::path dir = Tampered(d, "bad", [&](io::Json& j) { j["runs"][0]["trace"] = bad; });
     fs::remove_all(d / "m");
-    EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + dir.string() + " " + (d / "s1").string() + " --out " + (d / "m").string() + " 2> " +
-                    (d / "err").string()),
+    EXPECT_EQ(RunGaitgen({"robustness", "merge", dir.string(), (d / "s1").string(), "--out", (d / "m").string()},
+                         {.stderr_path = d / "err"})
+                  .exit_code,
               2)
         << bad;
     const std::string err = ReadText(d / "err");
@@ -389,8 +418,9 @@ TEST(Merge, TracePathsMustStayInsideTheShardsTracesFolder) {
   const fs::path dir = Tampered(d, "link", [](io::Json&) {});
   fs::remove(dir / "traces" / "a-seed1.csv");
   fs::create_symlink(d / "secret.txt", dir / "traces" / "a-seed1.csv");
-  EXPECT_EQ(Shell(Gaitgen() + " robustness merge " + dir.string() + " " + (d / "s1").string() + " --out " + (d / "m").string() + " 2> " +
-                  (d / "err").string()),
+  EXPECT_EQ(RunGaitgen({"robustness", "merge", dir.string(), (d / "s1").string(), "--out", (d / "m").string()},
+                       {.stderr_path = d / "err"})
+                .exit_code,
             2);
   EXPECT_NE(ReadText(d / "err").find("is not a regular file"), std::string::npos) << ReadText(d / "err");
   EXPECT_FALSE(fs::exists(d / "m"));
@@ -398,8 +428,8 @@ TEST(Merge, TracePathsMustStayInsideTheShardsTracesFolder) {
 
 TEST(Merge, MalformedFilesNameTheFileAndTheField) {
   const fs::path d = FreshDir("merge-malformed");
-  ASSERT_EQ(RunTiny(d, d / "s0", "--shard 0/2"), 0);
-  ASSERT_EQ(RunTiny(d, d / "s1", "--shard 1/2"), 0);
+  ASSERT_EQ(RunTiny(d, d / "s0", {"--shard", "0/2"}), 0);
+  ASSERT_EQ(RunTiny(d, d / "s1", {"--shard", "1/2"}), 0);
   struct Case {
     std::function<void(io::Json&)> edit;
     std::string expected;
@@ -415,7 +445,8 @@ TEST(Merge, MalformedFilesNameTheFileAndTheField) {
   };
   for (const Case& c : cases) {
     const fs::path dir = Tampered(d, "bad", c.edit);
-    EXPECT_EQ(RunGaitgenArgs({"robustness", "merge", dir.string(), (d / "s1").string(), "--out", (d / "m").string()}, d, d / "err"), 2)
+    EXPECT_EQ(
+        RunGaitgenArgs({"robustness", "merge", dir.string(), (d / "s1").string(), "--out", (d / "m").string()}, d, d / "err"), 2)
         << c.expected;
     const std::string err = ReadText(d / "err");
     EXPECT_NE(err.find((dir / "results.json").string() + ": " + c.expected), std::string::npos) << err;
@@ -425,26 +456,29 @@ TEST(Merge, MalformedFilesNameTheFileAndTheField) {
     fs::remove_all(dir);
   }
   WriteText(d / "s1" / "results.json", "{\"format\": ");
-  EXPECT_EQ(RunGaitgenArgs({"robustness", "merge", (d / "s0").string(), (d / "s1").string(), "--out", (d / "m").string()}, d, d / "err"), 2);
+  EXPECT_EQ(RunGaitgenArgs({"robustness", "merge", (d / "s0").string(), (d / "s1").string(), "--out", (d / "m").string()}, d,
+                           d / "err"),
+            2);
   EXPECT_NE(ReadText(d / "err").find((d / "s1" / "results.json").string() + ": (syntax): not valid JSON"), std::string::npos)
       << ReadText(d / "err");
 }
 
 // Signals: every child stopped within a second, --out as it was, exit 128 + signal.
 
-const char* kHangSuite = "suite: hang\ntime_limit_s: 120\nscenarios:\n  - {name: h, cpg: matsuoka, duration: 60, seeds: [1, 2, 3], "
-                         "traced_seeds: 0, events: [{at: 1, fault: hang}]}\n";
+const char* kHangSuite =
+    "suite: hang\ntime_limit_s: 120\nscenarios:\n  - {name: h, cpg: matsuoka, duration: 60, seeds: [1, 2, 3], "
+    "traced_seeds: 0, events: [{at: 1, fault: hang}]}\n";
 
 /// Starts the hang suite into `out` with two jobs and waits until both children run.
-pid_t StartHanging(const fs::path& d, const fs::path& out, std::vector<pid_t>& children) {
+Process StartHanging(const fs::path& d, const fs::path& out, std::vector<pid_t>& children) {
   WriteText(d / "hang.yaml", kHangSuite);
-  const pid_t pid = SpawnGaitgen({"robustness", "--quiet", "--suite", (d / "hang.yaml").string(), "--out", out.string(), "--jobs", "2"}, d,
-                                 d / "log");
+  Process p = StartGaitgen({"robustness", "--quiet", "--suite", (d / "hang.yaml").string(), "--out", out.string(), "--jobs", "2"},
+                           ToLog(d / "log", d));
   for (int i = 0; i < 1000 && children.size() < 2; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    children = ChildrenOf(pid);
+    children = ChildrenOf(p.pid());
   }
-  return pid;
+  return p;
 }
 
 bool AllDeadWithin(const std::vector<pid_t>& pids, std::chrono::milliseconds limit) {
@@ -466,26 +500,27 @@ TEST_P(Signals, StopEveryChildAndLeaveOutAsItWas) {
   ASSERT_EQ(RunTiny(d, d / "o"), 0);
   const std::string before = ReadText(d / "o" / "results.json");
   std::vector<pid_t> children;
-  const pid_t pid = StartHanging(d, d / "o", children);
+  Process p = StartHanging(d, d / "o", children);
   ASSERT_EQ(children.size(), 2u) << ReadText(d / "log");
-  ASSERT_EQ(kill(pid, sig), 0);
+  ASSERT_EQ(kill(p.pid(), sig), 0);
   EXPECT_TRUE(AllDeadWithin(children, std::chrono::milliseconds(1000)));
-  EXPECT_EQ(WaitExit(pid), 128 + sig) << ReadText(d / "log");
+  EXPECT_EQ(p.Wait().exit_code, 128 + sig) << ReadText(d / "log");
   EXPECT_NE(ReadText(d / "log").find("interrupted by"), std::string::npos) << ReadText(d / "log");
   EXPECT_EQ(ReadText(d / "o" / "results.json"), before);
   EXPECT_EQ(CountStartingWith(d, ".o.staging"), 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(IntAndTerm, Signals, ::testing::Values(SIGINT, SIGTERM),
-                         [](const ::testing::TestParamInfo<int>& i) { return std::string(i.param == SIGINT ? "SIGINT" : "SIGTERM"); });
+INSTANTIATE_TEST_SUITE_P(IntAndTerm, Signals, ::testing::Values(SIGINT, SIGTERM), [](const ::testing::TestParamInfo<int>& i) {
+  return std::string(i.param == SIGINT ? "SIGINT" : "SIGTERM");
+});
 
 TEST(SignalsKill, AHangingChildDiesWithItsParentEvenUnderSigkill) {
   const fs::path d = FreshDir("signal-kill");
   std::vector<pid_t> children;
-  const pid_t pid = StartHanging(d, d / "o", children);
+  Process p = StartHanging(d, d / "o", children);
   ASSERT_EQ(children.size(), 2u) << ReadText(d / "log");
-  ASSERT_EQ(kill(pid, SIGKILL), 0);
-  EXPECT_EQ(WaitExit(pid), 128 + SIGKILL);
+  ASSERT_EQ(kill(p.pid(), SIGKILL), 0);
+  EXPECT_EQ(p.Wait().exit_code, 128 + SIGKILL);
   EXPECT_TRUE(AllDeadWithin(children, std::chrono::milliseconds(1000)));
   EXPECT_FALSE(fs::exists(d / "o"));  // never committed
 }
@@ -493,9 +528,10 @@ TEST(SignalsKill, AHangingChildDiesWithItsParentEvenUnderSigkill) {
 TEST(RunSuite, ATimedOutChildsWholeProcessGroupIsKilled) {
   const fs::path d = FreshDir("timeout-group");
   WriteText(d / "hang.yaml", kHangSuite);
-  const pid_t pid = SpawnGaitgen({"robustness", "--quiet", "--suite", (d / "hang.yaml").string(), "--out", (d / "o").string(), "--jobs",
-                                  "1", "--time-limit", "1"},
-                                 d, d / "log");
+  Process p = StartGaitgen({"robustness", "--quiet", "--suite", (d / "hang.yaml").string(), "--out", (d / "o").string(), "--jobs",
+                            "1", "--time-limit", "1"},
+                           ToLog(d / "log", d));
+  const pid_t pid = p.pid();
   std::vector<pid_t> children;
   for (int i = 0; i < 500 && children.empty(); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -504,7 +540,7 @@ TEST(RunSuite, ATimedOutChildsWholeProcessGroupIsKilled) {
   ASSERT_EQ(children.size(), 1u);
   EXPECT_EQ(getpgid(children[0]), children[0]);  // its own process group
   EXPECT_TRUE(AllDeadWithin(children, std::chrono::milliseconds(3000)));
-  EXPECT_LT(WaitExit(pid), 128) << ReadText(d / "log");  // timeouts are failed runs; the parent ends normally
+  EXPECT_LT(p.Wait().exit_code, 128) << ReadText(d / "log");  // timeouts are failed runs; the parent ends normally
 }
 
 }  // namespace

@@ -1,19 +1,18 @@
 #pragma once
-// Helpers shared by the robustness tests: temp folders, files, running the gaitgen binary.
+// Helpers shared by the robustness tests: temp folders, files, running the gaitgen binary (through
+// tests/common/spawn.hpp: argument vectors, no shell).
 
-#include <fcntl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "gaitgen/io/json.hpp"
+#include "spawn.hpp"
 
 namespace gaitgen::robustness::testing {
 
@@ -41,49 +40,25 @@ inline std::string ReadText(const fs::path& p) {
 
 inline io::Json ReadJson(const fs::path& p) { return io::Json::parse(ReadText(p)); }
 
-/// Runs a shell command; returns its exit code (or 128 + signal).
-inline int Shell(const std::string& cmd) {
-  const int status = std::system(cmd.c_str());
-  if (status == -1) return -1;
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + WTERMSIG(status);
-}
+using gaitgen::testing::FindOnPath;
+using gaitgen::testing::Process;
+using gaitgen::testing::ProgramOptions;
+using gaitgen::testing::RunGaitgen;
+using gaitgen::testing::RunProgram;
+using gaitgen::testing::StartGaitgen;
 
 /// The gaitgen binary built with these tests.
 inline std::string Gaitgen() { return GAITGEN_BINARY; }
 
-/// Starts `gaitgen ARGS...` without a shell (arguments reach it verbatim), in folder `cwd`, its
-/// standard output and error going to `log`; returns its pid.
-inline pid_t SpawnGaitgen(const std::vector<std::string>& args, const fs::path& cwd, const fs::path& log) {
-  std::vector<std::string> all = {Gaitgen()};
-  all.insert(all.end(), args.begin(), args.end());
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(cwd.c_str()) != 0) _exit(126);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, 1);
-      dup2(fd, 2);
-    }
-    std::vector<char*> argv;
-    for (std::string& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
+/// Standard output and error both into `log`, run in folder `cwd` (empty: this process's).
+inline ProgramOptions ToLog(const fs::path& log, const fs::path& cwd = {}) {
+  return {.cwd = cwd, .stdout_path = log, .stderr_to_stdout = true};
 }
 
-/// Waits for `pid`; its exit code, or 128 + the signal that killed it.
-inline int WaitExit(pid_t pid) {
-  int status = 0;
-  if (waitpid(pid, &status, 0) != pid) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-/// Runs `gaitgen ARGS...` without a shell and waits; its exit code.
+/// Runs `gaitgen ARGS...` (no shell: each argument reaches it verbatim) in folder `cwd`, its
+/// standard output and error going to `log`, and waits; its exit code.
 inline int RunGaitgenArgs(const std::vector<std::string>& args, const fs::path& cwd, const fs::path& log) {
-  return WaitExit(SpawnGaitgen(args, cwd, log));
+  return RunGaitgen(args, ToLog(log, cwd)).exit_code;
 }
 
 /// The state letter of process `pid` from /proc ('Z' = zombie), or 0 when it does not exist.
