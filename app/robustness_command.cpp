@@ -153,8 +153,8 @@ Verdict RunRobustness(const RobustnessOptions& o) {
   int mine = 0;
   for (const auto& p : runs) mine += p.index % r.shard.count == r.shard.index;
   if (!o.quiet)
-    fmt::print("gaitgen robustness: suite '{}' ({}), {} of {} runs (shard {}/{}), {} job(s)\n", suite.name, suite_path.string(), mine,
-               runs.size(), r.shard.index, r.shard.count, r.jobs);
+    fmt::print("gaitgen robustness: suite '{}' ({}), {} of {} runs (shard {}/{}), {} job(s)\n", suite.name, suite_path.string(),
+               mine, runs.size(), r.shard.index, r.shard.count, r.jobs);
   if (!suite.skipped_world_scenarios.empty())
     fmt::print(stderr, "gaitgen robustness: left out {} world scenario(s), this build has no Bullet world: {}\n",
                suite.skipped_world_scenarios.size(), fmt::join(suite.skipped_world_scenarios, ", "));
@@ -165,8 +165,8 @@ Verdict RunRobustness(const RobustnessOptions& o) {
     diverged += run["status"] == "diverged";
   }
   if (!o.quiet)
-    fmt::print("  {} runs: {} failed, {} diverged; wrote {}/results.json, summary.md, report.html\n", results["runs"].size(), failed,
-               diverged, o.out);
+    fmt::print("  {} runs: {} failed, {} diverged; wrote {}/results.json, summary.md, report.html\n", results["runs"].size(),
+               failed, diverged, o.out);
   if (!o.quiet) fmt::print("  {}\n", rb::WallTimeText(results));
   return Judge(results, o.out, o.junit, o.quiet);
 }
@@ -217,21 +217,28 @@ Verdict RunCompare(const CompareCommandOptions& o) {
 
 /// A threshold flag of compare: an optional number in [lo, hi].
 void AddThreshold(CLI::App* app, const std::string& flag, std::optional<double>& target, const std::string& help) {
-  app->add_option_function<double>(flag, [&target](double v) { target = v; }, help)->check(FiniteNumber())->check(CLI::NonNegativeNumber);
+  app->add_option_function<double>(
+         flag, [&target](double v) { target = v; }, help)
+      ->check(FiniteNumber())
+      ->check(CLI::NonNegativeNumber);
 }
 
 }  // namespace
 
 std::vector<Command> AddRobustnessCommands(CLI::App& root) {
   auto o = std::make_shared<RobustnessOptions>();
-  CLI::App* app = root.add_subcommand("robustness", "Run a robustness suite: perturb the controller mid-run, measure re-convergence");
+  CLI::App* app =
+      root.add_subcommand("robustness", "Run a robustness suite: perturb the controller mid-run, measure re-convergence");
   app->add_option("--suite", o->suite, "Suite file (YAML); default: robustness/suites/default.yaml");
   app->add_option("--out", o->out, "Output folder for results.json, summary.md, report.html (required)");
-  app->add_option("--jobs", o->jobs, "Runs in parallel on this machine (child processes, >= 1)")->capture_default_str()->check(CLI::PositiveNumber);
+  app->add_option("--jobs", o->jobs, "Runs in parallel on this machine (child processes, >= 1)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app->add_option("--shard", o->shard,
                   "Run shard I of N (I/N, 0-based); default from SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT or "
                   "JOB_COMPLETION_INDEX/GAITGEN_SHARD_COUNT, else 0/1");
-  app->add_option("--time-limit", o->time_limit, "Per-run wall-clock limit, s (default: the suite's time_limit_s)")->check(PositiveFinite());
+  app->add_option("--time-limit", o->time_limit, "Per-run wall-clock limit, s (default: the suite's time_limit_s)")
+      ->check(PositiveFinite());
   app->add_option("--junit", o->junit, "Also write the checks as JUnit XML to FILE (one testcase per check)");
   app->add_flag("--quiet", o->quiet, "No progress or summary output");
   app->add_flag("--force", o->force, "Replace --out even when it is neither empty nor a gaitgen report");
@@ -249,8 +256,9 @@ std::vector<Command> AddRobustnessCommands(CLI::App& root) {
 
   auto c = std::make_shared<CompareCommandOptions>();
   const rb::CompareThresholds d;
-  CLI::App* compare = app->add_subcommand("compare", "Compare two results of one suite (OLD, NEW): fractions by Fisher's exact test, "
-                                                     "periods and distance lost by Mann-Whitney U; exit 1 on a regression");
+  CLI::App* compare = app->add_subcommand("compare",
+                                          "Compare two results of one suite (OLD, NEW): fractions by Fisher's exact test, "
+                                          "periods and distance lost by Mann-Whitney U; exit 1 on a regression");
   compare->add_option("old", c->old_path, "OLD results: a results folder or its results.json")->required();
   compare->add_option("new", c->new_path, "NEW results: a results folder or its results.json")->required();
   compare->add_option("--out", c->out, "Also write compare.md and compare.html into this folder");
@@ -259,21 +267,23 @@ std::vector<Command> AddRobustnessCommands(CLI::App& root) {
   AddThreshold(compare, "--alpha", c->overrides.alpha, fmt::format("Significance level of every test (default {:g})", d.alpha));
   AddThreshold(compare, "--fraction-drop", c->overrides.fraction_drop,
                fmt::format("Drop of a converged / re-converged fraction that is a regression (default {:g})", d.fraction_drop));
-  AddThreshold(compare, "--periods-increase-pct", c->overrides.periods_increase_pct,
-               fmt::format("Rise of the median periods, % of OLD's, that is a regression (default {:g})", d.periods_increase_pct));
+  AddThreshold(
+      compare, "--periods-increase-pct", c->overrides.periods_increase_pct,
+      fmt::format("Rise of the median periods, % of OLD's, that is a regression (default {:g})", d.periods_increase_pct));
   AddThreshold(compare, "--periods-increase", c->overrides.periods_increase,
                fmt::format("... and in periods (default {:g})", d.periods_increase));
-  AddThreshold(compare, "--distance-increase-pct", c->overrides.distance_increase_pct,
-               fmt::format("Rise of the median distance lost, % of OLD's, that is a regression (default {:g})", d.distance_increase_pct));
+  AddThreshold(
+      compare, "--distance-increase-pct", c->overrides.distance_increase_pct,
+      fmt::format("Rise of the median distance lost, % of OLD's, that is a regression (default {:g})", d.distance_increase_pct));
   AddThreshold(compare, "--distance-increase-m", c->overrides.distance_increase_m,
                fmt::format("... and in metres (default {:g})", d.distance_increase_m));
   compare->footer(std::string(kExitCodesHelp) +
                   "\nThresholds: the defaults above, then the NEW suite's `compare:` mapping, then these flags.");
 
-
   // `robustness history DIR... --out DIR`: results of several nights side by side (history.hpp).
   auto h = std::make_shared<MergeOptions>();
-  CLI::App* history = app->add_subcommand("history", "Trend page over the results folders of several nights or commits, in order");
+  CLI::App* history =
+      app->add_subcommand("history", "Trend page over the results folders of several nights or commits, in order");
   history->add_option("dirs", h->dirs, "Results folders (each with a results.json), oldest first")->required();
   history->add_option("--out", h->out, "Output folder for index.html (required)");
   history->footer(kExitCodesHelp);

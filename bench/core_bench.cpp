@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_context.hpp"
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/controller_batch.hpp"
 #include "gaitgen/core/cpg.hpp"
@@ -20,7 +21,6 @@
 #include "gaitgen/core/phase_organizer.hpp"
 #include "gaitgen/core/pivot_neuron.hpp"
 #include "gaitgen/core/rbf_layer.hpp"
-#include "bench_context.hpp"
 
 namespace gaitgen::bench {
 namespace {
@@ -266,10 +266,9 @@ void RegisterAll() {
   benchmark::RegisterBenchmark("BM_FrequencyEstimatorStep", BM_FrequencyEstimatorStep);
   // Every ordering form (sine is the default preset's) on the tripod, and the default on the wave.
   for (OrderingForm form : {OrderingForm::kPaper, OrderingForm::kWrapped, OrderingForm::kSine})
-    benchmark::RegisterBenchmark(("BM_PhaseOrganizerStep/" + std::string(OrderingName(form))).c_str(),
-                                 BM_PhaseOrganizerStep, Gait::kTripod, form);
-  benchmark::RegisterBenchmark("BM_PhaseOrganizerStep/sine-wave", BM_PhaseOrganizerStep, Gait::kWave,
-                               OrderingForm::kSine);
+    benchmark::RegisterBenchmark(("BM_PhaseOrganizerStep/" + std::string(OrderingName(form))).c_str(), BM_PhaseOrganizerStep,
+                                 Gait::kTripod, form);
+  benchmark::RegisterBenchmark("BM_PhaseOrganizerStep/sine-wave", BM_PhaseOrganizerStep, Gait::kWave, OrderingForm::kSine);
   benchmark::RegisterBenchmark("BM_RbfTargetSignals", BM_RbfTargetSignals);
   benchmark::RegisterBenchmark("BM_RbfGrossbergStep", BM_RbfGrossbergStep);
   benchmark::RegisterBenchmark("BM_RbfLegOutputs", BM_RbfLegOutputs);
@@ -278,30 +277,29 @@ void RegisterAll() {
   benchmark::RegisterBenchmark("BM_ControllerStep/vdp", BM_ControllerStep<VanDerPol>);
   benchmark::RegisterBenchmark("BM_ControllerStep/coupled-matsuoka", BM_ControllerStep<CoupledMatsuoka>);
   for (SimdIsa isa : {SimdIsa::kGeneric, SimdIsa::kAvx2, SimdIsa::kAvx512})
-    benchmark::RegisterBenchmark((std::string("BM_ControllerStepIsa/matsuoka/") + SimdIsaName(isa)).c_str(),
-                                 BM_ControllerStepIsa, isa);
+    benchmark::RegisterBenchmark((std::string("BM_ControllerStepIsa/matsuoka/") + SimdIsaName(isa)).c_str(), BM_ControllerStepIsa,
+                                 isa);
   benchmark::RegisterBenchmark("BM_AnyControllerStep/matsuoka", BM_AnyControllerStep, CpgKind::kMatsuoka);
   benchmark::RegisterBenchmark("BM_AnyControllerStep/vdp", BM_AnyControllerStep, CpgKind::kVanDerPol);
-  benchmark::RegisterBenchmark("BM_AnyControllerStep/coupled-matsuoka", BM_AnyControllerStep,
-                               CpgKind::kCoupledMatsuoka);
+  benchmark::RegisterBenchmark("BM_AnyControllerStep/coupled-matsuoka", BM_AnyControllerStep, CpgKind::kCoupledMatsuoka);
   benchmark::RegisterBenchmark("BM_LearningRun/matsuoka", BM_LearningRun<Matsuoka>)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_LearningRun/vdp", BM_LearningRun<VanDerPol>)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("BM_LearningRun/coupled-matsuoka", BM_LearningRun<CoupledMatsuoka>)
-      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_LearningRun/coupled-matsuoka", BM_LearningRun<CoupledMatsuoka>)->Unit(benchmark::kMillisecond);
   // The stable name: Matsuoka, six legs, kBatchControllers controllers.
   benchmark::RegisterBenchmark("BM_ControllerBatch", BM_ControllerBatchOf<Matsuoka>, kBatchControllers, BestBatchIsa())
       ->Unit(benchmark::kMicrosecond);
   // How throughput depends on the batch size and the CPG (information, not a target).
   for (int n : {64, 256, 4096, 16384})
-    benchmark::RegisterBenchmark(("BM_ControllerBatchSize/matsuoka/" + std::to_string(n)).c_str(),
-                                 BM_ControllerBatchOf<Matsuoka>, n, BestBatchIsa())
+    benchmark::RegisterBenchmark(("BM_ControllerBatchSize/matsuoka/" + std::to_string(n)).c_str(), BM_ControllerBatchOf<Matsuoka>,
+                                 n, BestBatchIsa())
         ->Unit(benchmark::kMicrosecond);
   // Each code path of the batch (one the CPU lacks runs the widest it has; the label says which).
   for (BatchIsa isa : {BatchIsa::kGeneric, BatchIsa::kAvx2, BatchIsa::kAvx512})
     benchmark::RegisterBenchmark((std::string("BM_ControllerBatchIsa/") + BatchIsaName(isa)).c_str(),
                                  BM_ControllerBatchOf<Matsuoka>, kBatchControllers, isa)
         ->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark("BM_ControllerBatchSize/vdp/1024", BM_ControllerBatchOf<VanDerPol>, kBatchControllers, BestBatchIsa())
+  benchmark::RegisterBenchmark("BM_ControllerBatchSize/vdp/1024", BM_ControllerBatchOf<VanDerPol>, kBatchControllers,
+                               BestBatchIsa())
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_ControllerBatchSize/coupled-matsuoka/1024", BM_ControllerBatchOf<CoupledMatsuoka>,
                                kBatchControllers, BestBatchIsa())

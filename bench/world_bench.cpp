@@ -8,8 +8,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "gaitgen/world/walker.hpp"
 #include "bench_context.hpp"
+#include "gaitgen/world/walker.hpp"
 
 namespace gaitgen::bench {
 namespace {
@@ -29,8 +29,7 @@ void BM_WorldStep(benchmark::State& st) {
   }
   if (walker.diverged()) st.SkipWithError("the walk diverged; the timing is of a stopped world");
   st.SetItemsProcessed(st.iterations());
-  st.counters["realtime_x"] =
-      benchmark::Counter(static_cast<double>(st.iterations()) * step_s, benchmark::Counter::kIsRate);
+  st.counters["realtime_x"] = benchmark::Counter(static_cast<double>(st.iterations()) * step_s, benchmark::Counter::kIsRate);
 }
 
 void BM_Walk60s(benchmark::State& st, CpgKind cpg) {

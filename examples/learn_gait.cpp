@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
 
   const gaitgen::ControllerSnapshot s = gaitgen::Snapshot(controller);
   const gaitgen::LearningEvaluation e = gaitgen::Evaluate(controller, kDt);
-  std::printf("gaitgen %s: Matsuoka CPG, %.*s gait, 20000 steps\n", gaitgen::kVersion, static_cast<int>(name.size()), name.data());
+  std::printf("gaitgen %s: Matsuoka CPG, %.*s gait, 20000 steps\n", gaitgen::kVersion, static_cast<int>(name.size()),
+              name.data());
   std::printf("  learned a = %.4f, measured period T = %.4f, |aT - 1| = %.3f%%\n", s.a, e.period_measured,
               100.0 * e.frequency_error);
   std::printf("  phases (rad):");

@@ -21,8 +21,8 @@ int main(int argc, char** argv) {
   try {
     const gaitgen::world::WalkResult r = gaitgen::world::RunWalk(config);
     const gaitgen::world::WalkMeasures& m = r.measures;
-    std::printf("walked %.1f s: %.2f m forward (%.3f m/s), drift %.2f m, %s\n", m.sim_time_s, m.distance_m,
-                m.mean_speed_mps, m.lateral_drift_m, m.fell ? "FELL" : "did not fall");
+    std::printf("walked %.1f s: %.2f m forward (%.3f m/s), drift %.2f m, %s\n", m.sim_time_s, m.distance_m, m.mean_speed_mps,
+                m.lateral_drift_m, m.fell ? "FELL" : "did not fall");
     return m.fell || m.diverged || !(m.distance_m > 0.0) ? 1 : 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "walk_robot: %s\n", e.what());

@@ -9,8 +9,7 @@ constexpr double kShortWalkSeconds = 2.0;
 
 /// Forward distance of the walk, m (the workload's checksum).
 double ShortWalk() {
-  gaitgen::world::WalkConfig config =
-      gaitgen::world::MakeWalkConfig(gaitgen::CpgKind::kMatsuoka, gaitgen::Gait::kTripod, 1);
+  gaitgen::world::WalkConfig config = gaitgen::world::MakeWalkConfig(gaitgen::CpgKind::kMatsuoka, gaitgen::Gait::kTripod, 1);
   config.duration_s = kShortWalkSeconds;
   return gaitgen::world::RunWalk(config).measures.distance_m;
 }

@@ -49,7 +49,8 @@ void StepOnce(gaitgen::AnyController& c) {
 
 /// A whole learning run of `kind` (the computation of `gaitgen learn` without evaluation or I/O).
 double LearningRun(gaitgen::CpgKind kind) {
-  gaitgen::AnyController c = gaitgen::MakeController(kind, gaitgen::MakeConfig(kind, gaitgen::Gait::kTripod, gaitgen::Preset::kProject), kSeed);
+  gaitgen::AnyController c =
+      gaitgen::MakeController(kind, gaitgen::MakeConfig(kind, gaitgen::Gait::kTripod, gaitgen::Preset::kProject), kSeed);
   for (int k = 0; k < kLearningIterations; ++k) StepOnce(c);
   return gaitgen::Snapshot(c).a;
 }

@@ -21,8 +21,8 @@
 #include "gaitgen/core/measures.hpp"
 #include "gaitgen/core/simd.hpp"
 #include "gaitgen/io/json.hpp"
-#include "gaitgen/world/world_json.hpp"
 #include "gaitgen/world/walker.hpp"
+#include "gaitgen/world/world_json.hpp"
 #include "options.hpp"
 
 namespace py = pybind11;
@@ -96,7 +96,7 @@ std::string Learn(const std::string& cpg, const std::string& gait, long iteratio
     run = io::RunLearning(c, static_cast<int>(iterations), dt);
   }
   return io::LearnJson(run, spec.config, spec.kind, spec.seed, static_cast<int>(iterations), dt, preset, random_cpg_state,
-                        GAITGEN_VERSION)
+                       GAITGEN_VERSION)
       .dump();
 }
 
@@ -471,8 +471,8 @@ PYBIND11_MODULE(_gaitgen, m) {
       "isa", [] { return std::string(SimdIsaName(ControllerIsa())); },
       "The SIMD path the controller step runs (as `isa` in JSON).");
   m.def("learn", &Learn, py::arg("cpg"), py::arg("gait"), py::arg("iterations"), py::arg("seed"), py::arg("preset"),
-        py::arg("ordering"), py::arg("zeta"), py::arg("a0"), py::arg("dt"), py::arg("random_cpg_state"),
-        py::arg("parameters"), "One learning run; returns the `gaitgen learn --json` document as a JSON string.");
+        py::arg("ordering"), py::arg("zeta"), py::arg("a0"), py::arg("dt"), py::arg("random_cpg_state"), py::arg("parameters"),
+        "One learning run; returns the `gaitgen learn --json` document as a JSON string.");
   m.def("parameter_table", &ParameterTable,
         "Every registered parameter: range, unit, doc, the paper's value, each preset's value, the CPGs that have it.");
 

@@ -79,7 +79,8 @@ TEST_P(EveryCpg, LearnsTheFrequencyFromFourInitialSlopes) {
     const AnyController x = Learned(GetParam(), Gait::kTransition, 1, a0);
     const LearningEvaluation e = Evaluate(x, kDt);
     ASSERT_FALSE(e.diverged);
-    EXPECT_LT(e.frequency_error, kFrequencyTolerance) << "a0 = " << a0 << ", a = " << Snapshot(x).a << ", T = " << e.period_measured;
+    EXPECT_LT(e.frequency_error, kFrequencyTolerance)
+        << "a0 = " << a0 << ", a = " << Snapshot(x).a << ", T = " << e.period_measured;
   }
 }
 
@@ -286,7 +287,7 @@ TEST(ObservationNoise, WithoutHysteresisPulsesAndLiftOffsMultiply) {
   // Release at θ and re-arm at the trigger threshold: the plain threshold and peak detectors.
   const int periods = 10;
   const NoisyCount n = RunNoisy(0.9, 0.5, periods);
-  EXPECT_GT(n.pulses, 2 * periods);          // a is pushed to about twice the frequency
+  EXPECT_GT(n.pulses, 2 * periods);  // a is pushed to about twice the frequency
   EXPECT_GT(n.frequency_error, 0.5);
   EXPECT_GT(n.triggers.head<kLegs>().minCoeff(), 3 * periods);
 }

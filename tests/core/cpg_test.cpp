@@ -6,8 +6,8 @@
 #include <cmath>
 #include <vector>
 
-#include "gaitgen/core/simd.hpp"
 #include "gaitgen/core/measures.hpp"
+#include "gaitgen/core/simd.hpp"
 
 namespace gaitgen {
 namespace {

@@ -24,7 +24,7 @@ TEST(FrequencyEstimator, SlopeUpdatesOncePerPulseOnItsRisingEdge) {
   s.s = 0.2;
   s.a = 0.5;
   EXPECT_TRUE(StepFrequencyEstimator(p, s, 0.99, kDt));
-  const double s_minus = 0.2 - kDt * 0.5;  // s(t−)
+  const double s_minus = 0.2 - kDt * 0.5;           // s(t−)
   EXPECT_NEAR(s.a, 0.5 + p.kappa * s_minus, kTol);  // eq. 9
   EXPECT_NEAR(s.s, 1.0, kTol);                      // eq. 8 with ξ·dt = 1: reset to 1
   const double a_after = s.a;

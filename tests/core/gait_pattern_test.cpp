@@ -200,8 +200,7 @@ TEST(GaitPatternN, FourLeggedTrotAndWalk) {
   EXPECT_EQ(walk.DutyFactor(), 0.75);
   const LegVector w = TargetPhases(walk);
   const int order[4] = {2, 0, 3, 1};
-  for (int k = 0; k < 4; ++k)
-    EXPECT_NEAR(WrapTwoPi(w[order[(k + 1) % 4]] - w[order[k]]), kPi / 2.0, 1e-12) << k;
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(WrapTwoPi(w[order[(k + 1) % 4]] - w[order[k]]), kPi / 2.0, 1e-12) << k;
   EXPECT_EQ(walk.min_feet_down, 3);
   EXPECT_FALSE(MakeNamedGaitPattern(4, Gait::kTripod).has_value());
   EXPECT_FALSE(MakeNamedGaitPattern(6, Gait::kTrot).has_value());

@@ -155,8 +155,8 @@ TEST(Legs, RandomStartsReachEveryPattern) {
         latest = std::max(latest, t);
       }
     }
-    std::printf("  %d legs, %-22s reached %d of %d random starts (latest from t = %.0f)\n", c.n_legs, c.gait.c_str(), n,
-                kSeeds, latest);
+    std::printf("  %d legs, %-22s reached %d of %d random starts (latest from t = %.0f)\n", c.n_legs, c.gait.c_str(), n, kSeeds,
+                latest);
     // Measured (AVX2 path, seeds 1..10): 10 of 10 for trot, tripod, β = 1/2 on eight legs with and
     // without a lost leg; 9 for walk, β = 3/4 on eight legs, the hexapod without its middles; 8 for
     // transition, wave, the hexapod without leg 4; 7 for the eight-legged wave. The misses are not

@@ -28,10 +28,10 @@ LegVector RandomPhases(std::uint64_t seed) {
 TEST(PhaseOrganizer, VelocityOfEachFormByHand) {
   const GaitPattern g = MakeGaitPattern(Gait::kWave);
   LegVector phi = LegVector::Zero();
-  phi[kFrontLeft] = 0.5;   // φ1
-  phi[kFrontRight] = 5.5;  // φ2
-  phi[kMiddleLeft] = 0.2;  // φ5
-  phi[kMiddleRight] = 4.0; // φ6
+  phi[kFrontLeft] = 0.5;    // φ1
+  phi[kFrontRight] = 5.5;   // φ2
+  phi[kMiddleLeft] = 0.2;   // φ5
+  phi[kMiddleRight] = 4.0;  // φ6
   const double d = kPi / 3.0;
   // Leg 1 has relations to 2 (Δ = π) and 5 (Δ = π/3).
   PhaseOrganizerParams p;
@@ -81,8 +81,7 @@ double ReachedFraction(OrderingForm form, Gait gait) {
   }
   const double fraction = static_cast<double>(reached) / kStarts;
   std::printf("ordering %s, %s gait: %d of %d random starts reach and hold the pattern (%.1f%%)\n",
-              std::string(OrderingName(form)).c_str(), std::string(GaitName(gait)).c_str(), reached, kStarts,
-              100.0 * fraction);
+              std::string(OrderingName(form)).c_str(), std::string(GaitName(gait)).c_str(), reached, kStarts, 100.0 * fraction);
   ::testing::Test::RecordProperty(std::string(OrderingName(form)) + "_" + std::string(GaitName(gait)), reached);
   return fraction;
 }

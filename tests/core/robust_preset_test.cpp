@@ -92,8 +92,8 @@ TEST(SidePeak, TakesTheLiftOffOfARandomMatsuokaStartUnlessTheWinningNeuronTrigge
     EXPECT_LT(d.last.order_error, 1e-6) << dominance;
     EXPECT_LT(d.last.frequency_error, 0.01) << dominance;
     if (dominance == 0.0) {
-      EXPECT_LT(own_at_trigger, 0.7);     // a side peak …
-      EXPECT_GT(other_at_trigger, 0.9);   // … where another leg peaks
+      EXPECT_LT(own_at_trigger, 0.7);    // a side peak …
+      EXPECT_GT(other_at_trigger, 0.9);  // … where another leg peaks
       EXPECT_GT(d.last.timing_error, 1.0);
       EXPECT_FALSE(d.converged);
     } else {

@@ -51,8 +51,8 @@ __attribute__((noinline)) void EvaluateGeneric(const std::vector<double>& xs, co
   EvaluateAll<simd::Vec<2>>(xs, a, r);
 }
 #if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((noinline, target("avx2,fma"))) void EvaluateAvx2(const std::vector<double>& xs,
-                                                                const std::vector<double>& a, Results& r) {
+__attribute__((noinline, target("avx2,fma"))) void EvaluateAvx2(const std::vector<double>& xs, const std::vector<double>& a,
+                                                                Results& r) {
   EvaluateAll<simd::Vec<4>>(xs, a, r);
 }
 __attribute__((noinline, target("avx512f,avx512dq"))) void EvaluateAvx512(const std::vector<double>& xs,

@@ -76,18 +76,21 @@ TEST(Compare, PeriodsUpIsARegression) {
 
 TEST(Compare, ThresholdsComeFromTheNewSuite) {
   // The NEW suite's `compare:` raises alpha's bar so far that the drop is not significant.
-  const Comparison c = CompareResults(Night(20, 18, 20), "old", Night(20, 8, 20, "suite: fake\ncompare: {alpha: 0.001}\n"), "new", {});
+  const Comparison c =
+      CompareResults(Night(20, 18, 20), "old", Night(20, 8, 20, "suite: fake\ncompare: {alpha: 0.001}\n"), "new", {});
   EXPECT_EQ(c.thresholds.alpha, 0.001);
   EXPECT_EQ(c.thresholds_from, "the NEW suite's compare:");
   EXPECT_EQ(Row(c, "re-converged fraction").verdict, Change::kNone);
   // The command line wins over the suite.
   CompareOptions o;
   o.overrides.alpha = 0.05;
-  const Comparison d = CompareResults(Night(20, 18, 20), "old", Night(20, 8, 20, "suite: fake\ncompare: {alpha: 0.001}\n"), "new", o);
+  const Comparison d =
+      CompareResults(Night(20, 18, 20), "old", Night(20, 8, 20, "suite: fake\ncompare: {alpha: 0.001}\n"), "new", o);
   EXPECT_EQ(d.thresholds.alpha, 0.05);
   EXPECT_EQ(Row(d, "re-converged fraction").verdict, Change::kRegression);
   // A bad `compare:` names the field.
-  EXPECT_THROW(CompareResults(Night(5, 5, 20), "old", Night(5, 5, 20, "suite: fake\ncompare: {alpha: 2}\n"), "new", {}), ResultsError);
+  EXPECT_THROW(CompareResults(Night(5, 5, 20), "old", Night(5, 5, 20, "suite: fake\ncompare: {alpha: 2}\n"), "new", {}),
+               ResultsError);
 }
 
 TEST(Compare, DifferentSuitesAreRefusedUnlessAllowed) {

@@ -68,22 +68,30 @@ TEST_P(BadExpect, NamesFileLineAndField) { EXPECT_EQ(ErrorOf(GetParam().text), G
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadExpect,
     ::testing::Values(
-        Case{"no_reason", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    events:\n      - {at: 5, set: {zeta: 1}, expect: fail}\n",
-             "bad.yaml:6: scenarios[0](a).events[0].reason: missing: 'expect: fail' needs a reason (why it fails, with the measured figure)"},
+        Case{"no_reason",
+             "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    events:\n      - {at: 5, set: {zeta: 1}, expect: fail}\n",
+             "bad.yaml:6: scenarios[0](a).events[0].reason: missing: 'expect: fail' needs a reason (why it fails, with the "
+             "measured figure)"},
         Case{"bad_value", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    thresholds: {expect: flaky, reason: r}\n",
              "bad.yaml:5: scenarios[0](a).thresholds.expect: expected pass or fail, got 'flaky'"},
-        Case{"reason_alone", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    events:\n      - {at: 5, set: {zeta: 1}, reason: r}\n",
-             "bad.yaml:6: scenarios[0](a).events[0].reason: given without 'expect: fail' (a reason explains an expected failure)"},
+        Case{
+            "reason_alone",
+            "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    events:\n      - {at: 5, set: {zeta: 1}, reason: r}\n",
+            "bad.yaml:6: scenarios[0](a).events[0].reason: given without 'expect: fail' (a reason explains an expected failure)"},
         Case{"empty_reason", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    thresholds: {expect: fail, reason: \" \"}\n",
-             "bad.yaml:5: scenarios[0](a).thresholds.reason: is empty (say why the check is expected to fail, with the measured figure)"},
-        Case{"in_defaults", "suite: x\ndefaults:\n  thresholds: {expect: fail, reason: r}\nscenarios:\n  - name: a\n    cpg: vdp\n",
-             "bad.yaml:3: defaults.thresholds.expect: an expected failure belongs to one scenario's thresholds, not to the defaults"},
+             "bad.yaml:5: scenarios[0](a).thresholds.reason: is empty (say why the check is expected to fail, with the measured "
+             "figure)"},
+        Case{"in_defaults",
+             "suite: x\ndefaults:\n  thresholds: {expect: fail, reason: r}\nscenarios:\n  - name: a\n    cpg: vdp\n",
+             "bad.yaml:3: defaults.thresholds.expect: an expected failure belongs to one scenario's thresholds, not to the "
+             "defaults"},
         Case{"diverged_fraction", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    thresholds: {max_diverged_fraction: 2}\n",
              "bad.yaml:5: scenarios[0](a).thresholds.max_diverged_fraction: expected a fraction in [0, 1], got 2"},
         Case{"compare_alpha", "suite: x\ncompare: {alpha: 0}\nscenarios:\n  - name: a\n    cpg: vdp\n",
              "bad.yaml:2: compare.alpha: expected a level in (0, 1), got 0"},
         Case{"compare_key", "suite: x\ncompare: {beta: 1}\nscenarios:\n  - name: a\n    cpg: vdp\n",
-             "bad.yaml:2: compare.beta: unknown field (expected one of: alpha, fraction_drop, periods_increase_pct, periods_increase, "
+             "bad.yaml:2: compare.beta: unknown field (expected one of: alpha, fraction_drop, periods_increase_pct, "
+             "periods_increase, "
              "distance_increase_pct, distance_increase_m)"}),
     [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.name); });
 

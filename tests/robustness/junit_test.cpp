@@ -18,7 +18,8 @@ TEST(Junit, OneTestcasePerCheckWithFailuresAndSkips) {
   const std::string x = JunitXml(OneOfEach(), "default");
   EXPECT_EQ(x.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n", 0), 0u);
   EXPECT_NE(x.find("<testsuite name=\"default\" tests=\"4\" failures=\"2\" errors=\"0\" skipped=\"1\">"), std::string::npos) << x;
-  EXPECT_NE(x.find("<testcase classname=\"s\" name=\"convergence\"><system-out>20/20</system-out></testcase>"), std::string::npos) << x;
+  EXPECT_NE(x.find("<testcase classname=\"s\" name=\"convergence\"><system-out>20/20</system-out></testcase>"), std::string::npos)
+      << x;
   // FAIL: a failure with the reason, names and reason escaped.
   EXPECT_NE(x.find("name=\"re-convergence after event 1 (a &lt; b &amp; &quot;c&quot;)\"><failure type=\"FAIL\" "
                    "message=\"4/20 &lt; 80% &amp; &apos;so&apos;\">"),
@@ -34,7 +35,9 @@ TEST(Junit, OneTestcasePerCheckWithFailuresAndSkips) {
 
 TEST(Junit, EscapesEveryMarkupCharacterAndDropsControls) {
   EXPECT_EQ(XmlEscape("<a href='x'>&\"</a>"), "&lt;a href=&apos;x&apos;&gt;&amp;&quot;&lt;/a&gt;");
-  EXPECT_EQ(XmlEscape(std::string("a\x01" "b\nc")), "a b&#10;c");
+  EXPECT_EQ(XmlEscape(std::string("a\x01"
+                                  "b\nc")),
+            "a b&#10;c");
   EXPECT_EQ(XmlEscape("ζ → 1"), "ζ → 1");  // UTF-8 passes through
 }
 

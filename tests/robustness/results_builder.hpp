@@ -40,10 +40,11 @@ class ResultsBuilder {
                                           {"mode", "controller"},
                                           {"duration", duration},
                                           {"seeds", io::Json::array()},
-                                          {"thresholds", {{"min_converged_fraction", 0.8},
-                                                          {"max_reconvergence_periods", 100.0},
-                                                          {"min_reconverged_fraction", 0.8},
-                                                          {"max_diverged_fraction", 0.0}}},
+                                          {"thresholds",
+                                           {{"min_converged_fraction", 0.8},
+                                            {"max_reconvergence_periods", 100.0},
+                                            {"min_reconverged_fraction", 0.8},
+                                            {"max_diverged_fraction", 0.0}}},
                                           {"events", events}});
     return doc_["suite"]["scenarios"].back();
   }

@@ -20,9 +20,11 @@ const io::Json& Real() {
   static const io::Json j = [] {
     RunnerOptions o;
     o.out = FreshDir("schema-real");
-    return RunSuite(ParseSuite("suite: s\nscenarios:\n  - {name: a, cpg: vdp, duration: 60, seeds: [1, 2], events: [{at: 30, set: {zeta: 1}}]}\n",
-                               "s.yaml"),
-                    o);
+    return RunSuite(
+        ParseSuite(
+            "suite: s\nscenarios:\n  - {name: a, cpg: vdp, duration: 60, seeds: [1, 2], events: [{at: 30, set: {zeta: 1}}]}\n",
+            "s.yaml"),
+        o);
   }();
   return j;
 }
@@ -59,35 +61,45 @@ INSTANTIATE_TEST_SUITE_P(
         Tamper{"not_an_object", [](io::Json& j) { j = io::Json::array(); }, "(top level): expected an object"},
         Tamper{"no_format", [](io::Json& j) { j.erase("format"); }, "format: missing"},
         Tamper{"runs_not_a_list", [](io::Json& j) { j["runs"] = "x"; }, "runs: expected a list"},
-        Tamper{"index_out_of_range", [](io::Json& j) { j["runs"][0]["index"] = 99; }, "runs[0].index: expected an integer in [0, 1]"},
+        Tamper{"index_out_of_range", [](io::Json& j) { j["runs"][0]["index"] = 99; },
+               "runs[0].index: expected an integer in [0, 1]"},
         Tamper{"duplicate_index", [](io::Json& j) { j["runs"][1]["index"] = 0; }, "runs[1].index: run 0 is listed twice"},
-        Tamper{"unknown_scenario", [](io::Json& j) { j["runs"][0]["scenario"] = "zz"; }, "runs[0].scenario: 'zz' is not a scenario"},
+        Tamper{"unknown_scenario", [](io::Json& j) { j["runs"][0]["scenario"] = "zz"; },
+               "runs[0].scenario: 'zz' is not a scenario"},
         Tamper{"bad_status", [](io::Json& j) { j["runs"][0]["status"] = "great"; }, "runs[0].status: expected one of"},
         Tamper{"negative_seed", [](io::Json& j) { j["runs"][0]["seed"] = -1; }, "runs[0].seed: expected a seed"},
-        Tamper{"events_count", [](io::Json& j) { j["runs"][0]["events"] = io::Json::array(); }, "runs[0].events: 0 events, but scenario 'a' has 1"},
+        Tamper{"events_count", [](io::Json& j) { j["runs"][0]["events"] = io::Json::array(); },
+               "runs[0].events: 0 events, but scenario 'a' has 1"},
         Tamper{"icr_not_integer", [](io::Json& j) { j["runs"][0]["events"][0]["icr_reconverged"]["total"] = 1.5; },
                "runs[0].events[0].icr_reconverged.total: expected an integer"},
         Tamper{"window_end_null", [](io::Json& j) { j["runs"][0]["events"][0]["window_end"] = nullptr; },
                "runs[0].events[0].window_end: expected a number"},
-        Tamper{"scenario_name_path", [](io::Json& j) { j["suite"]["scenarios"][0]["name"] = "../x"; }, "suite.scenarios[0].name: expected letters"},
-        Tamper{"cpg_html", [](io::Json& j) { j["suite"]["scenarios"][0]["cpg"] = "<script>"; }, "suite.scenarios[0].cpg: expected one of"},
+        Tamper{"scenario_name_path", [](io::Json& j) { j["suite"]["scenarios"][0]["name"] = "../x"; },
+               "suite.scenarios[0].name: expected letters"},
+        Tamper{"cpg_html", [](io::Json& j) { j["suite"]["scenarios"][0]["cpg"] = "<script>"; },
+               "suite.scenarios[0].cpg: expected one of"},
         Tamper{"time_unit_newline", [](io::Json& j) { j["suite"]["scenarios"][0]["time_unit"] = "s\nsystem 'id'"; },
                "suite.scenarios[0].time_unit: expected one of 'CPG time units'"},
         Tamper{"threshold_above_one", [](io::Json& j) { j["suite"]["scenarios"][0]["thresholds"]["min_converged_fraction"] = 2; },
                "suite.scenarios[0].thresholds.min_converged_fraction: expected a number in [0, 1]"},
         Tamper{"label_not_string", [](io::Json& j) { j["suite"]["scenarios"][0]["events"][0]["label"] = 3; },
                "suite.scenarios[0].events[0].label: expected a string"},
-        Tamper{"shard_count_zero", [](io::Json& j) { j["execution"]["shards"][0]["count"] = 0; }, "execution.shards[0].count: expected an integer in [1"},
-        Tamper{"wall_not_number", [](io::Json& j) { j["execution"]["wall_time_s"] = "fast"; }, "execution.wall_time_s: expected a number"},
+        Tamper{"shard_count_zero", [](io::Json& j) { j["execution"]["shards"][0]["count"] = 0; },
+               "execution.shards[0].count: expected an integer in [1"},
+        Tamper{"wall_not_number", [](io::Json& j) { j["execution"]["wall_time_s"] = "fast"; },
+               "execution.wall_time_s: expected a number"},
         Tamper{"trace_traversal", [](io::Json& j) { j["runs"][0]["trace"] = "../../etc/passwd"; }, "runs[0].trace: "},
         Tamper{"trace_absolute", [](io::Json& j) { j["runs"][0]["trace"] = "/etc/passwd"; }, "runs[0].trace: "},
         // Leg loss (typed when present; results written before them have none).
         Tamper{"adapt_unknown", [](io::Json& j) { j["suite"]["scenarios"][0]["adapt"] = "sometimes"; },
                "suite.scenarios[0].adapt: expected one of"},
-        Tamper{"speed_target_cycles", [](io::Json& j) { j["suite"]["scenarios"][0]["events"][0]["speed_target"] = {{"fraction", 0.6}, {"cycles", 0}}; },
+        Tamper{"speed_target_cycles",
+               [](io::Json& j) { j["suite"]["scenarios"][0]["events"][0]["speed_target"] = {{"fraction", 0.6}, {"cycles", 0}}; },
                "suite.scenarios[0].events[0].speed_target.cycles: expected an integer in [1, 1000]"},
-        Tamper{"speed_target_fraction", [](io::Json& j) { j["suite"]["scenarios"][0]["events"][0]["speed_target"] = {{"fraction", "fast"}, {"cycles", 5}}; },
-               "suite.scenarios[0].events[0].speed_target.fraction: expected a number"},
+        Tamper{
+            "speed_target_fraction",
+            [](io::Json& j) { j["suite"]["scenarios"][0]["events"][0]["speed_target"] = {{"fraction", "fast"}, {"cycles", 5}}; },
+            "suite.scenarios[0].events[0].speed_target.fraction: expected a number"},
         Tamper{"speed_fraction_text", [](io::Json& j) { j["runs"][0]["events"][0]["speed_fraction"] = "most"; },
                "runs[0].events[0].speed_fraction: expected a number"},
         Tamper{"load_mask_range", [](io::Json& j) { j["runs"][0]["events"][0]["load_mask_after"] = 64; },
@@ -141,14 +153,16 @@ TEST(ValidateResults, AVariantsDocumentCanBeReportedWithoutAnyException) {
 
 TEST(ValidateTraceName, OnlyPlainNamesInsideTraces) {
   for (const char* ok : {"", "traces/a-seed1.csv", "traces/x y.csv"}) EXPECT_NO_THROW(ValidateTraceName(ok, "f", "t")) << ok;
-  for (const char* bad : {"a.csv", "traces/", "traces/..", "traces/.", "traces/a/b.csv", "/traces/a.csv", "traces/a\nb", "./traces/a.csv"})
+  for (const char* bad :
+       {"a.csv", "traces/", "traces/..", "traces/.", "traces/a/b.csv", "/traces/a.csv", "traces/a\nb", "./traces/a.csv"})
     EXPECT_THROW(ValidateTraceName(bad, "f", "t"), ResultsError) << bad;
 }
 
 TEST(ValidateResults, AValidDocumentCanBeReportedWithoutAnyException) {
   // Null measures where a run diverged or never re-converged are part of the schema.
   io::Json j = Real();
-  for (const char* k : {"reconvergence_time", "reconvergence_periods", "reconvergence_s", "distance_before_m", "distance_after_m"})
+  for (const char* k :
+       {"reconvergence_time", "reconvergence_periods", "reconvergence_s", "distance_before_m", "distance_after_m"})
     j["runs"][0]["events"][0][k] = nullptr;
   ASSERT_EQ(ErrorOf(j), "");
   EXPECT_NO_THROW(SummaryMarkdown(j));

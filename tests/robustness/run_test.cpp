@@ -17,7 +17,8 @@ constexpr double kPeriodRatioTol = 0.02;
 Scenario Parse(const std::string& text) { return ParseSuite(text, "test.yaml").scenarios.at(0); }
 
 TEST(RunScenario, SameSeedGivesIdenticalResults) {
-  const Scenario sc = Parse("suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 300, events: [{at: 150, kick: {magnitude: 0.3}}]}\n");
+  const Scenario sc =
+      Parse("suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 300, events: [{at: 150, kick: {magnitude: 0.3}}]}\n");
   const io::Json a = ToJson(RunScenario(sc, 7, 0, "", ""));
   const io::Json b = ToJson(RunScenario(sc, 7, 0, "", ""));
   EXPECT_EQ(a, b);
@@ -26,7 +27,8 @@ TEST(RunScenario, SameSeedGivesIdenticalResults) {
 }
 
 TEST(RunScenario, LearnedMatsuokaConvergesThenReconvergesAfterAGaitSwitch) {
-  const Scenario sc = Parse("suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 600, events: [{at: 300, gait: wave}]}\n");
+  const Scenario sc =
+      Parse("suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 600, events: [{at: 300, gait: wave}]}\n");
   // Seed 3: one of the seeds that keeps the wave (seed 1 does not; see the next test).
   const RunResult r = RunScenario(sc, 3, 0, "", "");
   ASSERT_EQ(r.status, "ok") << r.reason;
@@ -51,7 +53,8 @@ TEST(RunScenario, LearnedMatsuokaConvergesThenReconvergesAfterAGaitSwitch) {
 /// convergence and the virtual feet count the violations after re-convergence. When the
 /// controller is fixed this test fails: replace it by the expectation of the test above.
 TEST(RunScenario, KnownFailureASidePeakMovesALiftOffAfterAGaitSwitch) {
-  const Scenario sc = Parse("suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 600, events: [{at: 300, gait: wave}]}\n");
+  const Scenario sc =
+      Parse("suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 600, events: [{at: 300, gait: wave}]}\n");
   const RunResult r = RunScenario(sc, 1, 0, "", "");
   ASSERT_EQ(r.status, "ok") << r.reason;
   const EventResult& e = r.events[0];
@@ -63,14 +66,16 @@ TEST(RunScenario, KnownFailureASidePeakMovesALiftOffAfterAGaitSwitch) {
 }
 
 TEST(RunScenario, ScalingTimeConstantsScalesTheMeasuredPeriod) {
-  const Scenario sc = Parse("suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 400, events: [{at: 200, scale: {tau1: 0.7, tau2: 0.7}}]}\n");
+  const Scenario sc = Parse(
+      "suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 400, events: [{at: 200, scale: {tau1: 0.7, tau2: 0.7}}]}\n");
   const RunResult r = RunScenario(sc, 2, 0, "", "");
   ASSERT_EQ(r.status, "ok") << r.reason;
   EXPECT_NEAR(r.events[0].period_after / r.events[0].period_before, 0.7, kPeriodRatioTol);
 }
 
 TEST(RunScenario, VanDerPolZetaThreeToOneShortensThePeriod) {
-  const Scenario sc = Parse("suite: t\nscenarios:\n  - {name: a, cpg: vdp, duration: 600, set: {zeta: 3}, events: [{at: 300, set: {zeta: 1}}]}\n");
+  const Scenario sc = Parse(
+      "suite: t\nscenarios:\n  - {name: a, cpg: vdp, duration: 600, set: {zeta: 3}, events: [{at: 300, set: {zeta: 1}}]}\n");
   const RunResult r = RunScenario(sc, 1, 0, "", "");
   ASSERT_EQ(r.status, "ok") << r.reason;
   // T(ζ = 3) ≈ 8.86 and T(ζ = 1) ≈ 6.66 for the Van der Pol limit cycle.
@@ -80,7 +85,8 @@ TEST(RunScenario, VanDerPolZetaThreeToOneShortensThePeriod) {
 TEST(RunScenario, WindowTooShortIsReportedAsNever) {
   // hold_periods far beyond the 10 time units before the end: re-convergence cannot be confirmed.
   const Scenario sc = Parse(
-      "suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 310, tolerances: {hold_periods: 20}, events: [{at: 300, gait: wave}]}\n");
+      "suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 310, tolerances: {hold_periods: 20}, events: [{at: 300, "
+      "gait: wave}]}\n");
   const RunResult r = RunScenario(sc, 1, 0, "", "");
   ASSERT_EQ(r.status, "ok");
   EXPECT_TRUE(r.events[0].reached);
@@ -92,7 +98,8 @@ TEST(RunScenario, WindowTooShortIsReportedAsNever) {
 TEST(RunScenario, BlowUpIsDetectedAndReportedAsDiverged) {
   // τ2 = 0.001 with dt = 0.01 makes explicit Euler unstable.
   const Scenario sc = Parse(
-      "suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 200, events: [{at: 50, set: {tau2: 0.001}}, {at: 150, gait: wave}]}\n");
+      "suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 200, events: [{at: 50, set: {tau2: 0.001}}, {at: 150, gait: "
+      "wave}]}\n");
   const RunResult r = RunScenario(sc, 1, 0, "", "");
   EXPECT_EQ(r.status, "diverged");
   EXPECT_GE(r.diverged_at, 50.0);
@@ -102,7 +109,8 @@ TEST(RunScenario, BlowUpIsDetectedAndReportedAsDiverged) {
 }
 
 TEST(RunScenario, ObservationNoiseDegradesTheLearnedGait) {
-  const std::string base = "suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 500, events: [{at: 300, noise: {sigma: SIGMA}}]}\n";
+  const std::string base =
+      "suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 500, events: [{at: 300, noise: {sigma: SIGMA}}]}\n";
   auto with = [&](const char* sigma) {
     std::string t = base;
     t.replace(t.find("SIGMA"), 5, sigma);
@@ -157,7 +165,8 @@ void ExpectStretchesAddUp(const RunResult& r) {
 }
 
 TEST(RunScenario, IcrViolationsAreSplitIntoTransientRecoveryAndConvergedGait) {
-  const Scenario sc = Parse("suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 600, events: [{at: 300, gait: wave}]}\n");
+  const Scenario sc =
+      Parse("suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 600, events: [{at: 300, gait: wave}]}\n");
   const RunResult r = RunScenario(sc, 3, 0, "", "");
   ASSERT_EQ(r.status, "ok");
   ASSERT_TRUE(r.events[0].reconverged);
@@ -180,8 +189,10 @@ TEST(RunScenario, IcrViolationsAreSplitIntoTransientRecoveryAndConvergedGait) {
 /// events. An event that changes nothing (κ set to its own value) loses exactly nothing.
 TEST(RunScenario, WorldRunsArePairedWithAControlRunOfTheSameStart) {
   const double kappa = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject).learner.frequency.kappa;
-  const Scenario sc = Parse(fmt::format("suite: t\nscenarios:\n  - {{name: a, cpg: matsuoka, mode: world, duration: 20, "
-                                        "events: [{{at: 10, set: {{kappa: {}}}}}]}}\n", kappa));
+  const Scenario sc =
+      Parse(fmt::format("suite: t\nscenarios:\n  - {{name: a, cpg: matsuoka, mode: world, duration: 20, "
+                        "events: [{{at: 10, set: {{kappa: {}}}}}]}}\n",
+                        kappa));
   const RunResult r = RunScenario(sc, 2, 0, "", "");
   ASSERT_EQ(r.status, "ok") << r.reason;
   ASSERT_FALSE(r.control.is_null());
@@ -214,8 +225,9 @@ TEST(RunScenario, WorldDetectorSeesEveryLiftOffWithSeveralControllerStepsPerPhys
 /// A CPG event in the world reaches the walking robot: τ × 0.7 mid-walk speeds the rhythm up, the
 /// controller re-converges on it, and the run walks a different distance from its control.
 TEST(RunScenario, WorldCpgEventIsMeasuredAgainstTheControl) {
-  const Scenario sc = Parse("suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, mode: world, duration: 40, "
-                            "events: [{at: 15, scale: {tau1: 0.7, tau2: 0.7}}]}\n");
+  const Scenario sc = Parse(
+      "suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, mode: world, duration: 40, "
+      "events: [{at: 15, scale: {tau1: 0.7, tau2: 0.7}}]}\n");
   const RunResult r = RunScenario(sc, 1, 0, "", "");
   ASSERT_EQ(r.status, "ok") << r.reason;
   const EventResult& e = r.events[0];

@@ -89,30 +89,42 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"syntax", "suite: x\nscenarios: [\n", "bad.yaml:3:"},
         BadCase{"unknown_event", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    events:\n      - {at: 5, explode: 1}\n",
                 "bad.yaml:6: scenarios[0](a).events[0].explode: unknown field"},
-        BadCase{"unknown_parameter", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    events:\n      - {at: 5, set: {tau1: 1}}\n",
+        BadCase{"unknown_parameter",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    events:\n      - {at: 5, set: {tau1: 1}}\n",
                 "bad.yaml:6: scenarios[0](a).events[0].set.tau1: unknown parameter 'tau1' for the vdp CPG"},
-        BadCase{"time_outside", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    duration: 100\n    events:\n      - {at: 700, set: {zeta: 1}}\n",
+        BadCase{"time_outside",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    duration: 100\n    events:\n      - {at: 700, set: {zeta: "
+                "1}}\n",
                 "bad.yaml:7: scenarios[0](a).events[0].at: 700 is outside the run"},
         BadCase{"negative_duration", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    duration: -5\n",
                 "bad.yaml:5: scenarios[0](a).duration: expected a number > 0, got -5"},
         BadCase{"not_a_number", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    duration: long\n",
                 "bad.yaml:5: scenarios[0](a).duration: expected a finite number, got 'long'"},
-        BadCase{"unknown_cpg", "suite: x\nscenarios:\n  - name: a\n    cpg: hopf\n", "bad.yaml:4: scenarios[0](a).cpg: unknown CPG 'hopf'"},
-        BadCase{"bad_switch", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    events:\n      - {at: 5, switch_cpg: matsuoka}\n",
+        BadCase{"unknown_cpg", "suite: x\nscenarios:\n  - name: a\n    cpg: hopf\n",
+                "bad.yaml:4: scenarios[0](a).cpg: unknown CPG 'hopf'"},
+        BadCase{"bad_switch",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    events:\n      - {at: 5, switch_cpg: matsuoka}\n",
                 "cannot switch vdp to matsuoka"},
-        BadCase{"world_event_alone", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    events:\n      - {at: 5, friction: 0.2}\n",
+        BadCase{"world_event_alone",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    events:\n      - {at: 5, friction: 0.2}\n",
                 "bad.yaml:6: scenarios[0](a).events[0].friction: is a world event"},
-        BadCase{"two_actions", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    events:\n      - {at: 5, gait: wave, kick: [1]}\n",
+        BadCase{"two_actions",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    events:\n      - {at: 5, gait: wave, kick: [1]}\n",
                 "expected exactly one action"},
-        BadCase{"out_of_order", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    events:\n      - {at: 50, gait: wave}\n      - {at: 10, gait: tripod}\n",
+        BadCase{"out_of_order",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    events:\n      - {at: 50, gait: wave}\n      - {at: "
+                "10, gait: tripod}\n",
                 "bad.yaml:7: scenarios[0](a).events[1].at: 10 is before the previous event"},
         BadCase{"missing_scenarios", "suite: x\n", "scenarios: expected a non-empty list"},
         BadCase{"unknown_top_level", "suite: x\nscenarioz: []\n", "bad.yaml:2: scenarioz: unknown field"},
-        BadCase{"duplicate_name", "suite: x\nscenarios:\n  - {name: a, cpg: vdp}\n  - {name: a, cpg: vdp}\n", "bad.yaml:4: scenarios[1].name: 'a' is used twice"},
+        BadCase{"duplicate_name", "suite: x\nscenarios:\n  - {name: a, cpg: vdp}\n  - {name: a, cpg: vdp}\n",
+                "bad.yaml:4: scenarios[1].name: 'a' is used twice"},
         BadCase{"negative_seed", "suite: x\nscenarios:\n  - {name: a, cpg: vdp, seeds: [-1]}\n", "seeds[0]: expected a seed"},
-        BadCase{"kick_too_long", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    events:\n      - {at: 5, kick: [1, 2, 3]}\n",
+        BadCase{"kick_too_long",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    events:\n      - {at: 5, kick: [1, 2, 3]}\n",
                 "expected 1 to 2 numbers"},
-        BadCase{"zero_tau_scale", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    events:\n      - {at: 5, scale: {tau1: 0}}\n",
+        BadCase{"zero_tau_scale",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    events:\n      - {at: 5, scale: {tau1: 0}}\n",
                 "scale.tau1: expected a number > 0, got 0"},
         BadCase{"duplicate_key", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    cpg: matsuoka\n",
                 "bad.yaml:5: scenarios[0].cpg: given twice"},
@@ -130,7 +142,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "seeds[0]: expected a seed"},
         BadCase{"seed_first_negative", "suite: x\nscenarios:\n  - {name: a, cpg: vdp, seeds: {first: -1, count: 2}}\n",
                 "seeds.first: expected a seed"},
-        BadCase{"seed_range_wraps", "suite: x\nscenarios:\n  - {name: a, cpg: vdp, seeds: {first: 18446744073709551615, count: 2}}\n",
+        BadCase{"seed_range_wraps",
+                "suite: x\nscenarios:\n  - {name: a, cpg: vdp, seeds: {first: 18446744073709551615, count: 2}}\n",
                 "bad.yaml:3: scenarios[0](a).seeds: first 18446744073709551615 + count 2 runs past the largest seed"},
         BadCase{"zeta_zero", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    events:\n      - {at: 5, set: {zeta: 0}}\n",
                 "bad.yaml:6: scenarios[0](a).events[0].set.zeta: 0 is out of range (expected zeta in (0, inf))"},
@@ -138,17 +151,27 @@ INSTANTIATE_TEST_SUITE_P(
                 "bad.yaml:5: scenarios[0](a).set.tau1: -1 is out of range (expected tau1 in (0, inf) time units)"},
         BadCase{"psi_zero", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    set: {psi: 0}\n",
                 "set.psi: 0 is out of range (expected psi in (0, inf) 1/state^2)"},
-        BadCase{"threshold_above_one", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    set: {trigger_threshold: 1.5}\n",
+        BadCase{"threshold_above_one",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    set: {trigger_threshold: 1.5}\n",
                 "set.trigger_threshold: 1.5 is out of range (expected trigger_threshold in (0, 1))"},
-        BadCase{"scale_leaves_range", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    events:\n      - {at: 5, scale: {pulse_threshold: 2}}\n",
-                "bad.yaml:6: scenarios[0](a).events[0].scale.pulse_threshold: 0.9 × 2 = 1.8 is out of range (expected pulse_threshold in (0, 1))"},
+        BadCase{
+            "scale_leaves_range",
+            "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    events:\n      - {at: 5, scale: {pulse_threshold: 2}}\n",
+            "bad.yaml:6: scenarios[0](a).events[0].scale.pulse_threshold: 0.9 × 2 = 1.8 is out of range (expected "
+            "pulse_threshold in (0, 1))"},
         BadCase{"dt_above_duration", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    duration: 1\n    dt: 2\n",
                 "bad.yaml:6: scenarios[0](a).dt: 2 is larger than the duration 1"},
-        BadCase{"terrain_too_rough", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n      - {at: 5, terrain: {roughness: 1000}}\n",
+        BadCase{"terrain_too_rough",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n      - "
+                "{at: 5, terrain: {roughness: 1000}}\n",
                 "bad.yaml:8: scenarios[0](a).events[0].terrain.roughness: 1000 m is out of range (expected [0, 0.5] m)"},
-        BadCase{"friction_absurd", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n      - {at: 5, friction: 1e9}\n",
+        BadCase{"friction_absurd",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n      - "
+                "{at: 5, friction: 1e9}\n",
                 "events[0].friction: 1000000000 is out of range"},
-        BadCase{"push_longer_than_run", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n      - {at: 5, push: {force: [1, 0, 0], duration: 50}}\n",
+        BadCase{"push_longer_than_run",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n      - "
+                "{at: 5, push: {force: [1, 0, 0], duration: 50}}\n",
                 "push.duration: 50 s is out of range"}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
 
@@ -161,22 +184,28 @@ INSTANTIATE_TEST_SUITE_P(
                 "bad.yaml:6: scenarios[0](a).adapt: unknown value 'sometimes' (expected off, told or detect)"},
         BadCase{"adapt_controller_only", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    adapt: told\n",
                 "bad.yaml:5: scenarios[0](a).adapt: 'told' applies to world runs"},
-        BadCase{"speed_fraction_zero", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
+        BadCase{"speed_fraction_zero",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
                 "      - {at: 5, disable_leg: 4, speed_target: {fraction: 0}}\n",
                 "bad.yaml:8: scenarios[0](a).events[0].speed_target.fraction: expected a number > 0, got 0"},
-        BadCase{"speed_cycles_zero", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
+        BadCase{"speed_cycles_zero",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
                 "      - {at: 5, disable_leg: 4, speed_target: {cycles: 0}}\n",
                 "events[0].speed_target.cycles"},
-        BadCase{"speed_target_unknown_key", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
+        BadCase{"speed_target_unknown_key",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
                 "      - {at: 5, disable_leg: 4, speed_target: {fraktion: 0.6}}\n",
                 "events[0].speed_target.fraktion: unknown field"},
-        BadCase{"speed_target_fail_without_reason", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
+        BadCase{"speed_target_fail_without_reason",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
                 "      - {at: 5, disable_leg: 4, speed_target: {expect: fail}}\n",
                 "events[0].speed_target.reason: missing"},
-        BadCase{"no_fall_controller_only", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    duration: 10\n    events:\n"
+        BadCase{"no_fall_controller_only",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    duration: 10\n    events:\n"
                 "      - {at: 5, gait: wave, no_fall: true}\n",
                 "events[0].no_fall: is a world target"},
-        BadCase{"no_fall_not_bool", "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
+        BadCase{"no_fall_not_bool",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
                 "      - {at: 5, disable_leg: 4, no_fall: maybe}\n",
                 "events[0].no_fall: expected true or false, got 'maybe'"}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
@@ -315,9 +344,11 @@ scenarios:
 
 TEST(ParseSuite, ParameterRangesAreTheControllersRanges) {
   // What the parser accepts, SetParameter accepts: the boundary values of the one table.
-  const Suite s = ParseSuite("suite: x\nscenarios:\n  - {name: a, cpg: coupled-matsuoka, set: {beta1: 0, coupling: 0, tonic: 0}}\n", "ok.yaml");
+  const Suite s = ParseSuite(
+      "suite: x\nscenarios:\n  - {name: a, cpg: coupled-matsuoka, set: {beta1: 0, coupling: 0, tonic: 0}}\n", "ok.yaml");
   ASSERT_EQ(s.scenarios[0].initial_parameters.size(), 3u);
-  AnyController c = MakeController(CpgKind::kCoupledMatsuoka, MakeConfig(CpgKind::kCoupledMatsuoka, Gait::kTripod, Preset::kProject), 1);
+  AnyController c =
+      MakeController(CpgKind::kCoupledMatsuoka, MakeConfig(CpgKind::kCoupledMatsuoka, Gait::kTripod, Preset::kProject), 1);
   for (const auto& [name, value] : s.scenarios[0].initial_parameters) EXPECT_TRUE(SetParameter(c, name, value)) << name;
 }
 

@@ -29,7 +29,7 @@ LegVector IdealPhases(const GaitPattern& pattern) {
 /// Runs a synthetic contact schedule: leg i lifts off at phase φ_i and stays in the air for
 /// `air` of the cycle; optional `chatter` adds a 4 ms touch in the middle of every swing.
 GaitMonitor Schedule(const GaitPattern& pattern, const LegVector& phi, double air, bool chatter = false,
-                const GaitMonitorParams& params = {}) {
+                     const GaitMonitorParams& params = {}) {
   GaitMonitor mon(params);
   long cycle = 0;
   for (long k = 1; static_cast<double>(k) * kH <= kDuration + 1e-12; ++k) {

@@ -20,8 +20,8 @@ constexpr std::uint8_t Without(std::uint8_t mask, int leg) { return static_cast<
 std::array<Eigen::Vector2d, kLegs> SquareFeet() {
   // Four feet on the corners of a 0.2 m square around the origin; legs 4 and 5 on the middle of
   // its left and right edges.
-  return {Eigen::Vector2d(0.1, 0.1), Eigen::Vector2d(0.1, -0.1), Eigen::Vector2d(-0.1, 0.1),
-          Eigen::Vector2d(-0.1, -0.1), Eigen::Vector2d(0.0, 0.1), Eigen::Vector2d(0.0, -0.1)};
+  return {Eigen::Vector2d(0.1, 0.1),   Eigen::Vector2d(0.1, -0.1), Eigen::Vector2d(-0.1, 0.1),
+          Eigen::Vector2d(-0.1, -0.1), Eigen::Vector2d(0.0, 0.1),  Eigen::Vector2d(0.0, -0.1)};
 }
 
 TEST(StabilityMargin, IsTheDistanceToTheNearestEdgeInsideTheSupportPolygon) {
@@ -106,7 +106,8 @@ TEST(AdaptedNeutral, NeighboursOfALostMiddleLegMoveTowardTheMiddleAndTheBodyAway
 TEST(AdaptedNeutral, BothMiddlesLostCancelTheBodyShift) {
   const auto n = HexapodNeutral();
   const auto a = AdaptedNeutral(n, Without(Without(kAllLegs, kMiddleLeft), kMiddleRight), LegLossParams{});
-  for (int i : {kFrontLeft, kFrontRight, kHindLeft, kHindRight}) EXPECT_NEAR(a[static_cast<std::size_t>(i)].y(), n[static_cast<std::size_t>(i)].y(), 1e-12);
+  for (int i : {kFrontLeft, kFrontRight, kHindLeft, kHindRight})
+    EXPECT_NEAR(a[static_cast<std::size_t>(i)].y(), n[static_cast<std::size_t>(i)].y(), 1e-12);
   EXPECT_LT(a[kFrontLeft].x(), n[kFrontLeft].x());
   EXPECT_GT(a[kHindRight].x(), n[kHindRight].x());
 }
@@ -156,7 +157,7 @@ struct LossWalk {
   double distance_after_settling = 0.0;  // from the 5th to the 10th gait-cycle end after the loss, m
   double first_mask_change_s = -1.0;     // after the loss, s
   std::uint8_t mask_after_loss = kAllLegs, controller_mask = kAllLegs;
-  bool lost_leg_swung = false;           // a lost leg's stepper swung while the mask excluded it
+  bool lost_leg_swung = false;  // a lost leg's stepper swung while the mask excluded it
 };
 
 /// Walks `total_s`, makes `legs` limp at `loss_s`, optionally brings them back at `back_s`.

@@ -74,7 +74,7 @@ TEST(RobotModel, EveryPhantomXInertiaIsPhysicallyValidAndEveryLinkCollides) {
 
 TEST(RobotModel, InertiaProblemRejectsWhatNoBodyHas) {
   EXPECT_FALSE(InertiaProblem(Eigen::Vector3d(1, 1, 1).asDiagonal()).has_value());
-  EXPECT_FALSE(InertiaProblem(Eigen::Vector3d(1, 1, 2).asDiagonal()).has_value());  // flat plate: I1 + I2 = I3
+  EXPECT_FALSE(InertiaProblem(Eigen::Vector3d(1, 1, 2).asDiagonal()).has_value());   // flat plate: I1 + I2 = I3
   EXPECT_TRUE(InertiaProblem(Eigen::Vector3d(1, 1, 2.1).asDiagonal()).has_value());  // triangle inequality
   EXPECT_TRUE(InertiaProblem(Eigen::Vector3d(1, -1, 1).asDiagonal()).has_value());   // not positive definite
   EXPECT_TRUE(InertiaProblem(Eigen::Matrix3d::Zero()).has_value());
@@ -100,8 +100,10 @@ TEST(RobotModel, MalformedXmlNamesTheSourceAndTheParseFailure) {
 
 TEST(RobotModel, LinkWithoutInertialIsRejectedByName) {
   const std::string msg = ErrorOf([] {
-    ParseRobotModel(Robot(kBaseLink + "<link name=\"arm\"/>\n<joint name=\"j\" type=\"fixed\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n"),
-                    "m.urdf");
+    ParseRobotModel(
+        Robot(kBaseLink +
+              "<link name=\"arm\"/>\n<joint name=\"j\" type=\"fixed\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n"),
+        "m.urdf");
   });
   EXPECT_NE(msg.find("'arm'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("inertial"), std::string::npos) << msg;
@@ -119,12 +121,12 @@ TEST(RobotModel, InvalidInertiaIsRejectedByLinkName) {
 
 TEST(RobotModel, UnsupportedJointTypeIsRejectedByName) {
   const std::string msg = ErrorOf([] {
-    ParseRobotModel(Robot(kBaseLink +
-                          "<link name=\"arm\"><inertial><mass value=\"1\"/><inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" "
+    ParseRobotModel(
+        Robot(kBaseLink + "<link name=\"arm\"><inertial><mass value=\"1\"/><inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" "
                           "iyz=\"0\" izz=\"0.1\"/></inertial></link>\n<joint name=\"slide\" type=\"prismatic\"><parent "
                           "link=\"base\"/><child link=\"arm\"/><limit lower=\"0\" upper=\"1\" effort=\"1\" "
                           "velocity=\"1\"/></joint>\n"),
-                    "m.urdf");
+        "m.urdf");
   });
   EXPECT_NE(msg.find("'slide'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("unsupported type"), std::string::npos) << msg;

@@ -31,7 +31,7 @@ template class ControllerBatch<CoupledMatsuoka>;
 
 // Member templates are not instantiated with their class: each lane count of each path, here.
 #if defined(__x86_64__) && defined(__GNUC__)
-#define GAITGEN_BATCH_PATHS(Cpg, NL)                                \
+#define GAITGEN_BATCH_PATHS(Cpg, NL)                               \
   template void ControllerBatch<Cpg>::StepGenericLegs<NL>(double); \
   template void ControllerBatch<Cpg>::StepAvx2Legs<NL>(double);    \
   template void ControllerBatch<Cpg>::StepAvx512Legs<NL>(double);

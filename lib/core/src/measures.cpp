@@ -71,7 +71,6 @@ void PeakTracker::Update(std::uint8_t triggers, double time, double dt) {
     if (triggers & (1u << i)) last_peak[i] = time - dt;
 }
 
-
 LegVector PeakTracker::PeakPhases(double period) const {
   LegVector phases;
   for (int i = 0; i < kMaxLegs; ++i) phases[i] = WrapTwoPi(kTwoPi * last_peak[i] / period);

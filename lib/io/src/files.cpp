@@ -92,8 +92,7 @@ Destination Resolve(const fs::path& path, std::string_view flag) {
   if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) return {OutputKind::kStream, file, -1, {}};
   if (S_ISDIR(st.st_mode)) Fail(path, flag, "is a folder (expected a file name)");
   if (!S_ISREG(st.st_mode)) Fail(path, flag, "is neither a regular file, a character device nor a FIFO (refused)");
-  if (st.st_uid != ::geteuid())
-    Fail(path, flag, fmt::format("is owned by another user (uid {}); not replacing it", st.st_uid));
+  if (st.st_uid != ::geteuid()) Fail(path, flag, fmt::format("is owned by another user (uid {}); not replacing it", st.st_uid));
   const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
   if (::access(dir.c_str(), W_OK | X_OK) != 0) Fail(path, flag, fmt::format("folder '{}' is not writable", dir.string()));
   return {OutputKind::kReplace, file, -1, st.st_mode & 07777};

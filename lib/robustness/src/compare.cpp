@@ -10,8 +10,8 @@
 
 #include "gaitgen/robustness/checks.hpp"
 #include "gaitgen/robustness/statistics.hpp"
-#include "results_fields.hpp"
 #include "html_escape.hpp"
+#include "results_fields.hpp"
 
 namespace gaitgen::robustness {
 
@@ -38,7 +38,8 @@ io::Json ReadResults(const std::string& path) {
   io::Json j = io::Json::parse(os.str(), nullptr, false);
   if (j.is_discarded()) throw ResultsError(fmt::format("{}: (top level): not JSON", file.string()));
   if (!j.is_object() || !j.contains("format") || j["format"] != "gaitgen-robustness/1")
-    throw ResultsError(fmt::format("{}: format: expected \"gaitgen-robustness/1\" (a gaitgen robustness results file)", file.string()));
+    throw ResultsError(
+        fmt::format("{}: format: expected \"gaitgen-robustness/1\" (a gaitgen robustness results file)", file.string()));
   return j;
 }
 
@@ -96,7 +97,7 @@ CompareRow SampleRow(const std::string& measure, const std::vector<double>& old_
   r.test = u.exact ? "Mann-Whitney U, exact" : "Mann-Whitney U, normal approx.";
   const double diff = m_new - m_old;
   r.change = std::abs(m_old) > 0 ? fmt::format("{:+.3g} {} ({:+.0f}%)", diff, unit, 100.0 * diff / std::abs(m_old))
-                                  : fmt::format("{:+.3g} {}", diff, unit);
+                                 : fmt::format("{:+.3g} {}", diff, unit);
   r.effect = fmt::format("δ = {:+.2f}", u.cliffs_delta);
   const bool significant = u.p < alpha;
   const double scale = std::abs(m_old);
@@ -131,7 +132,6 @@ std::string Md(const std::string& s) {
   return o;
 }
 
-
 std::string VerdictName(Change c) {
   switch (c) {
     case Change::kRegression: return "REGRESSION";
@@ -143,10 +143,11 @@ std::string VerdictName(Change c) {
 }
 
 std::string ThresholdText(const CompareThresholds& t) {
-  return fmt::format("a change is a regression when p < {:g} and a converged or re-converged fraction drops by at least {:g}, or "
-                     "the median (re-)convergence periods rise by at least {:g}% and {:g} periods, or the median distance lost "
-                     "rises by at least {:g}% and {:g} m; improvements the same the other way",
-                     t.alpha, t.fraction_drop, t.periods_increase_pct, t.periods_increase, t.distance_increase_pct, t.distance_increase_m);
+  return fmt::format(
+      "a change is a regression when p < {:g} and a converged or re-converged fraction drops by at least {:g}, or "
+      "the median (re-)convergence periods rise by at least {:g}% and {:g} periods, or the median distance lost "
+      "rises by at least {:g}% and {:g} m; improvements the same the other way",
+      t.alpha, t.fraction_drop, t.periods_increase_pct, t.periods_increase, t.distance_increase_pct, t.distance_increase_m);
 }
 
 std::string Commit(const io::Json& j) {
@@ -209,7 +210,8 @@ Comparison CompareResults(const io::Json& old_results, const std::string& old_so
     const auto it = old_by_name.find(s.name);
     if (it == old_by_name.end()) differences.push_back(fmt::format("scenario {} is only in NEW", s.name));
     else if (it->second->definition != s.definition)
-      differences.push_back(fmt::format("scenario {}: {} differs", s.name, FirstDifference(it->second->definition, s.definition)));
+      differences.push_back(
+          fmt::format("scenario {}: {} differs", s.name, FirstDifference(it->second->definition, s.definition)));
   }
   for (const ScenarioSample& s : olds)
     if (!in_new.count(s.name)) differences.push_back(fmt::format("scenario {} is only in OLD", s.name));
@@ -217,9 +219,10 @@ Comparison CompareResults(const io::Json& old_results, const std::string& old_so
     std::string list;
     for (std::size_t i = 0; i < differences.size() && i < 8; ++i) list += (i ? "; " : "") + differences[i];
     if (differences.size() > 8) list += fmt::format("; and {} more", differences.size() - 8);
-    throw SuiteMismatch(fmt::format("{} and {} come from different suites ({}); compare results of one suite, or pass "
-                                    "--allow-suite-change to compare the scenarios both have",
-                                    old_source, new_source, list));
+    throw SuiteMismatch(
+        fmt::format("{} and {} come from different suites ({}); compare results of one suite, or pass "
+                    "--allow-suite-change to compare the scenarios both have",
+                    old_source, new_source, list));
   }
   if (!differences.empty()) c.skipped = differences;
 
@@ -242,9 +245,12 @@ Comparison CompareResults(const io::Json& old_results, const std::string& old_so
       const EventSample &eo = s.events[k], &en = n.events[k];
       const std::string row = fmt::format("event {}: {}", k + 1, en.label);
       add(FractionRow("re-converged fraction", eo.reconverged, eo.reached, en.reconverged, en.reached, t), row);
-      add(SampleRow("re-convergence periods", eo.periods, en.periods, t.alpha, t.periods_increase_pct, t.periods_increase, "periods"), row);
+      add(SampleRow("re-convergence periods", eo.periods, en.periods, t.alpha, t.periods_increase_pct, t.periods_increase,
+                    "periods"),
+          row);
       if (!eo.distance_lost.empty() || !en.distance_lost.empty())
-        add(SampleRow("distance lost (m)", eo.distance_lost, en.distance_lost, t.alpha, t.distance_increase_pct, t.distance_increase_m, "m"),
+        add(SampleRow("distance lost (m)", eo.distance_lost, en.distance_lost, t.alpha, t.distance_increase_pct,
+                      t.distance_increase_m, "m"),
             row);
     }
   }
@@ -259,10 +265,12 @@ std::string CompareMarkdown(const Comparison& c) {
                     c.Count(Change::kRegression), c.Count(Change::kImprovement), c.rows.size(),
                     c.new_failed_runs.empty() ? "" : fmt::format(", {} failed run(s) in NEW", c.new_failed_runs.size()));
   auto table = [&](const std::vector<const CompareRow*>& rows) {
-    std::string s = "| Scenario | Row | Measure | OLD | NEW | Change | Effect | p | Test | Verdict |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    std::string s =
+        "| Scenario | Row | Measure | OLD | NEW | Change | Effect | p | Test | Verdict "
+        "|\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const CompareRow* r : rows)
-      s += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", Md(r->scenario), Md(r->row), r->measure, r->old_value,
-                       r->new_value, r->change.empty() ? "—" : r->change, r->effect.empty() ? "—" : r->effect,
+      s += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", Md(r->scenario), Md(r->row), r->measure,
+                       r->old_value, r->new_value, r->change.empty() ? "—" : r->change, r->effect.empty() ? "—" : r->effect,
                        r->verdict == Change::kUntested ? "—" : PValue(r->p), r->test,
                        r->verdict == Change::kUntested ? "not tested: " + r->note : VerdictName(r->verdict));
     return s;
@@ -271,7 +279,8 @@ std::string CompareMarkdown(const Comparison& c) {
     std::vector<const CompareRow*> rows;
     for (const CompareRow& r : c.rows)
       if (r.verdict == kind) rows.push_back(&r);
-    if (!rows.empty()) md += fmt::format("## {}\n\n{}\n", kind == Change::kRegression ? "Regressions" : "Improvements", table(rows));
+    if (!rows.empty())
+      md += fmt::format("## {}\n\n{}\n", kind == Change::kRegression ? "Regressions" : "Improvements", table(rows));
   }
   if (!c.new_failed_runs.empty()) {
     md += "## Failed runs in NEW\n\n";
@@ -289,29 +298,34 @@ std::string CompareMarkdown(const Comparison& c) {
 }
 
 std::string CompareHtml(const Comparison& c) {
-  std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>gaitgen robustness compare</title>\n<style>"
-                  "body{font-family:sans-serif;margin:2em;max-width:1200px}table{border-collapse:collapse;margin:1em 0}"
-                  "td,th{border:1px solid #bbb;padding:3px 8px;font-size:90%}th{background:#eee}"
-                  ".regression{color:#fff;background:#b22}.improvement{color:#fff;background:#2a7a2a}.untested{color:#555}"
-                  ".pass{color:#2a7a2a}.fail{color:#b22}</style></head><body>\n";
-  h += fmt::format("<h1>Robustness compare: suite <code>{}</code></h1>\n<p>OLD {} (commit {}) → NEW {} (commit {}).</p>\n", Html(c.suite),
-                   Html(c.old_source), Html(c.old_commit), Html(c.new_source), Html(c.new_commit));
+  std::string h =
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>gaitgen robustness compare</title>\n<style>"
+      "body{font-family:sans-serif;margin:2em;max-width:1200px}table{border-collapse:collapse;margin:1em 0}"
+      "td,th{border:1px solid #bbb;padding:3px 8px;font-size:90%}th{background:#eee}"
+      ".regression{color:#fff;background:#b22}.improvement{color:#fff;background:#2a7a2a}.untested{color:#555}"
+      ".pass{color:#2a7a2a}.fail{color:#b22}</style></head><body>\n";
+  h += fmt::format("<h1>Robustness compare: suite <code>{}</code></h1>\n<p>OLD {} (commit {}) → NEW {} (commit {}).</p>\n",
+                   Html(c.suite), Html(c.old_source), Html(c.old_commit), Html(c.new_source), Html(c.new_commit));
   h += fmt::format("<p>Thresholds ({}): {}.</p>\n", Html(c.thresholds_from), Html(ThresholdText(c.thresholds)));
-  h += fmt::format("<p id=\"verdict\" class=\"{}\"><b>{}: {} regression(s), {} improvement(s), {} measures compared; {} failed run(s) in "
-                   "NEW.</b></p>\n",
-                   c.Passed() ? "pass" : "fail", c.Passed() ? "PASS" : "FAIL", c.Count(Change::kRegression), c.Count(Change::kImprovement),
-                   c.rows.size(), c.new_failed_runs.size());
-  h += "<table id=\"compare\"><tr><th>Scenario</th><th>Row</th><th>Measure</th><th>OLD</th><th>NEW</th><th>Change</th><th>Effect</th>"
+  h += fmt::format(
+      "<p id=\"verdict\" class=\"{}\"><b>{}: {} regression(s), {} improvement(s), {} measures compared; {} failed run(s) in "
+      "NEW.</b></p>\n",
+      c.Passed() ? "pass" : "fail", c.Passed() ? "PASS" : "FAIL", c.Count(Change::kRegression), c.Count(Change::kImprovement),
+      c.rows.size(), c.new_failed_runs.size());
+  h += "<table "
+       "id=\"compare\"><tr><th>Scenario</th><th>Row</th><th>Measure</th><th>OLD</th><th>NEW</th><th>Change</th><th>Effect</th>"
        "<th>p</th><th>Test</th><th>Verdict</th></tr>\n";
   for (const CompareRow& r : c.rows) {
-    const char* css = r.verdict == Change::kRegression ? "regression" : r.verdict == Change::kImprovement ? "improvement"
-                                                                      : r.verdict == Change::kUntested    ? "untested"
-                                                                                                          : "";
-    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-                     "<td class=\"{}\" title=\"{}\">{}</td></tr>\n",
-                     Html(r.scenario), Html(r.row), Html(r.measure), Html(r.old_value), Html(r.new_value), Html(r.change.empty() ? "—" : r.change),
-                     Html(r.effect.empty() ? "—" : r.effect), r.verdict == Change::kUntested ? "—" : PValue(r.p), Html(r.test), css,
-                     Html(r.note), Html(VerdictName(r.verdict)));
+    const char* css = r.verdict == Change::kRegression    ? "regression"
+                      : r.verdict == Change::kImprovement ? "improvement"
+                      : r.verdict == Change::kUntested    ? "untested"
+                                                          : "";
+    h += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+        "<td class=\"{}\" title=\"{}\">{}</td></tr>\n",
+        Html(r.scenario), Html(r.row), Html(r.measure), Html(r.old_value), Html(r.new_value),
+        Html(r.change.empty() ? "—" : r.change), Html(r.effect.empty() ? "—" : r.effect),
+        r.verdict == Change::kUntested ? "—" : PValue(r.p), Html(r.test), css, Html(r.note), Html(VerdictName(r.verdict)));
   }
   h += "</table>\n";
   if (!c.new_failed_runs.empty()) {

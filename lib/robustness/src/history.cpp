@@ -84,9 +84,10 @@ std::string FractionPlot(const std::vector<Series>& series, std::size_t nights) 
       "role=\"img\"><rect x=\"0\" y=\"0\" width=\"{0}\" height=\"{1}\" fill=\"#fff\" stroke=\"#ccc\"/>",
       kW, kH);
   for (double v : {0.0, 0.5, 1.0})
-    svg += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.1f}\" y2=\"{2:.1f}\" stroke=\"#eee\"/><text x=\"4\" y=\"{3:.1f}\" "
-                       "font-size=\"10\">{4:.0f}%</text>",
-                       kLeft, kW - kRight, y(v), y(v) + 3, 100 * v);
+    svg += fmt::format(
+        "<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.1f}\" y2=\"{2:.1f}\" stroke=\"#eee\"/><text x=\"4\" y=\"{3:.1f}\" "
+        "font-size=\"10\">{4:.0f}%</text>",
+        kLeft, kW - kRight, y(v), y(v) + 3, 100 * v);
   for (std::size_t s = 0; s < series.size(); ++s) {
     const char* colour = kColours[s % std::size(kColours)];
     std::string path;
@@ -166,8 +167,8 @@ std::vector<NightTrend> LoadHistory(const std::vector<fs::path>& dirs) {
     const fs::path file = dir / "results.json";
     std::error_code ec;
     if (!fs::is_regular_file(file, ec))
-      throw std::invalid_argument(fmt::format("history: '{}' has no results.json (expected a folder written by gaitgen robustness)",
-                                              dir.string()));
+      throw std::invalid_argument(
+          fmt::format("history: '{}' has no results.json (expected a folder written by gaitgen robustness)", dir.string()));
     std::ifstream in(file, std::ios::binary);
     std::ostringstream text;
     text << in.rdbuf();

@@ -30,9 +30,10 @@ std::string JunitXml(const Evaluation& ev, const std::string& suite) {
   const int failures = ev.Count(Outcome::kFail) + ev.Count(Outcome::kXpass);
   const int skipped = ev.Count(Outcome::kXfail) + ev.Count(Outcome::kPending);
   std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  x += fmt::format("<testsuites name=\"gaitgen robustness\" tests=\"{0}\" failures=\"{1}\" errors=\"0\" skipped=\"{2}\">\n"
-                   "  <testsuite name=\"{3}\" tests=\"{0}\" failures=\"{1}\" errors=\"0\" skipped=\"{2}\">\n",
-                   ev.checks.size(), failures, skipped, XmlEscape(suite));
+  x += fmt::format(
+      "<testsuites name=\"gaitgen robustness\" tests=\"{0}\" failures=\"{1}\" errors=\"0\" skipped=\"{2}\">\n"
+      "  <testsuite name=\"{3}\" tests=\"{0}\" failures=\"{1}\" errors=\"0\" skipped=\"{2}\">\n",
+      ev.checks.size(), failures, skipped, XmlEscape(suite));
   for (const Check& c : ev.checks) {
     x += fmt::format("    <testcase classname=\"{}\" name=\"{}\"", XmlEscape(c.scenario), XmlEscape(c.name));
     switch (c.outcome) {

@@ -31,8 +31,9 @@ std::string Note(int id, const std::string& why) {
     else if (c == '&') text += "&amp;";
     else text += c;
   }
-  return fmt::format("<div class=\"gaitgen-replay\" id=\"replay-{}\"><p class=\"replay-note\">3D replay not available: {}</p></div>\n", id,
-                     text);
+  return fmt::format(
+      "<div class=\"gaitgen-replay\" id=\"replay-{}\"><p class=\"replay-note\">3D replay not available: {}</p></div>\n", id,
+      text);
 }
 
 #ifdef GAITGEN_HAVE_WORLD
@@ -90,7 +91,9 @@ world::Replay ReadTrace(const fs::path& file) {
   std::vector<std::size_t> at;
   for (const std::string& w : wanted) {
     const auto it = column.find(w);
-    if (it == column.end()) throw std::runtime_error(fmt::format("its trace has no column '{}' (a trace made before gaitgen recorded joint angles)", w));
+    if (it == column.end())
+      throw std::runtime_error(
+          fmt::format("its trace has no column '{}' (a trace made before gaitgen recorded joint angles)", w));
     at.push_back(it->second);
   }
   world::Replay replay;
@@ -106,7 +109,8 @@ world::Replay ReadTrace(const fs::path& file) {
       if (!n) throw std::runtime_error(fmt::format("its trace's line {} has no number in column '{}'", number, wanted[k]));
       v[k] = *n;
     }
-    if (!(v[0] > last_t)) throw std::runtime_error(fmt::format("its trace's line {}: time {} does not follow {}", number, v[0], last_t));
+    if (!(v[0] > last_t))
+      throw std::runtime_error(fmt::format("its trace's line {}: time {} does not follow {}", number, v[0], last_t));
     last_t = v[0];
     if (!(v[1] >= 0 && v[1] < 64 && v[1] == std::floor(v[1])))
       throw std::runtime_error(fmt::format("its trace's line {}: contacts {} is not a 6-bit mask", number, v[1]));

@@ -57,7 +57,8 @@ class Checker {
     if (!v.is_string()) Fail(Join(field, key), fmt::format("expected a string, got {}", Show(v)));
     return v.get<std::string>();
   }
-  std::string OneOf(const io::Json& obj, const std::string& field, const char* key, const std::vector<std::string_view>& allowed) const {
+  std::string OneOf(const io::Json& obj, const std::string& field, const char* key,
+                    const std::vector<std::string_view>& allowed) const {
     const std::string s = String(obj, field, key);
     for (auto a : allowed)
       if (s == a) return s;
@@ -75,7 +76,8 @@ class Checker {
     const io::Json& v = Get(obj, field, key);
     if (!v.is_number()) Fail(Join(field, key), fmt::format("expected a number, got {}", Show(v)));
     const double d = v.get<double>();
-    if (!std::isfinite(d) || d < lo || d > hi) Fail(Join(field, key), fmt::format("expected a number in [{}, {}], got {}", lo, hi, Show(v)));
+    if (!std::isfinite(d) || d < lo || d > hi)
+      Fail(Join(field, key), fmt::format("expected a number in [{}, {}], got {}", lo, hi, Show(v)));
     return d;
   }
   /// A number, or null for "not measured" (NaN is written as null).
@@ -86,7 +88,8 @@ class Checker {
   long Integer(const io::Json& obj, const std::string& field, const char* key, long lo, long hi) const {
     const io::Json& v = Get(obj, field, key);
     if (!v.is_number_integer()) Fail(Join(field, key), fmt::format("expected an integer, got {}", Show(v)));
-    if (v.is_number_unsigned() ? v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi) : (v.get<std::int64_t>() < lo || v.get<std::int64_t>() > hi))
+    if (v.is_number_unsigned() ? v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi)
+                               : (v.get<std::int64_t>() < lo || v.get<std::int64_t>() > hi))
       Fail(Join(field, key), fmt::format("expected an integer in [{}, {}], got {}", lo, hi, Show(v)));
     return static_cast<long>(v.get<std::int64_t>());
   }
@@ -106,7 +109,8 @@ class Checker {
 };
 
 bool PlainName(std::string_view s) {
-  return !s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.") == std::string_view::npos;
+  return !s.empty() &&
+         s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.") == std::string_view::npos;
 }
 
 struct ScenarioShape {
@@ -182,7 +186,8 @@ std::map<std::string, ScenarioShape> CheckSuite(const Checker& c, const io::Json
 void CheckIcr(const Checker& c, const io::Json& obj, const std::string& f, const char* key) {
   const io::Json& t = c.Object(obj, f, key);
   const std::string tf = Checker::Join(f, key);
-  for (const char* n : {"contralateral", "ipsilateral", "order", "total", "cycles"}) c.Integer(t, tf, n, 0, std::numeric_limits<int>::max());
+  for (const char* n : {"contralateral", "ipsilateral", "order", "total", "cycles"})
+    c.Integer(t, tf, n, 0, std::numeric_limits<int>::max());
   c.NumberOrNull(t, tf, "per_cycle");
 }
 
@@ -197,7 +202,8 @@ void CheckRun(const Checker& c, const io::Json& run, const std::string& f, long 
   c.String(run, f, "reason");
   ValidateTraceName(c.String(run, f, "trace"), c.file(), f + ".trace");
   c.Bool(run, f, "converged_initially");
-  for (const char* k : {"initial_convergence_time", "initial_convergence_periods", "initial_convergence_s"}) c.NumberOrNull(run, f, k);
+  for (const char* k : {"initial_convergence_time", "initial_convergence_periods", "initial_convergence_s"})
+    c.NumberOrNull(run, f, k);
   for (const char* icr : {"icr_total", "icr_transient", "icr_recovery", "icr_converged"}) CheckIcr(c, run, f, icr);
   const io::Json& events = c.Array(run, f, "events");
   if (events.size() != shape->second.events)
@@ -207,8 +213,9 @@ void CheckRun(const Checker& c, const io::Json& run, const std::string& f, long 
     const io::Json& e = events[k];
     for (const char* b : {"reached", "reconverged", "fell_after"}) c.Bool(e, ef, b);
     for (const char* icr : {"icr_recovery", "icr_reconverged"}) CheckIcr(c, e, ef, icr);
-    for (const char* n : {"reconvergence_time", "reconvergence_periods", "reconvergence_s", "distance_before_m", "distance_after_m",
-                          "speed_before_mps", "speed_after_mps", "control_distance_m", "distance_lost_m", "distance_lost_percent"})
+    for (const char* n :
+         {"reconvergence_time", "reconvergence_periods", "reconvergence_s", "distance_before_m", "distance_after_m",
+          "speed_before_mps", "speed_after_mps", "control_distance_m", "distance_lost_m", "distance_lost_percent"})
       c.NumberOrNull(e, ef, n);
     c.Number(e, ef, "window_end");
     // Leg-loss measures (absent from results written before them; typed when present).
@@ -247,9 +254,10 @@ void ValidateTraceName(const std::string& trace, const std::string& file, const 
   bool plain = !name.empty() && name != "." && name != ".." && name.find('/') == std::string::npos;
   for (char ch : name) plain = plain && static_cast<unsigned char>(ch) >= 0x20 && ch != 0x7f;
   if (!plain)
-    throw ResultsError(fmt::format("{}: {}: {} is not a plain file name inside traces/ (expected traces/NAME, NAME without '/' or "
-                                   "'..')",
-                                   file, field, Show(io::Json(trace))));
+    throw ResultsError(
+        fmt::format("{}: {}: {} is not a plain file name inside traces/ (expected traces/NAME, NAME without '/' or "
+                    "'..')",
+                    file, field, Show(io::Json(trace))));
 }
 
 void ValidateResults(const io::Json& results, const std::string& file) {
@@ -257,18 +265,21 @@ void ValidateResults(const io::Json& results, const std::string& file) {
   if (!results.is_object()) c.Fail("(top level)", fmt::format("expected an object, got {}", Show(results)));
   const std::string format = c.String(results, "", "format");
   if (format != kResultsFormat)
-    c.Fail("format", fmt::format("expected '{}' (a gaitgen robustness results file), got {}", kResultsFormat, Show(results["format"])));
+    c.Fail("format",
+           fmt::format("expected '{}' (a gaitgen robustness results file), got {}", kResultsFormat, Show(results["format"])));
   c.String(results, "", "version");
   c.String(results, "", "commit");
   const long total = c.Integer(results, "", "total_runs", 0, kMaxRuns);
   const auto shapes = CheckSuite(c, c.Object(results, "", "suite"));
   const io::Json& runs = c.Array(results, "", "runs");
-  if (runs.size() > static_cast<std::size_t>(total)) c.Fail("runs", fmt::format("{} runs, more than total_runs = {}", runs.size(), total));
+  if (runs.size() > static_cast<std::size_t>(total))
+    c.Fail("runs", fmt::format("{} runs, more than total_runs = {}", runs.size(), total));
   std::set<long> seen;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::string f = Checker::At("runs", i);
     CheckRun(c, runs[i], f, total, shapes);
-    if (!seen.insert(runs[i]["index"].get<long>()).second) c.Fail(f + ".index", fmt::format("run {} is listed twice", runs[i]["index"].get<long>()));
+    if (!seen.insert(runs[i]["index"].get<long>()).second)
+      c.Fail(f + ".index", fmt::format("run {} is listed twice", runs[i]["index"].get<long>()));
   }
   CheckExecution(c, c.Object(results, "", "execution"));
 }
@@ -296,7 +307,8 @@ io::Json ReadResultsFolder(const fs::path& dir) {
   struct stat ds {};
   const fs::path traces = dir / "traces";
   if (::lstat(traces.c_str(), &ds) != 0 || !S_ISDIR(ds.st_mode))
-    throw ResultsError(fmt::format("{}: runs: traces are named, but {} is not a folder (a link is refused)", name, traces.string()));
+    throw ResultsError(
+        fmt::format("{}: runs: traces are named, but {} is not a folder (a link is refused)", name, traces.string()));
   for (std::size_t i = 0; i < j["runs"].size(); ++i) {
     const std::string trace = j["runs"][i]["trace"];
     if (trace.empty()) continue;
@@ -305,7 +317,8 @@ io::Json ReadResultsFolder(const fs::path& dir) {
     if (::lstat(p.c_str(), &ts) != 0)
       throw ResultsError(fmt::format("{}: runs[{}].trace: {} does not exist", name, i, p.string()));
     if (!S_ISREG(ts.st_mode))
-      throw ResultsError(fmt::format("{}: runs[{}].trace: {} is not a regular file (a link or a special file is refused)", name, i, p.string()));
+      throw ResultsError(
+          fmt::format("{}: runs[{}].trace: {} is not a regular file (a link or a special file is refused)", name, i, p.string()));
   }
   return j;
 }

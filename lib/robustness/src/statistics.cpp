@@ -76,7 +76,8 @@ MannWhitney MannWhitneyU(const std::vector<double>& x, const std::vector<double>
     for (std::size_t i = 0; i < n; ++i) {
       reach += rank2[i];
       for (std::size_t k = std::min(ny, i + 1); k >= 1; --k)
-        for (long s = reach; s >= rank2[i]; --s) ways[k][static_cast<std::size_t>(s)] += ways[k - 1][static_cast<std::size_t>(s - rank2[i])];
+        for (long s = reach; s >= rank2[i]; --s)
+          ways[k][static_cast<std::size_t>(s)] += ways[k - 1][static_cast<std::size_t>(s - rank2[i])];
     }
     double total = 0.0, le = 0.0, ge = 0.0;
     for (long s = 0; s <= max_sum; ++s) {

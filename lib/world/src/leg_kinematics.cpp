@@ -58,9 +58,10 @@ LegGeometry LegGeometryFromModel(const RobotModel& model, const std::string& nam
     return model.joints[static_cast<std::size_t>(*j)];
   };
   auto fail = [&](const RobotJoint& j, const std::string& what) {
-    throw std::runtime_error(fmt::format("URDF {}: joint '{}' {}; the analytic leg IK needs the coxa–femur–tibia layout of "
-                                         "models/README.md",
-                                         file, j.name, what));
+    throw std::runtime_error(
+        fmt::format("URDF {}: joint '{}' {}; the analytic leg IK needs the coxa–femur–tibia layout of "
+                    "models/README.md",
+                    file, j.name, what));
   };
   auto near = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a - b).norm() <= kLayoutTolerance; };
   const RobotJoint& jc = joint("_coxa_joint");
@@ -76,16 +77,20 @@ LegGeometry LegGeometryFromModel(const RobotModel& model, const std::string& nam
   // Coxa: vertical axis, frame rotated about z only.
   const Eigen::Vector3d up = jc.origin.linear() * jc.axis;
   if (!near(up, Eigen::Vector3d::UnitZ())) fail(jc, "does not turn about the body's +z axis");
-  if (!near(jc.origin.linear() * Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ())) fail(jc, "frame is tilted (only yaw allowed)");
+  if (!near(jc.origin.linear() * Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ()))
+    fail(jc, "frame is tilted (only yaw allowed)");
   for (const RobotJoint* j : {&jf, &jt}) {
     if (!jf.origin.linear().isIdentity(kLayoutTolerance) || !j->origin.linear().isIdentity(kLayoutTolerance))
       fail(*j, "origin is rotated (expected rpy 0 0 0)");
     if (!near(j->axis, -Eigen::Vector3d::UnitY())) fail(*j, "axis is not 0 -1 0");
   }
   const Eigen::Vector3d of = jf.origin.translation(), ot = jt.origin.translation(), op = jp.origin.translation();
-  if (std::abs(of.y()) > kLayoutTolerance || std::abs(of.z()) > kLayoutTolerance || !(of.x() > 0.0)) fail(jf, "origin is not (coxa length, 0, 0)");
-  if (std::abs(ot.y()) > kLayoutTolerance || std::abs(ot.z()) > kLayoutTolerance || !(ot.x() > 0.0)) fail(jt, "origin is not (femur length, 0, 0)");
-  if (std::abs(op.x()) > kLayoutTolerance || std::abs(op.y()) > kLayoutTolerance || !(op.z() < 0.0)) fail(jp, "origin is not (0, 0, −tibia length)");
+  if (std::abs(of.y()) > kLayoutTolerance || std::abs(of.z()) > kLayoutTolerance || !(of.x() > 0.0))
+    fail(jf, "origin is not (coxa length, 0, 0)");
+  if (std::abs(ot.y()) > kLayoutTolerance || std::abs(ot.z()) > kLayoutTolerance || !(ot.x() > 0.0))
+    fail(jt, "origin is not (femur length, 0, 0)");
+  if (std::abs(op.x()) > kLayoutTolerance || std::abs(op.y()) > kLayoutTolerance || !(op.z() < 0.0))
+    fail(jp, "origin is not (0, 0, −tibia length)");
 
   LegGeometry g;
   g.mount = jc.origin.translation();

@@ -31,7 +31,9 @@ io::Json Quat(const Eigen::Isometry3d& t) {
 }
 
 io::Json ShapeJson(const CollisionShape& s) {
-  const char* type = s.type == CollisionShape::Type::kBox ? "box" : s.type == CollisionShape::Type::kSphere ? "sphere" : "cylinder";
+  const char* type = s.type == CollisionShape::Type::kBox      ? "box"
+                     : s.type == CollisionShape::Type::kSphere ? "sphere"
+                                                               : "cylinder";
   return {{"type", type}, {"size", Vec(s.size)}, {"p", Vec(s.origin.translation())}, {"q", Quat(s.origin)}};
 }
 
@@ -53,7 +55,8 @@ constexpr const char* kStyle =
     "justify-content:center;cursor:grab}.replay-view canvas{display:block}"
     ".replay-bar{display:flex;gap:10px;align-items:center;margin:6px 0;font-size:90%}"
     ".replay-timeline{position:relative;padding-top:14px}.replay-scrub{width:100%;margin:0}"
-    ".replay-mark{position:absolute;top:0;width:3px;height:14px;margin-left:-1px;background:#c00;border:0;padding:0;cursor:pointer}"
+    ".replay-mark{position:absolute;top:0;width:3px;height:14px;margin-left:-1px;background:#c00;border:0;padding:0;cursor:"
+    "pointer}"
     ".replay-events{font-size:85%;margin:4px 0}.replay-events button{font-size:90%}"
     ".replay-feet span{display:inline-block;width:1.4em;text-align:center;margin-right:2px;border:1px solid #999;"
     "border-radius:3px}.replay-feet span.on{background:#e8731a;color:#fff}"
@@ -77,8 +80,13 @@ io::Json ReplayRobotJson(const RobotModel& model) {
     links.push_back({{"name", l.name}, {"joint", l.parent_joint}, {"foot", -1}, {"shapes", shapes}});
   }
   for (const RobotJoint& j : model.joints)
-    joints.push_back({{"name", j.name}, {"parent", j.parent_link}, {"child", j.child_link}, {"p", Vec(j.origin.translation())},
-                      {"q", Quat(j.origin)}, {"axis", Vec(j.axis)}, {"trace", -1}});
+    joints.push_back({{"name", j.name},
+                      {"parent", j.parent_link},
+                      {"child", j.child_link},
+                      {"p", Vec(j.origin.translation())},
+                      {"q", Quat(j.origin)},
+                      {"axis", Vec(j.axis)},
+                      {"trace", -1}});
   for (int i = 0; i < kLegs; ++i) {
     const LegGeometry g = LegGeometryFromModel(model, LegUrdfNames()[static_cast<std::size_t>(i)]);
     for (int k = 0; k < 3; ++k) joints[static_cast<std::size_t>(g.joints[static_cast<std::size_t>(k)])]["trace"] = 3 * i + k;
@@ -133,17 +141,22 @@ std::string ReplaySection(const Replay& r, int id) {
                       {"events", events},
                       {"frames", {{"t", t}, {"p", p}, {"r", o}, {"q", q}, {"c", c}}}};
   std::string h = fmt::format("<div class=\"gaitgen-replay\" id=\"replay-{}\">\n", id);
-  if (!ReplayAvailable()) return h + "<p class=\"replay-note\">3D replay not available: this gaitgen was built without three.js (Debian package libjs-three).</p></div>\n";
-  if (r.frames.size() < 2) return h + "<p class=\"replay-note\">3D replay not available: the trace has fewer than two frames.</p></div>\n";
+  if (!ReplayAvailable())
+    return h +
+           "<p class=\"replay-note\">3D replay not available: this gaitgen was built without three.js (Debian package "
+           "libjs-three).</p></div>\n";
+  if (r.frames.size() < 2)
+    return h + "<p class=\"replay-note\">3D replay not available: the trace has fewer than two frames.</p></div>\n";
   h += "<div class=\"replay-view\"><button type=\"button\" class=\"replay-show\">Show the 3D replay here</button></div>\n"
        "<div class=\"replay-bar\"><button type=\"button\" class=\"replay-play\">Play</button>"
        "<label>speed <select class=\"replay-speed\"><option value=\"0.25\">0.25×</option><option value=\"0.5\">0.5×</option>"
        "<option value=\"1\" selected>1×</option><option value=\"2\">2×</option><option value=\"4\">4×</option></select></label>"
        "<span class=\"replay-time\"></span><span class=\"replay-feet\" title=\"feet on the ground (paper leg numbers)\"></span>"
        "<span class=\"replay-note\">drag to orbit, wheel to zoom</span></div>\n";
-  h += fmt::format("<div class=\"replay-timeline\"><div class=\"replay-marks\"></div><input class=\"replay-scrub\" type=\"range\" min=\"0\" "
-                   "max=\"{:.3f}\" step=\"0.01\" value=\"0\" aria-label=\"time (s)\"></div>\n<ol class=\"replay-events\"></ol>\n",
-                   duration);
+  h += fmt::format(
+      "<div class=\"replay-timeline\"><div class=\"replay-marks\"></div><input class=\"replay-scrub\" type=\"range\" min=\"0\" "
+      "max=\"{:.3f}\" step=\"0.01\" value=\"0\" aria-label=\"time (s)\"></div>\n<ol class=\"replay-events\"></ol>\n",
+      duration);
   h += "<script type=\"application/json\" class=\"replay-data\">" + ScriptJson(data) + "</script>\n</div>\n";
   return h;
 }

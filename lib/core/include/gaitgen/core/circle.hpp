@@ -37,8 +37,6 @@ inline double WrapPi(double x) {
 
 /// Circle metric ‖φ − φ'‖ = min(|φ − φ'|, 2π − |φ − φ'|) of paper §4 (eq. 2), in [0, π].
 /// Valid for any finite inputs; they need not be wrapped first.
-inline double CircleDistance(double phi, double phi_prime) {
-  return std::abs(WrapPi(phi - phi_prime));
-}
+inline double CircleDistance(double phi, double phi_prime) { return std::abs(WrapPi(phi - phi_prime)); }
 
 }  // namespace gaitgen

@@ -64,7 +64,8 @@ struct OutFolderError : std::invalid_argument {
 /// report that holds one shard of a sharded run is refused when `shard` is another shard (two
 /// shards never share a folder). A symbolic link to a folder is followed. Throws OutFolderError
 /// "FLAG 'PATH': problem".
-void CheckOutFolder(const std::filesystem::path& out, bool force, const std::optional<Shard>& shard, const std::string& flag = "--out");
+void CheckOutFolder(const std::filesystem::path& out, bool force, const std::optional<Shard>& shard,
+                    const std::string& flag = "--out");
 
 /// How to run.
 struct RunnerOptions {
