@@ -5,6 +5,12 @@
 add_library(gaitgen_test_spawn INTERFACE)
 target_include_directories(gaitgen_test_spawn INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 
+# tests/common/allocation_counter.hpp: the counting operator new of the allocation tests. An object
+# library, so that the replacement operators are always linked in, never dropped as unused.
+add_library(gaitgen_test_allocation_counter OBJECT common/allocation_counter.cpp)
+target_include_directories(gaitgen_test_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(gaitgen_test_allocation_counter PRIVATE gaitgen_warnings)
+
 add_subdirectory(core)
 if(TARGET gaitgen::world)
   add_subdirectory(world)

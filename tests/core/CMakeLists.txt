@@ -25,5 +25,5 @@ gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
 # Separate binary: it replaces the global operator new to count allocations.
 add_executable(core_allocation_tests allocation_test.cpp)
-target_link_libraries(core_allocation_tests PRIVATE gaitgen::core GTest::gtest_main gaitgen_warnings)
+target_link_libraries(core_allocation_tests PRIVATE gaitgen::core gaitgen_test_allocation_counter GTest::gtest_main gaitgen_warnings)
 gtest_discover_tests(core_allocation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)

@@ -1,27 +1,13 @@
-// Proves the per-step path allocates nothing: this test binary counts every operator new.
+// Proves the per-step path allocates nothing: this test binary counts every operator new
+// (tests/common/allocation_counter.hpp).
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "allocation_counter.hpp"
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/convergence.hpp"
 #include "gaitgen/core/measures.hpp"
 #include "gaitgen/core/reference_controller.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace gaitgen {
 namespace {
@@ -40,14 +26,14 @@ TEST(Allocation, ControllerStepsAllocateNothing) {
       }
       PeriodMeter meter;
       PeakTracker peaks;
-      const long before = g_allocations.load();
+      const long before = gaitgen::testing::AllocationCount();
       for (int k = 0; k < (drop ? 20000 : 5000); ++k) {
         StepController(x, 0.01, CpgVector::Constant(1e-3));
         const ControllerSnapshot s = Snapshot(x);
         meter.Update(PeriodSignal(s), k * 0.01);
         peaks.Update(s.triggers, k * 0.01, 0.01);
       }
-      EXPECT_EQ(g_allocations.load() - before, 0) << CpgName(kind) << " " << PresetName(preset);
+      EXPECT_EQ(gaitgen::testing::AllocationCount() - before, 0) << CpgName(kind) << " " << PresetName(preset);
       if (drop && preset == Preset::kRobust) {
         EXPECT_GE(std::get<Controller<VanDerPol>>(x).state.learner.frequency.reanchors, 1);
       }
@@ -61,38 +47,40 @@ TEST(Allocation, NLegControllersAndLegMasksAllocateNothing) {
   for (const GaitPattern& pattern : {*MakeNamedGaitPattern(4, Gait::kWalk), *MakeNamedGaitPattern(8, Gait::kWave)}) {
     AnyController x = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, pattern, Preset::kProject), 1);
     ConvergenceDetector d;
-    const long before = g_allocations.load();
+    const long before = gaitgen::testing::AllocationCount();
     for (int k = 0; k < 6000; ++k) {
       if (k == 2000) SetLegMask(x, static_cast<LegMask>(AllLegs(pattern.n_legs) & ~1u));
       if (k == 4000) SetLegMask(x, AllLegs(pattern.n_legs));
       StepController(x, 0.01);
       d.Update(Snapshot(x), LearnerParamsOf(x).gait, k * 0.01, 0.01);
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << pattern.n_legs << " legs";
+    EXPECT_EQ(gaitgen::testing::AllocationCount() - before, 0) << pattern.n_legs << " legs";
   }
 }
 
 TEST(Allocation, ReferenceControllerStepsAllocateNothing) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
     ReferenceController r = MakeReferenceController(kind, MakeConfig(kind, Gait::kWave, Preset::kProject), 1);
-    const long before = g_allocations.load();
+    const long before = gaitgen::testing::AllocationCount();
     // Through every stage: measuring, placing, placed, a gait switch and a recalibration.
     for (int k = 0; k < 12000; ++k) {
       if (k == 6000) SetGait(r.controller, Gait::kTripod);
       if (k == 8000) Recalibrate(r);
       StepReference(r, 0.01, CpgVector::Constant(1e-3));
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << CpgName(kind);
+    EXPECT_EQ(gaitgen::testing::AllocationCount() - before, 0) << CpgName(kind);
     EXPECT_GE(r.state.placements, 2) << CpgName(kind);
   }
 }
 
 TEST(Allocation, TheCounterSeesAllocations) {
   // The proof above means something only if this binary's counter works.
-  const long before = g_allocations.load();
-  auto* p = new std::vector<int>(100);
+  const long before = gaitgen::testing::AllocationCount();
+  // Through a volatile pointer: the compiler may drop a new/delete pair it can see whole, now that
+  // the counting operator new is in another translation unit (allocation_counter.cpp).
+  std::vector<int>* volatile p = new std::vector<int>(100);
   delete p;
-  EXPECT_GE(g_allocations.load() - before, 2);
+  EXPECT_GE(gaitgen::testing::AllocationCount() - before, 2);
 }
 
 }  // namespace

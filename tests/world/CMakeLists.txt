@@ -21,7 +21,7 @@ gtest_discover_tests(world_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS world)
 # Separate binary: it replaces the global operator new and hooks Bullet's allocator to count
 # allocations while walking.
 add_executable(world_allocation_tests allocation_test.cpp)
-target_link_libraries(world_allocation_tests PRIVATE gaitgen::world GTest::gtest_main gaitgen_warnings)
+target_link_libraries(world_allocation_tests PRIVATE gaitgen::world gaitgen_test_allocation_counter GTest::gtest_main gaitgen_warnings)
 target_compile_definitions(world_allocation_tests PRIVATE GAITGEN_TEST_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 # Labelled apart from "world": ci/test builds only world_tests for its sanitizer pass.
 gtest_discover_tests(world_allocation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS world-allocation)

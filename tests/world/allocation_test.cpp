@@ -3,21 +3,18 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <new>
 #include <vector>
 
 #include <LinearMath/btAlignedAllocator.h>
 
+#include "allocation_counter.hpp"
 #include "gaitgen/world/walker.hpp"
 
 namespace {
-std::atomic<long> g_allocations{0};
-
 void* CountedBulletAlloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  gaitgen::testing::CountAllocation();
   return std::malloc(size);
 }
 void BulletFree(void* p) { std::free(p); }
@@ -27,14 +24,6 @@ struct InstallBulletHook {
   InstallBulletHook() { btAlignedAllocSetCustom(CountedBulletAlloc, BulletFree); }
 } g_install;
 }  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace gaitgen::world {
 namespace {
@@ -50,9 +39,9 @@ TEST(Allocation, WalkingStepsAllocateNothingAfterWarmUp) {
     Walker w(MakeWalkConfig(CpgKind::kMatsuoka, g, 1));
     const double h = w.config().world.physics_step_s;
     for (long k = 0; k < std::lround(kWarmUp / h); ++k) w.Step();
-    const long before = g_allocations.load();
+    const long before = gaitgen::testing::AllocationCount();
     for (long k = 0; k < std::lround(kCounted / h); ++k) w.Step();
-    EXPECT_EQ(g_allocations.load() - before, 0) << GaitName(g);
+    EXPECT_EQ(gaitgen::testing::AllocationCount() - before, 0) << GaitName(g);
     EXPECT_FALSE(w.diverged());
   }
 }
@@ -69,23 +58,25 @@ TEST(Allocation, WalkingOnFiveLegsAllocatesNothingToldOrDetected) {
     w.SetLegEnabled(kMiddleLeft, false);
     // The limp leg's links meet the ground in new ways: Bullet's contact pools grow for a while.
     for (long k = 0; k < std::lround(3.0 * kWarmUp / h); ++k) w.Step();
-    const long before = g_allocations.load();
+    const long before = gaitgen::testing::AllocationCount();
     for (long k = 0; k < std::lround(kCounted / h); ++k) w.Step();
-    EXPECT_EQ(g_allocations.load() - before, 0) << LegAdaptName(adapt);
+    EXPECT_EQ(gaitgen::testing::AllocationCount() - before, 0) << LegAdaptName(adapt);
     EXPECT_NE(w.load_mask(), kAllLegs) << LegAdaptName(adapt);
   }
 }
 
 TEST(Allocation, TheCountersSeeAllocations) {
   // The proof above means something only if this binary's counters work, for both kinds.
-  long before = g_allocations.load();
-  auto* p = new std::vector<int>(100);
+  long before = gaitgen::testing::AllocationCount();
+  // Through a volatile pointer: the compiler may drop a new/delete pair it can see whole, now that
+  // the counting operator new is in another translation unit (allocation_counter.cpp).
+  std::vector<int>* volatile p = new std::vector<int>(100);
   delete p;
-  EXPECT_GE(g_allocations.load() - before, 2);
-  before = g_allocations.load();
+  EXPECT_GE(gaitgen::testing::AllocationCount() - before, 2);
+  before = gaitgen::testing::AllocationCount();
   void* b = btAlignedAlloc(64, 16);
   btAlignedFree(b);
-  EXPECT_EQ(g_allocations.load() - before, 1);
+  EXPECT_EQ(gaitgen::testing::AllocationCount() - before, 1);
 }
 
 }  // namespace
