@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "gaitgen/robustness/scenario.hpp"
+#include "suite_error.hpp"
 
 namespace gaitgen::robustness {
 namespace {
@@ -46,14 +47,7 @@ TEST(Expect, MarksAndThresholdsAreParsed) {
   EXPECT_EQ(ParseCompareThresholds("suite: y\n", "y.yaml").alpha, CompareThresholds{}.alpha);
 }
 
-std::string ErrorOf(const std::string& text) {
-  try {
-    ParseSuite(text, "bad.yaml");
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::SuiteErrorOf;
 
 struct Case {
   const char* name;
@@ -63,7 +57,7 @@ struct Case {
 
 class BadExpect : public ::testing::TestWithParam<Case> {};
 
-TEST_P(BadExpect, NamesFileLineAndField) { EXPECT_EQ(ErrorOf(GetParam().text), GetParam().message); }
+TEST_P(BadExpect, NamesFileLineAndField) { EXPECT_EQ(SuiteErrorOf(GetParam().text), GetParam().message); }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadExpect,

@@ -103,25 +103,13 @@ TEST(History, AFolderWithoutResultsIsAUsageError) {
 }
 
 TEST(History, RendersInHeadlessChromium) {
-  if (FindOnPath("chromium").empty()) GTEST_SKIP() << "chromium is not installed (Debian package chromium)";
+  if (!HaveChromium()) GTEST_SKIP() << "chromium is not installed (Debian package chromium)";
   const fs::path d = FreshDir("history-chromium");
   std::vector<NightTrend> nights{SummarizeNight(Night("aaaa111", 4, 4, {3.0, 4.0}), "n1"),
                                  SummarizeNight(Night("bbbb222", 4, 2, {7.0}), "n2")};
   WriteHistory(nights, d / "out");
-  const std::vector<std::string> argv = {"timeout",
-                                         "90",
-                                         "chromium",
-                                         "--headless",
-                                         "--no-sandbox",
-                                         "--disable-gpu",
-                                         "--disable-quic",
-                                         "--no-first-run",
-                                         "--disable-background-networking",
-                                         "--disable-component-update",
-                                         "--disable-sync",
-                                         "--user-data-dir=" + (d / "profile").string(),
-                                         "--dump-dom",
-                                         "file://" + (d / "out" / "index.html").string()};
+  const std::vector<std::string> argv =
+      HeadlessChromiumArgv(90, d / "profile", d / "out" / "index.html", {"--disable-gpu", "--disable-quic", "--dump-dom"});
   ASSERT_EQ(RunProgram(argv, {.stdout_path = d / "dom.html", .stderr_path = d / "chromium.log"}).exit_code, 0)
       << ReadText(d / "chromium.log");
   const std::string dom = ReadText(d / "dom.html");

@@ -27,8 +27,6 @@ scenarios:
     events: [{at: 4, push: {force: [0, 10, 0], duration: 0.2}, label: "</script><script>document.title='PWNED'</script> <!-- \u2028 x"}]
 )";
 
-bool HaveChromium() { return !FindOnPath("chromium").empty(); }
-
 /// `page` with tests/robustness/replay_errors.js first in its <head> and replay_driver.js last in
 /// its <body>: the page itself is unchanged in between.
 std::string Instrumented(const std::string& page) {
@@ -60,24 +58,10 @@ struct Played {
 Played Play(const fs::path& page, const fs::path& dir) {
   const fs::path test_page = dir / "replay-under-test.html";
   WriteText(test_page, Instrumented(ReadText(page)));
-  const std::vector<std::string> argv = {"timeout",
-                                         "150",
-                                         "chromium",
-                                         "--headless",
-                                         "--no-sandbox",
-                                         "--use-angle=swiftshader",
-                                         "--enable-unsafe-swiftshader",
-                                         "--no-first-run",
-                                         "--disable-background-networking",
-                                         "--disable-component-update",
-                                         "--disable-sync",
-                                         "--enable-logging=stderr",
-                                         "--v=0",
-                                         "--virtual-time-budget=60000",
-                                         "--window-size=1200,900",
-                                         "--user-data-dir=" + (dir / "profile").string(),
-                                         "--dump-dom",
-                                         "file://" + test_page.string()};
+  const std::vector<std::string> argv =
+      HeadlessChromiumArgv(150, dir / "profile", test_page,
+                           {"--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--enable-logging=stderr", "--v=0",
+                            "--virtual-time-budget=60000", "--window-size=1200,900", "--dump-dom"});
   Played p;
   RunProgram(argv, {.stdout_path = dir / "dom.html", .stderr_path = dir / "chromium.log"});  // judged by what the page shows
   p.dom = ReadText(dir / "dom.html");

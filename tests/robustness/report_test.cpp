@@ -105,9 +105,6 @@ TEST(Report, HtmlIsSelfContained) {
   EXPECT_EQ(html.find("plot not made"), std::string::npos);
 }
 
-/// Whether headless Chromium is installed.
-bool HaveChromium() { return !FindOnPath("chromium").empty(); }
-
 TEST(Report, RendersInHeadlessChromiumWithEveryPlot) {
   if (!HaveChromium()) GTEST_SKIP() << "chromium is not installed (Debian package chromium)";
   const fs::path d = FreshDir("chromium");
@@ -115,21 +112,8 @@ TEST(Report, RendersInHeadlessChromiumWithEveryPlot) {
   const int expected = ExpectedPlotCount(j);
   // The traced run of 'generous': whole run + its event; the walk: whole run, event, gait diagram, path.
   ASSERT_EQ(expected, HaveWorld() ? 6 : 2);
-  const std::string profile = (d / "profile").string();
-  const std::vector<std::string> argv = {"timeout",
-                                         "90",
-                                         "chromium",
-                                         "--headless",
-                                         "--no-sandbox",
-                                         "--disable-gpu",
-                                         "--disable-quic",
-                                         "--no-first-run",
-                                         "--disable-background-networking",
-                                         "--disable-component-update",
-                                         "--disable-sync",
-                                         "--user-data-dir=" + profile,
-                                         "--dump-dom",
-                                         "file://" + (d / "report.html").string()};
+  const std::vector<std::string> argv =
+      HeadlessChromiumArgv(90, d / "profile", d / "report.html", {"--disable-gpu", "--disable-quic", "--dump-dom"});
   ASSERT_EQ(RunProgram(argv, {.stdout_path = d / "dom.html", .stderr_path = d / "chromium.log"}).exit_code, 0)
       << ReadText(d / "chromium.log");
   const std::string dom = ReadText(d / "dom.html");
@@ -152,21 +136,9 @@ TEST(Report, ScreenshotIsNotBlank) {
   if (!HaveChromium()) GTEST_SKIP() << "chromium is not installed (Debian package chromium)";
   const fs::path d = FreshDir("screenshot");
   RunSmall(d);
-  const std::vector<std::string> argv = {"timeout",
-                                         "90",
-                                         "chromium",
-                                         "--headless",
-                                         "--no-sandbox",
-                                         "--disable-gpu",
-                                         "--disable-quic",
-                                         "--no-first-run",
-                                         "--disable-background-networking",
-                                         "--disable-component-update",
-                                         "--disable-sync",
-                                         "--user-data-dir=" + (d / "profile").string(),
-                                         "--window-size=1200,3000",
-                                         "--screenshot=" + (d / "shot.png").string(),
-                                         "file://" + (d / "report.html").string()};
+  const std::vector<std::string> argv = HeadlessChromiumArgv(
+      90, d / "profile", d / "report.html",
+      {"--disable-gpu", "--disable-quic", "--window-size=1200,3000", "--screenshot=" + (d / "shot.png").string()});
   ASSERT_EQ(RunProgram(argv, {.cwd = d, .stderr_to_stdout = true}).exit_code, 0);
   ASSERT_TRUE(fs::exists(d / "shot.png"));
   // A rendered page full of plots compresses far less than a blank one.

@@ -1,4 +1,5 @@
 #include "gaitgen/robustness/scenario.hpp"
+#include "suite_error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -58,15 +59,7 @@ TEST(ParseSuite, ReadsScenariosDefaultsAndEvents) {
   EXPECT_EQ(m.events[3].label, "to transition");
 }
 
-/// Parses `text` and returns the error message ("" if it parsed).
-std::string ErrorOf(const std::string& text) {
-  try {
-    ParseSuite(text, "bad.yaml");
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::SuiteErrorOf;
 
 struct BadCase {
   const char* name;
@@ -77,7 +70,7 @@ struct BadCase {
 class BadSuite : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(BadSuite, ErrorNamesFileLineAndField) {
-  const std::string msg = ErrorOf(GetParam().text);
+  const std::string msg = SuiteErrorOf(GetParam().text);
   ASSERT_FALSE(msg.empty()) << "parsed without error";
   EXPECT_NE(msg.find(GetParam().expected), std::string::npos) << msg;
   EXPECT_EQ(msg.rfind("bad.yaml:", 0), 0u) << msg;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "gaitgen/io/json.hpp"
+#include "headless_chromium.hpp"
 #include "spawn.hpp"
 
 namespace gaitgen::robustness::testing {
@@ -41,6 +42,8 @@ inline std::string ReadText(const fs::path& p) {
 inline io::Json ReadJson(const fs::path& p) { return io::Json::parse(ReadText(p)); }
 
 using gaitgen::testing::FindOnPath;
+using gaitgen::testing::HaveChromium;
+using gaitgen::testing::HeadlessChromiumArgv;
 using gaitgen::testing::Process;
 using gaitgen::testing::ProgramOptions;
 using gaitgen::testing::RunGaitgen;
