@@ -3,7 +3,8 @@
 /// What a benchmark record was measured on, added to Google Benchmark's "context" of every run so
 /// a record kept in the history folder (ci/perf-gate --history) says where it came from:
 /// gaitgen_commit, gaitgen_build_type, gaitgen_isa (the controller step's instruction set),
-/// gaitgen_cpu_best_isa and gaitgen_machine (host name and CPU model).
+/// gaitgen_cpu_best_isa and gaitgen_machine (host name and CPU model); and the main every benchmark
+/// binary shares.
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -40,6 +41,17 @@ inline void AddGaitgenContext() {
   benchmark::AddCustomContext("gaitgen_isa", SimdIsaName(ControllerIsa()));
   benchmark::AddCustomContext("gaitgen_cpu_best_isa", SimdIsaName(BestSimdIsa()));
   benchmark::AddCustomContext("gaitgen_machine", std::string(host[0] != '\0' ? host : "unknown") + " (" + CpuModel() + ")");
+}
+
+/// The main of every benchmark binary, once its benchmarks are registered: parses Google
+/// Benchmark's flags (an unknown one exits 1), adds the gaitgen_* context and runs them.
+inline int RunRegisteredBenchmarks(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  AddGaitgenContext();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
 }
 
 }  // namespace gaitgen::bench

@@ -62,10 +62,5 @@ void RegisterAll() {
 
 int main(int argc, char** argv) {
   gaitgen::bench::RegisterAll();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  gaitgen::bench::AddGaitgenContext();
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return gaitgen::bench::RunRegisteredBenchmarks(argc, argv);
 }
