@@ -12,7 +12,11 @@
 #include "commands.hpp"
 #include "gaitgen/core/simd.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+/// The command line; every exception of a command is caught in it and becomes a message and an
+/// exit code (2 for usage).
+int Main(int argc, char** argv) {
   using namespace gaitgen::app;
   CLI::App root{"gaitgen: self-organizing CPG-RBF gait generation and its hexapod test bench"};
   root.require_subcommand(1);
@@ -66,7 +70,7 @@ int main(int argc, char** argv) {
       if (it->app->parsed()) {
         const int code = it->run();
         // Standard output is buffered: a full disk or `> /dev/full` shows only here.
-        if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+        if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0) {
           fmt::print(stderr, "gaitgen: error: writing standard output failed: {}\n", std::strerror(errno));
           return code == 0 ? 1 : code;
         }
@@ -80,4 +84,15 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (...) {  // only what the messages themselves throw (out of memory)
+    std::fputs("gaitgen: error: unexpected failure\n", stderr);
+    return 1;
+  }
 }

@@ -106,7 +106,7 @@ void RequireOutputFile(const std::string& path, const std::string& flag) {
 /// Appends `markdown` to $GITHUB_STEP_SUMMARY when it is set (GitHub Actions' job summary).
 void AppendStepSummary(const std::string& markdown) {
   const char* path = std::getenv("GITHUB_STEP_SUMMARY");
-  if (!path || !*path) return;
+  if (path == nullptr || *path == '\0') return;
   std::ofstream out(path, std::ios::binary | std::ios::app);
   out << markdown << "\n";
   out.flush();
@@ -143,7 +143,7 @@ Verdict RunRobustness(const RobustnessOptions& o) {
     throw UsageError(e.what());
   }
   r.force = o.force;
-  r.progress = !o.quiet && isatty(STDERR_FILENO);
+  r.progress = !o.quiet && isatty(STDERR_FILENO) == 1;
   try {
     rb::CheckOutFolder(r.out, r.force, r.shard);  // before anything runs
   } catch (const rb::OutFolderError& e) {
@@ -151,7 +151,7 @@ Verdict RunRobustness(const RobustnessOptions& o) {
   }
   const auto runs = rb::PlanRuns(suite);
   int mine = 0;
-  for (const auto& p : runs) mine += p.index % r.shard.count == r.shard.index;
+  for (const auto& p : runs) mine += p.index % r.shard.count == r.shard.index ? 1 : 0;
   if (!o.quiet)
     fmt::print("gaitgen robustness: suite '{}' ({}), {} of {} runs (shard {}/{}), {} job(s)\n", suite.name, suite_path.string(),
                mine, runs.size(), r.shard.index, r.shard.count, r.jobs);
@@ -161,8 +161,8 @@ Verdict RunRobustness(const RobustnessOptions& o) {
   const io::Json results = rb::RunSuite(suite, r);
   int failed = 0, diverged = 0;
   for (const auto& run : results["runs"]) {
-    failed += run["status"] == "failed";
-    diverged += run["status"] == "diverged";
+    failed += run["status"] == "failed" ? 1 : 0;
+    diverged += run["status"] == "diverged" ? 1 : 0;
   }
   if (!o.quiet)
     fmt::print("  {} runs: {} failed, {} diverged; wrote {}/results.json, summary.md, report.html\n", results["runs"].size(),
@@ -211,7 +211,7 @@ Verdict RunCompare(const CompareCommandOptions& o) {
   }
   AppendStepSummary(md);
   std::fwrite(md.data(), 1, md.size(), stdout);
-  if (std::fflush(stdout) != 0 || std::ferror(stdout)) throw std::runtime_error("standard output: write failed");
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0) throw std::runtime_error("standard output: write failed");
   return c.Passed() ? Verdict::kPassed : Verdict::kFailed;
 }
 

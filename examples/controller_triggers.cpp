@@ -30,7 +30,7 @@ int main() {
     if (triggers == 0) continue;
     std::printf("  t = %6.2f  legs", (k + 1) * kDt);
     for (int i = 0; i < gaitgen::kLegs; ++i)
-      if ((triggers >> i) & 1u) {
+      if (((triggers >> i) & 1u) != 0) {
         std::printf(" %d", i + 1);
         ++lift_offs[static_cast<std::size_t>(i)];
       }

@@ -316,7 +316,7 @@ class PyWalker {
     rpy.mutable_at(2) = b.yaw;
     const auto q = walker_->joint_angles();
     for (int i = 0; i < kLegs; ++i)
-      for (int j = 0; j < 3; ++j) joints.mutable_at(i, j) = q[static_cast<std::size_t>(3 * i + j)];
+      for (int j = 0; j < 3; ++j) joints.mutable_at(i, j) = q[(3 * static_cast<std::size_t>(i)) + static_cast<std::size_t>(j)];
     const std::uint8_t c = walker_->contacts(), s = walker_->swinging();
     for (int i = 0; i < kLegs; ++i) {
       contacts.mutable_at(i) = ((c >> i) & 1) != 0;

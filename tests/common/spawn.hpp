@@ -20,8 +20,6 @@
 #include <utility>
 #include <vector>
 
-extern char** environ;
-
 namespace gaitgen::testing {
 
 /// What a program runs with besides its arguments. A path that is relative is taken from `cwd`.

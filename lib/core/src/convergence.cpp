@@ -7,7 +7,7 @@ namespace gaitgen {
 bool ConvergenceDetector::Update(const ControllerSnapshot& s, const GaitPattern& gait, double time, double dt) {
   if (s.triggers != 0 && meter.period > 0.0)
     for (int i = 0; i < kMaxLegs; ++i)
-      if ((s.triggers & (1u << i)) && time - dt - peaks.last_peak[i] < kMinLiftOffIntervalPeriods * meter.period)
+      if ((s.triggers & (1u << i)) != 0 && time - dt - peaks.last_peak[i] < kMinLiftOffIntervalPeriods * meter.period)
         ++extra_lift_offs;
   peaks.Update(s.triggers, time, dt);
   if (!meter.Update(PeriodSignal(s), time)) return false;

@@ -214,7 +214,7 @@ Support SupportOf(const GaitPattern& g) {
     return since < swing;
   };
   int events = 0;
-  std::array<double, 2 * kMaxLegs> at{};
+  std::array<double, static_cast<std::size_t>(2) * kMaxLegs> at{};
   for (int i = 0; i < g.n_legs; ++i)
     if (HasLeg(g.active, i)) {
       at[static_cast<std::size_t>(events++)] = theta[i];

@@ -68,7 +68,7 @@ bool PeriodMeter::Update(double value, double time) {
 void PeakTracker::Update(std::uint8_t triggers, double time, double dt) {
   if (triggers == 0) return;
   for (int i = 0; i < kMaxLegs; ++i)
-    if (triggers & (1u << i)) last_peak[i] = time - dt;
+    if ((triggers & (1u << i)) != 0) last_peak[i] = time - dt;
 }
 
 LegVector PeakTracker::PeakPhases(double period) const {

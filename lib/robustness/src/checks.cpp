@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -333,14 +334,12 @@ Evaluation EvaluateChecks(const io::Json& results, const std::string& source) {
 
 int Evaluation::Count(Outcome o) const {
   int n = 0;
-  for (const Check& c : checks) n += c.outcome == o;
+  for (const Check& c : checks) n += c.outcome == o ? 1 : 0;
   return n;
 }
 
 bool Evaluation::Passed() const {
-  for (const Check& c : checks)
-    if (Fails(c.outcome)) return false;
-  return true;
+  return std::none_of(checks.begin(), checks.end(), [](const Check& c) { return Fails(c.outcome); });
 }
 
 const Check* Evaluation::Find(const std::string& scenario, const std::string& name) const {

@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 int Comparison::Count(Change c) const {
   int n = 0;
-  for (const CompareRow& r : rows) n += r.verdict == c;
+  for (const CompareRow& r : rows) n += r.verdict == c ? 1 : 0;
   return n;
 }
 
@@ -155,6 +155,94 @@ std::string Commit(const io::Json& j) {
   return "unknown";
 }
 
+/// The thresholds: the defaults, then NEW's suite (`compare:`), then the command line.
+void ChooseThresholds(const io::Json& new_results, const std::string& new_source, const CompareOverrides& o, Comparison& c) {
+  c.thresholds_from = "defaults";
+  const io::Json& new_suite = new_results["suite"];
+  if (new_suite.contains("text") && new_suite["text"].is_string()) {
+    const std::string text = new_suite["text"].get<std::string>();
+    try {
+      c.thresholds = ParseCompareThresholds(text, new_source + ": suite.text");
+    } catch (const ScenarioError& e) {
+      throw ResultsError(e.what());
+    }
+    if (text.find("compare:") != std::string::npos) c.thresholds_from = "the NEW suite's compare:";
+  }
+  bool cli = false;
+  auto over = [&](const std::optional<double>& v, double& field) {
+    if (v) {
+      field = *v;
+      cli = true;
+    }
+  };
+  over(o.alpha, c.thresholds.alpha);
+  over(o.fraction_drop, c.thresholds.fraction_drop);
+  over(o.periods_increase_pct, c.thresholds.periods_increase_pct);
+  over(o.periods_increase, c.thresholds.periods_increase);
+  over(o.distance_increase_pct, c.thresholds.distance_increase_pct);
+  over(o.distance_increase_m, c.thresholds.distance_increase_m);
+  if (cli) c.thresholds_from += ", overridden on the command line";
+}
+
+/// Whether OLD and NEW come from the same suite: the same name and the same scenarios with the
+/// same definitions. The differences are refused (SuiteMismatch) unless the options allow a suite
+/// change; then they are the comparison's `skipped`.
+void CheckSameSuite(const std::string& old_suite, const std::vector<ScenarioSample>& olds,
+                    const std::map<std::string, const ScenarioSample*>& old_by_name, const std::vector<ScenarioSample>& news,
+                    const CompareOptions& options, Comparison& c) {
+  std::vector<std::string> differences;
+  if (old_suite != c.suite) differences.push_back(fmt::format("suite \"{}\" against \"{}\"", old_suite, c.suite));
+  std::map<std::string, bool> in_new;
+  for (const ScenarioSample& s : news) {
+    in_new[s.name] = true;
+    const auto it = old_by_name.find(s.name);
+    if (it == old_by_name.end()) differences.push_back(fmt::format("scenario {} is only in NEW", s.name));
+    else if (it->second->definition != s.definition)
+      differences.push_back(
+          fmt::format("scenario {}: {} differs", s.name, FirstDifference(it->second->definition, s.definition)));
+  }
+  for (const ScenarioSample& s : olds)
+    if (!in_new.contains(s.name)) differences.push_back(fmt::format("scenario {} is only in OLD", s.name));
+  if (!differences.empty() && !options.allow_suite_change) {
+    std::string list;
+    for (std::size_t i = 0; i < differences.size() && i < 8; ++i) list += (i > 0 ? "; " : "") + differences[i];
+    if (differences.size() > 8) list += fmt::format("; and {} more", differences.size() - 8);
+    throw SuiteMismatch(
+        fmt::format("{} and {} come from different suites ({}); compare results of one suite, or pass "
+                    "--allow-suite-change to compare the scenarios both have",
+                    c.old_source, c.new_source, list));
+  }
+  if (!differences.empty()) c.skipped = differences;
+}
+
+/// The rows of one scenario both documents have with the same definition: its convergence, then
+/// per event the re-convergence and, in the world, the distance lost.
+void CompareScenario(const ScenarioSample& s, const ScenarioSample& n, Comparison& c) {
+  const CompareThresholds& t = c.thresholds;
+  for (const std::string& f : n.failed_runs) c.new_failed_runs.push_back(n.name + " " + f);
+  auto add = [&](CompareRow r, const std::string& row) {
+    r.scenario = n.name;
+    r.row = row;
+    c.rows.push_back(std::move(r));
+  };
+  add(FractionRow("converged fraction", s.converged, s.runs, n.converged, n.runs, t), "convergence");
+  add(SampleRow("convergence periods", s.convergence_periods, n.convergence_periods, t.alpha, t.periods_increase_pct,
+                t.periods_increase, "periods"),
+      "convergence");
+  for (std::size_t k = 0; k < n.events.size() && k < s.events.size(); ++k) {
+    const EventSample &eo = s.events[k], &en = n.events[k];
+    const std::string row = fmt::format("event {}: {}", k + 1, en.label);
+    add(FractionRow("re-converged fraction", eo.reconverged, eo.reached, en.reconverged, en.reached, t), row);
+    add(SampleRow("re-convergence periods", eo.periods, en.periods, t.alpha, t.periods_increase_pct, t.periods_increase,
+                  "periods"),
+        row);
+    if (!eo.distance_lost.empty() || !en.distance_lost.empty())
+      add(SampleRow("distance lost (m)", eo.distance_lost, en.distance_lost, t.alpha, t.distance_increase_pct,
+                    t.distance_increase_m, "m"),
+          row);
+  }
+}
+
 }  // namespace
 
 Comparison CompareResults(const io::Json& old_results, const std::string& old_source, const io::Json& new_results,
@@ -170,89 +258,13 @@ Comparison CompareResults(const io::Json& old_results, const std::string& old_so
   if (IsPartial(old_results)) ro.Fail("runs", "holds one shard's runs (merge the shards first)");
   if (IsPartial(new_results)) rn.Fail("runs", "holds one shard's runs (merge the shards first)");
   const std::vector<ScenarioSample> olds = ReadSamples(old_results, old_source), news = ReadSamples(new_results, new_source);
-
-  // Thresholds: defaults, then NEW's suite (`compare:`), then the command line.
-  c.thresholds_from = "defaults";
-  const io::Json& new_suite = new_results["suite"];
-  if (new_suite.contains("text") && new_suite["text"].is_string()) {
-    const std::string text = new_suite["text"].get<std::string>();
-    try {
-      c.thresholds = ParseCompareThresholds(text, new_source + ": suite.text");
-    } catch (const ScenarioError& e) {
-      throw ResultsError(e.what());
-    }
-    if (text.find("compare:") != std::string::npos) c.thresholds_from = "the NEW suite's compare:";
-  }
-  const CompareOverrides& o = options.overrides;
-  bool cli = false;
-  auto over = [&](const std::optional<double>& v, double& field) {
-    if (v) {
-      field = *v;
-      cli = true;
-    }
-  };
-  over(o.alpha, c.thresholds.alpha);
-  over(o.fraction_drop, c.thresholds.fraction_drop);
-  over(o.periods_increase_pct, c.thresholds.periods_increase_pct);
-  over(o.periods_increase, c.thresholds.periods_increase);
-  over(o.distance_increase_pct, c.thresholds.distance_increase_pct);
-  over(o.distance_increase_m, c.thresholds.distance_increase_m);
-  if (cli) c.thresholds_from += ", overridden on the command line";
-
-  // The same suite: the same name and the same scenarios with the same definitions, in order.
+  ChooseThresholds(new_results, new_source, options.overrides, c);
   std::map<std::string, const ScenarioSample*> old_by_name;
   for (const ScenarioSample& s : olds) old_by_name[s.name] = &s;
-  std::vector<std::string> differences;
-  if (old_suite != c.suite) differences.push_back(fmt::format("suite \"{}\" against \"{}\"", old_suite, c.suite));
-  std::map<std::string, bool> in_new;
-  for (const ScenarioSample& s : news) {
-    in_new[s.name] = true;
-    const auto it = old_by_name.find(s.name);
-    if (it == old_by_name.end()) differences.push_back(fmt::format("scenario {} is only in NEW", s.name));
-    else if (it->second->definition != s.definition)
-      differences.push_back(
-          fmt::format("scenario {}: {} differs", s.name, FirstDifference(it->second->definition, s.definition)));
-  }
-  for (const ScenarioSample& s : olds)
-    if (!in_new.count(s.name)) differences.push_back(fmt::format("scenario {} is only in OLD", s.name));
-  if (!differences.empty() && !options.allow_suite_change) {
-    std::string list;
-    for (std::size_t i = 0; i < differences.size() && i < 8; ++i) list += (i ? "; " : "") + differences[i];
-    if (differences.size() > 8) list += fmt::format("; and {} more", differences.size() - 8);
-    throw SuiteMismatch(
-        fmt::format("{} and {} come from different suites ({}); compare results of one suite, or pass "
-                    "--allow-suite-change to compare the scenarios both have",
-                    old_source, new_source, list));
-  }
-  if (!differences.empty()) c.skipped = differences;
-
-  const CompareThresholds& t = c.thresholds;
+  CheckSameSuite(old_suite, olds, old_by_name, news, options, c);
   for (const ScenarioSample& n : news) {
     const auto it = old_by_name.find(n.name);
-    if (it == old_by_name.end() || it->second->definition != n.definition) continue;
-    const ScenarioSample& s = *it->second;
-    for (const std::string& f : n.failed_runs) c.new_failed_runs.push_back(n.name + " " + f);
-    auto add = [&](CompareRow r, const std::string& row) {
-      r.scenario = n.name;
-      r.row = row;
-      c.rows.push_back(std::move(r));
-    };
-    add(FractionRow("converged fraction", s.converged, s.runs, n.converged, n.runs, t), "convergence");
-    add(SampleRow("convergence periods", s.convergence_periods, n.convergence_periods, t.alpha, t.periods_increase_pct,
-                  t.periods_increase, "periods"),
-        "convergence");
-    for (std::size_t k = 0; k < n.events.size() && k < s.events.size(); ++k) {
-      const EventSample &eo = s.events[k], &en = n.events[k];
-      const std::string row = fmt::format("event {}: {}", k + 1, en.label);
-      add(FractionRow("re-converged fraction", eo.reconverged, eo.reached, en.reconverged, en.reached, t), row);
-      add(SampleRow("re-convergence periods", eo.periods, en.periods, t.alpha, t.periods_increase_pct, t.periods_increase,
-                    "periods"),
-          row);
-      if (!eo.distance_lost.empty() || !en.distance_lost.empty())
-        add(SampleRow("distance lost (m)", eo.distance_lost, en.distance_lost, t.alpha, t.distance_increase_pct,
-                      t.distance_increase_m, "m"),
-            row);
-    }
+    if (it != old_by_name.end() && it->second->definition == n.definition) CompareScenario(*it->second, n, c);
   }
   return c;
 }

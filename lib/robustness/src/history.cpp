@@ -12,10 +12,13 @@
 
 #include "gaitgen/io/files.hpp"
 #include "gaitgen/robustness/results_schema.hpp"
+#include "gaitgen/robustness/statistics.hpp"
 
 namespace gaitgen::robustness {
 
 namespace {
+
+using stats::Median;
 
 namespace fs = std::filesystem;
 
@@ -38,13 +41,6 @@ bool Flag(const io::Json& j, const char* key, const std::string& label, const st
   const io::Json& v = Field(j, key, label, where);
   if (!v.is_boolean()) Bad(label, where + key, "true or false");
   return v.get<bool>();
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 std::string Escape(std::string_view s) {
@@ -140,7 +136,7 @@ NightTrend SummarizeNight(const io::Json& results, const std::string& label) {
     if (it == index.end()) Bad(label, where + "scenario", fmt::format("a scenario of the suite, not '{}'", name));
     ScenarioTrend& s = night.scenarios[it->second];
     ++s.runs;
-    s.converged += Flag(runs[r], "converged_initially", label, where);
+    s.converged += Flag(runs[r], "converged_initially", label, where) ? 1 : 0;
     const io::Json& events = Field(runs[r], "events", label, where);
     if (!events.is_array()) Bad(label, where + "events", "an array");
     for (std::size_t k = 0; k < s.events.size() && k < events.size(); ++k) {
@@ -186,7 +182,7 @@ std::string HistoryHtml(const std::vector<NightTrend>& nights) {
   std::map<std::string, std::vector<std::string>> events;
   for (const NightTrend& n : nights)
     for (const ScenarioTrend& s : n.scenarios) {
-      if (!events.count(s.name)) names.push_back(s.name);
+      if (!events.contains(s.name)) names.push_back(s.name);
       auto& labels = events[s.name];
       for (const EventTrend& e : s.events)
         if (std::find(labels.begin(), labels.end(), e.label) == labels.end()) labels.push_back(e.label);

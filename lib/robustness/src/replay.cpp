@@ -38,6 +38,9 @@ std::string Note(int id, const std::string& why) {
 
 #ifdef GAITGEN_HAVE_WORLD
 /// The robot every world run walks with (the default model), or why it could not be loaded.
+// clang-tidy 14 reads the io::Json member's noexcept move constructor as throwing (it calls
+// nlohmann's assert_invariant); nothing here throws.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 struct DefaultRobot {
   io::Json json;
   std::string problem;

@@ -22,6 +22,7 @@
 #include "gaitgen/io/files.hpp"
 #include "gaitgen/robustness/checks.hpp"
 #include "gaitgen/robustness/replay.hpp"
+#include "gaitgen/robustness/statistics.hpp"
 #include "html_escape.hpp"
 
 namespace gaitgen::robustness {
@@ -30,14 +31,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-double Num(const io::Json& j) { return j.is_number() ? j.get<double>() : std::nan(""); }
+using stats::Median;
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+double Num(const io::Json& j) { return j.is_number() ? j.get<double>() : std::nan(""); }
 
 std::string Fmt(double v, int digits = 3) {
   if (!std::isfinite(v)) return "—";
@@ -288,9 +284,9 @@ std::string Header(const io::Json& results) {
   int ok = 0, diverged = 0, failed = 0;
   for (const io::Json& r : results["runs"]) {
     const std::string s = r["status"];
-    ok += s == "ok";
-    diverged += s == "diverged";
-    failed += s == "failed";
+    ok += s == "ok" ? 1 : 0;
+    diverged += s == "diverged" ? 1 : 0;
+    failed += s == "failed" ? 1 : 0;
   }
   std::string shards;
   for (const io::Json& s : results["execution"]["shards"])

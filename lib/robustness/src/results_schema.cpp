@@ -131,7 +131,7 @@ std::map<std::string, ScenarioShape> CheckSuite(const Checker& c, const io::Json
     const io::Json& sc = list[i];
     const std::string name = c.String(sc, f, "name");
     if (!PlainName(name)) c.Fail(f + ".name", fmt::format("expected letters, digits, '-', '_' or '.', got {}", Show(sc["name"])));
-    if (shapes.count(name)) c.Fail(f + ".name", fmt::format("'{}' is used twice", name));
+    if (shapes.contains(name)) c.Fail(f + ".name", fmt::format("'{}' is used twice", name));
     c.String(sc, f, "description");
     c.OneOf(sc, f, "cpg", {"matsuoka", "vdp", "coupled-matsuoka"});
     c.OneOf(sc, f, "gait", {"tripod", "transition", "wave"});

@@ -282,7 +282,7 @@ struct WorldEventWindow {
       control_at_cycles = b.ControlDistance();
       settled = true;
     }
-    if (settled && cycles - cycles_at_event >= 2 * e.speed_cycles) {
+    if (settled && cycles - cycles_at_event >= 2L * e.speed_cycles) {
       settled = false;
       e.settled_distance_m = b.Distance() - distance_at_cycles;
       e.settled_control_distance_m = b.ControlDistance() - control_at_cycles;
@@ -501,8 +501,18 @@ class RunLoop {
   std::uint8_t trace_triggers_ = 0;
 };
 
+/// What the controller-only backends measure alike: no world of their own, so the ICR violations
+/// are the virtual feet's, nothing of theirs diverges and there is nothing to add at the end.
+struct ControllerOnlyMeasures {
+  /// Gait cycles: the periods the detector's meter measured.
+  static long Cycles(const ConvergenceDetector& d) { return d.meter.crossings; }
+  static IcrViolations Icr(const IcrViolations& virtual_feet) { return virtual_feet; }
+  static bool Diverged() { return false; }
+  static void Finish(RunResult& /*result*/) {}
+};
+
 /// Controller-only backend of the learning controller: one loop step = one controller step of dt.
-struct AloneBackend {
+struct AloneBackend : ControllerOnlyMeasures {
   static constexpr bool kWorld = false;
   AnyController c;
   double dt;
@@ -517,19 +527,14 @@ struct AloneBackend {
   AnyController& Controller() { return c; }
   /// The controller's own trigger bits of its last step.
   std::uint8_t Triggers() const { return Snapshot(c).triggers; }
-  /// Gait cycles: the periods the detector's meter measured.
-  long Cycles(const ConvergenceDetector& d) const { return d.meter.crossings; }
-  IcrViolations Icr(const IcrViolations& virtual_feet) const { return virtual_feet; }
-  bool Diverged() const { return false; }
   void AfterEvent() {}
-  void Finish(RunResult&) const {}
 };
 static_assert(RunBackend<AloneBackend>);
 
 /// Controller-only backend of the hand-set reference (reference_controller.hpp): the same loop,
 /// events and measures; its step is the reference's rule. A variant told of events measures and
 /// places again after each one.
-struct ReferenceBackend {
+struct ReferenceBackend : ControllerOnlyMeasures {
   static constexpr bool kWorld = false;
   ReferenceController r;
   double dt;
@@ -544,13 +549,9 @@ struct ReferenceBackend {
   double ControllerTime() const { return static_cast<double>(steps) * dt; }
   AnyController& Controller() { return r.controller; }
   std::uint8_t Triggers() const { return Snapshot(r.controller).triggers; }
-  long Cycles(const ConvergenceDetector& d) const { return d.meter.crossings; }
-  IcrViolations Icr(const IcrViolations& virtual_feet) const { return virtual_feet; }
-  bool Diverged() const { return false; }
   void AfterEvent() {
     if (told) Recalibrate(r);
   }
-  void Finish(RunResult&) const {}
 };
 static_assert(RunBackend<ReferenceBackend>);
 
@@ -574,7 +575,7 @@ struct WorldBackend {
   /// stepped in lockstep; nullptr when the scenario has no events.
   world::Walker* control = nullptr;
   double StepTime() const { return w.config().world.physics_step_s; }
-  long Step(const CpgVector&) {
+  long Step(const CpgVector& /*offset: a world run perturbs the CPG through events only*/) {
     const long before = Snapshot(w.controller()).steps;
     w.Step();
     if (control) control->Step();
@@ -583,7 +584,7 @@ struct WorldBackend {
   /// The OR of the controller's trigger bits over the controller steps of the last physics step.
   std::uint8_t Triggers() const { return w.triggers(); }
   /// Gait cycles: the periods the walker's own meter measured (the cycles its GaitMonitor judges).
-  long Cycles(const ConvergenceDetector&) const { return w.cycles(); }
+  long Cycles(const ConvergenceDetector& /*detector*/) const { return w.cycles(); }
   bool HasControl() const { return control != nullptr; }
   double ControlDistance() const { return control ? control->Measures().distance_m : kNaN; }
   double ControllerTime() const { return static_cast<double>(Snapshot(w.controller()).steps) * dt; }
@@ -600,7 +601,7 @@ struct WorldBackend {
       default: break;
     }
   }
-  IcrViolations Icr(const IcrViolations&) const { return w.Measures().icr_violations; }
+  IcrViolations Icr(const IcrViolations& /*virtual_feet*/) const { return w.Measures().icr_violations; }
   double MarginMin() const { return w.stability_window().Min(); }
   double MarginPositive() const { return w.stability_window().PositiveFraction(); }
   void StartMarginWindow() { w.StartStabilityWindow(); }
@@ -645,8 +646,8 @@ void ParamsToConfig(const AnyController& c, ControllerConfig& config) {
       c);
 }
 
-void RunWorld(const Scenario& sc, std::uint64_t seed, AnyController c, const ControllerConfig&, RunResult& r,
-              TraceWriter* trace) {
+void RunWorld(const Scenario& sc, std::uint64_t seed, AnyController c,
+              const ControllerConfig& /*config: the walker makes its own*/, RunResult& r, TraceWriter* trace) {
   world::WalkConfig wc = world::MakeWalkConfig(sc.cpg, sc.gait, seed);
   if (sc.variant.empty()) {
     wc.controller = world::WalkControllerConfig(sc.cpg, sc.gait, sc.preset);
@@ -677,7 +678,8 @@ void RunWorld(const Scenario& sc, std::uint64_t seed, AnyController c, const Con
   RunLoop(sc, seed, b, wc.controller, r, trace).Run();
 }
 #else
-void RunWorld(const Scenario& sc, std::uint64_t, AnyController, const ControllerConfig&, RunResult&, TraceWriter*) {
+void RunWorld(const Scenario& sc, std::uint64_t /*seed*/, AnyController /*c*/, const ControllerConfig& /*config*/,
+              RunResult& /*r*/, TraceWriter* /*trace*/) {
   // ParseSuite rejects world scenarios in a build without the world; this is only reached by a
   // Scenario built by hand.
   throw std::runtime_error(fmt::format("scenario '{}' runs in the world, which this build does not have", sc.name));
@@ -719,10 +721,10 @@ RunResult RunScenario(const Scenario& sc, std::uint64_t seed, int index, const s
   } else if (variant != nullptr && variant->method == ControllerMethod::kHandSet) {
     // The same start as a learning run of this seed (CPG state, parameters set by name), with the
     // learner replaced by the reference's rule.
-    ReferenceBackend b{AdoptAsReference(std::move(c)), sc.dt, variant->told_of_events};
+    ReferenceBackend b{{}, AdoptAsReference(std::move(c)), sc.dt, variant->told_of_events};
     RunLoop(sc, seed, b, config, r, tp).Run();
   } else {
-    AloneBackend b{std::move(c), sc.dt};
+    AloneBackend b{{}, std::move(c), sc.dt};
     RunLoop(sc, seed, b, config, r, tp).Run();
   }
   if (tp) {

@@ -397,8 +397,8 @@ Shard ParseShard(const std::string& text) {
 std::optional<Shard> ShardFromEnvironment() {
   const char* slurm_id = std::getenv("SLURM_ARRAY_TASK_ID");
   const char* slurm_count = std::getenv("SLURM_ARRAY_TASK_COUNT");
-  if (slurm_id && *slurm_id) {
-    if (!slurm_count || !*slurm_count)
+  if (slurm_id != nullptr && *slurm_id != '\0') {
+    if (slurm_count == nullptr || *slurm_count == '\0')
       throw std::invalid_argument("SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not (expected both)");
     // Arrays that do not start at 0 are rebased by SLURM_ARRAY_TASK_MIN when Slurm sets it.
     int id = ParseIndex(slurm_id, "SLURM_ARRAY_TASK_ID");
@@ -412,9 +412,9 @@ std::optional<Shard> ShardFromEnvironment() {
     return Checked({id, ParseIndex(slurm_count, "SLURM_ARRAY_TASK_COUNT")}, "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT");
   }
   const char* k8s = std::getenv("JOB_COMPLETION_INDEX");
-  if (k8s && *k8s) {
+  if (k8s != nullptr && *k8s != '\0') {
     const char* count = std::getenv("GAITGEN_SHARD_COUNT");
-    if (!count || !*count)
+    if (count == nullptr || *count == '\0')
       throw std::invalid_argument("JOB_COMPLETION_INDEX is set but GAITGEN_SHARD_COUNT is not (set it to the Job's completions)");
     return Checked({ParseIndex(k8s, "JOB_COMPLETION_INDEX"), ParseIndex(count, "GAITGEN_SHARD_COUNT")},
                    "JOB_COMPLETION_INDEX/GAITGEN_SHARD_COUNT");
@@ -508,7 +508,7 @@ void RequireEveryRun(const std::map<long, io::Json>& runs, long total) {
   std::string missing;
   long n_missing = 0;
   for (long i = 0; i < total; ++i)
-    if (!runs.count(i)) {
+    if (!runs.contains(i)) {
       if (n_missing++ < 10) missing += fmt::format(" {}", i);
     }
   if (n_missing > 0)
@@ -547,7 +547,7 @@ io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out, bo
     }
     for (const io::Json& r : j["runs"]) {
       const long index = r["index"].get<long>();
-      if (runs.count(index)) throw ResultsError(fmt::format("{}: runs: run {} is also in {}", file, index, from[index]));
+      if (runs.contains(index)) throw ResultsError(fmt::format("{}: runs: run {} is also in {}", file, index, from[index]));
       runs[index] = r;
       from[index] = d.string();
       const std::string trace = r["trace"];

@@ -21,7 +21,7 @@ namespace {
 /// them, so the exception can say what was wrong.
 class CaptureHandler : public console_bridge::OutputHandler {
  public:
-  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+  void log(const std::string& text, console_bridge::LogLevel level, const char* /*file*/, int /*line*/) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages += (messages.empty() ? "" : "; ") + text;
   }
   std::string messages;

@@ -109,7 +109,7 @@ struct GaitPattern {
   /// α_ij ≥ 0: weight of relation (i, j); 0 turns it off.
   LegMatrix alpha = LegMatrix::Zero();
   /// The relations with α_ij > 0 in row-major order, derived from `delta` and `alpha`.
-  std::array<PhaseRelation, kMaxLegs * kMaxLegs> relations{};
+  std::array<PhaseRelation, static_cast<std::size_t>(kMaxLegs) * kMaxLegs> relations{};
   int relation_count = 0;
   /// Column j of α_ij sin Δ_ij and of α_ij cos Δ_ij (entry i), derived: the sine form of eq. 3
   /// as a dense, vectorised sum over j (phase_organizer.hpp).
@@ -179,18 +179,18 @@ std::optional<GaitPattern> MakeNamedGaitPattern(int n_legs, Gait gait);
 /// where they are. AllLegs(n_legs) gives back MakeGaitPattern(n_legs, intact_duty_factor) exactly.
 GaitPattern MaskGaitPattern(const GaitPattern& intact, LegMask active);
 
-/// Fewest legs of `pattern.active` on the ground at any moment, when each active leg i lifts off
+/// Fewest legs of `g.active` on the ground at any moment, when each active leg i lifts off
 /// at phase θ_i (any phases meeting the pattern's relations) and swings for Δφ/2π of the cycle;
 /// `both_sides` = at every moment at least one foot on each side is down.
 struct Support {
   int min_feet_down = 0;
   bool both_sides = false;
 };
-Support SupportOf(const GaitPattern& pattern);
+Support SupportOf(const GaitPattern& g);
 
 /// Target phases meeting the pattern's relations (one solution; legs outside `active` 0),
 /// leg 0 of the active set — or the lowest active index — at phase 0. In [0, 2π).
-LegVector TargetPhases(const GaitPattern& pattern);
+LegVector TargetPhases(const GaitPattern& g);
 
 /// "tripod", "transition", "wave", "trot", "walk", "custom".
 std::string_view GaitName(Gait gait);

@@ -90,7 +90,8 @@ GAITGEN_SIMD_INLINE T SineOrderingVelocity(double gain, T sin_i, T cos_i, T u_su
 /// must be zero).
 template <class V, int L, int... J>
 GAITGEN_SIMD_INLINE simd::Legs<V, L> SinePhaseVelocityOf(const PhaseOrganizerParams& p, const GaitPattern& g,
-                                                         const simd::Legs<V, L>& phi, std::integer_sequence<int, J...>) {
+                                                         const simd::Legs<V, L>& phi,
+                                                         std::integer_sequence<int, J...> /*lanes*/) {
   using Legs = simd::Legs<V, L>;
   Legs sin_phi, cos_phi;
   for (int c = 0; c < Legs::kChunks; ++c) simd::SinCos<V>(phi.chunk[c], sin_phi.chunk[c], cos_phi.chunk[c]);

@@ -62,6 +62,9 @@ struct EventSample {
 };
 
 /// One scenario of a results document: its thresholds and what its runs measured.
+// clang-tidy 14 reads the io::Json member's noexcept move constructor as throwing (it calls
+// nlohmann's assert_invariant); nothing here throws.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 struct ScenarioSample {
   std::string name, mode;
   Thresholds thresholds;

@@ -18,7 +18,7 @@ namespace gaitgen::robustness {
 std::string WallTimeText(const io::Json& results);
 
 /// The summary.md text of a results document.
-std::string SummaryMarkdown(const io::Json& results);
+std::string SummaryMarkdown(const io::Json& unescaped);
 
 /// The report.html text; traces are read from `dir` (where results.json lives) and plotted
 /// with gnuplot. Plots that cannot be made (no gnuplot) are replaced by a visible notice.
