@@ -161,9 +161,10 @@ struct LossWalk {
 };
 
 /// Walks `total_s`, makes `legs` limp at `loss_s`, optionally brings them back at `back_s`.
+/// `config` (optional) replaces MakeWalkConfig's for `gait` and `seed`.
 LossWalk WalkWithLoss(LegAdapt adapt, Gait gait, std::uint64_t seed, std::vector<int> legs, double loss_s = 10.0,
-                      double total_s = 25.0, double back_s = -1.0) {
-  WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, gait, seed);
+                      double total_s = 25.0, double back_s = -1.0, const WalkConfig* config = nullptr) {
+  WalkConfig c = config != nullptr ? *config : MakeWalkConfig(CpgKind::kMatsuoka, gait, seed);
   c.adapt = adapt;
   Walker w(c);
   const double h = w.config().world.physics_step_s;
@@ -233,8 +234,9 @@ TEST(LegLoss, EnableLegReturnsToTheSixLegGaitToldAndDetected) {
 }
 
 TEST(LegLoss, ToldKeepsTheSpeedOfTheIntactGaitAfterAFrontLegIsLost) {
-  // Seed 1, tripod, front left: over the 5th to 10th gait cycle after the loss told walks 0.92 of
-  // the intact walk's distance in the same time (the suite's speed_fraction). (Off, on the
+  // Seed 1, tripod, front left: over the 5th to 10th gait cycle after the loss told walked 0.92 of
+  // the intact walk's distance in the same time on the controller's own lift-offs (the suite's
+  // speed_fraction; on phase-timed lift-offs the nightly suite measures 1.01–1.03 at seeds 1–3). (Off, on the
   // six-leg pattern with a limp front leg, still walks 0.86 over those cycles; a lost middle leg
   // is what off cannot walk on, see the suite.)
   const LossWalk told = WalkWithLoss(LegAdapt::kTold, Gait::kTripod, 1, {kFrontLeft});
@@ -243,15 +245,57 @@ TEST(LegLoss, ToldKeepsTheSpeedOfTheIntactGaitAfterAFrontLegIsLost) {
   EXPECT_GT(told.distance_after_settling, 0.8 * intact.distance_after_settling);
 }
 
-TEST(LegLoss, KnownFailureALostMiddleLegWalksBelowTheTargetAtSeed1) {
-  // Issue 11's target is 60% of the intact speed within 5 gait cycles. A lost middle leg misses it
-  // at seed 1 (0.42 of the intact walk over cycles 5–10; seeds 2 and 3: 0.77, 0.53); the suite
-  // marks it `expect: fail`. When a remedy makes this fail, remove both marks.
-  const LossWalk told = WalkWithLoss(LegAdapt::kTold, Gait::kTripod, 1, {kMiddleLeft});
+TEST(LegLoss, ALostMiddleLegKeepsTheIntactSpeedToldAndDetected) {
+  // Issue 11's target is 60% of the intact speed within 5 gait cycles. Over the 5th to 10th gait
+  // cycle after the loss (seed 1, tripod, middle left) told and detect both walk 1.00 of the
+  // intact walk's distance over its own 5th to 10th cycles (measured 1.001 and 1.005).
+  constexpr double kTarget = 0.6;
   const LossWalk intact = WalkWithLoss(LegAdapt::kOff, Gait::kTripod, 1, {});
-  EXPECT_FALSE(told.end.fell);
-  EXPECT_LT(told.distance_after_settling, 0.6 * intact.distance_after_settling);
-  EXPECT_GT(told.distance_after_settling, 0.2 * intact.distance_after_settling);
+  for (LegAdapt adapt : {LegAdapt::kTold, LegAdapt::kDetect}) {
+    const LossWalk r = WalkWithLoss(adapt, Gait::kTripod, 1, {kMiddleLeft});
+    EXPECT_FALSE(r.end.fell) << LegAdaptName(adapt);
+    EXPECT_GT(r.distance_after_settling, kTarget * intact.distance_after_settling) << LegAdaptName(adapt);
+  }
+}
+
+TEST(LegLoss, WithTheControllersOwnLiftOffsALostMiddleLegWalksBelowTheTarget) {
+  // The reason for phase_timed_lift_off: on the peaks of its leg outputs, which re-learn the new
+  // order only slowly, the controller lifts the front and hind legs of the side that lost its
+  // middle leg within 0.07 s of each other (seed 1), so that side has no foot down for a third of
+  // a cycle; over cycles 5–10 the walk keeps 0.44 of the intact distance (the suite's measure at
+  // seeds 1–3 before phase-timed lift-offs: 0.42, 0.77, 0.53).
+  // When the controller's own lift-offs keep the target, this fails: drop the option.
+  WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
+  c.world.loss.phase_timed_lift_off = false;
+  const LossWalk own = WalkWithLoss(LegAdapt::kTold, Gait::kTripod, 1, {kMiddleLeft}, 10.0, 25.0, -1.0, &c);
+  const LossWalk intact = WalkWithLoss(LegAdapt::kOff, Gait::kTripod, 1, {});
+  EXPECT_FALSE(own.end.fell);
+  EXPECT_LT(own.distance_after_settling, 0.6 * intact.distance_after_settling);
+  EXPECT_GT(own.distance_after_settling, 0.2 * intact.distance_after_settling);
+}
+
+TEST(LegLoss, PhaseTimedLiftOffsLiftEachRemainingLegOncePerCycle) {
+  // Seed 1, tripod, middle left lost at 10 s, told: from 15 s to 25 s (9.0 periods of 1.11 s) each
+  // remaining leg lifts off once per period and the lost leg never.
+  WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
+  c.adapt = LegAdapt::kTold;
+  Walker w(c);
+  const double h = w.config().world.physics_step_s;
+  std::array<int, kLegs> lift_offs{};
+  long cycles_from = 0;
+  for (long k = 0; k < std::lround(25.0 / h); ++k) {
+    if (k == std::lround(10.0 / h)) w.SetLegEnabled(kMiddleLeft, false);
+    if (k == std::lround(15.0 / h)) cycles_from = w.cycles();
+    w.Step();
+    if (k >= std::lround(15.0 / h))
+      for (int i = 0; i < kLegs; ++i) lift_offs[static_cast<std::size_t>(i)] += (w.lift_offs() >> i) & 1;
+  }
+  const int cycles = static_cast<int>(w.cycles() - cycles_from);
+  for (int i = 0; i < kLegs; ++i) {
+    const int n = lift_offs[static_cast<std::size_t>(i)];
+    if (i == kMiddleLeft) EXPECT_EQ(n, 0);
+    else EXPECT_LE(std::abs(n - cycles), 1) << "leg " << i << ": " << n << " lift-offs in " << cycles << " cycles";
+  }
 }
 
 TEST(LegLoss, BothMiddlesLostWalkOnFour) {

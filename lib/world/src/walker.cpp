@@ -10,8 +10,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "gaitgen/core/circle.hpp"
@@ -239,10 +241,13 @@ struct Walker::Impl {
   LegLossDetector detector;
   std::array<double, kLegs> tracking_error{};
   double margin = 0.0;
-  double intact_swing = 0.5;        // swing fraction of the pattern walked on all legs (last seen)
-  double yaw_at_loss = 0.0;         // unwrapped yaw when the load mask last left all legs, rad
-  StabilityTally stability;         // after the transient
-  StabilityTally stability_window;  // since StartStabilityWindow
+  double intact_swing = 0.5;                        // swing fraction of the pattern walked on all legs (last seen)
+  double yaw_at_loss = 0.0;                         // unwrapped yaw when the load mask last left all legs, rad
+  std::array<double, kLegs> phase_arc{};            // phase estimate − φ_i at the last controller step, rad
+  bool have_phase_arc = false;                      // phase_arc holds the arcs of a step under this mask
+  std::array<double, kLegs> last_phase_lift_off{};  // controller time of each leg's last one, units
+  StabilityTally stability;                         // after the transient
+  StabilityTally stability_window;                  // since StartStabilityWindow
 
   // Run state.
   double t = 0.0;
@@ -256,8 +261,9 @@ struct Walker::Impl {
   TraceSink* sink = nullptr;
   double trace_period = 0.01, next_trace = 0.0;
   std::uint8_t trace_triggers = 0;
-  std::uint8_t step_triggers = 0;  // OR of the controller's triggers in the last physics step
-  PeriodMeter cycle_meter;         // gait cycles: measured CPG periods, at every controller step
+  std::uint8_t step_triggers = 0;   // OR of the controller's triggers in the last physics step
+  std::uint8_t step_lift_offs = 0;  // the lift-offs the legs were given in it (phase-timed while a leg is lost)
+  PeriodMeter cycle_meter;          // gait cycles: measured CPG periods, at every controller step
   long cycles_ended = 0;
   bool cycle_end = false;
 
@@ -474,22 +480,57 @@ struct Walker::Impl {
     cpg_time_debt += h * cpt;
     std::uint8_t triggers = 0;
     bool cycle = false;
+    const bool phase_timed = load_mask != kAllLegs && config.world.loss.phase_timed_lift_off;
+    std::uint8_t lift_offs = 0;
     while (cpg_time_debt >= config.controller_dt) {
       gaitgen::StepController(controller, config.controller_dt);
       triggers |= Triggers(controller);
+      lift_offs |= phase_timed ? PhaseTimedTriggers() : Triggers(controller);
       ++controller_steps;
       cycle = cycle_meter.Update(CpgSignal(controller), static_cast<double>(controller_steps) * config.controller_dt) || cycle;
       cpg_time_debt -= config.controller_dt;
     }
     step_triggers = triggers;
+    step_lift_offs = lift_offs;
     cycle_end = cycle;
     cycles_ended += cycle;
     trace_triggers |= triggers;
   }
 
+  /// The lift-offs while a leg is lost (LegLossParams::phase_timed_lift_off): leg i lifts off
+  /// when the controller's phase estimate φ̂ (eq. 10, rising through the cycle) passes the leg's
+  /// phase φ_i (eq. 3, re-ordered for the load mask) — the moment its target signal (eq. 2)
+  /// peaks. φ̂ steps back a little when a pulse resets it early or late (eq. 8), and may then pass
+  /// a φ_i again: a leg lifts off at most once per half period (1 / 2a). Legs outside the mask
+  /// never lift off.
+  std::uint8_t PhaseTimedTriggers() {
+    const auto [phases, estimate, a] = std::visit(
+        [](const auto& ctl) {
+          const auto& l = ctl.state.learner;
+          return std::tuple{l.phases, l.phase_estimate, l.frequency.a};
+        },
+        controller);
+    const double now = static_cast<double>(controller_steps) * config.controller_dt;
+    const double refractory = std::isfinite(a) && a > 0.0 ? 0.5 / a : 0.0;
+    std::uint8_t out = 0;
+    for (int i = 0; i < kLegs; ++i) {
+      const auto idx = static_cast<std::size_t>(i);
+      const double arc = WrapPi(estimate - phases[i]);
+      // From behind φ_i to at or past it; the jump between ±π on the far side is no crossing.
+      const bool crossed = have_phase_arc && phase_arc[idx] < 0.0 && arc >= 0.0 && arc - phase_arc[idx] < kPi / 2.0;
+      if (crossed && ((load_mask >> i) & 1u) && now - last_phase_lift_off[idx] >= refractory) {
+        out = static_cast<std::uint8_t>(out | (1u << i));
+        last_phase_lift_off[idx] = now;
+      }
+      phase_arc[idx] = arc;
+    }
+    have_phase_arc = true;
+    return out;
+  }
+
   /// Every lift-off trigger of this step starts a swing of that leg, and the stance after it.
   void StartSwings() {
-    const std::uint8_t triggers = step_triggers;
+    const std::uint8_t triggers = step_lift_offs;
     if (triggers == 0) return;
     // The swing follows the gait and the period in force now, so a gait switch or a new rhythm
     // mid-walk changes the next swings.
@@ -600,6 +641,8 @@ struct Walker::Impl {
       }
     }
     load_mask = mask;
+    have_phase_arc = false;
+    last_phase_lift_off.fill(-std::numeric_limits<double>::infinity());
     TellControllerLoad(controller, mask);
     next_neutral = AdaptedNeutral(six_leg_neutral, mask, config.world.loss);
   }
@@ -733,6 +776,7 @@ BodyState Walker::body() const { return ToBodyState(impl_->BodyPose()); }
 std::uint8_t Walker::contacts() const { return impl_->contacts; }
 std::uint8_t Walker::swinging() const { return impl_->Swinging(); }
 std::uint8_t Walker::triggers() const { return impl_->step_triggers; }
+std::uint8_t Walker::lift_offs() const { return impl_->step_lift_offs; }
 long Walker::cycles() const { return impl_->cycles_ended; }
 bool Walker::cycle_ended() const { return impl_->cycle_end; }
 bool Walker::diverged() const { return impl_->diverged; }

@@ -78,6 +78,15 @@ struct LegLossParams {
   /// ≥ 0 (0 turns it off). The correction is clamped to ±max_heading_correction, in [0, 1).
   double heading_gain = 3.0;
   double max_heading_correction = 0.4;
+  /// While a leg is lost, the remaining legs lift off when the controller's phase estimate
+  /// (eq. 10) passes their phases φ_i (eq. 3, re-ordered for the load mask), once per cycle,
+  /// instead of at the peaks of the controller's leg outputs. The phases meet the new pattern
+  /// within about 4 cycles of a loss (order error < 0.04 rad), but the leg outputs' RBF centres
+  /// re-learn the new timing far more slowly: on their peaks the two legs left on the side of a
+  /// lost middle leg lift off within 0.07 s of each other, and that side has no foot down for a
+  /// third of a cycle (the walk keeps about half its speed). false: the controller's own triggers
+  /// throughout. The controller's triggers stay what Walker::triggers reports.
+  bool phase_timed_lift_off = true;
 };
 
 /// Decides from the joint tracking errors which legs carry load. Fixed size; no allocation.

@@ -101,7 +101,9 @@ std::optional<WalkMode> ParseWalkMode(std::string_view name);
 
 /// The controller configuration a walk uses: gaitgen::MakeConfig(cpg, gait, preset). The world
 /// lifts a leg on exactly the controller's own lift-off triggers (the core's rule and threshold,
-/// LearnerParams::trigger_threshold): no threshold or filter of its own.
+/// LearnerParams::trigger_threshold): no threshold or filter of its own. The one exception: while
+/// a leg is lost, the lift-offs are timed from the controller's phases (LegLossParams::
+/// phase_timed_lift_off).
 ControllerConfig WalkControllerConfig(CpgKind cpg, Gait gait, Preset preset = Preset::kProject);
 
 /// Everything that defines one walk.
@@ -181,7 +183,8 @@ struct WalkMeasures {
   IcrViolations icr_violations;
   /// Gait cycles (measured CPG periods) counted after the transient.
   long cycles_counted = 0;
-  /// Lift-off triggers of the controller, each of which started a swing (whole walk).
+  /// Lift-offs the legs were given (Walker::lift_offs), whole walk, the lost legs' included (a
+  /// lost leg stays lifted and starts no swing).
   long triggers = 0;
   /// Mechanical energy of the servos Σ∫|τ ω| dt, J.
   double energy_J = 0.0;
@@ -286,6 +289,10 @@ class Walker {
   /// own trigger bits over every controller step that physics step held (several when the time
   /// map gives more than one controller step per physics step), so none is missed.
   std::uint8_t triggers() const;
+  /// Bit i: leg i was given a lift-off in the last physics step. The controller's triggers while
+  /// every leg carries load; while a leg is lost and LegLossParams::phase_timed_lift_off, the
+  /// lift-offs timed from the controller's phases instead (leg_loss.hpp).
+  std::uint8_t lift_offs() const;
   /// Gait cycles (measured CPG periods) ended so far, whole walk; bit set when one ended in the
   /// last physics step.
   long cycles() const;
