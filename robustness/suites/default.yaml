@@ -238,7 +238,8 @@ scenarios:
   # detect: the world finds it from the joint tracking errors alone. Each run is paired with a
   # control (the same learned start, intact). Targets per run: no fall, and over gait cycles 5..10
   # after the loss at least 60% of the control's distance in the same time. The marks below are the
-  # measured misses (gaitgen robustness --out DIR; table "Leg loss" of summary.md).
+  # measured misses (gaitgen robustness --out DIR; table "Leg loss" of summary.md): off misses the
+  # speed target; told and detect meet it, and miss only the controller's own re-convergence.
   - name: world-leg-loss-off
     description: >-
       Side by side with the other two world-leg-loss scenarios: the hexapod walks a tripod; at 10 s the middle-left leg (paper leg 5) goes limp; adapt: off.
@@ -260,7 +261,7 @@ scenarios:
           cycles: 5
           expect: fail
           reason: >-
-            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 31%); required: every run
+            measured: 0/3 (0%) kept at least 60% of the control's speed after 5 gait cycles (lowest 33%); required: every run
         no_fall: true
   - name: world-leg-loss-told
     description: >-
@@ -280,13 +281,8 @@ scenarios:
         label: "middle-left leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
-        speed_target:
-          fraction: 0.6
-          cycles: 5
-          expect: fail
-          reason: >-
-            measured: 1/3 (33%) kept at least 60% of the control's speed after 5 gait cycles (lowest 42%); required: every run
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
+        speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-leg-loss-detect
     description: >-
@@ -306,13 +302,8 @@ scenarios:
         label: "middle-left leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
-        speed_target:
-          fraction: 0.6
-          cycles: 5
-          expect: fail
-          reason: >-
-            measured: 1/3 (33%) kept at least 60% of the control's speed after 5 gait cycles (lowest 41%); required: every run
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
+        speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   # Controller variants side by side (README, "Side by side"): each scenario below runs once per
   # variant of the table in lib/core/include/gaitgen/core/controller_variants.hpp, on the same

@@ -940,7 +940,7 @@ scenarios:
         label: "front-left leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-tripod-lose-front-right-told
@@ -961,7 +961,7 @@ scenarios:
         label: "front-right leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-tripod-lose-hind-left-told
@@ -982,7 +982,7 @@ scenarios:
         label: "hind-left leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-tripod-lose-hind-right-told
@@ -1003,7 +1003,7 @@ scenarios:
         label: "hind-right leg limp"
         expect: fail
         reason: >-
-          measured: 2/3 (67%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 2/3 (67%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-tripod-lose-middle-left-told
@@ -1024,13 +1024,8 @@ scenarios:
         label: "middle-left leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
-        speed_target:
-          fraction: 0.6
-          cycles: 5
-          expect: fail
-          reason: >-
-            measured: 1/3 (33%) kept at least 60% of the control's speed after 5 gait cycles (lowest 42%); required: every run
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
+        speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-tripod-lose-middle-right-told
     description: >-
@@ -1050,13 +1045,8 @@ scenarios:
         label: "middle-right leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
-        speed_target:
-          fraction: 0.6
-          cycles: 5
-          expect: fail
-          reason: >-
-            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 39%); required: every run
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
+        speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-tripod-lose-both-middles-told
     description: >-
@@ -1076,13 +1066,13 @@ scenarios:
         label: "middle-left leg limp"
         expect: fail
         reason: >-
-          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
       - at: 10.5
         disable_leg: 5
         label: "middle-right leg limp"
         expect: fail
         reason: >-
-          measured: 2/3 (67%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 2/3 (67%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-tripod-lose-front-left-detect
@@ -1103,7 +1093,7 @@ scenarios:
         label: "front-left leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-tripod-lose-front-right-detect
@@ -1124,7 +1114,7 @@ scenarios:
         label: "front-right leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-tripod-lose-hind-left-detect
@@ -1145,7 +1135,7 @@ scenarios:
         label: "hind-left leg limp"
         expect: fail
         reason: >-
-          measured: 2/3 (67%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 2/3 (67%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-tripod-lose-hind-right-detect
@@ -1166,7 +1156,7 @@ scenarios:
         label: "hind-right leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-tripod-lose-middle-left-detect
@@ -1187,13 +1177,8 @@ scenarios:
         label: "middle-left leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
-        speed_target:
-          fraction: 0.6
-          cycles: 5
-          expect: fail
-          reason: >-
-            measured: 1/3 (33%) kept at least 60% of the control's speed after 5 gait cycles (lowest 41%); required: every run
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
+        speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-tripod-lose-middle-right-detect
     description: >-
@@ -1213,13 +1198,8 @@ scenarios:
         label: "middle-right leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
-        speed_target:
-          fraction: 0.6
-          cycles: 5
-          expect: fail
-          reason: >-
-            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 38%); required: every run
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
+        speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-tripod-lose-both-middles-detect
     description: >-
@@ -1239,19 +1219,14 @@ scenarios:
         label: "middle-left leg limp"
         expect: fail
         reason: >-
-          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
       - at: 10.5
         disable_leg: 5
         label: "middle-right leg limp"
         expect: fail
         reason: >-
-          measured: 2/3 (67%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
-        speed_target:
-          fraction: 0.6
-          cycles: 5
-          expect: fail
-          reason: >-
-            measured: 1/3 (33%) kept at least 60% of the control's speed after 5 gait cycles (lowest 56%); required: every run
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
+        speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-transition-lose-front-left-told
     description: >-
@@ -1275,13 +1250,8 @@ scenarios:
         label: "front-left leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
-        speed_target:
-          fraction: 0.6
-          cycles: 5
-          expect: fail
-          reason: >-
-            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 60%); required: every run
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
+        speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-transition-lose-front-right-told
     description: >-
@@ -1305,7 +1275,7 @@ scenarios:
         label: "front-right leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-transition-lose-hind-left-told
@@ -1330,7 +1300,7 @@ scenarios:
         label: "hind-left leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-transition-lose-hind-right-told
@@ -1355,7 +1325,7 @@ scenarios:
         label: "hind-right leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-transition-lose-middle-left-told
@@ -1380,13 +1350,8 @@ scenarios:
         label: "middle-left leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
-        speed_target:
-          fraction: 0.6
-          cycles: 5
-          expect: fail
-          reason: >-
-            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 58%); required: every run
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
+        speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-transition-lose-middle-right-told
     description: >-
@@ -1410,13 +1375,8 @@ scenarios:
         label: "middle-right leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
-        speed_target:
-          fraction: 0.6
-          cycles: 5
-          expect: fail
-          reason: >-
-            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 55%); required: every run
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
+        speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-transition-lose-both-middles-told
     description: >-
@@ -1440,19 +1400,14 @@ scenarios:
         label: "middle-left leg limp"
         expect: fail
         reason: >-
-          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
       - at: 10.5
         disable_leg: 5
         label: "middle-right leg limp"
         expect: fail
         reason: >-
-          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
-        speed_target:
-          fraction: 0.6
-          cycles: 5
-          expect: fail
-          reason: >-
-            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 55%); required: every run
+          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
+        speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-transition-lose-front-left-detect
     description: >-
@@ -1476,7 +1431,7 @@ scenarios:
         label: "front-left leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-transition-lose-front-right-detect
@@ -1501,7 +1456,7 @@ scenarios:
         label: "front-right leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-transition-lose-hind-left-detect
@@ -1526,7 +1481,7 @@ scenarios:
         label: "hind-left leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-transition-lose-hind-right-detect
@@ -1551,7 +1506,7 @@ scenarios:
         label: "hind-right leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-transition-lose-middle-left-detect
@@ -1576,7 +1531,7 @@ scenarios:
         label: "middle-left leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-transition-lose-middle-right-detect
@@ -1601,13 +1556,8 @@ scenarios:
         label: "middle-right leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
-        speed_target:
-          fraction: 0.6
-          cycles: 5
-          expect: fail
-          reason: >-
-            measured: 2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 56%); required: every run
+          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
+        speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-transition-lose-both-middles-detect
     description: >-
@@ -1631,19 +1581,14 @@ scenarios:
         label: "middle-left leg limp"
         expect: fail
         reason: >-
-          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
+          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
       - at: 10.5
         disable_leg: 5
         label: "middle-right leg limp"
         expect: fail
         reason: >-
-          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs, but the full definition (timing of the lift-offs too, held 5 cycles) is met in few runs within 20 periods
-        speed_target:
-          fraction: 0.6
-          cycles: 5
-          expect: fail
-          reason: >-
-            measured: 1/3 (33%) kept at least 60% of the control's speed after 5 gait cycles (lowest 48%); required: every run
+          measured: 0/3 (0%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
+        speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   # Controller variants side by side (README, "Side by side"), 50 seeds per row: each scenario
   # below runs once per variant of lib/core/include/gaitgen/core/controller_variants.hpp on the same
