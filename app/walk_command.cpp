@@ -53,7 +53,18 @@ struct WalkOptions {
   std::string replay;
   double trace_period = 0.01;
   std::vector<std::string> set;
+  std::string adapt = "off";
+  std::optional<std::string> legs_lost;  // legs that go limp at lost_at (the suite's disable_leg)
+  double lost_at = 10.0;
+  std::optional<double> restored_at;  // the lost legs come back (the suite's enable_leg)
 };
+
+/// The legs of `--legs-lost` as a bit set (bit i = leg i), by the parser `gaitgen learn` uses.
+std::uint8_t LostLegs(const std::optional<std::string>& legs_lost) {
+  if (!legs_lost) return 0;
+  const LegMask active = ParseGaitPatternFlags(kLegs, std::nullopt, std::nullopt, legs_lost).active;
+  return static_cast<std::uint8_t>(world::kAllLegs & ~active);
+}
 
 int RunWalkCommand(const WalkOptions& o) {
   const CpgKind kind = ParseCpgFlag(o.cpg);
@@ -73,6 +84,16 @@ int RunWalkCommand(const WalkOptions& o) {
   if (!o.urdf.empty()) config.urdf = o.urdf;
   if (config.urdf.empty()) config.urdf = world::DefaultUrdfPath();
   for (auto& p : ParseSetFlags(kind, o.set)) config.parameters.push_back(std::move(p));
+  const auto adapt = world::ParseLegAdapt(o.adapt);
+  if (!adapt) throw UsageError(fmt::format("--adapt '{}': expected off, told or detect", o.adapt));
+  config.adapt = *adapt;
+  const std::uint8_t lost = LostLegs(o.legs_lost);
+  if (!o.legs_lost && o.restored_at) throw UsageError("--restored-at: needs --legs-lost (which legs come back)");
+  if (o.legs_lost && !(o.lost_at < o.duration))
+    throw UsageError(
+        fmt::format("--lost-at {}: expected a time within the walk, in [0, --duration {}) s", o.lost_at, o.duration));
+  if (o.restored_at && !(*o.restored_at > o.lost_at))
+    throw UsageError(fmt::format("--restored-at {}: expected a time after --lost-at {} s", *o.restored_at, o.lost_at));
   // The walk takes round(duration / physics step) steps: at least one, and a count a long holds.
   const double step_s = config.world.physics_step_s;
   const double steps_exact = o.duration / step_s;
@@ -107,7 +128,17 @@ int RunWalkCommand(const WalkOptions& o) {
   world::Walker& walker = *made;
   if (trace || replay) walker.SetTraceSink(&sinks, o.trace_period);
   const long steps = std::lround(steps_exact);
-  for (long k = 0; k < steps && !walker.diverged(); ++k) walker.Step();
+  // The leg events fall on the first physics step at or after their time.
+  const long lose_step = lost != 0 ? std::lround(std::ceil(o.lost_at / step_s)) : -1;
+  const long restore_step = o.restored_at ? std::lround(std::ceil(*o.restored_at / step_s)) : -1;
+  for (long k = 0; k < steps && !walker.diverged(); ++k) {
+    for (int i = 0; i < kLegs; ++i)
+      if ((lost >> i) & 1u) {
+        if (k == lose_step) walker.SetLegEnabled(i, false);
+        if (k == restore_step) walker.SetLegEnabled(i, true);
+      }
+    walker.Step();
+  }
   world::WalkResult r;
   r.measures = walker.Measures();
   r.controller = Snapshot(walker.controller());
@@ -134,12 +165,25 @@ int RunWalkCommand(const WalkOptions& o) {
              m.icr_violations.contralateral, m.icr_violations.ipsilateral, m.icr_violations.order, m.cycles_counted,
              m.transient_s);
   fmt::print(out, "  triggers         {}\n", m.triggers);
+  if (lost != 0 || config.adapt != world::LegAdapt::kOff)
+    fmt::print(out,
+               "  legs             adapt {}, load mask {:#04x} at the end, {} dropped ({} false); stability margin min {:.3f} m, "
+               "positive {:.1f}% of the steps\n",
+               o.adapt, m.load_mask, m.legs_dropped, m.false_drops, m.stability_margin_min_m,
+               100.0 * m.stability_positive_fraction);
   fmt::print(out, "  cost of transport {:.3f} ({:.2f} J)\n", m.cost_of_transport, m.energy_J);
   fmt::print(out, "  simulated {:.2f} s in {:.3f} s wall ({:.0f}x real time)\n", m.sim_time_s, m.wall_time_s,
              m.wall_time_s > 0.0 ? m.sim_time_s / m.wall_time_s : 0.0);
   if (!o.json.empty()) {
     io::Json j{{"command", "walk"}, {"version", GAITGEN_VERSION}, {"isa", SimdIsaName(ControllerIsa())}};
     j.update(world::WalkResultJson(config, r));
+    if (lost != 0) {
+      io::Json legs = io::Json::array();
+      for (int i = 0; i < kLegs; ++i)
+        if ((lost >> i) & 1u) legs.push_back(i);
+      j["legs_lost"] = {{"legs", legs}, {"at_s", o.lost_at}};
+      if (o.restored_at) j["legs_lost"]["restored_at_s"] = *o.restored_at;
+    }
     io::WriteFileAtomically(o.json, j.dump(2) + "\n");
   }
   if (trace) io::WriteFileAtomically(o.trace, trace->text());
@@ -192,6 +236,17 @@ Command AddWalkCommand(CLI::App& root) {
       ->capture_default_str()
       ->check(PositiveFinite());
   app->add_option("--set", o->set, SetFlagHelp() + "\nApplied before learning.");
+  app->add_option("--adapt", o->adapt,
+                  "How the controller learns which legs carry load: off (never) | told (by the event) | detect (from the "
+                  "joint tracking errors)")
+      ->capture_default_str();
+  app->add_option("--legs-lost", o->legs_lost,
+                  "Legs that go limp at --lost-at, I,J,... (indices 0..5 as the suite's disable_leg)");
+  app->add_option("--lost-at", o->lost_at, "Walking time at which the --legs-lost go limp, s (>= 0, < --duration)")
+      ->capture_default_str()
+      ->check(NonNegativeFinite());
+  app->add_option("--restored-at", o->restored_at, "Walking time at which the --legs-lost hold again, s (> --lost-at)")
+      ->check(PositiveFinite());
   return Command{app, [o] { return RunWalkCommand(*o); }};
 }
 
