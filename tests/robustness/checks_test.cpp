@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
+#include <vector>
+
 #include "results_builder.hpp"
 
 namespace gaitgen::robustness {
@@ -73,6 +77,61 @@ TEST(Checks, ExpectedFailureIsXfailWhileItFailsAndXpassOnceItPasses) {
       EXPECT_FALSE(ev.Passed());
     }
   }
+}
+
+/// A world scenario with one leg-loss event carrying a speed target of 60% over 5 cycles and a
+/// no-fall target, and one run per entry of `fractions` (NaN: the window ended before the
+/// target's cycles) of which the first `falls` fell after the event.
+ResultsBuilder LegLossResults(const std::vector<double>& fractions, int falls, bool speed_expected_to_fail = false) {
+  ResultsBuilder b;
+  io::Json& sc = b.Scenario("loss", {"middle-left leg limp"});
+  sc["mode"] = "world";
+  io::Json& ev = sc["events"][0];
+  ev["kind"] = "disable_leg";
+  ev["speed_target"] = {{"fraction", 0.6}, {"cycles", 5}};
+  if (speed_expected_to_fail) {
+    ev["speed_target"]["expect"] = "fail";
+    ev["speed_target"]["reason"] = "measured: 0/2 kept at least 60%";
+  }
+  ev["no_fall"] = io::Json::object();
+  for (std::size_t i = 0; i < fractions.size(); ++i) {
+    FakeRun r;
+    r.converged = true;
+    r.events.emplace_back(true, 3.0);
+    b.Run("loss", r);
+    io::Json& e = b.doc()["runs"].back()["events"][0];
+    e["speed_fraction"] = std::isnan(fractions[i]) ? io::Json(nullptr) : io::Json(fractions[i]);
+    e["fell_after"] = static_cast<int>(i) < falls;
+  }
+  return b;
+}
+
+TEST(Checks, SpeedTargetNeedsEveryRunAtTheFractionAndAShortWindowMissesIt) {
+  const std::string speed = SpeedCheckName(0, "middle-left leg limp");
+  // 0.6 exactly meets the target (>=), as the README's "at least 60%".
+  EXPECT_EQ(Get(EvaluateChecks(LegLossResults({0.6, 1.01, 0.95}, 0).doc()), "loss", speed).outcome, Outcome::kPass);
+  const Evaluation slow_ev = EvaluateChecks(LegLossResults({0.59, 1.01, 0.95}, 0).doc());
+  const Check& slow = Get(slow_ev, "loss", speed);
+  EXPECT_EQ(slow.outcome, Outcome::kFail);
+  EXPECT_EQ(slow.reason,
+            "2/3 (67%) kept at least 60% of the control's speed after 5 gait cycles (lowest 59%); required: every run");
+  // A run whose window ended before 2 × 5 cycles has no speed fraction: it misses the target.
+  EXPECT_EQ(Get(EvaluateChecks(LegLossResults({1.0, std::nan("")}, 0).doc()), "loss", speed).outcome, Outcome::kFail);
+}
+
+TEST(Checks, NoFallFailsOnOneFallAndTheSpeedMarkTurnsXpassWhenMet) {
+  const std::string fall = FallCheckName(0, "middle-left leg limp"), speed = SpeedCheckName(0, "middle-left leg limp");
+  const Evaluation none = EvaluateChecks(LegLossResults({1.0, 1.0, 1.0}, 0).doc());
+  EXPECT_EQ(Get(none, "loss", fall).outcome, Outcome::kPass);
+  const Evaluation one_ev = EvaluateChecks(LegLossResults({1.0, 1.0, 1.0}, 1).doc());
+  const Check& one = Get(one_ev, "loss", fall);
+  EXPECT_EQ(one.outcome, Outcome::kFail);
+  EXPECT_EQ(one.reason, "1/3 (33%) fell after the event; required: none");
+  // The speed target's own expect mark: XFAIL while it misses, XPASS (a failing suite) once met.
+  EXPECT_EQ(Get(EvaluateChecks(LegLossResults({0.4, 0.5}, 0, true).doc()), "loss", speed).outcome, Outcome::kXfail);
+  const Evaluation met = EvaluateChecks(LegLossResults({0.9, 1.0}, 0, true).doc());
+  EXPECT_EQ(Get(met, "loss", speed).outcome, Outcome::kXpass);
+  EXPECT_FALSE(met.Passed());
 }
 
 TEST(Checks, ConvergenceExpectationLivesOnTheThresholds) {
