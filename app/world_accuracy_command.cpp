@@ -151,7 +151,12 @@ io::Json WorldJson(const world::WorldParams& w) {
                   {"solver_iterations", w.solver_iterations},
                   {"merge_fixed_links", w.merge_fixed_links},
                   {"warm_start_servos", w.warm_start_servos},
-                  {"solver_residual_threshold", io::Number(w.solver_residual_threshold)}};
+                  {"solver_residual_threshold", io::Number(w.solver_residual_threshold)},
+                  {"one_sided_servo_rows", w.one_sided_servo_rows},
+                  {"friction_directions", w.friction_directions},
+                  {"contact_erp", io::Number(w.contact_erp)},
+                  {"contact_cfm", io::Number(w.contact_cfm)},
+                  {"gyroscopic_term", w.gyroscopic_term}};
 }
 
 std::string CsvRow(const std::string& setting, const world::AccuracyWalk& a, const world::AccuracyDifference& d, bool within) {
@@ -308,10 +313,10 @@ Command AddWorldAccuracyCommand(CLI::App& root) {
       ->capture_default_str()
       ->check(PositiveFinite());
   app->add_option("--seeds", o->seeds, "Seeds, comma separated")->capture_default_str();
-  app->add_option(
-      "--setting", o->settings,
-      "A setting to compare besides 'before' and 'default': LABEL:KEY=VALUE[,KEY=VALUE...] on the world's defaults "
-      "(keys: physics_step_s, solver_iterations, merge_fixed_links, warm_start_servos, solver_residual_threshold; repeatable)");
+  app->add_option("--setting", o->settings,
+                  "A setting to compare besides 'before' and 'default': LABEL:KEY=VALUE[,KEY=VALUE...] on the world's defaults "
+                  "(keys: physics_step_s, solver_iterations, merge_fixed_links, warm_start_servos, one_sided_servo_rows, "
+                  "solver_residual_threshold, friction_directions, contact_erp, contact_cfm, gyroscopic_term; repeatable)");
   app->add_option("--json", o->json, "Write every walk's figures and differences as JSON to FILE");
   app->add_option("--csv", o->csv, "Write one row per setting and walk as CSV to FILE");
   app->add_flag("--quiet", o->quiet, "No progress lines on standard error");

@@ -20,6 +20,7 @@ add_library(gaitgen_world
   src/gait_monitor.cpp
   src/leg_loss.cpp
   src/walker.cpp
+  src/servo_row.cpp
   src/trace_csv.cpp
   src/replay.cpp
   src/world_json.cpp

@@ -11,7 +11,8 @@ add_executable(world_tests
   walker_test.cpp
   replay_test.cpp
   leg_loss_test.cpp
-  accuracy_test.cpp)
+  accuracy_test.cpp
+  servo_row_test.cpp)
 target_link_libraries(world_tests PRIVATE gaitgen::world GTest::gtest_main fmt::fmt gaitgen_warnings)
 target_compile_definitions(world_tests PRIVATE
   GAITGEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

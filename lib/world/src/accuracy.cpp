@@ -23,8 +23,8 @@ struct FieldSetter {
   bool (*valid)(double);
 };
 
-const std::array<FieldSetter, 5>& Fields() {
-  static const std::array<FieldSetter, 5> fields{{
+const std::array<FieldSetter, 10>& Fields() {
+  static const std::array<FieldSetter, 10> fields{{
       {"physics_step_s", [](WorldParams& w, double v) { w.physics_step_s = v; }, "in (0, 0.05]",
        [](double v) { return v > 0.0 && v <= 0.05; }},
       {"solver_iterations", [](WorldParams& w, double v) { w.solver_iterations = static_cast<int>(v); },
@@ -33,8 +33,17 @@ const std::array<FieldSetter, 5>& Fields() {
        [](double v) { return v == 0.0 || v == 1.0; }},
       {"warm_start_servos", [](WorldParams& w, double v) { w.warm_start_servos = v != 0.0; }, "0 or 1",
        [](double v) { return v == 0.0 || v == 1.0; }},
+      {"one_sided_servo_rows", [](WorldParams& w, double v) { w.one_sided_servo_rows = v != 0.0; }, "0 or 1",
+       [](double v) { return v == 0.0 || v == 1.0; }},
       {"solver_residual_threshold", [](WorldParams& w, double v) { w.solver_residual_threshold = v; }, ">= 0",
        [](double v) { return v >= 0.0; }},
+      {"friction_directions", [](WorldParams& w, double v) { w.friction_directions = static_cast<int>(v); }, "1 or 2",
+       [](double v) { return v == 1.0 || v == 2.0; }},
+      {"contact_erp", [](WorldParams& w, double v) { w.contact_erp = v; }, "in (0, 1]",
+       [](double v) { return v > 0.0 && v <= 1.0; }},
+      {"contact_cfm", [](WorldParams& w, double v) { w.contact_cfm = v; }, ">= 0", [](double v) { return v >= 0.0; }},
+      {"gyroscopic_term", [](WorldParams& w, double v) { w.gyroscopic_term = v != 0.0; }, "0 or 1",
+       [](double v) { return v == 0.0 || v == 1.0; }},
   }};
   return fields;
 }
@@ -64,6 +73,11 @@ WorldSetting ReferenceSetting() {
   s.world.merge_fixed_links = true;
   s.world.warm_start_servos = true;
   s.world.solver_residual_threshold = 0.0;
+  s.world.friction_directions = 1;
+  s.world.one_sided_servo_rows = true;
+  s.world.contact_erp = 0.2;
+  s.world.contact_cfm = 0.0;
+  s.world.gyroscopic_term = true;
   return s;
 }
 
@@ -76,6 +90,11 @@ WorldSetting BeforeSetting() {
   s.world.merge_fixed_links = false;
   s.world.warm_start_servos = false;
   s.world.solver_residual_threshold = 0.0;
+  s.world.friction_directions = 1;
+  s.world.one_sided_servo_rows = false;
+  s.world.contact_erp = 0.2;
+  s.world.contact_cfm = 0.0;
+  s.world.gyroscopic_term = true;
   return s;
 }
 

@@ -20,6 +20,7 @@
 #include "gaitgen/world/leg_kinematics.hpp"
 #include "gaitgen/world/multibody.hpp"
 #include "gaitgen/world/robot_model.hpp"
+#include "servo_row.hpp"
 
 namespace gaitgen::world {
 
@@ -54,6 +55,10 @@ void Validate(const WalkConfig& c) {
   Require(w.solver_iterations >= 1, "world.solver_iterations", w.solver_iterations, ">= 1");
   Require(std::isfinite(w.solver_residual_threshold) && w.solver_residual_threshold >= 0.0, "world.solver_residual_threshold",
           w.solver_residual_threshold, "a finite number >= 0");
+  Require(w.friction_directions == 1 || w.friction_directions == 2, "world.friction_directions", w.friction_directions, "1 or 2");
+  Require(std::isfinite(w.contact_erp) && w.contact_erp > 0.0 && w.contact_erp <= 1.0, "world.contact_erp", w.contact_erp,
+          "in (0, 1]");
+  Require(std::isfinite(w.contact_cfm) && w.contact_cfm >= 0.0, "world.contact_cfm", w.contact_cfm, "a finite number >= 0");
   Require(std::isfinite(w.gravity_mps2) && w.gravity_mps2 > 0.0, "world.gravity_mps2", w.gravity_mps2, "> 0");
   Require(std::isfinite(w.ground_friction) && w.ground_friction > 0.0, "world.ground_friction", w.ground_friction, "> 0");
   Require(std::isfinite(w.servo_stall_torque_Nm) && w.servo_stall_torque_Nm > 0.0, "world.servo_stall_torque_Nm",
@@ -328,6 +333,9 @@ struct Walker::Impl {
     info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // deterministic order (the default, made explicit)
     if (config.world.warm_start_servos) info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
     info.m_leastSquaresResidualThreshold = btScalar(config.world.solver_residual_threshold);
+    if (config.world.friction_directions == 2) info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+    info.m_erp2 = btScalar(config.world.contact_erp);
+    info.m_globalCfm = btScalar(config.world.contact_cfm);
     SetTerrainShape(0.0, 0);
 
     // The robot in its standing posture, feet at the neutral points.
@@ -337,6 +345,7 @@ struct Walker::Impl {
     btMultiBody& mb = *robot.body;
     mb.setLinearDamping(0.0);
     mb.setAngularDamping(0.0);
+    mb.setUseGyroTerm(config.world.gyroscopic_term);
     max_impulse = config.world.servo_stall_torque_Nm * h;
     kp = h / config.world.servo_time_constant_s;
     motors.resize(model.robot.joints.size());
@@ -345,7 +354,8 @@ struct Walker::Impl {
       const RobotJoint& joint = model.robot.joints[j];
       if (joint.type == RobotJoint::Type::kFixed) continue;
       const int link = robot.joint_link[j];
-      motors[j] = std::make_unique<btMultiBodyJointMotor>(&mb, link, 0, btScalar(0), btScalar(max_impulse));
+      if (config.world.one_sided_servo_rows) motors[j] = std::make_unique<ServoRow>(&mb, link, btScalar(max_impulse));
+      else motors[j] = std::make_unique<btMultiBodyJointMotor>(&mb, link, 0, btScalar(0), btScalar(max_impulse));
       motors[j]->setRhsClamp(btScalar(config.world.servo_max_speed_radps));
       world->addMultiBodyConstraint(motors[j].get());
       // Joint limits: a powered joint stays inside them because its targets are clamped into them;

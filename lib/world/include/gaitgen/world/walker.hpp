@@ -52,10 +52,25 @@ struct WorldParams {
   /// articulated warm starting, factor 0.85 as for the contacts): the servos hold the body with
   /// nearly the same torques from step to step, so fewer iterations reach them.
   bool warm_start_servos = true;
+  /// Each servo is one solver row on its joint's coordinate alone (servo_row.hpp). Bullet's joint
+  /// motor, used when false, is a constraint of the multibody with itself whose second side is all
+  /// zeros: the same impulses, but the solver computes and iterates a second, empty response per
+  /// row (a third of a step's instructions).
+  bool one_sided_servo_rows = true;
   /// The solver stops before `solver_iterations` once the squared sum of its last iteration's
   /// impulse changes falls below this (Bullet's least-squares residual threshold), ≥ 0; 0 always
   /// runs every iteration.
   double solver_residual_threshold = 0.0;
+  /// Friction rows per contact point, 1 or 2: Bullet's default is 1, along one lateral direction
+  /// fixed by the contact normal (on flat ground the world's y axis); 2 adds the other one.
+  int friction_directions = 1;
+  /// Fraction of a contact's penetration the solver removes per step (Bullet's contact ERP,
+  /// m_erp2), in (0, 1].
+  double contact_erp = 0.2;
+  /// Constraint force mixing of the contact rows (Bullet's m_globalCfm), ≥ 0; 0 = hard contacts.
+  double contact_cfm = 0.0;
+  /// Bullet's gyroscopic term ω × Iω on the links (on by default in Bullet).
+  bool gyroscopic_term = true;
   /// Gravity, m/s², > 0 (acts along −z).
   double gravity_mps2 = 9.81;
   /// Coulomb friction μ of the ground, > 0 (the robot's colliders have μ = 1; Bullet multiplies).
