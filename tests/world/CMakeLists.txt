@@ -14,6 +14,8 @@ add_executable(world_tests
   accuracy_test.cpp
   servo_row_test.cpp)
 target_link_libraries(world_tests PRIVATE gaitgen::world GTest::gtest_main fmt::fmt gaitgen_warnings)
+# servo_row_test reaches the world's private servo rows.
+target_include_directories(world_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/world/src)
 target_compile_definitions(world_tests PRIVATE
   GAITGEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   GAITGEN_TEST_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -23,11 +23,6 @@ constexpr double kMinDistance = 2.0;
 constexpr double kDutyNominalTol = 0.06;
 /// … and against the trajectory's own in-air time 1 − air_fraction·Δφ/2π within this.
 constexpr double kDutyTrajectoryTol = 0.03;
-/// A known departure of the default world (10 ms, servo rows warm-started) from the 2.5 ms
-/// reference: this 60 s wave walk has 4 order violations in 49 cycles where the reference (and
-/// the world before the warm start) has none. Pinned so that it is seen, and so that a change
-/// that removes it shows (README, "World speed and accuracy").
-constexpr long kKnownWaveOrderViolations = 4;
 /// Body height on ice against on grip, m: the same within a millimetre.
 constexpr double kIceHeightTol = 0.001;
 /// Learning counted as converged (checked before asserting zero violations).
@@ -90,7 +85,10 @@ TEST_P(SixtySecondWalk, GoesForwardWithoutFalling) {
   EXPECT_GT(m.cycles_counted, 40);
   EXPECT_EQ(m.icr_violations.contralateral, 0);
   EXPECT_EQ(m.icr_violations.ipsilateral, 0);
-  EXPECT_EQ(m.icr_violations.order, g == Gait::kWave ? kKnownWaveOrderViolations : 0);
+  // The wave walk had 4 order violations here (49 cycles) with the servo responses from Bullet's
+  // articulated pass; from the joint-space mass matrix it has none, as the 2.5 ms reference
+  // (README, "World speed and accuracy").
+  EXPECT_EQ(m.icr_violations.order, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Gaits, SixtySecondWalk, ::testing::ValuesIn(kGaits),

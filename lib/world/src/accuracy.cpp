@@ -23,8 +23,8 @@ struct FieldSetter {
   bool (*valid)(double);
 };
 
-const std::array<FieldSetter, 10>& Fields() {
-  static const std::array<FieldSetter, 10> fields{{
+const std::array<FieldSetter, 11>& Fields() {
+  static const std::array<FieldSetter, 11> fields{{
       {"physics_step_s", [](WorldParams& w, double v) { w.physics_step_s = v; }, "in (0, 0.05]",
        [](double v) { return v > 0.0 && v <= 0.05; }},
       {"solver_iterations", [](WorldParams& w, double v) { w.solver_iterations = static_cast<int>(v); },
@@ -34,6 +34,8 @@ const std::array<FieldSetter, 10>& Fields() {
       {"warm_start_servos", [](WorldParams& w, double v) { w.warm_start_servos = v != 0.0; }, "0 or 1",
        [](double v) { return v == 0.0 || v == 1.0; }},
       {"one_sided_servo_rows", [](WorldParams& w, double v) { w.one_sided_servo_rows = v != 0.0; }, "0 or 1",
+       [](double v) { return v == 0.0 || v == 1.0; }},
+      {"joint_space_servo_response", [](WorldParams& w, double v) { w.joint_space_servo_response = v != 0.0; }, "0 or 1",
        [](double v) { return v == 0.0 || v == 1.0; }},
       {"solver_residual_threshold", [](WorldParams& w, double v) { w.solver_residual_threshold = v; }, ">= 0",
        [](double v) { return v >= 0.0; }},
@@ -75,6 +77,7 @@ WorldSetting ReferenceSetting() {
   s.world.solver_residual_threshold = 0.0;
   s.world.friction_directions = 1;
   s.world.one_sided_servo_rows = true;
+  s.world.joint_space_servo_response = false;
   s.world.contact_erp = 0.2;
   s.world.contact_cfm = 0.0;
   s.world.gyroscopic_term = true;
@@ -92,6 +95,7 @@ WorldSetting BeforeSetting() {
   s.world.solver_residual_threshold = 0.0;
   s.world.friction_directions = 1;
   s.world.one_sided_servo_rows = false;
+  s.world.joint_space_servo_response = false;
   s.world.contact_erp = 0.2;
   s.world.contact_cfm = 0.0;
   s.world.gyroscopic_term = true;

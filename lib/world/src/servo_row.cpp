@@ -7,8 +7,201 @@
 
 namespace gaitgen::world {
 
-ServoRow::ServoRow(btMultiBody* body, int link, btScalar max_impulse)
-    : btMultiBodyJointMotor(body, link, btScalar(0), max_impulse) {
+namespace {
+
+Eigen::Vector3d ToEigen3(const btVector3& v) { return {double(v.x()), double(v.y()), double(v.z())}; }
+
+Eigen::Matrix3d ToEigen3(const btQuaternion& q) {
+  const btMatrix3x3 m(q);
+  Eigen::Matrix3d r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r(i, j) = double(m[i][j]);
+  return r;
+}
+
+}  // namespace
+
+JointResponse::JointResponse(const btMultiBody& body, bool dense) : body_(body), n_(body.getNumDofs() + 6), by_groups_(!dense) {
+  mass_.setZero(n_, n_);
+  inverse_.setZero(n_, n_);
+  llt_ = Eigen::LLT<Eigen::MatrixXd>(n_);
+  const auto bodies = static_cast<std::size_t>(body.getNumLinks() + 1);
+  rotation_.resize(bodies);
+  com_.resize(bodies);
+  axis_.resize(bodies);
+  bottom_.resize(bodies);
+  jacobian_.setZero(6, n_);
+  columns_.reserve(static_cast<std::size_t>(n_));
+  // Groups: the subtree of each child of the base.
+  const auto links = static_cast<std::size_t>(body.getNumLinks());
+  group_of_link_.assign(links, -1);
+  slot_of_link_.assign(links, -1);
+  for (int l = 0; l < body.getNumLinks(); ++l) {
+    const btMultibodyLink& link = body.getLink(l);
+    const auto lu = static_cast<std::size_t>(l);
+    if (link.m_parent < 0) {
+      group_of_link_[lu] = static_cast<int>(groups_.size());
+      groups_.emplace_back();
+    } else {
+      group_of_link_[lu] = group_of_link_[static_cast<std::size_t>(link.m_parent)];
+    }
+    if (link.m_dofCount == 0) continue;
+    Group& g = groups_[static_cast<std::size_t>(group_of_link_[lu])];
+    if (link.m_dofCount != 1 || g.dofs == kGroupDofs) {
+      by_groups_ = false;
+      continue;
+    }
+    slot_of_link_[lu] = g.dofs;
+    g.coordinate[static_cast<std::size_t>(g.dofs++)] = 6 + link.m_dofOffset;
+  }
+}
+
+void JointResponse::Build() {
+  Frames();
+  if (by_groups_) BuildByGroups();
+  else BuildDense();
+  valid_ = true;
+}
+
+void JointResponse::BuildByGroups() {
+  const btMultiBody& b = body_;
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  using Mat63 = Eigen::Matrix<double, 6, kGroupDofs>;
+  Mat6 a = Mat6::Zero();
+  for (Group& g : groups_) {
+    g.b.setZero();
+    g.c.setZero();
+  }
+  for (int k = 0; k <= b.getNumLinks(); ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    const double m = k == 0 ? double(b.getBaseMass()) : double(b.getLinkMass(k - 1));
+    const Eigen::Vector3d local = ToEigen3(k == 0 ? b.getBaseInertia() : b.getLinkInertia(k - 1));
+    const Eigen::Matrix3d inertia = rotation_[ku].transpose() * local.asDiagonal() * rotation_[ku];
+    // This body's Jacobian: angular and centre-of-mass velocity per base velocity entry (6) and
+    // per joint speed of its group (its ancestors' joints; the other slots stay zero).
+    Mat6 jb = Mat6::Zero();
+    const Eigen::Vector3d r = com_[ku] - com_[0];
+    for (int c = 0; c < 3; ++c) {
+      jb.col(c).head<3>() = Eigen::Vector3d::Unit(c);
+      jb.col(c).tail<3>() = Eigen::Vector3d::Unit(c).cross(r);
+      jb.col(3 + c).tail<3>() = Eigen::Vector3d::Unit(c);
+    }
+    Mat6 weighted_b;
+    weighted_b.topRows<3>() = inertia * jb.topRows<3>();
+    weighted_b.bottomRows<3>() = m * jb.bottomRows<3>();
+    a.noalias() += jb.transpose() * weighted_b;
+    if (k == 0) continue;
+    Mat63 jj = Mat63::Zero();
+    for (int l = k - 1; l >= 0; l = b.getLink(l).m_parent) {
+      const int slot = slot_of_link_[static_cast<std::size_t>(l)];
+      if (slot < 0) continue;
+      const auto lu = static_cast<std::size_t>(l + 1);
+      jj.col(slot).head<3>() = axis_[lu];
+      jj.col(slot).tail<3>() = axis_[lu].cross(com_[ku] - com_[lu]) + bottom_[lu];
+    }
+    Mat63 weighted_j;
+    weighted_j.topRows<3>() = inertia * jj.topRows<3>();
+    weighted_j.bottomRows<3>() = m * jj.bottomRows<3>();
+    Group& g = groups_[static_cast<std::size_t>(group_of_link_[static_cast<std::size_t>(k - 1)])];
+    g.b.noalias() += jb.transpose() * weighted_j;
+    g.c.noalias() += jj.transpose() * weighted_j;
+  }
+  // Schur complement of the base: S = A − Σ B C⁻¹ Bᵀ; unused slots of a group act as unit masses.
+  Mat6 schur = a;
+  for (Group& g : groups_) {
+    for (int s = g.dofs; s < kGroupDofs; ++s) g.c(s, s) = 1.0;
+    g.c_inverse = g.c.inverse();
+    g.k.noalias() = g.b * g.c_inverse;
+    schur.noalias() -= g.k * g.b.transpose();
+  }
+  const Mat6 schur_inverse = schur.llt().solve(Mat6::Identity());
+  // M⁻¹: base × base = S⁻¹; base × group i = −S⁻¹ Kᵢ; group k × group i = δₖᵢ Cᵢ⁻¹ + Kₖᵀ S⁻¹ Kᵢ.
+  inverse_.topLeftCorner<6, 6>() = schur_inverse;
+  for (const Group& gi : groups_) {
+    const Mat63 base_i = -schur_inverse * gi.k;
+    for (int s = 0; s < gi.dofs; ++s) {
+      inverse_.col(gi.coordinate[static_cast<std::size_t>(s)]).head<6>() = base_i.col(s);
+      inverse_.row(gi.coordinate[static_cast<std::size_t>(s)]).head<6>() = base_i.col(s).transpose();
+    }
+    for (const Group& gk : groups_) {
+      Eigen::Matrix3d block = -gk.k.transpose() * base_i;
+      if (&gk == &gi) block += gi.c_inverse;
+      for (int s = 0; s < gi.dofs; ++s)
+        for (int t = 0; t < gk.dofs; ++t)
+          inverse_(gk.coordinate[static_cast<std::size_t>(t)], gi.coordinate[static_cast<std::size_t>(s)]) = block(t, s);
+    }
+  }
+}
+
+void JointResponse::Frames() {
+  const btMultiBody& b = body_;
+  // Frames: the base's from its pose, each link's from its parent's and the rotation and offset
+  // Bullet cached for this step (parents come before children).
+  rotation_[0] = ToEigen3(b.getWorldToBaseRot());
+  com_[0] = ToEigen3(b.getBasePos());
+  for (int i = 0; i < b.getNumLinks(); ++i) {
+    const btMultibodyLink& l = b.getLink(i);
+    const auto k = static_cast<std::size_t>(i + 1), p = static_cast<std::size_t>(l.m_parent + 1);
+    rotation_[k] = ToEigen3(l.m_cachedRotParentToThis) * rotation_[p];
+    const Eigen::Matrix3d to_world = rotation_[k].transpose();
+    com_[k] = com_[p] + to_world * ToEigen3(l.m_cachedRVector);
+    if (l.m_dofCount == 1) {
+      axis_[k] = to_world * ToEigen3(l.getAxisTop(0));
+      bottom_[k] = to_world * ToEigen3(l.getAxisBottom(0));
+    }
+  }
+}
+
+void JointResponse::BuildDense() {
+  const btMultiBody& b = body_;
+  // M = Σ over bodies of Jᵀ diag(I_world, m·1) J, J = (angular; centre-of-mass velocity) per unit
+  // velocity entry. A body's J has columns for the base (6) and its ancestors' joints only.
+  mass_.setZero();
+  for (int k = 0; k <= b.getNumLinks(); ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    const double m = k == 0 ? double(b.getBaseMass()) : double(b.getLinkMass(k - 1));
+    const Eigen::Vector3d local = ToEigen3(k == 0 ? b.getBaseInertia() : b.getLinkInertia(k - 1));
+    const Eigen::Matrix3d inertia = rotation_[ku].transpose() * local.asDiagonal() * rotation_[ku];
+    columns_.clear();
+    const Eigen::Vector3d r = com_[ku] - com_[0];
+    for (int c = 0; c < 3; ++c) {
+      jacobian_.col(c).head<3>() = Eigen::Vector3d::Unit(c);
+      jacobian_.col(c).tail<3>() = Eigen::Vector3d::Unit(c).cross(r);
+      jacobian_.col(3 + c).head<3>().setZero();
+      jacobian_.col(3 + c).tail<3>() = Eigen::Vector3d::Unit(c);
+    }
+    for (int c = 0; c < 6; ++c) columns_.push_back(c);
+    for (int l = k - 1; l >= 0; l = b.getLink(l).m_parent) {
+      const btMultibodyLink& link = b.getLink(l);
+      if (link.m_dofCount != 1) continue;
+      const auto lu = static_cast<std::size_t>(l + 1);
+      const auto col = static_cast<Eigen::Index>(columns_.size());
+      jacobian_.col(col).head<3>() = axis_[lu];
+      jacobian_.col(col).tail<3>() = axis_[lu].cross(com_[ku] - com_[lu]) + bottom_[lu];
+      columns_.push_back(6 + link.m_dofOffset);
+    }
+    const auto used = static_cast<Eigen::Index>(columns_.size());
+    for (Eigen::Index i = 0; i < used; ++i) {
+      const Eigen::Vector3d w = inertia * jacobian_.col(i).head<3>();
+      const Eigen::Vector3d v = m * jacobian_.col(i).tail<3>();
+      const int row = columns_[static_cast<std::size_t>(i)];
+      for (Eigen::Index j = 0; j < used; ++j)
+        mass_(row, columns_[static_cast<std::size_t>(j)]) +=
+            w.dot(jacobian_.col(j).head<3>()) + v.dot(jacobian_.col(j).tail<3>());
+    }
+  }
+  llt_.compute(mass_);
+  inverse_.setIdentity();
+  llt_.solveInPlace(inverse_);
+}
+
+const double* JointResponse::Column(int coordinate) {
+  if (!valid_) Build();
+  return inverse_.col(coordinate).data();
+}
+
+ServoRow::ServoRow(btMultiBody* body, int link, btScalar max_impulse, JointResponse* response)
+    : btMultiBodyJointMotor(body, link, btScalar(0), max_impulse), response_(response) {
   // One side only: the row's Jacobian has no second half and the solver no second response.
   m_bodyB = nullptr;
   m_linkB = -1;
@@ -48,7 +241,12 @@ void ServoRow::createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBod
   const btScalar* own = jacobianA(0);
   std::copy(own, own + ndof, jacobian);
   btScalar* response = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
-  body.calcAccelerationDeltasMultiDof(jacobian, response, data.scratch_r, data.scratch_v);
+  if (response_ != nullptr) {
+    const double* column = response_->Column(coordinate);
+    for (int i = 0; i < ndof; ++i) response[i] = btScalar(column[i]);
+  } else {
+    body.calcAccelerationDeltasMultiDof(jacobian, response, data.scratch_r, data.scratch_v);
+  }
 
   // Effective inverse mass along the joint: the response on the joint's own coordinate.
   const btScalar inverse_mass = response[coordinate];

@@ -226,6 +226,7 @@ struct Walker::Impl {
   std::unique_ptr<btCollisionObject> ground;
   std::vector<float> terrain_heights;
   MultiBodyRobot robot;
+  std::unique_ptr<JointResponse> response;                     // the servo rows' responses (or nullptr)
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;  // per model joint (nullptr for fixed)
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
   std::array<bool, kLegs> enabled{};
@@ -295,7 +296,7 @@ struct Walker::Impl {
     const long settle_steps = std::lround(config.world.settle_s / h);
     for (long k = 0; k < settle_steps; ++k) {
       CommandLegs(/*walking=*/false);
-      world->stepSimulation(btScalar(h), 0);
+      StepPhysics();
     }
     start = ToBodyState(BodyPose());
     last_yaw = start.yaw;
@@ -348,13 +349,16 @@ struct Walker::Impl {
     mb.setUseGyroTerm(config.world.gyroscopic_term);
     max_impulse = config.world.servo_stall_torque_Nm * h;
     kp = h / config.world.servo_time_constant_s;
+    if (config.world.one_sided_servo_rows && config.world.joint_space_servo_response)
+      response = std::make_unique<JointResponse>(mb);
     motors.resize(model.robot.joints.size());
     limits.resize(model.robot.joints.size());
     for (std::size_t j = 0; j < model.robot.joints.size(); ++j) {
       const RobotJoint& joint = model.robot.joints[j];
       if (joint.type == RobotJoint::Type::kFixed) continue;
       const int link = robot.joint_link[j];
-      if (config.world.one_sided_servo_rows) motors[j] = std::make_unique<ServoRow>(&mb, link, btScalar(max_impulse));
+      if (config.world.one_sided_servo_rows)
+        motors[j] = std::make_unique<ServoRow>(&mb, link, btScalar(max_impulse), response.get());
       else motors[j] = std::make_unique<btMultiBodyJointMotor>(&mb, link, 0, btScalar(0), btScalar(max_impulse));
       motors[j]->setRhsClamp(btScalar(config.world.servo_max_speed_radps));
       world->addMultiBodyConstraint(motors[j].get());
@@ -406,6 +410,12 @@ struct Walker::Impl {
     object->setFriction(btScalar(friction));
     ground = std::move(object);
     world->addCollisionObject(ground.get(), kGroundGroup, kRobotGroup);
+  }
+
+  /// One Bullet step (the servo rows' responses are rebuilt for its configuration).
+  void StepPhysics() {
+    if (response) response->Invalidate();
+    world->stepSimulation(btScalar(h), 0);
   }
 
   Eigen::Isometry3d BodyPose() const { return LinkPose(robot, 0); }
@@ -465,7 +475,7 @@ struct Walker::Impl {
     StartSwings();
     CommandLegs(/*walking=*/true);
     ApplyPush();
-    world->stepSimulation(btScalar(h), 0);
+    StepPhysics();
     t += h;
     ++steps;
     ReadContacts();

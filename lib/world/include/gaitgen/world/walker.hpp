@@ -57,6 +57,10 @@ struct WorldParams {
   /// zeros: the same impulses, but the solver computes and iterates a second, empty response per
   /// row (a third of a step's instructions).
   bool one_sided_servo_rows = true;
+  /// With one-sided rows: their responses to a unit impulse come from the joint-space mass matrix,
+  /// built and factorised once per step (servo_row.hpp), instead of one pass over the tree per
+  /// row. The same matrix up to rounding.
+  bool joint_space_servo_response = true;
   /// The solver stops before `solver_iterations` once the squared sum of its last iteration's
   /// impulse changes falls below this (Bullet's least-squares residual threshold), ≥ 0; 0 always
   /// runs every iteration.
