@@ -78,6 +78,13 @@ TEST(Accuracy, WorldFieldsAreSetByNameAndCheckedForRange) {
   EXPECT_THROW(SetWorldField(w, "physics_step_s", 0.0), std::invalid_argument);
   EXPECT_THROW(SetWorldField(w, "solver_iterations", 2.5), std::invalid_argument);
   EXPECT_THROW(SetWorldField(w, "no_such_field", 1.0), std::invalid_argument);
+  SetWorldField(w, "joint_space_servo_response", 0);
+  SetWorldField(w, "warm_start_factor", 1.0);
+  EXPECT_FALSE(w.joint_space_servo_response);
+  EXPECT_EQ(w.warm_start_factor, 1.0);
+  EXPECT_THROW(SetWorldField(w, "one_sided_servo_rows", 2), std::invalid_argument);
+  EXPECT_THROW(SetWorldField(w, "contact_erp", 0.0), std::invalid_argument);
+  EXPECT_THROW(SetWorldField(w, "friction_directions", 3), std::invalid_argument);
   try {
     SetWorldField(w, "solver_iterations", 0);
     FAIL() << "no exception";

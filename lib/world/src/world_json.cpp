@@ -62,6 +62,7 @@ Json WorldConfigJson(const WalkConfig& c) {
                 {"warm_start_servos", w.warm_start_servos},
                 {"solver_residual_threshold", Number(w.solver_residual_threshold)},
                 {"one_sided_servo_rows", w.one_sided_servo_rows},
+                {"warm_start_factor", Number(w.warm_start_factor)},
                 {"friction_directions", w.friction_directions},
                 {"contact_erp", Number(w.contact_erp)},
                 {"contact_cfm", Number(w.contact_cfm)},

@@ -27,13 +27,15 @@ struct WorldSetting {
 };
 
 /// The reference: a 2.5 ms step (4× finer than the default) with 40 solver iterations, the feet
-/// merged into their tibiae and the servo rows warm-started (the best-converged solve); every
-/// other field at its default.
+/// merged into their tibiae and the servo rows warm-started (the best-converged solve), the servo
+/// rows one-sided with Bullet's responses (bit-identical to Bullet's joint motors, so the
+/// reference has not moved since it was introduced); every other field written out at Bullet's
+/// defaults.
 WorldSetting ReferenceSetting();
 /// The world's defaults (WorldParams{}), named "default".
 WorldSetting DefaultSetting();
 /// The settings the world had before the speed work (10 ms, 10 iterations, the feet as links of
-/// their own, no warm start of the servo rows), named "before".
+/// their own, no warm start of the servo rows, Bullet's joint motors), named "before".
 WorldSetting BeforeSetting();
 
 /// Changes one physics field of `world` by name (WorldFieldNames). Throws std::invalid_argument

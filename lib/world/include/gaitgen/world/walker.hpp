@@ -75,6 +75,9 @@ struct WorldParams {
   double contact_cfm = 0.0;
   /// Bullet's gyroscopic term ω × Iω on the links (on by default in Bullet).
   bool gyroscopic_term = true;
+  /// Fraction of the step before's impulses each row starts from (Bullet's warm-starting factors
+  /// of the contact and the articulated rows), in [0, 1]. Bullet's default 0.85.
+  double warm_start_factor = 0.85;
   /// Gravity, m/s², > 0 (acts along −z).
   double gravity_mps2 = 9.81;
   /// Coulomb friction μ of the ground, > 0 (the robot's colliders have μ = 1; Bullet multiplies).
