@@ -84,7 +84,6 @@ TEST(Accuracy, WorldFieldsAreSetByNameAndCheckedForRange) {
   EXPECT_EQ(w.warm_start_factor, 1.0);
   EXPECT_THROW(SetWorldField(w, "one_sided_servo_rows", 2), std::invalid_argument);
   EXPECT_THROW(SetWorldField(w, "contact_erp", 0.0), std::invalid_argument);
-  EXPECT_THROW(SetWorldField(w, "friction_directions", 3), std::invalid_argument);
   try {
     SetWorldField(w, "solver_iterations", 0);
     FAIL() << "no exception";

@@ -23,8 +23,8 @@ struct FieldSetter {
   bool (*valid)(double);
 };
 
-const std::array<FieldSetter, 12>& Fields() {
-  static const std::array<FieldSetter, 12> fields{{
+const std::array<FieldSetter, 11>& Fields() {
+  static const std::array<FieldSetter, 11> fields{{
       {"physics_step_s", [](WorldParams& w, double v) { w.physics_step_s = v; }, "in (0, 0.05]",
        [](double v) { return v > 0.0 && v <= 0.05; }},
       {"solver_iterations", [](WorldParams& w, double v) { w.solver_iterations = static_cast<int>(v); },
@@ -41,8 +41,6 @@ const std::array<FieldSetter, 12>& Fields() {
        [](double v) { return v >= 0.0; }},
       {"warm_start_factor", [](WorldParams& w, double v) { w.warm_start_factor = v; }, "in [0, 1]",
        [](double v) { return v >= 0.0 && v <= 1.0; }},
-      {"friction_directions", [](WorldParams& w, double v) { w.friction_directions = static_cast<int>(v); }, "1 or 2",
-       [](double v) { return v == 1.0 || v == 2.0; }},
       {"contact_erp", [](WorldParams& w, double v) { w.contact_erp = v; }, "in (0, 1]",
        [](double v) { return v > 0.0 && v <= 1.0; }},
       {"contact_cfm", [](WorldParams& w, double v) { w.contact_cfm = v; }, ">= 0", [](double v) { return v >= 0.0; }},
@@ -78,7 +76,6 @@ WorldSetting ReferenceSetting() {
   s.world.warm_start_servos = true;
   s.world.solver_residual_threshold = 0.0;
   s.world.warm_start_factor = 0.85;
-  s.world.friction_directions = 1;
   s.world.one_sided_servo_rows = true;
   s.world.joint_space_servo_response = false;
   s.world.contact_erp = 0.2;
@@ -97,7 +94,6 @@ WorldSetting BeforeSetting() {
   s.world.warm_start_servos = false;
   s.world.solver_residual_threshold = 0.0;
   s.world.warm_start_factor = 0.85;
-  s.world.friction_directions = 1;
   s.world.one_sided_servo_rows = false;
   s.world.joint_space_servo_response = false;
   s.world.contact_erp = 0.2;

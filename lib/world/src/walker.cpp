@@ -55,7 +55,6 @@ void Validate(const WalkConfig& c) {
   Require(w.solver_iterations >= 1, "world.solver_iterations", w.solver_iterations, ">= 1");
   Require(std::isfinite(w.solver_residual_threshold) && w.solver_residual_threshold >= 0.0, "world.solver_residual_threshold",
           w.solver_residual_threshold, "a finite number >= 0");
-  Require(w.friction_directions == 1 || w.friction_directions == 2, "world.friction_directions", w.friction_directions, "1 or 2");
   Require(std::isfinite(w.warm_start_factor) && w.warm_start_factor >= 0.0 && w.warm_start_factor <= 1.0,
           "world.warm_start_factor", w.warm_start_factor, "in [0, 1]");
   Require(std::isfinite(w.contact_erp) && w.contact_erp > 0.0 && w.contact_erp <= 1.0, "world.contact_erp", w.contact_erp,
@@ -336,7 +335,6 @@ struct Walker::Impl {
     info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // deterministic order (the default, made explicit)
     if (config.world.warm_start_servos) info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
     info.m_leastSquaresResidualThreshold = btScalar(config.world.solver_residual_threshold);
-    if (config.world.friction_directions == 2) info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
     info.m_warmstartingFactor = btScalar(config.world.warm_start_factor);
     info.m_articulatedWarmstartingFactor = btScalar(config.world.warm_start_factor);
     info.m_erp2 = btScalar(config.world.contact_erp);

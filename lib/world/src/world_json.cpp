@@ -63,7 +63,6 @@ Json WorldConfigJson(const WalkConfig& c) {
                 {"solver_residual_threshold", Number(w.solver_residual_threshold)},
                 {"one_sided_servo_rows", w.one_sided_servo_rows},
                 {"warm_start_factor", Number(w.warm_start_factor)},
-                {"friction_directions", w.friction_directions},
                 {"contact_erp", Number(w.contact_erp)},
                 {"contact_cfm", Number(w.contact_cfm)},
                 {"gyroscopic_term", w.gyroscopic_term},

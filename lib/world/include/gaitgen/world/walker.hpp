@@ -65,9 +65,6 @@ struct WorldParams {
   /// impulse changes falls below this (Bullet's least-squares residual threshold), ≥ 0; 0 always
   /// runs every iteration.
   double solver_residual_threshold = 0.0;
-  /// Friction rows per contact point, 1 or 2: Bullet's default is 1, along one lateral direction
-  /// fixed by the contact normal (on flat ground the world's y axis); 2 adds the other one.
-  int friction_directions = 1;
   /// Fraction of a contact's penetration the solver removes per step (Bullet's contact ERP,
   /// m_erp2), in (0, 1].
   double contact_erp = 0.2;
