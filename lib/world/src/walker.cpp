@@ -22,6 +22,7 @@
 #include "gaitgen/world/leg_kinematics.hpp"
 #include "gaitgen/world/multibody.hpp"
 #include "gaitgen/world/robot_model.hpp"
+#include "servo_row.hpp"
 
 namespace gaitgen::world {
 
@@ -56,6 +57,11 @@ void Validate(const WalkConfig& c) {
   Require(w.solver_iterations >= 1, "world.solver_iterations", w.solver_iterations, ">= 1");
   Require(std::isfinite(w.solver_residual_threshold) && w.solver_residual_threshold >= 0.0, "world.solver_residual_threshold",
           w.solver_residual_threshold, "a finite number >= 0");
+  Require(std::isfinite(w.warm_start_factor) && w.warm_start_factor >= 0.0 && w.warm_start_factor <= 1.0,
+          "world.warm_start_factor", w.warm_start_factor, "in [0, 1]");
+  Require(std::isfinite(w.contact_erp) && w.contact_erp > 0.0 && w.contact_erp <= 1.0, "world.contact_erp", w.contact_erp,
+          "in (0, 1]");
+  Require(std::isfinite(w.contact_cfm) && w.contact_cfm >= 0.0, "world.contact_cfm", w.contact_cfm, "a finite number >= 0");
   Require(std::isfinite(w.gravity_mps2) && w.gravity_mps2 > 0.0, "world.gravity_mps2", w.gravity_mps2, "> 0");
   Require(std::isfinite(w.ground_friction) && w.ground_friction > 0.0, "world.ground_friction", w.ground_friction, "> 0");
   Require(std::isfinite(w.servo_stall_torque_Nm) && w.servo_stall_torque_Nm > 0.0, "world.servo_stall_torque_Nm",
@@ -223,6 +229,7 @@ struct Walker::Impl {
   std::unique_ptr<btCollisionObject> ground;
   std::vector<float> terrain_heights;
   MultiBodyRobot robot;
+  std::unique_ptr<JointResponse> response;                     // the servo rows' responses (or nullptr)
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;  // per model joint (nullptr for fixed)
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
   std::array<bool, kLegs> enabled{};
@@ -296,7 +303,7 @@ struct Walker::Impl {
     const long settle_steps = std::lround(config.world.settle_s / h);
     for (long k = 0; k < settle_steps; ++k) {
       CommandLegs(/*walking=*/false);
-      world->stepSimulation(btScalar(h), 0);
+      StepPhysics();
     }
     start = ToBodyState(BodyPose());
     last_yaw = start.yaw;
@@ -334,6 +341,10 @@ struct Walker::Impl {
     info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // deterministic order (the default, made explicit)
     if (config.world.warm_start_servos) info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
     info.m_leastSquaresResidualThreshold = btScalar(config.world.solver_residual_threshold);
+    info.m_warmstartingFactor = btScalar(config.world.warm_start_factor);
+    info.m_articulatedWarmstartingFactor = btScalar(config.world.warm_start_factor);
+    info.m_erp2 = btScalar(config.world.contact_erp);
+    info.m_globalCfm = btScalar(config.world.contact_cfm);
     SetTerrainShape(0.0, 0);
 
     // The robot in its standing posture, feet at the neutral points.
@@ -343,15 +354,20 @@ struct Walker::Impl {
     btMultiBody& mb = *robot.body;
     mb.setLinearDamping(0.0);
     mb.setAngularDamping(0.0);
+    mb.setUseGyroTerm(config.world.gyroscopic_term);
     max_impulse = config.world.servo_stall_torque_Nm * h;
     kp = h / config.world.servo_time_constant_s;
+    if (config.world.one_sided_servo_rows && config.world.joint_space_servo_response)
+      response = std::make_unique<JointResponse>(mb);
     motors.resize(model.robot.joints.size());
     limits.resize(model.robot.joints.size());
     for (std::size_t j = 0; j < model.robot.joints.size(); ++j) {
       const RobotJoint& joint = model.robot.joints[j];
       if (joint.type == RobotJoint::Type::kFixed) continue;
       const int link = robot.joint_link[j];
-      motors[j] = std::make_unique<btMultiBodyJointMotor>(&mb, link, 0, btScalar(0), btScalar(max_impulse));
+      if (config.world.one_sided_servo_rows)
+        motors[j] = std::make_unique<ServoRow>(&mb, link, btScalar(max_impulse), response.get());
+      else motors[j] = std::make_unique<btMultiBodyJointMotor>(&mb, link, 0, btScalar(0), btScalar(max_impulse));
       motors[j]->setRhsClamp(btScalar(config.world.servo_max_speed_radps));
       world->addMultiBodyConstraint(motors[j].get());
       // Joint limits: a powered joint stays inside them because its targets are clamped into them;
@@ -402,6 +418,12 @@ struct Walker::Impl {
     object->setFriction(btScalar(friction));
     ground = std::move(object);
     world->addCollisionObject(ground.get(), kGroundGroup, kRobotGroup);
+  }
+
+  /// One Bullet step (the servo rows' responses are rebuilt for its configuration).
+  void StepPhysics() {
+    if (response) response->Invalidate();
+    world->stepSimulation(btScalar(h), 0);
   }
 
   Eigen::Isometry3d BodyPose() const { return LinkPose(robot, 0); }
@@ -461,7 +483,7 @@ struct Walker::Impl {
     StartSwings();
     CommandLegs(/*walking=*/true);
     ApplyPush();
-    world->stepSimulation(btScalar(h), 0);
+    StepPhysics();
     t += h;
     ++steps;
     ReadContacts();
