@@ -66,7 +66,16 @@ std::uint8_t LostLegs(const std::optional<std::string>& legs_lost) {
   return static_cast<std::uint8_t>(world::kAllLegs & ~active);
 }
 
-int RunWalkCommand(const WalkOptions& o) {
+/// What the command line asks for: the walk's configuration, the legs it loses and its steps.
+struct WalkPlan {
+  world::WalkConfig config;
+  std::uint64_t seed = 0;
+  std::uint8_t lost = 0;  ///< bit i: leg i is lost at --lost-at
+  double steps_exact = 0.0;
+};
+
+/// Reads and checks the options (bad ones are a UsageError naming the flag, value and expectation).
+WalkPlan PlanWalk(const WalkOptions& o) {
   const CpgKind kind = ParseCpgFlag(o.cpg);
   const Gait gait = ParseGaitFlag(o.gait);
   const auto mode = world::ParseWalkMode(o.mode);
@@ -100,53 +109,32 @@ int RunWalkCommand(const WalkOptions& o) {
   if (!(steps_exact >= 0.5) || steps_exact > kMaxWalkSteps)
     throw UsageError(fmt::format("--duration {}: expected a walking time in [{}, {}] s (1 to {:.0f} physics steps of {} s)",
                                  o.duration, 0.5 * step_s, kMaxWalkSteps * step_s, kMaxWalkSteps, step_s));
+  return WalkPlan{std::move(config), seed, lost, steps_exact};
+}
 
-  std::optional<world::CsvTraceSink> trace;
-  if (!o.trace.empty()) trace.emplace();
-  std::optional<world::ReplayRecorder> replay;
-  io::Json robot;
-  if (!o.replay.empty()) {
-    replay.emplace();
-    try {
-      robot = world::ReplayRobotJson(world::LoadRobotModel(config.urdf));
-    } catch (const std::runtime_error& e) {
-      throw UsageError(fmt::format("--replay: {}", e.what()));
-    }
-  }
-  BothSinks sinks;
-  if (trace) sinks.first = &*trace;
-  if (replay) sinks.second = &*replay;
-  // A bad model file or configuration value is bad input (exit 2), reported with its file/field.
-  std::unique_ptr<world::Walker> made;
-  try {
-    made = std::make_unique<world::Walker>(config);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
-  }
-  world::Walker& walker = *made;
-  if (trace || replay) walker.SetTraceSink(&sinks, o.trace_period);
-  const long steps = std::lround(steps_exact);
-  // The leg events fall on the first physics step at or after their time.
-  const long lose_step = lost != 0 ? std::lround(std::ceil(o.lost_at / step_s)) : -1;
+/// Walks the planned steps, losing and restoring the legs of --legs-lost on the first physics
+/// step at or after their times; stops early when the walk diverges.
+void WalkPlannedSteps(const WalkOptions& o, const WalkPlan& plan, world::Walker& walker) {
+  const double step_s = plan.config.world.physics_step_s;
+  const long steps = std::lround(plan.steps_exact);
+  const long lose_step = plan.lost != 0 ? std::lround(std::ceil(o.lost_at / step_s)) : -1;
   const long restore_step = o.restored_at ? std::lround(std::ceil(*o.restored_at / step_s)) : -1;
   for (long k = 0; k < steps && !walker.diverged(); ++k) {
     for (int i = 0; i < kLegs; ++i)
-      if ((lost >> i) & 1u) {
+      if (((plan.lost >> i) & 1u) != 0) {
         if (k == lose_step) walker.SetLegEnabled(i, false);
         if (k == restore_step) walker.SetLegEnabled(i, true);
       }
     walker.Step();
   }
-  world::WalkResult r;
-  r.measures = walker.Measures();
-  r.controller = Snapshot(walker.controller());
-  r.learning = walker.learning_at_start();
-  const world::WalkMeasures& m = r.measures;
+}
 
-  // With --json - the JSON owns standard output; the summary goes to standard error.
-  std::FILE* out = IsStandardOutput(o.json) ? stderr : stdout;
+/// The human-readable summary of a walk.
+void PrintWalkSummary(std::FILE* out, const WalkOptions& o, const WalkPlan& plan, const world::WalkResult& r) {
+  const world::WalkConfig& config = plan.config;
+  const world::WalkMeasures& m = r.measures;
+  const std::uint64_t seed = plan.seed;
+  const std::uint8_t lost = plan.lost;
   fmt::print(out, "gaitgen walk: {} CPG, {} gait, mode {}, seed {}, {} s walking\n", o.cpg, o.gait, o.mode, seed, o.duration);
   if (config.mode == world::WalkMode::kLearnFirst)
     fmt::print(out,
@@ -174,13 +162,23 @@ int RunWalkCommand(const WalkOptions& o) {
   fmt::print(out, "  cost of transport {:.3f} ({:.2f} J)\n", m.cost_of_transport, m.energy_J);
   fmt::print(out, "  simulated {:.2f} s in {:.3f} s wall ({:.0f}x real time)\n", m.sim_time_s, m.wall_time_s,
              m.wall_time_s > 0.0 ? m.sim_time_s / m.wall_time_s : 0.0);
+}
+
+/// The files the walk was asked for: --json, --trace and --replay.
+void WriteWalkOutputs(const WalkOptions& o, const WalkPlan& plan, const world::WalkResult& r,
+                      const std::optional<world::CsvTraceSink>& trace, std::optional<world::ReplayRecorder>& replay,
+                      const io::Json& robot) {
+  const world::WalkConfig& config = plan.config;
+  const world::WalkMeasures& m = r.measures;
+  const std::uint64_t seed = plan.seed;
+  const std::uint8_t lost = plan.lost;
   if (!o.json.empty()) {
     io::Json j{{"command", "walk"}, {"version", GAITGEN_VERSION}, {"isa", SimdIsaName(ControllerIsa())}};
     j.update(world::WalkResultJson(config, r));
     if (lost != 0) {
       io::Json legs = io::Json::array();
       for (int i = 0; i < kLegs; ++i)
-        if ((lost >> i) & 1u) legs.push_back(i);
+        if (((lost >> i) & 1u) != 0) legs.push_back(i);
       j["legs_lost"] = {{"legs", legs}, {"at_s", o.lost_at}};
       if (o.restored_at) j["legs_lost"]["restored_at_s"] = *o.restored_at;
     }
@@ -199,7 +197,46 @@ int RunWalkCommand(const WalkOptions& o) {
         GAITGEN_VERSION, o.cpg, o.gait, o.mode, seed, m.sim_time_s, m.distance_m, m.fell ? ", fell" : "");
     io::WriteFileAtomically(o.replay, world::ReplayPage(rp, robot, "gaitgen walk replay: " + rp.title, note));
   }
-  return m.diverged ? 3 : 0;
+}
+
+int RunWalkCommand(const WalkOptions& o) {
+  const WalkPlan plan = PlanWalk(o);
+  std::optional<world::CsvTraceSink> trace;
+  if (!o.trace.empty()) trace.emplace();
+  std::optional<world::ReplayRecorder> replay;
+  io::Json robot;
+  if (!o.replay.empty()) {
+    replay.emplace();
+    try {
+      robot = world::ReplayRobotJson(world::LoadRobotModel(plan.config.urdf));
+    } catch (const std::runtime_error& e) {
+      throw UsageError(fmt::format("--replay: {}", e.what()));
+    }
+  }
+  BothSinks sinks;
+  if (trace) sinks.first = &*trace;
+  if (replay) sinks.second = &*replay;
+  // A bad model file or configuration value is bad input (exit 2), reported with its file/field.
+  std::unique_ptr<world::Walker> made;
+  try {
+    made = std::make_unique<world::Walker>(plan.config);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+  world::Walker& walker = *made;
+  if (trace || replay) walker.SetTraceSink(&sinks, o.trace_period);
+  WalkPlannedSteps(o, plan, walker);
+  world::WalkResult r;
+  r.measures = walker.Measures();
+  r.controller = Snapshot(walker.controller());
+  r.learning = walker.learning_at_start();
+
+  // With --json - the JSON owns standard output; the summary goes to standard error.
+  PrintWalkSummary(IsStandardOutput(o.json) ? stderr : stdout, o, plan, r);
+  WriteWalkOutputs(o, plan, r, trace, replay, robot);
+  return r.measures.diverged ? 3 : 0;
 }
 
 }  // namespace
