@@ -282,7 +282,7 @@ TEST(Walker, LiftsOffOnExactlyTheControllersTriggersEvenWithSeveralControllerSte
       const std::int64_t before = Snapshot(w.controller()).steps;
       w.Step();
       const std::int64_t n = Snapshot(w.controller()).steps - before;
-      multi_step += n > 1;
+      multi_step += n > 1 ? 1 : 0;
       std::uint8_t expected = 0;
       for (std::int64_t j = 0; j < n; ++j) {
         StepController(copy, c.controller_dt);

@@ -26,7 +26,7 @@ std::uint8_t LegLossDetector::Update(double h, const std::array<double, kLegs>& 
     const auto idx = static_cast<std::size_t>(i);
     const std::uint8_t bit = static_cast<std::uint8_t>(1u << i);
     const double e = tracking_error[idx];
-    if (mask_ & bit) {
+    if ((mask_ & bit) != 0) {
       // Carrying load: evidence of a failure accumulates above the threshold and drains below it.
       evidence_[idx] = std::max(0.0, evidence_[idx] + (e > params_.lost_error_rad ? h : -h));
       if (evidence_[idx] >= params_.lost_after_s) {
@@ -73,10 +73,10 @@ std::array<Eigen::Vector3d, kLegs> AdaptedNeutral(const std::array<Eigen::Vector
   std::array<Eigen::Vector3d, kLegs> out = neutral;
   Eigen::Vector2d body_shift = Eigen::Vector2d::Zero();
   for (int lost = 0; lost < kLegs; ++lost) {
-    if (load_mask & (1u << lost)) continue;
+    if ((load_mask & (1u << lost)) != 0) continue;
     const Eigen::Vector3d& gap = neutral[static_cast<std::size_t>(lost)];
     for (int n : SideNeighbours(lost)) {
-      if (n < 0 || !(load_mask & (1u << n))) continue;
+      if (n < 0 || (load_mask & (1u << n)) == 0) continue;
       auto& p = out[static_cast<std::size_t>(n)];
       p.x() += params.neighbour_shift * (gap.x() - neutral[static_cast<std::size_t>(n)].x());
     }
@@ -84,7 +84,7 @@ std::array<Eigen::Vector3d, kLegs> AdaptedNeutral(const std::array<Eigen::Vector
     if (towards.norm() > 0.0) body_shift += params.body_shift_m * towards.normalized();
   }
   for (int i = 0; i < kLegs; ++i)
-    if (load_mask & (1u << i)) out[static_cast<std::size_t>(i)].head<2>() += body_shift;
+    if ((load_mask & (1u << i)) != 0) out[static_cast<std::size_t>(i)].head<2>() += body_shift;
   return out;
 }
 
@@ -96,16 +96,16 @@ double StabilityMargin(const Eigen::Vector2d& com, const std::array<Eigen::Vecto
   bool has_area = false, inside = true;
   int count = 0;
   for (int a = 0; a < kLegs; ++a) {
-    if (!(support & (1u << a))) continue;
+    if ((support & (1u << a)) == 0) continue;
     ++count;
     const Eigen::Vector2d& pa = feet[static_cast<std::size_t>(a)];
     nearest = std::min(nearest, (com - pa).norm());
     for (int b = 0; b < kLegs; ++b) {
-      if (b == a || !(support & (1u << b))) continue;
+      if (b == a || (support & (1u << b)) == 0) continue;
       const Eigen::Vector2d& pb = feet[static_cast<std::size_t>(b)];
       bool edge = true, strict = false;
       for (int c = 0; c < kLegs && edge; ++c) {
-        if (c == a || c == b || !(support & (1u << c))) continue;
+        if (c == a || c == b || (support & (1u << c)) == 0) continue;
         const double side = Cross(pb - pa, feet[static_cast<std::size_t>(c)] - pa);
         if (side < -kOnLine) edge = false;
         if (side > kOnLine) strict = true;

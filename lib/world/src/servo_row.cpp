@@ -25,7 +25,7 @@ JointResponse::JointResponse(const btMultiBody& body, bool dense) : body_(body),
   mass_.setZero(n_, n_);
   inverse_.setZero(n_, n_);
   llt_ = Eigen::LLT<Eigen::MatrixXd>(n_);
-  const auto bodies = static_cast<std::size_t>(body.getNumLinks() + 1);
+  const auto bodies = static_cast<std::size_t>(body.getNumLinks()) + 1;
   rotation_.resize(bodies);
   com_.resize(bodies);
   axis_.resize(bodies);
@@ -95,7 +95,7 @@ void JointResponse::BuildByGroups() {
     for (int l = k - 1; l >= 0; l = b.getLink(l).m_parent) {
       const int slot = slot_of_link_[static_cast<std::size_t>(l)];
       if (slot < 0) continue;
-      const auto lu = static_cast<std::size_t>(l + 1);
+      const auto lu = static_cast<std::size_t>(l) + 1;
       jj.col(slot).head<3>() = axis_[lu];
       jj.col(slot).tail<3>() = axis_[lu].cross(com_[ku] - com_[lu]) + bottom_[lu];
     }
@@ -141,7 +141,7 @@ void JointResponse::Frames() {
   com_[0] = ToEigen3(b.getBasePos());
   for (int i = 0; i < b.getNumLinks(); ++i) {
     const btMultibodyLink& l = b.getLink(i);
-    const auto k = static_cast<std::size_t>(i + 1), p = static_cast<std::size_t>(l.m_parent + 1);
+    const auto k = static_cast<std::size_t>(i) + 1, p = static_cast<std::size_t>(l.m_parent) + 1;
     rotation_[k] = ToEigen3(l.m_cachedRotParentToThis) * rotation_[p];
     const Eigen::Matrix3d to_world = rotation_[k].transpose();
     com_[k] = com_[p] + to_world * ToEigen3(l.m_cachedRVector);
@@ -174,7 +174,7 @@ void JointResponse::BuildDense() {
     for (int l = k - 1; l >= 0; l = b.getLink(l).m_parent) {
       const btMultibodyLink& link = b.getLink(l);
       if (link.m_dofCount != 1) continue;
-      const auto lu = static_cast<std::size_t>(l + 1);
+      const auto lu = static_cast<std::size_t>(l) + 1;
       const auto col = static_cast<Eigen::Index>(columns_.size());
       jacobian_.col(col).head<3>() = axis_[lu];
       jacobian_.col(col).tail<3>() = axis_[lu].cross(com_[ku] - com_[lu]) + bottom_[lu];

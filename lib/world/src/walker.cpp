@@ -420,8 +420,9 @@ struct Walker::Impl {
     world->addCollisionObject(ground.get(), kGroundGroup, kRobotGroup);
   }
 
-  /// One Bullet step (the servo rows' responses are rebuilt for its configuration).
-  void StepPhysics() {
+  /// One Bullet step (the servo rows' responses are rebuilt for its configuration). Not const:
+  /// it changes the world this object owns, through the pointers that hold it.
+  void StepPhysics() {  // NOLINT(readability-make-member-function-const)
     if (response) response->Invalidate();
     world->stepSimulation(btScalar(h), 0);
   }
@@ -515,7 +516,7 @@ struct Walker::Impl {
     step_triggers = triggers;
     step_lift_offs = lift_offs;
     cycle_end = cycle;
-    cycles_ended += cycle;
+    cycles_ended += cycle ? 1 : 0;
     trace_triggers |= triggers;
   }
 
@@ -540,7 +541,7 @@ struct Walker::Impl {
       const double arc = WrapPi(estimate - phases[i]);
       // From behind φ_i to at or past it; the jump between ±π on the far side is no crossing.
       const bool crossed = have_phase_arc && phase_arc[idx] < 0.0 && arc >= 0.0 && arc - phase_arc[idx] < kPi / 2.0;
-      if (crossed && ((load_mask >> i) & 1u) && now - last_phase_lift_off[idx] >= refractory) {
+      if (crossed && ((load_mask >> i) & 1u) != 0 && now - last_phase_lift_off[idx] >= refractory) {
         out = static_cast<std::uint8_t>(out | (1u << i));
         last_phase_lift_off[idx] = now;
       }
@@ -655,7 +656,7 @@ struct Walker::Impl {
     if (load_mask == kAllLegs) yaw_at_loss = yaw_unwrapped;
     for (int i = 0; i < kLegs; ++i) {
       const auto idx = static_cast<std::size_t>(i);
-      const bool was = (load_mask >> i) & 1u, now = (mask >> i) & 1u;
+      const bool was = ((load_mask >> i) & 1u) != 0, now = ((mask >> i) & 1u) != 0;
       if (was && !now) {
         ++m.legs_dropped;
         if (enabled[idx]) ++m.false_drops;
@@ -697,7 +698,7 @@ struct Walker::Impl {
     for (int i = 0; i < kLegs; ++i) {
       const auto idx = static_cast<std::size_t>(i);
       feet[idx] = LinkPose(robot, legs[idx].foot_link).translation().head<2>();
-      if (enabled[idx] && ((monitor.stance() >> i) & 1u)) support = static_cast<std::uint8_t>(support | (1u << i));
+      if (enabled[idx] && ((monitor.stance() >> i) & 1u) != 0) support = static_cast<std::uint8_t>(support | (1u << i));
     }
     return StabilityMargin(com, feet, support);
   }
