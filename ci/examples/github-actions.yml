@@ -1,7 +1,8 @@
 # GitHub Actions workflow for gaitgen: copy to .github/workflows/gaitgen.yml.
 #
 # On every push and pull request: the tests (ci/test: release, world-less build, sanitizers; JUnit
-# XML from ctest), the default robustness suite and the instruction-count perf gate. Every night
+# XML from ctest), formatting of every file and clang-tidy on the lines the commit changes (every
+# file at night), the default robustness suite and the instruction-count perf gate. Every night
 # (schedule) also the nightly suite and the trend pages over past nights and benchmark records.
 # Runs in Debian 12, as the repository's scripts expect; ccache and the benchmark history are
 # cached between runs; reports, JUnit and benchmark records are uploaded as artifacts and
@@ -30,6 +31,8 @@ jobs:
       - name: Install git (for checkout with history)
         run: apt-get update -qq && apt-get install -y -qq --no-install-recommends git ca-certificates
       - uses: actions/checkout@v4
+        with:
+          fetch-depth: 2  # the parent commit, for clang-tidy on the lines a change touches
       - name: Mark the checkout safe for git (container user differs)
         run: git config --global --add safe.directory "$GITHUB_WORKSPACE"
       - name: Install dependencies
@@ -45,6 +48,10 @@ jobs:
           restore-keys: gaitgen-${{ runner.os }}-
       - name: Tests (release, world-less, sanitizers)
         run: ci/test
+      - name: Formatting (every file) and clang-tidy (the lines this commit changes; every file at night)
+        run: |
+          ci/lint --format-only
+          if [ "${{ github.event_name }}" = "schedule" ]; then ci/lint --tidy-only; else ci/lint --tidy-only --changed HEAD~1; fi
       - name: Default robustness suite
         run: build/release/bin/gaitgen robustness --out report --jobs 2
       - name: Performance gate (instruction counts; benchmark records to bench-history/)

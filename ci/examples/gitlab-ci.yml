@@ -26,6 +26,9 @@ gaitgen:
     - ci/install-deps.sh
   script:
     - ci/test
+    - ci/lint --format-only
+    - |
+      if [ "$CI_PIPELINE_SOURCE" = "schedule" ]; then ci/lint --tidy-only; else ci/lint --tidy-only --changed HEAD~1; fi
     - build/release/bin/gaitgen robustness --out report --jobs 2
     - ci/perf-gate --build-dir build/release --history bench-history --json report/perf-gate.json
     - |
