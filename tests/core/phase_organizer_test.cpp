@@ -77,7 +77,7 @@ double ReachedFraction(OrderingForm form, Gait gait) {
       StepPhaseOrganizer(p, g, phi, kDt);
       ok = OrderError(g, phi) < kReached;
     }
-    reached += ok;
+    reached += ok ? 1 : 0;
   }
   const double fraction = static_cast<double>(reached) / kStarts;
   std::printf("ordering %s, %s gait: %d of %d random starts reach and hold the pattern (%.1f%%)\n",
@@ -150,7 +150,7 @@ TEST(PhaseOrganizer, WrappingOnlyTheDifferenceLeavesTheFixedPointOnADiscontinuit
       for (int i = 0; i < kLegs; ++i) phi[i] = WrapTwoPi(phi[i] + kDt * v[i]);
       if (k >= kIterations) worst_late = std::max(worst_late, OrderError(g, phi));
     }
-    held += worst_late < kReached;
+    held += worst_late < kReached ? 1 : 0;
   }
   EXPECT_LT(held, 3);
 }

@@ -47,6 +47,9 @@ std::string Unescape(std::string s) {
   return s;
 }
 
+// clang-tidy 14 reads the io::Json member's noexcept move constructor as throwing (it calls
+// nlohmann's assert_invariant); nothing here throws.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 struct Played {
   io::Json result;  ///< what replay_driver.js saw
   std::string dom;  ///< the page's DOM after it
@@ -183,7 +186,7 @@ TEST(Replay, ATraceWithoutJointAnglesGivesANoteNotABrokenPage) {
   std::string line, old;
   while (std::getline(in, line)) {
     std::size_t cut = 0;
-    for (int commas = 0; cut < line.size() && commas < 17; ++cut) commas += line[cut] == ',';
+    for (int commas = 0; cut < line.size() && commas < 17; ++cut) commas += line[cut] == ',' ? 1 : 0;
     old += line.substr(0, cut - 1) + "\n";
   }
   WriteText(trace, old);

@@ -215,7 +215,7 @@ scenarios:
   const std::string header = md.substr(table, md.find('\n', table) - table);
   auto cells = [](const std::string& line) {
     int bars = 0;
-    for (std::size_t i = 0; i < line.size(); ++i) bars += line[i] == '|' && (i == 0 || line[i - 1] != '\\');
+    for (std::size_t i = 0; i < line.size(); ++i) bars += line[i] == '|' && (i == 0 || line[i - 1] != '\\') ? 1 : 0;
     return bars;
   };
   EXPECT_EQ(cells(row), cells(header)) << row;

@@ -300,7 +300,7 @@ int RunTiny(const fs::path& d, const fs::path& out, const std::vector<std::strin
 /// Names in `dir` that start with `prefix` (staging folders left behind).
 int CountStartingWith(const fs::path& dir, const std::string& prefix) {
   int n = 0;
-  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().rfind(prefix, 0) == 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().rfind(prefix, 0) == 0 ? 1 : 0;
   return n;
 }
 

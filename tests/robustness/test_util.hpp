@@ -69,7 +69,7 @@ inline char ProcessState(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const auto close = text.rfind(')');
-  return close == std::string::npos || close + 2 >= text.size() ? 0 : text[close + 2];
+  return close == std::string::npos || close + 2 >= text.size() ? '\0' : text[close + 2];
 }
 
 /// Whether `pid` is gone (no such process, or a zombie nobody has reaped yet).

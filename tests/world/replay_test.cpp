@@ -48,7 +48,7 @@ TEST(Replay, RobotJsonMapsEveryTraceJointAndFootOnce) {
 TEST(Replay, FramesAreKeptAtMostTwentyFivePerSecond) {
   Replay r;
   int kept = 0;
-  for (int k = 0; k <= 100; ++k) kept += r.Add({0.01 * k, {}, {}, 0});  // 1 s at 100 Hz
+  for (int k = 0; k <= 100; ++k) kept += r.Add({0.01 * k, {}, {}, 0}) ? 1 : 0;  // 1 s at 100 Hz
   EXPECT_EQ(kept, 26);
   EXPECT_NEAR(r.frames[1].t, 0.04, 1e-12);
 }
