@@ -86,6 +86,7 @@ double MaxDifference(const ControllerState<Cpg>& x, const ControllerState<Cpg>& 
   take(a.frequency.s, b.frequency.s);
   take(a.frequency.a, b.frequency.a);
   take(a.pivot_activation, b.pivot_activation);
+  take(a.remembered_output, b.remembered_output);
   take_vec(a.targets, b.targets);
   take_vec(a.outputs, b.outputs);
   for (int i = 0; i < kLegs; ++i) take_vec(a.centers.col(i), b.centers.col(i));

@@ -162,7 +162,11 @@ TEST(Parameters, ThePresetsDifferWhereTheDocumentationSaysAndNowhereElse) {
       } else if (n == "reanchor_periods") {
         EXPECT_EQ(robust, 2.0);
       } else if (n == "kappa_relative") {
-        EXPECT_EQ(robust, 0.5);
+        EXPECT_EQ(robust, 0.6);
+      } else if (n == "learning_rate_relative") {
+        EXPECT_EQ(robust, 12.0);
+      } else if (n == "dominance_memory") {
+        EXPECT_EQ(robust, 8.0);
       } else {
         EXPECT_EQ(robust, project) << n;
       }

@@ -2,13 +2,18 @@
 // the robust preset's mechanism that removes it (each mechanism alone, the others off):
 //  - a side peak takes a leg's lift-off (trigger_dominance);
 //  - a pivot stranded after Van der Pol ζ 3 → 1 never pulses again (reanchor_periods);
-//  - a fixed κ re-learns a slowly after τ × 0.7 (kappa_relative).
+//  - a fixed κ re-learns a slowly after τ × 0.7 (kappa_relative);
+//  - the centres re-learn slowly after a gait switch on Matsuoka (learning_rate_relative);
+//  - under observation noise a learned output's shoulder lifts its leg a second time
+//    (dominance_memory).
 // "Reaches the gait" is the ConvergenceDetector's definition, as in the robustness suite.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/convergence.hpp"
@@ -189,17 +194,132 @@ TEST(SlowFrequencyLearning, AFixedKappaNeedsMoreThanFifteenPeriodsAfterTauTimes0
   EXPECT_LT(PeriodsToRelearnA(config), 8.0);
 }
 
+/// Periods from a switch tripod → wave (after 300 time units of tripod from the fixed start of
+/// `seed`) until the controller has re-converged (the first check of the held streak), or 1e9.
+double PeriodsToWaveAfterSwitch(const ControllerConfig& config, std::uint64_t seed) {
+  AnyController c = MakeController(CpgKind::kMatsuoka, config, seed);
+  ConvergenceDetector d(GoalTolerances());
+  double t = RunFor(c, d, 0.0, 30000);
+  EXPECT_TRUE(d.converged) << seed;
+  EXPECT_TRUE(SetGait(c, Gait::kWave));
+  const double change = t;
+  d.Restart(t);
+  RunFor(c, d, t, 30000);
+  return d.converged ? (d.converged_since - change) / d.meter.period : 1e9;
+}
+
+// Matsuoka tripod → wave (matsuoka-gait-switch of the suite): the phases re-order within a period
+// or two, but each leg's centre must travel to the state at its new phase, and eq. 1 at the rate
+// 1 moves it only about 13% of the way per Matsuoka period (its target is non-zero for 6% of the
+// cycle). The rate max(1, h·a) with h = 12 (≈ 5.4 on Matsuoka) brings every run back within 8.
+TEST(SlowCentres, MatsuokaGaitSwitchTakesAboutFifteenPeriodsUnlessEq1FollowsA) {
+  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kRobust);
+  // Measured (seeds 1–10): 13.6–18.6 periods at h = 0, 6 of 10 beyond 15; 3.6–4.6 at h = 12.
+  constexpr int kSeeds = 10;
+  constexpr double kGoalPeriods = 15.0;
+  constexpr double kFastPeriods = 8.0;
+  for (double h : {0.0, 12.0}) {
+    config.learner.rbf.learning_rate_relative = h;
+    int within_goal = 0;
+    double worst = 0.0;
+    for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+      const double periods = PeriodsToWaveAfterSwitch(config, seed);
+      within_goal += periods <= kGoalPeriods ? 1 : 0;
+      worst = std::max(worst, periods);
+    }
+    if (h == 0.0) {
+      EXPECT_LE(within_goal, kSeeds / 2);
+      EXPECT_GT(worst, kGoalPeriods);
+    } else {
+      EXPECT_EQ(within_goal, kSeeds);
+      EXPECT_LT(worst, kFastPeriods);
+    }
+  }
+}
+
+/// The local maxima of leg 0's output over `steps` noise-free steps of `c`.
+std::vector<double> LocalMaximaOfLeg0(AnyController& c, int steps) {
+  std::vector<double> maxima;
+  double before = Snapshot(c).outputs[0], last = before;
+  for (int k = 0; k < steps; ++k) {
+    StepController(c, kDt);
+    const double now = Snapshot(c).outputs[0];
+    if (last > before && last >= now) maxima.push_back(last);
+    before = last;
+    last = now;
+  }
+  return maxima;
+}
+
+/// Lift-offs that came less than half a period after the same leg's previous one (the detector's
+/// extra_lift_offs) in 600 time units under observation noise σ = 0.02, after 300 time units of
+/// learning the Matsuoka tripod from the fixed start of `seed`.
+long ExtraLiftOffsUnderNoise(const ControllerConfig& config, std::uint64_t seed) {
+  AnyController c = MakeController(CpgKind::kMatsuoka, config, seed);
+  ConvergenceDetector d(GoalTolerances());
+  double t = RunFor(c, d, 0.0, 30000);
+  EXPECT_TRUE(d.converged) << seed;
+  d.Restart(t);
+  Rng rng(seed * 7919 + 1);
+  long extra = 0;
+  for (int k = 0; k < 60000; ++k) {
+    CpgVector offset = CpgVector::Zero();
+    for (int i = 0; i < DimensionOf(c); ++i) offset[i] = 0.02 * rng.Normal();
+    StepController(c, kDt, offset);
+    t += kDt;
+    if (d.Update(Snapshot(c), LearnerParamsOf(c).gait, t, kDt)) extra += d.last.extra_lift_offs;
+  }
+  return extra;
+}
+
+// matsuoka-kick-and-noise's noise event: the cycle passes a learned Matsuoka centre a second time
+// half a period after its peak, and the output has a shoulder there below the trigger floor 0.5
+// while no other leg is near its own peak. Noise σ = 0.02 moves the output by about ±0.05 there:
+// the shoulder crosses the floor (the output fell below the re-arm level 0.25 in between) and the
+// leg lifts off twice per period. The dominance rule of one step cannot see it (every output is
+// low then); remembering the largest output over 8 learned periods raises the floor to ≈ 0.75.
+TEST(NoiseShoulder, LiftsALegTwicePerPeriodUnlessTheDominanceRemembers) {
+  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kRobust);
+  config.learner.dominance_memory = 0.0;
+  {
+    // The shoulder, noise-free after learning (seed 4): the peak ≈ 1 and a second maximum that
+    // the floor 0.5 rejects only by a small margin (measured 0.436).
+    AnyController c = MakeController(CpgKind::kMatsuoka, config, 4);
+    for (int k = 0; k < 30000; ++k) StepController(c, kDt);
+    std::vector<double> maxima = LocalMaximaOfLeg0(c, 222);  // one period, T = 2.22
+    std::sort(maxima.begin(), maxima.end());
+    ASSERT_GE(maxima.size(), 2u);
+    EXPECT_GT(maxima.back(), 0.95);
+    EXPECT_GT(maxima[maxima.size() - 2], 0.35);
+    EXPECT_LT(maxima[maxima.size() - 2], config.learner.trigger_threshold);
+  }
+  // Seeds 4, 8 and 10 (measured: 262, 131 and 266 of 270 checks had extra lift-offs without the
+  // memory; none with it).
+  for (double memory : {0.0, 8.0}) {
+    config.learner.dominance_memory = memory;
+    for (std::uint64_t seed : {4u, 8u, 10u}) {
+      const long extra = ExtraLiftOffsUnderNoise(config, seed);
+      if (memory == 0.0) EXPECT_GT(extra, 100) << seed;
+      else EXPECT_EQ(extra, 0) << seed;
+    }
+  }
+}
+
 TEST(RobustPreset, HasEveryMechanismOnAndTheOtherPresetsNone) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
     const ControllerConfig r = MakeConfig(kind, Gait::kWave, Preset::kRobust);
     EXPECT_EQ(r.learner.trigger_dominance, 0.8);
     EXPECT_EQ(r.learner.pivot.reanchor_periods, 2.0);
-    EXPECT_EQ(r.learner.frequency.kappa_relative, 0.5);
+    EXPECT_EQ(r.learner.frequency.kappa_relative, 0.6);
+    EXPECT_EQ(r.learner.rbf.learning_rate_relative, 12.0);
+    EXPECT_EQ(r.learner.dominance_memory, 8.0);
     for (Preset p : {Preset::kPaper, Preset::kProject}) {
       const ControllerConfig c = MakeConfig(kind, Gait::kWave, p);
       EXPECT_EQ(c.learner.trigger_dominance, 0.0);
       EXPECT_EQ(c.learner.pivot.reanchor_periods, 0.0);
       EXPECT_EQ(c.learner.frequency.kappa_relative, 0.0);
+      EXPECT_EQ(c.learner.rbf.learning_rate_relative, 0.0);
+      EXPECT_EQ(c.learner.dominance_memory, 0.0);
     }
   }
   EXPECT_EQ(ParsePreset("robust"), Preset::kRobust);

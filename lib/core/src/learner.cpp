@@ -34,7 +34,8 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   const simd::Legs<V, L> targets = TargetSignalLanes<V>(p.rbf, s.phase_estimate, phases);
   simd::StoreLegs<V>(s.targets.data(), targets);
   CenterRows<V, D, L> rows = LoadCenterRows<V, D, L>(s.centers);
-  GrossbergLanes<V, D>(p.rbf, rows, y, targets, dt);
+  // At the rate GrossbergRate (learning_rate_relative); learning_rate alone when it is off.
+  GrossbergLanesAt<V, D>(GrossbergRate<double>(p.rbf, s.frequency.a), rows, y, targets, dt);
   StoreCenterRows<V, D>(s.centers, rows);
   // Leg outputs and their peaks.
   const simd::Legs<V, L> out_lanes = LegOutputLanes<V, D>(p.rbf, rows, y);
@@ -42,9 +43,11 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   simd::StoreLegs<V>(out.data(), out_lanes);
   // The one lift-off rule (lift_off.hpp); legs outside the pattern's mask (lost, or past its leg
   // count) never trigger.
-  s.triggers = static_cast<std::uint8_t>(
-      StepLiftOffTriggers<L>(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising, s.armed, p.trigger_dominance) &
-      p.gait.active);
+  s.triggers = static_cast<std::uint8_t>(StepLiftOffTriggers<L>(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising,
+                                                                s.armed, p.trigger_dominance,
+                                                                p.trigger_dominance > 0.0 ? &s.remembered_output : nullptr,
+                                                                RememberedDecay<double>(p.dominance_memory, s.frequency.a, dt)) &
+                                         p.gait.active);
   simd::StoreLegs<V>(s.outputs.data(), out_lanes);
 }
 

@@ -33,7 +33,7 @@ constexpr std::optional<double> kNotInPaper = std::nullopt;
 // messages, of the JSON's `config` and of the README's table: the CPGs', then the learner's in
 // the JSON's order.
 // clang-format off
-constexpr std::array<Parameter, 23> kParameters = {{
+constexpr std::array<Parameter, 25> kParameters = {{
     {{"tau1", 0.0, true, kInf, true, "time units"}, "τ1", "Matsuoka adaptation time constant (eqs. 11–12)",
      "MatsuokaParams::tau1", Oscillator(&MatsuokaParams::tau1), 0.5, "§5, eqs. 11–14", 0.5, std::nullopt},
     {{"tau2", 0.0, true, kInf, true, "time units"}, "τ2", "Matsuoka membrane time constant (eqs. 13–14)",
@@ -100,7 +100,14 @@ constexpr std::array<Parameter, 23> kParameters = {{
     {{"kappa_relative", 0.0, false, 1.0, false, ""}, "g", "eq. 9 at the rate g·a while g·a > κ; 0 = off",
      "FrequencyEstimatorParams::kappa_relative",
      Learner([](LearnerParams& p) -> double& { return p.frequency.kappa_relative; }), kNotInPaper, "not in the paper",
-     0.0, 0.5},
+     0.0, 0.6},
+    {{"learning_rate_relative", 0.0, false, kInf, true, ""}, "h", "eq. 1 at the rate max(learning_rate, h·a); 0 = off",
+     "RbfLayerParams::learning_rate_relative",
+     Learner([](LearnerParams& p) -> double& { return p.rbf.learning_rate_relative; }), kNotInPaper, "not in the paper",
+     0.0, 12.0},
+    {{"dominance_memory", 0.0, false, kInf, true, "periods"}, "", "trigger_dominance compares with the largest output of this many learned periods; 0 = off",
+     "LearnerParams::dominance_memory", Learner([](LearnerParams& p) -> double& { return p.dominance_memory; }),
+     kNotInPaper, "not in the paper", 0.0, 8.0},
 }};
 // clang-format on
 

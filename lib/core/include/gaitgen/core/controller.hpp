@@ -67,6 +67,24 @@ struct LearnerParams {
   /// so the rule keeps the own peak and drops the side peak. 0.8 lets legs that share a phase
   /// (tripod: three) all trigger and drops side peaks below 80% of the winner (measured 0.58/0.98).
   double trigger_dominance = 0.0;
+  /// Memory of the dominance rule, in learned periods 1/a, ≥ 0; 0 = off (a peak is compared with
+  /// the largest output of its own step). Not in the paper. With a memory, trigger_dominance
+  /// compares a peak with the largest output of the recent past: the largest output of each step,
+  /// kept while it fades by e per `dominance_memory` learned periods (RememberedLargest,
+  /// lift_off.hpp). Why: the Matsuoka cycle passes a learned centre a second time half a period
+  /// after its peak, and the output there has a shoulder of ≈ 0.44, while no other leg is near
+  /// its own peak (tripod: the other group's outputs are ≈ 0.16), so the dominance of a single step
+  /// does not reject it. Observation noise σ = 0.02 moves an output by ±0.05 there (its slope in
+  /// the state is 2ψd·out ≈ 2.5 per state unit): the shoulder crosses the floor 0.5, the output
+  /// has fallen below the re-arm level in between, and the leg lifts off twice per period (issue
+  /// 10: 14 of 50 runs under noise; NoiseShoulder.*). On the rising flank the noise also makes
+  /// local maxima of 0.6–0.75 that take the lift-off early. A learned leg peaks at ≈ 1 once per
+  /// period and the pattern's legs peak every T/6 to T/2, so the remembered largest output stays
+  /// near 1 (0.94 half a period after the last peak at 8 periods of memory) and the floor near
+  /// 0.75–0.8: the shoulder and the low flank maxima no longer trigger, and the memory still
+  /// follows the outputs down within a few periods after an event lowers every peak. 8: measured
+  /// 50 of 50 noise runs within 15 periods (worst 4.1); 4 left one at 22.5.
+  double dominance_memory = 0.0;
 };
 
 /// How the learned quantities start (paper: "randomly initialised", a = −0.4).
@@ -105,6 +123,10 @@ struct LearnerState {
   std::uint8_t rising = 0;
   /// Bit i set while leg i may trigger (cleared by a trigger, set again below trigger_rearm).
   std::uint8_t armed = 0xFF;
+  /// The remembered largest leg output of the dominance rule (LearnerParams::dominance_memory),
+  /// in [0, 1]: the largest output of the last step when the memory is off; kept only while
+  /// trigger_dominance is on.
+  double remembered_output = 0.0;
   /// Bit i set when leg i's output peaked (above the trigger threshold) one step ago: its
   /// lift-off trigger, reported one step late because a peak is known only once it has passed.
   std::uint8_t triggers = 0;

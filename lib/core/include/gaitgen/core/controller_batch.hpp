@@ -190,6 +190,7 @@ class ControllerBatch {
     x.frequency.pulses = static_cast<long>(b.pulses[l]);
     x.frequency.reanchors = static_cast<long>(b.reanchors[l]);
     x.frequency.reanchor_backoff = b.reanchor_backoff[l];
+    x.remembered_output = b.remembered_output[l];
     x.pivot_activation = b.pivot_activation[l];
     x.phase_estimate = b.phase_estimate[l];
     x.pulse = b.pulse[l] != 0.0;
@@ -241,7 +242,7 @@ class ControllerBatch {
   struct alignas(64) Block {
     batch_detail::CpgLanes<Cpg> cpg;
     std::array<Lane, kDim> w;  // w_sig
-    Lane epsilon, s, a, in_pulse, pulses, reanchors, reanchor_backoff, pivot_activation, phase_estimate, pulse;
+    Lane epsilon, s, a, in_pulse, pulses, reanchors, reanchor_backoff, remembered_output, pivot_activation, phase_estimate, pulse;
     // No targets p_i per step: they are a function of φ̂ and the updated φ_i, recomputed by Get.
     // Until a controller is stepped after Set, Get returns the targets it was set with.
     std::array<Lane, kMaxLegs> phases, outputs, rising, triggers, armed, set_targets;
@@ -268,6 +269,7 @@ class ControllerBatch {
     b.pulses[l] = static_cast<double>(x.frequency.pulses);
     b.reanchors[l] = static_cast<double>(x.frequency.reanchors);
     b.reanchor_backoff[l] = x.frequency.reanchor_backoff;
+    b.remembered_output[l] = x.remembered_output;
     b.pivot_activation[l] = x.pivot_activation;
     b.phase_estimate[l] = x.phase_estimate;
     b.pulse[l] = x.pulse ? 1.0 : 0.0;
@@ -404,20 +406,24 @@ class ControllerBatch {
   GAITGEN_SIMD_INLINE void StepLegs(Block& b, int l, const std::array<V, kDim>& y, V phase_estimate, const std::array<V, NL>& phi,
                                     double dt) const {
     const RbfLayerParams& rp = params_.learner.rbf;
-    const V floor = TriggerFloor<V, NL>(b, l);
+    // a as the pivot and frequency stage left it this step, as the single controller reads it.
+    const V a = batch_detail::Load<V>(&b.a[l]);
+    const V floor = TriggerFloor<V, NL>(b, l, a, dt);
+    const V rate = GrossbergRate<V>(rp, a);
     for (int i = 0; i < NL; ++i) {
       const V target = TargetSignal<V>(rp, phase_estimate, phi[i]);
       std::array<V, kDim> w = batch_detail::LoadAt<V>(b.centers[i], l);
-      for (int k = 0; k < kDim; ++k) w[k] = GrossbergEuler<V>(rp, target, w[k], y[k], dt);
+      for (int k = 0; k < kDim; ++k) w[k] = GrossbergEulerAt<V>(rate, target, w[k], y[k], dt);
       batch_detail::StoreAt<V>(b.centers[i], l, w);
       StepLiftOff<V>(b, l, i, LegOutput<V, kDim>(rp, w, y), floor);
     }
   }
 
   /// The trigger floor: the threshold, or trigger_dominance times the largest output of the last
-  /// step if that is higher (as StepLiftOffTriggers, lift_off.hpp).
+  /// step (remembered over dominance_memory periods: RememberedLargest) if that is higher (as
+  /// StepLiftOffTriggers, lift_off.hpp). a: the learned frequency, 1/time.
   template <class V, int NL>
-  GAITGEN_SIMD_INLINE V TriggerFloor(const Block& b, int l) const {
+  GAITGEN_SIMD_INLINE V TriggerFloor(Block& b, int l, V a, double dt) const {
     using batch_detail::Load;
     using batch_detail::Select;
     const LearnerParams& lp = params_.learner;
@@ -428,6 +434,8 @@ class ControllerBatch {
         const V o = Load<V>(&b.outputs[i][l]);
         largest = Select<V>(o > largest, o, largest);
       }
+      largest = RememberedLargest<V>(largest, Load<V>(&b.remembered_output[l]), RememberedDecay<V>(lp.dominance_memory, a, dt));
+      batch_detail::Store<V>(&b.remembered_output[l], largest);
       const V dominant = lp.trigger_dominance * largest;
       floor = Select<V>(dominant > floor, dominant, floor);
     }

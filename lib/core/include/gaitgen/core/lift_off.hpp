@@ -29,18 +29,48 @@ GAITGEN_SIMD_INLINE simd::MaskOf<T> LiftOffTrigger(T out, T previous, T floor, d
   return trigger;
 }
 
+/// The largest output the dominance rule compares a peak with, when it remembers
+/// (LearnerParams::dominance_memory): the larger of this step's largest output and the remembered
+/// one decayed by `decay` (in [0, 1]; 0 = no memory, the largest output of this step alone). The
+/// one memory law: the single controller and the batch call it. T: `double` or a simd::Vec;
+/// outputs in (0, 1].
+template <class T>
+GAITGEN_SIMD_INLINE T RememberedLargest(T largest, T remembered, T decay) {
+  const T kept = remembered * decay;
+  return simd::Select<T>(kept > largest, kept, largest);
+}
+
+/// The per-step decay of the remembered largest output: 1 − dt·a/memory, clamped into [0, 1]
+/// (memory in learned periods 1/a, so the memory fades by e in `memory` periods whatever the CPG's
+/// period; a ≤ 0, before the frequency is learned, does not fade it); 0 when memory is 0 (off).
+/// T: `double` or a simd::Vec; a in 1/time, dt in time units.
+template <class T>
+GAITGEN_SIMD_INLINE T RememberedDecay(double memory, T a, double dt) {
+  if (!(memory > 0.0)) return simd::Splat<T>(0.0);
+  const T d = 1.0 - (dt / memory) * a;
+  const T upper = simd::Select<T>(d > 1.0, simd::Splat<T>(1.0), d);
+  return simd::Select<T>(upper < 0.0, simd::Splat<T>(0.0), upper);
+}
+
 /// One step of the rule for the outputs `out` (this step) after `previous` (the last step).
 /// `rising` (bit i: leg i's output rose on the last step) and `armed` (bit i: leg i may trigger)
 /// are the rule's state and are updated. Returns the trigger bits of legs 0 .. L − 1 (`L`: the
 /// lanes the caller computes, 6 or kMaxLegs; `out` holds at least L values).
 /// `dominance` in [0, 1] (LearnerParams::trigger_dominance): a peak triggers only if it is at least
 /// `dominance` times the largest of the L outputs at that step (0: every peak may trigger).
+/// `remembered` (optional): the remembered largest output (RememberedLargest with `decay`), which
+/// the rule compares with instead and updates; without it, the largest output of the step alone.
 template <int L = kLegs, class Outputs = LegVector>
 inline std::uint8_t StepLiftOffTriggers(double threshold, double rearm, const LegVector& previous, const Outputs& out,
-                                        std::uint8_t& rising, std::uint8_t& armed, double dominance = 0.0) {
+                                        std::uint8_t& rising, std::uint8_t& armed, double dominance = 0.0,
+                                        double* remembered = nullptr, double decay = 0.0) {
   static_assert(L <= kMaxLegs, "more lanes than legs");
   double largest = previous[0];
   for (int i = 1; i < L; ++i) largest = previous[i] > largest ? previous[i] : largest;
+  if (remembered != nullptr) {
+    largest = RememberedLargest<double>(largest, *remembered, decay);
+    *remembered = largest;
+  }
   const double floor = threshold > dominance * largest ? threshold : dominance * largest;
   // LiftOffTrigger on bit sets, one leg per bit: the same rule (the batch agreement tests compare
   // every trigger), written on bits because converting each leg's bits to masks and back cost

@@ -36,7 +36,8 @@ enum class Preset {
   /// where the paper is silent (docs/choices.md gives the reason for each).
   kProject,
   /// kProject plus the mechanisms that keep the gait (trigger_dominance 0.8, reanchor_periods 2,
-  /// kappa_relative 0.5; docs/choices.md, "The robust preset").
+  /// kappa_relative 0.6, learning_rate_relative 12, dominance_memory 8; docs/choices.md, "The
+  /// robust preset").
   kRobust,
 };
 

@@ -23,7 +23,30 @@ struct RbfLayerParams {
   double psi_phase = 20.0;
   /// Learning-rate factor on eq. 1 (1 = as printed), 1/time, > 0.
   double learning_rate = 1.0;
+  /// h: eq. 1 at a rate of at least h·a (a the learned frequency), dimensionless, ≥ 0; 0 = off
+  /// (the rate is learning_rate). Not in the paper. The rate is max(learning_rate, h·a): a centre
+  /// then moves the same share of the way to its target per period whatever the CPG's period.
+  /// Why: a target p_i is non-zero for about √(π/ψ_φ) = 0.40 rad of each cycle (6% of it), so a
+  /// centre moves 1 − exp(−η·0.063·T) of the way to its new point per period: 13% for Matsuoka
+  /// (T = 2.2) at η = 1, 43% for Van der Pol (T = 8.9). After a gait switch each leg's centre must
+  /// travel to the state at its new phase, and on Matsuoka that took a median 16.6 periods
+  /// (tripod → wave, 15 of 50 runs within 15; issue 10; SlowCentres.*). h = 12 gives Matsuoka
+  /// (a = 0.45) the rate 5.4, about 50% of the way per period, and Van der Pol (a = 0.11 at
+  /// ζ = 3) 1.3. Faster still weights the later samples of each pass more (by e^(η·0.063·T) from
+  /// the first to the last), which moves a centre along its arc; at h = 12 the shift is about
+  /// 0.05 rad, within the timing tolerance 0.3 by far.
+  double learning_rate_relative = 0.0;
 };
+
+/// The rate of eq. 1: max(learning_rate, h·a) with h = learning_rate_relative (learning_rate when
+/// h = 0), 1/time. The one rate law: the single controller and the batch call it. T: `double` or a
+/// simd::Vec; a, the learned frequency, in 1/time.
+template <class T>
+GAITGEN_SIMD_INLINE T GrossbergRate(const RbfLayerParams& p, T a) {
+  if (!(p.learning_rate_relative > 0.0)) return simd::Splat<T>(p.learning_rate);
+  const T relative = p.learning_rate_relative * a;
+  return simd::Select<T>(relative > p.learning_rate, relative, simd::Splat<T>(p.learning_rate));
+}
 
 /// The leg centres w_i, one column per leg (eq. 1), state units. Stored row by row, so each
 /// state component of the six centres is one contiguous vector of legs (simd::Legs).
@@ -64,6 +87,13 @@ GAITGEN_SIMD_INLINE T GrossbergEuler(const RbfLayerParams& p, T target, T w, Y y
   const T gain = (dt * p.learning_rate) * target;
   return w + gain * (y - w);
 }
+/// The same at the rate `rate` (GrossbergRate), 1/time: w_i + dt·rate·p_i·(y − w_i). T and R:
+/// `double` or a simd::Vec (R may be a double broadcast).
+template <class T, class Y, class R>
+GAITGEN_SIMD_INLINE T GrossbergEulerAt(R rate, T target, T w, Y y, double dt) {
+  const T gain = (dt * rate) * target;
+  return w + gain * (y - w);
+}
 
 /// φ(y; w_i) = exp(−ψ‖y − w_i‖²) of §3, a leg's output, in (0, 1]: ψ in 1/state², y and w_i D
 /// components in state units (w[k] of type T, y[k] a T or a double), the squared distance summed
@@ -93,6 +123,13 @@ GAITGEN_SIMD_INLINE void GrossbergLanes(const RbfLayerParams& p, CenterRows<V, D
                                         const simd::Legs<V, L>& target, double dt) {
   for (int c = 0; c < simd::Legs<V, L>::kChunks; ++c)
     for (int k = 0; k < D; ++k) rows[k].chunk[c] = GrossbergEuler<V>(p, target.chunk[c], rows[k].chunk[c], y[k], dt);
+}
+/// Eq. 1 on vectors of legs at the rate `rate` (GrossbergEulerAt), 1/time.
+template <class V, int D, int L>
+GAITGEN_SIMD_INLINE void GrossbergLanesAt(double rate, CenterRows<V, D, L>& rows, const Eigen::Matrix<double, D, 1>& y,
+                                          const simd::Legs<V, L>& target, double dt) {
+  for (int c = 0; c < simd::Legs<V, L>::kChunks; ++c)
+    for (int k = 0; k < D; ++k) rows[k].chunk[c] = GrossbergEulerAt<V>(rate, target.chunk[c], rows[k].chunk[c], y[k], dt);
 }
 
 /// φ(y; w_i) on vectors of legs (LegOutput).
