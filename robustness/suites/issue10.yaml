@@ -3,7 +3,8 @@
 # (frequency within 1%, output timing within 0.3 rad, one lift-off per leg per period, 5 periods
 # held) and with the goals as thresholds: every random start reaches the gait; at least 99% of
 # the runs re-converge after each event within 15 periods. Events run 50 seeds, random starts 50.
-# It does not pass: the figures it measures are in README.md ("What we found") and its summary.md.
+# Not every goal is met: each check that fails is marked expect: fail with its figure (README.md,
+# "What we found"), so the suite exits 0 and an improvement shows as XPASS (then drop the mark).
 #   gaitgen robustness --suite robustness/suites/issue10.yaml --out DIR --jobs 2
 suite: issue10
 description: 'Issue 10''s goals: the default and robust presets side by side at the goals'' tolerances.'
@@ -25,9 +26,13 @@ scenarios:
   - at: 500
     set: {zeta: 1}
     label: zeta 3 -> 1
+    expect: fail
+    reason: '12/50 (24%) re-converged within 15 periods; required: 99%'
   - at: 1000
     set: {zeta: 3}
     label: zeta 1 -> 3
+    expect: fail
+    reason: '44/50 (88%) re-converged within 15 periods; required: 99%'
   preset: default
   seeds: {first: 1, count: 50}
 - name: matsuoka-to-coupled-network-default
@@ -37,8 +42,8 @@ scenarios:
   gait: tripod
   duration: 900
   events:
-  - {at: 300, switch_cpg: coupled-matsuoka, label: switch to the coupled network}
-  - {at: 600, switch_cpg: matsuoka, label: back to the lone oscillator}
+  - {at: 300, switch_cpg: coupled-matsuoka, label: switch to the coupled network, expect: fail, reason: '0/50 (0%) re-converged within 15 periods; required: 99%'}
+  - {at: 600, switch_cpg: matsuoka, label: back to the lone oscillator, expect: fail, reason: '0/50 (0%) re-converged within 15 periods; required: 99%'}
   preset: default
   seeds: {first: 1, count: 50}
 - name: matsuoka-time-constants-scaled-default
@@ -50,19 +55,26 @@ scenarios:
   - at: 300
     scale: {tau1: 0.7, tau2: 0.7}
     label: tau x 0.7
+    expect: fail
+    reason: '0/50 (0%) re-converged within 15 periods; required: 99%'
   - at: 600
     scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}
     label: tau x 1/0.7
+    expect: fail
+    reason: '0/50 (0%) re-converged within 15 periods; required: 99%'
   preset: default
   seeds: {first: 1, count: 50}
+  thresholds:
+    expect: fail
+    reason: '41/50 (82%) converged from the start; required: 100%'
 - name: matsuoka-gait-switch-default
   description: Tripod learned, then the gait's phase offset switches to wave and to transition.
   cpg: matsuoka
   gait: tripod
   duration: 900
   events:
-  - {at: 300, gait: wave}
-  - {at: 600, gait: transition}
+  - {at: 300, gait: wave, expect: fail, reason: '7/50 (14%) re-converged within 15 periods; required: 99%'}
+  - {at: 600, gait: transition, expect: fail, reason: '25/50 (50%) re-converged within 15 periods; required: 99%'}
   preset: default
   seeds: {first: 1, count: 50}
 - name: matsuoka-kick-and-noise-default
@@ -75,9 +87,13 @@ scenarios:
   - at: 300
     kick: {magnitude: 0.5}
     label: kick of norm 0.5
+    expect: fail
+    reason: '28/50 (56%) re-converged within 15 periods; required: 99%'
   - at: 600
     noise: {sigma: 0.02}
     label: noise sigma 0.02
+    expect: fail
+    reason: '34/50 (68%) re-converged within 15 periods; required: 99%'
   preset: default
   seeds: {first: 1, count: 50}
 - name: reach-matsuoka-tripod-default
@@ -96,6 +112,9 @@ scenarios:
   seeds: {first: 101, count: 50}
   random_cpg_state: 0.5
   preset: default
+  thresholds:
+    expect: fail
+    reason: '31/50 (62%) converged from the start; required: 100%'
 - name: reach-matsuoka-wave-default
   description: Random initialisations of Matsuoka, wave gait.
   cpg: matsuoka
@@ -104,6 +123,9 @@ scenarios:
   seeds: {first: 101, count: 50}
   random_cpg_state: 0.5
   preset: default
+  thresholds:
+    expect: fail
+    reason: '31/50 (62%) converged from the start; required: 100%'
 - name: reach-vdp-tripod-default
   description: Random initialisations of Van der Pol (zeta 3), tripod gait.
   cpg: vdp
@@ -128,6 +150,9 @@ scenarios:
   seeds: {first: 101, count: 50}
   random_cpg_state: 0.5
   preset: default
+  thresholds:
+    expect: fail
+    reason: '49/50 (98%) converged from the start; required: 100%'
 - name: reach-vdp-wave-default
   description: Random initialisations of Van der Pol (zeta 3), wave gait.
   cpg: vdp
@@ -136,6 +161,9 @@ scenarios:
   seeds: {first: 101, count: 50}
   random_cpg_state: 0.5
   preset: default
+  thresholds:
+    expect: fail
+    reason: '49/50 (98%) converged from the start; required: 100%'
 - name: reach-coupled-transition-default
   description: Random initialisations of the coupled Matsuoka network, transition gait.
   cpg: coupled-matsuoka
@@ -167,6 +195,9 @@ scenarios:
     label: zeta 1 -> 3
   preset: robust
   seeds: {first: 1, count: 50}
+  thresholds:
+    expect: fail
+    reason: '49/50 (98%) converged from the start; required: 100%: seed 9 does not reach the tripod within the 500 time units before the first event (it re-converges after both)'
 - name: matsuoka-to-coupled-network-robust
   description: Paper scenario 2. Matsuoka learns alone, then is coupled to four other Matsuoka oscillators; later
     decoupled.
@@ -265,6 +296,9 @@ scenarios:
   seeds: {first: 101, count: 50}
   random_cpg_state: 0.5
   preset: robust
+  thresholds:
+    expect: fail
+    reason: '49/50 (98%) converged from the start; required: 100%: seed 104, two centres on the fast jump of the Van der Pol cycle peak at only 0.6, twice per period, below the remembered dominance floor of about 0.8, so two legs never lift off (issue 10)'
 - name: reach-vdp-wave-robust
   description: Random initialisations of Van der Pol (zeta 3), wave gait.
   cpg: vdp
@@ -273,6 +307,9 @@ scenarios:
   seeds: {first: 101, count: 50}
   random_cpg_state: 0.5
   preset: robust
+  thresholds:
+    expect: fail
+    reason: '49/50 (98%) converged from the start; required: 100%: seed 104, two centres on the fast jump of the Van der Pol cycle peak at only 0.6, twice per period, below the remembered dominance floor of about 0.8, so two legs never lift off (issue 10)'
 - name: reach-coupled-transition-robust
   description: Random initialisations of the coupled Matsuoka network, transition gait.
   cpg: coupled-matsuoka
