@@ -124,8 +124,7 @@ struct LearnerState {
   /// Bit i set while leg i may trigger (cleared by a trigger, set again below trigger_rearm).
   std::uint8_t armed = 0xFF;
   /// The remembered largest leg output of the dominance rule (LearnerParams::dominance_memory),
-  /// in [0, 1]: the largest output of the last step when the memory is off; kept only while
-  /// trigger_dominance is on.
+  /// in [0, 1]; kept only while trigger_dominance and dominance_memory are both on (0 otherwise).
   double remembered_output = 0.0;
   /// Bit i set when leg i's output peaked (above the trigger threshold) one step ago: its
   /// lift-off trigger, reported one step late because a peak is known only once it has passed.

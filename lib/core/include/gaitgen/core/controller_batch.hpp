@@ -434,8 +434,10 @@ class ControllerBatch {
         const V o = Load<V>(&b.outputs[i][l]);
         largest = Select<V>(o > largest, o, largest);
       }
-      largest = RememberedLargest<V>(largest, Load<V>(&b.remembered_output[l]), RememberedDecay<V>(lp.dominance_memory, a, dt));
-      batch_detail::Store<V>(&b.remembered_output[l], largest);
+      if (lp.dominance_memory > 0.0) {
+        largest = RememberedLargest<V>(largest, Load<V>(&b.remembered_output[l]), RememberedDecay<V>(lp.dominance_memory, a, dt));
+        batch_detail::Store<V>(&b.remembered_output[l], largest);
+      }
       const V dominant = lp.trigger_dominance * largest;
       floor = Select<V>(dominant > floor, dominant, floor);
     }
