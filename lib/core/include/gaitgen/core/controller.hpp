@@ -83,7 +83,7 @@ struct LearnerParams {
   /// near 1 (0.94 half a period after the last peak at 8 periods of memory) and the floor near
   /// 0.75–0.8: the shoulder and the low flank maxima no longer trigger, and the memory still
   /// follows the outputs down within a few periods after an event lowers every peak. 8: measured
-  /// 50 of 50 noise runs within 15 periods (worst 4.1); 4 left one at 22.5.
+  /// 50 of 50 noise runs within 15 periods (worst 10.1, robust preset); 4 left one at 22.5.
   double dominance_memory = 0.0;
 };
 

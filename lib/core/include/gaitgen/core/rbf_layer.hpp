@@ -33,8 +33,8 @@ struct RbfLayerParams {
   /// (tripod → wave, 15 of 50 runs within 15; issue 10; SlowCentres.*). h = 12 gives Matsuoka
   /// (a = 0.45) the rate 5.4, about 50% of the way per period, and Van der Pol (a = 0.11 at
   /// ζ = 3) 1.3. Faster still weights the later samples of each pass more (by e^(η·0.063·T) from
-  /// the first to the last), which moves a centre along its arc; at h = 12 the shift is about
-  /// 0.05 rad, within the timing tolerance 0.3 by far.
+  /// the first to the last), which moves a centre along its arc; we estimate about 0.05 rad at
+  /// h = 12 (after the suite's gait switches the timing errors are 0.004–0.06 rad).
   double learning_rate_relative = 0.0;
 };
 
