@@ -195,9 +195,6 @@ scenarios:
     label: zeta 1 -> 3
   preset: robust
   seeds: {first: 1, count: 50}
-  thresholds:
-    expect: fail
-    reason: '49/50 (98%) converged from the start; required: 100%: seed 9 does not reach the tripod within the 500 time units before the first event (it re-converges after both)'
 - name: matsuoka-to-coupled-network-robust
   description: Paper scenario 2. Matsuoka learns alone, then is coupled to four other Matsuoka oscillators; later
     decoupled.
@@ -296,9 +293,6 @@ scenarios:
   seeds: {first: 101, count: 50}
   random_cpg_state: 0.5
   preset: robust
-  thresholds:
-    expect: fail
-    reason: '49/50 (98%) converged from the start; required: 100%: seed 104, two centres on the fast jump of the Van der Pol cycle peak at only 0.6, twice per period, below the remembered dominance floor of about 0.8, so two legs never lift off (issue 10)'
 - name: reach-vdp-wave-robust
   description: Random initialisations of Van der Pol (zeta 3), wave gait.
   cpg: vdp
@@ -307,9 +301,6 @@ scenarios:
   seeds: {first: 101, count: 50}
   random_cpg_state: 0.5
   preset: robust
-  thresholds:
-    expect: fail
-    reason: '49/50 (98%) converged from the start; required: 100%: seed 104, two centres on the fast jump of the Van der Pol cycle peak at only 0.6, twice per period, below the remembered dominance floor of about 0.8, so two legs never lift off (issue 10)'
 - name: reach-coupled-transition-robust
   description: Random initialisations of the coupled Matsuoka network, transition gait.
   cpg: coupled-matsuoka

@@ -164,7 +164,9 @@ TEST(Parameters, ThePresetsDifferWhereTheDocumentationSaysAndNowhereElse) {
       } else if (n == "kappa_relative") {
         EXPECT_EQ(robust, 0.6);
       } else if (n == "learning_rate_relative") {
-        EXPECT_EQ(robust, 12.0);
+        EXPECT_EQ(robust, kind == CpgKind::kVanDerPol ? 36.0 : 12.0);
+      } else if (n == "psi_phase") {
+        EXPECT_EQ(robust, kind == CpgKind::kVanDerPol ? 80.0 : project);
       } else if (n == "dominance_memory") {
         EXPECT_EQ(robust, 8.0);
       } else {

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -305,13 +306,69 @@ TEST(NoiseShoulder, LiftsALegTwicePerPeriodUnlessTheDominanceRemembers) {
   }
 }
 
+/// The smallest per-leg maximum of the outputs over `steps` steps, and the lift-offs per leg.
+struct PeaksAndLiftOffs {
+  double min_peak = 1.0;
+  std::array<int, kLegs> lift_offs{};
+};
+PeaksAndLiftOffs MeasurePeaks(AnyController& c, int steps) {
+  std::array<double, kLegs> peak{};
+  PeaksAndLiftOffs r;
+  for (int k = 0; k < steps; ++k) {
+    StepController(c, kDt);
+    const ControllerSnapshot s = Snapshot(c);
+    for (int i = 0; i < kLegs; ++i) {
+      peak[i] = std::max(peak[i], s.outputs[i]);
+      if (s.triggers & (1u << i)) ++r.lift_offs[i];
+    }
+  }
+  for (double p : peak) r.min_peak = std::min(r.min_peak, p);
+  return r;
+}
+
+TEST(JumpCentres, TwoVanDerPolLegsNeverLiftOffUnlessTheTargetWindowIsNarrow) {
+  // Seed 104 of reach-vdp-transition (robustness/suites/issue10.yaml): two legs' phases fall on
+  // the fast jump of the ζ = 3 relaxation cycle. At ψ_φ = 20 eq. 1 averages the states of about
+  // 0.4 rad of phase, a long curved stretch there, so the centre lies inside the curve and the
+  // output peaks at ≈ 0.60 (gaitgen learn ... --seed 104 --random-cpg-state 0.5 --preset robust
+  // --iterations 80000 --set psi_phase=20 learning_rate_relative=12: min peak 0.604, lift-offs
+  // 1 1 0 0 1 1 per period); dominance_memory's floor ≈ 0.8 rejects both of its peaks. The robust
+  // preset's ψ_φ = 80 on Van der Pol halves the window (min peak 0.886), and h = 36 keeps the share
+  // of the way a centre moves per period (h·a·window) at least what it was.
+  ControllerConfig config = MakeConfig(CpgKind::kVanDerPol, Gait::kTransition, Preset::kRobust);
+  ASSERT_EQ(config.learner.rbf.psi_phase, 80.0);
+  constexpr int kPeriods = 10;
+  constexpr int kPeriodSteps = 911;  // T = 9.11 time units at ζ = 3 (gaitgen learn, seed 104)
+  for (bool narrow : {false, true}) {
+    if (!narrow) {
+      config.learner.rbf.psi_phase = 20.0;
+      config.learner.rbf.learning_rate_relative = 12.0;
+    } else {
+      config = MakeConfig(CpgKind::kVanDerPol, Gait::kTransition, Preset::kRobust);
+    }
+    AnyController c = RandomStart(CpgKind::kVanDerPol, config, 104);
+    for (long k = 0; k < 80000; ++k) StepController(c, kDt);
+    const PeaksAndLiftOffs m = MeasurePeaks(c, kPeriods * kPeriodSteps);
+    int silent_legs = 0;
+    for (int n : m.lift_offs) silent_legs += n == 0 ? 1 : 0;
+    if (!narrow) {
+      EXPECT_LT(m.min_peak, 0.7);  // measured 0.604
+      EXPECT_EQ(silent_legs, 2);   // legs 2 and 3 never lift off
+    } else {
+      EXPECT_GT(m.min_peak, 0.85);  // measured 0.886, above dominance_memory's floor ≈ 0.8
+      for (int n : m.lift_offs) EXPECT_NEAR(n, kPeriods, 1) << "lift-offs in " << kPeriods << " periods";
+    }
+  }
+}
+
 TEST(RobustPreset, HasEveryMechanismOnAndTheOtherPresetsNone) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
     const ControllerConfig r = MakeConfig(kind, Gait::kWave, Preset::kRobust);
     EXPECT_EQ(r.learner.trigger_dominance, 0.8);
     EXPECT_EQ(r.learner.pivot.reanchor_periods, 2.0);
     EXPECT_EQ(r.learner.frequency.kappa_relative, 0.6);
-    EXPECT_EQ(r.learner.rbf.learning_rate_relative, 12.0);
+    EXPECT_EQ(r.learner.rbf.learning_rate_relative, kind == CpgKind::kVanDerPol ? 36.0 : 12.0);
+    EXPECT_EQ(r.learner.rbf.psi_phase, kind == CpgKind::kVanDerPol ? 80.0 : 20.0);
     EXPECT_EQ(r.learner.dominance_memory, 8.0);
     for (Preset p : {Preset::kPaper, Preset::kProject}) {
       const ControllerConfig c = MakeConfig(kind, Gait::kWave, p);

@@ -57,7 +57,7 @@ constexpr std::array<Parameter, 25> kParameters = {{
      "not given", KindValue(10.0, 1.0, 10.0), std::nullopt},
     {{"psi_phase", 0.0, true, kInf, true, "1/rad^2"}, "ψ_φ", "phase-space width of the target signals p_i (eq. 2)",
      "RbfLayerParams::psi_phase", Learner([](LearnerParams& p) -> double& { return p.rbf.psi_phase; }), kNotInPaper,
-     "not given", 20.0, std::nullopt},
+     "not given", 20.0, KindValue(20.0, 80.0, 20.0)},
     {{"learning_rate", 0.0, false, kInf, true, "1/time"}, "", "factor on the Grossberg rule, eq. 1 (1 = as printed)",
      "RbfLayerParams::learning_rate", Learner([](LearnerParams& p) -> double& { return p.rbf.learning_rate; }), 1.0,
      "eq. 1 as printed", 1.0, std::nullopt},
@@ -104,7 +104,7 @@ constexpr std::array<Parameter, 25> kParameters = {{
     {{"learning_rate_relative", 0.0, false, kInf, true, ""}, "h", "eq. 1 at the rate max(learning_rate, h·a); 0 = off",
      "RbfLayerParams::learning_rate_relative",
      Learner([](LearnerParams& p) -> double& { return p.rbf.learning_rate_relative; }), kNotInPaper, "not in the paper",
-     0.0, 12.0},
+     0.0, KindValue(12.0, 36.0, 12.0)},
     {{"dominance_memory", 0.0, false, kInf, true, "periods"}, "", "trigger_dominance compares with the largest output of this many learned periods; 0 = off",
      "LearnerParams::dominance_memory", Learner([](LearnerParams& p) -> double& { return p.dominance_memory; }),
      kNotInPaper, "not in the paper", 0.0, 8.0},
@@ -155,7 +155,9 @@ constexpr bool RegistryIsConsistent() {
     for (double v : {p.project.matsuoka, p.project.vdp, p.project.coupled})
       if (!Inside(p, v)) return false;
     if (p.paper && !Inside(p, *p.paper)) return false;
-    if (p.robust && !Inside(p, *p.robust)) return false;
+    if (p.robust)
+      for (double v : {p.robust->matsuoka, p.robust->vdp, p.robust->coupled})
+        if (!Inside(p, v)) return false;
     for (std::size_t k = 0; k < i; ++k)
       if (kParameters[k].name == p.name) return false;
   }
@@ -230,7 +232,7 @@ double PresetValue(const Parameter& p, Preset preset, CpgKind kind) {
   switch (preset) {
     case Preset::kPaper: return p.paper.value_or(project);
     case Preset::kProject: return project;
-    case Preset::kRobust: return p.robust.value_or(project);
+    case Preset::kRobust: return p.robust ? p.robust->For(kind) : project;
   }
   return project;
 }
@@ -315,13 +317,12 @@ std::string SetFlagHelp() {
 
 namespace {
 
-std::string DefaultText(const Parameter& p) {
+std::string KindValueText(const KindValue& v) {
   std::string s;
-  auto add = [&](const char* kinds, double v) {
+  auto add = [&](const char* kinds, double x) {
     if (!s.empty()) s.append(", ");
-    s.append(ValueText(v)).append(kinds);
+    s.append(ValueText(x)).append(kinds);
   };
-  const KindValue& v = p.project;
   if (v.matsuoka == v.vdp && v.vdp == v.coupled) return ValueText(v.matsuoka);
   if (v.matsuoka == v.coupled) {
     add(" (Matsuoka, coupled)", v.matsuoka);
@@ -350,10 +351,10 @@ std::string ParameterTableMarkdown() {
   for (const Parameter& p : kParameters) {
     const std::string paper =
         p.paper ? ValueText(*p.paper) + " (" + std::string(p.paper_note) + ")" : "— (" + std::string(p.paper_note) + ")";
-    const std::string robust = p.robust ? ValueText(*p.robust) : "as default";
+    const std::string robust = p.robust ? KindValueText(*p.robust) : "as default";
     s.append("| `").append(p.name).append("` | ").append(p.symbol).append(" | ").append(p.doc).append(" | ");
     s.append(KindsText(p)).append(" | ").append(p.unit.empty() ? "—" : p.unit).append(" | ").append(BoundsText(p)).append(" | ");
-    s.append(paper).append(" | ").append(DefaultText(p)).append(" | ").append(robust).append(" | `");
+    s.append(paper).append(" | ").append(KindValueText(p.project)).append(" | ").append(robust).append(" | `");
     s.append(p.field_name).append("` |\n");
   }
   return s;

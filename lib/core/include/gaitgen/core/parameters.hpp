@@ -101,8 +101,8 @@ struct Parameter : ParameterRange {
   std::string_view paper_note;
   /// The project's default (Preset::kProject), per CPG kind.
   KindValue project;
-  /// The robust preset's value where it differs from the project's.
-  std::optional<double> robust;
+  /// The robust preset's value where it differs from the project's, per CPG kind.
+  std::optional<KindValue> robust;
 };
 
 /// Every registered parameter of every kind, in the order messages, JSON and the README list them.
