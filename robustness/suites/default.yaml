@@ -443,7 +443,7 @@ scenarios:
     set: {zeta: 3}
     traced_seeds: 0
     thresholds: {max_reconvergence_periods: 20}
-    variants: [paper, paper-sine, default]
+    variants: [paper, paper-sine, default, robust]
     events:
       - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1"}
       - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3"}

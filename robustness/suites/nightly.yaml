@@ -1843,7 +1843,7 @@ scenarios:
     seeds: {first: 1, count: 10}
     set: {zeta: 3}
     thresholds: {max_reconvergence_periods: 20}
-    variants: [paper, paper-sine, default]
+    variants: [paper, paper-sine, default, robust]
     events:
       - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1"}
       - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3"}
@@ -1868,7 +1868,7 @@ scenarios:
     duration: 60
     seeds: {first: 1, count: 10}
     thresholds: {max_reconvergence_periods: 20}
-    variants: [paper, paper-sine, default]
+    variants: [paper, paper-sine, default, robust]
     events:
       - {at: 20, switch_cpg: coupled-matsuoka, label: "switch to the coupled network"}
       - {at: 40, switch_cpg: matsuoka, label: "back to the lone oscillator"}
