@@ -2,13 +2,19 @@
 // the robust preset's mechanism that removes it (each mechanism alone, the others off):
 //  - a side peak takes a leg's lift-off (trigger_dominance);
 //  - a pivot stranded after Van der Pol ζ 3 → 1 never pulses again (reanchor_periods);
-//  - a fixed κ re-learns a slowly after τ × 0.7 (kappa_relative).
+//  - a fixed κ re-learns a slowly after τ × 0.7 (kappa_relative);
+//  - the centres re-learn slowly after a gait switch on Matsuoka (learning_rate_relative);
+//  - under observation noise a learned output's shoulder lifts its leg a second time
+//    (dominance_memory).
 // "Reaches the gait" is the ConvergenceDetector's definition, as in the robustness suite.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/convergence.hpp"
@@ -189,17 +195,188 @@ TEST(SlowFrequencyLearning, AFixedKappaNeedsMoreThanFifteenPeriodsAfterTauTimes0
   EXPECT_LT(PeriodsToRelearnA(config), 8.0);
 }
 
+/// Periods from a switch tripod → wave (after 300 time units of tripod from the fixed start of
+/// `seed`) until the controller has re-converged (the first check of the held streak), or 1e9.
+double PeriodsToWaveAfterSwitch(const ControllerConfig& config, std::uint64_t seed) {
+  AnyController c = MakeController(CpgKind::kMatsuoka, config, seed);
+  ConvergenceDetector d(GoalTolerances());
+  double t = RunFor(c, d, 0.0, 30000);
+  EXPECT_TRUE(d.converged) << seed;
+  EXPECT_TRUE(SetGait(c, Gait::kWave));
+  const double change = t;
+  d.Restart(t);
+  RunFor(c, d, t, 30000);
+  return d.converged ? (d.converged_since - change) / d.meter.period : 1e9;
+}
+
+// Matsuoka tripod → wave (matsuoka-gait-switch of the suite): the phases re-order within a period
+// or two, but each leg's centre must travel to the state at its new phase, and eq. 1 at the rate
+// 1 moves it only about 13% of the way per Matsuoka period (its target is non-zero for 6% of the
+// cycle). The rate max(1, h·a) with h = 12 (≈ 5.4 on Matsuoka) brings every run back within 8.
+TEST(SlowCentres, MatsuokaGaitSwitchTakesAboutFifteenPeriodsUnlessEq1FollowsA) {
+  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kRobust);
+  // Measured (seeds 1–10): 13.6–18.6 periods at h = 0, 6 of 10 beyond 15; 3.6–4.6 at h = 12.
+  constexpr int kSeeds = 10;
+  constexpr double kGoalPeriods = 15.0;
+  constexpr double kFastPeriods = 8.0;
+  for (double h : {0.0, 12.0}) {
+    config.learner.rbf.learning_rate_relative = h;
+    int within_goal = 0;
+    double worst = 0.0;
+    for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+      const double periods = PeriodsToWaveAfterSwitch(config, seed);
+      within_goal += periods <= kGoalPeriods ? 1 : 0;
+      worst = std::max(worst, periods);
+    }
+    if (h == 0.0) {
+      EXPECT_LE(within_goal, kSeeds / 2);
+      EXPECT_GT(worst, kGoalPeriods);
+    } else {
+      EXPECT_EQ(within_goal, kSeeds);
+      EXPECT_LT(worst, kFastPeriods);
+    }
+  }
+}
+
+/// The local maxima of leg 0's output over `steps` noise-free steps of `c`.
+std::vector<double> LocalMaximaOfLeg0(AnyController& c, int steps) {
+  std::vector<double> maxima;
+  double before = Snapshot(c).outputs[0], last = before;
+  for (int k = 0; k < steps; ++k) {
+    StepController(c, kDt);
+    const double now = Snapshot(c).outputs[0];
+    if (last > before && last >= now) maxima.push_back(last);
+    before = last;
+    last = now;
+  }
+  return maxima;
+}
+
+/// Lift-offs that came less than half a period after the same leg's previous one (the detector's
+/// extra_lift_offs) in 600 time units under observation noise σ = 0.02, after 300 time units of
+/// learning the Matsuoka tripod from the fixed start of `seed`.
+long ExtraLiftOffsUnderNoise(const ControllerConfig& config, std::uint64_t seed) {
+  AnyController c = MakeController(CpgKind::kMatsuoka, config, seed);
+  ConvergenceDetector d(GoalTolerances());
+  double t = RunFor(c, d, 0.0, 30000);
+  EXPECT_TRUE(d.converged) << seed;
+  d.Restart(t);
+  Rng rng(seed * 7919 + 1);
+  long extra = 0;
+  for (int k = 0; k < 60000; ++k) {
+    CpgVector offset = CpgVector::Zero();
+    for (int i = 0; i < DimensionOf(c); ++i) offset[i] = 0.02 * rng.Normal();
+    StepController(c, kDt, offset);
+    t += kDt;
+    if (d.Update(Snapshot(c), LearnerParamsOf(c).gait, t, kDt)) extra += d.last.extra_lift_offs;
+  }
+  return extra;
+}
+
+// matsuoka-kick-and-noise's noise event: the cycle passes a learned Matsuoka centre a second time
+// half a period after its peak, and the output has a shoulder there below the trigger floor 0.5
+// while no other leg is near its own peak. Noise σ = 0.02 moves the output by about ±0.05 there:
+// the shoulder crosses the floor (the output fell below the re-arm level 0.25 in between) and the
+// leg lifts off twice per period. The dominance rule of one step cannot see it (every output is
+// low then); remembering the largest output over 8 learned periods raises the floor to ≈ 0.75.
+TEST(NoiseShoulder, LiftsALegTwicePerPeriodUnlessTheDominanceRemembers) {
+  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kRobust);
+  config.learner.dominance_memory = 0.0;
+  {
+    // The shoulder, noise-free after learning (seed 4): the peak ≈ 1 and a second maximum that
+    // the floor 0.5 rejects only by a small margin (measured 0.436).
+    AnyController c = MakeController(CpgKind::kMatsuoka, config, 4);
+    for (int k = 0; k < 30000; ++k) StepController(c, kDt);
+    std::vector<double> maxima = LocalMaximaOfLeg0(c, 222);  // one period, T = 2.22
+    std::sort(maxima.begin(), maxima.end());
+    ASSERT_GE(maxima.size(), 2u);
+    EXPECT_GT(maxima.back(), 0.95);
+    EXPECT_GT(maxima[maxima.size() - 2], 0.35);
+    EXPECT_LT(maxima[maxima.size() - 2], config.learner.trigger_threshold);
+  }
+  // Seeds 4, 8 and 10 (measured: 262, 131 and 266 of 270 checks had extra lift-offs without the
+  // memory; none with it).
+  for (double memory : {0.0, 8.0}) {
+    config.learner.dominance_memory = memory;
+    for (std::uint64_t seed : {4u, 8u, 10u}) {
+      const long extra = ExtraLiftOffsUnderNoise(config, seed);
+      if (memory == 0.0) EXPECT_GT(extra, 100) << seed;
+      else EXPECT_EQ(extra, 0) << seed;
+    }
+  }
+}
+
+/// The smallest per-leg maximum of the outputs over `steps` steps, and the lift-offs per leg.
+struct PeaksAndLiftOffs {
+  double min_peak = 1.0;
+  std::array<int, kLegs> lift_offs{};
+};
+PeaksAndLiftOffs MeasurePeaks(AnyController& c, int steps) {
+  std::array<double, kLegs> peak{};
+  PeaksAndLiftOffs r;
+  for (int k = 0; k < steps; ++k) {
+    StepController(c, kDt);
+    const ControllerSnapshot s = Snapshot(c);
+    for (int i = 0; i < kLegs; ++i) {
+      peak[i] = std::max(peak[i], s.outputs[i]);
+      if (s.triggers & (1u << i)) ++r.lift_offs[i];
+    }
+  }
+  for (double p : peak) r.min_peak = std::min(r.min_peak, p);
+  return r;
+}
+
+TEST(JumpCentres, TwoVanDerPolLegsNeverLiftOffUnlessTheTargetWindowIsNarrow) {
+  // Seed 104 of reach-vdp-transition (robustness/suites/issue10.yaml): two legs' phases fall on
+  // the fast jump of the ζ = 3 relaxation cycle. At ψ_φ = 20 eq. 1 averages the states of about
+  // 0.4 rad of phase, a long curved stretch there, so the centre lies inside the curve and the
+  // output peaks at ≈ 0.60 (gaitgen learn ... --seed 104 --random-cpg-state 0.5 --preset robust
+  // --iterations 80000 --set psi_phase=20 learning_rate_relative=12: min peak 0.604, lift-offs
+  // 1 1 0 0 1 1 per period); dominance_memory's floor ≈ 0.8 rejects both of its peaks. The robust
+  // preset's ψ_φ = 80 on Van der Pol halves the window (min peak 0.886), and h = 36 keeps the share
+  // of the way a centre moves per period (h·a·window) at least what it was.
+  ControllerConfig config = MakeConfig(CpgKind::kVanDerPol, Gait::kTransition, Preset::kRobust);
+  ASSERT_EQ(config.learner.rbf.psi_phase, 80.0);
+  constexpr int kPeriods = 10;
+  constexpr int kPeriodSteps = 911;  // T = 9.11 time units at ζ = 3 (gaitgen learn, seed 104)
+  for (bool narrow : {false, true}) {
+    if (!narrow) {
+      config.learner.rbf.psi_phase = 20.0;
+      config.learner.rbf.learning_rate_relative = 12.0;
+    } else {
+      config = MakeConfig(CpgKind::kVanDerPol, Gait::kTransition, Preset::kRobust);
+    }
+    AnyController c = RandomStart(CpgKind::kVanDerPol, config, 104);
+    for (long k = 0; k < 80000; ++k) StepController(c, kDt);
+    const PeaksAndLiftOffs m = MeasurePeaks(c, kPeriods * kPeriodSteps);
+    int silent_legs = 0;
+    for (int n : m.lift_offs) silent_legs += n == 0 ? 1 : 0;
+    if (!narrow) {
+      EXPECT_LT(m.min_peak, 0.7);  // measured 0.604
+      EXPECT_EQ(silent_legs, 2);   // legs 2 and 3 never lift off
+    } else {
+      EXPECT_GT(m.min_peak, 0.85);  // measured 0.886, above dominance_memory's floor ≈ 0.8
+      for (int n : m.lift_offs) EXPECT_NEAR(n, kPeriods, 1) << "lift-offs in " << kPeriods << " periods";
+    }
+  }
+}
+
 TEST(RobustPreset, HasEveryMechanismOnAndTheOtherPresetsNone) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
     const ControllerConfig r = MakeConfig(kind, Gait::kWave, Preset::kRobust);
     EXPECT_EQ(r.learner.trigger_dominance, 0.8);
     EXPECT_EQ(r.learner.pivot.reanchor_periods, 2.0);
-    EXPECT_EQ(r.learner.frequency.kappa_relative, 0.5);
+    EXPECT_EQ(r.learner.frequency.kappa_relative, 0.6);
+    EXPECT_EQ(r.learner.rbf.learning_rate_relative, kind == CpgKind::kVanDerPol ? 36.0 : 12.0);
+    EXPECT_EQ(r.learner.rbf.psi_phase, kind == CpgKind::kVanDerPol ? 80.0 : 20.0);
+    EXPECT_EQ(r.learner.dominance_memory, 8.0);
     for (Preset p : {Preset::kPaper, Preset::kProject}) {
       const ControllerConfig c = MakeConfig(kind, Gait::kWave, p);
       EXPECT_EQ(c.learner.trigger_dominance, 0.0);
       EXPECT_EQ(c.learner.pivot.reanchor_periods, 0.0);
       EXPECT_EQ(c.learner.frequency.kappa_relative, 0.0);
+      EXPECT_EQ(c.learner.rbf.learning_rate_relative, 0.0);
+      EXPECT_EQ(c.learner.dominance_memory, 0.0);
     }
   }
   EXPECT_EQ(ParsePreset("robust"), Preset::kRobust);

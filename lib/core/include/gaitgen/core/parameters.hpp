@@ -36,7 +36,8 @@ enum class Preset {
   /// where the paper is silent (docs/choices.md gives the reason for each).
   kProject,
   /// kProject plus the mechanisms that keep the gait (trigger_dominance 0.8, reanchor_periods 2,
-  /// kappa_relative 0.5; docs/choices.md, "The robust preset").
+  /// kappa_relative 0.6, learning_rate_relative 12, dominance_memory 8; on Van der Pol psi_phase 80
+  /// and learning_rate_relative 36; docs/choices.md, "The robust preset").
   kRobust,
 };
 
@@ -100,8 +101,8 @@ struct Parameter : ParameterRange {
   std::string_view paper_note;
   /// The project's default (Preset::kProject), per CPG kind.
   KindValue project;
-  /// The robust preset's value where it differs from the project's.
-  std::optional<double> robust;
+  /// The robust preset's value where it differs from the project's, per CPG kind.
+  std::optional<KindValue> robust;
 };
 
 /// Every registered parameter of every kind, in the order messages, JSON and the README list them.
