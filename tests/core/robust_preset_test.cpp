@@ -88,7 +88,7 @@ TEST(SidePeak, TakesTheLiftOffOfARandomMatsuokaStartUnlessTheWinningNeuronTrigge
       t += kDt;
       const ControllerSnapshot s = Snapshot(c);
       d.Update(s, config.learner.gait, t, kDt);
-      if (s.triggers & 1u) {
+      if ((s.triggers & 1u) != 0) {
         own_at_trigger = before.outputs[0];  // the trigger reports the last step's peak
         for (int i = 1; i < kLegs; ++i) other_at_trigger = std::max(other_at_trigger, before.outputs[i]);
       }
@@ -319,7 +319,7 @@ PeaksAndLiftOffs MeasurePeaks(AnyController& c, int steps) {
     const ControllerSnapshot s = Snapshot(c);
     for (int i = 0; i < kLegs; ++i) {
       peak[i] = std::max(peak[i], s.outputs[i]);
-      if (s.triggers & (1u << i)) ++r.lift_offs[i];
+      if ((s.triggers & (1u << i)) != 0) ++r.lift_offs[i];
     }
   }
   for (double p : peak) r.min_peak = std::min(r.min_peak, p);
