@@ -21,10 +21,12 @@ Eigen::Matrix3d ToEigen3(const btQuaternion& q) {
 
 }  // namespace
 
-JointResponse::JointResponse(const btMultiBody& body, bool dense) : body_(body), n_(body.getNumDofs() + 6), by_groups_(!dense) {
+// llt_ is sized in the initialiser list, not move-assigned: Eigen 3.4's LLT leaves its `m_info`
+// unset until the first compute, and a move copies that unset value (UBSan: an invalid enum load).
+JointResponse::JointResponse(const btMultiBody& body, bool dense)
+    : body_(body), n_(body.getNumDofs() + 6), llt_(n_), by_groups_(!dense) {
   mass_.setZero(n_, n_);
   inverse_.setZero(n_, n_);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(n_);
   const auto bodies = static_cast<std::size_t>(body.getNumLinks()) + 1;
   rotation_.resize(bodies);
   com_.resize(bodies);
