@@ -37,7 +37,8 @@ endif()
 # libFuzzer targets for the scenario parser and the results.json reader that `merge` and the
 # report use (clang only; see fuzz/run-fuzz.sh).
 if(GAITGEN_BUILD_FUZZERS)
-  add_executable(robustness_results_fuzzer fuzz/results_fuzzer.cpp src/results_schema.cpp src/report.cpp src/checks.cpp src/replay.cpp)
+  add_executable(robustness_results_fuzzer fuzz/results_fuzzer.cpp src/results_schema.cpp src/report.cpp src/checks.cpp src/replay.cpp
+                                         src/statistics.cpp)
   target_include_directories(robustness_results_fuzzer PRIVATE include)
   target_link_libraries(robustness_results_fuzzer PRIVATE gaitgen::io fmt::fmt)
   target_compile_options(robustness_results_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
