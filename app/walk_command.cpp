@@ -153,12 +153,16 @@ void PrintWalkSummary(std::FILE* out, const WalkOptions& o, const WalkPlan& plan
              m.icr_violations.contralateral, m.icr_violations.ipsilateral, m.icr_violations.order, m.cycles_counted,
              m.transient_s);
   fmt::print(out, "  triggers         {}\n", m.triggers);
-  if (lost != 0 || config.adapt != world::LegAdapt::kOff)
-    fmt::print(out,
-               "  legs             adapt {}, load mask {:#04x} at the end, {} dropped ({} false); stability margin min {:.3f} m, "
-               "positive {:.1f}% of the steps\n",
-               o.adapt, m.load_mask, m.legs_dropped, m.false_drops, m.stability_margin_min_m,
-               100.0 * m.stability_positive_fraction);
+  if (lost != 0 || config.adapt != world::LegAdapt::kOff) {
+    // The margin is measured after the transient, as the other gait measures: a shorter walk has none.
+    const std::string margin =
+        std::isnan(m.stability_margin_min_m)
+            ? fmt::format("stability margin not measured (the walk ended within the {:.1f} s transient)", m.transient_s)
+            : fmt::format("stability margin min {:.3f} m, positive {:.1f}% of the steps", m.stability_margin_min_m,
+                          100.0 * m.stability_positive_fraction);
+    fmt::print(out, "  legs             adapt {}, load mask {:#04x} at the end, {} dropped ({} false); {}\n", o.adapt,
+               m.load_mask, m.legs_dropped, m.false_drops, margin);
+  }
   fmt::print(out, "  cost of transport {:.3f} ({:.2f} J)\n", m.cost_of_transport, m.energy_J);
   fmt::print(out, "  simulated {:.2f} s in {:.3f} s wall ({:.0f}x real time)\n", m.sim_time_s, m.wall_time_s,
              m.wall_time_s > 0.0 ? m.sim_time_s / m.wall_time_s : 0.0);
