@@ -134,6 +134,49 @@ TEST(Checks, NoFallFailsOnOneFallAndTheSpeedMarkTurnsXpassWhenMet) {
   EXPECT_FALSE(met.Passed());
 }
 
+ResultsBuilder CyclesLostResults(const std::vector<double>& cycles_lost, bool expected_to_fail = false) {
+  ResultsBuilder b;
+  io::Json& sc = b.Scenario("switch", {"tripod -> wave"});
+  sc["mode"] = "world";
+  io::Json& ev = sc["events"][0];
+  ev["kind"] = "gait";
+  ev["cycles_lost"] = {{"max", 1.0}};
+  if (expected_to_fail) {
+    ev["cycles_lost"]["expect"] = "fail";
+    ev["cycles_lost"]["reason"] = "measured: median 3 cycles";
+  }
+  for (double c : cycles_lost) {
+    FakeRun r;
+    r.converged = true;
+    r.events.emplace_back(true, 3.0);
+    b.Run("switch", r);
+    b.doc()["runs"].back()["events"][0]["cycles_lost"] = std::isnan(c) ? io::Json(nullptr) : io::Json(c);
+  }
+  return b;
+}
+
+TEST(Checks, CyclesLostIsJudgedOnTheMedianAndARunWithoutAFigureCountsAsUnbounded) {
+  const std::string name = CyclesLostCheckName(0, "tripod -> wave");
+  EXPECT_EQ(name, "cycles lost after event 1 (tripod -> wave)");
+  // The median of 0.2, 1.0, 7 is 1.0: at most 1 passes, whatever the worst run lost.
+  const Evaluation met = EvaluateChecks(CyclesLostResults({0.2, 7.0, 1.0}).doc());
+  const Check& c = Get(met, "switch", name);
+  EXPECT_EQ(c.outcome, Outcome::kPass);
+  EXPECT_EQ(c.reason,
+            "median 1.00 gait cycles lost against the target walk over 3 runs (range 0.20 to 7.00); required: at most 1");
+  EXPECT_EQ(Get(EvaluateChecks(CyclesLostResults({1.2, 1.1, 0.5}).doc()), "switch", name).outcome, Outcome::kFail);
+  // Two runs without a figure (their target walk ended no cycle) push the median past the limit.
+  const Evaluation missing = EvaluateChecks(CyclesLostResults({0.5, std::nan(""), std::nan("")}).doc());
+  const Check& m = Get(missing, "switch", name);
+  EXPECT_EQ(m.outcome, Outcome::kFail);
+  EXPECT_EQ(m.reason,
+            "median n/a gait cycles lost against the target walk over 3 runs, 2 without a figure (range 0.50 to n/a); "
+            "required: at most 1");
+  // Its own mark: XFAIL while it misses, XPASS once met.
+  EXPECT_EQ(Get(EvaluateChecks(CyclesLostResults({3.0, 2.0}, true).doc()), "switch", name).outcome, Outcome::kXfail);
+  EXPECT_EQ(Get(EvaluateChecks(CyclesLostResults({0.3, 0.2}, true).doc()), "switch", name).outcome, Outcome::kXpass);
+}
+
 TEST(Checks, ConvergenceExpectationLivesOnTheThresholds) {
   ResultsBuilder b;
   io::Json& sc = b.Scenario("reach", {});

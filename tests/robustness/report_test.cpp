@@ -69,6 +69,21 @@ TEST(Report, VerdictsFollowTheThresholds) {
   // The suite's wall time and runs per second, in the header of both reports.
   EXPECT_NE(md.find(WallTimeText(j)), std::string::npos) << md.substr(0, 400);
   EXPECT_NE(ReadText(d / "report.html").find(WallTimeText(j)), std::string::npos);
+  if (!HaveWorld()) return;
+  // The world events table ends with the cycles lost against the target walk (for a push, the
+  // control) and the falls: the run's own figure, as results.json has it.
+  const auto world = md.find("## World events against the paired control run");
+  ASSERT_NE(world, std::string::npos) << md;
+  EXPECT_NE(md.find("| Cycles lost vs target walk | Falls |", world), std::string::npos);
+  for (const io::Json& r : j["runs"])
+    if (r["scenario"] == "walk") {
+      const double lost = r["events"][0]["cycles_lost"].get<double>();
+      const auto row = md.find("| walk |", world);
+      ASSERT_NE(row, std::string::npos);
+      const std::string line = md.substr(row, md.find('\n', row) - row);
+      EXPECT_NE(line.find(fmt::format("| {:.3g} | 0 |", lost)), std::string::npos)
+          << line << " " << lost;  // 3 digits, as the report
+    }
 }
 
 TEST(Report, WallTimeGivesRunsPerSecond) {

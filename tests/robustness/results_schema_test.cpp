@@ -93,6 +93,8 @@ INSTANTIATE_TEST_SUITE_P(
         // Leg loss (typed when present; results written before them have none).
         Tamper{"adapt_unknown", [](io::Json& j) { j["suite"]["scenarios"][0]["adapt"] = "sometimes"; },
                "suite.scenarios[0].adapt: expected one of"},
+        Tamper{"cycles_lost_max", [](io::Json& j) { j["suite"]["scenarios"][0]["events"][0]["cycles_lost"] = {{"max", -2}}; },
+               "suite.scenarios[0].events[0].cycles_lost.max: expected a number in [0, 1000]"},
         Tamper{"speed_target_cycles",
                [](io::Json& j) { j["suite"]["scenarios"][0]["events"][0]["speed_target"] = {{"fraction", 0.6}, {"cycles", 0}}; },
                "suite.scenarios[0].events[0].speed_target.cycles: expected an integer in [1, 1000]"},

@@ -184,10 +184,12 @@ TEST(RunScenario, IcrViolationsAreSplitIntoTransientRecoveryAndConvergedGait) {
   EXPECT_TRUE(j["events"][0]["icr_recovery"].contains("per_cycle"));
 }
 
-#ifdef GAITGEN_HAVE_WORLD
+// World runs (skipped in a build without the world; HaveWorld() is the library's, since the
+// library's own GAITGEN_HAVE_WORLD definition is private to it).
 /// A world run with events is paired with a control run: the same seed and learned start, no
 /// events. An event that changes nothing (κ set to its own value) loses exactly nothing.
 TEST(RunScenario, WorldRunsArePairedWithAControlRunOfTheSameStart) {
+  if (!HaveWorld()) GTEST_SKIP() << "built without the world";
   const double kappa = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject).learner.frequency.kappa;
   const Scenario sc =
       Parse(fmt::format("suite: t\nscenarios:\n  - {{name: a, cpg: matsuoka, mode: world, duration: 20, "
@@ -201,6 +203,9 @@ TEST(RunScenario, WorldRunsArePairedWithAControlRunOfTheSameStart) {
   EXPECT_GT(e.control_distance_m, 0.5);
   EXPECT_EQ(e.distance_lost_m, 0.0);
   EXPECT_EQ(e.distance_lost_percent, 0.0);
+  // κ set to its own value keeps the setting: the event's target walk is the control itself.
+  EXPECT_EQ(e.target_distance_m, e.control_distance_m);
+  EXPECT_EQ(e.cycles_lost, 0.0);
   EXPECT_GT(e.speed_before_mps, 0.05);
   EXPECT_NEAR(e.speed_after_mps, e.distance_after_m / 10.0, 1e-9);
   EXPECT_FALSE(e.fell_after);
@@ -213,6 +218,7 @@ TEST(RunScenario, WorldRunsArePairedWithAControlRunOfTheSameStart) {
 /// per physics step (it reads the OR of the controller's trigger bits over each physics step): the
 /// learned walk converges, with every leg's lift-off timed (a missed leg makes the timing NaN).
 TEST(RunScenario, WorldDetectorSeesEveryLiftOffWithSeveralControllerStepsPerPhysicsStep) {
+  if (!HaveWorld()) GTEST_SKIP() << "built without the world";
   const Scenario sc = Parse("suite: t\nscenarios:\n  - {name: a, cpg: vdp, mode: world, duration: 15}\n");
   const RunResult r = RunScenario(sc, 1, 0, "", "");
   ASSERT_EQ(r.status, "ok") << r.reason;
@@ -225,6 +231,7 @@ TEST(RunScenario, WorldDetectorSeesEveryLiftOffWithSeveralControllerStepsPerPhys
 /// A CPG event in the world reaches the walking robot: τ × 0.7 mid-walk speeds the rhythm up, the
 /// controller re-converges on it, and the run walks a different distance from its control.
 TEST(RunScenario, WorldCpgEventIsMeasuredAgainstTheControl) {
+  if (!HaveWorld()) GTEST_SKIP() << "built without the world";
   const Scenario sc = Parse(
       "suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, mode: world, duration: 40, "
       "events: [{at: 15, scale: {tau1: 0.7, tau2: 0.7}}]}\n");
@@ -239,7 +246,44 @@ TEST(RunScenario, WorldCpgEventIsMeasuredAgainstTheControl) {
   EXPECT_NEAR(e.distance_lost_percent, 100.0 * e.distance_lost_m / e.control_distance_m, 1e-9);
   ExpectStretchesAddUp(r);
 }
-#endif
+
+/// An event that changes the setting is judged against a walk that learned the new setting:
+/// after tripod → wave the target walk is a wave walk, slower than the control's tripod (about
+/// 1.3 m against 2.1 m in 20 s, measured), so the new gait's own pace is not counted as lost; the
+/// switch back restores the run's own setting, so its target walk is the control. With τ × 0.7
+/// and back (1/0.7 is not exactly its inverse in doubles) the second target is the control too.
+TEST(RunScenario, WorldSettingEventsAreJudgedAgainstAWalkOfTheNewSetting) {
+  if (!HaveWorld()) GTEST_SKIP() << "built without the world";
+  const Suite s = ParseSuite(R"(suite: t
+scenarios:
+  - name: gait
+    cpg: matsuoka
+    mode: world
+    duration: 45
+    events: [{at: 15, gait: wave}, {at: 30, gait: tripod}]
+  - name: tau
+    cpg: matsuoka
+    mode: world
+    duration: 45
+    events: [{at: 15, scale: {tau1: 0.7, tau2: 0.7}}, {at: 30, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}}]
+)",
+                             "t.yaml");
+  const RunResult g = RunScenario(s.scenarios[0], 1, 0, "", "");
+  ASSERT_EQ(g.status, "ok") << g.reason;
+  const EventResult& wave = g.events[0];
+  EXPECT_LT(wave.target_distance_m, 0.8 * wave.control_distance_m);
+  EXPECT_GT(wave.target_cycles, 10.0);
+  EXPECT_NEAR(wave.cycles_lost, (wave.target_distance_m - wave.distance_after_m) / (wave.target_distance_m / wave.target_cycles),
+              1e-12);
+  EXPECT_EQ(g.events[1].target_distance_m, g.events[1].control_distance_m);
+  const RunResult t = RunScenario(s.scenarios[1], 1, 0, "", "");
+  ASSERT_EQ(t.status, "ok") << t.reason;
+  // τ × 0.7: a faster rhythm, 1/0.7 as many gait cycles in the window as the control walks.
+  const EventResult& fast = t.events[0];
+  EXPECT_GT(fast.target_distance_m, 1.2 * fast.control_distance_m);
+  EXPECT_NEAR(fast.target_cycles, 15.0 / (0.7 * 1.1), 2.0);
+  EXPECT_EQ(t.events[1].target_distance_m, t.events[1].control_distance_m);
+}
 
 }  // namespace
 }  // namespace gaitgen::robustness

@@ -193,6 +193,20 @@ INSTANTIATE_TEST_SUITE_P(
                 "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
                 "      - {at: 5, disable_leg: 4, speed_target: {expect: fail}}\n",
                 "events[0].speed_target.reason: missing"},
+        BadCase{"cycles_lost_controller_only",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    duration: 10\n    events:\n"
+                "      - {at: 5, gait: wave, cycles_lost: {max: 1}}\n",
+                "bad.yaml:7: scenarios[0](a).events[0].cycles_lost: is a world target; this scenario runs the controller "
+                "alone (set mode: world)"},
+        BadCase{"cycles_lost_negative",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
+                "      - {at: 5, gait: wave, cycles_lost: {max: -1}}\n",
+                "bad.yaml:8: scenarios[0](a).events[0].cycles_lost.max: -1 is out of range (expected gait cycles of the "
+                "target walk in [0, 1000])"},
+        BadCase{"cycles_lost_unknown_key",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
+                "      - {at: 5, gait: wave, cycles_lost: {median: 1}}\n",
+                "events[0].cycles_lost.median: unknown field"},
         BadCase{"no_fall_controller_only",
                 "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    duration: 10\n    events:\n"
                 "      - {at: 5, gait: wave, no_fall: true}\n",
@@ -286,10 +300,47 @@ INSTANTIATE_TEST_SUITE_P(
                 "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper]\n    variant_expect:\n      paper: "
                 "{divergence: {expect: fail, reason: r}}\n",
                 "scenarios[0](a).variant_expect.paper.divergence: unknown field (expected one of: convergence, events)"},
+        BadCase{"mark_on_a_target_the_event_lacks",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    mode: world\n    duration: 10\n    variants: [default, "
+                "robust]\n    events:\n      - {at: 5, set: {zeta: 1}}\n    variant_expect:\n      default: {events: {1: "
+                "{cycles_lost: {expect: fail, reason: r}}}}\n",
+                "bad.yaml:11: scenarios[0](a).variant_expect.default.events.1.cycles_lost: event 1 has no cycles_lost target "
+                "to mark"},
         BadCase{"expanded_name_clash",
                 "suite: x\nscenarios:\n  - {name: a.paper, cpg: vdp}\n  - {name: a, cpg: vdp, variants: [paper]}\n",
                 "bad.yaml:4: scenarios[1].variants: 'a.paper' (scenario 'a' with variant 'paper') is used twice"}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
+
+/// A world event's cycles-lost target, and a variant's mark on it alone: the re-convergence check
+/// of that event keeps expecting a pass.
+TEST(ParseSuite, CyclesLostTargetsAndTheirPerVariantMarks) {
+  const Suite s = ParseSuite(R"(suite: x
+scenarios:
+  - name: switch
+    cpg: matsuoka
+    mode: world
+    duration: 60
+    variants: [default, robust]
+    events:
+      - {at: 20, gait: wave, cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, gait: tripod, cycles_lost: {max: 2.5}}
+    variant_expect:
+      default:
+        events: {1: {cycles_lost: {expect: fail, reason: "median 5.5 cycles lost"}}}
+)",
+                             "ok.yaml");
+  ASSERT_EQ(s.scenarios.size(), 2u);
+  const Event& marked = s.scenarios[0].events[0];
+  EXPECT_TRUE(marked.cycles_lost.set);
+  EXPECT_EQ(marked.cycles_lost.max, 1.0);
+  EXPECT_TRUE(marked.cycles_lost.expect.fail);
+  EXPECT_EQ(marked.cycles_lost.expect.reason, "median 5.5 cycles lost");
+  EXPECT_FALSE(marked.expect.fail);
+  EXPECT_FALSE(marked.no_fall.expect.fail);
+  EXPECT_EQ(s.scenarios[0].events[1].cycles_lost.max, 2.5);
+  EXPECT_FALSE(s.scenarios[1].events[0].cycles_lost.expect.fail);
+  EXPECT_FALSE(s.scenarios[0].events[1].cycles_lost.expect.fail);
+}
 
 TEST(ParseSuite, VariantsMakeOneScenarioPerVariantWithItsOwnExpectations) {
   const Suite s = ParseSuite(R"(suite: x

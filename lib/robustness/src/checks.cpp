@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 
+#include "gaitgen/robustness/statistics.hpp"
 #include "results_fields.hpp"
 
 namespace gaitgen::robustness {
@@ -34,6 +35,10 @@ std::string SpeedCheckName(int event_index, const std::string& label) {
 
 std::string FallCheckName(int event_index, const std::string& label) {
   return fmt::format("no fall after event {} ({})", event_index + 1, label);
+}
+
+std::string CyclesLostCheckName(int event_index, const std::string& label) {
+  return fmt::format("cycles lost after event {} ({})", event_index + 1, label);
 }
 
 io::Json ToJson(const Expectation& e) {
@@ -71,7 +76,7 @@ io::Json Definition(const io::Json& sc) {
       if (e.is_object())
         for (const char* k : {"label", "line", "expect", "reason"}) {
           e.erase(k);
-          for (const char* t : {"speed_target", "no_fall"})
+          for (const char* t : {"speed_target", "no_fall", "cycles_lost"})
             if (e.contains(t) && e[t].is_object()) e[t].erase(k);
         }
   return d;
@@ -129,6 +134,13 @@ EventSample ReadEventSample(const fields::Reader& r, const io::Json& event, cons
     e.no_fall.set = true;
     e.no_fall.expect = ReadExpectation(r, r.At(event, "no_fall", ew), ew + ".no_fall");
   }
+  if (event.contains("cycles_lost")) {
+    const io::Json& target = r.At(event, "cycles_lost", ew);
+    const std::string cw = ew + ".cycles_lost";
+    e.cycles_lost_target.set = true;
+    e.cycles_lost_target.max = r.Number(target, "max", cw);
+    e.cycles_lost_target.expect = ReadExpectation(r, target, cw);
+  }
   return e;
 }
 
@@ -170,6 +182,7 @@ void AddEventRun(const fields::Reader& r, const io::Json& event, const std::stri
   if (std::isfinite(lost)) e.distance_lost.push_back(lost);
   if (e.speed_target.set) e.speed_fractions.push_back(r.OptionalNumber(event, "speed_fraction", ew));
   if (e.no_fall.set && event.contains("fell_after") && r.Bool(event, "fell_after", ew)) ++e.fell;
+  if (e.cycles_lost_target.set) e.cycles_lost.push_back(r.OptionalNumber(event, "cycles_lost", ew));
 }
 
 /// Adds run `run` (field `where`) to its scenario's sample `s`.
@@ -248,7 +261,38 @@ void PendingChecks(const ScenarioSample& s, Evaluation& ev) {
     if (s.events[k].no_fall.set)
       ev.checks.push_back(
           {s.name, FallCheckName(index, label), index, Outcome::kPending, "no runs of this scenario in these results"});
+    if (s.events[k].cycles_lost_target.set)
+      ev.checks.push_back(
+          {s.name, CyclesLostCheckName(index, label), index, Outcome::kPending, "no runs of this scenario in these results"});
   }
+}
+
+/// The cycles-lost check of event `index` (sample `e`) of scenario `s`: the median over the runs
+/// that reached it, a run without a figure counted as an unbounded loss.
+void CyclesLostCheck(const ScenarioSample& s, int index, const EventSample& e, Evaluation& ev) {
+  std::vector<double> v = e.cycles_lost;
+  int missing = 0;
+  for (double& x : v)
+    if (!std::isfinite(x)) {
+      x = std::numeric_limits<double>::infinity();
+      ++missing;
+    }
+  const double median = stats::Median(v);
+  const std::string m =
+      fmt::format("median {} gait cycles lost against the target walk over {} run{}{} (range {}); required: at most {:g}",
+                  std::isfinite(median) ? fmt::format("{:.2f}", median) : std::string("n/a"), v.size(), v.size() == 1 ? "" : "s",
+                  missing > 0 ? fmt::format(", {} without a figure", missing) : std::string(),
+                  v.empty() ? std::string("n/a")
+                            : fmt::format("{:.2f} to {}", *std::min_element(v.begin(), v.end()),
+                                          std::isfinite(*std::max_element(v.begin(), v.end()))
+                                              ? fmt::format("{:.2f}", *std::max_element(v.begin(), v.end()))
+                                              : std::string("n/a")),
+                  e.cycles_lost_target.max);
+  const std::string name = CyclesLostCheckName(index, e.label);
+  if (ev.partial) ev.checks.push_back({s.name, name, index, Outcome::kPending, m + " in this shard (decided when merged)"});
+  else
+    ev.checks.push_back(Decide(s.name, name, index, e.reached > 0 && !v.empty() && median <= e.cycles_lost_target.max,
+                               e.cycles_lost_target.expect, m));
 }
 
 /// The checks of event `index` of scenario `s`: re-convergence, and its world targets.
@@ -291,6 +335,7 @@ void EventChecks(const ScenarioSample& s, int index, Evaluation& ev) {
       ev.checks.push_back(
           Decide(s.name, FallCheckName(index, e.label), index, e.reached > 0 && e.fell == 0, e.no_fall.expect, m));
   }
+  if (e.cycles_lost_target.set) CyclesLostCheck(s, index, e, ev);
 }
 
 /// The checks of scenario `s`, which has runs: runs completed, divergence, convergence, then each event's.

@@ -57,6 +57,7 @@ struct EventStats {
   long icr_recovery = 0, cycles_recovery = 0, icr_reconverged = 0, cycles_reconverged = 0;
   std::vector<double> distance_before, distance_after;                                  // world runs, m
   std::vector<double> speed_before, speed_after, distance_lost, distance_lost_percent;  // world runs
+  std::vector<double> cycles_lost;  // world runs: gait cycles lost against the event's target walk
   // Errors of the last convergence check of each reached run's window (frequency |aT - 1|, timing rad).
   std::vector<double> frequency_after, timing_after;
   int falls = 0;
@@ -130,6 +131,7 @@ void AddEventRun(const io::Json& e, EventStats& es) {
     if (e.contains(key) && e[key].is_number()) v.push_back(Num(e[key]));
   };
   keep("speed_fraction", es.speed_fraction);
+  keep("cycles_lost", es.cycles_lost);
   keep("transition_speed_fraction", es.transition_fraction);
   keep("margin_min_after_m", es.margin_min);
   keep("margin_positive_after", es.margin_positive);
@@ -309,7 +311,10 @@ constexpr const char* kTimeNote =
     "and cycle; order is judged at each cycle end). Stretches: learning transient (start → first convergence), "
     "recovery (event → re-convergence, or its whole window if never) and after re-convergence (→ the next event or "
     "the end). Distance lost = the paired control run's distance over the event's window (same seed and learned "
-    "start, no events) minus the run's.";
+    "start, no events) minus the run's. Cycles lost = the event's target walk's distance over the window minus the "
+    "run's, in the target walk's gait cycles (its distance / its cycles over the window); the target walk learned the "
+    "setting in force after the event (set, scale, switch_cpg, gait) before walking, so a new gait's own pace is not "
+    "counted as lost; for an event that keeps the setting it is the paired control.";
 
 std::string ReadAll(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -466,7 +471,8 @@ std::string PathPlot(const fs::path& trace) {
 
 /// Per event of the world runs, against the paired control runs (medians over the reached runs).
 struct WorldEventRow {
-  std::string scenario, label, reconverged, periods, seconds, icr_recovery, icr_after, speed, lost_m, lost_percent, falls;
+  std::string scenario, label, reconverged, periods, seconds, icr_recovery, icr_after, speed, lost_m, lost_percent, cycles_lost,
+      falls;
 };
 
 std::vector<WorldEventRow> WorldEventRows(const std::vector<ScenarioStats>& st) {
@@ -477,7 +483,7 @@ std::vector<WorldEventRow> WorldEventRows(const std::vector<ScenarioStats>& st) 
       rows.push_back({s.name, e.label, Percent(e.reconverged, e.reached), Fmt(Median(e.periods)), Fmt(Median(e.seconds)),
                       Fmt(PerCycle(e.icr_recovery, e.cycles_recovery)), Fmt(PerCycle(e.icr_reconverged, e.cycles_reconverged)),
                       Fmt(Median(e.speed_before)) + " → " + Fmt(Median(e.speed_after)), Fmt(Median(e.distance_lost)),
-                      Fmt(Median(e.distance_lost_percent)), std::to_string(e.falls)});
+                      Fmt(Median(e.distance_lost_percent)), Fmt(Median(e.cycles_lost)), std::to_string(e.falls)});
   }
   return rows;
 }
@@ -510,6 +516,7 @@ constexpr const char* kWorldEventColumns[] = {"Scenario",
                                               "Speed before → after (m/s)",
                                               "Distance lost vs control (m)",
                                               "Distance lost (%)",
+                                              "Cycles lost vs target walk",
                                               "Falls"};
 
 std::string WorldEventsMarkdown(const std::vector<ScenarioStats>& st) {
@@ -518,8 +525,9 @@ std::string WorldEventsMarkdown(const std::vector<ScenarioStats>& st) {
   std::string md = "\n## World events against the paired control run\n\n";
   md += MarkdownHeader(kWorldEventColumns);
   for (const WorldEventRow& r : rows)
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", Md(r.scenario), Md(r.label), r.reconverged,
-                      r.periods, r.seconds, r.icr_recovery, r.icr_after, r.speed, r.lost_m, r.lost_percent, r.falls);
+    md +=
+        fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", Md(r.scenario), Md(r.label), r.reconverged,
+                    r.periods, r.seconds, r.icr_recovery, r.icr_after, r.speed, r.lost_m, r.lost_percent, r.cycles_lost, r.falls);
   return md;
 }
 
@@ -532,9 +540,9 @@ std::string WorldEventsHtml(const std::vector<ScenarioStats>& st) {
   for (const WorldEventRow& r : rows)
     h += fmt::format(
         "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-        "<td>{}</td></tr>\n",
+        "<td>{}</td><td>{}</td></tr>\n",
         Html(r.scenario), Html(r.label), r.reconverged, r.periods, r.seconds, r.icr_recovery, r.icr_after, r.speed, r.lost_m,
-        r.lost_percent, r.falls);
+        r.lost_percent, r.cycles_lost, r.falls);
   return h + "</table>\n";
 }
 
@@ -605,13 +613,13 @@ std::string LegLossHtml(const std::vector<ScenarioStats>& st) {
 /// One row of the side-by-side table: one check (the start or an event) of one variant of a
 /// suite scenario, and its difference from the group's base variant.
 struct SideBySideRow {
-  std::string group, check, variant, result, median, worst, lost, errors, difference;
+  std::string group, check, variant, result, median, worst, lost, cycles_lost, errors, difference;
   VerdictCell verdict;
 };
 
 /// The measured figures of one row, kept as numbers for the differences.
 struct SideFigures {
-  double fraction = std::nan(""), median = std::nan(""), worst = std::nan(""), lost = std::nan("");
+  double fraction = std::nan(""), median = std::nan(""), worst = std::nan(""), lost = std::nan(""), cycles_lost = std::nan("");
 };
 
 std::string Signed(double v, const char* unit, int digits = 3) {
@@ -631,6 +639,7 @@ std::string Difference(const SideFigures& v, const SideFigures& base) {
   add(v.median, base.median, " T median", 1.0);
   add(v.worst, base.worst, " T worst", 1.0);
   add(v.lost, base.lost, " m lost", 1.0);
+  add(v.cycles_lost, base.cycles_lost, " cycles lost", 1.0);
   return d.empty() ? "—" : d;
 }
 
@@ -666,6 +675,7 @@ std::vector<SideBySideRow> SideBySideRows(const std::vector<ScenarioStats>& st, 
           f.median = Median(e.periods);
           f.worst = Max(e.periods);
           f.lost = Median(e.distance_lost);
+          f.cycles_lost = Median(e.cycles_lost);
         }
         return f;
       };
@@ -691,6 +701,7 @@ std::vector<SideBySideRow> SideBySideRows(const std::vector<ScenarioStats>& st, 
         r.median = Fmt(f.median);
         r.worst = Fmt(f.worst);
         r.lost = Fmt(f.lost);
+        r.cycles_lost = Fmt(f.cycles_lost);
         r.difference = m == base ? "(base)" : Difference(f, bf);
         rows.push_back(std::move(r));
       }
@@ -699,17 +710,25 @@ std::vector<SideBySideRow> SideBySideRows(const std::vector<ScenarioStats>& st, 
   return rows;
 }
 
-constexpr const char* kSideBySideColumns[] = {"Scenario",          "Check",
-                                              "Variant",           "Reached (within limit)",
-                                              "Median periods",    "Worst periods",
-                                              "Distance lost (m)", "End errors: frequency / timing (rad)",
-                                              "Verdict",           "Difference from the base variant"};
+constexpr const char* kSideBySideColumns[] = {"Scenario",
+                                              "Check",
+                                              "Variant",
+                                              "Reached (within limit)",
+                                              "Median periods",
+                                              "Worst periods",
+                                              "Distance lost (m)",
+                                              "Cycles lost vs target walk",
+                                              "End errors: frequency / timing (rad)",
+                                              "Verdict",
+                                              "Difference from the base variant"};
 
 constexpr const char* kSideBySideNote =
     "Each scenario listed with `variants:` runs once per controller variant on the same seeds and timeline. "
     "\"From the start\": runs that reached the gait before the first event and in how many CPG periods; \"event K\": runs "
     "that re-converged within the scenario's limit, and in how many periods (of those that did). Distance lost: world runs, "
-    "median against the paired control. End errors: medians, over the runs, of the last convergence check in each event's window "
+    "median against the paired control. Cycles lost: world runs, median gait cycles of travel lost against the event's "
+    "target walk (a walk that learned the setting in force after the event; the paired control when the event keeps "
+    "the setting). End errors: medians, over the runs, of the last convergence check in each event's window "
     "(frequency: the relative error of a against 1/T; timing: the order error of the lift-off phases, rad). The base "
     "variant is `default` where the scenario runs it, else the first listed; differences are variant − base (pp = "
     "percentage points).";
@@ -720,8 +739,9 @@ std::string SideBySideMarkdown(const std::vector<ScenarioStats>& st, const Evalu
   std::string md = fmt::format("\n## Controller variants side by side\n\n{}\n\n", kSideBySideNote);
   md += MarkdownHeader(kSideBySideColumns);
   for (const SideBySideRow& r : rows)
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.group, r.check, r.variant, r.result, r.median,
-                      r.worst, r.lost, r.errors, r.verdict.text, r.difference);  // names and labels escaped by MarkdownSafe
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r.group, r.check, r.variant, r.result,
+                      r.median, r.worst, r.lost, r.cycles_lost, r.errors, r.verdict.text,
+                      r.difference);  // names and labels escaped by MarkdownSafe
   return md;
 }
 
@@ -734,10 +754,10 @@ std::string SideBySideHtml(const std::vector<ScenarioStats>& st, const Evaluatio
   h += "</tr>\n";
   for (const SideBySideRow& r : rows)
     h += fmt::format(
-        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"{}\">{}</td>"
-        "<td>{}</td></tr>\n",
-        Html(r.group), Html(r.check), Html(r.variant), r.result, r.median, r.worst, r.lost, r.errors, r.verdict.css,
-        Html(r.verdict.text), Html(r.difference));
+        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+        "<td class=\"{}\">{}</td><td>{}</td></tr>\n",
+        Html(r.group), Html(r.check), Html(r.variant), r.result, r.median, r.worst, r.lost, r.cycles_lost, r.errors,
+        r.verdict.css, Html(r.verdict.text), Html(r.difference));
   return h + "</table>\n";
 }
 

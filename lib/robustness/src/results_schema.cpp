@@ -159,6 +159,10 @@ std::map<std::string, ScenarioShape> CheckSuite(const Checker& c, const io::Json
         c.Integer(t, ef + ".speed_target", "cycles", 1, 1000);
       }
       if (events[k].contains("no_fall")) c.Object(events[k], ef, "no_fall");
+      if (events[k].contains("cycles_lost")) {
+        const io::Json& t = c.Object(events[k], ef, "cycles_lost");
+        c.Number(t, ef + ".cycles_lost", "max", 0.0, 1000.0);
+      }
     }
     // A scenario made from `variants:` (scenario.hpp): its variant and the group it belongs to.
     if (sc.contains("variant")) {
@@ -218,10 +222,11 @@ void CheckRun(const Checker& c, const io::Json& run, const std::string& f, long 
           "speed_before_mps", "speed_after_mps", "control_distance_m", "distance_lost_m", "distance_lost_percent"})
       c.NumberOrNull(e, ef, n);
     c.Number(e, ef, "window_end");
-    // Leg-loss measures (absent from results written before them; typed when present).
-    for (const char* n : {"cycles_distance_m", "cycles_time_s", "cycles_control_distance_m", "transition_speed_fraction",
-                          "settled_distance_m", "settled_control_distance_m", "speed_fraction", "margin_min_before_m",
-                          "margin_positive_before", "margin_min_after_m", "margin_positive_after", "load_change_delay_s"})
+    // Leg-loss and target-walk measures (absent from results written before them; typed when present).
+    for (const char* n :
+         {"cycles_distance_m", "cycles_time_s", "cycles_control_distance_m", "transition_speed_fraction", "settled_distance_m",
+          "settled_control_distance_m", "speed_fraction", "margin_min_before_m", "margin_positive_before", "margin_min_after_m",
+          "margin_positive_after", "load_change_delay_s", "target_distance_m", "target_cycles", "cycles_lost"})
       if (e.contains(n)) c.NumberOrNull(e, ef, n);
     if (e.contains("speed_cycles")) c.Integer(e, ef, "speed_cycles", 1, 1000);
     if (e.contains("load_mask_after")) c.Integer(e, ef, "load_mask_after", 0, 63);

@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -241,13 +243,18 @@ struct WorldEventWindow {
   /// The first speed_cycles cycles are under way; then the next speed_cycles (`settled`).
   bool speed_pending = false, settled = false;
   double distance_at_cycles = 0.0, control_at_cycles = 0.0;
+  /// The event in force (index into the scenario's events) and its target walk at its start.
+  std::size_t event = 0;
+  WalkMark target_at_event;
   /// The load mask just before the event's world part was applied.
   int mask_at_event = 63;
 
   /// Before event `ev` (result `e`) is applied at loop time `t`, `cycles` gait cycles into the run:
   /// closes the stretch before it and starts its window.
   template <WorldRunBackend B>
-  void Open(B& b, const Event& ev, EventResult& e, double t, long cycles) {
+  void Open(B& b, std::size_t index, const Event& ev, EventResult& e, double t, long cycles) {
+    event = index;
+    target_at_event = b.Target(index);
     e.distance_before_m = b.Distance() - distance_at_event;
     if (t > time_at_event) e.speed_before_mps = e.distance_before_m / (t - time_at_event);
     distance_at_event = b.Distance();
@@ -291,7 +298,7 @@ struct WorldEventWindow {
   }
   /// The window of event `e` ends at `end_time`.
   template <WorldRunBackend B>
-  void Close(const B& b, EventResult& e, double end_time) {
+  void Close(B& b, EventResult& e, double end_time) {
     e.distance_after_m = b.Distance() - distance_at_event;
     if (end_time > e.time) e.speed_after_mps = e.distance_after_m / (end_time - e.time);
     e.fell_after = b.FellSince(e.time);
@@ -304,6 +311,12 @@ struct WorldEventWindow {
       e.control_distance_m = b.ControlDistance() - control_at_event;
       e.distance_lost_m = e.control_distance_m - e.distance_after_m;
       if (std::abs(e.control_distance_m) > 0.0) e.distance_lost_percent = 100.0 * e.distance_lost_m / e.control_distance_m;
+      const WalkMark target = b.Target(event);
+      e.target_distance_m = target.distance_m - target_at_event.distance_m;
+      e.target_cycles = static_cast<double>(target.cycles - target_at_event.cycles);
+      if (e.target_cycles > 0.0 && std::abs(e.target_distance_m) > 0.0)
+        e.cycles_lost = (e.target_distance_m - e.distance_after_m) / (e.target_distance_m / e.target_cycles);
+      b.RetireTarget(event);
     }
   }
 };
@@ -369,7 +382,7 @@ class RunLoop {
       e.period_before = detector_.meter.period;
       book_.run = &r_.icr_recovery;
       book_.event = &e.icr_recovery;
-      if constexpr (kWorld) window_.Open(b_, *ev, e, t, b_.Cycles(detector_));
+      if constexpr (kWorld) window_.Open(b_, schedule_.next, *ev, e, t, b_.Cycles(detector_));
       ApplyToController(*ev, b_.Controller(), config_, rng_, noise_.sigma);
 #ifdef GAITGEN_INJECTED_RECOVERY_REGRESSION
       InjectRecoveryRegression(b_.Controller());
@@ -574,12 +587,45 @@ struct WorldBackend {
   /// The paired control run (the same configuration, so the same learned start; no events),
   /// stepped in lockstep; nullptr when the scenario has no events.
   world::Walker* control = nullptr;
+  /// Per event, its target walk (EventResult::target_distance_m) when that is not the control:
+  /// a walk of the setting in force after the event, stepped in lockstep until the event's window
+  /// closes (several events may share one); nullptr = the control.
+  struct TargetWalk {
+    world::Walker* walker = nullptr;
+    bool active = true;
+  };
+  std::vector<TargetWalk> targets;
   double StepTime() const { return w.config().world.physics_step_s; }
   long Step(const CpgVector& /*offset: a world run perturbs the CPG through events only*/) {
     const long before = Snapshot(w.controller()).steps;
     w.Step();
     if (control) control->Step();
+    StepTargets();
     return Snapshot(w.controller()).steps - before;
+  }
+  /// Steps each target walk still needed, once even when events share it.
+  void StepTargets() {
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+      world::Walker* x = targets[k].walker;
+      if (x == nullptr) continue;
+      bool needed = false, first = true;
+      for (std::size_t j = 0; j < targets.size(); ++j)
+        if (targets[j].walker == x) {
+          needed = needed || targets[j].active;
+          first = first && j >= k;
+        }
+      if (needed && first) x->Step();
+    }
+  }
+  /// Event `k`'s target walk so far: its distance (m) and gait cycles.
+  WalkMark Target(std::size_t k) const {
+    const world::Walker* x = k < targets.size() && targets[k].walker ? targets[k].walker : control;
+    if (x == nullptr) return {kNaN, 0};
+    return {x->Measures().distance_m, x->cycles()};
+  }
+  /// Event `k`'s window has closed: its target walk need not be stepped for it any more.
+  void RetireTarget(std::size_t k) {
+    if (k < targets.size()) targets[k].active = false;
   }
   /// The OR of the controller's trigger bits over the controller steps of the last physics step.
   std::uint8_t Triggers() const { return w.triggers(); }
@@ -646,6 +692,61 @@ void ParamsToConfig(const AnyController& c, ControllerConfig& config) {
       c);
 }
 
+/// Whether two JSON documents are equal, numbers within a relative 1e-12 (a time constant scaled
+/// by 0.7 and then by 1/0.7 is the same setting, although not the same double).
+bool SameJson(const io::Json& a, const io::Json& b) {
+  if (a.is_number() && b.is_number()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    return std::abs(x - y) <= 1e-12 * std::max({1.0, std::abs(x), std::abs(y)});
+  }
+  if (a.type() != b.type() || a.size() != b.size()) return false;
+  if (a.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it)
+      if (!b.contains(it.key()) || !SameJson(it.value(), b.at(it.key()))) return false;
+    return true;
+  }
+  if (a.is_array()) {
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if (!SameJson(a[k], b[k])) return false;
+    return true;
+  }
+  return a == b;
+}
+
+/// The target walks of a world run's events (EventResult::target_distance_m): for event k, the
+/// controller setting in force after events 1..k (their set, scale, switch_cpg and gait parts,
+/// applied to the run's start controller `start`), walked from the start by a walker of its own
+/// that learned it standing, as the run did its own. The run's configuration is the control's;
+/// a setting seen before shares that walker. Walkers are owned by `owned`.
+std::vector<WorldBackend::TargetWalk> MakeTargetWalks(const Scenario& sc, const AnyController& start, const world::WalkConfig& wc,
+                                                      std::vector<std::unique_ptr<world::Walker>>& owned) {
+  std::vector<WorldBackend::TargetWalk> targets(sc.events.size());
+  std::vector<io::Json> settings{io::ConfigJson(wc.controller, wc.cpg)};
+  std::vector<world::Walker*> walkers{nullptr};  // index 0: the run's own setting, the control
+  AnyController setting = start;
+  Rng unused(0);
+  double sigma = 0.0;
+  for (std::size_t k = 0; k < sc.events.size(); ++k) {
+    const Event& ev = sc.events[k];
+    const bool changes_setting = ev.kind == EventKind::kSetParameter || ev.kind == EventKind::kScaleParameter ||
+                                 ev.kind == EventKind::kSwitchCpg || ev.kind == EventKind::kSetGait;
+    if (changes_setting) ApplyToController(ev, setting, wc.controller, unused, sigma);
+    world::WalkConfig t = wc;
+    t.cpg = KindOf(setting);
+    ParamsToConfig(setting, t.controller);
+    const io::Json json = io::ConfigJson(t.controller, t.cpg);
+    std::size_t same = 0;
+    while (same < settings.size() && !SameJson(settings[same], json)) ++same;
+    if (same == settings.size()) {
+      owned.push_back(std::make_unique<world::Walker>(t));
+      settings.push_back(json);
+      walkers.push_back(owned.back().get());
+    }
+    targets[k].walker = walkers[same];
+  }
+  return targets;
+}
+
 void RunWorld(const Scenario& sc, std::uint64_t seed, AnyController c,
               const ControllerConfig& /*config: the walker makes its own*/, RunResult& r, TraceWriter* trace) {
   world::WalkConfig wc = world::MakeWalkConfig(sc.cpg, sc.gait, seed);
@@ -666,14 +767,16 @@ void RunWorld(const Scenario& sc, std::uint64_t seed, AnyController c,
   wc.world.monitor.transient_s = 0.0;
   wc.adapt = world::ParseLegAdapt(sc.adapt).value_or(world::LegAdapt::kOff);
   world::Walker w(wc);
-  WorldBackend b{w, sc.dt};
+  WorldBackend b{w, sc.dt, nullptr, {}};
   // Every world run with events is paired with a control run in the same process: the same
   // configuration and seed give the same learned start (walks are deterministic), and the
   // control simply gets no events. So the pairing never depends on jobs or shards.
   std::optional<world::Walker> control;
+  std::vector<std::unique_ptr<world::Walker>> targets;
   if (!sc.events.empty()) {
     control.emplace(wc);
     b.control = &*control;
+    b.targets = MakeTargetWalks(sc, c, wc, targets);
   }
   RunLoop(sc, seed, b, wc.controller, r, trace).Run();
 }
@@ -762,6 +865,9 @@ io::Json ToJson(const RunResult& r) {
                       {"control_distance_m", Number(e.control_distance_m)},
                       {"distance_lost_m", Number(e.distance_lost_m)},
                       {"distance_lost_percent", Number(e.distance_lost_percent)},
+                      {"target_distance_m", Number(e.target_distance_m)},
+                      {"target_cycles", Number(e.target_cycles)},
+                      {"cycles_lost", Number(e.cycles_lost)},
                       {"fell_after", e.fell_after},
                       {"speed_cycles", e.speed_cycles},
                       {"cycles_distance_m", Number(e.cycles_distance_m)},
@@ -844,6 +950,11 @@ io::Json ToJson(const Scenario& s) {
       j["speed_target"] = t;
     }
     if (e.no_fall.set) j["no_fall"] = ToJson(e.no_fall.expect);
+    if (e.cycles_lost.set) {
+      io::Json t{{"max", e.cycles_lost.max}};
+      t.update(ToJson(e.cycles_lost.expect));
+      j["cycles_lost"] = t;
+    }
     events.push_back(j);
   }
   const ControllerConfig config = ScenarioConfig(s);

@@ -68,7 +68,15 @@ concept RunBackend = requires(B& b, const B& cb, const CpgVector& offset, const 
 /// - `MarginMin()`, `MarginPositive()`: the stability margin's smallest value (m) and the fraction
 ///   of steps it was positive since `StartMarginWindow()`.
 /// - `LoadMask()`: the legs the controller is told carry load (bit i = leg i).
+/// - `Target(k)`: event k's target walk so far (run.hpp, EventResult::target_distance_m), the
+///   control's when the event keeps the run's setting; `RetireTarget(k)` once k's window closed.
 /// - `TraceWorld(row)`: appends the world's columns of a trace row (run.cpp's header).
+/// A walk's distance so far (m) and its gait cycles ended so far.
+struct WalkMark {
+  double distance_m = 0.0;
+  long cycles = 0;
+};
+
 template <class B>
 concept WorldRunBackend = RunBackend<B> && B::kWorld && requires(B& b, const B& cb, const Event& e, double t, std::string& row) {
   b.ApplyWorld(e);
@@ -80,6 +88,8 @@ concept WorldRunBackend = RunBackend<B> && B::kWorld && requires(B& b, const B& 
   { cb.MarginPositive() } -> std::same_as<double>;
   b.StartMarginWindow();
   { cb.LoadMask() } -> std::same_as<int>;
+  { cb.Target(std::size_t{0}) } -> std::same_as<WalkMark>;
+  b.RetireTarget(std::size_t{0});
   cb.TraceWorld(row);
 };
 

@@ -383,8 +383,8 @@ void ParseAction(const Reader& r, EventKind k, const YAML::Node& v, const std::s
   }
 }
 
-/// A world event's own checks: `speed_target: {fraction, cycles}` and `no_fall`, each with its own
-/// expect/reason.
+/// A world event's own checks: `speed_target: {fraction, cycles}`, `no_fall` and
+/// `cycles_lost: {max}`, each with its own expect/reason.
 void ParseWorldTargets(const Reader& r, const YAML::Node& n, const std::string& field, const Scenario& sc, Event& e) {
   if (const YAML::Node v = n["speed_target"]) {
     const std::string f = field + ".speed_target";
@@ -401,6 +401,20 @@ void ParseWorldTargets(const Reader& r, const YAML::Node& n, const std::string& 
     }
     if (v["cycles"]) e.speed_target.cycles = static_cast<int>(r.Integer(v["cycles"], f + ".cycles", 1, 1000));
     e.speed_target.expect = r.Expect(v, f);
+  }
+  if (const YAML::Node v = n["cycles_lost"]) {
+    const std::string f = field + ".cycles_lost";
+    if (!sc.world) r.Fail(v, f, "is a world target; this scenario runs the controller alone (set mode: world)");
+    r.RequireMap(v, f);
+    r.AllowKeys(v, f, {"max", "expect", "reason"});
+    e.cycles_lost.set = true;
+    if (v["max"]) {
+      e.cycles_lost.max = r.Number(v["max"], f + ".max");
+      if (!(e.cycles_lost.max >= 0.0 && e.cycles_lost.max <= 1000.0))
+        r.Fail(v["max"], f + ".max",
+               fmt::format("{} is out of range (expected gait cycles of the target walk in [0, 1000])", e.cycles_lost.max));
+    }
+    e.cycles_lost.expect = r.Expect(v, f);
   }
   if (const YAML::Node v = n["no_fall"]) {
     const std::string f = field + ".no_fall";
@@ -430,7 +444,7 @@ Event ParseEvent(const Reader& r, const YAML::Node& n, const std::string& field,
   r.RequireMap(n, field);
   r.AllowKeys(n, field,
               {"at", "label", "set", "scale", "switch_cpg", "gait", "kick", "noise", "push", "disable_leg", "enable_leg",
-               "friction", "terrain", "fault", "expect", "reason", "speed_target", "no_fall"});
+               "friction", "terrain", "fault", "expect", "reason", "speed_target", "no_fall", "cycles_lost"});
   Event e;
   e.line = n.Mark().line + 1;
   if (!n["at"]) r.Fail(n, field + ".at", "missing (the event's time)");
@@ -739,8 +753,23 @@ void ApplyVariantMarks(const Reader& r, const YAML::Node& m, const std::string& 
       const long number = r.Integer(kv.first, ef, 1, static_cast<long>(sc.events.size()));
       if (!seen.insert(number).second) r.Fail(kv.first, ef, "given twice");
       r.RequireMap(kv.second, ef);
-      r.AllowKeys(kv.second, ef, {"expect", "reason"});
-      sc.events[static_cast<std::size_t>(number - 1)].expect = r.Expect(kv.second, ef);
+      r.AllowKeys(kv.second, ef, {"expect", "reason", "speed_target", "no_fall", "cycles_lost"});
+      Event& ev = sc.events[static_cast<std::size_t>(number - 1)];
+      if (kv.second["expect"] || kv.second["reason"]) ev.expect = r.Expect(kv.second, ef);
+      // An event's world targets, marked one by one: {cycles_lost: {expect: fail, reason: ...}}.
+      const std::pair<const char*, std::pair<bool, Expectation*>> targets[] = {
+          {"speed_target", {ev.speed_target.set, &ev.speed_target.expect}},
+          {"no_fall", {ev.no_fall.set, &ev.no_fall.expect}},
+          {"cycles_lost", {ev.cycles_lost.set, &ev.cycles_lost.expect}}};
+      for (const auto& [key, target] : targets) {
+        const YAML::Node t = kv.second[key];
+        if (!t) continue;
+        const std::string tf = ef + "." + key;
+        if (!target.first) r.Fail(t, tf, fmt::format("event {} has no {} target to mark", number, key));
+        r.RequireMap(t, tf);
+        r.AllowKeys(t, tf, {"expect", "reason"});
+        *target.second = r.Expect(t, tf);
+      }
     }
   }
 }

@@ -16,7 +16,9 @@
 ///  - per world event with a `speed_target`, `speed after event K (LABEL)`: in every run that
 ///    reached it, speed_fraction ≥ the target's fraction (a run whose window ended before the
 ///    target's cycles misses it); with `no_fall`, `no fall after event K (LABEL)`: no run fell in
-///    the event's window. Each with its own expectation.
+///    the event's window; with `cycles_lost`, `cycles lost after event K (LABEL)`: the median of
+///    the runs' cycles lost against the event's target walk is at most the target's max. Each
+///    with its own expectation.
 ///
 /// Outcomes, as pytest's xfail(strict=True): a check expected to pass is PASS or FAIL; one marked
 /// `expect: fail` (with a reason) is XFAIL while it fails and XPASS once it passes. FAIL and XPASS
@@ -59,6 +61,9 @@ struct EventSample {
   FallTarget no_fall;
   std::vector<double> speed_fractions;
   int fell = 0;
+  /// Cycles lost against the target walk of every run that reached the event (NaN: no figure).
+  CyclesLostTarget cycles_lost_target;
+  std::vector<double> cycles_lost;
 };
 
 /// One scenario of a results document: its thresholds and what its runs measured.
@@ -120,6 +125,8 @@ std::string ReconvergenceCheckName(int event_index, const std::string& label);
 /// "speed after event K (LABEL)" and "no fall after event K (LABEL)", K 1-based.
 std::string SpeedCheckName(int event_index, const std::string& label);
 std::string FallCheckName(int event_index, const std::string& label);
+/// "cycles lost after event K (LABEL)", K 1-based.
+std::string CyclesLostCheckName(int event_index, const std::string& label);
 
 /// Evaluates every check of `results` (a document gaitgen wrote; throws ResultsError otherwise).
 Evaluation EvaluateChecks(const io::Json& results, const std::string& source = "results.json");

@@ -77,6 +77,18 @@ struct FallTarget {
   Expectation expect;
 };
 
+/// `cycles_lost: {max: M}` on a world event: the median over the runs that reached it of the
+/// gait cycles the run lost against the event's target walk (run.hpp, EventResult::cycles_lost:
+/// a walk that learned the setting in force after the event, or the paired control when the event
+/// keeps the setting) is at most M ("cycles lost after event N"). A run whose target walk ended no
+/// gait cycle in the window has no figure and counts as missing the target.
+struct CyclesLostTarget {
+  bool set = false;
+  /// Gait cycles of the target walk's travel, in [0, 1000].
+  double max = 1.0;
+  Expectation expect;
+};
+
 /// One timeline entry.
 struct Event {
   /// When, in the scenario's time unit (CPG time units or seconds), in (0, duration).
@@ -112,6 +124,7 @@ struct Event {
   /// World events: targets checked over the runs (checks.hpp).
   SpeedTarget speed_target;
   FallTarget no_fall;
+  CyclesLostTarget cycles_lost;
   /// Line of the event in its file (1-based), for messages.
   int line = 0;
 };
