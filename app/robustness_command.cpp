@@ -277,6 +277,12 @@ std::vector<Command> AddRobustnessCommands(CLI::App& root) {
       fmt::format("Rise of the median distance lost, % of OLD's, that is a regression (default {:g})", d.distance_increase_pct));
   AddThreshold(compare, "--distance-increase-m", c->overrides.distance_increase_m,
                fmt::format("... and in metres (default {:g})", d.distance_increase_m));
+  AddThreshold(compare, "--cycles-increase-pct", c->overrides.cycles_increase_pct,
+               fmt::format("Rise of the median gait cycles lost against the target walk, % of OLD's, that is a regression "
+                           "(default {:g})",
+                           d.cycles_increase_pct));
+  AddThreshold(compare, "--cycles-increase", c->overrides.cycles_increase,
+               fmt::format("... and in gait cycles (default {:g})", d.cycles_increase));
   compare->footer(std::string(kExitCodesHelp) +
                   "\nThresholds: the defaults above, then the NEW suite's `compare:` mapping, then these flags.");
 

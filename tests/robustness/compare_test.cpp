@@ -74,6 +74,28 @@ TEST(Compare, PeriodsUpIsARegression) {
   EXPECT_NE(CompareMarkdown(c).find("## Regressions"), std::string::npos);
 }
 
+/// `Night` with every run's event losing `cycles` (+ 0.01 per run) gait cycles against its target walk.
+io::Json NightLosing(double cycles) {
+  io::Json j = Night(20, 20, 20);
+  int k = 0;
+  for (io::Json& r : j["runs"]) r["events"][0]["cycles_lost"] = cycles + 0.01 * k++;
+  return j;
+}
+
+TEST(Compare, CyclesLostUpIsARegressionPastBothThresholds) {
+  // 0.8 -> 2.0 cycles: significant, +150% and +1.2 cycles (thresholds 25% and 0.5).
+  const Comparison c = CompareResults(NightLosing(0.8), "old", NightLosing(2.0), "new", {});
+  EXPECT_EQ(Row(c, "cycles lost").verdict, Change::kRegression);
+  EXPECT_FALSE(c.Passed());
+  // 0.8 -> 1.2: +50% but only +0.4 cycles: no regression; with --cycles-increase 0.3 it is one.
+  EXPECT_EQ(Row(CompareResults(NightLosing(0.8), "old", NightLosing(1.2), "new", {}), "cycles lost").verdict, Change::kNone);
+  CompareOptions o;
+  o.overrides.cycles_increase = 0.3;
+  EXPECT_EQ(Row(CompareResults(NightLosing(0.8), "old", NightLosing(1.2), "new", o), "cycles lost").verdict, Change::kRegression);
+  // Results without the figure (written before it) have no such row.
+  EXPECT_THROW(Row(CompareResults(Night(20, 20, 20), "old", Night(20, 20, 20), "new", {}), "cycles lost"), std::runtime_error);
+}
+
 TEST(Compare, ThresholdsComeFromTheNewSuite) {
   // The NEW suite's `compare:` raises alpha's bar so far that the drop is not significant.
   const Comparison c =

@@ -86,7 +86,7 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"compare_key", "suite: x\ncompare: {beta: 1}\nscenarios:\n  - name: a\n    cpg: vdp\n",
              "bad.yaml:2: compare.beta: unknown field (expected one of: alpha, fraction_drop, periods_increase_pct, "
              "periods_increase, "
-             "distance_increase_pct, distance_increase_m)"}),
+             "distance_increase_pct, distance_increase_m, cycles_increase_pct, cycles_increase)"}),
     [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.name); });
 
 }  // namespace

@@ -182,7 +182,9 @@ void AddEventRun(const fields::Reader& r, const io::Json& event, const std::stri
   if (std::isfinite(lost)) e.distance_lost.push_back(lost);
   if (e.speed_target.set) e.speed_fractions.push_back(r.OptionalNumber(event, "speed_fraction", ew));
   if (e.no_fall.set && event.contains("fell_after") && r.Bool(event, "fell_after", ew)) ++e.fell;
-  if (e.cycles_lost_target.set) e.cycles_lost.push_back(r.OptionalNumber(event, "cycles_lost", ew));
+  // Every event that has the figure (the comparison reads them); NaN for a run without one.
+  if (e.cycles_lost_target.set || event.contains("cycles_lost"))
+    e.cycles_lost.push_back(r.OptionalNumber(event, "cycles_lost", ew));
 }
 
 /// Adds run `run` (field `where`) to its scenario's sample `s`.

@@ -146,8 +146,10 @@ std::string ThresholdText(const CompareThresholds& t) {
   return fmt::format(
       "a change is a regression when p < {:g} and a converged or re-converged fraction drops by at least {:g}, or "
       "the median (re-)convergence periods rise by at least {:g}% and {:g} periods, or the median distance lost "
-      "rises by at least {:g}% and {:g} m; improvements the same the other way",
-      t.alpha, t.fraction_drop, t.periods_increase_pct, t.periods_increase, t.distance_increase_pct, t.distance_increase_m);
+      "rises by at least {:g}% and {:g} m, or the median gait cycles lost rise by at least {:g}% and {:g} cycles; "
+      "improvements the same the other way",
+      t.alpha, t.fraction_drop, t.periods_increase_pct, t.periods_increase, t.distance_increase_pct, t.distance_increase_m,
+      t.cycles_increase_pct, t.cycles_increase);
 }
 
 std::string Commit(const io::Json& j) {
@@ -181,6 +183,8 @@ void ChooseThresholds(const io::Json& new_results, const std::string& new_source
   over(o.periods_increase, c.thresholds.periods_increase);
   over(o.distance_increase_pct, c.thresholds.distance_increase_pct);
   over(o.distance_increase_m, c.thresholds.distance_increase_m);
+  over(o.cycles_increase_pct, c.thresholds.cycles_increase_pct);
+  over(o.cycles_increase, c.thresholds.cycles_increase);
   if (cli) c.thresholds_from += ", overridden on the command line";
 }
 
@@ -240,6 +244,16 @@ void CompareScenario(const ScenarioSample& s, const ScenarioSample& n, Compariso
       add(SampleRow("distance lost (m)", eo.distance_lost, en.distance_lost, t.alpha, t.distance_increase_pct,
                     t.distance_increase_m, "m"),
           row);
+    // Gait cycles lost against the target walk (results written before it have none).
+    const auto finite = [](const std::vector<double>& v) {
+      std::vector<double> f;
+      for (double x : v)
+        if (std::isfinite(x)) f.push_back(x);
+      return f;
+    };
+    const std::vector<double> co = finite(eo.cycles_lost), cn = finite(en.cycles_lost);
+    if (!co.empty() || !cn.empty())
+      add(SampleRow("cycles lost", co, cn, t.alpha, t.cycles_increase_pct, t.cycles_increase, "cycles"), row);
   }
 }
 

@@ -268,8 +268,14 @@ const std::vector<std::string_view> kThresholdKeys = {"min_converged_fraction",
                                                       "expect",
                                                       "reason"};
 
-const std::vector<std::string_view> kCompareKeys = {
-    "alpha", "fraction_drop", "periods_increase_pct", "periods_increase", "distance_increase_pct", "distance_increase_m"};
+const std::vector<std::string_view> kCompareKeys = {"alpha",
+                                                    "fraction_drop",
+                                                    "periods_increase_pct",
+                                                    "periods_increase",
+                                                    "distance_increase_pct",
+                                                    "distance_increase_m",
+                                                    "cycles_increase_pct",
+                                                    "cycles_increase"};
 
 CompareThresholds ParseCompare(const Reader& r, const YAML::Node& v) {
   CompareThresholds c;
@@ -287,6 +293,8 @@ CompareThresholds ParseCompare(const Reader& r, const YAML::Node& v) {
   if (v["distance_increase_pct"])
     c.distance_increase_pct = r.NonNegative(v["distance_increase_pct"], "compare.distance_increase_pct");
   if (v["distance_increase_m"]) c.distance_increase_m = r.NonNegative(v["distance_increase_m"], "compare.distance_increase_m");
+  if (v["cycles_increase_pct"]) c.cycles_increase_pct = r.NonNegative(v["cycles_increase_pct"], "compare.cycles_increase_pct");
+  if (v["cycles_increase"]) c.cycles_increase = r.NonNegative(v["cycles_increase"], "compare.cycles_increase");
   return c;
 }
 

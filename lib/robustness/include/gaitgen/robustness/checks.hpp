@@ -61,7 +61,8 @@ struct EventSample {
   FallTarget no_fall;
   std::vector<double> speed_fractions;
   int fell = 0;
-  /// Cycles lost against the target walk of every run that reached the event (NaN: no figure).
+  /// Cycles lost against the target walk of every run that reached the event and has the field
+  /// (NaN: no figure; every run when the event has a cycles_lost target).
   CyclesLostTarget cycles_lost_target;
   std::vector<double> cycles_lost;
 };

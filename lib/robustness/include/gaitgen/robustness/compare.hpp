@@ -26,7 +26,8 @@ struct SuiteMismatch : std::runtime_error {
 /// Command-line overrides of the compare thresholds (unset: the NEW suite's `compare:`, else the
 /// defaults of CompareThresholds).
 struct CompareOverrides {
-  std::optional<double> alpha, fraction_drop, periods_increase_pct, periods_increase, distance_increase_pct, distance_increase_m;
+  std::optional<double> alpha, fraction_drop, periods_increase_pct, periods_increase, distance_increase_pct, distance_increase_m,
+      cycles_increase_pct, cycles_increase;
 };
 
 struct CompareOptions {

@@ -158,6 +158,9 @@ struct CompareThresholds {
   /// Rise of the median distance lost against the control run (world runs): % and metres.
   double distance_increase_pct = 25.0;
   double distance_increase_m = 0.1;
+  /// Rise of the median gait cycles lost against the target walk (world runs): % and cycles.
+  double cycles_increase_pct = 25.0;
+  double cycles_increase = 0.5;
 };
 
 /// One scenario: a configuration swept over seeds, with a timeline.
