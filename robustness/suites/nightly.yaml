@@ -600,7 +600,11 @@ scenarios:
       - {at: 60, terrain: {roughness: 0.01, seed: 7}, label: "rough terrain 1 cm"}
       - {at: 80, disable_leg: 4, label: "middle-left leg limp"}
   # The hexapod perturbed through its CPG, for every CPG x gait where the event applies, 10 seeds
-  # each; every run is paired with a control run (same seed and learned start, no events).
+  # each; every run is paired with a control run (same seed and learned start, no events), and
+  # each event with its target walk (the control, or a walk that learned the event's setting:
+  # docs/robustness.md). Issue 10's world goal is each event's cycles_lost target: at most one
+  # gait cycle lost, median, with no fall, for the default and the robust controller side by side.
+  # Marks under variant_expect carry the measured figures (from this suite's run, 10 walks each).
   - name: vdp-tripod-world-zeta
     description: Walking on Van der Pol (tripod gait); zeta 3 -> 1 -> 3.
     cpg: vdp
@@ -611,10 +615,19 @@ scenarios:
     traced_seeds: 1
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     set: {zeta: 3}
     events:
-      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1"}
-      - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3"}
+      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3", cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        events:
+          1: {expect: fail, reason: "3/10 (30%) re-converged within 20 periods; required: 80%: issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 20.22 gait cycles lost against the target walk over 10 runs (range 1.69 to 21.02); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          2: {cycles_lost: {expect: fail, reason: "median 8.14 gait cycles lost against the target walk over 10 runs (range -0.09 to 10.18); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+      robust:
+        events:
+          1: {cycles_lost: {expect: fail, reason: "median 2.71 gait cycles lost against the target walk over 10 runs (range 1.25 to 3.79); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
   - name: vdp-transition-world-zeta
     description: Walking on Van der Pol (transition gait); zeta 3 -> 1 -> 3.
     cpg: vdp
@@ -625,10 +638,19 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     set: {zeta: 3}
     events:
-      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1"}
-      - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3"}
+      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3", cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        events:
+          1: {expect: fail, reason: "3/10 (30%) re-converged within 20 periods; required: 80%: issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 20.72 gait cycles lost against the target walk over 10 runs (range 0.88 to 21.56); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          2: {cycles_lost: {expect: fail, reason: "median 8.48 gait cycles lost against the target walk over 10 runs (range -0.61 to 11.00); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+      robust:
+        events:
+          1: {cycles_lost: {expect: fail, reason: "median 2.35 gait cycles lost against the target walk over 10 runs (range 0.24 to 3.17); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
   - name: vdp-wave-world-zeta
     description: Walking on Van der Pol (wave gait); zeta 3 -> 1 -> 3.
     cpg: vdp
@@ -639,10 +661,19 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     set: {zeta: 3}
     events:
-      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1"}
-      - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3"}
+      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3", cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        events:
+          1: {expect: fail, reason: "3/10 (30%) re-converged within 20 periods; required: 80%: issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 19.89 gait cycles lost against the target walk over 10 runs (range 0.85 to 20.50); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          2: {cycles_lost: {expect: fail, reason: "median 6.51 gait cycles lost against the target walk over 10 runs (range -1.97 to 9.85); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+      robust:
+        events:
+          1: {cycles_lost: {expect: fail, reason: "median 2.13 gait cycles lost against the target walk over 10 runs (range 0.66 to 3.29); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
   - name: matsuoka-tripod-world-switch-network
     description: Walking on Matsuoka (tripod gait); coupled to the network, then back.
     cpg: matsuoka
@@ -653,9 +684,14 @@ scenarios:
     traced_seeds: 1
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, switch_cpg: coupled-matsuoka}
-      - {at: 40, switch_cpg: matsuoka}
+      - {at: 20, switch_cpg: coupled-matsuoka, cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, switch_cpg: matsuoka, cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        events:
+          2: {cycles_lost: {expect: fail, reason: "median 1.12 gait cycles lost against the target walk over 10 runs (range 0.61 to 1.87); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   - name: matsuoka-transition-world-switch-network
     description: Walking on Matsuoka (transition gait); coupled to the network, then back.
     cpg: matsuoka
@@ -666,9 +702,13 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, switch_cpg: coupled-matsuoka}
-      - {at: 40, switch_cpg: matsuoka}
+      - {at: 20, switch_cpg: coupled-matsuoka, cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, switch_cpg: matsuoka, cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        convergence: {expect: fail, reason: "7/10 (70%) converged from the start; required: 80%: not traced: the walk learns standing from the walker's own start, and these 3 walks have not held the gait for 5 cycles by the first event"}
   - name: matsuoka-wave-world-switch-network
     description: Walking on Matsuoka (wave gait); coupled to the network, then back.
     cpg: matsuoka
@@ -679,9 +719,13 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, switch_cpg: coupled-matsuoka}
-      - {at: 40, switch_cpg: matsuoka}
+      - {at: 20, switch_cpg: coupled-matsuoka, cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, switch_cpg: matsuoka, cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        convergence: {expect: fail, reason: "7/10 (70%) converged from the start; required: 80%: not traced: the walk learns standing from the walker's own start, and these 3 walks have not held the gait for 5 cycles by the first event"}
   - name: coupled-matsuoka-tripod-world-switch-alone
     description: Walking on the coupled network (tripod gait); oscillator 0 alone, then coupled again.
     cpg: coupled-matsuoka
@@ -692,9 +736,14 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, switch_cpg: matsuoka}
-      - {at: 40, switch_cpg: coupled-matsuoka}
+      - {at: 20, switch_cpg: matsuoka, cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, switch_cpg: coupled-matsuoka, cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        events:
+          1: {cycles_lost: {expect: fail, reason: "median 1.46 gait cycles lost against the target walk over 10 runs (range 1.24 to 2.20); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   - name: coupled-matsuoka-transition-world-switch-alone
     description: Walking on the coupled network (transition gait); oscillator 0 alone, then coupled again.
     cpg: coupled-matsuoka
@@ -705,9 +754,10 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, switch_cpg: matsuoka}
-      - {at: 40, switch_cpg: coupled-matsuoka}
+      - {at: 20, switch_cpg: matsuoka, cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, switch_cpg: coupled-matsuoka, cycles_lost: {max: 1}, no_fall: true}
   - name: coupled-matsuoka-wave-world-switch-alone
     description: Walking on the coupled network (wave gait); oscillator 0 alone, then coupled again.
     cpg: coupled-matsuoka
@@ -718,9 +768,10 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, switch_cpg: matsuoka}
-      - {at: 40, switch_cpg: coupled-matsuoka}
+      - {at: 20, switch_cpg: matsuoka, cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, switch_cpg: coupled-matsuoka, cycles_lost: {max: 1}, no_fall: true}
   - name: coupled-matsuoka-tripod-world-coupling
     description: Walking on the coupled network (tripod gait); coupling 0.1 -> 0.25 -> 0.1.
     cpg: coupled-matsuoka
@@ -731,9 +782,14 @@ scenarios:
     traced_seeds: 1
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, set: {coupling: 0.25}, label: "coupling 0.1 -> 0.25"}
-      - {at: 40, set: {coupling: 0.1}, label: "coupling 0.25 -> 0.1"}
+      - {at: 20, set: {coupling: 0.25}, label: "coupling 0.1 -> 0.25", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, set: {coupling: 0.1}, label: "coupling 0.25 -> 0.1", cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        events:
+          2: {cycles_lost: {expect: fail, reason: "median 3.13 gait cycles lost against the target walk over 10 runs (range 2.01 to 4.11); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   - name: coupled-matsuoka-transition-world-coupling
     description: Walking on the coupled network (transition gait); coupling 0.1 -> 0.25 -> 0.1.
     cpg: coupled-matsuoka
@@ -744,9 +800,14 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, set: {coupling: 0.25}, label: "coupling 0.1 -> 0.25"}
-      - {at: 40, set: {coupling: 0.1}, label: "coupling 0.25 -> 0.1"}
+      - {at: 20, set: {coupling: 0.25}, label: "coupling 0.1 -> 0.25", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, set: {coupling: 0.1}, label: "coupling 0.25 -> 0.1", cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        events:
+          2: {cycles_lost: {expect: fail, reason: "median 1.53 gait cycles lost against the target walk over 10 runs (range 1.14 to 3.05); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   - name: coupled-matsuoka-wave-world-coupling
     description: Walking on the coupled network (wave gait); coupling 0.1 -> 0.25 -> 0.1.
     cpg: coupled-matsuoka
@@ -757,9 +818,14 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, set: {coupling: 0.25}, label: "coupling 0.1 -> 0.25"}
-      - {at: 40, set: {coupling: 0.1}, label: "coupling 0.25 -> 0.1"}
+      - {at: 20, set: {coupling: 0.25}, label: "coupling 0.1 -> 0.25", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, set: {coupling: 0.1}, label: "coupling 0.25 -> 0.1", cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        events:
+          2: {cycles_lost: {expect: fail, reason: "median 2.31 gait cycles lost against the target walk over 10 runs (range 1.23 to 4.48); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   - name: matsuoka-tripod-world-tau-scale
     description: Walking on Matsuoka (tripod gait); tau1, tau2 x 0.7, then back.
     cpg: matsuoka
@@ -770,9 +836,18 @@ scenarios:
     traced_seeds: 1
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
-      - {at: 40, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
+      - {at: 20, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7", cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        events:
+          1: {expect: fail, reason: "0/10 (0%) re-converged within 20 periods; required: 80%: issue 10: a is still several % off at the window's end; kappa re-learns it too slowly (robust: kappa_relative)", cycles_lost: {expect: fail, reason: "median 6.82 gait cycles lost against the target walk over 10 runs (range 6.34 to 12.48); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          2: {expect: fail, reason: "0/10 (0%) re-converged within 20 periods; required: 80%: issue 10: a is still several % off at the window's end; kappa re-learns it too slowly (robust: kappa_relative)"}
+      robust:
+        events:
+          1: {cycles_lost: {expect: fail, reason: "median 1.51 gait cycles lost against the target walk over 10 runs (range 1.36 to 1.64); required: at most 1: issue 10 world goal: at most 1 gait cycle lost, median; not met"}}
   - name: matsuoka-transition-world-tau-scale
     description: Walking on Matsuoka (transition gait); tau1, tau2 x 0.7, then back.
     cpg: matsuoka
@@ -783,9 +858,16 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
-      - {at: 40, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
+      - {at: 20, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7", cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        convergence: {expect: fail, reason: "7/10 (70%) converged from the start; required: 80%: not traced: the walk learns standing from the walker's own start, and these 3 walks have not held the gait for 5 cycles by the first event"}
+        events:
+          1: {expect: fail, reason: "0/10 (0%) re-converged within 20 periods; required: 80%: issue 10: a is still several % off at the window's end; kappa re-learns it too slowly (robust: kappa_relative)", cycles_lost: {expect: fail, reason: "median 4.31 gait cycles lost against the target walk over 10 runs (range 2.59 to 8.50); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          2: {expect: fail, reason: "0/10 (0%) re-converged within 20 periods; required: 80%: issue 10: a is still several % off at the window's end; kappa re-learns it too slowly (robust: kappa_relative)"}
   - name: matsuoka-wave-world-tau-scale
     description: Walking on Matsuoka (wave gait); tau1, tau2 x 0.7, then back.
     cpg: matsuoka
@@ -796,9 +878,16 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
-      - {at: 40, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
+      - {at: 20, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7", cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        convergence: {expect: fail, reason: "7/10 (70%) converged from the start; required: 80%: not traced: the walk learns standing from the walker's own start, and these 3 walks have not held the gait for 5 cycles by the first event"}
+        events:
+          1: {expect: fail, reason: "0/10 (0%) re-converged within 20 periods; required: 80%: issue 10: a is still several % off at the window's end; kappa re-learns it too slowly (robust: kappa_relative)", cycles_lost: {expect: fail, reason: "median 4.61 gait cycles lost against the target walk over 10 runs (range 3.68 to 6.50); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          2: {expect: fail, reason: "0/10 (0%) re-converged within 20 periods; required: 80%: issue 10: a is still several % off at the window's end; kappa re-learns it too slowly (robust: kappa_relative)"}
   - name: matsuoka-tripod-world-gait-switch
     description: Walking on matsuoka (tripod gait); the gait switches to wave, then back.
     cpg: matsuoka
@@ -809,9 +898,15 @@ scenarios:
     traced_seeds: 1
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, gait: wave, label: "tripod -> wave"}
-      - {at: 40, gait: tripod, label: "wave -> tripod"}
+      - {at: 20, gait: wave, label: "tripod -> wave", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, gait: tripod, label: "wave -> tripod", cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        events:
+          1: {expect: fail, reason: "4/10 (40%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the change (robust: learning_rate_relative)"}
+          2: {expect: fail, reason: "4/10 (40%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the change (robust: learning_rate_relative)", cycles_lost: {expect: fail, reason: "median 5.19 gait cycles lost against the target walk over 10 runs (range 1.32 to 6.54); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   - name: matsuoka-transition-world-gait-switch
     description: Walking on matsuoka (transition gait); the gait switches to tripod, then back.
     cpg: matsuoka
@@ -822,9 +917,16 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, gait: tripod, label: "transition -> tripod"}
-      - {at: 40, gait: transition, label: "tripod -> transition"}
+      - {at: 20, gait: tripod, label: "transition -> tripod", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, gait: transition, label: "tripod -> transition", cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        convergence: {expect: fail, reason: "7/10 (70%) converged from the start; required: 80%: not traced: the walk learns standing from the walker's own start, and these 3 walks have not held the gait for 5 cycles by the first event"}
+        events:
+          1: {cycles_lost: {expect: fail, reason: "median 1.37 gait cycles lost against the target walk over 10 runs (range 0.19 to 4.99); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          2: {expect: fail, reason: "7/10 (70%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the change (robust: learning_rate_relative)"}
   - name: matsuoka-wave-world-gait-switch
     description: Walking on matsuoka (wave gait); the gait switches to transition, then back.
     cpg: matsuoka
@@ -835,9 +937,16 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, gait: transition, label: "wave -> transition"}
-      - {at: 40, gait: wave, label: "transition -> wave"}
+      - {at: 20, gait: transition, label: "wave -> transition", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, gait: wave, label: "transition -> wave", cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        convergence: {expect: fail, reason: "7/10 (70%) converged from the start; required: 80%: not traced: the walk learns standing from the walker's own start, and these 3 walks have not held the gait for 5 cycles by the first event"}
+        events:
+          1: {expect: fail, reason: "5/10 (50%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the change (robust: learning_rate_relative)"}
+          2: {expect: fail, reason: "5/10 (50%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the change (robust: learning_rate_relative)"}
   - name: vdp-tripod-world-gait-switch
     description: Walking on vdp (tripod gait); the gait switches to wave, then back.
     cpg: vdp
@@ -848,10 +957,11 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     set: {zeta: 3}
     events:
-      - {at: 20, gait: wave, label: "tripod -> wave"}
-      - {at: 40, gait: tripod, label: "wave -> tripod"}
+      - {at: 20, gait: wave, label: "tripod -> wave", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, gait: tripod, label: "wave -> tripod", cycles_lost: {max: 1}, no_fall: true}
   - name: vdp-transition-world-gait-switch
     description: Walking on vdp (transition gait); the gait switches to tripod, then back.
     cpg: vdp
@@ -862,10 +972,11 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     set: {zeta: 3}
     events:
-      - {at: 20, gait: tripod, label: "transition -> tripod"}
-      - {at: 40, gait: transition, label: "tripod -> transition"}
+      - {at: 20, gait: tripod, label: "transition -> tripod", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, gait: transition, label: "tripod -> transition", cycles_lost: {max: 1}, no_fall: true}
   - name: vdp-wave-world-gait-switch
     description: Walking on vdp (wave gait); the gait switches to transition, then back.
     cpg: vdp
@@ -876,10 +987,11 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     set: {zeta: 3}
     events:
-      - {at: 20, gait: transition, label: "wave -> transition"}
-      - {at: 40, gait: wave, label: "transition -> wave"}
+      - {at: 20, gait: transition, label: "wave -> transition", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, gait: wave, label: "transition -> wave", cycles_lost: {max: 1}, no_fall: true}
   - name: coupled-matsuoka-tripod-world-gait-switch
     description: Walking on coupled-matsuoka (tripod gait); the gait switches to wave, then back.
     cpg: coupled-matsuoka
@@ -890,9 +1002,14 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, gait: wave, label: "tripod -> wave"}
-      - {at: 40, gait: tripod, label: "wave -> tripod"}
+      - {at: 20, gait: wave, label: "tripod -> wave", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, gait: tripod, label: "wave -> tripod", cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        events:
+          2: {cycles_lost: {expect: fail, reason: "median 3.16 gait cycles lost against the target walk over 10 runs (range 0.91 to 5.13); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   - name: coupled-matsuoka-transition-world-gait-switch
     description: Walking on coupled-matsuoka (transition gait); the gait switches to tripod, then back.
     cpg: coupled-matsuoka
@@ -903,9 +1020,10 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, gait: tripod, label: "transition -> tripod"}
-      - {at: 40, gait: transition, label: "tripod -> transition"}
+      - {at: 20, gait: tripod, label: "transition -> tripod", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, gait: transition, label: "tripod -> transition", cycles_lost: {max: 1}, no_fall: true}
   - name: coupled-matsuoka-wave-world-gait-switch
     description: Walking on coupled-matsuoka (wave gait); the gait switches to transition, then back.
     cpg: coupled-matsuoka
@@ -916,9 +1034,14 @@ scenarios:
     traced_seeds: 0
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
     events:
-      - {at: 20, gait: transition, label: "wave -> transition"}
-      - {at: 40, gait: wave, label: "transition -> wave"}
+      - {at: 20, gait: transition, label: "wave -> transition", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, gait: wave, label: "transition -> wave", cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        events:
+          1: {cycles_lost: {expect: fail, reason: "median 1.66 gait cycles lost against the target walk over 10 runs (range 0.46 to 2.55); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   # Losing a leg, in the world (issue 11): each of the six legs, and both middles, told and
   # detected, from the tripod and the transition gait, 3 seeds each; targets as in the default
   # suite's world-leg-loss scenarios; the marks are the measured misses.
