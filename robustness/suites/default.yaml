@@ -436,14 +436,14 @@ scenarios:
     thresholds: {max_reconvergence_periods: 20}
     variants: [paper, paper-sine, default, robust]
     events:
-      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1"}
-      - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3"}
+      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3", cycles_lost: {max: 1}, no_fall: true}
     variant_expect:
       paper:
         convergence: {expect: fail, reason: "0 of 3 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 3 rad at the end of the first event's window)"}
         events:
           1: {expect: fail, reason: "0 of 3 runs re-converge within 20 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 3 rad at the end)"}
-          2: {expect: fail, reason: "0 of 3 runs re-converge within 20 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 3 rad at the end)"}
+          2: {expect: fail, reason: "0 of 3 runs re-converge within 20 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 3 rad at the end)", cycles_lost: {expect: fail, reason: "median 2.91 gait cycles lost against the target walk over 3 runs (range -0.61 to 11.55); required: at most 1: the phases never order"}}
       paper-sine:
         convergence: {expect: fail, reason: "0 of 3 runs reach the gait from the start (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.087 at the end of the first event's window (tolerance 0.05), timing error 0.22 rad"}
         events:
@@ -451,4 +451,28 @@ scenarios:
           2: {expect: fail, reason: "0 of 3 runs re-converge within 20 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.31 at the end (tolerance 0.05), timing error 0.6 rad"}
       default:
         events:
-          1: {expect: fail, reason: "2 of 3 runs re-converge within 20 periods (67%, threshold 80%): issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time"}
+          1: {expect: fail, reason: "2 of 3 runs re-converge within 20 periods (67%, threshold 80%): issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 2.08 gait cycles lost against the target walk over 3 runs (range 2.02 to 20.86); required: at most 1: issue 10, the stranded pivot"}}
+          2: {cycles_lost: {expect: fail, reason: "median 1.69 gait cycles lost against the target walk over 3 runs (range 0.71 to 8.55); required: at most 1: issue 10, the default preset re-adapts slowly"}}
+      robust:
+        events:
+          1: {cycles_lost: {expect: fail, reason: "median 1.40 gait cycles lost against the target walk over 3 runs (range 1.39 to 2.71); required: at most 1: issue 10 world goal not met; robust re-converges in every walk, yet the walk loses more; not traced"}}
+  # Issue 10's world goal on a gait switch: at most one gait cycle of the new gait's travel lost
+  # (median, against the walk that learned the new gait; docs/robustness.md), no fall.
+  - name: side-world-matsuoka-gait-switch
+    description: The hexapod walking a learned tripod on Matsuoka; the gait switches to wave mid-walk, later back, default and robust side by side.
+    cpg: matsuoka
+    gait: tripod
+    mode: world
+    duration: 60
+    seeds: {first: 1, count: 3}
+    traced_seeds: 0
+    thresholds: {max_reconvergence_periods: 20}
+    variants: [default, robust]
+    events:
+      - {at: 20, gait: wave, label: "tripod -> wave", cycles_lost: {max: 1}, no_fall: true}
+      - {at: 40, gait: tripod, label: "wave -> tripod", cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        events:
+          1: {expect: fail, reason: "1/3 (33%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the switch (robust: learning_rate_relative)"}
+          2: {cycles_lost: {expect: fail, reason: "median 1.56 gait cycles lost against the target walk over 3 runs (range 1.32 to 5.48); required: at most 1: issue 10, the centres re-place slowly (robust: learning_rate_relative)"}}
