@@ -258,7 +258,8 @@ std::vector<Command> AddRobustnessCommands(CLI::App& root) {
   const rb::CompareThresholds d;
   CLI::App* compare = app->add_subcommand("compare",
                                           "Compare two results of one suite (OLD, NEW): fractions by Fisher's exact test, "
-                                          "periods and distance lost by Mann-Whitney U; exit 1 on a regression");
+                                          "periods, distance lost and gait cycles lost by Mann-Whitney U; exit 1 on a "
+                                          "regression");
   compare->add_option("old", c->old_path, "OLD results: a results folder or its results.json")->required();
   compare->add_option("new", c->new_path, "NEW results: a results folder or its results.json")->required();
   compare->add_option("--out", c->out, "Also write compare.md and compare.html into this folder");

@@ -165,12 +165,13 @@ TEST(Checks, CyclesLostIsJudgedOnTheMedianAndARunWithoutAFigureCountsAsUnbounded
   EXPECT_EQ(c.reason,
             "median 1.00 gait cycles lost against the target walk over 3 runs (range 0.20 to 7.00); required: at most 1");
   EXPECT_EQ(Get(EvaluateChecks(CyclesLostResults({1.2, 1.1, 0.5}).doc()), "switch", name).outcome, Outcome::kFail);
-  // Two runs without a figure (their target walk ended no cycle) push the median past the limit.
+  // Two runs without a figure (their target walk did not walk, or ended no cycle) push the median
+  // past the limit; the range is of the figures there are.
   const Evaluation missing = EvaluateChecks(CyclesLostResults({0.5, std::nan(""), std::nan("")}).doc());
   const Check& m = Get(missing, "switch", name);
   EXPECT_EQ(m.outcome, Outcome::kFail);
   EXPECT_EQ(m.reason,
-            "median n/a gait cycles lost against the target walk over 3 runs, 2 without a figure (range 0.50 to n/a); "
+            "median n/a gait cycles lost against the target walk over 3 runs, 2 without a figure (range 0.50 to 0.50); "
             "required: at most 1");
   // Its own mark: XFAIL while it misses, XPASS once met.
   EXPECT_EQ(Get(EvaluateChecks(CyclesLostResults({3.0, 2.0}, true).doc()), "switch", name).outcome, Outcome::kXfail);

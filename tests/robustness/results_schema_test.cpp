@@ -93,6 +93,8 @@ INSTANTIATE_TEST_SUITE_P(
         // Leg loss (typed when present; results written before them have none).
         Tamper{"adapt_unknown", [](io::Json& j) { j["suite"]["scenarios"][0]["adapt"] = "sometimes"; },
                "suite.scenarios[0].adapt: expected one of"},
+        Tamper{"cycles_lost_huge", [](io::Json& j) { j["runs"][0]["events"][0]["cycles_lost"] = 1e300; },
+               "runs[0].events[0].cycles_lost: expected a number in [-1000000, 1000000] or null, got 1e+300"},
         Tamper{"cycles_lost_max", [](io::Json& j) { j["suite"]["scenarios"][0]["events"][0]["cycles_lost"] = {{"max", -2}}; },
                "suite.scenarios[0].events[0].cycles_lost.max: expected a number in [0, 1000]"},
         Tamper{"speed_target_cycles",

@@ -266,6 +266,11 @@ scenarios:
     mode: world
     duration: 45
     events: [{at: 15, scale: {tau1: 0.7, tau2: 0.7}}, {at: 30, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}}]
+  - name: push-after-tau
+    cpg: matsuoka
+    mode: world
+    duration: 30
+    events: [{at: 10, scale: {tau1: 0.7, tau2: 0.7}}, {at: 20, push: {force: [0, 10, 0], duration: 0.2}}]
 )",
                              "t.yaml");
   const RunResult g = RunScenario(s.scenarios[0], 1, 0, "", "");
@@ -283,6 +288,43 @@ scenarios:
   EXPECT_GT(fast.target_distance_m, 1.2 * fast.control_distance_m);
   EXPECT_NEAR(fast.target_cycles, 15.0 / (0.7 * 1.1), 2.0);
   EXPECT_EQ(t.events[1].target_distance_m, t.events[1].control_distance_m);
+  // A push keeps the setting: it is judged against the walk of the setting in force, τ × 0.7.
+  const RunResult p = RunScenario(s.scenarios[2], 1, 0, "", "");
+  ASSERT_EQ(p.status, "ok") << p.reason;
+  EXPECT_GT(p.events[1].target_distance_m, 1.2 * p.events[1].control_distance_m);
+  EXPECT_TRUE(std::isfinite(p.events[1].cycles_lost));
+}
+
+/// No cycles-lost figure when the target walk does not walk its setting (a controller that never
+/// learns covers about 1 mm in 20 s, measured), nor at or after a leg's loss, where no walk of a
+/// setting stands for the run.
+TEST(RunScenario, WorldTargetWalkThatDoesNotWalkOrALostLegGivesNoCyclesLost) {
+  if (!HaveWorld()) GTEST_SKIP() << "built without the world";
+  const Suite s = ParseSuite(R"(suite: t
+scenarios:
+  - name: still
+    cpg: matsuoka
+    mode: world
+    duration: 30
+    events: [{at: 10, set: {learning_rate: 0}}]
+  - name: legs
+    cpg: matsuoka
+    mode: world
+    duration: 30
+    events: [{at: 10, disable_leg: 4}, {at: 20, gait: wave}]
+)",
+                             "t.yaml");
+  const RunResult still = RunScenario(s.scenarios[0], 1, 0, "", "");
+  ASSERT_EQ(still.status, "ok") << still.reason;
+  EXPECT_LT(still.events[0].target_distance_m, 0.02 * still.events[0].target_cycles);
+  EXPECT_TRUE(std::isnan(still.events[0].cycles_lost));
+  const RunResult legs = RunScenario(s.scenarios[1], 1, 0, "", "");
+  ASSERT_EQ(legs.status, "ok") << legs.reason;
+  for (const EventResult& e : legs.events) {
+    EXPECT_TRUE(std::isnan(e.target_distance_m));
+    EXPECT_TRUE(std::isnan(e.cycles_lost));
+    EXPECT_TRUE(std::isfinite(e.distance_lost_m));  // the control is still there
+  }
 }
 
 }  // namespace

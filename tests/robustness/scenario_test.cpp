@@ -207,6 +207,11 @@ INSTANTIATE_TEST_SUITE_P(
                 "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
                 "      - {at: 5, gait: wave, cycles_lost: {median: 1}}\n",
                 "events[0].cycles_lost.median: unknown field"},
+        BadCase{"cycles_lost_after_a_leg_loss",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    mode: world\n    duration: 10\n    events:\n"
+                "      - {at: 3, disable_leg: 4}\n      - {at: 5, gait: wave, cycles_lost: {max: 1}}\n",
+                "bad.yaml:9: scenarios[0](a).events[1].cycles_lost: is not defined at or after a disable_leg / enable_leg "
+                "event (the target walk is a walk of the intact robot); judge a leg's loss with speed_target"},
         BadCase{"no_fall_controller_only",
                 "suite: x\nscenarios:\n  - name: a\n    cpg: matsuoka\n    duration: 10\n    events:\n"
                 "      - {at: 5, gait: wave, no_fall: true}\n",
@@ -300,6 +305,11 @@ INSTANTIATE_TEST_SUITE_P(
                 "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper]\n    variant_expect:\n      paper: "
                 "{divergence: {expect: fail, reason: r}}\n",
                 "scenarios[0](a).variant_expect.paper.divergence: unknown field (expected one of: convergence, events)"},
+        BadCase{"shared_mark_on_a_target",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    mode: world\n    duration: 10\n    variants: [default, "
+                "robust]\n    events:\n      - {at: 5, set: {zeta: 1}, cycles_lost: {expect: fail, reason: r}}\n",
+                "bad.yaml:9: scenarios[0](a).events[0].cycles_lost.expect: with 'variants', mark an expected failure for one "
+                "variant under variant_expect.VARIANT"},
         BadCase{"mark_on_a_target_the_event_lacks",
                 "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    mode: world\n    duration: 10\n    variants: [default, "
                 "robust]\n    events:\n      - {at: 5, set: {zeta: 1}}\n    variant_expect:\n      default: {events: {1: "

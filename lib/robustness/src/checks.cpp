@@ -280,16 +280,15 @@ void CyclesLostCheck(const ScenarioSample& s, int index, const EventSample& e, E
       ++missing;
     }
   const double median = stats::Median(v);
+  std::vector<double> figures;
+  for (double x : v)
+    if (std::isfinite(x)) figures.push_back(x);
+  const auto [lo, hi] = std::minmax_element(figures.begin(), figures.end());
   const std::string m =
       fmt::format("median {} gait cycles lost against the target walk over {} run{}{} (range {}); required: at most {:g}",
                   std::isfinite(median) ? fmt::format("{:.2f}", median) : std::string("n/a"), v.size(), v.size() == 1 ? "" : "s",
                   missing > 0 ? fmt::format(", {} without a figure", missing) : std::string(),
-                  v.empty() ? std::string("n/a")
-                            : fmt::format("{:.2f} to {}", *std::min_element(v.begin(), v.end()),
-                                          std::isfinite(*std::max_element(v.begin(), v.end()))
-                                              ? fmt::format("{:.2f}", *std::max_element(v.begin(), v.end()))
-                                              : std::string("n/a")),
-                  e.cycles_lost_target.max);
+                  figures.empty() ? std::string("n/a") : fmt::format("{:.2f} to {:.2f}", *lo, *hi), e.cycles_lost_target.max);
   const std::string name = CyclesLostCheckName(index, e.label);
   if (ev.partial) ev.checks.push_back({s.name, name, index, Outcome::kPending, m + " in this shard (decided when merged)"});
   else

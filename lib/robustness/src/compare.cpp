@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -244,14 +245,14 @@ void CompareScenario(const ScenarioSample& s, const ScenarioSample& n, Compariso
       add(SampleRow("distance lost (m)", eo.distance_lost, en.distance_lost, t.alpha, t.distance_increase_pct,
                     t.distance_increase_m, "m"),
           row);
-    // Gait cycles lost against the target walk (results written before it have none).
-    const auto finite = [](const std::vector<double>& v) {
-      std::vector<double> f;
-      for (double x : v)
-        if (std::isfinite(x)) f.push_back(x);
-      return f;
+    // Gait cycles lost against the target walk (results written before it have none); a run
+    // without a figure counts as an unbounded loss, as in the check and the report.
+    const auto unbounded = [](std::vector<double> v) {
+      for (double& x : v)
+        if (!std::isfinite(x)) x = std::numeric_limits<double>::infinity();
+      return v;
     };
-    const std::vector<double> co = finite(eo.cycles_lost), cn = finite(en.cycles_lost);
+    const std::vector<double> co = unbounded(eo.cycles_lost), cn = unbounded(en.cycles_lost);
     if (!co.empty() || !cn.empty())
       add(SampleRow("cycles lost", co, cn, t.alpha, t.cycles_increase_pct, t.cycles_increase, "cycles"), row);
   }

@@ -40,6 +40,9 @@ std::string Fmt(double v, int digits = 3) {
   return fmt::format("{:.{}g}", v, digits);
 }
 
+/// A median of gait cycles lost: "—" without runs, "no figure" when most runs have none (+∞).
+std::string CyclesText(double median) { return std::isinf(median) && median > 0 ? "no figure" : Fmt(median); }
+
 /// Violations per gait cycle pooled over runs; NaN without a whole cycle.
 double PerCycle(long violations, long cycles) {
   return cycles > 0 ? static_cast<double>(violations) / static_cast<double>(cycles) : std::nan("");
@@ -131,7 +134,10 @@ void AddEventRun(const io::Json& e, EventStats& es) {
     if (e.contains(key) && e[key].is_number()) v.push_back(Num(e[key]));
   };
   keep("speed_fraction", es.speed_fraction);
-  keep("cycles_lost", es.cycles_lost);
+  // A run without a figure (its target walk did not walk) counts as an unbounded loss, as in the
+  // check (checks.cpp) and the comparison.
+  if (e.contains("cycles_lost"))
+    es.cycles_lost.push_back(e["cycles_lost"].is_number() ? Num(e["cycles_lost"]) : std::numeric_limits<double>::infinity());
   keep("transition_speed_fraction", es.transition_fraction);
   keep("margin_min_after_m", es.margin_min);
   keep("margin_positive_after", es.margin_positive);
@@ -312,9 +318,10 @@ constexpr const char* kTimeNote =
     "recovery (event → re-convergence, or its whole window if never) and after re-convergence (→ the next event or "
     "the end). Distance lost = the paired control run's distance over the event's window (same seed and learned "
     "start, no events) minus the run's. Cycles lost = the event's target walk's distance over the window minus the "
-    "run's, in the target walk's gait cycles (its distance / its cycles over the window); the target walk learned the "
-    "setting in force after the event (set, scale, switch_cpg, gait) before walking, so a new gait's own pace is not "
-    "counted as lost; for an event that keeps the setting it is the paired control.";
+    "run's, in the target walk's gait cycles; the target walk learned the setting in force after the event (set, "
+    "scale, switch_cpg, gait of events 1..N) before walking, so a new gait's own pace is not counted as lost; it is "
+    "the paired control while the setting is the run's own. \"no figure\": most runs' target walks did not walk "
+    "(fell, or under 2 cm per cycle) or the event came at or after a leg's loss.";
 
 std::string ReadAll(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -483,7 +490,7 @@ std::vector<WorldEventRow> WorldEventRows(const std::vector<ScenarioStats>& st) 
       rows.push_back({s.name, e.label, Percent(e.reconverged, e.reached), Fmt(Median(e.periods)), Fmt(Median(e.seconds)),
                       Fmt(PerCycle(e.icr_recovery, e.cycles_recovery)), Fmt(PerCycle(e.icr_reconverged, e.cycles_reconverged)),
                       Fmt(Median(e.speed_before)) + " → " + Fmt(Median(e.speed_after)), Fmt(Median(e.distance_lost)),
-                      Fmt(Median(e.distance_lost_percent)), Fmt(Median(e.cycles_lost)), std::to_string(e.falls)});
+                      Fmt(Median(e.distance_lost_percent)), CyclesText(Median(e.cycles_lost)), std::to_string(e.falls)});
   }
   return rows;
 }
@@ -701,7 +708,7 @@ std::vector<SideBySideRow> SideBySideRows(const std::vector<ScenarioStats>& st, 
         r.median = Fmt(f.median);
         r.worst = Fmt(f.worst);
         r.lost = Fmt(f.lost);
-        r.cycles_lost = Fmt(f.cycles_lost);
+        r.cycles_lost = CyclesText(f.cycles_lost);
         r.difference = m == base ? "(base)" : Difference(f, bf);
         rows.push_back(std::move(r));
       }

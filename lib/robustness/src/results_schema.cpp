@@ -85,6 +85,13 @@ class Checker {
     const io::Json& v = Get(obj, field, key);
     if (!v.is_null() && !v.is_number()) Fail(Join(field, key), fmt::format("expected a number or null, got {}", Show(v)));
   }
+  /// A number in [lo, hi], or null.
+  void NumberOrNull(const io::Json& obj, const std::string& field, const char* key, double lo, double hi) const {
+    NumberOrNull(obj, field, key);
+    const io::Json& v = Get(obj, field, key);
+    if (v.is_number() && !(v.get<double>() >= lo && v.get<double>() <= hi))
+      Fail(Join(field, key), fmt::format("expected a number in [{}, {}] or null, got {}", lo, hi, Show(v)));
+  }
   long Integer(const io::Json& obj, const std::string& field, const char* key, long lo, long hi) const {
     const io::Json& v = Get(obj, field, key);
     if (!v.is_number_integer()) Fail(Join(field, key), fmt::format("expected an integer, got {}", Show(v)));
@@ -223,11 +230,14 @@ void CheckRun(const Checker& c, const io::Json& run, const std::string& f, long 
       c.NumberOrNull(e, ef, n);
     c.Number(e, ef, "window_end");
     // Leg-loss and target-walk measures (absent from results written before them; typed when present).
-    for (const char* n :
-         {"cycles_distance_m", "cycles_time_s", "cycles_control_distance_m", "transition_speed_fraction", "settled_distance_m",
-          "settled_control_distance_m", "speed_fraction", "margin_min_before_m", "margin_positive_before", "margin_min_after_m",
-          "margin_positive_after", "load_change_delay_s", "target_distance_m", "target_cycles", "cycles_lost"})
+    for (const char* n : {"cycles_distance_m", "cycles_time_s", "cycles_control_distance_m", "transition_speed_fraction",
+                          "settled_distance_m", "settled_control_distance_m", "speed_fraction", "margin_min_before_m",
+                          "margin_positive_before", "margin_min_after_m", "margin_positive_after", "load_change_delay_s"})
       if (e.contains(n)) c.NumberOrNull(e, ef, n);
+    // A walk covers metres and gait cycles in the thousands at most; a figure beyond 1e6 is not
+    // one gaitgen wrote.
+    for (const char* n : {"target_distance_m", "target_cycles", "cycles_lost"})
+      if (e.contains(n)) c.NumberOrNull(e, ef, n, -1e6, 1e6);
     if (e.contains("speed_cycles")) c.Integer(e, ef, "speed_cycles", 1, 1000);
     if (e.contains("load_mask_after")) c.Integer(e, ef, "load_mask_after", 0, 63);
   }
@@ -304,6 +314,9 @@ io::Json ReadResultsFolder(const fs::path& dir) {
     j = io::Json::parse(os.str());
   } catch (const io::Json::parse_error& e) {
     throw ResultsError(fmt::format("{}: (syntax): not valid JSON at byte {}", name, e.byte));
+  } catch (const io::Json::out_of_range& e) {
+    // A number beyond a double (1e999): not a results file gaitgen wrote.
+    throw ResultsError(fmt::format("{}: (syntax): a number out of the range of a double ({})", name, e.what()));
   }
   ValidateResults(j, name);
   bool any_trace = false;

@@ -237,6 +237,11 @@ struct ObservationNoise {
 /// The world measures of the current event's window (EventResult, run.hpp): distance and speed
 /// since the previous event, the stability margin, the load mask's first change, and the speed of
 /// the event's first speed_cycles gait cycles and of the next speed_cycles against the control walk.
+/// A target walk that covers less than this per gait cycle does not walk its setting (the
+/// slowest gait the controller walks, the wave, covers about 0.07 m per cycle), so the gait cycles
+/// of its travel measure nothing: such an event has no cycles-lost figure.
+constexpr double kMinTargetStrideM = 0.02;
+
 struct WorldEventWindow {
   double distance_at_event = 0.0, time_at_event = 0.0, control_at_event = 0.0;
   long cycles_at_event = 0;
@@ -313,8 +318,12 @@ struct WorldEventWindow {
       if (std::abs(e.control_distance_m) > 0.0) e.distance_lost_percent = 100.0 * e.distance_lost_m / e.control_distance_m;
       const WalkMark target = b.Target(event);
       e.target_distance_m = target.distance_m - target_at_event.distance_m;
-      e.target_cycles = static_cast<double>(target.cycles - target_at_event.cycles);
-      if (e.target_cycles > 0.0 && std::abs(e.target_distance_m) > 0.0)
+      // The target walks its setting from the start, so its rhythm is its mean one: cycles over
+      // the window = the window's length × its cycles per second so far (whole cycle ends counted
+      // in the window alone would be off by up to one cycle).
+      if (end_time > 0.0) e.target_cycles = (end_time - time_at_event) * static_cast<double>(target.cycles) / end_time;
+      if (target.usable && target_at_event.usable && e.target_cycles >= 1.0 &&
+          e.target_distance_m >= kMinTargetStrideM * e.target_cycles)
         e.cycles_lost = (e.target_distance_m - e.distance_after_m) / (e.target_distance_m / e.target_cycles);
       b.RetireTarget(event);
     }
@@ -593,6 +602,9 @@ struct WorldBackend {
   struct TargetWalk {
     world::Walker* walker = nullptr;
     bool active = true;
+    /// At or after a leg's loss or return, no walk of a setting stands for the run (the robot
+    /// changed, and with adapt told/detect the controller's leg mask did too): no target.
+    bool defined = true;
   };
   std::vector<TargetWalk> targets;
   double StepTime() const { return w.config().world.physics_step_s; }
@@ -619,9 +631,11 @@ struct WorldBackend {
   }
   /// Event `k`'s target walk so far: its distance (m) and gait cycles.
   WalkMark Target(std::size_t k) const {
+    if (k < targets.size() && !targets[k].defined) return {kNaN, 0, false};
     const world::Walker* x = k < targets.size() && targets[k].walker ? targets[k].walker : control;
-    if (x == nullptr) return {kNaN, 0};
-    return {x->Measures().distance_m, x->cycles()};
+    if (x == nullptr) return {kNaN, 0, false};
+    const world::WalkMeasures m = x->Measures();
+    return {m.distance_m, x->cycles(), !m.fell && !x->diverged()};
   }
   /// Event `k`'s window has closed: its target walk need not be stepped for it any more.
   void RetireTarget(std::size_t k) {
@@ -726,8 +740,14 @@ std::vector<WorldBackend::TargetWalk> MakeTargetWalks(const Scenario& sc, const 
   AnyController setting = start;
   Rng unused(0);
   double sigma = 0.0;
+  bool legs_changed = false;
   for (std::size_t k = 0; k < sc.events.size(); ++k) {
     const Event& ev = sc.events[k];
+    legs_changed = legs_changed || ev.kind == EventKind::kDisableLeg || ev.kind == EventKind::kEnableLeg;
+    if (legs_changed) {
+      targets[k].defined = false;
+      continue;
+    }
     const bool changes_setting = ev.kind == EventKind::kSetParameter || ev.kind == EventKind::kScaleParameter ||
                                  ev.kind == EventKind::kSwitchCpg || ev.kind == EventKind::kSetGait;
     if (changes_setting) ApplyToController(ev, setting, wc.controller, unused, sigma);

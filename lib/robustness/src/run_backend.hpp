@@ -71,10 +71,13 @@ concept RunBackend = requires(B& b, const B& cb, const CpgVector& offset, const 
 /// - `Target(k)`: event k's target walk so far (run.hpp, EventResult::target_distance_m), the
 ///   control's when the event keeps the run's setting; `RetireTarget(k)` once k's window closed.
 /// - `TraceWorld(row)`: appends the world's columns of a trace row (run.cpp's header).
-/// A walk's distance so far (m) and its gait cycles ended so far.
+/// A walk's distance so far (m), its gait cycles ended so far, and whether it is a walk to judge
+/// against: false once it fell or diverged, and for an event whose target walk is not defined
+/// (at or after a leg's loss or return).
 struct WalkMark {
   double distance_m = 0.0;
   long cycles = 0;
+  bool usable = true;
 };
 
 template <class B>

@@ -634,9 +634,17 @@ void ParseEvents(const Reader& r, const YAML::Node& v, const std::string& f, Sce
   config.init = sc.init;
   AnyController probe = MakeController(sc.cpg, config, 1);
   for (const auto& [name, value] : sc.initial_parameters) SetParameter(probe, name, value);
+  bool legs_changed = false;
   for (std::size_t i = 0; i < v.size(); ++i) {
     const std::string ef = fmt::format("{}.events[{}]", f, i);
     Event e = ParseEvent(r, v[i], ef, sc, kind);
+    legs_changed = legs_changed || e.kind == EventKind::kDisableLeg || e.kind == EventKind::kEnableLeg;
+    // The target walk (run.hpp) is a walk of a controller setting on the intact robot: after a
+    // leg's loss or return nothing stands for the run, so there is no cycles-lost figure.
+    if (legs_changed && e.cycles_lost.set)
+      r.Fail(v[i]["cycles_lost"], ef + ".cycles_lost",
+             "is not defined at or after a disable_leg / enable_leg event (the target walk is a walk of the intact "
+             "robot); judge a leg's loss with speed_target");
     if (e.kind == EventKind::kSwitchCpg) SwitchCpg(probe, e.cpg, config);
     if (e.kind == EventKind::kSetParameter)
       for (const auto& [name, value] : e.parameters) SetParameter(probe, name, value);
@@ -720,10 +728,17 @@ void RefuseSharedMarks(const Reader& r, const YAML::Node& n, const std::string& 
     r.Fail(t["expect"] ? t["expect"] : t["reason"], f + ".thresholds.expect", per_variant);
   const YAML::Node events = n["events"];
   if (events && events.IsSequence())
-    for (std::size_t k = 0; k < events.size(); ++k)
-      if (events[k].IsMap() && (events[k]["expect"] || events[k]["reason"]))
+    for (std::size_t k = 0; k < events.size(); ++k) {
+      if (!events[k].IsMap()) continue;
+      if (events[k]["expect"] || events[k]["reason"])
         r.Fail(events[k]["expect"] ? events[k]["expect"] : events[k]["reason"], fmt::format("{}.events[{}].expect", f, k),
                per_variant);
+      for (const char* target : {"speed_target", "cycles_lost", "no_fall"}) {
+        const YAML::Node t = events[k][target];
+        if (t && t.IsMap() && (t["expect"] || t["reason"]))
+          r.Fail(t["expect"] ? t["expect"] : t["reason"], fmt::format("{}.events[{}].{}.expect", f, k, target), per_variant);
+      }
+    }
 }
 
 /// `variant_expect` names only variants of the list.

@@ -71,15 +71,18 @@ struct EventResult {
   /// control walked over the same window (m), and what the run lost against it: control − run, m
   /// and % of the control's (negative: the run walked further).
   double control_distance_m = kNaN, distance_lost_m = kNaN, distance_lost_percent = kNaN;
-  /// World runs with a control: the walk this event is judged against, the event's target walk.
-  /// For an event that changes the controller's setting (set, scale, switch_cpg, gait) it is a
-  /// third walk, with the same seed, that learned the setting in force after the event before it
-  /// started walking (so it walks the new gait from the start, in lockstep, no events); for every
-  /// other event it is the paired control. Its distance over the window (m), its gait cycles over
-  /// the window, and what the run lost against it in its gait cycles: `cycles_lost` = (target
-  /// distance − run distance) / (target distance / target cycles). A control that keeps the old
-  /// setting charges an event for walking the new gait at the new gait's own pace; the target
-  /// walk does not.
+  /// World runs with a control: the walk this event is judged against, the event's target walk:
+  /// a walk with the same seed that learned the controller setting in force after the event
+  /// (the set, scale, switch_cpg and gait parts of events 1..k) before it started walking, and
+  /// walks it from the start in lockstep, no events. When that setting is the run's own (no
+  /// earlier event changed it, or one brought it back) it is the paired control. Its distance over
+  /// the window (m), its gait cycles over the window (the window's length × its cycles per second
+  /// so far), and what the run lost against it in its gait cycles: `cycles_lost` = (target
+  /// distance − run distance) / (target distance / target cycles). NaN when the target walk fell,
+  /// diverged, walked less than 2 cm per cycle (it does not walk its setting) or less than one
+  /// cycle, and at or after a disable_leg / enable_leg (no target: target_distance_m is NaN too).
+  /// A control that keeps the old setting charges an event for the new gait's own pace; the
+  /// target walk does not.
   double target_distance_m = kNaN, target_cycles = kNaN, cycles_lost = kNaN;
   /// World runs with a control: the event's first `speed_cycles` gait cycles (its speed_target
   /// cycles, else 5): from the event to the speed_cycles-th end of a gait cycle (measured CPG

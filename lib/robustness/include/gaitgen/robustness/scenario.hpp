@@ -77,11 +77,11 @@ struct FallTarget {
   Expectation expect;
 };
 
-/// `cycles_lost: {max: M}` on a world event: the median over the runs that reached it of the
-/// gait cycles the run lost against the event's target walk (run.hpp, EventResult::cycles_lost:
-/// a walk that learned the setting in force after the event, or the paired control when the event
-/// keeps the setting) is at most M ("cycles lost after event N"). A run whose target walk ended no
-/// gait cycle in the window has no figure and counts as missing the target.
+/// `cycles_lost: {max: M}` on a world event (M = 1 when not given): the median over the runs that
+/// reached it of the gait cycles the run lost against the event's target walk (run.hpp,
+/// EventResult::cycles_lost: a walk that learned the setting in force after the event) is at most
+/// M ("cycles lost after event N"). A run without a figure (run.hpp says when) counts as an
+/// unbounded loss. Refused at or after a disable_leg / enable_leg event.
 struct CyclesLostTarget {
   bool set = false;
   /// Gait cycles of the target walk's travel, in [0, 1000].
