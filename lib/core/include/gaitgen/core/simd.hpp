@@ -152,39 +152,61 @@ template <class V>
 GAITGEN_SIMD_INLINE void Store(double* p, V v) {
   std::memcpy(p, &v, sizeof v);
 }
-/// Per lane: m ? a : b.
+/// The mask m, made an integer vector in a register for the compiler (no instruction: an empty
+/// asm that takes and gives m in a vector register); used by every mask helper below on 8-lane
+/// vectors. Why: GCC (12) types a comparison by the instruction set of the function it is written
+/// in. The update laws are written in functions without a target attribute, so there a comparison
+/// of 8 doubles has the 512-bit integer mask type of the default target; inlined into an AVX-512
+/// function, where such comparisons give mask registers, the and, or and selects on that type have
+/// no instruction pattern and GCC split them lane by lane (the batch's AVX-512 step had 74 scalar
+/// comparisons and ran 13 M steps/s, below the AVX2 path's 16 M, once the laws moved out of the
+/// batch's own functions). A mask that has been through the asm is a plain integer vector, so the
+/// compare stays one vector compare and the logic stays vector logic. Narrower vectors need none.
+template <class M>
+GAITGEN_SIMD_INLINE M Materialised(M m) {
+  if constexpr (sizeof(M) == 64) asm("" : "+v"(m));
+  return m;
+}
+/// Per lane: m ? a : b. On 8 lanes a bitwise select of the materialised mask (one ternary-logic
+/// instruction); on narrower vectors the compiler's select (a blend).
 template <class V>
 GAITGEN_SIMD_INLINE V Select(MaskOf<V> m, V a, V b) {
-  return m ? a : b;
+  if constexpr (kWidthOf<V> == 8) {
+    using VI = MaskOf<V>;
+    const VI mm = Materialised(m);
+    return std::bit_cast<V>((mm & std::bit_cast<VI>(a)) | (~mm & std::bit_cast<VI>(b)));
+  } else {
+    return m ? a : b;
+  }
 }
 /// 1.0 where m is set, 0.0 elsewhere (a bitwise and: one instruction).
 template <class V>
 GAITGEN_SIMD_INLINE V Flag(MaskOf<V> m) {
   if constexpr (kIsScalar<V>) return m ? 1.0 : 0.0;
-  else return std::bit_cast<V>(m & std::bit_cast<MaskOf<V>>(Splat<V>(1.0)));
+  else return std::bit_cast<V>(Materialised(m) & std::bit_cast<MaskOf<V>>(Splat<V>(1.0)));
 }
 /// Per lane: a and not b (masks).
 template <class V>
 GAITGEN_SIMD_INLINE MaskOf<V> AndNot(MaskOf<V> a, MaskOf<V> b) {
   if constexpr (kIsScalar<V>) return a && !b;
-  else return a & ~b;
+  else return Materialised(a) & ~Materialised(b);
 }
 /// Per lane: a and b (masks).
 template <class V>
 GAITGEN_SIMD_INLINE MaskOf<V> And(MaskOf<V> a, MaskOf<V> b) {
   if constexpr (kIsScalar<V>) return a && b;
-  else return a & b;
+  else return Materialised(a) & Materialised(b);
 }
 /// Per lane: a or b (masks).
 template <class V>
 GAITGEN_SIMD_INLINE MaskOf<V> Or(MaskOf<V> a, MaskOf<V> b) {
   if constexpr (kIsScalar<V>) return a || b;
-  else return a | b;
+  else return Materialised(a) | Materialised(b);
 }
 /// c where m is set, 0.0 elsewhere.
 template <class V>
 GAITGEN_SIMD_INLINE V Masked(MaskOf<V> m, double c) {
-  return std::bit_cast<V>(m & std::bit_cast<MaskOf<V>>(Splat<V>(c)));
+  return std::bit_cast<V>(Materialised(m) & std::bit_cast<MaskOf<V>>(Splat<V>(c)));
 }
 template <class V>
 GAITGEN_SIMD_INLINE V Max0(V x) {
