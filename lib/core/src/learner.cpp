@@ -16,6 +16,55 @@
 namespace gaitgen {
 namespace {
 
+// The lift-off rule of StepLiftOffTriggers (lift_off.hpp) without the remembered dominance, on
+// vectors of legs: LiftOffTrigger, the rule on masks, applied to every leg at once, its three
+// comparisons gathered into one integer (bits 0-7: the output rose, 8-15: the last output reached
+// the floor, 16-23: the output is below the re-arm level) by one horizontal or. Bit for bit the
+// same triggers and rule state as the per-leg loop of StepLiftOffTriggers, which took about a
+// sixth of the AVX-512 step's instructions in data-dependent branches; bits at or above L of
+// `armed` keep their value there and here (`rising` has none). The floor is computed as there.
+template <class V, int L>
+GAITGEN_SIMD_INLINE std::uint8_t StepLiftOffTriggerLanes(const LearnerParams& p, const LegVector& previous_outputs,
+                                                         const simd::Legs<V, L>& out, std::uint8_t& rising, std::uint8_t& armed) {
+  using VI = simd::MaskOf<V>;
+  using Legs = simd::Legs<V, L>;
+  constexpr int W = Legs::kWidth;
+  double largest = previous_outputs[0];
+  for (int i = 1; i < L; ++i) largest = previous_outputs[i] > largest ? previous_outputs[i] : largest;
+  const double dominant = p.trigger_dominance * largest;
+  const V floor = simd::Splat<V>(p.trigger_threshold > dominant ? p.trigger_threshold : dominant);
+  const Legs previous = simd::LoadLegs<V, L>(previous_outputs.data());
+  VI gathered{};
+  for (int c = 0; c < Legs::kChunks; ++c) {
+    VI weight;
+    for (int k = 0; k < W; ++k) weight[k] = std::int64_t{1} << (c * W + k);
+    const VI up = simd::Materialised(out.chunk[c] > previous.chunk[c]);
+    const VI reached = simd::Materialised(previous.chunk[c] >= floor);
+    const VI low = simd::Materialised(out.chunk[c] < p.trigger_rearm);
+    gathered |= (up & weight) | (reached & (weight << 8)) | (low & (weight << 16));
+  }
+  std::int64_t bits;
+  if constexpr (W == 8) {
+    const VI h4 = gathered | __builtin_shufflevector(gathered, gathered, 4, 5, 6, 7, 4, 5, 6, 7);
+    const VI h2 = h4 | __builtin_shufflevector(h4, h4, 2, 3, 2, 3, 2, 3, 2, 3);
+    bits = h2[0] | h2[1];
+  } else if constexpr (W == 4) {
+    const VI h2 = gathered | __builtin_shufflevector(gathered, gathered, 2, 3, 2, 3);
+    bits = h2[0] | h2[1];
+  } else {
+    bits = gathered[0] | gathered[1];
+  }
+  constexpr std::uint32_t kLanes = (1u << L) - 1u;
+  const auto all = static_cast<std::uint32_t>(bits);
+  const std::uint32_t up = all & kLanes, reached = (all >> 8) & kLanes, low = (all >> 16) & kLanes;
+  // LiftOffTrigger on the bits: a trigger where the output was rising and armed, reached the
+  // floor and no longer rises; disarm on it, re-arm below the re-arm level.
+  const std::uint32_t triggers = rising & armed & reached & ~up;
+  armed = static_cast<std::uint8_t>((armed & ~triggers) | low);
+  rising = static_cast<std::uint8_t>(up);
+  return static_cast<std::uint8_t>(triggers);
+}
+
 template <int D, class V, int L, bool kLegMechanisms>
 GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y,
                                          double dt) {
@@ -44,22 +93,22 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   StoreCenterRows<V, D>(s.centers, rows);
   // Leg outputs and their peaks.
   const simd::Legs<V, L> out_lanes = LegOutputLanes<V, D>(p.rbf, rows, y);
-  std::array<double, kPaddedLegs> out;
-  simd::StoreLegs<V>(out.data(), out_lanes);
   // The one lift-off rule (lift_off.hpp); legs outside the pattern's mask (lost, or past its leg
-  // count) never trigger.
-  // The dominance's memory (dominance_memory) where it and trigger_dominance are both on.
+  // count) never trigger. The dominance's memory (dominance_memory) where it and
+  // trigger_dominance are both on; without the leg mechanisms the rule on vectors of legs.
   std::uint8_t triggers;
-  if constexpr (kLegMechanisms)
+  if constexpr (kLegMechanisms) {
+    std::array<double, kPaddedLegs> out;
+    simd::StoreLegs<V>(out.data(), out_lanes);
     triggers =
         p.trigger_dominance > 0.0 && p.dominance_memory > 0.0
             ? StepLiftOffTriggers<L>(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising, s.armed, p.trigger_dominance,
                                      &s.remembered_output, RememberedDecay<double>(p.dominance_memory, s.frequency.a, dt))
             : StepLiftOffTriggers<L>(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising, s.armed,
                                      p.trigger_dominance);
-  else
-    triggers =
-        StepLiftOffTriggers<L>(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising, s.armed, p.trigger_dominance);
+  } else {
+    triggers = StepLiftOffTriggerLanes<V, L>(p, s.outputs, out_lanes, s.rising, s.armed);
+  }
   s.triggers = static_cast<std::uint8_t>(triggers & p.gait.active);
   simd::StoreLegs<V>(s.outputs.data(), out_lanes);
 }
