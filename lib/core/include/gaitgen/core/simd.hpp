@@ -203,10 +203,12 @@ GAITGEN_SIMD_INLINE MaskOf<V> Or(MaskOf<V> a, MaskOf<V> b) {
   if constexpr (kIsScalar<V>) return a || b;
   else return Materialised(a) | Materialised(b);
 }
-/// c where m is set, 0.0 elsewhere.
+/// c where m is set, 0.0 elsewhere. Not materialised: GCC keeps a comparison and this and
+/// together (one masked broadcast on AVX-512; the and on the mask type was never split), and the
+/// asm would put two instructions on the phases' dependency chain (WrapTwoPi).
 template <class V>
 GAITGEN_SIMD_INLINE V Masked(MaskOf<V> m, double c) {
-  return std::bit_cast<V>(Materialised(m) & std::bit_cast<MaskOf<V>>(Splat<V>(c)));
+  return std::bit_cast<V>(m & std::bit_cast<MaskOf<V>>(Splat<V>(c)));
 }
 template <class V>
 GAITGEN_SIMD_INLINE V Max0(V x) {
