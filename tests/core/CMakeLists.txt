@@ -27,3 +27,14 @@ gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 add_executable(core_allocation_tests allocation_test.cpp)
 target_link_libraries(core_allocation_tests PRIVATE gaitgen::core gaitgen_test_allocation_counter GTest::gtest_main gaitgen_warnings)
 gtest_discover_tests(core_allocation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+
+# The batch's AVX-512 steps are vector code (the perf gate's valgrind cannot run AVX-512): a
+# disassembly check of the library, on x86-64 GCC builds (check-avx512-codegen says why).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_OBJDUMP)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME core.avx512_codegen COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check-avx512-codegen
+                                              $<TARGET_FILE:gaitgen_core> ${CMAKE_OBJDUMP})
+    set_tests_properties(core.avx512_codegen PROPERTIES LABELS core)
+  endif()
+endif()
