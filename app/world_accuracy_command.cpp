@@ -153,6 +153,9 @@ io::Json WorldJson(const world::WorldParams& w) {
                   {"warm_start_servos", w.warm_start_servos},
                   {"solver_residual_threshold", io::Number(w.solver_residual_threshold)},
                   {"one_sided_servo_rows", w.one_sided_servo_rows},
+                  {"joint_space_servo_response", w.joint_space_servo_response},
+                  {"joint_space_contact_response", w.joint_space_contact_response},
+                  {"compact_solver_rows", w.compact_solver_rows},
                   {"warm_start_factor", io::Number(w.warm_start_factor)},
                   {"contact_erp", io::Number(w.contact_erp)},
                   {"contact_cfm", io::Number(w.contact_cfm)},
@@ -316,7 +319,8 @@ Command AddWorldAccuracyCommand(CLI::App& root) {
   app->add_option("--setting", o->settings,
                   "A setting to compare besides 'before' and 'default': LABEL:KEY=VALUE[,KEY=VALUE...] on the world's defaults "
                   "(keys: physics_step_s, solver_iterations, merge_fixed_links, warm_start_servos, one_sided_servo_rows, "
-                  "joint_space_servo_response, solver_residual_threshold, warm_start_factor, contact_erp, "
+                  "joint_space_servo_response, joint_space_contact_response, compact_solver_rows, "
+                  "solver_residual_threshold, warm_start_factor, contact_erp, "
                   "contact_cfm, gyroscopic_term; repeatable)");
   app->add_option("--json", o->json, "Write every walk's figures and differences as JSON to FILE");
   app->add_option("--csv", o->csv, "Write one row per setting and walk as CSV to FILE");

@@ -21,6 +21,7 @@ add_library(gaitgen_world
   src/leg_loss.cpp
   src/walker.cpp
   src/servo_row.cpp
+  src/world_solver.cpp
   src/trace_csv.cpp
   src/replay.cpp
   src/world_json.cpp

@@ -12,9 +12,10 @@ add_executable(world_tests
   replay_test.cpp
   leg_loss_test.cpp
   accuracy_test.cpp
-  servo_row_test.cpp)
+  servo_row_test.cpp
+  world_solver_test.cpp)
 target_link_libraries(world_tests PRIVATE gaitgen::world GTest::gtest_main fmt::fmt gaitgen_warnings)
-# servo_row_test reaches the world's private servo rows.
+# servo_row_test and world_solver_test reach the world's private servo rows and solver.
 target_include_directories(world_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/world/src)
 target_compile_definitions(world_tests PRIVATE
   GAITGEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -23,8 +23,8 @@ struct FieldSetter {
   bool (*valid)(double);
 };
 
-const std::array<FieldSetter, 11>& Fields() {
-  static const std::array<FieldSetter, 11> fields{{
+const std::array<FieldSetter, 13>& Fields() {
+  static const std::array<FieldSetter, 13> fields{{
       {"physics_step_s", [](WorldParams& w, double v) { w.physics_step_s = v; }, "in (0, 0.05]",
        [](double v) { return v > 0.0 && v <= 0.05; }},
       {"solver_iterations", [](WorldParams& w, double v) { w.solver_iterations = static_cast<int>(v); },
@@ -36,6 +36,10 @@ const std::array<FieldSetter, 11>& Fields() {
       {"one_sided_servo_rows", [](WorldParams& w, double v) { w.one_sided_servo_rows = v != 0.0; }, "0 or 1",
        [](double v) { return v == 0.0 || v == 1.0; }},
       {"joint_space_servo_response", [](WorldParams& w, double v) { w.joint_space_servo_response = v != 0.0; }, "0 or 1",
+       [](double v) { return v == 0.0 || v == 1.0; }},
+      {"joint_space_contact_response", [](WorldParams& w, double v) { w.joint_space_contact_response = v != 0.0; }, "0 or 1",
+       [](double v) { return v == 0.0 || v == 1.0; }},
+      {"compact_solver_rows", [](WorldParams& w, double v) { w.compact_solver_rows = v != 0.0; }, "0 or 1",
        [](double v) { return v == 0.0 || v == 1.0; }},
       {"solver_residual_threshold", [](WorldParams& w, double v) { w.solver_residual_threshold = v; }, ">= 0",
        [](double v) { return v >= 0.0; }},
@@ -78,6 +82,8 @@ WorldSetting ReferenceSetting() {
   s.world.warm_start_factor = 0.85;
   s.world.one_sided_servo_rows = true;
   s.world.joint_space_servo_response = false;
+  s.world.joint_space_contact_response = false;
+  s.world.compact_solver_rows = false;
   s.world.contact_erp = 0.2;
   s.world.contact_cfm = 0.0;
   s.world.gyroscopic_term = true;
@@ -96,6 +102,8 @@ WorldSetting BeforeSetting() {
   s.world.warm_start_factor = 0.85;
   s.world.one_sided_servo_rows = false;
   s.world.joint_space_servo_response = false;
+  s.world.joint_space_contact_response = false;
+  s.world.compact_solver_rows = false;
   s.world.contact_erp = 0.2;
   s.world.contact_cfm = 0.0;
   s.world.gyroscopic_term = true;

@@ -27,6 +27,7 @@ JointResponse::JointResponse(const btMultiBody& body, bool dense)
     : body_(body), n_(body.getNumDofs() + 6), llt_(n_), by_groups_(!dense) {
   mass_.setZero(n_, n_);
   inverse_.setZero(n_, n_);
+  sum_.setZero(n_);
   const auto bodies = static_cast<std::size_t>(body.getNumLinks()) + 1;
   rotation_.resize(bodies);
   com_.resize(bodies);
@@ -79,34 +80,40 @@ void JointResponse::BuildByGroups() {
     const double m = k == 0 ? double(b.getBaseMass()) : double(b.getLinkMass(k - 1));
     const Eigen::Vector3d local = ToEigen3(k == 0 ? b.getBaseInertia() : b.getLinkInertia(k - 1));
     const Eigen::Matrix3d inertia = rotation_[ku].transpose() * local.asDiagonal() * rotation_[ku];
-    // This body's Jacobian: angular and centre-of-mass velocity per base velocity entry (6) and
-    // per joint speed of its group (its ancestors' joints; the other slots stay zero).
-    Mat6 jb = Mat6::Zero();
+    // The body's Jacobian J (angular and centre-of-mass velocity per base velocity entry and per
+    // joint speed of its group) is sparse and structured, so its blocks of M = Σ Jᵀ diag(I, m) J
+    // are written out. Per base velocity: [1, 0; −[r]×, 1] with r = centre of mass − the base's,
+    // giving the base block [I + m(|r|² − r rᵀ), m[r]×; m[r]×ᵀ, m].
     const Eigen::Vector3d r = com_[ku] - com_[0];
-    for (int c = 0; c < 3; ++c) {
-      jb.col(c).head<3>() = Eigen::Vector3d::Unit(c);
-      jb.col(c).tail<3>() = Eigen::Vector3d::Unit(c).cross(r);
-      jb.col(3 + c).tail<3>() = Eigen::Vector3d::Unit(c);
-    }
-    Mat6 weighted_b;
-    weighted_b.topRows<3>() = inertia * jb.topRows<3>();
-    weighted_b.bottomRows<3>() = m * jb.bottomRows<3>();
-    a.noalias() += jb.transpose() * weighted_b;
+    const Eigen::Matrix3d cross = (Eigen::Matrix3d() << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0).finished();
+    a.topLeftCorner<3, 3>() += inertia + m * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+    a.topRightCorner<3, 3>() += m * cross;
+    a.bottomLeftCorner<3, 3>() -= m * cross;
+    a.bottomRightCorner<3, 3>().diagonal().array() += m;
     if (k == 0) continue;
-    Mat63 jj = Mat63::Zero();
+    // Per joint speed of an ancestor (axis a, centre-of-mass velocity l): the base × joint
+    // column [I a + m r × l; m l] and the joint × joint entries aᵀ I a' + m l · l'.
+    Group& g = groups_[static_cast<std::size_t>(group_of_link_[static_cast<std::size_t>(k - 1)])];
+    std::array<Eigen::Vector3d, kGroupDofs> angular, linear, weighted;
+    std::array<bool, kGroupDofs> moves{};
     for (int l = k - 1; l >= 0; l = b.getLink(l).m_parent) {
       const int slot = slot_of_link_[static_cast<std::size_t>(l)];
       if (slot < 0) continue;
+      const auto su = static_cast<std::size_t>(slot);
       const auto lu = static_cast<std::size_t>(l) + 1;
-      jj.col(slot).head<3>() = axis_[lu];
-      jj.col(slot).tail<3>() = axis_[lu].cross(com_[ku] - com_[lu]) + bottom_[lu];
+      angular[su] = axis_[lu];
+      linear[su] = axis_[lu].cross(com_[ku] - com_[lu]) + bottom_[lu];
+      weighted[su] = inertia * angular[su];
+      moves[su] = true;
     }
-    Mat63 weighted_j;
-    weighted_j.topRows<3>() = inertia * jj.topRows<3>();
-    weighted_j.bottomRows<3>() = m * jj.bottomRows<3>();
-    Group& g = groups_[static_cast<std::size_t>(group_of_link_[static_cast<std::size_t>(k - 1)])];
-    g.b.noalias() += jb.transpose() * weighted_j;
-    g.c.noalias() += jj.transpose() * weighted_j;
+    for (std::size_t s = 0; s < kGroupDofs; ++s) {
+      if (!moves[s]) continue;
+      const auto si = static_cast<Eigen::Index>(s);
+      g.b.col(si).head<3>() += weighted[s] + m * r.cross(linear[s]);
+      g.b.col(si).tail<3>() += m * linear[s];
+      for (std::size_t t = 0; t < kGroupDofs; ++t)
+        if (moves[t]) g.c(si, static_cast<Eigen::Index>(t)) += weighted[s].dot(angular[t]) + m * linear[s].dot(linear[t]);
+    }
   }
   // Schur complement of the base: S = A − Σ B C⁻¹ Bᵀ; unused slots of a group act as unit masses.
   Mat6 schur = a;
@@ -200,6 +207,33 @@ void JointResponse::BuildDense() {
 const double* JointResponse::Column(int coordinate) {
   if (!valid_) Build();
   return inverse_.col(coordinate).data();
+}
+
+void JointResponse::Respond(const btScalar* jacobian, btScalar* response) {
+  if (!valid_) Build();
+  sum_.setZero();
+  for (int j = 0; j < n_; ++j)
+    if (jacobian[j] != btScalar(0)) sum_.noalias() += double(jacobian[j]) * inverse_.col(j);
+  for (int i = 0; i < n_; ++i) response[i] = btScalar(sum_[i]);
+}
+
+void JointResponse::ContactJacobian(int link, const btVector3& point, const btVector3& direction, btScalar* jacobian) {
+  if (!valid_) Build();
+  const Eigen::Vector3d p = ToEigen3(point), n = ToEigen3(direction);
+  std::fill(jacobian, jacobian + n_, btScalar(0));
+  // The base: n · (v + ω × (p − c)) = ω · ((p − c) × n) + v · n.
+  const Eigen::Vector3d moment = (p - com_[0]).cross(n);
+  for (int c = 0; c < 3; ++c) {
+    jacobian[c] = btScalar(moment[c]);
+    jacobian[3 + c] = btScalar(n[c]);
+  }
+  // Each joint from the link to the base: the point turns about the joint's axis with its link.
+  for (int l = link; l >= 0; l = body_.getLink(l).m_parent) {
+    const btMultibodyLink& joint = body_.getLink(l);
+    if (joint.m_dofCount != 1) continue;
+    const auto lu = static_cast<std::size_t>(l) + 1;
+    jacobian[6 + joint.m_dofOffset] = btScalar(n.dot(axis_[lu].cross(p - com_[lu]) + bottom_[lu]));
+  }
 }
 
 ServoRow::ServoRow(btMultiBody* body, int link, btScalar max_impulse, JointResponse* response)

@@ -39,6 +39,18 @@ class JointResponse {
   /// Column `coordinate` of M⁻¹ (index into the velocity vector), computed at the first call
   /// after Invalidate.
   const double* Column(int coordinate);
+  /// The tree's response to a unit impulse along a row with Jacobian `jacobian` (the velocity
+  /// vector's length): response = M⁻¹ jacobianᵀ, summed over the Jacobian's nonzero entries only
+  /// (a contact on a leg has at most the base's six and the leg's three). Computed in double,
+  /// stored in Bullet's precision. Builds M at the first call after Invalidate, as Column does.
+  void Respond(const btScalar* jacobian, btScalar* response);
+  /// The Jacobian of a row pushing `link` (−1: the base) at the world point `point` along the
+  /// unit `direction`: how fast that point moves along it per entry of the velocity vector, from
+  /// the frames of this step (Bullet's fillContactJacobianMultiDof without its pass over the
+  /// tree; equal up to rounding). Builds M first, as Column does.
+  void ContactJacobian(int link, const btVector3& point, const btVector3& direction, btScalar* jacobian);
+  /// The length of the velocity vector (6 + the tree's joint coordinates).
+  int size() const { return n_; }
   /// The mass matrix last built (for the tests).
   const Eigen::MatrixXd& mass_matrix() const { return mass_; }
 
@@ -65,6 +77,7 @@ class JointResponse {
   const btMultiBody& body_;
   int n_ = 0;
   Eigen::MatrixXd mass_, inverse_;
+  Eigen::VectorXd sum_;  // scratch of Respond
   Eigen::LLT<Eigen::MatrixXd> llt_;
   // Per body (0 = base, 1 + i = link i): world-to-local rotation, centre of mass, and per link
   // the joint's axis and the linear velocity of its own centre of mass per unit joint speed.

@@ -23,6 +23,7 @@
 #include "gaitgen/world/multibody.hpp"
 #include "gaitgen/world/robot_model.hpp"
 #include "servo_row.hpp"
+#include "world_solver.hpp"
 
 namespace gaitgen::world {
 
@@ -223,7 +224,7 @@ struct Walker::Impl {
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
-  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<WorldSolver> solver;
   std::unique_ptr<btMultiBodyDynamicsWorld> world;
   std::unique_ptr<btCollisionShape> ground_shape;
   std::unique_ptr<btCollisionObject> ground;
@@ -333,7 +334,8 @@ struct Walker::Impl {
     collision_config = std::make_unique<btDefaultCollisionConfiguration>();
     dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
     broadphase = std::make_unique<btDbvtBroadphase>();
-    solver = std::make_unique<btMultiBodyConstraintSolver>();
+    solver = std::make_unique<WorldSolver>(
+        WorldSolver::Options{config.world.joint_space_contact_response, config.world.compact_solver_rows});
     world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(), collision_config.get());
     world->setGravity(btVector3(0, 0, btScalar(-config.world.gravity_mps2)));
     btContactSolverInfo& info = world->getSolverInfo();
@@ -357,8 +359,9 @@ struct Walker::Impl {
     mb.setUseGyroTerm(config.world.gyroscopic_term);
     max_impulse = config.world.servo_stall_torque_Nm * h;
     kp = h / config.world.servo_time_constant_s;
-    if (config.world.one_sided_servo_rows && config.world.joint_space_servo_response)
-      response = std::make_unique<JointResponse>(mb);
+    const bool servo_response = config.world.one_sided_servo_rows && config.world.joint_space_servo_response;
+    if (servo_response || config.world.joint_space_contact_response) response = std::make_unique<JointResponse>(mb);
+    solver->SetResponse(&mb, config.world.joint_space_contact_response ? response.get() : nullptr);
     motors.resize(model.robot.joints.size());
     limits.resize(model.robot.joints.size());
     for (std::size_t j = 0; j < model.robot.joints.size(); ++j) {
@@ -366,7 +369,7 @@ struct Walker::Impl {
       if (joint.type == RobotJoint::Type::kFixed) continue;
       const int link = robot.joint_link[j];
       if (config.world.one_sided_servo_rows)
-        motors[j] = std::make_unique<ServoRow>(&mb, link, btScalar(max_impulse), response.get());
+        motors[j] = std::make_unique<ServoRow>(&mb, link, btScalar(max_impulse), servo_response ? response.get() : nullptr);
       else motors[j] = std::make_unique<btMultiBodyJointMotor>(&mb, link, 0, btScalar(0), btScalar(max_impulse));
       motors[j]->setRhsClamp(btScalar(config.world.servo_max_speed_radps));
       world->addMultiBodyConstraint(motors[j].get());

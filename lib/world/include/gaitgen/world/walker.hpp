@@ -61,6 +61,14 @@ struct WorldParams {
   /// built and factorised once per step (servo_row.hpp), instead of one pass over the tree per
   /// row. The same matrix up to rounding.
   bool joint_space_servo_response = true;
+  /// The contact rows of the robot's colliders against the ground (Bullet's normal row and two
+  /// friction rows per point, the same formulas) take the tree's response to a unit impulse from
+  /// the joint-space mass matrix too (world_solver.hpp), instead of one pass over the tree per
+  /// row. The same matrix up to rounding.
+  bool joint_space_contact_response = true;
+  /// The solver's iterations run over compact rows (each row's Jacobian as its nonzero entries;
+  /// world_solver.hpp): Bullet's sweeps, order and clamping, bit-identical results, less work.
+  bool compact_solver_rows = true;
   /// The solver stops before `solver_iterations` once the squared sum of its last iteration's
   /// impulse changes falls below this (Bullet's least-squares residual threshold), ≥ 0; 0 always
   /// runs every iteration.
