@@ -2,10 +2,14 @@
 //
 // BM_WorldStep: one Walker::Step (one physics step of WorldParams::physics_step_s with the
 // controller steps it maps to and the gait measures), on a walker built, taught and settled once
-// outside the timing; BM_WorldStep/bullet-servo-rows the same with the servos as Bullet's joint
-// motors (WorldParams::one_sided_servo_rows = false, the world before issue 15's servo rows). BM_Walk60s: a whole RunWalk of 60 s
-// walking, learning first (20000 controller steps) as `gaitgen walk` does, world construction included. Both report `realtime_x`:
-// simulated walking seconds per wall-clock second (target ≥ 100).
+// outside the timing. Variants for side-by-side figures on the same load:
+// /joint-space-contact-rows with the contact rows' Jacobians and responses from the joint-space
+// mass matrix (joint_space_contact_response on; off by default), /bullet-servo-rows with the
+// iterations and the servos as Bullet's (compact_solver_rows and one_sided_servo_rows off: the
+// world before issue 15's servo rows). BM_Walk60s: a whole RunWalk of 60 s walking, learning
+// first (20000 controller steps) as `gaitgen walk` does, world construction included. Both
+// report `realtime_x`: simulated walking seconds per wall-clock second (issue 15's target for
+// the step: >= 300).
 
 #include <benchmark/benchmark.h>
 
@@ -20,11 +24,16 @@ constexpr double kWalkSeconds = 60.0;
 /// Physics steps taken before BM_WorldStep times, so the gait is past its first cycles.
 constexpr int kWarmupSteps = 240;
 
-void BM_WorldStep(benchmark::State& st, bool bullet_servo_rows) {
+/// The solver parts of a BM_WorldStep variant.
+enum class Rows { kWorld, kJointSpaceContacts, kBulletServos };
+
+void BM_WorldStep(benchmark::State& st, Rows rows) {
   world::WalkConfig config = world::MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
-  // The servo rows as Bullet's joint motors (the world before issue 15's servo rows), for a
-  // side-by-side figure on the same load.
-  config.world.one_sided_servo_rows = !bullet_servo_rows;
+  if (rows == Rows::kJointSpaceContacts) config.world.joint_space_contact_response = true;
+  if (rows == Rows::kBulletServos) {
+    config.world.compact_solver_rows = false;
+    config.world.one_sided_servo_rows = false;
+  }
   world::Walker walker(config);
   for (int k = 0; k < kWarmupSteps; ++k) walker.Step();
   const double step_s = walker.config().world.physics_step_s;
@@ -55,8 +64,9 @@ void BM_Walk60s(benchmark::State& st, CpgKind cpg) {
 }
 
 void RegisterAll() {
-  benchmark::RegisterBenchmark("BM_WorldStep", BM_WorldStep, false);
-  benchmark::RegisterBenchmark("BM_WorldStep/bullet-servo-rows", BM_WorldStep, true);
+  benchmark::RegisterBenchmark("BM_WorldStep", BM_WorldStep, Rows::kWorld);
+  benchmark::RegisterBenchmark("BM_WorldStep/joint-space-contact-rows", BM_WorldStep, Rows::kJointSpaceContacts);
+  benchmark::RegisterBenchmark("BM_WorldStep/bullet-servo-rows", BM_WorldStep, Rows::kBulletServos);
   benchmark::RegisterBenchmark("BM_Walk60s", BM_Walk60s, CpgKind::kMatsuoka)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_Walk60s/vdp", BM_Walk60s, CpgKind::kVanDerPol)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_Walk60s/coupled-matsuoka", BM_Walk60s, CpgKind::kCoupledMatsuoka)

@@ -80,7 +80,11 @@ TEST(Accuracy, WorldFieldsAreSetByNameAndCheckedForRange) {
   EXPECT_THROW(SetWorldField(w, "no_such_field", 1.0), std::invalid_argument);
   SetWorldField(w, "joint_space_servo_response", 0);
   SetWorldField(w, "warm_start_factor", 1.0);
+  SetWorldField(w, "joint_space_contact_response", 1);
+  SetWorldField(w, "compact_solver_rows", 0);
   EXPECT_FALSE(w.joint_space_servo_response);
+  EXPECT_TRUE(w.joint_space_contact_response);
+  EXPECT_FALSE(w.compact_solver_rows);
   EXPECT_EQ(w.warm_start_factor, 1.0);
   EXPECT_THROW(SetWorldField(w, "one_sided_servo_rows", 2), std::invalid_argument);
   EXPECT_THROW(SetWorldField(w, "contact_erp", 0.0), std::invalid_argument);
@@ -95,19 +99,26 @@ TEST(Accuracy, WorldFieldsAreSetByNameAndCheckedForRange) {
 TEST(Accuracy, EveryCpgAndGaitPerSeed) { EXPECT_EQ(AccuracyCases({1, 2, 3}).size(), 27u); }
 
 /// The world's default settings (the fast ones) against the reference on short walks of two
-/// CPGs and two gaits: every figure within the tolerances the README states.
+/// CPGs and two gaits: every figure within the tolerances the README states. The same for the
+/// contact rows with joint-space responses (joint_space_contact_response, off by default: over
+/// the whole 60 s check two borderline walks fall outside, README "World speed and accuracy").
 class DefaultWorldAgainstReference : public ::testing::TestWithParam<AccuracyCase> {};
 
 TEST_P(DefaultWorldAgainstReference, StaysWithinTolerances) {
   const AccuracyCase c = GetParam();
   const AccuracyWalk ref = MeasureAccuracyWalk(c.cpg, c.gait, c.seed, kShortSeconds, ReferenceSetting().world);
-  const AccuracyWalk now = MeasureAccuracyWalk(c.cpg, c.gait, c.seed, kShortSeconds, DefaultSetting().world);
   ASSERT_FALSE(ref.fell);
   ASSERT_FALSE(ref.diverged);
-  const AccuracyDifference d = Compare(now, ref);
-  std::string why;
-  EXPECT_TRUE(WithinTolerances(d, AccuracyTolerances{}, &why)) << why;
-  EXPECT_GT(d.lift_offs_matched, 50);
+  WorldParams contact_rows = DefaultSetting().world;
+  contact_rows.joint_space_contact_response = true;
+  for (const WorldParams& world : {DefaultSetting().world, contact_rows}) {
+    const AccuracyWalk now = MeasureAccuracyWalk(c.cpg, c.gait, c.seed, kShortSeconds, world);
+    const AccuracyDifference d = Compare(now, ref);
+    std::string why;
+    EXPECT_TRUE(WithinTolerances(d, AccuracyTolerances{}, &why))
+        << why << " (contact rows " << world.joint_space_contact_response << ")";
+    EXPECT_GT(d.lift_offs_matched, 50);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Walks, DefaultWorldAgainstReference,

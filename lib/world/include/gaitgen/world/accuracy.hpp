@@ -28,9 +28,9 @@ struct WorldSetting {
 
 /// The reference: a 2.5 ms step (4× finer than the default) with 40 solver iterations, the feet
 /// merged into their tibiae and the servo rows warm-started (the best-converged solve), the servo
-/// rows one-sided with Bullet's responses (bit-identical to Bullet's joint motors, so the
-/// reference has not moved since it was introduced); every other field written out at Bullet's
-/// defaults.
+/// rows one-sided with Bullet's responses (bit-identical to Bullet's joint motors), the contact
+/// rows and iterations Bullet's (so the reference has not moved since it was introduced); every
+/// other field written out at Bullet's defaults.
 WorldSetting ReferenceSetting();
 /// The world's defaults (WorldParams{}), named "default".
 WorldSetting DefaultSetting();
