@@ -158,7 +158,7 @@ struct StandingWorld {
     RemoveMultiBody(robot, *world);
     world->removeCollisionObject(&ground);
   }
-  void Step() {
+  void Step() {  // NOLINT(readability-make-member-function-const): steps the world it owns
     response->Invalidate();
     world->stepSimulation(btScalar(0.01), 0);
   }

@@ -140,15 +140,22 @@ void WorldSolver::SetupContactRow(btMultiBodySolverConstraint& row, btManifoldPo
   // Effective mass along the row (the fixed side adds nothing), softened by the CFM.
   const btScalar step = info.m_timeStep;
   const btScalar cfm = (friction ? info.m_frictionCFM : info.m_globalCfm) * (btScalar(1) / step);
-  const btScalar erp = friction ? info.m_frictionERP : info.m_erp2;
-  btScalar inverse_mass = 0, speed = 0;
+  btScalar inverse_mass = 0, speed = 0;  // speed: the robot's along the row before the solve
   const btScalar* velocity = body->getVelocityVector();
   for (int i = 0; i < ndof; ++i) inverse_mass += jacobian[i] * response[i];
   for (int i = 0; i < ndof; ++i) speed += velocity[i] * jacobian[i];
   const btScalar denominator = inverse_mass + cfm;
   row.m_jacDiagABInv = denominator > SIMD_EPSILON ? info.m_sor / denominator : btScalar(0);
 
-  // Right-hand side: the velocity to cancel, and for a penetration the fraction ERP of it per
+  SetRightHandSide(row, point, direction, speed, cfm, friction, info);
+  WarmStart(row, point, response, slot, friction, info);
+}
+
+void WorldSolver::SetRightHandSide(btMultiBodySolverConstraint& row, const btManifoldPoint& point, const btVector3& direction,
+                                   btScalar speed, btScalar cfm, bool friction, const btContactSolverInfo& info) {
+  const btScalar step = info.m_timeStep;
+  const btScalar erp = friction ? info.m_frictionERP : info.m_erp2;
+  // The velocity to cancel, and for a penetration the fraction ERP of it per
   // step (a gap closes at most by the speed that reaches it within the step); no restitution
   // below Bullet's threshold.
   btScalar velocity_error = -speed, position_error = 0;
@@ -172,7 +179,12 @@ void WorldSolver::SetupContactRow(btMultiBodySolverConstraint& row, btManifoldPo
   row.m_rhs = position_error * row.m_jacDiagABInv + velocity_error * row.m_jacDiagABInv;
   row.m_rhsPenetration = 0;
   row.m_cfm = cfm * row.m_jacDiagABInv;
+}
 
+void WorldSolver::WarmStart(btMultiBodySolverConstraint& row, const btManifoldPoint& point, btScalar* response, int slot,
+                            bool friction, const btContactSolverInfo& info) {
+  btMultiBody* body = const_cast<btMultiBody*>(body_);
+  const int ndof = body->getNumDofs() + 6;
   // Warm start (Bullet's articulated rule): a normal row starts from the last step's impulse,
   // scaled by how its right-hand side changed, when that changed by less than a factor of two.
   row.m_appliedImpulse = 0;
@@ -331,7 +343,8 @@ btScalar WorldSolver::solveSingleIteration(int iteration, btCollisionObject** bo
   }
   ++compact_sweeps_;
   // Rigid bodies and their constraints, if any (Bullet's), then the multibody rows in Bullet's order.
-  btScalar residual = btSequentialImpulseConstraintSolver::solveSingleIteration(
+  // Bullet's rigid-body part only, on purpose: the multibody rows follow, compact.
+  btScalar residual = btSequentialImpulseConstraintSolver::solveSingleIteration(  // NOLINT(bugprone-parent-virtual-call)
       iteration, bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info, debug);
   const auto square = [](btScalar x) { return x * x; };
 

@@ -81,6 +81,12 @@ class WorldSolver final : public btMultiBodyConstraintSolver {
   bool ConvertOwnContact(btPersistentManifold& manifold, const btContactSolverInfo& info);
   void SetupContactRow(btMultiBodySolverConstraint& row, btManifoldPoint& point, const btVector3& direction, bool robot_is_a,
                        int link, int fixed_body, bool friction, const btContactSolverInfo& info);
+  /// Right-hand side and limits of a contact row, from the robot's `speed` along it and the CFM.
+  void SetRightHandSide(btMultiBodySolverConstraint& row, const btManifoldPoint& point, const btVector3& direction,
+                        btScalar speed, btScalar cfm, bool friction, const btContactSolverInfo& info);
+  /// Bullet's articulated warm start of a contact row (normal rows only), applied to the tree.
+  void WarmStart(btMultiBodySolverConstraint& row, const btManifoldPoint& point, btScalar* response, int slot, bool friction,
+                 const btContactSolverInfo& info);
   bool BuildCompact();
   void AddSide(Side& side, btMultiBody* body, int jacobian_index, int velocity_index);
   btScalar Dot(const Side& s) const;
