@@ -92,6 +92,34 @@ TEST(FrequencyEstimator, PaperKappaConvergesSlowly) {
   EXPECT_LT(std::abs(after_200 - 0.4), 1e-3);
 }
 
+// period_jump: where the interval since the last pulse is off 1/a by more than J, eq. 9 sets
+// a = 1/T_pulse (= a/(1 − s(t−))) at once; nearer, the relative law of kappa_relative applies.
+TEST(FrequencyEstimator, PeriodJumpLearnsAFarIntervalAtOnceAndFiltersANearOne) {
+  FrequencyEstimatorParams p;
+  p.kappa = 0.05;
+  p.kappa_relative = 0.6;
+  constexpr double kA = 0.45;  // learned 1/a = 2.22 time units (Matsuoka)
+  for (const double jump : {0.0, 0.05}) {
+    p.period_jump = jump;
+    // τ × 0.7: the interval is 0.7/a, s(t−) = 0.3.
+    const double far = LearnedSlope<double>(p, kA, 0.3);
+    if (jump == 0.0) EXPECT_NEAR(far, kA * (1.0 + 0.6 * 0.3), kTol);  // a·T 0.70 → 0.83
+    else EXPECT_NEAR(far, kA / 0.7, kTol);                            // exactly 1/T_pulse
+    // A late interval (ζ 1 → 3: 1.36/a, s(t−) = −0.36).
+    const double late = LearnedSlope<double>(p, kA, -0.36);
+    if (jump == 0.0) EXPECT_NEAR(late, kA / (1.0 + 0.6 * 0.36), kTol);
+    else EXPECT_NEAR(late, kA / 1.36, kTol);
+    // 3% off (jitter, or what the relative law has left): filtered by g either way.
+    EXPECT_NEAR(LearnedSlope<double>(p, kA, 0.03), kA * (1.0 + 0.6 * 0.03), kTol) << jump;
+    EXPECT_NEAR(LearnedSlope<double>(p, kA, -0.03), kA / (1.0 + 0.6 * 0.03), kTol) << jump;
+    // Below the relative regime (g·a ≤ κ, e.g. a from its start −0.4) the printed a + κ s(t−).
+    EXPECT_NEAR(LearnedSlope<double>(p, -0.4, 0.5), -0.4 + 0.05 * 0.5, kTol) << jump;
+  }
+  // Without kappa_relative, period_jump does nothing (it acts in the relative regime only).
+  p.kappa_relative = 0.0;
+  EXPECT_NEAR(LearnedSlope<double>(p, kA, 0.3), kA + 0.05 * 0.3, kTol);
+}
+
 TEST(FrequencyEstimator, PhaseEstimateWrapsWhenSLeavesTheUnitInterval) {
   FrequencyEstimatorState s;
   s.s = 1.0;

@@ -160,7 +160,9 @@ TEST(Parameters, ThePresetsDifferWhereTheDocumentationSaysAndNowhereElse) {
       if (n == "trigger_dominance") {
         EXPECT_EQ(robust, 0.8);
       } else if (n == "reanchor_periods") {
-        EXPECT_EQ(robust, 2.0);
+        EXPECT_EQ(robust, 1.5);
+      } else if (n == "period_jump") {
+        EXPECT_EQ(robust, 0.05);
       } else if (n == "kappa_relative") {
         EXPECT_EQ(robust, 0.6);
       } else if (n == "learning_rate_relative") {

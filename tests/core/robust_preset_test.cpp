@@ -5,7 +5,9 @@
 //  - a fixed κ re-learns a slowly after τ × 0.7 (kappa_relative);
 //  - the centres re-learn slowly after a gait switch on Matsuoka (learning_rate_relative);
 //  - under observation noise a learned output's shoulder lifts its leg a second time
-//    (dominance_memory).
+//    (dominance_memory);
+//  - after an event that changes the period, the relative eq. 9 needs about five pulses to bring a
+//    within 1%, and the centres learn wrong phases meanwhile (period_jump).
 // "Reaches the gait" is the ConvergenceDetector's definition, as in the robustness suite.
 
 #include <gtest/gtest.h>
@@ -195,6 +197,65 @@ TEST(SlowFrequencyLearning, AFixedKappaNeedsMoreThanFifteenPeriodsAfterTauTimes0
   EXPECT_LT(PeriodsToRelearnA(config), 8.0);
 }
 
+/// Periods (of the new rhythm) from Van der Pol ζ 3 → 1 until the controller has re-converged by
+/// the full definition (the first check of the held streak), as vdp-zeta-3-to-1-and-back of
+/// issue10.yaml runs it: the fixed start of `seed`, 500 time units at ζ = 3, then 500 at ζ = 1.
+double PeriodsToReconvergeAfterZeta3To1(const ControllerConfig& config, std::uint64_t seed) {
+  AnyController c = MakeController(CpgKind::kVanDerPol, config, seed);
+  ConvergenceDetector d(GoalTolerances());
+  double t = RunFor(c, d, 0.0, 50000);
+  EXPECT_TRUE(d.converged) << seed;
+  EXPECT_TRUE(SetParameter(c, "zeta", 1.0));
+  const double change = t;
+  d.Restart(t);
+  RunFor(c, d, t, 50000);
+  return d.converged ? (d.converged_since - change) / d.meter.period : 1e9;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// τ × 0.7 (matsuoka-time-constants-scaled): the pulse interval is 0.7 of the learned period, and
+// the relative eq. 9 (g = 0.6) multiplies a·T by 1 + g(1 − a·T) per pulse: 0.70, 0.83, 0.91, 0.96,
+// 0.98, 0.99, so a is within 1% only after five or six pulses. With period_jump the first interval
+// wholly at the new rhythm sets a = 1/T.
+TEST(FrequencyLag, TheRelativeEq9NeedsFivePeriodsAfterTauTimes07UnlessAFarIntervalJumps) {
+  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kWave, Preset::kRobust);
+  ASSERT_EQ(config.learner.frequency.period_jump, 0.05);
+  config.learner.frequency.period_jump = 0.0;
+  const double relative = PeriodsToRelearnA(config);
+  config.learner.frequency.period_jump = 0.05;
+  const double jump = PeriodsToRelearnA(config);
+  EXPECT_GT(relative, 4.5) << jump;  // measured 4.98 periods (seed 3)
+  EXPECT_LT(jump, 3.0) << relative;  // measured 2.58
+}
+
+// Van der Pol ζ 3 → 1 (the event whose median was 7.0 periods in issue10.yaml): the last check to
+// hold was the frequency (|aT − 1| 1–3% after five periods) and, behind it, the timing of legs
+// whose centres had learned the states of wrong phases while a was wrong. With period_jump a is
+// right one pulse after the first whole interval at ζ = 1 (or after a re-anchor, one pulse
+// later); re-anchoring after 1.5 learned periods instead of 2 starts that interval half a ζ = 3
+// period sooner when the pivot is stranded.
+TEST(FrequencyLag, VanDerPolZeta3To1TakesMoreThanFivePeriodsUnlessAFarIntervalJumps) {
+  constexpr int kSeeds = 10;
+  constexpr double kGoalPeriods = 5.0;  // issue 10: median at most 5 periods
+  ControllerConfig config = MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kRobust);
+  ASSERT_EQ(config.learner.pivot.reanchor_periods, 1.5);
+  for (const bool remedy : {false, true}) {
+    config.learner.frequency.period_jump = remedy ? 0.05 : 0.0;
+    config.learner.pivot.reanchor_periods = remedy ? 1.5 : 2.0;
+    std::vector<double> periods;
+    for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) periods.push_back(PeriodsToReconvergeAfterZeta3To1(config, seed));
+    const double median = Median(periods);
+    // Measured (seeds 1–10): median 7.0, worst 8.0 periods without; 4.0, worst 5.0 with.
+    if (remedy) EXPECT_LE(median, kGoalPeriods);
+    else EXPECT_GT(median, kGoalPeriods + 1.0);
+  }
+}
+
 /// Periods from a switch tripod → wave (after 300 time units of tripod from the fixed start of
 /// `seed`) until the controller has re-converged (the first check of the held streak), or 1e9.
 double PeriodsToWaveAfterSwitch(const ControllerConfig& config, std::uint64_t seed) {
@@ -365,8 +426,9 @@ TEST(RobustPreset, HasEveryMechanismOnAndTheOtherPresetsNone) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
     const ControllerConfig r = MakeConfig(kind, Gait::kWave, Preset::kRobust);
     EXPECT_EQ(r.learner.trigger_dominance, 0.8);
-    EXPECT_EQ(r.learner.pivot.reanchor_periods, 2.0);
+    EXPECT_EQ(r.learner.pivot.reanchor_periods, 1.5);
     EXPECT_EQ(r.learner.frequency.kappa_relative, 0.6);
+    EXPECT_EQ(r.learner.frequency.period_jump, 0.05);
     EXPECT_EQ(r.learner.rbf.learning_rate_relative, kind == CpgKind::kVanDerPol ? 36.0 : 12.0);
     EXPECT_EQ(r.learner.rbf.psi_phase, kind == CpgKind::kVanDerPol ? 80.0 : 20.0);
     EXPECT_EQ(r.learner.dominance_memory, 8.0);
@@ -375,6 +437,7 @@ TEST(RobustPreset, HasEveryMechanismOnAndTheOtherPresetsNone) {
       EXPECT_EQ(c.learner.trigger_dominance, 0.0);
       EXPECT_EQ(c.learner.pivot.reanchor_periods, 0.0);
       EXPECT_EQ(c.learner.frequency.kappa_relative, 0.0);
+      EXPECT_EQ(c.learner.frequency.period_jump, 0.0);
       EXPECT_EQ(c.learner.rbf.learning_rate_relative, 0.0);
       EXPECT_EQ(c.learner.dominance_memory, 0.0);
     }

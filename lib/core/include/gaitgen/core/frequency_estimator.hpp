@@ -43,6 +43,24 @@ struct FrequencyEstimatorParams {
   /// error shrinks by about 1 − g per period whatever the period, a stays positive however late
   /// a pulse comes, and κ still moves a while it is small or negative (it starts at −0.4).
   double kappa_relative = 0.0;
+  /// J: eq. 9 jumps to the measured period when the pulse interval is far from the learned one,
+  /// dimensionless, in [0, 1); 0 = off. Not in the paper; acts only with kappa_relative on and in
+  /// its regime (g·a > κ). At a pulse, s(t−) = 1 − a·T_pulse, where T_pulse is the interval since
+  /// the last pulse (or re-anchor): s(t−) is the relative error of a·T_pulse, and a/(1 − s(t−)) is
+  /// exactly 1/T_pulse. Where |s(t−)| > J, a ← 1/T_pulse at once; otherwise the relative law above.
+  /// Why: after an event that changes the period by 25–35% (τ × 0.7, Van der Pol ζ 3 ↔ 1) the
+  /// relative law shrinks the error by 1 − g = 0.4 per period, so a is within 1% only after about
+  /// five pulses, and while a is wrong so is φ̂ (eq. 10), so the centres learn the states of
+  /// wrong phases and must learn again (issue 10: the medians 5.6, 7.0 and 5.5 periods of those
+  /// three events; FrequencyLag.*). An interval that far from 1/a is a change of rhythm, not
+  /// jitter, which the relative law keeps filtering below J. A single odd interval (a kick) makes
+  /// a jump wrong for one period and the next interval jumps it back. 0.05: the switch to the
+  /// coupled network changes the period by 10% (2.22 → 2.44), which J = 0.1 does not see (its
+  /// median 4.7 periods against 2.7 at 0.05, issue10.yaml); and the first interval after a
+  /// re-anchor is a few percent short (the rising edge comes where the state enters the pulse's
+  /// reach of w_sig, not at w_sig), which J = 0.05 corrects at the next pulse. Noise σ = 0.02
+  /// still holds the gait in 50 of 50 runs at 0.05 (median 1.5 periods, as without).
+  double period_jump = 0.0;
 };
 
 /// State of the frequency estimator.
@@ -64,7 +82,8 @@ struct FrequencyEstimatorState {
 
 /// Eq. 9's update of a from s(t−) at a pulse: a + κ s(t−), or, while g·a > κ
 /// (FrequencyEstimatorParams::kappa_relative = g > 0), a·(1 + g s(t−)) for s(t−) ≥ 0 and
-/// a/(1 − g s(t−)) for s(t−) < 0. The one slope law: the scalar estimator and the batch call it.
+/// a/(1 − g s(t−)) for s(t−) < 0, and a/(1 − s(t−)) = 1/T_pulse where |s(t−)| > J
+/// (period_jump > 0). The one slope law: the scalar estimator and the batch call it.
 /// T: `double` or a simd::Vec (one controller per lane); a in 1/time, s(t−) dimensionless; returns
 /// the new a, 1/time.
 template <class T = double>
@@ -74,9 +93,17 @@ GAITGEN_SIMD_INLINE T LearnedSlope(const FrequencyEstimatorParams& p, T a, T s_m
   if (g == 0.0) return additive;
   const T gs = g * s_minus;
   const auto grows = gs >= 0.0;
-  // The divisor is 1 where gs ≥ 0, so the lanes that take the product never divide by ≤ 0.
-  const T relative = simd::Select<T>(grows, a * (1.0 + gs), a / (1.0 - simd::Select<T>(grows, simd::Splat<T>(0.0), gs)));
-  return simd::Select<T>(g * a > p.kappa, relative, additive);
+  if (!(p.period_jump > 0.0)) {
+    // The divisor is 1 where gs ≥ 0, so the lanes that take the product never divide by ≤ 0.
+    const T relative = simd::Select<T>(grows, a * (1.0 + gs), a / (1.0 - simd::Select<T>(grows, simd::Splat<T>(0.0), gs)));
+    return simd::Select<T>(g * a > p.kappa, relative, additive);
+  }
+  // One division for both laws. With a > 0 (the lanes that use the result: g·a > κ > 0) and an
+  // interval of at least one step, s(t−) = 1 − a·T_pulse < 1, so 1 − s(t−) > 0.
+  const auto jump = simd::Or<T>(s_minus > p.period_jump, s_minus < -p.period_jump);
+  const T numerator = simd::Select<T>(simd::AndNot<T>(grows, jump), a * (1.0 + gs), a);
+  const T divisor = simd::Select<T>(jump, 1.0 - s_minus, 1.0 - simd::Select<T>(grows, simd::Splat<T>(0.0), gs));
+  return simd::Select<T>(g * a > p.kappa, numerator / divisor, additive);
 }
 
 /// One step of eqs. 8–9 with the pivot activation p_sig ∈ [0, 1], in place:

@@ -35,8 +35,8 @@ enum class Preset {
   /// the paper's values except κ = 0.05 and σ2 = 0.2, eq. 3 in the sine form, and our choices
   /// where the paper is silent (docs/choices.md gives the reason for each).
   kProject,
-  /// kProject plus the mechanisms that keep the gait (trigger_dominance 0.8, reanchor_periods 2,
-  /// kappa_relative 0.6, learning_rate_relative 12, dominance_memory 8; on Van der Pol psi_phase 80
+  /// kProject plus the mechanisms that keep the gait (trigger_dominance 0.8, reanchor_periods 1.5,
+  /// kappa_relative 0.6, period_jump 0.05, learning_rate_relative 12, dominance_memory 8; on Van der Pol psi_phase 80
   /// and learning_rate_relative 36; docs/choices.md, "The robust preset").
   kRobust,
 };

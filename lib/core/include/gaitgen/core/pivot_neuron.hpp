@@ -29,7 +29,11 @@ struct PivotNeuronParams {
   /// ≈ 0.01 and growing as σ2 ε² (eq. 7), needs thousands of time units to reach the new cycle:
   /// it cannot recover by itself. The pivot then re-anchors on the current state (ReanchorPivot),
   /// waiting twice as long after each re-anchor that no pulse followed.
-  /// 2: a missed pulse after a kick, or a period up to twice the learned one, does not fire it.
+  /// Robust preset 1.5: a period up to 1.5 times the learned one (ζ 1 → 3 is 1.36, τ × 1/0.7
+  /// 1.43) does not fire it. It was 2 before period_jump (FrequencyEstimatorParams): the first
+  /// interval after a re-anchor now sets a within a pulse, so waiting less for a stranded pivot
+  /// pays: Van der Pol ζ 3 → 1 median 5.0 → 4.0 periods, the kick 3.7 (issue10.yaml, robust rows).
+  /// Alone (without period_jump) 1.5 leaves ζ 3 → 1 at 7.0.
   double reanchor_periods = 0.0;
 };
 
