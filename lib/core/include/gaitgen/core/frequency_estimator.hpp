@@ -2,6 +2,8 @@
 /// \file frequency_estimator.hpp
 /// Frequency learning from the pivot pulses (eqs. 8–9) and the phase estimate (eq. 10).
 
+#include <limits>
+
 #include "gaitgen/core/circle.hpp"
 #include "gaitgen/core/simd.hpp"
 
@@ -93,14 +95,12 @@ GAITGEN_SIMD_INLINE T LearnedSlope(const FrequencyEstimatorParams& p, T a, T s_m
   if (g == 0.0) return additive;
   const T gs = g * s_minus;
   const auto grows = gs >= 0.0;
-  if (!(p.period_jump > 0.0)) {
-    // The divisor is 1 where gs ≥ 0, so the lanes that take the product never divide by ≤ 0.
-    const T relative = simd::Select<T>(grows, a * (1.0 + gs), a / (1.0 - simd::Select<T>(grows, simd::Splat<T>(0.0), gs)));
-    return simd::Select<T>(g * a > p.kappa, relative, additive);
-  }
-  // One division for both laws. With a > 0 (the lanes that use the result: g·a > κ > 0) and an
-  // interval of at least one step, s(t−) = 1 − a·T_pulse < 1, so 1 − s(t−) > 0.
-  const auto jump = simd::Or<T>(s_minus > p.period_jump, s_minus < -p.period_jump);
+  // One division for both laws: the relative law is a·(1 + g s(t−)) / 1 where g s(t−) ≥ 0 (so
+  // those lanes never divide by ≤ 0) and a / (1 − g s(t−)) elsewhere; the jump a / (1 − s(t−)).
+  // With a > 0 (the lanes that use the result: g·a > κ > 0) and an interval of at least one step,
+  // s(t−) = 1 − a·T_pulse < 1, so 1 − s(t−) > 0. period_jump = 0 never jumps.
+  const double jump_at = p.period_jump > 0.0 ? p.period_jump : std::numeric_limits<double>::infinity();
+  const auto jump = simd::Or<T>(s_minus > jump_at, s_minus < -jump_at);
   const T numerator = simd::Select<T>(simd::AndNot<T>(grows, jump), a * (1.0 + gs), a);
   const T divisor = simd::Select<T>(jump, 1.0 - s_minus, 1.0 - simd::Select<T>(grows, simd::Splat<T>(0.0), gs));
   return simd::Select<T>(g * a > p.kappa, numerator / divisor, additive);
@@ -125,7 +125,12 @@ GAITGEN_SIMD_INLINE simd::MaskOf<T> FrequencyEstimatorEuler(const FrequencyEstim
     // s(t−): s descended through this step up to the pulse; eq. 9 reads it, then eq. 8 resets.
     // Reading the value before this step's descent instead would bias a by one step per period.
     const T s_minus = s - dt * a;
-    a = simd::Select<T>(rising, LearnedSlope<T>(p, a, s_minus), a);
+    // A single controller updates a only at a pulse (a branch taken once per period); lanes select.
+    if constexpr (simd::kIsScalar<T>) {
+      if (rising) a = LearnedSlope<T>(p, a, s_minus);
+    } else {
+      a = simd::Select<T>(rising, LearnedSlope<T>(p, a, s_minus), a);
+    }
     s = simd::Select<T>(rising, s_minus + dt * (1.0 - s_minus) * p.xi, s_minus);
   } else {
     // As printed: eq. 9 on the rising edge with the previous value, eq. 8 branch by branch.
