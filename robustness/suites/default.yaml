@@ -453,9 +453,6 @@ scenarios:
         events:
           1: {expect: fail, reason: "2 of 3 runs re-converge within 20 periods (67%, threshold 80%): issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 2.08 gait cycles lost against the target walk over 3 runs (range 2.02 to 20.86); required: at most 1: issue 10, the stranded pivot"}}
           2: {cycles_lost: {expect: fail, reason: "median 1.69 gait cycles lost against the target walk over 3 runs (range 0.71 to 8.55); required: at most 1: issue 10, the default preset re-adapts slowly"}}
-      robust:
-        events:
-          1: {cycles_lost: {expect: fail, reason: "median 1.40 gait cycles lost against the target walk over 3 runs (range 1.39 to 2.71); required: at most 1: issue 10 world goal not met; robust re-converges in every walk, yet the walk loses more; not traced"}}
   # Issue 10's world goal on a gait switch: at most one gait cycle of the new gait's travel lost
   # (median, against the walk that learned the new gait; docs/robustness.md), no fall.
   - name: side-world-matsuoka-gait-switch
