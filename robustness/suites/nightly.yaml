@@ -623,11 +623,11 @@ scenarios:
     variant_expect:
       default:
         events:
-          1: {expect: fail, reason: "3/10 (30%) re-converged within 20 periods; required: 80%: issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 20.22 gait cycles lost against the target walk over 10 runs (range 1.69 to 21.02); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          1: {expect: fail, reason: "3/10 (30%) re-converged within 20 periods; required: 80%: issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 19.38 gait cycles lost against the target walk over 10 runs (range 1.62 to 20.15); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
           2: {cycles_lost: {expect: fail, reason: "median 8.14 gait cycles lost against the target walk over 10 runs (range -0.09 to 10.18); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
       robust:
         events:
-          1: {cycles_lost: {expect: fail, reason: "median 2.71 gait cycles lost against the target walk over 10 runs (range 1.25 to 3.79); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
+          1: {cycles_lost: {expect: fail, reason: "median 1.47 gait cycles lost against the target walk over 10 runs (range 0.64 to 2.48); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
   - name: vdp-transition-world-zeta
     description: Walking on Van der Pol (transition gait); zeta 3 -> 1 -> 3.
     cpg: vdp
@@ -646,11 +646,11 @@ scenarios:
     variant_expect:
       default:
         events:
-          1: {expect: fail, reason: "3/10 (30%) re-converged within 20 periods; required: 80%: issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 20.72 gait cycles lost against the target walk over 10 runs (range 0.88 to 21.56); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          1: {expect: fail, reason: "3/10 (30%) re-converged within 20 periods; required: 80%: issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 19.85 gait cycles lost against the target walk over 10 runs (range 0.84 to 20.66); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
           2: {cycles_lost: {expect: fail, reason: "median 8.48 gait cycles lost against the target walk over 10 runs (range -0.61 to 11.00); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
       robust:
         events:
-          1: {cycles_lost: {expect: fail, reason: "median 2.35 gait cycles lost against the target walk over 10 runs (range 0.24 to 3.17); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
+          1: {cycles_lost: {expect: fail, reason: "median 1.23 gait cycles lost against the target walk over 10 runs (range 0.38 to 2.19); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
   - name: vdp-wave-world-zeta
     description: Walking on Van der Pol (wave gait); zeta 3 -> 1 -> 3.
     cpg: vdp
@@ -669,11 +669,11 @@ scenarios:
     variant_expect:
       default:
         events:
-          1: {expect: fail, reason: "3/10 (30%) re-converged within 20 periods; required: 80%: issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 19.89 gait cycles lost against the target walk over 10 runs (range 0.85 to 20.50); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          1: {expect: fail, reason: "3/10 (30%) re-converged within 20 periods; required: 80%: issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 19.06 gait cycles lost against the target walk over 10 runs (range 0.82 to 19.65); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
           2: {cycles_lost: {expect: fail, reason: "median 6.51 gait cycles lost against the target walk over 10 runs (range -1.97 to 9.85); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
       robust:
         events:
-          1: {cycles_lost: {expect: fail, reason: "median 2.13 gait cycles lost against the target walk over 10 runs (range 0.66 to 3.29); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
+          1: {cycles_lost: {expect: fail, reason: "median 1.01 gait cycles lost against the target walk over 10 runs (range 0.30 to 2.00); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
   - name: matsuoka-tripod-world-switch-network
     description: Walking on Matsuoka (tripod gait); coupled to the network, then back.
     cpg: matsuoka
@@ -691,7 +691,7 @@ scenarios:
     variant_expect:
       default:
         events:
-          2: {cycles_lost: {expect: fail, reason: "median 1.12 gait cycles lost against the target walk over 10 runs (range 0.61 to 1.87); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          2: {cycles_lost: {expect: fail, reason: "median 1.10 gait cycles lost against the target walk over 10 runs (range 0.60 to 1.83); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   - name: matsuoka-transition-world-switch-network
     description: Walking on Matsuoka (transition gait); coupled to the network, then back.
     cpg: matsuoka
@@ -743,7 +743,7 @@ scenarios:
     variant_expect:
       default:
         events:
-          1: {cycles_lost: {expect: fail, reason: "median 1.46 gait cycles lost against the target walk over 10 runs (range 1.24 to 2.20); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          1: {cycles_lost: {expect: fail, reason: "median 1.42 gait cycles lost against the target walk over 10 runs (range 1.22 to 2.15); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   - name: coupled-matsuoka-transition-world-switch-alone
     description: Walking on the coupled network (transition gait); oscillator 0 alone, then coupled again.
     cpg: coupled-matsuoka
@@ -789,7 +789,7 @@ scenarios:
     variant_expect:
       default:
         events:
-          2: {cycles_lost: {expect: fail, reason: "median 3.13 gait cycles lost against the target walk over 10 runs (range 2.01 to 4.11); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          2: {cycles_lost: {expect: fail, reason: "median 3.09 gait cycles lost against the target walk over 10 runs (range 1.98 to 4.05); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   - name: coupled-matsuoka-transition-world-coupling
     description: Walking on the coupled network (transition gait); coupling 0.1 -> 0.25 -> 0.1.
     cpg: coupled-matsuoka
@@ -807,7 +807,7 @@ scenarios:
     variant_expect:
       default:
         events:
-          2: {cycles_lost: {expect: fail, reason: "median 1.53 gait cycles lost against the target walk over 10 runs (range 1.14 to 3.05); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          2: {cycles_lost: {expect: fail, reason: "median 1.50 gait cycles lost against the target walk over 10 runs (range 1.13 to 3.00); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   - name: coupled-matsuoka-wave-world-coupling
     description: Walking on the coupled network (wave gait); coupling 0.1 -> 0.25 -> 0.1.
     cpg: coupled-matsuoka
@@ -825,7 +825,7 @@ scenarios:
     variant_expect:
       default:
         events:
-          2: {cycles_lost: {expect: fail, reason: "median 2.31 gait cycles lost against the target walk over 10 runs (range 1.23 to 4.48); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          2: {cycles_lost: {expect: fail, reason: "median 2.27 gait cycles lost against the target walk over 10 runs (range 1.22 to 4.42); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   - name: matsuoka-tripod-world-tau-scale
     description: Walking on Matsuoka (tripod gait); tau1, tau2 x 0.7, then back.
     cpg: matsuoka
@@ -843,11 +843,8 @@ scenarios:
     variant_expect:
       default:
         events:
-          1: {expect: fail, reason: "0/10 (0%) re-converged within 20 periods; required: 80%: issue 10: a is still several % off at the window's end; kappa re-learns it too slowly (robust: kappa_relative)", cycles_lost: {expect: fail, reason: "median 6.82 gait cycles lost against the target walk over 10 runs (range 6.34 to 12.48); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          1: {expect: fail, reason: "0/10 (0%) re-converged within 20 periods; required: 80%: issue 10: a is still several % off at the window's end; kappa re-learns it too slowly (robust: kappa_relative)", cycles_lost: {expect: fail, reason: "median 6.69 gait cycles lost against the target walk over 10 runs (range 6.22 to 12.24); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
           2: {expect: fail, reason: "0/10 (0%) re-converged within 20 periods; required: 80%: issue 10: a is still several % off at the window's end; kappa re-learns it too slowly (robust: kappa_relative)"}
-      robust:
-        events:
-          1: {cycles_lost: {expect: fail, reason: "median 1.51 gait cycles lost against the target walk over 10 runs (range 1.36 to 1.64); required: at most 1: issue 10 world goal: at most 1 gait cycle lost, median; not met"}}
   - name: matsuoka-transition-world-tau-scale
     description: Walking on Matsuoka (transition gait); tau1, tau2 x 0.7, then back.
     cpg: matsuoka
@@ -866,7 +863,7 @@ scenarios:
       default:
         convergence: {expect: fail, reason: "7/10 (70%) converged from the start; required: 80%: not traced: the walk learns standing from the walker's own start, and these 3 walks have not held the gait for 5 cycles by the first event"}
         events:
-          1: {expect: fail, reason: "0/10 (0%) re-converged within 20 periods; required: 80%: issue 10: a is still several % off at the window's end; kappa re-learns it too slowly (robust: kappa_relative)", cycles_lost: {expect: fail, reason: "median 4.31 gait cycles lost against the target walk over 10 runs (range 2.59 to 8.50); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          1: {expect: fail, reason: "0/10 (0%) re-converged within 20 periods; required: 80%: issue 10: a is still several % off at the window's end; kappa re-learns it too slowly (robust: kappa_relative)", cycles_lost: {expect: fail, reason: "median 4.22 gait cycles lost against the target walk over 10 runs (range 2.54 to 8.28); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
           2: {expect: fail, reason: "0/10 (0%) re-converged within 20 periods; required: 80%: issue 10: a is still several % off at the window's end; kappa re-learns it too slowly (robust: kappa_relative)"}
   - name: matsuoka-wave-world-tau-scale
     description: Walking on Matsuoka (wave gait); tau1, tau2 x 0.7, then back.
@@ -886,7 +883,7 @@ scenarios:
       default:
         convergence: {expect: fail, reason: "7/10 (70%) converged from the start; required: 80%: not traced: the walk learns standing from the walker's own start, and these 3 walks have not held the gait for 5 cycles by the first event"}
         events:
-          1: {expect: fail, reason: "0/10 (0%) re-converged within 20 periods; required: 80%: issue 10: a is still several % off at the window's end; kappa re-learns it too slowly (robust: kappa_relative)", cycles_lost: {expect: fail, reason: "median 4.61 gait cycles lost against the target walk over 10 runs (range 3.68 to 6.50); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          1: {expect: fail, reason: "0/10 (0%) re-converged within 20 periods; required: 80%: issue 10: a is still several % off at the window's end; kappa re-learns it too slowly (robust: kappa_relative)", cycles_lost: {expect: fail, reason: "median 4.45 gait cycles lost against the target walk over 10 runs (range 3.61 to 6.37); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
           2: {expect: fail, reason: "0/10 (0%) re-converged within 20 periods; required: 80%: issue 10: a is still several % off at the window's end; kappa re-learns it too slowly (robust: kappa_relative)"}
   - name: matsuoka-tripod-world-gait-switch
     description: Walking on matsuoka (tripod gait); the gait switches to wave, then back.
@@ -906,7 +903,7 @@ scenarios:
       default:
         events:
           1: {expect: fail, reason: "4/10 (40%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the change (robust: learning_rate_relative)"}
-          2: {expect: fail, reason: "4/10 (40%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the change (robust: learning_rate_relative)", cycles_lost: {expect: fail, reason: "median 5.19 gait cycles lost against the target walk over 10 runs (range 1.32 to 6.54); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          2: {expect: fail, reason: "4/10 (40%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the change (robust: learning_rate_relative)", cycles_lost: {expect: fail, reason: "median 5.10 gait cycles lost against the target walk over 10 runs (range 1.29 to 6.42); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   - name: matsuoka-transition-world-gait-switch
     description: Walking on matsuoka (transition gait); the gait switches to tripod, then back.
     cpg: matsuoka
@@ -925,7 +922,7 @@ scenarios:
       default:
         convergence: {expect: fail, reason: "7/10 (70%) converged from the start; required: 80%: not traced: the walk learns standing from the walker's own start, and these 3 walks have not held the gait for 5 cycles by the first event"}
         events:
-          1: {cycles_lost: {expect: fail, reason: "median 1.37 gait cycles lost against the target walk over 10 runs (range 0.19 to 4.99); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          1: {cycles_lost: {expect: fail, reason: "median 1.34 gait cycles lost against the target walk over 10 runs (range 0.18 to 4.85); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
           2: {expect: fail, reason: "7/10 (70%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the change (robust: learning_rate_relative)"}
   - name: matsuoka-wave-world-gait-switch
     description: Walking on matsuoka (wave gait); the gait switches to transition, then back.
@@ -1009,7 +1006,7 @@ scenarios:
     variant_expect:
       default:
         events:
-          2: {cycles_lost: {expect: fail, reason: "median 3.16 gait cycles lost against the target walk over 10 runs (range 0.91 to 5.13); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          2: {cycles_lost: {expect: fail, reason: "median 3.12 gait cycles lost against the target walk over 10 runs (range 0.90 to 5.06); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   - name: coupled-matsuoka-transition-world-gait-switch
     description: Walking on coupled-matsuoka (transition gait); the gait switches to tripod, then back.
     cpg: coupled-matsuoka
@@ -1041,7 +1038,7 @@ scenarios:
     variant_expect:
       default:
         events:
-          1: {cycles_lost: {expect: fail, reason: "median 1.66 gait cycles lost against the target walk over 10 runs (range 0.46 to 2.55); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
+          1: {cycles_lost: {expect: fail, reason: "median 1.62 gait cycles lost against the target walk over 10 runs (range 0.45 to 2.50); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
   # Losing a leg, in the world (issue 11): each of the six legs, and both middles, told and
   # detected, from the tripod and the transition gait, 3 seeds each; targets as in the default
   # suite's world-leg-loss scenarios; the marks are the measured misses.
