@@ -162,9 +162,13 @@ GAITGEN_SIMD_INLINE void Store(double* p, V v) {
 /// comparisons and ran 13 M steps/s, below the AVX2 path's 16 M, once the laws moved out of the
 /// batch's own functions). A mask that has been through the asm is a plain integer vector, so the
 /// compare stays one vector compare and the logic stays vector logic. Narrower vectors need none.
+/// GCC only: clang does not split these masks, and it refuses a 64-byte register operand in a
+/// header it reads for the default target (clang-tidy's parse of every file that includes this).
 template <class M>
 GAITGEN_SIMD_INLINE M Materialised(M m) {
+#if defined(__GNUC__) && !defined(__clang__)
   if constexpr (sizeof(M) == 64) asm("" : "+v"(m));
+#endif
   return m;
 }
 /// Per lane: m ? a : b. On 8 lanes a bitwise select of the materialised mask (one ternary-logic
