@@ -50,6 +50,7 @@ struct RobustnessOptions {
   std::string shard;
   double time_limit = 0.0;
   bool quiet = false;
+  std::string progress = "auto";
   bool force = false;
   std::string junit;
 };
@@ -143,7 +144,10 @@ Verdict RunRobustness(const RobustnessOptions& o) {
     throw UsageError(e.what());
   }
   r.force = o.force;
-  r.progress = !o.quiet && isatty(STDERR_FILENO) == 1;
+  if (o.quiet || o.progress == "none") r.progress = rb::ProgressStyle::kNone;
+  else if (o.progress == "terminal" || (o.progress == "auto" && isatty(STDERR_FILENO) == 1))
+    r.progress = rb::ProgressStyle::kTerminal;
+  else r.progress = rb::ProgressStyle::kLines;
   try {
     rb::CheckOutFolder(r.out, r.force, r.shard);  // before anything runs
   } catch (const rb::OutFolderError& e) {
@@ -241,6 +245,11 @@ std::vector<Command> AddRobustnessCommands(CLI::App& root) {
       ->check(PositiveFinite());
   app->add_option("--junit", o->junit, "Also write the checks as JUnit XML to FILE (one testcase per check)");
   app->add_flag("--quiet", o->quiet, "No progress or summary output");
+  app->add_option("--progress", o->progress,
+                  "Progress on stderr: auto (one line rewritten on a terminal, else whole lines every tenth of "
+                  "the runs or 30 s, for logs), terminal, lines or none")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "terminal", "lines", "none"}));
   app->add_flag("--force", o->force, "Replace --out even when it is neither empty nor a gaitgen report");
   app->footer(std::string(kExitCodesHelp) +
               "\nWith GITHUB_STEP_SUMMARY set, summary.md (compare: the comparison) is appended to that file.");

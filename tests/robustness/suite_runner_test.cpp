@@ -243,25 +243,36 @@ TEST(ShardedRun, MergeRefusesShardsOfDifferentSuites) {
   EXPECT_FALSE(fs::exists(d / "m" / "results.json"));
 }
 
-TEST(Cli, ProgressOnlyOnATerminal) {
+TEST(Cli, ProgressRewritesOneLineOnATerminalAndWritesWholeLinesToALog) {
   const fs::path d = FreshDir("progress");
   WriteText(d / "s.yaml",
             "suite: p\nscenarios:\n  - {name: x, cpg: matsuoka, duration: 30, seeds: [1, 2, 3], thresholds: "
             "{min_converged_fraction: 0}}\n");
   const std::vector<std::string> run = {"robustness", "--suite", (d / "s.yaml").string(), "--out", (d / "o").string()};
-  // Not a terminal: no progress lines on stderr.
+  // Not a terminal (a CI log): whole lines, never a carriage return, the last one saying 3/3.
   ASSERT_EQ(RunGaitgen(run, {.stderr_path = d / "plain.err"}).exit_code, 0);
-  EXPECT_EQ(ReadText(d / "plain.err").find("runs done"), std::string::npos) << ReadText(d / "plain.err");
-  // On a pseudo-terminal: runs done, failing and time left; --quiet silences it.
+  const std::string plain = ReadText(d / "plain.err");
+  EXPECT_NE(plain.find("robustness: 0/3 runs done"), std::string::npos) << plain;
+  EXPECT_NE(plain.find("robustness: 3/3 runs done, 0 failing"), std::string::npos) << plain;
+  EXPECT_EQ(plain.find('\r'), std::string::npos) << plain;
+  // On a pseudo-terminal: one line rewritten in place with runs done, failing and time left.
   const gaitgen::testing::ProgramResult tty = RunGaitgen(run, {.terminal = true});
   ASSERT_EQ(tty.exit_code, 0) << tty.out;
-  EXPECT_NE(tty.out.find("3/3 runs done, 0 failing"), std::string::npos) << tty.out;
+  EXPECT_NE(tty.out.find("\rrobustness: 3/3 runs done, 0 failing"), std::string::npos) << tty.out;
   EXPECT_NE(tty.out.find("s left"), std::string::npos) << tty.out;
-  std::vector<std::string> quiet = run;
-  quiet.push_back("--quiet");
-  const gaitgen::testing::ProgramResult quiet_tty = RunGaitgen(quiet, {.terminal = true});
-  ASSERT_EQ(quiet_tty.exit_code, 0) << quiet_tty.out;
-  EXPECT_EQ(quiet_tty.out.find("runs done"), std::string::npos) << quiet_tty.out;
+  // --quiet and --progress none silence it, on a terminal too.
+  for (const std::vector<std::string>& silence : {std::vector<std::string>{"--quiet"}, {"--progress", "none"}}) {
+    std::vector<std::string> quiet = run;
+    quiet.insert(quiet.end(), silence.begin(), silence.end());
+    const gaitgen::testing::ProgramResult quiet_tty = RunGaitgen(quiet, {.terminal = true});
+    ASSERT_EQ(quiet_tty.exit_code, 0) << quiet_tty.out;
+    EXPECT_EQ(quiet_tty.out.find("runs done"), std::string::npos) << silence.back() << ": " << quiet_tty.out;
+  }
+  // An unknown style is a usage error naming the flag.
+  std::vector<std::string> bad = run;
+  bad.insert(bad.end(), {"--progress", "loud"});
+  EXPECT_EQ(RunGaitgen(bad, {.stderr_path = d / "bad.err"}).exit_code, 2);
+  EXPECT_NE(ReadText(d / "bad.err").find("--progress"), std::string::npos) << ReadText(d / "bad.err");
 }
 
 TEST(Cli, BadShardFlagIsAUsageError) {

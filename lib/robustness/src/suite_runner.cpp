@@ -127,14 +127,40 @@ struct Child {
   bool killed = false;
 };
 
-void Progress(bool on, std::size_t done, std::size_t total, int failing, Clock::time_point start, bool final) {
-  if (!on) return;
-  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-  const double left = done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(total - done) : 0.0;
-  fmt::print(stderr, "\rrobustness: {}/{} runs done, {} failing, {:.0f} s elapsed, ~{:.0f} s left   {}", done, total, failing,
-             elapsed, left, final ? "\n" : "");
-  std::fflush(stderr);
-}
+/// Prints progress in the chosen style; kLines throttles itself (a tenth of the runs or 30 s).
+class ProgressLine {
+ public:
+  ProgressLine(ProgressStyle style, Clock::time_point start) : style_(style), start_(start), last_(start) {}
+
+  void Show(std::size_t done, std::size_t total, int failing, bool final) {
+    if (style_ == ProgressStyle::kNone) return;
+    const Clock::time_point now = Clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (style_ == ProgressStyle::kLines && !final) {
+      const bool tenth = (done - last_done_) * 10 >= total;
+      const bool late = std::chrono::duration<double>(now - last_).count() >= kLinesEveryS;
+      if (printed_ && !tenth && !late) return;
+    }
+    if (style_ == ProgressStyle::kLines && final && printed_ && done == last_done_) return;  // said already
+    const double left = done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(total - done) : 0.0;
+    const char* lead = style_ == ProgressStyle::kTerminal ? "\r" : "";
+    const char* tail = style_ == ProgressStyle::kTerminal && !final ? "   " : "\n";
+    fmt::print(stderr, "{}robustness: {}/{} runs done, {} failing, {:.0f} s elapsed, ~{:.0f} s left{}", lead, done, total,
+               failing, elapsed, left, tail);
+    std::fflush(stderr);
+    printed_ = true;
+    last_done_ = done;
+    last_ = now;
+  }
+
+ private:
+  static constexpr double kLinesEveryS = 30.0;
+  ProgressStyle style_;
+  Clock::time_point start_;
+  Clock::time_point last_;
+  std::size_t last_done_ = 0;
+  bool printed_ = false;
+};
 
 volatile std::sig_atomic_t g_signal = 0;
 extern "C" void OnStopSignal(int sig) { g_signal = sig; }
@@ -282,8 +308,8 @@ std::string ChildFailure(const Child& c, int status, double limit) {
 
 /// Reaps the children of `running` that ended, into `out` (with a progress line each, of `total`
 /// runs); kills the group of any past the time limit. Returns whether any was reaped.
-bool ReapChildren(const Suite& suite, const fs::path& work, const RunnerOptions& o, double limit, std::size_t total,
-                  Clock::time_point start, std::vector<Child>& running, Collected& out) {
+bool ReapChildren(const Suite& suite, const fs::path& work, double limit, std::size_t total, ProgressLine& progress,
+                  std::vector<Child>& running, Collected& out) {
   bool reaped = false;
   for (auto it = running.begin(); it != running.end();) {
     int status = 0;
@@ -291,7 +317,7 @@ bool ReapChildren(const Suite& suite, const fs::path& work, const RunnerOptions&
       Collect(suite, work, *it, ChildFailure(*it, status, limit), out);
       it = running.erase(it);
       reaped = true;
-      Progress(o.progress, out.results.size(), total, out.failing, start, false);
+      progress.Show(out.results.size(), total, out.failing, false);
       continue;
     }
     if (!it->killed && std::chrono::duration<double>(Clock::now() - it->start).count() > limit) {
@@ -311,12 +337,13 @@ Collected RunChildren(const Suite& suite, const std::vector<PlannedRun>& mine, c
   std::vector<Child> running;
   std::size_t next = 0;
   std::fflush(nullptr);  // nothing buffered may be written twice by a child
-  Progress(o.progress, 0, mine.size(), 0, start, false);
+  ProgressLine progress(o.progress, start);
+  progress.Show(0, mine.size(), 0, false);
   const pid_t self = getpid();
   while (next < mine.size() || !running.empty()) {
     if (const int sig = StopSignals::Pending()) {
       KillAll(running);
-      Progress(o.progress, out.results.size(), mine.size(), out.failing, start, true);
+      progress.Show(out.results.size(), mine.size(), out.failing, true);
       throw Interrupted(sig);
     }
     while (next < mine.size() && static_cast<int>(running.size()) < o.jobs) {
@@ -330,10 +357,10 @@ Collected RunChildren(const Suite& suite, const std::vector<PlannedRun>& mine, c
       setpgid(pid, pid);  // also here, so a kill of the group never races the child's own call
       running.push_back({pid, p, Clock::now()});
     }
-    if (!ReapChildren(suite, work, o, limit, mine.size(), start, running, out))
+    if (!ReapChildren(suite, work, limit, mine.size(), progress, running, out))
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  Progress(o.progress, out.results.size(), mine.size(), out.failing, start, true);
+  progress.Show(out.results.size(), mine.size(), out.failing, true);
   return out;
 }
 
@@ -460,7 +487,8 @@ io::Json RunSuite(const Suite& suite, const RunnerOptions& o) {
                  {"time_limit_s", limit},
                  {"wall_time_s", std::chrono::duration<double>(Clock::now() - start).count()},
                  {"run_wall_time_s", walls}}}};
-  if (o.progress) fmt::print(stderr, "robustness: writing results.json, summary.md and report.html (plots by gnuplot)\n");
+  if (o.progress != ProgressStyle::kNone)
+    fmt::print(stderr, "robustness: writing results.json, summary.md and report.html (plots by gnuplot)\n");
   WriteOutputs(doc, work);
   if (const int sig = StopSignals::Pending()) throw Interrupted(sig);
   staging.Commit(o.out, o.force, o.shard);

@@ -67,6 +67,16 @@ struct OutFolderError : std::invalid_argument {
 void CheckOutFolder(const std::filesystem::path& out, bool force, const std::optional<Shard>& shard,
                     const std::string& flag = "--out");
 
+/// How progress is shown on stderr while runs go on.
+enum class ProgressStyle {
+  kNone,
+  /// One line rewritten in place after every run (for a terminal).
+  kTerminal,
+  /// Whole lines for a log file or a CI console: one when a tenth more of the runs is done or 30 s
+  /// have passed since the last, and one at the end.
+  kLines,
+};
+
 /// How to run.
 struct RunnerOptions {
   /// Output folder: the report is assembled in a staging folder beside it and moved into place
@@ -80,7 +90,7 @@ struct RunnerOptions {
   /// Per-run wall-clock limit, s; ≤ 0 uses the suite's time_limit_s.
   double time_limit_s = 0.0;
   /// Progress on stderr (runs done, failing, time left); the caller decides (TTY, --quiet).
-  bool progress = false;
+  ProgressStyle progress = ProgressStyle::kNone;
 };
 
 /// Runs this shard's runs of `suite` and returns the results document (also written to
