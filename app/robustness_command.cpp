@@ -51,6 +51,7 @@ struct RobustnessOptions {
   double time_limit = 0.0;
   bool quiet = false;
   std::string progress = "auto";
+  std::vector<std::string> only;
   bool force = false;
   std::string junit;
 };
@@ -132,7 +133,8 @@ Verdict RunRobustness(const RobustnessOptions& o) {
   RequireOutputFile(o.junit, "--junit");
   if (o.jobs < 1) throw UsageError(fmt::format("--jobs {}: expected an integer >= 1", o.jobs));
   const fs::path suite_path = o.suite.empty() ? rb::DefaultSuitePath() : fs::path(o.suite);
-  const rb::Suite suite = rb::LoadSuite(suite_path);
+  rb::Suite suite = rb::LoadSuite(suite_path);
+  rb::KeepScenarios(suite, o.only);
   rb::RunnerOptions r;
   r.out = o.out;
   r.jobs = o.jobs;
@@ -241,6 +243,10 @@ std::vector<Command> AddRobustnessCommands(CLI::App& root) {
   app->add_option("--shard", o->shard,
                   "Run shard I of N (I/N, 0-based); default from SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT or "
                   "JOB_COMPLETION_INDEX/GAITGEN_SHARD_COUNT, else 0/1");
+  app->add_option("--only", o->only,
+                  "Run only the scenarios whose name matches PATTERN (shell-style: * ? [..]; repeatable; a "
+                  "scenario with variants is NAME.VARIANT). Results record the patterns; compare and merge "
+                  "treat a part as a different suite");
   app->add_option("--time-limit", o->time_limit, "Per-run wall-clock limit, s (default: the suite's time_limit_s)")
       ->check(PositiveFinite());
   app->add_option("--junit", o->junit, "Also write the checks as JUnit XML to FILE (one testcase per check)");

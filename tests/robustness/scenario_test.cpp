@@ -352,6 +352,37 @@ scenarios:
   EXPECT_FALSE(s.scenarios[0].events[1].cycles_lost.expect.fail);
 }
 
+TEST(KeepScenarios, KeepsTheMatchingScenariosByFullNameAndRefusesAPatternThatMatchesNone) {
+  const std::string text = R"(suite: x
+scenarios:
+  - {name: goal-zeta, cpg: vdp, duration: 50, variants: [default, robust]}
+  - {name: goal-tau, cpg: matsuoka, duration: 50}
+  - {name: reach, cpg: matsuoka, duration: 50}
+)";
+  Suite s = ParseSuite(text, "x.yaml");
+  KeepScenarios(s, {"goal-*.robust", "reach"});
+  ASSERT_EQ(s.scenarios.size(), 2u);
+  EXPECT_EQ(s.scenarios[0].name, "goal-zeta.robust");
+  EXPECT_EQ(s.scenarios[1].name, "reach");
+  EXPECT_EQ(s.only, (std::vector<std::string>{"goal-*.robust", "reach"}));
+  // No patterns: the whole suite, nothing recorded.
+  Suite all = ParseSuite(text, "x.yaml");
+  KeepScenarios(all, {});
+  EXPECT_EQ(all.scenarios.size(), 4u);
+  EXPECT_TRUE(all.only.empty());
+  // A pattern that matches nothing (a typo) or an empty one is an error naming it; the suite is
+  // not run half-chosen.
+  for (const std::string bad : {"goal-zeta", "", "goal-*.paper"}) {
+    Suite t = ParseSuite(text, "x.yaml");
+    try {
+      KeepScenarios(t, {"reach", bad});
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find("--only '" + bad + "'"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(ParseSuite, VariantsMakeOneScenarioPerVariantWithItsOwnExpectations) {
   const Suite s = ParseSuite(R"(suite: x
 scenarios:

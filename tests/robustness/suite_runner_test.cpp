@@ -275,6 +275,38 @@ TEST(Cli, ProgressRewritesOneLineOnATerminalAndWritesWholeLinesToALog) {
   EXPECT_NE(ReadText(d / "bad.err").find("--progress"), std::string::npos) << ReadText(d / "bad.err");
 }
 
+TEST(Cli, OnlyRunsAPartOfTheSuiteThatSaysSoAndDoesNotCompareWithTheWhole) {
+  const fs::path d = FreshDir("only");
+  WriteText(d / "small.yaml", kSmallSuite);
+  const std::string suite = (d / "small.yaml").string();
+  ASSERT_EQ(
+      RunGaitgen({"robustness", "--quiet", "--suite", suite, "--out", (d / "part").string(), "--only", "s*", "--only", "noise"})
+          .exit_code,
+      0);
+  const io::Json part = ReadJson(d / "part" / "results.json");
+  ASSERT_EQ(part["suite"]["scenarios"].size(), 2u);  // switch and noise, not vdp
+  EXPECT_EQ(part["suite"]["only"], io::Json::array({"s*", "noise"}));
+  for (const io::Json& run : part["runs"]) EXPECT_NE(run["scenario"], "vdp");
+  // Markdown: the star is escaped.
+  EXPECT_NE(ReadText(d / "part" / "summary.md").find("Part of the suite: the scenarios matching s\\*, noise (--only)."),
+            std::string::npos);
+  // The same part compares with itself; against the whole suite it is a different suite (exit 2).
+  ASSERT_EQ(RunGaitgen({"robustness", "--quiet", "--suite", suite, "--out", (d / "whole").string()}).exit_code, 0);
+  EXPECT_EQ(RunGaitgen({"robustness", "compare", (d / "part").string(), (d / "part").string()}).exit_code, 0);
+  EXPECT_EQ(RunGaitgen({"robustness", "compare", (d / "whole").string(), (d / "part").string()}, {.stderr_path = d / "cmp.err"})
+                .exit_code,
+            2);
+  EXPECT_NE(ReadText(d / "cmp.err").find("scenario vdp is only in OLD"), std::string::npos) << ReadText(d / "cmp.err");
+  // A pattern that matches nothing runs nothing and writes nothing.
+  EXPECT_EQ(RunGaitgen({"robustness", "--suite", suite, "--out", (d / "none").string(), "--only", "vpd"},
+                       {.stderr_path = d / "none.err"})
+                .exit_code,
+            2);
+  EXPECT_NE(ReadText(d / "none.err").find("--only 'vpd': matches none of the 3 scenarios"), std::string::npos)
+      << ReadText(d / "none.err");
+  EXPECT_FALSE(fs::exists(d / "none"));
+}
+
 TEST(Cli, BadShardFlagIsAUsageError) {
   const fs::path d = FreshDir("bad-shard");
   EXPECT_EQ(RunGaitgen({"robustness", "--shard", "4/4", "--out", (d / "o").string()}, {.stderr_path = d / "err"}).exit_code, 2);

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -299,8 +300,15 @@ std::string Header(const io::Json& results) {
   std::string shards;
   for (const io::Json& s : results["execution"]["shards"])
     shards += fmt::format("{}{}/{}", shards.empty() ? "" : ", ", s["index"].get<int>(), s["count"].get<int>());
-  return fmt::format("{} of {} runs (shards {}): {} ok, {} diverged, {} failed. gaitgen {} ({}). {}", results["runs"].size(),
-                     results["total_runs"].get<int>(), shards, ok, diverged, failed, results["version"].get<std::string>(),
+  std::string part;
+  if (const io::Json& suite = results["suite"]; suite.contains("only") && suite["only"].is_array()) {
+    std::vector<std::string> patterns;
+    for (const io::Json& p : suite["only"])
+      if (p.is_string()) patterns.push_back(p.get<std::string>());
+    part = fmt::format(" Part of the suite: the scenarios matching {} (--only).", fmt::join(patterns, ", "));
+  }
+  return fmt::format("{} of {} runs (shards {}): {} ok, {} diverged, {} failed.{} gaitgen {} ({}). {}", results["runs"].size(),
+                     results["total_runs"].get<int>(), shards, ok, diverged, failed, part, results["version"].get<std::string>(),
                      results["commit"].get<std::string>(), WallTimeText(results));
 }
 

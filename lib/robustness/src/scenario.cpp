@@ -5,6 +5,7 @@
 #endif
 
 #include <fmt/format.h>
+#include <fnmatch.h>
 #include <unistd.h>
 
 #include <yaml-cpp/yaml.h>
@@ -903,6 +904,31 @@ CompareThresholds ParseCompareThresholds(const std::string& text, const std::str
   } catch (const YAML::Exception& e) {
     r.Fail(e.mark.line + 1, "(yaml)", e.msg);
   }
+}
+
+void KeepScenarios(Suite& suite, const std::vector<std::string>& patterns) {
+  if (patterns.empty()) return;
+  auto matches = [](const std::string& pattern, const std::string& name) {
+    return fnmatch(pattern.c_str(), name.c_str(), 0) == 0;
+  };
+  for (const std::string& p : patterns) {
+    if (p.empty()) throw ScenarioError("--only '': expected a scenario name or a pattern such as 'goal-*'");
+    const bool any =
+        std::any_of(suite.scenarios.begin(), suite.scenarios.end(), [&](const Scenario& sc) { return matches(p, sc.name); }) ||
+        std::any_of(suite.skipped_world_scenarios.begin(), suite.skipped_world_scenarios.end(),
+                    [&](const std::string& n) { return matches(p, n); });
+    if (!any)
+      throw ScenarioError(fmt::format("--only '{}': matches none of the {} scenarios of suite '{}' ({})", p,
+                                      suite.scenarios.size() + suite.skipped_world_scenarios.size(), suite.name, suite.source));
+  }
+  auto kept = [&](const std::string& name) {
+    return std::any_of(patterns.begin(), patterns.end(), [&](const std::string& p) { return matches(p, name); });
+  };
+  std::erase_if(suite.scenarios, [&](const Scenario& sc) { return !kept(sc.name); });
+  std::erase_if(suite.skipped_world_scenarios, [&](const std::string& n) { return !kept(n); });
+  if (suite.scenarios.empty())
+    throw ScenarioError(fmt::format("--only: the scenarios it chose all run in the world, which this build does not have"));
+  suite.only = patterns;
 }
 
 Suite LoadSuite(const std::filesystem::path& path) {

@@ -86,9 +86,11 @@ std::string SignalName(int sig) {
 io::Json SuiteJson(const Suite& suite) {
   io::Json scenarios = io::Json::array();
   for (const Scenario& s : suite.scenarios) scenarios.push_back(ToJson(s));
-  return {{"name", suite.name},     {"description", suite.description},
-          {"source", suite.source}, {"time_limit_s", suite.time_limit_s},
-          {"text", suite.text},     {"scenarios", scenarios}};
+  io::Json j = {{"name", suite.name},     {"description", suite.description},
+                {"source", suite.source}, {"time_limit_s", suite.time_limit_s},
+                {"text", suite.text},     {"scenarios", scenarios}};
+  if (!suite.only.empty()) j["only"] = suite.only;  // chosen with --only: a part of the suite
+  return j;
 }
 
 /// The child's side: run, write the result file, exit without running the parent's destructors.

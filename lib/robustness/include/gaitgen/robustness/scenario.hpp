@@ -226,6 +226,8 @@ struct Suite {
   /// The `compare:` mapping (thresholds of `gaitgen robustness compare`).
   CompareThresholds compare;
   std::vector<Scenario> scenarios;
+  /// The name patterns the scenarios were chosen by (KeepScenarios); empty: all of them.
+  std::vector<std::string> only;
   /// Names of the world scenarios left out because this build has no Bullet world (their fields
   /// were still checked). Empty in a build with the world.
   std::vector<std::string> skipped_world_scenarios;
@@ -234,6 +236,12 @@ struct Suite {
 /// The controller configuration a run of `sc` starts from: its variant's (ControllerVariant::config)
 /// or, without a variant, MakeConfig(cpg, gait, preset); with the scenario's `init`.
 ControllerConfig ScenarioConfig(const Scenario& sc);
+
+/// Keeps the scenarios whose name matches one of `patterns` (shell-style: `*`, `?`, `[...]`;
+/// matched with fnmatch, no shell) and records the patterns in `only`. A scenario made from
+/// `variants` is matched by its full name (`NAME.VARIANT`). Throws ScenarioError, naming the
+/// pattern, when one is empty or matches no scenario (so a typo never runs an empty suite).
+void KeepScenarios(Suite& suite, const std::vector<std::string>& patterns);
 
 /// Parses a suite from `text`; `source` names it in messages. Throws ScenarioError.
 Suite ParseSuite(const std::string& text, const std::string& source);
