@@ -74,6 +74,21 @@ TEST(Compare, PeriodsUpIsARegression) {
   EXPECT_NE(CompareMarkdown(c).find("## Regressions"), std::string::npos);
 }
 
+TEST(Compare, RowsThatTooFewRunsCannotTestSayNotTested) {
+  // 3 runs against 3, all re-converging in OLD and none in NEW, periods tripled: neither test can
+  // reach p < 0.01 (the default alpha) at this size (0.1 at best), so the rows are "not tested", never "no change".
+  const Comparison c = CompareResults(Night(3, 3, 20), "old", Night(3, 0, 60), "new", {});
+  const CompareRow& r = Row(c, "re-converged fraction");
+  EXPECT_EQ(r.verdict, Change::kUntested);
+  EXPECT_NE(r.note.find("with n = 3 and 3 no outcome reaches p < 0.01 (at best p = 0.1)"), std::string::npos) << r.note;
+  EXPECT_EQ(Row(c, "convergence periods").verdict, Change::kUntested);
+  EXPECT_TRUE(c.Passed());  // an untested row is no regression ...
+  EXPECT_NE(CompareMarkdown(c).find("4 measures compared (4 of them not tested)"), std::string::npos);  // ... but says so
+  // At 5 against 5 (0.0079 at best) the same collapse is a regression.
+  const Comparison five = CompareResults(Night(5, 5, 20), "old", Night(5, 0, 60), "new", {});
+  EXPECT_EQ(Row(five, "re-converged fraction").verdict, Change::kRegression);
+}
+
 /// `Night` with every run's event losing `cycles` (+ 0.01 per run) gait cycles against its target walk.
 io::Json NightLosing(double cycles) {
   io::Json j = Night(20, 20, 20);

@@ -110,6 +110,22 @@ TEST(MannWhitney, ExactAndNormalAgreeNearTheLimit) {
   EXPECT_NEAR(exact.p / normal, 1.0, 0.03) << exact.p << " vs " << normal;
 }
 
+TEST(SmallestP, ThreeRunsAgainstThreeCanNeverReachFivePercent) {
+  // 3 against 3: both tests give 2 / C(6, 3) = 0.1 at best (complete separation); 5 against 5:
+  // 2 / C(10, 5) = 0.0079. Fisher's best table with unequal sizes has one tail only: 1 / C(13, 3).
+  EXPECT_NEAR(FisherSmallestP(3, 3), 0.1, 1e-12);
+  EXPECT_NEAR(MannWhitneySmallestP(3, 3), 0.1, 1e-12);
+  EXPECT_NEAR(FisherSmallestP(5, 5), 2.0 / 252.0, 1e-12);
+  EXPECT_NEAR(MannWhitneySmallestP(5, 5), 2.0 / 252.0, 1e-12);
+  EXPECT_NEAR(FisherSmallestP(3, 10), 1.0 / 286.0, 1e-12);
+  EXPECT_EQ(FisherSmallestP(0, 4), 1.0);
+  EXPECT_EQ(MannWhitneySmallestP(4, 0), 1.0);
+  // Beyond the brute-force range, the separated tables (50 against 50: far below any alpha).
+  EXPECT_LT(FisherSmallestP(50, 50), 1e-20);
+  // No outcome of the brute force beats the separated table (checked here up to 8 against 8).
+  for (int n = 1; n <= 8; ++n) EXPECT_NEAR(FisherSmallestP(n, n), FisherExactTwoSided(n, 0, 0, n), 1e-12) << n;
+}
+
 TEST(MannWhitney, EmptySampleIsNoEvidence) {
   const MannWhitney r = MannWhitneyU({}, {1, 2});
   EXPECT_EQ(r.p, 1.0);

@@ -52,6 +52,16 @@ std::string Num(double v) { return std::isfinite(v) ? fmt::format("{:.3g}", v) :
 
 std::string PValue(double p) { return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.3g}", p); }
 
+/// Marks `r` untested when no outcome at these sample sizes could reach p < alpha (e.g. 3 runs
+/// against 3: 0.1 at best), so a row that cannot show a change never reads as "no change".
+bool Untestable(double smallest_p, int n_old, int n_new, double alpha, CompareRow& r) {
+  if (smallest_p < alpha) return false;
+  r.verdict = Change::kUntested;
+  r.note = fmt::format("too few runs: with n = {} and {} no outcome reaches p < {:g} (at best p = {}); add seeds", n_old, n_new,
+                       alpha, PValue(smallest_p));
+  return true;
+}
+
 /// A fraction row: k of n in OLD against NEW, Fisher's exact test.
 CompareRow FractionRow(const std::string& measure, int k_old, int n_old, int k_new, int n_new, const CompareThresholds& t) {
   CompareRow r;
@@ -67,6 +77,7 @@ CompareRow FractionRow(const std::string& measure, int k_old, int n_old, int k_n
   const double diff = static_cast<double>(k_new) / n_new - static_cast<double>(k_old) / n_old;
   r.change = fmt::format("{:+.0f} pp", 100.0 * diff);
   r.effect = fmt::format("Δp = {:+.2f}", diff);
+  if (Untestable(stats::FisherSmallestP(n_old, n_new), n_old, n_new, t.alpha, r)) return r;
   r.p = stats::FisherExactTwoSided(k_old, n_old - k_old, k_new, n_new - k_new);
   const bool significant = r.p < t.alpha;
   if (significant && diff <= -t.fraction_drop + 1e-12) {
@@ -99,6 +110,8 @@ CompareRow SampleRow(const std::string& measure, const std::vector<double>& old_
   const double diff = m_new - m_old;
   r.change = std::abs(m_old) > 0 ? fmt::format("{:+.3g} {} ({:+.0f}%)", diff, unit, 100.0 * diff / std::abs(m_old))
                                  : fmt::format("{:+.3g} {}", diff, unit);
+  const int nx = static_cast<int>(old_v.size()), ny = static_cast<int>(new_v.size());
+  if (Untestable(stats::MannWhitneySmallestP(nx, ny), nx, ny, alpha, r)) return r;
   r.effect = fmt::format("δ = {:+.2f}", u.cliffs_delta);
   const bool significant = u.p < alpha;
   const double scale = std::abs(m_old);
@@ -288,8 +301,9 @@ std::string CompareMarkdown(const Comparison& c) {
   std::string md = fmt::format("# Robustness compare: suite `{}`\n\nOLD {} (commit {}) → NEW {} (commit {}).\n\n", Md(c.suite),
                                Md(c.old_source), Md(c.old_commit), Md(c.new_source), Md(c.new_commit));
   md += fmt::format("Thresholds ({}): {}.\n\n", Md(c.thresholds_from), ThresholdText(c.thresholds));
-  md += fmt::format("**{}: {} regression(s), {} improvement(s), {} measures compared{}.**\n\n", c.Passed() ? "PASS" : "FAIL",
-                    c.Count(Change::kRegression), c.Count(Change::kImprovement), c.rows.size(),
+  md += fmt::format("**{}: {} regression(s), {} improvement(s), {} measures compared ({} of them not tested){}.**\n\n",
+                    c.Passed() ? "PASS" : "FAIL", c.Count(Change::kRegression), c.Count(Change::kImprovement), c.rows.size(),
+                    c.Count(Change::kUntested),
                     c.new_failed_runs.empty() ? "" : fmt::format(", {} failed run(s) in NEW", c.new_failed_runs.size()));
   auto table = [&](const std::vector<const CompareRow*>& rows) {
     std::string s =
@@ -335,10 +349,10 @@ std::string CompareHtml(const Comparison& c) {
                    Html(c.suite), Html(c.old_source), Html(c.old_commit), Html(c.new_source), Html(c.new_commit));
   h += fmt::format("<p>Thresholds ({}): {}.</p>\n", Html(c.thresholds_from), Html(ThresholdText(c.thresholds)));
   h += fmt::format(
-      "<p id=\"verdict\" class=\"{}\"><b>{}: {} regression(s), {} improvement(s), {} measures compared; {} failed run(s) in "
-      "NEW.</b></p>\n",
+      "<p id=\"verdict\" class=\"{}\"><b>{}: {} regression(s), {} improvement(s), {} measures compared ({} of them not "
+      "tested); {} failed run(s) in NEW.</b></p>\n",
       c.Passed() ? "pass" : "fail", c.Passed() ? "PASS" : "FAIL", c.Count(Change::kRegression), c.Count(Change::kImprovement),
-      c.rows.size(), c.new_failed_runs.size());
+      c.rows.size(), c.Count(Change::kUntested), c.new_failed_runs.size());
   h += "<table "
        "id=\"compare\"><tr><th>Scenario</th><th>Row</th><th>Measure</th><th>OLD</th><th>NEW</th><th>Change</th><th>Effect</th>"
        "<th>p</th><th>Test</th><th>Verdict</th></tr>\n";

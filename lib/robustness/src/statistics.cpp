@@ -100,4 +100,23 @@ MannWhitney MannWhitneyU(const std::vector<double>& x, const std::vector<double>
   return r;
 }
 
+double FisherSmallestP(int n1, int n2) {
+  if (n1 <= 0 || n2 <= 0) return 1.0;
+  // Every outcome: a of n1 and c of n2 succeed. Beyond 40 runs in all the separated tables are
+  // far below any alpha a suite would use, and the count of outcomes grows quadratically.
+  if (n1 + n2 > 40) return std::min(FisherExactTwoSided(n1, 0, 0, n2), FisherExactTwoSided(0, n1, n2, 0));
+  double smallest = 1.0;
+  for (int a = 0; a <= n1; ++a)
+    for (int c = 0; c <= n2; ++c) smallest = std::min(smallest, FisherExactTwoSided(a, n1 - a, c, n2 - c));
+  return smallest;
+}
+
+double MannWhitneySmallestP(int nx, int ny) {
+  if (nx <= 0 || ny <= 0) return 1.0;
+  std::vector<double> x(static_cast<std::size_t>(nx)), y(static_cast<std::size_t>(ny));
+  std::iota(x.begin(), x.end(), 0.0);
+  std::iota(y.begin(), y.end(), static_cast<double>(nx));
+  return MannWhitneyU(x, y).p;
+}
+
 }  // namespace gaitgen::robustness::stats

@@ -32,6 +32,15 @@ inline constexpr int kExactLimit = 60;
 /// Tests `y` against `x`. Either sample empty: p = 1, delta = 0.
 MannWhitney MannWhitneyU(const std::vector<double>& x, const std::vector<double>& y);
 
+/// The smallest two-sided p-value Fisher's exact test can give for samples of n1 and n2 runs,
+/// over every possible outcome (1 when either is empty). When it is not below alpha, no change of
+/// that measure can be significant at these sizes.
+double FisherSmallestP(int n1, int n2);
+
+/// The smallest two-sided p-value MannWhitneyU can give for samples of nx and ny values: that of
+/// two samples without ties that do not overlap (ties only raise it). 1 when either is empty.
+double MannWhitneySmallestP(int nx, int ny);
+
 /// Median (NaN for an empty sample).
 double Median(std::vector<double> v);
 
