@@ -16,4 +16,4 @@ gaitgen=${GAITGEN:-gaitgen}
 out=${OUT:?set OUT to the shared output folder}
 suite_args=()
 if [ -n "${SUITE:-}" ]; then suite_args=(--suite "$SUITE"); fi
-exec "$gaitgen" robustness "${suite_args[@]}" --out "$out/shard-$SLURM_ARRAY_TASK_ID" --jobs "${SLURM_CPUS_PER_TASK:-1}" --quiet
+exec "$gaitgen" robustness "${suite_args[@]}" --out "$out/shard-$SLURM_ARRAY_TASK_ID" --jobs "${SLURM_CPUS_PER_TASK:-1}" --progress lines
