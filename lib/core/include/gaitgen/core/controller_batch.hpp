@@ -331,22 +331,27 @@ class ControllerBatch {
     using batch_detail::Load;
     using batch_detail::Store;
     using VI = batch_detail::MaskOf<V>;
-    const LearnerParams& lp = params_.learner;
+    // Copies of the parameters this stage reads, not references: the compiler cannot tell that
+    // the stores into the block leave params_ alone, so through a reference it reloads (and
+    // re-broadcasts) each parameter after every store. Same values, same operations.
+    const PivotNeuronParams pivot = params_.learner.pivot;
+    const FrequencyEstimatorParams frequency = params_.learner.frequency;
+    const double psi = params_.learner.rbf.psi;
     std::array<V, kDim> w = batch_detail::LoadAt<V>(b.w, l);
     V eps = Load<V>(&b.epsilon[l]);
-    const V d2 = PivotNeuronEuler<V, kDim>(lp.pivot, w, eps, y, dt);
+    const V d2 = PivotNeuronEuler<V, kDim>(pivot, w, eps, y, dt);
     Store<V>(&b.epsilon[l], eps);
-    const V p_sig = RbfActivation<V>(lp.rbf.psi, d2);
+    const V p_sig = RbfActivation<V>(psi, d2);
     Store<V>(&b.pivot_activation[l], p_sig);
 
     V s = Load<V>(&b.s[l]), a = Load<V>(&b.a[l]), backoff = Load<V>(&b.reanchor_backoff[l]);
     VI in_pulse = Load<V>(&b.in_pulse[l]) > 0.0;
-    const VI rising = FrequencyEstimatorEuler<V>(lp.frequency, s, a, in_pulse, backoff, p_sig, dt);
+    const VI rising = FrequencyEstimatorEuler<V>(frequency, s, a, in_pulse, backoff, p_sig, dt);
     VI pulse = rising;
-    if (lp.pivot.reanchor_periods > 0.0) {
+    if (pivot.reanchor_periods > 0.0) {
       // The back-off is stored only here, so with re-anchoring off it keeps the value it was set
       // with (a single controller's is 1 then: reset by every pulse, never doubled).
-      const VI lost = ReanchorLostPivot<V, kDim>(lp.pivot, w, s, in_pulse, backoff, y);
+      const VI lost = ReanchorLostPivot<V, kDim>(pivot, w, s, in_pulse, backoff, y);
       pulse = batch_detail::AndNot<V>(rising, lost);
       Store<V>(&b.reanchors[l], Load<V>(&b.reanchors[l]) + Flag<V>(lost));
       Store<V>(&b.reanchor_backoff[l], backoff);
@@ -405,7 +410,9 @@ class ControllerBatch {
   template <class V, int NL>
   GAITGEN_SIMD_INLINE void StepLegs(Block& b, int l, const std::array<V, kDim>& y, V phase_estimate, const std::array<V, NL>& phi,
                                     double dt) const {
-    const RbfLayerParams& rp = params_.learner.rbf;
+    // Copies, not references (StepPivotAndFrequency says why).
+    const RbfLayerParams rp = params_.learner.rbf;
+    const double rearm = params_.learner.trigger_rearm;
     // a as the pivot and frequency stage left it this step, as the single controller reads it.
     const V a = batch_detail::Load<V>(&b.a[l]);
     const V floor = TriggerFloor<V, NL>(b, l, a, dt);
@@ -415,7 +422,7 @@ class ControllerBatch {
       std::array<V, kDim> w = batch_detail::LoadAt<V>(b.centers[i], l);
       for (int k = 0; k < kDim; ++k) w[k] = GrossbergEulerAt<V>(rate, target, w[k], y[k], dt);
       batch_detail::StoreAt<V>(b.centers[i], l, w);
-      StepLiftOff<V>(b, l, i, LegOutput<V, kDim>(rp, w, y), floor);
+      StepLiftOff<V>(b, l, i, LegOutput<V, kDim>(rp, w, y), floor, rearm);
     }
   }
 
@@ -445,14 +452,15 @@ class ControllerBatch {
   }
 
   /// The lift-off rule (LiftOffTrigger, lift_off.hpp) for leg i; its flags are stored as 0/1.
+  /// rearm: LearnerParams::trigger_rearm.
   template <class V>
-  GAITGEN_SIMD_INLINE void StepLiftOff(Block& b, int l, int i, V out, V floor) const {
+  GAITGEN_SIMD_INLINE void StepLiftOff(Block& b, int l, int i, V out, V floor, double rearm) const {
     using batch_detail::Flag;
     using batch_detail::Load;
     using batch_detail::Store;
     using VI = batch_detail::MaskOf<V>;
     VI rising = Load<V>(&b.rising[i][l]) > 0.0, armed = Load<V>(&b.armed[i][l]) > 0.0;
-    const VI trigger = LiftOffTrigger<V>(out, Load<V>(&b.outputs[i][l]), floor, params_.learner.trigger_rearm, rising, armed);
+    const VI trigger = LiftOffTrigger<V>(out, Load<V>(&b.outputs[i][l]), floor, rearm, rising, armed);
     Store<V>(&b.rising[i][l], Flag<V>(rising));
     Store<V>(&b.triggers[i][l], Flag<V>(trigger));
     Store<V>(&b.armed[i][l], Flag<V>(armed));
