@@ -21,6 +21,7 @@
 #include "gaitgen/core/phase_organizer.hpp"
 #include "gaitgen/core/pivot_neuron.hpp"
 #include "gaitgen/core/rbf_layer.hpp"
+#include "gaitgen/core/simd.hpp"
 
 namespace gaitgen::bench {
 namespace {
@@ -258,6 +259,42 @@ void BM_ControllerBatchOf(benchmark::State& st, int n, BatchIsa isa) {
   st.SetItemsProcessed(st.iterations() * n);
 }
 
+// ---- The call-free exp alone ----------------------------------------------------------------
+
+/// Doubles the exp benchmarks run over (1024: a few KiB, in L1).
+constexpr int kExpValues = 1024;
+
+/// Every value of x replaced by ExpUpTo709 of it scaled by −1e-3 (so the values stay in range
+/// from one iteration to the next), 8 lanes at a time: independent exps, the throughput of the
+/// exp on the AVX-512 path.
+__attribute__((noinline, target("avx512f,avx512dq"))) void ExpSweepAvx512(double* x) {
+  using V = simd::Vec<8>;
+  for (int i = 0; i < kExpValues; i += 8) simd::Store<V>(x + i, simd::ExpUpTo709<V>(simd::Load<V>(x + i)) * -1e-3);
+}
+/// Eight dependent exps on one 8-lane vector: the latency of the exp on the AVX-512 path.
+__attribute__((noinline, target("avx512f,avx512dq"))) void ExpChainAvx512(double* x) {
+  using V = simd::Vec<8>;
+  V v = simd::Load<V>(x);
+  for (int k = 0; k < 8; ++k) v = simd::ExpUpTo709<V>(v) * -1e-3;
+  simd::Store<V>(x, v);
+}
+
+/// One item = one 8-lane exp (ExpSweepAvx512 or ExpChainAvx512). Information for the step's
+/// analysis (README, "What bounds the batch"); skipped on a CPU without AVX-512.
+void BM_SimdExpAvx512(benchmark::State& st, bool chain) {
+  if (BestSimdIsa() != SimdIsa::kAvx512) {
+    st.SkipWithError("no AVX-512 on this CPU");
+    return;
+  }
+  std::vector<double> x(kExpValues, -0.5);
+  for (auto _ : st) {
+    if (chain) ExpChainAvx512(x.data());
+    else ExpSweepAvx512(x.data());
+    benchmark::ClobberMemory();
+  }
+  st.SetItemsProcessed(st.iterations() * (chain ? 8 : kExpValues / 8));
+}
+
 void RegisterAll() {
   benchmark::RegisterBenchmark("BM_CpgStep/matsuoka", BM_CpgStep<Matsuoka>);
   benchmark::RegisterBenchmark("BM_CpgStep/vdp", BM_CpgStep<VanDerPol>);
@@ -301,6 +338,8 @@ void RegisterAll() {
   benchmark::RegisterBenchmark("BM_ControllerBatchSize/vdp/1024", BM_ControllerBatchOf<VanDerPol>, kBatchControllers,
                                BestBatchIsa())
       ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_SimdExp/avx512/independent", BM_SimdExpAvx512, false);
+  benchmark::RegisterBenchmark("BM_SimdExp/avx512/chain", BM_SimdExpAvx512, true);
   benchmark::RegisterBenchmark("BM_ControllerBatchSize/coupled-matsuoka/1024", BM_ControllerBatchOf<CoupledMatsuoka>,
                                kBatchControllers, BestBatchIsa())
       ->Unit(benchmark::kMicrosecond);
