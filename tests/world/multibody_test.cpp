@@ -4,7 +4,10 @@
 
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 
+#include <cmath>
 #include <memory>
+#include <stdexcept>
+#include <vector>
 
 namespace gaitgen::world {
 namespace {
@@ -60,6 +63,27 @@ TEST(MultiBody, ZeroPoseLinkFramesMatchTheUrdfForEveryLink) {
         ExpectPose(LinkPose(r, static_cast<int>(k)), SomePose() * frames[k], m.links[k].name + (merge ? " (merged)" : ""));
       RemoveMultiBody(r, w.world);
     }
+}
+
+TEST(MultiBody, LinkFramesInOnePassEqualBulletsLinkByLink) {
+  // BulletLinkFrames composes the frames from the base out, Bullet's localPosToWorld and
+  // localFrameToWorld from each link down: the same poses up to single-precision rounding.
+  for (const bool merge : {false, true}) {
+    TestWorld w;
+    const RobotModel m = LoadRobotModel(kPhantomX);
+    MultiBodyRobot r = BuildMultiBody(m, SomePose(), w.world, 1.0, merge);
+    btMultiBody& mb = *r.body;
+    for (int l = 0; l < mb.getNumLinks(); ++l)
+      if (mb.getLink(l).m_dofCount == 1) mb.setJointPos(l, btScalar(0.5 * std::sin(1.3 * l + 0.2)));
+    std::vector<Eigen::Isometry3d> frames(static_cast<std::size_t>(mb.getNumLinks()) + 1, Eigen::Isometry3d::Identity());
+    BulletLinkFrames(mb, frames);
+    for (std::size_t k = 0; k < m.links.size(); ++k)
+      ExpectPose(LinkPose(r, frames, static_cast<int>(k)), LinkPose(r, static_cast<int>(k)),
+                 m.links[k].name + (merge ? " (merged)" : ""));
+    std::vector<Eigen::Isometry3d> too_few(2);
+    EXPECT_THROW(BulletLinkFrames(mb, too_few), std::invalid_argument);
+    RemoveMultiBody(r, w.world);
+  }
 }
 
 TEST(MultiBody, AMergedLinkKeepsTheRigidBodysMassProperties) {

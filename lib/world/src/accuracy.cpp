@@ -23,8 +23,8 @@ struct FieldSetter {
   bool (*valid)(double);
 };
 
-const std::array<FieldSetter, 13>& Fields() {
-  static const std::array<FieldSetter, 13> fields{{
+const std::array<FieldSetter, 16>& Fields() {
+  static const std::array<FieldSetter, 16> fields{{
       {"physics_step_s", [](WorldParams& w, double v) { w.physics_step_s = v; }, "in (0, 0.05]",
        [](double v) { return v > 0.0 && v <= 0.05; }},
       {"solver_iterations", [](WorldParams& w, double v) { w.solver_iterations = static_cast<int>(v); },
@@ -50,6 +50,12 @@ const std::array<FieldSetter, 13>& Fields() {
       {"contact_cfm", [](WorldParams& w, double v) { w.contact_cfm = v; }, ">= 0", [](double v) { return v >= 0.0; }},
       {"gyroscopic_term", [](WorldParams& w, double v) { w.gyroscopic_term = v != 0.0; }, "0 or 1",
        [](double v) { return v == 0.0 || v == 1.0; }},
+      // Not solver settings: a change of these at the level of rounding (say a relative 1e-6) is
+      // the control for chaos, how many walks flip when nothing but the last digits change.
+      {"gravity_mps2", [](WorldParams& w, double v) { w.gravity_mps2 = v; }, "> 0", [](double v) { return v > 0.0; }},
+      {"ground_friction", [](WorldParams& w, double v) { w.ground_friction = v; }, "> 0", [](double v) { return v > 0.0; }},
+      {"servo_time_constant_s", [](WorldParams& w, double v) { w.servo_time_constant_s = v; }, "in (0, 1]",
+       [](double v) { return v > 0.0 && v <= 1.0; }},
   }};
   return fields;
 }

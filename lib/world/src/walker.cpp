@@ -249,6 +249,7 @@ struct Walker::Impl {
   LegLossDetector detector;
   std::array<double, kLegs> tracking_error{};
   double margin = 0.0;
+  std::vector<Eigen::Isometry3d> link_frames;       // scratch of CurrentStabilityMargin: one per Bullet link and the base
   double intact_swing = 0.5;                        // swing fraction of the pattern walked on all legs (last seen)
   double yaw_at_loss = 0.0;                         // unwrapped yaw when the load mask last left all legs, rad
   std::array<double, kLegs> phase_arc{};            // phase estimate − φ_i at the last controller step, rad
@@ -357,6 +358,7 @@ struct Walker::Impl {
     mb.setLinearDamping(0.0);
     mb.setAngularDamping(0.0);
     mb.setUseGyroTerm(config.world.gyroscopic_term);
+    link_frames.assign(static_cast<std::size_t>(mb.getNumLinks()) + 1, Eigen::Isometry3d::Identity());
     max_impulse = config.world.servo_stall_torque_Nm * h;
     kp = h / config.world.servo_time_constant_s;
     const bool servo_response = config.world.one_sided_servo_rows && config.world.joint_space_servo_response;
@@ -686,13 +688,14 @@ struct Walker::Impl {
 
   /// Stability margin of the current state: the whole robot's centre of mass against the feet in
   /// stance (debounced, as the gait measures) of the legs whose servos hold.
-  double CurrentStabilityMargin() const {
+  double CurrentStabilityMargin() {
     const btMultiBody& mb = *robot.body;
-    Eigen::Vector3d weighted = static_cast<double>(mb.getBaseMass()) * ToEigen(mb.getBasePos());
+    BulletLinkFrames(mb, link_frames);
+    Eigen::Vector3d weighted = static_cast<double>(mb.getBaseMass()) * link_frames[0].translation();
     double mass = mb.getBaseMass();
     for (int l = 0; l < mb.getNumLinks(); ++l) {
       const double ml = mb.getLinkMass(l);
-      weighted += ml * ToEigen(mb.localPosToWorld(l, btVector3(0, 0, 0)));
+      weighted += ml * link_frames[static_cast<std::size_t>(l) + 1].translation();
       mass += ml;
     }
     const Eigen::Vector2d com = (weighted / mass).head<2>();
@@ -700,7 +703,7 @@ struct Walker::Impl {
     std::uint8_t support = 0;
     for (int i = 0; i < kLegs; ++i) {
       const auto idx = static_cast<std::size_t>(i);
-      feet[idx] = LinkPose(robot, legs[idx].foot_link).translation().head<2>();
+      feet[idx] = LinkPose(robot, link_frames, legs[idx].foot_link).translation().head<2>();
       if (enabled[idx] && ((monitor.stance() >> i) & 1u) != 0) support = static_cast<std::uint8_t>(support | (1u << i));
     }
     return StabilityMargin(com, feet, support);

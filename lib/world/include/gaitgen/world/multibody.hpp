@@ -69,6 +69,16 @@ void RemoveMultiBody(MultiBodyRobot& robot, btMultiBodyDynamicsWorld& world);
 /// Pose of model link k's URDF frame in the world, from the current Bullet state.
 Eigen::Isometry3d LinkPose(const MultiBodyRobot& robot, int k);
 
+/// The world frame of every Bullet link (entry 1 + link; entry 0 the base), all in one pass from
+/// the base out over the joint rotations and offsets Bullet cached for the step. LinkPose asks
+/// Bullet for one link at a time, and Bullet walks from that link down to the base for the
+/// origin and again for each of the three axes, so for every link of a leg that is a dozen
+/// rotations where this takes one. The same frames up to rounding (the products associate the
+/// other way). `frames` must hold getNumLinks() + 1 entries; nothing is allocated.
+void BulletLinkFrames(const btMultiBody& body, std::vector<Eigen::Isometry3d>& frames);
+/// LinkPose from frames of BulletLinkFrames.
+Eigen::Isometry3d LinkPose(const MultiBodyRobot& robot, const std::vector<Eigen::Isometry3d>& frames, int k);
+
 /// Conversions between Eigen and Bullet values.
 inline btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z())); }
 inline Eigen::Vector3d ToEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
