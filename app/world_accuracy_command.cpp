@@ -156,6 +156,7 @@ io::Json WorldJson(const world::WorldParams& w) {
                   {"joint_space_servo_response", w.joint_space_servo_response},
                   {"joint_space_contact_response", w.joint_space_contact_response},
                   {"compact_solver_rows", w.compact_solver_rows},
+                  {"skip_distant_ground_pairs", w.skip_distant_ground_pairs},
                   {"warm_start_factor", io::Number(w.warm_start_factor)},
                   {"contact_erp", io::Number(w.contact_erp)},
                   {"contact_cfm", io::Number(w.contact_cfm)},
@@ -319,9 +320,10 @@ Command AddWorldAccuracyCommand(CLI::App& root) {
   app->add_option("--setting", o->settings,
                   "A setting to compare besides 'before' and 'default': LABEL:KEY=VALUE[,KEY=VALUE...] on the world's defaults "
                   "(keys: physics_step_s, solver_iterations, merge_fixed_links, warm_start_servos, one_sided_servo_rows, "
-                  "joint_space_servo_response, joint_space_contact_response, compact_solver_rows, "
+                  "joint_space_servo_response, joint_space_contact_response, compact_solver_rows, skip_distant_ground_pairs, "
                   "solver_residual_threshold, warm_start_factor, contact_erp, "
-                  "contact_cfm, gyroscopic_term; repeatable)");
+                  "contact_cfm, gyroscopic_term; for a control of chaos gravity_mps2, ground_friction, servo_time_constant_s; "
+                  "repeatable)");
   app->add_option("--json", o->json, "Write every walk's figures and differences as JSON to FILE");
   app->add_option("--csv", o->csv, "Write one row per setting and walk as CSV to FILE");
   app->add_flag("--quiet", o->quiet, "No progress lines on standard error");

@@ -37,11 +37,13 @@ class RawTrace : public TraceSink {
 /// and comes back.
 constexpr double kSeconds = 6.0, kLimpAt = 2.0, kRecoverAt = 4.0;
 
-std::vector<double> Trace(CpgKind cpg, Gait gait, bool contact_response, bool compact, WalkMeasures& measures) {
+std::vector<double> Trace(CpgKind cpg, Gait gait, bool contact_response, bool compact, WalkMeasures& measures,
+                          bool skip_ground_pairs = true) {
   WalkConfig c = MakeWalkConfig(cpg, gait, 2);
   c.duration_s = kSeconds;
   c.world.joint_space_contact_response = contact_response;
   c.world.compact_solver_rows = compact;
+  c.world.skip_distant_ground_pairs = skip_ground_pairs;
   Walker w(c);
   RawTrace sink;
   w.SetTraceSink(&sink, c.world.physics_step_s);
@@ -67,6 +69,21 @@ TEST_P(CompactRows, WalkBitIdenticallyToBulletsIterations) {
     EXPECT_EQ(a, b) << "contact response " << contact_response;  // every step's pose, joints, contacts
     EXPECT_EQ(compact.energy_J, bullet.energy_J);                // the servo impulses, read back from the rows
     EXPECT_GT(compact.distance_m, 0.1);
+  }
+}
+
+/// The collision pass without the ground pairs that cannot touch (skip_distant_ground_pairs)
+/// against Bullet's whole pass: the same walk to the last bit, with and without the contact rows.
+TEST_P(CompactRows, SkippingDistantGroundPairsWalksBitIdentically) {
+  const auto [cpg, gait] = GetParam();
+  for (const bool contact_response : {false, true}) {
+    WalkMeasures skipping, bullet;
+    const std::vector<double> a = Trace(cpg, gait, contact_response, true, skipping, true);
+    const std::vector<double> b = Trace(cpg, gait, contact_response, true, bullet, false);
+    ASSERT_FALSE(a.empty());
+    EXPECT_EQ(a, b) << "contact response " << contact_response;
+    EXPECT_EQ(skipping.energy_J, bullet.energy_J);
+    EXPECT_GT(skipping.distance_m, 0.1);
   }
 }
 

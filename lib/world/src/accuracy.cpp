@@ -23,8 +23,8 @@ struct FieldSetter {
   bool (*valid)(double);
 };
 
-const std::array<FieldSetter, 16>& Fields() {
-  static const std::array<FieldSetter, 16> fields{{
+const std::array<FieldSetter, 17>& Fields() {
+  static const std::array<FieldSetter, 17> fields{{
       {"physics_step_s", [](WorldParams& w, double v) { w.physics_step_s = v; }, "in (0, 0.05]",
        [](double v) { return v > 0.0 && v <= 0.05; }},
       {"solver_iterations", [](WorldParams& w, double v) { w.solver_iterations = static_cast<int>(v); },
@@ -40,6 +40,8 @@ const std::array<FieldSetter, 16>& Fields() {
       {"joint_space_contact_response", [](WorldParams& w, double v) { w.joint_space_contact_response = v != 0.0; }, "0 or 1",
        [](double v) { return v == 0.0 || v == 1.0; }},
       {"compact_solver_rows", [](WorldParams& w, double v) { w.compact_solver_rows = v != 0.0; }, "0 or 1",
+       [](double v) { return v == 0.0 || v == 1.0; }},
+      {"skip_distant_ground_pairs", [](WorldParams& w, double v) { w.skip_distant_ground_pairs = v != 0.0; }, "0 or 1",
        [](double v) { return v == 0.0 || v == 1.0; }},
       {"solver_residual_threshold", [](WorldParams& w, double v) { w.solver_residual_threshold = v; }, ">= 0",
        [](double v) { return v >= 0.0; }},
@@ -90,6 +92,7 @@ WorldSetting ReferenceSetting() {
   s.world.joint_space_servo_response = false;
   s.world.joint_space_contact_response = false;
   s.world.compact_solver_rows = false;
+  s.world.skip_distant_ground_pairs = false;
   s.world.contact_erp = 0.2;
   s.world.contact_cfm = 0.0;
   s.world.gyroscopic_term = true;
@@ -110,6 +113,7 @@ WorldSetting BeforeSetting() {
   s.world.joint_space_servo_response = false;
   s.world.joint_space_contact_response = false;
   s.world.compact_solver_rows = false;
+  s.world.skip_distant_ground_pairs = false;
   s.world.contact_erp = 0.2;
   s.world.contact_cfm = 0.0;
   s.world.gyroscopic_term = true;

@@ -334,6 +334,10 @@ struct Walker::Impl {
   void BuildWorld() {
     collision_config = std::make_unique<btDefaultCollisionConfiguration>();
     dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
+    if (config.world.skip_distant_ground_pairs) {
+      ReserveGroundPairScratch();
+      dispatcher->setNearCallback(SkipDistantGroundPairs);
+    }
     broadphase = std::make_unique<btDbvtBroadphase>();
     solver = std::make_unique<WorldSolver>(
         WorldSolver::Options{config.world.joint_space_contact_response, config.world.compact_solver_rows});

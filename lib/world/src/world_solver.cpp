@@ -1,5 +1,7 @@
 #include "world_solver.hpp"
 
+#include <BulletCollision/BroadphaseCollision/btCollisionAlgorithm.h>
+#include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -19,7 +21,53 @@ constexpr int kOwnContactParameters =
 constexpr int kAnyAnisotropicFriction =
     btCollisionObject::CF_ANISOTROPIC_FRICTION | btCollisionObject::CF_ANISOTROPIC_ROLLING_FRICTION;
 
+/// The manifolds of one pair (the callback's scratch, one per thread: the suite walks in threads).
+btManifoldArray& PairManifolds() {
+  thread_local btManifoldArray manifolds;
+  return manifolds;
+}
+
+/// Manifolds a pair of the robot and the ground can have: one per child shape of a compound.
+constexpr int kPairManifoldsReserved = 64;
+
+/// The height of the top of a flat ground facing +z, or false for any other plane.
+bool HorizontalPlaneTop(const btCollisionObject& object, btScalar& top) {
+  const auto& plane = static_cast<const btStaticPlaneShape&>(*object.getCollisionShape());
+  const btVector3& n = plane.getPlaneNormal();
+  const btTransform& t = object.getWorldTransform();
+  if (n.x() != 0 || n.y() != 0 || n.z() != 1 || !(t.getBasis() == btMatrix3x3::getIdentity())) return false;
+  top = plane.getPlaneConstant() + t.getOrigin().z();
+  return true;
+}
+
 }  // namespace
+
+void ReserveGroundPairScratch() { PairManifolds().reserve(kPairManifoldsReserved); }
+
+void SkipDistantGroundPairs(btBroadphasePair& pair, btCollisionDispatcher& dispatcher, const btDispatcherInfo& info) {
+  if (pair.m_algorithm != nullptr) {
+    const auto* a = static_cast<const btCollisionObject*>(pair.m_pProxy0->m_clientObject);
+    const auto* b = static_cast<const btCollisionObject*>(pair.m_pProxy1->m_clientObject);
+    const bool a_plane = a->getCollisionShape()->getShapeType() == STATIC_PLANE_PROXYTYPE;
+    const bool b_plane = b->getCollisionShape()->getShapeType() == STATIC_PLANE_PROXYTYPE;
+    btScalar top = 0;
+    if (a_plane != b_plane && HorizontalPlaneTop(a_plane ? *a : *b, top)) {
+      // The other's box of this step (Bullet widened it by the breaking threshold already), so
+      // its lowest point is at least two thresholds above the plane: no point of it can come
+      // within a manifold's breaking threshold (at most gContactBreakingThreshold).
+      const btBroadphaseProxy& other = a_plane ? *pair.m_pProxy1 : *pair.m_pProxy0;
+      if (other.m_aabbMin.z() > top + gContactBreakingThreshold) {
+        btManifoldArray& manifolds = PairManifolds();
+        manifolds.resize(0);
+        pair.m_algorithm->getAllContactManifolds(manifolds);
+        bool empty = true;
+        for (int i = 0; i < manifolds.size() && empty; ++i) empty = manifolds[i]->getNumContacts() == 0;
+        if (empty) return;
+      }
+    }
+  }
+  btCollisionDispatcher::defaultNearCallback(pair, dispatcher, info);
+}
 
 void WorldSolver::convertContacts(btPersistentManifold** manifolds, int count, const btContactSolverInfo& info) {
   others_.resize(0);

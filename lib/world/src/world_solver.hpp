@@ -21,6 +21,7 @@
 /// friction, cached friction directions; and the iterations of a group with rigid bodies or
 /// torsional friction rows.
 
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 
 #include <cstdint>
@@ -29,6 +30,17 @@
 namespace gaitgen::world {
 
 class JointResponse;
+
+/// A near callback of the collision dispatcher (btCollisionDispatcher::setNearCallback) that
+/// leaves out a pair of a flat ground (a static plane facing +z) and a collider whose bounding box
+/// is more than Bullet's contact breaking threshold above it and whose pair has no contact point
+/// yet: Bullet's narrow phase would find no point there and change nothing, so the walk is
+/// bit-identical (`GroundPairs` test); every other pair, and a pair's first pass (which creates
+/// its algorithm and manifolds, in Bullet's order), goes to Bullet's defaultNearCallback. The
+/// robot's body, coxae and femurs are clear of the ground for most of a walk.
+void SkipDistantGroundPairs(btBroadphasePair& pair, btCollisionDispatcher& dispatcher, const btDispatcherInfo& info);
+/// Reserves the callback's scratch for this thread (call before walking: no allocation after).
+void ReserveGroundPairScratch();
 
 class WorldSolver final : public btMultiBodyConstraintSolver {
  public:

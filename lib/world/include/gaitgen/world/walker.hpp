@@ -72,6 +72,10 @@ struct WorldParams {
   /// The solver's iterations run over compact rows (each row's Jacobian as its nonzero entries;
   /// world_solver.hpp): Bullet's sweeps, order and clamping, bit-identical results, less work.
   bool compact_solver_rows = true;
+  /// The collision pass leaves out a pair of the flat ground and a collider well clear of it that
+  /// has no contact yet (world_solver.hpp): Bullet's narrow phase would find nothing there, so
+  /// the walk is bit-identical, with a fifth fewer instructions in the collision pass.
+  bool skip_distant_ground_pairs = true;
   /// The solver stops before `solver_iterations` once the squared sum of its last iteration's
   /// impulse changes falls below this (Bullet's least-squares residual threshold), ≥ 0; 0 always
   /// runs every iteration.
