@@ -3,8 +3,8 @@
 // BM_WorldStep: one Walker::Step (one physics step of WorldParams::physics_step_s with the
 // controller steps it maps to and the gait measures), on a walker built, taught and settled once
 // outside the timing. Variants for side-by-side figures on the same load:
-// /joint-space-contact-rows with the contact rows' Jacobians and responses from the joint-space
-// mass matrix (joint_space_contact_response on; off by default), /bullet-servo-rows with the
+// /bullet-contact-rows with Bullet's own contact rows (joint_space_contact_response off; the
+// default before the 10-seed accuracy check), /bullet-servo-rows with the
 // iterations and the servos as Bullet's (compact_solver_rows and one_sided_servo_rows off: the
 // world before issue 15's servo rows). BM_Walk60s: a whole RunWalk of 60 s walking, learning
 // first (20000 controller steps) as `gaitgen walk` does, world construction included. Both
@@ -25,14 +25,15 @@ constexpr double kWalkSeconds = 60.0;
 constexpr int kWarmupSteps = 240;
 
 /// The solver parts of a BM_WorldStep variant.
-enum class Rows { kWorld, kJointSpaceContacts, kBulletServos };
+enum class Rows { kWorld, kBulletContacts, kBulletServos };
 
 void BM_WorldStep(benchmark::State& st, Rows rows) {
   world::WalkConfig config = world::MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
-  if (rows == Rows::kJointSpaceContacts) config.world.joint_space_contact_response = true;
+  if (rows == Rows::kBulletContacts) config.world.joint_space_contact_response = false;
   if (rows == Rows::kBulletServos) {
     config.world.compact_solver_rows = false;
     config.world.one_sided_servo_rows = false;
+    config.world.joint_space_contact_response = false;
   }
   world::Walker walker(config);
   for (int k = 0; k < kWarmupSteps; ++k) walker.Step();
@@ -65,7 +66,7 @@ void BM_Walk60s(benchmark::State& st, CpgKind cpg) {
 
 void RegisterAll() {
   benchmark::RegisterBenchmark("BM_WorldStep", BM_WorldStep, Rows::kWorld);
-  benchmark::RegisterBenchmark("BM_WorldStep/joint-space-contact-rows", BM_WorldStep, Rows::kJointSpaceContacts);
+  benchmark::RegisterBenchmark("BM_WorldStep/bullet-contact-rows", BM_WorldStep, Rows::kBulletContacts);
   benchmark::RegisterBenchmark("BM_WorldStep/bullet-servo-rows", BM_WorldStep, Rows::kBulletServos);
   benchmark::RegisterBenchmark("BM_Walk60s", BM_Walk60s, CpgKind::kMatsuoka)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_Walk60s/vdp", BM_Walk60s, CpgKind::kVanDerPol)->Unit(benchmark::kMillisecond);

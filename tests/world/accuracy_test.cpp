@@ -80,11 +80,18 @@ TEST(Accuracy, WorldFieldsAreSetByNameAndCheckedForRange) {
   EXPECT_THROW(SetWorldField(w, "no_such_field", 1.0), std::invalid_argument);
   SetWorldField(w, "joint_space_servo_response", 0);
   SetWorldField(w, "warm_start_factor", 1.0);
-  SetWorldField(w, "joint_space_contact_response", 1);
+  SetWorldField(w, "joint_space_contact_response", 0);
   SetWorldField(w, "compact_solver_rows", 0);
+  SetWorldField(w, "skip_distant_ground_pairs", 0);
+  SetWorldField(w, "gravity_mps2", 9.8100098);
+  SetWorldField(w, "servo_time_constant_s", 0.03);
   EXPECT_FALSE(w.joint_space_servo_response);
-  EXPECT_TRUE(w.joint_space_contact_response);
+  EXPECT_FALSE(w.joint_space_contact_response);
   EXPECT_FALSE(w.compact_solver_rows);
+  EXPECT_FALSE(w.skip_distant_ground_pairs);
+  EXPECT_EQ(w.gravity_mps2, 9.8100098);
+  EXPECT_EQ(w.servo_time_constant_s, 0.03);
+  EXPECT_THROW(SetWorldField(w, "ground_friction", 0.0), std::invalid_argument);
   EXPECT_EQ(w.warm_start_factor, 1.0);
   EXPECT_THROW(SetWorldField(w, "one_sided_servo_rows", 2), std::invalid_argument);
   EXPECT_THROW(SetWorldField(w, "contact_erp", 0.0), std::invalid_argument);
@@ -100,8 +107,8 @@ TEST(Accuracy, EveryCpgAndGaitPerSeed) { EXPECT_EQ(AccuracyCases({1, 2, 3}).size
 
 /// The world's default settings (the fast ones) against the reference on short walks of two
 /// CPGs and two gaits: every figure within the tolerances the README states. The same for the
-/// contact rows with joint-space responses (joint_space_contact_response, off by default: over
-/// the whole 60 s check two borderline walks fall outside, README "World speed and accuracy").
+/// world with Bullet's own contact rows (joint_space_contact_response off, the default before
+/// the 10-seed check of README "World speed and accuracy").
 class DefaultWorldAgainstReference : public ::testing::TestWithParam<AccuracyCase> {};
 
 TEST_P(DefaultWorldAgainstReference, StaysWithinTolerances) {
@@ -109,14 +116,15 @@ TEST_P(DefaultWorldAgainstReference, StaysWithinTolerances) {
   const AccuracyWalk ref = MeasureAccuracyWalk(c.cpg, c.gait, c.seed, kShortSeconds, ReferenceSetting().world);
   ASSERT_FALSE(ref.fell);
   ASSERT_FALSE(ref.diverged);
-  WorldParams contact_rows = DefaultSetting().world;
-  contact_rows.joint_space_contact_response = true;
-  for (const WorldParams& world : {DefaultSetting().world, contact_rows}) {
+  WorldParams bullet_contact_rows = DefaultSetting().world;
+  bullet_contact_rows.joint_space_contact_response = false;
+  ASSERT_TRUE(DefaultSetting().world.joint_space_contact_response);
+  for (const WorldParams& world : {DefaultSetting().world, bullet_contact_rows}) {
     const AccuracyWalk now = MeasureAccuracyWalk(c.cpg, c.gait, c.seed, kShortSeconds, world);
     const AccuracyDifference d = Compare(now, ref);
     std::string why;
     EXPECT_TRUE(WithinTolerances(d, AccuracyTolerances{}, &why))
-        << why << " (contact rows " << world.joint_space_contact_response << ")";
+        << why << " (joint-space contact rows " << world.joint_space_contact_response << ")";
     EXPECT_GT(d.lift_offs_matched, 50);
   }
 }

@@ -65,10 +65,10 @@ struct WorldParams {
   /// friction rows per point, the same formulas) take their Jacobian and the tree's response to a
   /// unit impulse from the joint-space mass matrix too (world_solver.hpp), instead of one pass
   /// over the tree per row: the same physics up to rounding and 0.46 M -> 0.33 M instructions a
-  /// step, but off by default: over the 60 s accuracy check the rounding moves two borderline
-  /// walks outside the tolerances (16 of 27 within instead of 18; README "World speed and
-  /// accuracy").
-  bool joint_space_contact_response = false;
+  /// step. On since the 10-seed accuracy check: its figures sit within the spread that a change
+  /// of gravity or of the servos' time constant by a relative 1e-6 gives the old world (README
+  /// "World speed and accuracy"); false gives Bullet's contact rows, the world before.
+  bool joint_space_contact_response = true;
   /// The solver's iterations run over compact rows (each row's Jacobian as its nonzero entries;
   /// world_solver.hpp): Bullet's sweeps, order and clamping, bit-identical results, less work.
   bool compact_solver_rows = true;
