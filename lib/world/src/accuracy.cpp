@@ -23,8 +23,8 @@ struct FieldSetter {
   bool (*valid)(double);
 };
 
-const std::array<FieldSetter, 13>& Fields() {
-  static const std::array<FieldSetter, 13> fields{{
+const std::array<FieldSetter, 17>& Fields() {
+  static const std::array<FieldSetter, 17> fields{{
       {"physics_step_s", [](WorldParams& w, double v) { w.physics_step_s = v; }, "in (0, 0.05]",
        [](double v) { return v > 0.0 && v <= 0.05; }},
       {"solver_iterations", [](WorldParams& w, double v) { w.solver_iterations = static_cast<int>(v); },
@@ -41,6 +41,8 @@ const std::array<FieldSetter, 13>& Fields() {
        [](double v) { return v == 0.0 || v == 1.0; }},
       {"compact_solver_rows", [](WorldParams& w, double v) { w.compact_solver_rows = v != 0.0; }, "0 or 1",
        [](double v) { return v == 0.0 || v == 1.0; }},
+      {"skip_distant_ground_pairs", [](WorldParams& w, double v) { w.skip_distant_ground_pairs = v != 0.0; }, "0 or 1",
+       [](double v) { return v == 0.0 || v == 1.0; }},
       {"solver_residual_threshold", [](WorldParams& w, double v) { w.solver_residual_threshold = v; }, ">= 0",
        [](double v) { return v >= 0.0; }},
       {"warm_start_factor", [](WorldParams& w, double v) { w.warm_start_factor = v; }, "in [0, 1]",
@@ -50,6 +52,12 @@ const std::array<FieldSetter, 13>& Fields() {
       {"contact_cfm", [](WorldParams& w, double v) { w.contact_cfm = v; }, ">= 0", [](double v) { return v >= 0.0; }},
       {"gyroscopic_term", [](WorldParams& w, double v) { w.gyroscopic_term = v != 0.0; }, "0 or 1",
        [](double v) { return v == 0.0 || v == 1.0; }},
+      // Not solver settings: a change of these at the level of rounding (say a relative 1e-6) is
+      // the control for chaos, how many walks flip when nothing but the last digits change.
+      {"gravity_mps2", [](WorldParams& w, double v) { w.gravity_mps2 = v; }, "> 0", [](double v) { return v > 0.0; }},
+      {"ground_friction", [](WorldParams& w, double v) { w.ground_friction = v; }, "> 0", [](double v) { return v > 0.0; }},
+      {"servo_time_constant_s", [](WorldParams& w, double v) { w.servo_time_constant_s = v; }, "in (0, 1]",
+       [](double v) { return v > 0.0 && v <= 1.0; }},
   }};
   return fields;
 }
@@ -84,6 +92,7 @@ WorldSetting ReferenceSetting() {
   s.world.joint_space_servo_response = false;
   s.world.joint_space_contact_response = false;
   s.world.compact_solver_rows = false;
+  s.world.skip_distant_ground_pairs = false;
   s.world.contact_erp = 0.2;
   s.world.contact_cfm = 0.0;
   s.world.gyroscopic_term = true;
@@ -104,6 +113,7 @@ WorldSetting BeforeSetting() {
   s.world.joint_space_servo_response = false;
   s.world.joint_space_contact_response = false;
   s.world.compact_solver_rows = false;
+  s.world.skip_distant_ground_pairs = false;
   s.world.contact_erp = 0.2;
   s.world.contact_cfm = 0.0;
   s.world.gyroscopic_term = true;
