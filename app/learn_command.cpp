@@ -4,10 +4,14 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "commands.hpp"
 #include "gaitgen/core/measures.hpp"
@@ -91,8 +95,8 @@ int RunLearn(const LearnOptions& o) {
   const ControllerSnapshot& s = run.learned;
   const LearningEvaluation& e = run.evaluation;
 
-  // The summary goes to stdout, or to stderr when stdout carries the JSON.
-  std::FILE* summary = IsStandardOutput(o.json) ? stderr : stdout;
+  // The summary goes to stdout, or to stderr when stdout carries the JSON or the trace.
+  std::FILE* summary = IsStandardOutput(o.json) || IsStandardOutput(o.trace) ? stderr : stdout;
   std::string lost;
   for (int i = 0; i < pattern.n_legs; ++i)
     if (!HasLeg(pattern.active, i)) lost += fmt::format("{}{}", lost.empty() ? "" : ",", i);
@@ -101,7 +105,9 @@ int RunLearn(const LearnOptions& o) {
              o.random_cpg_state > 0.0 ? fmt::format(", random CPG state ±{}", o.random_cpg_state) : std::string());
   fmt::print(summary, "  {} legs{}, duty factor {:.4f}, at least {} feet down\n", pattern.n_legs,
              lost.empty() ? std::string() : fmt::format(" ({} lost)", lost), pattern.DutyFactor(), pattern.min_feet_down);
-  fmt::print(summary, "  {} iterations of dt {} ({:.3f} s wall)\n", diverged ? diverged_at : o.iterations, o.dt, wall);
+  if (diverged && diverged_at > 0)
+    fmt::print(summary, "  {} of {} iterations of dt {} ({:.3f} s wall)\n", diverged_at, o.iterations, o.dt, wall);
+  else fmt::print(summary, "  {} iterations of dt {} ({:.3f} s wall)\n", o.iterations, o.dt, wall);
   if (diverged) {
     fmt::print(summary, "  DIVERGED: the state left the finite range at step {}\n", diverged_at);
   } else {
@@ -117,11 +123,16 @@ int RunLearn(const LearnOptions& o) {
                fmt::join(e.lift_offs_per_period.data(), e.lift_offs_per_period.data() + e.n_legs, " "));
     fmt::print(summary, "  pivot ε          {:.5f}, {} pulses\n", s.epsilon, s.pulses);
   }
+  // All or none: a failing output leaves none of the files behind.
+  std::vector<std::pair<std::filesystem::path, std::string_view>> outputs;
+  std::string json_text;
   if (!o.json.empty()) {
-    const io::Json j = io::LearnJson(run, config, kind, seed, o.iterations, o.dt, o.preset, o.random_cpg_state, GAITGEN_VERSION);
-    io::WriteFileAtomically(o.json, j.dump(2) + "\n");
+    json_text =
+        io::LearnJson(run, config, kind, seed, o.iterations, o.dt, o.preset, o.random_cpg_state, GAITGEN_VERSION).dump(2) + "\n";
+    outputs.emplace_back(o.json, json_text);
   }
-  if (!o.trace.empty()) io::WriteFileAtomically(o.trace, trace);
+  if (!o.trace.empty()) outputs.emplace_back(o.trace, trace);
+  io::WriteFilesTogether(outputs);
   return diverged ? 3 : 0;
 }
 
@@ -131,7 +142,7 @@ Command AddLearnCommand(CLI::App& root) {
   auto o = std::make_shared<LearnOptions>();
   CLI::App* app = root.add_subcommand("learn", "Run the self-organizing learning and report what it learned");
   app->add_option("--cpg", o->cpg, "CPG: matsuoka | vdp | coupled-matsuoka")->capture_default_str();
-  app->add_option("--legs", o->legs, "Number of legs: even, 4..8")->capture_default_str();
+  app->add_option("--legs", o->legs, "Number of legs: even, 4..8")->capture_default_str()->check(IntegerInRange(4, 8));
   app->add_option("--gait", o->gait,
                   "Gait: tripod | transition | wave (six legs), trot | walk (four), wave (any); default β = 1/2");
   app->add_option("--duty", o->duty, "Duty factor β in [0.5, 1) instead of a named gait (Δφ = 2π(1 − β))");
@@ -147,14 +158,21 @@ Command AddLearnCommand(CLI::App& root) {
                   "from --seed as the robustness suite's random_cpg_state draws it (R >= 0; default 0, the fixed start)")
       ->capture_default_str()
       ->check(NonNegativeFinite());
-  app->add_option("--iterations", o->iterations, "Euler steps of learning (> 0)")->capture_default_str()->check(PositiveFinite());
-  app->add_option("--dt", o->dt, "Euler step, time units (> 0)")->capture_default_str()->check(PositiveFinite());
+  app->add_option("--iterations", o->iterations, "Euler steps of learning (> 0)")
+      ->capture_default_str()
+      ->check(IntegerInRange(1, 2147483647));
+  // Below 1e-4 the evaluation after learning (up to 1000 time units of steps) takes minutes, and
+  // far below it the learned figures are all NaN.
+  app->add_option("--dt", o->dt, "Euler step, time units (in [0.0001, 1])")
+      ->capture_default_str()
+      ->check(FiniteInRange(1e-4, 1.0));
   app->add_option("--seed", o->seed, "Seed of the random initialisation, an integer in [0, 2^64 - 1]")->capture_default_str();
-  app->add_option("--json", o->json, "Write the result as JSON to FILE (- for standard output)");
-  app->add_option("--trace", o->trace, "Write a CSV of the learning variables over time to FILE");
+  app->add_option("--json", o->json, "Write the result as JSON to FILE (- for standard output)")->check(NonEmptyPath());
+  app->add_option("--trace", o->trace, "Write a CSV of the learning variables over time to FILE (- for standard output)")
+      ->check(NonEmptyPath());
   app->add_option("--trace-every", o->trace_every, "Write every Nth step to the trace")
       ->capture_default_str()
-      ->check(PositiveFinite());
+      ->check(IntegerInRange(1, 2147483647));
   app->add_option("--set", o->set, SetFlagHelp());
   return Command{app, [o] { return RunLearn(*o); }};
 }

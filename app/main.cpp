@@ -52,9 +52,10 @@ int Main(int argc, char** argv) {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help and --version exit 0; every bad flag or value exits 2 with CLI11's message, which
-    // names the flag and the value.
-    const int code = root.exit(e);
-    return code == 0 ? 0 : 2;
+    // names the flag and the value, in the form of the commands' own errors.
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return root.exit(e);
+    fmt::print(stderr, "gaitgen: error: {}\nRun with --help for more information.\n", e.what());
+    return 2;
   }
   if (isa != "best") {
     const gaitgen::SimdIsa wanted =

@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 
 #include "gaitgen/io/files.hpp"
 
@@ -84,10 +85,15 @@ std::uint64_t ParseSeedFlag(const std::string& text, const std::string& flag) {
   return v;
 }
 
-void CheckOutputFlags(const std::vector<std::pair<std::string, std::string>>& flag_and_path) {
+void CheckOutputFlags(const std::vector<std::pair<std::string, std::string>>& flag_and_path,
+                      const std::vector<std::pair<std::string, std::string>>& inputs) {
   for (std::size_t i = 0; i < flag_and_path.size(); ++i) {
     const auto& [flag, path] = flag_and_path[i];
-    if (path.empty()) continue;
+    if (path.empty()) continue;  // not given (an empty value given is refused by NonEmptyPath)
+    for (const auto& [in_flag, in_path] : inputs)
+      if (!in_path.empty() && io::SameOutput(in_path, path))
+        throw UsageError(fmt::format("{} '{}' is the input {} '{}'; refusing to overwrite an input (give another file)", flag,
+                                     path, in_flag, in_path));
     try {
       io::CheckOutputPath(path, flag);
     } catch (const io::OutputError& e) {
@@ -176,6 +182,45 @@ GaitPattern ParseGaitPatternFlags(int n_legs, const std::optional<std::string>& 
 }
 
 CLI::Validator FiniteNumber() { return NumberCheck(Sign::kAny); }
+
+CLI::Validator FiniteInRange(double low, double high, bool low_open) {
+  const CLI::Validator finite = NumberCheck(Sign::kAny);
+  const std::string range = fmt::format("{}{}, {}]", low_open ? "(" : "[", low, high);
+  return CLI::Validator(
+      [finite, low, high, low_open, range](std::string& input) -> std::string {
+        if (std::string problem = finite(input); !problem.empty()) return problem + fmt::format(" (expected {})", range);
+        const double v = std::strtod(input.c_str(), nullptr);
+        if ((low_open ? !(v > low) : !(v >= low)) || !(v <= high))
+          return fmt::format("value '{}' is out of range; expected a number in {}", input, range);
+        return {};
+      },
+      "NUMBER in " + range);
+}
+
+CLI::Validator NonEmptyPath() {
+  return CLI::Validator(
+      [](std::string& input) -> std::string {
+        return input.empty() ? "empty path; expected a file name (leave the flag out for no file)" : std::string();
+      },
+      "");
+}
+
+CLI::Validator IntegerInRange(long long low, long long high) {
+  return CLI::Validator(
+      [low, high](std::string& input) -> std::string {
+        long long v = 0;
+        const char* begin = input.data();
+        const char* last = input.data() + input.size();
+        if (begin != last && *begin == '+') ++begin;
+        const auto [end, ec] = std::from_chars(begin, last, v);
+        if (input.empty() || ec == std::errc::invalid_argument || end != last)
+          return fmt::format("value '{}' is not an integer; expected an integer in [{}, {}]", input, low, high);
+        if (ec == std::errc::result_out_of_range || v < low || v > high)
+          return fmt::format("value '{}' is out of range; expected an integer in [{}, {}]", input, low, high);
+        return {};
+      },
+      fmt::format("INT in [{}, {}]", low, high));
+}
 CLI::Validator PositiveFinite() { return NumberCheck(Sign::kPositive); }
 CLI::Validator NonNegativeFinite() { return NumberCheck(Sign::kNonNegative); }
 

@@ -37,8 +37,10 @@ std::string PresetHelp();
 std::uint64_t ParseSeedFlag(const std::string& text, const std::string& flag = "--seed");
 
 /// Checks the output flags of a command before it runs (gaitgen::io::CheckOutputPath for each
-/// non-empty one) and that no two name the same destination; throws UsageError naming the flag.
-void CheckOutputFlags(const std::vector<std::pair<std::string, std::string>>& flag_and_path);
+/// non-empty one), that no two name the same destination and that none is one of the `inputs`
+/// (flag and path of each file the command reads); throws UsageError naming the flag.
+void CheckOutputFlags(const std::vector<std::pair<std::string, std::string>>& flag_and_path,
+                      const std::vector<std::pair<std::string, std::string>>& inputs = {});
 
 /// Whether `path` ("-", /dev/stdout, ...) is this process's standard output.
 bool IsStandardOutput(const std::string& path);
@@ -56,5 +58,11 @@ CLI::Validator FiniteNumber();
 CLI::Validator NonNegativeFinite();
 /// A CLI11 check that accepts only finite numbers > 0 (rejects NaN, which CLI::PositiveNumber lets through).
 CLI::Validator PositiveFinite();
+/// A CLI11 check that accepts only finite numbers in [low, high] ((low, high] when `low_open`).
+CLI::Validator FiniteInRange(double low, double high, bool low_open = false);
+/// A CLI11 check of a path flag: refuses an empty value (which would otherwise mean "not given").
+CLI::Validator NonEmptyPath();
+/// A CLI11 check of an integer flag: decimal digits only, in [low, high]; the message says the range.
+CLI::Validator IntegerInRange(long long low, long long high);
 
 }  // namespace gaitgen::app

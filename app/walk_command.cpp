@@ -5,10 +5,15 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "commands.hpp"
 #include "gaitgen/core/simd.hpp"
@@ -56,6 +61,7 @@ struct WalkOptions {
   std::string adapt = "off";
   std::optional<std::string> legs_lost;  // legs that go limp at lost_at (the suite's disable_leg)
   double lost_at = 10.0;
+  bool lost_at_given = false;
   std::optional<double> restored_at;  // the lost legs come back (the suite's enable_leg)
 };
 
@@ -81,7 +87,6 @@ WalkPlan PlanWalk(const WalkOptions& o) {
   const auto mode = world::ParseWalkMode(o.mode);
   if (!mode) throw UsageError(fmt::format("--mode '{}': expected learn-first or online", o.mode));
   const std::uint64_t seed = ParseSeedFlag(o.seed);
-  CheckOutputFlags({{"--json", o.json}, {"--trace", o.trace}, {"--replay", o.replay}});
   world::WalkConfig config = world::MakeWalkConfig(kind, gait, seed);
   config.controller = world::WalkControllerConfig(kind, gait, ParsePresetFlag(o.preset));
   if (o.ordering) config.controller.learner.ordering.form = ParseOrderingFlag(*o.ordering);
@@ -91,18 +96,37 @@ WalkPlan PlanWalk(const WalkOptions& o) {
   if (o.cpg_time_per_second) config.cpg_time_per_second = *o.cpg_time_per_second;
   if (o.friction) config.world.ground_friction = *o.friction;
   if (!o.urdf.empty()) config.urdf = o.urdf;
-  if (config.urdf.empty()) config.urdf = world::DefaultUrdfPath();
+  if (config.urdf.empty()) {
+    config.urdf = world::DefaultUrdfPath();
+    // The default robot comes from GAITGEN_MODELS_DIR when it is set: a wrong one is named.
+    const char* dir = std::getenv("GAITGEN_MODELS_DIR");
+    std::error_code ec;
+    if (dir != nullptr && *dir != '\0' && !std::filesystem::is_regular_file(config.urdf, ec))
+      throw UsageError(
+          fmt::format("GAITGEN_MODELS_DIR '{}': the default robot '{}' is not there; expected a folder holding "
+                      "phantomx/phantomx.urdf (or give --urdf)",
+                      dir, config.urdf.string()));
+  }
+  // The model is read before the walk; no output may replace it.
+  CheckOutputFlags({{"--json", o.json}, {"--trace", o.trace}, {"--replay", o.replay}}, {{"--urdf", config.urdf}});
   for (auto& p : ParseSetFlags(kind, o.set)) config.parameters.push_back(std::move(p));
   const auto adapt = world::ParseLegAdapt(o.adapt);
   if (!adapt) throw UsageError(fmt::format("--adapt '{}': expected off, told or detect", o.adapt));
   config.adapt = *adapt;
   const std::uint8_t lost = LostLegs(o.legs_lost);
   if (!o.legs_lost && o.restored_at) throw UsageError("--restored-at: needs --legs-lost (which legs come back)");
+  if (!o.legs_lost && o.lost_at_given)
+    throw UsageError(fmt::format("--lost-at {}: needs --legs-lost (which legs are lost)", o.lost_at));
   if (o.legs_lost && !(o.lost_at < o.duration))
     throw UsageError(
         fmt::format("--lost-at {}: expected a time within the walk, in [0, --duration {}) s", o.lost_at, o.duration));
-  if (o.restored_at && !(*o.restored_at > o.lost_at))
-    throw UsageError(fmt::format("--restored-at {}: expected a time after --lost-at {} s", *o.restored_at, o.lost_at));
+  if (o.restored_at && !(*o.restored_at > o.lost_at && *o.restored_at < o.duration))
+    throw UsageError(fmt::format("--restored-at {}: expected a time after --lost-at {} s and within the walk (< --duration {} s)",
+                                 *o.restored_at, o.lost_at, o.duration));
+  // The trace is sampled at physics steps: a shorter period would silently be the step.
+  if (o.trace_period < config.world.physics_step_s * (1.0 - 1e-9))
+    throw UsageError(
+        fmt::format("--trace-period {}: expected at least the physics step, {} s", o.trace_period, config.world.physics_step_s));
   // The walk takes round(duration / physics step) steps: at least one, and a count a long holds.
   const double step_s = config.world.physics_step_s;
   const double steps_exact = o.duration / step_s;
@@ -176,6 +200,8 @@ void WriteWalkOutputs(const WalkOptions& o, const WalkPlan& plan, const world::W
   const world::WalkMeasures& m = r.measures;
   const std::uint64_t seed = plan.seed;
   const std::uint8_t lost = plan.lost;
+  std::vector<std::pair<std::filesystem::path, std::string_view>> outputs;
+  std::string json_text, replay_text;
   if (!o.json.empty()) {
     io::Json j{{"command", "walk"}, {"version", GAITGEN_VERSION}, {"isa", SimdIsaName(ControllerIsa())}};
     j.update(world::WalkResultJson(config, r));
@@ -186,9 +212,10 @@ void WriteWalkOutputs(const WalkOptions& o, const WalkPlan& plan, const world::W
       j["legs_lost"] = {{"legs", legs}, {"at_s", o.lost_at}};
       if (o.restored_at) j["legs_lost"]["restored_at_s"] = *o.restored_at;
     }
-    io::WriteFileAtomically(o.json, j.dump(2) + "\n");
+    json_text = j.dump(2) + "\n";
+    outputs.emplace_back(o.json, json_text);
   }
-  if (trace) io::WriteFileAtomically(o.trace, trace->text());
+  if (trace) outputs.emplace_back(o.trace, trace->text());
   if (replay) {
     world::Replay& rp = replay->replay();
     rp.title = fmt::format("{} CPG, {} gait, seed {}", o.cpg, o.gait, seed);
@@ -199,8 +226,11 @@ void WriteWalkOutputs(const WalkOptions& o, const WalkPlan& plan, const world::W
         "touch "
         "the ground. The ground is drawn flat.",
         GAITGEN_VERSION, o.cpg, o.gait, o.mode, seed, m.sim_time_s, m.distance_m, m.fell ? ", fell" : "");
-    io::WriteFileAtomically(o.replay, world::ReplayPage(rp, robot, "gaitgen walk replay: " + rp.title, note));
+    replay_text = world::ReplayPage(rp, robot, "gaitgen walk replay: " + rp.title, note);
+    outputs.emplace_back(o.replay, replay_text);
   }
+  // All or none: a failing one (a full disk, /dev/full) leaves none of the files behind.
+  io::WriteFilesTogether(outputs);
 }
 
 int RunWalkCommand(const WalkOptions& o) {
@@ -237,8 +267,10 @@ int RunWalkCommand(const WalkOptions& o) {
   r.controller = Snapshot(walker.controller());
   r.learning = walker.learning_at_start();
 
-  // With --json - the JSON owns standard output; the summary goes to standard error.
-  PrintWalkSummary(IsStandardOutput(o.json) ? stderr : stdout, o, plan, r);
+  // When an output (--json -, --trace -, --replay -) owns standard output, the summary goes to
+  // standard error.
+  const bool stdout_taken = IsStandardOutput(o.json) || IsStandardOutput(o.trace) || IsStandardOutput(o.replay);
+  PrintWalkSummary(stdout_taken ? stderr : stdout, o, plan, r);
   WriteWalkOutputs(o, plan, r, trace, replay, robot);
   return r.measures.diverged ? 3 : 0;
 }
@@ -259,21 +291,27 @@ Command AddWalkCommand(CLI::App& root) {
       ->capture_default_str();
   app->add_option("--learn-iterations", o->learn_iterations, "learn-first: controller steps before walking (> 0)")
       ->capture_default_str()
-      ->check(PositiveFinite());
+      ->check(IntegerInRange(1, 2147483647));
   app->add_option("--cpg-time-per-second", o->cpg_time_per_second,
-                  "CPG time units per second of robot time (> 0; default per CPG: matsuoka 2, vdp 8, coupled-matsuoka 2.8)")
-      ->check(PositiveFinite());
-  app->add_option("--friction", o->friction, "Ground friction coefficient μ (> 0; default 0.9)")->check(PositiveFinite());
+                  "CPG time units per second of robot time (in [0.01, 1000]; default per CPG: matsuoka 2, vdp 8, "
+                  "coupled-matsuoka 2.8)")
+      ->check(FiniteInRange(0.01, 1000.0));
+  app->add_option("--friction", o->friction, "Ground friction coefficient μ (in (0, 10]; default 0.9)")
+      ->check(FiniteInRange(0.0, 10.0, true));
   app->add_option("--ordering", o->ordering, "Phase organizer form: paper | wrapped | sine (default: the preset's)");
   app->add_option("--preset", o->preset, PresetHelp())->capture_default_str();
-  app->add_option("--urdf", o->urdf, "Robot URDF (default models/phantomx/phantomx.urdf)");
-  app->add_option("--json", o->json, "Write the measures as JSON to FILE (- for standard output)");
-  app->add_option("--trace", o->trace, "Write a CSV of body pose, joint angles, contacts and triggers to FILE");
+  app->add_option("--urdf", o->urdf, "Robot URDF (default models/phantomx/phantomx.urdf)")->check(NonEmptyPath());
+  app->add_option("--json", o->json, "Write the measures as JSON to FILE (- for standard output)")->check(NonEmptyPath());
+  app->add_option("--trace", o->trace,
+                  "Write a CSV of body pose, joint angles, contacts and triggers to FILE (- for standard output)")
+      ->check(NonEmptyPath());
   app->add_option(
-      "--replay", o->replay,
-      "Write a self-contained HTML page with a 3D replay of the walk to FILE (frames at least 0.04 s apart, from the trace "
-      "sampling)");
-  app->add_option("--trace-period", o->trace_period, "Trace sample period, s (> 0; also the replay's when above 0.04)")
+         "--replay", o->replay,
+         "Write a self-contained HTML page with a 3D replay of the walk to FILE (frames at least 0.04 s apart, from the trace "
+         "sampling; - for standard output)")
+      ->check(NonEmptyPath());
+  app->add_option("--trace-period", o->trace_period,
+                  "Trace sample period, s (at least the physics step 0.01; also the replay's when above 0.04)")
       ->capture_default_str()
       ->check(PositiveFinite());
   app->add_option("--set", o->set, SetFlagHelp() + "\nApplied before learning.");
@@ -285,8 +323,10 @@ Command AddWalkCommand(CLI::App& root) {
                   "Legs that go limp at --lost-at, I,J,... (indices 0..5 as the suite's disable_leg)");
   app->add_option("--lost-at", o->lost_at, "Walking time at which the --legs-lost go limp, s (>= 0, < --duration)")
       ->capture_default_str()
-      ->check(NonNegativeFinite());
-  app->add_option("--restored-at", o->restored_at, "Walking time at which the --legs-lost hold again, s (> --lost-at)")
+      ->check(NonNegativeFinite())
+      ->each([o](const std::string&) { o->lost_at_given = true; });
+  app->add_option("--restored-at", o->restored_at,
+                  "Walking time at which the --legs-lost hold again, s (> --lost-at, < --duration)")
       ->check(PositiveFinite());
   return Command{app, [o] { return RunWalkCommand(*o); }};
 }

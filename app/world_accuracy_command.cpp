@@ -8,8 +8,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "commands.hpp"
@@ -21,6 +24,9 @@
 namespace gaitgen::app {
 
 namespace {
+
+/// The walks' transient (GaitMonitorParams::transient_s) and the longest walk (as walk's, 1e9 steps of 0.01 s).
+constexpr double kTransientS = 5.0, kMaxDurationS = 1e7;
 
 struct AccuracyOptions {
   double duration = 60.0;
@@ -39,6 +45,9 @@ world::WorldSetting ParseSettingFlag(const std::string& text) {
   world::WorldSetting s{text.substr(0, colon), world::WorldParams{}};
   if (s.name == "reference") throw UsageError("--setting: the label 'reference' is taken by the reference itself");
   std::string rest = text.substr(colon + 1);
+  if (rest.empty())
+    throw UsageError(fmt::format("--setting '{}': no KEY=VALUE after the label; expected LABEL:KEY=VALUE[,KEY=VALUE...]", text));
+  std::vector<std::string> keys;
   while (!rest.empty()) {
     const std::size_t comma = rest.find(',');
     const std::string item = rest.substr(0, comma);
@@ -46,6 +55,9 @@ world::WorldSetting ParseSettingFlag(const std::string& text) {
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos) throw UsageError(fmt::format("--setting '{}': '{}' is not KEY=VALUE", text, item));
     const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+    if (std::find(keys.begin(), keys.end(), key) != keys.end())
+      throw UsageError(fmt::format("--setting '{}': {} is given twice; expected each key at most once", text, key));
+    keys.push_back(key);
     double v = 0.0;
     const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
     if (ec != std::errc() || end != value.data() + value.size())
@@ -64,7 +76,10 @@ std::vector<std::uint64_t> ParseSeedList(const std::string& text) {
   std::string rest = text;
   while (true) {
     const std::size_t comma = rest.find(',');
-    seeds.push_back(ParseSeedFlag(rest.substr(0, comma), "--seeds"));
+    const std::uint64_t seed = ParseSeedFlag(rest.substr(0, comma), "--seeds");
+    if (std::find(seeds.begin(), seeds.end(), seed) != seeds.end())
+      throw UsageError(fmt::format("--seeds '{}': seed {} is listed twice; expected distinct seeds", text, seed));
+    seeds.push_back(seed);
     if (comma == std::string::npos) break;
     rest = rest.substr(comma + 1);
   }
@@ -298,8 +313,11 @@ int RunWorldAccuracy(const AccuracyOptions& o) {
   doc["settings"] = setting_docs;
 
   PrintTable(o, cases.size(), reference, ref, settings, summaries, tol);
-  if (!o.json.empty()) io::WriteFileAtomically(o.json, doc.dump(2) + "\n");
-  if (!o.csv.empty()) io::WriteFileAtomically(o.csv, csv);
+  std::vector<std::pair<std::filesystem::path, std::string_view>> outputs;
+  const std::string json_text = o.json.empty() ? std::string() : doc.dump(2) + "\n";
+  if (!o.json.empty()) outputs.emplace_back(o.json, json_text);
+  if (!o.csv.empty()) outputs.emplace_back(o.csv, csv);
+  io::WriteFilesTogether(outputs);  // all or none
   // The world's own defaults decide the exit code; the other settings are for comparison.
   return summaries[1].within == summaries[1].walks ? 0 : 1;
 }
@@ -312,9 +330,12 @@ Command AddWorldAccuracyCommand(CLI::App& root) {
       "world-accuracy",
       "Compare the world's physics settings with a fine reference (2.5 ms, 40 iterations) over every CPG x gait; exits 1 "
       "when the world's defaults are outside the tolerances");
-  app->add_option("--duration", o->duration, "Walking time of each walk, s (> 0)")
+  // The figures compared are measured after the walks' 5 s transient: a shorter walk has none.
+  app->add_option("--duration", o->duration,
+                  fmt::format("Walking time of each walk, s (in ({}, {:.0f}]: the figures are measured after the {} s transient)",
+                              kTransientS, kMaxDurationS, kTransientS))
       ->capture_default_str()
-      ->check(PositiveFinite());
+      ->check(FiniteInRange(kTransientS, kMaxDurationS, true));
   app->add_option("--seeds", o->seeds, "Seeds, comma separated")->capture_default_str();
   app->add_option("--setting", o->settings,
                   "A setting to compare besides 'before' and 'default': LABEL:KEY=VALUE[,KEY=VALUE...] on the world's defaults "
@@ -322,8 +343,8 @@ Command AddWorldAccuracyCommand(CLI::App& root) {
                   "joint_space_servo_response, joint_space_contact_response, compact_solver_rows, "
                   "solver_residual_threshold, warm_start_factor, contact_erp, "
                   "contact_cfm, gyroscopic_term; repeatable)");
-  app->add_option("--json", o->json, "Write every walk's figures and differences as JSON to FILE");
-  app->add_option("--csv", o->csv, "Write one row per setting and walk as CSV to FILE");
+  app->add_option("--json", o->json, "Write every walk's figures and differences as JSON to FILE")->check(NonEmptyPath());
+  app->add_option("--csv", o->csv, "Write one row per setting and walk as CSV to FILE")->check(NonEmptyPath());
   app->add_flag("--quiet", o->quiet, "No progress lines on standard error");
   return Command{app, [o] { return RunWorldAccuracy(*o); }};
 }

@@ -77,23 +77,33 @@ def _optional_float(value, flag):
         raise ValueError(f"{flag} '{value}': expected a number") from None
 
 
+_MAX_COUNT = 2**63 - 1  # what the C++ side's long holds (it checks its own, smaller, bounds)
+
+
 def _count(value, flag):
-    if isinstance(value, bool) or not isinstance(value, int):
+    # A bool is not a count (True would be 1), as seed=True is not a seed.
+    if isinstance(value, bool):
+        raise ValueError(f"{flag} {value!r}: expected a positive integer, not a bool")
+    if not isinstance(value, int):
         try:
             if float(value) != int(value):
                 raise ValueError
             value = int(value)
         except (TypeError, ValueError, OverflowError):
             raise ValueError(f"{flag} '{value}': expected a positive integer") from None
+    if value > _MAX_COUNT:
+        raise ValueError(f"{flag} {value}: expected a positive integer at most {_MAX_COUNT}")
     return value
 
 
-def learn(cpg="matsuoka", gait="tripod", iterations=20000, seed=1, preset="default", *, ordering=None, zeta=None,
-          a0=None, dt=0.01, random_cpg_state=0.0, **parameters):
+def learn(cpg="matsuoka", gait=None, iterations=20000, seed=1, preset="default", *, ordering=None, zeta=None,
+          a0=None, dt=0.01, random_cpg_state=0.0, legs=6, duty=None, legs_lost=None, **parameters):
     """Runs one learning run and returns the document ``gaitgen learn --json`` writes, as a dict.
 
     The arguments are the command's flags: ``cpg`` ("matsuoka", "vdp", "coupled-matsuoka"),
-    ``gait`` ("tripod", "transition", "wave"), ``iterations`` (Euler steps), ``seed`` (integer in
+    ``gait`` ("tripod", "transition", "wave"; "trot", "walk" for four legs; default β = 1/2),
+    ``legs`` (even, 4..8), ``duty`` (β in [0.5, 1) instead of a named gait), ``legs_lost``
+    (indices "I,J" or a list of them, legs carrying no load), ``iterations`` (Euler steps), ``seed`` (integer in
     [0, 2^64 - 1]), ``preset`` ("default", "paper" or "robust"), ``ordering`` ("paper", "wrapped", "sine";
     default the preset's), ``zeta`` (Van der Pol only), ``a0`` (initial a), ``dt``, ``random_cpg_state`` (``--random-cpg-state``: a random CPG start
     drawn from the seed, as the robustness suite's), and any
@@ -103,10 +113,13 @@ def learn(cpg="matsuoka", gait="tripod", iterations=20000, seed=1, preset="defau
     ``s``, ``pulses``), ``metrics`` and ``wall_time_s``; a diverged run is reported in
     ``diverged``, not raised. Raises ValueError for bad input, with the CLI's message.
     """
-    text = _gaitgen.learn(str(cpg), str(gait), _count(iterations, "--iterations"), _seed_text(seed), str(preset),
-                          ordering, _optional_float(zeta, "--zeta"), _optional_float(a0, "--a0"),
-                          _optional_float(dt, "--dt"), _optional_float(random_cpg_state, "--random-cpg-state"),
-                          _parameter_list(parameters))
+    if legs_lost is not None and not isinstance(legs_lost, str):
+        legs_lost = ",".join(str(i) for i in legs_lost)
+    text = _gaitgen.learn(str(cpg), None if gait is None else str(gait), _count(iterations, "--iterations"),
+                          _seed_text(seed), str(preset), ordering, _optional_float(zeta, "--zeta"),
+                          _optional_float(a0, "--a0"), _optional_float(dt, "--dt"),
+                          _optional_float(random_cpg_state, "--random-cpg-state"), _parameter_list(parameters),
+                          _count(legs, "--legs"), _optional_float(duty, "--duty"), legs_lost)
     return _json.loads(text)
 
 
@@ -254,8 +267,8 @@ class Walker:
                                   str(urdf) if urdf else _default_urdf(), _parameter_list(parameters))
 
     def step(self, n=1):
-        """Advances ``n`` physics steps (stops early once the run diverged); returns the walking
-        time, s."""
+        """Advances ``n`` physics steps (fewer once the run diverged or the walk reached its
+        ``duration``, as ``gaitgen walk`` ends there); returns the walking time, s."""
         return self._w.step(_count(n, "step n"))
 
     def observe(self):

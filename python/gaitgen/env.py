@@ -117,10 +117,10 @@ class GaitEnv(_gym.Env if _gym is not None else object):
         self.cpg, self.gait, self.preset, self.mode = str(cpg), str(gait), str(preset), str(mode)
         self.learn_iterations = learn_iterations
         self.walker_options = dict(walker_options)
-        if not episode_seconds > 0:
-            raise ValueError(f"episode_seconds {episode_seconds}: expected a time > 0 s")
-        if not control_period > 0:
-            raise ValueError(f"control_period {control_period}: expected a time > 0 s")
+        if not (episode_seconds > 0 and math.isfinite(episode_seconds)):
+            raise ValueError(f"episode_seconds {episode_seconds}: expected a finite time > 0 s")
+        if not (control_period > 0 and math.isfinite(control_period)):
+            raise ValueError(f"control_period {control_period}: expected a finite time > 0 s")
         self.episode_seconds = float(episode_seconds)
         self.control_period = float(control_period)
         self._seed = seed
@@ -161,6 +161,10 @@ class GaitEnv(_gym.Env if _gym is not None else object):
         self.walker = gaitgen.Walker(self.cpg, self.gait, seed=self._seed, preset=self.preset, mode=self.mode,
                                      learn_iterations=self.learn_iterations, duration=self.episode_seconds,
                                      **self.walker_options)
+        h = self.walker.physics_step
+        # The walker steps whole physics steps: a period between them would silently be rounded.
+        if abs(self.control_period / h - round(self.control_period / h)) > 1e-6 or self.control_period < h:
+            raise ValueError(f"control_period {self.control_period}: expected a multiple of the physics step, {h} s")
         o = self.walker.observe()
         self._yaw0 = o["rpy"][2]
         self._forward = np.array([math.cos(self._yaw0), math.sin(self._yaw0)])

@@ -9,7 +9,11 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -40,6 +44,9 @@ std::vector<std::string> SetStrings(const std::vector<std::pair<std::string, std
   for (const auto& [name, value] : parameters) out.push_back(name + "=" + value);
   return out;
 }
+
+/// Largest |Δy| of a kick: the blow-up bound of IsFiniteSnapshot.
+constexpr double kMaxKick = 1e6;
 
 void CheckPositiveCount(long n, const char* flag) {
   if (n <= 0) throw UsageError(fmt::format("{} {}: expected a positive integer", flag, n));
@@ -76,14 +83,29 @@ ControllerSpec MakeSpec(const std::string& cpg, const std::string& gait, const s
 }
 
 /// gaitgen learn --json, as a JSON string (the Python side parses it into a dict).
-std::string Learn(const std::string& cpg, const std::string& gait, long iterations, const std::string& seed,
+std::string Learn(const std::string& cpg, const std::optional<std::string>& gait, long iterations, const std::string& seed,
                   const std::string& preset, const std::optional<std::string>& ordering, std::optional<double> zeta,
                   std::optional<double> a0, double dt, double random_cpg_state,
-                  const std::vector<std::pair<std::string, std::string>>& parameters) {
-  ControllerSpec spec = MakeSpec(cpg, gait, seed, preset, ordering, zeta, a0);
+                  const std::vector<std::pair<std::string, std::string>>& parameters, long legs, std::optional<double> duty,
+                  const std::optional<std::string>& legs_lost) {
+  if (legs < 4 || legs > kMaxLegs)
+    throw UsageError(fmt::format("--legs {}: expected an even number of legs from 4 to {}", legs, kMaxLegs));
+  const bool pattern_flags = legs != kLegs || duty || legs_lost;
+  ControllerSpec spec = MakeSpec(cpg, pattern_flags ? "tripod" : gait.value_or("tripod"), seed, preset, ordering, zeta, a0);
+  if (pattern_flags) {
+    // As `gaitgen learn --legs N --gait NAME | --duty β --legs-lost I,J`: the pattern, then the
+    // same overrides (ordering, ζ, a0) on its configuration.
+    const GaitPattern pattern = app::ParseGaitPatternFlags(static_cast<int>(legs), gait, duty, legs_lost);
+    const OrderingForm form = spec.config.learner.ordering.form;
+    const double zeta_value = spec.config.vdp.zeta, a_value = spec.config.init.a;
+    spec.config = MakeConfig(spec.kind, pattern, app::ParsePresetFlag(preset));
+    spec.config.learner.ordering.form = form;
+    spec.config.vdp.zeta = zeta_value;
+    spec.config.init.a = a_value;
+  }
   CheckPositiveCount(iterations, "--iterations");
   if (iterations > 2147483647L) throw UsageError(fmt::format("--iterations {}: expected at most 2147483647", iterations));
-  CheckPositiveFinite(dt, "--dt");
+  if (!(dt >= 1e-4 && dt <= 1.0)) throw UsageError(fmt::format("--dt {}: expected a number in [0.0001, 1]", dt));
   // Into the configuration, as `gaitgen learn` does: the document's `config` records them.
   app::ApplySetFlags(spec.config, spec.kind, SetStrings(parameters));
   AnyController c = MakeController(spec.kind, spec.config, spec.seed);
@@ -241,7 +263,14 @@ class PyController {
     if (static_cast<int>(delta.size()) != d)
       throw UsageError(fmt::format("kick: {} values; expected {} (the CPG's state dimension)", delta.size(), d));
     CpgVector v = CpgVector::Zero();
-    for (int k = 0; k < d; ++k) v[k] = delta[static_cast<std::size_t>(k)];
+    for (int k = 0; k < d; ++k) {
+      const double x = delta[static_cast<std::size_t>(k)];
+      // Beyond the blow-up bound the state counts as diverged (IsFiniteSnapshot); NaN poisons it.
+      if (!std::isfinite(x) || std::abs(x) > kMaxKick)
+        throw UsageError(
+            fmt::format("kick: delta[{}] = {}: expected a finite number in [-{:g}, {:g}]", k, x, kMaxKick, kMaxKick));
+      v[k] = x;
+    }
     KickCpg(c_, v);
   }
 
@@ -279,14 +308,25 @@ class PyWalker {
     CheckPositiveFinite(duration, "--duration");
     config_.duration_s = duration;
     if (cpg_time_per_second) {
-      CheckPositiveFinite(*cpg_time_per_second, "--cpg-time-per-second");
+      // The walk command's bounds (walker.cpp checks them too).
+      if (!(*cpg_time_per_second >= 0.01 && *cpg_time_per_second <= 1000.0))
+        throw UsageError(fmt::format("cpg_time_per_second {}: expected a number in [0.01, 1000]", *cpg_time_per_second));
       config_.cpg_time_per_second = *cpg_time_per_second;
     }
     if (friction) {
-      CheckPositiveFinite(*friction, "--friction");
+      if (!(*friction > 0.0 && *friction <= 10.0))
+        throw UsageError(fmt::format("friction {}: expected a coefficient in (0, 10]", *friction));
       config_.world.ground_friction = *friction;
     }
     config_.urdf = urdf.empty() ? world::DefaultUrdfPath() : std::filesystem::path(urdf);
+    if (const char* dir = std::getenv("GAITGEN_MODELS_DIR"); urdf.empty() && dir != nullptr && *dir != '\0') {
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(config_.urdf, ec))
+        throw UsageError(
+            fmt::format("GAITGEN_MODELS_DIR '{}': the default robot '{}' is not there; expected a folder holding "
+                        "phantomx/phantomx.urdf (or give urdf=)",
+                        dir, config_.urdf.string()));
+    }
     for (auto& p : app::ParseSetFlags(kind, SetStrings(parameters))) config_.parameters.push_back(std::move(p));
     try {
       py::gil_scoped_release unlocked;  // learn-first learns here
@@ -302,7 +342,10 @@ class PyWalker {
   double StepN(long n) {
     CheckPositiveCount(n, "step n");
     py::gil_scoped_release unlocked;
-    for (long k = 0; k < n && !walker_->diverged(); ++k) walker_->Step();
+    // The walk ends at its duration, as `gaitgen walk`'s does (round(duration / step) steps).
+    const double step_s = config_.world.physics_step_s;
+    const long planned = std::max(1L, std::lround(config_.duration_s / step_s));
+    for (long k = 0; k < n && !walker_->diverged() && std::lround(walker_->time() / step_s) < planned; ++k) walker_->Step();
     return walker_->time();
   }
 
@@ -472,6 +515,7 @@ PYBIND11_MODULE(_gaitgen, m) {
       "The SIMD path the controller step runs (as `isa` in JSON).");
   m.def("learn", &Learn, py::arg("cpg"), py::arg("gait"), py::arg("iterations"), py::arg("seed"), py::arg("preset"),
         py::arg("ordering"), py::arg("zeta"), py::arg("a0"), py::arg("dt"), py::arg("random_cpg_state"), py::arg("parameters"),
+        py::arg("legs") = kLegs, py::arg("duty") = std::nullopt, py::arg("legs_lost") = std::nullopt,
         "One learning run; returns the `gaitgen learn --json` document as a JSON string.");
   m.def("parameter_table", &ParameterTable,
         "Every registered parameter: range, unit, doc, the paper's value, each preset's value, the CPGs that have it.");

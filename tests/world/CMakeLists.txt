@@ -9,6 +9,7 @@ add_executable(world_tests
   trace_csv_test.cpp
   world_json_test.cpp
   walker_test.cpp
+  walker_input_test.cpp
   replay_test.cpp
   leg_loss_test.cpp
   accuracy_test.cpp

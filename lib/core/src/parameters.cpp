@@ -313,8 +313,17 @@ std::string SetFlagHelp() {
   std::string s = "Set a parameter, NAME=VALUE (repeatable; e.g. kappa=0.05). NAME in RANGE:";
   for (const Parameter& p : kParameters) {
     s.append("\n  ").append(p.name).append(" in ").append(RangeText(p));
-    if (!Applies(p, CpgKind::kVanDerPol)) s.append(" (Matsuoka and coupled)");
-    else if (!Applies(p, CpgKind::kMatsuoka)) s.append(" (Van der Pol)");
+    // The CPGs a parameter applies to, when not all three.
+    const bool m = Applies(p, CpgKind::kMatsuoka), v = Applies(p, CpgKind::kVanDerPol), c = Applies(p, CpgKind::kCoupledMatsuoka);
+    if (m && c && !v) s.append(" (Matsuoka and coupled)");
+    else if (c && !m && !v) s.append(" (coupled Matsuoka only)");
+    else if (v && !m && !c) s.append(" (Van der Pol)");
+    else if (!(m && v && c)) {
+      std::string kinds;
+      for (const auto& [ok, label] : {std::pair{m, "Matsuoka"}, std::pair{v, "Van der Pol"}, std::pair{c, "coupled"}})
+        if (ok) kinds.append(kinds.empty() ? "" : " and ").append(label);
+      s.append(" (").append(kinds).append(")");
+    }
   }
   return s;
 }

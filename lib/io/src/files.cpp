@@ -11,6 +11,8 @@
 #include <cstring>
 #include <optional>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 namespace gaitgen::io {
 
@@ -128,7 +130,9 @@ void WriteStream(const fs::path& path, const Destination& d, std::string_view co
   if (!ok) Fail(path, {}, fmt::format("write failed: {}", std::strerror(saved)));
 }
 
-void Replace(const fs::path& path, const Destination& d, std::string_view content) {
+/// Writes `content` to a new temporary file beside `d.file` and returns its path (removed again
+/// when writing fails).
+fs::path WriteTemporary(const fs::path& path, const Destination& d, std::string_view content) {
   static std::atomic<unsigned> counter{0};
   const fs::path dir = d.file.has_parent_path() ? d.file.parent_path() : fs::path(".");
   const fs::path tmp = dir / fmt::format(".{}.tmp.{}.{}", d.file.filename().string(), ::getpid(), counter++);
@@ -148,16 +152,34 @@ void Replace(const fs::path& path, const Destination& d, std::string_view conten
     ::unlink(tmp.c_str());
     Fail(path, {}, fmt::format("write failed ({}); the old content is unchanged", std::strerror(saved)));
   }
-  if (::rename(tmp.c_str(), d.file.c_str()) != 0) {
-    saved = errno;
-    ::unlink(tmp.c_str());
-    Fail(path, {}, std::strerror(saved));
-  }
+  return tmp;
 }
 
 }  // namespace
 
-OutputKind CheckOutputPath(const fs::path& path, std::string_view flag) { return Resolve(path, flag).kind; }
+OutputKind CheckOutputPath(const fs::path& path, std::string_view flag) {
+  const Destination d = Resolve(path, flag);
+  if (d.kind == OutputKind::kReplace) {
+    // The rules above hold for root too (who passes every access check): only creating the
+    // temporary file shows that the folder takes one (/proc does not).
+    const fs::path dir = d.file.has_parent_path() ? d.file.parent_path() : fs::path(".");
+    const fs::path probe = dir / fmt::format(".{}.probe.{}", d.file.filename().string(), ::getpid());
+    const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0600);
+    if (fd < 0) Fail(path, flag, fmt::format("cannot create a file in folder '{}': {}", dir.string(), std::strerror(errno)));
+    ::close(fd);
+    ::unlink(probe.c_str());
+  } else if (d.kind == OutputKind::kStream && d.fd < 0) {
+    // A device that cannot be opened (/dev/tty without a terminal) is refused now, not after the
+    // run. FIFOs are not opened: that would wait for their reader.
+    struct stat st {};
+    if (::stat(d.file.c_str(), &st) == 0 && S_ISCHR(st.st_mode)) {
+      const int fd = ::open(d.file.c_str(), O_WRONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+      if (fd < 0) Fail(path, flag, fmt::format("cannot open: {}", std::strerror(errno)));
+      ::close(fd);
+    }
+  }
+  return d.kind;
+}
 
 bool SameOutput(const fs::path& a, const fs::path& b) {
   auto is_stdout = [](const fs::path& p) {
@@ -174,10 +196,42 @@ bool SameOutput(const fs::path& a, const fs::path& b) {
   return fs::weakly_canonical(fs::absolute(a), ec1) == fs::weakly_canonical(fs::absolute(b), ec2);
 }
 
-void WriteFileAtomically(const fs::path& path, std::string_view content) {
-  const Destination d = Resolve(path, {});
-  if (d.kind == OutputKind::kReplace) Replace(path, d, content);
-  else WriteStream(path, d, content);
+void WriteFileAtomically(const fs::path& path, std::string_view content) { WriteFilesTogether({{path, content}}); }
+
+void WriteFilesTogether(const std::vector<std::pair<fs::path, std::string_view>>& outputs) {
+  struct Staged {
+    fs::path path;
+    Destination d;
+    fs::path tmp;  // for kReplace, once written
+  };
+  std::vector<Staged> staged;
+  staged.reserve(outputs.size());
+  for (const auto& [path, content] : outputs) staged.push_back({path, Resolve(path, {}), {}});
+  auto discard = [&staged] {
+    for (Staged& s : staged)
+      if (!s.tmp.empty()) ::unlink(s.tmp.c_str());
+  };
+  try {
+    // Every file's content first, into its temporary; then the streams; the renames last, so
+    // that a failure before them leaves none of the files.
+    for (std::size_t i = 0; i < staged.size(); ++i)
+      if (staged[i].d.kind == OutputKind::kReplace)
+        staged[i].tmp = WriteTemporary(staged[i].path, staged[i].d, outputs[i].second);
+    for (std::size_t i = 0; i < staged.size(); ++i)
+      if (staged[i].d.kind != OutputKind::kReplace) WriteStream(staged[i].path, staged[i].d, outputs[i].second);
+  } catch (...) {
+    discard();
+    throw;
+  }
+  for (Staged& s : staged) {
+    if (s.tmp.empty()) continue;
+    if (::rename(s.tmp.c_str(), s.d.file.c_str()) != 0) {
+      const int saved = errno;
+      discard();
+      Fail(s.path, {}, std::strerror(saved));
+    }
+    s.tmp.clear();
+  }
 }
 
 }  // namespace gaitgen::io

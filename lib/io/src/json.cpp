@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "gaitgen/core/parameters.hpp"
 #include "gaitgen/core/simd.hpp"
@@ -121,6 +122,15 @@ LearningRun RunLearning(AnyController& c, int iterations, double dt,
   run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.learned = Snapshot(c);
   if (!run.diverged) run.evaluation = Evaluate(c, dt);
+  else {
+    // Not evaluated: the metrics say so (diverged, every figure unknown) rather than keep the
+    // defaults, so that the JSON's "metrics" agree with its top-level "diverged".
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    run.evaluation.diverged = true;
+    run.evaluation.n_legs = run.learned.n_legs;
+    run.evaluation.peak_phases.setConstant(nan);
+    run.evaluation.peak_heights.setConstant(nan);
+  }
   run.diverged = run.diverged || run.evaluation.diverged;
   return run;
 }
@@ -131,6 +141,7 @@ Json LearnJson(const LearningRun& run, const ControllerConfig& config, CpgKind k
               {"version", version},
               {"seed", seed},
               {"iterations", iterations},
+              {"iterations_run", run.steps},
               {"dt", dt},
               {"preset", preset},
               {"random_cpg_state", random_cpg_state},

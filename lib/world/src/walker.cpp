@@ -42,6 +42,11 @@ constexpr int kControllerCheckEvery = 50;
 /// Heightfield terrain: side of the square (m) and cell size (m).
 constexpr double kTerrainSide = 24.0, kTerrainCell = 0.05;
 
+/// Bounds of cpg_time_per_second, CPG units per second (the CPGs' defaults are 2 to 8).
+constexpr double kMinCpgTimePerSecond = 0.01, kMaxCpgTimePerSecond = 1000.0;
+/// Largest ground friction coefficient accepted at the start (the Python set_friction bound too).
+constexpr double kMaxGroundFriction = 10.0;
+
 void Require(bool ok, const std::string& field, double value, const std::string& expected) {
   if (!ok) throw std::invalid_argument(fmt::format("walk config: {} = {} is invalid; expected {}", field, value, expected));
 }
@@ -51,8 +56,13 @@ void Validate(const WalkConfig& c) {
   Require(std::isfinite(c.duration_s) && c.duration_s > 0.0, "duration_s", c.duration_s, "a finite number > 0");
   Require(c.learn_iterations >= 0, "learn_iterations", c.learn_iterations, ">= 0");
   Require(std::isfinite(c.controller_dt) && c.controller_dt > 0.0, "controller_dt", c.controller_dt, "> 0");
-  Require(std::isfinite(c.cpg_time_per_second) && c.cpg_time_per_second >= 0.0, "cpg_time_per_second", c.cpg_time_per_second,
-          "> 0 (or 0 for the CPG's default)");
+  // Bounded above so that one physics step runs a bounded number of controller steps (1e300 would
+  // loop forever) and below so that the learning's robot time stays a printable number.
+  Require(std::isfinite(c.cpg_time_per_second) &&
+              (c.cpg_time_per_second == 0.0 ||
+               (c.cpg_time_per_second >= kMinCpgTimePerSecond && c.cpg_time_per_second <= kMaxCpgTimePerSecond)),
+          "cpg_time_per_second", c.cpg_time_per_second,
+          fmt::format("in [{}, {}] (or 0 for the CPG's default)", kMinCpgTimePerSecond, kMaxCpgTimePerSecond));
   Require(std::isfinite(w.physics_step_s) && w.physics_step_s > 0.0 && w.physics_step_s <= 0.05, "world.physics_step_s",
           w.physics_step_s, "in (0, 0.05]");
   Require(w.solver_iterations >= 1, "world.solver_iterations", w.solver_iterations, ">= 1");
@@ -64,7 +74,8 @@ void Validate(const WalkConfig& c) {
           "in (0, 1]");
   Require(std::isfinite(w.contact_cfm) && w.contact_cfm >= 0.0, "world.contact_cfm", w.contact_cfm, "a finite number >= 0");
   Require(std::isfinite(w.gravity_mps2) && w.gravity_mps2 > 0.0, "world.gravity_mps2", w.gravity_mps2, "> 0");
-  Require(std::isfinite(w.ground_friction) && w.ground_friction > 0.0, "world.ground_friction", w.ground_friction, "> 0");
+  Require(std::isfinite(w.ground_friction) && w.ground_friction > 0.0 && w.ground_friction <= kMaxGroundFriction,
+          "world.ground_friction", w.ground_friction, fmt::format("in (0, {}]", kMaxGroundFriction));
   Require(std::isfinite(w.servo_stall_torque_Nm) && w.servo_stall_torque_Nm > 0.0, "world.servo_stall_torque_Nm",
           w.servo_stall_torque_Nm, "> 0");
   Require(std::isfinite(w.servo_max_speed_radps) && w.servo_max_speed_radps > 0.0, "world.servo_max_speed_radps",
@@ -733,6 +744,8 @@ struct Walker::Impl {
     out.mean_speed_mps = t > 0.0 ? out.distance_m / t : 0.0;
     out.body_height_m =
         height_samples > 0 ? height_sum / static_cast<double>(height_samples) : std::numeric_limits<double>::quiet_NaN();
+    // Measured after the transient as the height: a walk that ended within it has none (not 0).
+    if (height_samples == 0) out.max_roll_rad = out.max_pitch_rad = std::numeric_limits<double>::quiet_NaN();
     for (int i = 0; i < kLegs; ++i) out.duty_factor[static_cast<std::size_t>(i)] = monitor.DutyFactor(i);
     out.icr_violations = monitor.violations();
     out.cycles_counted = monitor.cycles();

@@ -7,7 +7,48 @@ Needs only the Python standard library.
 """
 import argparse
 import csv
+import math
+import os
 import sys
+import tempfile
+
+
+def fail(message):
+    """Bad input: the message on standard error and exit code 2 (as gaitgen's usage errors)."""
+    print(f"gait_diagram: error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def check_output(out, trace):
+    """Refuses an output that is empty, the input trace, a symbolic link, or anything but a
+    regular file or a new name in an existing folder (so nothing but OUT.svg is ever replaced)."""
+    if not out:
+        fail("OUT '': empty path; expected a file name")
+    if os.path.lexists(trace) and (os.path.realpath(out) == os.path.realpath(trace)
+                                   or (os.path.exists(out) and os.path.samefile(out, trace))):
+        fail(f"OUT '{out}' is the input trace '{trace}'; refusing to overwrite the input")
+    if os.path.islink(out):
+        fail(f"OUT '{out}' is a symbolic link; refused (give the file itself)")
+    if os.path.exists(out) and not os.path.isfile(out):
+        fail(f"OUT '{out}' exists and is not a regular file (a folder or device); expected a file name")
+    folder = os.path.dirname(out) or "."
+    if not os.path.isdir(folder):
+        fail(f"OUT '{out}': folder '{folder}' does not exist")
+
+
+def write_atomically(out, text):
+    """Writes `text` to a temporary file beside `out`, then renames it over `out`."""
+    folder = os.path.dirname(out) or "."
+    fd, tmp = tempfile.mkstemp(prefix=f".{os.path.basename(out)}.", suffix=".tmp", dir=folder)
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, out)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
 
 
 def main():
@@ -17,19 +58,26 @@ def main():
     ap.add_argument("--from", dest="t0", type=float, default=10.0, help="start of the diagram, s (default 10)")
     ap.add_argument("--to", dest="t1", type=float, default=15.0, help="end of the diagram, s (default 15)")
     a = ap.parse_args()
+    for flag, value in (("--from", a.t0), ("--to", a.t1)):
+        if not math.isfinite(value):
+            fail(f"{flag} {value}: expected a finite time in s")
     if not a.t1 > a.t0:
-        sys.exit(f"gait_diagram: --to {a.t1} must be after --from {a.t0}")
+        fail(f"--to {a.t1} must be after --from {a.t0}")
+    check_output(a.out, a.trace)
     try:
         with open(a.trace, newline="") as f:
             rows = list(csv.DictReader(f))
-    except OSError as e:
-        sys.exit(f"gait_diagram: cannot read {a.trace}: {e}")
+    except (OSError, UnicodeDecodeError, csv.Error) as e:
+        fail(f"cannot read {a.trace}: {e}")
     need = ["t", "x", "y"] + [f"contact{i}" for i in range(1, 7)]
     if not rows or any(k not in rows[0] for k in need):
-        sys.exit(f"gait_diagram: {a.trace} is not a gaitgen walk trace (needs columns {', '.join(need)})")
-    window = [r for r in rows if a.t0 <= float(r["t"]) <= a.t1]
+        fail(f"{a.trace} is not a gaitgen walk trace (needs columns {', '.join(need)})")
+    try:
+        window = [r for r in rows if a.t0 <= float(r["t"]) <= a.t1]
+    except (TypeError, ValueError):
+        fail(f"{a.trace}: column t has a value that is not a number")
     if len(window) < 2:
-        sys.exit(f"gait_diagram: no samples between {a.t0} and {a.t1} s")
+        fail(f"no samples between {a.t0} and {a.t1} s")
 
     width, row_h, left, top = 800, 22, 60, 30
     scale = (width - left - 20) / (a.t1 - a.t0)
@@ -57,8 +105,11 @@ def main():
     svg.append(f'<text x="{left}" y="{oy - 4}">Body path (x right, y up), {span:.2f} m across</text>')
     svg.append(f'<polyline points="{pts}" fill="none" stroke="blue"/>')
     svg.append("</svg>")
-    with open(a.out, "w") as f:
-        f.write("\n".join(svg) + "\n")
+    try:
+        write_atomically(a.out, "\n".join(svg) + "\n")
+    except OSError as e:
+        print(f"gait_diagram: error: cannot write {a.out}: {e}", file=sys.stderr)
+        sys.exit(1)
 
 
 if __name__ == "__main__":

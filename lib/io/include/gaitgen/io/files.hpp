@@ -19,6 +19,8 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace gaitgen::io {
 
@@ -38,7 +40,9 @@ enum class OutputKind {
 };
 
 /// Checks `path` before anything runs, by the rules above, and says how it will be written.
-/// Throws OutputError "FLAG 'PATH': problem" (`flag` may be empty). Does not create anything.
+/// Throws OutputError "FLAG 'PATH': problem" (`flag` may be empty). Leaves nothing behind: it
+/// creates and removes a probe file beside a file to be replaced, and opens and closes a
+/// character device, so that a folder or device that refuses them is reported before the run.
 OutputKind CheckOutputPath(const std::filesystem::path& path, std::string_view flag = {});
 
 /// Whether two output paths name the same destination (after following links; "-" equals "-").
@@ -48,5 +52,11 @@ bool SameOutput(const std::filesystem::path& a, const std::filesystem::path& b);
 /// Writes `content` to `path` by the rules above. Throws OutputError naming the path on failure;
 /// a failed atomic write leaves the old file (or nothing) in place.
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view content);
+
+/// Writes several outputs of one command so that a failure leaves none of the files: every
+/// replaced file's content goes to its temporary first, then the streams are written, and only
+/// then are the temporaries renamed over their paths. (What a stream received stays written.)
+/// Throws OutputError naming the path that failed.
+void WriteFilesTogether(const std::vector<std::pair<std::filesystem::path, std::string_view>>& outputs);
 
 }  // namespace gaitgen::io

@@ -41,7 +41,7 @@ struct LearningRun {
   /// Wall time of the steps, s (not deterministic).
   double wall_time_s = 0.0;
   ControllerSnapshot learned;
-  /// The evaluation after the run; default (NaN) when the steps diverged.
+  /// The evaluation after the run; when the steps diverged, NaN figures with `diverged` true.
   LearningEvaluation evaluation;
 };
 

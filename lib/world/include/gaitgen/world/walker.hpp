@@ -204,7 +204,7 @@ struct WalkMeasures {
   bool fell = false;
   /// Walking time of the first fall, s (NaN if none).
   double fall_time_s = std::numeric_limits<double>::quiet_NaN();
-  /// Largest |roll| and |pitch| after the transient, rad.
+  /// Largest |roll| and |pitch| after the transient, rad (NaN when the walk ended within it).
   double max_roll_rad = 0.0, max_pitch_rad = 0.0;
   /// Mean height of the body origin after the transient, m.
   double body_height_m = std::numeric_limits<double>::quiet_NaN();
