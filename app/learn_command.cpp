@@ -142,7 +142,9 @@ Command AddLearnCommand(CLI::App& root) {
   auto o = std::make_shared<LearnOptions>();
   CLI::App* app = root.add_subcommand("learn", "Run the self-organizing learning and report what it learned");
   app->add_option("--cpg", o->cpg, "CPG: matsuoka | vdp | coupled-matsuoka")->capture_default_str();
-  app->add_option("--legs", o->legs, "Number of legs: even, 4..8")->capture_default_str()->check(IntegerInRange(4, 8));
+  app->add_option("--legs", o->legs, "Number of legs: even, 4..8")
+      ->capture_default_str()
+      ->check(IntegerInRange(4, kMaxLegs, fmt::format("an even number of legs from 4 to {}", kMaxLegs)));
   app->add_option("--gait", o->gait,
                   "Gait: tripod | transition | wave (six legs), trot | walk (four), wave (any); default β = 1/2");
   app->add_option("--duty", o->duty, "Duty factor β in [0.5, 1) instead of a named gait (Δφ = 2π(1 − β))");

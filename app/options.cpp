@@ -205,18 +205,19 @@ CLI::Validator NonEmptyPath() {
       "");
 }
 
-CLI::Validator IntegerInRange(long long low, long long high) {
+CLI::Validator IntegerInRange(long long low, long long high, const std::string& expected) {
+  const std::string what = expected.empty() ? fmt::format("an integer in [{}, {}]", low, high) : expected;
   return CLI::Validator(
-      [low, high](std::string& input) -> std::string {
+      [low, high, what](std::string& input) -> std::string {
         long long v = 0;
         const char* begin = input.data();
         const char* last = input.data() + input.size();
         if (begin != last && *begin == '+') ++begin;
         const auto [end, ec] = std::from_chars(begin, last, v);
         if (input.empty() || ec == std::errc::invalid_argument || end != last)
-          return fmt::format("value '{}' is not an integer; expected an integer in [{}, {}]", input, low, high);
+          return fmt::format("value '{}' is not an integer; expected {}", input, what);
         if (ec == std::errc::result_out_of_range || v < low || v > high)
-          return fmt::format("value '{}' is out of range; expected an integer in [{}, {}]", input, low, high);
+          return fmt::format("value '{}' is out of range; expected {}", input, what);
         return {};
       },
       fmt::format("INT in [{}, {}]", low, high));

@@ -62,7 +62,8 @@ CLI::Validator PositiveFinite();
 CLI::Validator FiniteInRange(double low, double high, bool low_open = false);
 /// A CLI11 check of a path flag: refuses an empty value (which would otherwise mean "not given").
 CLI::Validator NonEmptyPath();
-/// A CLI11 check of an integer flag: decimal digits only, in [low, high]; the message says the range.
-CLI::Validator IntegerInRange(long long low, long long high);
+/// A CLI11 check of an integer flag: decimal digits only, in [low, high]; the message says the range
+/// (or `expected`, when given, e.g. "an even number of legs from 4 to 8").
+CLI::Validator IntegerInRange(long long low, long long high, const std::string& expected = {});
 
 }  // namespace gaitgen::app

@@ -26,6 +26,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=7, help="repetitions; the median is printed (default 7)")
     args = parser.parse_args()
+    if args.repeats < 1:
+        parser.error(f"--repeats {args.repeats}: expected an integer >= 1")
     print(f"gaitgen {gaitgen.__version__}, isa {gaitgen.isa()}; CPU time, median of {args.repeats} repetitions")
     for cpg in ("matsuoka", "vdp", "coupled-matsuoka"):
         c = gaitgen.Controller(cpg, "tripod")

@@ -12,10 +12,14 @@
 
 Bad input raises ValueError with the message the command line prints for the same value (it names
 the command line's flag, e.g. ``--cpg 'x': expected one of matsuoka, vdp, coupled-matsuoka``).
-NumPy is needed for the arrays; ``import gaitgen`` itself does not import it.
+NumPy is needed for the arrays; ``import gaitgen`` itself does not import it, but
+:class:`Controller` and :class:`Walker` check for it when made (an interpreter without NumPy, e.g.
+a pyenv one first on PATH, fails there with a message rather than at the first step).
 """
 
+import importlib.util as _importlib_util
 import json as _json
+import sys as _sys
 
 from . import _gaitgen
 from ._paths import default_urdf as _default_urdf
@@ -27,6 +31,13 @@ __version__ = _gaitgen.version
 #: Number of legs; leg index i is the paper's leg i + 1 (1, 2 front; 3, 4 hind; 5, 6 middle; even
 #: indices are left legs).
 LEGS = 6
+
+
+def _need_numpy(what):
+    """Raises ModuleNotFoundError naming the interpreter when NumPy is missing (the C++ arrays need it)."""
+    if _importlib_util.find_spec("numpy") is None:
+        raise ModuleNotFoundError(f"gaitgen.{what} needs NumPy, which {_sys.executable} does not have "
+                                  "(install python3-numpy, or run the interpreter that has it)", name="numpy")
 
 
 def isa():
@@ -133,6 +144,7 @@ class Controller:
 
     def __init__(self, cpg="matsuoka", gait="tripod", *, seed=1, preset="default", ordering=None, zeta=None, a0=None,
                  dt=0.01, **parameters):
+        _need_numpy("Controller")
         self._c = _gaitgen.Controller(str(cpg), str(gait), _seed_text(seed), str(preset), ordering,
                                       _optional_float(zeta, "--zeta"), _optional_float(a0, "--a0"),
                                       _optional_float(dt, "--dt"), _parameter_list(parameters))
@@ -259,6 +271,7 @@ class Walker:
     def __init__(self, cpg="matsuoka", gait="tripod", *, seed=1, preset="default", ordering=None, mode="learn-first",
                  learn_iterations=20000, duration=60.0, cpg_time_per_second=None, friction=None, urdf=None,
                  **parameters):
+        _need_numpy("Walker")
         self._w = _gaitgen.Walker(str(cpg), str(gait), _seed_text(seed), str(preset), ordering, str(mode),
                                   _count(learn_iterations, "--learn-iterations"),
                                   _optional_float(duration, "--duration"),

@@ -100,7 +100,7 @@ TEST(ReviewLearn, DtOutOfItsRangeIsRefused) {
 // Finding 16: integer flags say what they expected, with the usual prefix.
 TEST(ReviewLearn, IntegerFlagsNameTheirRange) {
   ExpectUsageError({"learn", "--iterations", "99999999999999999999"}, {"--iterations", "[1, 2147483647]"});
-  ExpectUsageError({"learn", "--legs", "abc"}, {"--legs", "'abc'", "expected an integer in [4, 8]"});
+  ExpectUsageError({"learn", "--legs", "abc"}, {"--legs", "'abc'", "expected an even number of legs from 4 to 8"});
   ExpectUsageError({"learn", "--trace-every", "1e9999"}, {"--trace-every", "not an integer", "[1, 2147483647]"});
   ExpectUsageError({"learn", "--iterations", "0"}, {"--iterations", "[1, 2147483647]"});
 }
