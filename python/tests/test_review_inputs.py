@@ -27,7 +27,7 @@ def test_counts_refuse_bools_and_huge_integers_with_the_flag_named():
 
 
 def test_walker_bounds_are_the_commands():
-    with pytest.raises(ValueError, match=r"friction 11.0: expected a coefficient in \(0, 10\]"):
+    with pytest.raises(ValueError, match=r"friction 11: expected a coefficient in \(0, 10\]"):
         gaitgen.Walker(friction=11)
     with pytest.raises(ValueError, match=r"cpg_time_per_second 1e\+300"):
         gaitgen.Walker(cpg_time_per_second=1e300)
