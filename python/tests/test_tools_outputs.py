@@ -81,3 +81,20 @@ def test_paper_figures_refuses_bad_out_and_values_before_running(tmp_path):
         assert named in done.stderr and "Traceback" not in done.stderr, (args, done.stderr)
     assert victim.read_text() == "keep"
     assert not (tmp_path / "b").exists() and not (tmp_path / "nowhere").exists()
+
+
+def test_bench_refuses_zero_repeats():
+    env = dict(os.environ, PYTHONPATH=str(PYTHON_DIR))
+    done = subprocess.run([sys.executable, str(REPO / "python" / "bench" / "bench_step.py"), "--repeats", "0"],
+                          capture_output=True, text=True, env=env, check=False)
+    assert done.returncode == 2 and "--repeats 0" in done.stderr and "Traceback" not in done.stderr, done.stderr
+
+
+def test_a_missing_numpy_is_reported_when_the_controller_is_made():
+    # sys.modules["numpy"] = None makes NumPy unimportable, as in an interpreter without it.
+    code = ("import sys; sys.modules['numpy'] = None; import gaitgen\n"
+            "try:\n    gaitgen.Controller()\nexcept ModuleNotFoundError as e:\n    print('refused:', e)\n")
+    env = dict(os.environ, PYTHONPATH=str(PYTHON_DIR))
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=False)
+    assert done.returncode == 0, done.stderr
+    assert "refused: gaitgen.Controller needs NumPy" in done.stdout, done.stdout
