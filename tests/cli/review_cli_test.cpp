@@ -57,6 +57,7 @@ TEST(ReviewLearn, DivergedRunsJsonAgreesWithItself) {
   EXPECT_TRUE(j["metrics"]["diverged"].get<bool>());
   EXPECT_TRUE(j["metrics"]["period_measured"].is_null());
   EXPECT_EQ(j["iterations"], 20000);
+  ASSERT_TRUE(j.contains("iterations_run"));
   EXPECT_EQ(j["iterations_run"], j["diverged_at_step"]);
   EXPECT_LT(j["iterations_run"].get<int>(), 20000);
   EXPECT_TRUE(Mentions(r.err, std::to_string(j["iterations_run"].get<int>()) + " of 20000 iterations")) << r.err;
