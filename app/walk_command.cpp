@@ -295,9 +295,9 @@ Command AddWalkCommand(CLI::App& root) {
   app->add_option("--cpg-time-per-second", o->cpg_time_per_second,
                   "CPG time units per second of robot time (in [0.01, 1000]; default per CPG: matsuoka 2, vdp 8, "
                   "coupled-matsuoka 2.8)")
-      ->check(FiniteInRange(0.01, 1000.0));
+      ->check(FiniteInRange(world::kMinCpgTimePerSecond, world::kMaxCpgTimePerSecond));
   app->add_option("--friction", o->friction, "Ground friction coefficient μ (in (0, 10]; default 0.9)")
-      ->check(FiniteInRange(0.0, 10.0, true));
+      ->check(FiniteInRange(0.0, world::kMaxGroundFriction, true));
   app->add_option("--ordering", o->ordering, "Phase organizer form: paper | wrapped | sine (default: the preset's)");
   app->add_option("--preset", o->preset, PresetHelp())->capture_default_str();
   app->add_option("--urdf", o->urdf, "Robot URDF (default models/phantomx/phantomx.urdf)")->check(NonEmptyPath());

@@ -309,12 +309,13 @@ class PyWalker {
     config_.duration_s = duration;
     if (cpg_time_per_second) {
       // The walk command's bounds (walker.cpp checks them too).
-      if (!(*cpg_time_per_second >= 0.01 && *cpg_time_per_second <= 1000.0))
-        throw UsageError(fmt::format("cpg_time_per_second {}: expected a number in [0.01, 1000]", *cpg_time_per_second));
+      if (!(*cpg_time_per_second >= world::kMinCpgTimePerSecond && *cpg_time_per_second <= world::kMaxCpgTimePerSecond))
+        throw UsageError(fmt::format("cpg_time_per_second {}: expected a number in [{}, {}]", *cpg_time_per_second,
+                                     world::kMinCpgTimePerSecond, world::kMaxCpgTimePerSecond));
       config_.cpg_time_per_second = *cpg_time_per_second;
     }
     if (friction) {
-      if (!(*friction > 0.0 && *friction <= 10.0))
+      if (!(*friction > 0.0 && *friction <= world::kMaxGroundFriction))
         throw UsageError(fmt::format("friction {}: expected a coefficient in (0, 10]", *friction));
       config_.world.ground_friction = *friction;
     }
@@ -408,7 +409,8 @@ class PyWalker {
   }
 
   void Friction(double mu) {
-    if (!(mu > 0.0) || !(mu <= 10.0)) throw UsageError(fmt::format("friction {}: expected a coefficient in (0, 10]", mu));
+    if (!(mu > 0.0) || !(mu <= world::kMaxGroundFriction))
+      throw UsageError(fmt::format("friction {}: expected a coefficient in (0, 10]", mu));
     walker_->SetGroundFriction(mu);
   }
 

@@ -352,6 +352,23 @@ scenarios:
   EXPECT_FALSE(s.scenarios[0].events[1].cycles_lost.expect.fail);
 }
 
+TEST(ParseSuite, AWorldScenariosCpgTimeMapHasTheWalkersBounds) {
+  if (!HaveWorld()) GTEST_SKIP() << "the bounds are the walker's; a build without the world does not check them";
+  try {
+    ParseSuite("suite: x\nscenarios:\n  - {name: w, mode: world, cpg: matsuoka, duration: 10, cpg_time_per_second: 1e300}\n",
+               "w.yaml");
+    ADD_FAILURE() << "accepted cpg_time_per_second 1e300";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("cpg_time_per_second: 1e+300 is out of range (expected a world scenario's value in "
+                                         "[0.01, 1000])"),
+              std::string::npos)
+        << e.what();
+  }
+  // A controller-only scenario only scales its reported seconds by it.
+  EXPECT_NO_THROW(
+      ParseSuite("suite: x\nscenarios:\n  - {name: c, cpg: matsuoka, duration: 10, cpg_time_per_second: 5000}\n", "c.yaml"));
+}
+
 TEST(KeepScenarios, KeepsTheMatchingScenariosByFullNameAndRefusesAPatternThatMatchesNone) {
   const std::string text = R"(suite: x
 scenarios:

@@ -70,7 +70,7 @@ constexpr std::array kEventKinds = {EventKind::kSetParameter, EventKind::kScaleP
 // standing height). Friction: no ground material has a Coulomb coefficient near 10. Push: ten
 // thousand newtons on a 1.94 kg robot is already far beyond anything it can recover from.
 constexpr double kMaxRoughnessM = 0.5;
-constexpr double kMaxFriction = 10.0;
+constexpr double kMaxFriction = 10.0;  // world::kMaxGroundFriction, which a build without the world lacks
 constexpr double kMaxPushForceN = 1e4;
 
 bool IsWorldEvent(EventKind k) {
@@ -541,7 +541,17 @@ void ParseTiming(const Reader& r, const ScenarioFields& get, Scenario& sc) {
   if (sc.duration / sc.dt > 1e8)
     r.Fail(get("duration"), f + ".duration", fmt::format("{} / dt {} is more than 1e8 steps", sc.duration, sc.dt));
   sc.cpg_time_per_second = DefaultCpgTimePerSecond(sc.cpg);
-  if (auto v = get("cpg_time_per_second")) sc.cpg_time_per_second = r.Positive(v, f + ".cpg_time_per_second");
+  if (auto v = get("cpg_time_per_second")) {
+    sc.cpg_time_per_second = r.Positive(v, f + ".cpg_time_per_second");
+#ifdef GAITGEN_HAVE_WORLD
+    // The walker's bounds, refused here rather than in every run.
+    if (sc.world &&
+        (sc.cpg_time_per_second < world::kMinCpgTimePerSecond || sc.cpg_time_per_second > world::kMaxCpgTimePerSecond))
+      r.Fail(v, f + ".cpg_time_per_second",
+             fmt::format("{} is out of range (expected a world scenario's value in [{}, {}])", sc.cpg_time_per_second,
+                         world::kMinCpgTimePerSecond, world::kMaxCpgTimePerSecond));
+#endif
+  }
   if (auto v = get("learn_iterations"))
     sc.learn_iterations = static_cast<int>(r.Integer(v, f + ".learn_iterations", 0, 100000000));
 }

@@ -42,11 +42,6 @@ constexpr int kControllerCheckEvery = 50;
 /// Heightfield terrain: side of the square (m) and cell size (m).
 constexpr double kTerrainSide = 24.0, kTerrainCell = 0.05;
 
-/// Bounds of cpg_time_per_second, CPG units per second (the CPGs' defaults are 2 to 8).
-constexpr double kMinCpgTimePerSecond = 0.01, kMaxCpgTimePerSecond = 1000.0;
-/// Largest ground friction coefficient accepted at the start (the Python set_friction bound too).
-constexpr double kMaxGroundFriction = 10.0;
-
 void Require(bool ok, const std::string& field, double value, const std::string& expected) {
   if (!ok) throw std::invalid_argument(fmt::format("walk config: {} = {} is invalid; expected {}", field, value, expected));
 }

@@ -172,6 +172,14 @@ struct WalkConfig {
 /// the CPG's default time map.
 WalkConfig MakeWalkConfig(CpgKind cpg, Gait gait, std::uint64_t seed = 1);
 
+/// Bounds of WalkConfig::cpg_time_per_second, CPG units per second (the CPGs' defaults are 2 to 8):
+/// above, one physics step would run an unbounded number of controller steps; below, the
+/// learning's robot time stops being a printable number. The walk command, the Python Walker and
+/// the suite's world scenarios check the same bounds.
+inline constexpr double kMinCpgTimePerSecond = 0.01, kMaxCpgTimePerSecond = 1000.0;
+/// Largest ground friction coefficient accepted at the start (the Python set_friction bound too).
+inline constexpr double kMaxGroundFriction = 10.0;
+
 /// CPG time units per second chosen per CPG so that its default rhythm gives a gait period of
 /// about 1.1 s: Matsuoka 2.0 (T ≈ 2.2 units), Van der Pol ζ = 3 8.0 (T ≈ 9.1), coupled Matsuoka
 /// 2.8 (T ≈ 3.1).
