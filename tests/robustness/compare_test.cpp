@@ -107,6 +107,12 @@ TEST(Compare, CyclesLostUpIsARegressionPastBothThresholds) {
   CompareOptions o;
   o.overrides.cycles_increase = 0.3;
   EXPECT_EQ(Row(CompareResults(NightLosing(0.8), "old", NightLosing(1.2), "new", o), "cycles lost").verdict, Change::kRegression);
+  // Runs without a figure count as unbounded: both medians infinite show no difference, not "nan".
+  io::Json no_figure = Night(20, 20, 20);
+  for (io::Json& r : no_figure["runs"]) r["events"][0]["cycles_lost"] = nullptr;
+  const Comparison none = CompareResults(no_figure, "old", no_figure, "new", {});
+  EXPECT_EQ(Row(none, "cycles lost").change, "—");
+  EXPECT_EQ(CompareMarkdown(none).find("nan"), std::string::npos);
   // Results without the figure (written before it) have no such row.
   EXPECT_THROW(Row(CompareResults(Night(20, 20, 20), "old", Night(20, 20, 20), "new", {}), "cycles lost"), std::runtime_error);
 }

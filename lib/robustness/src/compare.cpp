@@ -108,8 +108,11 @@ CompareRow SampleRow(const std::string& measure, const std::vector<double>& old_
   r.p = u.p;
   r.test = u.exact ? "Mann-Whitney U, exact" : "Mann-Whitney U, normal approx.";
   const double diff = m_new - m_old;
-  r.change = std::abs(m_old) > 0 ? fmt::format("{:+.3g} {} ({:+.0f}%)", diff, unit, 100.0 * diff / std::abs(m_old))
-                                 : fmt::format("{:+.3g} {}", diff, unit);
+  // No median on a side (every value unbounded, e.g. no cycles-lost figure): no difference to show.
+  if (!std::isfinite(diff)) r.change = "—";
+  else
+    r.change = std::abs(m_old) > 0 ? fmt::format("{:+.3g} {} ({:+.0f}%)", diff, unit, 100.0 * diff / std::abs(m_old))
+                                   : fmt::format("{:+.3g} {}", diff, unit);
   const int nx = static_cast<int>(old_v.size()), ny = static_cast<int>(new_v.size());
   if (Untestable(stats::MannWhitneySmallestP(nx, ny), nx, ny, alpha, r)) return r;
   r.effect = fmt::format("δ = {:+.2f}", u.cliffs_delta);
