@@ -152,7 +152,7 @@ scenarios:
     gait: tripod
     mode: world
     duration: 100
-    seeds: [1, 2, 3]
+    seeds: [1, 2, 3, 4, 5]
     plot_window: [8, 16]
     thresholds: {max_reconvergence_periods: 20}
     events:
@@ -248,7 +248,7 @@ scenarios:
     mode: world
     adapt: off
     duration: 30
-    seeds: [1, 2, 3]
+    seeds: [1, 2, 3, 4, 5]
     traced_seeds: 1
     plot_window: [6, 14]
     thresholds: {max_reconvergence_periods: 20}
@@ -261,7 +261,7 @@ scenarios:
           cycles: 5
           expect: fail
           reason: >-
-            measured: 0/3 (0%) kept at least 60% of the control's speed after 5 gait cycles (lowest 33%); required: every run
+            measured: 0/5 (0%) kept at least 60% of the control's speed after 5 gait cycles (lowest 32%); required: every run
         no_fall: true
   - name: world-leg-loss-told
     description: >-
@@ -271,7 +271,7 @@ scenarios:
     mode: world
     adapt: told
     duration: 30
-    seeds: [1, 2, 3]
+    seeds: [1, 2, 3, 4, 5]
     traced_seeds: 1
     plot_window: [6, 14]
     thresholds: {max_reconvergence_periods: 20}
@@ -281,7 +281,7 @@ scenarios:
         label: "middle-left leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
+          measured: 2/5 (40%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-leg-loss-detect
@@ -292,7 +292,7 @@ scenarios:
     mode: world
     adapt: detect
     duration: 30
-    seeds: [1, 2, 3]
+    seeds: [1, 2, 3, 4, 5]
     traced_seeds: 1
     plot_window: [6, 14]
     thresholds: {max_reconvergence_periods: 20}
@@ -302,7 +302,7 @@ scenarios:
         label: "middle-left leg limp"
         expect: fail
         reason: >-
-          measured: 1/3 (33%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
+          measured: 2/5 (40%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   # Controller variants side by side (README, "Side by side"): each scenario below runs once per
@@ -430,7 +430,7 @@ scenarios:
     gait: tripod
     mode: world
     duration: 60
-    seeds: {first: 1, count: 3}
+    seeds: {first: 1, count: 5}
     set: {zeta: 3}
     traced_seeds: 0
     thresholds: {max_reconvergence_periods: 20}
@@ -440,19 +440,19 @@ scenarios:
       - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3", cycles_lost: {max: 1}, no_fall: true}
     variant_expect:
       paper:
-        convergence: {expect: fail, reason: "0 of 3 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 3 rad at the end of the first event's window)"}
+        convergence: {expect: fail, reason: "0 of 5 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 3 rad at the end of the first event's window)"}
         events:
-          1: {expect: fail, reason: "0 of 3 runs re-converge within 20 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 3 rad at the end)", cycles_lost: {expect: fail, reason: "3 of 3 runs without a figure: the paper's controller learned at zeta = 1 does not walk (its target walk covers about 1.5 mm in 20 s), so there is no gait to lose cycles of"}}
-          2: {expect: fail, reason: "0 of 3 runs re-converge within 20 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 3 rad at the end)", cycles_lost: {expect: fail, reason: "median 2.91 gait cycles lost against the target walk over 3 runs (range -0.61 to 11.55); required: at most 1: the phases never order"}}
+          1: {expect: fail, reason: "0 of 5 runs re-converge within 20 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 3 rad at the end)", cycles_lost: {expect: fail, reason: "5 of 5 runs without a figure: the paper's controller learned at zeta = 1 does not walk (its target walk covers about 1.5 mm in 20 s), so there is no gait to lose cycles of"}}
+          2: {expect: fail, reason: "0 of 5 runs re-converge within 20 periods (0%, threshold 80%): never reached the gait: eq. 3 as printed repels its fixed points, so the phases never order (median order error 3 rad at the end)", cycles_lost: {expect: fail, reason: "median 3.90 gait cycles lost against the target walk over 5 runs (range 1.27 to 16.45); required: at most 1: the phases never order"}}
       paper-sine:
-        convergence: {expect: fail, reason: "0 of 3 runs reach the gait from the start (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.087 at the end of the first event's window (tolerance 0.05), timing error 0.22 rad"}
+        convergence: {expect: fail, reason: "0 of 5 runs reach the gait from the start (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.087 at the end of the first event's window (tolerance 0.05), timing error 0.22 rad"}
         events:
-          1: {expect: fail, reason: "2 of 3 runs re-converge within 20 periods (67%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.087 at the end (tolerance 0.05), timing error 0.22 rad", cycles_lost: {expect: fail, reason: "3 of 3 runs without a figure: the paper-sine controller learned at zeta = 1 does not walk its setting (its target walk covers under 2 cm per gait cycle)"}}
-          2: {expect: fail, reason: "0 of 3 runs re-converge within 20 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.31 at the end (tolerance 0.05), timing error 0.6 rad"}
+          1: {expect: fail, reason: "3 of 5 runs re-converge within 20 periods (60%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.087 at the end (tolerance 0.05), timing error 0.22 rad", cycles_lost: {expect: fail, reason: "5 of 5 runs without a figure: the paper-sine controller learned at zeta = 1 does not walk its setting (its target walk covers under 2 cm per gait cycle)"}}
+          2: {expect: fail, reason: "0 of 5 runs re-converge within 20 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.31 at the end (tolerance 0.05), timing error 0.6 rad"}
       default:
         events:
-          1: {expect: fail, reason: "2 of 3 runs re-converge within 20 periods (67%, threshold 80%): issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 2.08 gait cycles lost against the target walk over 3 runs (range 2.02 to 20.86); required: at most 1: issue 10, the stranded pivot"}}
-          2: {cycles_lost: {expect: fail, reason: "median 1.69 gait cycles lost against the target walk over 3 runs (range 0.71 to 8.55); required: at most 1: issue 10, the default preset re-adapts slowly"}}
+          1: {expect: fail, reason: "3 of 5 runs re-converge within 20 periods (60%, threshold 80%): issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 2.02 gait cycles lost against the target walk over 5 runs (range 1.74 to 20.21); required: at most 1: issue 10, the stranded pivot"}}
+          2: {cycles_lost: {expect: fail, reason: "median 1.75 gait cycles lost against the target walk over 5 runs (range -0.20 to 10.19); required: at most 1: issue 10, the default preset re-adapts slowly"}}
   # Issue 10's world goal on a gait switch: at most one gait cycle of the new gait's travel lost
   # (median, against the walk that learned the new gait; docs/robustness.md), no fall.
   - name: side-world-matsuoka-gait-switch
@@ -461,7 +461,7 @@ scenarios:
     gait: tripod
     mode: world
     duration: 60
-    seeds: {first: 1, count: 3}
+    seeds: {first: 1, count: 5}
     traced_seeds: 0
     thresholds: {max_reconvergence_periods: 20}
     variants: [default, robust]
@@ -471,5 +471,5 @@ scenarios:
     variant_expect:
       default:
         events:
-          1: {expect: fail, reason: "1/3 (33%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the switch (robust: learning_rate_relative)"}
-          2: {cycles_lost: {expect: fail, reason: "median 1.56 gait cycles lost against the target walk over 3 runs (range 1.32 to 5.48); required: at most 1: issue 10, the centres re-place slowly (robust: learning_rate_relative)"}}
+          1: {expect: fail, reason: "2/5 (40%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the switch (robust: learning_rate_relative)"}
+          2: {expect: fail, reason: "3/5 (60%) re-converged within 20 periods; required: 80%: issue 10: the centres re-place slowly after the switch (robust: learning_rate_relative)", cycles_lost: {expect: fail, reason: "median 4.28 gait cycles lost against the target walk over 5 runs (range 1.22 to 6.07); required: at most 1: issue 10, the centres re-place slowly (robust: learning_rate_relative)"}}
