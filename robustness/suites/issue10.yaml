@@ -1,4 +1,5 @@
-# Issue 10's goals, measured: every controller-only scenario of default.yaml, once with the default
+# Issue 10's goals, measured: every controller-only scenario of default.yaml, and the beta2 changes
+# of nightly.yaml for Matsuoka and the coupled network (each gait), once with the default
 # preset and once with the robust preset (suffixes -default, -robust), at the goals' tolerances
 # (frequency within 1%, output timing within 0.3 rad, one lift-off per leg per period, 5 periods
 # held) and with the goals as thresholds: every random start reaches the gait; at least 99% of
@@ -180,6 +181,112 @@ scenarios:
   seeds: {first: 101, count: 50}
   random_cpg_state: 0.5
   preset: default
+- name: matsuoka-tripod-beta-default
+  description: Matsuoka beta2 (self-adaptation weight) 2.5 -> 2.0, later back to 2.5 (on the coupled network oscillator 0's).
+  cpg: matsuoka
+  gait: tripod
+  duration: 900
+  events:
+  - at: 300
+    set: {beta2: 2.0}
+    label: beta2 2.5 -> 2.0
+    expect: fail
+    reason: '0/50 (0%) re-converged within 15 periods; required: 99%'
+  - at: 600
+    set: {beta2: 2.5}
+    label: beta2 2.0 -> 2.5
+    expect: fail
+    reason: '0/50 (0%) re-converged within 15 periods; required: 99%'
+  preset: default
+  seeds: {first: 1, count: 50}
+- name: matsuoka-transition-beta-default
+  description: Matsuoka beta2 (self-adaptation weight) 2.5 -> 2.0, later back to 2.5 (on the coupled network oscillator 0's).
+  cpg: matsuoka
+  gait: transition
+  duration: 900
+  events:
+  - at: 300
+    set: {beta2: 2.0}
+    label: beta2 2.5 -> 2.0
+    expect: fail
+    reason: '0/50 (0%) re-converged within 15 periods; required: 99%'
+  - at: 600
+    set: {beta2: 2.5}
+    label: beta2 2.0 -> 2.5
+    expect: fail
+    reason: '0/50 (0%) re-converged within 15 periods; required: 99%'
+  preset: default
+  seeds: {first: 1, count: 50}
+  thresholds:
+    expect: fail
+    reason: '41/50 (82%) converged from the start; required: 100%'
+- name: matsuoka-wave-beta-default
+  description: Matsuoka beta2 (self-adaptation weight) 2.5 -> 2.0, later back to 2.5 (on the coupled network oscillator 0's).
+  cpg: matsuoka
+  gait: wave
+  duration: 900
+  events:
+  - at: 300
+    set: {beta2: 2.0}
+    label: beta2 2.5 -> 2.0
+    expect: fail
+    reason: '0/50 (0%) re-converged within 15 periods; required: 99%'
+  - at: 600
+    set: {beta2: 2.5}
+    label: beta2 2.0 -> 2.5
+    expect: fail
+    reason: '0/50 (0%) re-converged within 15 periods; required: 99%'
+  preset: default
+  seeds: {first: 1, count: 50}
+  thresholds:
+    expect: fail
+    reason: '41/50 (82%) converged from the start; required: 100%'
+- name: coupled-tripod-beta-default
+  description: Matsuoka beta2 (self-adaptation weight) 2.5 -> 2.0, later back to 2.5 (on the coupled network oscillator 0's).
+  cpg: coupled-matsuoka
+  gait: tripod
+  duration: 900
+  events:
+  - at: 300
+    set: {beta2: 2.0}
+    label: beta2 2.5 -> 2.0
+  - at: 600
+    set: {beta2: 2.5}
+    label: beta2 2.0 -> 2.5
+  preset: default
+  seeds: {first: 1, count: 50}
+- name: coupled-transition-beta-default
+  description: Matsuoka beta2 (self-adaptation weight) 2.5 -> 2.0, later back to 2.5 (on the coupled network oscillator 0's).
+  cpg: coupled-matsuoka
+  gait: transition
+  duration: 900
+  events:
+  - at: 300
+    set: {beta2: 2.0}
+    label: beta2 2.5 -> 2.0
+  - at: 600
+    set: {beta2: 2.5}
+    label: beta2 2.0 -> 2.5
+    expect: fail
+    reason: '45/50 (90%) re-converged within 15 periods; required: 99%'
+  preset: default
+  seeds: {first: 1, count: 50}
+- name: coupled-wave-beta-default
+  description: Matsuoka beta2 (self-adaptation weight) 2.5 -> 2.0, later back to 2.5 (on the coupled network oscillator 0's).
+  cpg: coupled-matsuoka
+  gait: wave
+  duration: 900
+  events:
+  - at: 300
+    set: {beta2: 2.0}
+    label: beta2 2.5 -> 2.0
+  - at: 600
+    set: {beta2: 2.5}
+    label: beta2 2.0 -> 2.5
+    expect: fail
+    reason: '45/50 (90%) re-converged within 15 periods; required: 99%'
+  preset: default
+  seeds: {first: 1, count: 50}
 - name: vdp-zeta-3-to-1-and-back-robust
   description: Paper scenario 1. Van der Pol learns at zeta = 3, zeta drops to 1 mid-run, later returns to 3.
   cpg: vdp
@@ -317,3 +424,87 @@ scenarios:
   seeds: {first: 101, count: 50}
   random_cpg_state: 0.5
   preset: robust
+- name: matsuoka-tripod-beta-robust
+  description: Matsuoka beta2 (self-adaptation weight) 2.5 -> 2.0, later back to 2.5 (on the coupled network oscillator 0's).
+  cpg: matsuoka
+  gait: tripod
+  duration: 900
+  events:
+  - at: 300
+    set: {beta2: 2.0}
+    label: beta2 2.5 -> 2.0
+  - at: 600
+    set: {beta2: 2.5}
+    label: beta2 2.0 -> 2.5
+  preset: robust
+  seeds: {first: 1, count: 50}
+- name: matsuoka-transition-beta-robust
+  description: Matsuoka beta2 (self-adaptation weight) 2.5 -> 2.0, later back to 2.5 (on the coupled network oscillator 0's).
+  cpg: matsuoka
+  gait: transition
+  duration: 900
+  events:
+  - at: 300
+    set: {beta2: 2.0}
+    label: beta2 2.5 -> 2.0
+  - at: 600
+    set: {beta2: 2.5}
+    label: beta2 2.0 -> 2.5
+  preset: robust
+  seeds: {first: 1, count: 50}
+- name: matsuoka-wave-beta-robust
+  description: Matsuoka beta2 (self-adaptation weight) 2.5 -> 2.0, later back to 2.5 (on the coupled network oscillator 0's).
+  cpg: matsuoka
+  gait: wave
+  duration: 900
+  events:
+  - at: 300
+    set: {beta2: 2.0}
+    label: beta2 2.5 -> 2.0
+  - at: 600
+    set: {beta2: 2.5}
+    label: beta2 2.0 -> 2.5
+  preset: robust
+  seeds: {first: 1, count: 50}
+- name: coupled-tripod-beta-robust
+  description: Matsuoka beta2 (self-adaptation weight) 2.5 -> 2.0, later back to 2.5 (on the coupled network oscillator 0's).
+  cpg: coupled-matsuoka
+  gait: tripod
+  duration: 900
+  events:
+  - at: 300
+    set: {beta2: 2.0}
+    label: beta2 2.5 -> 2.0
+  - at: 600
+    set: {beta2: 2.5}
+    label: beta2 2.0 -> 2.5
+  preset: robust
+  seeds: {first: 1, count: 50}
+- name: coupled-transition-beta-robust
+  description: Matsuoka beta2 (self-adaptation weight) 2.5 -> 2.0, later back to 2.5 (on the coupled network oscillator 0's).
+  cpg: coupled-matsuoka
+  gait: transition
+  duration: 900
+  events:
+  - at: 300
+    set: {beta2: 2.0}
+    label: beta2 2.5 -> 2.0
+  - at: 600
+    set: {beta2: 2.5}
+    label: beta2 2.0 -> 2.5
+  preset: robust
+  seeds: {first: 1, count: 50}
+- name: coupled-wave-beta-robust
+  description: Matsuoka beta2 (self-adaptation weight) 2.5 -> 2.0, later back to 2.5 (on the coupled network oscillator 0's).
+  cpg: coupled-matsuoka
+  gait: wave
+  duration: 900
+  events:
+  - at: 300
+    set: {beta2: 2.0}
+    label: beta2 2.5 -> 2.0
+  - at: 600
+    set: {beta2: 2.5}
+    label: beta2 2.0 -> 2.5
+  preset: robust
+  seeds: {first: 1, count: 50}

@@ -161,6 +161,8 @@ TEST(Parameters, ThePresetsDifferWhereTheDocumentationSaysAndNowhereElse) {
         EXPECT_EQ(robust, 0.8);
       } else if (n == "reanchor_periods") {
         EXPECT_EQ(robust, 1.5);
+      } else if (n == "reanchor_near_pass") {
+        EXPECT_EQ(robust, 0.5);
       } else if (n == "period_jump") {
         EXPECT_EQ(robust, 0.05);
       } else if (n == "kappa_relative") {

@@ -7,7 +7,9 @@
 //  - under observation noise a learned output's shoulder lifts its leg a second time
 //    (dominance_memory);
 //  - after an event that changes the period, the relative eq. 9 needs about five pulses to bring a
-//    within 1%, and the centres learn wrong phases meanwhile (period_jump).
+//    within 1%, and the centres learn wrong phases meanwhile (period_jump);
+//  - a pivot re-anchored on the state after Van der Pol ζ 3 → 1 pulses one new period after the
+//    re-anchor, although the new cycle passed it nearly a period earlier (reanchor_near_pass).
 // "Reaches the gait" is the ConvergenceDetector's definition, as in the robustness suite.
 
 #include <gtest/gtest.h>
@@ -422,11 +424,60 @@ TEST(JumpCentres, TwoVanDerPolLegsNeverLiftOffUnlessTheTargetWindowIsNarrow) {
   }
 }
 
+/// Time units from Van der Pol ζ 3 → 1 (after 360 time units at ζ = 3 from the fixed start of
+/// `seed`, the world scenario's learning and 20 s of walking at 8 time units per second) until
+/// |a·T − 1| ≤ `tolerance` with T the ζ = 1 period, or 1e9.
+double TimeToASwingCanUse(const ControllerConfig& config, std::uint64_t seed, double tolerance) {
+  constexpr double kZeta1Period = 6.71;  // measured pulse intervals at ζ = 1 (6.71–6.72)
+  AnyController c = MakeController(CpgKind::kVanDerPol, config, seed);
+  for (int k = 0; k < 36000; ++k) StepController(c, kDt);
+  EXPECT_TRUE(SetParameter(c, "zeta", 1.0));
+  for (int k = 1; k <= 6000; ++k) {
+    StepController(c, kDt);
+    if (std::abs(Snapshot(c).a * kZeta1Period - 1.0) <= tolerance) return k * kDt;
+  }
+  return 1e9;
+}
+
+// Van der Pol ζ 3 → 1 in the world (vdp-*-world-zeta of the nightly suite) lost 1.0–1.5 gait
+// cycles, median of 10 walks, where every other world event lost at most one. Traced (seeds 3, 4,
+// 9, 10): the walk loses its travel while `a` is still the ζ = 3 one, which times each swing 36%
+// too long (two tripods in the air at once, short strides), or while the legs do not lift off at
+// all. In those seeds the pivot is stranded, and the new cycle passes it at 0.37–0.38 state units
+// (p_sig 0.86–0.87, below θ = 0.9) about one ζ = 1 period before the re-anchor (1.5 learned
+// periods after the last pulse); re-anchored on the state at that moment, the pivot first pulses
+// one ζ = 1 period later. Re-anchored on the near pass, it pulses one period after the near pass.
+TEST(NearPassReanchor, VanDerPolZeta3To1LearnsTheNewPeriodSoonerWhenThePivotMovesToItsNearPass) {
+  // A swing timed within 10% of the new period; the first interval after a re-anchor is a few
+  // percent short (the pulse rises where the state enters its reach), so 1% would measure the
+  // pulse after it, which period_jump brings one period later in both forms.
+  constexpr double kSwingTolerance = 0.1;
+  // At least half a ζ = 1 period sooner in every seed.
+  constexpr double kNearPassGain = 3.4;
+  ControllerConfig config = MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kRobust);
+  ASSERT_EQ(config.learner.pivot.reanchor_near_pass, 0.5);
+  std::vector<double> on_state, on_near_pass;
+  for (std::uint64_t seed : {3, 4, 9, 10}) {
+    config.learner.pivot.reanchor_near_pass = 0.0;
+    on_state.push_back(TimeToASwingCanUse(config, seed, kSwingTolerance));
+    config.learner.pivot.reanchor_near_pass = 0.5;
+    on_near_pass.push_back(TimeToASwingCanUse(config, seed, kSwingTolerance));
+  }
+  for (std::size_t i = 0; i < on_state.size(); ++i) {
+    // Measured (time units after the event, seeds 3, 4, 9, 10): 17.26, 16.53, 16.73, 12.39 on the
+    // state; 10.95, 10.30, 10.44, 7.09 on the near pass (5.3–6.3 sooner).
+    EXPECT_LT(on_near_pass[i], on_state[i] - kNearPassGain)
+        << "seed index " << i << ": " << on_state[i] << " -> " << on_near_pass[i];
+    EXPECT_LT(on_near_pass[i], 1e9);
+  }
+}
+
 TEST(RobustPreset, HasEveryMechanismOnAndTheOtherPresetsNone) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
     const ControllerConfig r = MakeConfig(kind, Gait::kWave, Preset::kRobust);
     EXPECT_EQ(r.learner.trigger_dominance, 0.8);
     EXPECT_EQ(r.learner.pivot.reanchor_periods, 1.5);
+    EXPECT_EQ(r.learner.pivot.reanchor_near_pass, 0.5);
     EXPECT_EQ(r.learner.frequency.kappa_relative, 0.6);
     EXPECT_EQ(r.learner.frequency.period_jump, 0.05);
     EXPECT_EQ(r.learner.rbf.learning_rate_relative, kind == CpgKind::kVanDerPol ? 36.0 : 12.0);
@@ -436,6 +487,7 @@ TEST(RobustPreset, HasEveryMechanismOnAndTheOtherPresetsNone) {
       const ControllerConfig c = MakeConfig(kind, Gait::kWave, p);
       EXPECT_EQ(c.learner.trigger_dominance, 0.0);
       EXPECT_EQ(c.learner.pivot.reanchor_periods, 0.0);
+      EXPECT_EQ(c.learner.pivot.reanchor_near_pass, 0.0);
       EXPECT_EQ(c.learner.frequency.kappa_relative, 0.0);
       EXPECT_EQ(c.learner.frequency.period_jump, 0.0);
       EXPECT_EQ(c.learner.rbf.learning_rate_relative, 0.0);

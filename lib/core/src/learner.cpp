@@ -78,10 +78,11 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   simd::StoreLegs<V>(s.phases.data(), phases);
   // Pivot neuron and its pulse (eqs. 4–7), frequency and phase estimate (eqs. 8–10).
   const double d2 = StepPivotNeuron(p.pivot, s.pivot, y, dt);
+  const double previous_p_sig = s.pivot_activation;
   s.pivot_activation = RbfActivation<double>(p.rbf.psi, d2);
   s.pulse = StepFrequencyEstimator(p.frequency, s.frequency, s.pivot_activation, dt);
   // Pulses overdue by reanchor_periods: the pivot sits where the cycle no longer passes.
-  if (ReanchorPivot(p.pivot, s.pivot, s.frequency, y)) s.pulse = false;
+  if (ReanchorPivot(p.pivot, s.pivot, s.frequency, y, previous_p_sig, s.pivot_activation, s.pulse)) s.pulse = false;
   s.phase_estimate = EstimatedPhase(s.frequency);
   // Target signals (eq. 2) and Grossberg learning (eq. 1).
   const simd::Legs<V, L> targets = TargetSignalLanes<V>(p.rbf, s.phase_estimate, phases);

@@ -33,7 +33,7 @@ constexpr std::optional<double> kNotInPaper = std::nullopt;
 // messages, of the JSON's `config` and of the README's table: the CPGs', then the learner's in
 // the JSON's order.
 // clang-format off
-constexpr std::array<Parameter, 26> kParameters = {{
+constexpr std::array<Parameter, 27> kParameters = {{
     {{"tau1", 0.0, true, kInf, true, "time units"}, "τ1", "Matsuoka adaptation time constant (eqs. 11–12)",
      "MatsuokaParams::tau1", Oscillator(&MatsuokaParams::tau1), 0.5, "§5, eqs. 11–14", 0.5, std::nullopt},
     {{"tau2", 0.0, true, kInf, true, "time units"}, "τ2", "Matsuoka membrane time constant (eqs. 13–14)",
@@ -97,6 +97,9 @@ constexpr std::array<Parameter, 26> kParameters = {{
     {{"reanchor_periods", 0.0, false, kInf, true, "periods"}, "", "the pivot re-anchors after this many learned periods without a pulse; 0 = off",
      "PivotNeuronParams::reanchor_periods", Learner([](LearnerParams& p) -> double& { return p.pivot.reanchor_periods; }),
      kNotInPaper, "not in the paper", 0.0, 1.5},
+    {{"reanchor_near_pass", 0.0, false, 1.0, true, ""}, "", "a re-anchor puts the pivot on its latest near pass (a p_sig maximum of at least this) instead of the state; 0 = off",
+     "PivotNeuronParams::reanchor_near_pass", Learner([](LearnerParams& p) -> double& { return p.pivot.reanchor_near_pass; }),
+     kNotInPaper, "not in the paper", 0.0, 0.5},
     {{"kappa_relative", 0.0, false, 1.0, false, ""}, "g", "eq. 9 at the rate g·a while g·a > κ; 0 = off",
      "FrequencyEstimatorParams::kappa_relative",
      Learner([](LearnerParams& p) -> double& { return p.frequency.kappa_relative; }), kNotInPaper, "not in the paper",

@@ -35,6 +35,25 @@ struct PivotNeuronParams {
   /// pays: Van der Pol ζ 3 → 1 median 5.0 → 4.0 periods, the kick 3.7 (issue10.yaml, robust rows).
   /// Alone (without period_jump) 1.5 leaves ζ 3 → 1 at 7.0.
   double reanchor_periods = 0.0;
+  /// Where a re-anchor puts the pivot, in (0, 1) as a level of p_sig, or 0 = off (on the current
+  /// state). Not in the paper. With it on, the pivot remembers its latest *near pass* since the
+  /// last pulse: a local maximum of p_sig of at least this level that did not reach the pulse
+  /// threshold θ, the state there and s there. A re-anchor (reanchor_periods) with a near pass on
+  /// record puts w_sig on that state and sets s as if a pulse had started there
+  /// (s = 1 − a·(time since the near pass)); without one it re-anchors on the current state as
+  /// before. The wait before a re-anchor is unchanged, and a re-anchor on a near pass does not
+  /// double it (the back-off is for a pivot that is not lost but late; a late pivot has no near
+  /// pass: p_sig rises monotonically into its pulse). Why: after Van der Pol ζ 3 → 1 the new cycle
+  /// passes the stranded pivot at 0.37–0.38 state units (p_sig 0.86–0.87 at ψ = 1, just below
+  /// θ = 0.9) about one new period before the re-anchor fires (seeds 3, 4, 9 and 10 of the world
+  /// scenario); re-anchored on the state at the re-anchor instead, the first pulse comes one new
+  /// period after it, and until then `a` is the ζ = 3 one, which times the world's swings 36% too
+  /// long (NearPassReanchor.*). On the near pass the first pulse comes one new period after the
+  /// near pass, up to a period sooner, and period_jump sets `a` from it. 0.5: the RBF's
+  /// half-height (the state within the pulse's half-width √(ln 2/ψ)); the near passes measured
+  /// were 0.86–0.87, and a pass farther than that is not near enough for the next pass to pulse.
+  /// Robust preset 0.5, default and paper 0.
+  double reanchor_near_pass = 0.0;
 };
 
 /// State of the pivot neuron: the learned centre and radius (both have update laws).
@@ -45,6 +64,14 @@ struct PivotNeuronState {
   Vector w = Vector::Zero();
   /// ε: neighbourhood radius (eq. 6), state units, > 0.
   double epsilon = 1.0;
+  /// The latest near pass since the last pulse (PivotNeuronParams::reanchor_near_pass): the
+  /// state there, state units, and s there; valid while `near_pass` is set. Kept only while
+  /// re-anchoring and reanchor_near_pass are both on.
+  Vector near_w = Vector::Zero();
+  double near_s = 0.0;
+  bool near_pass = false;
+  /// Whether p_sig rose on the last step (for the local maxima of p_sig).
+  bool rising = false;
 };
 
 /// clip(x) = min(1, max(0, x)), §4.2; T: `double` or a simd::Vec.
@@ -134,12 +161,42 @@ GAITGEN_SIMD_INLINE simd::MaskOf<T> ReanchorLostPivot(const PivotNeuronParams& p
   return lost;
 }
 
-/// ReanchorLostPivot on a single controller's states when re-anchoring is on; counts the re-anchor.
+/// The near-pass record and re-anchor of PivotNeuronParams::reanchor_near_pass on a single
+/// controller, for this step's p_sig (`previous_p_sig` the last step's, `pulse` whether a pulse
+/// rose this step). A pulse clears the record; a local maximum of p_sig at or above the level,
+/// outside a pulse, replaces it (the state and s of this step, one step past the maximum). Where
+/// s has descended below 1 − reanchor_periods·backoff with a near pass on record: w_sig = the near
+/// pass's state, s = 1 + s − s_near (a pulse started at the near pass), the back-off kept.
 /// Returns whether it re-anchored.
 template <int D>
+inline bool ReanchorOnNearPass(const PivotNeuronParams& p, PivotNeuronState<D>& pivot, FrequencyEstimatorState& frequency,
+                               const Eigen::Matrix<double, D, 1>& y, double previous_p_sig, double p_sig, bool pulse) {
+  if (pulse) pivot.near_pass = false;
+  if (!frequency.in_pulse && pivot.rising && p_sig < previous_p_sig && previous_p_sig >= p.reanchor_near_pass) {
+    pivot.near_w = y;
+    pivot.near_s = frequency.s;
+    pivot.near_pass = true;
+  }
+  pivot.rising = p_sig > previous_p_sig;
+  if (!pivot.near_pass || !(frequency.s < 1.0 - p.reanchor_periods * frequency.reanchor_backoff)) return false;
+  pivot.w = pivot.near_w;
+  frequency.s = 1.0 + frequency.s - pivot.near_s;
+  pivot.near_pass = false;
+  return true;
+}
+
+/// ReanchorLostPivot on a single controller's states when re-anchoring is on, on the latest near
+/// pass where reanchor_near_pass is on and one is on record (ReanchorOnNearPass); counts the
+/// re-anchor. `previous_p_sig`, `p_sig`: the last step's and this step's pivot activation;
+/// `pulse`: a pulse rose this step. Returns whether it re-anchored.
+template <int D>
 inline bool ReanchorPivot(const PivotNeuronParams& p, PivotNeuronState<D>& pivot, FrequencyEstimatorState& frequency,
-                          const Eigen::Matrix<double, D, 1>& y) {
+                          const Eigen::Matrix<double, D, 1>& y, double previous_p_sig, double p_sig, bool pulse) {
   if (!(p.reanchor_periods > 0.0)) return false;
+  if (p.reanchor_near_pass > 0.0 && ReanchorOnNearPass(p, pivot, frequency, y, previous_p_sig, p_sig, pulse)) {
+    frequency.reanchors += 1;
+    return true;
+  }
   const bool lost = ReanchorLostPivot<double, D>(p, pivot.w, frequency.s, frequency.in_pulse, frequency.reanchor_backoff, y);
   frequency.reanchors += lost ? 1 : 0;
   return lost;
