@@ -48,7 +48,8 @@ constexpr std::array kVariants = {
         "robust", ControllerMethod::kSelfOrganizing, false,
         "default plus the mechanisms of issue 10 (gaitgen learn --preset robust)",
         "as default, plus: a peak lifts its leg only if it is at least 0.8 of the largest leg output (trigger_dominance); "
-        "the pivot re-anchors on the state after 1.5 learned periods without a pulse (reanchor_periods); eq. 9 at a rate "
+        "the pivot re-anchors after 1.5 learned periods without a pulse (reanchor_periods), on its latest near pass "
+        "(p_sig of at least 0.5) where it had one, else on the state (reanchor_near_pass); eq. 9 at a rate "
         "proportional to a, 0.6 a (kappa_relative), and a = 1/interval when a pulse interval is more than 5% off 1/a "
         "(period_jump); eq. 1 at the rate max(1, 12 a) (learning_rate_relative); the "
         "dominance compares with the largest output of the last 8 learned periods (dominance_memory)",
