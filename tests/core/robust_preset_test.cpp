@@ -201,7 +201,7 @@ TEST(SlowFrequencyLearning, AFixedKappaNeedsMoreThanFifteenPeriodsAfterTauTimes0
 
 /// Periods (of the new rhythm) from Van der Pol ζ 3 → 1 until the controller has re-converged by
 /// the full definition (the first check of the held streak), as vdp-zeta-3-to-1-and-back of
-/// issue10.yaml runs it: the fixed start of `seed`, 500 time units at ζ = 3, then 500 at ζ = 1.
+/// The nightly goal rows run it: the fixed start of `seed`, 500 time units at ζ = 3, then 500 at ζ = 1.
 double PeriodsToReconvergeAfterZeta3To1(const ControllerConfig& config, std::uint64_t seed) {
   AnyController c = MakeController(CpgKind::kVanDerPol, config, seed);
   ConvergenceDetector d(GoalTolerances());
@@ -235,7 +235,7 @@ TEST(FrequencyLag, TheRelativeEq9NeedsFivePeriodsAfterTauTimes07UnlessAFarInterv
   EXPECT_LT(jump, 3.0) << relative;  // measured 2.58
 }
 
-// Van der Pol ζ 3 → 1 (the event whose median was 7.0 periods in issue10.yaml): the last check to
+// Van der Pol ζ 3 → 1 (the event whose median was 7.0 periods in the nightly goal rows): the last check to
 // hold was the frequency (|aT − 1| 1–3% after five periods) and, behind it, the timing of legs
 // whose centres had learned the states of wrong phases while a was wrong. With period_jump a is
 // right one pulse after the first whole interval at ζ = 1 (or after a re-anchor, one pulse
@@ -390,7 +390,7 @@ PeaksAndLiftOffs MeasurePeaks(AnyController& c, int steps) {
 }
 
 TEST(JumpCentres, TwoVanDerPolLegsNeverLiftOffUnlessTheTargetWindowIsNarrow) {
-  // Seed 104 of reach-vdp-transition (robustness/suites/issue10.yaml): two legs' phases fall on
+  // Seed 104 of reach-vdp-transition (robustness/suites/nightly.yaml, goal-*): two legs' phases fall on
   // the fast jump of the ζ = 3 relaxation cycle. At ψ_φ = 20 eq. 1 averages the states of about
   // 0.4 rad of phase, a long curved stretch there, so the centre lies inside the curve and the
   // output peaks at ≈ 0.60 (gaitgen learn ... --seed 104 --random-cpg-state 0.5 --preset robust

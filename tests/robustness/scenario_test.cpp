@@ -464,7 +464,7 @@ TEST(LoadSuite, MissingFileNamesThePath) {
 }
 
 TEST(LoadSuite, ShippedSuitesParse) {
-  for (const char* name : {"default.yaml", "nightly.yaml", "issue10.yaml"}) {
+  for (const char* name : {"default.yaml", "nightly.yaml"}) {
     const Suite s = LoadSuite(std::string(GAITGEN_SOURCE_DIR) + "/robustness/suites/" + name);
     EXPECT_FALSE(s.scenarios.empty()) << name;
     // Both shipped suites have world scenarios: a build without the world sets them aside.

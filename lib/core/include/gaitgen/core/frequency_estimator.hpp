@@ -58,7 +58,7 @@ struct FrequencyEstimatorParams {
   /// jitter, which the relative law keeps filtering below J. A single odd interval (a kick) makes
   /// a jump wrong for one period and the next interval jumps it back. 0.05: the switch to the
   /// coupled network changes the period by 10% (2.22 → 2.44), which J = 0.1 does not see (its
-  /// median 4.7 periods against 2.7 at 0.05, issue10.yaml); and the first interval after a
+  /// median 4.7 periods against 2.7 at 0.05, nightly.yaml goal rows); and the first interval after a
   /// re-anchor is a few percent short (the rising edge comes where the state enters the pulse's
   /// reach of w_sig, not at w_sig), which J = 0.05 corrects at the next pulse. Noise σ = 0.02
   /// still holds the gait in 50 of 50 runs at 0.05 (median 1.5 periods, as without).

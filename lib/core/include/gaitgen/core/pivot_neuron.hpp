@@ -32,7 +32,7 @@ struct PivotNeuronParams {
   /// Robust preset 1.5: a period up to 1.5 times the learned one (ζ 1 → 3 is 1.36, τ × 1/0.7
   /// 1.43) does not fire it. It was 2 before period_jump (FrequencyEstimatorParams): the first
   /// interval after a re-anchor now sets a within a pulse, so waiting less for a stranded pivot
-  /// pays: Van der Pol ζ 3 → 1 median 5.0 → 4.0 periods, the kick 3.7 (issue10.yaml, robust rows).
+  /// pays: Van der Pol ζ 3 → 1 median 5.0 → 4.0 periods, the kick 3.7 (nightly.yaml, robust goal rows).
   /// Alone (without period_jump) 1.5 leaves ζ 3 → 1 at 7.0.
   double reanchor_periods = 0.0;
   /// Where a re-anchor puts the pivot, in (0, 1) as a level of p_sig, or 0 = off (on the current
