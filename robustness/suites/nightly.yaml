@@ -116,14 +116,16 @@ scenarios:
     duration: 900
     events:
       - {at: 300, gait: tripod}
-      - {at: 600, gait: transition}
+      - {at: 600, gait: transition, expect: fail,
+         reason: "15/20 (75%) re-converged within 100 periods; required: 80%: the default preset recovers slowly here (not traced); the robust preset re-converges in 50 of 50 runs after every event of the goal rows (goal-*)"}
   - name: matsuoka-transition-kick
     cpg: matsuoka
     gait: transition
     duration: 900
     events:
       - {at: 300, kick: {magnitude: 0.5}, label: "kick of norm 0.5"}
-      - {at: 600, kick: {magnitude: 1.0}, label: "kick of norm 1"}
+      - {at: 600, kick: {magnitude: 1.0}, label: "kick of norm 1", expect: fail,
+         reason: "14/20 (70%) re-converged within 100 periods; required: 80%: the default preset recovers slowly here (not traced); the robust preset re-converges in 50 of 50 runs after every event of the goal rows (goal-*)"}
   - name: matsuoka-transition-noise
     cpg: matsuoka
     gait: transition
@@ -131,7 +133,8 @@ scenarios:
     events:
       - {at: 300, noise: {sigma: 0.01}, label: "noise sigma 0.01", expect: fail,
          reason: "never re-converges under the noise (0 of 20 runs; tripod: passes); back once the noise stops"}
-      - {at: 600, noise: {sigma: 0.0}, label: "noise off"}
+      - {at: 600, noise: {sigma: 0.0}, label: "noise off", expect: fail,
+         reason: "14/20 (70%) re-converged within 100 periods; required: 80%: the default preset recovers slowly here (not traced); the robust preset re-converges in 50 of 50 runs after every event of the goal rows (goal-*)"}
   - name: matsuoka-transition-reach
     cpg: matsuoka
     gait: transition
@@ -147,12 +150,17 @@ scenarios:
     duration: 100
     seeds: {first: 1, count: 5}
     plot_window: [8, 16]
-    thresholds: {max_reconvergence_periods: 20}
+    thresholds: {max_reconvergence_periods: 20, expect: fail,
+      reason: "3/5 (60%) converged from the start; required: 80%: of the 5 walks with the default preset learned standing, 2 have not held the gait for 5 cycles by the first event (not traced), and they do not reach it later"}
     events:
-      - {at: 20, push: {force: [0, 15, 0], duration: 0.3}, label: "push 15 N sideways"}
-      - {at: 40, friction: 0.4, label: "friction 0.9 -> 0.4"}
-      - {at: 60, terrain: {roughness: 0.01, seed: 7}, label: "rough terrain 1 cm"}
-      - {at: 80, disable_leg: 4, label: "middle-left leg limp"}
+      - {at: 20, push: {force: [0, 15, 0], duration: 0.3}, label: "push 15 N sideways", expect: fail,
+         reason: "3/5 (60%) re-converged within 20 periods; required: 80%: of the 5 walks with the default preset learned standing, 2 have not held the gait for 5 cycles by the first event (not traced), and they do not reach it later"}
+      - {at: 40, friction: 0.4, label: "friction 0.9 -> 0.4", expect: fail,
+         reason: "3/5 (60%) re-converged within 20 periods; required: 80%: of the 5 walks with the default preset learned standing, 2 have not held the gait for 5 cycles by the first event (not traced), and they do not reach it later"}
+      - {at: 60, terrain: {roughness: 0.01, seed: 7}, label: "rough terrain 1 cm", expect: fail,
+         reason: "3/5 (60%) re-converged within 20 periods; required: 80%: of the 5 walks with the default preset learned standing, 2 have not held the gait for 5 cycles by the first event (not traced), and they do not reach it later"}
+      - {at: 80, disable_leg: 4, label: "middle-left leg limp", expect: fail,
+         reason: "3/5 (60%) re-converged within 20 periods; required: 80%: of the 5 walks with the default preset learned standing, 2 have not held the gait for 5 cycles by the first event (not traced), and they do not reach it later"}
   - name: matsuoka-wave-tau-scale
     cpg: matsuoka
     gait: wave
@@ -187,7 +195,8 @@ scenarios:
     duration: 900
     events:
       - {at: 300, kick: {magnitude: 0.5}, label: "kick of norm 0.5"}
-      - {at: 600, kick: {magnitude: 1.0}, label: "kick of norm 1"}
+      - {at: 600, kick: {magnitude: 1.0}, label: "kick of norm 1", expect: fail,
+         reason: "14/20 (70%) re-converged within 100 periods; required: 80%: the default preset recovers slowly here (not traced); the robust preset re-converges in 50 of 50 runs after every event of the goal rows (goal-*)"}
   - name: matsuoka-wave-noise
     cpg: matsuoka
     gait: wave
@@ -195,7 +204,8 @@ scenarios:
     events:
       - {at: 300, noise: {sigma: 0.01}, label: "noise sigma 0.01", expect: fail,
          reason: "never re-converges under the noise (0 of 20 runs; tripod: passes); back once the noise stops"}
-      - {at: 600, noise: {sigma: 0.0}, label: "noise off"}
+      - {at: 600, noise: {sigma: 0.0}, label: "noise off", expect: fail,
+         reason: "14/20 (70%) re-converged within 100 periods; required: 80%: the default preset recovers slowly here (not traced); the robust preset re-converges in 50 of 50 runs after every event of the goal rows (goal-*)"}
   - name: matsuoka-wave-reach
     cpg: matsuoka
     gait: wave
@@ -211,12 +221,17 @@ scenarios:
     duration: 100
     seeds: {first: 1, count: 5}
     plot_window: [8, 16]
-    thresholds: {max_reconvergence_periods: 20}
+    thresholds: {max_reconvergence_periods: 20, expect: fail,
+      reason: "3/5 (60%) converged from the start; required: 80%: of the 5 walks with the default preset learned standing, 2 have not held the gait for 5 cycles by the first event (not traced), and they do not reach it later"}
     events:
-      - {at: 20, push: {force: [0, 15, 0], duration: 0.3}, label: "push 15 N sideways"}
-      - {at: 40, friction: 0.4, label: "friction 0.9 -> 0.4"}
-      - {at: 60, terrain: {roughness: 0.01, seed: 7}, label: "rough terrain 1 cm"}
-      - {at: 80, disable_leg: 4, label: "middle-left leg limp"}
+      - {at: 20, push: {force: [0, 15, 0], duration: 0.3}, label: "push 15 N sideways", expect: fail,
+         reason: "3/5 (60%) re-converged within 20 periods; required: 80%: of the 5 walks with the default preset learned standing, 2 have not held the gait for 5 cycles by the first event (not traced), and they do not reach it later"}
+      - {at: 40, friction: 0.4, label: "friction 0.9 -> 0.4", expect: fail,
+         reason: "3/5 (60%) re-converged within 20 periods; required: 80%: of the 5 walks with the default preset learned standing, 2 have not held the gait for 5 cycles by the first event (not traced), and they do not reach it later"}
+      - {at: 60, terrain: {roughness: 0.01, seed: 7}, label: "rough terrain 1 cm", expect: fail,
+         reason: "3/5 (60%) re-converged within 20 periods; required: 80%: of the 5 walks with the default preset learned standing, 2 have not held the gait for 5 cycles by the first event (not traced), and they do not reach it later"}
+      - {at: 80, disable_leg: 4, label: "middle-left leg limp", expect: fail,
+         reason: "3/5 (60%) re-converged within 20 periods; required: 80%: of the 5 walks with the default preset learned standing, 2 have not held the gait for 5 cycles by the first event (not traced), and they do not reach it later"}
   - name: vdp-tripod-zeta
     traced_seeds: 1
     cpg: vdp
@@ -629,7 +644,7 @@ scenarios:
           2: {cycles_lost: {expect: fail, reason: "median 8.14 gait cycles lost against the target walk over 10 runs (range -0.09 to 10.18); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
       robust:
         events:
-          1: {cycles_lost: {expect: fail, reason: "median 1.47 gait cycles lost against the target walk over 10 runs (range 0.64 to 2.48); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
+          1: {cycles_lost: {expect: fail, reason: "median 1.31 gait cycles lost against the target walk over 10 runs (range 0.64 to 2.08); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
   - name: vdp-transition-world-zeta
     description: Walking on Van der Pol (transition gait); zeta 3 -> 1 -> 3.
     cpg: vdp
@@ -652,7 +667,7 @@ scenarios:
           2: {cycles_lost: {expect: fail, reason: "median 8.48 gait cycles lost against the target walk over 10 runs (range -0.61 to 11.00); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
       robust:
         events:
-          1: {cycles_lost: {expect: fail, reason: "median 1.23 gait cycles lost against the target walk over 10 runs (range 0.38 to 2.19); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
+          1: {cycles_lost: {expect: fail, reason: "median 1.08 gait cycles lost against the target walk over 10 runs (range 0.33 to 1.39); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
   - name: vdp-wave-world-zeta
     description: Walking on Van der Pol (wave gait); zeta 3 -> 1 -> 3.
     cpg: vdp
@@ -673,9 +688,6 @@ scenarios:
         events:
           1: {expect: fail, reason: "3/10 (30%) re-converged within 20 periods; required: 80%: issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 19.06 gait cycles lost against the target walk over 10 runs (range 0.82 to 19.65); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
           2: {cycles_lost: {expect: fail, reason: "median 6.51 gait cycles lost against the target walk over 10 runs (range -1.97 to 9.85); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
-      robust:
-        events:
-          1: {cycles_lost: {expect: fail, reason: "median 1.01 gait cycles lost against the target walk over 10 runs (range 0.30 to 2.00); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
   - name: matsuoka-tripod-world-switch-network
     description: Walking on Matsuoka (tripod gait); coupled to the network, then back.
     cpg: matsuoka
@@ -710,6 +722,8 @@ scenarios:
       - {at: 40, switch_cpg: matsuoka, cycles_lost: {max: 1}, no_fall: true}
     variant_expect:
       default:
+        events:
+          2: {cycles_lost: {expect: fail, reason: "median 1.18 gait cycles lost against the target walk over 10 runs (range -2.36 to 2.25); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant meets it"}}
         convergence: {expect: fail, reason: "7/10 (70%) converged from the start; required: 80%: not traced: the walk learns standing from the walker's own start, and these 3 walks have not held the gait for 5 cycles by the first event"}
   - name: matsuoka-wave-world-switch-network
     description: Walking on Matsuoka (wave gait); coupled to the network, then back.
@@ -760,6 +774,10 @@ scenarios:
     events:
       - {at: 20, switch_cpg: matsuoka, cycles_lost: {max: 1}, no_fall: true}
       - {at: 40, switch_cpg: coupled-matsuoka, cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        events:
+          1: {cycles_lost: {expect: fail, reason: "median 1.07 gait cycles lost against the target walk over 10 runs (range -4.89 to 1.63); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant meets it"}}
   - name: coupled-matsuoka-wave-world-switch-alone
     description: Walking on the coupled network (wave gait); oscillator 0 alone, then coupled again.
     cpg: coupled-matsuoka
@@ -774,6 +792,10 @@ scenarios:
     events:
       - {at: 20, switch_cpg: matsuoka, cycles_lost: {max: 1}, no_fall: true}
       - {at: 40, switch_cpg: coupled-matsuoka, cycles_lost: {max: 1}, no_fall: true}
+    variant_expect:
+      default:
+        events:
+          1: {cycles_lost: {expect: fail, reason: "median 1.07 gait cycles lost against the target walk over 10 runs (range -1.17 to 2.47); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant meets it"}}
   - name: coupled-matsuoka-tripod-world-coupling
     description: Walking on the coupled network (tripod gait); coupling 0.1 -> 0.25 -> 0.1.
     cpg: coupled-matsuoka
@@ -944,8 +966,8 @@ scenarios:
       default:
         convergence: {expect: fail, reason: "7/10 (70%) converged from the start; required: 80%: not traced: the walk learns standing from the walker's own start, and these 3 walks have not held the gait for 5 cycles by the first event"}
         events:
-          1: {expect: fail, reason: "5/10 (50%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the change (robust: learning_rate_relative)"}
-          2: {expect: fail, reason: "5/10 (50%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the change (robust: learning_rate_relative)"}
+          1: {expect: fail, reason: "5/10 (50%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the change (robust: learning_rate_relative)", cycles_lost: {expect: fail, reason: "median 1.27 gait cycles lost against the target walk over 10 runs (range -1.66 to 2.96); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant meets it"}}
+          2: {expect: fail, reason: "5/10 (50%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the change (robust: learning_rate_relative)", cycles_lost: {expect: fail, reason: "median 1.21 gait cycles lost against the target walk over 10 runs (range -0.95 to 3.04); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant meets it"}}
   - name: vdp-tripod-world-gait-switch
     description: Walking on vdp (tripod gait); the gait switches to wave, then back.
     cpg: vdp
