@@ -287,7 +287,8 @@ void BulletLinkFrames(const btMultiBody& body, std::vector<Eigen::Isometry3d>& f
   frames[0].translation() = ToEigen(body.getBasePos());
   for (int i = 0; i < body.getNumLinks(); ++i) {
     const btMultibodyLink& link = body.getLink(i);
-    const auto k = static_cast<std::size_t>(i) + 1, p = static_cast<std::size_t>(link.m_parent + 1);
+    const int parent_frame = link.m_parent + 1;  // m_parent is -1 for the base, frame 0
+    const auto k = static_cast<std::size_t>(i) + 1, p = static_cast<std::size_t>(parent_frame);
     frames[k].linear() = frames[p].linear() * ToEigenMatrix(link.m_cachedRotParentToThis).transpose();
     frames[k].translation() = frames[p].translation() + frames[k].linear() * ToEigen(link.m_cachedRVector);
   }
@@ -295,7 +296,8 @@ void BulletLinkFrames(const btMultiBody& body, std::vector<Eigen::Isometry3d>& f
 
 Eigen::Isometry3d LinkPose(const MultiBodyRobot& robot, const std::vector<Eigen::Isometry3d>& frames, int k) {
   const auto ku = static_cast<std::size_t>(k);
-  return frames[static_cast<std::size_t>(robot.bullet_link[ku] + 1)] * robot.link_to_urdf[ku];
+  const int frame = robot.bullet_link[ku] + 1;  // -1 for the base, frame 0
+  return frames[static_cast<std::size_t>(frame)] * robot.link_to_urdf[ku];
 }
 
 }  // namespace gaitgen::world
