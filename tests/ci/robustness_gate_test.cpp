@@ -14,6 +14,7 @@
 
 #include "gaitgen/io/json.hpp"
 #include "spawn.hpp"
+#include "test_files.hpp"
 
 namespace {
 
@@ -24,12 +25,7 @@ struct Result {
   std::string output;
 };
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+using gaitgen::testing::ReadText;
 
 class RobustnessGate : public ::testing::Test {
  protected:

@@ -13,25 +13,16 @@
 #include <vector>
 
 #include "spawn.hpp"
+#include "test_files.hpp"
 
 namespace gaitgen::testing {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path Fresh(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gaitgen-review-" + std::to_string(::getpid()) + "-" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path Fresh(const std::string& name) { return FreshTestDir("review", name); }
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+std::string Read(const fs::path& p) { return ReadText(p); }
 
 bool Mentions(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 

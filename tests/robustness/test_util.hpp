@@ -14,10 +14,14 @@
 #include "gaitgen/io/json.hpp"
 #include "headless_chromium.hpp"
 #include "spawn.hpp"
+#include "test_files.hpp"
 
 namespace gaitgen::robustness::testing {
 
 namespace fs = std::filesystem;
+
+using gaitgen::testing::ReadText;
+using gaitgen::testing::WriteText;
 
 /// A fresh, empty folder for one test.
 inline fs::path FreshDir(const std::string& name) {
@@ -25,18 +29,6 @@ inline fs::path FreshDir(const std::string& name) {
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
-}
-
-inline void WriteText(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
-
-inline std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
 }
 
 inline io::Json ReadJson(const fs::path& p) { return io::Json::parse(ReadText(p)); }

@@ -264,17 +264,13 @@ Eigen::Isometry3d LinkPose(const MultiBodyRobot& robot, int k) {
   return ToEigen(t) * robot.link_to_urdf[static_cast<std::size_t>(k)];
 }
 
-namespace {
-
-Eigen::Matrix3d ToEigenMatrix(const btQuaternion& q) {
+Eigen::Matrix3d ToEigen(const btQuaternion& q) {
   const btMatrix3x3 m(q);
   Eigen::Matrix3d r;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) r(i, j) = double(m[i][j]);
   return r;
 }
-
-}  // namespace
 
 void BulletLinkFrames(const btMultiBody& body, std::vector<Eigen::Isometry3d>& frames) {
   if (frames.size() != static_cast<std::size_t>(body.getNumLinks()) + 1)
@@ -283,13 +279,13 @@ void BulletLinkFrames(const btMultiBody& body, std::vector<Eigen::Isometry3d>& f
   // The base's frame from its pose; each link's rotation is its parent's times the inverse of
   // the cached parent-to-link rotation, its origin (centre of mass) the parent's plus the cached
   // offset, which Bullet keeps in the link's own frame. Parents come before children.
-  frames[0].linear() = ToEigenMatrix(body.getWorldToBaseRot()).transpose();
+  frames[0].linear() = ToEigen(body.getWorldToBaseRot()).transpose();
   frames[0].translation() = ToEigen(body.getBasePos());
   for (int i = 0; i < body.getNumLinks(); ++i) {
     const btMultibodyLink& link = body.getLink(i);
     const int parent_frame = link.m_parent + 1;  // m_parent is -1 for the base, frame 0
     const auto k = static_cast<std::size_t>(i) + 1, p = static_cast<std::size_t>(parent_frame);
-    frames[k].linear() = frames[p].linear() * ToEigenMatrix(link.m_cachedRotParentToThis).transpose();
+    frames[k].linear() = frames[p].linear() * ToEigen(link.m_cachedRotParentToThis).transpose();
     frames[k].translation() = frames[p].translation() + frames[k].linear() * ToEigen(link.m_cachedRVector);
   }
 }

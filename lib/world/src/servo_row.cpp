@@ -5,21 +5,9 @@
 
 #include <algorithm>
 
+#include "gaitgen/world/multibody.hpp"
+
 namespace gaitgen::world {
-
-namespace {
-
-Eigen::Vector3d ToEigen3(const btVector3& v) { return {double(v.x()), double(v.y()), double(v.z())}; }
-
-Eigen::Matrix3d ToEigen3(const btQuaternion& q) {
-  const btMatrix3x3 m(q);
-  Eigen::Matrix3d r;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r(i, j) = double(m[i][j]);
-  return r;
-}
-
-}  // namespace
 
 // llt_ is sized in the initialiser list, not move-assigned: Eigen 3.4's LLT leaves its `m_info`
 // unset until the first compute, and a move copies that unset value (UBSan: an invalid enum load).
@@ -78,7 +66,7 @@ void JointResponse::BuildByGroups() {
   for (int k = 0; k <= b.getNumLinks(); ++k) {
     const auto ku = static_cast<std::size_t>(k);
     const double m = k == 0 ? double(b.getBaseMass()) : double(b.getLinkMass(k - 1));
-    const Eigen::Vector3d local = ToEigen3(k == 0 ? b.getBaseInertia() : b.getLinkInertia(k - 1));
+    const Eigen::Vector3d local = ToEigen(k == 0 ? b.getBaseInertia() : b.getLinkInertia(k - 1));
     const Eigen::Matrix3d inertia = rotation_[ku].transpose() * local.asDiagonal() * rotation_[ku];
     // The body's Jacobian J (angular and centre-of-mass velocity per base velocity entry and per
     // joint speed of its group) is sparse and structured, so its blocks of M = Σ Jᵀ diag(I, m) J
@@ -146,17 +134,17 @@ void JointResponse::Frames() {
   const btMultiBody& b = body_;
   // Frames: the base's from its pose, each link's from its parent's and the rotation and offset
   // Bullet cached for this step (parents come before children).
-  rotation_[0] = ToEigen3(b.getWorldToBaseRot());
-  com_[0] = ToEigen3(b.getBasePos());
+  rotation_[0] = ToEigen(b.getWorldToBaseRot());
+  com_[0] = ToEigen(b.getBasePos());
   for (int i = 0; i < b.getNumLinks(); ++i) {
     const btMultibodyLink& l = b.getLink(i);
     const auto k = static_cast<std::size_t>(i) + 1, p = static_cast<std::size_t>(l.m_parent) + 1;
-    rotation_[k] = ToEigen3(l.m_cachedRotParentToThis) * rotation_[p];
+    rotation_[k] = ToEigen(l.m_cachedRotParentToThis) * rotation_[p];
     const Eigen::Matrix3d to_world = rotation_[k].transpose();
-    com_[k] = com_[p] + to_world * ToEigen3(l.m_cachedRVector);
+    com_[k] = com_[p] + to_world * ToEigen(l.m_cachedRVector);
     if (l.m_dofCount == 1) {
-      axis_[k] = to_world * ToEigen3(l.getAxisTop(0));
-      bottom_[k] = to_world * ToEigen3(l.getAxisBottom(0));
+      axis_[k] = to_world * ToEigen(l.getAxisTop(0));
+      bottom_[k] = to_world * ToEigen(l.getAxisBottom(0));
     }
   }
 }
@@ -169,7 +157,7 @@ void JointResponse::BuildDense() {
   for (int k = 0; k <= b.getNumLinks(); ++k) {
     const auto ku = static_cast<std::size_t>(k);
     const double m = k == 0 ? double(b.getBaseMass()) : double(b.getLinkMass(k - 1));
-    const Eigen::Vector3d local = ToEigen3(k == 0 ? b.getBaseInertia() : b.getLinkInertia(k - 1));
+    const Eigen::Vector3d local = ToEigen(k == 0 ? b.getBaseInertia() : b.getLinkInertia(k - 1));
     const Eigen::Matrix3d inertia = rotation_[ku].transpose() * local.asDiagonal() * rotation_[ku];
     columns_.clear();
     const Eigen::Vector3d r = com_[ku] - com_[0];
@@ -219,7 +207,7 @@ void JointResponse::Respond(const btScalar* jacobian, btScalar* response) {
 
 void JointResponse::ContactJacobian(int link, const btVector3& point, const btVector3& direction, btScalar* jacobian) {
   if (!valid_) Build();
-  const Eigen::Vector3d p = ToEigen3(point), n = ToEigen3(direction);
+  const Eigen::Vector3d p = ToEigen(point), n = ToEigen(direction);
   std::fill(jacobian, jacobian + n_, btScalar(0));
   // The base: n · (v + ω × (p − c)) = ω · ((p − c) × n) + v · n.
   const Eigen::Vector3d moment = (p - com_[0]).cross(n);

@@ -84,5 +84,7 @@ inline btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(btScalar(v.x(
 inline Eigen::Vector3d ToEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 btTransform ToBt(const Eigen::Isometry3d& t);
 Eigen::Isometry3d ToEigen(const btTransform& t);
+/// The rotation matrix of a unit quaternion.
+Eigen::Matrix3d ToEigen(const btQuaternion& q);
 
 }  // namespace gaitgen::world
