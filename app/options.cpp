@@ -21,6 +21,13 @@ Gait ParseGaitFlag(const std::string& value, const std::string& flag) {
   throw UsageError(fmt::format("{} '{}': expected one of tripod, transition, wave", flag, value));
 }
 
+std::string GaitNamesFor(int n_legs) {
+  std::string names;
+  for (Gait g : {Gait::kTripod, Gait::kTransition, Gait::kTrot, Gait::kWalk, Gait::kWave})
+    if (NamedDutyFactor(g, n_legs)) names += fmt::format("{}{}", names.empty() ? "" : ", ", GaitName(g));
+  return names;
+}
+
 OrderingForm ParseOrderingFlag(const std::string& value, const std::string& flag) {
   if (auto f = ParseOrdering(value)) return *f;
   throw UsageError(fmt::format("{} '{}': expected one of paper, wrapped, sine", flag, value));
@@ -143,9 +150,7 @@ GaitPattern ParseGaitPatternFlags(int n_legs, const std::optional<std::string>& 
     intact = MakeGaitPattern(n_legs, *duty);
   } else {
     const std::string name = gait.value_or(n_legs == 6 ? "tripod" : n_legs == 4 ? "trot" : "");
-    std::string names;
-    for (Gait g : {Gait::kTripod, Gait::kTransition, Gait::kTrot, Gait::kWalk, Gait::kWave})
-      if (NamedDutyFactor(g, n_legs)) names += fmt::format("{}{}", names.empty() ? "" : ", ", GaitName(g));
+    const std::string names = GaitNamesFor(n_legs);
     if (name.empty()) intact = MakeGaitPattern(n_legs, 0.5);
     else {
       const auto parsed = ParseGait(name);

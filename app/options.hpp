@@ -16,6 +16,8 @@ namespace gaitgen::app {
 
 CpgKind ParseCpgFlag(const std::string& value, const std::string& flag = "--cpg");
 Gait ParseGaitFlag(const std::string& value, const std::string& flag = "--gait");
+/// "tripod, transition, wave": the named gaits `n_legs` legs have, for messages.
+std::string GaitNamesFor(int n_legs);
 OrderingForm ParseOrderingFlag(const std::string& value, const std::string& flag = "--ordering");
 Preset ParsePresetFlag(const std::string& value, const std::string& flag = "--preset");
 

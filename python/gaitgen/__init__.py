@@ -107,6 +107,13 @@ def _count(value, flag):
     return value
 
 
+def _legs_lost_text(legs_lost):
+    """``legs_lost`` as ``--legs-lost`` takes it: "I,J" as given, or a list of indices joined."""
+    if legs_lost is None or isinstance(legs_lost, str):
+        return legs_lost
+    return ",".join(str(i) for i in legs_lost)
+
+
 def learn(cpg="matsuoka", gait=None, iterations=20000, seed=1, preset="default", *, ordering=None, zeta=None,
           a0=None, dt=0.01, random_cpg_state=0.0, legs=6, duty=None, legs_lost=None, **parameters):
     """Runs one learning run and returns the document ``gaitgen learn --json`` writes, as a dict.
@@ -124,42 +131,51 @@ def learn(cpg="matsuoka", gait=None, iterations=20000, seed=1, preset="default",
     ``s``, ``pulses``), ``metrics`` and ``wall_time_s``; a diverged run is reported in
     ``diverged``, not raised. Raises ValueError for bad input, with the CLI's message.
     """
-    if legs_lost is not None and not isinstance(legs_lost, str):
-        legs_lost = ",".join(str(i) for i in legs_lost)
     text = _gaitgen.learn(str(cpg), None if gait is None else str(gait), _count(iterations, "--iterations"),
                           _seed_text(seed), str(preset), ordering, _optional_float(zeta, "--zeta"),
                           _optional_float(a0, "--a0"), _optional_float(dt, "--dt"),
                           _optional_float(random_cpg_state, "--random-cpg-state"), _parameter_list(parameters),
-                          _count(legs, "--legs"), _optional_float(duty, "--duty"), legs_lost)
+                          _count(legs, "--legs"), _optional_float(duty, "--duty"), _legs_lost_text(legs_lost))
     return _json.loads(text)
 
 
 class Controller:
     """A CPG-RBF controller stepping in C++.
 
-    ``Controller(cpg, gait, seed=1, preset="default", ordering=None, zeta=None, a0=None, dt=0.01,
-    **parameters)`` takes the arguments of :func:`learn` (but no iteration count): it is the
-    controller ``gaitgen learn`` makes, before its first step. ``step(n)`` advances it.
+    ``Controller(cpg, gait=None, seed=1, preset="default", ordering=None, zeta=None, a0=None, dt=0.01,
+    random_cpg_state=0.0, legs=6, duty=None, legs_lost=None, **parameters)`` takes the arguments of
+    :func:`learn` (but no iteration count): it is the controller ``gaitgen learn`` makes, before its
+    first step, so ``Controller(..., random_cpg_state=0.5)`` is the suite's random start of that
+    seed. ``gait=None`` is the leg count's default (tripod for six legs, trot for four, β = 1/2
+    otherwise). ``step(n)`` advances it. Every per-leg array has ``legs`` entries.
     """
 
-    def __init__(self, cpg="matsuoka", gait="tripod", *, seed=1, preset="default", ordering=None, zeta=None, a0=None,
-                 dt=0.01, **parameters):
+    def __init__(self, cpg="matsuoka", gait=None, *, seed=1, preset="default", ordering=None, zeta=None, a0=None,
+                 dt=0.01, random_cpg_state=0.0, legs=6, duty=None, legs_lost=None, **parameters):
         _need_numpy("Controller")
-        self._c = _gaitgen.Controller(str(cpg), str(gait), _seed_text(seed), str(preset), ordering,
-                                      _optional_float(zeta, "--zeta"), _optional_float(a0, "--a0"),
-                                      _optional_float(dt, "--dt"), _parameter_list(parameters))
+        self._c = _gaitgen.Controller(str(cpg), None if gait is None else str(gait), _seed_text(seed), str(preset),
+                                      ordering, _optional_float(zeta, "--zeta"), _optional_float(a0, "--a0"),
+                                      _optional_float(dt, "--dt"), _parameter_list(parameters),
+                                      _count(legs, "--legs"), _optional_float(duty, "--duty"),
+                                      _legs_lost_text(legs_lost),
+                                      _optional_float(random_cpg_state, "--random-cpg-state"))
+
+    @property
+    def legs(self):
+        """The number of legs the controller drives (the length of every per-leg array)."""
+        return self._c.legs
 
     def step(self, n=1):
         """Runs ``n`` steps in C++ and returns ``(outputs, triggers)``: NumPy arrays of shape
-        ``(n, 6)``, the leg outputs φ(y; w_i) (float64, in (0, 1]) and the lift-off triggers (bool;
+        ``(n, legs)``, the leg outputs φ(y; w_i) (float64, in (0, 1]) and the lift-off triggers (bool;
         a trigger marks the output peak of the step before) after each step."""
         return self._c.step(_count(n, "step n"))
 
     def record(self, n, every=1):
         """Runs ``n`` steps and returns a dict of NumPy arrays, one row every ``every`` steps:
         ``step``, ``a``, ``s``, ``epsilon``, ``p_sig``, ``phase_estimate``, ``pulse`` (n_rows,),
-        ``phases``, ``outputs``, ``triggers`` (n_rows, 6; triggers merged since the last row),
-        ``y``, ``pivot`` (n_rows, D) and ``centers`` (n_rows, 6, D)."""
+        ``phases``, ``outputs``, ``triggers`` (n_rows, legs; triggers merged since the last row),
+        ``y``, ``pivot`` (n_rows, D) and ``centers`` (n_rows, legs, D)."""
         return self._c.record(_count(n, "record n"), _count(every, "record every"))
 
     def snapshot(self):
@@ -173,12 +189,12 @@ class Controller:
 
     @property
     def phases(self):
-        """The lift-off phases φ_i (eq. 3), rad in [0, 2π), shape (6,)."""
+        """The lift-off phases φ_i (eq. 3), rad in [0, 2π), shape (legs,)."""
         return self._c.snapshot()["phases"]
 
     @property
     def centers(self):
-        """The leg RBF centres w_i (eq. 1), shape (6, D), state units."""
+        """The leg RBF centres w_i (eq. 1), shape (legs, D), state units."""
         return self._c.snapshot()["centers"]
 
     @property
@@ -242,7 +258,8 @@ class Controller:
         self._c.switch_cpg(str(cpg))
 
     def set_gait(self, gait):
-        """Replaces the gait pattern; the phases re-order from where they are."""
+        """Replaces the gait pattern with a named gait of the controller's leg count (keeping its
+        lost legs); the phases re-order from where they are."""
         self._c.set_gait(str(gait))
 
     def kick(self, delta):

@@ -82,19 +82,18 @@ ControllerSpec MakeSpec(const std::string& cpg, const std::string& gait, const s
   return s;
 }
 
-/// gaitgen learn --json, as a JSON string (the Python side parses it into a dict).
-std::string Learn(const std::string& cpg, const std::optional<std::string>& gait, long iterations, const std::string& seed,
-                  const std::string& preset, const std::optional<std::string>& ordering, std::optional<double> zeta,
-                  std::optional<double> a0, double dt, double random_cpg_state,
-                  const std::vector<std::pair<std::string, std::string>>& parameters, long legs, std::optional<double> duty,
-                  const std::optional<std::string>& legs_lost) {
+/// MakeSpec with `gaitgen learn`'s pattern flags (`--legs N --gait NAME | --duty β --legs-lost
+/// I,J`): six legs, a named gait (default tripod) and no lost legs are MakeSpec's; otherwise the
+/// pattern, then the same overrides (ordering, ζ, a0) on its configuration.
+ControllerSpec MakeSpec(const std::string& cpg, const std::optional<std::string>& gait, const std::string& seed,
+                        const std::string& preset, const std::optional<std::string>& ordering, std::optional<double> zeta,
+                        std::optional<double> a0, long legs, std::optional<double> duty,
+                        const std::optional<std::string>& legs_lost) {
   if (legs < 4 || legs > kMaxLegs)
     throw UsageError(fmt::format("--legs {}: expected an even number of legs from 4 to {}", legs, kMaxLegs));
   const bool pattern_flags = legs != kLegs || duty || legs_lost;
   ControllerSpec spec = MakeSpec(cpg, pattern_flags ? "tripod" : gait.value_or("tripod"), seed, preset, ordering, zeta, a0);
   if (pattern_flags) {
-    // As `gaitgen learn --legs N --gait NAME | --duty β --legs-lost I,J`: the pattern, then the
-    // same overrides (ordering, ζ, a0) on its configuration.
     const GaitPattern pattern = app::ParseGaitPatternFlags(static_cast<int>(legs), gait, duty, legs_lost);
     const OrderingForm form = spec.config.learner.ordering.form;
     const double zeta_value = spec.config.vdp.zeta, a_value = spec.config.init.a;
@@ -103,14 +102,29 @@ std::string Learn(const std::string& cpg, const std::optional<std::string>& gait
     spec.config.vdp.zeta = zeta_value;
     spec.config.init.a = a_value;
   }
+  return spec;
+}
+
+/// `--random-cpg-state`: a finite half width >= 0.
+void CheckRandomCpgState(double half_width) {
+  if (!(half_width >= 0.0) || !std::isfinite(half_width))
+    throw UsageError(fmt::format("--random-cpg-state {}: expected a finite number >= 0", half_width));
+}
+
+/// gaitgen learn --json, as a JSON string (the Python side parses it into a dict).
+std::string Learn(const std::string& cpg, const std::optional<std::string>& gait, long iterations, const std::string& seed,
+                  const std::string& preset, const std::optional<std::string>& ordering, std::optional<double> zeta,
+                  std::optional<double> a0, double dt, double random_cpg_state,
+                  const std::vector<std::pair<std::string, std::string>>& parameters, long legs, std::optional<double> duty,
+                  const std::optional<std::string>& legs_lost) {
+  ControllerSpec spec = MakeSpec(cpg, gait, seed, preset, ordering, zeta, a0, legs, duty, legs_lost);
   CheckPositiveCount(iterations, "--iterations");
   if (iterations > 2147483647L) throw UsageError(fmt::format("--iterations {}: expected at most 2147483647", iterations));
   if (!(dt >= 1e-4 && dt <= 1.0)) throw UsageError(fmt::format("--dt {}: expected a number in [0.0001, 1]", dt));
   // Into the configuration, as `gaitgen learn` does: the document's `config` records them.
   app::ApplySetFlags(spec.config, spec.kind, SetStrings(parameters));
   AnyController c = MakeController(spec.kind, spec.config, spec.seed);
-  if (!(random_cpg_state >= 0.0) || !std::isfinite(random_cpg_state))
-    throw UsageError(fmt::format("--random-cpg-state {}: expected a finite number >= 0", random_cpg_state));
+  CheckRandomCpgState(random_cpg_state);
   RandomizeCpgState(c, random_cpg_state, spec.seed);
   io::LearningRun run;
   {
@@ -122,9 +136,10 @@ std::string Learn(const std::string& cpg, const std::optional<std::string>& gait
       .dump();
 }
 
-py::array_t<double> LegsArray(const LegVector& v) {
-  py::array_t<double> a(kLegs);
-  for (int i = 0; i < kLegs; ++i) a.mutable_at(i) = v[i];
+/// The first `n_legs` entries of a per-leg vector.
+py::array_t<double> LegsArray(const LegVector& v, int n_legs) {
+  py::array_t<double> a(n_legs);
+  for (int i = 0; i < n_legs; ++i) a.mutable_at(i) = v[i];
   return a;
 }
 
@@ -137,20 +152,28 @@ py::array_t<double> StateArray(const CpgVector& v, int dim) {
 /// The controller as Python sees it: an AnyController plus its dt and the names it was made from.
 class PyController {
  public:
-  PyController(const std::string& cpg, const std::string& gait, const std::string& seed, const std::string& preset,
+  /// The controller `gaitgen learn` makes from the same flags, before its first step (the
+  /// parameters applied, then the CPG state drawn as --random-cpg-state does).
+  PyController(const std::string& cpg, const std::optional<std::string>& gait, const std::string& seed, const std::string& preset,
                const std::optional<std::string>& ordering, std::optional<double> zeta, std::optional<double> a0, double dt,
-               const std::vector<std::pair<std::string, std::string>>& parameters)
-      : spec_(MakeSpec(cpg, gait, seed, preset, ordering, zeta, a0)), c_(MakeController(spec_.kind, spec_.config, spec_.seed)) {
+               const std::vector<std::pair<std::string, std::string>>& parameters, long legs, std::optional<double> duty,
+               const std::optional<std::string>& legs_lost, double random_cpg_state)
+      : spec_(MakeSpec(cpg, gait, seed, preset, ordering, zeta, a0, legs, duty, legs_lost)),
+        c_(MakeController(spec_.kind, spec_.config, spec_.seed)) {
     CheckPositiveFinite(dt, "--dt");
+    CheckRandomCpgState(random_cpg_state);
     dt_ = dt;
     app::ApplySetFlags(c_, SetStrings(parameters));
+    RandomizeCpgState(c_, random_cpg_state, spec_.seed);
+    n_legs_ = LegCountOf(c_);
   }
 
-  /// n steps; outputs (n, 6) float64 and triggers (n, 6) bool.
+  /// n steps; outputs (n, legs) float64 and triggers (n, legs) bool.
   py::tuple StepN(long n) {
     CheckPositiveCount(n, "step n");
-    py::array_t<double> outputs({n, static_cast<long>(kLegs)});
-    py::array_t<bool> triggers({n, static_cast<long>(kLegs)});
+    const int legs = n_legs_;
+    py::array_t<double> outputs({n, static_cast<long>(legs)});
+    py::array_t<bool> triggers({n, static_cast<long>(legs)});
     double* out = outputs.mutable_data();
     bool* trig = triggers.mutable_data();
     {
@@ -160,9 +183,9 @@ class PyController {
             for (long k = 0; k < n; ++k) {
               ctl.Step(dt_);
               const auto& l = ctl.state.learner;
-              for (int i = 0; i < kLegs; ++i) {
-                out[k * kLegs + i] = l.outputs[i];
-                trig[k * kLegs + i] = ((l.triggers >> i) & 1) != 0;
+              for (int i = 0; i < legs; ++i) {
+                out[k * legs + i] = l.outputs[i];
+                trig[k * legs + i] = ((l.triggers >> i) & 1) != 0;
               }
             }
           },
@@ -177,12 +200,13 @@ class PyController {
     CheckPositiveCount(every, "record every");
     const long rows = (n + every - 1) / every;
     const int d = DimensionOf(c_);
+    const int legs = n_legs_;
     py::array_t<double> step({rows}), a({rows}), s({rows}), eps({rows}), psig({rows}), phat({rows});
-    py::array_t<double> phases({rows, static_cast<long>(kLegs)}), outputs({rows, static_cast<long>(kLegs)});
-    py::array_t<bool> triggers({rows, static_cast<long>(kLegs)});
+    py::array_t<double> phases({rows, static_cast<long>(legs)}), outputs({rows, static_cast<long>(legs)});
+    py::array_t<bool> triggers({rows, static_cast<long>(legs)});
     py::array_t<bool> pulse({rows});
     py::array_t<double> y({rows, static_cast<long>(d)}), pivot({rows, static_cast<long>(d)});
-    py::array_t<double> centers({rows, static_cast<long>(kLegs), static_cast<long>(d)});
+    py::array_t<double> centers({rows, static_cast<long>(legs), static_cast<long>(d)});
     double *p_step = step.mutable_data(), *p_a = a.mutable_data(), *p_s = s.mutable_data(), *p_eps = eps.mutable_data();
     double *p_psig = psig.mutable_data(), *p_phat = phat.mutable_data(), *p_ph = phases.mutable_data(),
            *p_out = outputs.mutable_data();
@@ -204,11 +228,11 @@ class PyController {
         p_psig[r] = snap.pivot_activation;
         p_phat[r] = snap.phase_estimate;
         p_pulse[r] = snap.pulse;
-        for (int i = 0; i < kLegs; ++i) {
-          p_ph[r * kLegs + i] = snap.phases[i];
-          p_out[r * kLegs + i] = snap.outputs[i];
-          p_tr[r * kLegs + i] = ((pending >> i) & 1) != 0;
-          for (int j = 0; j < d; ++j) p_c[(r * kLegs + i) * d + j] = snap.centers(j, i);
+        for (int i = 0; i < legs; ++i) {
+          p_ph[r * legs + i] = snap.phases[i];
+          p_out[r * legs + i] = snap.outputs[i];
+          p_tr[r * legs + i] = ((pending >> i) & 1) != 0;
+          for (int j = 0; j < d; ++j) p_c[(r * legs + i) * d + j] = snap.centers(j, i);
         }
         for (int j = 0; j < d; ++j) {
           p_y[r * d + j] = snap.y[j];
@@ -256,7 +280,12 @@ class PyController {
                                    CpgName(to), CpgName(KindOf(c_))));
   }
 
-  void Gait(const std::string& gait) { SetGait(c_, app::ParseGaitFlag(gait)); }
+  /// A gait switch; the name must exist for the controller's leg count.
+  void Gait(const std::string& gait) {
+    const auto g = ParseGait(gait);
+    if (!g || !SetGait(c_, *g))
+      throw UsageError(fmt::format("set_gait '{}': expected one of {} for {} legs", gait, app::GaitNamesFor(n_legs_), n_legs_));
+  }
 
   void Kick(const std::vector<double>& delta) {
     const int d = DimensionOf(c_);
@@ -279,11 +308,13 @@ class PyController {
   ControllerSnapshot Snap() const { return Snapshot(c_); }
   std::string Kind() const { return std::string(CpgName(KindOf(c_))); }
   double dt() const { return dt_; }
+  int legs() const { return n_legs_; }
 
  private:
   ControllerSpec spec_;
   AnyController c_;
   double dt_ = 0.01;
+  int n_legs_ = kLegs;
 };
 
 /// The hexapod world as Python sees it.
@@ -376,7 +407,7 @@ class PyWalker {
     const ControllerSnapshot snap = Snapshot(walker_->controller());
     out["a"] = snap.a;
     out["phase_estimate"] = snap.phase_estimate;
-    out["outputs"] = LegsArray(snap.outputs);
+    out["outputs"] = LegsArray(snap.outputs, kLegs);
     out["diverged"] = walker_->diverged();
     return out;
   }
@@ -442,11 +473,12 @@ class PyWalker {
 };
 
 py::dict SnapshotDict(const ControllerSnapshot& s) {
-  py::array_t<double> centers({static_cast<long>(kLegs), static_cast<long>(s.dim)});
-  for (int i = 0; i < kLegs; ++i)
+  const int legs = s.n_legs;
+  py::array_t<double> centers({static_cast<long>(legs), static_cast<long>(s.dim)});
+  for (int i = 0; i < legs; ++i)
     for (int k = 0; k < s.dim; ++k) centers.mutable_at(i, k) = s.centers(k, i);
-  py::array_t<bool> triggers(kLegs);
-  for (int i = 0; i < kLegs; ++i) triggers.mutable_at(i) = ((s.triggers >> i) & 1) != 0;
+  py::array_t<bool> triggers(legs);
+  for (int i = 0; i < legs; ++i) triggers.mutable_at(i) = ((s.triggers >> i) & 1) != 0;
   py::dict d;
   d["kind"] = std::string(CpgName(s.kind));
   d["dim"] = s.dim;
@@ -461,9 +493,10 @@ py::dict SnapshotDict(const ControllerSnapshot& s) {
   d["phase_estimate"] = s.phase_estimate;
   d["pulses"] = s.pulses;
   d["pulse"] = s.pulse;
-  d["phases"] = LegsArray(s.phases);
-  d["targets"] = LegsArray(s.targets);
-  d["outputs"] = LegsArray(s.outputs);
+  d["legs"] = legs;
+  d["phases"] = LegsArray(s.phases, legs);
+  d["targets"] = LegsArray(s.targets, legs);
+  d["outputs"] = LegsArray(s.outputs, legs);
   d["triggers"] = triggers;
   return d;
 }
@@ -523,12 +556,14 @@ PYBIND11_MODULE(_gaitgen, m) {
         "Every registered parameter: range, unit, doc, the paper's value, each preset's value, the CPGs that have it.");
 
   py::class_<PyController>(m, "Controller", "A CPG-RBF controller (see gaitgen.Controller).")
-      .def(py::init<const std::string&, const std::string&, const std::string&, const std::string&,
+      .def(py::init<const std::string&, const std::optional<std::string>&, const std::string&, const std::string&,
                     const std::optional<std::string>&, std::optional<double>, std::optional<double>, double,
-                    const std::vector<std::pair<std::string, std::string>>&>(),
+                    const std::vector<std::pair<std::string, std::string>>&, long, std::optional<double>,
+                    const std::optional<std::string>&, double>(),
            py::arg("cpg"), py::arg("gait"), py::arg("seed"), py::arg("preset"), py::arg("ordering"), py::arg("zeta"),
-           py::arg("a0"), py::arg("dt"), py::arg("parameters"))
-      .def("step", &PyController::StepN, py::arg("n"), "n steps; (outputs, triggers), each of shape (n, 6).")
+           py::arg("a0"), py::arg("dt"), py::arg("parameters"), py::arg("legs") = kLegs, py::arg("duty") = std::nullopt,
+           py::arg("legs_lost") = std::nullopt, py::arg("random_cpg_state") = 0.0)
+      .def("step", &PyController::StepN, py::arg("n"), "n steps; (outputs, triggers), each of shape (n, legs).")
       .def("record", &PyController::Record, py::arg("n"), py::arg("every"), "n steps, recording every `every`th.")
       .def("set", &PyController::Set, py::arg("name"), py::arg("value"), "Sets a named parameter (value as text).")
       .def("get", &PyController::Get, py::arg("name"), "A named parameter's value.")
@@ -540,7 +575,8 @@ PYBIND11_MODULE(_gaitgen, m) {
       .def(
           "snapshot", [](const PyController& c) { return SnapshotDict(c.Snap()); }, "The learned state and last signals.")
       .def_property_readonly("kind", &PyController::Kind, "The CPG kind's name.")
-      .def_property_readonly("dt", &PyController::dt, "The Euler step, time units.");
+      .def_property_readonly("dt", &PyController::dt, "The Euler step, time units.")
+      .def_property_readonly("legs", &PyController::legs, "The number of legs the controller drives.");
 
   py::class_<PyWalker>(m, "Walker", "A walk of the simulated hexapod (see gaitgen.Walker).")
       .def(py::init<const std::string&, const std::string&, const std::string&, const std::string&,

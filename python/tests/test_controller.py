@@ -125,7 +125,7 @@ def test_evaluate_kick_and_gait():
     with pytest.raises(ValueError, match="kick"):
         c.kick([1.0])
     c.set_gait("wave")
-    with pytest.raises(ValueError, match="--gait 'x'"):
+    with pytest.raises(ValueError, match=r"set_gait 'x': expected one of tripod, transition, wave for 6 legs"):
         c.set_gait("x")
 
 
@@ -135,3 +135,48 @@ def test_bad_counts_raise():
         c.step(0)
     with pytest.raises(ValueError):
         c.step(-3)
+
+
+def test_a_four_legged_controller_is_the_one_learn_makes_with_the_same_flags(cli_json):
+    c = gaitgen.Controller("matsuoka", "trot", seed=3, legs=4)
+    assert c.legs == 4
+    outputs, triggers = c.step(3000)
+    assert outputs.shape == (3000, 4) and triggers.shape == (3000, 4)
+    assert c.phases.shape == (4,) and c.centers.shape == (4, 4)
+    doc = cli_json("learn", "--cpg", "matsuoka", "--legs", "4", "--gait", "trot", "--iterations", "3000", "--seed", "3")
+    assert c.phases.tolist() == doc["learned"]["phases"]
+    assert c.centers.tolist() == doc["learned"]["centers"]
+    assert c.a == doc["learned"]["a"]
+    # The leg count's default gait (trot for four legs), as `learn --legs 4` without --gait.
+    assert np.array_equal(gaitgen.Controller("matsuoka", seed=3, legs=4).step(3000)[0], outputs)
+
+
+def test_a_random_start_and_lost_legs_are_the_ones_learn_makes(cli_json):
+    c = gaitgen.Controller("vdp", "tripod", seed=7, random_cpg_state=0.5, legs_lost=[1])
+    c.step(2000)
+    doc = cli_json("learn", "--cpg", "vdp", "--gait", "tripod", "--iterations", "2000", "--seed", "7",
+                   "--random-cpg-state", "0.5", "--legs-lost", "1")
+    assert c.centers.tolist() == doc["learned"]["centers"]
+    assert c.pivot.tolist() == doc["learned"]["pivot"]
+    assert c.a == doc["learned"]["a"]
+    # Without random_cpg_state the same seed starts the CPG elsewhere, so the centres differ.
+    fixed = gaitgen.Controller("vdp", "tripod", seed=7, legs_lost="1")
+    fixed.step(2000)
+    assert fixed.centers.tolist() != doc["learned"]["centers"]
+    # A lost leg never lifts off; the others do.
+    _, triggers = c.step(4000)
+    assert not triggers[:, 1].any() and triggers[:, 0].any()
+
+
+def test_gait_names_and_leg_counts_are_checked_for_the_controllers_legs(cli):
+    with pytest.raises(ValueError, match=r"--legs 5: expected an even number of legs from 4 to 8"):
+        gaitgen.Controller("matsuoka", legs=5)
+    with pytest.raises(ValueError, match=r"--gait 'tripod': expected one of trot, walk, wave for 4 legs"):
+        gaitgen.Controller("matsuoka", "tripod", legs=4)
+    with pytest.raises(ValueError, match=r"--random-cpg-state -1"):
+        gaitgen.Controller("matsuoka", random_cpg_state=-1)
+    c = gaitgen.Controller("matsuoka", legs=4)
+    with pytest.raises(ValueError, match=r"set_gait 'tripod': expected one of trot, walk, wave for 4 legs"):
+        c.set_gait("tripod")
+    c.set_gait("walk")
+    assert c.legs == 4
