@@ -13,43 +13,17 @@
 #include "gaitgen/world/multibody.hpp"
 #include "gaitgen/world/robot_model.hpp"
 #include "gaitgen/world/walker.hpp"
+#include "limp_walk_trace.hpp"
 #include "servo_row.hpp"
 
 namespace gaitgen::world {
 namespace {
 
-/// Walking time of each comparison, s: several gait cycles, a limp leg and its recovery.
-constexpr double kSeconds = 6.0;
-/// When the limp leg goes limp and comes back, s of walking.
-constexpr double kLimpAt = 2.0, kRecoverAt = 4.0;
-
-/// Every traced value at full precision (the CSV trace rounds).
-class RawTrace : public TraceSink {
- public:
-  void Write(const TraceRow& row) override {
-    values.insert(values.end(), {row.t, row.body.position.x(), row.body.position.y(), row.body.position.z(), row.body.roll,
-                                 row.body.pitch, row.body.yaw, static_cast<double>(row.contacts)});
-    values.insert(values.end(), row.joints.begin(), row.joints.end());
-  }
-  std::vector<double> values;
-};
-
 std::vector<double> Trace(CpgKind cpg, Gait gait, bool one_sided, WalkMeasures& measures) {
   WalkConfig c = MakeWalkConfig(cpg, gait, 3);
-  c.duration_s = kSeconds;
   c.world.one_sided_servo_rows = one_sided;
   c.world.joint_space_servo_response = false;  // Bullet's response on both sides: bit-identical
-  Walker w(c);
-  RawTrace sink;
-  w.SetTraceSink(&sink, c.world.physics_step_s);
-  const long steps = std::lround(kSeconds / c.world.physics_step_s);
-  for (long k = 0; k < steps && !w.diverged(); ++k) {
-    if (k == std::lround(kLimpAt / c.world.physics_step_s)) w.SetLegEnabled(4, false);
-    if (k == std::lround(kRecoverAt / c.world.physics_step_s)) w.SetLegEnabled(4, true);
-    w.Step();
-  }
-  measures = w.Measures();
-  return sink.values;
+  return test_support::LimpWalkTrace(c, measures);
 }
 
 class ServoRows : public ::testing::TestWithParam<std::pair<CpgKind, Gait>> {};

@@ -14,6 +14,7 @@
 #include "gaitgen/world/multibody.hpp"
 #include "gaitgen/world/robot_model.hpp"
 #include "gaitgen/world/walker.hpp"
+#include "limp_walk_trace.hpp"
 #include "servo_row.hpp"
 #include "world_solver.hpp"
 
@@ -22,39 +23,13 @@ namespace {
 
 const std::filesystem::path kPhantomX = std::filesystem::path(GAITGEN_TEST_MODELS_DIR) / "phantomx" / "phantomx.urdf";
 
-/// Every traced value at full precision (the CSV trace rounds).
-class RawTrace : public TraceSink {
- public:
-  void Write(const TraceRow& row) override {
-    values.insert(values.end(), {row.t, row.body.position.x(), row.body.position.y(), row.body.position.z(), row.body.roll,
-                                 row.body.pitch, row.body.yaw, static_cast<double>(row.contacts)});
-    values.insert(values.end(), row.joints.begin(), row.joints.end());
-  }
-  std::vector<double> values;
-};
-
-/// Walking time of each comparison, s, and when the limp leg (two-sided limit rows) goes limp
-/// and comes back.
-constexpr double kSeconds = 6.0, kLimpAt = 2.0, kRecoverAt = 4.0;
-
 std::vector<double> Trace(CpgKind cpg, Gait gait, bool contact_response, bool compact, WalkMeasures& measures,
                           bool skip_ground_pairs = true) {
   WalkConfig c = MakeWalkConfig(cpg, gait, 2);
-  c.duration_s = kSeconds;
   c.world.joint_space_contact_response = contact_response;
   c.world.compact_solver_rows = compact;
   c.world.skip_distant_ground_pairs = skip_ground_pairs;
-  Walker w(c);
-  RawTrace sink;
-  w.SetTraceSink(&sink, c.world.physics_step_s);
-  const long steps = std::lround(kSeconds / c.world.physics_step_s);
-  for (long k = 0; k < steps && !w.diverged(); ++k) {
-    if (k == std::lround(kLimpAt / c.world.physics_step_s)) w.SetLegEnabled(kMiddleLeft, false);
-    if (k == std::lround(kRecoverAt / c.world.physics_step_s)) w.SetLegEnabled(kMiddleLeft, true);
-    w.Step();
-  }
-  measures = w.Measures();
-  return sink.values;
+  return test_support::LimpWalkTrace(c, measures);
 }
 
 class CompactRows : public ::testing::TestWithParam<std::pair<CpgKind, Gait>> {};
