@@ -13,6 +13,7 @@ add_executable(core_tests
   legs_test.cpp
   measures_test.cpp
   parameters_test.cpp
+  period_drift_test.cpp
   phase_organizer_test.cpp
   pivot_neuron_test.cpp
   random_test.cpp

@@ -165,6 +165,8 @@ TEST(Parameters, ThePresetsDifferWhereTheDocumentationSaysAndNowhereElse) {
         EXPECT_EQ(robust, 0.5);
       } else if (n == "period_jump") {
         EXPECT_EQ(robust, 0.05);
+      } else if (n == "period_drift") {
+        EXPECT_EQ(robust, 0.01);
       } else if (n == "kappa_relative") {
         EXPECT_EQ(robust, 0.6);
       } else if (n == "learning_rate_relative") {

@@ -227,6 +227,7 @@ double Median(std::vector<double> v) {
 TEST(FrequencyLag, TheRelativeEq9NeedsFivePeriodsAfterTauTimes07UnlessAFarIntervalJumps) {
   ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kWave, Preset::kRobust);
   ASSERT_EQ(config.learner.frequency.period_jump, 0.05);
+  config.learner.frequency.period_drift = 0.0;  // it would follow this drift too (period_drift_test.cpp)
   config.learner.frequency.period_jump = 0.0;
   const double relative = PeriodsToRelearnA(config);
   config.learner.frequency.period_jump = 0.05;
@@ -246,6 +247,7 @@ TEST(FrequencyLag, VanDerPolZeta3To1TakesMoreThanFivePeriodsUnlessAFarIntervalJu
   constexpr double kGoalPeriods = 5.0;  // issue 10: median at most 5 periods
   ControllerConfig config = MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kRobust);
   ASSERT_EQ(config.learner.pivot.reanchor_periods, 1.5);
+  config.learner.frequency.period_drift = 0.0;  // it would follow this drift too (period_drift_test.cpp)
   for (const bool remedy : {false, true}) {
     config.learner.frequency.period_jump = remedy ? 0.05 : 0.0;
     config.learner.pivot.reanchor_periods = remedy ? 1.5 : 2.0;

@@ -51,7 +51,8 @@ constexpr std::array kVariants = {
         "the pivot re-anchors after 1.5 learned periods without a pulse (reanchor_periods), on its latest near pass "
         "(p_sig of at least 0.5) where it had one, else on the state (reanchor_near_pass); eq. 9 at a rate "
         "proportional to a, 0.6 a (kappa_relative), and a = 1/interval when a pulse interval is more than 5% off 1/a "
-        "(period_jump); eq. 1 at the rate max(1, 12 a) (learning_rate_relative); the "
+        "(period_jump) or when two in a row are more than 1% off it the same way (period_drift); eq. 1 at the rate "
+        "max(1, 12 a) (learning_rate_relative); the "
         "dominance compares with the largest output of the last 8 learned periods (dominance_memory)",
         &RobustVariantConfig},
     ControllerVariant{

@@ -33,7 +33,7 @@ constexpr std::optional<double> kNotInPaper = std::nullopt;
 // messages, of the JSON's `config` and of the README's table: the CPGs', then the learner's in
 // the JSON's order.
 // clang-format off
-constexpr std::array<Parameter, 27> kParameters = {{
+constexpr std::array<Parameter, 28> kParameters = {{
     {{"tau1", 0.0, true, kInf, true, "time units"}, "τ1", "Matsuoka adaptation time constant (eqs. 11–12)",
      "MatsuokaParams::tau1", Oscillator(&MatsuokaParams::tau1), 0.5, "§5, eqs. 11–14", 0.5, std::nullopt},
     {{"tau2", 0.0, true, kInf, true, "time units"}, "τ2", "Matsuoka membrane time constant (eqs. 13–14)",
@@ -112,6 +112,10 @@ constexpr std::array<Parameter, 27> kParameters = {{
      "RbfLayerParams::learning_rate_relative",
      Learner([](LearnerParams& p) -> double& { return p.rbf.learning_rate_relative; }), kNotInPaper, "not in the paper",
      0.0, KindValue(12.0, 36.0, 12.0)},
+    {{"period_drift", 0.0, false, 1.0, true, ""}, "D", "eq. 9 sets a to 1/interval when two pulse intervals in a row are off 1/a the same way by more than D; 0 = off",
+     "FrequencyEstimatorParams::period_drift",
+     Learner([](LearnerParams& p) -> double& { return p.frequency.period_drift; }), kNotInPaper, "not in the paper",
+     0.0, 0.01},
     {{"dominance_memory", 0.0, false, kInf, true, "periods"}, "", "trigger_dominance compares with the largest output of this many learned periods; 0 = off",
      "LearnerParams::dominance_memory", Learner([](LearnerParams& p) -> double& { return p.dominance_memory; }),
      kNotInPaper, "not in the paper", 0.0, 8.0},

@@ -196,6 +196,7 @@ class ControllerBatch {
     x.frequency.pulses = static_cast<long>(b.pulses[l]);
     x.frequency.reanchors = static_cast<long>(b.reanchors[l]);
     x.frequency.reanchor_backoff = b.reanchor_backoff[l];
+    x.frequency.last_s_minus = b.last_s_minus[l];
     x.remembered_output = b.remembered_output[l];
     x.pivot_activation = b.pivot_activation[l];
     x.phase_estimate = b.phase_estimate[l];
@@ -248,7 +249,8 @@ class ControllerBatch {
   struct alignas(64) Block {
     batch_detail::CpgLanes<Cpg> cpg;
     std::array<Lane, kDim> w;  // w_sig
-    Lane epsilon, s, a, in_pulse, pulses, reanchors, reanchor_backoff, remembered_output, pivot_activation, phase_estimate, pulse;
+    Lane epsilon, s, a, in_pulse, pulses, reanchors, reanchor_backoff, last_s_minus, remembered_output, pivot_activation,
+        phase_estimate, pulse;
     // No targets p_i per step: they are a function of φ̂ and the updated φ_i, recomputed by Get.
     // Until a controller is stepped after Set, Get returns the targets it was set with.
     std::array<Lane, kMaxLegs> phases, outputs, rising, triggers, armed, set_targets;
@@ -275,6 +277,7 @@ class ControllerBatch {
     b.pulses[l] = static_cast<double>(x.frequency.pulses);
     b.reanchors[l] = static_cast<double>(x.frequency.reanchors);
     b.reanchor_backoff[l] = x.frequency.reanchor_backoff;
+    b.last_s_minus[l] = x.frequency.last_s_minus;
     b.remembered_output[l] = x.remembered_output;
     b.pivot_activation[l] = x.pivot_activation;
     b.phase_estimate[l] = x.phase_estimate;
@@ -351,8 +354,11 @@ class ControllerBatch {
     Store<V>(&b.pivot_activation[l], p_sig);
 
     V s = Load<V>(&b.s[l]), a = Load<V>(&b.a[l]), backoff = Load<V>(&b.reanchor_backoff[l]);
+    // Read and written only with period_drift on (the default preset's step does not load it).
+    V last_s_minus = frequency.period_drift > 0.0 ? Load<V>(&b.last_s_minus[l]) : simd::Splat<V>(0.0);
     VI in_pulse = Load<V>(&b.in_pulse[l]) > 0.0;
-    const VI rising = FrequencyEstimatorEuler<V>(frequency, s, a, in_pulse, backoff, p_sig, dt);
+    const VI rising = FrequencyEstimatorEuler<V>(frequency, s, a, in_pulse, backoff, last_s_minus, p_sig, dt);
+    if (frequency.period_drift > 0.0) Store<V>(&b.last_s_minus[l], last_s_minus);
     VI pulse = rising;
     if (pivot.reanchor_periods > 0.0) {
       // The back-off is stored only here, so with re-anchoring off it keeps the value it was set

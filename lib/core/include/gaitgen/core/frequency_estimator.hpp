@@ -63,6 +63,20 @@ struct FrequencyEstimatorParams {
   /// reach of w_sig, not at w_sig), which J = 0.05 corrects at the next pulse. Noise σ = 0.02
   /// still holds the gait in 50 of 50 runs at 0.05 (median 1.5 periods, as without).
   double period_jump = 0.0;
+  /// D: eq. 9 follows a drifting rhythm, dimensionless, in [0, 1); 0 = off. Not in the paper;
+  /// acts only with kappa_relative on and in its regime (g·a > κ). Where this pulse's s(t−) and
+  /// the previous pulse's both exceed D in size and have the same sign (two intervals in a row
+  /// longer, or two shorter, than 1/a by more than D), a ← 1/T_pulse as period_jump does; otherwise
+  /// the laws above. Why: after β2 2.0 → 2.5 on oscillator 0 of the coupled network, the ring of
+  /// five takes about three periods to find its common rhythm; the pulse intervals run 2.37, 2.41,
+  /// 2.43, 2.44 time units, each within J of the learned 1/a, so the relative law filters each
+  /// one and `a` trails the drift: 1.9%, 1.4%, 0.9% off even the interval just measured, and
+  /// 3.2%, 2.2%, 1.1% off the CPG's period at the checks (issue 10: median 5.2 periods against
+  /// the goal's 5; PeriodDrift.*). Jitter of the pulse times (noise) makes successive
+  /// intervals err in opposite directions (a late pulse lengthens one interval and shortens the
+  /// next), a drift in the same one, so the sign test tells them apart. 0.01: the suite's
+  /// frequency tolerance; an interval within it is not worth following.
+  double period_drift = 0.0;
 };
 
 /// State of the frequency estimator.
@@ -80,16 +94,20 @@ struct FrequencyEstimatorState {
   /// The pivot re-anchors once s < 1 − reanchor_periods·backoff (PivotNeuronParams::
   /// reanchor_periods): 1 after a pulse, doubled by each re-anchor that no pulse followed.
   double reanchor_backoff = 1.0;
+  /// s(t−) at the last pulse (FrequencyEstimatorParams::period_drift), dimensionless; 0 before
+  /// the first.
+  double last_s_minus = 0.0;
 };
 
 /// Eq. 9's update of a from s(t−) at a pulse: a + κ s(t−), or, while g·a > κ
 /// (FrequencyEstimatorParams::kappa_relative = g > 0), a·(1 + g s(t−)) for s(t−) ≥ 0 and
 /// a/(1 − g s(t−)) for s(t−) < 0, and a/(1 − s(t−)) = 1/T_pulse where |s(t−)| > J
-/// (period_jump > 0). The one slope law: the scalar estimator and the batch call it.
-/// T: `double` or a simd::Vec (one controller per lane); a in 1/time, s(t−) dimensionless; returns
-/// the new a, 1/time.
+/// (period_jump > 0), or where s(t−) and the previous pulse's `s_previous` both exceed D in size
+/// with the same sign (period_drift > 0). The one slope law: the scalar estimator and the batch
+/// call it. T: `double` or a simd::Vec (one controller per lane); a in 1/time, s(t−) and
+/// `s_previous` dimensionless; returns the new a, 1/time.
 template <class T = double>
-GAITGEN_SIMD_INLINE T LearnedSlope(const FrequencyEstimatorParams& p, T a, T s_minus) {
+GAITGEN_SIMD_INLINE T LearnedSlope(const FrequencyEstimatorParams& p, T a, T s_minus, T s_previous) {
   const T additive = a + p.kappa * s_minus;
   const double g = p.kappa_relative;
   if (g == 0.0) return additive;
@@ -100,10 +118,22 @@ GAITGEN_SIMD_INLINE T LearnedSlope(const FrequencyEstimatorParams& p, T a, T s_m
   // With a > 0 (the lanes that use the result: g·a > κ > 0) and an interval of at least one step,
   // s(t−) = 1 − a·T_pulse < 1, so 1 − s(t−) > 0. period_jump = 0 never jumps.
   const double jump_at = p.period_jump > 0.0 ? p.period_jump : std::numeric_limits<double>::infinity();
-  const auto jump = simd::Or<T>(s_minus > jump_at, s_minus < -jump_at);
+  auto jump = simd::Or<T>(s_minus > jump_at, s_minus < -jump_at);
+  if (p.period_drift > 0.0) {
+    // Same sign and both beyond D: s(t−)·s_previous > 0 with each of |·| > D.
+    const double d = p.period_drift;
+    const auto longer = simd::And<T>(s_minus < -d, s_previous < -d);
+    const auto shorter = simd::And<T>(s_minus > d, s_previous > d);
+    jump = simd::Or<T>(jump, simd::Or<T>(longer, shorter));
+  }
   const T numerator = simd::Select<T>(simd::AndNot<T>(grows, jump), a * (1.0 + gs), a);
   const T divisor = simd::Select<T>(jump, 1.0 - s_minus, 1.0 - simd::Select<T>(grows, simd::Splat<T>(0.0), gs));
   return simd::Select<T>(g * a > p.kappa, numerator / divisor, additive);
+}
+/// LearnedSlope without a previous pulse's s(t−) (period_drift never acts).
+template <class T = double>
+GAITGEN_SIMD_INLINE T LearnedSlope(const FrequencyEstimatorParams& p, T a, T s_minus) {
+  return LearnedSlope<T>(p, a, s_minus, simd::Splat<T>(0.0));
 }
 
 /// One step of eqs. 8–9 with the pivot activation p_sig ∈ [0, 1], in place:
@@ -113,11 +143,13 @@ GAITGEN_SIMD_INLINE T LearnedSlope(const FrequencyEstimatorParams& p, T a, T s_m
 ///   eq. 9: on the rising edge, a ← LearnedSlope(a, s(t−)).
 /// The one frequency law: StepFrequencyEstimator and the batch call it. T: `double` or a simd::Vec
 /// (one controller per lane); s dimensionless, a in 1/time, `in_pulse` the pulse flag (a mask),
-/// `backoff` the re-anchoring back-off (reset to 1 by a pulse), dt time units. Returns where a pulse
-/// rose (the caller counts pulses).
+/// `backoff` the re-anchoring back-off (reset to 1 by a pulse), `last_s_minus` s(t−) at the last
+/// pulse (read and written only with period_drift on), dt time units. Returns where a pulse rose
+/// (the caller counts pulses).
 template <class T>
 GAITGEN_SIMD_INLINE simd::MaskOf<T> FrequencyEstimatorEuler(const FrequencyEstimatorParams& p, T& s, T& a,
-                                                            simd::MaskOf<T>& in_pulse, T& backoff, T p_sig, double dt) {
+                                                            simd::MaskOf<T>& in_pulse, T& backoff, T& last_s_minus, T p_sig,
+                                                            double dt) {
   const simd::MaskOf<T> rising = simd::AndNot<T>(p_sig >= p.pulse_threshold, in_pulse);
   in_pulse = simd::Or<T>(rising, simd::AndNot<T>(in_pulse, p_sig < p.pulse_release));
   backoff = simd::Select<T>(rising, simd::Splat<T>(1.0), backoff);
@@ -127,14 +159,19 @@ GAITGEN_SIMD_INLINE simd::MaskOf<T> FrequencyEstimatorEuler(const FrequencyEstim
     const T s_minus = s - dt * a;
     // A single controller updates a only at a pulse (a branch taken once per period); lanes select.
     if constexpr (simd::kIsScalar<T>) {
-      if (rising) a = LearnedSlope<T>(p, a, s_minus);
+      if (rising) {
+        a = LearnedSlope<T>(p, a, s_minus, last_s_minus);
+        if (p.period_drift > 0.0) last_s_minus = s_minus;
+      }
     } else {
-      a = simd::Select<T>(rising, LearnedSlope<T>(p, a, s_minus), a);
+      a = simd::Select<T>(rising, LearnedSlope<T>(p, a, s_minus, last_s_minus), a);
+      if (p.period_drift > 0.0) last_s_minus = simd::Select<T>(rising, s_minus, last_s_minus);
     }
     s = simd::Select<T>(rising, s_minus + dt * (1.0 - s_minus) * p.xi, s_minus);
   } else {
     // As printed: eq. 9 on the rising edge with the previous value, eq. 8 branch by branch.
-    a = simd::Select<T>(rising, LearnedSlope<T>(p, a, s), a);
+    a = simd::Select<T>(rising, LearnedSlope<T>(p, a, s, last_s_minus), a);
+    if (p.period_drift > 0.0) last_s_minus = simd::Select<T>(rising, s, last_s_minus);
     s = simd::Select<T>(in_pulse, s + dt * (1.0 - s) * p.xi, s - dt * a);
   }
   return rising;
@@ -143,7 +180,7 @@ GAITGEN_SIMD_INLINE simd::MaskOf<T> FrequencyEstimatorEuler(const FrequencyEstim
 /// One step of eqs. 8–9 (FrequencyEstimatorEuler) with pivot activation p_sig ∈ [0, 1]. Returns
 /// true on a pulse's rising edge (the step at which eq. 9 updates a).
 inline bool StepFrequencyEstimator(const FrequencyEstimatorParams& p, FrequencyEstimatorState& s, double p_sig, double dt) {
-  const bool rising = FrequencyEstimatorEuler<double>(p, s.s, s.a, s.in_pulse, s.reanchor_backoff, p_sig, dt);
+  const bool rising = FrequencyEstimatorEuler<double>(p, s.s, s.a, s.in_pulse, s.reanchor_backoff, s.last_s_minus, p_sig, dt);
   s.pulses += rising ? 1 : 0;
   return rising;
 }
