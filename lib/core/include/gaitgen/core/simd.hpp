@@ -241,43 +241,73 @@ GAITGEN_SIMD_INLINE V RoundToInt(V x) {
   return (x + kRound) - kRound;
 }
 
-/// exp(x) for x ≤ 709 (and NaN): 2^k·e^r with k = round(x/ln 2), |r| ≤ ln2/2 (Cody–Waite), e^r
-/// by its Taylor series to r^13 (truncation < 1e-17) in Estrin's scheme (four multiply-adds deep
-/// instead of thirteen). Within 2 ulp of std::exp on [−708, 709] (tests/core/simd_test). Below
-/// −708, x is clamped to −708 (e^−708 ≈ 3e-308 stands in for smaller values: every argument in
-/// the controller is −ψ·d² ≤ 0); NaN in, NaN out. Above 709 the result is meaningless: use Exp.
+/// The largest relative error of ExpUpTo709 and Exp against the exact e^x on [−708, 709], FMA
+/// contraction or not: the degree-9 polynomial's own error on |r| ≤ ln2/2 is 7.4e-14 (a
+/// Chebyshev fit, the coefficients rounded to doubles, measured in 50-digit arithmetic), and the
+/// rounding of the range reduction and of the evaluation adds a few ulp (< 1e-15).
+/// tests/core/simd_test checks the bound against std::exp on every path. The controller's exps
+/// are RBF activations exp(−ψ·d²) in (0, 1], each compared with thresholds or multiplied into a
+/// learning step; an error of 1e-13 of such a value is nine orders under every tolerance the
+/// controller's tests and the suite use.
+inline constexpr double kExpRelativeError = 1e-13;
+/// ExpUpTo709 of every x < −708 (and of −708 itself): e^−708 ≈ 3.3e-308, standing in for the
+/// smaller values (tests/core/simd_test checks it is what the polynomial gives at −708).
+inline constexpr double kExpOfMinus708 = 0x1.7c8ab2288ca28p-1022;
+
+/// p·2^k for p in [0.7, 1.5] and an integral k (a double) with 2^k a normal double, exact: on 8
+/// lanes under GCC one vscalefpd (AVX-512 F; the 8-lane vectors exist only in AVX-512 code),
+/// otherwise 2^k built from k's bits in t (t = k + 1.5·2^52, whose low bits hold k) and one
+/// multiply. Same bits either way.
+template <class V>
+GAITGEN_SIMD_INLINE V ScaleByPowerOfTwo(V p, V k, V t) {
+  using VI = MaskOf<V>;
+#if defined(__GNUC__) && !defined(__clang__)
+  if constexpr (kWidthOf<V> == 8) {
+    V out;
+    asm("vscalefpd %2, %1, %0" : "=v"(out) : "v"(p), "v"(k));
+    return out;
+  }
+#endif
+  constexpr double kRound = 0x1.8p52;
+  const VI ki = std::bit_cast<VI>(t) - std::bit_cast<VI>(Splat<V>(kRound));
+  return p * std::bit_cast<V>((ki + 1023) << 52);
+}
+
+/// exp(x) for x ≤ 709 (and NaN), relative error ≤ kExpRelativeError: 2^k·e^r with
+/// k = round(x/ln 2), |r| ≤ ln2/2 (Cody–Waite in two parts), e^r by a degree-9 polynomial
+/// 1 + r + r²·q(r) (q a Chebyshev fit of (e^r − 1 − r)/r², so e^0 is exactly 1) in Estrin's scheme:
+/// ten multiply-type operations, four deep. Below −708 the result is kExpOfMinus708 (every
+/// argument in the controller is −ψ·d² ≤ 0: e^−708 stands in for smaller values), chosen by a
+/// select after the polynomial, so the comparison is off the dependency chain; NaN in, NaN out.
+/// Above 709 the result is meaningless: use Exp.
 template <class V>
 GAITGEN_SIMD_INLINE V ExpUpTo709Lanes(V x) {
-  using VI = MaskOf<V>;
   constexpr double kLog2e = 1.4426950408889634074;
   constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 trailing zero bits: k·kLn2Hi exact
   constexpr double kLn2Lo = 1.90821492927058770002e-10;
   constexpr double kRound = 0x1.8p52;
-  // The clamp is written so NaN passes through (the comparison is false for NaN).
-  const V xc = Select<V>(x < -708.0, Splat<V>(-708.0), x);
-  const V t = xc * kLog2e + kRound;
+  const V t = x * kLog2e + kRound;
   const V k = t - kRound;
-  const V r = (xc - k * kLn2Hi) - k * kLn2Lo;
-  // Σ r^n/n!, n = 0 … 13: pairs c_n + c_{n+1}·r, then combined with r², r⁴ and r⁸.
+  const V r = (x - k * kLn2Hi) - k * kLn2Lo;
+  // q(r) = c2 + c3·r + … + c9·r^7 (mpmath.chebyfit of (e^r − 1 − r)/r² on [−ln2/2, ln2/2]).
+  constexpr double c2 = 4.99999999999551081e-01, c3 = 1.66666666666625857e-01;
+  constexpr double c4 = 4.16666667862657311e-02, c5 = 8.33333334420298041e-03;
+  constexpr double c6 = 1.38888391105720086e-03, c7 = 1.98412245996560114e-04;
+  constexpr double c8 = 2.48678701796877271e-05, c9 = 2.76175647858760863e-06;
   const V r2 = r * r;
   const V r4 = r2 * r2;
-  const V r8 = r4 * r4;
   const V p01 = 1.0 + r;
-  const V p23 = 1.0 / 2.0 + r * (1.0 / 6.0);
-  const V p45 = 1.0 / 24.0 + r * (1.0 / 120.0);
-  const V p67 = 1.0 / 720.0 + r * (1.0 / 5040.0);
-  const V p89 = 1.0 / 40320.0 + r * (1.0 / 362880.0);
-  const V p1011 = 1.0 / 3628800.0 + r * (1.0 / 39916800.0);
-  const V p1213 = 1.0 / 479001600.0 + r * (1.0 / 6227020800.0);
+  const V p23 = c2 + r * c3;
+  const V p45 = c4 + r * c5;
+  const V p67 = c6 + r * c7;
+  const V p89 = c8 + r * c9;
   const V p0_3 = p01 + r2 * p23;
   const V p4_7 = p45 + r2 * p67;
-  const V p8_11 = p89 + r2 * p1011;
-  const V p0_7 = p0_3 + r4 * p4_7;
-  const V p8_13 = p8_11 + r4 * p1213;
-  const V p = p0_7 + r8 * p8_13;
-  // 2^k from the low bits of t, which hold k.
-  const VI ki = std::bit_cast<VI>(t) - std::bit_cast<VI>(Splat<V>(kRound));
-  return p * std::bit_cast<V>((ki + 1023) << 52);
+  const V p4_9 = p4_7 + r4 * p89;
+  const V p = p0_3 + r4 * p4_9;
+  // For x < −708 (|x| < 2^51 or infinite) k and so the scale are garbage; the select replaces
+  // them. The comparison is false for NaN, which passes through.
+  return Select<V>(x < -708.0, Splat<V>(kExpOfMinus708), ScaleByPowerOfTwo<V>(p, k, t));
 }
 template <class V>
 GAITGEN_SIMD_INLINE V ExpUpTo709(V x) {
