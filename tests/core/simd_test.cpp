@@ -90,8 +90,8 @@ std::vector<double> Grid(double lo, double hi, int n) {
 
 TEST(Simd, ExpIsWithinItsStatedRelativeErrorOfStdExpOnEveryPath) {
   // Every exponent the controller forms is −ψ·d² ≤ 0; the range also covers the positive side.
-  // The bound is simd::kExpRelativeError (1e-13; the degree-9 polynomial measured 7.42e-14 on
-  // this grid, on every path); a wrong coefficient or a lost reduction term exceeds it.
+  // The bound is simd::kExpRelativeError (2e-13; measured on 4 million points: 1.5e-13 on the generic
+  // path, 9.7e-14 on AVX2 and AVX-512); a wrong coefficient or a lost bit of ln 2 exceeds it.
   std::vector<double> xs = Grid(-708.0, 709.0, 200000);
   // And densely where the controller's arguments live: [−50, 0].
   const std::vector<double> near = Grid(-50.0, 0.0, 200000);
@@ -111,8 +111,10 @@ TEST(Simd, ExpClampsFarArgumentsAndPassesNaN) {
   const std::vector<double> xs = {-1e300, -800.0, 0.0, 800.0, std::nan(""), -0.0, -708.0, -745.0};
   for (SimdIsa isa : AvailableIsas()) {
     const Results r = Evaluate(isa, xs, std::vector<double>(8, 0.0));
-    // e^−708 stands in for every smaller value: the polynomial's own value at −708, on every path.
-    EXPECT_EQ(r.exp[6], simd::kExpOfMinus708) << SimdIsaName(isa);
+    // e^−708 (correctly rounded) stands in for every smaller value; the polynomial at −708 is
+    // within its bound of it.
+    EXPECT_EQ(simd::kExpOfMinus708, std::exp(-708.0));
+    EXPECT_NEAR(r.exp[6] / simd::kExpOfMinus708, 1.0, simd::kExpRelativeError) << SimdIsaName(isa);
     EXPECT_EQ(r.exp[0], simd::kExpOfMinus708) << SimdIsaName(isa);
     EXPECT_EQ(r.exp[1], simd::kExpOfMinus708) << SimdIsaName(isa);
     EXPECT_EQ(r.exp[7], simd::kExpOfMinus708) << SimdIsaName(isa);

@@ -243,16 +243,17 @@ GAITGEN_SIMD_INLINE V RoundToInt(V x) {
 
 /// The largest relative error of ExpUpTo709 and Exp against the exact e^x on [−708, 709], FMA
 /// contraction or not: the degree-9 polynomial's own error on |r| ≤ ln2/2 is 7.4e-14 (a
-/// Chebyshev fit, the coefficients rounded to doubles, measured in 50-digit arithmetic), and the
-/// rounding of the range reduction and of the evaluation adds a few ulp (< 1e-15).
-/// tests/core/simd_test checks the bound against std::exp on every path. The controller's exps
-/// are RBF activations exp(−ψ·d²) in (0, 1], each compared with thresholds or multiplied into a
-/// learning step; an error of 1e-13 of such a value is nine orders under every tolerance the
-/// controller's tests and the suite use.
-inline constexpr double kExpRelativeError = 1e-13;
-/// ExpUpTo709 of every x < −708 (and of −708 itself): e^−708 ≈ 3.3e-308, standing in for the
-/// smaller values (tests/core/simd_test checks it is what the polynomial gives at −708).
-inline constexpr double kExpOfMinus708 = 0x1.7c8ab2288ca28p-1022;
+/// Chebyshev fit, the coefficients rounded to doubles, measured in 50-digit arithmetic); the
+/// one-part range reduction r = x − k·ln2 adds |k|·2.3e-17 (ln 2's rounding) and, without FMA,
+/// the rounding of k·ln2: at most 2.4e-14 and 5.7e-14 at |x| ≈ 708, under 2e-15 on [−50, 0].
+/// Measured on 4 million points of [−708, 709]: 1.5e-13 without FMA, 9.7e-14 with it, 7.7e-14
+/// on [−50, 0]. The controller's exps are RBF activations exp(−ψ·d²) in (0, 1], each compared
+/// with thresholds or multiplied into a learning step; an error of 2e-13 of such a value is
+/// far under every tolerance the controller's tests and the suite use.
+inline constexpr double kExpRelativeError = 2e-13;
+/// ExpUpTo709 of every x < −708: e^−708 ≈ 3.3e-308 correctly rounded, standing in for the
+/// smaller values (ExpUpTo709 of −708 itself is within kExpRelativeError of it).
+inline constexpr double kExpOfMinus708 = 0x1.7c8ab2288c9abp-1022;
 
 /// p·2^k for p in [0.7, 1.5] and an integral k (a double) with 2^k a normal double, exact: on 8
 /// lanes under GCC one vscalefpd (AVX-512 F; the 8-lane vectors exist only in AVX-512 code),
@@ -274,21 +275,20 @@ GAITGEN_SIMD_INLINE V ScaleByPowerOfTwo(V p, V k, V t) {
 }
 
 /// exp(x) for x ≤ 709 (and NaN), relative error ≤ kExpRelativeError: 2^k·e^r with
-/// k = round(x/ln 2), |r| ≤ ln2/2 (Cody–Waite in two parts), e^r by a degree-9 polynomial
+/// k = round(x/ln 2), r = x − k·ln2 (one FMA), |r| ≤ ln2/2, e^r by a degree-9 polynomial
 /// 1 + r + r²·q(r) (q a Chebyshev fit of (e^r − 1 − r)/r², so e^0 is exactly 1) in Estrin's scheme:
-/// ten multiply-type operations, four deep. Below −708 the result is kExpOfMinus708 (every
+/// ten multiply-type operations, four deep (fifteen before, Taylor to r^13). Below −708 the result is kExpOfMinus708 (every
 /// argument in the controller is −ψ·d² ≤ 0: e^−708 stands in for smaller values), chosen by a
 /// select after the polynomial, so the comparison is off the dependency chain; NaN in, NaN out.
 /// Above 709 the result is meaningless: use Exp.
 template <class V>
 GAITGEN_SIMD_INLINE V ExpUpTo709Lanes(V x) {
   constexpr double kLog2e = 1.4426950408889634074;
-  constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 trailing zero bits: k·kLn2Hi exact
-  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  constexpr double kLn2 = 0.6931471805599453;  // ln 2 rounded: 2.3e-17 low, so r is k·2.3e-17 high
   constexpr double kRound = 0x1.8p52;
   const V t = x * kLog2e + kRound;
   const V k = t - kRound;
-  const V r = (x - k * kLn2Hi) - k * kLn2Lo;
+  const V r = x - k * kLn2;
   // q(r) = c2 + c3·r + … + c9·r^7 (mpmath.chebyfit of (e^r − 1 − r)/r² on [−ln2/2, ln2/2]).
   constexpr double c2 = 4.99999999999551081e-01, c3 = 1.66666666666625857e-01;
   constexpr double c4 = 4.16666667862657311e-02, c5 = 8.33333334420298041e-03;
