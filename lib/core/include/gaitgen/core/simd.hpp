@@ -323,35 +323,43 @@ GAITGEN_SIMD_INLINE V Exp(V x) {
   return ExpUpTo709<V>(Select<V>(x > 709.0, Splat<V>(709.0), x));
 }
 
-/// sin(x) and cos(x) for |x| ≤ 1e6: x = q·π/2 + r with |r| ≤ π/4 (three-part Cody–Waite), then
-/// fdlibm's minimax sine and cosine kernels of r, swapped and negated by q mod 4. Within 2 ulp of
-/// std::sin and std::cos on |x| ≤ 8π (tests/core/simd_test).
+/// The largest absolute error of SinCos against the exact sine and cosine on |x| ≤ 1e6, FMA or
+/// not: the kernels' own error on |r| ≤ π/4 is 1.34e-14 (sine) and 7.6e-16 (cosine)
+/// (Chebyshev fits in z = r², the coefficients rounded to doubles, measured in 50-digit
+/// arithmetic; an odd quadrant gives the cosine the sine kernel's error), and the two-part
+/// reduction's dropped tail of π/2 (2.0e-21) adds |q|·2.0e-21: 3e-20 for a phase, 1.3e-15 at 1e6.
+/// Measured on 4 million points: 1.35e-14 on ±8π, 1.43e-14 on ±1e6 (tests/core/simd_test). Every
+/// sine and cosine in the controller is of a phase in [0, 2π), summed into eq. 3's velocity; an
+/// error of 2e-14 there is far under the tolerances of the controller's tests and the suite.
+inline constexpr double kSinCosAbsoluteError = 2e-14;
+
+/// sin(x) and cos(x) for |x| ≤ 1e6, within kSinCosAbsoluteError: x = q·π/2 + r with |r| ≤ π/4
+/// (two-part Cody–Waite), then odd and even polynomials of r with five coefficients in z = r²
+/// each (one fewer than fdlibm's kernels, whose error was 2 ulp), swapped and negated by q mod 4.
 template <class V>
 GAITGEN_SIMD_INLINE void SinCos(V x, V& sin_x, V& cos_x) {
   using VI = MaskOf<V>;
   constexpr double kTwoOverPi = 6.36619772367581382433e-01;
   constexpr double kPio2_1 = 1.57079632673412561417e+00;  // first 33 bits of π/2
-  constexpr double kPio2_2 = 6.07710050630396597660e-11;  // next 33 bits
-  constexpr double kPio2_3 = 2.02226624879595063154e-21;  // the rest
+  constexpr double kPio2_2 = 6.07710050630396597660e-11;  // next 33 bits (2.0e-21 short of π/2)
   constexpr double kRound = 0x1.8p52;
   // q = round(2x/π); the low bits of t hold q in two's complement, so q mod 4 is an integer and.
   const V t = x * kTwoOverPi + kRound;
   const V q = t - kRound;
   const VI qi = std::bit_cast<VI>(t);
-  const V r = ((x - q * kPio2_1) - q * kPio2_2) - q * kPio2_3;
+  const V r = (x - q * kPio2_1) - q * kPio2_2;
   const V z = r * r;
-  // fdlibm's kernels, their polynomials in z in Estrin's scheme (a shorter dependency chain).
+  // sin r = r + r·z·S(z), cos r = 1 − z/2 + z²·C(z): S and C (mpmath.chebyfit of
+  // (sin √z/√z − 1)/z and (cos √z − 1 + z/2)/z² on [0, (π/4)²]) in Estrin's scheme.
   const V z2 = z * z;
   const V z4 = z2 * z2;
-  const V s12 = -1.66666666666666324348e-01 + z * 8.33333333332248946124e-03;
-  const V s34 = -1.98412698298579493134e-04 + z * 2.75573137070700676789e-06;
-  const V s56 = -2.50507602534068634195e-08 + z * 1.58969099521155010221e-10;
-  const V sin_poly = (s12 + z2 * s34) + z4 * s56;
+  const V s12 = -1.66666666666638846e-01 + z * 8.33333333107922312e-03;
+  const V s34 = -1.98412669169859658e-04 + z * 2.75559909295653188e-06;
+  const V sin_poly = (s12 + z2 * s34) + z4 * -2.48056362418347625e-08;
   const V sin_r = r + (r * z) * sin_poly;
-  const V c12 = 4.16666666666666019037e-02 + z * -1.38888888888741095749e-03;
-  const V c34 = 2.48015872894767294178e-05 + z * -2.75573143513906633035e-07;
-  const V c56 = 2.08757232129817482790e-09 + z * -1.13596475577881948265e-11;
-  const V cos_poly = (c12 + z2 * c34) + z4 * c56;
+  const V c12 = 4.16666666666646798e-02 + z * -1.38888888872773422e-03;
+  const V c34 = 2.48015852109905154e-05 + z * -2.75563696955730066e-07;
+  const V cos_poly = (c12 + z2 * c34) + z4 * 2.07006004834331171e-09;
   const V cos_r = (1.0 - 0.5 * z) + z2 * cos_poly;
   // q mod 4 = 0, 1, 2, 3: sin x = sin r, cos r, −sin r, −cos r; cos x = cos r, −sin r, −cos r,
   // sin r. Odd q swaps the kernels; bit 1 of q (of q + 1) flips the sign of sin x (of cos x).
