@@ -11,7 +11,8 @@
 ///
 /// Semantics are those of `StepController` (controller.hpp) for each controller. Results agree
 /// with the scalar `Controller<Cpg>` to rounding, not bit for bit: the call-free exp and sin differ
-/// from std::exp and std::sin by an ulp or two, the AVX2/AVX-512 paths (chosen at run time,
+/// from std::exp and std::sin within simd::kExpRelativeError and simd::kSinCosAbsoluteError, the
+/// AVX2/AVX-512 paths (chosen at run time,
 /// BestBatchIsa) use FMA, and the wrap of angles far outside [−2π, 4π) rounds differently from
 /// std::fmod. tests/core/controller_batch_test.cpp states and checks the tolerance for every path.
 /// Parameters are shared: change them with params() between steps. Construction allocates; `Step`
