@@ -276,10 +276,11 @@ GAITGEN_SIMD_INLINE V ScaleByPowerOfTwo(V p, V k, V t) {
 
 /// exp(x) for x ≤ 709 (and NaN), relative error ≤ kExpRelativeError: 2^k·e^r with
 /// k = round(x/ln 2), r = x − k·ln2 (one FMA), |r| ≤ ln2/2, e^r by a degree-9 polynomial
-/// 1 + r + r²·q(r) (q a Chebyshev fit of (e^r − 1 − r)/r², so e^0 is exactly 1) in Estrin's scheme:
-/// ten multiply-type operations, four deep (fifteen before, Taylor to r^13). Below −708 the result is kExpOfMinus708 (every
-/// argument in the controller is −ψ·d² ≤ 0: e^−708 stands in for smaller values), chosen by a
-/// select after the polynomial, so the comparison is off the dependency chain; NaN in, NaN out.
+/// 1 + r + r²·q(r) (q a Chebyshev fit of (e^r − 1 − r)/r², so e^0 is exactly 1) in Estrin's
+/// scheme: ten multiply-type operations, four deep (fifteen before, Taylor to r^13). Below −708
+/// the result is kExpOfMinus708 (every argument in the controller is −ψ·d² ≤ 0: e^−708 stands in
+/// for smaller values), chosen by a select after the polynomial, so the comparison is off the
+/// dependency chain; NaN in, NaN out.
 /// Above 709 the result is meaningless: use Exp.
 template <class V>
 GAITGEN_SIMD_INLINE V ExpUpTo709Lanes(V x) {
