@@ -241,43 +241,74 @@ GAITGEN_SIMD_INLINE V RoundToInt(V x) {
   return (x + kRound) - kRound;
 }
 
-/// exp(x) for x ≤ 709 (and NaN): 2^k·e^r with k = round(x/ln 2), |r| ≤ ln2/2 (Cody–Waite), e^r
-/// by its Taylor series to r^13 (truncation < 1e-17) in Estrin's scheme (four multiply-adds deep
-/// instead of thirteen). Within 2 ulp of std::exp on [−708, 709] (tests/core/simd_test). Below
-/// −708, x is clamped to −708 (e^−708 ≈ 3e-308 stands in for smaller values: every argument in
-/// the controller is −ψ·d² ≤ 0); NaN in, NaN out. Above 709 the result is meaningless: use Exp.
+/// The largest relative error of ExpUpTo709 and Exp against the exact e^x on [−708, 709], FMA
+/// contraction or not: the degree-9 polynomial's own error on |r| ≤ ln2/2 is 7.4e-14 (a
+/// Chebyshev fit, the coefficients rounded to doubles, measured in 50-digit arithmetic); the
+/// one-part range reduction r = x − k·ln2 adds |k|·2.3e-17 (ln 2's rounding) and, without FMA,
+/// the rounding of k·ln2: at most 2.4e-14 and 5.7e-14 at |x| ≈ 708, under 2e-15 on [−50, 0].
+/// Measured on 4 million points of [−708, 709]: 1.5e-13 without FMA, 9.7e-14 with it, 7.7e-14
+/// on [−50, 0]. The controller's exps are RBF activations exp(−ψ·d²) in (0, 1], each compared
+/// with thresholds or multiplied into a learning step; an error of 2e-13 of such a value is
+/// far under every tolerance the controller's tests and the suite use.
+inline constexpr double kExpRelativeError = 2e-13;
+/// ExpUpTo709 of every x < −708: e^−708 ≈ 3.3e-308 correctly rounded, standing in for the
+/// smaller values (ExpUpTo709 of −708 itself is within kExpRelativeError of it).
+inline constexpr double kExpOfMinus708 = 0x1.7c8ab2288c9abp-1022;
+
+/// p·2^k for p in [0.7, 1.5] and an integral k (a double) with 2^k a normal double, exact: on 8
+/// lanes under GCC one vscalefpd (AVX-512 F; the 8-lane vectors exist only in AVX-512 code),
+/// otherwise 2^k built from k's bits in t (t = k + 1.5·2^52, whose low bits hold k) and one
+/// multiply. Same bits either way.
 template <class V>
-GAITGEN_SIMD_INLINE V ExpUpTo709Lanes(V x) {
+GAITGEN_SIMD_INLINE V ScaleByPowerOfTwo(V p, V k, V t) {
   using VI = MaskOf<V>;
-  constexpr double kLog2e = 1.4426950408889634074;
-  constexpr double kLn2Hi = 6.93147180369123816490e-01;  // 32 trailing zero bits: k·kLn2Hi exact
-  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+#if defined(__GNUC__) && !defined(__clang__)
+  if constexpr (kWidthOf<V> == 8) {
+    V out;
+    asm("vscalefpd %2, %1, %0" : "=v"(out) : "v"(p), "v"(k));
+    return out;
+  }
+#endif
   constexpr double kRound = 0x1.8p52;
-  // The clamp is written so NaN passes through (the comparison is false for NaN).
-  const V xc = Select<V>(x < -708.0, Splat<V>(-708.0), x);
-  const V t = xc * kLog2e + kRound;
-  const V k = t - kRound;
-  const V r = (xc - k * kLn2Hi) - k * kLn2Lo;
-  // Σ r^n/n!, n = 0 … 13: pairs c_n + c_{n+1}·r, then combined with r², r⁴ and r⁸.
-  const V r2 = r * r;
-  const V r4 = r2 * r2;
-  const V r8 = r4 * r4;
-  const V p01 = 1.0 + r;
-  const V p23 = 1.0 / 2.0 + r * (1.0 / 6.0);
-  const V p45 = 1.0 / 24.0 + r * (1.0 / 120.0);
-  const V p67 = 1.0 / 720.0 + r * (1.0 / 5040.0);
-  const V p89 = 1.0 / 40320.0 + r * (1.0 / 362880.0);
-  const V p1011 = 1.0 / 3628800.0 + r * (1.0 / 39916800.0);
-  const V p1213 = 1.0 / 479001600.0 + r * (1.0 / 6227020800.0);
-  const V p0_3 = p01 + r2 * p23;
-  const V p4_7 = p45 + r2 * p67;
-  const V p8_11 = p89 + r2 * p1011;
-  const V p0_7 = p0_3 + r4 * p4_7;
-  const V p8_13 = p8_11 + r4 * p1213;
-  const V p = p0_7 + r8 * p8_13;
-  // 2^k from the low bits of t, which hold k.
   const VI ki = std::bit_cast<VI>(t) - std::bit_cast<VI>(Splat<V>(kRound));
   return p * std::bit_cast<V>((ki + 1023) << 52);
+}
+
+/// exp(x) for x ≤ 709 (and NaN), relative error ≤ kExpRelativeError: 2^k·e^r with
+/// k = round(x/ln 2), r = x − k·ln2 (one FMA), |r| ≤ ln2/2, e^r by a degree-9 polynomial
+/// 1 + r + r²·q(r) (q a Chebyshev fit of (e^r − 1 − r)/r², so e^0 is exactly 1) in Estrin's
+/// scheme: ten multiply-type operations, four deep (fifteen before, Taylor to r^13). Below −708
+/// the result is kExpOfMinus708 (every argument in the controller is −ψ·d² ≤ 0: e^−708 stands in
+/// for smaller values), chosen by a select after the polynomial, so the comparison is off the
+/// dependency chain; NaN in, NaN out.
+/// Above 709 the result is meaningless: use Exp.
+template <class V>
+GAITGEN_SIMD_INLINE V ExpUpTo709Lanes(V x) {
+  constexpr double kLog2e = 1.4426950408889634074;
+  constexpr double kLn2 = 0.6931471805599453;  // ln 2 rounded: 2.3e-17 low, so r is k·2.3e-17 high
+  constexpr double kRound = 0x1.8p52;
+  const V t = x * kLog2e + kRound;
+  const V k = t - kRound;
+  const V r = x - k * kLn2;
+  // q(r) = c2 + c3·r + … + c9·r^7 (mpmath.chebyfit of (e^r − 1 − r)/r² on [−ln2/2, ln2/2]).
+  constexpr double c2 = 4.99999999999551081e-01, c3 = 1.66666666666625857e-01;
+  constexpr double c4 = 4.16666667862657311e-02, c5 = 8.33333334420298041e-03;
+  constexpr double c6 = 1.38888391105720086e-03, c7 = 1.98412245996560114e-04;
+  constexpr double c8 = 2.48678701796877271e-05, c9 = 2.76175647858760863e-06;
+  const V r2 = r * r;
+  const V r4 = r2 * r2;
+  const V p01 = 1.0 + r;
+  const V p23 = c2 + r * c3;
+  const V p45 = c4 + r * c5;
+  const V p67 = c6 + r * c7;
+  const V p89 = c8 + r * c9;
+  const V p0_3 = p01 + r2 * p23;
+  const V p4_7 = p45 + r2 * p67;
+  const V p4_9 = p4_7 + r4 * p89;
+  const V p = p0_3 + r4 * p4_9;
+  // For x < −708 (|x| < 2^51 or infinite) k and so the scale are garbage; the select replaces
+  // them. The comparison is false for NaN, which passes through.
+  return Select<V>(x < -708.0, Splat<V>(kExpOfMinus708), ScaleByPowerOfTwo<V>(p, k, t));
 }
 template <class V>
 GAITGEN_SIMD_INLINE V ExpUpTo709(V x) {
@@ -293,35 +324,43 @@ GAITGEN_SIMD_INLINE V Exp(V x) {
   return ExpUpTo709<V>(Select<V>(x > 709.0, Splat<V>(709.0), x));
 }
 
-/// sin(x) and cos(x) for |x| ≤ 1e6: x = q·π/2 + r with |r| ≤ π/4 (three-part Cody–Waite), then
-/// fdlibm's minimax sine and cosine kernels of r, swapped and negated by q mod 4. Within 2 ulp of
-/// std::sin and std::cos on |x| ≤ 8π (tests/core/simd_test).
+/// The largest absolute error of SinCos against the exact sine and cosine on |x| ≤ 1e6, FMA or
+/// not: the kernels' own error on |r| ≤ π/4 is 1.34e-14 (sine) and 7.6e-16 (cosine)
+/// (Chebyshev fits in z = r², the coefficients rounded to doubles, measured in 50-digit
+/// arithmetic; an odd quadrant gives the cosine the sine kernel's error), and the two-part
+/// reduction's dropped tail of π/2 (2.0e-21) adds |q|·2.0e-21: 3e-20 for a phase, 1.3e-15 at 1e6.
+/// Measured on 4 million points: 1.35e-14 on ±8π, 1.43e-14 on ±1e6 (tests/core/simd_test). Every
+/// sine and cosine in the controller is of a phase in [0, 2π), summed into eq. 3's velocity; an
+/// error of 2e-14 there is far under the tolerances of the controller's tests and the suite.
+inline constexpr double kSinCosAbsoluteError = 2e-14;
+
+/// sin(x) and cos(x) for |x| ≤ 1e6, within kSinCosAbsoluteError: x = q·π/2 + r with |r| ≤ π/4
+/// (two-part Cody–Waite), then odd and even polynomials of r with five coefficients in z = r²
+/// each (one fewer than fdlibm's kernels, whose error was 2 ulp), swapped and negated by q mod 4.
 template <class V>
 GAITGEN_SIMD_INLINE void SinCos(V x, V& sin_x, V& cos_x) {
   using VI = MaskOf<V>;
   constexpr double kTwoOverPi = 6.36619772367581382433e-01;
   constexpr double kPio2_1 = 1.57079632673412561417e+00;  // first 33 bits of π/2
-  constexpr double kPio2_2 = 6.07710050630396597660e-11;  // next 33 bits
-  constexpr double kPio2_3 = 2.02226624879595063154e-21;  // the rest
+  constexpr double kPio2_2 = 6.07710050630396597660e-11;  // next 33 bits (2.0e-21 short of π/2)
   constexpr double kRound = 0x1.8p52;
   // q = round(2x/π); the low bits of t hold q in two's complement, so q mod 4 is an integer and.
   const V t = x * kTwoOverPi + kRound;
   const V q = t - kRound;
   const VI qi = std::bit_cast<VI>(t);
-  const V r = ((x - q * kPio2_1) - q * kPio2_2) - q * kPio2_3;
+  const V r = (x - q * kPio2_1) - q * kPio2_2;
   const V z = r * r;
-  // fdlibm's kernels, their polynomials in z in Estrin's scheme (a shorter dependency chain).
+  // sin r = r + r·z·S(z), cos r = 1 − z/2 + z²·C(z): S and C (mpmath.chebyfit of
+  // (sin √z/√z − 1)/z and (cos √z − 1 + z/2)/z² on [0, (π/4)²]) in Estrin's scheme.
   const V z2 = z * z;
   const V z4 = z2 * z2;
-  const V s12 = -1.66666666666666324348e-01 + z * 8.33333333332248946124e-03;
-  const V s34 = -1.98412698298579493134e-04 + z * 2.75573137070700676789e-06;
-  const V s56 = -2.50507602534068634195e-08 + z * 1.58969099521155010221e-10;
-  const V sin_poly = (s12 + z2 * s34) + z4 * s56;
+  const V s12 = -1.66666666666638846e-01 + z * 8.33333333107922312e-03;
+  const V s34 = -1.98412669169859658e-04 + z * 2.75559909295653188e-06;
+  const V sin_poly = (s12 + z2 * s34) + z4 * -2.48056362418347625e-08;
   const V sin_r = r + (r * z) * sin_poly;
-  const V c12 = 4.16666666666666019037e-02 + z * -1.38888888888741095749e-03;
-  const V c34 = 2.48015872894767294178e-05 + z * -2.75573143513906633035e-07;
-  const V c56 = 2.08757232129817482790e-09 + z * -1.13596475577881948265e-11;
-  const V cos_poly = (c12 + z2 * c34) + z4 * c56;
+  const V c12 = 4.16666666666646798e-02 + z * -1.38888888872773422e-03;
+  const V c34 = 2.48015852109905154e-05 + z * -2.75563696955730066e-07;
+  const V cos_poly = (c12 + z2 * c34) + z4 * 2.07006004834331171e-09;
   const V cos_r = (1.0 - 0.5 * z) + z2 * cos_poly;
   // q mod 4 = 0, 1, 2, 3: sin x = sin r, cos r, −sin r, −cos r; cos x = cos r, −sin r, −cos r,
   // sin r. Odd q swaps the kernels; bit 1 of q (of q + 1) flips the sign of sin x (of cos x).
