@@ -173,6 +173,8 @@ TEST(Parameters, ThePresetsDifferWhereTheDocumentationSaysAndNowhereElse) {
         EXPECT_EQ(robust, kind == CpgKind::kVanDerPol ? 80.0 : project);
       } else if (n == "dominance_memory") {
         EXPECT_EQ(robust, 8.0);
+      } else if (n == "fallback_lift_off") {
+        EXPECT_EQ(robust, 2.0);
       } else {
         EXPECT_EQ(robust, project) << n;
       }

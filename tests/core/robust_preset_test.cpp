@@ -9,7 +9,9 @@
 //  - after an event that changes the period, the relative eq. 9 needs about five pulses to bring a
 //    within 1%, and the centres learn wrong phases meanwhile (period_jump);
 //  - a pivot re-anchored on the state after Van der Pol ζ 3 → 1 pulses one new period after the
-//    re-anchor, although the new cycle passed it nearly a period earlier (reanchor_near_pass).
+//    re-anchor, although the new cycle passed it nearly a period earlier (reanchor_near_pass);
+//  - after that re-anchor the legs' centres are off the new cycle too, and a tripod group goes two
+//    to three new periods without a lift-off (fallback_lift_off).
 // "Reaches the gait" is the ConvergenceDetector's definition, as in the robustness suite.
 
 #include <gtest/gtest.h>
@@ -472,6 +474,86 @@ TEST(NearPassReanchor, VanDerPolZeta3To1LearnsTheNewPeriodSoonerWhenThePivotMove
   }
 }
 
+/// The longest and the shortest time (time units) between two lift-offs of one leg in the 40 time
+/// units after Van der Pol ζ 3 → 1 (at the same moment as TimeToASwingCanUse), counted from the
+/// event for each leg's first.
+struct LiftOffGaps {
+  double longest = 0.0;
+  double shortest = 1e9;
+};
+LiftOffGaps LiftOffGapsAfterZeta3To1(const ControllerConfig& config, std::uint64_t seed) {
+  AnyController c = MakeController(CpgKind::kVanDerPol, config, seed);
+  for (int k = 0; k < 36000; ++k) StepController(c, kDt);
+  EXPECT_TRUE(SetParameter(c, "zeta", 1.0));
+  std::array<double, kLegs> last{};
+  std::array<bool, kLegs> lifted{};
+  LiftOffGaps g;
+  for (int k = 1; k <= 4000; ++k) {
+    StepController(c, kDt);
+    const ControllerSnapshot s = Snapshot(c);
+    for (int i = 0; i < kLegs; ++i) {
+      if (((s.triggers >> i) & 1u) == 0) continue;
+      const double t = k * kDt;
+      g.longest = std::max(g.longest, t - last[i]);
+      if (lifted[i]) g.shortest = std::min(g.shortest, t - last[i]);
+      last[i] = t;
+      lifted[i] = true;
+    }
+  }
+  for (int i = 0; i < kLegs; ++i) g.longest = std::max(g.longest, 40.0 - last[i]);
+  return g;
+}
+
+// After the near-pass re-anchor `a` is right from the first pulse (NearPassReanchor), yet the walk
+// still lost more than a gait cycle on the tripod (nightly vdp-tripod-world-zeta, robust: median
+// 1.31). Traced (the controller alone, seeds 1–10): in the seeds whose pivot re-anchors on a near
+// pass (3, 4, 6, 8, 9, 10) the legs' centres are off the new cycle as the pivot was; each centre
+// learns the new cycle's state on its first pass at the right phase estimate, so its output
+// reaches the dominance floor only on the pass after: a tripod group goes 13.8–20.1 time units
+// (2–3 ζ = 1 periods of 6.71) without a lift-off, and in the world its stance legs run off the
+// back of their stride. The phase-timed fallback lifts those legs on the first pass, by φ̂.
+TEST(FallbackLiftOff, LegsOffTheNewCycleLiftOffAPeriodSoonerAfterANearPassReanchor) {
+  constexpr double kZeta1Period = 6.71;  // measured pulse intervals at ζ = 1
+  // Without the fallback a leg misses at least one lift-off: a gap of more than two periods.
+  constexpr double kMissedTwice = 2.0 * kZeta1Period;
+  // With it every gap is shorter by at least this (measured 6.3–10.8 shorter).
+  constexpr double kGain = 4.0;
+  // No leg lifts off twice within half a new period (a fallback on top of the leg's own peak).
+  constexpr double kNoDoubleLift = 0.5 * kZeta1Period;
+  ControllerConfig config = MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kRobust);
+  ASSERT_EQ(config.learner.fallback_lift_off, 2.0);
+  for (std::uint64_t seed : {3, 6, 9, 10}) {
+    config.learner.fallback_lift_off = 0.0;
+    const LiftOffGaps off = LiftOffGapsAfterZeta3To1(config, seed);
+    config.learner.fallback_lift_off = 2.0;
+    const LiftOffGaps on = LiftOffGapsAfterZeta3To1(config, seed);
+    // Measured longest gaps, seeds 3, 6, 9, 10: 20.1, 13.9, 19.0, 13.8 without; 9.3, 9.1, 12.7,
+    // 7.3 with.
+    EXPECT_GT(off.longest, kMissedTwice) << "seed " << seed;
+    EXPECT_LT(on.longest, kMissedTwice) << "seed " << seed;
+    EXPECT_LT(on.longest, off.longest - kGain) << "seed " << seed;
+    EXPECT_GT(on.shortest, kNoDoubleLift) << "seed " << seed;
+  }
+}
+
+// The fallback acts only after a near-pass re-anchor: from a fresh start, where none happens, the
+// robust controller with and without it is the same controller, bit for bit.
+TEST(FallbackLiftOff, LeavesARunWithoutANearPassReanchorUnchanged) {
+  for (std::uint64_t seed : {1, 2}) {
+    ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kRobust);
+    AnyController with = MakeController(CpgKind::kMatsuoka, config, seed);
+    config.learner.fallback_lift_off = 0.0;
+    AnyController without = MakeController(CpgKind::kMatsuoka, config, seed);
+    for (int k = 0; k < 20000; ++k) {
+      StepController(with, kDt);
+      StepController(without, kDt);
+      ASSERT_EQ(Snapshot(with).triggers, Snapshot(without).triggers) << "seed " << seed << " step " << k;
+    }
+    EXPECT_EQ(Snapshot(with).centers, Snapshot(without).centers);
+    EXPECT_EQ(Snapshot(with).a, Snapshot(without).a);
+  }
+}
+
 TEST(RobustPreset, HasEveryMechanismOnAndTheOtherPresetsNone) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
     const ControllerConfig r = MakeConfig(kind, Gait::kWave, Preset::kRobust);
@@ -483,6 +565,7 @@ TEST(RobustPreset, HasEveryMechanismOnAndTheOtherPresetsNone) {
     EXPECT_EQ(r.learner.rbf.learning_rate_relative, kind == CpgKind::kVanDerPol ? 36.0 : 12.0);
     EXPECT_EQ(r.learner.rbf.psi_phase, kind == CpgKind::kVanDerPol ? 80.0 : 20.0);
     EXPECT_EQ(r.learner.dominance_memory, 8.0);
+    EXPECT_EQ(r.learner.fallback_lift_off, 2.0);
     for (Preset p : {Preset::kPaper, Preset::kProject}) {
       const ControllerConfig c = MakeConfig(kind, Gait::kWave, p);
       EXPECT_EQ(c.learner.trigger_dominance, 0.0);
@@ -492,6 +575,7 @@ TEST(RobustPreset, HasEveryMechanismOnAndTheOtherPresetsNone) {
       EXPECT_EQ(c.learner.frequency.period_jump, 0.0);
       EXPECT_EQ(c.learner.rbf.learning_rate_relative, 0.0);
       EXPECT_EQ(c.learner.dominance_memory, 0.0);
+      EXPECT_EQ(c.learner.fallback_lift_off, 0.0);
     }
   }
   EXPECT_EQ(ParsePreset("robust"), Preset::kRobust);

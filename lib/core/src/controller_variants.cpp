@@ -52,7 +52,9 @@ constexpr std::array kVariants = {
         "(p_sig of at least 0.5) where it had one, else on the state (reanchor_near_pass); eq. 9 at a rate "
         "proportional to a, 0.6 a (kappa_relative), and a = 1/interval when a pulse interval is more than 5% off 1/a "
         "(period_jump); eq. 1 at the rate max(1, 12 a) (learning_rate_relative); the "
-        "dominance compares with the largest output of the last 8 learned periods (dominance_memory)",
+        "dominance compares with the largest output of the last 8 learned periods (dominance_memory); for 2 learned "
+        "periods after a near-pass re-anchor a leg that missed its lift-off lifts off 0.5 rad after its phase by the "
+        "phase estimate (fallback_lift_off)",
         &RobustVariantConfig},
     ControllerVariant{
         "reference", ControllerMethod::kHandSet, false,

@@ -3,7 +3,8 @@
 // vectors of legs of the path's width (simd::Legs): three SSE2 vectors, two AVX2 vectors or one
 // AVX-512 vector hold six legs. Robots of up to six legs run the six-lane body, seven or eight
 // legs the eight-lane one (four, two or one vectors): one predictable branch per step. The two
-// mechanisms of the robust preset that act on the legs (learning_rate_relative, dominance_memory)
+// mechanisms of the robust preset that act on the legs (learning_rate_relative, dominance_memory,
+// fallback_lift_off)
 // run in a body of their own (kLegMechanisms), so that with both off the step is the code it was
 // before they existed: checking them inside the one body cost 3–4% of the perf gate's learn
 // workloads.
@@ -77,6 +78,7 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   AdvancePhases<V>(phases, velocity, dt);
   simd::StoreLegs<V>(s.phases.data(), phases);
   // Pivot neuron and its pulse (eqs. 4–7), frequency and phase estimate (eqs. 8–10).
+  [[maybe_unused]] const double previous_estimate = s.phase_estimate;
   const double d2 = StepPivotNeuron(p.pivot, s.pivot, y, dt);
   const double previous_p_sig = s.pivot_activation;
   s.pivot_activation = RbfActivation<double>(p.rbf.psi, d2);
@@ -107,6 +109,19 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
                                      &s.remembered_output, RememberedDecay<double>(p.dominance_memory, s.frequency.a, dt))
             : StepLiftOffTriggers<L>(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising, s.armed,
                                      p.trigger_dominance);
+    // Phase-timed fallback lift-offs for a while after a re-anchor on a near pass
+    // (fallback_lift_off): legs that missed their lift-off of this cycle lift off by φ̂.
+    if (p.fallback_lift_off > 0.0) {
+      if (s.pivot.reanchored_on_near_pass) s.fallback_left = p.fallback_lift_off;
+      if (s.fallback_left > 0.0) {
+        const std::uint8_t fallback = FallbackLiftOffs<L>(s.phases, previous_estimate, s.phase_estimate, s.since_lift,
+                                                          s.frequency.a, static_cast<std::uint8_t>(triggers & p.gait.active));
+        triggers |= fallback;
+        s.armed = static_cast<std::uint8_t>(s.armed & ~fallback);
+        s.fallback_left -= dt * s.frequency.a;
+      }
+      for (int i = 0; i < L; ++i) s.since_lift[i] = ((triggers >> i) & 1u) != 0 ? 0.0 : s.since_lift[i] + dt;
+    }
   } else {
     triggers = StepLiftOffTriggerLanes<V, L>(p, s.outputs, out_lanes, s.rising, s.armed);
   }
@@ -152,7 +167,8 @@ void StepLearnerOn(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matr
 
 template <int D>
 void StepLearner(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y, double dt) {
-  if (p.rbf.learning_rate_relative > 0.0 || p.dominance_memory > 0.0) StepLearnerOn<D, true>(p, s, y, dt);
+  if (p.rbf.learning_rate_relative > 0.0 || p.dominance_memory > 0.0 || p.fallback_lift_off > 0.0)
+    StepLearnerOn<D, true>(p, s, y, dt);
   else StepLearnerOn<D, false>(p, s, y, dt);
 }
 

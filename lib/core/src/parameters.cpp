@@ -33,7 +33,7 @@ constexpr std::optional<double> kNotInPaper = std::nullopt;
 // messages, of the JSON's `config` and of the README's table: the CPGs', then the learner's in
 // the JSON's order.
 // clang-format off
-constexpr std::array<Parameter, 27> kParameters = {{
+constexpr std::array<Parameter, 28> kParameters = {{
     {{"tau1", 0.0, true, kInf, true, "time units"}, "τ1", "Matsuoka adaptation time constant (eqs. 11–12)",
      "MatsuokaParams::tau1", Oscillator(&MatsuokaParams::tau1), 0.5, "§5, eqs. 11–14", 0.5, std::nullopt},
     {{"tau2", 0.0, true, kInf, true, "time units"}, "τ2", "Matsuoka membrane time constant (eqs. 13–14)",
@@ -115,6 +115,9 @@ constexpr std::array<Parameter, 27> kParameters = {{
     {{"dominance_memory", 0.0, false, kInf, true, "periods"}, "", "trigger_dominance compares with the largest output of this many learned periods; 0 = off",
      "LearnerParams::dominance_memory", Learner([](LearnerParams& p) -> double& { return p.dominance_memory; }),
      kNotInPaper, "not in the paper", 0.0, 8.0},
+    {{"fallback_lift_off", 0.0, false, kInf, true, "periods"}, "", "for this many learned periods after a near-pass re-anchor, a leg that missed its lift-off lifts off by the phase estimate; 0 = off",
+     "LearnerParams::fallback_lift_off", Learner([](LearnerParams& p) -> double& { return p.fallback_lift_off; }),
+     kNotInPaper, "not in the paper", 0.0, 2.0},
 }};
 // clang-format on
 

@@ -85,6 +85,23 @@ struct LearnerParams {
   /// follows the outputs down within a few periods after an event lowers every peak. 8: measured
   /// 50 of 50 noise runs within 15 periods (worst 10.1, robust preset); 4 left one at 22.5.
   double dominance_memory = 0.0;
+  /// Phase-timed fallback lift-offs after a re-anchor on a near pass, in learned periods 1/a,
+  /// ≥ 0; 0 = off. Not in the paper. For this many learned periods after the pivot re-anchors on
+  /// a near pass (PivotNeuronParams::reanchor_near_pass), a leg that has not lifted off for more
+  /// than half a learned period lifts off when the phase estimate φ̂ passes its phase φ_i plus
+  /// kFallbackLateness (FallbackLiftOffs, lift_off.hpp), whether or not its output peaked. Why: a
+  /// near-pass re-anchor means the limit cycle moved under the pivot, and it moved under the legs'
+  /// centres too. After Van der Pol ζ 3 → 1 in the world (seeds 3, 4, 6, 8, 9, 10 of
+  /// vdp-tripod-world-zeta) `a` is right from the first pulse after the re-anchor, but a leg's
+  /// centre learns the new cycle's state only on its first pass at the right φ̂, so its output
+  /// reaches the dominance floor one pass later: each tripod group went 13–20 time units (2–3 new
+  /// periods) without a lift-off, and the stance legs ran off the back of their stride. With the
+  /// fallback those legs lift off on the first pass after the pulse, timed by φ̂, one period
+  /// sooner. A leg whose own peak came in time has lifted off within the last half period and is
+  /// left alone, so a learned gait is untouched; a fallback lift-off disarms the leg as its own
+  /// trigger does. 2: the natural lift-offs resume within two learned periods after the re-anchor
+  /// in every seed traced. Robust preset 2, default and paper 0.
+  double fallback_lift_off = 0.0;
 };
 
 /// How the learned quantities start (paper: "randomly initialised", a = −0.4).
@@ -131,6 +148,12 @@ struct LearnerState {
   std::uint8_t triggers = 0;
   /// True on the step a pivot pulse began (eq. 9 fired).
   bool pulse = false;
+  /// Time units since each leg's last lift-off trigger (LearnerParams::fallback_lift_off), ≥ 0;
+  /// kept only while it is on.
+  LegVector since_lift = LegVector::Zero();
+  /// Learned periods left during which fallback lift-offs are armed (set to fallback_lift_off by a
+  /// re-anchor on a near pass), ≥ 0.
+  double fallback_left = 0.0;
 };
 
 /// Additive input to the state the learning dynamics see (noise scenarios), state units.

@@ -9,6 +9,8 @@
 
 #include <cstdint>
 
+#include "gaitgen/core/circle.hpp"
+
 #include "gaitgen/core/gait_pattern.hpp"
 #include "gaitgen/core/simd.hpp"
 
@@ -50,6 +52,41 @@ GAITGEN_SIMD_INLINE T RememberedDecay(double memory, T a, double dt) {
   const T d = 1.0 - (dt / memory) * a;
   const T upper = simd::Select<T>(d > 1.0, simd::Splat<T>(1.0), d);
   return simd::Select<T>(upper < 0.0, simd::Splat<T>(0.0), upper);
+}
+
+/// How late after its phase a fallback lift-off comes (LearnerParams::fallback_lift_off), rad: φ̂
+/// must pass φ_i + kFallbackLateness. Beyond the timing tolerance of a learned gait (0.3 rad), so
+/// a leg whose own peak is in time always lifts off on that peak first.
+inline constexpr double kFallbackLateness = 0.5;
+/// A leg takes a fallback lift-off only if its last lift-off is more than this many learned periods
+/// old: it has missed its lift-off of this cycle (a leg that lifted off on its own near φ_i did so
+/// kFallbackLateness/2π ≈ 0.08 periods earlier).
+inline constexpr double kFallbackMissed = 0.5;
+
+/// The phase-timed fallback lift-offs of LearnerParams::fallback_lift_off for one step: the legs
+/// 0 .. L − 1 whose phase plus kFallbackLateness the phase estimate passed this step, moving
+/// forward from `previous_estimate` to `estimate` (rad), and whose last lift-off is more than
+/// kFallbackMissed learned periods old (`since_lift` time units, times the learned frequency `a`,
+/// 1/time), among the legs not in `triggers` (this step's own lift-offs). A forward jump of φ̂ (a
+/// pulse or the re-anchor itself starts the new cycle) passes every phase it jumps over: by the
+/// new cycle's timing those legs are already late, and they lift off at once. A backward jump (a
+/// pulse later than `a` says) passes none. The caller arms it (fallback_lift_off learned periods
+/// after a near-pass re-anchor).
+template <int L = kLegs>
+inline std::uint8_t FallbackLiftOffs(const LegVector& phases, double previous_estimate, double estimate,
+                                     const LegVector& since_lift, double a, std::uint8_t triggers) {
+  static_assert(L <= kMaxLegs, "more lanes than legs");
+  const double advance = WrapPi(estimate - previous_estimate);
+  if (!(advance > 0.0)) return 0;
+  std::uint8_t fallback = 0;
+  for (int i = 0; i < L; ++i) {
+    const double target = phases[i] + kFallbackLateness;
+    const double before = WrapTwoPi(target - previous_estimate);  // how far ahead φ̂ it was
+    const bool passed = before > 0.0 && before <= advance;
+    const auto bit = static_cast<std::uint8_t>(1u << i);
+    if (passed && (triggers & bit) == 0 && since_lift[i] * a > kFallbackMissed) fallback |= bit;
+  }
+  return fallback;
 }
 
 /// One step of the rule for the outputs `out` (this step) after `previous` (the last step).

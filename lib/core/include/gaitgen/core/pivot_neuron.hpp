@@ -72,6 +72,9 @@ struct PivotNeuronState {
   bool near_pass = false;
   /// Whether p_sig rose on the last step (for the local maxima of p_sig).
   bool rising = false;
+  /// Set on the step the pivot re-anchored on a near pass, clear otherwise (read by
+  /// LearnerParams::fallback_lift_off).
+  bool reanchored_on_near_pass = false;
 };
 
 /// clip(x) = min(1, max(0, x)), §4.2; T: `double` or a simd::Vec.
@@ -187,15 +190,19 @@ inline bool ReanchorOnNearPass(const PivotNeuronParams& p, PivotNeuronState<D>& 
 
 /// ReanchorLostPivot on a single controller's states when re-anchoring is on, on the latest near
 /// pass where reanchor_near_pass is on and one is on record (ReanchorOnNearPass); counts the
-/// re-anchor. `previous_p_sig`, `p_sig`: the last step's and this step's pivot activation;
-/// `pulse`: a pulse rose this step. Returns whether it re-anchored.
+/// re-anchor (and, where reanchor_near_pass is on, records in `reanchored_on_near_pass` whether
+/// this step re-anchored on a near pass). `previous_p_sig`, `p_sig`: the last step's and this
+/// step's pivot activation; `pulse`: a pulse rose this step. Returns whether it re-anchored.
 template <int D>
 inline bool ReanchorPivot(const PivotNeuronParams& p, PivotNeuronState<D>& pivot, FrequencyEstimatorState& frequency,
                           const Eigen::Matrix<double, D, 1>& y, double previous_p_sig, double p_sig, bool pulse) {
   if (!(p.reanchor_periods > 0.0)) return false;
-  if (p.reanchor_near_pass > 0.0 && ReanchorOnNearPass(p, pivot, frequency, y, previous_p_sig, p_sig, pulse)) {
-    frequency.reanchors += 1;
-    return true;
+  if (p.reanchor_near_pass > 0.0) {
+    pivot.reanchored_on_near_pass = ReanchorOnNearPass(p, pivot, frequency, y, previous_p_sig, p_sig, pulse);
+    if (pivot.reanchored_on_near_pass) {
+      frequency.reanchors += 1;
+      return true;
+    }
   }
   const bool lost = ReanchorLostPivot<double, D>(p, pivot.w, frequency.s, frequency.in_pulse, frequency.reanchor_backoff, y);
   frequency.reanchors += lost ? 1 : 0;
