@@ -2,12 +2,11 @@
 // chosen at run time (SetControllerIsa, simd.hpp), like ControllerBatch's step. The leg quantities run on
 // vectors of legs of the path's width (simd::Legs): three SSE2 vectors, two AVX2 vectors or one
 // AVX-512 vector hold six legs. Robots of up to six legs run the six-lane body, seven or eight
-// legs the eight-lane one (four, two or one vectors): one predictable branch per step. The two
+// legs the eight-lane one (four, two or one vectors): one predictable branch per step. The three
 // mechanisms of the robust preset that act on the legs (learning_rate_relative, dominance_memory,
-// fallback_lift_off)
-// run in a body of their own (kLegMechanisms), so that with both off the step is the code it was
-// before they existed: checking them inside the one body cost 3–4% of the perf gate's learn
-// workloads.
+// fallback_lift_off) run in a body of their own (kLegMechanisms), so that with all off the step
+// is the code it was before they existed: checking them inside the one body cost 3–4% of the perf
+// gate's learn workloads.
 
 #include <array>
 
@@ -167,8 +166,10 @@ void StepLearnerOn(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matr
 
 template <int D>
 void StepLearner(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y, double dt) {
-  if (p.rbf.learning_rate_relative > 0.0 || p.dominance_memory > 0.0 || p.fallback_lift_off > 0.0)
-    StepLearnerOn<D, true>(p, s, y, dt);
+  // The three are ≥ 0 (their registry ranges), so their sum is positive where any is on: one
+  // comparison per step instead of two (the perf gate's learn workloads, default preset, run one
+  // instruction per step fewer; their results are the same bit for bit).
+  if (p.rbf.learning_rate_relative + p.dominance_memory + p.fallback_lift_off > 0.0) StepLearnerOn<D, true>(p, s, y, dt);
   else StepLearnerOn<D, false>(p, s, y, dt);
 }
 

@@ -36,7 +36,8 @@ enum class Preset {
   /// where the paper is silent (docs/choices.md gives the reason for each).
   kProject,
   /// kProject plus the mechanisms that keep the gait (trigger_dominance 0.8, reanchor_periods 1.5,
-  /// reanchor_near_pass 0.5, kappa_relative 0.6, period_jump 0.05, learning_rate_relative 12, dominance_memory 8; on Van der Pol
+  /// reanchor_near_pass 0.5, kappa_relative 0.6, period_jump 0.05, learning_rate_relative 12, dominance_memory 8,
+  /// fallback_lift_off 2; on Van der Pol
   /// psi_phase 80
   /// and learning_rate_relative 36; docs/choices.md, "The robust preset").
   kRobust,
