@@ -119,6 +119,9 @@ constexpr std::array<Parameter, 28> kParameters = {{
     {{"dominance_memory", 0.0, false, kInf, true, "periods"}, "", "trigger_dominance compares with the largest output of this many learned periods; 0 = off",
      "LearnerParams::dominance_memory", Learner([](LearnerParams& p) -> double& { return p.dominance_memory; }),
      kNotInPaper, "not in the paper", 0.0, 8.0},
+    {{"fallback_lift_off", 0.0, false, kInf, true, "periods"}, "", "for this many learned periods after a near-pass re-anchor, a leg that missed its lift-off lifts off by the phase estimate; 0 = off",
+     "LearnerParams::fallback_lift_off", Learner([](LearnerParams& p) -> double& { return p.fallback_lift_off; }),
+     kNotInPaper, "not in the paper", 0.0, 2.0},
 }};
 // clang-format on
 
