@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 
+#include "gaitgen/robustness/compare.hpp"
 #include "gaitgen/robustness/report.hpp"
 #include "gaitgen/robustness/scenario.hpp"
 #include "gaitgen/robustness/suite_runner.hpp"
@@ -40,6 +43,31 @@ std::string ErrorOf(const io::Json& j) {
 
 TEST(ValidateResults, AcceptsWhatRunSuiteWrites) { EXPECT_EQ(ErrorOf(Real()), ""); }
 
+/// compare reads a results file through the same checks as merge (review: runs copied ten times
+/// were compared as n = 20 and read as a significant change); a baseline, which has no
+/// `execution` record, is still read.
+TEST(ValidateResults, CompareReadsThroughTheSameChecks) {
+  const fs::path d = FreshDir("schema-compare");
+  io::Json copied = Real();
+  io::Json runs = io::Json::array();
+  for (int k = 0; k < 10; ++k)
+    for (const io::Json& r : Real()["runs"]) runs.push_back(r);
+  copied["runs"] = runs;
+  WriteText(d / "copied.json", copied.dump());
+  try {
+    ReadResults((d / "copied.json").string());
+    ADD_FAILURE() << "copied runs accepted";
+  } catch (const ResultsError& e) {
+    EXPECT_NE(std::string(e.what()).find("copied.json: runs: 20 runs, more than total_runs = 2"), std::string::npos) << e.what();
+  }
+  WriteText(d / "baseline.json", ComparableResults(Real()).dump());
+  EXPECT_NO_THROW(ReadResults((d / "baseline.json").string()));
+  io::Json no_seed = ComparableResults(Real());
+  no_seed["runs"][0]["seed"] = 7;
+  WriteText(d / "seed.json", no_seed.dump());
+  EXPECT_THROW(ReadResults((d / "seed.json").string()), ResultsError);
+}
+
 struct Tamper {
   const char* name;
   std::function<void(io::Json&)> edit;
@@ -68,6 +96,14 @@ INSTANTIATE_TEST_SUITE_P(
                "runs[0].scenario: 'zz' is not a scenario"},
         Tamper{"bad_status", [](io::Json& j) { j["runs"][0]["status"] = "great"; }, "runs[0].status: expected one of"},
         Tamper{"negative_seed", [](io::Json& j) { j["runs"][0]["seed"] = -1; }, "runs[0].seed: expected a seed"},
+        Tamper{"seed_not_the_scenarios", [](io::Json& j) { j["runs"][0]["seed"] = 99; },
+               "runs[0].seed: 99 is not one of the seeds of scenario 'a'"},
+        Tamper{"scenario_seed_twice", [](io::Json& j) { j["runs"][1]["seed"] = 1; },
+               "runs[1].seed: scenario 'a' with seed 1 is also runs[0]"},
+        Tamper{"only_not_a_list", [](io::Json& j) { j["suite"]["only"] = 5; }, "suite.only: expected a list, got 5"},
+        Tamper{"total_runs_float", [](io::Json& j) { j["total_runs"] = 1e30; }, "total_runs: expected an integer, got 1e+30"},
+        Tamper{"total_runs_huge", [](io::Json& j) { j["total_runs"] = std::numeric_limits<std::uint64_t>::max(); },
+               "total_runs: expected an integer in [0, 10000000]"},
         Tamper{"events_count", [](io::Json& j) { j["runs"][0]["events"] = io::Json::array(); },
                "runs[0].events: 0 events, but scenario 'a' has 1"},
         Tamper{"icr_not_integer", [](io::Json& j) { j["runs"][0]["events"][0]["icr_reconverged"]["total"] = 1.5; },

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "gaitgen/robustness/checks.hpp"
+#include "gaitgen/robustness/results_schema.hpp"
 #include "gaitgen/robustness/statistics.hpp"
 #include "html_escape.hpp"
 #include "results_fields.hpp"
@@ -41,6 +42,9 @@ io::Json ReadResults(const std::string& path) {
   if (!j.is_object() || !j.contains("format") || j["format"] != "gaitgen-robustness/1")
     throw ResultsError(
         fmt::format("{}: format: expected \"gaitgen-robustness/1\" (a gaitgen robustness results file)", file.string()));
+  // The same checks as merge (run count, duplicates, events per run, seeds, suite.only), so a
+  // document merge refuses is not compared either; a baseline has no `execution` record.
+  ValidateResults(j, file.string(), ExecutionField::kOptional);
   return j;
 }
 

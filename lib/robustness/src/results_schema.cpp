@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string_view>
@@ -105,6 +106,12 @@ class Checker {
     if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<std::int64_t>() < 0))
       Fail(Join(field, key), fmt::format("expected a seed (integer >= 0), got {}", Show(v)));
   }
+  /// Element `i` of the list `list` (named `field`) is a seed.
+  void Seed(const io::Json& list, const std::string& field, std::size_t i) const {
+    const io::Json& v = list[i];
+    if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<std::int64_t>() < 0))
+      Fail(field, fmt::format("expected a seed (integer >= 0), got {}", Show(v)));
+  }
 
   static std::string Join(const std::string& field, const char* key) { return field.empty() ? key : field + "." + key; }
   static std::string At(const std::string& field, std::size_t i) { return fmt::format("{}[{}]", field, i); }
@@ -122,6 +129,8 @@ bool PlainName(std::string_view s) {
 
 struct ScenarioShape {
   std::size_t events = 0;
+  /// The scenario's seeds as written (its `seeds` list), when the document lists them.
+  std::optional<std::set<std::uint64_t>> seeds;
 };
 
 std::map<std::string, ScenarioShape> CheckSuite(const Checker& c, const io::Json& suite) {
@@ -193,7 +202,17 @@ std::map<std::string, ScenarioShape> CheckSuite(const Checker& c, const io::Json
       c.String(v, vf, "description");
       c.String(v, vf, "departures");
     }
-    shapes[name] = {events.size()};
+    ScenarioShape shape{events.size(), std::nullopt};
+    if (sc.contains("seeds")) {
+      const io::Json& seeds = c.Array(sc, f, "seeds");
+      shape.seeds.emplace();
+      for (std::size_t k = 0; k < seeds.size(); ++k) {
+        c.Seed(seeds, Checker::At(f + ".seeds", k), k);
+        if (!shape.seeds->insert(seeds[k].get<std::uint64_t>()).second)
+          c.Fail(Checker::At(f + ".seeds", k), fmt::format("seed {} is listed twice", seeds[k].dump()));
+      }
+    }
+    shapes[name] = std::move(shape);
   }
   return shapes;
 }
@@ -214,6 +233,8 @@ void CheckRun(const Checker& c, const io::Json& run, const std::string& f, long 
   const auto shape = shapes.find(scenario);
   if (shape == shapes.end()) c.Fail(f + ".scenario", fmt::format("'{}' is not a scenario of the suite", scenario));
   c.Seed(run, f, "seed");
+  if (shape->second.seeds && !shape->second.seeds->contains(run["seed"].get<std::uint64_t>()))
+    c.Fail(f + ".seed", fmt::format("{} is not one of the seeds of scenario '{}'", run["seed"].dump(), scenario));
   c.OneOf(run, f, "status", {"ok", "diverged", "failed"});
   c.String(run, f, "reason");
   ValidateTraceName(c.String(run, f, "trace"), c.file(), f + ".trace");
@@ -280,7 +301,7 @@ void ValidateTraceName(const std::string& trace, const std::string& file, const 
                     file, field, Show(io::Json(trace))));
 }
 
-void ValidateResults(const io::Json& results, const std::string& file) {
+void ValidateResults(const io::Json& results, const std::string& file, ExecutionField execution) {
   const Checker c(file);
   if (!results.is_object()) c.Fail("(top level)", fmt::format("expected an object, got {}", Show(results)));
   const std::string format = c.String(results, "", "format");
@@ -295,13 +316,20 @@ void ValidateResults(const io::Json& results, const std::string& file) {
   if (runs.size() > static_cast<std::size_t>(total))
     c.Fail("runs", fmt::format("{} runs, more than total_runs = {}", runs.size(), total));
   std::set<long> seen;
+  std::map<std::pair<std::string, std::uint64_t>, std::size_t> seed_of;  // (scenario, seed) -> first run
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::string f = Checker::At("runs", i);
     CheckRun(c, runs[i], f, total, shapes);
     if (!seen.insert(runs[i]["index"].get<long>()).second)
       c.Fail(f + ".index", fmt::format("run {} is listed twice", runs[i]["index"].get<long>()));
+    const auto [it, fresh] =
+        seed_of.emplace(std::pair(runs[i]["scenario"].get<std::string>(), runs[i]["seed"].get<std::uint64_t>()), i);
+    if (!fresh)
+      c.Fail(f + ".seed",
+             fmt::format("scenario '{}' with seed {} is also runs[{}]", it->first.first, it->first.second, it->second));
   }
-  CheckExecution(c, c.Object(results, "", "execution"));
+  if (execution == ExecutionField::kRequired || results.contains("execution"))
+    CheckExecution(c, c.Object(results, "", "execution"));
 }
 
 io::Json ReadResultsFolder(const fs::path& dir) {

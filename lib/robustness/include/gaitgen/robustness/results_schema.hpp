@@ -22,9 +22,15 @@ struct ResultsError : std::invalid_argument {
 /// The `format` field of every results document this version writes.
 inline constexpr const char* kResultsFormat = "gaitgen-robustness/1";
 
+/// Whether a results document must have its `execution` record: a shard's or merged results do;
+/// a baseline (ComparableResults) has it removed, and compare reads either.
+enum class ExecutionField { kRequired, kOptional };
+
 /// Throws ResultsError "FILE: FIELD: problem" (FILE = `file`) unless `results` has the schema
-/// merge and the report rely on. Does not look at the file system.
-void ValidateResults(const io::Json& results, const std::string& file);
+/// merge, compare and the report rely on: every field typed and in range, each run's index once,
+/// its scenario one of the suite's with as many events, its seed one of that scenario's seeds and
+/// each (scenario, seed) once, no more runs than total_runs. Does not look at the file system.
+void ValidateResults(const io::Json& results, const std::string& file, ExecutionField execution = ExecutionField::kRequired);
 
 /// Checks a run's `trace` field: "" (no trace) or "traces/NAME" with NAME a plain file name (no
 /// '/', not "." or "..", no control characters). Throws ResultsError naming `file` and `field`.
