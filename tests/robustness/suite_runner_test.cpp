@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -273,6 +275,91 @@ TEST(Cli, ProgressRewritesOneLineOnATerminalAndWritesWholeLinesToALog) {
   bad.insert(bad.end(), {"--progress", "loud"});
   EXPECT_EQ(RunGaitgen(bad, {.stderr_path = d / "bad.err"}).exit_code, 2);
   EXPECT_NE(ReadText(d / "bad.err").find("--progress"), std::string::npos) << ReadText(d / "bad.err");
+}
+
+/// Standard error of this process goes to `fd` until the object ends (then back where it was).
+class StderrTo {
+ public:
+  explicit StderrTo(int fd) : saved_(dup(STDERR_FILENO)) {
+    std::fflush(stderr);
+    dup2(fd, STDERR_FILENO);
+  }
+  ~StderrTo() {
+    std::fflush(stderr);
+    std::clearerr(stderr);
+    dup2(saved_, STDERR_FILENO);
+    close(saved_);
+  }
+  StderrTo(const StderrTo&) = delete;
+  StderrTo& operator=(const StderrTo&) = delete;
+
+ private:
+  int saved_;
+};
+
+const char* kTwoRunSuite =
+    "suite: p\nscenarios:\n  - {name: x, cpg: matsuoka, duration: 30, seeds: [1, 2], "
+    "traced_seeds: 0, thresholds: {min_converged_fraction: 0}}\n";
+
+/// Progress is a diagnostic (review: `--progress lines 2>&1 | head -1` died of SIGPIPE and left
+/// the staging folder behind; 2>/dev/full lost the suite): a stderr that is a closed pipe or a
+/// full device stops the progress, and the suite is written whole, no staging folder left.
+TEST(RunSuite, AProgressStreamThatCannotBeWrittenDoesNotLoseTheSuite) {
+  for (const bool pipe_closed : {true, false}) {
+    const fs::path d = FreshDir(pipe_closed ? "progress-pipe" : "progress-full");
+    int fd = -1;
+    if (pipe_closed) {
+      int ends[2];
+      ASSERT_EQ(pipe(ends), 0);
+      close(ends[0]);  // nobody reads: every write is EPIPE (and SIGPIPE)
+      fd = ends[1];
+    } else {
+      fd = open("/dev/full", O_WRONLY);  // every write is ENOSPC
+      ASSERT_GE(fd, 0);
+    }
+    RunnerOptions o;
+    o.out = d / "o";
+    o.progress = ProgressStyle::kLines;
+    io::Json j;
+    {
+      const StderrTo redirect(fd);
+      EXPECT_NO_THROW(j = RunSuite(ParseSuite(kTwoRunSuite, "p.yaml"), o));
+    }
+    close(fd);
+    EXPECT_EQ(j["runs"].size(), 2u);
+    EXPECT_TRUE(fs::is_regular_file(d / "o" / "results.json"));
+    for (const auto& e : fs::directory_iterator(d))
+      EXPECT_EQ(e.path().filename().string().find(".o.staging"), std::string::npos) << e.path();
+  }
+}
+
+/// kLines prints while a run is still going, not only when one finishes (review: 75 s without a
+/// line while a run hung). The interval is shortened to 0.25 s; a run that hangs until the 2.5 s
+/// limit then gives a line about every 0.25 s: at least 3 while 0 runs are done is a loose floor.
+TEST(RunSuite, LinesProgressIsTimerDrivenWhileARunGoesOn) {
+  const fs::path d = FreshDir("progress-timer");
+  const fs::path log = d / "err.log";
+  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ASSERT_GE(fd, 0);
+  RunnerOptions o;
+  o.out = d / "o";
+  o.progress = ProgressStyle::kLines;
+  o.progress_every_s = 0.25;
+  o.time_limit_s = 2.5;
+  {
+    const StderrTo redirect(fd);
+    RunSuite(ParseSuite("suite: h\nscenarios:\n  - {name: hang, cpg: matsuoka, duration: 60, seeds: [1], traced_seeds: 0, "
+                        "events: [{at: 10, fault: hang}]}\n",
+                        "h.yaml"),
+             o);
+  }
+  close(fd);
+  const std::string text = ReadText(log);
+  int waiting = 0;
+  for (std::size_t at = text.find("0/1 runs done"); at != std::string::npos; at = text.find("0/1 runs done", at + 1)) ++waiting;
+  EXPECT_GE(waiting, 3) << text;
+  // No estimate of the time left before any run finished.
+  EXPECT_EQ(text.find("0/1 runs done, 0 failing, 0 s elapsed, ~"), std::string::npos) << text;
 }
 
 TEST(Cli, OnlyRunsAPartOfTheSuiteThatSaysSoAndDoesNotCompareWithTheWhole) {

@@ -20,6 +20,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <thread>
 
 #include "gaitgen/core/simd.hpp"
@@ -102,6 +103,7 @@ io::Json SuiteJson(const Suite& suite) {
   if (getppid() != parent) _exit(3);  // the parent died before prctl took effect
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  std::signal(SIGPIPE, SIG_DFL);
   int code = 0;
   try {
     const Scenario& sc = suite.scenarios[static_cast<std::size_t>(p.scenario)];
@@ -129,35 +131,66 @@ struct Child {
   bool killed = false;
 };
 
-/// Prints progress in the chosen style; kLines throttles itself (a tenth of the runs or 30 s).
+/// Prints progress in the chosen style: kLines a line when a tenth of the runs finished or 30 s
+/// passed (also while a run is still going), kTerminal one line rewritten at most once a second.
+/// Progress is a diagnostic: when standard error cannot be written (a closed pipe, a full disk)
+/// it stops, and the suite goes on.
 class ProgressLine {
  public:
-  ProgressLine(ProgressStyle style, Clock::time_point start) : style_(style), start_(start), last_(start) {}
+  ProgressLine(ProgressStyle style, double lines_every_s, Clock::time_point start)
+      : style_(style), lines_every_s_(lines_every_s), start_(start), last_(start) {}
 
+  /// A run finished (or the suite ended, `final`): prints when the style's rule says so.
   void Show(std::size_t done, std::size_t total, int failing, bool final) {
     if (style_ == ProgressStyle::kNone) return;
     const Clock::time_point now = Clock::now();
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
     if (style_ == ProgressStyle::kLines && !final) {
       const bool tenth = (done - last_done_) * 10 >= total;
-      const bool late = std::chrono::duration<double>(now - last_).count() >= kLinesEveryS;
+      const bool late = std::chrono::duration<double>(now - last_).count() >= lines_every_s_;
       if (printed_ && !tenth && !late) return;
     }
     if (style_ == ProgressStyle::kLines && final && printed_ && done == last_done_) return;  // said already
-    const double left = done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(total - done) : 0.0;
+    Print(done, total, failing, final, now);
+  }
+
+  /// No run finished: a line when the style's interval passed since the last (RunnerOptions::progress_every_s for kLines,
+  /// 1 s for kTerminal, whose elapsed time then keeps moving).
+  void Tick(std::size_t done, std::size_t total, int failing) {
+    if (style_ == ProgressStyle::kNone || !printed_) return;
+    const Clock::time_point now = Clock::now();
+    const double every = style_ == ProgressStyle::kLines ? lines_every_s_ : kTerminalEveryS;
+    if (std::chrono::duration<double>(now - last_).count() >= every) Print(done, total, failing, false, now);
+  }
+
+ private:
+  void Print(std::size_t done, std::size_t total, int failing, bool final, Clock::time_point now) {
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    // No estimate before a run finished: "~0 s left" would read as nearly done.
+    const std::string left =
+        done > 0 ? fmt::format(", ~{:.0f} s left", elapsed / static_cast<double>(done) * static_cast<double>(total - done))
+                 : std::string();
     const char* lead = style_ == ProgressStyle::kTerminal ? "\r" : "";
     const char* tail = style_ == ProgressStyle::kTerminal && !final ? "   " : "\n";
-    fmt::print(stderr, "{}robustness: {}/{} runs done, {} failing, {:.0f} s elapsed, ~{:.0f} s left{}", lead, done, total,
-               failing, elapsed, left, tail);
-    std::fflush(stderr);
+    Write(fmt::format("{}robustness: {}/{} runs done, {} failing, {:.0f} s elapsed{}{}", lead, done, total, failing, elapsed,
+                      left, tail));
     printed_ = true;
     last_done_ = done;
     last_ = now;
   }
 
- private:
-  static constexpr double kLinesEveryS = 30.0;
+  /// One write of `text` to stderr; on failure progress ends for the rest of the suite.
+  void Write(const std::string& text) {
+    if (style_ == ProgressStyle::kNone) return;
+    const bool ok = std::fwrite(text.data(), 1, text.size(), stderr) == text.size() && std::fflush(stderr) == 0;
+    if (!ok) {
+      std::clearerr(stderr);
+      style_ = ProgressStyle::kNone;
+    }
+  }
+
+  static constexpr double kTerminalEveryS = 1.0;
   ProgressStyle style_;
+  double lines_every_s_;
   Clock::time_point start_;
   Clock::time_point last_;
   std::size_t last_done_ = 0;
@@ -166,9 +199,13 @@ class ProgressLine {
 
 volatile std::sig_atomic_t g_signal = 0;
 extern "C" void OnStopSignal(int sig) { g_signal = sig; }
+extern "C" void OnBrokenPipe(int) {}
 
 /// SIGINT and SIGTERM set g_signal while it lives (no SA_RESTART: sleeps and waits return early);
-/// the previous handlers come back when it ends.
+/// SIGPIPE is caught and does nothing, so a closed progress pipe makes that write fail (EPIPE)
+/// instead of killing the process and leaving the staging folder behind (a handler, not SIG_IGN,
+/// so programs started meanwhile, gnuplot, get the default back). The previous handlers come
+/// back when it ends.
 class StopSignals {
  public:
   StopSignals() {
@@ -178,10 +215,15 @@ class StopSignals {
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old_int_);
     sigaction(SIGTERM, &sa, &old_term_);
+    struct sigaction pipe {};
+    pipe.sa_handler = OnBrokenPipe;
+    sigemptyset(&pipe.sa_mask);
+    sigaction(SIGPIPE, &pipe, &old_pipe_);
   }
   ~StopSignals() {
     sigaction(SIGINT, &old_int_, nullptr);
     sigaction(SIGTERM, &old_term_, nullptr);
+    sigaction(SIGPIPE, &old_pipe_, nullptr);
   }
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
@@ -189,7 +231,7 @@ class StopSignals {
 
  private:
   struct sigaction old_int_ {
-  }, old_term_{};
+  }, old_term_{}, old_pipe_{};
 };
 
 /// Where `out` really is: a symbolic link to a folder is followed, so the link stays a link.
@@ -339,7 +381,7 @@ Collected RunChildren(const Suite& suite, const std::vector<PlannedRun>& mine, c
   std::vector<Child> running;
   std::size_t next = 0;
   std::fflush(nullptr);  // nothing buffered may be written twice by a child
-  ProgressLine progress(o.progress, start);
+  ProgressLine progress(o.progress, o.progress_every_s, start);
   progress.Show(0, mine.size(), 0, false);
   const pid_t self = getpid();
   while (next < mine.size() || !running.empty()) {
@@ -359,8 +401,10 @@ Collected RunChildren(const Suite& suite, const std::vector<PlannedRun>& mine, c
       setpgid(pid, pid);  // also here, so a kill of the group never races the child's own call
       running.push_back({pid, p, Clock::now()});
     }
-    if (!ReapChildren(suite, work, limit, mine.size(), progress, running, out))
+    if (!ReapChildren(suite, work, limit, mine.size(), progress, running, out)) {
+      progress.Tick(out.results.size(), mine.size(), out.failing);
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
   }
   progress.Show(out.results.size(), mine.size(), out.failing, true);
   return out;
@@ -489,8 +533,11 @@ io::Json RunSuite(const Suite& suite, const RunnerOptions& o) {
                  {"time_limit_s", limit},
                  {"wall_time_s", std::chrono::duration<double>(Clock::now() - start).count()},
                  {"run_wall_time_s", walls}}}};
-  if (o.progress != ProgressStyle::kNone)
-    fmt::print(stderr, "robustness: writing results.json, summary.md and report.html (plots by gnuplot)\n");
+  if (o.progress != ProgressStyle::kNone) {
+    // A diagnostic like the progress lines: a failed write (closed pipe, full disk) is not an error.
+    constexpr std::string_view note = "robustness: writing results.json, summary.md and report.html (plots by gnuplot)\n";
+    if (std::fwrite(note.data(), 1, note.size(), stderr) != note.size() || std::fflush(stderr) != 0) std::clearerr(stderr);
+  }
   WriteOutputs(doc, work);
   if (const int sig = StopSignals::Pending()) throw Interrupted(sig);
   staging.Commit(o.out, o.force, o.shard);

@@ -70,10 +70,10 @@ void CheckOutFolder(const std::filesystem::path& out, bool force, const std::opt
 /// How progress is shown on stderr while runs go on.
 enum class ProgressStyle {
   kNone,
-  /// One line rewritten in place after every run (for a terminal).
+  /// One line rewritten in place after every run and once a second (for a terminal).
   kTerminal,
   /// Whole lines for a log file or a CI console: one when a tenth more of the runs is done or 30 s
-  /// have passed since the last, and one at the end.
+  /// have passed since the last (also while a run is still going), and one at the end.
   kLines,
 };
 
@@ -91,6 +91,8 @@ struct RunnerOptions {
   double time_limit_s = 0.0;
   /// Progress on stderr (runs done, failing, time left); the caller decides (TTY, --quiet).
   ProgressStyle progress = ProgressStyle::kNone;
+  /// kLines: a line at least this often, s, finished runs or not (the tests shorten it).
+  double progress_every_s = 30.0;
 };
 
 /// Runs this shard's runs of `suite` and returns the results document (also written to
