@@ -92,6 +92,7 @@ TEST(Compare, RowsThatTooFewRunsCannotTestSayNotTested) {
 /// `Night` with every run's event losing `cycles` (+ 0.01 per run) gait cycles against its target walk.
 io::Json NightLosing(double cycles) {
   io::Json j = Night(20, 20, 20);
+  j["suite"]["scenarios"][0]["mode"] = "world";  // only a walk loses gait cycles
   int k = 0;
   for (io::Json& r : j["runs"]) r["events"][0]["cycles_lost"] = cycles + 0.01 * k++;
   return j;
@@ -109,10 +110,18 @@ TEST(Compare, CyclesLostUpIsARegressionPastBothThresholds) {
   EXPECT_EQ(Row(CompareResults(NightLosing(0.8), "old", NightLosing(1.2), "new", o), "cycles lost").verdict, Change::kRegression);
   // Runs without a figure count as unbounded: both medians infinite show no difference, not "nan".
   io::Json no_figure = Night(20, 20, 20);
+  no_figure["suite"]["scenarios"][0]["mode"] = "world";
   for (io::Json& r : no_figure["runs"]) r["events"][0]["cycles_lost"] = nullptr;
   const Comparison none = CompareResults(no_figure, "old", no_figure, "new", {});
   EXPECT_EQ(Row(none, "cycles lost").change, "—");
   EXPECT_EQ(CompareMarkdown(none).find("nan"), std::string::npos);
+  // A controller-only scenario writes cycles_lost: null for every run (it never walks): no row
+  // and not counted as compared (review: 50 such rows in the baseline compared with itself).
+  io::Json controller = no_figure;
+  controller["suite"]["scenarios"][0]["mode"] = "controller";
+  const Comparison ctl = CompareResults(controller, "old", controller, "new", {});
+  EXPECT_THROW(Row(ctl, "cycles lost"), std::runtime_error);
+  EXPECT_EQ(ctl.rows.size(), none.rows.size() - 1);
   // Results without the figure (written before it) have no such row.
   EXPECT_THROW(Row(CompareResults(Night(20, 20, 20), "old", Night(20, 20, 20), "new", {}), "cycles lost"), std::runtime_error);
 }

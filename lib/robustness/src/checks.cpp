@@ -166,7 +166,8 @@ ScenarioSample ReadScenarioSample(const fields::Reader& r, const io::Json& sc, c
 
 /// Adds event `event` of one run (field `ew`) to the event's sample `e`; `max_periods` is the
 /// scenario's limit on re-convergence.
-void AddEventRun(const fields::Reader& r, const io::Json& event, const std::string& ew, double max_periods, EventSample& e) {
+void AddEventRun(const fields::Reader& r, const io::Json& event, const std::string& ew, double max_periods, bool world,
+                 EventSample& e) {
   ++e.runs;
   if (!r.Bool(event, "reached", ew)) return;
   ++e.reached;
@@ -182,8 +183,9 @@ void AddEventRun(const fields::Reader& r, const io::Json& event, const std::stri
   if (std::isfinite(lost)) e.distance_lost.push_back(lost);
   if (e.speed_target.set) e.speed_fractions.push_back(r.OptionalNumber(event, "speed_fraction", ew));
   if (e.no_fall.set && event.contains("fell_after") && r.Bool(event, "fell_after", ew)) ++e.fell;
-  // Every event that has the figure (the comparison reads them); NaN for a run without one.
-  if (e.cycles_lost_target.set || event.contains("cycles_lost"))
+  // Every world event that has the figure (the comparison reads them); NaN for a run without one.
+  // A controller-only run writes the key as null: it never walks, so it has no such measure.
+  if (e.cycles_lost_target.set || (world && event.contains("cycles_lost")))
     e.cycles_lost.push_back(r.OptionalNumber(event, "cycles_lost", ew));
 }
 
@@ -210,7 +212,8 @@ void AddRun(const fields::Reader& r, const io::Json& run, const std::string& whe
   }
   const io::Json& events = r.Array(run, "events", where);
   for (std::size_t k = 0; k < s.events.size() && k < events.size(); ++k)
-    AddEventRun(r, events[k], fmt::format("{}.events[{}]", where, k), s.thresholds.max_reconvergence_periods, s.events[k]);
+    AddEventRun(r, events[k], fmt::format("{}.events[{}]", where, k), s.thresholds.max_reconvergence_periods, s.mode == "world",
+                s.events[k]);
 }
 
 }  // namespace
