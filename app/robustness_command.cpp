@@ -64,7 +64,9 @@ struct MergeOptions {
 };
 
 struct CompareCommandOptions {
-  std::string old_path, new_path, out;
+  std::string old_path, new_path;
+  /// --out, when given (an empty value is refused, not taken as "no files").
+  std::optional<std::string> out;
   bool allow_suite_change = false;
   rb::CompareOverrides overrides;
 };
@@ -92,17 +94,23 @@ int ExitCode(const std::function<Verdict()>& body) {
 
 void RequireOut(const std::string& out) {
   if (out.empty()) throw UsageError("--out DIR is required (the folder for results.json, summary.md and report.html)");
-  if (fs::exists(out) && !fs::is_directory(out)) throw UsageError(fmt::format("--out '{}': exists and is not a folder", out));
+  std::error_code ec;
+  // A link to a folder is followed (the link stays); one to nothing could create a folder anywhere.
+  if (fs::is_symlink(out, ec) && !fs::exists(out, ec))
+    throw UsageError(fmt::format("--out '{}': is a symbolic link to something that does not exist (refused)", out));
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
+    throw UsageError(fmt::format("--out '{}': exists and is not a folder", out));
 }
 
-/// An output file given by `flag`: checked before anything runs (its folder exists, it is not a folder).
-void RequireOutputFile(const std::string& path, const std::string& flag) {
+/// An output file given by `flag`: checked before anything runs by the output rules (files.hpp),
+/// a symbolic link refused, so the message names the flag and nothing is written.
+void RequireOutputFile(const fs::path& path, const std::string& flag) {
   if (path.empty()) return;
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw UsageError(fmt::format("{} '{}': is a folder (expected a file to write)", flag, path));
-  const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent, ec))
-    throw UsageError(fmt::format("{} '{}': the folder '{}' does not exist", flag, path, parent.string()));
+  try {
+    io::CheckOutputPath(path, flag, io::Links::kRefuse);
+  } catch (const io::OutputError& e) {
+    throw UsageError(e.what());
+  }
 }
 
 /// Appends `markdown` to $GITHUB_STEP_SUMMARY when it is set (GitHub Actions' job summary).
@@ -118,7 +126,8 @@ void AppendStepSummary(const std::string& markdown) {
 /// The checks' verdict of a results document, with the JUnit file and the job summary written.
 Verdict Judge(const io::Json& results, const std::string& out, const std::string& junit, bool quiet) {
   const rb::Evaluation ev = rb::EvaluateChecks(results, (fs::path(out) / "results.json").string());
-  if (!junit.empty()) io::WriteFileAtomically(junit, rb::JunitXml(ev, results["suite"]["name"].get<std::string>()));
+  if (!junit.empty())
+    io::WriteFileAtomically(junit, rb::JunitXml(ev, results["suite"]["name"].get<std::string>()), io::Links::kRefuse);
   AppendStepSummary(rb::SummaryMarkdown(results));
   if (!quiet) {
     fmt::print("  {}\n", ev.Headline());
@@ -198,7 +207,14 @@ Verdict RunMerge(const MergeOptions& o) {
 }
 
 Verdict RunCompare(const CompareCommandOptions& o) {
-  if (!o.out.empty()) RequireOut(o.out);
+  if (o.out) {
+    if (o.out->empty()) throw UsageError("--out '': empty path (expected the folder for compare.md and compare.html)");
+    RequireOut(*o.out);
+    // Both files are checked now and written together below: never one new and one old.
+    std::error_code ec;
+    if (fs::is_directory(*o.out, ec))
+      for (const char* f : {"compare.md", "compare.html"}) RequireOutputFile(fs::path(*o.out) / f, "--out");
+  }
   if (const auto a = o.overrides.alpha; a && !(*a > 0.0 && *a < 1.0))
     throw UsageError(fmt::format("--alpha {}: expected a significance level in (0, 1)", *a));
   if (const auto f = o.overrides.fraction_drop; f && *f > 1.0)
@@ -210,10 +226,11 @@ Verdict RunCompare(const CompareCommandOptions& o) {
   options.allow_suite_change = o.allow_suite_change;
   const rb::Comparison c = rb::CompareResults(old_results, o.old_path, new_results, o.new_path, options);
   const std::string md = rb::CompareMarkdown(c);
-  if (!o.out.empty()) {
-    fs::create_directories(o.out);
-    io::WriteFileAtomically(fs::path(o.out) / "compare.md", md);
-    io::WriteFileAtomically(fs::path(o.out) / "compare.html", rb::CompareHtml(c));
+  if (o.out) {
+    fs::create_directories(*o.out);
+    const std::string html = rb::CompareHtml(c);
+    io::WriteFilesTogether({{fs::path(*o.out) / "compare.md", md}, {fs::path(*o.out) / "compare.html", html}},
+                           io::Links::kRefuse);
   }
   AppendStepSummary(md);
   std::fwrite(md.data(), 1, md.size(), stdout);
@@ -311,6 +328,7 @@ std::vector<Command> AddRobustnessCommands(CLI::App& root) {
   history->footer(kExitCodesHelp);
   auto run_history = [h]() -> Verdict {
     RequireOut(h->out);
+    if (std::error_code ec; fs::is_directory(h->out, ec)) RequireOutputFile(fs::path(h->out) / "index.html", "--out");
     std::vector<fs::path> dirs(h->dirs.begin(), h->dirs.end());
     std::vector<rb::NightTrend> nights;
     try {

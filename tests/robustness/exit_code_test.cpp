@@ -148,7 +148,7 @@ fs::path Night(const fs::path& d, const std::string& name, int reconverged, doub
   b.Scenario("tau", {"tau x 0.7"});
   b.Runs("tau", 20, reconverged, periods);
   fs::create_directories(d / name);
-  WriteText(d / name / "results.json", b.doc().dump());
+  WriteText(d / name / "results.json", b.Complete().dump());
   return d / name;
 }
 
@@ -173,7 +173,7 @@ TEST(ExitCode, CompareExitsOneOnARegressionAndTwoOnBadInput) {
   other.Scenario("tau", {"tau x 0.7"}, 900);
   other.Runs("tau", 20, 19, 20);
   fs::create_directories(d / "other");
-  WriteText(d / "other" / "results.json", other.doc().dump());
+  WriteText(d / "other" / "results.json", other.Complete().dump());
   EXPECT_EQ(compare({old.string(), (d / "other").string()}, err_file), kExitBadInput);
   EXPECT_NE(ReadText(d / "err").find("different suites"), std::string::npos) << ReadText(d / "err");
   EXPECT_EQ(compare({old.string(), (d / "other").string(), "--allow-suite-change"}), kExitPassed);

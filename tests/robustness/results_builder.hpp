@@ -76,6 +76,47 @@ class ResultsBuilder {
   }
   io::Json& doc() { return doc_; }
 
+  /// doc() with every field the schema check (results_schema.hpp) requires and the builder does
+  /// not set filled in (empty text, nulls, zero tallies), each scenario's `seeds` those of its
+  /// runs: a document `compare` and `merge` read from a file.
+  io::Json Complete() const {
+    io::Json j = doc_;
+    auto fill = [](io::Json& obj, const char* key, const io::Json& value) {
+      if (!obj.contains(key)) obj[key] = value;
+    };
+    const io::Json icr = {{"contralateral", 0}, {"ipsilateral", 0}, {"order", 0},
+                          {"total", 0},         {"cycles", 0},      {"per_cycle", nullptr}};
+    io::Json& suite = j["suite"];
+    fill(suite, "description", "");
+    fill(suite, "source", "fake.yaml");
+    fill(suite, "time_limit_s", 60.0);
+    for (io::Json& sc : suite["scenarios"]) {
+      io::Json seeds = io::Json::array();
+      for (const io::Json& r : j["runs"])
+        if (r["scenario"] == sc["name"]) seeds.push_back(r["seed"]);
+      sc["seeds"] = seeds;
+      fill(sc, "time_unit", sc["mode"] == "world" ? "s" : "CPG time units");
+      fill(sc, "cpg_time_per_second", 1.0);
+      fill(sc, "plot_window", io::Json::array({-10.0, 50.0}));
+    }
+    for (io::Json& r : j["runs"]) {
+      fill(r, "trace", "");
+      for (const char* k : {"initial_convergence_time", "initial_convergence_periods", "initial_convergence_s"})
+        fill(r, k, nullptr);
+      for (const char* k : {"icr_total", "icr_transient", "icr_recovery", "icr_converged"}) fill(r, k, icr);
+      for (io::Json& e : r["events"]) {
+        fill(e, "fell_after", false);
+        for (const char* k : {"icr_recovery", "icr_reconverged"}) fill(e, k, icr);
+        for (const char* k :
+             {"reconvergence_time", "reconvergence_periods", "reconvergence_s", "distance_before_m", "distance_after_m",
+              "speed_before_mps", "speed_after_mps", "control_distance_m", "distance_lost_m", "distance_lost_percent"})
+          fill(e, k, nullptr);
+        fill(e, "window_end", 0.0);
+      }
+    }
+    return j;
+  }
+
  private:
   io::Json doc_;
 };

@@ -63,7 +63,7 @@ struct Destination {
   std::optional<mode_t> mode;
 };
 
-Destination Resolve(const fs::path& path, std::string_view flag) {
+Destination Resolve(const fs::path& path, std::string_view flag, Links links) {
   if (path.empty()) Fail(path, flag, "empty path");
   if (path == "-") return {OutputKind::kStandardOutput, {}, STDOUT_FILENO, {}};
   if (auto fd = InheritedFd(path)) {
@@ -83,6 +83,8 @@ Destination Resolve(const fs::path& path, std::string_view flag) {
   }
   fs::path file = path;
   struct stat st = ls;
+  if (S_ISLNK(ls.st_mode) && links == Links::kRefuse)
+    Fail(path, flag, "is a symbolic link (refused: this output is never written through a link; remove it)");
   if (S_ISLNK(ls.st_mode)) {
     // Followed, never replaced: what it points to is judged below.
     if (::stat(path.c_str(), &st) != 0)
@@ -157,8 +159,8 @@ fs::path WriteTemporary(const fs::path& path, const Destination& d, std::string_
 
 }  // namespace
 
-OutputKind CheckOutputPath(const fs::path& path, std::string_view flag) {
-  const Destination d = Resolve(path, flag);
+OutputKind CheckOutputPath(const fs::path& path, std::string_view flag, Links links) {
+  const Destination d = Resolve(path, flag, links);
   if (d.kind == OutputKind::kReplace) {
     // The rules above hold for root too (who passes every access check): only creating the
     // temporary file shows that the folder takes one (/proc does not).
@@ -196,9 +198,11 @@ bool SameOutput(const fs::path& a, const fs::path& b) {
   return fs::weakly_canonical(fs::absolute(a), ec1) == fs::weakly_canonical(fs::absolute(b), ec2);
 }
 
-void WriteFileAtomically(const fs::path& path, std::string_view content) { WriteFilesTogether({{path, content}}); }
+void WriteFileAtomically(const fs::path& path, std::string_view content, Links links) {
+  WriteFilesTogether({{path, content}}, links);
+}
 
-void WriteFilesTogether(const std::vector<std::pair<fs::path, std::string_view>>& outputs) {
+void WriteFilesTogether(const std::vector<std::pair<fs::path, std::string_view>>& outputs, Links links) {
   struct Staged {
     fs::path path;
     Destination d;
@@ -206,7 +210,7 @@ void WriteFilesTogether(const std::vector<std::pair<fs::path, std::string_view>>
   };
   std::vector<Staged> staged;
   staged.reserve(outputs.size());
-  for (const auto& [path, content] : outputs) staged.push_back({path, Resolve(path, {}), {}});
+  for (const auto& [path, content] : outputs) staged.push_back({path, Resolve(path, {}, links), {}});
   auto discard = [&staged] {
     for (Staged& s : staged)
       if (!s.tmp.empty()) ::unlink(s.tmp.c_str());

@@ -235,7 +235,7 @@ std::string HistoryHtml(const std::vector<NightTrend>& nights) {
 
 void WriteHistory(const std::vector<NightTrend>& nights, const fs::path& out) {
   fs::create_directories(out);
-  io::WriteFileAtomically(out / "index.html", HistoryHtml(nights));
+  io::WriteFileAtomically(out / "index.html", HistoryHtml(nights), io::Links::kRefuse);
 }
 
 }  // namespace gaitgen::robustness

@@ -1070,9 +1070,10 @@ std::string ReportHtml(const io::Json& results, const fs::path& dir) {
 
 void WriteOutputs(const io::Json& results, const fs::path& dir) {
   fs::create_directories(dir);
-  io::WriteFileAtomically(dir / "results.json", results.dump(1) + "\n");
-  io::WriteFileAtomically(dir / "summary.md", SummaryMarkdown(results));
-  io::WriteFileAtomically(dir / "report.html", ReportHtml(results, dir));
+  // The robustness commands never write through a link (files.hpp, Links::kRefuse).
+  io::WriteFileAtomically(dir / "results.json", results.dump(1) + "\n", io::Links::kRefuse);
+  io::WriteFileAtomically(dir / "summary.md", SummaryMarkdown(results), io::Links::kRefuse);
+  io::WriteFileAtomically(dir / "report.html", ReportHtml(results, dir), io::Links::kRefuse);
 }
 
 }  // namespace gaitgen::robustness

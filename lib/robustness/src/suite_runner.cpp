@@ -655,7 +655,7 @@ io::Json MergeResults(const std::vector<fs::path>& dirs, const fs::path& out, bo
   fs::create_directories(staging.path() / "traces");
   for (const auto& [index, src] : trace_source) {
     const std::string trace = runs[index]["trace"];
-    io::WriteFileAtomically(staging.path() / trace, ReadFile(src));
+    io::WriteFileAtomically(staging.path() / trace, ReadFile(src), io::Links::kRefuse);
   }
   WriteOutputs(merged, staging.path());
   if (const int sig = StopSignals::Pending()) throw Interrupted(sig);
