@@ -89,6 +89,30 @@ TEST(Compare, RowsThatTooFewRunsCannotTestSayNotTested) {
   EXPECT_EQ(Row(five, "re-converged fraction").verdict, Change::kRegression);
 }
 
+/// Whether a row is testable depends on the sample sizes only, the same for Fisher's and
+/// Mann-Whitney's rows (review: at alpha 0.1, 3/3 against 0/3 has exact p = 2/20 = 0.1, not below
+/// 0.1, but lgamma put it a few ulps under and called it a REGRESSION while the Mann-Whitney rows
+/// of the same sizes said "not tested, at best p = 0.1").
+TEST(Compare, APValueOfExactlyAlphaIsNotBelowItForEitherTest) {
+  CompareOptions o;
+  o.overrides.alpha = 0.1;
+  const Comparison c = CompareResults(Night(3, 3, 20), "old", Night(3, 0, 60), "new", o);
+  EXPECT_EQ(Row(c, "re-converged fraction").verdict, Change::kUntested) << Row(c, "re-converged fraction").note;
+  EXPECT_EQ(Row(c, "convergence periods").verdict, Change::kUntested);
+  EXPECT_TRUE(c.Passed());
+  // Just above 0.1, both are tested: 3/3 against 0/3 is then a regression.
+  o.overrides.alpha = 0.1001;
+  EXPECT_EQ(Row(CompareResults(Night(3, 3, 20), "old", Night(3, 0, 60), "new", o), "re-converged fraction").verdict,
+            Change::kRegression);
+}
+
+TEST(Compare, ATinyOldMedianGivesNoInfinitePercentage) {
+  io::Json o = Night(5, 5, 20), n = Night(5, 5, 20);
+  for (io::Json& r : o["runs"]) r["initial_convergence_periods"] = 5e-324;
+  const std::string change = Row(CompareResults(o, "old", n, "new", {}), "convergence periods").change;
+  EXPECT_EQ(change.find("inf"), std::string::npos) << change;
+}
+
 /// `Night` with every run's event losing `cycles` (+ 0.01 per run) gait cycles against its target walk.
 io::Json NightLosing(double cycles) {
   io::Json j = Night(20, 20, 20);

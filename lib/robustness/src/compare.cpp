@@ -56,10 +56,16 @@ std::string Num(double v) { return std::isfinite(v) ? fmt::format("{:.3g}", v) :
 
 std::string PValue(double p) { return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.3g}", p); }
 
+/// p < alpha, with a relative tolerance: the exact p-values come from lgamma and sums, so a p that
+/// is alpha exactly (3/3 against 0/3 is 2/20 = 0.1) may come out a few ulps either side, which
+/// made Fisher's row tested and the Mann-Whitney row at the same sizes not. A p within 1e-9 of
+/// alpha counts as alpha, not below it, for every test alike.
+bool Below(double p, double alpha) { return p < alpha * (1.0 - 1e-9); }
+
 /// Marks `r` untested when no outcome at these sample sizes could reach p < alpha (e.g. 3 runs
 /// against 3: 0.1 at best), so a row that cannot show a change never reads as "no change".
 bool Untestable(double smallest_p, int n_old, int n_new, double alpha, CompareRow& r) {
-  if (smallest_p < alpha) return false;
+  if (Below(smallest_p, alpha)) return false;
   r.verdict = Change::kUntested;
   r.note = fmt::format("too few runs: with n = {} and {} no outcome reaches p < {:g} (at best p = {}); add seeds", n_old, n_new,
                        alpha, PValue(smallest_p));
@@ -83,7 +89,7 @@ CompareRow FractionRow(const std::string& measure, int k_old, int n_old, int k_n
   r.effect = fmt::format("Δp = {:+.2f}", diff);
   if (Untestable(stats::FisherSmallestP(n_old, n_new), n_old, n_new, t.alpha, r)) return r;
   r.p = stats::FisherExactTwoSided(k_old, n_old - k_old, k_new, n_new - k_new);
-  const bool significant = r.p < t.alpha;
+  const bool significant = Below(r.p, t.alpha);
   if (significant && diff <= -t.fraction_drop + 1e-12) {
     r.verdict = Change::kRegression;
     r.note = fmt::format("p < {:g} and a drop of at least {:g}", t.alpha, t.fraction_drop);
@@ -113,14 +119,16 @@ CompareRow SampleRow(const std::string& measure, const std::vector<double>& old_
   r.test = u.exact ? "Mann-Whitney U, exact" : "Mann-Whitney U, normal approx.";
   const double diff = m_new - m_old;
   // No median on a side (every value unbounded, e.g. no cycles-lost figure): no difference to show.
+  // A percentage only where it is a number (an OLD median of 5e-324 made it "+inf%").
+  const double pct = 100.0 * diff / std::abs(m_old);
   if (!std::isfinite(diff)) r.change = "—";
   else
-    r.change = std::abs(m_old) > 0 ? fmt::format("{:+.3g} {} ({:+.0f}%)", diff, unit, 100.0 * diff / std::abs(m_old))
-                                   : fmt::format("{:+.3g} {}", diff, unit);
+    r.change = std::abs(m_old) > 0 && std::isfinite(pct) ? fmt::format("{:+.3g} {} ({:+.0f}%)", diff, unit, pct)
+                                                         : fmt::format("{:+.3g} {}", diff, unit);
   const int nx = static_cast<int>(old_v.size()), ny = static_cast<int>(new_v.size());
   if (Untestable(stats::MannWhitneySmallestP(nx, ny), nx, ny, alpha, r)) return r;
   r.effect = fmt::format("δ = {:+.2f}", u.cliffs_delta);
-  const bool significant = u.p < alpha;
+  const bool significant = Below(u.p, alpha);
   const double scale = std::abs(m_old);
   if (significant && diff >= min_abs && diff >= min_pct / 100.0 * scale) {
     r.verdict = Change::kRegression;
