@@ -398,6 +398,26 @@ scenarios:
       EXPECT_NE(std::string(e.what()).find("--only '" + bad + "'"), std::string::npos) << e.what();
     }
   }
+  // The name of a group of variants says how its scenarios are named (review: "--only gamma"
+  // said "matches none of the 4 scenarios" of a file listing 3); any other miss lists the names;
+  // control characters of the argument are not echoed raw.
+  const auto error_of = [&](const std::string& pattern) {
+    Suite t = ParseSuite(text, "x.yaml");
+    try {
+      KeepScenarios(t, {pattern});
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of("goal-zeta").find("'goal-zeta' is a scenario with variants, run as goal-zeta.default, goal-zeta.robust"),
+            std::string::npos)
+      << error_of("goal-zeta");
+  EXPECT_NE(error_of("gaol").find("they are: goal-zeta.default, goal-zeta.robust, goal-tau, reach"), std::string::npos)
+      << error_of("gaol");
+  const std::string escaped = error_of("x\x1b[2J");
+  EXPECT_EQ(escaped.find('\x1b'), std::string::npos) << escaped;
+  EXPECT_NE(escaped.find("--only 'x\\x1b[2J'"), std::string::npos) << escaped;
 }
 
 TEST(ParseSuite, VariantsMakeOneScenarioPerVariantWithItsOwnExpectations) {

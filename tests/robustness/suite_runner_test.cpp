@@ -241,8 +241,52 @@ TEST(ShardedRun, MergeRefusesShardsOfDifferentSuites) {
                        {.stderr_path = d / "err"})
                 .exit_code,
             2);  // bad input
-  EXPECT_NE(ReadText(d / "err").find("different suite"), std::string::npos) << ReadText(d / "err");
+  // The message names the field and both values.
+  EXPECT_NE(ReadText(d / "err").find("comes from a different suite: suite.scenarios 'x': duration is 31.0 here, 30.0 in"),
+            std::string::npos)
+      << ReadText(d / "err");
   EXPECT_FALSE(fs::exists(d / "m" / "results.json"));
+}
+
+/// The same suite is the same scenarios, however they were chosen (review: merge refused shards
+/// of `--only 'g.*'` and `--only g.a --only g.b`, and a suite file that differed by a comment).
+TEST(ShardedRun, ShardsOfTheSameScenariosMergeWhateverPatternsChoseThem) {
+  const fs::path d = FreshDir("merge-same-part");
+  const std::string scenarios =
+      "defaults: {thresholds: {min_converged_fraction: 0}}\nscenarios:\n  - {name: g, cpg: vdp, duration: 30, seeds: [1, 2], "
+      "traced_seeds: 0, variants: [default, paper]}\n"
+      "  - {name: other, cpg: vdp, duration: 30, seeds: [1]}\n";
+  WriteText(d / "a.yaml", "suite: a\n" + scenarios);
+  WriteText(d / "b.yaml", "suite: a\n# a comment moves every line\n" + scenarios);
+  ASSERT_EQ(RunGaitgen({"robustness", "--quiet", "--suite", (d / "a.yaml").string(), "--out", (d / "s0").string(), "--shard",
+                        "0/2", "--only", "g.*"})
+                .exit_code,
+            0);
+  ASSERT_EQ(RunGaitgen({"robustness", "--quiet", "--suite", (d / "b.yaml").string(), "--out", (d / "s1").string(), "--shard",
+                        "1/2", "--only", "g.paper", "--only", "g.default"})
+                .exit_code,
+            0);
+  const gaitgen::testing::ProgramResult merged =
+      RunGaitgen({"robustness", "merge", (d / "s0").string(), (d / "s1").string(), "--out", (d / "m").string()});
+  EXPECT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_EQ(ReadJson(d / "m" / "results.json")["runs"].size(), 4u);
+  // A part against the whole suite: the message says which scenarios and which --only.
+  ASSERT_EQ(
+      RunGaitgen({"robustness", "--quiet", "--suite", (d / "a.yaml").string(), "--out", (d / "w1").string(), "--shard", "1/2"})
+          .exit_code,
+      0);
+  const gaitgen::testing::ProgramResult mixed =
+      RunGaitgen({"robustness", "merge", (d / "s0").string(), (d / "w1").string(), "--out", (d / "m2").string()});
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_NE(mixed.err.find("suite.scenarios: 'other' is here (the whole suite) but not in"), std::string::npos) << mixed.err;
+  EXPECT_NE(mixed.err.find("(--only \"g.*\")"), std::string::npos) << mixed.err;
+  // compare: the same scenarios compare whatever patterns chose them; a part against the whole
+  // names the --only of each side.
+  EXPECT_EQ(RunGaitgen({"robustness", "compare", (d / "m").string(), (d / "m").string()}).exit_code, 0);
+  ASSERT_EQ(RunGaitgen({"robustness", "--quiet", "--suite", (d / "a.yaml").string(), "--out", (d / "w").string()}).exit_code, 0);
+  const gaitgen::testing::ProgramResult part = RunGaitgen({"robustness", "compare", (d / "m").string(), (d / "w").string()});
+  EXPECT_EQ(part.exit_code, 2);
+  EXPECT_NE(part.err.find("(OLD ran --only \"g.*\", NEW the whole suite)"), std::string::npos) << part.err;
 }
 
 TEST(Cli, ProgressRewritesOneLineOnATerminalAndWritesWholeLinesToALog) {

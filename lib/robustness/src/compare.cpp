@@ -222,7 +222,7 @@ void ChooseThresholds(const io::Json& new_results, const std::string& new_source
 /// change; then they are the comparison's `skipped`.
 void CheckSameSuite(const std::string& old_suite, const std::vector<ScenarioSample>& olds,
                     const std::map<std::string, const ScenarioSample*>& old_by_name, const std::vector<ScenarioSample>& news,
-                    const CompareOptions& options, Comparison& c) {
+                    const std::string& parts, const CompareOptions& options, Comparison& c) {
   std::vector<std::string> differences;
   if (old_suite != c.suite) differences.push_back(fmt::format("suite \"{}\" against \"{}\"", old_suite, c.suite));
   std::map<std::string, bool> in_new;
@@ -241,9 +241,9 @@ void CheckSameSuite(const std::string& old_suite, const std::vector<ScenarioSamp
     for (std::size_t i = 0; i < differences.size() && i < 8; ++i) list += (i > 0 ? "; " : "") + differences[i];
     if (differences.size() > 8) list += fmt::format("; and {} more", differences.size() - 8);
     throw SuiteMismatch(
-        fmt::format("{} and {} come from different suites ({}); compare results of one suite, or pass "
+        fmt::format("{} and {} come from different suites ({}){}; compare results of one suite, or pass "
                     "--allow-suite-change to compare the scenarios both have",
-                    c.old_source, c.new_source, list));
+                    c.old_source, c.new_source, list, parts));
   }
   if (!differences.empty()) c.skipped = differences;
 }
@@ -304,7 +304,18 @@ Comparison CompareResults(const io::Json& old_results, const std::string& old_so
   ChooseThresholds(new_results, new_source, options.overrides, c);
   std::map<std::string, const ScenarioSample*> old_by_name;
   for (const ScenarioSample& s : olds) old_by_name[s.name] = &s;
-  CheckSameSuite(old_suite, olds, old_by_name, news, options, c);
+  // Which part each side ran (--only): the same scenarios are the same suite, whichever patterns
+  // chose them (as for merge), but a message about scenarios on one side only says so.
+  const auto part = [](const io::Json& results) {
+    const io::Json& suite = results["suite"];
+    if (!suite.contains("only")) return std::string("the whole suite");
+    std::string list;
+    for (const io::Json& p : suite["only"]) list += fmt::format("{}--only {}", list.empty() ? "" : " ", p.dump());
+    return list;
+  };
+  const std::string po = part(old_results), pn = part(new_results);
+  const std::string parts = po == pn ? "" : fmt::format(" (OLD ran {}, NEW {})", po, pn);
+  CheckSameSuite(old_suite, olds, old_by_name, news, parts, options, c);
   for (const ScenarioSample& n : news) {
     const auto it = old_by_name.find(n.name);
     if (it != old_by_name.end() && it->second->definition == n.definition) CompareScenario(*it->second, n, c);

@@ -916,6 +916,21 @@ CompareThresholds ParseCompareThresholds(const std::string& text, const std::str
   }
 }
 
+namespace {
+
+/// `text` for a message: control characters as \xNN, so an argument cannot move the cursor or
+/// rewrite a terminal line.
+std::string Printable(const std::string& text) {
+  std::string out;
+  for (const char ch : text) {
+    const auto u = static_cast<unsigned char>(ch);
+    out += u < 0x20 || u == 0x7f ? fmt::format("\\x{:02x}", u) : std::string(1, ch);
+  }
+  return out;
+}
+
+}  // namespace
+
 void KeepScenarios(Suite& suite, const std::vector<std::string>& patterns) {
   if (patterns.empty()) return;
   auto matches = [](const std::string& pattern, const std::string& name) {
@@ -927,9 +942,27 @@ void KeepScenarios(Suite& suite, const std::vector<std::string>& patterns) {
         std::any_of(suite.scenarios.begin(), suite.scenarios.end(), [&](const Scenario& sc) { return matches(p, sc.name); }) ||
         std::any_of(suite.skipped_world_scenarios.begin(), suite.skipped_world_scenarios.end(),
                     [&](const std::string& n) { return matches(p, n); });
-    if (!any)
-      throw ScenarioError(fmt::format("--only '{}': matches none of the {} scenarios of suite '{}' ({})", p,
-                                      suite.scenarios.size() + suite.skipped_world_scenarios.size(), suite.name, suite.source));
+    if (!any) {
+      std::vector<std::string> names;
+      for (const Scenario& sc : suite.scenarios) names.push_back(sc.name);
+      for (const std::string& n : suite.skipped_world_scenarios) names.push_back(n);
+      // A group of variants is run as GROUP.VARIANT: say so when the pattern is a group's name.
+      std::string group;
+      for (const std::string& n : names)
+        if (n.rfind(p + ".", 0) == 0) group += (group.empty() ? "" : ", ") + n;
+      std::string hint;
+      if (!group.empty()) {
+        hint =
+            fmt::format("; '{}' is a scenario with variants, run as {} (e.g. --only '{}.*')", Printable(p), group, Printable(p));
+      } else {
+        std::string list;
+        for (std::size_t i = 0; i < names.size() && i < 12; ++i) list += (i > 0 ? ", " : "") + names[i];
+        if (names.size() > 12) list += fmt::format(", and {} more", names.size() - 12);
+        hint = fmt::format("; they are: {} (a scenario with variants is NAME.VARIANT)", list);
+      }
+      throw ScenarioError(fmt::format("--only '{}': matches none of the {} scenarios of suite '{}' ({}){}", Printable(p),
+                                      names.size(), suite.name, suite.source, hint));
+    }
   }
   auto kept = [&](const std::string& name) {
     return std::any_of(patterns.begin(), patterns.end(), [&](const std::string& p) { return matches(p, name); });

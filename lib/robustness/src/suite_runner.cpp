@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -565,13 +566,81 @@ void RefuseOutAmongInputs(const std::vector<fs::path>& dirs, const fs::path& out
   }
 }
 
-/// Results `j` (from `file`) come from the same suite, version and plan as `merged` (from `first`).
+/// A scenario record without its line numbers (a comment added to the suite file moves them).
+io::Json WithoutLines(io::Json sc) {
+  sc.erase("line");
+  if (sc.contains("events") && sc["events"].is_array())
+    for (io::Json& e : sc["events"])
+      if (e.is_object()) e.erase("line");
+  return sc;
+}
+
+/// The first field in which the records of two scenarios differ.
+std::string FirstField(const io::Json& a, const io::Json& b) {
+  for (const auto& [k, v] : a.items())
+    if (!b.contains(k) || b[k] != v) return k;
+  for (const auto& [k, v] : b.items())
+    if (!a.contains(k)) return k;
+  return "?";
+}
+
+/// Whether two recorded suites are the same suite for merge: the same name, description and
+/// time limit, the same scenarios (by name, in any order) with the same records except line
+/// numbers, and the same compare: thresholds. Which --only patterns chose the scenarios, the
+/// file's path and its comments do not matter. "" when the same, else what differs, naming the
+/// field and both values (`file` against `first`).
+std::string SuiteDifference(const io::Json& a, const io::Json& b, const std::string& file, const std::string& first) {
+  for (const char* k : {"name", "description", "time_limit_s"})
+    if (a[k] != b[k]) return fmt::format("suite.{}: {} here, {} in {}", k, a[k].dump(), b[k].dump(), first);
+  std::map<std::string, const io::Json*> mine, theirs;
+  for (const io::Json& sc : a["scenarios"]) mine[sc["name"].get<std::string>()] = &sc;
+  for (const io::Json& sc : b["scenarios"]) theirs[sc["name"].get<std::string>()] = &sc;
+  auto only_note = [](const io::Json& suite) {
+    if (!suite.contains("only")) return std::string(" (the whole suite)");
+    std::string list;
+    for (const io::Json& p : suite["only"]) list += fmt::format("{}--only {}", list.empty() ? "" : " ", p.dump());
+    return fmt::format(" ({})", list);
+  };
+  for (const auto& [name, sc] : mine) {
+    const auto it = theirs.find(name);
+    if (it == theirs.end())
+      return fmt::format("suite.scenarios: '{}' is here{} but not in {}{}", name, only_note(a), first, only_note(b));
+    const io::Json x = WithoutLines(*sc), y = WithoutLines(*it->second);
+    if (x != y) {
+      const std::string f = FirstField(x, y);
+      return fmt::format("suite.scenarios '{}': {} is {} here, {} in {}", name, f, x.value(f, io::Json()).dump(),
+                         y.value(f, io::Json()).dump(), first);
+    }
+  }
+  for (const auto& [name, sc] : theirs)
+    if (!mine.contains(name))
+      return fmt::format("suite.scenarios: '{}' is in {}{} but not here{}", name, first, only_note(b), only_note(a));
+  const CompareThresholds ta = ParseCompareThresholds(a["text"].get<std::string>(), file + ": suite.text");
+  const CompareThresholds tb = ParseCompareThresholds(b["text"].get<std::string>(), first + ": suite.text");
+  const auto key = [](const CompareThresholds& t) {
+    return std::array{t.alpha,
+                      t.fraction_drop,
+                      t.periods_increase_pct,
+                      t.periods_increase,
+                      t.distance_increase_pct,
+                      t.distance_increase_m,
+                      t.cycles_increase_pct,
+                      t.cycles_increase};
+  };
+  if (key(ta) != key(tb)) return fmt::format("suite.text: its compare: thresholds differ from those of {}", first);
+  return "";
+}
+
+/// Results `j` (from `file`) come from the same suite (SuiteDifference), version and plan as
+/// `merged` (from `first`).
 void CheckSameSuite(const io::Json& j, const io::Json& merged, const std::string& file, const fs::path& first) {
-  // The same suite may be read from different paths on different machines: compare the rest.
-  io::Json a = j["suite"], b = merged["suite"];
-  a.erase("source");
-  b.erase("source");
-  if (a != b) throw ResultsError(fmt::format("{}: suite: comes from a different suite than {}", file, first.string()));
+  std::string why;
+  try {
+    why = SuiteDifference(j["suite"], merged["suite"], file, first.string());
+  } catch (const ScenarioError& e) {
+    throw ResultsError(e.what());
+  }
+  if (!why.empty()) throw ResultsError(fmt::format("{}: comes from a different suite: {}", file, why));
   if (j["version"] != merged["version"] || j["commit"] != merged["commit"])
     throw ResultsError(fmt::format("{}: version: comes from gaitgen {} ({}), {} from {} ({})", file, j["version"].dump(),
                                    j["commit"].dump(), first.string(), merged["version"].dump(), merged["commit"].dump()));
