@@ -16,6 +16,7 @@
 #include "commands.hpp"
 #include "gaitgen/core/measures.hpp"
 #include "gaitgen/io/files.hpp"
+#include "gaitgen/io/input_limits.hpp"
 #include "gaitgen/io/json.hpp"
 #include "options.hpp"
 
@@ -156,10 +157,12 @@ Command AddLearnCommand(CLI::App& root) {
   app->add_option("--zeta", o->zeta, "Van der Pol damping ζ (> 0; default 3)")->check(PositiveFinite());
   app->add_option("--a0", o->a0, "Initial learned frequency a (default −0.4, the paper's)")->check(FiniteNumber());
   app->add_option("--random-cpg-state", o->random_cpg_state,
-                  "Start the CPG at a random state: add an offset uniform in [-R, R] to each component, drawn "
-                  "from --seed as the robustness suite's random_cpg_state draws it (R >= 0; default 0, the fixed start)")
+                  fmt::format("Start the CPG at a random state: add an offset uniform in [-R, R] to each component, drawn "
+                              "from --seed as the robustness suite's random_cpg_state draws it (R in [0, {:g}]; default "
+                              "0, the fixed start)",
+                              io::kMaxRandomCpgState))
       ->capture_default_str()
-      ->check(NonNegativeFinite());
+      ->check(FiniteInRange(0.0, io::kMaxRandomCpgState));
   app->add_option("--iterations", o->iterations, "Euler steps of learning (> 0)")
       ->capture_default_str()
       ->check(IntegerInRange(1, 2147483647));

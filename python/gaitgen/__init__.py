@@ -108,10 +108,38 @@ def _count(value, flag):
 
 
 def _legs_lost_text(legs_lost):
-    """``legs_lost`` as ``--legs-lost`` takes it: "I,J" as given, or a list of indices joined."""
-    if legs_lost is None or isinstance(legs_lost, str):
+    """``legs_lost`` as ``--legs-lost`` takes it: "I,J" as given, or a list of indices joined.
+
+    Anything else (a bare int, a bool, bytes, an index that is not an int) is a ValueError with
+    the CLI's form of message, not a TypeError from joining it.
+    """
+    expected = "expected 'I,J' or a list of distinct leg indices"
+    if legs_lost is None:
+        return None
+    if isinstance(legs_lost, str):
+        if "\0" in legs_lost:
+            raise ValueError(f"--legs-lost {legs_lost!r}: contains a NUL character; {expected}")
         return legs_lost
-    return ",".join(str(i) for i in legs_lost)
+    if isinstance(legs_lost, (bool, int, float, bytes, bytearray)):
+        raise ValueError(f"--legs-lost {legs_lost!r}: {expected}")
+    try:
+        items = list(legs_lost)
+    except TypeError:
+        raise ValueError(f"--legs-lost {legs_lost!r}: {expected}") from None
+    for i in items:
+        if isinstance(i, bool) or not isinstance(i, int):
+            raise ValueError(f"--legs-lost {legs_lost!r}: leg {i!r} is not an integer index; {expected}")
+    return ",".join(str(i) for i in items)
+
+
+def _random_cpg_state(value):
+    """``random_cpg_state`` as ``--random-cpg-state`` takes it: None is the default 0 (the fixed
+    start); a bool is refused as ``legs=True`` is; the range is checked by the C++ side."""
+    if value is None:
+        return 0.0
+    if isinstance(value, bool):
+        raise ValueError(f"--random-cpg-state {value!r}: expected a number, not a bool")
+    return _optional_float(value, "--random-cpg-state")
 
 
 def learn(cpg="matsuoka", gait=None, iterations=20000, seed=1, preset="default", *, ordering=None, zeta=None,
@@ -134,7 +162,7 @@ def learn(cpg="matsuoka", gait=None, iterations=20000, seed=1, preset="default",
     text = _gaitgen.learn(str(cpg), None if gait is None else str(gait), _count(iterations, "--iterations"),
                           _seed_text(seed), str(preset), ordering, _optional_float(zeta, "--zeta"),
                           _optional_float(a0, "--a0"), _optional_float(dt, "--dt"),
-                          _optional_float(random_cpg_state, "--random-cpg-state"), _parameter_list(parameters),
+                          _random_cpg_state(random_cpg_state), _parameter_list(parameters),
                           _count(legs, "--legs"), _optional_float(duty, "--duty"), _legs_lost_text(legs_lost))
     return _json.loads(text)
 
@@ -158,7 +186,7 @@ class Controller:
                                       _optional_float(dt, "--dt"), _parameter_list(parameters),
                                       _count(legs, "--legs"), _optional_float(duty, "--duty"),
                                       _legs_lost_text(legs_lost),
-                                      _optional_float(random_cpg_state, "--random-cpg-state"))
+                                      _random_cpg_state(random_cpg_state))
 
     @property
     def legs(self):

@@ -24,6 +24,7 @@
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/measures.hpp"
 #include "gaitgen/core/simd.hpp"
+#include "gaitgen/io/input_limits.hpp"
 #include "gaitgen/io/json.hpp"
 #include "gaitgen/world/walker.hpp"
 #include "gaitgen/world/world_json.hpp"
@@ -92,6 +93,8 @@ ControllerSpec MakeSpec(const std::string& cpg, const std::optional<std::string>
   if (legs < 4 || legs > kMaxLegs)
     throw UsageError(fmt::format("--legs {}: expected an even number of legs from 4 to {}", legs, kMaxLegs));
   const bool pattern_flags = legs != kLegs || duty || legs_lost;
+  // A bad gait name gets the CLI's message ("... for 6 legs (or --duty β)") on either path.
+  if (!pattern_flags && gait) app::ParseGaitPatternFlags(static_cast<int>(legs), gait, duty, legs_lost);
   ControllerSpec spec = MakeSpec(cpg, pattern_flags ? "tripod" : gait.value_or("tripod"), seed, preset, ordering, zeta, a0);
   if (pattern_flags) {
     const GaitPattern pattern = app::ParseGaitPatternFlags(static_cast<int>(legs), gait, duty, legs_lost);
@@ -105,10 +108,10 @@ ControllerSpec MakeSpec(const std::string& cpg, const std::optional<std::string>
   return spec;
 }
 
-/// `--random-cpg-state`: a finite half width >= 0.
+/// `--random-cpg-state`: a half width in [0, kMaxRandomCpgState], as the CLI and the suite check.
 void CheckRandomCpgState(double half_width) {
-  if (!(half_width >= 0.0) || !std::isfinite(half_width))
-    throw UsageError(fmt::format("--random-cpg-state {}: expected a finite number >= 0", half_width));
+  if (!(half_width >= 0.0 && half_width <= io::kMaxRandomCpgState))
+    throw UsageError(fmt::format("--random-cpg-state {}: expected a number in [0, {:g}]", half_width, io::kMaxRandomCpgState));
 }
 
 /// gaitgen learn --json, as a JSON string (the Python side parses it into a dict).

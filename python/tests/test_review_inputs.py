@@ -65,3 +65,27 @@ def test_env_episode_ends_at_episode_seconds():
         _, _, terminated, truncated, info = env.step(env.default_action)
         assert not terminated
     assert info["time"] == pytest.approx(0.3)
+
+
+# Review 2, F11: legs_lost and random_cpg_state refuse what the CLI cannot be given, with its
+# form of message (ValueError naming the flag), in Controller and learn alike.
+@pytest.mark.parametrize("bad", [3, True, b"1", 1.5, [True], ["1"], "1\x002"])
+def test_legs_lost_refuses_what_is_not_leg_indices(bad):
+    for make in (lambda: gaitgen.Controller(legs_lost=bad), lambda: gaitgen.learn(legs_lost=bad, iterations=10)):
+        with pytest.raises(ValueError, match="--legs-lost"):
+            make()
+
+
+def test_random_cpg_state_has_the_command_lines_bound_and_refuses_a_bool():
+    for bad, message in ((True, "not a bool"), (1e308, r"expected a number in \[0, 1e\+06\]"), (-1, r"\[0, 1e\+06\]")):
+        with pytest.raises(ValueError, match=message):
+            gaitgen.Controller(random_cpg_state=bad)
+        with pytest.raises(ValueError, match=message):
+            gaitgen.learn(random_cpg_state=bad, iterations=10)
+    gaitgen.Controller(random_cpg_state=None)  # the default, the fixed start
+    gaitgen.Controller(random_cpg_state=1e6)
+
+
+def test_a_gait_for_other_legs_gets_the_command_lines_message():
+    with pytest.raises(ValueError, match=r"--gait 'trot': expected one of tripod, transition, wave for 6 legs \(or --duty"):
+        gaitgen.Controller(gait="trot")

@@ -167,11 +167,14 @@ TEST(LearnCli, RandomCpgStateReproducesTheSuitesRun) {
 }
 
 TEST(LearnCli, RandomCpgStateMustBeAFiniteNonNegativeNumber) {
-  for (const char* bad : {"-1", "nan", "inf", "x"}) {
+  // 1e308 passed "finite >= 0" and started the CPG at infinity (DIVERGED, every output NaN): the
+  // bound is io::kMaxRandomCpgState = 1e6, the one the suite and Python check too.
+  for (const char* bad : {"-1", "nan", "inf", "x", "1e308", "1000001"}) {
     const ProgramResult r = RunGaitgen({"learn", "--random-cpg-state", bad});
     EXPECT_EQ(r.exit_code, 2) << bad;
     EXPECT_NE(r.err.find("--random-cpg-state"), std::string::npos) << r.err;
   }
+  EXPECT_EQ(RunGaitgen({"learn", "--random-cpg-state", "1e6", "--iterations", "10"}).exit_code, 0);
 }
 
 }  // namespace

@@ -369,6 +369,19 @@ TEST(ParseSuite, AWorldScenariosCpgTimeMapHasTheWalkersBounds) {
       ParseSuite("suite: x\nscenarios:\n  - {name: c, cpg: matsuoka, duration: 10, cpg_time_per_second: 5000}\n", "c.yaml"));
 }
 
+/// The suite's random_cpg_state has the bound of --random-cpg-state and Python's (input_limits.hpp).
+TEST(ParseSuite, RandomCpgStateHasTheCommandLinesBound) {
+  EXPECT_NO_THROW(
+      ParseSuite("suite: x\nscenarios:\n  - {name: c, cpg: matsuoka, duration: 10, random_cpg_state: 1e6}\n", "c.yaml"));
+  try {
+    ParseSuite("suite: x\nscenarios:\n  - {name: c, cpg: matsuoka, duration: 10, random_cpg_state: 1e308}\n", "c.yaml");
+    ADD_FAILURE() << "1e308 accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("random_cpg_state: expected a number in [0, 1e+06], got 1e+308"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(KeepScenarios, KeepsTheMatchingScenariosByFullNameAndRefusesAPatternThatMatchesNone) {
   const std::string text = R"(suite: x
 scenarios:

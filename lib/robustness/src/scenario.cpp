@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "gaitgen/io/data_dir.hpp"
+#include "gaitgen/io/input_limits.hpp"
 
 namespace gaitgen::robustness {
 
@@ -593,6 +594,9 @@ void ParseStart(const Reader& r, const ScenarioFields& get, Scenario& sc) {
   }
   if (auto v = get("random_cpg_state")) {
     sc.random_cpg_state = r.NonNegative(v, f + ".random_cpg_state");
+    if (sc.random_cpg_state > io::kMaxRandomCpgState)
+      r.Fail(v, f + ".random_cpg_state",
+             fmt::format("expected a number in [0, {:g}], got {}", io::kMaxRandomCpgState, sc.random_cpg_state));
     if (sc.world && sc.random_cpg_state > 0) r.Fail(v, f + ".random_cpg_state", "applies to controller-only runs");
   }
 }
