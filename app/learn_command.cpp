@@ -120,8 +120,13 @@ int RunLearn(const LearnOptions& o) {
     fmt::print(summary, "  timing error     {:.4f} rad (phases of the leg outputs' peaks)\n", e.timing_error);
     fmt::print(summary, "  min peak         {:.3f} (trigger threshold {})\n", e.min_peak_activation,
                config.learner.trigger_threshold);
-    fmt::print(summary, "  lift-offs/period {:.2f}\n",
-               fmt::join(e.lift_offs_per_period.data(), e.lift_offs_per_period.data() + e.n_legs, " "));
+    // A lost leg has no figure (NaN; null in the JSON, None in Python): "—", not "nan".
+    std::string per_leg;
+    for (int i = 0; i < e.n_legs; ++i) {
+      const double v = e.lift_offs_per_period.data()[i];
+      per_leg += (i > 0 ? " " : "") + (std::isfinite(v) ? fmt::format("{:.2f}", v) : std::string("—"));
+    }
+    fmt::print(summary, "  lift-offs/period {}\n", per_leg);
     fmt::print(summary, "  pivot ε          {:.5f}, {} pulses\n", s.epsilon, s.pulses);
   }
   // All or none: a failing output leaves none of the files behind.

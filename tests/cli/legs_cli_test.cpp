@@ -81,6 +81,25 @@ TEST(LegsCli, ALostLegGivesTheFiveLegPatternAndNoLiftOffs) {
   EXPECT_EQ(both["config"]["duty_factor"], 0.75);
 }
 
+// The summary line says "—" for the lost leg, as the JSON says null (review: it printed "nan").
+TEST(LegsCli, TheSummaryShowsNoFigureForALostLeg) {
+  const ProgramResult r = RunGaitgen({"learn", "--cpg", "matsuoka", "--legs-lost", "3", "--iterations", "10"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::size_t at = r.out.find("lift-offs/period");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::string line = r.out.substr(at, r.out.find('\n', at) - at);
+  EXPECT_EQ(line.find("nan"), std::string::npos) << line;
+  // Six entries, the fourth (leg 3) without a figure.
+  std::vector<std::string> fields;
+  for (std::size_t p = line.find_first_not_of(' ', std::string("lift-offs/period").size()); p != std::string::npos;) {
+    const std::size_t end = line.find(' ', p);
+    fields.push_back(line.substr(p, end == std::string::npos ? std::string::npos : end - p));
+    p = end == std::string::npos ? end : line.find_first_not_of(' ', end);
+  }
+  ASSERT_EQ(fields.size(), 6u) << line;
+  EXPECT_EQ(fields[3], "—") << line;
+}
+
 TEST(LegsCli, BadValuesNameTheFlagTheValueAndWhatWasExpected) {
   struct Bad {
     std::vector<std::string> args;
