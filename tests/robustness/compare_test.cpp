@@ -238,5 +238,21 @@ TEST(Compare, OutputsEscapeNames) {
   EXPECT_EQ(html.find("http"), std::string::npos);  // self-contained
 }
 
+/// compare.md escapes as summary.md does, one function (review: a commit or a reason holding
+/// `x](http://evil.example) **bold**` reached compare.md and the CI job summary as live markup).
+TEST(Compare, MarkdownEscapesLinksAndEmphasisAsTheSummaryDoes) {
+  io::Json o = Night(10, 10, 20), n = Night(10, 10, 20);
+  o["commit"] = "x](http://evil.example) **bold**";
+  n["runs"][0]["status"] = "failed";
+  n["runs"][0]["reason"] = "[click](http://evil.example) # not a heading";
+  const std::string md = CompareMarkdown(CompareResults(o, "old", n, "new", {}));
+  // Every ']' before '(http' is escaped, so no link forms; no '**' opens emphasis.
+  for (std::size_t at = md.find("](http"); at != std::string::npos; at = md.find("](http", at + 1))
+    EXPECT_EQ(md[at - 1], '\\') << md;
+  EXPECT_EQ(md.find("**bold**"), std::string::npos) << md;
+  EXPECT_NE(md.find("x\\](http://evil.example) \\*\\*bold\\*\\*"), std::string::npos) << md;
+  EXPECT_NE(md.find("\\[click\\]"), std::string::npos) << md;
+}
+
 }  // namespace
 }  // namespace gaitgen::robustness

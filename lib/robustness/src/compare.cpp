@@ -149,18 +149,6 @@ std::string FirstDifference(const io::Json& a, const io::Json& b) {
   return "?";
 }
 
-std::string Md(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '|') o += "\\|";
-    else if (c == '\n' || c == '\r') o += ' ';
-    else if (c == '<') o += "&lt;";  // no HTML in a job summary
-    else if (c == '`') o += "\\`";
-    else o += c;
-  }
-  return o;
-}
-
 std::string VerdictName(Change c) {
   switch (c) {
     case Change::kRegression: return "REGRESSION";

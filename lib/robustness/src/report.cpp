@@ -201,29 +201,6 @@ std::vector<ScenarioStats> Aggregate(const io::Json& results) {
   return out;
 }
 
-/// Text from a suite or a results file made inert in Markdown (GitHub's dialect): control
-/// characters (newlines included) become spaces, so nothing starts a new line, heading or table
-/// row; '|' cannot end a cell; '`', '[', ']', '*', '\\' and a leading '#' are backslash-escaped, so no
-/// code span, link, emphasis or heading opens; '<', '>' and '&' become entities, so no HTML tag
-/// reaches a renderer that allows some.
-std::string Md(const std::string& s) {
-  std::string o;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    if (c < 0x20 || c == 0x7f) o += ' ';
-    else if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '|' || c == '`' || c == '[' || c == ']' || c == '*' || c == '\\' || (c == '#' && i == 0)) {
-      o += '\\';
-      o += static_cast<char>(c);
-    } else {
-      o += static_cast<char>(c);
-    }
-  }
-  return o;
-}
-
 /// A copy of a results document with every string passed through Md, so that every name, label
 /// and reason that reaches summary.md is escaped, whichever table shows it.
 io::Json MarkdownSafe(const io::Json& j) {
