@@ -167,9 +167,13 @@ Verdict RunRobustness(const RobustnessOptions& o) {
   const auto runs = rb::PlanRuns(suite);
   int mine = 0;
   for (const auto& p : runs) mine += p.index % r.shard.count == r.shard.index ? 1 : 0;
-  if (!o.quiet)
-    fmt::print("gaitgen robustness: suite '{}' ({}), {} of {} runs (shard {}/{}), {} job(s)\n", suite.name, suite_path.string(),
-               mine, runs.size(), r.shard.index, r.shard.count, r.jobs);
+  if (!o.quiet) {
+    // A part of the suite says so here too, as results.json and the reports do.
+    std::string part;
+    for (const std::string& p : suite.only) part += fmt::format("{} --only '{}'", part.empty() ? ", a part:" : "", p);
+    fmt::print("gaitgen robustness: suite '{}' ({}){}, {} of {} runs (shard {}/{}), {} job(s)\n", suite.name, suite_path.string(),
+               part, mine, runs.size(), r.shard.index, r.shard.count, r.jobs);
+  }
   if (!suite.skipped_world_scenarios.empty())
     fmt::print(stderr, "gaitgen robustness: left out {} world scenario(s), this build has no Bullet world: {}\n",
                suite.skipped_world_scenarios.size(), fmt::join(suite.skipped_world_scenarios, ", "));

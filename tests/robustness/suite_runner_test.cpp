@@ -423,7 +423,14 @@ TEST(Cli, OnlyRunsAPartOfTheSuiteThatSaysSoAndDoesNotCompareWithTheWhole) {
             std::string::npos);
   // The same part compares with itself; against the whole suite it is a different suite (exit 2).
   ASSERT_EQ(RunGaitgen({"robustness", "--quiet", "--suite", suite, "--out", (d / "whole").string()}).exit_code, 0);
-  EXPECT_EQ(RunGaitgen({"robustness", "compare", (d / "part").string(), (d / "part").string()}).exit_code, 0);
+  const gaitgen::testing::ProgramResult same =
+      RunGaitgen({"robustness", "compare", (d / "part").string(), (d / "part").string()});
+  EXPECT_EQ(same.exit_code, 0);
+  // compare.md and the console header say which part (review F12).
+  EXPECT_NE(same.out.find("A part of the suite: --only \"s\\*\" --only \"noise\"."), std::string::npos) << same.out;
+  const gaitgen::testing::ProgramResult header =
+      RunGaitgen({"robustness", "--suite", suite, "--out", (d / "part2").string(), "--only", "noise", "--progress", "none"});
+  EXPECT_NE(header.out.find("a part: --only 'noise', 2 of 2 runs"), std::string::npos) << header.out;
   EXPECT_EQ(RunGaitgen({"robustness", "compare", (d / "whole").string(), (d / "part").string()}, {.stderr_path = d / "cmp.err"})
                 .exit_code,
             2);

@@ -302,6 +302,7 @@ Comparison CompareResults(const io::Json& old_results, const std::string& old_so
     return list;
   };
   const std::string po = part(old_results), pn = part(new_results);
+  if (new_results["suite"].contains("only")) c.part = pn;
   const std::string parts = po == pn ? "" : fmt::format(" (OLD ran {}, NEW {})", po, pn);
   CheckSameSuite(old_suite, olds, old_by_name, news, parts, options, c);
   for (const ScenarioSample& n : news) {
@@ -314,6 +315,7 @@ Comparison CompareResults(const io::Json& old_results, const std::string& old_so
 std::string CompareMarkdown(const Comparison& c) {
   std::string md = fmt::format("# Robustness compare: suite `{}`\n\nOLD {} (commit {}) → NEW {} (commit {}).\n\n", Md(c.suite),
                                Md(c.old_source), Md(c.old_commit), Md(c.new_source), Md(c.new_commit));
+  if (!c.part.empty()) md += fmt::format("A part of the suite: {}.\n\n", Md(c.part));
   md += fmt::format("Thresholds ({}): {}.\n\n", Md(c.thresholds_from), ThresholdText(c.thresholds));
   md += fmt::format("**{}: {} regression(s), {} improvement(s), {} measures compared ({} of them not tested){}.**\n\n",
                     c.Passed() ? "PASS" : "FAIL", c.Count(Change::kRegression), c.Count(Change::kImprovement), c.rows.size(),
@@ -361,6 +363,7 @@ std::string CompareHtml(const Comparison& c) {
       ".pass{color:#2a7a2a}.fail{color:#b22}</style></head><body>\n";
   h += fmt::format("<h1>Robustness compare: suite <code>{}</code></h1>\n<p>OLD {} (commit {}) → NEW {} (commit {}).</p>\n",
                    Html(c.suite), Html(c.old_source), Html(c.old_commit), Html(c.new_source), Html(c.new_commit));
+  if (!c.part.empty()) h += fmt::format("<p>A part of the suite: {}.</p>\n", Html(c.part));
   h += fmt::format("<p>Thresholds ({}): {}.</p>\n", Html(c.thresholds_from), Html(ThresholdText(c.thresholds)));
   h += fmt::format(
       "<p id=\"verdict\" class=\"{}\"><b>{}: {} regression(s), {} improvement(s), {} measures compared ({} of them not "

@@ -139,10 +139,13 @@ std::map<std::string, ScenarioShape> CheckSuite(const Checker& c, const io::Json
   c.String(suite, "suite", "source");
   c.String(suite, "suite", "text");
   c.Number(suite, "suite", "time_limit_s", 0.0);
-  if (suite.contains("only")) {  // the --only patterns of a part of the suite
-    const io::Json& only = c.Array(suite, "suite", "only");
-    for (std::size_t i = 0; i < only.size(); ++i)
-      if (!only[i].is_string()) c.Fail(Checker::At("suite.only", i), fmt::format("expected a string, got {}", Show(only[i])));
+  const io::Json* only = nullptr;
+  if (suite.contains("only")) {  // the --only patterns of a part of the suite: what the CLI accepts
+    only = &c.Array(suite, "suite", "only");
+    if (only->empty()) c.Fail("suite.only", "expected at least one pattern (a whole suite has no suite.only)");
+    for (std::size_t i = 0; i < only->size(); ++i)
+      if (!(*only)[i].is_string() || (*only)[i].get<std::string>().empty())
+        c.Fail(Checker::At("suite.only", i), fmt::format("expected a non-empty pattern, got {}", Show((*only)[i])));
   }
   const io::Json& list = c.Array(suite, "suite", "scenarios");
   if (list.size() > static_cast<std::size_t>(kMaxRuns)) c.Fail("suite.scenarios", "too many scenarios");

@@ -66,6 +66,8 @@ struct Comparison {
   /// Where the thresholds came from: "defaults", "suite", "suite and command line", ...
   std::string thresholds_from;
   std::vector<CompareRow> rows;
+  /// The part of the suite NEW ran ("--only 'P' ..."), empty for the whole suite.
+  std::string part;
   /// Scenarios not compared and why (only with allow_suite_change).
   std::vector<std::string> skipped;
   /// NEW's runs that failed (crashed, timed out) in the compared scenarios: "scenario seed N: reason".
