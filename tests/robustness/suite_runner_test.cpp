@@ -406,6 +406,32 @@ TEST(RunSuite, LinesProgressIsTimerDrivenWhileARunGoesOn) {
   EXPECT_EQ(text.find("0/1 runs done, 0 failing, 0 s elapsed, ~"), std::string::npos) << text;
 }
 
+/// On a narrow terminal the rewritten line fits one row (review: a 66-character line on 40
+/// columns wrapped, and "\r" went back only to its last row, leaving stale rows). $COLUMNS gives
+/// the width here.
+TEST(Cli, TerminalProgressFitsANarrowTerminal) {
+  const fs::path d = FreshDir("progress-narrow");
+  WriteText(d / "s.yaml", kTwoRunSuite);
+  const gaitgen::testing::ProgramResult tty =
+      RunGaitgen({"robustness", "--suite", (d / "s.yaml").string(), "--out", (d / "o").string()},
+                 {.env = {{"COLUMNS", "40"}}, .terminal = true});
+  ASSERT_EQ(tty.exit_code, 0) << tty.out;
+  int progress_rows = 0;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= tty.out.size(); ++i)
+    if (i == tty.out.size() || tty.out[i] == '\r' || tty.out[i] == '\n') {
+      std::string row = tty.out.substr(start, i - start);
+      if (const auto esc = row.find("\x1b[K"); esc != std::string::npos) row.erase(esc);
+      if (row.find("failing") != std::string::npos) {
+        ++progress_rows;
+        EXPECT_LE(row.size(), 39u) << row;
+      }
+      start = i + 1;
+    }
+  EXPECT_GE(progress_rows, 2) << tty.out;
+  EXPECT_NE(tty.out.find("2/2 runs, 0 failing"), std::string::npos) << tty.out;
+}
+
 TEST(Cli, OnlyRunsAPartOfTheSuiteThatSaysSoAndDoesNotCompareWithTheWhole) {
   const fs::path d = FreshDir("only");
   WriteText(d / "small.yaml", kSmallSuite);

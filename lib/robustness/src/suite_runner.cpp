@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <signal.h>
 #include <stdio.h>
+#include <sys/ioctl.h>
 #include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -170,13 +171,37 @@ class ProgressLine {
     const std::string left =
         done > 0 ? fmt::format(", ~{:.0f} s left", elapsed / static_cast<double>(done) * static_cast<double>(total - done))
                  : std::string();
-    const char* lead = style_ == ProgressStyle::kTerminal ? "\r" : "";
-    const char* tail = style_ == ProgressStyle::kTerminal && !final ? "   " : "\n";
-    Write(fmt::format("{}robustness: {}/{} runs done, {} failing, {:.0f} s elapsed{}{}", lead, done, total, failing, elapsed,
-                      left, tail));
+    std::string line =
+        fmt::format("robustness: {}/{} runs done, {} failing, {:.0f} s elapsed{}", done, total, failing, elapsed, left);
+    if (style_ == ProgressStyle::kTerminal) {
+      // One terminal row: a line wider than the terminal would wrap, and "\r" returns only to
+      // its last row, leaving the others stale. Cut to the width less one; "\x1b[K" clears what
+      // a longer previous line left.
+      if (const std::size_t cols = TerminalColumns(); cols > 1 && line.size() > cols - 1) {
+        // The short form first (the same figures), then a cut.
+        line = fmt::format("{}/{} runs, {} failing, {:.0f} s{}", done, total, failing, elapsed, left);
+        if (line.size() > cols - 1) line.resize(cols - 1);
+      }
+      Write("\r" + line + (final ? "\x1b[K\n" : "\x1b[K"));
+    } else {
+      Write(line + "\n");
+    }
     printed_ = true;
     last_done_ = done;
     last_ = now;
+  }
+
+  /// The width of the terminal on stderr: $COLUMNS when set (as other tools let it override),
+  /// else its window size; 0 when unknown.
+  static std::size_t TerminalColumns() {
+    if (const char* c = std::getenv("COLUMNS"); c != nullptr && *c != '\0') {
+      char* end = nullptr;
+      const long v = std::strtol(c, &end, 10);
+      if (*end == '\0' && v > 0 && v < 100000) return static_cast<std::size_t>(v);
+    }
+    struct winsize ws {};
+    if (::ioctl(STDERR_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0) return ws.ws_col;
+    return 0;
   }
 
   /// One write of `text` to stderr; on failure progress ends for the rest of the suite.
