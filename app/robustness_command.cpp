@@ -126,8 +126,16 @@ void AppendStepSummary(const std::string& markdown) {
 /// The checks' verdict of a results document, with the JUnit file and the job summary written.
 Verdict Judge(const io::Json& results, const std::string& out, const std::string& junit, bool quiet) {
   const rb::Evaluation ev = rb::EvaluateChecks(results, (fs::path(out) / "results.json").string());
-  if (!junit.empty())
-    io::WriteFileAtomically(junit, rb::JunitXml(ev, results["suite"]["name"].get<std::string>()), io::Links::kRefuse);
+  if (!junit.empty()) {
+    // A part of the suite says so in the test-suite name too (as the console and the reports).
+    std::string name = results["suite"]["name"].get<std::string>();
+    if (const io::Json& suite = results["suite"]; suite.contains("only")) {
+      std::string part;
+      for (const io::Json& p : suite["only"]) part += fmt::format("{}--only '{}'", part.empty() ? "" : " ", p.get<std::string>());
+      name += " (a part: " + part + ")";
+    }
+    io::WriteFileAtomically(junit, rb::JunitXml(ev, name), io::Links::kRefuse);
+  }
   AppendStepSummary(rb::SummaryMarkdown(results));
   if (!quiet) {
     fmt::print("  {}\n", ev.Headline());

@@ -455,8 +455,11 @@ TEST(Cli, OnlyRunsAPartOfTheSuiteThatSaysSoAndDoesNotCompareWithTheWhole) {
   // compare.md and the console header say which part (review F12).
   EXPECT_NE(same.out.find("A part of the suite: --only \"s\\*\" --only \"noise\"."), std::string::npos) << same.out;
   const gaitgen::testing::ProgramResult header =
-      RunGaitgen({"robustness", "--suite", suite, "--out", (d / "part2").string(), "--only", "noise", "--progress", "none"});
+      RunGaitgen({"robustness", "--suite", suite, "--out", (d / "part2").string(), "--only", "noise", "--progress", "none",
+                  "--junit", (d / "part2.xml").string()});
   EXPECT_NE(header.out.find("a part: --only 'noise', 2 of 2 runs"), std::string::npos) << header.out;
+  EXPECT_NE(ReadText(d / "part2.xml").find("small (a part: --only &apos;noise&apos;)"), std::string::npos)
+      << ReadText(d / "part2.xml");
   EXPECT_EQ(RunGaitgen({"robustness", "compare", (d / "whole").string(), (d / "part").string()}, {.stderr_path = d / "cmp.err"})
                 .exit_code,
             2);
