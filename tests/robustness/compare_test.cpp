@@ -89,9 +89,34 @@ TEST(Compare, RowsThatTooFewRunsCannotTestSayNotTested) {
   EXPECT_EQ(Row(five, "re-converged fraction").verdict, Change::kRegression);
 }
 
+/// Whether a row is testable depends on the sample sizes only, the same for Fisher's and
+/// Mann-Whitney's rows (review: at alpha 0.1, 3/3 against 0/3 has exact p = 2/20 = 0.1, not below
+/// 0.1, but lgamma put it a few ulps under and called it a REGRESSION while the Mann-Whitney rows
+/// of the same sizes said "not tested, at best p = 0.1").
+TEST(Compare, APValueOfExactlyAlphaIsNotBelowItForEitherTest) {
+  CompareOptions o;
+  o.overrides.alpha = 0.1;
+  const Comparison c = CompareResults(Night(3, 3, 20), "old", Night(3, 0, 60), "new", o);
+  EXPECT_EQ(Row(c, "re-converged fraction").verdict, Change::kUntested) << Row(c, "re-converged fraction").note;
+  EXPECT_EQ(Row(c, "convergence periods").verdict, Change::kUntested);
+  EXPECT_TRUE(c.Passed());
+  // Just above 0.1, both are tested: 3/3 against 0/3 is then a regression.
+  o.overrides.alpha = 0.1001;
+  EXPECT_EQ(Row(CompareResults(Night(3, 3, 20), "old", Night(3, 0, 60), "new", o), "re-converged fraction").verdict,
+            Change::kRegression);
+}
+
+TEST(Compare, ATinyOldMedianGivesNoInfinitePercentage) {
+  io::Json o = Night(5, 5, 20), n = Night(5, 5, 20);
+  for (io::Json& r : o["runs"]) r["initial_convergence_periods"] = 5e-324;
+  const std::string change = Row(CompareResults(o, "old", n, "new", {}), "convergence periods").change;
+  EXPECT_EQ(change.find("inf"), std::string::npos) << change;
+}
+
 /// `Night` with every run's event losing `cycles` (+ 0.01 per run) gait cycles against its target walk.
 io::Json NightLosing(double cycles) {
   io::Json j = Night(20, 20, 20);
+  j["suite"]["scenarios"][0]["mode"] = "world";  // only a walk loses gait cycles
   int k = 0;
   for (io::Json& r : j["runs"]) r["events"][0]["cycles_lost"] = cycles + 0.01 * k++;
   return j;
@@ -109,10 +134,18 @@ TEST(Compare, CyclesLostUpIsARegressionPastBothThresholds) {
   EXPECT_EQ(Row(CompareResults(NightLosing(0.8), "old", NightLosing(1.2), "new", o), "cycles lost").verdict, Change::kRegression);
   // Runs without a figure count as unbounded: both medians infinite show no difference, not "nan".
   io::Json no_figure = Night(20, 20, 20);
+  no_figure["suite"]["scenarios"][0]["mode"] = "world";
   for (io::Json& r : no_figure["runs"]) r["events"][0]["cycles_lost"] = nullptr;
   const Comparison none = CompareResults(no_figure, "old", no_figure, "new", {});
   EXPECT_EQ(Row(none, "cycles lost").change, "—");
   EXPECT_EQ(CompareMarkdown(none).find("nan"), std::string::npos);
+  // A controller-only scenario writes cycles_lost: null for every run (it never walks): no row
+  // and not counted as compared (review: 50 such rows in the baseline compared with itself).
+  io::Json controller = no_figure;
+  controller["suite"]["scenarios"][0]["mode"] = "controller";
+  const Comparison ctl = CompareResults(controller, "old", controller, "new", {});
+  EXPECT_THROW(Row(ctl, "cycles lost"), std::runtime_error);
+  EXPECT_EQ(ctl.rows.size(), none.rows.size() - 1);
   // Results without the figure (written before it) have no such row.
   EXPECT_THROW(Row(CompareResults(Night(20, 20, 20), "old", Night(20, 20, 20), "new", {}), "cycles lost"), std::runtime_error);
 }
@@ -203,6 +236,22 @@ TEST(Compare, OutputsEscapeNames) {
   EXPECT_EQ(html.find("<script>"), std::string::npos);
   EXPECT_NE(html.find("&lt;script&gt;"), std::string::npos);
   EXPECT_EQ(html.find("http"), std::string::npos);  // self-contained
+}
+
+/// compare.md escapes as summary.md does, one function (review: a commit or a reason holding
+/// `x](http://evil.example) **bold**` reached compare.md and the CI job summary as live markup).
+TEST(Compare, MarkdownEscapesLinksAndEmphasisAsTheSummaryDoes) {
+  io::Json o = Night(10, 10, 20), n = Night(10, 10, 20);
+  o["commit"] = "x](http://evil.example) **bold**";
+  n["runs"][0]["status"] = "failed";
+  n["runs"][0]["reason"] = "[click](http://evil.example) # not a heading";
+  const std::string md = CompareMarkdown(CompareResults(o, "old", n, "new", {}));
+  // Every ']' before '(http' is escaped, so no link forms; no '**' opens emphasis.
+  for (std::size_t at = md.find("](http"); at != std::string::npos; at = md.find("](http", at + 1))
+    EXPECT_EQ(md[at - 1], '\\') << md;
+  EXPECT_EQ(md.find("**bold**"), std::string::npos) << md;
+  EXPECT_NE(md.find("x\\](http://evil.example) \\*\\*bold\\*\\*"), std::string::npos) << md;
+  EXPECT_NE(md.find("\\[click\\]"), std::string::npos) << md;
 }
 
 }  // namespace

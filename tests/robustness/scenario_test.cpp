@@ -369,6 +369,19 @@ TEST(ParseSuite, AWorldScenariosCpgTimeMapHasTheWalkersBounds) {
       ParseSuite("suite: x\nscenarios:\n  - {name: c, cpg: matsuoka, duration: 10, cpg_time_per_second: 5000}\n", "c.yaml"));
 }
 
+/// The suite's random_cpg_state has the bound of --random-cpg-state and Python's (input_limits.hpp).
+TEST(ParseSuite, RandomCpgStateHasTheCommandLinesBound) {
+  EXPECT_NO_THROW(
+      ParseSuite("suite: x\nscenarios:\n  - {name: c, cpg: matsuoka, duration: 10, random_cpg_state: 1e6}\n", "c.yaml"));
+  try {
+    ParseSuite("suite: x\nscenarios:\n  - {name: c, cpg: matsuoka, duration: 10, random_cpg_state: 1e308}\n", "c.yaml");
+    ADD_FAILURE() << "1e308 accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("random_cpg_state: expected a number in [0, 1e+06], got 1e+308"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(KeepScenarios, KeepsTheMatchingScenariosByFullNameAndRefusesAPatternThatMatchesNone) {
   const std::string text = R"(suite: x
 scenarios:
@@ -398,6 +411,26 @@ scenarios:
       EXPECT_NE(std::string(e.what()).find("--only '" + bad + "'"), std::string::npos) << e.what();
     }
   }
+  // The name of a group of variants says how its scenarios are named (review: "--only gamma"
+  // said "matches none of the 4 scenarios" of a file listing 3); any other miss lists the names;
+  // control characters of the argument are not echoed raw.
+  const auto error_of = [&](const std::string& pattern) {
+    Suite t = ParseSuite(text, "x.yaml");
+    try {
+      KeepScenarios(t, {pattern});
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of("goal-zeta").find("'goal-zeta' is a scenario with variants, run as goal-zeta.default, goal-zeta.robust"),
+            std::string::npos)
+      << error_of("goal-zeta");
+  EXPECT_NE(error_of("gaol").find("they are: goal-zeta.default, goal-zeta.robust, goal-tau, reach"), std::string::npos)
+      << error_of("gaol");
+  const std::string escaped = error_of("x\x1b[2J");
+  EXPECT_EQ(escaped.find('\x1b'), std::string::npos) << escaped;
+  EXPECT_NE(escaped.find("--only 'x\\x1b[2J'"), std::string::npos) << escaped;
 }
 
 TEST(ParseSuite, VariantsMakeOneScenarioPerVariantWithItsOwnExpectations) {

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -239,8 +241,52 @@ TEST(ShardedRun, MergeRefusesShardsOfDifferentSuites) {
                        {.stderr_path = d / "err"})
                 .exit_code,
             2);  // bad input
-  EXPECT_NE(ReadText(d / "err").find("different suite"), std::string::npos) << ReadText(d / "err");
+  // The message names the field and both values.
+  EXPECT_NE(ReadText(d / "err").find("comes from a different suite: suite.scenarios 'x': duration is 31.0 here, 30.0 in"),
+            std::string::npos)
+      << ReadText(d / "err");
   EXPECT_FALSE(fs::exists(d / "m" / "results.json"));
+}
+
+/// The same suite is the same scenarios, however they were chosen (review: merge refused shards
+/// of `--only 'g.*'` and `--only g.a --only g.b`, and a suite file that differed by a comment).
+TEST(ShardedRun, ShardsOfTheSameScenariosMergeWhateverPatternsChoseThem) {
+  const fs::path d = FreshDir("merge-same-part");
+  const std::string scenarios =
+      "defaults: {thresholds: {min_converged_fraction: 0}}\nscenarios:\n  - {name: g, cpg: vdp, duration: 30, seeds: [1, 2], "
+      "traced_seeds: 0, variants: [default, paper]}\n"
+      "  - {name: other, cpg: vdp, duration: 30, seeds: [1]}\n";
+  WriteText(d / "a.yaml", "suite: a\n" + scenarios);
+  WriteText(d / "b.yaml", "suite: a\n# a comment moves every line\n" + scenarios);
+  ASSERT_EQ(RunGaitgen({"robustness", "--quiet", "--suite", (d / "a.yaml").string(), "--out", (d / "s0").string(), "--shard",
+                        "0/2", "--only", "g.*"})
+                .exit_code,
+            0);
+  ASSERT_EQ(RunGaitgen({"robustness", "--quiet", "--suite", (d / "b.yaml").string(), "--out", (d / "s1").string(), "--shard",
+                        "1/2", "--only", "g.paper", "--only", "g.default"})
+                .exit_code,
+            0);
+  const gaitgen::testing::ProgramResult merged =
+      RunGaitgen({"robustness", "merge", (d / "s0").string(), (d / "s1").string(), "--out", (d / "m").string()});
+  EXPECT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_EQ(ReadJson(d / "m" / "results.json")["runs"].size(), 4u);
+  // A part against the whole suite: the message says which scenarios and which --only.
+  ASSERT_EQ(
+      RunGaitgen({"robustness", "--quiet", "--suite", (d / "a.yaml").string(), "--out", (d / "w1").string(), "--shard", "1/2"})
+          .exit_code,
+      0);
+  const gaitgen::testing::ProgramResult mixed =
+      RunGaitgen({"robustness", "merge", (d / "s0").string(), (d / "w1").string(), "--out", (d / "m2").string()});
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_NE(mixed.err.find("suite.scenarios: 'other' is here (the whole suite) but not in"), std::string::npos) << mixed.err;
+  EXPECT_NE(mixed.err.find("(--only \"g.*\")"), std::string::npos) << mixed.err;
+  // compare: the same scenarios compare whatever patterns chose them; a part against the whole
+  // names the --only of each side.
+  EXPECT_EQ(RunGaitgen({"robustness", "compare", (d / "m").string(), (d / "m").string()}).exit_code, 0);
+  ASSERT_EQ(RunGaitgen({"robustness", "--quiet", "--suite", (d / "a.yaml").string(), "--out", (d / "w").string()}).exit_code, 0);
+  const gaitgen::testing::ProgramResult part = RunGaitgen({"robustness", "compare", (d / "m").string(), (d / "w").string()});
+  EXPECT_EQ(part.exit_code, 2);
+  EXPECT_NE(part.err.find("(OLD ran --only \"g.*\", NEW the whole suite)"), std::string::npos) << part.err;
 }
 
 TEST(Cli, ProgressRewritesOneLineOnATerminalAndWritesWholeLinesToALog) {
@@ -275,6 +321,117 @@ TEST(Cli, ProgressRewritesOneLineOnATerminalAndWritesWholeLinesToALog) {
   EXPECT_NE(ReadText(d / "bad.err").find("--progress"), std::string::npos) << ReadText(d / "bad.err");
 }
 
+/// Standard error of this process goes to `fd` until the object ends (then back where it was).
+class StderrTo {
+ public:
+  explicit StderrTo(int fd) : saved_(dup(STDERR_FILENO)) {
+    std::fflush(stderr);
+    dup2(fd, STDERR_FILENO);
+  }
+  ~StderrTo() {
+    std::fflush(stderr);
+    std::clearerr(stderr);
+    dup2(saved_, STDERR_FILENO);
+    close(saved_);
+  }
+  StderrTo(const StderrTo&) = delete;
+  StderrTo& operator=(const StderrTo&) = delete;
+
+ private:
+  int saved_;
+};
+
+const char* kTwoRunSuite =
+    "suite: p\nscenarios:\n  - {name: x, cpg: matsuoka, duration: 30, seeds: [1, 2], "
+    "traced_seeds: 0, thresholds: {min_converged_fraction: 0}}\n";
+
+/// Progress is a diagnostic (review: `--progress lines 2>&1 | head -1` died of SIGPIPE and left
+/// the staging folder behind; 2>/dev/full lost the suite): a stderr that is a closed pipe or a
+/// full device stops the progress, and the suite is written whole, no staging folder left.
+TEST(RunSuite, AProgressStreamThatCannotBeWrittenDoesNotLoseTheSuite) {
+  for (const bool pipe_closed : {true, false}) {
+    const fs::path d = FreshDir(pipe_closed ? "progress-pipe" : "progress-full");
+    int fd = -1;
+    if (pipe_closed) {
+      int ends[2];
+      ASSERT_EQ(pipe(ends), 0);
+      close(ends[0]);  // nobody reads: every write is EPIPE (and SIGPIPE)
+      fd = ends[1];
+    } else {
+      fd = open("/dev/full", O_WRONLY);  // every write is ENOSPC
+      ASSERT_GE(fd, 0);
+    }
+    RunnerOptions o;
+    o.out = d / "o";
+    o.progress = ProgressStyle::kLines;
+    io::Json j;
+    {
+      const StderrTo redirect(fd);
+      EXPECT_NO_THROW(j = RunSuite(ParseSuite(kTwoRunSuite, "p.yaml"), o));
+    }
+    close(fd);
+    EXPECT_EQ(j["runs"].size(), 2u);
+    EXPECT_TRUE(fs::is_regular_file(d / "o" / "results.json"));
+    for (const auto& e : fs::directory_iterator(d))
+      EXPECT_EQ(e.path().filename().string().find(".o.staging"), std::string::npos) << e.path();
+  }
+}
+
+/// kLines prints while a run is still going, not only when one finishes (review: 75 s without a
+/// line while a run hung). The interval is shortened to 0.25 s; a run that hangs until the 2.5 s
+/// limit then gives a line about every 0.25 s: at least 3 while 0 runs are done is a loose floor.
+TEST(RunSuite, LinesProgressIsTimerDrivenWhileARunGoesOn) {
+  const fs::path d = FreshDir("progress-timer");
+  const fs::path log = d / "err.log";
+  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ASSERT_GE(fd, 0);
+  RunnerOptions o;
+  o.out = d / "o";
+  o.progress = ProgressStyle::kLines;
+  o.progress_every_s = 0.25;
+  o.time_limit_s = 2.5;
+  {
+    const StderrTo redirect(fd);
+    RunSuite(ParseSuite("suite: h\nscenarios:\n  - {name: hang, cpg: matsuoka, duration: 60, seeds: [1], traced_seeds: 0, "
+                        "events: [{at: 10, fault: hang}]}\n",
+                        "h.yaml"),
+             o);
+  }
+  close(fd);
+  const std::string text = ReadText(log);
+  int waiting = 0;
+  for (std::size_t at = text.find("0/1 runs done"); at != std::string::npos; at = text.find("0/1 runs done", at + 1)) ++waiting;
+  EXPECT_GE(waiting, 3) << text;
+  // No estimate of the time left before any run finished.
+  EXPECT_EQ(text.find("0/1 runs done, 0 failing, 0 s elapsed, ~"), std::string::npos) << text;
+}
+
+/// On a narrow terminal the rewritten line fits one row (review: a 66-character line on 40
+/// columns wrapped, and "\r" went back only to its last row, leaving stale rows). $COLUMNS gives
+/// the width here.
+TEST(Cli, TerminalProgressFitsANarrowTerminal) {
+  const fs::path d = FreshDir("progress-narrow");
+  WriteText(d / "s.yaml", kTwoRunSuite);
+  const gaitgen::testing::ProgramResult tty =
+      RunGaitgen({"robustness", "--suite", (d / "s.yaml").string(), "--out", (d / "o").string()},
+                 {.env = {{"COLUMNS", "40"}}, .terminal = true});
+  ASSERT_EQ(tty.exit_code, 0) << tty.out;
+  int progress_rows = 0;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= tty.out.size(); ++i)
+    if (i == tty.out.size() || tty.out[i] == '\r' || tty.out[i] == '\n') {
+      std::string row = tty.out.substr(start, i - start);
+      if (const auto esc = row.find("\x1b[K"); esc != std::string::npos) row.erase(esc);
+      if (row.find("failing") != std::string::npos) {
+        ++progress_rows;
+        EXPECT_LE(row.size(), 39u) << row;
+      }
+      start = i + 1;
+    }
+  EXPECT_GE(progress_rows, 2) << tty.out;
+  EXPECT_NE(tty.out.find("2/2 runs, 0 failing"), std::string::npos) << tty.out;
+}
+
 TEST(Cli, OnlyRunsAPartOfTheSuiteThatSaysSoAndDoesNotCompareWithTheWhole) {
   const fs::path d = FreshDir("only");
   WriteText(d / "small.yaml", kSmallSuite);
@@ -292,7 +449,17 @@ TEST(Cli, OnlyRunsAPartOfTheSuiteThatSaysSoAndDoesNotCompareWithTheWhole) {
             std::string::npos);
   // The same part compares with itself; against the whole suite it is a different suite (exit 2).
   ASSERT_EQ(RunGaitgen({"robustness", "--quiet", "--suite", suite, "--out", (d / "whole").string()}).exit_code, 0);
-  EXPECT_EQ(RunGaitgen({"robustness", "compare", (d / "part").string(), (d / "part").string()}).exit_code, 0);
+  const gaitgen::testing::ProgramResult same =
+      RunGaitgen({"robustness", "compare", (d / "part").string(), (d / "part").string()});
+  EXPECT_EQ(same.exit_code, 0);
+  // compare.md and the console header say which part (review F12).
+  EXPECT_NE(same.out.find("A part of the suite: --only \"s\\*\" --only \"noise\"."), std::string::npos) << same.out;
+  const gaitgen::testing::ProgramResult header =
+      RunGaitgen({"robustness", "--suite", suite, "--out", (d / "part2").string(), "--only", "noise", "--progress", "none",
+                  "--junit", (d / "part2.xml").string()});
+  EXPECT_NE(header.out.find("a part: --only 'noise', 2 of 2 runs"), std::string::npos) << header.out;
+  EXPECT_NE(ReadText(d / "part2.xml").find("small (a part: --only &apos;noise&apos;)"), std::string::npos)
+      << ReadText(d / "part2.xml");
   EXPECT_EQ(RunGaitgen({"robustness", "compare", (d / "whole").string(), (d / "part").string()}, {.stderr_path = d / "cmp.err"})
                 .exit_code,
             2);

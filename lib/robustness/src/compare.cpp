@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "gaitgen/robustness/checks.hpp"
+#include "gaitgen/robustness/results_schema.hpp"
 #include "gaitgen/robustness/statistics.hpp"
 #include "html_escape.hpp"
 #include "results_fields.hpp"
@@ -41,6 +42,9 @@ io::Json ReadResults(const std::string& path) {
   if (!j.is_object() || !j.contains("format") || j["format"] != "gaitgen-robustness/1")
     throw ResultsError(
         fmt::format("{}: format: expected \"gaitgen-robustness/1\" (a gaitgen robustness results file)", file.string()));
+  // The same checks as merge (run count, duplicates, events per run, seeds, suite.only), so a
+  // document merge refuses is not compared either; a baseline has no `execution` record.
+  ValidateResults(j, file.string(), ExecutionField::kOptional);
   return j;
 }
 
@@ -52,10 +56,16 @@ std::string Num(double v) { return std::isfinite(v) ? fmt::format("{:.3g}", v) :
 
 std::string PValue(double p) { return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.3g}", p); }
 
+/// p < alpha, with a relative tolerance: the exact p-values come from lgamma and sums, so a p that
+/// is alpha exactly (3/3 against 0/3 is 2/20 = 0.1) may come out a few ulps either side, which
+/// made Fisher's row tested and the Mann-Whitney row at the same sizes not. A p within 1e-9 of
+/// alpha counts as alpha, not below it, for every test alike.
+bool Below(double p, double alpha) { return p < alpha * (1.0 - 1e-9); }
+
 /// Marks `r` untested when no outcome at these sample sizes could reach p < alpha (e.g. 3 runs
 /// against 3: 0.1 at best), so a row that cannot show a change never reads as "no change".
 bool Untestable(double smallest_p, int n_old, int n_new, double alpha, CompareRow& r) {
-  if (smallest_p < alpha) return false;
+  if (Below(smallest_p, alpha)) return false;
   r.verdict = Change::kUntested;
   r.note = fmt::format("too few runs: with n = {} and {} no outcome reaches p < {:g} (at best p = {}); add seeds", n_old, n_new,
                        alpha, PValue(smallest_p));
@@ -79,7 +89,7 @@ CompareRow FractionRow(const std::string& measure, int k_old, int n_old, int k_n
   r.effect = fmt::format("Δp = {:+.2f}", diff);
   if (Untestable(stats::FisherSmallestP(n_old, n_new), n_old, n_new, t.alpha, r)) return r;
   r.p = stats::FisherExactTwoSided(k_old, n_old - k_old, k_new, n_new - k_new);
-  const bool significant = r.p < t.alpha;
+  const bool significant = Below(r.p, t.alpha);
   if (significant && diff <= -t.fraction_drop + 1e-12) {
     r.verdict = Change::kRegression;
     r.note = fmt::format("p < {:g} and a drop of at least {:g}", t.alpha, t.fraction_drop);
@@ -109,14 +119,16 @@ CompareRow SampleRow(const std::string& measure, const std::vector<double>& old_
   r.test = u.exact ? "Mann-Whitney U, exact" : "Mann-Whitney U, normal approx.";
   const double diff = m_new - m_old;
   // No median on a side (every value unbounded, e.g. no cycles-lost figure): no difference to show.
+  // A percentage only where it is a number (an OLD median of 5e-324 made it "+inf%").
+  const double pct = 100.0 * diff / std::abs(m_old);
   if (!std::isfinite(diff)) r.change = "—";
   else
-    r.change = std::abs(m_old) > 0 ? fmt::format("{:+.3g} {} ({:+.0f}%)", diff, unit, 100.0 * diff / std::abs(m_old))
-                                   : fmt::format("{:+.3g} {}", diff, unit);
+    r.change = std::abs(m_old) > 0 && std::isfinite(pct) ? fmt::format("{:+.3g} {} ({:+.0f}%)", diff, unit, pct)
+                                                         : fmt::format("{:+.3g} {}", diff, unit);
   const int nx = static_cast<int>(old_v.size()), ny = static_cast<int>(new_v.size());
   if (Untestable(stats::MannWhitneySmallestP(nx, ny), nx, ny, alpha, r)) return r;
   r.effect = fmt::format("δ = {:+.2f}", u.cliffs_delta);
-  const bool significant = u.p < alpha;
+  const bool significant = Below(u.p, alpha);
   const double scale = std::abs(m_old);
   if (significant && diff >= min_abs && diff >= min_pct / 100.0 * scale) {
     r.verdict = Change::kRegression;
@@ -135,18 +147,6 @@ std::string FirstDifference(const io::Json& a, const io::Json& b) {
   for (const auto& [k, v] : b.items())
     if (!a.contains(k)) return k;
   return "?";
-}
-
-std::string Md(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '|') o += "\\|";
-    else if (c == '\n' || c == '\r') o += ' ';
-    else if (c == '<') o += "&lt;";  // no HTML in a job summary
-    else if (c == '`') o += "\\`";
-    else o += c;
-  }
-  return o;
 }
 
 std::string VerdictName(Change c) {
@@ -210,7 +210,7 @@ void ChooseThresholds(const io::Json& new_results, const std::string& new_source
 /// change; then they are the comparison's `skipped`.
 void CheckSameSuite(const std::string& old_suite, const std::vector<ScenarioSample>& olds,
                     const std::map<std::string, const ScenarioSample*>& old_by_name, const std::vector<ScenarioSample>& news,
-                    const CompareOptions& options, Comparison& c) {
+                    const std::string& parts, const CompareOptions& options, Comparison& c) {
   std::vector<std::string> differences;
   if (old_suite != c.suite) differences.push_back(fmt::format("suite \"{}\" against \"{}\"", old_suite, c.suite));
   std::map<std::string, bool> in_new;
@@ -229,9 +229,9 @@ void CheckSameSuite(const std::string& old_suite, const std::vector<ScenarioSamp
     for (std::size_t i = 0; i < differences.size() && i < 8; ++i) list += (i > 0 ? "; " : "") + differences[i];
     if (differences.size() > 8) list += fmt::format("; and {} more", differences.size() - 8);
     throw SuiteMismatch(
-        fmt::format("{} and {} come from different suites ({}); compare results of one suite, or pass "
+        fmt::format("{} and {} come from different suites ({}){}; compare results of one suite, or pass "
                     "--allow-suite-change to compare the scenarios both have",
-                    c.old_source, c.new_source, list));
+                    c.old_source, c.new_source, list, parts));
   }
   if (!differences.empty()) c.skipped = differences;
 }
@@ -292,7 +292,19 @@ Comparison CompareResults(const io::Json& old_results, const std::string& old_so
   ChooseThresholds(new_results, new_source, options.overrides, c);
   std::map<std::string, const ScenarioSample*> old_by_name;
   for (const ScenarioSample& s : olds) old_by_name[s.name] = &s;
-  CheckSameSuite(old_suite, olds, old_by_name, news, options, c);
+  // Which part each side ran (--only): the same scenarios are the same suite, whichever patterns
+  // chose them (as for merge), but a message about scenarios on one side only says so.
+  const auto part = [](const io::Json& results) {
+    const io::Json& suite = results["suite"];
+    if (!suite.contains("only")) return std::string("the whole suite");
+    std::string list;
+    for (const io::Json& p : suite["only"]) list += fmt::format("{}--only {}", list.empty() ? "" : " ", p.dump());
+    return list;
+  };
+  const std::string po = part(old_results), pn = part(new_results);
+  if (new_results["suite"].contains("only")) c.part = pn;
+  const std::string parts = po == pn ? "" : fmt::format(" (OLD ran {}, NEW {})", po, pn);
+  CheckSameSuite(old_suite, olds, old_by_name, news, parts, options, c);
   for (const ScenarioSample& n : news) {
     const auto it = old_by_name.find(n.name);
     if (it != old_by_name.end() && it->second->definition == n.definition) CompareScenario(*it->second, n, c);
@@ -303,6 +315,7 @@ Comparison CompareResults(const io::Json& old_results, const std::string& old_so
 std::string CompareMarkdown(const Comparison& c) {
   std::string md = fmt::format("# Robustness compare: suite `{}`\n\nOLD {} (commit {}) → NEW {} (commit {}).\n\n", Md(c.suite),
                                Md(c.old_source), Md(c.old_commit), Md(c.new_source), Md(c.new_commit));
+  if (!c.part.empty()) md += fmt::format("A part of the suite: {}.\n\n", Md(c.part));
   md += fmt::format("Thresholds ({}): {}.\n\n", Md(c.thresholds_from), ThresholdText(c.thresholds));
   md += fmt::format("**{}: {} regression(s), {} improvement(s), {} measures compared ({} of them not tested){}.**\n\n",
                     c.Passed() ? "PASS" : "FAIL", c.Count(Change::kRegression), c.Count(Change::kImprovement), c.rows.size(),
@@ -350,6 +363,7 @@ std::string CompareHtml(const Comparison& c) {
       ".pass{color:#2a7a2a}.fail{color:#b22}</style></head><body>\n";
   h += fmt::format("<h1>Robustness compare: suite <code>{}</code></h1>\n<p>OLD {} (commit {}) → NEW {} (commit {}).</p>\n",
                    Html(c.suite), Html(c.old_source), Html(c.old_commit), Html(c.new_source), Html(c.new_commit));
+  if (!c.part.empty()) h += fmt::format("<p>A part of the suite: {}.</p>\n", Html(c.part));
   h += fmt::format("<p>Thresholds ({}): {}.</p>\n", Html(c.thresholds_from), Html(ThresholdText(c.thresholds)));
   h += fmt::format(
       "<p id=\"verdict\" class=\"{}\"><b>{}: {} regression(s), {} improvement(s), {} measures compared ({} of them not "
