@@ -642,9 +642,6 @@ scenarios:
         events:
           1: {expect: fail, reason: "3/10 (30%) re-converged within 20 periods; required: 80%: issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 19.38 gait cycles lost against the target walk over 10 runs (range 1.62 to 20.15); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
           2: {cycles_lost: {expect: fail, reason: "median 8.14 gait cycles lost against the target walk over 10 runs (range -0.09 to 10.18); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
-      robust:
-        events:
-          1: {cycles_lost: {expect: fail, reason: "median 1.31 gait cycles lost against the target walk over 10 runs (range 0.64 to 2.08); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
   - name: vdp-transition-world-zeta
     description: Walking on Van der Pol (transition gait); zeta 3 -> 1 -> 3.
     cpg: vdp
@@ -665,9 +662,6 @@ scenarios:
         events:
           1: {expect: fail, reason: "3/10 (30%) re-converged within 20 periods; required: 80%: issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 19.85 gait cycles lost against the target walk over 10 runs (range 0.84 to 20.66); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
           2: {cycles_lost: {expect: fail, reason: "median 8.48 gait cycles lost against the target walk over 10 runs (range -0.61 to 11.00); required: at most 1: issue 10: the default preset re-adapts slowly (see this event's re-convergence); the robust variant is the remedy"}}
-      robust:
-        events:
-          1: {cycles_lost: {expect: fail, reason: "median 1.08 gait cycles lost against the target walk over 10 runs (range 0.33 to 1.39); required: at most 1: issue 10 world goal (at most 1, median): not met; robust re-converges in every walk within 20 periods, yet the walk loses more; not traced"}}
   - name: vdp-wave-world-zeta
     description: Walking on Van der Pol (wave gait); zeta 3 -> 1 -> 3.
     cpg: vdp
