@@ -225,7 +225,7 @@ class ProgressLine {
 
 volatile std::sig_atomic_t g_signal = 0;
 extern "C" void OnStopSignal(int sig) { g_signal = sig; }
-extern "C" void OnBrokenPipe(int) {}
+extern "C" void OnBrokenPipe(int /*sig*/) {}
 
 /// SIGINT and SIGTERM set g_signal while it lives (no SA_RESTART: sleeps and waits return early);
 /// SIGPIPE is caught and does nothing, so a closed progress pipe makes that write fail (EPIPE)
