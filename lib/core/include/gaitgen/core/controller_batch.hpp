@@ -144,11 +144,12 @@ inline const char* BatchIsaName(BatchIsa isa) { return SimdIsaName(isa); }
 /// own state; `Step` advances every one by one controller step (StepController of controller.hpp,
 /// without observation offset).
 ///
-/// Not in the batch: PivotNeuronParams::reanchor_near_pass (on in Preset::kRobust). The batch
-/// re-anchors a lost pivot on the current state, as with the mechanism off, so after an event
+/// Not in the batch: PivotNeuronParams::reanchor_near_pass and LearnerParams::fallback_lift_off
+/// (both on in Preset::kRobust; the second acts only after a near-pass re-anchor). The batch
+/// re-anchors a lost pivot on the current state, as with the mechanisms off, so after an event
 /// that strands the pivot (Van der Pol ζ 3 → 1) a robust batch lane can differ from a robust
 /// scalar controller; from a fresh start no near-pass re-anchor happens and they agree
-/// (ControllerBatchTest.RobustPresetMatches). Use Controller where that mechanism matters.
+/// (ControllerBatchTest.RobustPresetMatches). Use Controller where those mechanisms matter.
 template <class Cpg>
 class ControllerBatch {
  public:
