@@ -140,15 +140,6 @@ CompareRow SampleRow(const std::string& measure, const std::vector<double>& old_
   return r;
 }
 
-/// Why two scenario definitions differ: the first top-level field that does.
-std::string FirstDifference(const io::Json& a, const io::Json& b) {
-  for (const auto& [k, v] : a.items())
-    if (!b.contains(k) || b[k] != v) return k;
-  for (const auto& [k, v] : b.items())
-    if (!a.contains(k)) return k;
-  return "?";
-}
-
 std::string VerdictName(Change c) {
   switch (c) {
     case Change::kRegression: return "REGRESSION";
@@ -220,7 +211,7 @@ void CheckSameSuite(const std::string& old_suite, const std::vector<ScenarioSamp
     if (it == old_by_name.end()) differences.push_back(fmt::format("scenario {} is only in NEW", s.name));
     else if (it->second->definition != s.definition)
       differences.push_back(
-          fmt::format("scenario {}: {} differs", s.name, FirstDifference(it->second->definition, s.definition)));
+          fmt::format("scenario {}: {} differs", s.name, fields::FirstDifferentField(it->second->definition, s.definition)));
   }
   for (const ScenarioSample& s : olds)
     if (!in_new.contains(s.name)) differences.push_back(fmt::format("scenario {} is only in OLD", s.name));

@@ -13,6 +13,16 @@
 
 namespace gaitgen::robustness::fields {
 
+/// The first top-level field in which two JSON objects differ (a key missing on one side counts);
+/// "?" when they do not. For messages that say why two recorded suites or scenarios differ.
+inline std::string FirstDifferentField(const io::Json& a, const io::Json& b) {
+  for (const auto& [k, v] : a.items())
+    if (!b.contains(k) || b[k] != v) return k;
+  for (const auto& [k, v] : b.items())
+    if (!a.contains(k)) return k;
+  return "?";
+}
+
 class Reader {
  public:
   explicit Reader(std::string source) : source_(std::move(source)) {}

@@ -30,6 +30,7 @@
 #include "gaitgen/io/files.hpp"
 #include "gaitgen/robustness/report.hpp"
 #include "gaitgen/robustness/run.hpp"
+#include "results_fields.hpp"
 
 #ifndef GAITGEN_VERSION
 #define GAITGEN_VERSION "unknown"
@@ -600,15 +601,6 @@ io::Json WithoutLines(io::Json sc) {
   return sc;
 }
 
-/// The first field in which the records of two scenarios differ.
-std::string FirstField(const io::Json& a, const io::Json& b) {
-  for (const auto& [k, v] : a.items())
-    if (!b.contains(k) || b[k] != v) return k;
-  for (const auto& [k, v] : b.items())
-    if (!a.contains(k)) return k;
-  return "?";
-}
-
 /// Whether two recorded suites are the same suite for merge: the same name, description and
 /// time limit, the same scenarios (by name, in any order) with the same records except line
 /// numbers, and the same compare: thresholds. Which --only patterns chose the scenarios, the
@@ -632,7 +624,7 @@ std::string SuiteDifference(const io::Json& a, const io::Json& b, const std::str
       return fmt::format("suite.scenarios: '{}' is here{} but not in {}{}", name, only_note(a), first, only_note(b));
     const io::Json x = WithoutLines(*sc), y = WithoutLines(*it->second);
     if (x != y) {
-      const std::string f = FirstField(x, y);
+      const std::string f = fields::FirstDifferentField(x, y);
       return fmt::format("suite.scenarios '{}': {} is {} here, {} in {}", name, f, x.value(f, io::Json()).dump(),
                          y.value(f, io::Json()).dump(), first);
     }
