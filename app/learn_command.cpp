@@ -31,7 +31,7 @@ struct LearnOptions {
   std::optional<double> duty;
   std::optional<std::string> legs_lost;
   std::optional<std::string> ordering;  // default: the preset's
-  std::string preset = "default";
+  std::string preset{PresetName(kDefaultPreset)};
   std::optional<double> zeta;
   std::optional<double> a0;
   double random_cpg_state = 0.0;
@@ -157,7 +157,7 @@ Command AddLearnCommand(CLI::App& root) {
   app->add_option("--legs-lost", o->legs_lost, "Legs that carry no load, I,J,... (indices 0..N−1 as the suite's disable_leg)");
   app->add_option(
       "--ordering", o->ordering,
-      "Phase organizer (eq. 3) form: paper (as printed) | wrapped | sine (default preset: sine; paper preset: paper)");
+      "Phase organizer (eq. 3) form: paper (as printed) | wrapped | sine (robust and plain presets: sine; paper preset: paper)");
   app->add_option("--preset", o->preset, PresetHelp())->capture_default_str();
   app->add_option("--zeta", o->zeta, "Van der Pol damping ζ (> 0; default 3)")->check(PositiveFinite());
   app->add_option("--a0", o->a0, "Initial learned frequency a (default −0.4, the paper's)")->check(FiniteNumber());

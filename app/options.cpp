@@ -35,7 +35,7 @@ OrderingForm ParseOrderingFlag(const std::string& value, const std::string& flag
 
 Preset ParsePresetFlag(const std::string& value, const std::string& flag) {
   if (auto p = ParsePreset(value)) return *p;
-  throw UsageError(fmt::format("{} '{}': expected one of {}", flag, value, PresetNames()));
+  throw UsageError(fmt::format("{} '{}': expected one of {}{}", flag, value, PresetNames(), PresetRenameHint(value)));
 }
 
 std::vector<std::pair<std::string, double>> ParseSetFlags(CpgKind kind, const std::vector<std::string>& sets) {
@@ -76,9 +76,10 @@ void ApplySetFlags(ControllerConfig& config, CpgKind kind, const std::vector<std
 
 std::string PresetHelp() {
   return fmt::format(
-      "Parameter preset, one of {}: default = the project's values (the paper's except kappa 0.05, sigma2 0.2 and eq. 3's "
-      "sine form); paper = the paper's values where it prints one, eq. 3 as printed; robust = default plus the "
-      "mechanisms that keep the gait (`gaitgen parameters` lists every value)",
+      "Parameter preset, one of {}: robust = plain plus the mechanisms that keep the gait; plain = the project's "
+      "learning law alone (the paper's values except kappa 0.05, sigma2 0.2 and eq. 3's sine form; called 'default' until "
+      "2026-12-24); paper = the paper's values where it prints one, eq. 3 as printed (`gaitgen parameters` lists every "
+      "value)",
       PresetNames());
 }
 

@@ -45,7 +45,7 @@ struct WalkOptions {
   std::string cpg = "matsuoka";
   std::string gait = "tripod";
   std::optional<std::string> ordering;  // default: the preset's (sine; paper preset: paper)
-  std::string preset = "default";
+  std::string preset{PresetName(kDefaultPreset)};
   std::string mode = "learn-first";
   double duration = 60.0;
   std::string seed = "1";

@@ -38,11 +38,12 @@ constexpr int kBatchControllers = 1024;
 /// The fixed seed of every single-controller fixture.
 constexpr std::uint64_t kSeed = 1;
 
-/// A controller of type Cpg built by the library's own factory, warmed up by `warmup` steps.
+/// A controller of type Cpg with `preset` (the default's unless told) built by the library's own
+/// factory, warmed up by `warmup` steps.
 template <class Cpg>
-Controller<Cpg> MakeWarmController(std::uint64_t seed, int warmup) {
+Controller<Cpg> MakeWarmController(std::uint64_t seed, int warmup, Preset preset = kDefaultPreset) {
   const CpgKind kind = Cpg::kKind;
-  AnyController any = MakeController(kind, MakeConfig(kind, Gait::kTripod, Preset::kProject), seed);
+  AnyController any = MakeController(kind, MakeConfig(kind, Gait::kTripod, preset), seed);
   auto c = std::get<Controller<Cpg>>(any);
   for (int k = 0; k < warmup; ++k) c.Step(kDt);
   return c;
@@ -192,8 +193,8 @@ void BM_RbfLayerStep(benchmark::State& st) {
 
 /// One step of the fixed-type Controller<Cpg>: the form hot loops use.
 template <class Cpg>
-void BM_ControllerStep(benchmark::State& st) {
-  auto c = MakeWarmController<Cpg>(kSeed, kWarmupSteps);
+void BM_ControllerStep(benchmark::State& st, Preset preset) {
+  auto c = MakeWarmController<Cpg>(kSeed, kWarmupSteps, preset);
   for (auto _ : st) {
     c.Step(kDt);
     benchmark::DoNotOptimize(c.state);
@@ -218,7 +219,7 @@ void BM_ControllerStepIsa(benchmark::State& st, SimdIsa isa) {
 }
 
 void BM_AnyControllerStep(benchmark::State& st, CpgKind kind) {
-  AnyController c = MakeController(kind, MakeConfig(kind, Gait::kTripod, Preset::kProject), kSeed);
+  AnyController c = MakeController(kind, MakeConfig(kind, Gait::kTripod, kDefaultPreset), kSeed);
   for (int k = 0; k < kWarmupSteps; ++k) StepController(c, kDt);
   for (auto _ : st) {
     StepController(c, kDt);
@@ -245,7 +246,7 @@ void BM_LearningRun(benchmark::State& st) {
 template <class Cpg>
 void BM_ControllerBatchOf(benchmark::State& st, int n, BatchIsa isa) {
   const CpgKind kind = Cpg::kKind;
-  const ControllerConfig config = MakeConfig(kind, Gait::kTripod, Preset::kProject);
+  const ControllerConfig config = MakeConfig(kind, Gait::kTripod, kDefaultPreset);
   ControllerBatch<Cpg> batch(std::get<Controller<Cpg>>(MakeController(kind, config, kSeed)).params, n);
   batch.set_isa(isa);
   st.SetLabel(BatchIsaName(batch.isa()));
@@ -310,9 +311,11 @@ void RegisterAll() {
   benchmark::RegisterBenchmark("BM_RbfGrossbergStep", BM_RbfGrossbergStep);
   benchmark::RegisterBenchmark("BM_RbfLegOutputs", BM_RbfLegOutputs);
   benchmark::RegisterBenchmark("BM_RbfLayerStep", BM_RbfLayerStep);
-  benchmark::RegisterBenchmark("BM_ControllerStep/matsuoka", BM_ControllerStep<Matsuoka>);
-  benchmark::RegisterBenchmark("BM_ControllerStep/vdp", BM_ControllerStep<VanDerPol>);
-  benchmark::RegisterBenchmark("BM_ControllerStep/coupled-matsuoka", BM_ControllerStep<CoupledMatsuoka>);
+  benchmark::RegisterBenchmark("BM_ControllerStep/matsuoka", BM_ControllerStep<Matsuoka>, kDefaultPreset);
+  benchmark::RegisterBenchmark("BM_ControllerStep/vdp", BM_ControllerStep<VanDerPol>, kDefaultPreset);
+  benchmark::RegisterBenchmark("BM_ControllerStep/coupled-matsuoka", BM_ControllerStep<CoupledMatsuoka>, kDefaultPreset);
+  // The plain preset's step beside it: what the mechanisms that keep the gait cost a step.
+  benchmark::RegisterBenchmark("BM_ControllerStep/matsuoka-plain", BM_ControllerStep<Matsuoka>, Preset::kPlain);
   for (SimdIsa isa : {SimdIsa::kGeneric, SimdIsa::kAvx2, SimdIsa::kAvx512})
     benchmark::RegisterBenchmark((std::string("BM_ControllerStepIsa/matsuoka/") + SimdIsaName(isa)).c_str(), BM_ControllerStepIsa,
                                  isa);

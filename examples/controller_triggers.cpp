@@ -14,7 +14,7 @@
 int main() {
   using Ctl = gaitgen::Controller<gaitgen::Matsuoka>;
   const gaitgen::ControllerConfig config =
-      gaitgen::MakeConfig(gaitgen::CpgKind::kMatsuoka, gaitgen::Gait::kTripod, gaitgen::Preset::kProject);
+      gaitgen::MakeConfig(gaitgen::CpgKind::kMatsuoka, gaitgen::Gait::kTripod, gaitgen::kDefaultPreset);
   // MakeController returns the variant; take the fixed-size controller out of it.
   Ctl c = std::get<Ctl>(gaitgen::MakeController(gaitgen::CpgKind::kMatsuoka, config, /*seed=*/1));
   constexpr double kDt = 0.01;

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   }
   const gaitgen::CpgKind cpg = gaitgen::CpgKind::kMatsuoka;
   gaitgen::AnyController controller =
-      gaitgen::MakeController(cpg, gaitgen::MakeConfig(cpg, *gait, gaitgen::Preset::kProject), /*seed=*/1);
+      gaitgen::MakeController(cpg, gaitgen::MakeConfig(cpg, *gait, gaitgen::kDefaultPreset), /*seed=*/1);
   constexpr double kDt = 0.01;
   for (int i = 0; i < 20000; ++i) gaitgen::StepController(controller, kDt);
 

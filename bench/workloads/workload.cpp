@@ -50,7 +50,7 @@ void StepOnce(gaitgen::AnyController& c) {
 /// A whole learning run of `kind` (the computation of `gaitgen learn` without evaluation or I/O).
 double LearningRun(gaitgen::CpgKind kind) {
   gaitgen::AnyController c =
-      gaitgen::MakeController(kind, gaitgen::MakeConfig(kind, gaitgen::Gait::kTripod, gaitgen::Preset::kProject), kSeed);
+      gaitgen::MakeController(kind, gaitgen::MakeConfig(kind, gaitgen::Gait::kTripod, gaitgen::kDefaultPreset), kSeed);
   for (int k = 0; k < kLearningIterations; ++k) StepOnce(c);
   return gaitgen::Snapshot(c).a;
 }
@@ -59,7 +59,7 @@ double LearningRun(gaitgen::CpgKind kind) {
 double BatchRun() {
   using gaitgen::Controller;
   using gaitgen::Matsuoka;
-  const auto config = gaitgen::MakeConfig(gaitgen::CpgKind::kMatsuoka, gaitgen::Gait::kTripod, gaitgen::Preset::kProject);
+  const auto config = gaitgen::MakeConfig(gaitgen::CpgKind::kMatsuoka, gaitgen::Gait::kTripod, gaitgen::kDefaultPreset);
   auto make = [&](std::uint64_t seed) {
     return std::get<Controller<Matsuoka>>(gaitgen::MakeController(gaitgen::CpgKind::kMatsuoka, config, seed));
   };

@@ -142,7 +142,7 @@ def _random_cpg_state(value):
     return _optional_float(value, "--random-cpg-state")
 
 
-def learn(cpg="matsuoka", gait=None, iterations=20000, seed=1, preset="default", *, ordering=None, zeta=None,
+def learn(cpg="matsuoka", gait=None, iterations=20000, seed=1, preset="robust", *, ordering=None, zeta=None,
           a0=None, dt=0.01, random_cpg_state=0.0, legs=6, duty=None, legs_lost=None, **parameters):
     """Runs one learning run and returns the document ``gaitgen learn --json`` writes, as a dict.
 
@@ -150,7 +150,7 @@ def learn(cpg="matsuoka", gait=None, iterations=20000, seed=1, preset="default",
     ``gait`` ("tripod", "transition", "wave"; "trot", "walk" for four legs; default β = 1/2),
     ``legs`` (even, 4..8), ``duty`` (β in [0.5, 1) instead of a named gait), ``legs_lost``
     (indices "I,J" or a list of them, legs carrying no load), ``iterations`` (Euler steps), ``seed`` (integer in
-    [0, 2^64 - 1]), ``preset`` ("default", "paper" or "robust"), ``ordering`` ("paper", "wrapped", "sine";
+    [0, 2^64 - 1]), ``preset`` ("robust", the default; "plain" or "paper"), ``ordering`` ("paper", "wrapped", "sine";
     default the preset's), ``zeta`` (Van der Pol only), ``a0`` (initial a), ``dt``, ``random_cpg_state`` (``--random-cpg-state``: a random CPG start
     drawn from the seed, as the robustness suite's), and any
     parameter ``--set`` accepts as a keyword (``kappa=0.05``). The keys are ``command``,
@@ -170,7 +170,7 @@ def learn(cpg="matsuoka", gait=None, iterations=20000, seed=1, preset="default",
 class Controller:
     """A CPG-RBF controller stepping in C++.
 
-    ``Controller(cpg, gait=None, seed=1, preset="default", ordering=None, zeta=None, a0=None, dt=0.01,
+    ``Controller(cpg, gait=None, seed=1, preset="robust", ordering=None, zeta=None, a0=None, dt=0.01,
     random_cpg_state=0.0, legs=6, duty=None, legs_lost=None, **parameters)`` takes the arguments of
     :func:`learn` (but no iteration count): it is the controller ``gaitgen learn`` makes, before its
     first step, so ``Controller(..., random_cpg_state=0.5)`` is the suite's random start of that
@@ -178,7 +178,7 @@ class Controller:
     otherwise). ``step(n)`` advances it. Every per-leg array has ``legs`` entries.
     """
 
-    def __init__(self, cpg="matsuoka", gait=None, *, seed=1, preset="default", ordering=None, zeta=None, a0=None,
+    def __init__(self, cpg="matsuoka", gait=None, *, seed=1, preset="robust", ordering=None, zeta=None, a0=None,
                  dt=0.01, random_cpg_state=0.0, legs=6, duty=None, legs_lost=None, **parameters):
         _need_numpy("Controller")
         self._c = _gaitgen.Controller(str(cpg), None if gait is None else str(gait), _seed_text(seed), str(preset),
@@ -306,14 +306,14 @@ class Controller:
 class Walker:
     """One walk of the simulated hexapod on the controller's rhythm (a fresh Bullet world).
 
-    ``Walker(cpg, gait, seed=1, preset="default", ordering=None, mode="learn-first",
+    ``Walker(cpg, gait, seed=1, preset="robust", ordering=None, mode="learn-first",
     learn_iterations=20000, duration=60.0, cpg_time_per_second=None, friction=None, urdf=None,
     **parameters)`` takes the flags of ``gaitgen walk``; the constructor learns first (in
     "learn-first" mode) and settles the robot, as the command does before walking. ``step(n)`` then
     advances n physics steps of :attr:`physics_step` seconds.
     """
 
-    def __init__(self, cpg="matsuoka", gait="tripod", *, seed=1, preset="default", ordering=None, mode="learn-first",
+    def __init__(self, cpg="matsuoka", gait="tripod", *, seed=1, preset="robust", ordering=None, mode="learn-first",
                  learn_iterations=20000, duration=60.0, cpg_time_per_second=None, friction=None, urdf=None,
                  **parameters):
         _need_numpy("Walker")

@@ -112,7 +112,7 @@ class GaitEnv(_gym.Env if _gym is not None else object):
     metadata = {"render_modes": []}
 
     def __init__(self, cpg="matsuoka", gait="tripod", *, action_parameters=None, episode_seconds=10.0,
-                 control_period=0.1, seed=1, preset="default", mode="learn-first", learn_iterations=20000,
+                 control_period=0.1, seed=1, preset="robust", mode="learn-first", learn_iterations=20000,
                  **walker_options):
         self.cpg, self.gait, self.preset, self.mode = str(cpg), str(gait), str(preset), str(mode)
         self.learn_iterations = learn_iterations

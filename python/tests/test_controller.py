@@ -87,10 +87,10 @@ def test_the_parameter_table_is_the_registry():
         n for n, r in table.items() if "coupled-matsuoka" in r["cpgs"]}
     kappa = table["kappa"]
     assert kappa["paper"] == 0.02 and kappa["unit"] == "1/time" and kappa["text"] == "(0, inf) 1/time"
-    assert kappa["presets"]["matsuoka"] == {"default": 0.05, "paper": 0.02, "robust": 0.05}
-    assert table["psi"]["paper"] is None and table["psi"]["presets"]["vdp"]["default"] == 1.0
+    assert kappa["presets"]["matsuoka"] == {"plain": 0.05, "paper": 0.02, "robust": 0.05}
+    assert table["psi"]["paper"] is None and table["psi"]["presets"]["vdp"]["plain"] == 1.0
     # Each preset's values are the values a controller made with that preset has.
-    for preset in ("default", "paper", "robust"):
+    for preset in ("robust", "plain", "paper"):
         c = gaitgen.Controller("vdp", "tripod", preset=preset)
         for name in c.parameter_names:
             assert c.get(name) == table[name]["presets"]["vdp"][preset], (preset, name)
@@ -180,3 +180,14 @@ def test_gait_names_and_leg_counts_are_checked_for_the_controllers_legs(cli):
         c.set_gait("tripod")
     c.set_gait("walk")
     assert c.legs == 4
+
+
+def test_the_default_preset_is_robust_and_the_retired_name_default_is_refused():
+    table = {r["name"]: r for r in gaitgen.parameter_ranges()}
+    c = gaitgen.Controller("vdp", "tripod")
+    assert c.get("trigger_dominance") == table["trigger_dominance"]["presets"]["vdp"]["robust"] > 0
+    assert c.get("fallback_lift_off") == gaitgen.Controller("vdp", "tripod", preset="robust").get("fallback_lift_off")
+    assert gaitgen.Controller("vdp", "tripod", preset="plain").get("trigger_dominance") == 0
+    with pytest.raises(ValueError, match="the default is now 'robust', and the former default is 'plain'"):
+        gaitgen.Controller("vdp", "tripod", preset="default")
+    assert gaitgen.learn("matsuoka", "tripod", iterations=10)["preset"] == "robust"

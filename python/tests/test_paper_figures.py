@@ -25,15 +25,15 @@ def test_quick_run_writes_every_figure_number_and_verdict(tmp_path):
     for f in numbers["figures"]:
         n = f["figure"]
         assert f"<section id='fig{n}'>" in page
-        for preset in ("default", "paper"):
+        for preset in ("robust", "paper"):
             png = out / f["files"][preset]
             assert png.is_file() and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", png
             assert png.stat().st_size > 10_000, png
             assert isinstance(f["verdict"][preset], bool)
-        assert f"src='{f['files']['default']}'" in page
+        assert f"src='{f['files']['robust']}'" in page
         assert f["numbers"], n
         for label, values in f["numbers"]:
-            for preset in ("default", "paper"):
+            for preset in ("robust", "paper"):
                 assert values.get(preset) is not None, (n, label, preset)
             assert html.escape(label) in page, label
         section = page.split(f"<section id='fig{n}'>")[1].split("</section>")[0]

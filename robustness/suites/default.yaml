@@ -24,11 +24,8 @@ scenarios:
       - at: 500
         set: {zeta: 1}
         label: "zeta 3 -> 1"
-        # A known finding (README, "What we found"): remove the mark when a fix makes it pass.
-        expect: fail
-        reason: >-
-          re-converges within 100 periods in 4 of 20 runs (20%, threshold 80%): the pivot sits on a point of the
-          zeta = 3 cycle that the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time
+        # The plain preset re-converges here in 4 of 20 runs (the pivot stranded on a point of the zeta = 3
+        # cycle that the zeta = 1 cycle does not pass); the default (robust) in 20 of 20.
       - {at: 1000, set: {zeta: 3}, label: "zeta 1 -> 3"}
   - name: matsuoka-to-coupled-network
     description: Paper scenario 2. Matsuoka learns alone, then is coupled to four other Matsuoka oscillators; later decoupled.
@@ -81,11 +78,7 @@ scenarios:
     duration: 500
     seeds: {first: 101, count: 50}
     random_cpg_state: 0.5
-    thresholds:
-      expect: fail
-      reason: >-
-        36 of 50 random starts (72%, threshold 80%) reach the gait by the full definition (one
-        lift-off per leg per period included): a learned output with a side peak (issue 10)
+    # The plain preset: 36 of 50 (a learned output with a side peak, issue 10); the default: 50 of 50.
   - name: reach-matsuoka-wave
     description: Random initialisations of Matsuoka, wave gait.
     cpg: matsuoka
@@ -93,11 +86,7 @@ scenarios:
     duration: 500
     seeds: {first: 101, count: 50}
     random_cpg_state: 0.5
-    thresholds:
-      expect: fail
-      reason: >-
-        36 of 50 random starts (72%, threshold 80%) reach the gait by the full definition (one
-        lift-off per leg per period included): a learned output with a side peak (issue 10)
+    # The plain preset: 36 of 50 (a learned output with a side peak, issue 10); the default: 50 of 50.
   - name: reach-vdp-tripod
     description: Random initialisations of Van der Pol (zeta 3), tripod gait.
     cpg: vdp
@@ -178,8 +167,7 @@ scenarios:
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1", expect: fail,
-         reason: "3 of 5 walks re-converge within 20 periods (60%, threshold 80%): the pivot stranded off the new cycle (issue 10)"}
+      - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1"}
       - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3"}
   - name: world-matsuoka-to-coupled-network
     description: The hexapod walking on the lone Matsuoka oscillator, coupled to the four-oscillator network mid-walk, later decoupled.
@@ -215,10 +203,8 @@ scenarios:
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 20, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7", expect: fail,
-         reason: "0 of 5 walks re-converge within the 20 s window: a is still 4-5% off at its end, kappa re-learns it too slowly (issue 10)"}
-      - {at: 40, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7", expect: fail,
-         reason: "0 of 5 walks re-converge within the 20 s window (issue 10)"}
+      - {at: 20, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
+      - {at: 40, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
   - name: world-matsuoka-gait-switch
     description: The hexapod walking a learned tripod on Matsuoka; the gait switches to wave mid-walk, later back to tripod.
     cpg: matsuoka
@@ -229,17 +215,16 @@ scenarios:
     plot_window: [8, 20]
     thresholds: {max_reconvergence_periods: 20}
     events:
-      - {at: 20, gait: wave, label: "tripod -> wave", expect: fail,
-         reason: "2 of 5 walks re-converge within 20 periods (40%, threshold 80%), 3.7 ICR violations per cycle in recovery (issue 10)"}
-      - {at: 40, gait: tripod, label: "wave -> tripod", expect: fail,
-         reason: "3 of 5 walks re-converge within 20 periods (60%, threshold 80%) (issue 10)"}
+      - {at: 20, gait: wave, label: "tripod -> wave"}
+      - {at: 40, gait: tripod, label: "wave -> tripod"}
   # Losing a leg, in the world (issue 11): the same loss three ways, side by side. off: the
   # controller keeps its six-leg pattern; told: the event tells the world which leg failed;
   # detect: the world finds it from the joint tracking errors alone. Each run is paired with a
   # control (the same learned start, intact). Targets per run: no fall, and over gait cycles 5..10
   # after the loss at least 60% of the control's distance in the same time. The marks below are the
   # measured misses (gaitgen robustness --out DIR; table "Leg loss" of summary.md): off misses the
-  # speed target; told and detect meet it, and miss only the controller's own re-convergence.
+  # speed target; told and detect meet it and, with the default (robust) controller, re-converge in
+  # 5 of 5 runs (the plain preset: 2 of 5, its lift-off triggers re-learn the new timing slowly).
   - name: world-leg-loss-off
     description: >-
       Side by side with the other two world-leg-loss scenarios: the hexapod walks a tripod; at 10 s the middle-left leg (paper leg 5) goes limp; adapt: off.
@@ -261,7 +246,7 @@ scenarios:
           cycles: 5
           expect: fail
           reason: >-
-            measured: 0/5 (0%) kept at least 60% of the control's speed after 5 gait cycles (lowest 32%); required: every run
+            measured: 1/5 (20%) kept at least 60% of the control's speed after 5 gait cycles (lowest 34%); required: every run
         no_fall: true
   - name: world-leg-loss-told
     description: >-
@@ -279,9 +264,6 @@ scenarios:
       - at: 10
         disable_leg: 4
         label: "middle-left leg limp"
-        expect: fail
-        reason: >-
-          measured: 2/5 (40%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   - name: world-leg-loss-detect
@@ -300,9 +282,6 @@ scenarios:
       - at: 10
         disable_leg: 4
         label: "middle-left leg limp"
-        expect: fail
-        reason: >-
-          measured: 2/5 (40%) re-converged within 20 periods; required: 80%. After a loss the controller re-orders its phases for the remaining legs within about 4 cycles, but its own lift-off triggers (the peaks of the leg outputs, which the suite judges) re-learn the new timing slowly; the legs walk on lift-offs timed from the phases meanwhile (README 'Losing a leg')
         speed_target: {fraction: 0.6, cycles: 5}
         no_fall: true
   # Controller variants side by side (README, "Side by side"): each scenario below runs once per
@@ -317,7 +296,7 @@ scenarios:
     seeds: {first: 1, count: 5}
     set: {zeta: 3}
     plot_window: [60, 300]
-    variants: [paper, paper-sine, default, reference, reference-told]
+    variants: [paper, paper-sine, plain, robust, reference, reference-told]
     events:
       - {at: 500, set: {zeta: 1}, label: "zeta 3 -> 1"}
       - {at: 1000, set: {zeta: 3}, label: "zeta 1 -> 3"}
@@ -332,7 +311,7 @@ scenarios:
         events:
           1: {expect: fail, reason: "3 of 5 runs re-converge within 100 periods (60%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.095 at the end (tolerance 0.05), timing error 0.22 rad"}
           2: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.3 at the end (tolerance 0.05), timing error 0.64 rad"}
-      default:
+      plain:
         events:
           1: {expect: fail, reason: "3 of 5 runs re-converge within 100 periods (60%, threshold 80%): issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time"}
       reference:
@@ -345,7 +324,7 @@ scenarios:
     duration: 900
     seeds: {first: 1, count: 5}
     traced_seeds: 0
-    variants: [paper, paper-sine, default, reference, reference-told]
+    variants: [paper, paper-sine, plain, robust, reference, reference-told]
     events:
       - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7"}
       - {at: 600, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
@@ -359,7 +338,7 @@ scenarios:
         convergence: {expect: fail, reason: "2 of 5 runs reach the gait from the start (40%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.098 at the end of the first event's window (tolerance 0.05), timing error 1.3 rad"}
         events:
           2: {expect: fail, reason: "0 of 5 runs re-converge within 100 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.1 at the end (tolerance 0.05), timing error 1.2 rad"}
-      default:
+      plain:
         events:
           2: {expect: fail, reason: "3 of 5 runs re-converge within 100 periods (60%, threshold 80%): issue 10: slow or partial recovery after tau scaling, as in matsuoka-time-constants-scaled"}
       reference:
@@ -372,7 +351,7 @@ scenarios:
     duration: 900
     seeds: {first: 1, count: 5}
     traced_seeds: 0
-    variants: [paper, paper-sine, default, reference, reference-told]
+    variants: [paper, paper-sine, plain, robust, reference, reference-told]
     events:
       - {at: 300, switch_cpg: coupled-matsuoka, label: "switch to the coupled network"}
       - {at: 600, switch_cpg: matsuoka, label: "back to the lone oscillator"}
@@ -396,7 +375,7 @@ scenarios:
     duration: 900
     seeds: {first: 1, count: 5}
     traced_seeds: 0
-    variants: [paper, paper-sine, default, reference, reference-told]
+    variants: [paper, paper-sine, plain, robust, reference, reference-told]
     events:
       - {at: 300, gait: wave, label: "tripod -> wave"}
       - {at: 600, gait: transition, label: "wave -> transition"}
@@ -418,7 +397,7 @@ scenarios:
     seeds: {first: 101, count: 10}
     random_cpg_state: 0.5
     traced_seeds: 0
-    variants: [paper, paper-sine, default, reference]
+    variants: [paper, paper-sine, plain, robust, reference]
     variant_expect:
       paper:
         convergence: {expect: fail, reason: "0 of 10 runs reach the gait from the start (0%, threshold 80%): eq. 3 as printed repels its fixed points, so the phases never order (median order error 2.8 rad at the end)"}
@@ -434,7 +413,7 @@ scenarios:
     set: {zeta: 3}
     traced_seeds: 0
     thresholds: {max_reconvergence_periods: 20}
-    variants: [paper, paper-sine, default, robust]
+    variants: [paper, paper-sine, plain, robust]
     events:
       - {at: 20, set: {zeta: 1}, label: "zeta 3 -> 1", cycles_lost: {max: 1}, no_fall: true}
       - {at: 40, set: {zeta: 3}, label: "zeta 1 -> 3", cycles_lost: {max: 1}, no_fall: true}
@@ -449,10 +428,10 @@ scenarios:
         events:
           1: {expect: fail, reason: "3 of 5 runs re-converge within 20 periods (60%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.087 at the end (tolerance 0.05), timing error 0.22 rad", cycles_lost: {expect: fail, reason: "5 of 5 runs without a figure: the paper-sine controller learned at zeta = 1 does not walk its setting (its target walk covers under 2 cm per gait cycle)"}}
           2: {expect: fail, reason: "0 of 5 runs re-converge within 20 periods (0%, threshold 80%): eq. 8 read as printed (s reset while p_sig >= theta) settles a at 1/(T - pulse width) (ControllerVariants.PaperSineIsOffTheFrequencyBecauseOfTheLevelWiseReset): median |aT - 1| = 0.31 at the end (tolerance 0.05), timing error 0.6 rad"}
-      default:
+      plain:
         events:
           1: {expect: fail, reason: "3 of 5 runs re-converge within 20 periods (60%, threshold 80%): issue 10: the pivot is stranded on a point of the zeta = 3 cycle the zeta = 1 cycle does not pass, and epsilon cannot grow back in useful time", cycles_lost: {expect: fail, reason: "median 2.02 gait cycles lost against the target walk over 5 runs (range 1.74 to 20.21); required: at most 1: issue 10, the stranded pivot"}}
-          2: {cycles_lost: {expect: fail, reason: "median 1.75 gait cycles lost against the target walk over 5 runs (range -0.20 to 10.19); required: at most 1: issue 10, the default preset re-adapts slowly"}}
+          2: {cycles_lost: {expect: fail, reason: "median 1.75 gait cycles lost against the target walk over 5 runs (range -0.20 to 10.19); required: at most 1: issue 10, the plain preset re-adapts slowly"}}
   # Issue 10's world goal on a gait switch: at most one gait cycle of the new gait's travel lost
   # (median, against the walk that learned the new gait; docs/robustness.md), no fall.
   - name: side-world-matsuoka-gait-switch
@@ -464,12 +443,12 @@ scenarios:
     seeds: {first: 1, count: 5}
     traced_seeds: 0
     thresholds: {max_reconvergence_periods: 20}
-    variants: [default, robust]
+    variants: [plain, robust]
     events:
       - {at: 20, gait: wave, label: "tripod -> wave", cycles_lost: {max: 1}, no_fall: true}
       - {at: 40, gait: tripod, label: "wave -> tripod", cycles_lost: {max: 1}, no_fall: true}
     variant_expect:
-      default:
+      plain:
         events:
           1: {expect: fail, reason: "2/5 (40%) re-converged within 20 periods; required: 80%: issue 10: eq. 1 moves a centre only while its target is non-zero, so the centres re-place slowly after the switch (robust: learning_rate_relative)"}
           2: {expect: fail, reason: "3/5 (60%) re-converged within 20 periods; required: 80%: issue 10: the centres re-place slowly after the switch (robust: learning_rate_relative)", cycles_lost: {expect: fail, reason: "median 4.28 gait cycles lost against the target walk over 5 runs (range 1.22 to 6.07); required: at most 1: issue 10, the centres re-place slowly (robust: learning_rate_relative)"}}

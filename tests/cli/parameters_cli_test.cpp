@@ -50,7 +50,7 @@ TEST_P(OneMessage, OnTheCommandLineInASuiteAndThroughTheApi) {
   const Bad& b = GetParam();
   const double value = std::stod(b.value);
   // The API: refused, the controller unchanged, and the registry says why.
-  AnyController c = MakeController(b.kind, MakeConfig(b.kind, Gait::kTripod, Preset::kProject), 1);
+  AnyController c = MakeController(b.kind, MakeConfig(b.kind, Gait::kTripod, Preset::kPlain), 1);
   const auto before = GetParameter(c, b.name);
   EXPECT_FALSE(SetParameter(c, b.name, value));
   EXPECT_EQ(GetParameter(c, b.name), before);
@@ -90,7 +90,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(ParametersJson, EveryRegisteredParameterIsWrittenUnderItsName) {
   for (CpgKind kind : kKinds) {
-    ControllerConfig config = MakeConfig(kind, Gait::kTripod, Preset::kProject);
+    ControllerConfig config = MakeConfig(kind, Gait::kTripod, Preset::kPlain);
     for (const Parameter& p : Parameters())
       if (double* f = FieldIn(p, config, kind)) *f = InsideValue(p);
     const nlohmann::json j = nlohmann::json::parse(io::ConfigJson(config, kind).dump());

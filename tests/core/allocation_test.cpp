@@ -14,7 +14,7 @@ namespace {
 
 TEST(Allocation, ControllerStepsAllocateNothing) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
-    for (Preset preset : {Preset::kProject, Preset::kRobust}) {
+    for (Preset preset : {Preset::kPlain, Preset::kRobust}) {
       AnyController x = MakeController(kind, MakeConfig(kind, Gait::kWave, preset), 1);
       // Van der Pol learns first and then drops ζ to 1, so the robust preset's pivot re-anchors
       // inside the counted steps (seed 3 strands its pivot; tests/core/robust_preset_test.cpp).
@@ -45,7 +45,7 @@ TEST(Allocation, NLegControllersAndLegMasksAllocateNothing) {
   // Four and eight legs, and a leg mask set and cleared between steps (what the world does when a
   // leg fails and comes back), with the convergence detector judging every step.
   for (const GaitPattern& pattern : {*MakeNamedGaitPattern(4, Gait::kWalk), *MakeNamedGaitPattern(8, Gait::kWave)}) {
-    AnyController x = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, pattern, Preset::kProject), 1);
+    AnyController x = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, pattern, Preset::kPlain), 1);
     ConvergenceDetector d;
     const long before = gaitgen::testing::AllocationCount();
     for (int k = 0; k < 6000; ++k) {
@@ -60,7 +60,7 @@ TEST(Allocation, NLegControllersAndLegMasksAllocateNothing) {
 
 TEST(Allocation, ReferenceControllerStepsAllocateNothing) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
-    ReferenceController r = MakeReferenceController(kind, MakeConfig(kind, Gait::kWave, Preset::kProject), 1);
+    ReferenceController r = MakeReferenceController(kind, MakeConfig(kind, Gait::kWave, Preset::kPlain), 1);
     const long before = gaitgen::testing::AllocationCount();
     // Through every stage: measuring, placing, placed, a gait switch and a recalibration.
     for (int k = 0; k < 12000; ++k) {

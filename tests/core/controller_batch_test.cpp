@@ -102,7 +102,7 @@ using CpgTypes = ::testing::Types<Matsuoka, VanDerPol, CoupledMatsuoka>;
 TYPED_TEST_SUITE(ControllerBatchTest, CpgTypes);
 
 TYPED_TEST(ControllerBatchTest, SetThenGetIsIdentity) {
-  const auto scalars = MakeScalars<TypeParam>(MakeConfig(TypeParam::kKind, Gait::kTripod, Preset::kProject), kControllers);
+  const auto scalars = MakeScalars<TypeParam>(MakeConfig(TypeParam::kKind, Gait::kTripod, Preset::kPlain), kControllers);
   const auto batch = MakeBatch(scalars);
   ASSERT_EQ(batch.size(), kControllers);
   for (int i = 0; i < kControllers; ++i) {
@@ -114,7 +114,7 @@ TYPED_TEST(ControllerBatchTest, SetThenGetIsIdentity) {
 }
 
 TYPED_TEST(ControllerBatchTest, MatchesScalarControllersStepByStep) {
-  auto scalars = MakeScalars<TypeParam>(MakeConfig(TypeParam::kKind, Gait::kTripod, Preset::kProject), kControllers);
+  auto scalars = MakeScalars<TypeParam>(MakeConfig(TypeParam::kKind, Gait::kTripod, Preset::kPlain), kControllers);
   auto batch = MakeBatch(scalars);
   double worst = 0.0;
   for (int k = 0; k < kSteps; ++k) {
@@ -137,7 +137,7 @@ TYPED_TEST(ControllerBatchTest, MatchesScalarControllersStepByStep) {
 
 TYPED_TEST(ControllerBatchTest, EveryTriggerOfARunMatches) {
   // The lift-off triggers are what the world consumes: compare them on every step.
-  auto scalars = MakeScalars<TypeParam>(MakeConfig(TypeParam::kKind, Gait::kWave, Preset::kProject), kBatchLanes);
+  auto scalars = MakeScalars<TypeParam>(MakeConfig(TypeParam::kKind, Gait::kWave, Preset::kPlain), kBatchLanes);
   auto batch = MakeBatch(scalars);
   const auto [triggers, mismatches] = StepBothComparingTriggers(batch, scalars, kSteps);
   EXPECT_GT(triggers, 0) << "the run must produce triggers for the comparison to mean anything";
@@ -145,7 +145,7 @@ TYPED_TEST(ControllerBatchTest, EveryTriggerOfARunMatches) {
 }
 
 TYPED_TEST(ControllerBatchTest, LearnedFrequencyOfAWholeRunMatches) {
-  auto scalars = MakeScalars<TypeParam>(MakeConfig(TypeParam::kKind, Gait::kTripod, Preset::kProject), kBatchLanes);
+  auto scalars = MakeScalars<TypeParam>(MakeConfig(TypeParam::kKind, Gait::kTripod, Preset::kPlain), kBatchLanes);
   auto batch = MakeBatch(scalars);
   for (int k = 0; k < kLearningSteps; ++k) batch.Step(kDt);
   for (auto& c : scalars)
@@ -173,7 +173,7 @@ TYPED_TEST(ControllerBatchTest, RobustPresetMatches) {
 
 TYPED_TEST(ControllerBatchTest, EveryOrderingFormMatches) {
   for (OrderingForm form : {OrderingForm::kPaper, OrderingForm::kWrapped, OrderingForm::kSine}) {
-    ControllerConfig config = MakeConfig(TypeParam::kKind, Gait::kTransition, Preset::kProject);
+    ControllerConfig config = MakeConfig(TypeParam::kKind, Gait::kTransition, Preset::kPlain);
     config.learner.ordering.form = form;
     auto scalars = MakeScalars<TypeParam>(config, kBatchLanes);
     auto batch = MakeBatch(scalars);
@@ -190,7 +190,7 @@ TYPED_TEST(ControllerBatchTest, EveryOrderingFormMatches) {
 TYPED_TEST(ControllerBatchTest, EveryCodePathMatches) {
   // Each instruction-set path this CPU has (generic, AVX2, AVX-512) against the scalar.
   for (BatchIsa isa : {BatchIsa::kGeneric, BatchIsa::kAvx2, BatchIsa::kAvx512}) {
-    auto scalars = MakeScalars<TypeParam>(MakeConfig(TypeParam::kKind, Gait::kTripod, Preset::kProject), kControllers);
+    auto scalars = MakeScalars<TypeParam>(MakeConfig(TypeParam::kKind, Gait::kTripod, Preset::kPlain), kControllers);
     auto batch = MakeBatch(scalars);
     batch.set_isa(isa);
     if (batch.isa() != isa) continue;  // not on this CPU
@@ -208,7 +208,7 @@ TYPED_TEST(ControllerBatchTest, EveryCodePathMatches) {
 }
 
 TEST(ControllerBatch, LevelResetModeMatches) {
-  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject);
+  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kPlain);
   config.learner.frequency.reset = ResetMode::kLevel;
   auto scalars = MakeScalars<Matsuoka>(config, kBatchLanes);
   auto batch = MakeBatch(scalars);
@@ -223,7 +223,7 @@ TEST(ControllerBatch, LevelResetModeMatches) {
 
 TEST(ControllerBatch, ControllersAreIndependent) {
   // Changing one controller's state changes no other controller's trajectory.
-  const ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject);
+  const ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kPlain);
   auto scalars = MakeScalars<Matsuoka>(config, kBatchLanes);
   auto a = MakeBatch(scalars);
   auto b = MakeBatch(scalars);

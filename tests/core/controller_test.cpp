@@ -34,7 +34,7 @@ struct CpgCase {
   std::string name;
 };
 
-ControllerConfig ConfigFor(const CpgCase& c, Gait gait, Preset preset = Preset::kProject) {
+ControllerConfig ConfigFor(const CpgCase& c, Gait gait, Preset preset = Preset::kPlain) {
   ControllerConfig config = MakeConfig(c.kind, gait, preset);
   config.vdp.zeta = c.zeta;
   return config;
@@ -206,7 +206,7 @@ TEST(PaperPreset, KappaOf002DoesNotSettleWithin1PercentIn20000Iterations) {
   // From a = −0.4 the error shrinks by 1 − κT per period (T ≈ 2.2 for Matsuoka: 4.4%), and the
   // pivot needs ~25 periods to lock first. After 20000 iterations a is still 2–4% off; 60000
   // bring it within 1%. The default preset uses κ = 0.05.
-  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTransition, Preset::kProject);
+  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTransition, Preset::kPlain);
   config.learner.frequency.kappa = 0.02;
   AnyController x = MakeController(CpgKind::kMatsuoka, config, 1);
   for (int k = 0; k < kIterations; ++k) StepController(x, kDt);
@@ -253,7 +253,7 @@ struct NoisyCount {
 };
 
 NoisyCount RunNoisy(double pulse_release, double trigger_rearm, int periods) {
-  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject);
+  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kPlain);
   config.learner.frequency.pulse_release = pulse_release;
   config.learner.trigger_rearm = trigger_rearm;
   AnyController x = MakeController(CpgKind::kMatsuoka, config, 7);
@@ -308,7 +308,7 @@ TEST(MidRun, VanDerPolZetaThreeToOneReconverges) {
 TEST(MidRun, SwitchToTheCoupledNetworkKeepsTheLearnedStateAndReconverges) {
   AnyController x = Learned(CpgCase{CpgKind::kMatsuoka, 3.0, "m"}, Gait::kTransition, 1);
   const ControllerSnapshot before = Snapshot(x);
-  const ControllerConfig config = MakeConfig(CpgKind::kCoupledMatsuoka, Gait::kTransition, Preset::kProject);
+  const ControllerConfig config = MakeConfig(CpgKind::kCoupledMatsuoka, Gait::kTransition, Preset::kPlain);
   ASSERT_TRUE(SwitchCpg(x, CpgKind::kCoupledMatsuoka, config));
   EXPECT_EQ(KindOf(x), CpgKind::kCoupledMatsuoka);
   const ControllerSnapshot after = Snapshot(x);
@@ -319,13 +319,13 @@ TEST(MidRun, SwitchToTheCoupledNetworkKeepsTheLearnedStateAndReconverges) {
   const LearningEvaluation e = Evaluate(x, kDt);
   EXPECT_LT(e.frequency_error, kFrequencyTolerance);
   EXPECT_LT(e.timing_error, kTimingTolerance);
-  ASSERT_TRUE(SwitchCpg(x, CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTransition, Preset::kProject)));
+  ASSERT_TRUE(SwitchCpg(x, CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTransition, Preset::kPlain)));
   EXPECT_EQ(KindOf(x), CpgKind::kMatsuoka);
 }
 
 TEST(MidRun, SwitchBetweenStateDimensionsIsRefused) {
-  AnyController x = MakeController(CpgKind::kVanDerPol, MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kProject), 1);
-  EXPECT_FALSE(SwitchCpg(x, CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject)));
+  AnyController x = MakeController(CpgKind::kVanDerPol, MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kPlain), 1);
+  EXPECT_FALSE(SwitchCpg(x, CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kPlain)));
   EXPECT_EQ(KindOf(x), CpgKind::kVanDerPol);
 }
 
@@ -340,7 +340,7 @@ TEST(MidRun, GaitSwitchReordersThePhases) {
 }
 
 TEST(MidRun, KickMovesTheCpgStateOnly) {
-  AnyController x = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject), 1);
+  AnyController x = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kPlain), 1);
   const ControllerSnapshot before = Snapshot(x);
   KickCpg(x, CpgVector(0.5, 0.0, 0.0, -0.25));
   const ControllerSnapshot after = Snapshot(x);
@@ -351,7 +351,7 @@ TEST(MidRun, KickMovesTheCpgStateOnly) {
 
 TEST(Parameters, EveryListedNameCanBeReadAndSet) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
-    AnyController x = MakeController(kind, MakeConfig(kind, Gait::kTripod, Preset::kProject), 1);
+    AnyController x = MakeController(kind, MakeConfig(kind, Gait::kTripod, Preset::kPlain), 1);
     for (std::string_view name : ParameterNames(kind)) {
       ASSERT_TRUE(GetParameter(x, name).has_value()) << name;
       ASSERT_TRUE(SetParameter(x, name, 0.123)) << name;
@@ -360,15 +360,15 @@ TEST(Parameters, EveryListedNameCanBeReadAndSet) {
     EXPECT_FALSE(SetParameter(x, "no_such_parameter", 1.0));
     EXPECT_FALSE(GetParameter(x, "no_such_parameter").has_value());
   }
-  AnyController v = MakeController(CpgKind::kVanDerPol, MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kProject), 1);
+  AnyController v = MakeController(CpgKind::kVanDerPol, MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kPlain), 1);
   EXPECT_FALSE(SetParameter(v, "tau1", 1.0));  // not a Van der Pol parameter
 }
 
 TEST(Parameters, EveryNameHasOneRangeAndSetParameterEnforcesIt) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka})
     for (std::string_view name : ParameterNames(kind)) ASSERT_NE(FindParameterRange(name), nullptr) << name;
-  AnyController v = MakeController(CpgKind::kVanDerPol, MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kProject), 1);
-  AnyController m = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject), 1);
+  AnyController v = MakeController(CpgKind::kVanDerPol, MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kPlain), 1);
+  AnyController m = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kPlain), 1);
   // Rejected values leave the parameter as it was.
   EXPECT_FALSE(SetParameter(v, "zeta", 0.0));
   EXPECT_EQ(*GetParameter(v, "zeta"), 3.0);
@@ -390,7 +390,7 @@ TEST(Parameters, EveryNameHasOneRangeAndSetParameterEnforcesIt) {
 }
 
 TEST(Parameters, EveryDefaultValueIsInsideItsRange) {
-  for (Preset preset : {Preset::kProject, Preset::kPaper})
+  for (Preset preset : {Preset::kPlain, Preset::kPaper})
     for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
       const AnyController c = MakeController(kind, MakeConfig(kind, Gait::kWave, preset), 1);
       for (std::string_view name : ParameterNames(kind))

@@ -29,17 +29,18 @@ TEST(ControllerVariants, NamesAreUniquePlainAndFound) {
     EXPECT_EQ(FindControllerVariant(v.name), &v);
     EXPECT_NE(ControllerVariantNames().find(std::string(v.name)), std::string::npos);
   }
-  for (const char* required : {"paper", "default", "reference"}) EXPECT_TRUE(names.count(required)) << required;
+  for (const char* required : {"paper", "plain", "robust", "reference"}) EXPECT_TRUE(names.count(required)) << required;
   EXPECT_EQ(FindControllerVariant("no-such-variant"), nullptr);
   EXPECT_EQ(FindControllerVariant(""), nullptr);
 }
 
-TEST(ControllerVariants, DefaultIsTodaysDefaultConfig) {
-  const ControllerVariant& v = *FindControllerVariant("default");
+TEST(ControllerVariants, PlainIsThePlainPresetsConfig) {
+  EXPECT_EQ(FindControllerVariant("default"), nullptr);  // retired with the preset name (PresetRenameHint)
+  const ControllerVariant& v = *FindControllerVariant("plain");
   EXPECT_EQ(v.method, ControllerMethod::kSelfOrganizing);
   for (CpgKind kind : kKinds)
     for (Gait gait : kGaits) {
-      const ControllerConfig a = v.config(kind, gait), b = MakeConfig(kind, gait, Preset::kProject);
+      const ControllerConfig a = v.config(kind, gait), b = MakeConfig(kind, gait, Preset::kPlain);
       EXPECT_EQ(a.learner.ordering.form, b.learner.ordering.form);
       EXPECT_EQ(a.learner.frequency.kappa, b.learner.frequency.kappa);
       EXPECT_EQ(a.learner.frequency.reset, b.learner.frequency.reset);
@@ -57,7 +58,7 @@ TEST(ControllerVariants, PaperHasThePapersValuesAndPrintedForms) {
   EXPECT_EQ(v.method, ControllerMethod::kSelfOrganizing);
   for (CpgKind kind : kKinds)
     for (Gait gait : kGaits) {
-      const ControllerConfig p = v.config(kind, gait), d = MakeConfig(kind, gait, Preset::kProject);
+      const ControllerConfig p = v.config(kind, gait), d = MakeConfig(kind, gait, Preset::kPlain);
       // The paper's values (eq. 3 as printed, kappa, sigma1, sigma2, a0).
       EXPECT_EQ(p.learner.ordering.form, OrderingForm::kPaper);
       EXPECT_EQ(p.learner.frequency.kappa, 0.02);
@@ -136,6 +137,19 @@ TEST(ControllerVariants, HandSetRowsAreMarkedAndOnlyTheToldOneIsTold) {
   EXPECT_EQ(FindControllerVariant("reference")->method, ControllerMethod::kHandSet);
   EXPECT_FALSE(FindControllerVariant("reference")->told_of_events);
   EXPECT_EQ(ControllerMethodName(ControllerMethod::kHandSet), "hand-set");
+}
+
+TEST(ControllerVariants, RobustIsTheDefaultPresetsConfig) {
+  const ControllerVariant& v = *FindControllerVariant("robust");
+  for (CpgKind kind : kKinds)
+    for (Gait gait : kGaits) {
+      const ControllerConfig a = v.config(kind, gait), b = MakeConfig(kind, gait, kDefaultPreset);
+      EXPECT_EQ(a.learner.trigger_dominance, b.learner.trigger_dominance);
+      EXPECT_EQ(a.learner.pivot.reanchor_near_pass, b.learner.pivot.reanchor_near_pass);
+      EXPECT_EQ(a.learner.fallback_lift_off, b.learner.fallback_lift_off);
+      EXPECT_EQ(a.learner.frequency.kappa, b.learner.frequency.kappa);
+      EXPECT_GT(a.learner.trigger_dominance, 0.0);  // the mechanisms are on
+    }
 }
 
 }  // namespace

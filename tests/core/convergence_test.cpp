@@ -206,7 +206,7 @@ TEST(ConvergenceDetector, MeterStuckAfterALargeTransientIsRestarted) {
 TEST(ConvergenceDetector, LearnedMatsuokaControllerConverges) {
   // A real controller: the paper's learning from a random start must satisfy the detector
   // within a long run (the default tolerances are meant to accept a learned gait).
-  const ControllerConfig cfg = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject);
+  const ControllerConfig cfg = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kPlain);
   AnyController c = MakeController(CpgKind::kMatsuoka, cfg, 1);
   ConvergenceDetector d;
   constexpr double kRunTime = 600.0;

@@ -25,7 +25,7 @@ constexpr double kJudgeTime = 400.0;
 /// A Matsuoka controller on `pattern` from `seed`, its CPG state kicked uniformly in ±0.5 per
 /// component as the suite's `random_cpg_state: 0.5` does (lib/robustness/src/run.cpp).
 AnyController RandomStart(const GaitPattern& pattern, std::uint64_t seed) {
-  AnyController c = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, pattern, Preset::kProject), seed);
+  AnyController c = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, pattern, Preset::kPlain), seed);
   Rng rng(seed ^ 0xC2B2AE3D27D4EB4Full);
   CpgVector kick = CpgVector::Zero();
   for (int k = 0; k < DimensionOf(c); ++k) kick[k] = rng.Uniform(-0.5, 0.5);
@@ -50,7 +50,7 @@ bool Reaches(AnyController c, double& time) {
 
 TEST(Legs, SixLegStepIsTheSameWhateverTheMaximumLegCount) {
   // The six-leg controller never reads legs 6 and 7 and never triggers them.
-  AnyController c = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject), 3);
+  AnyController c = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kPlain), 3);
   std::uint8_t seen = 0;
   for (int k = 0; k < 5000; ++k) {
     StepController(c, kDt);
@@ -64,7 +64,7 @@ TEST(Legs, SixLegStepIsTheSameWhateverTheMaximumLegCount) {
 }
 
 TEST(Legs, LostLegsNeverTriggerAndEnablingThemRestoresTheIntactPattern) {
-  AnyController c = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject), 2);
+  AnyController c = MakeController(CpgKind::kMatsuoka, MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kPlain), 2);
   for (int k = 0; k < 20000; ++k) StepController(c, kDt);
   const GaitPattern intact = LearnerParamsOf(c).gait;
   SetLegMask(c, static_cast<LegMask>(AllLegs(6) & ~(1u << kMiddleLeft)));
@@ -94,7 +94,7 @@ TEST(Legs, TheBatchAgreesWithTheScalarControllerOnEightLegsAndOnAMask) {
   for (const GaitPattern& pattern :
        {*MakeNamedGaitPattern(8, Gait::kWave), MaskGaitPattern(MakeGaitPattern(Gait::kTripod), 0b011111)}) {
     ControllerParams<Matsuoka> params;
-    params.learner = MakeConfig(CpgKind::kMatsuoka, pattern, Preset::kProject).learner;
+    params.learner = MakeConfig(CpgKind::kMatsuoka, pattern, Preset::kPlain).learner;
     Controller<Matsuoka> scalar;
     scalar.params = params;
     Rng rng(5);

@@ -30,7 +30,7 @@ double InsideValue(const Parameter& p) {
 
 TEST(Parameters, EveryRegisteredParameterRoundTripsThroughSetAndGet) {
   for (CpgKind kind : kKinds) {
-    AnyController c = MakeController(kind, MakeConfig(kind, Gait::kTripod, Preset::kProject), 1);
+    AnyController c = MakeController(kind, MakeConfig(kind, Gait::kTripod, Preset::kPlain), 1);
     std::size_t applied = 0;
     for (const Parameter& p : Parameters()) {
       if (!AppliesTo(p, kind)) {
@@ -56,7 +56,7 @@ TEST(Parameters, EveryRegisteredParameterRoundTripsThroughSetAndGet) {
 TEST(Parameters, SetParameterWritesTheFieldTheRegistryNames) {
   // A few fields read directly, so the registry's locators are checked against the structs.
   AnyController m =
-      MakeController(CpgKind::kCoupledMatsuoka, MakeConfig(CpgKind::kCoupledMatsuoka, Gait::kTripod, Preset::kProject), 1);
+      MakeController(CpgKind::kCoupledMatsuoka, MakeConfig(CpgKind::kCoupledMatsuoka, Gait::kTripod, Preset::kPlain), 1);
   ASSERT_TRUE(SetParameter(m, "tau1", 0.7));
   ASSERT_TRUE(SetParameter(m, "coupling", 0.2));
   ASSERT_TRUE(SetParameter(m, "kappa", 0.03));
@@ -88,7 +88,7 @@ TEST(Parameters, ConfigFieldsAreTheControllersFields) {
 
 TEST(Parameters, ValuesOutsideTheRangeAreRefusedAndLeaveTheParameterAsItWas) {
   for (CpgKind kind : kKinds) {
-    AnyController c = MakeController(kind, MakeConfig(kind, Gait::kTripod, Preset::kProject), 1);
+    AnyController c = MakeController(kind, MakeConfig(kind, Gait::kTripod, Preset::kPlain), 1);
     for (const Parameter& p : Parameters()) {
       if (!AppliesTo(p, kind)) continue;
       const double before = *GetParameter(c, p.name);
@@ -145,7 +145,7 @@ TEST(Parameters, ThePresetsDifferWhereTheDocumentationSaysAndNowhereElse) {
   for (CpgKind kind : kKinds)
     for (const Parameter& p : Parameters()) {
       if (!AppliesTo(p, kind)) continue;
-      const double project = PresetValue(p, Preset::kProject, kind), paper = PresetValue(p, Preset::kPaper, kind),
+      const double project = PresetValue(p, Preset::kPlain, kind), paper = PresetValue(p, Preset::kPaper, kind),
                    robust = PresetValue(p, Preset::kRobust, kind);
       const std::string_view n = p.name;
       if (n == "kappa") {
@@ -186,7 +186,7 @@ TEST(Parameters, ThePresetsDifferWhereTheDocumentationSaysAndNowhereElse) {
     }
   // The forms: eq. 3 as printed for the paper's preset only; eq. 8 on the rising edge in all.
   EXPECT_EQ(MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kPaper).learner.ordering.form, OrderingForm::kPaper);
-  EXPECT_EQ(MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject).learner.ordering.form, OrderingForm::kSine);
+  EXPECT_EQ(MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kPlain).learner.ordering.form, OrderingForm::kSine);
   EXPECT_EQ(MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kRobust).learner.ordering.form, OrderingForm::kSine);
   for (Preset preset : Presets())
     EXPECT_EQ(MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, preset).learner.frequency.reset, ResetMode::kEdge);
@@ -202,9 +202,9 @@ TEST(Parameters, TheParamsStructsOwnInitialisersAreNotAPreset) {
     const double own = *FieldIn(p, structs, kind);
     if (p.name == "kappa") {
       EXPECT_EQ(own, PresetValue(p, Preset::kPaper, kind));
-      EXPECT_NE(own, PresetValue(p, Preset::kProject, kind));
+      EXPECT_NE(own, PresetValue(p, Preset::kPlain, kind));
     } else {
-      EXPECT_EQ(own, PresetValue(p, Preset::kProject, kind)) << p.name;
+      EXPECT_EQ(own, PresetValue(p, Preset::kPlain, kind)) << p.name;
     }
   }
   EXPECT_NE(structs.learner.pivot.sigma2, PresetValue(*FindParameter("sigma2"), Preset::kPaper, CpgKind::kMatsuoka));
@@ -222,9 +222,20 @@ TEST(Parameters, EveryPresetValueIsInsideItsRange) {
 
 TEST(Parameters, PresetNamesRoundTrip) {
   for (Preset preset : Presets()) EXPECT_EQ(ParsePreset(PresetName(preset)), preset);
-  EXPECT_EQ(PresetName(Preset::kProject), "default");
-  EXPECT_EQ(PresetNames(), "default, paper, robust");
+  EXPECT_EQ(PresetName(Preset::kPlain), "plain");
+  EXPECT_EQ(PresetNames(), "robust (the default), plain, paper");
   EXPECT_FALSE(ParsePreset("project").has_value());
+}
+
+// The name "default" meant plain until 2026-12-24 and would mean robust after: it is refused, with a
+// hint, so a suite or script written for either meaning fails loudly instead of silently changing.
+TEST(Parameters, DefaultIsRobustAndTheRetiredNameDefaultIsRefusedWithAHint) {
+  EXPECT_EQ(kDefaultPreset, Preset::kRobust);
+  EXPECT_FALSE(ParsePreset("default").has_value());
+  EXPECT_NE(PresetRenameHint("default").find("the default is now 'robust'"), std::string::npos);
+  EXPECT_NE(PresetRenameHint("default").find("former default is 'plain'"), std::string::npos);
+  EXPECT_EQ(PresetRenameHint("plain"), "");
+  EXPECT_EQ(PresetRenameHint("defaults"), "");
 }
 
 TEST(Parameters, TheSetHelpListsEveryNameWithItsRange) {

@@ -57,7 +57,7 @@ ConvergenceTolerances GoalTolerances() {
 }
 
 TEST(RandomCpgState, IsTheSuitesDrawAndLeavesTheLearnerStartAsItIs) {
-  const ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject);
+  const ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kPlain);
   AnyController plain = MakeController(CpgKind::kMatsuoka, config, 7);
   AnyController kicked = RandomStart(CpgKind::kMatsuoka, config, 7);
   AnyController again = RandomStart(CpgKind::kMatsuoka, config, 7);
@@ -77,7 +77,7 @@ TEST(RandomCpgState, IsTheSuitesDrawAndLeavesTheLearnerStartAsItIs) {
 // output has a side peak (≈ 0.58) where another leg peaks at ≈ 1; it reaches the trigger floor
 // first and, never falling below the re-arm level before the leg's own peak, takes the lift-off.
 TEST(SidePeak, TakesTheLiftOffOfARandomMatsuokaStartUnlessTheWinningNeuronTriggers) {
-  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTransition, Preset::kProject);
+  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kTransition, Preset::kPlain);
   ASSERT_EQ(config.learner.trigger_dominance, 0.0);
   for (double dominance : {0.0, 0.8}) {
     config.learner.trigger_dominance = dominance;
@@ -139,7 +139,7 @@ ZetaDrop DropZeta(const ControllerConfig& config, std::uint64_t seed) {
 
 // Seed 3 of vdp-zeta-3-to-1-and-back (one of the 16 of 20 runs that do not re-converge).
 TEST(StrandedPivot, NeverPulsesAfterVanDerPolZeta3To1UnlessItReanchors) {
-  ControllerConfig config = MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kProject);
+  ControllerConfig config = MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kPlain);
   ASSERT_EQ(config.learner.pivot.reanchor_periods, 0.0);
   const ZetaDrop stranded = DropZeta(config, 3);
   // 600 time units at ζ = 1 are about 90 periods: not one pulse, so a keeps the ζ = 3 rhythm.
@@ -159,7 +159,7 @@ TEST(StrandedPivot, NeverPulsesAfterVanDerPolZeta3To1UnlessItReanchors) {
 // lifts a from −0.4 to 0.40, four times 1/T. s then falls below −1 within half a period: without
 // the back-off the pivot re-anchored every half period and never pulsed again.
 TEST(StrandedPivot, AnOverestimatedADoesNotKeepTheSoundPivotReanchoring) {
-  ControllerConfig config = MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kProject);
+  ControllerConfig config = MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kPlain);
   config.learner.pivot.reanchor_periods = 2.0;
   AnyController c = RandomStart(CpgKind::kVanDerPol, config, 105);
   ConvergenceDetector d(GoalTolerances());
@@ -192,7 +192,7 @@ double PeriodsToRelearnA(const ControllerConfig& config) {
 }
 
 TEST(SlowFrequencyLearning, AFixedKappaNeedsMoreThanFifteenPeriodsAfterTauTimes07) {
-  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kWave, Preset::kProject);
+  ControllerConfig config = MakeConfig(CpgKind::kMatsuoka, Gait::kWave, Preset::kPlain);
   ASSERT_EQ(config.learner.frequency.kappa_relative, 0.0);
   // The error shrinks by 1 − κT = 1 − 0.05·1.55 per period: 30% → 1% takes ≈ 43 periods.
   EXPECT_GT(PeriodsToRelearnA(config), 15.0);
@@ -568,7 +568,7 @@ TEST(RobustPreset, HasEveryMechanismOnAndTheOtherPresetsNone) {
     EXPECT_EQ(r.learner.rbf.psi_phase, kind == CpgKind::kVanDerPol ? 80.0 : 20.0);
     EXPECT_EQ(r.learner.dominance_memory, 8.0);
     EXPECT_EQ(r.learner.fallback_lift_off, 2.0);
-    for (Preset p : {Preset::kPaper, Preset::kProject}) {
+    for (Preset p : {Preset::kPaper, Preset::kPlain}) {
       const ControllerConfig c = MakeConfig(kind, Gait::kWave, p);
       EXPECT_EQ(c.learner.trigger_dominance, 0.0);
       EXPECT_EQ(c.learner.pivot.reanchor_periods, 0.0);

@@ -116,7 +116,7 @@ TEST(ExitCode, TwoOnBadInputWithNothingRun) {
 
 TEST(ExitCode, TwoOnAnUnknownControllerVariantWithNothingRun) {
   const fs::path d = FreshDir("exit-variant");
-  EXPECT_EQ(RunSuiteCli(d, "suite: b\nscenarios:\n  - {name: a, cpg: vdp, variants: [default, hopf]}\n"), kExitBadInput);
+  EXPECT_EQ(RunSuiteCli(d, "suite: b\nscenarios:\n  - {name: a, cpg: vdp, variants: [plain, hopf]}\n"), kExitBadInput);
   EXPECT_NE(ReadText(d / "log").find(
                 "suite.yaml:3: scenarios[0](a).variants[1]: unknown controller variant 'hopf' (expected one of: paper, "),
             std::string::npos)

@@ -258,7 +258,7 @@ scenarios:
     duration: 400
     seeds: [1, 2]
     traced_seeds: 0
-    variants: [reference, default, reference-told]
+    variants: [reference, robust, reference-told]
     events: [{at: 200, set: {zeta: 1}, label: "zeta 3 -> 1"}]
   - {name: plain, cpg: matsuoka, duration: 100, seeds: [1], traced_seeds: 0}
 )",
@@ -275,17 +275,17 @@ std::string SideRow(const std::string& md, const std::string& check, const std::
   return row == std::string::npos ? "" : md.substr(row, md.find('\n', row) - row);
 }
 
-TEST(Report, VariantsSideBySidePerEventWithTheDifferenceFromTheDefault) {
+TEST(Report, VariantsSideBySidePerEventWithTheDifferenceFromTheDefaultRobust) {
   const fs::path out = FreshDir("report-variants");
   const io::Json results = RunVariants(out);
   const std::string md = SummaryMarkdown(results);
-  const std::string base = SideRow(md, "event 1: zeta 3 -&gt; 1", "default");
+  const std::string base = SideRow(md, "event 1: zeta 3 -&gt; 1", "robust");
   const std::string reference = SideRow(md, "event 1: zeta 3 -&gt; 1", "reference");
   const std::string told = SideRow(md, "event 1: zeta 3 -&gt; 1", "reference-told");
   ASSERT_FALSE(base.empty()) << md;
   ASSERT_FALSE(reference.empty()) << md;
   ASSERT_FALSE(told.empty()) << md;
-  // The default is the base even though the scenario lists it second.
+  // The default (robust) is the base even though the scenario lists it second.
   EXPECT_NE(base.find("(base)"), std::string::npos) << base;
   // The reference never re-converges; its verdict is the evaluation's (checks.cpp).
   EXPECT_NE(reference.find("| 0/2 (0%) |"), std::string::npos) << reference;

@@ -156,7 +156,7 @@ const io::Json& RealVariants() {
     RunnerOptions o;
     o.out = FreshDir("schema-variants");
     return RunSuite(ParseSuite("suite: s\nscenarios:\n  - {name: a, cpg: vdp, duration: 60, seeds: [1], traced_seeds: 0, "
-                               "variants: [default, reference], events: [{at: 30, set: {zeta: 1}}]}\n",
+                               "variants: [plain, reference], events: [{at: 30, set: {zeta: 1}}]}\n",
                                "s.yaml"),
                     o);
   }();

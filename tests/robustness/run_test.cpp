@@ -47,15 +47,15 @@ TEST(RunScenario, LearnedMatsuokaConvergesThenReconvergesAfterAGaitSwitch) {
   EXPECT_TRUE(r.converged_at_end);
 }
 
-/// A known failure of the controller, shown by the one lift-off rule: at seed 1 the switch to the
-/// wave re-converges, then one leg's output grows a side peak that reaches the trigger threshold
-/// first, so the leg lifts off ≈ 1.47 rad from its slot from then on. The detector drops the
-/// convergence and the virtual feet count the violations after re-convergence. When the
-/// controller is fixed this test fails: replace it by the expectation of the test above.
-TEST(RunScenario, KnownFailureASidePeakMovesALiftOffAfterAGaitSwitch) {
-  const Scenario sc =
-      Parse("suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 600, events: [{at: 300, gait: wave}]}\n");
-  const RunResult r = RunScenario(sc, 1, 0, "", "");
+/// A failure of the plain preset, shown by the one lift-off rule: at seed 1 the switch to the wave
+/// re-converges, then one leg's output grows a side peak that reaches the trigger threshold first,
+/// so the leg lifts off ≈ 1.47 rad from its slot from then on. The detector drops the convergence
+/// and the virtual feet count the violations after re-convergence. The default (robust) keeps the
+/// wave at the same seed, as the test above expects.
+TEST(RunScenario, ASidePeakMovesALiftOffAfterAGaitSwitchWithThePlainPresetButNotWithTheDefault) {
+  const Scenario plain = Parse(
+      "suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, preset: plain, duration: 600, events: [{at: 300, gait: wave}]}\n");
+  const RunResult r = RunScenario(plain, 1, 0, "", "");
   ASSERT_EQ(r.status, "ok") << r.reason;
   const EventResult& e = r.events[0];
   ASSERT_TRUE(e.reconverged);
@@ -63,6 +63,15 @@ TEST(RunScenario, KnownFailureASidePeakMovesALiftOffAfterAGaitSwitch) {
   EXPECT_LT(e.order_error_after, 1e-9);  // the learned phases are right ...
   EXPECT_GT(e.timing_error_after, 1.0);  // ... but a leg lifts off elsewhere
   EXPECT_GT(e.icr_reconverged.PerCycle(), 1.0);
+
+  const Scenario robust =
+      Parse("suite: t\nscenarios:\n  - {name: a, cpg: matsuoka, duration: 600, events: [{at: 300, gait: wave}]}\n");
+  const RunResult d = RunScenario(robust, 1, 0, "", "");
+  ASSERT_EQ(d.status, "ok") << d.reason;
+  ASSERT_TRUE(d.events[0].reconverged);
+  EXPECT_TRUE(d.converged_at_end);
+  EXPECT_LE(d.events[0].timing_error_after, robust.tolerances.timing);
+  EXPECT_EQ(d.events[0].icr_reconverged.PerCycle(), 0.0);
 }
 
 TEST(RunScenario, ScalingTimeConstantsScalesTheMeasuredPeriod) {
@@ -190,7 +199,7 @@ TEST(RunScenario, IcrViolationsAreSplitIntoTransientRecoveryAndConvergedGait) {
 /// events. An event that changes nothing (κ set to its own value) loses exactly nothing.
 TEST(RunScenario, WorldRunsArePairedWithAControlRunOfTheSameStart) {
   if (!HaveWorld()) GTEST_SKIP() << "built without the world";
-  const double kappa = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kProject).learner.frequency.kappa;
+  const double kappa = MakeConfig(CpgKind::kMatsuoka, Gait::kTripod, Preset::kPlain).learner.frequency.kappa;
   const Scenario sc =
       Parse(fmt::format("suite: t\nscenarios:\n  - {{name: a, cpg: matsuoka, mode: world, duration: 20, "
                         "events: [{{at: 10, set: {{kappa: {}}}}}]}}\n",
@@ -295,8 +304,9 @@ scenarios:
   EXPECT_TRUE(std::isfinite(p.events[1].cycles_lost));
 }
 
-/// No cycles-lost figure when the target walk does not walk its setting (a controller that never
-/// learns covers about 1 mm in 20 s, measured), nor at or after a leg's loss, where no walk of a
+/// No cycles-lost figure when the target walk does not walk its setting (a plain controller that
+/// never learns covers about 1 mm in 20 s, measured; robust's learning_rate_relative keeps
+/// learning at learning_rate 0), nor at or after a leg's loss, where no walk of a
 /// setting stands for the run.
 TEST(RunScenario, WorldTargetWalkThatDoesNotWalkOrALostLegGivesNoCyclesLost) {
   if (!HaveWorld()) GTEST_SKIP() << "built without the world";
@@ -304,6 +314,7 @@ TEST(RunScenario, WorldTargetWalkThatDoesNotWalkOrALostLegGivesNoCyclesLost) {
 scenarios:
   - name: still
     cpg: matsuoka
+    preset: plain
     mode: world
     duration: 30
     events: [{at: 10, set: {learning_rate: 0}}]
@@ -342,7 +353,7 @@ scenarios:
     cpg: vdp
     set: {zeta: 3}
     duration: 600
-    variants: [default, reference, reference-told]
+    variants: [plain, reference, reference-told]
     events: [{at: 300, set: {zeta: 1}}]
 )",
                              "t.yaml");

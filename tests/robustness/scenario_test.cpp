@@ -261,24 +261,24 @@ scenarios:
 INSTANTIATE_TEST_SUITE_P(
     Variants, BadSuite,
     ::testing::Values(
-        BadCase{"unknown_variant", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [default, hopf]\n",
+        BadCase{"unknown_variant", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [plain, hopf]\n",
                 "bad.yaml:5: scenarios[0](a).variants[1]: unknown controller variant 'hopf' (expected one of: paper, "},
-        BadCase{"variant_twice", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [default, default]\n",
-                "scenarios[0](a).variants[1]: 'default' is listed twice"},
+        BadCase{"variant_twice", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [plain, plain]\n",
+                "scenarios[0](a).variants[1]: 'plain' is listed twice"},
         BadCase{"variants_empty", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: []\n",
                 "scenarios[0](a).variants: expected a non-empty list of controller variants"},
-        BadCase{"variants_not_a_list", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: default\n",
+        BadCase{"variants_not_a_list", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: plain\n",
                 "scenarios[0](a).variants: expected a non-empty list of controller variants (paper, "},
         BadCase{"variants_and_preset",
-                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    preset: paper\n    variants: [default]\n",
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    preset: paper\n    variants: [plain]\n",
                 "bad.yaml:5: scenarios[0](a).preset: cannot be combined with 'variants'"},
         BadCase{
             "hand_set_in_the_world",
-            "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    mode: world\n    duration: 10\n    variants: [default, "
+            "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    mode: world\n    duration: 10\n    variants: [plain, "
             "reference]\n",
             "bad.yaml:7: scenarios[0](a).variants: variant 'reference' is the hand-set reference, which runs controller-only"},
         BadCase{"mark_on_the_shared_event",
-                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper, default]\n    events:\n      - {at: 5, "
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper, plain]\n    events:\n      - {at: 5, "
                 "set: {zeta: 1}, expect: fail, reason: r}\n",
                 "bad.yaml:7: scenarios[0](a).events[0].expect: with 'variants', mark an expected failure for one variant under "
                 "variant_expect.VARIANT"},
@@ -287,10 +287,10 @@ INSTANTIATE_TEST_SUITE_P(
             "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper]\n    thresholds: {expect: fail, reason: r}\n",
             "scenarios[0](a).thresholds.expect: with 'variants'"},
         BadCase{"expect_for_an_unlisted_variant",
-                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper, default]\n    variant_expect:\n      "
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variants: [paper, plain]\n    variant_expect:\n      "
                 "reference: {convergence: {expect: fail, reason: r}}\n",
                 "bad.yaml:7: scenarios[0](a).variant_expect.reference: 'reference' is not one of this scenario's variants "
-                "(expected one of: paper, default)"},
+                "(expected one of: paper, plain)"},
         BadCase{"expect_without_variants", "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    variant_expect: {paper: {}}\n",
                 "scenarios[0](a).variant_expect: given without 'variants'"},
         BadCase{"expect_event_out_of_range",
@@ -306,15 +306,15 @@ INSTANTIATE_TEST_SUITE_P(
                 "{divergence: {expect: fail, reason: r}}\n",
                 "scenarios[0](a).variant_expect.paper.divergence: unknown field (expected one of: convergence, events)"},
         BadCase{"shared_mark_on_a_target",
-                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    mode: world\n    duration: 10\n    variants: [default, "
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    mode: world\n    duration: 10\n    variants: [plain, "
                 "robust]\n    events:\n      - {at: 5, set: {zeta: 1}, cycles_lost: {expect: fail, reason: r}}\n",
                 "bad.yaml:9: scenarios[0](a).events[0].cycles_lost.expect: with 'variants', mark an expected failure for one "
                 "variant under variant_expect.VARIANT"},
         BadCase{"mark_on_a_target_the_event_lacks",
-                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    mode: world\n    duration: 10\n    variants: [default, "
-                "robust]\n    events:\n      - {at: 5, set: {zeta: 1}}\n    variant_expect:\n      default: {events: {1: "
+                "suite: x\nscenarios:\n  - name: a\n    cpg: vdp\n    mode: world\n    duration: 10\n    variants: [plain, "
+                "robust]\n    events:\n      - {at: 5, set: {zeta: 1}}\n    variant_expect:\n      plain: {events: {1: "
                 "{cycles_lost: {expect: fail, reason: r}}}}\n",
-                "bad.yaml:11: scenarios[0](a).variant_expect.default.events.1.cycles_lost: event 1 has no cycles_lost target "
+                "bad.yaml:11: scenarios[0](a).variant_expect.plain.events.1.cycles_lost: event 1 has no cycles_lost target "
                 "to mark"},
         BadCase{"expanded_name_clash",
                 "suite: x\nscenarios:\n  - {name: a.paper, cpg: vdp}\n  - {name: a, cpg: vdp, variants: [paper]}\n",
@@ -330,12 +330,12 @@ scenarios:
     cpg: matsuoka
     mode: world
     duration: 60
-    variants: [default, robust]
+    variants: [plain, robust]
     events:
       - {at: 20, gait: wave, cycles_lost: {max: 1}, no_fall: true}
       - {at: 40, gait: tripod, cycles_lost: {max: 2.5}}
     variant_expect:
-      default:
+      plain:
         events: {1: {cycles_lost: {expect: fail, reason: "median 5.5 cycles lost"}}}
 )",
                              "ok.yaml");
@@ -385,7 +385,7 @@ TEST(ParseSuite, RandomCpgStateHasTheCommandLinesBound) {
 TEST(KeepScenarios, KeepsTheMatchingScenariosByFullNameAndRefusesAPatternThatMatchesNone) {
   const std::string text = R"(suite: x
 scenarios:
-  - {name: goal-zeta, cpg: vdp, duration: 50, variants: [default, robust]}
+  - {name: goal-zeta, cpg: vdp, duration: 50, variants: [plain, robust]}
   - {name: goal-tau, cpg: matsuoka, duration: 50}
   - {name: reach, cpg: matsuoka, duration: 50}
 )";
@@ -423,10 +423,10 @@ scenarios:
     }
     return std::string();
   };
-  EXPECT_NE(error_of("goal-zeta").find("'goal-zeta' is a scenario with variants, run as goal-zeta.default, goal-zeta.robust"),
+  EXPECT_NE(error_of("goal-zeta").find("'goal-zeta' is a scenario with variants, run as goal-zeta.plain, goal-zeta.robust"),
             std::string::npos)
       << error_of("goal-zeta");
-  EXPECT_NE(error_of("gaol").find("they are: goal-zeta.default, goal-zeta.robust, goal-tau, reach"), std::string::npos)
+  EXPECT_NE(error_of("gaol").find("they are: goal-zeta.plain, goal-zeta.robust, goal-tau, reach"), std::string::npos)
       << error_of("gaol");
   const std::string escaped = error_of("x\x1b[2J");
   EXPECT_EQ(escaped.find('\x1b'), std::string::npos) << escaped;
@@ -440,7 +440,7 @@ scenarios:
     cpg: vdp
     set: {zeta: 3}
     duration: 100
-    variants: [paper, default, reference]
+    variants: [paper, plain, reference]
     events:
       - {at: 20, set: {zeta: 1}}
       - {at: 40, set: {zeta: 3}}
@@ -453,8 +453,8 @@ scenarios:
 )",
                              "ok.yaml");
   ASSERT_EQ(s.scenarios.size(), 4u);
-  const char* names[] = {"zeta.paper", "zeta.default", "zeta.reference", "plain"};
-  const char* variants[] = {"paper", "default", "reference", ""};
+  const char* names[] = {"zeta.paper", "zeta.plain", "zeta.reference", "plain"};
+  const char* variants[] = {"paper", "plain", "reference", ""};
   for (int i = 0; i < 4; ++i) {
     EXPECT_EQ(s.scenarios[i].name, names[i]);
     EXPECT_EQ(s.scenarios[i].variant, variants[i]);
@@ -483,7 +483,7 @@ TEST(ParseSuite, ParameterRangesAreTheControllersRanges) {
       "suite: x\nscenarios:\n  - {name: a, cpg: coupled-matsuoka, set: {beta1: 0, coupling: 0, tonic: 0}}\n", "ok.yaml");
   ASSERT_EQ(s.scenarios[0].initial_parameters.size(), 3u);
   AnyController c =
-      MakeController(CpgKind::kCoupledMatsuoka, MakeConfig(CpgKind::kCoupledMatsuoka, Gait::kTripod, Preset::kProject), 1);
+      MakeController(CpgKind::kCoupledMatsuoka, MakeConfig(CpgKind::kCoupledMatsuoka, Gait::kTripod, Preset::kPlain), 1);
   for (const auto& [name, value] : s.scenarios[0].initial_parameters) EXPECT_TRUE(SetParameter(c, name, value)) << name;
 }
 

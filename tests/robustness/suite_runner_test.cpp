@@ -254,7 +254,7 @@ TEST(ShardedRun, ShardsOfTheSameScenariosMergeWhateverPatternsChoseThem) {
   const fs::path d = FreshDir("merge-same-part");
   const std::string scenarios =
       "defaults: {thresholds: {min_converged_fraction: 0}}\nscenarios:\n  - {name: g, cpg: vdp, duration: 30, seeds: [1, 2], "
-      "traced_seeds: 0, variants: [default, paper]}\n"
+      "traced_seeds: 0, variants: [plain, paper]}\n"
       "  - {name: other, cpg: vdp, duration: 30, seeds: [1]}\n";
   WriteText(d / "a.yaml", "suite: a\n" + scenarios);
   WriteText(d / "b.yaml", "suite: a\n# a comment moves every line\n" + scenarios);
@@ -263,7 +263,7 @@ TEST(ShardedRun, ShardsOfTheSameScenariosMergeWhateverPatternsChoseThem) {
                 .exit_code,
             0);
   ASSERT_EQ(RunGaitgen({"robustness", "--quiet", "--suite", (d / "b.yaml").string(), "--out", (d / "s1").string(), "--shard",
-                        "1/2", "--only", "g.paper", "--only", "g.default"})
+                        "1/2", "--only", "g.paper", "--only", "g.plain"})
                 .exit_code,
             0);
   const gaitgen::testing::ProgramResult merged =

@@ -258,20 +258,30 @@ TEST(LegLoss, ALostMiddleLegKeepsTheIntactSpeedToldAndDetected) {
   }
 }
 
-TEST(LegLoss, WithTheControllersOwnLiftOffsALostMiddleLegWalksBelowTheTarget) {
+TEST(LegLoss, WithThePlainControllersOwnLiftOffsALostMiddleLegWalksBelowTheTarget) {
   // The reason for phase_timed_lift_off: on the peaks of its leg outputs, which re-learn the new
-  // order only slowly, the controller lifts the front and hind legs of the side that lost its
+  // order only slowly, the plain controller lifts the front and hind legs of the side that lost its
   // middle leg within 0.07 s of each other (seed 1), so that side has no foot down for a third of
   // a cycle; over cycles 5–10 the walk keeps 0.44 of the intact distance (the suite's measure at
   // seeds 1–3 before phase-timed lift-offs: 0.42, 0.77, 0.53).
-  // When the controller's own lift-offs keep the target, this fails: drop the option.
-  WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
-  c.world.loss.phase_timed_lift_off = false;
-  const LossWalk own = WalkWithLoss(LegAdapt::kTold, Gait::kTripod, 1, {kMiddleLeft}, 10.0, 25.0, -1.0, &c);
-  const LossWalk intact = WalkWithLoss(LegAdapt::kOff, Gait::kTripod, 1, {});
-  EXPECT_FALSE(own.end.fell);
-  EXPECT_LT(own.distance_after_settling, 0.6 * intact.distance_after_settling);
-  EXPECT_GT(own.distance_after_settling, 0.2 * intact.distance_after_settling);
+  // The default (robust) controller's own lift-offs keep 1.03 of its intact walk at the same seed
+  // (measured 2026-12-24): one seed, so the option stays on until the suite shows it at every seed.
+  for (Preset preset : {Preset::kPlain, kDefaultPreset}) {
+    WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
+    c.controller = WalkControllerConfig(CpgKind::kMatsuoka, Gait::kTripod, preset);
+    c.world.loss.phase_timed_lift_off = false;
+    WalkConfig whole = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
+    whole.controller = c.controller;
+    const LossWalk own = WalkWithLoss(LegAdapt::kTold, Gait::kTripod, 1, {kMiddleLeft}, 10.0, 25.0, -1.0, &c);
+    const LossWalk intact = WalkWithLoss(LegAdapt::kOff, Gait::kTripod, 1, {}, 10.0, 25.0, -1.0, &whole);
+    EXPECT_FALSE(own.end.fell) << PresetName(preset);
+    if (preset == Preset::kPlain) {
+      EXPECT_LT(own.distance_after_settling, 0.6 * intact.distance_after_settling);
+      EXPECT_GT(own.distance_after_settling, 0.2 * intact.distance_after_settling);
+    } else {
+      EXPECT_GT(own.distance_after_settling, 0.9 * intact.distance_after_settling);
+    }
+  }
 }
 
 TEST(LegLoss, PhaseTimedLiftOffsLiftEachRemainingLegOncePerCycle) {

@@ -28,8 +28,9 @@ constexpr double kIceHeightTol = 0.001;
 /// Learning counted as converged (checked before asserting zero violations).
 constexpr double kConvergedFrequencyError = 0.05, kConvergedOrderError = 0.1;
 
-WalkResult Walk(Gait gait, double seconds, std::uint64_t seed = 1) {
+WalkResult Walk(Gait gait, double seconds, std::uint64_t seed = 1, Preset preset = kDefaultPreset) {
   WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, gait, seed);
+  c.controller = WalkControllerConfig(CpgKind::kMatsuoka, gait, preset);
   c.duration_s = seconds;
   return RunWalk(c);
 }
@@ -38,7 +39,7 @@ WalkResult Walk(Gait gait, double seconds, std::uint64_t seed = 1) {
 /// (ctest runs every test in its own process, so each test below runs the walks it needs).
 /// Seed 3: a seed whose learned outputs peak once per cycle in every gait. At seeds 1 and 2 some
 /// Matsuoka transition and wave outputs have a side peak that lifts the leg off out of its slot
-/// (issue 10; Walker.KnownFailureSidePeaksOfALearnedOutputBreakTheOrder).
+/// (issue 10, with the plain preset; Walker.SidePeaksOfALearnedOutputBreakThePlainPresetsOrderButNotTheDefaults).
 constexpr std::uint64_t kCleanSeed = 3;
 /// Order violations the clean wave walk may have by chance: the most that rounding-level changes
 /// of the world gave it in the accuracy check (12 of its 49 cycles; see the test below).
@@ -93,7 +94,7 @@ TEST_P(SixtySecondWalk, GoesForwardWithoutFalling) {
   // joint-space contact rows (the default), 6 and 12 for Bullet's rows with gravity or the servo
   // time constant changed by a relative 1e-6 (the 10-seed check, README "World speed and
   // accuracy"): lift-offs at the 40 ms contact-timing tolerance. A wrongly learned output gives
-  // hundreds (Walker.KnownFailureSidePeaksOfALearnedOutputBreakTheOrder).
+  // hundreds (Walker.SidePeaksOfALearnedOutputBreakThePlainPresetsOrderButNotTheDefaults).
   EXPECT_LE(m.icr_violations.order, g == Gait::kWave ? kWaveChanceOrderViolations : 0);
 }
 
@@ -306,7 +307,7 @@ TEST(Walker, LiftsOffOnExactlyTheControllersTriggersEvenWithSeveralControllerSte
 
 /// One threshold: the world's controller has the core's trigger rule unchanged.
 TEST(Walker, UsesTheCoresTriggerThreshold) {
-  const ControllerConfig core = MakeConfig(CpgKind::kMatsuoka, Gait::kTransition, Preset::kProject);
+  const ControllerConfig core = MakeConfig(CpgKind::kMatsuoka, Gait::kTransition, Preset::kPlain);
   const WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTransition, 1);
   EXPECT_EQ(c.controller.learner.trigger_threshold, core.learner.trigger_threshold);
   EXPECT_EQ(c.controller.learner.trigger_rearm, core.learner.trigger_rearm);
@@ -363,16 +364,21 @@ TEST(Walker, FasterTimeConstantsMidWalkMakeTheLegsStepMoreOften) {
   EXPECT_NEAR(static_cast<double>(fast) / static_cast<double>(slow), 1.0 / 0.7, 0.1);
 }
 
-/// A known failure of the controller that the world shows since it lifts off on the controller's
-/// own triggers (threshold 0.5): Matsuoka, transition, seed 1 learns phases in the right order, but
-/// a leg's output has a side peak above the threshold, the leg lifts off there, and the order rule
-/// fails about twice per cycle. When the controller is fixed this test fails: remove it and the
-/// seed choice of SixtySeconds.
-TEST(Walker, KnownFailureSidePeaksOfALearnedOutputBreakTheOrder) {
-  const WalkResult r = Walk(Gait::kTransition, 30.0, 1);
-  ASSERT_LT(r.learning.order_error, kConvergedOrderError);
-  EXPECT_FALSE(r.measures.fell);
-  EXPECT_GT(static_cast<double>(r.measures.icr_violations.order), 1.5 * static_cast<double>(r.measures.cycles_counted));
+/// A failure of the plain preset that the world shows since it lifts off on the controller's own
+/// triggers (threshold 0.5): Matsuoka, transition, seed 1 learns phases in the right order, but a
+/// leg's output has a side peak above the threshold, the leg lifts off there, and the order rule
+/// fails about twice per cycle. The default (robust: trigger_dominance lifts a leg only on a
+/// dominant peak) walks the same seed without one order violation.
+TEST(Walker, SidePeaksOfALearnedOutputBreakThePlainPresetsOrderButNotTheDefaults) {
+  const WalkResult plain = Walk(Gait::kTransition, 30.0, 1, Preset::kPlain);
+  ASSERT_LT(plain.learning.order_error, kConvergedOrderError);
+  EXPECT_FALSE(plain.measures.fell);
+  EXPECT_GT(static_cast<double>(plain.measures.icr_violations.order), 1.5 * static_cast<double>(plain.measures.cycles_counted));
+  const WalkResult robust = Walk(Gait::kTransition, 30.0, 1);
+  ASSERT_LT(robust.learning.order_error, kConvergedOrderError);
+  EXPECT_FALSE(robust.measures.fell);
+  EXPECT_GT(robust.measures.cycles_counted, 10);
+  EXPECT_EQ(robust.measures.icr_violations.order, 0);
 }
 
 TEST(Walker, MissingUrdfNamesTheFile) {

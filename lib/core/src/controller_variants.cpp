@@ -24,9 +24,12 @@ ControllerConfig PaperSineConfig(CpgKind kind, Gait gait) {
   return c;
 }
 
-ControllerConfig DefaultVariantConfig(CpgKind kind, Gait gait) { return MakeConfig(kind, gait, Preset::kProject); }
+ControllerConfig PlainVariantConfig(CpgKind kind, Gait gait) { return MakeConfig(kind, gait, Preset::kPlain); }
 ControllerConfig RobustVariantConfig(CpgKind kind, Gait gait) { return MakeConfig(kind, gait, Preset::kRobust); }
 
+// The two references start from the plain preset's configuration: they use its CPG parameters, ψ and
+// lift-off rule only, so robust's learning mechanisms would not apply, and trigger_dominance would
+// change the hand-set rule the classical CPG-RBF uses.
 // The table. Descriptions and departures are what the report and the README show; keep each to
 // one line and say what the row does, not how well (the suite measures that).
 constexpr std::array kVariants = {
@@ -39,15 +42,15 @@ constexpr std::array kVariants = {
         "paper-sine", ControllerMethod::kSelfOrganizing, false,
         "the paper variant with eq. 3 in the sine form, the one change without which no random start reaches a gait",
         "eq. 3: sin(Delta_ij - (phi_i - phi_j)) instead of the printed sawtooth, whose fixed points repel", &PaperSineConfig},
-    ControllerVariant{"default", ControllerMethod::kSelfOrganizing, false,
-                      "today's default controller (gaitgen learn --preset default)",
+    ControllerVariant{"plain", ControllerMethod::kSelfOrganizing, false,
+                      "the project's learning law alone, the default until 2026-12-24 (gaitgen learn --preset plain)",
                       "eq. 3 sine form; kappa 0.05 (paper 0.02); sigma2 0.2 (paper 2); eq. 8 resets on the pulse's rising edge; "
                       "pulse hysteresis (ends below 0.5); lift-off re-armed below 0.25",
-                      &DefaultVariantConfig},
+                      &PlainVariantConfig},
     ControllerVariant{
         "robust", ControllerMethod::kSelfOrganizing, false,
-        "default plus the mechanisms of issue 10 (gaitgen learn --preset robust)",
-        "as default, plus: a peak lifts its leg only if it is at least 0.8 of the largest leg output (trigger_dominance); "
+        "the default controller: plain plus the mechanisms of issue 10 (gaitgen learn, --preset robust)",
+        "as plain, plus: a peak lifts its leg only if it is at least 0.8 of the largest leg output (trigger_dominance); "
         "the pivot re-anchors after 1.5 learned periods without a pulse (reanchor_periods), on its latest near pass "
         "(p_sig of at least 0.5) where it had one, else on the state (reanchor_near_pass); eq. 9 at a rate "
         "proportional to a, 0.6 a (kappa_relative), and a = 1/interval when a pulse interval is more than 5% off 1/a "
@@ -62,11 +65,11 @@ constexpr std::array kVariants = {
         "hand-set CPG-RBF: measures the period once, places the centres on the CPG states at the gait's phases, never learns",
         "not the paper's method: no pivot, no frequency learning, no phase ordering, no Grossberg rule; keeps its centres "
         "and a after an event (a new gait re-places the centres on the old period)",
-        &DefaultVariantConfig},
+        &PlainVariantConfig},
     ControllerVariant{
         "reference-told", ControllerMethod::kHandSet, true,
         "the reference, told after every event to measure the period and place its centres again (a supervisor's oracle)",
-        "as reference, plus a supervisor who knows when the CPG changed", &DefaultVariantConfig},
+        "as reference, plus a supervisor who knows when the CPG changed", &PlainVariantConfig},
 };
 
 }  // namespace

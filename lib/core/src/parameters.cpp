@@ -14,7 +14,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-constexpr std::array kPresets = {Preset::kProject, Preset::kPaper, Preset::kRobust};
+constexpr std::array kPresets = {Preset::kRobust, Preset::kPlain, Preset::kPaper};
 
 // Field locators, one per kind of owner.
 constexpr ParameterField Oscillator(double MatsuokaParams::*f) { return ParameterField{f, nullptr, nullptr, nullptr}; }
@@ -28,7 +28,7 @@ constexpr std::optional<double> kNotInPaper = std::nullopt;
 // experiment (no tonic drive, frozen centres, no ordering, an uncoupled network), the range
 // includes 0. Pairs that must also be ordered (pulse_release <= pulse_threshold, trigger_rearm <=
 // trigger_threshold) are checked each on its own range. The paper's values are those it prints in
-// §4 and §5; the project's are the defaults every command uses (docs/choices.md says why each
+// §4 and §5; the project's are the plain preset's, which robust starts from (docs/choices.md says why each
 // differs from the paper's or was chosen where the paper is silent). The order is the order of
 // messages, of the JSON's `config` and of the README's table: the CPGs', then the learner's in
 // the JSON's order.
@@ -200,10 +200,10 @@ std::string BoundsText(const ParameterRange& r) {
 std::string_view PresetName(Preset preset) {
   switch (preset) {
     case Preset::kPaper: return "paper";
-    case Preset::kProject: return "default";
+    case Preset::kPlain: return "plain";
     case Preset::kRobust: return "robust";
   }
-  return "default";
+  return "robust";
 }
 
 std::optional<Preset> ParsePreset(std::string_view name) {
@@ -215,9 +215,19 @@ std::optional<Preset> ParsePreset(std::string_view name) {
 std::span<const Preset> Presets() { return kPresets; }
 
 std::string PresetNames() {
-  std::array<std::string_view, kPresets.size()> names{};
-  for (std::size_t i = 0; i < kPresets.size(); ++i) names[i] = PresetName(kPresets[i]);
-  return Join(names, ", ");
+  std::string s;
+  for (Preset p : kPresets) {
+    if (!s.empty()) s += ", ";
+    s.append(PresetName(p));
+    if (p == kDefaultPreset) s += " (the default)";
+  }
+  return s;
+}
+
+std::string PresetRenameHint(std::string_view name) {
+  if (name != "default") return {};
+  return "; 'default' is no longer a name: the default is now 'robust', and the former default is 'plain' (renamed on "
+         "2026-12-24)";
 }
 
 std::span<const Parameter> Parameters() { return kParameters; }
@@ -245,7 +255,7 @@ double PresetValue(const Parameter& p, Preset preset, CpgKind kind) {
   const double project = p.project.For(kind);
   switch (preset) {
     case Preset::kPaper: return p.paper.value_or(project);
-    case Preset::kProject: return project;
+    case Preset::kPlain: return project;
     case Preset::kRobust: return p.robust ? p.robust->For(kind) : project;
   }
   return project;
@@ -369,12 +379,12 @@ std::string KindsText(const Parameter& p) {
 
 std::string ParameterTableMarkdown() {
   std::string s =
-      "| name | symbol | what | CPGs | unit | range | paper | default | robust | field |\n"
+      "| name | symbol | what | CPGs | unit | range | paper | plain | robust (the default) | field |\n"
       "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Parameter& p : kParameters) {
     const std::string paper =
         p.paper ? ValueText(*p.paper) + " (" + std::string(p.paper_note) + ")" : "— (" + std::string(p.paper_note) + ")";
-    const std::string robust = p.robust ? KindValueText(*p.robust) : "as default";
+    const std::string robust = p.robust ? KindValueText(*p.robust) : "as plain";
     s.append("| `").append(p.name).append("` | ").append(p.symbol).append(" | ").append(p.doc).append(" | ");
     s.append(KindsText(p)).append(" | ").append(p.unit.empty() ? "—" : p.unit).append(" | ").append(BoundsText(p)).append(" | ");
     s.append(paper).append(" | ").append(KindValueText(p.project)).append(" | ").append(robust).append(" | `");

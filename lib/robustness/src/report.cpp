@@ -639,7 +639,7 @@ double Max(const std::vector<double>& v) { return v.empty() ? std::nan("") : *st
 
 /// The scenarios made from `variants:`, side by side: per suite scenario and check (the start,
 /// then each event), one row per variant with what it measured and its difference from the
-/// group's base variant (`default` when the group has it, else the first listed). Verdicts are
+/// group's base variant (the default preset's, `robust`, when the group has it, else the first listed). Verdicts are
 /// the evaluation's (checks.cpp).
 std::vector<SideBySideRow> SideBySideRows(const std::vector<ScenarioStats>& st, const Evaluation& ev) {
   std::vector<std::string> groups;
@@ -652,7 +652,7 @@ std::vector<SideBySideRow> SideBySideRows(const std::vector<ScenarioStats>& st, 
       if (!s.variant.empty() && s.group == g) members.push_back(&s);
     const ScenarioStats* base = members.front();
     for (const ScenarioStats* m : members)
-      if (m->variant == "default") base = m;
+      if (m->variant == PresetName(kDefaultPreset)) base = m;
     const std::size_t events = base->events.size();
     for (std::size_t k = 0; k <= events; ++k) {  // k = 0: from the start; k > 0: event k
       auto figures = [&](const ScenarioStats& s) {
@@ -722,7 +722,7 @@ constexpr const char* kSideBySideNote =
     "target walk (a walk that learned the setting in force after the event; the paired control when the event keeps "
     "the setting). End errors: medians, over the runs, of the last convergence check in each event's window "
     "(frequency: the relative error of a against 1/T; timing: the order error of the lift-off phases, rad). The base "
-    "variant is `default` where the scenario runs it, else the first listed; differences are variant − base (pp = "
+    "variant is `robust` (the default) where the scenario runs it, else the first listed; differences are variant − base (pp = "
     "percentage points).";
 
 std::string SideBySideMarkdown(const std::vector<ScenarioStats>& st, const Evaluation& ev) {

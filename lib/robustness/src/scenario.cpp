@@ -504,11 +504,13 @@ void ParseMode(const Reader& r, const ScenarioFields& get, const std::string& va
   if (auto v = get("preset")) {
     if (!variant.empty())
       r.Fail(v, f + ".preset",
-             "cannot be combined with 'variants' (each variant has its own configuration; list 'default' or 'paper' among the "
+             "cannot be combined with 'variants' (each variant has its own configuration; list 'robust', 'plain' or 'paper' "
+             "among the "
              "variants)");
     const std::string s = r.String(v, f + ".preset");
     auto p = ParsePreset(s);
-    if (!p) r.Fail(v, f + ".preset", fmt::format("unknown preset '{}' (expected one of {})", s, PresetNames()));
+    if (!p)
+      r.Fail(v, f + ".preset", fmt::format("unknown preset '{}' (expected one of {}{})", s, PresetNames(), PresetRenameHint(s)));
     sc.preset = *p;
   }
   if (auto v = get("mode")) {
@@ -727,7 +729,9 @@ std::vector<std::string> ParseVariantList(const Reader& r, const YAML::Node& lis
     const std::string vf = fmt::format("{}.variants[{}]", f, k);
     const std::string v = r.String(list[k], vf);
     if (FindControllerVariant(v) == nullptr)
-      r.Fail(list[k], vf, fmt::format("unknown controller variant '{}' (expected one of: {})", v, ControllerVariantNames()));
+      r.Fail(list[k], vf,
+             fmt::format("unknown controller variant '{}' (expected one of: {}{})", v, ControllerVariantNames(),
+                         PresetRenameHint(v)));
     if (std::find(variants.begin(), variants.end(), v) != variants.end())
       r.Fail(list[k], vf, fmt::format("'{}' is listed twice", v));
     variants.push_back(v);

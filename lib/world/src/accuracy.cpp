@@ -143,6 +143,10 @@ void SetWorldField(WorldParams& world, const std::string& key, double value) {
 
 AccuracyWalk MeasureAccuracyWalk(CpgKind cpg, Gait gait, std::uint64_t seed, double duration_s, const WorldParams& world) {
   WalkConfig config = MakeWalkConfig(cpg, gait, seed);
+  // The controller is held fixed at the plain preset, the one every setting of the README's
+  // accuracy table was measured with: the check compares worlds, and the same controller on every
+  // side keeps those figures comparable across the change of the default preset (2026-12-24).
+  config.controller = WalkControllerConfig(cpg, gait, Preset::kPlain);
   config.duration_s = duration_s;
   config.world = world;
   Walker walker(config);

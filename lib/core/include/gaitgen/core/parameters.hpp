@@ -31,11 +31,13 @@ enum class Preset {
   /// The paper's values wherever it prints one (κ = 0.02, σ2 = 2, the CPG constants, σ1 = 80) and
   /// eq. 3 as printed (OrderingForm::kPaper); where the paper gives no value, the project's.
   kPaper,
-  /// The project's defaults (`--preset default`, what every command uses unless told otherwise):
-  /// the paper's values except κ = 0.05 and σ2 = 0.2, eq. 3 in the sine form, and our choices
-  /// where the paper is silent (docs/choices.md gives the reason for each).
-  kProject,
-  /// kProject plus the mechanisms that keep the gait (trigger_dominance 0.8, reanchor_periods 1.5,
+  /// The project's learning law without the mechanisms that keep the gait (`--preset plain`; the
+  /// default until 2026-12-24, when it was called "default"): the paper's values except κ = 0.05
+  /// and σ2 = 0.2, eq. 3 in the sine form, and our choices where the paper is silent
+  /// (docs/choices.md gives the reason for each).
+  kPlain,
+  /// The default (kDefaultPreset: what every command, suite and binding uses unless told
+  /// otherwise). kPlain plus the mechanisms that keep the gait (trigger_dominance 0.8, reanchor_periods 1.5,
   /// reanchor_near_pass 0.5, kappa_relative 0.6, period_jump 0.05, period_drift 0.01, learning_rate_relative 12,
   /// dominance_memory 8, fallback_lift_off 2; on Van der Pol
   /// psi_phase 80
@@ -43,14 +45,24 @@ enum class Preset {
   kRobust,
 };
 
-/// The name a command line, a suite file and a JSON document use: "paper", "default", "robust".
+/// The preset every command, suite scenario, world walk, binding and benchmark uses unless told
+/// otherwise: robust, since it meets the goals of issue 10 (README, "Side by side"), where plain
+/// does not.
+inline constexpr Preset kDefaultPreset = Preset::kRobust;
+
+/// The name a command line, a suite file and a JSON document use: "paper", "plain", "robust".
 std::string_view PresetName(Preset preset);
-/// Inverse of PresetName; std::nullopt for an unknown name.
+/// Inverse of PresetName; std::nullopt for an unknown name. "default" is not a name: what it meant
+/// changed on 2026-12-24 (PresetRenameHint).
 std::optional<Preset> ParsePreset(std::string_view name);
 /// Every preset, in the order messages list them.
 std::span<const Preset> Presets();
-/// "default, paper, robust": the preset names for messages and help.
+/// "robust (the default), plain, paper": the preset names for messages and help.
 std::string PresetNames();
+/// For the retired name "default" (a preset or a controller variant): a sentence saying that the
+/// default is now robust and that the former default is called plain; empty for any other name.
+/// Messages that refuse an unknown preset or variant append it.
+std::string PresetRenameHint(std::string_view name);
 
 /// A named valid range: the one each value of the parameter is checked against on every path in.
 /// `lo`/`hi` may be ±infinity; an open bound excludes its value. Every value must also be finite.
@@ -101,9 +113,9 @@ struct Parameter : ParameterRange {
   std::optional<double> paper;
   /// Where the paper's value is, or why there is none ("eq. 9", "not in the paper").
   std::string_view paper_note;
-  /// The project's default (Preset::kProject), per CPG kind.
+  /// The plain preset's value (Preset::kPlain), per CPG kind.
   KindValue project;
-  /// The robust preset's value where it differs from the project's, per CPG kind.
+  /// The robust preset's value where it differs from plain's, per CPG kind.
   std::optional<KindValue> robust;
 };
 

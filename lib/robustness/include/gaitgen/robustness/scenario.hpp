@@ -169,7 +169,7 @@ struct Scenario {
   std::string description;
   CpgKind cpg = CpgKind::kMatsuoka;
   Gait gait = Gait::kTripod;
-  Preset preset = Preset::kProject;
+  Preset preset = kDefaultPreset;
   /// The controller variant (controller_variants.hpp) this scenario runs, "" for none: then the
   /// controller is the self-organising one with `preset`. A suite scenario with
   /// `variants: [a, b, ...]` becomes one scenario per variant, named `NAME.VARIANT`, each with its

@@ -138,7 +138,7 @@ std::optional<WalkMode> ParseWalkMode(std::string_view name);
 /// LearnerParams::trigger_threshold): no threshold or filter of its own. The one exception: while
 /// a leg is lost, the lift-offs are timed from the controller's phases (LegLossParams::
 /// phase_timed_lift_off).
-ControllerConfig WalkControllerConfig(CpgKind cpg, Gait gait, Preset preset = Preset::kProject);
+ControllerConfig WalkControllerConfig(CpgKind cpg, Gait gait, Preset preset = kDefaultPreset);
 
 /// Everything that defines one walk.
 struct WalkConfig {
