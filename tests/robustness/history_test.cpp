@@ -92,6 +92,38 @@ TEST(History, CommandWritesOnePageOverTheNightsInOrder) {
   EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));  // only the SVG namespace
 }
 
+/// A night that ran a part of the suite (--only) says so in its column, and the scenarios it did
+/// not run read "not in this part" instead of blank cells; a whole night without a scenario (one
+/// added since) leaves them blank.
+TEST(History, APartOfTheSuiteMarksTheScenariosItDidNotRun) {
+  io::Json whole = Night("aaaa111", 4, 4, {3.0});
+  whole["suite"]["scenarios"].push_back({{"name", "other"}, {"events", io::Json::array()}});
+  whole["runs"].push_back(
+      {{"scenario", "other"}, {"seed", 9}, {"status", "ok"}, {"converged_initially", true}, {"events", io::Json::array()}});
+  io::Json part = Night("bbbb222", 4, 2, {7.0});
+  part["suite"]["only"] = io::Json::array({"switch"});
+  const NightTrend p = SummarizeNight(part, "n2");
+  EXPECT_EQ(p.part, "--only \"switch\"");
+  EXPECT_EQ(SummarizeNight(whole, "n1").part, "");
+  const std::string html = HistoryHtml({SummarizeNight(whole, "n1"), p});
+  EXPECT_NE(html.find("part: --only &quot;switch&quot;"), std::string::npos) << html;
+  const auto other = html.find("<h2>other</h2>");
+  ASSERT_NE(other, std::string::npos);
+  EXPECT_NE(html.find("not in this part", other), std::string::npos);
+  EXPECT_EQ(html.substr(0, other).find("<td><span class=\"absent\">"), std::string::npos);  // "switch" ran in both
+  // A whole night without the scenario: blank, not "not in this part".
+  const std::string blank = HistoryHtml({SummarizeNight(whole, "n1"), SummarizeNight(Night("cccc333", 4, 2, {7.0}), "n3")});
+  EXPECT_EQ(blank.find("<td><span class=\"absent\">"), std::string::npos);
+  // A malformed part is named.
+  part["suite"]["only"] = io::Json::array({1});
+  try {
+    SummarizeNight(part, "n2");
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("suite.only[0]"), std::string::npos) << e.what();
+  }
+}
+
 TEST(History, AFolderWithoutResultsIsAUsageError) {
   const fs::path d = FreshDir("history-bad");
   fs::create_directories(d / "empty");

@@ -111,6 +111,14 @@ NightTrend SummarizeNight(const io::Json& results, const std::string& label) {
   night.version = Text(results, "version", label, "");
   const io::Json& suite = Field(results, "suite", label, "");
   night.suite = Text(suite, "name", label, "suite.");
+  if (suite.contains("only")) {
+    const io::Json& only = suite["only"];
+    if (!only.is_array() || only.empty()) Bad(label, "suite.only", "a non-empty array of patterns");
+    for (std::size_t i = 0; i < only.size(); ++i) {
+      if (!only[i].is_string()) Bad(label, fmt::format("suite.only[{}]", i), "a pattern (a string)");
+      night.part += fmt::format("{}--only {}", night.part.empty() ? "" : " ", only[i].dump());
+    }
+  }
   const io::Json& scenarios = Field(suite, "scenarios", label, "suite.");
   if (!scenarios.is_array()) Bad(label, "suite.scenarios", "an array");
   std::map<std::string, std::size_t> index;
@@ -189,7 +197,8 @@ std::string HistoryHtml(const std::vector<NightTrend>& nights) {
     }
   std::string head = "<tr><th></th>";
   for (const NightTrend& n : nights)
-    head += fmt::format("<th>{}<br>{}<br>{} {}</th>", Escape(n.label), Escape(n.commit), Escape(n.suite), Escape(n.version));
+    head += fmt::format("<th>{}<br>{}<br>{} {}{}</th>", Escape(n.label), Escape(n.commit), Escape(n.suite), Escape(n.version),
+                        n.part.empty() ? std::string() : "<br>part: " + Escape(n.part));
   head += "</tr>";
 
   std::string body;
@@ -205,15 +214,18 @@ std::string HistoryHtml(const std::vector<NightTrend>& nights) {
     for (const NightTrend& n : nights) {
       const auto s = std::find_if(n.scenarios.begin(), n.scenarios.end(), [&](const ScenarioTrend& x) { return x.name == name; });
       const bool has = s != n.scenarios.end();
-      converged += "<td>" + (has ? Fraction(s->converged, s->runs) : std::string()) + "</td>";
+      // A part of the suite that did not run this scenario says so; a whole suite without it
+      // (a scenario added or renamed since) leaves the cells empty.
+      const std::string absent = n.part.empty() ? std::string() : std::string("<span class=\"absent\">not in this part</span>");
+      converged += "<td>" + (has ? Fraction(s->converged, s->runs) : absent) + "</td>";
       series[0].values.push_back(has && s->runs > 0 ? static_cast<double>(s->converged) / s->runs : std::nan(""));
       for (std::size_t k = 0; k < events[name].size(); ++k) {
         const EventTrend* e = nullptr;
         if (has)
           for (const EventTrend& x : s->events)
             if (x.label == events[name][k]) e = &x;
-        fraction_rows[k] += "<td>" + (e ? Fraction(e->reconverged, e->reached) : std::string()) + "</td>";
-        median_rows[k] += "<td>" + (e ? Number(e->median_periods) : std::string()) + "</td>";
+        fraction_rows[k] += "<td>" + (e ? Fraction(e->reconverged, e->reached) : has ? std::string() : absent) + "</td>";
+        median_rows[k] += "<td>" + (e ? Number(e->median_periods) : has ? std::string() : absent) + "</td>";
         series[k + 1].values.push_back(e && e->reached > 0 ? static_cast<double>(e->reconverged) / e->reached : std::nan(""));
       }
     }
@@ -226,10 +238,12 @@ std::string HistoryHtml(const std::vector<NightTrend>& nights) {
       "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>gaitgen robustness history</title><style>"
       "body{{font-family:sans-serif;margin:1.5em;color:#222}}table{{border-collapse:collapse;font-size:12px}}"
       "td,th{{border:1px solid #ccc;padding:3px 6px;text-align:right;vertical-align:top}}section{{margin-bottom:2em}}"
+      ".absent{{color:#888;font-style:italic}}"
       "</style></head><body><h1>gaitgen robustness history</h1><p id=\"about\">{} nights, {} scenarios, in the order given. "
       "Converged: runs that reached the gait before the first event, of all runs. Re-converged: runs that re-converged "
       "after the event, of those that reached it; median periods: the median re-convergence time in gait periods of "
-      "those that re-converged (the columns of summary.md).</p>{}</body></html>\n",
+      "those that re-converged (the columns of summary.md). A night that ran a part of the suite (--only) names it in its "
+      "column's head, and its cells of the scenarios outside the part read \"not in this part\".</p>{}</body></html>\n",
       nights.size(), names.size(), body);
 }
 

@@ -37,6 +37,10 @@ struct ScenarioTrend {
 struct NightTrend {
   std::string label;  // the folder's name
   std::string commit, version, suite;
+  /// A part of the suite (`--only`, the document's `suite.only`): its patterns as the command line
+  /// gave them, e.g. "--only \"goal-*\""; empty for a whole suite. The page marks the scenarios a
+  /// part did not run "not in this part" rather than leaving their cells blank.
+  std::string part;
   std::vector<ScenarioTrend> scenarios;
 };
 
