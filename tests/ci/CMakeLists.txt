@@ -29,11 +29,17 @@ add_test(NAME ci.perf_history COMMAND ${PROJECT_SOURCE_DIR}/tests/ci/check-perf-
 set_tests_properties(ci.templates ci.templates_broken_are_rejected ci.perf_history PROPERTIES LABELS ci TIMEOUT 180)
 
 # gaitgen with a recovery regression compiled in (lib/robustness/src/run.cpp under
-# GAITGEN_INJECTED_RECOVERY_REGRESSION: every event also cuts kappa to a third), for the robustness
+# GAITGEN_INJECTED_RECOVERY_REGRESSION: every event also cuts kappa and kappa_relative to a third and
+# switches off period_jump and period_drift), for the robustness
 # gate's test (robustness_gate_test.cpp). Its run.cpp object takes the place of the library's; the
 # app sources compile with gaitgen's own flags.
 add_library(robustness_run_regressed OBJECT ${PROJECT_SOURCE_DIR}/lib/robustness/src/run.cpp)
 target_compile_definitions(robustness_run_regressed PRIVATE GAITGEN_INJECTED_RECOVERY_REGRESSION=1)
+# The world, as the library's own run.cpp has it when the build has one (lib/robustness/CMakeLists.txt):
+# without it the regressed program would fail every world run instead of recovering worse there.
+if(TARGET gaitgen::world)
+  target_compile_definitions(robustness_run_regressed PRIVATE GAITGEN_HAVE_WORLD=1)
+endif()
 target_link_libraries(robustness_run_regressed PRIVATE gaitgen::robustness fmt::fmt gaitgen_warnings)
 get_target_property(gaitgen_app_sources gaitgen SOURCES)
 list(TRANSFORM gaitgen_app_sources PREPEND ${PROJECT_SOURCE_DIR}/app/)

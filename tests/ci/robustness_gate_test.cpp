@@ -1,7 +1,8 @@
 // ci/robustness-gate end to end on a small suite run by real builds: a baseline taken from the
 // unchanged gaitgen, the gate run again with the same build (must pass) and with
 // gaitgen_recovery_regressed, the same program with a recovery regression compiled in (every
-// event also cuts kappa to a third; tests/ci/CMakeLists.txt), which must fail.
+// event also cuts kappa and kappa_relative to a third and switches off period_jump and period_drift;
+// tests/ci/CMakeLists.txt), which must fail.
 
 #include <gtest/gtest.h>
 #include <unistd.h>

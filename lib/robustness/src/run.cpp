@@ -111,10 +111,14 @@ CpgVector RandomUnit(Rng& rng, int dim) {
 #ifdef GAITGEN_INJECTED_RECOVERY_REGRESSION
 /// Test builds only (tests/ci: gaitgen_recovery_regressed, the robustness gate's own test; never
 /// the normal build): a controller that recovers worse. Every event also cuts the frequency
-/// estimator's gain kappa to a third, so after an event that changes the rhythm the learned
-/// frequency follows it about three times slower; the start is unchanged.
+/// estimator's gains kappa and kappa_relative to a third and switches off period_jump and
+/// period_drift (which would re-learn a jumped period from one pulse interval and hide the cut),
+/// so after an event that changes the rhythm the learned frequency follows it about three times
+/// slower, with the plain preset and the default alike; the start is unchanged.
 void InjectRecoveryRegression(AnyController& c) {
-  if (const auto kappa = GetParameter(c, "kappa")) SetParameter(c, "kappa", *kappa / 3.0);
+  for (const char* gain : {"kappa", "kappa_relative"})
+    if (const auto v = GetParameter(c, gain)) SetParameter(c, gain, *v / 3.0);
+  for (const char* jump : {"period_jump", "period_drift"}) SetParameter(c, jump, 0.0);
 }
 #endif
 

@@ -2,10 +2,7 @@
 # changes the rhythm (the time constants scaled) and one that does not (a gait switch), 20 seeds.
 suite: gate-test
 description: The robustness gate's test suite (time constants scaled, gait switch).
-# The plain preset: the injected regression (kappa cut to a third at every event) acts on its
-# frequency law; the default's period_jump re-learns a jumped period from one pulse interval and
-# would hide it.
-defaults: {dt: 0.01, seeds: {first: 1, count: 20}, traced_seeds: 0, preset: plain}
+defaults: {dt: 0.01, seeds: {first: 1, count: 20}, traced_seeds: 0}
 scenarios:
   - name: matsuoka-tau-scaled
     cpg: matsuoka
