@@ -63,15 +63,35 @@ inline constexpr double kFallbackLateness = 0.5;
 /// kFallbackLateness/2π ≈ 0.08 periods earlier).
 inline constexpr double kFallbackMissed = 0.5;
 
+/// The fallback rule for one leg (FallbackLiftOffs): whether the phase estimate, advancing by
+/// `advance` from `previous_estimate` this step, passed the leg's `phase` plus kFallbackLateness,
+/// the leg's last lift-off is more than kFallbackMissed learned periods old (`since_lift` time
+/// units times the learned frequency `a`, 1/time), and the leg did not lift off on its own this
+/// step (`triggered`). `advance` > 0 (WrapPi of the step's change of φ̂; the caller checks),
+/// phases and estimates in [0, 2π), rad. The one fallback law: FallbackLiftOffs (a single
+/// controller) and the batch call it. T: `double` or a simd::Vec (one controller per lane).
+template <class T>
+GAITGEN_SIMD_INLINE simd::MaskOf<T> FallbackLiftOff(T phase, T previous_estimate, T advance, T since_lift, T a,
+                                                    simd::MaskOf<T> triggered) {
+  // How far ahead of φ̂ the target was, wrapped into [0, 2π). The argument lies in (−2π, 4π) for
+  // phases in [0, 2π), where the vector wrap without a multiple is circle.hpp's, bit for bit.
+  const T ahead = phase + kFallbackLateness - previous_estimate;
+  T before;
+  if constexpr (simd::kIsScalar<T>) before = WrapTwoPi(ahead);
+  else before = simd::WrapTwoPiNear<T>(ahead);
+  const simd::MaskOf<T> passed = simd::And<T>(before > 0.0, before <= advance);
+  return simd::AndNot<T>(simd::And<T>(passed, since_lift * a > kFallbackMissed), triggered);
+}
+
 /// The phase-timed fallback lift-offs of LearnerParams::fallback_lift_off for one step: the legs
 /// 0 .. L − 1 whose phase plus kFallbackLateness the phase estimate passed this step, moving
 /// forward from `previous_estimate` to `estimate` (rad), and whose last lift-off is more than
 /// kFallbackMissed learned periods old (`since_lift` time units, times the learned frequency `a`,
-/// 1/time), among the legs not in `triggers` (this step's own lift-offs). A forward jump of φ̂ (a
-/// pulse or the re-anchor itself starts the new cycle) passes every phase it jumps over: by the
-/// new cycle's timing those legs are already late, and they lift off at once. A backward jump (a
-/// pulse later than `a` says) passes none. The caller arms it (fallback_lift_off learned periods
-/// after a near-pass re-anchor).
+/// 1/time), among the legs not in `triggers` (this step's own lift-offs): FallbackLiftOff per leg.
+/// A forward jump of φ̂ (a pulse or the re-anchor itself starts the new cycle) passes every phase
+/// it jumps over: by the new cycle's timing those legs are already late, and they lift off at
+/// once. A backward jump (a pulse later than `a` says) passes none. The caller arms it
+/// (fallback_lift_off learned periods after a near-pass re-anchor).
 template <int L = kLegs>
 inline std::uint8_t FallbackLiftOffs(const LegVector& phases, double previous_estimate, double estimate,
                                      const LegVector& since_lift, double a, std::uint8_t triggers) {
@@ -80,11 +100,8 @@ inline std::uint8_t FallbackLiftOffs(const LegVector& phases, double previous_es
   if (!(advance > 0.0)) return 0;
   std::uint8_t fallback = 0;
   for (int i = 0; i < L; ++i) {
-    const double target = phases[i] + kFallbackLateness;
-    const double before = WrapTwoPi(target - previous_estimate);  // how far ahead φ̂ it was
-    const bool passed = before > 0.0 && before <= advance;
     const auto bit = static_cast<std::uint8_t>(1u << i);
-    if (passed && (triggers & bit) == 0 && since_lift[i] * a > kFallbackMissed) fallback |= bit;
+    if (FallbackLiftOff<double>(phases[i], previous_estimate, advance, since_lift[i], a, (triggers & bit) != 0)) fallback |= bit;
   }
   return fallback;
 }

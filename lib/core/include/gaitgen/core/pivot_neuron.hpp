@@ -139,6 +139,14 @@ GAITGEN_SIMD_INLINE T RbfActivation(double psi, T d2) {
   return simd::ExpUpTo709<T>(-psi * d2);  // argument ≤ 0
 }
 
+/// Whether the pivot is lost: s has descended below 1 − reanchor_periods·backoff, no pulse for
+/// that many learned periods (PivotNeuronParams::reanchor_periods > 0, the caller checks). The one
+/// test of ReanchorLostPivot, ReanchorOnNearPass and the batch. T: `double` or a simd::Vec.
+template <class T>
+GAITGEN_SIMD_INLINE simd::MaskOf<T> PivotLost(const PivotNeuronParams& p, T s, T backoff) {
+  return s < 1.0 - p.reanchor_periods * backoff;
+}
+
 /// Re-anchoring a pivot whose pulses have stopped (PivotNeuronParams::reanchor_periods) on the
 /// current state y: w_sig = y, and the frequency estimator counts this as the start of a pulse
 /// (s = 1, in a pulse until p_sig falls below the release) without updating a, because the
@@ -156,7 +164,7 @@ GAITGEN_SIMD_INLINE T RbfActivation(double psi, T d2) {
 template <class T, int D, class W, class Y>
 GAITGEN_SIMD_INLINE simd::MaskOf<T> ReanchorLostPivot(const PivotNeuronParams& p, W& w, T& s, simd::MaskOf<T>& in_pulse,
                                                       T& backoff, const Y& y) {
-  const simd::MaskOf<T> lost = s < 1.0 - p.reanchor_periods * backoff;
+  const simd::MaskOf<T> lost = PivotLost<T>(p, s, backoff);
   for (int k = 0; k < D; ++k) w[k] = simd::Select<T>(lost, T(y[k]), T(w[k]));
   s = simd::Select<T>(lost, simd::Splat<T>(1.0), s);
   in_pulse = simd::Or<T>(in_pulse, lost);
@@ -164,27 +172,49 @@ GAITGEN_SIMD_INLINE simd::MaskOf<T> ReanchorLostPivot(const PivotNeuronParams& p
   return lost;
 }
 
+/// The near-pass record of PivotNeuronParams::reanchor_near_pass for one step, in place: a pulse
+/// (`pulse`: one rose this step) clears the record; a local maximum of p_sig at or above the level
+/// outside a pulse (`in_pulse` as the frequency estimator left it this step) replaces it with this
+/// step's state y and s (one step past the maximum); `rising` (p_sig rose on the last step) then
+/// becomes whether it rose on this one. `previous_p_sig`, `p_sig`: the last step's and this step's
+/// pivot activation. The one near-pass law: ReanchorOnNearPass (a single controller) and the
+/// batch call it. T: `double` or a simd::Vec (one controller per lane); y and `near_w` D components, state
+/// units; s and `near_s` dimensionless.
+template <class T, int D, class NW, class Y>
+GAITGEN_SIMD_INLINE void RecordNearPass(const PivotNeuronParams& p, NW& near_w, T& near_s, simd::MaskOf<T>& near_pass,
+                                        simd::MaskOf<T>& rising, const Y& y, T s, simd::MaskOf<T> in_pulse, T previous_p_sig,
+                                        T p_sig, simd::MaskOf<T> pulse) {
+  const simd::MaskOf<T> peaked = simd::And<T>(rising, p_sig < previous_p_sig);
+  const simd::MaskOf<T> record = simd::AndNot<T>(simd::And<T>(peaked, previous_p_sig >= p.reanchor_near_pass), in_pulse);
+  for (int k = 0; k < D; ++k) near_w[k] = simd::Select<T>(record, T(y[k]), T(near_w[k]));
+  near_s = simd::Select<T>(record, s, near_s);
+  near_pass = simd::Or<T>(simd::AndNot<T>(near_pass, pulse), record);
+  rising = p_sig > previous_p_sig;
+}
+
+/// The re-anchor on the near pass on record (PivotNeuronParams::reanchor_near_pass), where
+/// `where` (a lost pivot with a near pass on record; the caller decides): w_sig = the near pass's
+/// state, s = 1 + s − s_near (a pulse started at the near pass; the back-off kept), the record
+/// cleared. The one law of that move: ReanchorOnNearPass and the batch call it. T: `double` or a
+/// simd::Vec; w and `near_w` state units, s and `near_s` dimensionless.
+template <class T, int D, class W, class NW>
+GAITGEN_SIMD_INLINE void MoveToNearPass(simd::MaskOf<T> where, W& w, T& s, simd::MaskOf<T>& near_pass, const NW& near_w,
+                                        T near_s) {
+  for (int k = 0; k < D; ++k) w[k] = simd::Select<T>(where, T(near_w[k]), T(w[k]));
+  s = simd::Select<T>(where, 1.0 + s - near_s, s);
+  near_pass = simd::AndNot<T>(near_pass, where);
+}
+
 /// The near-pass record and re-anchor of PivotNeuronParams::reanchor_near_pass on a single
-/// controller, for this step's p_sig (`previous_p_sig` the last step's, `pulse` whether a pulse
-/// rose this step). A pulse clears the record; a local maximum of p_sig at or above the level,
-/// outside a pulse, replaces it (the state and s of this step, one step past the maximum). Where
-/// s has descended below 1 − reanchor_periods·backoff with a near pass on record: w_sig = the near
-/// pass's state, s = 1 + s − s_near (a pulse started at the near pass), the back-off kept.
-/// Returns whether it re-anchored.
+/// controller (RecordNearPass, then MoveToNearPass where the pivot is lost, PivotLost, with a
+/// near pass on record). Returns whether it re-anchored.
 template <int D>
 inline bool ReanchorOnNearPass(const PivotNeuronParams& p, PivotNeuronState<D>& pivot, FrequencyEstimatorState& frequency,
                                const Eigen::Matrix<double, D, 1>& y, double previous_p_sig, double p_sig, bool pulse) {
-  if (pulse) pivot.near_pass = false;
-  if (!frequency.in_pulse && pivot.rising && p_sig < previous_p_sig && previous_p_sig >= p.reanchor_near_pass) {
-    pivot.near_w = y;
-    pivot.near_s = frequency.s;
-    pivot.near_pass = true;
-  }
-  pivot.rising = p_sig > previous_p_sig;
-  if (!pivot.near_pass || !(frequency.s < 1.0 - p.reanchor_periods * frequency.reanchor_backoff)) return false;
-  pivot.w = pivot.near_w;
-  frequency.s = 1.0 + frequency.s - pivot.near_s;
-  pivot.near_pass = false;
+  RecordNearPass<double, D>(p, pivot.near_w, pivot.near_s, pivot.near_pass, pivot.rising, y, frequency.s, frequency.in_pulse,
+                            previous_p_sig, p_sig, pulse);
+  if (!pivot.near_pass || !PivotLost<double>(p, frequency.s, frequency.reanchor_backoff)) return false;
+  MoveToNearPass<double, D>(true, pivot.w, frequency.s, pivot.near_pass, pivot.near_w, pivot.near_s);
   return true;
 }
 
