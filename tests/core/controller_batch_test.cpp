@@ -83,6 +83,10 @@ double MaxDifference(const ControllerState<Cpg>& x, const ControllerState<Cpg>& 
   const auto& b = y.learner;
   take_vec(a.pivot.w, b.pivot.w);
   take(a.pivot.epsilon, b.pivot.epsilon);
+  take_vec(a.pivot.near_w, b.pivot.near_w);
+  take(a.pivot.near_s, b.pivot.near_s);
+  take(a.fallback_left, b.fallback_left);
+  take_vec(a.since_lift, b.since_lift);
   take(a.frequency.s, b.frequency.s);
   take(a.frequency.a, b.frequency.a);
   take(a.pivot_activation, b.pivot_activation);
@@ -102,14 +106,31 @@ using CpgTypes = ::testing::Types<Matsuoka, VanDerPol, CoupledMatsuoka>;
 TYPED_TEST_SUITE(ControllerBatchTest, CpgTypes);
 
 TYPED_TEST(ControllerBatchTest, SetThenGetIsIdentity) {
-  const auto scalars = MakeScalars<TypeParam>(MakeConfig(TypeParam::kKind, Gait::kTripod, Preset::kProject), kControllers);
+  auto scalars = MakeScalars<TypeParam>(MakeConfig(TypeParam::kKind, Gait::kTripod, Preset::kProject), kControllers);
+  // The robust mechanisms' state too, with values a fresh start does not have (different per
+  // controller, so a field stored in the wrong lane shows).
+  for (int i = 0; i < kControllers; ++i) {
+    auto& x = scalars[i].state.learner;
+    for (int k = 0; k < TypeParam::kDim; ++k) x.pivot.near_w[k] = 0.1 * (i + 1) + k;
+    x.pivot.near_s = 0.5 - 0.01 * i;
+    x.pivot.near_pass = i % 2 == 0;
+    x.pivot.rising = i % 3 == 0;
+    x.pivot.reanchored_on_near_pass = i % 5 == 0;
+    x.fallback_left = 0.25 * i;
+    for (int leg = 0; leg < kMaxLegs; ++leg) x.since_lift[leg] = 0.5 * i + leg;
+  }
   const auto batch = MakeBatch(scalars);
   ASSERT_EQ(batch.size(), kControllers);
   for (int i = 0; i < kControllers; ++i) {
     const auto s = batch.Get(i);
-    EXPECT_EQ(MaxDifference<TypeParam>(s, scalars[i].state), 0.0) << "controller " << i;
-    EXPECT_EQ(s.steps, scalars[i].state.steps);
-    EXPECT_EQ(s.learner.frequency.pulses, scalars[i].state.learner.frequency.pulses);
+    const auto& ref = scalars[i].state;
+    EXPECT_EQ(MaxDifference<TypeParam>(s, ref), 0.0) << "controller " << i;
+    EXPECT_EQ(s.steps, ref.steps);
+    EXPECT_EQ(s.learner.frequency.pulses, ref.learner.frequency.pulses);
+    EXPECT_EQ(s.learner.pivot.near_pass, ref.learner.pivot.near_pass) << "controller " << i;
+    EXPECT_EQ(s.learner.pivot.rising, ref.learner.pivot.rising) << "controller " << i;
+    EXPECT_EQ(s.learner.pivot.reanchored_on_near_pass, ref.learner.pivot.reanchored_on_near_pass) << "controller " << i;
+    for (int leg = kLegs; leg < kMaxLegs; ++leg) EXPECT_EQ(s.learner.since_lift[leg], ref.learner.since_lift[leg]);
   }
 }
 
@@ -204,6 +225,95 @@ TYPED_TEST(ControllerBatchTest, EveryCodePathMatches) {
       EXPECT_EQ(batch.Get(i).learner.triggers, scalars[i].state.learner.triggers) << BatchIsaName(isa);
     }
     EXPECT_LE(worst, kStateTolerance) << BatchIsaName(isa);
+  }
+}
+
+/// What a run through Van der Pol ζ 3 → 1 counted: in the scalar controllers, the re-anchors on a
+/// near pass and the fallback lift-offs (lift-offs the step would not have made with
+/// fallback_lift_off off: a copy of the controller stepped without it); the steps × controllers
+/// at which a batch lane's triggers or near-pass re-anchor differed from its scalar controller's;
+/// the largest state difference at the end.
+struct Zeta3To1Run {
+  long near_pass_reanchors = 0;
+  long fallback_lift_offs = 0;
+  long mismatches = 0;
+  double worst = 0.0;
+};
+
+/// kBatchLanes Van der Pol tripod controllers of `preset` (seeds 1 .. kBatchLanes, the fixed start),
+/// as a batch on `isa` and as scalar controllers: kZetaSteps steps at ζ = 3, then ζ = 1 on both
+/// (params().cpg, as an event changes it mid-run) and kAfterSteps more, compared on every step.
+Zeta3To1Run RunThroughZeta3To1(Preset preset, BatchIsa isa) {
+  // 360 time units at ζ = 3 (the world scenario's learning and walk before the event), then 40
+  // (about six ζ = 1 periods): the re-anchors come 1.5 learned periods after the event
+  // (NearPassReanchor.*, FallbackLiftOff.* in robust_preset_test.cpp).
+  constexpr int kZetaSteps = 36000;
+  constexpr int kAfterSteps = 4000;
+  const ControllerConfig config = MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, preset);
+  std::vector<Controller<VanDerPol>> scalars;
+  for (int i = 0; i < kBatchLanes; ++i)
+    scalars.push_back(
+        std::get<Controller<VanDerPol>>(MakeController(CpgKind::kVanDerPol, config, 1 + static_cast<std::uint64_t>(i))));
+  auto batch = MakeBatch(scalars);
+  batch.set_isa(isa);
+  Zeta3To1Run run;
+  for (int k = 0; k < kZetaSteps + kAfterSteps; ++k) {
+    if (k == kZetaSteps) {
+      batch.params().cpg.zeta = 1.0;
+      for (auto& c : scalars) c.params.cpg.zeta = 1.0;
+    }
+    batch.Step(kDt);
+    for (int i = 0; i < kBatchLanes; ++i) {
+      Controller<VanDerPol> without = scalars[i];
+      without.params.learner.fallback_lift_off = 0.0;
+      scalars[i].Step(kDt);
+      const auto& x = scalars[i].state.learner;
+      if (x.fallback_left > 0.0 || x.pivot.reanchored_on_near_pass) {
+        without.Step(kDt);
+        run.fallback_lift_offs += __builtin_popcount(x.triggers & ~without.state.learner.triggers);
+      }
+      run.near_pass_reanchors += x.pivot.reanchored_on_near_pass ? 1 : 0;
+      const auto lane = batch.Get(i).learner;
+      if (lane.triggers != x.triggers || lane.pivot.reanchored_on_near_pass != x.pivot.reanchored_on_near_pass) ++run.mismatches;
+    }
+  }
+  for (int i = 0; i < kBatchLanes; ++i) {
+    const auto s = batch.Get(i);
+    const auto& ref = scalars[i].state;
+    run.worst = std::max(run.worst, MaxDifference<VanDerPol>(s, ref));
+    EXPECT_EQ(s.learner.frequency.pulses, ref.learner.frequency.pulses) << BatchIsaName(isa) << " controller " << i;
+    EXPECT_EQ(s.learner.frequency.reanchors, ref.learner.frequency.reanchors) << BatchIsaName(isa) << " controller " << i;
+    EXPECT_EQ(s.learner.pivot.near_pass, ref.learner.pivot.near_pass) << BatchIsaName(isa) << " controller " << i;
+    EXPECT_EQ(s.learner.armed, ref.learner.armed) << BatchIsaName(isa) << " controller " << i;
+  }
+  return run;
+}
+
+TEST(ControllerBatch, RobustPresetMatchesThroughVanDerPolZeta3To1) {
+  // The event that strands the pivot: the robust controllers re-anchor on a near pass and take
+  // fallback lift-offs, and every batch lane does what its scalar controller does, on every path.
+  for (BatchIsa isa : {BatchIsa::kGeneric, BatchIsa::kAvx2, BatchIsa::kAvx512}) {
+    if (SupportedSimdIsa(isa) != isa) continue;  // not on this CPU
+    const Zeta3To1Run run = RunThroughZeta3To1(Preset::kRobust, isa);
+    // Measured on each path: 12 near-pass re-anchors and 57 fallback lift-offs in the 16 runs,
+    // largest state difference 2.3e-13. A batch without the two mechanisms differs at 235 steps ×
+    // controllers (state 11 apart), with the near pass but without the fallback at 27.
+    EXPECT_GT(run.near_pass_reanchors, 0) << BatchIsaName(isa) << ": the run must exercise the near-pass re-anchor";
+    EXPECT_GT(run.fallback_lift_offs, 0) << BatchIsaName(isa) << ": the run must exercise the fallback lift-off";
+    EXPECT_EQ(run.mismatches, 0) << BatchIsaName(isa);
+    EXPECT_LE(run.worst, kStateTolerance) << BatchIsaName(isa);
+  }
+}
+
+TEST(ControllerBatch, ProjectPresetMatchesThroughVanDerPolZeta3To1) {
+  // The same event with the mechanisms off: neither acts, and the lanes still match.
+  for (BatchIsa isa : {BatchIsa::kGeneric, BatchIsa::kAvx2, BatchIsa::kAvx512}) {
+    if (SupportedSimdIsa(isa) != isa) continue;
+    const Zeta3To1Run run = RunThroughZeta3To1(Preset::kProject, isa);
+    EXPECT_EQ(run.near_pass_reanchors, 0) << BatchIsaName(isa);
+    EXPECT_EQ(run.fallback_lift_offs, 0) << BatchIsaName(isa);
+    EXPECT_EQ(run.mismatches, 0) << BatchIsaName(isa);
+    EXPECT_LE(run.worst, kStateTolerance) << BatchIsaName(isa);
   }
 }
 

@@ -142,14 +142,9 @@ inline const char* BatchIsaName(BatchIsa isa) { return SimdIsaName(isa); }
 
 /// N independent controllers of CPG type `Cpg` sharing one `ControllerParams<Cpg>`, each with its
 /// own state; `Step` advances every one by one controller step (StepController of controller.hpp,
-/// without observation offset).
-///
-/// Not in the batch: PivotNeuronParams::reanchor_near_pass and LearnerParams::fallback_lift_off
-/// (both on in Preset::kRobust; the second acts only after a near-pass re-anchor). The batch
-/// re-anchors a lost pivot on the current state, as with the mechanisms off, so after an event
-/// that strands the pivot (Van der Pol ζ 3 → 1) a robust batch lane can differ from a robust
-/// scalar controller; from a fresh start no near-pass re-anchor happens and they agree
-/// (ControllerBatchTest.RobustPresetMatches). Use Controller where those mechanisms matter.
+/// without observation offset). Every mechanism of every preset is in the batch, each by the law
+/// the single controller calls (the robust preset's near-pass re-anchor and fallback lift-offs
+/// included: ControllerBatchTest.RobustPresetMatchesThroughVanDerPolZeta3To1).
 template <class Cpg>
 class ControllerBatch {
  public:
@@ -192,6 +187,12 @@ class ControllerBatch {
     auto& x = s.learner;
     for (int k = 0; k < kDim; ++k) x.pivot.w[k] = b.w[k][l];
     x.pivot.epsilon = b.epsilon[l];
+    for (int k = 0; k < kDim; ++k) x.pivot.near_w[k] = b.near_w[k][l];
+    x.pivot.near_s = b.near_s[l];
+    x.pivot.near_pass = b.near_pass[l] != 0.0;
+    x.pivot.rising = b.pivot_rising[l] != 0.0;
+    x.pivot.reanchored_on_near_pass = b.reanchored_on_near_pass[l] != 0.0;
+    x.fallback_left = b.fallback_left[l];
     x.frequency.s = b.s[l];
     x.frequency.a = b.a[l];
     x.frequency.in_pulse = b.in_pulse[l] != 0.0;
@@ -217,6 +218,7 @@ class ControllerBatch {
     for (int i_leg = 0; i_leg < kMaxLegs; ++i_leg) {
       x.phases[i_leg] = b.phases[i_leg][l];
       x.outputs[i_leg] = b.outputs[i_leg][l];
+      x.since_lift[i_leg] = b.since_lift[i_leg][l];
       for (int k = 0; k < kDim; ++k) x.centers(k, i_leg) = b.centers[i_leg][k][l];
       const auto bit = static_cast<std::uint8_t>(1u << i_leg);
       if (b.rising[i_leg][l] != 0.0) x.rising |= bit;
@@ -258,6 +260,12 @@ class ControllerBatch {
     std::array<Lane, kMaxLegs> phases, outputs, rising, triggers, armed, set_targets;
     std::array<std::array<Lane, kDim>, kMaxLegs> centers;  // w_i, [leg][component]
     std::array<std::int64_t, kBatchLanes> steps, set_steps;
+    // The robust mechanisms' state, read and written only with them on (reanchor_near_pass:
+    // the near pass on record and whether p_sig rose; fallback_lift_off: the learned periods left
+    // and the time since each leg's lift-off).
+    std::array<Lane, kDim> near_w;
+    Lane near_s, near_pass, pivot_rising, reanchored_on_near_pass, fallback_left;
+    std::array<Lane, kMaxLegs> since_lift;
   };
 
   static LegVector PhasesOf(const Block& b, int l) {
@@ -273,6 +281,12 @@ class ControllerBatch {
     const auto& x = s.learner;
     for (int k = 0; k < kDim; ++k) b.w[k][l] = x.pivot.w[k];
     b.epsilon[l] = x.pivot.epsilon;
+    for (int k = 0; k < kDim; ++k) b.near_w[k][l] = x.pivot.near_w[k];
+    b.near_s[l] = x.pivot.near_s;
+    b.near_pass[l] = x.pivot.near_pass ? 1.0 : 0.0;
+    b.pivot_rising[l] = x.pivot.rising ? 1.0 : 0.0;
+    b.reanchored_on_near_pass[l] = x.pivot.reanchored_on_near_pass ? 1.0 : 0.0;
+    b.fallback_left[l] = x.fallback_left;
     b.s[l] = x.frequency.s;
     b.a[l] = x.frequency.a;
     b.in_pulse[l] = x.frequency.in_pulse ? 1.0 : 0.0;
@@ -288,6 +302,7 @@ class ControllerBatch {
       b.phases[i][l] = x.phases[i];
       b.outputs[i][l] = x.outputs[i];
       b.set_targets[i][l] = x.targets[i];
+      b.since_lift[i][l] = x.since_lift[i];
       for (int k = 0; k < kDim; ++k) b.centers[i][k][l] = x.centers(k, i);
       b.rising[i][l] = ((x.rising >> i) & 1u) ? 1.0 : 0.0;
       b.triggers[i][l] = ((x.triggers >> i) & 1u) ? 1.0 : 0.0;
@@ -327,17 +342,28 @@ class ControllerBatch {
   GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt) const {
     b.cpg.template Step<V>(params_.cpg, l, dt);
     const std::array<V, kDim> y = batch_detail::LoadAt<V>(b.cpg.Observe(), l);
-    const V phase_estimate = StepPivotAndFrequency<V>(b, l, y, dt);
+    const PivotOutcome<V> pivot = StepPivotAndFrequency<V>(b, l, y, dt);
     const std::array<V, NL> phi = StepPhases<V, NL>(b, l, dt);
-    StepLegs<V, NL>(b, l, y, phase_estimate, phi, dt);
+    StepLegs<V, NL>(b, l, y, pivot, phi, dt);
     for (int k = 0; k < batch_detail::kWidthOf<V>; ++k) ++b.steps[l + k];
   }
 
-  /// Pivot neuron (eqs. 4–7, PivotNeuronEuler), its activation p_sig, the frequency estimator
-  /// (eqs. 8–9, FrequencyEstimatorEuler), re-anchoring (ReanchorLostPivot) and the phase
-  /// estimate (eq. 10), for the observed states y. Returns φ̂.
+  /// What the pivot and frequency stage passes on to the legs.
   template <class V>
-  GAITGEN_SIMD_INLINE V StepPivotAndFrequency(Block& b, int l, const std::array<V, kDim>& y, double dt) const {
+  struct PivotOutcome {
+    /// φ̂ of this step and of the last one (the last only with fallback_lift_off on), rad.
+    V phase_estimate, previous_estimate;
+    /// Where the pivot re-anchored on a near pass this step (PivotNeuronState::
+    /// reanchored_on_near_pass; read only with fallback_lift_off on).
+    batch_detail::MaskOf<V> on_near_pass;
+  };
+
+  /// Pivot neuron (eqs. 4–7, PivotNeuronEuler), its activation p_sig, the frequency estimator
+  /// (eqs. 8–9, FrequencyEstimatorEuler), re-anchoring (ReanchorLostPivot; with
+  /// reanchor_near_pass also RecordNearPass, PivotLost and MoveToNearPass, as ReanchorPivot) and
+  /// the phase estimate (eq. 10), for the observed states y.
+  template <class V>
+  GAITGEN_SIMD_INLINE PivotOutcome<V> StepPivotAndFrequency(Block& b, int l, const std::array<V, kDim>& y, double dt) const {
     using batch_detail::Flag;
     using batch_detail::Load;
     using batch_detail::Store;
@@ -348,11 +374,19 @@ class ControllerBatch {
     const PivotNeuronParams pivot = params_.learner.pivot;
     const FrequencyEstimatorParams frequency = params_.learner.frequency;
     const double psi = params_.learner.rbf.psi;
+    // The robust mechanisms' switches: the near pass acts only where re-anchoring is on, as in
+    // ReanchorPivot; the fallback on its own (it reads the stored near-pass flag otherwise).
+    const bool near_pass_on = pivot.reanchor_periods > 0.0 && pivot.reanchor_near_pass > 0.0;
+    const bool fallback_on = params_.learner.fallback_lift_off > 0.0;
+    PivotOutcome<V> out;
+    out.previous_estimate = fallback_on ? Load<V>(&b.phase_estimate[l]) : simd::Splat<V>(0.0);
+    out.on_near_pass = VI{};
     std::array<V, kDim> w = batch_detail::LoadAt<V>(b.w, l);
     V eps = Load<V>(&b.epsilon[l]);
     const V d2 = PivotNeuronEuler<V, kDim>(pivot, w, eps, y, dt);
     Store<V>(&b.epsilon[l], eps);
     const V p_sig = RbfActivation<V>(psi, d2);
+    const V previous_p_sig = near_pass_on ? Load<V>(&b.pivot_activation[l]) : simd::Splat<V>(0.0);
     Store<V>(&b.pivot_activation[l], p_sig);
 
     V s = Load<V>(&b.s[l]), a = Load<V>(&b.a[l]), backoff = Load<V>(&b.reanchor_backoff[l]);
@@ -362,10 +396,33 @@ class ControllerBatch {
     const VI rising = FrequencyEstimatorEuler<V>(frequency, s, a, in_pulse, backoff, last_s_minus, p_sig, dt);
     if (frequency.period_drift > 0.0) Store<V>(&b.last_s_minus[l], last_s_minus);
     VI pulse = rising;
+    if (fallback_on && !near_pass_on) out.on_near_pass = Load<V>(&b.reanchored_on_near_pass[l]) > 0.0;
     if (pivot.reanchor_periods > 0.0) {
       // The back-off is stored only here, so with re-anchoring off it keeps the value it was set
       // with (a single controller's is 1 then: reset by every pulse, never doubled).
-      const VI lost = ReanchorLostPivot<V, kDim>(pivot, w, s, in_pulse, backoff, y);
+      VI lost;
+      if (near_pass_on) {
+        std::array<V, kDim> near_w = batch_detail::LoadAt<V>(b.near_w, l);
+        V near_s = Load<V>(&b.near_s[l]);
+        VI near_pass = Load<V>(&b.near_pass[l]) > 0.0, pivot_rising = Load<V>(&b.pivot_rising[l]) > 0.0;
+        RecordNearPass<V, kDim>(pivot, near_w, near_s, near_pass, pivot_rising, y, s, in_pulse, previous_p_sig, p_sig, rising);
+        // As ReanchorPivot: a lost pivot with a near pass on record moves to it, one without
+        // re-anchors on the state. The state's re-anchor sees s = 1 in the lanes with a record,
+        // which is never lost, and leaves them to the near pass's.
+        V s_state = batch_detail::Select<V>(near_pass, simd::Splat<V>(1.0), s);
+        lost = ReanchorLostPivot<V, kDim>(pivot, w, s_state, in_pulse, backoff, y);
+        s = batch_detail::Select<V>(near_pass, s, s_state);
+        out.on_near_pass = batch_detail::And<V>(near_pass, PivotLost<V>(pivot, s, backoff));
+        MoveToNearPass<V, kDim>(out.on_near_pass, w, s, near_pass, near_w, near_s);
+        lost = batch_detail::Or<V>(lost, out.on_near_pass);
+        batch_detail::StoreAt<V>(b.near_w, l, near_w);
+        Store<V>(&b.near_s[l], near_s);
+        Store<V>(&b.near_pass[l], Flag<V>(near_pass));
+        Store<V>(&b.pivot_rising[l], Flag<V>(pivot_rising));
+        Store<V>(&b.reanchored_on_near_pass[l], Flag<V>(out.on_near_pass));
+      } else {
+        lost = ReanchorLostPivot<V, kDim>(pivot, w, s, in_pulse, backoff, y);
+      }
       pulse = batch_detail::AndNot<V>(rising, lost);
       Store<V>(&b.reanchors[l], Load<V>(&b.reanchors[l]) + Flag<V>(lost));
       Store<V>(&b.reanchor_backoff[l], backoff);
@@ -376,9 +433,9 @@ class ControllerBatch {
     Store<V>(&b.in_pulse[l], Flag<V>(in_pulse));
     Store<V>(&b.pulse[l], Flag<V>(pulse));
     Store<V>(&b.pulses[l], Load<V>(&b.pulses[l]) + Flag<V>(rising));
-    const V phase_estimate = PhaseEstimate<V>(s);
-    Store<V>(&b.phase_estimate[l], phase_estimate);
-    return phase_estimate;
+    out.phase_estimate = PhaseEstimate<V>(s);
+    Store<V>(&b.phase_estimate[l], out.phase_estimate);
+    return out;
   }
 
   /// The phase organizer, one Euler step of eq. 3 (the sine form's SineOrderingPair summed over
@@ -419,24 +476,53 @@ class ControllerBatch {
     return phi;
   }
 
+  /// The fallback lift-offs' inputs for this step (LearnerParams::fallback_lift_off).
+  template <class V>
+  struct FallbackStep {
+    /// Whether the fallback is on at all (a shared parameter).
+    bool on = false;
+    /// Where it is armed and φ̂ moved forward this step.
+    batch_detail::MaskOf<V> go{};
+    /// φ̂ of the last step and its advance this step (WrapPi), rad; the learned frequency, 1/time.
+    V previous_estimate{}, advance{}, a{};
+  };
+
   /// Per leg: the target p_i (eq. 2, TargetSignal), the Grossberg step of w_i (eq. 1,
-  /// GrossbergEuler), the output φ(y; w_i) (LegOutput) and its lift-off trigger.
+  /// GrossbergEuler), the output φ(y; w_i) (LegOutput) and its lift-off trigger, with the
+  /// fallback lift-offs where fallback_lift_off is on (as the single controller's learner: armed
+  /// for fallback_lift_off learned periods by a near-pass re-anchor, counted down by dt·a).
   template <class V, int NL>
-  GAITGEN_SIMD_INLINE void StepLegs(Block& b, int l, const std::array<V, kDim>& y, V phase_estimate, const std::array<V, NL>& phi,
-                                    double dt) const {
+  GAITGEN_SIMD_INLINE void StepLegs(Block& b, int l, const std::array<V, kDim>& y, const PivotOutcome<V>& pivot,
+                                    const std::array<V, NL>& phi, double dt) const {
+    using batch_detail::Load;
+    using batch_detail::Select;
+    using batch_detail::Splat;
     // Copies, not references (StepPivotAndFrequency says why).
     const RbfLayerParams rp = params_.learner.rbf;
     const double rearm = params_.learner.trigger_rearm;
+    const double fallback_lift_off = params_.learner.fallback_lift_off;
+    const LegMask active = params_.learner.gait.active;
     // a as the pivot and frequency stage left it this step, as the single controller reads it.
-    const V a = batch_detail::Load<V>(&b.a[l]);
+    const V a = Load<V>(&b.a[l]);
     const V floor = TriggerFloor<V, NL>(b, l, a, dt);
     const V rate = GrossbergRate<V>(rp, a);
+    FallbackStep<V> fallback;
+    if (fallback_lift_off > 0.0) {
+      fallback.on = true;
+      const V left = Select<V>(pivot.on_near_pass, Splat<V>(fallback_lift_off), Load<V>(&b.fallback_left[l]));
+      const batch_detail::MaskOf<V> armed = left > 0.0;
+      fallback.previous_estimate = pivot.previous_estimate;
+      fallback.advance = batch_detail::WrapPi<V>(pivot.phase_estimate - pivot.previous_estimate);
+      fallback.go = batch_detail::And<V>(armed, fallback.advance > 0.0);
+      fallback.a = a;
+      batch_detail::Store<V>(&b.fallback_left[l], Select<V>(armed, left - dt * a, left));
+    }
     for (int i = 0; i < NL; ++i) {
-      const V target = TargetSignal<V>(rp, phase_estimate, phi[i]);
+      const V target = TargetSignal<V>(rp, pivot.phase_estimate, phi[i]);
       std::array<V, kDim> w = batch_detail::LoadAt<V>(b.centers[i], l);
       for (int k = 0; k < kDim; ++k) w[k] = GrossbergEulerAt<V>(rate, target, w[k], y[k], dt);
       batch_detail::StoreAt<V>(b.centers[i], l, w);
-      StepLiftOff<V>(b, l, i, LegOutput<V, kDim>(rp, w, y), floor, rearm);
+      StepLiftOff<V>(b, l, i, LegOutput<V, kDim>(rp, w, y), floor, rearm, fallback, phi[i], HasLeg(active, i), dt);
     }
   }
 
@@ -466,15 +552,28 @@ class ControllerBatch {
   }
 
   /// The lift-off rule (LiftOffTrigger, lift_off.hpp) for leg i; its flags are stored as 0/1.
-  /// rearm: LearnerParams::trigger_rearm.
+  /// rearm: LearnerParams::trigger_rearm. With the fallback on, leg i (phase φ_i `phase`, in the
+  /// pattern's mask where `active`) also lifts off by FallbackLiftOff, which disarms it as its own
+  /// trigger does, and its time since the last lift-off advances by dt or restarts.
   template <class V>
-  GAITGEN_SIMD_INLINE void StepLiftOff(Block& b, int l, int i, V out, V floor, double rearm) const {
+  GAITGEN_SIMD_INLINE void StepLiftOff(Block& b, int l, int i, V out, V floor, double rearm, const FallbackStep<V>& fallback,
+                                       V phase, bool active, double dt) const {
     using batch_detail::Flag;
     using batch_detail::Load;
     using batch_detail::Store;
     using VI = batch_detail::MaskOf<V>;
     VI rising = Load<V>(&b.rising[i][l]) > 0.0, armed = Load<V>(&b.armed[i][l]) > 0.0;
-    const VI trigger = LiftOffTrigger<V>(out, Load<V>(&b.outputs[i][l]), floor, rearm, rising, armed);
+    VI trigger = LiftOffTrigger<V>(out, Load<V>(&b.outputs[i][l]), floor, rearm, rising, armed);
+    if (fallback.on) {
+      // Legs outside the pattern's mask are not excluded by their own trigger (the single
+      // controller passes it the triggers of the mask's legs); theirs are never reported.
+      const V since = Load<V>(&b.since_lift[i][l]);
+      const VI lifts = batch_detail::And<V>(fallback.go, FallbackLiftOff<V>(phase, fallback.previous_estimate, fallback.advance,
+                                                                            since, fallback.a, active ? trigger : VI{}));
+      trigger = batch_detail::Or<V>(trigger, lifts);
+      armed = batch_detail::AndNot<V>(armed, lifts);
+      Store<V>(&b.since_lift[i][l], batch_detail::Select<V>(trigger, batch_detail::Splat<V>(0.0), since + dt));
+    }
     Store<V>(&b.rising[i][l], Flag<V>(rising));
     Store<V>(&b.triggers[i][l], Flag<V>(trigger));
     Store<V>(&b.armed[i][l], Flag<V>(armed));
