@@ -1,27 +1,28 @@
-// The code paths of ControllerBatch::Step, compiled here once per CPG, instruction set and leg
-// lane count (see controller_batch.hpp for why they are not in the header).
+// The code paths of ControllerBatch::Step, compiled here once per CPG, instruction set, leg
+// lane count and body (with or without the near-pass re-anchor and the fallback lift-offs; see
+// controller_batch.hpp for why they are not in the header).
 
 #include "gaitgen/core/controller_batch.hpp"
 
 namespace gaitgen {
 
 template <class Cpg>
-template <int NL>
+template <int NL, bool M>
 __attribute__((noinline)) void ControllerBatch<Cpg>::StepGenericLegs(double dt) {
-  StepAll<batch_detail::Vec<2>, NL>(dt);
+  StepAll<batch_detail::Vec<2>, NL, M>(dt);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
 template <class Cpg>
-template <int NL>
+template <int NL, bool M>
 __attribute__((noinline, target("avx2,fma"))) void ControllerBatch<Cpg>::StepAvx2Legs(double dt) {
-  StepAll<batch_detail::Vec<4>, NL>(dt);
+  StepAll<batch_detail::Vec<4>, NL, M>(dt);
 }
 
 template <class Cpg>
-template <int NL>
+template <int NL, bool M>
 __attribute__((noinline, target("avx512f,avx512dq"))) void ControllerBatch<Cpg>::StepAvx512Legs(double dt) {
-  StepAll<batch_detail::Vec<8>, NL>(dt);
+  StepAll<batch_detail::Vec<8>, NL, M>(dt);
 }
 #endif
 
@@ -29,21 +30,28 @@ template class ControllerBatch<Matsuoka>;
 template class ControllerBatch<VanDerPol>;
 template class ControllerBatch<CoupledMatsuoka>;
 
-// Member templates are not instantiated with their class: each lane count of each path, here.
+// Member templates are not instantiated with their class: each lane count and body (M) of each
+// path, here.
 #if defined(__x86_64__) && defined(__GNUC__)
-#define GAITGEN_BATCH_PATHS(Cpg, NL)                               \
-  template void ControllerBatch<Cpg>::StepGenericLegs<NL>(double); \
-  template void ControllerBatch<Cpg>::StepAvx2Legs<NL>(double);    \
-  template void ControllerBatch<Cpg>::StepAvx512Legs<NL>(double);
+#define GAITGEN_BATCH_PATHS(Cpg, NL, M)                               \
+  template void ControllerBatch<Cpg>::StepGenericLegs<NL, M>(double); \
+  template void ControllerBatch<Cpg>::StepAvx2Legs<NL, M>(double);    \
+  template void ControllerBatch<Cpg>::StepAvx512Legs<NL, M>(double);
 #else
-#define GAITGEN_BATCH_PATHS(Cpg, NL) template void ControllerBatch<Cpg>::StepGenericLegs<NL>(double);
+#define GAITGEN_BATCH_PATHS(Cpg, NL, M) template void ControllerBatch<Cpg>::StepGenericLegs<NL, M>(double);
 #endif
-GAITGEN_BATCH_PATHS(Matsuoka, 6)
-GAITGEN_BATCH_PATHS(Matsuoka, kMaxLegs)
-GAITGEN_BATCH_PATHS(VanDerPol, 6)
-GAITGEN_BATCH_PATHS(VanDerPol, kMaxLegs)
-GAITGEN_BATCH_PATHS(CoupledMatsuoka, 6)
-GAITGEN_BATCH_PATHS(CoupledMatsuoka, kMaxLegs)
+GAITGEN_BATCH_PATHS(Matsuoka, 6, false)
+GAITGEN_BATCH_PATHS(Matsuoka, 6, true)
+GAITGEN_BATCH_PATHS(Matsuoka, kMaxLegs, false)
+GAITGEN_BATCH_PATHS(Matsuoka, kMaxLegs, true)
+GAITGEN_BATCH_PATHS(VanDerPol, 6, false)
+GAITGEN_BATCH_PATHS(VanDerPol, 6, true)
+GAITGEN_BATCH_PATHS(VanDerPol, kMaxLegs, false)
+GAITGEN_BATCH_PATHS(VanDerPol, kMaxLegs, true)
+GAITGEN_BATCH_PATHS(CoupledMatsuoka, 6, false)
+GAITGEN_BATCH_PATHS(CoupledMatsuoka, 6, true)
+GAITGEN_BATCH_PATHS(CoupledMatsuoka, kMaxLegs, false)
+GAITGEN_BATCH_PATHS(CoupledMatsuoka, kMaxLegs, true)
 #undef GAITGEN_BATCH_PATHS
 
 }  // namespace gaitgen

@@ -57,6 +57,36 @@ GAITGEN_SIMD_INLINE void StoreAt(std::array<Lane, K>& y, int l, const std::array
   for (std::size_t k = 0; k < K; ++k) Store<V>(&y[k][l], v[k]);
 }
 
+/// A flag as a block stores it: a mask lane, all bits set or clear, so a step loads it as a mask
+/// and stores a mask with no conversion (as 0.0/1.0 it took a comparison per load and an and per
+/// store).
+inline double FlagLane(bool set) { return std::bit_cast<double>(set ? ~std::uint64_t{0} : std::uint64_t{0}); }
+inline bool FlagIsSet(double lane) { return std::bit_cast<std::uint64_t>(lane) != 0; }
+/// The flags at p (FlagLane) as a mask, and back.
+template <class V>
+GAITGEN_SIMD_INLINE MaskOf<V> LoadFlags(const double* p) {
+  return std::bit_cast<MaskOf<V>>(Load<V>(p));
+}
+template <class V>
+GAITGEN_SIMD_INLINE void StoreFlags(double* p, MaskOf<V> m) {
+  Store<V>(p, std::bit_cast<V>(Materialised(m)));
+}
+
+/// Whether any lane of the mask m is set (a branch on it skips work no lane of a vector needs;
+/// the results are those of doing the work).
+template <class V>
+GAITGEN_SIMD_INLINE bool AnyLane(MaskOf<V> m) {
+  using VI = MaskOf<V>;
+  VI v = Materialised(m);
+  // A tree of ors by lane shuffles, then one lane out (not one extract per lane).
+  if constexpr (kWidthOf<V> == 8) v |= Materialised<VI>(__builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3));
+  if constexpr (kWidthOf<V> >= 4) {
+    if constexpr (kWidthOf<V> == 8) v |= Materialised<VI>(__builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5));
+    else v |= __builtin_shufflevector(v, v, 2, 3, 0, 1);
+  }
+  return (v[0] | v[1]) != 0;
+}
+
 /// A CPG's state as arrays over a block's controllers; specialised per CPG type.
 template <class Cpg>
 struct CpgLanes;
@@ -189,13 +219,13 @@ class ControllerBatch {
     x.pivot.epsilon = b.epsilon[l];
     for (int k = 0; k < kDim; ++k) x.pivot.near_w[k] = b.near_w[k][l];
     x.pivot.near_s = b.near_s[l];
-    x.pivot.near_pass = b.near_pass[l] != 0.0;
-    x.pivot.rising = b.pivot_rising[l] != 0.0;
-    x.pivot.reanchored_on_near_pass = b.reanchored_on_near_pass[l] != 0.0;
+    x.pivot.near_pass = batch_detail::FlagIsSet(b.near_pass[l]);
+    x.pivot.rising = batch_detail::FlagIsSet(b.pivot_rising[l]);
+    x.pivot.reanchored_on_near_pass = batch_detail::FlagIsSet(b.reanchored_on_near_pass[l]);
     x.fallback_left = b.fallback_left[l];
     x.frequency.s = b.s[l];
     x.frequency.a = b.a[l];
-    x.frequency.in_pulse = b.in_pulse[l] != 0.0;
+    x.frequency.in_pulse = batch_detail::FlagIsSet(b.in_pulse[l]);
     x.frequency.pulses = static_cast<long>(b.pulses[l]);
     x.frequency.reanchors = static_cast<long>(b.reanchors[l]);
     x.frequency.reanchor_backoff = b.reanchor_backoff[l];
@@ -203,7 +233,7 @@ class ControllerBatch {
     x.remembered_output = b.remembered_output[l];
     x.pivot_activation = b.pivot_activation[l];
     x.phase_estimate = b.phase_estimate[l];
-    x.pulse = b.pulse[l] != 0.0;
+    x.pulse = batch_detail::FlagIsSet(b.pulse[l]);
     // p_i of eq. 2 from the stored φ̂ and φ_i, by the scalar controller's formula (its generic path).
     if (b.steps[l] == b.set_steps[l]) {
       for (int i_leg = 0; i_leg < kMaxLegs; ++i_leg) x.targets[i_leg] = b.set_targets[i_leg][l];
@@ -221,9 +251,9 @@ class ControllerBatch {
       x.since_lift[i_leg] = b.since_lift[i_leg][l];
       for (int k = 0; k < kDim; ++k) x.centers(k, i_leg) = b.centers[i_leg][k][l];
       const auto bit = static_cast<std::uint8_t>(1u << i_leg);
-      if (b.rising[i_leg][l] != 0.0) x.rising |= bit;
-      if (b.triggers[i_leg][l] != 0.0) x.triggers |= bit;
-      if (b.armed[i_leg][l] != 0.0) x.armed |= bit;
+      if (batch_detail::FlagIsSet(b.rising[i_leg][l])) x.rising |= bit;
+      if (batch_detail::FlagIsSet(b.triggers[i_leg][l])) x.triggers |= bit;
+      if (batch_detail::FlagIsSet(b.armed[i_leg][l])) x.armed |= bit;
     }
     // Bits of legs the step does not run (past the pattern's lanes) stay set, as in a freshly
     // made scalar state; legs outside the pattern's mask never trigger (as StepLearner).
@@ -249,7 +279,7 @@ class ControllerBatch {
   /// became a run-time value), eight otherwise.
   int LegLanes() const { return params_.learner.gait.n_legs <= 6 ? 6 : kMaxLegs; }
 
-  /// kBatchLanes controllers; every quantity an array over them (flags are 0.0 or 1.0).
+  /// kBatchLanes controllers; every quantity an array over them (flags are mask lanes: FlagLane).
   struct alignas(64) Block {
     batch_detail::CpgLanes<Cpg> cpg;
     std::array<Lane, kDim> w;  // w_sig
@@ -283,13 +313,13 @@ class ControllerBatch {
     b.epsilon[l] = x.pivot.epsilon;
     for (int k = 0; k < kDim; ++k) b.near_w[k][l] = x.pivot.near_w[k];
     b.near_s[l] = x.pivot.near_s;
-    b.near_pass[l] = x.pivot.near_pass ? 1.0 : 0.0;
-    b.pivot_rising[l] = x.pivot.rising ? 1.0 : 0.0;
-    b.reanchored_on_near_pass[l] = x.pivot.reanchored_on_near_pass ? 1.0 : 0.0;
+    b.near_pass[l] = batch_detail::FlagLane(x.pivot.near_pass);
+    b.pivot_rising[l] = batch_detail::FlagLane(x.pivot.rising);
+    b.reanchored_on_near_pass[l] = batch_detail::FlagLane(x.pivot.reanchored_on_near_pass);
     b.fallback_left[l] = x.fallback_left;
     b.s[l] = x.frequency.s;
     b.a[l] = x.frequency.a;
-    b.in_pulse[l] = x.frequency.in_pulse ? 1.0 : 0.0;
+    b.in_pulse[l] = batch_detail::FlagLane(x.frequency.in_pulse);
     b.pulses[l] = static_cast<double>(x.frequency.pulses);
     b.reanchors[l] = static_cast<double>(x.frequency.reanchors);
     b.reanchor_backoff[l] = x.frequency.reanchor_backoff;
@@ -297,16 +327,16 @@ class ControllerBatch {
     b.remembered_output[l] = x.remembered_output;
     b.pivot_activation[l] = x.pivot_activation;
     b.phase_estimate[l] = x.phase_estimate;
-    b.pulse[l] = x.pulse ? 1.0 : 0.0;
+    b.pulse[l] = batch_detail::FlagLane(x.pulse);
     for (int i = 0; i < kMaxLegs; ++i) {
       b.phases[i][l] = x.phases[i];
       b.outputs[i][l] = x.outputs[i];
       b.set_targets[i][l] = x.targets[i];
       b.since_lift[i][l] = x.since_lift[i];
       for (int k = 0; k < kDim; ++k) b.centers[i][k][l] = x.centers(k, i);
-      b.rising[i][l] = ((x.rising >> i) & 1u) ? 1.0 : 0.0;
-      b.triggers[i][l] = ((x.triggers >> i) & 1u) ? 1.0 : 0.0;
-      b.armed[i][l] = ((x.armed >> i) & 1u) ? 1.0 : 0.0;
+      b.rising[i][l] = batch_detail::FlagLane(((x.rising >> i) & 1u) != 0);
+      b.triggers[i][l] = batch_detail::FlagLane(((x.triggers >> i) & 1u) != 0);
+      b.armed[i][l] = batch_detail::FlagLane(((x.armed >> i) & 1u) != 0);
     }
   }
 
@@ -316,35 +346,57 @@ class ControllerBatch {
   // src/controller_batch.cpp for the three CPGs (explicit instantiations there): the 32- and
   // 64-byte vector code is compiled once, in the library, with the library's flags, and never in
   // a program that includes this header (whose compiler would otherwise note, under -Wpsabi, that
-  // such vectors changed ABI in GCC 4.6).
-  void StepGeneric(double dt) { LegLanes() == 6 ? StepGenericLegs<6>(dt) : StepGenericLegs<kMaxLegs>(dt); }
-  template <int NL>
+  // such vectors changed ABI in GCC 4.6). M: the near-pass re-anchor or the fallback lift-offs
+  // are on (NearPassOrFallback): they run in bodies of their own, so that with both off the step
+  // is the code it was before they existed (checked inside the one body, with both off, they cost
+  // the perf gate's batch workload 4.4% more instructions).
+  void StepGeneric(double dt) {
+    const bool m = NearPassOrFallback();
+    if (LegLanes() == 6) m ? StepGenericLegs<6, true>(dt) : StepGenericLegs<6, false>(dt);
+    else m ? StepGenericLegs<kMaxLegs, true>(dt) : StepGenericLegs<kMaxLegs, false>(dt);
+  }
+  template <int NL, bool M>
   __attribute__((noinline)) void StepGenericLegs(double dt);
 #if defined(__x86_64__) && defined(__GNUC__)
-  void StepAvx2(double dt) { LegLanes() == 6 ? StepAvx2Legs<6>(dt) : StepAvx2Legs<kMaxLegs>(dt); }
-  void StepAvx512(double dt) { LegLanes() == 6 ? StepAvx512Legs<6>(dt) : StepAvx512Legs<kMaxLegs>(dt); }
-  template <int NL>
+  void StepAvx2(double dt) {
+    const bool m = NearPassOrFallback();
+    if (LegLanes() == 6) m ? StepAvx2Legs<6, true>(dt) : StepAvx2Legs<6, false>(dt);
+    else m ? StepAvx2Legs<kMaxLegs, true>(dt) : StepAvx2Legs<kMaxLegs, false>(dt);
+  }
+  void StepAvx512(double dt) {
+    const bool m = NearPassOrFallback();
+    if (LegLanes() == 6) m ? StepAvx512Legs<6, true>(dt) : StepAvx512Legs<6, false>(dt);
+    else m ? StepAvx512Legs<kMaxLegs, true>(dt) : StepAvx512Legs<kMaxLegs, false>(dt);
+  }
+  template <int NL, bool M>
   __attribute__((noinline, target("avx2,fma"))) void StepAvx2Legs(double dt);
-  template <int NL>
+  template <int NL, bool M>
   __attribute__((noinline, target("avx512f,avx512dq"))) void StepAvx512Legs(double dt);
 #endif
 
-  template <class V, int NL>
+  /// Whether reanchor_near_pass (where re-anchoring is on, as ReanchorPivot) or fallback_lift_off
+  /// is on: the mechanisms with state of their own in the block.
+  bool NearPassOrFallback() const {
+    const LearnerParams& p = params_.learner;
+    return (p.pivot.reanchor_periods > 0.0 && p.pivot.reanchor_near_pass > 0.0) || p.fallback_lift_off > 0.0;
+  }
+
+  template <class V, int NL, bool M>
   GAITGEN_SIMD_INLINE void StepAll(double dt) {
     for (Block& b : blocks_)
-      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, NL>(b, l, dt);
+      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, NL, M>(b, l, dt);
   }
 
   /// One controller step of the controllers at l .. l + width − 1 of block b, in the order of
   /// StepController (controller.hpp), each stage the library's one update law on vectors of
   /// controllers; each `if` of a single controller is a select here. NL: the legs run (LegLanes).
-  template <class V, int NL>
+  template <class V, int NL, bool M>
   GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt) const {
     b.cpg.template Step<V>(params_.cpg, l, dt);
     const std::array<V, kDim> y = batch_detail::LoadAt<V>(b.cpg.Observe(), l);
-    const PivotOutcome<V> pivot = StepPivotAndFrequency<V>(b, l, y, dt);
+    const PivotOutcome<V> pivot = StepPivotAndFrequency<V, M>(b, l, y, dt);
     const std::array<V, NL> phi = StepPhases<V, NL>(b, l, dt);
-    StepLegs<V, NL>(b, l, y, pivot, phi, dt);
+    StepLegs<V, NL, M>(b, l, y, pivot, phi, dt);
     for (int k = 0; k < batch_detail::kWidthOf<V>; ++k) ++b.steps[l + k];
   }
 
@@ -353,16 +405,13 @@ class ControllerBatch {
   struct PivotOutcome {
     /// φ̂ of this step and of the last one (the last only with fallback_lift_off on), rad.
     V phase_estimate, previous_estimate;
-    /// Where the pivot re-anchored on a near pass this step (PivotNeuronState::
-    /// reanchored_on_near_pass; read only with fallback_lift_off on).
-    batch_detail::MaskOf<V> on_near_pass;
   };
 
   /// Pivot neuron (eqs. 4–7, PivotNeuronEuler), its activation p_sig, the frequency estimator
   /// (eqs. 8–9, FrequencyEstimatorEuler), re-anchoring (ReanchorLostPivot; with
   /// reanchor_near_pass also RecordNearPass, PivotLost and MoveToNearPass, as ReanchorPivot) and
   /// the phase estimate (eq. 10), for the observed states y.
-  template <class V>
+  template <class V, bool M>
   GAITGEN_SIMD_INLINE PivotOutcome<V> StepPivotAndFrequency(Block& b, int l, const std::array<V, kDim>& y, double dt) const {
     using batch_detail::Flag;
     using batch_detail::Load;
@@ -376,11 +425,10 @@ class ControllerBatch {
     const double psi = params_.learner.rbf.psi;
     // The robust mechanisms' switches: the near pass acts only where re-anchoring is on, as in
     // ReanchorPivot; the fallback on its own (it reads the stored near-pass flag otherwise).
-    const bool near_pass_on = pivot.reanchor_periods > 0.0 && pivot.reanchor_near_pass > 0.0;
-    const bool fallback_on = params_.learner.fallback_lift_off > 0.0;
+    const bool near_pass_on = M && pivot.reanchor_periods > 0.0 && pivot.reanchor_near_pass > 0.0;
+    const bool fallback_on = M && params_.learner.fallback_lift_off > 0.0;
     PivotOutcome<V> out;
     out.previous_estimate = fallback_on ? Load<V>(&b.phase_estimate[l]) : simd::Splat<V>(0.0);
-    out.on_near_pass = VI{};
     std::array<V, kDim> w = batch_detail::LoadAt<V>(b.w, l);
     V eps = Load<V>(&b.epsilon[l]);
     const V d2 = PivotNeuronEuler<V, kDim>(pivot, w, eps, y, dt);
@@ -392,46 +440,56 @@ class ControllerBatch {
     V s = Load<V>(&b.s[l]), a = Load<V>(&b.a[l]), backoff = Load<V>(&b.reanchor_backoff[l]);
     // Read and written only with period_drift on (the default preset's step does not load it).
     V last_s_minus = frequency.period_drift > 0.0 ? Load<V>(&b.last_s_minus[l]) : simd::Splat<V>(0.0);
-    VI in_pulse = Load<V>(&b.in_pulse[l]) > 0.0;
+    VI in_pulse = batch_detail::LoadFlags<V>(&b.in_pulse[l]);
     const VI rising = FrequencyEstimatorEuler<V>(frequency, s, a, in_pulse, backoff, last_s_minus, p_sig, dt);
     if (frequency.period_drift > 0.0) Store<V>(&b.last_s_minus[l], last_s_minus);
     VI pulse = rising;
-    if (fallback_on && !near_pass_on) out.on_near_pass = Load<V>(&b.reanchored_on_near_pass[l]) > 0.0;
     if (pivot.reanchor_periods > 0.0) {
       // The back-off is stored only here, so with re-anchoring off it keeps the value it was set
       // with (a single controller's is 1 then: reset by every pulse, never doubled).
-      VI lost;
       if (near_pass_on) {
         std::array<V, kDim> near_w = batch_detail::LoadAt<V>(b.near_w, l);
         V near_s = Load<V>(&b.near_s[l]);
-        VI near_pass = Load<V>(&b.near_pass[l]) > 0.0, pivot_rising = Load<V>(&b.pivot_rising[l]) > 0.0;
+        VI near_pass = batch_detail::LoadFlags<V>(&b.near_pass[l]), pivot_rising = batch_detail::LoadFlags<V>(&b.pivot_rising[l]);
         RecordNearPass<V, kDim>(pivot, near_w, near_s, near_pass, pivot_rising, y, s, in_pulse, previous_p_sig, p_sig, rising);
-        // As ReanchorPivot: a lost pivot with a near pass on record moves to it, one without
-        // re-anchors on the state. The state's re-anchor sees s = 1 in the lanes with a record,
-        // which is never lost, and leaves them to the near pass's.
-        V s_state = batch_detail::Select<V>(near_pass, simd::Splat<V>(1.0), s);
-        lost = ReanchorLostPivot<V, kDim>(pivot, w, s_state, in_pulse, backoff, y);
-        s = batch_detail::Select<V>(near_pass, s, s_state);
-        out.on_near_pass = batch_detail::And<V>(near_pass, PivotLost<V>(pivot, s, backoff));
-        MoveToNearPass<V, kDim>(out.on_near_pass, w, s, near_pass, near_w, near_s);
-        lost = batch_detail::Or<V>(lost, out.on_near_pass);
         batch_detail::StoreAt<V>(b.near_w, l, near_w);
         Store<V>(&b.near_s[l], near_s);
-        Store<V>(&b.near_pass[l], Flag<V>(near_pass));
-        Store<V>(&b.pivot_rising[l], Flag<V>(pivot_rising));
-        Store<V>(&b.reanchored_on_near_pass[l], Flag<V>(out.on_near_pass));
-      } else {
-        lost = ReanchorLostPivot<V, kDim>(pivot, w, s, in_pulse, backoff, y);
+        batch_detail::StoreFlags<V>(&b.near_pass[l], near_pass);
+        batch_detail::StoreFlags<V>(&b.pivot_rising[l], pivot_rising);
+        // Set below where the pivot re-anchors on its near pass.
+        batch_detail::StoreFlags<V>(&b.reanchored_on_near_pass[l], VI{});
       }
-      pulse = batch_detail::AndNot<V>(rising, lost);
-      Store<V>(&b.reanchors[l], Load<V>(&b.reanchors[l]) + Flag<V>(lost));
+      // A vector with no lane lost (nearly every step) re-anchors nowhere: the moves below would
+      // keep every value, so they are skipped (and what they need is reloaded from the block, so
+      // it is not kept in registers across the step).
+      if (batch_detail::AnyLane<V>(PivotLost<V>(pivot, s, backoff))) {
+        VI lost;
+        if (near_pass_on) {
+          // As ReanchorPivot: a lost pivot with a near pass on record moves to it, one without
+          // re-anchors on the state. The state's re-anchor sees s = 1 in the lanes with a record,
+          // which is never lost, and leaves them to the near pass's.
+          VI near_pass = batch_detail::LoadFlags<V>(&b.near_pass[l]);
+          V s_state = batch_detail::Select<V>(near_pass, simd::Splat<V>(1.0), s);
+          lost = ReanchorLostPivot<V, kDim>(pivot, w, s_state, in_pulse, backoff, y);
+          s = batch_detail::Select<V>(near_pass, s, s_state);
+          const VI on_near_pass = batch_detail::And<V>(near_pass, PivotLost<V>(pivot, s, backoff));
+          MoveToNearPass<V, kDim>(on_near_pass, w, s, near_pass, batch_detail::LoadAt<V>(b.near_w, l), Load<V>(&b.near_s[l]));
+          lost = batch_detail::Or<V>(lost, on_near_pass);
+          batch_detail::StoreFlags<V>(&b.near_pass[l], near_pass);
+          batch_detail::StoreFlags<V>(&b.reanchored_on_near_pass[l], on_near_pass);
+        } else {
+          lost = ReanchorLostPivot<V, kDim>(pivot, w, s, in_pulse, backoff, y);
+        }
+        pulse = batch_detail::AndNot<V>(rising, lost);
+        Store<V>(&b.reanchors[l], Load<V>(&b.reanchors[l]) + Flag<V>(lost));
+      }
       Store<V>(&b.reanchor_backoff[l], backoff);
     }
     batch_detail::StoreAt<V>(b.w, l, w);
     Store<V>(&b.a[l], a);
     Store<V>(&b.s[l], s);
-    Store<V>(&b.in_pulse[l], Flag<V>(in_pulse));
-    Store<V>(&b.pulse[l], Flag<V>(pulse));
+    batch_detail::StoreFlags<V>(&b.in_pulse[l], in_pulse);
+    batch_detail::StoreFlags<V>(&b.pulse[l], pulse);
     Store<V>(&b.pulses[l], Load<V>(&b.pulses[l]) + Flag<V>(rising));
     out.phase_estimate = PhaseEstimate<V>(s);
     Store<V>(&b.phase_estimate[l], out.phase_estimate);
@@ -476,22 +534,10 @@ class ControllerBatch {
     return phi;
   }
 
-  /// The fallback lift-offs' inputs for this step (LearnerParams::fallback_lift_off).
-  template <class V>
-  struct FallbackStep {
-    /// Whether the fallback is on at all (a shared parameter).
-    bool on = false;
-    /// Where it is armed and φ̂ moved forward this step.
-    batch_detail::MaskOf<V> go{};
-    /// φ̂ of the last step and its advance this step (WrapPi), rad; the learned frequency, 1/time.
-    V previous_estimate{}, advance{}, a{};
-  };
-
   /// Per leg: the target p_i (eq. 2, TargetSignal), the Grossberg step of w_i (eq. 1,
-  /// GrossbergEuler), the output φ(y; w_i) (LegOutput) and its lift-off trigger, with the
-  /// fallback lift-offs where fallback_lift_off is on (as the single controller's learner: armed
-  /// for fallback_lift_off learned periods by a near-pass re-anchor, counted down by dt·a).
-  template <class V, int NL>
+  /// GrossbergEuler), the output φ(y; w_i) (LegOutput) and its lift-off trigger; then, in the
+  /// body with the robust mechanisms (M), the fallback lift-offs (StepFallback).
+  template <class V, int NL, bool M>
   GAITGEN_SIMD_INLINE void StepLegs(Block& b, int l, const std::array<V, kDim>& y, const PivotOutcome<V>& pivot,
                                     const std::array<V, NL>& phi, double dt) const {
     using batch_detail::Load;
@@ -500,29 +546,65 @@ class ControllerBatch {
     // Copies, not references (StepPivotAndFrequency says why).
     const RbfLayerParams rp = params_.learner.rbf;
     const double rearm = params_.learner.trigger_rearm;
-    const double fallback_lift_off = params_.learner.fallback_lift_off;
-    const LegMask active = params_.learner.gait.active;
+    const double fallback_lift_off = M ? params_.learner.fallback_lift_off : 0.0;
     // a as the pivot and frequency stage left it this step, as the single controller reads it.
     const V a = Load<V>(&b.a[l]);
     const V floor = TriggerFloor<V, NL>(b, l, a, dt);
     const V rate = GrossbergRate<V>(rp, a);
-    FallbackStep<V> fallback;
-    if (fallback_lift_off > 0.0) {
-      fallback.on = true;
-      const V left = Select<V>(pivot.on_near_pass, Splat<V>(fallback_lift_off), Load<V>(&b.fallback_left[l]));
-      const batch_detail::MaskOf<V> armed = left > 0.0;
-      fallback.previous_estimate = pivot.previous_estimate;
-      fallback.advance = batch_detail::WrapPi<V>(pivot.phase_estimate - pivot.previous_estimate);
-      fallback.go = batch_detail::And<V>(armed, fallback.advance > 0.0);
-      fallback.a = a;
-      batch_detail::Store<V>(&b.fallback_left[l], Select<V>(armed, left - dt * a, left));
-    }
     for (int i = 0; i < NL; ++i) {
       const V target = TargetSignal<V>(rp, pivot.phase_estimate, phi[i]);
       std::array<V, kDim> w = batch_detail::LoadAt<V>(b.centers[i], l);
       for (int k = 0; k < kDim; ++k) w[k] = GrossbergEulerAt<V>(rate, target, w[k], y[k], dt);
       batch_detail::StoreAt<V>(b.centers[i], l, w);
-      StepLiftOff<V>(b, l, i, LegOutput<V, kDim>(rp, w, y), floor, rearm, fallback, phi[i], HasLeg(active, i), dt);
+      StepLiftOff<V>(b, l, i, LegOutput<V, kDim>(rp, w, y), floor, rearm);
+    }
+    if (M && fallback_lift_off > 0.0) StepFallback<V, NL>(b, l, pivot, a, dt);
+  }
+
+  /// The fallback lift-offs of LearnerParams::fallback_lift_off after the legs' own triggers, as
+  /// the single controller's learner: armed for fallback_lift_off learned periods by a near-pass
+  /// re-anchor (counted down by dt·a), a leg lifts off by FallbackLiftOff, which disarms it as its
+  /// own trigger does; then every leg's time since its last lift-off advances by dt or restarts.
+  /// A pass of its own after the leg loop (inside the loop its loads, stores and branches cost
+  /// the robust batch twice the instructions; φ_i are read back from the block). a: the learned
+  /// frequency, 1/time.
+  template <class V, int NL>
+  GAITGEN_SIMD_INLINE void StepFallback(Block& b, int l, const PivotOutcome<V>& pivot, V a, double dt) const {
+    using batch_detail::Load;
+    using batch_detail::LoadFlags;
+    using batch_detail::Select;
+    using batch_detail::Store;
+    using batch_detail::StoreFlags;
+    using VI = batch_detail::MaskOf<V>;
+    const double fallback_lift_off = params_.learner.fallback_lift_off;
+    const LegMask active = params_.learner.gait.active;
+    // Re-armed by a re-anchor on a near pass (this step's, or the stored flag where
+    // reanchor_near_pass is off, as the single controller reads it).
+    const V left = Select<V>(LoadFlags<V>(&b.reanchored_on_near_pass[l]), batch_detail::Splat<V>(fallback_lift_off),
+                             Load<V>(&b.fallback_left[l]));
+    const VI armed = left > 0.0;
+    // Unarmed everywhere (nearly every step; then no lane re-anchored on a near pass either, and
+    // `left` is what was stored): nothing to count down, no lift-off by φ̂.
+    if (batch_detail::AnyLane<V>(armed)) {
+      Store<V>(&b.fallback_left[l], Select<V>(armed, left - dt * a, left));
+      const V advance = batch_detail::WrapPi<V>(pivot.phase_estimate - pivot.previous_estimate);
+      const VI go = batch_detail::And<V>(armed, advance > 0.0);
+      if (batch_detail::AnyLane<V>(go)) {
+        for (int i = 0; i < NL; ++i) {
+          // A leg outside the pattern's mask is not excluded by its own trigger (the single
+          // controller passes the mask's triggers); its triggers are never reported.
+          const VI trigger = LoadFlags<V>(&b.triggers[i][l]);
+          const VI lifts =
+              batch_detail::And<V>(go, FallbackLiftOff<V>(Load<V>(&b.phases[i][l]), pivot.previous_estimate, advance,
+                                                          Load<V>(&b.since_lift[i][l]), a, HasLeg(active, i) ? trigger : VI{}));
+          StoreFlags<V>(&b.triggers[i][l], batch_detail::Or<V>(trigger, lifts));
+          StoreFlags<V>(&b.armed[i][l], batch_detail::AndNot<V>(LoadFlags<V>(&b.armed[i][l]), lifts));
+        }
+      }
+    }
+    for (int i = 0; i < NL; ++i) {
+      const V since = Load<V>(&b.since_lift[i][l]);
+      Store<V>(&b.since_lift[i][l], Select<V>(LoadFlags<V>(&b.triggers[i][l]), batch_detail::Splat<V>(0.0), since + dt));
     }
   }
 
@@ -551,32 +633,18 @@ class ControllerBatch {
     return floor;
   }
 
-  /// The lift-off rule (LiftOffTrigger, lift_off.hpp) for leg i; its flags are stored as 0/1.
-  /// rearm: LearnerParams::trigger_rearm. With the fallback on, leg i (phase φ_i `phase`, in the
-  /// pattern's mask where `active`) also lifts off by FallbackLiftOff, which disarms it as its own
-  /// trigger does, and its time since the last lift-off advances by dt or restarts.
+  /// The lift-off rule (LiftOffTrigger, lift_off.hpp) for leg i; its flags are stored as masks.
+  /// rearm: LearnerParams::trigger_rearm.
   template <class V>
-  GAITGEN_SIMD_INLINE void StepLiftOff(Block& b, int l, int i, V out, V floor, double rearm, const FallbackStep<V>& fallback,
-                                       V phase, bool active, double dt) const {
-    using batch_detail::Flag;
+  GAITGEN_SIMD_INLINE void StepLiftOff(Block& b, int l, int i, V out, V floor, double rearm) const {
     using batch_detail::Load;
     using batch_detail::Store;
     using VI = batch_detail::MaskOf<V>;
-    VI rising = Load<V>(&b.rising[i][l]) > 0.0, armed = Load<V>(&b.armed[i][l]) > 0.0;
-    VI trigger = LiftOffTrigger<V>(out, Load<V>(&b.outputs[i][l]), floor, rearm, rising, armed);
-    if (fallback.on) {
-      // Legs outside the pattern's mask are not excluded by their own trigger (the single
-      // controller passes it the triggers of the mask's legs); theirs are never reported.
-      const V since = Load<V>(&b.since_lift[i][l]);
-      const VI lifts = batch_detail::And<V>(fallback.go, FallbackLiftOff<V>(phase, fallback.previous_estimate, fallback.advance,
-                                                                            since, fallback.a, active ? trigger : VI{}));
-      trigger = batch_detail::Or<V>(trigger, lifts);
-      armed = batch_detail::AndNot<V>(armed, lifts);
-      Store<V>(&b.since_lift[i][l], batch_detail::Select<V>(trigger, batch_detail::Splat<V>(0.0), since + dt));
-    }
-    Store<V>(&b.rising[i][l], Flag<V>(rising));
-    Store<V>(&b.triggers[i][l], Flag<V>(trigger));
-    Store<V>(&b.armed[i][l], Flag<V>(armed));
+    VI rising = batch_detail::LoadFlags<V>(&b.rising[i][l]), armed = batch_detail::LoadFlags<V>(&b.armed[i][l]);
+    const VI trigger = LiftOffTrigger<V>(out, Load<V>(&b.outputs[i][l]), floor, rearm, rising, armed);
+    batch_detail::StoreFlags<V>(&b.rising[i][l], rising);
+    batch_detail::StoreFlags<V>(&b.triggers[i][l], trigger);
+    batch_detail::StoreFlags<V>(&b.armed[i][l], armed);
     Store<V>(&b.outputs[i][l], out);
   }
 
