@@ -408,9 +408,8 @@ class ControllerBatch {
   };
 
   /// Pivot neuron (eqs. 4–7, PivotNeuronEuler), its activation p_sig, the frequency estimator
-  /// (eqs. 8–9, FrequencyEstimatorEuler), re-anchoring (ReanchorLostPivot; with
-  /// reanchor_near_pass also RecordNearPass, PivotLost and MoveToNearPass, as ReanchorPivot) and
-  /// the phase estimate (eq. 10), for the observed states y.
+  /// (eqs. 8–9, FrequencyEstimatorEuler), re-anchoring (StepReanchor) and the phase estimate
+  /// (eq. 10), for the observed states y.
   template <class V, bool M>
   GAITGEN_SIMD_INLINE PivotOutcome<V> StepPivotAndFrequency(Block& b, int l, const std::array<V, kDim>& y, double dt) const {
     using batch_detail::Flag;
@@ -444,47 +443,8 @@ class ControllerBatch {
     const VI rising = FrequencyEstimatorEuler<V>(frequency, s, a, in_pulse, backoff, last_s_minus, p_sig, dt);
     if (frequency.period_drift > 0.0) Store<V>(&b.last_s_minus[l], last_s_minus);
     VI pulse = rising;
-    if (pivot.reanchor_periods > 0.0) {
-      // The back-off is stored only here, so with re-anchoring off it keeps the value it was set
-      // with (a single controller's is 1 then: reset by every pulse, never doubled).
-      if (near_pass_on) {
-        std::array<V, kDim> near_w = batch_detail::LoadAt<V>(b.near_w, l);
-        V near_s = Load<V>(&b.near_s[l]);
-        VI near_pass = batch_detail::LoadFlags<V>(&b.near_pass[l]), pivot_rising = batch_detail::LoadFlags<V>(&b.pivot_rising[l]);
-        RecordNearPass<V, kDim>(pivot, near_w, near_s, near_pass, pivot_rising, y, s, in_pulse, previous_p_sig, p_sig, rising);
-        batch_detail::StoreAt<V>(b.near_w, l, near_w);
-        Store<V>(&b.near_s[l], near_s);
-        batch_detail::StoreFlags<V>(&b.near_pass[l], near_pass);
-        batch_detail::StoreFlags<V>(&b.pivot_rising[l], pivot_rising);
-        // Set below where the pivot re-anchors on its near pass.
-        batch_detail::StoreFlags<V>(&b.reanchored_on_near_pass[l], VI{});
-      }
-      // A vector with no lane lost (nearly every step) re-anchors nowhere: the moves below would
-      // keep every value, so they are skipped (and what they need is reloaded from the block, so
-      // it is not kept in registers across the step).
-      if (batch_detail::AnyLane<V>(PivotLost<V>(pivot, s, backoff))) {
-        VI lost;
-        if (near_pass_on) {
-          // As ReanchorPivot: a lost pivot with a near pass on record moves to it, one without
-          // re-anchors on the state. The state's re-anchor sees s = 1 in the lanes with a record,
-          // which is never lost, and leaves them to the near pass's.
-          VI near_pass = batch_detail::LoadFlags<V>(&b.near_pass[l]);
-          V s_state = batch_detail::Select<V>(near_pass, simd::Splat<V>(1.0), s);
-          lost = ReanchorLostPivot<V, kDim>(pivot, w, s_state, in_pulse, backoff, y);
-          s = batch_detail::Select<V>(near_pass, s, s_state);
-          const VI on_near_pass = batch_detail::And<V>(near_pass, PivotLost<V>(pivot, s, backoff));
-          MoveToNearPass<V, kDim>(on_near_pass, w, s, near_pass, batch_detail::LoadAt<V>(b.near_w, l), Load<V>(&b.near_s[l]));
-          lost = batch_detail::Or<V>(lost, on_near_pass);
-          batch_detail::StoreFlags<V>(&b.near_pass[l], near_pass);
-          batch_detail::StoreFlags<V>(&b.reanchored_on_near_pass[l], on_near_pass);
-        } else {
-          lost = ReanchorLostPivot<V, kDim>(pivot, w, s, in_pulse, backoff, y);
-        }
-        pulse = batch_detail::AndNot<V>(rising, lost);
-        Store<V>(&b.reanchors[l], Load<V>(&b.reanchors[l]) + Flag<V>(lost));
-      }
-      Store<V>(&b.reanchor_backoff[l], backoff);
-    }
+    if (pivot.reanchor_periods > 0.0)
+      pulse = StepReanchor<V>(b, l, pivot, near_pass_on, y, w, s, in_pulse, backoff, rising, previous_p_sig, p_sig);
     batch_detail::StoreAt<V>(b.w, l, w);
     Store<V>(&b.a[l], a);
     Store<V>(&b.s[l], s);
@@ -494,6 +454,64 @@ class ControllerBatch {
     out.phase_estimate = PhaseEstimate<V>(s);
     Store<V>(&b.phase_estimate[l], out.phase_estimate);
     return out;
+  }
+
+  /// Re-anchoring a lost pivot (PivotNeuronParams::reanchor_periods > 0; the caller checks), as
+  /// ReanchorPivot: ReanchorLostPivot, and where near_pass_on (reanchor_near_pass) first the
+  /// near-pass record (RecordNearPass) and the move to it (PivotLost, MoveToNearPass); counts the
+  /// re-anchors. w, s, in_pulse and backoff as the frequency stage left them, updated in place;
+  /// pulse_rose: where a pulse rose; previous_p_sig, p_sig: the last step's and this step's
+  /// p_sig. Returns where a pulse began (pulse_rose, without the lanes that re-anchored).
+  template <class V>
+  GAITGEN_SIMD_INLINE batch_detail::MaskOf<V> StepReanchor(Block& b, int l, const PivotNeuronParams& pivot, bool near_pass_on,
+                                                           const std::array<V, kDim>& y, std::array<V, kDim>& w, V& s,
+                                                           batch_detail::MaskOf<V>& in_pulse, V& backoff,
+                                                           batch_detail::MaskOf<V> pulse_rose, V previous_p_sig, V p_sig) const {
+    using batch_detail::Flag;
+    using batch_detail::Load;
+    using batch_detail::Store;
+    using VI = batch_detail::MaskOf<V>;
+    VI pulse = pulse_rose;
+    // The back-off is stored only here, so with re-anchoring off it keeps the value it was set
+    // with (a single controller's is 1 then: reset by every pulse, never doubled).
+    if (near_pass_on) {
+      std::array<V, kDim> near_w = batch_detail::LoadAt<V>(b.near_w, l);
+      V near_s = Load<V>(&b.near_s[l]);
+      VI near_pass = batch_detail::LoadFlags<V>(&b.near_pass[l]), p_sig_rose = batch_detail::LoadFlags<V>(&b.pivot_rising[l]);
+      RecordNearPass<V, kDim>(pivot, near_w, near_s, near_pass, p_sig_rose, y, s, in_pulse, previous_p_sig, p_sig, pulse_rose);
+      batch_detail::StoreAt<V>(b.near_w, l, near_w);
+      Store<V>(&b.near_s[l], near_s);
+      batch_detail::StoreFlags<V>(&b.near_pass[l], near_pass);
+      batch_detail::StoreFlags<V>(&b.pivot_rising[l], p_sig_rose);
+      // Set below where the pivot re-anchors on its near pass.
+      batch_detail::StoreFlags<V>(&b.reanchored_on_near_pass[l], VI{});
+    }
+    // A vector with no lane lost (nearly every step) re-anchors nowhere: the moves below would
+    // keep every value, so they are skipped (and what they need is reloaded from the block, so
+    // it is not kept in registers across the step).
+    if (batch_detail::AnyLane<V>(PivotLost<V>(pivot, s, backoff))) {
+      VI lost;
+      if (near_pass_on) {
+        // As ReanchorPivot: a lost pivot with a near pass on record moves to it, one without
+        // re-anchors on the state. The state's re-anchor sees s = 1 in the lanes with a record,
+        // which is never lost, and leaves them to the near pass's.
+        VI near_pass = batch_detail::LoadFlags<V>(&b.near_pass[l]);
+        V s_state = batch_detail::Select<V>(near_pass, simd::Splat<V>(1.0), s);
+        lost = ReanchorLostPivot<V, kDim>(pivot, w, s_state, in_pulse, backoff, y);
+        s = batch_detail::Select<V>(near_pass, s, s_state);
+        const VI on_near_pass = batch_detail::And<V>(near_pass, PivotLost<V>(pivot, s, backoff));
+        MoveToNearPass<V, kDim>(on_near_pass, w, s, near_pass, batch_detail::LoadAt<V>(b.near_w, l), Load<V>(&b.near_s[l]));
+        lost = batch_detail::Or<V>(lost, on_near_pass);
+        batch_detail::StoreFlags<V>(&b.near_pass[l], near_pass);
+        batch_detail::StoreFlags<V>(&b.reanchored_on_near_pass[l], on_near_pass);
+      } else {
+        lost = ReanchorLostPivot<V, kDim>(pivot, w, s, in_pulse, backoff, y);
+      }
+      pulse = batch_detail::AndNot<V>(pulse_rose, lost);
+      Store<V>(&b.reanchors[l], Load<V>(&b.reanchors[l]) + Flag<V>(lost));
+    }
+    Store<V>(&b.reanchor_backoff[l], backoff);
+    return pulse;
   }
 
   /// The phase organizer, one Euler step of eq. 3 (the sine form's SineOrderingPair summed over
