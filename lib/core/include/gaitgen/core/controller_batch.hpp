@@ -57,6 +57,36 @@ GAITGEN_SIMD_INLINE void StoreAt(std::array<Lane, K>& y, int l, const std::array
   for (std::size_t k = 0; k < K; ++k) Store<V>(&y[k][l], v[k]);
 }
 
+/// A flag as a block stores it: a mask lane, all bits set or clear, so a step loads it as a mask
+/// and stores a mask with no conversion (as 0.0/1.0 it took a comparison per load and an and per
+/// store).
+inline double FlagLane(bool set) { return std::bit_cast<double>(set ? ~std::uint64_t{0} : std::uint64_t{0}); }
+inline bool FlagIsSet(double lane) { return std::bit_cast<std::uint64_t>(lane) != 0; }
+/// The flags at p (FlagLane) as a mask, and back.
+template <class V>
+GAITGEN_SIMD_INLINE MaskOf<V> LoadFlags(const double* p) {
+  return std::bit_cast<MaskOf<V>>(Load<V>(p));
+}
+template <class V>
+GAITGEN_SIMD_INLINE void StoreFlags(double* p, MaskOf<V> m) {
+  Store<V>(p, std::bit_cast<V>(Materialised(m)));
+}
+
+/// Whether any lane of the mask m is set (a branch on it skips work no lane of a vector needs;
+/// the results are those of doing the work).
+template <class V>
+GAITGEN_SIMD_INLINE bool AnyLane(MaskOf<V> m) {
+  using VI = MaskOf<V>;
+  VI v = Materialised(m);
+  // A tree of ors by lane shuffles, then one lane out (not one extract per lane).
+  if constexpr (kWidthOf<V> == 8) v |= Materialised<VI>(__builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3));
+  if constexpr (kWidthOf<V> >= 4) {
+    if constexpr (kWidthOf<V> == 8) v |= Materialised<VI>(__builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5));
+    else v |= __builtin_shufflevector(v, v, 2, 3, 0, 1);
+  }
+  return (v[0] | v[1]) != 0;
+}
+
 /// A CPG's state as arrays over a block's controllers; specialised per CPG type.
 template <class Cpg>
 struct CpgLanes;
@@ -142,14 +172,9 @@ inline const char* BatchIsaName(BatchIsa isa) { return SimdIsaName(isa); }
 
 /// N independent controllers of CPG type `Cpg` sharing one `ControllerParams<Cpg>`, each with its
 /// own state; `Step` advances every one by one controller step (StepController of controller.hpp,
-/// without observation offset).
-///
-/// Not in the batch: PivotNeuronParams::reanchor_near_pass and LearnerParams::fallback_lift_off
-/// (both on in Preset::kRobust; the second acts only after a near-pass re-anchor). The batch
-/// re-anchors a lost pivot on the current state, as with the mechanisms off, so after an event
-/// that strands the pivot (Van der Pol ζ 3 → 1) a robust batch lane can differ from a robust
-/// scalar controller; from a fresh start no near-pass re-anchor happens and they agree
-/// (ControllerBatchTest.RobustPresetMatches). Use Controller where those mechanisms matter.
+/// without observation offset). Every mechanism of every preset is in the batch, each by the law
+/// the single controller calls (the robust preset's near-pass re-anchor and fallback lift-offs
+/// included: ControllerBatchTest.RobustPresetMatchesThroughVanDerPolZeta3To1).
 template <class Cpg>
 class ControllerBatch {
  public:
@@ -192,9 +217,15 @@ class ControllerBatch {
     auto& x = s.learner;
     for (int k = 0; k < kDim; ++k) x.pivot.w[k] = b.w[k][l];
     x.pivot.epsilon = b.epsilon[l];
+    for (int k = 0; k < kDim; ++k) x.pivot.near_w[k] = b.near_w[k][l];
+    x.pivot.near_s = b.near_s[l];
+    x.pivot.near_pass = batch_detail::FlagIsSet(b.near_pass[l]);
+    x.pivot.rising = batch_detail::FlagIsSet(b.pivot_rising[l]);
+    x.pivot.reanchored_on_near_pass = batch_detail::FlagIsSet(b.reanchored_on_near_pass[l]);
+    x.fallback_left = b.fallback_left[l];
     x.frequency.s = b.s[l];
     x.frequency.a = b.a[l];
-    x.frequency.in_pulse = b.in_pulse[l] != 0.0;
+    x.frequency.in_pulse = batch_detail::FlagIsSet(b.in_pulse[l]);
     x.frequency.pulses = static_cast<long>(b.pulses[l]);
     x.frequency.reanchors = static_cast<long>(b.reanchors[l]);
     x.frequency.reanchor_backoff = b.reanchor_backoff[l];
@@ -202,7 +233,7 @@ class ControllerBatch {
     x.remembered_output = b.remembered_output[l];
     x.pivot_activation = b.pivot_activation[l];
     x.phase_estimate = b.phase_estimate[l];
-    x.pulse = b.pulse[l] != 0.0;
+    x.pulse = batch_detail::FlagIsSet(b.pulse[l]);
     // p_i of eq. 2 from the stored φ̂ and φ_i, by the scalar controller's formula (its generic path).
     if (b.steps[l] == b.set_steps[l]) {
       for (int i_leg = 0; i_leg < kMaxLegs; ++i_leg) x.targets[i_leg] = b.set_targets[i_leg][l];
@@ -217,11 +248,12 @@ class ControllerBatch {
     for (int i_leg = 0; i_leg < kMaxLegs; ++i_leg) {
       x.phases[i_leg] = b.phases[i_leg][l];
       x.outputs[i_leg] = b.outputs[i_leg][l];
+      x.since_lift[i_leg] = b.since_lift[i_leg][l];
       for (int k = 0; k < kDim; ++k) x.centers(k, i_leg) = b.centers[i_leg][k][l];
       const auto bit = static_cast<std::uint8_t>(1u << i_leg);
-      if (b.rising[i_leg][l] != 0.0) x.rising |= bit;
-      if (b.triggers[i_leg][l] != 0.0) x.triggers |= bit;
-      if (b.armed[i_leg][l] != 0.0) x.armed |= bit;
+      if (batch_detail::FlagIsSet(b.rising[i_leg][l])) x.rising |= bit;
+      if (batch_detail::FlagIsSet(b.triggers[i_leg][l])) x.triggers |= bit;
+      if (batch_detail::FlagIsSet(b.armed[i_leg][l])) x.armed |= bit;
     }
     // Bits of legs the step does not run (past the pattern's lanes) stay set, as in a freshly
     // made scalar state; legs outside the pattern's mask never trigger (as StepLearner).
@@ -247,7 +279,7 @@ class ControllerBatch {
   /// became a run-time value), eight otherwise.
   int LegLanes() const { return params_.learner.gait.n_legs <= 6 ? 6 : kMaxLegs; }
 
-  /// kBatchLanes controllers; every quantity an array over them (flags are 0.0 or 1.0).
+  /// kBatchLanes controllers; every quantity an array over them (flags are mask lanes: FlagLane).
   struct alignas(64) Block {
     batch_detail::CpgLanes<Cpg> cpg;
     std::array<Lane, kDim> w;  // w_sig
@@ -258,6 +290,12 @@ class ControllerBatch {
     std::array<Lane, kMaxLegs> phases, outputs, rising, triggers, armed, set_targets;
     std::array<std::array<Lane, kDim>, kMaxLegs> centers;  // w_i, [leg][component]
     std::array<std::int64_t, kBatchLanes> steps, set_steps;
+    // The robust mechanisms' state, read and written only with them on (reanchor_near_pass:
+    // the near pass on record and whether p_sig rose; fallback_lift_off: the learned periods left
+    // and the time since each leg's lift-off).
+    std::array<Lane, kDim> near_w;
+    Lane near_s, near_pass, pivot_rising, reanchored_on_near_pass, fallback_left;
+    std::array<Lane, kMaxLegs> since_lift;
   };
 
   static LegVector PhasesOf(const Block& b, int l) {
@@ -273,9 +311,15 @@ class ControllerBatch {
     const auto& x = s.learner;
     for (int k = 0; k < kDim; ++k) b.w[k][l] = x.pivot.w[k];
     b.epsilon[l] = x.pivot.epsilon;
+    for (int k = 0; k < kDim; ++k) b.near_w[k][l] = x.pivot.near_w[k];
+    b.near_s[l] = x.pivot.near_s;
+    b.near_pass[l] = batch_detail::FlagLane(x.pivot.near_pass);
+    b.pivot_rising[l] = batch_detail::FlagLane(x.pivot.rising);
+    b.reanchored_on_near_pass[l] = batch_detail::FlagLane(x.pivot.reanchored_on_near_pass);
+    b.fallback_left[l] = x.fallback_left;
     b.s[l] = x.frequency.s;
     b.a[l] = x.frequency.a;
-    b.in_pulse[l] = x.frequency.in_pulse ? 1.0 : 0.0;
+    b.in_pulse[l] = batch_detail::FlagLane(x.frequency.in_pulse);
     b.pulses[l] = static_cast<double>(x.frequency.pulses);
     b.reanchors[l] = static_cast<double>(x.frequency.reanchors);
     b.reanchor_backoff[l] = x.frequency.reanchor_backoff;
@@ -283,15 +327,16 @@ class ControllerBatch {
     b.remembered_output[l] = x.remembered_output;
     b.pivot_activation[l] = x.pivot_activation;
     b.phase_estimate[l] = x.phase_estimate;
-    b.pulse[l] = x.pulse ? 1.0 : 0.0;
+    b.pulse[l] = batch_detail::FlagLane(x.pulse);
     for (int i = 0; i < kMaxLegs; ++i) {
       b.phases[i][l] = x.phases[i];
       b.outputs[i][l] = x.outputs[i];
       b.set_targets[i][l] = x.targets[i];
+      b.since_lift[i][l] = x.since_lift[i];
       for (int k = 0; k < kDim; ++k) b.centers[i][k][l] = x.centers(k, i);
-      b.rising[i][l] = ((x.rising >> i) & 1u) ? 1.0 : 0.0;
-      b.triggers[i][l] = ((x.triggers >> i) & 1u) ? 1.0 : 0.0;
-      b.armed[i][l] = ((x.armed >> i) & 1u) ? 1.0 : 0.0;
+      b.rising[i][l] = batch_detail::FlagLane(((x.rising >> i) & 1u) != 0);
+      b.triggers[i][l] = batch_detail::FlagLane(((x.triggers >> i) & 1u) != 0);
+      b.armed[i][l] = batch_detail::FlagLane(((x.armed >> i) & 1u) != 0);
     }
   }
 
@@ -301,43 +346,72 @@ class ControllerBatch {
   // src/controller_batch.cpp for the three CPGs (explicit instantiations there): the 32- and
   // 64-byte vector code is compiled once, in the library, with the library's flags, and never in
   // a program that includes this header (whose compiler would otherwise note, under -Wpsabi, that
-  // such vectors changed ABI in GCC 4.6).
-  void StepGeneric(double dt) { LegLanes() == 6 ? StepGenericLegs<6>(dt) : StepGenericLegs<kMaxLegs>(dt); }
-  template <int NL>
+  // such vectors changed ABI in GCC 4.6). M: the near-pass re-anchor or the fallback lift-offs
+  // are on (NearPassOrFallback): they run in bodies of their own, so that with both off the step
+  // is the code it was before they existed (checked inside the one body, with both off, they cost
+  // the perf gate's batch workload 4.4% more instructions).
+  void StepGeneric(double dt) {
+    const bool m = NearPassOrFallback();
+    if (LegLanes() == 6) m ? StepGenericLegs<6, true>(dt) : StepGenericLegs<6, false>(dt);
+    else m ? StepGenericLegs<kMaxLegs, true>(dt) : StepGenericLegs<kMaxLegs, false>(dt);
+  }
+  template <int NL, bool M>
   __attribute__((noinline)) void StepGenericLegs(double dt);
 #if defined(__x86_64__) && defined(__GNUC__)
-  void StepAvx2(double dt) { LegLanes() == 6 ? StepAvx2Legs<6>(dt) : StepAvx2Legs<kMaxLegs>(dt); }
-  void StepAvx512(double dt) { LegLanes() == 6 ? StepAvx512Legs<6>(dt) : StepAvx512Legs<kMaxLegs>(dt); }
-  template <int NL>
+  void StepAvx2(double dt) {
+    const bool m = NearPassOrFallback();
+    if (LegLanes() == 6) m ? StepAvx2Legs<6, true>(dt) : StepAvx2Legs<6, false>(dt);
+    else m ? StepAvx2Legs<kMaxLegs, true>(dt) : StepAvx2Legs<kMaxLegs, false>(dt);
+  }
+  void StepAvx512(double dt) {
+    const bool m = NearPassOrFallback();
+    if (LegLanes() == 6) m ? StepAvx512Legs<6, true>(dt) : StepAvx512Legs<6, false>(dt);
+    else m ? StepAvx512Legs<kMaxLegs, true>(dt) : StepAvx512Legs<kMaxLegs, false>(dt);
+  }
+  template <int NL, bool M>
   __attribute__((noinline, target("avx2,fma"))) void StepAvx2Legs(double dt);
-  template <int NL>
+  template <int NL, bool M>
   __attribute__((noinline, target("avx512f,avx512dq"))) void StepAvx512Legs(double dt);
 #endif
 
-  template <class V, int NL>
+  /// Whether reanchor_near_pass (where re-anchoring is on, as ReanchorPivot) or fallback_lift_off
+  /// is on: the mechanisms with state of their own in the block.
+  bool NearPassOrFallback() const {
+    const LearnerParams& p = params_.learner;
+    return (p.pivot.reanchor_periods > 0.0 && p.pivot.reanchor_near_pass > 0.0) || p.fallback_lift_off > 0.0;
+  }
+
+  template <class V, int NL, bool M>
   GAITGEN_SIMD_INLINE void StepAll(double dt) {
     for (Block& b : blocks_)
-      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, NL>(b, l, dt);
+      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, NL, M>(b, l, dt);
   }
 
   /// One controller step of the controllers at l .. l + width − 1 of block b, in the order of
   /// StepController (controller.hpp), each stage the library's one update law on vectors of
   /// controllers; each `if` of a single controller is a select here. NL: the legs run (LegLanes).
-  template <class V, int NL>
+  template <class V, int NL, bool M>
   GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt) const {
     b.cpg.template Step<V>(params_.cpg, l, dt);
     const std::array<V, kDim> y = batch_detail::LoadAt<V>(b.cpg.Observe(), l);
-    const V phase_estimate = StepPivotAndFrequency<V>(b, l, y, dt);
+    const PivotOutcome<V> pivot = StepPivotAndFrequency<V, M>(b, l, y, dt);
     const std::array<V, NL> phi = StepPhases<V, NL>(b, l, dt);
-    StepLegs<V, NL>(b, l, y, phase_estimate, phi, dt);
+    StepLegs<V, NL, M>(b, l, y, pivot, phi, dt);
     for (int k = 0; k < batch_detail::kWidthOf<V>; ++k) ++b.steps[l + k];
   }
 
-  /// Pivot neuron (eqs. 4–7, PivotNeuronEuler), its activation p_sig, the frequency estimator
-  /// (eqs. 8–9, FrequencyEstimatorEuler), re-anchoring (ReanchorLostPivot) and the phase
-  /// estimate (eq. 10), for the observed states y. Returns φ̂.
+  /// What the pivot and frequency stage passes on to the legs.
   template <class V>
-  GAITGEN_SIMD_INLINE V StepPivotAndFrequency(Block& b, int l, const std::array<V, kDim>& y, double dt) const {
+  struct PivotOutcome {
+    /// φ̂ of this step and of the last one (the last only with fallback_lift_off on), rad.
+    V phase_estimate, previous_estimate;
+  };
+
+  /// Pivot neuron (eqs. 4–7, PivotNeuronEuler), its activation p_sig, the frequency estimator
+  /// (eqs. 8–9, FrequencyEstimatorEuler), re-anchoring (StepReanchor) and the phase estimate
+  /// (eq. 10), for the observed states y.
+  template <class V, bool M>
+  GAITGEN_SIMD_INLINE PivotOutcome<V> StepPivotAndFrequency(Block& b, int l, const std::array<V, kDim>& y, double dt) const {
     using batch_detail::Flag;
     using batch_detail::Load;
     using batch_detail::Store;
@@ -348,37 +422,96 @@ class ControllerBatch {
     const PivotNeuronParams pivot = params_.learner.pivot;
     const FrequencyEstimatorParams frequency = params_.learner.frequency;
     const double psi = params_.learner.rbf.psi;
+    // The robust mechanisms' switches: the near pass acts only where re-anchoring is on, as in
+    // ReanchorPivot; the fallback on its own (it reads the stored near-pass flag otherwise).
+    const bool near_pass_on = M && pivot.reanchor_periods > 0.0 && pivot.reanchor_near_pass > 0.0;
+    const bool fallback_on = M && params_.learner.fallback_lift_off > 0.0;
+    PivotOutcome<V> out;
+    out.previous_estimate = fallback_on ? Load<V>(&b.phase_estimate[l]) : simd::Splat<V>(0.0);
     std::array<V, kDim> w = batch_detail::LoadAt<V>(b.w, l);
     V eps = Load<V>(&b.epsilon[l]);
     const V d2 = PivotNeuronEuler<V, kDim>(pivot, w, eps, y, dt);
     Store<V>(&b.epsilon[l], eps);
     const V p_sig = RbfActivation<V>(psi, d2);
+    const V previous_p_sig = near_pass_on ? Load<V>(&b.pivot_activation[l]) : simd::Splat<V>(0.0);
     Store<V>(&b.pivot_activation[l], p_sig);
 
     V s = Load<V>(&b.s[l]), a = Load<V>(&b.a[l]), backoff = Load<V>(&b.reanchor_backoff[l]);
     // Read and written only with period_drift on (the default preset's step does not load it).
     V last_s_minus = frequency.period_drift > 0.0 ? Load<V>(&b.last_s_minus[l]) : simd::Splat<V>(0.0);
-    VI in_pulse = Load<V>(&b.in_pulse[l]) > 0.0;
+    VI in_pulse = batch_detail::LoadFlags<V>(&b.in_pulse[l]);
     const VI rising = FrequencyEstimatorEuler<V>(frequency, s, a, in_pulse, backoff, last_s_minus, p_sig, dt);
     if (frequency.period_drift > 0.0) Store<V>(&b.last_s_minus[l], last_s_minus);
     VI pulse = rising;
-    if (pivot.reanchor_periods > 0.0) {
-      // The back-off is stored only here, so with re-anchoring off it keeps the value it was set
-      // with (a single controller's is 1 then: reset by every pulse, never doubled).
-      const VI lost = ReanchorLostPivot<V, kDim>(pivot, w, s, in_pulse, backoff, y);
-      pulse = batch_detail::AndNot<V>(rising, lost);
-      Store<V>(&b.reanchors[l], Load<V>(&b.reanchors[l]) + Flag<V>(lost));
-      Store<V>(&b.reanchor_backoff[l], backoff);
-    }
+    if (pivot.reanchor_periods > 0.0)
+      pulse = StepReanchor<V>(b, l, pivot, near_pass_on, y, w, s, in_pulse, backoff, rising, previous_p_sig, p_sig);
     batch_detail::StoreAt<V>(b.w, l, w);
     Store<V>(&b.a[l], a);
     Store<V>(&b.s[l], s);
-    Store<V>(&b.in_pulse[l], Flag<V>(in_pulse));
-    Store<V>(&b.pulse[l], Flag<V>(pulse));
+    batch_detail::StoreFlags<V>(&b.in_pulse[l], in_pulse);
+    batch_detail::StoreFlags<V>(&b.pulse[l], pulse);
     Store<V>(&b.pulses[l], Load<V>(&b.pulses[l]) + Flag<V>(rising));
-    const V phase_estimate = PhaseEstimate<V>(s);
-    Store<V>(&b.phase_estimate[l], phase_estimate);
-    return phase_estimate;
+    out.phase_estimate = PhaseEstimate<V>(s);
+    Store<V>(&b.phase_estimate[l], out.phase_estimate);
+    return out;
+  }
+
+  /// Re-anchoring a lost pivot (PivotNeuronParams::reanchor_periods > 0; the caller checks), as
+  /// ReanchorPivot: ReanchorLostPivot, and where near_pass_on (reanchor_near_pass) first the
+  /// near-pass record (RecordNearPass) and the move to it (PivotLost, MoveToNearPass); counts the
+  /// re-anchors. w, s, in_pulse and backoff as the frequency stage left them, updated in place;
+  /// pulse_rose: where a pulse rose; previous_p_sig, p_sig: the last step's and this step's
+  /// p_sig. Returns where a pulse began (pulse_rose, without the lanes that re-anchored).
+  template <class V>
+  GAITGEN_SIMD_INLINE batch_detail::MaskOf<V> StepReanchor(Block& b, int l, const PivotNeuronParams& pivot, bool near_pass_on,
+                                                           const std::array<V, kDim>& y, std::array<V, kDim>& w, V& s,
+                                                           batch_detail::MaskOf<V>& in_pulse, V& backoff,
+                                                           batch_detail::MaskOf<V> pulse_rose, V previous_p_sig, V p_sig) const {
+    using batch_detail::Flag;
+    using batch_detail::Load;
+    using batch_detail::Store;
+    using VI = batch_detail::MaskOf<V>;
+    VI pulse = pulse_rose;
+    // The back-off is stored only here, so with re-anchoring off it keeps the value it was set
+    // with (a single controller's is 1 then: reset by every pulse, never doubled).
+    if (near_pass_on) {
+      std::array<V, kDim> near_w = batch_detail::LoadAt<V>(b.near_w, l);
+      V near_s = Load<V>(&b.near_s[l]);
+      VI near_pass = batch_detail::LoadFlags<V>(&b.near_pass[l]), p_sig_rose = batch_detail::LoadFlags<V>(&b.pivot_rising[l]);
+      RecordNearPass<V, kDim>(pivot, near_w, near_s, near_pass, p_sig_rose, y, s, in_pulse, previous_p_sig, p_sig, pulse_rose);
+      batch_detail::StoreAt<V>(b.near_w, l, near_w);
+      Store<V>(&b.near_s[l], near_s);
+      batch_detail::StoreFlags<V>(&b.near_pass[l], near_pass);
+      batch_detail::StoreFlags<V>(&b.pivot_rising[l], p_sig_rose);
+      // Set below where the pivot re-anchors on its near pass.
+      batch_detail::StoreFlags<V>(&b.reanchored_on_near_pass[l], VI{});
+    }
+    // A vector with no lane lost (nearly every step) re-anchors nowhere: the moves below would
+    // keep every value, so they are skipped (and what they need is reloaded from the block, so
+    // it is not kept in registers across the step).
+    if (batch_detail::AnyLane<V>(PivotLost<V>(pivot, s, backoff))) {
+      VI lost;
+      if (near_pass_on) {
+        // As ReanchorPivot: a lost pivot with a near pass on record moves to it, one without
+        // re-anchors on the state. The state's re-anchor sees s = 1 in the lanes with a record,
+        // which is never lost, and leaves them to the near pass's.
+        VI near_pass = batch_detail::LoadFlags<V>(&b.near_pass[l]);
+        V s_state = batch_detail::Select<V>(near_pass, simd::Splat<V>(1.0), s);
+        lost = ReanchorLostPivot<V, kDim>(pivot, w, s_state, in_pulse, backoff, y);
+        s = batch_detail::Select<V>(near_pass, s, s_state);
+        const VI on_near_pass = batch_detail::And<V>(near_pass, PivotLost<V>(pivot, s, backoff));
+        MoveToNearPass<V, kDim>(on_near_pass, w, s, near_pass, batch_detail::LoadAt<V>(b.near_w, l), Load<V>(&b.near_s[l]));
+        lost = batch_detail::Or<V>(lost, on_near_pass);
+        batch_detail::StoreFlags<V>(&b.near_pass[l], near_pass);
+        batch_detail::StoreFlags<V>(&b.reanchored_on_near_pass[l], on_near_pass);
+      } else {
+        lost = ReanchorLostPivot<V, kDim>(pivot, w, s, in_pulse, backoff, y);
+      }
+      pulse = batch_detail::AndNot<V>(pulse_rose, lost);
+      Store<V>(&b.reanchors[l], Load<V>(&b.reanchors[l]) + Flag<V>(lost));
+    }
+    Store<V>(&b.reanchor_backoff[l], backoff);
+    return pulse;
   }
 
   /// The phase organizer, one Euler step of eq. 3 (the sine form's SineOrderingPair summed over
@@ -420,23 +553,76 @@ class ControllerBatch {
   }
 
   /// Per leg: the target p_i (eq. 2, TargetSignal), the Grossberg step of w_i (eq. 1,
-  /// GrossbergEuler), the output φ(y; w_i) (LegOutput) and its lift-off trigger.
-  template <class V, int NL>
-  GAITGEN_SIMD_INLINE void StepLegs(Block& b, int l, const std::array<V, kDim>& y, V phase_estimate, const std::array<V, NL>& phi,
-                                    double dt) const {
+  /// GrossbergEuler), the output φ(y; w_i) (LegOutput) and its lift-off trigger; then, in the
+  /// body with the robust mechanisms (M), the fallback lift-offs (StepFallback).
+  template <class V, int NL, bool M>
+  GAITGEN_SIMD_INLINE void StepLegs(Block& b, int l, const std::array<V, kDim>& y, const PivotOutcome<V>& pivot,
+                                    const std::array<V, NL>& phi, double dt) const {
+    using batch_detail::Load;
+    using batch_detail::Select;
+    using batch_detail::Splat;
     // Copies, not references (StepPivotAndFrequency says why).
     const RbfLayerParams rp = params_.learner.rbf;
     const double rearm = params_.learner.trigger_rearm;
+    const double fallback_lift_off = M ? params_.learner.fallback_lift_off : 0.0;
     // a as the pivot and frequency stage left it this step, as the single controller reads it.
-    const V a = batch_detail::Load<V>(&b.a[l]);
+    const V a = Load<V>(&b.a[l]);
     const V floor = TriggerFloor<V, NL>(b, l, a, dt);
     const V rate = GrossbergRate<V>(rp, a);
     for (int i = 0; i < NL; ++i) {
-      const V target = TargetSignal<V>(rp, phase_estimate, phi[i]);
+      const V target = TargetSignal<V>(rp, pivot.phase_estimate, phi[i]);
       std::array<V, kDim> w = batch_detail::LoadAt<V>(b.centers[i], l);
       for (int k = 0; k < kDim; ++k) w[k] = GrossbergEulerAt<V>(rate, target, w[k], y[k], dt);
       batch_detail::StoreAt<V>(b.centers[i], l, w);
       StepLiftOff<V>(b, l, i, LegOutput<V, kDim>(rp, w, y), floor, rearm);
+    }
+    if (M && fallback_lift_off > 0.0) StepFallback<V, NL>(b, l, pivot, a, dt);
+  }
+
+  /// The fallback lift-offs of LearnerParams::fallback_lift_off after the legs' own triggers, as
+  /// the single controller's learner: armed for fallback_lift_off learned periods by a near-pass
+  /// re-anchor (counted down by dt·a), a leg lifts off by FallbackLiftOff, which disarms it as its
+  /// own trigger does; then every leg's time since its last lift-off advances by dt or restarts.
+  /// A pass of its own after the leg loop (inside the loop its loads, stores and branches cost
+  /// the robust batch twice the instructions; φ_i are read back from the block). a: the learned
+  /// frequency, 1/time.
+  template <class V, int NL>
+  GAITGEN_SIMD_INLINE void StepFallback(Block& b, int l, const PivotOutcome<V>& pivot, V a, double dt) const {
+    using batch_detail::Load;
+    using batch_detail::LoadFlags;
+    using batch_detail::Select;
+    using batch_detail::Store;
+    using batch_detail::StoreFlags;
+    using VI = batch_detail::MaskOf<V>;
+    const double fallback_lift_off = params_.learner.fallback_lift_off;
+    const LegMask active = params_.learner.gait.active;
+    // Re-armed by a re-anchor on a near pass (this step's, or the stored flag where
+    // reanchor_near_pass is off, as the single controller reads it).
+    const V left = Select<V>(LoadFlags<V>(&b.reanchored_on_near_pass[l]), batch_detail::Splat<V>(fallback_lift_off),
+                             Load<V>(&b.fallback_left[l]));
+    const VI armed = left > 0.0;
+    // Unarmed everywhere (nearly every step; then no lane re-anchored on a near pass either, and
+    // `left` is what was stored): nothing to count down, no lift-off by φ̂.
+    if (batch_detail::AnyLane<V>(armed)) {
+      Store<V>(&b.fallback_left[l], Select<V>(armed, left - dt * a, left));
+      const V advance = batch_detail::WrapPi<V>(pivot.phase_estimate - pivot.previous_estimate);
+      const VI go = batch_detail::And<V>(armed, advance > 0.0);
+      if (batch_detail::AnyLane<V>(go)) {
+        for (int i = 0; i < NL; ++i) {
+          // A leg outside the pattern's mask is not excluded by its own trigger (the single
+          // controller passes the mask's triggers); its triggers are never reported.
+          const VI trigger = LoadFlags<V>(&b.triggers[i][l]);
+          const VI lifts =
+              batch_detail::And<V>(go, FallbackLiftOff<V>(Load<V>(&b.phases[i][l]), pivot.previous_estimate, advance,
+                                                          Load<V>(&b.since_lift[i][l]), a, HasLeg(active, i) ? trigger : VI{}));
+          StoreFlags<V>(&b.triggers[i][l], batch_detail::Or<V>(trigger, lifts));
+          StoreFlags<V>(&b.armed[i][l], batch_detail::AndNot<V>(LoadFlags<V>(&b.armed[i][l]), lifts));
+        }
+      }
+    }
+    for (int i = 0; i < NL; ++i) {
+      const V since = Load<V>(&b.since_lift[i][l]);
+      Store<V>(&b.since_lift[i][l], Select<V>(LoadFlags<V>(&b.triggers[i][l]), batch_detail::Splat<V>(0.0), since + dt));
     }
   }
 
@@ -465,19 +651,18 @@ class ControllerBatch {
     return floor;
   }
 
-  /// The lift-off rule (LiftOffTrigger, lift_off.hpp) for leg i; its flags are stored as 0/1.
+  /// The lift-off rule (LiftOffTrigger, lift_off.hpp) for leg i; its flags are stored as masks.
   /// rearm: LearnerParams::trigger_rearm.
   template <class V>
   GAITGEN_SIMD_INLINE void StepLiftOff(Block& b, int l, int i, V out, V floor, double rearm) const {
-    using batch_detail::Flag;
     using batch_detail::Load;
     using batch_detail::Store;
     using VI = batch_detail::MaskOf<V>;
-    VI rising = Load<V>(&b.rising[i][l]) > 0.0, armed = Load<V>(&b.armed[i][l]) > 0.0;
+    VI rising = batch_detail::LoadFlags<V>(&b.rising[i][l]), armed = batch_detail::LoadFlags<V>(&b.armed[i][l]);
     const VI trigger = LiftOffTrigger<V>(out, Load<V>(&b.outputs[i][l]), floor, rearm, rising, armed);
-    Store<V>(&b.rising[i][l], Flag<V>(rising));
-    Store<V>(&b.triggers[i][l], Flag<V>(trigger));
-    Store<V>(&b.armed[i][l], Flag<V>(armed));
+    batch_detail::StoreFlags<V>(&b.rising[i][l], rising);
+    batch_detail::StoreFlags<V>(&b.triggers[i][l], trigger);
+    batch_detail::StoreFlags<V>(&b.armed[i][l], armed);
     Store<V>(&b.outputs[i][l], out);
   }
 
