@@ -297,7 +297,7 @@ scenarios:
     duration: 1500
     events:
       - {at: 500, noise: {sigma: 0.01}, label: "noise sigma 0.01", expect: fail,
-         reason: "never re-converges under the noise (0 of 20 runs; tripod: passes); back once the noise stops"}
+         reason: "0/20 re-converge under the noise with the default (robust), timing alone (frequency error at most 0.0053, no extra lift-off): on the slow branch of the cycle the noise outweighs the output's own rise per step, so a hind leg's output has 70-89 local maxima above the dominance floor per cycle and the leg lifts off on the first, 1.15 rad early (traced, seed 1); tripod passes by symmetry (every leg equally early); back once the noise stops; remedy proposed: confirm a peak over a window of about 2.5% of a period"}
       - {at: 1000, noise: {sigma: 0.0}, label: "noise off"}
   - name: vdp-transition-reach
     cpg: vdp
@@ -348,7 +348,7 @@ scenarios:
     duration: 1500
     events:
       - {at: 500, noise: {sigma: 0.01}, label: "noise sigma 0.01", expect: fail,
-         reason: "never re-converges under the noise (0 of 20 runs; tripod: passes); back once the noise stops"}
+         reason: "0/20 re-converge under the noise with the default (robust), timing alone (frequency error at most 0.0053, no extra lift-off): on the slow branch of the cycle the noise outweighs the output's own rise per step, so a hind leg's output has 70-89 local maxima above the dominance floor per cycle and the leg lifts off on the first, 1.15 rad early (traced, seed 1); tripod passes by symmetry (every leg equally early); back once the noise stops; remedy proposed: confirm a peak over a window of about 2.5% of a period"}
       - {at: 1000, noise: {sigma: 0.0}, label: "noise off"}
   - name: vdp-wave-reach
     cpg: vdp
@@ -378,7 +378,7 @@ scenarios:
     duration: 900
     events:
       - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7", expect: fail,
-         reason: "the coupled network never re-converges after tau x 0.7 (0 of 20 runs); back after tau x 1/0.7 in every run"}
+         reason: "a property of the CPG, not the controller: oscillator 0 at tau x 0.7 leaves the ring's locking range at coupling 0.1 (locks at x 0.77, not at x 0.76), its period then varies 1.46-2.19 from cycle to cycle (median change 13.8%) against 2.30-2.34 of the others, so the frequency check fails wherever the pulse is far from the check point (robust: 7, 3 and 3 of 20 re-converge on tripod, transition, wave); back after tau x 1/0.7 in every run"}
       - {at: 600, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
   - name: coupled-matsuoka-tripod-beta
     traced_seeds: 1
@@ -456,7 +456,7 @@ scenarios:
     duration: 900
     events:
       - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7", expect: fail,
-         reason: "the coupled network never re-converges after tau x 0.7 (0 of 20 runs); back after tau x 1/0.7 in every run"}
+         reason: "a property of the CPG, not the controller: oscillator 0 at tau x 0.7 leaves the ring's locking range at coupling 0.1 (locks at x 0.77, not at x 0.76), its period then varies 1.46-2.19 from cycle to cycle (median change 13.8%) against 2.30-2.34 of the others, so the frequency check fails wherever the pulse is far from the check point (robust: 7, 3 and 3 of 20 re-converge on tripod, transition, wave); back after tau x 1/0.7 in every run"}
       - {at: 600, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
   - name: coupled-matsuoka-transition-beta
     cpg: coupled-matsuoka
@@ -528,7 +528,7 @@ scenarios:
     duration: 900
     events:
       - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7", expect: fail,
-         reason: "the coupled network never re-converges after tau x 0.7 (0 of 20 runs); back after tau x 1/0.7 in every run"}
+         reason: "a property of the CPG, not the controller: oscillator 0 at tau x 0.7 leaves the ring's locking range at coupling 0.1 (locks at x 0.77, not at x 0.76), its period then varies 1.46-2.19 from cycle to cycle (median change 13.8%) against 2.30-2.34 of the others, so the frequency check fails wherever the pulse is far from the check point (robust: 7, 3 and 3 of 20 re-converge on tripod, transition, wave); back after tau x 1/0.7 in every run"}
       - {at: 600, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
   - name: coupled-matsuoka-wave-beta
     cpg: coupled-matsuoka
