@@ -81,7 +81,14 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   const double d2 = StepPivotNeuron(p.pivot, s.pivot, y, dt);
   const double previous_p_sig = s.pivot_activation;
   s.pivot_activation = RbfActivation<double>(p.rbf.psi, d2);
-  s.pulse = StepFrequencyEstimator(p.frequency, s.frequency, s.pivot_activation, dt);
+  // StepFrequencyEstimator's two lines, with its law always inlined: as a plain inline function
+  // GCC inlined it into some of the bodies below and called it (compiled without FMA) from others,
+  // as its size budget for this whole file allowed, so whether s(t−) = s − dt·a was contracted to
+  // one FMA on a wide path depended on unrelated code (a smaller AVX-512 body moved the AVX2
+  // eight-leg Van der Pol body from the one to the other).
+  s.pulse = FrequencyEstimatorEuler<double>(p.frequency, s.frequency.s, s.frequency.a, s.frequency.in_pulse,
+                                            s.frequency.reanchor_backoff, s.frequency.last_s_minus, s.pivot_activation, dt);
+  s.frequency.pulses += s.pulse ? 1 : 0;
   // Pulses overdue by reanchor_periods: the pivot sits where the cycle no longer passes.
   if (ReanchorPivot(p.pivot, s.pivot, s.frequency, y, previous_p_sig, s.pivot_activation, s.pulse)) s.pulse = false;
   s.phase_estimate = EstimatedPhase(s.frequency);
