@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <type_traits>
 #include <vector>
@@ -162,27 +163,59 @@ TEST(Simd, WrapTwoPiMatchesTheScalarAndStaysHalfOpen) {
   }
 }
 
+/// Buffer for LegsLoadAndStoreTouchOnlyTheSixLegs: six legs between guard values.
+using GuardedLegs = std::array<double, kLegs + 2>;
+/// The loaded lanes (padding included) and the buffer after a store of twice the legs.
+struct LoadStoreResult {
+  std::array<double, 8> lanes{};
+  GuardedLegs after{};
+};
+
+/// LoadLegs and StoreLegs of six legs on vectors V, in the caller's instruction set.
+template <class V>
+inline __attribute__((always_inline)) LoadStoreResult LoadAndStoreAll(GuardedLegs buffer) {
+  LoadStoreResult r;
+  simd::Legs<V> legs = simd::LoadLegs<V>(buffer.data() + 1);
+  constexpr int W = simd::kWidthOf<V>;
+  for (int lane = 0; lane < simd::Legs<V>::kChunks * W; ++lane) r.lanes[lane] = legs.chunk[lane / W][lane % W];
+  for (auto& c : legs.chunk) c = c * 2.0;
+  simd::StoreLegs<V>(buffer.data() + 1, legs);
+  r.after = buffer;
+  return r;
+}
+__attribute__((noinline)) LoadStoreResult LoadAndStoreGeneric(const GuardedLegs& b) { return LoadAndStoreAll<simd::Vec<2>>(b); }
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((noinline, target("avx2,fma"))) LoadStoreResult LoadAndStoreAvx2(const GuardedLegs& b) {
+  return LoadAndStoreAll<simd::Vec<4>>(b);
+}
+// The eight-lane vectors exist only in AVX-512 code: their load and store are masked moves.
+__attribute__((noinline, target("avx512f,avx512dq"))) LoadStoreResult LoadAndStoreAvx512(const GuardedLegs& b) {
+  return LoadAndStoreAll<simd::Vec<8>>(b);
+}
+#endif
+
 TEST(Simd, LegsLoadAndStoreTouchOnlyTheSixLegs) {
   // Guard values around six legs: loads pad with zeros, stores write nothing past the legs.
-  std::array<double, kLegs + 2> buffer;
+  GuardedLegs buffer;
   buffer.fill(-7.0);
   for (int i = 0; i < kLegs; ++i) buffer[1 + i] = i + 1.0;
-  auto check = [&](auto* tag) {
-    using V = std::remove_pointer_t<decltype(tag)>;
-    simd::Legs<V> legs = simd::LoadLegs<V>(buffer.data() + 1);
-    constexpr int W = simd::kWidthOf<V>;
-    for (int lane = 0; lane < simd::Legs<V>::kChunks * W; ++lane)
-      EXPECT_EQ(legs.chunk[lane / W][lane % W], lane < kLegs ? lane + 1.0 : 0.0) << W << " lane " << lane;
-    for (auto& c : legs.chunk) c = c * 2.0;
-    simd::StoreLegs<V>(buffer.data() + 1, legs);
-    EXPECT_EQ(buffer.front(), -7.0);
-    EXPECT_EQ(buffer.back(), -7.0);
-    for (int i = 0; i < kLegs; ++i) EXPECT_EQ(buffer[1 + i], 2.0 * (i + 1.0));
-    for (int i = 0; i < kLegs; ++i) buffer[1 + i] = i + 1.0;
-  };
-  check(static_cast<simd::Vec<2>*>(nullptr));
-  check(static_cast<simd::Vec<4>*>(nullptr));
-  check(static_cast<simd::Vec<8>*>(nullptr));
+  for (SimdIsa isa : AvailableIsas()) {
+    LoadStoreResult r;
+    int width = 2;
+#if defined(__x86_64__) && defined(__GNUC__)
+    if (isa == SimdIsa::kAvx512) r = LoadAndStoreAvx512(buffer), width = 8;
+    else if (isa == SimdIsa::kAvx2) r = LoadAndStoreAvx2(buffer), width = 4;
+    else r = LoadAndStoreGeneric(buffer);
+#else
+    r = LoadAndStoreGeneric(buffer);
+#endif
+    const int lanes = (kLegs + width - 1) / width * width;
+    for (int lane = 0; lane < lanes; ++lane)
+      EXPECT_EQ(r.lanes[lane], lane < kLegs ? lane + 1.0 : 0.0) << SimdIsaName(isa) << " lane " << lane;
+    EXPECT_EQ(r.after.front(), -7.0) << SimdIsaName(isa);
+    EXPECT_EQ(r.after.back(), -7.0) << SimdIsaName(isa);
+    for (int i = 0; i < kLegs; ++i) EXPECT_EQ(r.after[1 + i], 2.0 * (i + 1.0)) << SimdIsaName(isa) << " leg " << i;
+  }
 }
 
 }  // namespace

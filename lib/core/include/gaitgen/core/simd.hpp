@@ -428,19 +428,43 @@ struct Legs {
 };
 
 /// Lanes [0, 4) and [4, 6) of an 8-lane vector, and back (padding zero): the pieces the legs are
-/// loaded and stored in, so a store and the next step's load of the same legs match in size
-/// (store forwarding) and no lane is moved one by one.
+/// loaded and stored in where no masked load exists (clang, and the narrower paths' 4 + 2).
 GAITGEN_SIMD_INLINE Vec<8> Join(Vec<4> lo, Vec<2> hi) {
   return __builtin_shufflevector(lo, __builtin_shufflevector(hi, Vec<2>{}, 0, 1, 2, 3), 0, 1, 2, 3, 4, 5, 6, 7);
 }
 GAITGEN_SIMD_INLINE Vec<4> Widen(Vec<2> v) { return __builtin_shufflevector(v, Vec<2>{}, 0, 1, 2, 3); }
+
+/// The six doubles at p in lanes [0, 6) of an 8-lane vector, lanes 6 and 7 zero, and the store of
+/// lanes [0, 6) back: under GCC one masked vmovupd each (AVX-512 F; the 8-lane vectors of the legs
+/// exist only in AVX-512 code), which reads and writes nothing past the six legs (a masked-off
+/// lane neither loads nor faults). Before, a load was a 32- and a 16-byte load joined by a shuffle
+/// (five instructions with the zero-extending moves GCC adds) and a store an extract, a shuffle
+/// and two stores: about 40 of the AVX-512 step's ~590 instructions, over the phases, the four
+/// rows of centres, the outputs and the targets. Same bits: moves only.
+GAITGEN_SIMD_INLINE Vec<8> LoadSixOfEight(const double* p) {
+#if defined(__GNUC__) && !defined(__clang__)
+  Vec<8> out;
+  asm("vmovupd %1, %0%{%2%}%{z%}" : "=v"(out) : "m"(*reinterpret_cast<const double(*)[6]>(p)), "Yk"(std::uint8_t{0x3F}));
+  return out;
+#else
+  return Join(Load<Vec<4>>(p), Load<Vec<2>>(p + 4));
+#endif
+}
+GAITGEN_SIMD_INLINE void StoreSixOfEight(double* p, Vec<8> v) {
+#if defined(__GNUC__) && !defined(__clang__)
+  asm("vmovupd %1, %0%{%2%}" : "=m"(*reinterpret_cast<double(*)[6]>(p)) : "v"(v), "Yk"(std::uint8_t{0x3F}));
+#else
+  Store<Vec<4>>(p, __builtin_shufflevector(v, v, 0, 1, 2, 3));
+  Store<Vec<2>>(p + 4, __builtin_shufflevector(v, v, 4, 5));
+#endif
+}
 
 /// L consecutive doubles at p (no read past them), padding lanes zero.
 template <class V, int L = kLegs>
 GAITGEN_SIMD_INLINE Legs<V, L> LoadLegs(const double* p) {
   Legs<V, L> out;
   if constexpr (L == 6 && kWidthOf<V> == 8) {
-    out.chunk[0] = Join(Load<Vec<4>>(p), Load<Vec<2>>(p + 4));
+    out.chunk[0] = LoadSixOfEight(p);
   } else if constexpr (L == 6 && kWidthOf<V> == 4) {
     out.chunk[0] = Load<Vec<4>>(p);
     out.chunk[1] = Widen(Load<Vec<2>>(p + 4));
@@ -453,8 +477,7 @@ GAITGEN_SIMD_INLINE Legs<V, L> LoadLegs(const double* p) {
 template <class V, int L>
 GAITGEN_SIMD_INLINE void StoreLegs(double* p, const Legs<V, L>& legs) {
   if constexpr (L == 6 && kWidthOf<V> == 8) {
-    Store<Vec<4>>(p, __builtin_shufflevector(legs.chunk[0], legs.chunk[0], 0, 1, 2, 3));
-    Store<Vec<2>>(p + 4, __builtin_shufflevector(legs.chunk[0], legs.chunk[0], 4, 5));
+    StoreSixOfEight(p, legs.chunk[0]);
   } else if constexpr (L == 6 && kWidthOf<V> == 4) {
     Store<Vec<4>>(p, legs.chunk[0]);
     Store<Vec<2>>(p + 4, __builtin_shufflevector(legs.chunk[1], legs.chunk[1], 0, 1));
