@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <type_traits>
 #include <vector>
 
@@ -215,6 +217,82 @@ TEST(Simd, LegsLoadAndStoreTouchOnlyTheSixLegs) {
     EXPECT_EQ(r.after.front(), -7.0) << SimdIsaName(isa);
     EXPECT_EQ(r.after.back(), -7.0) << SimdIsaName(isa);
     for (int i = 0; i < kLegs; ++i) EXPECT_EQ(r.after[1 + i], 2.0 * (i + 1.0)) << SimdIsaName(isa) << " leg " << i;
+  }
+}
+
+/// LaneBits of every comparison and LaneMask of every bit pattern for the values a[i], b[i] in
+/// vectors V, in the caller's instruction set: bits[4·v + c] for vector v and comparison c, masks
+/// as 0/1 per lane of pattern p (lanes from bit `first` = 0 and 3).
+struct LaneBitsResult {
+  std::vector<std::uint32_t> bits;
+  std::vector<int> masks;
+};
+template <class V>
+inline __attribute__((always_inline)) LaneBitsResult LaneBitsAll(const std::vector<double>& a, const std::vector<double>& b) {
+  using simd::Compare;
+  constexpr int W = simd::kWidthOf<V>;
+  LaneBitsResult r;
+  for (std::size_t i = 0; i + W <= a.size(); i += W) {
+    const V x = simd::Load<V>(&a[i]), y = simd::Load<V>(&b[i]);
+    r.bits.push_back(simd::LaneBits<Compare::kLess>(x, y));
+    r.bits.push_back(simd::LaneBits<Compare::kLessEqual>(x, y));
+    r.bits.push_back(simd::LaneBits<Compare::kGreater>(x, y));
+    r.bits.push_back(simd::LaneBits<Compare::kGreaterEqual>(x, y));
+  }
+  for (std::uint32_t pattern = 0; pattern < 256; ++pattern)
+    for (int first : {0, 3}) {
+      const simd::MaskOf<V> m = simd::LaneMask<V>(pattern, first);
+      for (int k = 0; k < W; ++k) r.masks.push_back(m[k] == -1 ? 1 : m[k] == 0 ? 0 : 2);
+    }
+  return r;
+}
+__attribute__((noinline)) LaneBitsResult LaneBitsGeneric(const std::vector<double>& a, const std::vector<double>& b) {
+  return LaneBitsAll<simd::Vec<2>>(a, b);
+}
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((noinline, target("avx2,fma"))) LaneBitsResult LaneBitsAvx2(const std::vector<double>& a,
+                                                                          const std::vector<double>& b) {
+  return LaneBitsAll<simd::Vec<4>>(a, b);
+}
+__attribute__((noinline, target("avx512f,avx512dq"))) LaneBitsResult LaneBitsAvx512(const std::vector<double>& a,
+                                                                                    const std::vector<double>& b) {
+  return LaneBitsAll<simd::Vec<8>>(a, b);
+}
+#endif
+
+TEST(Simd, LaneBitsAreTheLanesComparisonsAndLaneMaskTheBits) {
+  // Pairs below, equal, above, with a NaN on either side, infinities and signed zeros.
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> values = {-1.0, 0.0, -0.0, 0.5, 0.5000000000000001, 2.0, nan, inf, -inf};
+  std::vector<double> a, b;
+  for (double x : values)
+    for (double y : values) a.push_back(x), b.push_back(y);
+  while (a.size() % 8 != 0) a.push_back(1.0), b.push_back(1.0);
+  for (SimdIsa isa : AvailableIsas()) {
+    LaneBitsResult r;
+    int width = 2;
+#if defined(__x86_64__) && defined(__GNUC__)
+    if (isa == SimdIsa::kAvx512) r = LaneBitsAvx512(a, b), width = 8;
+    else if (isa == SimdIsa::kAvx2) r = LaneBitsAvx2(a, b), width = 4;
+    else r = LaneBitsGeneric(a, b);
+#else
+    r = LaneBitsGeneric(a, b);
+#endif
+    ASSERT_EQ(r.bits.size(), 4 * a.size() / width) << SimdIsaName(isa);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::size_t v = i / width, k = i % width;
+      const bool expected[4] = {a[i]<b[i], a[i] <= b[i], a[i]> b[i], a[i] >= b[i]};
+      for (int c = 0; c < 4; ++c)
+        EXPECT_EQ((r.bits[4 * v + c] >> k) & 1u, expected[c] ? 1u : 0u)
+            << SimdIsaName(isa) << " comparison " << c << " of " << a[i] << " and " << b[i];
+    }
+    for (std::size_t v = 0; v < r.bits.size(); ++v) EXPECT_EQ(r.bits[v] >> width, 0u) << SimdIsaName(isa) << " lanes past W";
+    std::size_t at = 0;
+    for (std::uint32_t pattern = 0; pattern < 256; ++pattern)
+      for (int first : {0, 3})
+        for (int k = 0; k < width; ++k, ++at)
+          EXPECT_EQ(r.masks[at], static_cast<int>((pattern >> (first + k)) & 1u))
+              << SimdIsaName(isa) << " pattern " << pattern << " from bit " << first << " lane " << k;
   }
 }
 

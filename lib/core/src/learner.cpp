@@ -16,47 +16,58 @@
 namespace gaitgen {
 namespace {
 
-// The lift-off rule of StepLiftOffTriggers (lift_off.hpp) without the remembered dominance, on
-// vectors of legs: LiftOffTrigger, the rule on masks, applied to every leg at once, its three
-// comparisons gathered into one integer (bits 0-7: the output rose, 8-15: the last output reached
-// the floor, 16-23: the output is below the re-arm level) by one horizontal or. Bit for bit the
-// same triggers and rule state as the per-leg loop of StepLiftOffTriggers, which took about a
-// sixth of the AVX-512 step's instructions in data-dependent branches; bits at or above L of
-// `armed` keep their value there and here (`rising` has none). The floor is computed as there.
+// The lift-off rule of StepLiftOffTriggers (lift_off.hpp) on vectors of legs: LiftOffTrigger, the
+// rule on masks, applied to every leg at once, its three comparisons made bits (bit i: leg i's
+// output rose; the last output reached the floor; the output is below the re-arm level). On
+// AVX-512 each comparison is one compare into a mask register (simd::LaneBits); on the narrower
+// paths the three are gathered into one integer (bits 0-7, 8-15, 16-23) by one horizontal or.
+// Bit for bit the same triggers and rule state as the per-leg loop of StepLiftOffTriggers, which
+// took about a sixth of the AVX-512 step's instructions in data-dependent branches; bits at or
+// above L of `armed` keep their value there and here (`rising` has none). The floor is computed
+// as there, with the remembered largest output where `remembered` is given (dominance_memory).
 template <class V, int L>
 GAITGEN_SIMD_INLINE std::uint8_t StepLiftOffTriggerLanes(const LearnerParams& p, const LegVector& previous_outputs,
-                                                         const simd::Legs<V, L>& out, std::uint8_t& rising, std::uint8_t& armed) {
+                                                         const simd::Legs<V, L>& out, std::uint8_t& rising, std::uint8_t& armed,
+                                                         double* remembered = nullptr, double decay = 0.0) {
   using VI = simd::MaskOf<V>;
   using Legs = simd::Legs<V, L>;
   constexpr int W = Legs::kWidth;
   double largest = previous_outputs[0];
   for (int i = 1; i < L; ++i) largest = previous_outputs[i] > largest ? previous_outputs[i] : largest;
+  if (remembered != nullptr) {
+    largest = RememberedLargest<double>(largest, *remembered, decay);
+    *remembered = largest;
+  }
   const double dominant = p.trigger_dominance * largest;
   const V floor = simd::Splat<V>(p.trigger_threshold > dominant ? p.trigger_threshold : dominant);
   const Legs previous = simd::LoadLegs<V, L>(previous_outputs.data());
-  VI gathered{};
-  for (int c = 0; c < Legs::kChunks; ++c) {
-    VI weight;
-    for (int k = 0; k < W; ++k) weight[k] = std::int64_t{1} << (c * W + k);
-    const VI up = simd::Materialised(out.chunk[c] > previous.chunk[c]);
-    const VI reached = simd::Materialised(previous.chunk[c] >= floor);
-    const VI low = simd::Materialised(out.chunk[c] < p.trigger_rearm);
-    gathered |= (up & weight) | (reached & (weight << 8)) | (low & (weight << 16));
-  }
-  std::int64_t bits;
-  if constexpr (W == 8) {
-    const VI h4 = gathered | __builtin_shufflevector(gathered, gathered, 4, 5, 6, 7, 4, 5, 6, 7);
-    const VI h2 = h4 | __builtin_shufflevector(h4, h4, 2, 3, 2, 3, 2, 3, 2, 3);
-    bits = h2[0] | h2[1];
-  } else if constexpr (W == 4) {
-    const VI h2 = gathered | __builtin_shufflevector(gathered, gathered, 2, 3, 2, 3);
-    bits = h2[0] | h2[1];
-  } else {
-    bits = gathered[0] | gathered[1];
-  }
   constexpr std::uint32_t kLanes = (1u << L) - 1u;
-  const auto all = static_cast<std::uint32_t>(bits);
-  const std::uint32_t up = all & kLanes, reached = (all >> 8) & kLanes, low = (all >> 16) & kLanes;
+  std::uint32_t up, reached, low;
+  if constexpr (W == 8) {
+    using simd::Compare;
+    up = simd::LaneBits<Compare::kGreater>(out.chunk[0], previous.chunk[0]) & kLanes;
+    reached = simd::LaneBits<Compare::kGreaterEqual>(previous.chunk[0], floor) & kLanes;
+    low = simd::LaneBits<Compare::kLess>(out.chunk[0], simd::Splat<V>(p.trigger_rearm)) & kLanes;
+  } else {
+    VI gathered{};
+    for (int c = 0; c < Legs::kChunks; ++c) {
+      VI weight;
+      for (int k = 0; k < W; ++k) weight[k] = std::int64_t{1} << (c * W + k);
+      const VI rose = simd::Materialised(out.chunk[c] > previous.chunk[c]);
+      const VI at_floor = simd::Materialised(previous.chunk[c] >= floor);
+      const VI below = simd::Materialised(out.chunk[c] < p.trigger_rearm);
+      gathered |= (rose & weight) | (at_floor & (weight << 8)) | (below & (weight << 16));
+    }
+    std::int64_t bits;
+    if constexpr (W == 4) {
+      const VI h2 = gathered | __builtin_shufflevector(gathered, gathered, 2, 3, 2, 3);
+      bits = h2[0] | h2[1];
+    } else {
+      bits = gathered[0] | gathered[1];
+    }
+    const auto all = static_cast<std::uint32_t>(bits);
+    up = all & kLanes, reached = (all >> 8) & kLanes, low = (all >> 16) & kLanes;
+  }
   // LiftOffTrigger on the bits: a trigger where the output was rising and armed, reached the
   // floor and no longer rises; disarm on it, re-arm below the re-arm level.
   const std::uint32_t triggers = rising & armed & reached & ~up;
@@ -107,14 +118,10 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
   // trigger_dominance are both on; without the leg mechanisms the rule on vectors of legs.
   std::uint8_t triggers;
   if constexpr (kLegMechanisms) {
-    std::array<double, kPaddedLegs> out;
-    simd::StoreLegs<V>(out.data(), out_lanes);
-    triggers =
-        p.trigger_dominance > 0.0 && p.dominance_memory > 0.0
-            ? StepLiftOffTriggers<L>(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising, s.armed, p.trigger_dominance,
-                                     &s.remembered_output, RememberedDecay<double>(p.dominance_memory, s.frequency.a, dt))
-            : StepLiftOffTriggers<L>(p.trigger_threshold, p.trigger_rearm, s.outputs, out, s.rising, s.armed,
-                                     p.trigger_dominance);
+    triggers = p.trigger_dominance > 0.0 && p.dominance_memory > 0.0
+                   ? StepLiftOffTriggerLanes<V, L>(p, s.outputs, out_lanes, s.rising, s.armed, &s.remembered_output,
+                                                   RememberedDecay<double>(p.dominance_memory, s.frequency.a, dt))
+                   : StepLiftOffTriggerLanes<V, L>(p, s.outputs, out_lanes, s.rising, s.armed);
     // Phase-timed fallback lift-offs for a while after a re-anchor on a near pass
     // (fallback_lift_off): legs that missed their lift-off of this cycle lift off by φ̂.
     if (p.fallback_lift_off > 0.0) {
@@ -126,7 +133,12 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
         s.armed = static_cast<std::uint8_t>(s.armed & ~fallback);
         s.fallback_left -= dt * s.frequency.a;
       }
-      for (int i = 0; i < L; ++i) s.since_lift[i] = ((triggers >> i) & 1u) != 0 ? 0.0 : s.since_lift[i] + dt;
+      // Each leg's time since its last lift-off: 0 where it lifted off, dt more elsewhere.
+      simd::Legs<V, L> since = simd::LoadLegs<V, L>(s.since_lift.data());
+      for (int c = 0; c < simd::Legs<V, L>::kChunks; ++c)
+        since.chunk[c] =
+            simd::Select<V>(simd::LaneMask<V>(triggers, c * simd::kWidthOf<V>), simd::Splat<V>(0.0), since.chunk[c] + dt);
+      simd::StoreLegs<V>(s.since_lift.data(), since);
     }
   } else {
     triggers = StepLiftOffTriggerLanes<V, L>(p, s.outputs, out_lanes, s.rising, s.armed);

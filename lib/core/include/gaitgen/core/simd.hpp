@@ -214,6 +214,47 @@ template <class V>
 GAITGEN_SIMD_INLINE V Masked(MaskOf<V> m, double c) {
   return std::bit_cast<V>(m & std::bit_cast<MaskOf<V>>(Splat<V>(c)));
 }
+/// The comparisons of LaneBits.
+enum class Compare { kLess, kLessEqual, kGreater, kGreaterEqual };
+
+/// Bit k set where lane k of `a` compares true with lane k of `b` (false where either is NaN, as
+/// the vector comparison), k < W. On 8 lanes under GCC one vcmppd into a mask register and one
+/// kmov (AVX-512; the 8-lane vectors exist only in AVX-512 code): the comparison of the vector
+/// extensions gives all-ones lanes, which then take a masked move, a weighted and and a
+/// horizontal or of shuffles to become bits. Otherwise the bits of that comparison lane by lane.
+template <Compare C, class V>
+GAITGEN_SIMD_INLINE std::uint32_t LaneBits(V a, V b) {
+#if defined(__GNUC__) && !defined(__clang__)
+  if constexpr (kWidthOf<V> == 8) {
+    // The predicates GCC gives <, <=, > and >= (ordered, signalling): LT_OS, LE_OS, GT_OS, GE_OS.
+    constexpr int kPredicate = C == Compare::kLess        ? 0x01
+                               : C == Compare::kLessEqual ? 0x02
+                               : C == Compare::kGreater   ? 0x0E
+                                                          : 0x0D;
+    std::uint8_t bits;
+    asm("vcmppd %3, %2, %1, %0" : "=Yk"(bits) : "v"(a), "v"(b), "i"(kPredicate));
+    return bits;
+  }
+#endif
+  MaskOf<V> m;
+  if constexpr (C == Compare::kLess) m = a < b;
+  else if constexpr (C == Compare::kLessEqual) m = a <= b;
+  else if constexpr (C == Compare::kGreater) m = a > b;
+  else m = a >= b;
+  std::uint32_t bits = 0;
+  for (int k = 0; k < kWidthOf<V>; ++k) bits |= m[k] != 0 ? 1u << k : 0u;
+  return bits;
+}
+
+/// The mask of lanes [0, W) whose bit `first + k` of `bits` is set.
+template <class V>
+GAITGEN_SIMD_INLINE MaskOf<V> LaneMask(std::uint32_t bits, int first) {
+  using VI = MaskOf<V>;
+  VI weight;
+  for (int k = 0; k < kWidthOf<V>; ++k) weight[k] = std::int64_t{1} << (first + k);
+  return (weight & static_cast<std::int64_t>(bits)) != 0;
+}
+
 template <class V>
 GAITGEN_SIMD_INLINE V Max0(V x) {
   return Select<V>(x > 0.0, x, Splat<V>(0.0));
