@@ -167,18 +167,33 @@ __attribute__((noinline, target("avx512f,avx512dq"))) void StepLearnerAvx512(con
 }
 #endif
 
-template <int D, bool M>
-void StepLearnerOn(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y, double dt) {
-  const bool six = p.gait.n_legs <= 6;
+/// The body of instruction set `isa` (a SimdIsa), six or eight lanes (`eight`), with or without
+/// the leg mechanisms (`m`): direct jumps (tail calls).
+template <int D>
+GAITGEN_SIMD_INLINE void StepLearnerOn(int isa, bool eight, bool m, const LearnerParams& p, LearnerState<D>& s,
+                                       const Eigen::Matrix<double, D, 1>& y, double dt) {
 #if defined(__x86_64__) && defined(__GNUC__)
-  switch (ControllerIsa()) {
-    case SimdIsa::kAvx512: return six ? StepLearnerAvx512<D, 6, M>(p, s, y, dt) : StepLearnerAvx512<D, 8, M>(p, s, y, dt);
-    case SimdIsa::kAvx2: return six ? StepLearnerAvx2<D, 6, M>(p, s, y, dt) : StepLearnerAvx2<D, 8, M>(p, s, y, dt);
-    case SimdIsa::kGeneric: break;
+  if (isa == static_cast<int>(SimdIsa::kAvx512)) {
+    if (eight) return m ? StepLearnerAvx512<D, 8, true>(p, s, y, dt) : StepLearnerAvx512<D, 8, false>(p, s, y, dt);
+    return m ? StepLearnerAvx512<D, 6, true>(p, s, y, dt) : StepLearnerAvx512<D, 6, false>(p, s, y, dt);
+  }
+  if (isa == static_cast<int>(SimdIsa::kAvx2)) {
+    if (eight) return m ? StepLearnerAvx2<D, 8, true>(p, s, y, dt) : StepLearnerAvx2<D, 8, false>(p, s, y, dt);
+    return m ? StepLearnerAvx2<D, 6, true>(p, s, y, dt) : StepLearnerAvx2<D, 6, false>(p, s, y, dt);
   }
 #endif
-  if (six) StepLearnerGeneric<D, 6, M>(p, s, y, dt);
-  else StepLearnerGeneric<D, 8, M>(p, s, y, dt);
+  if (eight) return m ? StepLearnerGeneric<D, 8, true>(p, s, y, dt) : StepLearnerGeneric<D, 8, false>(p, s, y, dt);
+  return m ? StepLearnerGeneric<D, 6, true>(p, s, y, dt) : StepLearnerGeneric<D, 6, false>(p, s, y, dt);
+}
+
+/// The first step of a process, before SetControllerIsa: ControllerIsa then checks the CPU once.
+/// A function of its own, so that StepLearner, once the path is known, is a jump without a frame
+/// (its saved registers and stack frame, there only for this call, cost about ten instructions
+/// per step).
+template <int D>
+__attribute__((noinline, cold)) void StepLearnerFirst(bool eight, bool m, const LearnerParams& p, LearnerState<D>& s,
+                                                      const Eigen::Matrix<double, D, 1>& y, double dt) {
+  StepLearnerOn<D>(static_cast<int>(ControllerIsa()), eight, m, p, s, y, dt);
 }
 
 }  // namespace
@@ -188,8 +203,14 @@ void StepLearner(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix
   // The three are ≥ 0 (their registry ranges), so their sum is positive where any is on: one
   // comparison per step instead of two (the perf gate's learn workloads, default preset, run one
   // instruction per step fewer; their results are the same bit for bit).
-  if (p.rbf.learning_rate_relative + p.dominance_memory + p.fallback_lift_off > 0.0) StepLearnerOn<D, true>(p, s, y, dt);
-  else StepLearnerOn<D, false>(p, s, y, dt);
+  const bool m = p.rbf.learning_rate_relative + p.dominance_memory + p.fallback_lift_off > 0.0;
+  // Robots of up to six legs run the six-lane body, seven or eight legs the eight-lane one.
+  const bool eight = p.gait.n_legs > 6;
+  // The path ControllerIsa names; negative until it is first known (simd.hpp).
+  const int isa = simd_detail::controller_isa.load(std::memory_order_relaxed);
+  if (isa < 0) [[unlikely]]
+    return StepLearnerFirst<D>(eight, m, p, s, y, dt);
+  StepLearnerOn<D>(isa, eight, m, p, s, y, dt);
 }
 
 template void StepLearner<2>(const LearnerParams&, LearnerState<2>&, const Eigen::Matrix<double, 2, 1>&, double);

@@ -71,7 +71,8 @@ inline SimdIsa SupportedSimdIsa(SimdIsa isa) {
 }
 
 namespace simd_detail {
-/// The path ControllerIsa reports; -1 until SetControllerIsa: the widest the CPU has.
+/// The path ControllerIsa reports (a SimdIsa); -1 until SetControllerIsa or the first
+/// ControllerIsa, which stores the widest the CPU has. StepLearner reads it directly.
 inline std::atomic<int> controller_isa{-1};
 }  // namespace simd_detail
 
@@ -85,8 +86,15 @@ inline void SetControllerIsa(SimdIsa isa) {
   simd_detail::controller_isa.store(static_cast<int>(SupportedSimdIsa(isa)), std::memory_order_relaxed);
 }
 inline SimdIsa ControllerIsa() {
-  const int isa = simd_detail::controller_isa.load(std::memory_order_relaxed);
-  return isa < 0 ? BestSimdIsa() : static_cast<SimdIsa>(isa);
+  int isa = simd_detail::controller_isa.load(std::memory_order_relaxed);
+  if (isa < 0) {
+    // The default, remembered (unless SetControllerIsa chose a path in the meantime, which stays):
+    // a step then finds the path in the variable and runs without a call into this check.
+    isa = static_cast<int>(BestSimdIsa());
+    int unset = -1;
+    if (!simd_detail::controller_isa.compare_exchange_strong(unset, isa, std::memory_order_relaxed)) isa = unset;
+  }
+  return static_cast<SimdIsa>(isa);
 }
 
 /// "generic", "avx2", "avx512".
