@@ -488,8 +488,8 @@ GAITGEN_SIMD_INLINE Vec<4> Widen(Vec<2> v) { return __builtin_shufflevector(v, V
 /// exist only in AVX-512 code), which reads and writes nothing past the six legs (a masked-off
 /// lane neither loads nor faults). Before, a load was a 32- and a 16-byte load joined by a shuffle
 /// (five instructions with the zero-extending moves GCC adds) and a store an extract, a shuffle
-/// and two stores: about 40 of the AVX-512 step's ~590 instructions, over the phases, the four
-/// rows of centres, the outputs and the targets. Same bits: moves only.
+/// and two stores, for the phases, the four rows of centres, the outputs and the targets: the
+/// masked moves took the AVX-512 learner body from 856 to 828 instructions. Same bits: moves only.
 GAITGEN_SIMD_INLINE Vec<8> LoadSixOfEight(const double* p) {
 #if defined(__GNUC__) && !defined(__clang__)
   Vec<8> out;
