@@ -71,7 +71,8 @@ inline SimdIsa SupportedSimdIsa(SimdIsa isa) {
 }
 
 namespace simd_detail {
-/// The path ControllerIsa reports; -1 until SetControllerIsa: the widest the CPU has.
+/// The path ControllerIsa reports (a SimdIsa); -1 until SetControllerIsa or the first
+/// ControllerIsa, which stores the widest the CPU has. StepLearner reads it directly.
 inline std::atomic<int> controller_isa{-1};
 }  // namespace simd_detail
 
@@ -85,8 +86,15 @@ inline void SetControllerIsa(SimdIsa isa) {
   simd_detail::controller_isa.store(static_cast<int>(SupportedSimdIsa(isa)), std::memory_order_relaxed);
 }
 inline SimdIsa ControllerIsa() {
-  const int isa = simd_detail::controller_isa.load(std::memory_order_relaxed);
-  return isa < 0 ? BestSimdIsa() : static_cast<SimdIsa>(isa);
+  int isa = simd_detail::controller_isa.load(std::memory_order_relaxed);
+  if (isa < 0) {
+    // The default, remembered (unless SetControllerIsa chose a path in the meantime, which stays):
+    // a step then finds the path in the variable and runs without a call into this check.
+    isa = static_cast<int>(BestSimdIsa());
+    int unset = -1;
+    if (!simd_detail::controller_isa.compare_exchange_strong(unset, isa, std::memory_order_relaxed)) isa = unset;
+  }
+  return static_cast<SimdIsa>(isa);
 }
 
 /// "generic", "avx2", "avx512".
@@ -214,6 +222,47 @@ template <class V>
 GAITGEN_SIMD_INLINE V Masked(MaskOf<V> m, double c) {
   return std::bit_cast<V>(m & std::bit_cast<MaskOf<V>>(Splat<V>(c)));
 }
+/// The comparisons of LaneBits.
+enum class Compare { kLess, kLessEqual, kGreater, kGreaterEqual };
+
+/// Bit k set where lane k of `a` compares true with lane k of `b` (false where either is NaN, as
+/// the vector comparison), k < W. On 8 lanes under GCC one vcmppd into a mask register and one
+/// kmov (AVX-512; the 8-lane vectors exist only in AVX-512 code): the comparison of the vector
+/// extensions gives all-ones lanes, which then take a masked move, a weighted and and a
+/// horizontal or of shuffles to become bits. Otherwise the bits of that comparison lane by lane.
+template <Compare C, class V>
+GAITGEN_SIMD_INLINE std::uint32_t LaneBits(V a, V b) {
+#if defined(__GNUC__) && !defined(__clang__)
+  if constexpr (kWidthOf<V> == 8) {
+    // The predicates GCC gives <, <=, > and >= (ordered, signalling): LT_OS, LE_OS, GT_OS, GE_OS.
+    constexpr int kPredicate = C == Compare::kLess        ? 0x01
+                               : C == Compare::kLessEqual ? 0x02
+                               : C == Compare::kGreater   ? 0x0E
+                                                          : 0x0D;
+    std::uint8_t bits;
+    asm("vcmppd %3, %2, %1, %0" : "=Yk"(bits) : "v"(a), "v"(b), "i"(kPredicate));
+    return bits;
+  }
+#endif
+  MaskOf<V> m;
+  if constexpr (C == Compare::kLess) m = a < b;
+  else if constexpr (C == Compare::kLessEqual) m = a <= b;
+  else if constexpr (C == Compare::kGreater) m = a > b;
+  else m = a >= b;
+  std::uint32_t bits = 0;
+  for (int k = 0; k < kWidthOf<V>; ++k) bits |= m[k] != 0 ? 1u << k : 0u;
+  return bits;
+}
+
+/// The mask of lanes [0, W) whose bit `first + k` of `bits` is set.
+template <class V>
+GAITGEN_SIMD_INLINE MaskOf<V> LaneMask(std::uint32_t bits, int first) {
+  using VI = MaskOf<V>;
+  VI weight;
+  for (int k = 0; k < kWidthOf<V>; ++k) weight[k] = std::int64_t{1} << (first + k);
+  return (weight & static_cast<std::int64_t>(bits)) != 0;
+}
+
 template <class V>
 GAITGEN_SIMD_INLINE V Max0(V x) {
   return Select<V>(x > 0.0, x, Splat<V>(0.0));
@@ -428,19 +477,43 @@ struct Legs {
 };
 
 /// Lanes [0, 4) and [4, 6) of an 8-lane vector, and back (padding zero): the pieces the legs are
-/// loaded and stored in, so a store and the next step's load of the same legs match in size
-/// (store forwarding) and no lane is moved one by one.
+/// loaded and stored in where no masked load exists (clang, and the narrower paths' 4 + 2).
 GAITGEN_SIMD_INLINE Vec<8> Join(Vec<4> lo, Vec<2> hi) {
   return __builtin_shufflevector(lo, __builtin_shufflevector(hi, Vec<2>{}, 0, 1, 2, 3), 0, 1, 2, 3, 4, 5, 6, 7);
 }
 GAITGEN_SIMD_INLINE Vec<4> Widen(Vec<2> v) { return __builtin_shufflevector(v, Vec<2>{}, 0, 1, 2, 3); }
+
+/// The six doubles at p in lanes [0, 6) of an 8-lane vector, lanes 6 and 7 zero, and the store of
+/// lanes [0, 6) back: under GCC one masked vmovupd each (AVX-512 F; the 8-lane vectors of the legs
+/// exist only in AVX-512 code), which reads and writes nothing past the six legs (a masked-off
+/// lane neither loads nor faults). Before, a load was a 32- and a 16-byte load joined by a shuffle
+/// (five instructions with the zero-extending moves GCC adds) and a store an extract, a shuffle
+/// and two stores, for the phases, the four rows of centres, the outputs and the targets: the
+/// masked moves took the AVX-512 learner body from 856 to 828 instructions. Same bits: moves only.
+GAITGEN_SIMD_INLINE Vec<8> LoadSixOfEight(const double* p) {
+#if defined(__GNUC__) && !defined(__clang__)
+  Vec<8> out;
+  asm("vmovupd %1, %0%{%2%}%{z%}" : "=v"(out) : "m"(*reinterpret_cast<const double(*)[6]>(p)), "Yk"(std::uint8_t{0x3F}));
+  return out;
+#else
+  return Join(Load<Vec<4>>(p), Load<Vec<2>>(p + 4));
+#endif
+}
+GAITGEN_SIMD_INLINE void StoreSixOfEight(double* p, Vec<8> v) {
+#if defined(__GNUC__) && !defined(__clang__)
+  asm("vmovupd %1, %0%{%2%}" : "=m"(*reinterpret_cast<double(*)[6]>(p)) : "v"(v), "Yk"(std::uint8_t{0x3F}));
+#else
+  Store<Vec<4>>(p, __builtin_shufflevector(v, v, 0, 1, 2, 3));
+  Store<Vec<2>>(p + 4, __builtin_shufflevector(v, v, 4, 5));
+#endif
+}
 
 /// L consecutive doubles at p (no read past them), padding lanes zero.
 template <class V, int L = kLegs>
 GAITGEN_SIMD_INLINE Legs<V, L> LoadLegs(const double* p) {
   Legs<V, L> out;
   if constexpr (L == 6 && kWidthOf<V> == 8) {
-    out.chunk[0] = Join(Load<Vec<4>>(p), Load<Vec<2>>(p + 4));
+    out.chunk[0] = LoadSixOfEight(p);
   } else if constexpr (L == 6 && kWidthOf<V> == 4) {
     out.chunk[0] = Load<Vec<4>>(p);
     out.chunk[1] = Widen(Load<Vec<2>>(p + 4));
@@ -453,8 +526,7 @@ GAITGEN_SIMD_INLINE Legs<V, L> LoadLegs(const double* p) {
 template <class V, int L>
 GAITGEN_SIMD_INLINE void StoreLegs(double* p, const Legs<V, L>& legs) {
   if constexpr (L == 6 && kWidthOf<V> == 8) {
-    Store<Vec<4>>(p, __builtin_shufflevector(legs.chunk[0], legs.chunk[0], 0, 1, 2, 3));
-    Store<Vec<2>>(p + 4, __builtin_shufflevector(legs.chunk[0], legs.chunk[0], 4, 5));
+    StoreSixOfEight(p, legs.chunk[0]);
   } else if constexpr (L == 6 && kWidthOf<V> == 4) {
     Store<Vec<4>>(p, legs.chunk[0]);
     Store<Vec<2>>(p + 4, __builtin_shufflevector(legs.chunk[1], legs.chunk[1], 0, 1));
