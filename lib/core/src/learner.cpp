@@ -201,8 +201,8 @@ __attribute__((noinline, cold)) void StepLearnerFirst(bool eight, bool m, const 
 template <int D>
 void StepLearner(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y, double dt) {
   // The three are ≥ 0 (their registry ranges), so their sum is positive where any is on: one
-  // comparison per step instead of two (the perf gate's learn workloads, default preset, run one
-  // instruction per step fewer; their results are the same bit for bit).
+  // comparison per step instead of two (the perf gate's learn workloads, then on the plain preset, ran one
+  // instruction per step fewer; their results were the same bit for bit).
   const bool m = p.rbf.learning_rate_relative + p.dominance_memory + p.fallback_lift_off > 0.0;
   // Robots of up to six legs run the six-lane body, seven or eight legs the eight-lane one.
   const bool eight = p.gait.n_legs > 6;

@@ -437,7 +437,7 @@ class ControllerBatch {
     Store<V>(&b.pivot_activation[l], p_sig);
 
     V s = Load<V>(&b.s[l]), a = Load<V>(&b.a[l]), backoff = Load<V>(&b.reanchor_backoff[l]);
-    // Read and written only with period_drift on (the default preset's step does not load it).
+    // Read and written only with period_drift on (a step with it off, as the plain preset has it, does not load it).
     V last_s_minus = frequency.period_drift > 0.0 ? Load<V>(&b.last_s_minus[l]) : simd::Splat<V>(0.0);
     VI in_pulse = batch_detail::LoadFlags<V>(&b.in_pulse[l]);
     const VI rising = FrequencyEstimatorEuler<V>(frequency, s, a, in_pulse, backoff, last_s_minus, p_sig, dt);

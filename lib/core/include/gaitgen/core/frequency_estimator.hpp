@@ -22,7 +22,7 @@ enum class ResetMode {
 /// Parameters of the frequency estimator (no update law).
 struct FrequencyEstimatorParams {
   /// κ: slope learning rate (eq. 9), 1/time (the unit of a; s is dimensionless), > 0, κ·T < 2 for
-  /// stability, < 1 for no overshoot. Paper: 0.02; default preset 0.05 (docs/choices.md).
+  /// stability, < 1 for no overshoot. Paper: 0.02; plain and robust 0.05 (docs/choices.md).
   double kappa = 0.02;
   /// ξ: reset rate of s (eq. 8), 1/time, > 0. Not given by the paper ("large enough"). 100 with
   /// dt = 0.01 makes ξ·dt = 1, so one Euler step resets s exactly to 1; ξ·dt > 1 overshoots past 1

@@ -14,7 +14,7 @@ namespace gaitgen {
 struct PivotNeuronParams {
   /// σ1: contraction gain of ε (eq. 7), state units/time (γ is ε's rate), > 0. Paper: 80.
   double sigma1 = 80.0;
-  /// σ2: expansion gain of ε (eq. 7), 1/(state · time) (γ = σ2 ε²), > 0. Paper: 2; default preset
+  /// σ2: expansion gain of ε (eq. 7), 1/(state · time) (γ = σ2 ε²), > 0. Paper: 2; plain and robust
   /// 0.2 (docs/choices.md, "σ2 = 0.2 instead of 2").
   double sigma2 = 0.2;
   /// Lower bound on ε, state units, > 0. Not in the paper: ε contracts while y passes within ε/2
