@@ -163,6 +163,27 @@ const io::Json& RealVariants() {
   return j;
 }
 
+// A variant brings its own configuration: its scenario record has no preset (null), where a
+// scenario without variants names the preset it ran.
+TEST(ResultsSchema, AVariantsScenarioHasNoPresetAndAPlainScenarioNamesItsOwn) {
+  const io::Json& j = RealVariants();
+  ASSERT_EQ(j["suite"]["scenarios"].size(), 2u);
+  for (const io::Json& s : j["suite"]["scenarios"]) {
+    EXPECT_TRUE(s["preset"].is_null()) << s["name"];
+    EXPECT_FALSE(s["variant"].is_null()) << s["name"];
+  }
+  RunnerOptions o;
+  o.out = FreshDir("schema-preset");
+  const io::Json k = RunSuite(
+      ParseSuite("suite: s\nscenarios:\n  - {name: a, cpg: vdp, duration: 20, seeds: [1], traced_seeds: 0}\n  - {name: b, "
+                 "cpg: vdp, preset: plain, duration: 20, seeds: [1], traced_seeds: 0}\n",
+                 "s.yaml"),
+      o);
+  EXPECT_EQ(k["suite"]["scenarios"][0]["preset"], "robust");
+  EXPECT_EQ(k["suite"]["scenarios"][1]["preset"], "plain");
+  EXPECT_EQ(ErrorOf(k), "");
+}
+
 class ValidateTamperedVariants : public ::testing::TestWithParam<Tamper> {};
 
 TEST_P(ValidateTamperedVariants, NamesTheFileAndTheField) {

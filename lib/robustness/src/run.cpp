@@ -995,7 +995,9 @@ io::Json ToJson(const Scenario& s) {
                 {"line", s.line},
                 {"cpg", std::string(CpgName(s.cpg))},
                 {"gait", std::string(GaitName(s.gait))},
-                {"preset", std::string(PresetName(s.preset))},
+                // A variant brings its own configuration (`variant`), so its scenario has no preset: null,
+                // not the default preset's name that it did not run.
+                {"preset", variant.is_null() ? io::Json(std::string(PresetName(s.preset))) : io::Json(nullptr)},
                 {"mode", s.world ? "world" : "controller"},
                 {"adapt", s.adapt},
                 {"time_unit", s.world ? "s" : "CPG time units"},
