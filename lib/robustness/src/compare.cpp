@@ -286,11 +286,8 @@ Comparison CompareResults(const io::Json& old_results, const std::string& old_so
   // Which part each side ran (--only): the same scenarios are the same suite, whichever patterns
   // chose them (as for merge), but a message about scenarios on one side only says so.
   const auto part = [](const io::Json& results) {
-    const io::Json& suite = results["suite"];
-    if (!suite.contains("only")) return std::string("the whole suite");
-    std::string list;
-    for (const io::Json& p : suite["only"]) list += fmt::format("{}--only {}", list.empty() ? "" : " ", p.dump());
-    return list;
+    const std::string flags = fields::OnlyFlags(results["suite"]);
+    return flags.empty() ? std::string("the whole suite") : flags;
   };
   const std::string po = part(old_results), pn = part(new_results);
   if (new_results["suite"].contains("only")) c.part = pn;

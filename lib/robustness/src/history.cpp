@@ -13,6 +13,7 @@
 #include "gaitgen/io/files.hpp"
 #include "gaitgen/robustness/results_schema.hpp"
 #include "gaitgen/robustness/statistics.hpp"
+#include "results_fields.hpp"
 
 namespace gaitgen::robustness {
 
@@ -114,10 +115,9 @@ NightTrend SummarizeNight(const io::Json& results, const std::string& label) {
   if (suite.contains("only")) {
     const io::Json& only = suite["only"];
     if (!only.is_array() || only.empty()) Bad(label, "suite.only", "a non-empty array of patterns");
-    for (std::size_t i = 0; i < only.size(); ++i) {
+    for (std::size_t i = 0; i < only.size(); ++i)
       if (!only[i].is_string()) Bad(label, fmt::format("suite.only[{}]", i), "a pattern (a string)");
-      night.part += fmt::format("{}--only {}", night.part.empty() ? "" : " ", only[i].dump());
-    }
+    night.part = fields::OnlyFlags(suite);
   }
   const io::Json& scenarios = Field(suite, "scenarios", label, "suite.");
   if (!scenarios.is_array()) Bad(label, "suite.scenarios", "an array");

@@ -23,6 +23,16 @@ inline std::string FirstDifferentField(const io::Json& a, const io::Json& b) {
   return "?";
 }
 
+/// The part of the suite a results document holds, as the command line chose it: its `suite.only`
+/// patterns as `--only "P1" --only "P2"`; "" for a whole suite. The caller has checked that
+/// `suite.only`, where present, is a list of strings (results_schema.cpp, or its own reader).
+inline std::string OnlyFlags(const io::Json& suite) {
+  std::string flags;
+  if (suite.contains("only"))
+    for (const io::Json& p : suite["only"]) flags += fmt::format("{}--only {}", flags.empty() ? "" : " ", p.dump());
+  return flags;
+}
+
 class Reader {
  public:
   explicit Reader(std::string source) : source_(std::move(source)) {}
