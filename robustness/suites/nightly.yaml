@@ -378,8 +378,15 @@ scenarios:
     duration: 900
     events:
       - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7", expect: fail,
-         reason: "a property of the CPG, not the controller: oscillator 0 at tau x 0.7 leaves the ring's locking range at coupling 0.1 (locks at x 0.77, not at x 0.76), its period then varies 1.46-2.19 from cycle to cycle (median change 13.8%) against 2.30-2.34 of the others, so the frequency check fails wherever the pulse is far from the check point (robust: 7, 3 and 3 of 20 re-converge on tripod, transition, wave); back after tau x 1/0.7 in every run"}
+         reason: "a property of the CPG, not the controller (a detuning: tau1/tau2 on the network are oscillator 0's; the ring's tempo is tau_scale, row coupled-matsuoka-tripod-tempo): oscillator 0 at tau x 0.7 leaves the ring's locking range at coupling 0.1 (locks at x 0.77, not at x 0.76), its period then varies 1.46-2.19 from cycle to cycle (median change 13.8%) against 2.30-2.34 of the others, so the frequency check fails wherever the pulse is far from the check point (robust: 7, 3 and 3 of 20 re-converge on tripod, transition, wave); back after tau x 1/0.7 in every run"}
       - {at: 600, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
+  - name: coupled-matsuoka-tripod-tempo
+    cpg: coupled-matsuoka
+    gait: tripod
+    duration: 900
+    events:
+      - {at: 300, scale: {tau_scale: 0.7}, label: "ring tau x 0.7"}
+      - {at: 600, scale: {tau_scale: 1.4285714285714286}, label: "ring tau x 1/0.7"}
   - name: coupled-matsuoka-tripod-beta
     traced_seeds: 1
     cpg: coupled-matsuoka
@@ -456,8 +463,15 @@ scenarios:
     duration: 900
     events:
       - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7", expect: fail,
-         reason: "a property of the CPG, not the controller: oscillator 0 at tau x 0.7 leaves the ring's locking range at coupling 0.1 (locks at x 0.77, not at x 0.76), its period then varies 1.46-2.19 from cycle to cycle (median change 13.8%) against 2.30-2.34 of the others, so the frequency check fails wherever the pulse is far from the check point (robust: 7, 3 and 3 of 20 re-converge on tripod, transition, wave); back after tau x 1/0.7 in every run"}
+         reason: "a property of the CPG, not the controller (a detuning: tau1/tau2 on the network are oscillator 0's; the ring's tempo is tau_scale, row coupled-matsuoka-transition-tempo): oscillator 0 at tau x 0.7 leaves the ring's locking range at coupling 0.1 (locks at x 0.77, not at x 0.76), its period then varies 1.46-2.19 from cycle to cycle (median change 13.8%) against 2.30-2.34 of the others, so the frequency check fails wherever the pulse is far from the check point (robust: 7, 3 and 3 of 20 re-converge on tripod, transition, wave); back after tau x 1/0.7 in every run"}
       - {at: 600, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
+  - name: coupled-matsuoka-transition-tempo
+    cpg: coupled-matsuoka
+    gait: transition
+    duration: 900
+    events:
+      - {at: 300, scale: {tau_scale: 0.7}, label: "ring tau x 0.7"}
+      - {at: 600, scale: {tau_scale: 1.4285714285714286}, label: "ring tau x 1/0.7"}
   - name: coupled-matsuoka-transition-beta
     cpg: coupled-matsuoka
     gait: transition
@@ -528,8 +542,15 @@ scenarios:
     duration: 900
     events:
       - {at: 300, scale: {tau1: 0.7, tau2: 0.7}, label: "tau x 0.7", expect: fail,
-         reason: "a property of the CPG, not the controller: oscillator 0 at tau x 0.7 leaves the ring's locking range at coupling 0.1 (locks at x 0.77, not at x 0.76), its period then varies 1.46-2.19 from cycle to cycle (median change 13.8%) against 2.30-2.34 of the others, so the frequency check fails wherever the pulse is far from the check point (robust: 7, 3 and 3 of 20 re-converge on tripod, transition, wave); back after tau x 1/0.7 in every run"}
+         reason: "a property of the CPG, not the controller (a detuning: tau1/tau2 on the network are oscillator 0's; the ring's tempo is tau_scale, row coupled-matsuoka-wave-tempo): oscillator 0 at tau x 0.7 leaves the ring's locking range at coupling 0.1 (locks at x 0.77, not at x 0.76), its period then varies 1.46-2.19 from cycle to cycle (median change 13.8%) against 2.30-2.34 of the others, so the frequency check fails wherever the pulse is far from the check point (robust: 7, 3 and 3 of 20 re-converge on tripod, transition, wave); back after tau x 1/0.7 in every run"}
       - {at: 600, scale: {tau1: 1.4285714285714286, tau2: 1.4285714285714286}, label: "tau x 1/0.7"}
+  - name: coupled-matsuoka-wave-tempo
+    cpg: coupled-matsuoka
+    gait: wave
+    duration: 900
+    events:
+      - {at: 300, scale: {tau_scale: 0.7}, label: "ring tau x 0.7"}
+      - {at: 600, scale: {tau_scale: 1.4285714285714286}, label: "ring tau x 1/0.7"}
   - name: coupled-matsuoka-wave-beta
     cpg: coupled-matsuoka
     gait: wave
@@ -2169,6 +2190,75 @@ scenarios:
     preset: plain
     seeds: {first: 1, count: 50}
     thresholds: {min_converged_fraction: 1.0, max_reconvergence_periods: 15, min_reconverged_fraction: 0.99}
+  - name: goal-coupled-tripod-tempo-plain
+    dt: 0.01
+    tolerances: {frequency: 0.01, order: 0.15, timing: 0.3, hold_periods: 5}
+    traced_seeds: 0
+    description: The coupled network's tempo (tau_scale, every oscillator's tau1 and tau2) x 0.7 (faster rhythm),
+      then back by 1/0.7.
+    cpg: coupled-matsuoka
+    gait: tripod
+    duration: 900
+    events:
+    - at: 300
+      scale: {tau_scale: 0.7}
+      label: ring tau x 0.7
+      expect: fail
+      reason: 'the plain preset: none of 50 re-converges within 15 periods (median 38.8); required: 99%'
+    - at: 600
+      scale: {tau_scale: 1.4285714285714286}
+      label: ring tau x 1/0.7
+      expect: fail
+      reason: 'the plain preset: none of 50 re-converges within 15 periods (median 30.4); required: 99%'
+    preset: plain
+    seeds: {first: 1, count: 50}
+    thresholds: {min_converged_fraction: 1.0, max_reconvergence_periods: 15, min_reconverged_fraction: 0.99}
+  - name: goal-coupled-transition-tempo-plain
+    dt: 0.01
+    tolerances: {frequency: 0.01, order: 0.15, timing: 0.3, hold_periods: 5}
+    traced_seeds: 0
+    description: The coupled network's tempo (tau_scale, every oscillator's tau1 and tau2) x 0.7 (faster rhythm),
+      then back by 1/0.7.
+    cpg: coupled-matsuoka
+    gait: transition
+    duration: 900
+    events:
+    - at: 300
+      scale: {tau_scale: 0.7}
+      label: ring tau x 0.7
+      expect: fail
+      reason: 'the plain preset: none of 50 re-converges within 15 periods (median 38.8); required: 99%'
+    - at: 600
+      scale: {tau_scale: 1.4285714285714286}
+      label: ring tau x 1/0.7
+      expect: fail
+      reason: 'the plain preset: none of 50 re-converges within 15 periods (median 30.4); required: 99%'
+    preset: plain
+    seeds: {first: 1, count: 50}
+    thresholds: {min_converged_fraction: 1.0, max_reconvergence_periods: 15, min_reconverged_fraction: 0.99}
+  - name: goal-coupled-wave-tempo-plain
+    dt: 0.01
+    tolerances: {frequency: 0.01, order: 0.15, timing: 0.3, hold_periods: 5}
+    traced_seeds: 0
+    description: The coupled network's tempo (tau_scale, every oscillator's tau1 and tau2) x 0.7 (faster rhythm),
+      then back by 1/0.7.
+    cpg: coupled-matsuoka
+    gait: wave
+    duration: 900
+    events:
+    - at: 300
+      scale: {tau_scale: 0.7}
+      label: ring tau x 0.7
+      expect: fail
+      reason: 'the plain preset: none of 50 re-converges within 15 periods (median 38.8); required: 99%'
+    - at: 600
+      scale: {tau_scale: 1.4285714285714286}
+      label: ring tau x 1/0.7
+      expect: fail
+      reason: 'the plain preset: none of 50 re-converges within 15 periods (median 30.4); required: 99%'
+    preset: plain
+    seeds: {first: 1, count: 50}
+    thresholds: {min_converged_fraction: 1.0, max_reconvergence_periods: 15, min_reconverged_fraction: 0.99}
   - name: goal-vdp-zeta-3-to-1-and-back-robust
     dt: 0.01
     tolerances: {frequency: 0.01, order: 0.15, timing: 0.3, hold_periods: 5}
@@ -2473,6 +2563,63 @@ scenarios:
     - at: 600
       set: {beta2: 2.5}
       label: beta2 2.0 -> 2.5
+    preset: robust
+    seeds: {first: 1, count: 50}
+    thresholds: {min_converged_fraction: 1.0, max_reconvergence_periods: 15, min_reconverged_fraction: 0.99}
+  - name: goal-coupled-tripod-tempo-robust
+    dt: 0.01
+    tolerances: {frequency: 0.01, order: 0.15, timing: 0.3, hold_periods: 5}
+    traced_seeds: 0
+    description: The coupled network's tempo (tau_scale, every oscillator's tau1 and tau2) x 0.7 (faster rhythm),
+      then back by 1/0.7.
+    cpg: coupled-matsuoka
+    gait: tripod
+    duration: 900
+    events:
+    - at: 300
+      scale: {tau_scale: 0.7}
+      label: ring tau x 0.7
+    - at: 600
+      scale: {tau_scale: 1.4285714285714286}
+      label: ring tau x 1/0.7
+    preset: robust
+    seeds: {first: 1, count: 50}
+    thresholds: {min_converged_fraction: 1.0, max_reconvergence_periods: 15, min_reconverged_fraction: 0.99}
+  - name: goal-coupled-transition-tempo-robust
+    dt: 0.01
+    tolerances: {frequency: 0.01, order: 0.15, timing: 0.3, hold_periods: 5}
+    traced_seeds: 0
+    description: The coupled network's tempo (tau_scale, every oscillator's tau1 and tau2) x 0.7 (faster rhythm),
+      then back by 1/0.7.
+    cpg: coupled-matsuoka
+    gait: transition
+    duration: 900
+    events:
+    - at: 300
+      scale: {tau_scale: 0.7}
+      label: ring tau x 0.7
+    - at: 600
+      scale: {tau_scale: 1.4285714285714286}
+      label: ring tau x 1/0.7
+    preset: robust
+    seeds: {first: 1, count: 50}
+    thresholds: {min_converged_fraction: 1.0, max_reconvergence_periods: 15, min_reconverged_fraction: 0.99}
+  - name: goal-coupled-wave-tempo-robust
+    dt: 0.01
+    tolerances: {frequency: 0.01, order: 0.15, timing: 0.3, hold_periods: 5}
+    traced_seeds: 0
+    description: The coupled network's tempo (tau_scale, every oscillator's tau1 and tau2) x 0.7 (faster rhythm),
+      then back by 1/0.7.
+    cpg: coupled-matsuoka
+    gait: wave
+    duration: 900
+    events:
+    - at: 300
+      scale: {tau_scale: 0.7}
+      label: ring tau x 0.7
+    - at: 600
+      scale: {tau_scale: 1.4285714285714286}
+      label: ring tau x 1/0.7
     preset: robust
     seeds: {first: 1, count: 50}
     thresholds: {min_converged_fraction: 1.0, max_reconvergence_periods: 15, min_reconverged_fraction: 0.99}

@@ -142,6 +142,56 @@ TEST(CoupledMatsuoka, WeakerCouplingDoesNotLock) {
   EXPECT_GT(spread, 0.01);
 }
 
+/// Oscillator 0's periods over `steps` after `settle` steps of the ring `p` (every crossing after
+/// the third).
+std::vector<double> RingPeriods(const CoupledMatsuokaParams& p, int settle, int steps) {
+  CoupledMatsuoka::State s;
+  for (int k = 0; k < settle; ++k) CoupledMatsuoka::Step(p, s, kDt);
+  PeriodMeter meter;
+  std::vector<double> periods;
+  for (int k = 0; k < steps; ++k) {
+    CoupledMatsuoka::Step(p, s, kDt);
+    if (meter.Update(s.y[0][0], k * kDt) && meter.crossings > 3) periods.push_back(meter.period);
+  }
+  return periods;
+}
+
+/// The largest relative change of the period from one cycle to the next.
+double LargestPeriodChange(const std::vector<double>& periods) {
+  double change = 0.0;
+  for (std::size_t k = 1; k < periods.size(); ++k) change = std::max(change, std::abs(periods[k] / periods[k - 1] - 1.0));
+  return change;
+}
+
+TEST(CoupledMatsuoka, TheTempoScalesTheLockedRhythmWhereScalingOscillatorZerosTauDetunesIt) {
+  // tau_scale at 1 is the ring's own rates bit for bit (1 · τ = τ).
+  const CoupledMatsuokaParams own;
+  CoupledMatsuokaParams one = own;
+  one.tau_scale = 1.0;
+  EXPECT_EQ(RingRatesOf(one).rate1, RingRatesOf(own).rate1);
+  EXPECT_EQ(RingRatesOf(one).rate2, RingRatesOf(own).rate2);
+  const std::vector<double> base = RingPeriods(own, 20000, 6000);
+  ASSERT_GE(base.size(), 5u);
+  // The ring's tempo × 0.7: the same locked rhythm, 0.7 times as long (to the Euler step's error).
+  CoupledMatsuokaParams tempo = own;
+  tempo.tau_scale = 0.7;
+  const std::vector<double> fast = RingPeriods(tempo, 20000, 6000);
+  ASSERT_GE(fast.size(), 5u);
+  EXPECT_NEAR(fast.back() / base.back(), 0.7, 0.01);
+  EXPECT_LT(LargestPeriodChange(fast), kPeriodStability);
+  // Oscillator 0's τ alone × 0.7 (a suite's `scale: {tau1: 0.7, tau2: 0.7}` on the network) takes it
+  // out of the ring's locking range: its period changes by more than 10% from cycle to cycle.
+  CoupledMatsuokaParams detuned = own;
+  detuned.oscillators[0].tau1 *= 0.7;
+  detuned.oscillators[0].tau2 *= 0.7;
+  EXPECT_GT(LargestPeriodChange(RingPeriods(detuned, 20000, 6000)), 0.10);
+  // At × 0.8 it still locks.
+  CoupledMatsuokaParams near = own;
+  near.oscillators[0].tau1 *= 0.8;
+  near.oscillators[0].tau2 *= 0.8;
+  EXPECT_LT(LargestPeriodChange(RingPeriods(near, 20000, 6000)), kPeriodStability);
+}
+
 TEST(Cpg, NamesRoundTripAndUnknownNamesAreRejected) {
   for (CpgKind k : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) EXPECT_EQ(ParseCpg(CpgName(k)), k);
   EXPECT_FALSE(ParseCpg("hopf").has_value());

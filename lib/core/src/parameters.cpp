@@ -33,7 +33,7 @@ constexpr std::optional<double> kNotInPaper = std::nullopt;
 // messages, of the JSON's `config` and of the README's table: the CPGs', then the learner's in
 // the JSON's order.
 // clang-format off
-constexpr std::array<Parameter, 29> kParameters = {{
+constexpr std::array<Parameter, 30> kParameters = {{
     {{"tau1", 0.0, true, kInf, true, "time units"}, "τ1", "Matsuoka adaptation time constant (eqs. 11–12)",
      "MatsuokaParams::tau1", Oscillator(&MatsuokaParams::tau1), 0.5, "§5, eqs. 11–14", 0.5, std::nullopt},
     {{"tau2", 0.0, true, kInf, true, "time units"}, "τ2", "Matsuoka membrane time constant (eqs. 13–14)",
@@ -47,6 +47,9 @@ constexpr std::array<Parameter, 29> kParameters = {{
     {{"coupling", 0.0, false, kInf, true, ""}, "c", "coupling weight between neighbours of the five-oscillator ring (scenario 2)",
      "CoupledMatsuokaParams::coupling", Network(&CoupledMatsuokaParams::coupling), kNotInPaper,
      "not given (no topology or weights)", 0.1, std::nullopt},
+    {{"tau_scale", 0.0, true, kInf, true, ""}, "", "the ring's tempo: every oscillator's τ1 and τ2 times this (tau1/tau2 on the network are oscillator 0's alone)",
+     "CoupledMatsuokaParams::tau_scale", Network(&CoupledMatsuokaParams::tau_scale), kNotInPaper,
+     "not given (no topology)", 1.0, std::nullopt},
     {{"zeta", 0.0, true, kInf, true, ""}, "ζ", "Van der Pol damping (eq. 17)",
      "VanDerPolParams::zeta", Vdp(&VanDerPolParams::zeta), 3.0, "§5.1: 3, then 1", 3.0, std::nullopt},
     {{"ordering_gain", 0.0, false, kInf, true, "1/time"}, "", "overall gain on eq. 3 (1 = as printed)",

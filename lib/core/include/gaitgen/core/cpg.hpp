@@ -148,6 +148,15 @@ struct CoupledMatsuokaParams {
   /// about 10% slower than the unperturbed oscillator. 0 decouples the network and
   /// oscillator 0 is then exactly the plain Matsuoka oscillator.
   double coupling = 0.1;
+  /// The ring's tempo: every oscillator's τ1 and τ2 are multiplied by this, dimensionless, > 0.
+  /// Default 1 (each oscillator's own time constants). Scaling every time constant of the ring by
+  /// k scales time in its equations (the coupling is instantaneous), so the locked rhythm keeps its
+  /// waveform and its period becomes k times as long (to the Euler step's error): the network's
+  /// "τ × k", the event that changes the gait's speed. A suite's `scale: {tau1: k}` on the network
+  /// scales oscillator 0's τ1 alone (ParameterField::oscillator), which detunes the ring instead:
+  /// beyond the ring's locking range (below × 0.77 of τ at c = 0.1) oscillator 0 no longer locks
+  /// and the rhythm is not periodic (tests/core/cpg_test.cpp).
+  double tau_scale = 1.0;
   CoupledMatsuokaParams();
 };
 
@@ -156,11 +165,11 @@ struct CoupledMatsuokaParams {
 struct RingRates {
   std::array<double, kNetworkOscillators> rate1, rate2;
 };
-/// RingRates of `p`.
+/// RingRates of `p`, with its tempo (tau_scale; at 1 the rates are 1/τ of each oscillator, bit for bit).
 inline RingRates RingRatesOf(const CoupledMatsuokaParams& p) {
   RingRates r;
-  for (int k = 0; k < kNetworkOscillators; ++k) r.rate1[k] = 1.0 / p.oscillators[k].tau1;
-  for (int k = 0; k < kNetworkOscillators; ++k) r.rate2[k] = 1.0 / p.oscillators[k].tau2;
+  for (int k = 0; k < kNetworkOscillators; ++k) r.rate1[k] = 1.0 / (p.tau_scale * p.oscillators[k].tau1);
+  for (int k = 0; k < kNetworkOscillators; ++k) r.rate2[k] = 1.0 / (p.tau_scale * p.oscillators[k].tau2);
   return r;
 }
 
