@@ -21,12 +21,13 @@ option(GAITGEN_INSTALL "Generate install rules (cmake --install)" ON)
 
 # Warnings for every target of this project, never for its dependencies or for the programs that
 # use gaitgen: linked PRIVATE and only in the build tree ($<BUILD_INTERFACE:gaitgen_warnings>).
-# -Wno-psabi: the tests and benchmarks call simd.hpp's wide-vector helpers directly (inside
-# ISA-specific functions, never across a call boundary), where GCC's ABI note does not apply.
+# -Wno-psabi: the library, tests and benchmarks call simd.hpp's wide-vector helpers (always
+# inlined, inside ISA-specific functions, never across a call boundary), where the ABI note of GCC
+# and of Clang (the fuzz build printed it about 1800 times) does not apply.
 add_library(gaitgen_warnings INTERFACE)
 target_compile_options(gaitgen_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>)
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-psabi>)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)

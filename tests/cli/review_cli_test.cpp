@@ -22,7 +22,8 @@ namespace fs = std::filesystem;
 
 fs::path Fresh(const std::string& name) { return FreshTestDir("review", name); }
 
-std::string Read(const fs::path& p) { return ReadText(p); }
+// Used by the walk tests only, which a world-less build leaves out.
+[[maybe_unused]] std::string Read(const fs::path& p) { return ReadText(p); }
 
 bool Mentions(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 

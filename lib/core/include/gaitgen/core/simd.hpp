@@ -309,7 +309,7 @@ inline constexpr double kExpOfMinus708 = 0x1.7c8ab2288c9abp-1022;
 /// otherwise 2^k built from k's bits in t (t = k + 1.5·2^52, whose low bits hold k) and one
 /// multiply. Same bits either way.
 template <class V>
-GAITGEN_SIMD_INLINE V ScaleByPowerOfTwo(V p, V k, V t) {
+GAITGEN_SIMD_INLINE V ScaleByPowerOfTwo(V p, [[maybe_unused]] V k, V t) {
   using VI = MaskOf<V>;
 #if defined(__GNUC__) && !defined(__clang__)
   if constexpr (kWidthOf<V> == 8) {
