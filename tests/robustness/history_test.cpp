@@ -124,6 +124,64 @@ TEST(History, APartOfTheSuiteMarksTheScenariosItDidNotRun) {
   }
 }
 
+/// A night of scenarios `names` with the controllers `presets` (a preset, or {"variant", NAME}),
+/// two runs each, both converged; no events.
+io::Json NightOf(const std::string& commit, const std::vector<std::pair<std::string, io::Json>>& scenarios) {
+  io::Json results{{"format", "gaitgen-robustness/1"}, {"version", "0.1.0"}, {"commit", commit}};
+  io::Json list = io::Json::array(), runs = io::Json::array();
+  for (const auto& [name, controller] : scenarios) {
+    io::Json s{{"name", name}, {"events", io::Json::array()}};
+    if (controller.is_object()) s["preset"] = nullptr, s["variant"] = controller;
+    else s["preset"] = controller;
+    list.push_back(s);
+    for (int seed = 1; seed <= 2; ++seed)
+      runs.push_back(
+          {{"scenario", name}, {"seed", seed}, {"status", "ok"}, {"converged_initially", true}, {"events", io::Json::array()}});
+  }
+  results["suite"] = {{"name", "nightly"}, {"scenarios", list}};
+  results["runs"] = runs;
+  return results;
+}
+
+/// Before 2026-12-24 the plain preset was called "default", and a scenario without a preset ran it;
+/// since, such a scenario runs robust. A night of then and one of now: the renamed rows (a variant
+/// "default", a goal row "-default") continue as the "plain" rows, and the scenario whose controller
+/// changed says so instead of joining two controllers' figures silently.
+TEST(History, TheRetiredNameDefaultReadsAsPlainAndAChangedControllerIsMarked) {
+  const io::Json then = NightOf("aaaa111", {{"tau", "default"},
+                                            {"side-tau.default", {{"name", "default"}}},
+                                            {"side-tau.paper", {{"name", "paper"}}},
+                                            {"goal-tau-default", "default"}});
+  const io::Json now = NightOf("bbbb222", {{"tau", "robust"},
+                                           {"side-tau.plain", {{"name", "plain"}}},
+                                           {"side-tau.paper", {{"name", "paper"}}},
+                                           {"goal-tau-plain", "plain"}});
+  const NightTrend old = SummarizeNight(then, "n1");
+  ASSERT_EQ(old.scenarios.size(), 4u);
+  EXPECT_EQ(old.scenarios[0].name, "tau");
+  EXPECT_EQ(old.scenarios[0].controller, "plain");
+  EXPECT_EQ(old.scenarios[1].name, "side-tau.plain");
+  EXPECT_EQ(old.scenarios[1].controller, "plain");
+  EXPECT_EQ(old.scenarios[2].name, "side-tau.paper");
+  EXPECT_EQ(old.scenarios[2].controller, "paper");
+  EXPECT_EQ(old.scenarios[3].name, "goal-tau-plain");
+  EXPECT_EQ(old.scenarios[1].runs, 2);  // the runs, which name the old scenario, still count
+  const std::string html = HistoryHtml({old, SummarizeNight(now, "n2")});
+  EXPECT_EQ(html.find("default</h2>"), std::string::npos) << html;  // one row per scenario, not two
+  EXPECT_NE(html.find("<h2>side-tau.plain</h2>"), std::string::npos);
+  EXPECT_NE(html.find("<h2>goal-tau-plain</h2>"), std::string::npos);
+  // Only "tau" changed controller, and only its second night is marked.
+  const auto tau = html.find("<h2>tau</h2>");
+  ASSERT_NE(tau, std::string::npos);
+  const std::string changed = "<td class=\"changed\">robust (was plain)</td>";
+  const auto mark = html.find(changed);
+  EXPECT_GT(mark, tau);
+  EXPECT_EQ(html.find("class=\"changed\"", mark + changed.size()), std::string::npos) << html;
+  // A document without presets (older still, or hand-made) names no controller and marks nothing.
+  const std::string none = HistoryHtml({SummarizeNight(Night("c", 2, 2, {1.0}), "a"), SummarizeNight(Night("d", 2, 2, {1.0}), "b")});
+  EXPECT_EQ(none.find("class=\"changed\""), std::string::npos);
+}
+
 TEST(History, AFolderWithoutResultsIsAUsageError) {
   const fs::path d = FreshDir("history-bad");
   fs::create_directories(d / "empty");

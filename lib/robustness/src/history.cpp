@@ -44,6 +44,33 @@ bool Flag(const io::Json& j, const char* key, const std::string& label, const st
   return v.get<bool>();
 }
 
+// The controller's name before 2026-12-24 for what is now called "plain" (PresetRenameHint); a
+// results document of that time names it as a preset, a variant and in scenario names.
+constexpr std::string_view kRetiredName = "default";
+constexpr std::string_view kItsName = "plain";
+
+// The controller a scenario's runs used (ScenarioTrend::controller) and its name as this version
+// names it: a variant "default" is "plain", scenario "G.default" is "G.plain"; a row of preset
+// "default" named "...-default" (the goal rows) is "...-plain".
+void ReadController(const io::Json& scenario, ScenarioTrend& s, const std::string& label, const std::string& where) {
+  std::string controller;
+  bool variant = false;
+  if (scenario.contains("variant") && !scenario["variant"].is_null()) {
+    controller = Text(Field(scenario, "variant", label, where), "name", label, where + "variant.");
+    variant = true;
+  } else if (scenario.contains("preset") && !scenario["preset"].is_null()) {
+    controller = Text(scenario, "preset", label, where);
+  }
+  if (controller != kRetiredName) {
+    s.controller = controller;
+    return;
+  }
+  s.controller = kItsName;
+  const std::string old_suffix = std::string(variant ? "." : "-") + std::string(kRetiredName);
+  if (s.name.size() > old_suffix.size() && s.name.ends_with(old_suffix))
+    s.name = s.name.substr(0, s.name.size() - kRetiredName.size()) + std::string(kItsName);
+}
+
 std::string Escape(std::string_view s) {
   std::string out;
   for (char c : s) {
@@ -123,15 +150,18 @@ NightTrend SummarizeNight(const io::Json& results, const std::string& label) {
   if (!scenarios.is_array()) Bad(label, "suite.scenarios", "an array");
   std::map<std::string, std::size_t> index;
   std::vector<std::vector<std::vector<double>>> periods;  // scenario, event, runs
+  std::vector<std::string> names;                         // as the document names them (its runs do too)
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     const std::string where = fmt::format("suite.scenarios[{}].", i);
     ScenarioTrend s;
     s.name = Text(scenarios[i], "name", label, where);
+    names.push_back(s.name);
+    ReadController(scenarios[i], s, label, where);
     const io::Json& events = Field(scenarios[i], "events", label, where);
     if (!events.is_array()) Bad(label, where + "events", "an array");
     for (std::size_t k = 0; k < events.size(); ++k)
       s.events.push_back(EventTrend{Text(events[k], "label", label, fmt::format("{}events[{}].", where, k))});
-    index[s.name] = night.scenarios.size();
+    index[names.back()] = night.scenarios.size();
     periods.emplace_back(s.events.size());
     night.scenarios.push_back(std::move(s));
   }
@@ -205,6 +235,8 @@ std::string HistoryHtml(const std::vector<NightTrend>& nights) {
   for (const std::string& name : names) {
     std::vector<Series> series{{"converged", {}}};
     std::string converged = "<tr><th>converged</th>";
+    std::string controller = "<tr><th>controller</th>";
+    std::string last_controller;  // of the last night that ran the scenario
     std::vector<std::string> fraction_rows, median_rows;
     for (const std::string& label : events[name]) {
       series.push_back({label, {}});
@@ -218,6 +250,14 @@ std::string HistoryHtml(const std::vector<NightTrend>& nights) {
       // (a scenario added or renamed since) leaves the cells empty.
       const std::string absent = n.part.empty() ? std::string() : std::string("<span class=\"absent\">not in this part</span>");
       converged += "<td>" + (has ? Fraction(s->converged, s->runs) : absent) + "</td>";
+      if (!has) {
+        controller += "<td>" + absent + "</td>";
+      } else if (!last_controller.empty() && s->controller != last_controller) {
+        controller += fmt::format("<td class=\"changed\">{} (was {})</td>", Escape(s->controller), Escape(last_controller));
+      } else {
+        controller += "<td>" + Escape(s->controller) + "</td>";
+      }
+      if (has) last_controller = s->controller;
       series[0].values.push_back(has && s->runs > 0 ? static_cast<double>(s->converged) / s->runs : std::nan(""));
       for (std::size_t k = 0; k < events[name].size(); ++k) {
         const EventTrend* e = nullptr;
@@ -229,7 +269,7 @@ std::string HistoryHtml(const std::vector<NightTrend>& nights) {
         series[k + 1].values.push_back(e && e->reached > 0 ? static_cast<double>(e->reconverged) / e->reached : std::nan(""));
       }
     }
-    std::string rows = converged + "</tr>";
+    std::string rows = controller + "</tr>" + converged + "</tr>";
     for (std::size_t k = 0; k < fraction_rows.size(); ++k) rows += fraction_rows[k] + "</tr>" + median_rows[k] + "</tr>";
     body += fmt::format("<section class=\"scenario\"><h2>{}</h2>{}<table>{}{}</table></section>", Escape(name),
                         FractionPlot(series, nights.size()), head, rows);
@@ -238,12 +278,15 @@ std::string HistoryHtml(const std::vector<NightTrend>& nights) {
       "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>gaitgen robustness history</title><style>"
       "body{{font-family:sans-serif;margin:1.5em;color:#222}}table{{border-collapse:collapse;font-size:12px}}"
       "td,th{{border:1px solid #ccc;padding:3px 6px;text-align:right;vertical-align:top}}section{{margin-bottom:2em}}"
-      ".absent{{color:#888;font-style:italic}}"
+      ".absent{{color:#888;font-style:italic}}.changed{{background:#fde8c8;font-weight:bold}}"
       "</style></head><body><h1>gaitgen robustness history</h1><p id=\"about\">{} nights, {} scenarios, in the order given. "
       "Converged: runs that reached the gait before the first event, of all runs. Re-converged: runs that re-converged "
       "after the event, of those that reached it; median periods: the median re-convergence time in gait periods of "
       "those that re-converged (the columns of summary.md). A night that ran a part of the suite (--only) names it in its "
-      "column's head, and its cells of the scenarios outside the part read \"not in this part\".</p>{}</body></html>\n",
+      "column's head, and its cells of the scenarios outside the part read \"not in this part\". Controller: the preset or "
+      "variant the scenario's runs used, highlighted where it differs from the night before (the figures on either side "
+      "are of different controllers); documents written before 2026-12-24 call the plain preset \"default\", which "
+      "this page reads as \"plain\", in scenario names too.</p>{}</body></html>\n",
       nights.size(), names.size(), body);
 }
 

@@ -9,6 +9,10 @@
 /// re-converged fraction (runs that re-converged after the event, over the runs that reached it:
 /// the "Re-converged" column) with the median re-convergence in gait periods over the runs that
 /// re-converged (the "Median periods" column).
+///
+/// Each scenario also shows its controller per night and marks a night whose controller differs
+/// from the night before: a scenario without a preset ran plain before 2026-12-24 and robust since,
+/// and its figures of the two are not one series.
 
 #include <filesystem>
 #include <string>
@@ -28,7 +32,13 @@ struct EventTrend {
 
 /// One scenario in one night.
 struct ScenarioTrend {
+  /// The scenario's name, with the controller's retired name "default" read as "plain" (see
+  /// SummarizeNight), so that a row keeps its nights across the rename of 2026-12-24.
   std::string name;
+  /// The controller its runs used: the variant's name for a scenario with variants, else its preset
+  /// ("robust", "plain", "paper"); the retired preset "default" of documents written before
+  /// 2026-12-24 reads "plain", the preset it named then. Empty where the document names none.
+  std::string controller;
   int runs = 0, converged = 0;
   std::vector<EventTrend> events;
 };
