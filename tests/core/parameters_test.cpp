@@ -177,6 +177,8 @@ TEST(Parameters, ThePresetsDifferWhereTheDocumentationSaysAndNowhereElse) {
         EXPECT_EQ(robust, 8.0);
       } else if (n == "fallback_lift_off") {
         EXPECT_EQ(robust, 2.0);
+      } else if (n == "trigger_confirm") {
+        EXPECT_EQ(robust, kind == CpgKind::kVanDerPol ? 0.025 : 0.0);
       } else {
         EXPECT_EQ(robust, project) << n;
       }

@@ -2,9 +2,9 @@
 // chosen at run time (SetControllerIsa, simd.hpp), like ControllerBatch's step. The leg quantities run on
 // vectors of legs of the path's width (simd::Legs): three SSE2 vectors, two AVX2 vectors or one
 // AVX-512 vector hold six legs. Robots of up to six legs run the six-lane body, seven or eight
-// legs the eight-lane one (four, two or one vectors): one predictable branch per step. The three
+// legs the eight-lane one (four, two or one vectors): one predictable branch per step. The four
 // mechanisms of the robust preset that act on the legs (learning_rate_relative, dominance_memory,
-// fallback_lift_off) run in a body of their own (kLegMechanisms), so that with all off the step
+// fallback_lift_off, trigger_confirm) run in a body of their own (kLegMechanisms), so that with all off the step
 // is the code it was before they existed: checking them inside the one body cost 3–4% of the perf
 // gate's learn workloads.
 
@@ -122,6 +122,22 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
                    ? StepLiftOffTriggerLanes<V, L>(p, s.outputs, out_lanes, s.rising, s.armed, &s.remembered_output,
                                                    RememberedDecay<double>(p.dominance_memory, s.frequency.a, dt))
                    : StepLiftOffTriggerLanes<V, L>(p, s.outputs, out_lanes, s.rising, s.armed);
+    // The rule's peaks are candidates, confirmed once no larger output followed for
+    // trigger_confirm learned periods (ConfirmLiftOff, lift_off.hpp); one leg at a time.
+    if (p.trigger_confirm > 0.0) {
+      constexpr int W = simd::Legs<V, L>::kWidth;
+      std::uint8_t confirmed = 0;
+      for (int i = 0; i < L; ++i) {
+        const auto bit = static_cast<std::uint8_t>(1u << i);
+        bool pending = (s.pending & bit) != 0, armed = (s.armed & bit) != 0;
+        if (ConfirmLiftOff<double>((triggers & bit) != 0, out_lanes.chunk[i / W][i % W], s.outputs[i], s.frequency.a, dt,
+                                   p.trigger_confirm, pending, s.pending_peak[i], s.since_pending[i], armed))
+          confirmed |= bit;
+        s.pending = static_cast<std::uint8_t>(pending ? s.pending | bit : s.pending & ~bit);
+        s.armed = static_cast<std::uint8_t>(armed ? s.armed | bit : s.armed & ~bit);
+      }
+      triggers = confirmed;
+    }
     // Phase-timed fallback lift-offs for a while after a re-anchor on a near pass
     // (fallback_lift_off): legs that missed their lift-off of this cycle lift off by φ̂.
     if (p.fallback_lift_off > 0.0) {
@@ -131,6 +147,8 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
                                                           s.frequency.a, static_cast<std::uint8_t>(triggers & p.gait.active));
         triggers |= fallback;
         s.armed = static_cast<std::uint8_t>(s.armed & ~fallback);
+        // A leg that lifted off by φ̂ drops the candidate it had pending (trigger_confirm).
+        if (p.trigger_confirm > 0.0) s.pending = static_cast<std::uint8_t>(s.pending & ~fallback);
         s.fallback_left -= dt * s.frequency.a;
       }
       // Each leg's time since its last lift-off: 0 where it lifted off, dt more elsewhere.
@@ -200,10 +218,10 @@ __attribute__((noinline, cold)) void StepLearnerFirst(bool eight, bool m, const 
 
 template <int D>
 void StepLearner(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y, double dt) {
-  // The three are ≥ 0 (their registry ranges), so their sum is positive where any is on: one
+  // The four are ≥ 0 (their registry ranges), so their sum is positive where any is on: one
   // comparison per step instead of two (the perf gate's learn workloads, then on the plain preset, ran one
   // instruction per step fewer; their results were the same bit for bit).
-  const bool m = p.rbf.learning_rate_relative + p.dominance_memory + p.fallback_lift_off > 0.0;
+  const bool m = p.rbf.learning_rate_relative + p.dominance_memory + p.fallback_lift_off + p.trigger_confirm > 0.0;
   // Robots of up to six legs run the six-lane body, seven or eight legs the eight-lane one.
   const bool eight = p.gait.n_legs > 6;
   // The path ControllerIsa names; negative until it is first known (simd.hpp).

@@ -33,7 +33,7 @@ constexpr std::optional<double> kNotInPaper = std::nullopt;
 // messages, of the JSON's `config` and of the README's table: the CPGs', then the learner's in
 // the JSON's order.
 // clang-format off
-constexpr std::array<Parameter, 29> kParameters = {{
+constexpr std::array<Parameter, 30> kParameters = {{
     {{"tau1", 0.0, true, kInf, true, "time units"}, "τ1", "Matsuoka adaptation time constant (eqs. 11–12)",
      "MatsuokaParams::tau1", Oscillator(&MatsuokaParams::tau1), 0.5, "§5, eqs. 11–14", 0.5, std::nullopt},
     {{"tau2", 0.0, true, kInf, true, "time units"}, "τ2", "Matsuoka membrane time constant (eqs. 13–14)",
@@ -122,6 +122,9 @@ constexpr std::array<Parameter, 29> kParameters = {{
     {{"fallback_lift_off", 0.0, false, kInf, true, "periods"}, "", "for this many learned periods after a near-pass re-anchor, a leg that missed its lift-off lifts off by the phase estimate; 0 = off",
      "LearnerParams::fallback_lift_off", Learner([](LearnerParams& p) -> double& { return p.fallback_lift_off; }),
      kNotInPaper, "not in the paper", 0.0, 2.0},
+    {{"trigger_confirm", 0.0, false, 0.25, false, "periods"}, "", "a peak lifts its leg only once no larger output followed for this many learned periods, and is reported then; 0 = off",
+     "LearnerParams::trigger_confirm", Learner([](LearnerParams& p) -> double& { return p.trigger_confirm; }),
+     kNotInPaper, "not in the paper", 0.0, KindValue(0.0, 0.025, 0.0)},
 }};
 // clang-format on
 

@@ -102,6 +102,22 @@ struct LearnerParams {
   /// trigger does. 2: the natural lift-offs resume within two learned periods after the re-anchor
   /// in every seed traced. Robust preset 2, default and paper 0.
   double fallback_lift_off = 0.0;
+  /// Confirmation of a lift-off peak, in learned periods 1/a, ≥ 0; 0 = off (a peak lifts its leg
+  /// off one step after it). Not in the paper. A peak the rule above finds is a candidate: it
+  /// lifts the leg off only once no larger output has followed for this many learned periods, and
+  /// is reported then; a larger output before that drops it and re-arms the leg, so the next,
+  /// higher peak becomes the candidate (ConfirmLiftOff, lift_off.hpp). Why: on the slow branch of
+  /// the Van der Pol cycle a hind leg's output rises by 0.0012 per step while observation noise
+  /// σ = 0.01 moves it by sd 0.006–0.008 per step, so the output has 70–89 local maxima above the
+  /// dominance floor per cycle; the first takes the lift-off, 1.15 rad early (issue 10: transition
+  /// and wave under noise, 0 of 20 re-converge with the robust preset of before). Noise makes
+  /// maxima that a larger output follows within a few steps; the cycle's own peak has none after
+  /// it. The cost: every lift-off is reported this many periods after its peak (0.025: 0.157 rad).
+  /// 0.025 (Van der Pol, about 20 steps of a period of 8 time units at dt 0.01): measured in
+  /// docs/choices.md ("A confirmed peak"). Robust preset 0.025 on Van der Pol, 0 on Matsuoka and the
+  /// network (their noise runs pass without it, and their results stay bit for bit the same);
+  /// plain and paper 0.
+  double trigger_confirm = 0.0;
 };
 
 /// How the learned quantities start (paper: "randomly initialised", a = −0.4).
@@ -154,6 +170,13 @@ struct LearnerState {
   /// Learned periods left during which fallback lift-offs are armed (set to fallback_lift_off by a
   /// re-anchor on a near pass), ≥ 0.
   double fallback_left = 0.0;
+  /// Bit i set while leg i's lift-off peak waits for its confirmation (LearnerParams::
+  /// trigger_confirm, ConfirmLiftOff in lift_off.hpp); kept only while it is on.
+  std::uint8_t pending = 0;
+  /// The output at each leg's pending peak, in (0, 1]; 0 where none is pending.
+  LegVector pending_peak = LegVector::Zero();
+  /// Time units since each leg's pending peak, ≥ 0; 0 where none is pending.
+  LegVector since_pending = LegVector::Zero();
 };
 
 /// Additive input to the state the learning dynamics see (noise scenarios), state units.

@@ -249,11 +249,14 @@ class ControllerBatch {
       x.phases[i_leg] = b.phases[i_leg][l];
       x.outputs[i_leg] = b.outputs[i_leg][l];
       x.since_lift[i_leg] = b.since_lift[i_leg][l];
+      x.pending_peak[i_leg] = b.pending_peak[i_leg][l];
+      x.since_pending[i_leg] = b.since_pending[i_leg][l];
       for (int k = 0; k < kDim; ++k) x.centers(k, i_leg) = b.centers[i_leg][k][l];
       const auto bit = static_cast<std::uint8_t>(1u << i_leg);
       if (batch_detail::FlagIsSet(b.rising[i_leg][l])) x.rising |= bit;
       if (batch_detail::FlagIsSet(b.triggers[i_leg][l])) x.triggers |= bit;
       if (batch_detail::FlagIsSet(b.armed[i_leg][l])) x.armed |= bit;
+      if (batch_detail::FlagIsSet(b.pending[i_leg][l])) x.pending |= bit;
     }
     // Bits of legs the step does not run (past the pattern's lanes) stay set, as in a freshly
     // made scalar state; legs outside the pattern's mask never trigger (as StepLearner).
@@ -296,6 +299,9 @@ class ControllerBatch {
     std::array<Lane, kDim> near_w;
     Lane near_s, near_pass, pivot_rising, reanchored_on_near_pass, fallback_left;
     std::array<Lane, kMaxLegs> since_lift;
+    // trigger_confirm's state (StepConfirm): whether a candidate peak waits, its output and the
+    // time since it.
+    std::array<Lane, kMaxLegs> pending, pending_peak, since_pending;
   };
 
   static LegVector PhasesOf(const Block& b, int l) {
@@ -333,6 +339,9 @@ class ControllerBatch {
       b.outputs[i][l] = x.outputs[i];
       b.set_targets[i][l] = x.targets[i];
       b.since_lift[i][l] = x.since_lift[i];
+      b.pending_peak[i][l] = x.pending_peak[i];
+      b.since_pending[i][l] = x.since_pending[i];
+      b.pending[i][l] = batch_detail::FlagLane(((x.pending >> i) & 1u) != 0);
       for (int k = 0; k < kDim; ++k) b.centers[i][k][l] = x.centers(k, i);
       b.rising[i][l] = batch_detail::FlagLane(((x.rising >> i) & 1u) != 0);
       b.triggers[i][l] = batch_detail::FlagLane(((x.triggers >> i) & 1u) != 0);
@@ -374,11 +383,12 @@ class ControllerBatch {
   __attribute__((noinline, target("avx512f,avx512dq"))) void StepAvx512Legs(double dt);
 #endif
 
-  /// Whether reanchor_near_pass (where re-anchoring is on, as ReanchorPivot) or fallback_lift_off
-  /// is on: the mechanisms with state of their own in the block.
+  /// Whether reanchor_near_pass (where re-anchoring is on, as ReanchorPivot), fallback_lift_off
+  /// or trigger_confirm is on: the mechanisms with state of their own in the block.
   bool NearPassOrFallback() const {
     const LearnerParams& p = params_.learner;
-    return (p.pivot.reanchor_periods > 0.0 && p.pivot.reanchor_near_pass > 0.0) || p.fallback_lift_off > 0.0;
+    return (p.pivot.reanchor_periods > 0.0 && p.pivot.reanchor_near_pass > 0.0) || p.fallback_lift_off > 0.0 ||
+           p.trigger_confirm > 0.0;
   }
 
   template <class V, int NL, bool M>
@@ -565,6 +575,7 @@ class ControllerBatch {
     const RbfLayerParams rp = params_.learner.rbf;
     const double rearm = params_.learner.trigger_rearm;
     const double fallback_lift_off = M ? params_.learner.fallback_lift_off : 0.0;
+    const double confirm = M ? params_.learner.trigger_confirm : 0.0;
     // a as the pivot and frequency stage left it this step, as the single controller reads it.
     const V a = Load<V>(&b.a[l]);
     const V floor = TriggerFloor<V, NL>(b, l, a, dt);
@@ -574,9 +585,17 @@ class ControllerBatch {
       std::array<V, kDim> w = batch_detail::LoadAt<V>(b.centers[i], l);
       for (int k = 0; k < kDim; ++k) w[k] = GrossbergEulerAt<V>(rate, target, w[k], y[k], dt);
       batch_detail::StoreAt<V>(b.centers[i], l, w);
-      StepLiftOff<V>(b, l, i, LegOutput<V, kDim>(rp, w, y), floor, rearm);
+      StepLiftOff<V, M>(b, l, i, LegOutput<V, kDim>(rp, w, y), floor, rearm, a, dt, confirm);
     }
-    if (M && fallback_lift_off > 0.0) StepFallback<V, NL>(b, l, pivot, a, dt);
+    if (M && fallback_lift_off > 0.0) {
+      StepFallback<V, NL>(b, l, pivot, a, dt);
+      // trigger_confirm: a leg that lifted off by φ̂ drops the candidate it had pending (its own
+      // confirmed triggers have none left), as the single controller's learner.
+      if (confirm > 0.0)
+        for (int i = 0; i < NL; ++i)
+          batch_detail::StoreFlags<V>(&b.pending[i][l], batch_detail::AndNot<V>(batch_detail::LoadFlags<V>(&b.pending[i][l]),
+                                                                                 batch_detail::LoadFlags<V>(&b.triggers[i][l])));
+    }
   }
 
   /// The fallback lift-offs of LearnerParams::fallback_lift_off after the legs' own triggers, as
@@ -652,18 +671,43 @@ class ControllerBatch {
   }
 
   /// The lift-off rule (LiftOffTrigger, lift_off.hpp) for leg i; its flags are stored as masks.
-  /// rearm: LearnerParams::trigger_rearm.
-  template <class V>
-  GAITGEN_SIMD_INLINE void StepLiftOff(Block& b, int l, int i, V out, V floor, double rearm) const {
+  /// rearm: LearnerParams::trigger_rearm. In the body with the robust mechanisms (M), where
+  /// `confirm` (LearnerParams::trigger_confirm) > 0, the rule's peak is a candidate StepConfirm
+  /// confirms; a: the learned frequency, 1/time.
+  template <class V, bool M = false>
+  GAITGEN_SIMD_INLINE void StepLiftOff(Block& b, int l, int i, V out, V floor, double rearm, V a = {}, double dt = 0.0,
+                                       double confirm = 0.0) const {
     using batch_detail::Load;
     using batch_detail::Store;
     using VI = batch_detail::MaskOf<V>;
     VI rising = batch_detail::LoadFlags<V>(&b.rising[i][l]), armed = batch_detail::LoadFlags<V>(&b.armed[i][l]);
-    const VI trigger = LiftOffTrigger<V>(out, Load<V>(&b.outputs[i][l]), floor, rearm, rising, armed);
+    const V previous = Load<V>(&b.outputs[i][l]);
+    VI trigger = LiftOffTrigger<V>(out, previous, floor, rearm, rising, armed);
+    if (M && confirm > 0.0) trigger = StepConfirm<V>(b, l, i, trigger, out, previous, a, dt, confirm, armed);
     batch_detail::StoreFlags<V>(&b.rising[i][l], rising);
     batch_detail::StoreFlags<V>(&b.triggers[i][l], trigger);
     batch_detail::StoreFlags<V>(&b.armed[i][l], armed);
     Store<V>(&b.outputs[i][l], out);
+  }
+
+  /// trigger_confirm (> 0; the caller checks) for leg i: the lift-off rule's peak `candidate` is
+  /// confirmed by ConfirmLiftOff (lift_off.hpp), the single controller's law; returns the
+  /// confirmed triggers and re-arms `armed` where a pending candidate was passed. out, previous:
+  /// the leg's output this step and the last; a: the learned frequency, 1/time.
+  template <class V>
+  GAITGEN_SIMD_INLINE batch_detail::MaskOf<V> StepConfirm(Block& b, int l, int i, batch_detail::MaskOf<V> candidate, V out,
+                                                          V previous, V a, double dt, double confirm,
+                                                          batch_detail::MaskOf<V>& armed) const {
+    using batch_detail::Load;
+    using batch_detail::Store;
+    using VI = batch_detail::MaskOf<V>;
+    VI pending = batch_detail::LoadFlags<V>(&b.pending[i][l]);
+    V peak = Load<V>(&b.pending_peak[i][l]), since = Load<V>(&b.since_pending[i][l]);
+    const VI confirmed = ConfirmLiftOff<V>(candidate, out, previous, a, dt, confirm, pending, peak, since, armed);
+    batch_detail::StoreFlags<V>(&b.pending[i][l], pending);
+    Store<V>(&b.pending_peak[i][l], peak);
+    Store<V>(&b.since_pending[i][l], since);
+    return confirmed;
   }
 
   ControllerParams<Cpg> params_;

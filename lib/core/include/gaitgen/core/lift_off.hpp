@@ -31,6 +31,37 @@ GAITGEN_SIMD_INLINE simd::MaskOf<T> LiftOffTrigger(T out, T previous, T floor, d
   return trigger;
 }
 
+/// The confirmation of a lift-off peak (LearnerParams::trigger_confirm) for one leg: the peak the
+/// lift-off rule found (`candidate`, LiftOffTrigger's trigger this step: the output peaked one
+/// step ago at `previous`) lifts the leg off only once no larger output has followed for
+/// `confirm` learned periods, and is reported then. State: `pending` (a candidate waits), `peak`
+/// (its output) and `since` (time since it peaked, time units; 0 while none waits). One step, in
+/// this order: a pending candidate that the output `out` now exceeds is dropped and the leg is
+/// re-armed (LiftOffTrigger disarmed it on the candidate), so the next, higher peak becomes the
+/// candidate; the time since a pending peak advances by `dt`; this step's candidate replaces a
+/// pending one (its peak was one step ago: since = dt); a pending candidate is confirmed — the
+/// returned trigger, the leg stays disarmed as on a trigger without confirmation — once
+/// since·a ≥ `confirm` (a: the learned frequency, 1/time; while a ≤ 0, at once). With
+/// `confirm` = 0 every candidate is confirmed on its own step: the rule without confirmation. The
+/// one confirmation law: the single controller's learner and the batch call it. T: `double` or a
+/// simd::Vec; outputs in (0, 1], confirm in learned periods ≥ 0.
+template <class T>
+GAITGEN_SIMD_INLINE simd::MaskOf<T> ConfirmLiftOff(simd::MaskOf<T> candidate, T out, T previous, T a, double dt, double confirm,
+                                                   simd::MaskOf<T>& pending, T& peak, T& since, simd::MaskOf<T>& armed) {
+  const simd::MaskOf<T> passed = simd::And<T>(pending, out > peak);
+  armed = simd::Or<T>(armed, passed);
+  pending = simd::AndNot<T>(pending, passed);
+  since = simd::Select<T>(pending, since + dt, simd::Splat<T>(0.0));
+  peak = simd::Select<T>(candidate, previous, simd::Select<T>(pending, peak, simd::Splat<T>(0.0)));
+  since = simd::Select<T>(candidate, simd::Splat<T>(dt), since);
+  pending = simd::Or<T>(pending, candidate);
+  const simd::MaskOf<T> confirmed = simd::And<T>(pending, simd::Or<T>(since * a >= confirm, a <= 0.0));
+  pending = simd::AndNot<T>(pending, confirmed);
+  since = simd::Select<T>(confirmed, simd::Splat<T>(0.0), since);
+  peak = simd::Select<T>(confirmed, simd::Splat<T>(0.0), peak);
+  return confirmed;
+}
+
 /// The largest output the dominance rule compares a peak with, when it remembers
 /// (LearnerParams::dominance_memory): the larger of this step's largest output and the remembered
 /// one decayed by `decay` (in [0, 1]; 0 = no memory, the largest output of this step alone). The
