@@ -296,8 +296,7 @@ scenarios:
     gait: transition
     duration: 1500
     events:
-      - {at: 500, noise: {sigma: 0.01}, label: "noise sigma 0.01", expect: fail,
-         reason: "0/20 re-converge under the noise with the default (robust), timing alone (frequency error at most 0.0053, no extra lift-off): on the slow branch of the cycle the noise outweighs the output's own rise per step, so a hind leg's output has 70-89 local maxima above the dominance floor per cycle and the leg lifts off on the first, 1.15 rad early (traced, seed 1); tripod passes by symmetry (every leg equally early); back once the noise stops; remedy proposed: confirm a peak over a window of about 2.5% of a period"}
+      - {at: 500, noise: {sigma: 0.01}, label: "noise sigma 0.01"}
       - {at: 1000, noise: {sigma: 0.0}, label: "noise off"}
   - name: vdp-transition-reach
     cpg: vdp
@@ -347,8 +346,7 @@ scenarios:
     gait: wave
     duration: 1500
     events:
-      - {at: 500, noise: {sigma: 0.01}, label: "noise sigma 0.01", expect: fail,
-         reason: "0/20 re-converge under the noise with the default (robust), timing alone (frequency error at most 0.0053, no extra lift-off): on the slow branch of the cycle the noise outweighs the output's own rise per step, so a hind leg's output has 70-89 local maxima above the dominance floor per cycle and the leg lifts off on the first, 1.15 rad early (traced, seed 1); tripod passes by symmetry (every leg equally early); back once the noise stops; remedy proposed: confirm a peak over a window of about 2.5% of a period"}
+      - {at: 500, noise: {sigma: 0.01}, label: "noise sigma 0.01"}
       - {at: 1000, noise: {sigma: 0.0}, label: "noise off"}
   - name: vdp-wave-reach
     cpg: vdp

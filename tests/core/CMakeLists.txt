@@ -18,7 +18,8 @@ add_executable(core_tests
   pivot_neuron_test.cpp
   random_test.cpp
   rbf_layer_test.cpp
-  simd_test.cpp)
+  simd_test.cpp
+  trigger_confirm_test.cpp)
 target_link_libraries(core_tests PRIVATE gaitgen::core GTest::gtest_main gaitgen_warnings)
 # parameters_test.cpp compares the README's parameter table with the registry.
 target_compile_definitions(core_tests PRIVATE GAITGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

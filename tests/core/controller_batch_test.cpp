@@ -87,6 +87,8 @@ double MaxDifference(const ControllerState<Cpg>& x, const ControllerState<Cpg>& 
   take(a.pivot.near_s, b.pivot.near_s);
   take(a.fallback_left, b.fallback_left);
   take_vec(a.since_lift, b.since_lift);
+  take_vec(a.pending_peak, b.pending_peak);
+  take_vec(a.since_pending, b.since_pending);
   take(a.frequency.s, b.frequency.s);
   take(a.frequency.a, b.frequency.a);
   take(a.pivot_activation, b.pivot_activation);
@@ -118,6 +120,9 @@ TYPED_TEST(ControllerBatchTest, SetThenGetIsIdentity) {
     x.pivot.reanchored_on_near_pass = i % 5 == 0;
     x.fallback_left = 0.25 * i;
     for (int leg = 0; leg < kMaxLegs; ++leg) x.since_lift[leg] = 0.5 * i + leg;
+    x.pending = static_cast<std::uint8_t>(37 * i + 11);
+    for (int leg = 0; leg < kMaxLegs; ++leg) x.pending_peak[leg] = 0.9 - 0.01 * i - 0.001 * leg;
+    for (int leg = 0; leg < kMaxLegs; ++leg) x.since_pending[leg] = 0.01 * i + 0.1 * leg;
   }
   const auto batch = MakeBatch(scalars);
   ASSERT_EQ(batch.size(), kControllers);
@@ -131,6 +136,11 @@ TYPED_TEST(ControllerBatchTest, SetThenGetIsIdentity) {
     EXPECT_EQ(s.learner.pivot.rising, ref.learner.pivot.rising) << "controller " << i;
     EXPECT_EQ(s.learner.pivot.reanchored_on_near_pass, ref.learner.pivot.reanchored_on_near_pass) << "controller " << i;
     for (int leg = kLegs; leg < kMaxLegs; ++leg) EXPECT_EQ(s.learner.since_lift[leg], ref.learner.since_lift[leg]);
+    EXPECT_EQ(s.learner.pending, ref.learner.pending) << "controller " << i;
+    for (int leg = kLegs; leg < kMaxLegs; ++leg) {
+      EXPECT_EQ(s.learner.pending_peak[leg], ref.learner.pending_peak[leg]);
+      EXPECT_EQ(s.learner.since_pending[leg], ref.learner.since_pending[leg]);
+    }
   }
 }
 
@@ -236,6 +246,10 @@ TYPED_TEST(ControllerBatchTest, EveryCodePathMatches) {
 struct Zeta3To1Run {
   long near_pass_reanchors = 0;
   long fallback_lift_offs = 0;
+  /// trigger_confirm: steps × legs with a candidate peak pending, and candidates dropped for a
+  /// higher output (a pending bit cleared without a lift-off of the leg).
+  long pending = 0;
+  long dropped = 0;
   long mismatches = 0;
   double worst = 0.0;
 };
@@ -266,15 +280,20 @@ Zeta3To1Run RunThroughZeta3To1(Preset preset, BatchIsa isa) {
     for (int i = 0; i < kBatchLanes; ++i) {
       Controller<VanDerPol> without = scalars[i];
       without.params.learner.fallback_lift_off = 0.0;
+      const std::uint8_t pending_before = scalars[i].state.learner.pending;
       scalars[i].Step(kDt);
       const auto& x = scalars[i].state.learner;
+      run.pending += __builtin_popcount(x.pending);
+      run.dropped += __builtin_popcount(pending_before & ~x.pending & ~x.triggers);
       if (x.fallback_left > 0.0 || x.pivot.reanchored_on_near_pass) {
         without.Step(kDt);
         run.fallback_lift_offs += __builtin_popcount(x.triggers & ~without.state.learner.triggers);
       }
       run.near_pass_reanchors += x.pivot.reanchored_on_near_pass ? 1 : 0;
       const auto lane = batch.Get(i).learner;
-      if (lane.triggers != x.triggers || lane.pivot.reanchored_on_near_pass != x.pivot.reanchored_on_near_pass) ++run.mismatches;
+      if (lane.triggers != x.triggers || lane.pivot.reanchored_on_near_pass != x.pivot.reanchored_on_near_pass ||
+          lane.pending != x.pending)
+        ++run.mismatches;
     }
   }
   for (int i = 0; i < kBatchLanes; ++i) {
@@ -300,6 +319,10 @@ TEST(ControllerBatch, RobustPresetMatchesThroughVanDerPolZeta3To1) {
     // controllers (state 11 apart), with the near pass but without the fallback at 27.
     EXPECT_GT(run.near_pass_reanchors, 0) << BatchIsaName(isa) << ": the run must exercise the near-pass re-anchor";
     EXPECT_GT(run.fallback_lift_offs, 0) << BatchIsaName(isa) << ": the run must exercise the fallback lift-off";
+    // trigger_confirm (Van der Pol 0.025), measured on each path: 85658 steps × legs with a candidate
+    // pending, 15 candidates dropped for a higher output.
+    EXPECT_GT(run.pending, 0) << BatchIsaName(isa) << ": the run must exercise the confirmation (trigger_confirm)";
+    EXPECT_GT(run.dropped, 0) << BatchIsaName(isa) << ": the run must drop a pending candidate";
     EXPECT_EQ(run.mismatches, 0) << BatchIsaName(isa);
     EXPECT_LE(run.worst, kStateTolerance) << BatchIsaName(isa);
   }
@@ -312,6 +335,7 @@ TEST(ControllerBatch, PlainPresetMatchesThroughVanDerPolZeta3To1) {
     const Zeta3To1Run run = RunThroughZeta3To1(Preset::kPlain, isa);
     EXPECT_EQ(run.near_pass_reanchors, 0) << BatchIsaName(isa);
     EXPECT_EQ(run.fallback_lift_offs, 0) << BatchIsaName(isa);
+    EXPECT_EQ(run.pending, 0) << BatchIsaName(isa);
     EXPECT_EQ(run.mismatches, 0) << BatchIsaName(isa);
     EXPECT_LE(run.worst, kStateTolerance) << BatchIsaName(isa);
   }
