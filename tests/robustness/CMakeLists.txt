@@ -15,7 +15,8 @@ add_executable(robustness_tests
   expect_test.cpp
   exit_code_test.cpp
   history_test.cpp
-  output_paths_test.cpp)
+  output_paths_test.cpp
+  trigger_confirm_test.cpp)
 target_link_libraries(robustness_tests PRIVATE gaitgen::robustness gaitgen::io GTest::gtest_main fmt::fmt gaitgen_test_spawn
                       gaitgen_warnings)
 add_dependencies(robustness_tests gaitgen)
