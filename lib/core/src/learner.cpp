@@ -76,6 +76,37 @@ GAITGEN_SIMD_INLINE std::uint8_t StepLiftOffTriggerLanes(const LearnerParams& p,
   return static_cast<std::uint8_t>(triggers);
 }
 
+// The confirmation of trigger_confirm (ConfirmLiftOff, lift_off.hpp) on vectors of legs: the
+// rule's triggers `candidates` (bits) become masks, the law runs on each chunk of legs, and the
+// confirmed triggers, pending and armed bits go back to bits (bits at or above L of `armed` keep
+// their value, as in StepLiftOffTriggerLanes). Returns the confirmed triggers.
+template <class V, int L, int D>
+GAITGEN_SIMD_INLINE std::uint8_t StepConfirmLanes(double confirm, LearnerState<D>& s, const simd::Legs<V, L>& out,
+                                                  std::uint8_t candidates, double dt) {
+  using Legs = simd::Legs<V, L>;
+  constexpr int W = Legs::kWidth;
+  constexpr std::uint32_t kLanes = (1u << L) - 1u;
+  const Legs previous = simd::LoadLegs<V, L>(s.outputs.data());
+  Legs peak = simd::LoadLegs<V, L>(s.pending_peak.data()), since = simd::LoadLegs<V, L>(s.since_pending.data());
+  const V a = simd::Splat<V>(s.frequency.a);
+  std::uint32_t confirmed = 0, pending = 0, armed = 0;
+  for (int c = 0; c < Legs::kChunks; ++c) {
+    simd::MaskOf<V> pending_c = simd::LaneMask<V>(s.pending, c * W), armed_c = simd::LaneMask<V>(s.armed, c * W);
+    const simd::MaskOf<V> confirmed_c = ConfirmLiftOff<V>(simd::LaneMask<V>(candidates, c * W), out.chunk[c], previous.chunk[c],
+                                                          a, dt, confirm, pending_c, peak.chunk[c], since.chunk[c], armed_c);
+    // A mask as bits: its lanes as 1.0 / 0.0, compared with 0.
+    const V zero = simd::Splat<V>(0.0);
+    confirmed |= simd::LaneBits<simd::Compare::kGreater>(simd::Flag<V>(confirmed_c), zero) << (c * W);
+    pending |= simd::LaneBits<simd::Compare::kGreater>(simd::Flag<V>(pending_c), zero) << (c * W);
+    armed |= simd::LaneBits<simd::Compare::kGreater>(simd::Flag<V>(armed_c), zero) << (c * W);
+  }
+  simd::StoreLegs<V>(s.pending_peak.data(), peak);
+  simd::StoreLegs<V>(s.since_pending.data(), since);
+  s.pending = static_cast<std::uint8_t>(pending & kLanes);
+  s.armed = static_cast<std::uint8_t>((s.armed & ~kLanes) | (armed & kLanes));
+  return static_cast<std::uint8_t>(confirmed & kLanes);
+}
+
 template <int D, class V, int L, bool kLegMechanisms>
 GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>& s, const Eigen::Matrix<double, D, 1>& y,
                                          double dt) {
@@ -123,21 +154,10 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
                                                    RememberedDecay<double>(p.dominance_memory, s.frequency.a, dt))
                    : StepLiftOffTriggerLanes<V, L>(p, s.outputs, out_lanes, s.rising, s.armed);
     // The rule's peaks are candidates, confirmed once no larger output followed for
-    // trigger_confirm learned periods (ConfirmLiftOff, lift_off.hpp); one leg at a time.
-    if (p.trigger_confirm > 0.0) {
-      constexpr int W = simd::Legs<V, L>::kWidth;
-      std::uint8_t confirmed = 0;
-      for (int i = 0; i < L; ++i) {
-        const auto bit = static_cast<std::uint8_t>(1u << i);
-        bool pending = (s.pending & bit) != 0, armed = (s.armed & bit) != 0;
-        if (ConfirmLiftOff<double>((triggers & bit) != 0, out_lanes.chunk[i / W][i % W], s.outputs[i], s.frequency.a, dt,
-                                   p.trigger_confirm, pending, s.pending_peak[i], s.since_pending[i], armed))
-          confirmed |= bit;
-        s.pending = static_cast<std::uint8_t>(pending ? s.pending | bit : s.pending & ~bit);
-        s.armed = static_cast<std::uint8_t>(armed ? s.armed | bit : s.armed & ~bit);
-      }
-      triggers = confirmed;
-    }
+    // trigger_confirm learned periods (StepConfirmLanes); a step without a candidate or one
+    // pending (most steps) leaves every leg's state as it is.
+    if (p.trigger_confirm > 0.0 && (triggers | s.pending) != 0)
+      triggers = StepConfirmLanes<V, L>(p.trigger_confirm, s, out_lanes, triggers, dt);
     // Phase-timed fallback lift-offs for a while after a re-anchor on a near pass
     // (fallback_lift_off): legs that missed their lift-off of this cycle lift off by φ̂.
     if (p.fallback_lift_off > 0.0) {
@@ -148,7 +168,11 @@ GAITGEN_SIMD_INLINE void StepLearnerBody(const LearnerParams& p, LearnerState<D>
         triggers |= fallback;
         s.armed = static_cast<std::uint8_t>(s.armed & ~fallback);
         // A leg that lifted off by φ̂ drops the candidate it had pending (trigger_confirm).
-        if (p.trigger_confirm > 0.0) s.pending = static_cast<std::uint8_t>(s.pending & ~fallback);
+        if (p.trigger_confirm > 0.0 && (s.pending & fallback) != 0) {
+          s.pending = static_cast<std::uint8_t>(s.pending & ~fallback);
+          for (int i = 0; i < L; ++i)
+            if ((fallback >> i) & 1u) s.pending_peak[i] = s.since_pending[i] = 0.0;
+        }
         s.fallback_left -= dt * s.frequency.a;
       }
       // Each leg's time since its last lift-off: 0 where it lifted off, dt more elsewhere.

@@ -580,21 +580,42 @@ class ControllerBatch {
     const V a = Load<V>(&b.a[l]);
     const V floor = TriggerFloor<V, NL>(b, l, a, dt);
     const V rate = GrossbergRate<V>(rp, a);
-    for (int i = 0; i < NL; ++i) {
-      const V target = TargetSignal<V>(rp, pivot.phase_estimate, phi[i]);
-      std::array<V, kDim> w = batch_detail::LoadAt<V>(b.centers[i], l);
-      for (int k = 0; k < kDim; ++k) w[k] = GrossbergEulerAt<V>(rate, target, w[k], y[k], dt);
-      batch_detail::StoreAt<V>(b.centers[i], l, w);
-      StepLiftOff<V, M>(b, l, i, LegOutput<V, kDim>(rp, w, y), floor, rearm, a, dt, confirm);
+    // trigger_confirm: the leg loop with the confirmation is a body of its own, chosen once per
+    // step, so that with it off the loop is the one it was (a test per leg cost the robust
+    // Matsuoka batch 1.8% more instructions).
+    if constexpr (M) {
+      if (confirm > 0.0) StepLegLoop<V, NL, true>(b, l, y, pivot, phi, a, floor, rate, rearm, dt, confirm);
+      else StepLegLoop<V, NL, false>(b, l, y, pivot, phi, a, floor, rate, rearm, dt, 0.0);
+    } else {
+      StepLegLoop<V, NL, false>(b, l, y, pivot, phi, a, floor, rate, rearm, dt, 0.0);
     }
     if (M && fallback_lift_off > 0.0) {
       StepFallback<V, NL>(b, l, pivot, a, dt);
       // trigger_confirm: a leg that lifted off by φ̂ drops the candidate it had pending (its own
       // confirmed triggers have none left), as the single controller's learner.
       if (confirm > 0.0)
-        for (int i = 0; i < NL; ++i)
-          batch_detail::StoreFlags<V>(&b.pending[i][l], batch_detail::AndNot<V>(batch_detail::LoadFlags<V>(&b.pending[i][l]),
-                                                                                 batch_detail::LoadFlags<V>(&b.triggers[i][l])));
+        for (int i = 0; i < NL; ++i) {
+          const batch_detail::MaskOf<V> lifted = batch_detail::LoadFlags<V>(&b.triggers[i][l]);
+          batch_detail::StoreFlags<V>(&b.pending[i][l], batch_detail::AndNot<V>(batch_detail::LoadFlags<V>(&b.pending[i][l]), lifted));
+          batch_detail::Store<V>(&b.pending_peak[i][l], Select<V>(lifted, Splat<V>(0.0), Load<V>(&b.pending_peak[i][l])));
+          batch_detail::Store<V>(&b.since_pending[i][l], Select<V>(lifted, Splat<V>(0.0), Load<V>(&b.since_pending[i][l])));
+        }
+    }
+  }
+
+  /// StepLegs' loop over the legs: target, Grossberg step, output and lift-off (StepLiftOff; with
+  /// the confirmation of trigger_confirm where C, `confirm` learned periods).
+  template <class V, int NL, bool C>
+  GAITGEN_SIMD_INLINE void StepLegLoop(Block& b, int l, const std::array<V, kDim>& y, const PivotOutcome<V>& pivot,
+                                       const std::array<V, NL>& phi, V a, V floor, V rate, double rearm, double dt,
+                                       double confirm) const {
+    const RbfLayerParams rp = params_.learner.rbf;
+    for (int i = 0; i < NL; ++i) {
+      const V target = TargetSignal<V>(rp, pivot.phase_estimate, phi[i]);
+      std::array<V, kDim> w = batch_detail::LoadAt<V>(b.centers[i], l);
+      for (int k = 0; k < kDim; ++k) w[k] = GrossbergEulerAt<V>(rate, target, w[k], y[k], dt);
+      batch_detail::StoreAt<V>(b.centers[i], l, w);
+      StepLiftOff<V, C>(b, l, i, LegOutput<V, kDim>(rp, w, y), floor, rearm, a, dt, confirm);
     }
   }
 
@@ -671,10 +692,10 @@ class ControllerBatch {
   }
 
   /// The lift-off rule (LiftOffTrigger, lift_off.hpp) for leg i; its flags are stored as masks.
-  /// rearm: LearnerParams::trigger_rearm. In the body with the robust mechanisms (M), where
-  /// `confirm` (LearnerParams::trigger_confirm) > 0, the rule's peak is a candidate StepConfirm
-  /// confirms; a: the learned frequency, 1/time.
-  template <class V, bool M = false>
+  /// rearm: LearnerParams::trigger_rearm. With the confirmation (C: LearnerParams::trigger_confirm,
+  /// `confirm` > 0) the rule's peak is a candidate StepConfirm confirms; a: the learned frequency,
+  /// 1/time.
+  template <class V, bool C = false>
   GAITGEN_SIMD_INLINE void StepLiftOff(Block& b, int l, int i, V out, V floor, double rearm, V a = {}, double dt = 0.0,
                                        double confirm = 0.0) const {
     using batch_detail::Load;
@@ -683,7 +704,7 @@ class ControllerBatch {
     VI rising = batch_detail::LoadFlags<V>(&b.rising[i][l]), armed = batch_detail::LoadFlags<V>(&b.armed[i][l]);
     const V previous = Load<V>(&b.outputs[i][l]);
     VI trigger = LiftOffTrigger<V>(out, previous, floor, rearm, rising, armed);
-    if (M && confirm > 0.0) trigger = StepConfirm<V>(b, l, i, trigger, out, previous, a, dt, confirm, armed);
+    if constexpr (C) trigger = StepConfirm<V>(b, l, i, trigger, out, previous, a, dt, confirm, armed);
     batch_detail::StoreFlags<V>(&b.rising[i][l], rising);
     batch_detail::StoreFlags<V>(&b.triggers[i][l], trigger);
     batch_detail::StoreFlags<V>(&b.armed[i][l], armed);
