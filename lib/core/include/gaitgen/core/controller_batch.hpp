@@ -575,7 +575,6 @@ class ControllerBatch {
     const RbfLayerParams rp = params_.learner.rbf;
     const double rearm = params_.learner.trigger_rearm;
     const double fallback_lift_off = M ? params_.learner.fallback_lift_off : 0.0;
-    const double confirm = M ? params_.learner.trigger_confirm : 0.0;
     // a as the pivot and frequency stage left it this step, as the single controller reads it.
     const V a = Load<V>(&b.a[l]);
     const V floor = TriggerFloor<V, NL>(b, l, a, dt);
@@ -584,23 +583,13 @@ class ControllerBatch {
     // step, so that with it off the loop is the one it was (a test per leg cost the robust
     // Matsuoka batch 1.8% more instructions).
     if constexpr (M) {
+      const double confirm = params_.learner.trigger_confirm;
       if (confirm > 0.0) StepLegLoop<V, NL, true>(b, l, y, pivot, phi, a, floor, rate, rearm, dt, confirm);
       else StepLegLoop<V, NL, false>(b, l, y, pivot, phi, a, floor, rate, rearm, dt, 0.0);
     } else {
       StepLegLoop<V, NL, false>(b, l, y, pivot, phi, a, floor, rate, rearm, dt, 0.0);
     }
-    if (M && fallback_lift_off > 0.0) {
-      StepFallback<V, NL>(b, l, pivot, a, dt);
-      // trigger_confirm: a leg that lifted off by φ̂ drops the candidate it had pending (its own
-      // confirmed triggers have none left), as the single controller's learner.
-      if (confirm > 0.0)
-        for (int i = 0; i < NL; ++i) {
-          const batch_detail::MaskOf<V> lifted = batch_detail::LoadFlags<V>(&b.triggers[i][l]);
-          batch_detail::StoreFlags<V>(&b.pending[i][l], batch_detail::AndNot<V>(batch_detail::LoadFlags<V>(&b.pending[i][l]), lifted));
-          batch_detail::Store<V>(&b.pending_peak[i][l], Select<V>(lifted, Splat<V>(0.0), Load<V>(&b.pending_peak[i][l])));
-          batch_detail::Store<V>(&b.since_pending[i][l], Select<V>(lifted, Splat<V>(0.0), Load<V>(&b.since_pending[i][l])));
-        }
-    }
+    if (M && fallback_lift_off > 0.0) StepFallback<V, NL>(b, l, pivot, a, dt);
   }
 
   /// StepLegs' loop over the legs: target, Grossberg step, output and lift-off (StepLiftOff; with
@@ -648,6 +637,7 @@ class ControllerBatch {
       const V advance = batch_detail::WrapPi<V>(pivot.phase_estimate - pivot.previous_estimate);
       const VI go = batch_detail::And<V>(armed, advance > 0.0);
       if (batch_detail::AnyLane<V>(go)) {
+        const bool confirm = params_.learner.trigger_confirm > 0.0;
         for (int i = 0; i < NL; ++i) {
           // A leg outside the pattern's mask is not excluded by its own trigger (the single
           // controller passes the mask's triggers); its triggers are never reported.
@@ -657,6 +647,12 @@ class ControllerBatch {
                                                           Load<V>(&b.since_lift[i][l]), a, HasLeg(active, i) ? trigger : VI{}));
           StoreFlags<V>(&b.triggers[i][l], batch_detail::Or<V>(trigger, lifts));
           StoreFlags<V>(&b.armed[i][l], batch_detail::AndNot<V>(LoadFlags<V>(&b.armed[i][l]), lifts));
+          // trigger_confirm: a leg that lifts off by φ̂ drops the candidate it had pending.
+          if (confirm) {
+            StoreFlags<V>(&b.pending[i][l], batch_detail::AndNot<V>(LoadFlags<V>(&b.pending[i][l]), lifts));
+            Store<V>(&b.pending_peak[i][l], Select<V>(lifts, batch_detail::Splat<V>(0.0), Load<V>(&b.pending_peak[i][l])));
+            Store<V>(&b.since_pending[i][l], Select<V>(lifts, batch_detail::Splat<V>(0.0), Load<V>(&b.since_pending[i][l])));
+          }
         }
       }
     }
