@@ -6,9 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
+#include <variant>
 #include <vector>
 
+#include "gaitgen/core/circle.hpp"
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/lift_off.hpp"
 #include "gaitgen/core/random.hpp"
@@ -51,7 +56,8 @@ std::vector<int> LiftOffSteps(const std::vector<double>& out, double confirm, do
   std::vector<int> steps;
   for (int k = 1; k < static_cast<int>(out.size()); ++k) {
     bool trigger = LiftOffTrigger<double>(out[k], out[k - 1], kFloor, kRearm, rising, armed);
-    if (confirm > 0.0) trigger = ConfirmLiftOff<double>(trigger, out[k], out[k - 1], a, kDt, confirm, pending, peak, since, armed);
+    if (confirm > 0.0)
+      trigger = ConfirmLiftOff<double>(trigger, out[k], out[k - 1], a, kDt, confirm, pending, peak, since, armed);
     if (trigger) steps.push_back(k);
   }
   return steps;
@@ -139,6 +145,72 @@ TEST(TriggerConfirm, AHigherOutputDropsThePendingPeakAndReArmsTheLeg) {
   EXPECT_TRUE(armed);
   EXPECT_EQ(peak, 0.0);
   EXPECT_EQ(since, 0.0);
+}
+
+/// What a learned Van der Pol transition controller of the robust preset does per leg under
+/// observation noise `sigma`: 500 time units of learning from the fixed start of `seed`, then 300
+/// under the noise (one normal draw per state component and step). Per leg: the mean of φ̂ − φ_i
+/// at its lift-offs (wrapped into [−π, π], rad; > 0 late) and the local maxima of its output at or
+/// above the trigger floor per learned period.
+struct LegTiming {
+  std::array<double, kLegs> mean_offset{};
+  std::array<double, kLegs> maxima_per_cycle{};
+};
+LegTiming TimingUnderNoise(double confirm, double sigma, std::uint64_t seed) {
+  ControllerConfig config = MakeConfig(CpgKind::kVanDerPol, Gait::kTransition, Preset::kRobust);
+  config.learner.trigger_confirm = confirm;
+  Controller<VanDerPol> c = std::get<Controller<VanDerPol>>(MakeController(CpgKind::kVanDerPol, config, seed));
+  for (int k = 0; k < 50000; ++k) c.Step(kDt);
+  Rng rng(seed * 7919 + 1);
+  std::array<double, kLegs> before{}, last{}, sum{};
+  std::array<int, kLegs> lift_offs{}, maxima{};
+  for (int i = 0; i < kLegs; ++i) before[i] = last[i] = c.state.learner.outputs[i];
+  constexpr int kSteps = 30000;
+  for (int k = 0; k < kSteps; ++k) {
+    ControllerInput<2> input;
+    for (int d = 0; d < 2; ++d) input.observation_offset[d] = sigma * rng.Normal();
+    c.Step(kDt, input);
+    const auto& s = c.state.learner;
+    const double floor = std::max(config.learner.trigger_threshold, config.learner.trigger_dominance * s.remembered_output);
+    for (int i = 0; i < kLegs; ++i) {
+      const double now = s.outputs[i];
+      if (last[i] > before[i] && last[i] >= now && last[i] >= floor) ++maxima[i];
+      before[i] = last[i];
+      last[i] = now;
+      if ((s.triggers >> i) & 1u) {
+        sum[i] += std::remainder(s.phase_estimate - s.phases[i], kTwoPi);
+        ++lift_offs[i];
+      }
+    }
+  }
+  LegTiming t;
+  const double cycles = kSteps * kDt * c.state.learner.frequency.a;
+  for (int i = 0; i < kLegs; ++i) {
+    t.mean_offset[i] = lift_offs[i] > 0 ? sum[i] / lift_offs[i] : std::nan("");
+    t.maxima_per_cycle[i] = maxima[i] / cycles;
+  }
+  return t;
+}
+
+// The root cause at the controller (docs/choices.md, "A confirmed peak"), seed 1, measured: under
+// σ = 0.01 the hind legs' (3, 4) outputs have 84–85 local maxima above the floor per cycle and
+// the legs lift off 1.17 rad early, the middle legs (5, 6) 71 and 0.32–0.33 rad early, the front
+// legs (1, 2) on time (1.1–1.2 maxima). With the confirmation every leg lifts off 0.15–0.16 rad
+// after its phase, noise or not: the cost, 0.025 of a period (0.157 rad) less the step's rounding.
+TEST(TriggerConfirm, VanDerPolHindLegsLiftOffOnTheirOwnPeakUnderNoiseOnlyWithAConfirmation) {
+  const LegTiming without = TimingUnderNoise(0.0, 0.01, 1);
+  const LegTiming with = TimingUnderNoise(0.025, 0.01, 1);
+  const LegTiming quiet = TimingUnderNoise(0.025, 0.0, 1);
+  for (int leg : {2, 3}) {  // the hind legs (index = paper number − 1)
+    EXPECT_GT(without.maxima_per_cycle[leg], 50.0) << leg;
+    EXPECT_LT(without.mean_offset[leg], -1.0) << leg;
+  }
+  for (int leg : {4, 5}) EXPECT_LT(without.mean_offset[leg], -0.25) << leg;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    EXPECT_GT(with.mean_offset[leg], 0.1) << leg;
+    EXPECT_LT(with.mean_offset[leg], 0.2) << leg;
+    EXPECT_NEAR(with.mean_offset[leg], quiet.mean_offset[leg], 0.03) << leg;
+  }
 }
 
 TEST(TriggerConfirm, RobustPresetConfirmsOnVanDerPolOnly) {
