@@ -580,8 +580,9 @@ class ControllerBatch {
     const V floor = TriggerFloor<V, NL>(b, l, a, dt);
     const V rate = GrossbergRate<V>(rp, a);
     // trigger_confirm: the leg loop with the confirmation is a body of its own, chosen once per
-    // step, so that with it off the loop is the one it was (a test per leg cost the robust
-    // Matsuoka batch 1.8% more instructions).
+    // step, so that with it off the loop is the one it was (with a test of it per leg the perf
+    // gate's batch-matsuoka, robust with it off, ran 1.8% more instructions than before the
+    // mechanism; with the choice 0.66%).
     if constexpr (M) {
       const double confirm = params_.learner.trigger_confirm;
       if (confirm > 0.0) StepLegLoop<V, NL, true>(b, l, y, pivot, phi, a, floor, rate, rearm, dt, confirm);
