@@ -147,6 +147,7 @@ TEST(ControllerVariants, RobustIsTheDefaultPresetsConfig) {
       EXPECT_EQ(a.learner.trigger_dominance, b.learner.trigger_dominance);
       EXPECT_EQ(a.learner.pivot.reanchor_near_pass, b.learner.pivot.reanchor_near_pass);
       EXPECT_EQ(a.learner.fallback_lift_off, b.learner.fallback_lift_off);
+      EXPECT_EQ(a.learner.trigger_confirm, b.learner.trigger_confirm);
       EXPECT_EQ(a.learner.frequency.kappa, b.learner.frequency.kappa);
       EXPECT_GT(a.learner.trigger_dominance, 0.0);  // the mechanisms are on
     }

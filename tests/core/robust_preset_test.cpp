@@ -11,7 +11,9 @@
 //  - a pivot re-anchored on the state after Van der Pol ζ 3 → 1 pulses one new period after the
 //    re-anchor, although the new cycle passed it nearly a period earlier (reanchor_near_pass);
 //  - after that re-anchor the legs' centres are off the new cycle too, and a tripod group goes two
-//    to three new periods without a lift-off (fallback_lift_off).
+//    to three new periods without a lift-off (fallback_lift_off);
+//  - under observation noise a Van der Pol hind leg lifts off on the first of the noise's maxima on
+//    its slow rise (trigger_confirm: tests/core/trigger_confirm_test.cpp).
 // "Reaches the gait" is the ConvergenceDetector's definition, as in the robustness suite.
 
 #include <gtest/gtest.h>
@@ -568,6 +570,7 @@ TEST(RobustPreset, HasEveryMechanismOnAndTheOtherPresetsNone) {
     EXPECT_EQ(r.learner.rbf.psi_phase, kind == CpgKind::kVanDerPol ? 80.0 : 20.0);
     EXPECT_EQ(r.learner.dominance_memory, 8.0);
     EXPECT_EQ(r.learner.fallback_lift_off, 2.0);
+    EXPECT_EQ(r.learner.trigger_confirm, kind == CpgKind::kVanDerPol ? 0.025 : 0.0);
     for (Preset p : {Preset::kPaper, Preset::kPlain}) {
       const ControllerConfig c = MakeConfig(kind, Gait::kWave, p);
       EXPECT_EQ(c.learner.trigger_dominance, 0.0);
@@ -578,6 +581,7 @@ TEST(RobustPreset, HasEveryMechanismOnAndTheOtherPresetsNone) {
       EXPECT_EQ(c.learner.rbf.learning_rate_relative, 0.0);
       EXPECT_EQ(c.learner.dominance_memory, 0.0);
       EXPECT_EQ(c.learner.fallback_lift_off, 0.0);
+      EXPECT_EQ(c.learner.trigger_confirm, 0.0);
     }
   }
   EXPECT_EQ(ParsePreset("robust"), Preset::kRobust);
