@@ -720,6 +720,10 @@ class ControllerBatch {
     using batch_detail::Store;
     using VI = batch_detail::MaskOf<V>;
     VI pending = batch_detail::LoadFlags<V>(&b.pending[i][l]);
+    // No lane with a candidate or one pending (most steps): the law would leave every lane's state
+    // as it is (0 where none is pending) and confirm nothing; the single controller skips the
+    // same steps.
+    if (!batch_detail::AnyLane<V>(batch_detail::Or<V>(candidate, pending))) return candidate;
     V peak = Load<V>(&b.pending_peak[i][l]), since = Load<V>(&b.since_pending[i][l]);
     const VI confirmed = ConfirmLiftOff<V>(candidate, out, previous, a, dt, confirm, pending, peak, since, armed);
     batch_detail::StoreFlags<V>(&b.pending[i][l], pending);
