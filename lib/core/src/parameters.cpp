@@ -33,7 +33,7 @@ constexpr std::optional<double> kNotInPaper = std::nullopt;
 // messages, of the JSON's `config` and of the README's table: the CPGs', then the learner's in
 // the JSON's order.
 // clang-format off
-constexpr std::array<Parameter, 30> kParameters = {{
+constexpr std::array<Parameter, 31> kParameters = {{
     {{"tau1", 0.0, true, kInf, true, "time units"}, "τ1", "Matsuoka adaptation time constant (eqs. 11–12)",
      "MatsuokaParams::tau1", Oscillator(&MatsuokaParams::tau1), 0.5, "§5, eqs. 11–14", 0.5, std::nullopt},
     {{"tau2", 0.0, true, kInf, true, "time units"}, "τ2", "Matsuoka membrane time constant (eqs. 13–14)",
