@@ -32,3 +32,8 @@ foreach(bench bench_core bench_world)
     target_compile_definitions(${bench} PRIVATE GAITGEN_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
   endif()
 endforeach()
+
+# A hash of the batch's states over a run, per CPG, preset, leg count and code path: diff its output
+# before and after a change to the batch that must keep its results bit for bit (bench/batch_state_hash.cpp).
+add_executable(bench_batch_hash batch_state_hash.cpp)
+target_link_libraries(bench_batch_hash PRIVATE gaitgen::core gaitgen_warnings)
