@@ -1,5 +1,6 @@
 // bench_batch_hash: a hash of every controller's state (ControllerBatch::Get) over a run of the
-// batch, for each CPG, preset, leg lane count (six and eight legs) and code path, one line each.
+// batch, for each CPG, preset, leg lane count (six and eight legs) and code path (and the other
+// forms of eq. 3 on one CPG), one line each.
 //
 // For optimisations of the batch that must leave its results bit for bit as they were: build it
 // before and after the change and compare the two outputs (`diff`); any changed bit of any state
@@ -13,10 +14,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gaitgen/core/controller.hpp"
 #include "gaitgen/core/controller_batch.hpp"
+#include "gaitgen/core/phase_organizer.hpp"
 
 namespace gaitgen::bench {
 namespace {
@@ -92,10 +95,11 @@ void ChangePeriod(CoupledMatsuokaParams& p) {
 }
 
 template <class Cpg>
-void Run(const char* cpg_name, const char* preset_name, Preset preset, int n_legs, BatchIsa isa, int steps) {
+void Run(const char* cpg_name, const char* preset_name, Preset preset, int n_legs, BatchIsa isa, int steps, OrderingForm form) {
   const CpgKind kind = Cpg::kKind;
-  const ControllerConfig config =
+  ControllerConfig config =
       n_legs == 6 ? MakeConfig(kind, Gait::kTripod, preset) : MakeConfig(kind, MakeGaitPattern(n_legs, 0.5), preset);
+  config.learner.ordering.form = form;
   ControllerBatch<Cpg> batch(std::get<Controller<Cpg>>(MakeController(kind, config, 1)).params, kControllers);
   batch.set_isa(isa);
   for (int i = 0; i < kControllers; ++i)
@@ -114,8 +118,9 @@ void Run(const char* cpg_name, const char* preset_name, Preset preset, int n_leg
   }
   long reanchors = 0;
   for (int i = 0; i < kControllers; ++i) reanchors += batch.Get(i).learner.frequency.reanchors;
-  std::printf("%-16s %-6s legs %d %-7s %016llx triggers %ld reanchors %ld\n", cpg_name, preset_name, n_legs,
-              BatchIsaName(batch.isa()), static_cast<unsigned long long>(h.h), triggers, reanchors);
+  std::printf("%-16s %-6s %-7s legs %d %-7s %016llx triggers %ld reanchors %ld\n", cpg_name, preset_name,
+              std::string(OrderingName(form)).c_str(), n_legs, BatchIsaName(batch.isa()), static_cast<unsigned long long>(h.h),
+              triggers, reanchors);
 }
 
 }  // namespace
@@ -138,10 +143,13 @@ int main(int argc, char** argv) {
     if (static_cast<int>(isa) > static_cast<int>(BestBatchIsa())) continue;
     for (int n_legs : {6, 8}) {
       for (const auto& [name, preset] : {std::pair{"plain", Preset::kPlain}, std::pair{"robust", Preset::kRobust}}) {
-        Run<Matsuoka>("matsuoka", name, preset, n_legs, isa, steps);
-        Run<VanDerPol>("vdp", name, preset, n_legs, isa, steps);
-        Run<CoupledMatsuoka>("coupled-matsuoka", name, preset, n_legs, isa, steps);
+        Run<Matsuoka>("matsuoka", name, preset, n_legs, isa, steps, OrderingForm::kSine);
+        Run<VanDerPol>("vdp", name, preset, n_legs, isa, steps, OrderingForm::kSine);
+        Run<CoupledMatsuoka>("coupled-matsuoka", name, preset, n_legs, isa, steps, OrderingForm::kSine);
       }
+      // The other forms of eq. 3 (the presets use the sine form), on one CPG.
+      for (OrderingForm form : {OrderingForm::kPaper, OrderingForm::kWrapped})
+        Run<Matsuoka>("matsuoka", "robust", Preset::kRobust, n_legs, isa, steps, form);
     }
   }
   return 0;
