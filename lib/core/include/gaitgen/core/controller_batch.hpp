@@ -383,19 +383,52 @@ class ControllerBatch {
 
   template <class V, int NL, bool M>
   GAITGEN_SIMD_INLINE void StepAll(double dt) {
+    const OrderingRows rows = OrderingRowsOf(params_.learner.gait, NL);
     for (Block& b : blocks_)
-      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, NL, M>(b, l, dt);
+      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, NL, M>(b, l, dt, rows);
+  }
+
+  /// One relation of eq. 3 as the phase organizer of the batch reads it: the other leg j, its
+  /// weights of the sine form (GaitPattern::sin_weight and cos_weight at [j][i]) and its index in
+  /// GaitPattern::relations.
+  struct OrderingEntry {
+    int j, n;
+    double sin_weight, cos_weight;
+  };
+  /// The pattern's relations grouped by the leg i they act on: those of leg i are
+  /// entry[start[i]] .. entry[start[i + 1] − 1], in their order in GaitPattern::relations, so each
+  /// leg's sum adds the same terms in the same order as the walk over the relations does, bit for
+  /// bit. Built once per Step (not per vector), so the leg's sums stay in registers: with
+  /// `sum[rn.i] += ...` over the relations the sums lived on the stack, each term waiting for the
+  /// store of the last one.
+  struct OrderingRows {
+    std::array<int, kMaxLegs + 1> start;
+    std::array<OrderingEntry, static_cast<std::size_t>(kMaxLegs) * kMaxLegs> entry;
+  };
+  static OrderingRows OrderingRowsOf(const GaitPattern& g, int legs) {
+    OrderingRows rows;
+    int e = 0;
+    for (int i = 0; i < legs; ++i) {
+      rows.start[i] = e;
+      for (int n = 0; n < g.relation_count; ++n) {
+        const PhaseRelation& rn = g.relations[n];
+        if (rn.i != i || e == static_cast<int>(rows.entry.size())) continue;
+        rows.entry[e++] = OrderingEntry{rn.j, n, g.sin_weight[rn.j][rn.i], g.cos_weight[rn.j][rn.i]};
+      }
+    }
+    for (int i = legs; i <= kMaxLegs; ++i) rows.start[i] = e;
+    return rows;
   }
 
   /// One controller step of the controllers at l .. l + width − 1 of block b, in the order of
   /// StepController (controller.hpp), each stage the library's one update law on vectors of
   /// controllers; each `if` of a single controller is a select here. NL: the legs run (LegLanes).
   template <class V, int NL, bool M>
-  GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt) const {
+  GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt, const OrderingRows& rows) const {
     b.cpg.template Step<V>(params_.cpg, l, dt);
     const std::array<V, kDim> y = batch_detail::LoadAt<V>(b.cpg.Observe(), l);
     const PivotOutcome<V> pivot = StepPivotAndFrequency<V, M>(b, l, y, dt);
-    const std::array<V, NL> phi = StepPhases<V, NL>(b, l, dt);
+    const std::array<V, NL> phi = StepPhases<V, NL>(b, l, dt, rows);
     StepLegs<V, NL, M>(b, l, y, pivot, phi, dt);
     for (int k = 0; k < batch_detail::kWidthOf<V>; ++k) ++b.steps[l + k];
   }
@@ -515,10 +548,10 @@ class ControllerBatch {
   }
 
   /// The phase organizer, one Euler step of eq. 3 (the sine form's SineOrderingPair summed over
-  /// the relations and SineOrderingVelocity, or OrderingTerm over the relations), phases wrapped
-  /// into [0, 2π). Returns the new phases.
+  /// the relations and SineOrderingVelocity, or OrderingTerm over the relations; each leg's
+  /// relations from `rows`, OrderingRowsOf), phases wrapped into [0, 2π). Returns the new phases.
   template <class V, int NL>
-  GAITGEN_SIMD_INLINE std::array<V, NL> StepPhases(Block& b, int l, double dt) const {
+  GAITGEN_SIMD_INLINE std::array<V, NL> StepPhases(Block& b, int l, double dt, const OrderingRows& rows) const {
     const LearnerParams& lp = params_.learner;
     const GaitPattern& g = lp.gait;
     std::array<V, NL> phi, velocity;
@@ -526,24 +559,27 @@ class ControllerBatch {
     if (lp.ordering.form == OrderingForm::kSine) {
       std::array<V, NL> sin_phi, cos_phi;
       for (int i = 0; i < NL; ++i) batch_detail::SinCos<V>(phi[i], sin_phi[i], cos_phi[i]);
-      std::array<V, NL> u, v;
-      for (int i = 0; i < NL; ++i) u[i] = v[i] = batch_detail::Splat<V>(0.0);
-      for (int n = 0; n < g.relation_count; ++n) {
-        const PhaseRelation& rn = g.relations[n];
-        V du, dv;
-        SineOrderingPair<V, double>(g.sin_weight[rn.j][rn.i], g.cos_weight[rn.j][rn.i], sin_phi[rn.j], cos_phi[rn.j], du, dv);
-        u[rn.i] += du;
-        v[rn.i] += dv;
+      const double gain = lp.ordering.gain;
+      for (int i = 0; i < NL; ++i) {
+        V u = batch_detail::Splat<V>(0.0), v = batch_detail::Splat<V>(0.0);
+        for (int r = rows.start[i]; r < rows.start[i + 1]; ++r) {
+          const OrderingEntry& e = rows.entry[r];
+          V du, dv;
+          SineOrderingPair<V, double>(e.sin_weight, e.cos_weight, sin_phi[e.j], cos_phi[e.j], du, dv);
+          u += du;
+          v += dv;
+        }
+        velocity[i] = SineOrderingVelocity<V>(gain, sin_phi[i], cos_phi[i], u, v);
       }
-      for (int i = 0; i < NL; ++i) velocity[i] = SineOrderingVelocity<V>(lp.ordering.gain, sin_phi[i], cos_phi[i], u[i], v[i]);
     } else {
-      std::array<V, NL> sum;
-      for (int i = 0; i < NL; ++i) sum[i] = batch_detail::Splat<V>(0.0);
-      for (int n = 0; n < g.relation_count; ++n) {
-        const PhaseRelation& rn = g.relations[n];
-        sum[rn.i] += OrderingTerm<V>(lp.ordering.form, rn, phi[rn.i], phi[rn.j]);
+      for (int i = 0; i < NL; ++i) {
+        V sum = batch_detail::Splat<V>(0.0);
+        for (int r = rows.start[i]; r < rows.start[i + 1]; ++r) {
+          const OrderingEntry& e = rows.entry[r];
+          sum += OrderingTerm<V>(lp.ordering.form, g.relations[e.n], phi[i], phi[e.j]);
+        }
+        velocity[i] = lp.ordering.gain * sum;
       }
-      for (int i = 0; i < NL; ++i) velocity[i] = lp.ordering.gain * sum[i];
     }
     for (int i = 0; i < NL; ++i) {
       phi[i] = batch_detail::WrapTwoPi<V>(phi[i] + dt * velocity[i]);
