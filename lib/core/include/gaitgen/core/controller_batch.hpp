@@ -406,17 +406,21 @@ class ControllerBatch {
     std::array<OrderingEntry, static_cast<std::size_t>(kMaxLegs) * kMaxLegs> entry;
   };
   static OrderingRows OrderingRowsOf(const GaitPattern& g, int legs) {
+    // A counting sort by leg, stable: one pass to count, one to place (the batch workload of the
+    // perf gate steps only 16 vectors per Step, so this is not negligible there).
     OrderingRows rows;
-    int e = 0;
-    for (int i = 0; i < legs; ++i) {
-      rows.start[i] = e;
-      for (int n = 0; n < g.relation_count; ++n) {
-        const PhaseRelation& rn = g.relations[n];
-        if (rn.i != i || e == static_cast<int>(rows.entry.size())) continue;
-        rows.entry[e++] = OrderingEntry{rn.j, n, g.sin_weight[rn.j][rn.i], g.cos_weight[rn.j][rn.i]};
-      }
+    std::array<int, kMaxLegs + 1> next{};
+    for (int n = 0; n < g.relation_count; ++n) {
+      const int i = g.relations[n].i;
+      if (i >= 0 && i < legs) ++next[i + 1];
     }
-    for (int i = legs; i <= kMaxLegs; ++i) rows.start[i] = e;
+    for (int i = 0; i < kMaxLegs; ++i) next[i + 1] += next[i];
+    rows.start = next;
+    for (int n = 0; n < g.relation_count; ++n) {
+      const PhaseRelation& rn = g.relations[n];
+      if (rn.i >= 0 && rn.i < legs)
+        rows.entry[next[rn.i]++] = OrderingEntry{rn.j, n, g.sin_weight[rn.j][rn.i], g.cos_weight[rn.j][rn.i]};
+    }
     return rows;
   }
 
@@ -560,6 +564,7 @@ class ControllerBatch {
       std::array<V, NL> sin_phi, cos_phi;
       for (int i = 0; i < NL; ++i) batch_detail::SinCos<V>(phi[i], sin_phi[i], cos_phi[i]);
       const double gain = lp.ordering.gain;
+#pragma GCC unroll 8
       for (int i = 0; i < NL; ++i) {
         V u = batch_detail::Splat<V>(0.0), v = batch_detail::Splat<V>(0.0);
         for (int r = rows.start[i]; r < rows.start[i + 1]; ++r) {
