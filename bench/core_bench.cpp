@@ -2,10 +2,11 @@
 // of a whole 20000-iteration learning run, and of the structure-of-arrays controller batch.
 //
 // Names are stable (gates and dashboards key on them): BM_<Unit>Step[/<cpg>], BM_ControllerStep/<cpg>,
-// BM_LearningRun/<cpg>, BM_ControllerBatch. Every benchmark reports items/s, where one item is one
-// step of the unit (one controller step for the controller, the run and the batch). Fixtures build
-// their state once, outside the timed loop; a learning run restarts from a copy of the same
-// prebuilt controller each iteration.
+// BM_LearningRun/<cpg>, BM_ControllerBatch. The per-path benchmarks run the default preset
+// (BM_ControllerStepIsa/matsuoka/<isa>, BM_ControllerBatchIsa/<isa>) and the plain one beside it
+// (BM_ControllerStepIsa/matsuoka-plain/<isa>, BM_ControllerBatchIsa/plain/<isa>). Every benchmark reports items/s, where one item
+// is one step of the unit (one controller step for the controller, the run and the batch). Fixtures build their state once,
+// outside the timed loop; a learning run restarts from a copy of the same prebuilt controller each iteration.
 
 #include <benchmark/benchmark.h>
 
@@ -202,13 +203,12 @@ void BM_ControllerStep(benchmark::State& st, Preset preset) {
   st.SetItemsProcessed(st.iterations());
 }
 
-/// One step through the AnyController variant (the run-time-kind path the CLI and world use).
-/// The Matsuoka controller step on one instruction-set path (information: what a CPU without
-/// AVX-512, or a run pinned with --isa, gets). The label names the path that ran.
-void BM_ControllerStepIsa(benchmark::State& st, SimdIsa isa) {
+/// The Matsuoka controller step with `preset` on one instruction-set path (information: what a
+/// CPU without AVX-512, or a run pinned with --isa, gets). The label names the path that ran.
+void BM_ControllerStepIsa(benchmark::State& st, SimdIsa isa, Preset preset) {
   const SimdIsa saved = ControllerIsa();
   SetControllerIsa(isa);
-  auto c = MakeWarmController<Matsuoka>(kSeed, kWarmupSteps);
+  auto c = MakeWarmController<Matsuoka>(kSeed, kWarmupSteps, preset);
   for (auto _ : st) {
     c.Step(kDt);
     benchmark::DoNotOptimize(c.state);
@@ -218,6 +218,7 @@ void BM_ControllerStepIsa(benchmark::State& st, SimdIsa isa) {
   SetControllerIsa(saved);
 }
 
+/// One step through the AnyController variant (the run-time-kind path the CLI and world use).
 void BM_AnyControllerStep(benchmark::State& st, CpgKind kind) {
   AnyController c = MakeController(kind, MakeConfig(kind, Gait::kTripod, kDefaultPreset), kSeed);
   for (int k = 0; k < kWarmupSteps; ++k) StepController(c, kDt);
@@ -242,11 +243,12 @@ void BM_LearningRun(benchmark::State& st) {
 
 // ---- Batch -----------------------------------------------------------------------------------
 
-/// Many independent controllers (one seed each) stepped together; one item = one controller step.
+/// Many independent controllers (one seed each) stepped together, with `preset`; one item = one
+/// controller step.
 template <class Cpg>
-void BM_ControllerBatchOf(benchmark::State& st, int n, BatchIsa isa) {
+void BM_ControllerBatchOf(benchmark::State& st, int n, BatchIsa isa, Preset preset) {
   const CpgKind kind = Cpg::kKind;
-  const ControllerConfig config = MakeConfig(kind, Gait::kTripod, kDefaultPreset);
+  const ControllerConfig config = MakeConfig(kind, Gait::kTripod, preset);
   ControllerBatch<Cpg> batch(std::get<Controller<Cpg>>(MakeController(kind, config, kSeed)).params, n);
   batch.set_isa(isa);
   st.SetLabel(BatchIsaName(batch.isa()));
@@ -318,7 +320,11 @@ void RegisterAll() {
   benchmark::RegisterBenchmark("BM_ControllerStep/matsuoka-plain", BM_ControllerStep<Matsuoka>, Preset::kPlain);
   for (SimdIsa isa : {SimdIsa::kGeneric, SimdIsa::kAvx2, SimdIsa::kAvx512})
     benchmark::RegisterBenchmark((std::string("BM_ControllerStepIsa/matsuoka/") + SimdIsaName(isa)).c_str(), BM_ControllerStepIsa,
-                                 isa);
+                                 isa, kDefaultPreset);
+  // The plain preset on each path beside it (what the robust preset's mechanisms cost per path).
+  for (SimdIsa isa : {SimdIsa::kGeneric, SimdIsa::kAvx2, SimdIsa::kAvx512})
+    benchmark::RegisterBenchmark((std::string("BM_ControllerStepIsa/matsuoka-plain/") + SimdIsaName(isa)).c_str(),
+                                 BM_ControllerStepIsa, isa, Preset::kPlain);
   benchmark::RegisterBenchmark("BM_AnyControllerStep/matsuoka", BM_AnyControllerStep, CpgKind::kMatsuoka);
   benchmark::RegisterBenchmark("BM_AnyControllerStep/vdp", BM_AnyControllerStep, CpgKind::kVanDerPol);
   benchmark::RegisterBenchmark("BM_AnyControllerStep/coupled-matsuoka", BM_AnyControllerStep, CpgKind::kCoupledMatsuoka);
@@ -326,25 +332,31 @@ void RegisterAll() {
   benchmark::RegisterBenchmark("BM_LearningRun/vdp", BM_LearningRun<VanDerPol>)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_LearningRun/coupled-matsuoka", BM_LearningRun<CoupledMatsuoka>)->Unit(benchmark::kMillisecond);
   // The stable name: Matsuoka, six legs, kBatchControllers controllers.
-  benchmark::RegisterBenchmark("BM_ControllerBatch", BM_ControllerBatchOf<Matsuoka>, kBatchControllers, BestBatchIsa())
+  benchmark::RegisterBenchmark("BM_ControllerBatch", BM_ControllerBatchOf<Matsuoka>, kBatchControllers, BestBatchIsa(),
+                               kDefaultPreset)
       ->Unit(benchmark::kMicrosecond);
   // How throughput depends on the batch size and the CPG (information, not a target).
   for (int n : {64, 256, 4096, 16384})
     benchmark::RegisterBenchmark(("BM_ControllerBatchSize/matsuoka/" + std::to_string(n)).c_str(), BM_ControllerBatchOf<Matsuoka>,
-                                 n, BestBatchIsa())
+                                 n, BestBatchIsa(), kDefaultPreset)
         ->Unit(benchmark::kMicrosecond);
   // Each code path of the batch (one the CPU lacks runs the widest it has; the label says which).
   for (BatchIsa isa : {BatchIsa::kGeneric, BatchIsa::kAvx2, BatchIsa::kAvx512})
     benchmark::RegisterBenchmark((std::string("BM_ControllerBatchIsa/") + BatchIsaName(isa)).c_str(),
-                                 BM_ControllerBatchOf<Matsuoka>, kBatchControllers, isa)
+                                 BM_ControllerBatchOf<Matsuoka>, kBatchControllers, isa, kDefaultPreset)
+        ->Unit(benchmark::kMicrosecond);
+  // The plain preset on each path beside it (not matched by `^BM_ControllerBatchIsa/avx`).
+  for (BatchIsa isa : {BatchIsa::kGeneric, BatchIsa::kAvx2, BatchIsa::kAvx512})
+    benchmark::RegisterBenchmark((std::string("BM_ControllerBatchIsa/plain/") + BatchIsaName(isa)).c_str(),
+                                 BM_ControllerBatchOf<Matsuoka>, kBatchControllers, isa, Preset::kPlain)
         ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_ControllerBatchSize/vdp/1024", BM_ControllerBatchOf<VanDerPol>, kBatchControllers,
-                               BestBatchIsa())
+                               BestBatchIsa(), kDefaultPreset)
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_SimdExp/avx512/independent", BM_SimdExpAvx512, false);
   benchmark::RegisterBenchmark("BM_SimdExp/avx512/chain", BM_SimdExpAvx512, true);
   benchmark::RegisterBenchmark("BM_ControllerBatchSize/coupled-matsuoka/1024", BM_ControllerBatchOf<CoupledMatsuoka>,
-                               kBatchControllers, BestBatchIsa())
+                               kBatchControllers, BestBatchIsa(), kDefaultPreset)
       ->Unit(benchmark::kMicrosecond);
 }
 
