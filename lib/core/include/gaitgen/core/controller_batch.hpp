@@ -103,11 +103,18 @@ struct CpgLanes<Matsuoka> {
     for (int k = 0; k < 4; ++k) s.y[k] = y[k][l];
     return s;
   }
+  /// What Step needs of the parameters beyond them, computed once per batch step (Rates): 1/τ1
+  /// and 1/τ2, the same divisions MatsuokaEuler's callers make (per vector they were two scalar
+  /// divisions each time).
+  struct Rates {
+    double rate1, rate2;
+  };
+  static Rates RatesOf(const MatsuokaParams& p) { return {1.0 / p.tau1, 1.0 / p.tau2}; }
   /// Advances the controllers at l .. l + width − 1 (MatsuokaEuler, eqs. 11–14).
   template <class V>
-  GAITGEN_SIMD_INLINE void Step(const MatsuokaParams& p, int l, double dt) {
+  GAITGEN_SIMD_INLINE void Step(const MatsuokaParams& p, const Rates& r, int l, double dt) {
     std::array<V, 4> v = LoadAt<V>(y, l);
-    MatsuokaEuler<V>(p, 1.0 / p.tau1, 1.0 / p.tau2, v, Splat<V>(0.0), dt);
+    MatsuokaEuler<V>(p, r.rate1, r.rate2, v, Splat<V>(0.0), dt);
     StoreAt<V>(y, l, v);
   }
   const std::array<Lane, 4>& Observe() const { return y; }
@@ -125,9 +132,12 @@ struct CpgLanes<VanDerPol> {
     for (int k = 0; k < 2; ++k) s.y[k] = y[k][l];
     return s;
   }
+  /// Nothing to compute once per batch step.
+  struct Rates {};
+  static Rates RatesOf(const VanDerPolParams& /*p*/) { return {}; }
   /// Eqs. 16–17, one Euler step (VanDerPolEuler).
   template <class V>
-  GAITGEN_SIMD_INLINE void Step(const VanDerPolParams& p, int l, double dt) {
+  GAITGEN_SIMD_INLINE void Step(const VanDerPolParams& p, const Rates& /*r*/, int l, double dt) {
     V u = Load<V>(&y[0][l]), v = Load<V>(&y[1][l]);
     VanDerPolEuler<V>(p, u, v, dt);
     Store<V>(&y[0][l], u);
@@ -150,12 +160,16 @@ struct CpgLanes<CoupledMatsuoka> {
       for (int k = 0; k < 4; ++k) s.y[o][k] = y[o][k][l];
     return s;
   }
+  /// The oscillators' 1/τ1 and 1/τ2 (RingRatesOf), once per batch step (per vector they were
+  /// eight scalar divisions each time).
+  using Rates = RingRates;
+  static Rates RatesOf(const CoupledMatsuokaParams& p) { return RingRatesOf(p); }
   /// The ring of CoupledMatsuoka::Step (CoupledRingEuler).
   template <class V>
-  GAITGEN_SIMD_INLINE void Step(const CoupledMatsuokaParams& p, int l, double dt) {
+  GAITGEN_SIMD_INLINE void Step(const CoupledMatsuokaParams& p, const Rates& r, int l, double dt) {
     std::array<std::array<V, 4>, kNetworkOscillators> v;
     for (int o = 0; o < kNetworkOscillators; ++o) v[o] = LoadAt<V>(y[o], l);
-    CoupledRingEuler<V>(p, RingRatesOf(p), v, dt);
+    CoupledRingEuler<V>(p, r, v, dt);
     for (int o = 0; o < kNetworkOscillators; ++o) StoreAt<V>(y[o], l, v[o]);
   }
   const std::array<Lane, 4>& Observe() const { return y[0]; }
@@ -274,6 +288,8 @@ class ControllerBatch {
  private:
   using Lane = batch_detail::Lane;
   static constexpr int L = kBatchLanes;
+  /// What the CPG's step computes from its parameters once per batch step.
+  using CpgRates = typename batch_detail::CpgLanes<Cpg>::Rates;
 
   /// Legs the step runs: six for robots of up to six legs (the six-leg code of before the leg count
   /// became a run-time value), eight otherwise.
@@ -384,8 +400,9 @@ class ControllerBatch {
   template <class V, int NL, bool M>
   GAITGEN_SIMD_INLINE void StepAll(double dt) {
     const OrderingRows rows = OrderingRowsOf(params_.learner.gait, NL);
+    const CpgRates rates = batch_detail::CpgLanes<Cpg>::RatesOf(params_.cpg);
     for (Block& b : blocks_)
-      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, NL, M>(b, l, dt, rows);
+      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, NL, M>(b, l, dt, rows, rates);
   }
 
   /// One relation of eq. 3 as the phase organizer of the batch reads it: the other leg j, its
@@ -428,8 +445,8 @@ class ControllerBatch {
   /// StepController (controller.hpp), each stage the library's one update law on vectors of
   /// controllers; each `if` of a single controller is a select here. NL: the legs run (LegLanes).
   template <class V, int NL, bool M>
-  GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt, const OrderingRows& rows) const {
-    b.cpg.template Step<V>(params_.cpg, l, dt);
+  GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt, const OrderingRows& rows, const CpgRates& rates) const {
+    b.cpg.template Step<V>(params_.cpg, rates, l, dt);
     const std::array<V, kDim> y = batch_detail::LoadAt<V>(b.cpg.Observe(), l);
     const PivotOutcome<V> pivot = StepPivotAndFrequency<V, M>(b, l, y, dt);
     const std::array<V, NL> phi = StepPhases<V, NL>(b, l, dt, rows);
