@@ -451,7 +451,13 @@ class ControllerBatch {
     const PivotOutcome<V> pivot = StepPivotAndFrequency<V, M>(b, l, y, dt);
     const std::array<V, NL> phi = StepPhases<V, NL>(b, l, dt, rows);
     StepLegs<V, NL, M>(b, l, y, pivot, phi, dt);
-    for (int k = 0; k < batch_detail::kWidthOf<V>; ++k) ++b.steps[l + k];
+    // The step counts as one integer vector (one add, where per lane it was a scalar add each).
+    using VI = batch_detail::MaskOf<V>;
+    static_assert(sizeof(VI) == sizeof(std::int64_t) * batch_detail::kWidthOf<V>);
+    VI steps;
+    std::memcpy(&steps, &b.steps[l], sizeof steps);
+    steps += 1;
+    std::memcpy(&b.steps[l], &steps, sizeof steps);
   }
 
   /// What the pivot and frequency stage passes on to the legs.
