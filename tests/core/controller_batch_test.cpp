@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -349,6 +350,51 @@ TEST(ControllerBatch, ControllersAreIndependent) {
     if (i == 3) EXPECT_GT(d, 1e-3);
     else EXPECT_EQ(d, 0.0) << "controller " << i;
   }
+}
+
+TYPED_TEST(ControllerBatchTest, ParametersChangedBetweenStepsTakeEffect) {
+  // Step computes what it derives from the parameters (the relations grouped by leg, the CPG's
+  // 1/tau) once per call: a gait pattern and CPG constants changed between steps, as an event
+  // changes them, are the ones the next step uses, as in the scalar controllers. A batch left
+  // with the old parameters is far from them, so the comparison can fail.
+  auto scalars = MakeScalars<TypeParam>(MakeConfig(TypeParam::kKind, Gait::kTripod, Preset::kRobust), kBatchLanes);
+  auto batch = MakeBatch(scalars);
+  auto unchanged = MakeBatch(scalars);
+  auto change = [](ControllerParams<TypeParam>& p) {
+    p.learner.gait = MakeGaitPattern(Gait::kWave);
+    if constexpr (std::is_same_v<TypeParam, Matsuoka>) {
+      p.cpg.tau1 *= 1.6;
+      p.cpg.tau2 *= 1.6;
+    } else if constexpr (std::is_same_v<TypeParam, CoupledMatsuoka>) {
+      for (MatsuokaParams& o : p.cpg.oscillators) {
+        o.tau1 *= 1.6;
+        o.tau2 *= 1.6;
+      }
+    } else {
+      p.cpg.zeta = 1.0;
+    }
+  };
+  long mismatches = 0;
+  for (int k = 0; k < kSteps; ++k) {
+    if (k == kSteps / 3) {
+      change(batch.params());
+      for (auto& c : scalars) change(c.params);
+    }
+    batch.Step(kDt);
+    unchanged.Step(kDt);
+    for (int i = 0; i < kBatchLanes; ++i) {
+      scalars[i].Step(kDt);
+      if (batch.Get(i).learner.triggers != scalars[i].state.learner.triggers) ++mismatches;
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+  double worst = 0.0, stale = 0.0;
+  for (int i = 0; i < kBatchLanes; ++i) {
+    worst = std::max(worst, MaxDifference<TypeParam>(batch.Get(i), scalars[i].state));
+    stale = std::max(stale, MaxDifference<TypeParam>(unchanged.Get(i), scalars[i].state));
+  }
+  EXPECT_LE(worst, kStateTolerance);
+  EXPECT_GT(stale, 1e-3);
 }
 
 TEST(ControllerBatch, EmptyBatchSteps) {
