@@ -397,12 +397,26 @@ class ControllerBatch {
     return (p.pivot.reanchor_periods > 0.0 && p.pivot.reanchor_near_pass > 0.0) || p.fallback_lift_off > 0.0;
   }
 
+  /// Copies of the parameters the pivot and frequency stage reads, made once per Step.
+  struct PivotStageParams {
+    PivotNeuronParams pivot;
+    FrequencyEstimatorParams frequency;
+    double psi;
+    bool near_pass_on, fallback_on;
+  };
+  PivotStageParams PivotStageParamsOf() const {
+    const LearnerParams& lp = params_.learner;
+    return {lp.pivot, lp.frequency, lp.rbf.psi, lp.pivot.reanchor_periods > 0.0 && lp.pivot.reanchor_near_pass > 0.0,
+            lp.fallback_lift_off > 0.0};
+  }
+
   template <class V, int NL, bool M>
   GAITGEN_SIMD_INLINE void StepAll(double dt) {
     const OrderingRows rows = OrderingRowsOf(params_.learner.gait, NL);
     const CpgRates rates = batch_detail::CpgLanes<Cpg>::RatesOf(params_.cpg);
+    const PivotStageParams k = PivotStageParamsOf();
     for (Block& b : blocks_)
-      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, NL, M>(b, l, dt, rows, rates);
+      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, NL, M>(b, l, dt, rows, rates, k);
   }
 
   /// One relation of eq. 3 as the phase organizer of the batch reads it: the other leg j, its
@@ -445,10 +459,11 @@ class ControllerBatch {
   /// StepController (controller.hpp), each stage the library's one update law on vectors of
   /// controllers; each `if` of a single controller is a select here. NL: the legs run (LegLanes).
   template <class V, int NL, bool M>
-  GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt, const OrderingRows& rows, const CpgRates& rates) const {
+  GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt, const OrderingRows& rows, const CpgRates& rates,
+                                           const PivotStageParams& k) const {
     b.cpg.template Step<V>(params_.cpg, rates, l, dt);
     const std::array<V, kDim> y = batch_detail::LoadAt<V>(b.cpg.Observe(), l);
-    const PivotOutcome<V> pivot = StepPivotAndFrequency<V, M>(b, l, y, dt);
+    const PivotOutcome<V> pivot = StepPivotAndFrequency<V, M>(b, l, y, dt, k);
     const std::array<V, NL> phi = StepPhases<V, NL>(b, l, dt, rows);
     StepLegs<V, NL, M>(b, l, y, pivot, phi, dt);
     // The step counts as one integer vector (one add, where per lane it was a scalar add each).
@@ -471,7 +486,8 @@ class ControllerBatch {
   /// (eqs. 8–9, FrequencyEstimatorEuler), re-anchoring (StepReanchor) and the phase estimate
   /// (eq. 10), for the observed states y.
   template <class V, bool M>
-  GAITGEN_SIMD_INLINE PivotOutcome<V> StepPivotAndFrequency(Block& b, int l, const std::array<V, kDim>& y, double dt) const {
+  GAITGEN_SIMD_INLINE PivotOutcome<V> StepPivotAndFrequency(Block& b, int l, const std::array<V, kDim>& y, double dt,
+                                                            const PivotStageParams& k) const {
     using batch_detail::Flag;
     using batch_detail::Load;
     using batch_detail::Store;
@@ -479,13 +495,15 @@ class ControllerBatch {
     // Copies of the parameters this stage reads, not references: the compiler cannot tell that
     // the stores into the block leave params_ alone, so through a reference it reloads (and
     // re-broadcasts) each parameter after every store. Same values, same operations.
-    const PivotNeuronParams pivot = params_.learner.pivot;
-    const FrequencyEstimatorParams frequency = params_.learner.frequency;
-    const double psi = params_.learner.rbf.psi;
+    // Those copies are made once per Step (PivotStageParams), so the loop over the vectors keeps
+    // them rather than copying them again for every vector.
+    const PivotNeuronParams& pivot = k.pivot;
+    const FrequencyEstimatorParams& frequency = k.frequency;
+    const double psi = k.psi;
     // The robust mechanisms' switches: the near pass acts only where re-anchoring is on, as in
     // ReanchorPivot; the fallback on its own (it reads the stored near-pass flag otherwise).
-    const bool near_pass_on = M && pivot.reanchor_periods > 0.0 && pivot.reanchor_near_pass > 0.0;
-    const bool fallback_on = M && params_.learner.fallback_lift_off > 0.0;
+    const bool near_pass_on = M && k.near_pass_on;
+    const bool fallback_on = M && k.fallback_on;
     PivotOutcome<V> out;
     out.previous_estimate = fallback_on ? Load<V>(&b.phase_estimate[l]) : simd::Splat<V>(0.0);
     std::array<V, kDim> w = batch_detail::LoadAt<V>(b.w, l);
