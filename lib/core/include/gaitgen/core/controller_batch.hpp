@@ -412,7 +412,7 @@ class ControllerBatch {
 
   template <class V, int NL, bool M>
   GAITGEN_SIMD_INLINE void StepAll(double dt) {
-    const OrderingRows rows = OrderingRowsOf(params_.learner.gait, NL);
+    const OrderingRows rows = OrderingRowsOf(params_.learner, NL);
     const CpgRates rates = batch_detail::CpgLanes<Cpg>::RatesOf(params_.cpg);
     const PivotStageParams k = PivotStageParamsOf();
     for (Block& b : blocks_)
@@ -432,14 +432,20 @@ class ControllerBatch {
   /// bit. Built once per Step (not per vector), so the leg's sums stay in registers: with
   /// `sum[rn.i] += ...` over the relations the sums lived on the stack, each term waiting for the
   /// store of the last one.
+  /// With them, eq. 3's form and gain (PhaseOrganizerParams), copied once per Step like the rows.
   struct OrderingRows {
     std::array<int, kMaxLegs + 1> start;
     std::array<OrderingEntry, static_cast<std::size_t>(kMaxLegs) * kMaxLegs> entry;
+    OrderingForm form;
+    double gain;
   };
-  static OrderingRows OrderingRowsOf(const GaitPattern& g, int legs) {
+  static OrderingRows OrderingRowsOf(const LearnerParams& lp, int legs) {
+    const GaitPattern& g = lp.gait;
     // A counting sort by leg, stable: one pass to count, one to place (the batch workload of the
     // perf gate steps only 16 vectors per Step, so this is not negligible there).
     OrderingRows rows;
+    rows.form = lp.ordering.form;
+    rows.gain = lp.ordering.gain;
     std::array<int, kMaxLegs + 1> next{};
     for (int n = 0; n < g.relation_count; ++n) {
       const int i = g.relations[n].i;
@@ -597,14 +603,13 @@ class ControllerBatch {
   /// relations from `rows`, OrderingRowsOf), phases wrapped into [0, 2π). Returns the new phases.
   template <class V, int NL>
   GAITGEN_SIMD_INLINE std::array<V, NL> StepPhases(Block& b, int l, double dt, const OrderingRows& rows) const {
-    const LearnerParams& lp = params_.learner;
-    const GaitPattern& g = lp.gait;
+    const GaitPattern& g = params_.learner.gait;
     std::array<V, NL> phi, velocity;
     for (int i = 0; i < NL; ++i) phi[i] = batch_detail::Load<V>(&b.phases[i][l]);
-    if (lp.ordering.form == OrderingForm::kSine) {
+    if (rows.form == OrderingForm::kSine) {
       std::array<V, NL> sin_phi, cos_phi;
       for (int i = 0; i < NL; ++i) batch_detail::SinCos<V>(phi[i], sin_phi[i], cos_phi[i]);
-      const double gain = lp.ordering.gain;
+      const double gain = rows.gain;
 #pragma GCC unroll 8
       for (int i = 0; i < NL; ++i) {
         V u = batch_detail::Splat<V>(0.0), v = batch_detail::Splat<V>(0.0);
@@ -622,9 +627,9 @@ class ControllerBatch {
         V sum = batch_detail::Splat<V>(0.0);
         for (int r = rows.start[i]; r < rows.start[i + 1]; ++r) {
           const OrderingEntry& e = rows.entry[r];
-          sum += OrderingTerm<V>(lp.ordering.form, g.relations[e.n], phi[i], phi[e.j]);
+          sum += OrderingTerm<V>(rows.form, g.relations[e.n], phi[i], phi[e.j]);
         }
-        velocity[i] = lp.ordering.gain * sum;
+        velocity[i] = rows.gain * sum;
       }
     }
     for (int i = 0; i < NL; ++i) {
