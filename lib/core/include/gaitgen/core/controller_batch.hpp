@@ -410,13 +410,28 @@ class ControllerBatch {
             lp.fallback_lift_off > 0.0};
   }
 
+  /// Copies of the parameters the leg stage (StepLegs, TriggerFloor, StepFallback) reads, made
+  /// once per Step.
+  struct LegStageParams {
+    RbfLayerParams rbf;
+    double rearm, fallback_lift_off, trigger_threshold, trigger_dominance, dominance_memory;
+    LegMask active;
+  };
+  LegStageParams LegStageParamsOf() const {
+    const LearnerParams& lp = params_.learner;
+    return {
+        lp.rbf,        lp.trigger_rearm, lp.fallback_lift_off, lp.trigger_threshold, lp.trigger_dominance, lp.dominance_memory,
+        lp.gait.active};
+  }
+
   template <class V, int NL, bool M>
   GAITGEN_SIMD_INLINE void StepAll(double dt) {
     const OrderingRows rows = OrderingRowsOf(params_.learner, NL);
     const CpgRates rates = batch_detail::CpgLanes<Cpg>::RatesOf(params_.cpg);
     const PivotStageParams k = PivotStageParamsOf();
+    const LegStageParams legs = LegStageParamsOf();
     for (Block& b : blocks_)
-      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, NL, M>(b, l, dt, rows, rates, k);
+      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, NL, M>(b, l, dt, rows, rates, k, legs);
   }
 
   /// One relation of eq. 3 as the phase organizer of the batch reads it: the other leg j, its
@@ -466,12 +481,12 @@ class ControllerBatch {
   /// controllers; each `if` of a single controller is a select here. NL: the legs run (LegLanes).
   template <class V, int NL, bool M>
   GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt, const OrderingRows& rows, const CpgRates& rates,
-                                           const PivotStageParams& k) const {
+                                           const PivotStageParams& k, const LegStageParams& legs) const {
     b.cpg.template Step<V>(params_.cpg, rates, l, dt);
     const std::array<V, kDim> y = batch_detail::LoadAt<V>(b.cpg.Observe(), l);
     const PivotOutcome<V> pivot = StepPivotAndFrequency<V, M>(b, l, y, dt, k);
     const std::array<V, NL> phi = StepPhases<V, NL>(b, l, dt, rows);
-    StepLegs<V, NL, M>(b, l, y, pivot, phi, dt);
+    StepLegs<V, NL, M>(b, l, y, pivot, phi, dt, legs);
     // The step counts as one integer vector (one add, where per lane it was a scalar add each).
     using VI = batch_detail::MaskOf<V>;
     static_assert(sizeof(VI) == sizeof(std::int64_t) * batch_detail::kWidthOf<V>);
@@ -644,17 +659,17 @@ class ControllerBatch {
   /// body with the robust mechanisms (M), the fallback lift-offs (StepFallback).
   template <class V, int NL, bool M>
   GAITGEN_SIMD_INLINE void StepLegs(Block& b, int l, const std::array<V, kDim>& y, const PivotOutcome<V>& pivot,
-                                    const std::array<V, NL>& phi, double dt) const {
+                                    const std::array<V, NL>& phi, double dt, const LegStageParams& legs) const {
     using batch_detail::Load;
     using batch_detail::Select;
     using batch_detail::Splat;
-    // Copies, not references (StepPivotAndFrequency says why).
-    const RbfLayerParams rp = params_.learner.rbf;
-    const double rearm = params_.learner.trigger_rearm;
-    const double fallback_lift_off = M ? params_.learner.fallback_lift_off : 0.0;
+    // Copies made once per Step (LegStageParams; StepPivotAndFrequency says why).
+    const RbfLayerParams& rp = legs.rbf;
+    const double rearm = legs.rearm;
+    const double fallback_lift_off = M ? legs.fallback_lift_off : 0.0;
     // a as the pivot and frequency stage left it this step, as the single controller reads it.
     const V a = Load<V>(&b.a[l]);
-    const V floor = TriggerFloor<V, NL>(b, l, a, dt);
+    const V floor = TriggerFloor<V, NL>(b, l, a, dt, legs);
     const V rate = GrossbergRate<V>(rp, a);
     for (int i = 0; i < NL; ++i) {
       const V target = TargetSignal<V>(rp, pivot.phase_estimate, phi[i]);
@@ -663,7 +678,7 @@ class ControllerBatch {
       batch_detail::StoreAt<V>(b.centers[i], l, w);
       StepLiftOff<V>(b, l, i, LegOutput<V, kDim>(rp, w, y), floor, rearm);
     }
-    if (M && fallback_lift_off > 0.0) StepFallback<V, NL>(b, l, pivot, a, dt);
+    if (M && fallback_lift_off > 0.0) StepFallback<V, NL>(b, l, pivot, a, dt, legs);
   }
 
   /// The fallback lift-offs of LearnerParams::fallback_lift_off after the legs' own triggers, as
@@ -674,15 +689,16 @@ class ControllerBatch {
   /// the robust batch twice the instructions; φ_i are read back from the block). a: the learned
   /// frequency, 1/time.
   template <class V, int NL>
-  GAITGEN_SIMD_INLINE void StepFallback(Block& b, int l, const PivotOutcome<V>& pivot, V a, double dt) const {
+  GAITGEN_SIMD_INLINE void StepFallback(Block& b, int l, const PivotOutcome<V>& pivot, V a, double dt,
+                                        const LegStageParams& legs) const {
     using batch_detail::Load;
     using batch_detail::LoadFlags;
     using batch_detail::Select;
     using batch_detail::Store;
     using batch_detail::StoreFlags;
     using VI = batch_detail::MaskOf<V>;
-    const double fallback_lift_off = params_.learner.fallback_lift_off;
-    const LegMask active = params_.learner.gait.active;
+    const double fallback_lift_off = legs.fallback_lift_off;
+    const LegMask active = legs.active;
     // Re-armed by a re-anchor on a near pass (this step's, or the stored flag where
     // reanchor_near_pass is off, as the single controller reads it).
     const V left = Select<V>(LoadFlags<V>(&b.reanchored_on_near_pass[l]), batch_detail::Splat<V>(fallback_lift_off),
@@ -717,22 +733,22 @@ class ControllerBatch {
   /// step (remembered over dominance_memory periods: RememberedLargest) if that is higher (as
   /// StepLiftOffTriggers, lift_off.hpp). a: the learned frequency, 1/time.
   template <class V, int NL>
-  GAITGEN_SIMD_INLINE V TriggerFloor(Block& b, int l, V a, double dt) const {
+  GAITGEN_SIMD_INLINE V TriggerFloor(Block& b, int l, V a, double dt, const LegStageParams& legs) const {
     using batch_detail::Load;
     using batch_detail::Select;
-    const LearnerParams& lp = params_.learner;
-    V floor = batch_detail::Splat<V>(lp.trigger_threshold);
-    if (lp.trigger_dominance > 0.0) {
+    V floor = batch_detail::Splat<V>(legs.trigger_threshold);
+    if (legs.trigger_dominance > 0.0) {
       V largest = Load<V>(&b.outputs[0][l]);
       for (int i = 1; i < NL; ++i) {
         const V o = Load<V>(&b.outputs[i][l]);
         largest = Select<V>(o > largest, o, largest);
       }
-      if (lp.dominance_memory > 0.0) {
-        largest = RememberedLargest<V>(largest, Load<V>(&b.remembered_output[l]), RememberedDecay<V>(lp.dominance_memory, a, dt));
+      if (legs.dominance_memory > 0.0) {
+        largest =
+            RememberedLargest<V>(largest, Load<V>(&b.remembered_output[l]), RememberedDecay<V>(legs.dominance_memory, a, dt));
         batch_detail::Store<V>(&b.remembered_output[l], largest);
       }
-      const V dominant = lp.trigger_dominance * largest;
+      const V dominant = legs.trigger_dominance * largest;
       floor = Select<V>(dominant > floor, dominant, floor);
     }
     return floor;
