@@ -103,11 +103,18 @@ struct CpgLanes<Matsuoka> {
     for (int k = 0; k < 4; ++k) s.y[k] = y[k][l];
     return s;
   }
+  /// What Step needs of the parameters beyond them, computed once per batch step (Rates): 1/τ1
+  /// and 1/τ2, the same divisions MatsuokaEuler's callers make (per vector they were two scalar
+  /// divisions each time).
+  struct Rates {
+    double rate1, rate2;
+  };
+  static Rates RatesOf(const MatsuokaParams& p) { return {1.0 / p.tau1, 1.0 / p.tau2}; }
   /// Advances the controllers at l .. l + width − 1 (MatsuokaEuler, eqs. 11–14).
   template <class V>
-  GAITGEN_SIMD_INLINE void Step(const MatsuokaParams& p, int l, double dt) {
+  GAITGEN_SIMD_INLINE void Step(const MatsuokaParams& p, const Rates& r, int l, double dt) {
     std::array<V, 4> v = LoadAt<V>(y, l);
-    MatsuokaEuler<V>(p, 1.0 / p.tau1, 1.0 / p.tau2, v, Splat<V>(0.0), dt);
+    MatsuokaEuler<V>(p, r.rate1, r.rate2, v, Splat<V>(0.0), dt);
     StoreAt<V>(y, l, v);
   }
   const std::array<Lane, 4>& Observe() const { return y; }
@@ -125,9 +132,12 @@ struct CpgLanes<VanDerPol> {
     for (int k = 0; k < 2; ++k) s.y[k] = y[k][l];
     return s;
   }
+  /// Nothing to compute once per batch step.
+  struct Rates {};
+  static Rates RatesOf(const VanDerPolParams& /*p*/) { return {}; }
   /// Eqs. 16–17, one Euler step (VanDerPolEuler).
   template <class V>
-  GAITGEN_SIMD_INLINE void Step(const VanDerPolParams& p, int l, double dt) {
+  GAITGEN_SIMD_INLINE void Step(const VanDerPolParams& p, const Rates& /*r*/, int l, double dt) {
     V u = Load<V>(&y[0][l]), v = Load<V>(&y[1][l]);
     VanDerPolEuler<V>(p, u, v, dt);
     Store<V>(&y[0][l], u);
@@ -150,12 +160,16 @@ struct CpgLanes<CoupledMatsuoka> {
       for (int k = 0; k < 4; ++k) s.y[o][k] = y[o][k][l];
     return s;
   }
+  /// The oscillators' 1/τ1 and 1/τ2 (RingRatesOf), once per batch step (per vector they were
+  /// eight scalar divisions each time).
+  using Rates = RingRates;
+  static Rates RatesOf(const CoupledMatsuokaParams& p) { return RingRatesOf(p); }
   /// The ring of CoupledMatsuoka::Step (CoupledRingEuler).
   template <class V>
-  GAITGEN_SIMD_INLINE void Step(const CoupledMatsuokaParams& p, int l, double dt) {
+  GAITGEN_SIMD_INLINE void Step(const CoupledMatsuokaParams& p, const Rates& r, int l, double dt) {
     std::array<std::array<V, 4>, kNetworkOscillators> v;
     for (int o = 0; o < kNetworkOscillators; ++o) v[o] = LoadAt<V>(y[o], l);
-    CoupledRingEuler<V>(p, RingRatesOf(p), v, dt);
+    CoupledRingEuler<V>(p, r, v, dt);
     for (int o = 0; o < kNetworkOscillators; ++o) StoreAt<V>(y[o], l, v[o]);
   }
   const std::array<Lane, 4>& Observe() const { return y[0]; }
@@ -277,6 +291,8 @@ class ControllerBatch {
  private:
   using Lane = batch_detail::Lane;
   static constexpr int L = kBatchLanes;
+  /// What the CPG's step computes from its parameters once per batch step.
+  using CpgRates = typename batch_detail::CpgLanes<Cpg>::Rates;
 
   /// Legs the step runs: six for robots of up to six legs (the six-leg code of before the leg count
   /// became a run-time value), eight otherwise.
@@ -391,23 +407,103 @@ class ControllerBatch {
            p.trigger_confirm > 0.0;
   }
 
+  /// Copies of the parameters the pivot and frequency stage reads, made once per Step.
+  struct PivotStageParams {
+    PivotNeuronParams pivot;
+    FrequencyEstimatorParams frequency;
+    double psi;
+    bool near_pass_on, fallback_on;
+  };
+  PivotStageParams PivotStageParamsOf() const {
+    const LearnerParams& lp = params_.learner;
+    return {lp.pivot, lp.frequency, lp.rbf.psi, lp.pivot.reanchor_periods > 0.0 && lp.pivot.reanchor_near_pass > 0.0,
+            lp.fallback_lift_off > 0.0};
+  }
+
+  /// Copies of the parameters the leg stage (StepLegs, TriggerFloor, StepFallback) reads, made
+  /// once per Step.
+  struct LegStageParams {
+    RbfLayerParams rbf;
+    double rearm, fallback_lift_off, trigger_threshold, trigger_dominance, dominance_memory, trigger_confirm;
+    LegMask active;
+  };
+  LegStageParams LegStageParamsOf() const {
+    const LearnerParams& lp = params_.learner;
+    return {
+        lp.rbf,           lp.trigger_rearm, lp.fallback_lift_off, lp.trigger_threshold, lp.trigger_dominance, lp.dominance_memory,
+        lp.trigger_confirm, lp.gait.active};
+  }
+
   template <class V, int NL, bool M>
   GAITGEN_SIMD_INLINE void StepAll(double dt) {
+    const OrderingRows rows = OrderingRowsOf(params_.learner, NL);
+    const CpgRates rates = batch_detail::CpgLanes<Cpg>::RatesOf(params_.cpg);
+    const PivotStageParams k = PivotStageParamsOf();
+    const LegStageParams legs = LegStageParamsOf();
     for (Block& b : blocks_)
-      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, NL, M>(b, l, dt);
+      for (int l = 0; l < L; l += batch_detail::kWidthOf<V>) StepControllers<V, NL, M>(b, l, dt, rows, rates, k, legs);
+  }
+
+  /// One relation of eq. 3 as the phase organizer of the batch reads it: the other leg j, its
+  /// weights of the sine form (GaitPattern::sin_weight and cos_weight at [j][i]) and its index in
+  /// GaitPattern::relations.
+  struct OrderingEntry {
+    int j, n;
+    double sin_weight, cos_weight;
+  };
+  /// The pattern's relations grouped by the leg i they act on: those of leg i are
+  /// entry[start[i]] .. entry[start[i + 1] − 1], in their order in GaitPattern::relations, so each
+  /// leg's sum adds the same terms in the same order as the walk over the relations does, bit for
+  /// bit. Built once per Step (not per vector), so the leg's sums stay in registers: with
+  /// `sum[rn.i] += ...` over the relations the sums lived on the stack, each term waiting for the
+  /// store of the last one.
+  /// With them, eq. 3's form and gain (PhaseOrganizerParams), copied once per Step like the rows.
+  struct OrderingRows {
+    std::array<int, kMaxLegs + 1> start;
+    std::array<OrderingEntry, static_cast<std::size_t>(kMaxLegs) * kMaxLegs> entry;
+    OrderingForm form;
+    double gain;
+  };
+  static OrderingRows OrderingRowsOf(const LearnerParams& lp, int legs) {
+    const GaitPattern& g = lp.gait;
+    // A counting sort by leg, stable: one pass to count, one to place (the batch workload of the
+    // perf gate steps only 16 vectors per Step, so this is not negligible there).
+    OrderingRows rows;
+    rows.form = lp.ordering.form;
+    rows.gain = lp.ordering.gain;
+    std::array<int, kMaxLegs + 1> next{};
+    for (int n = 0; n < g.relation_count; ++n) {
+      const int i = g.relations[n].i;
+      if (i >= 0 && i < legs) ++next[i + 1];
+    }
+    for (int i = 0; i < kMaxLegs; ++i) next[i + 1] += next[i];
+    rows.start = next;
+    for (int n = 0; n < g.relation_count; ++n) {
+      const PhaseRelation& rn = g.relations[n];
+      if (rn.i >= 0 && rn.i < legs)
+        rows.entry[next[rn.i]++] = OrderingEntry{rn.j, n, g.sin_weight[rn.j][rn.i], g.cos_weight[rn.j][rn.i]};
+    }
+    return rows;
   }
 
   /// One controller step of the controllers at l .. l + width − 1 of block b, in the order of
   /// StepController (controller.hpp), each stage the library's one update law on vectors of
   /// controllers; each `if` of a single controller is a select here. NL: the legs run (LegLanes).
   template <class V, int NL, bool M>
-  GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt) const {
-    b.cpg.template Step<V>(params_.cpg, l, dt);
+  GAITGEN_SIMD_INLINE void StepControllers(Block& b, int l, double dt, const OrderingRows& rows, const CpgRates& rates,
+                                           const PivotStageParams& k, const LegStageParams& legs) const {
+    b.cpg.template Step<V>(params_.cpg, rates, l, dt);
     const std::array<V, kDim> y = batch_detail::LoadAt<V>(b.cpg.Observe(), l);
-    const PivotOutcome<V> pivot = StepPivotAndFrequency<V, M>(b, l, y, dt);
-    const std::array<V, NL> phi = StepPhases<V, NL>(b, l, dt);
-    StepLegs<V, NL, M>(b, l, y, pivot, phi, dt);
-    for (int k = 0; k < batch_detail::kWidthOf<V>; ++k) ++b.steps[l + k];
+    const PivotOutcome<V> pivot = StepPivotAndFrequency<V, M>(b, l, y, dt, k);
+    const std::array<V, NL> phi = StepPhases<V, NL>(b, l, dt, rows);
+    StepLegs<V, NL, M>(b, l, y, pivot, phi, dt, legs);
+    // The step counts as one integer vector (one add, where per lane it was a scalar add each).
+    using VI = batch_detail::MaskOf<V>;
+    static_assert(sizeof(VI) == sizeof(std::int64_t) * batch_detail::kWidthOf<V>);
+    VI steps;
+    std::memcpy(&steps, &b.steps[l], sizeof steps);
+    steps += 1;
+    std::memcpy(&b.steps[l], &steps, sizeof steps);
   }
 
   /// What the pivot and frequency stage passes on to the legs.
@@ -421,7 +517,8 @@ class ControllerBatch {
   /// (eqs. 8–9, FrequencyEstimatorEuler), re-anchoring (StepReanchor) and the phase estimate
   /// (eq. 10), for the observed states y.
   template <class V, bool M>
-  GAITGEN_SIMD_INLINE PivotOutcome<V> StepPivotAndFrequency(Block& b, int l, const std::array<V, kDim>& y, double dt) const {
+  GAITGEN_SIMD_INLINE PivotOutcome<V> StepPivotAndFrequency(Block& b, int l, const std::array<V, kDim>& y, double dt,
+                                                            const PivotStageParams& k) const {
     using batch_detail::Flag;
     using batch_detail::Load;
     using batch_detail::Store;
@@ -429,13 +526,15 @@ class ControllerBatch {
     // Copies of the parameters this stage reads, not references: the compiler cannot tell that
     // the stores into the block leave params_ alone, so through a reference it reloads (and
     // re-broadcasts) each parameter after every store. Same values, same operations.
-    const PivotNeuronParams pivot = params_.learner.pivot;
-    const FrequencyEstimatorParams frequency = params_.learner.frequency;
-    const double psi = params_.learner.rbf.psi;
+    // Those copies are made once per Step (PivotStageParams), so the loop over the vectors keeps
+    // them rather than copying them again for every vector.
+    const PivotNeuronParams& pivot = k.pivot;
+    const FrequencyEstimatorParams& frequency = k.frequency;
+    const double psi = k.psi;
     // The robust mechanisms' switches: the near pass acts only where re-anchoring is on, as in
     // ReanchorPivot; the fallback on its own (it reads the stored near-pass flag otherwise).
-    const bool near_pass_on = M && pivot.reanchor_periods > 0.0 && pivot.reanchor_near_pass > 0.0;
-    const bool fallback_on = M && params_.learner.fallback_lift_off > 0.0;
+    const bool near_pass_on = M && k.near_pass_on;
+    const bool fallback_on = M && k.fallback_on;
     PivotOutcome<V> out;
     out.previous_estimate = fallback_on ? Load<V>(&b.phase_estimate[l]) : simd::Splat<V>(0.0);
     std::array<V, kDim> w = batch_detail::LoadAt<V>(b.w, l);
@@ -525,35 +624,38 @@ class ControllerBatch {
   }
 
   /// The phase organizer, one Euler step of eq. 3 (the sine form's SineOrderingPair summed over
-  /// the relations and SineOrderingVelocity, or OrderingTerm over the relations), phases wrapped
-  /// into [0, 2π). Returns the new phases.
+  /// the relations and SineOrderingVelocity, or OrderingTerm over the relations; each leg's
+  /// relations from `rows`, OrderingRowsOf), phases wrapped into [0, 2π). Returns the new phases.
   template <class V, int NL>
-  GAITGEN_SIMD_INLINE std::array<V, NL> StepPhases(Block& b, int l, double dt) const {
-    const LearnerParams& lp = params_.learner;
-    const GaitPattern& g = lp.gait;
+  GAITGEN_SIMD_INLINE std::array<V, NL> StepPhases(Block& b, int l, double dt, const OrderingRows& rows) const {
+    const GaitPattern& g = params_.learner.gait;
     std::array<V, NL> phi, velocity;
     for (int i = 0; i < NL; ++i) phi[i] = batch_detail::Load<V>(&b.phases[i][l]);
-    if (lp.ordering.form == OrderingForm::kSine) {
+    if (rows.form == OrderingForm::kSine) {
       std::array<V, NL> sin_phi, cos_phi;
       for (int i = 0; i < NL; ++i) batch_detail::SinCos<V>(phi[i], sin_phi[i], cos_phi[i]);
-      std::array<V, NL> u, v;
-      for (int i = 0; i < NL; ++i) u[i] = v[i] = batch_detail::Splat<V>(0.0);
-      for (int n = 0; n < g.relation_count; ++n) {
-        const PhaseRelation& rn = g.relations[n];
-        V du, dv;
-        SineOrderingPair<V, double>(g.sin_weight[rn.j][rn.i], g.cos_weight[rn.j][rn.i], sin_phi[rn.j], cos_phi[rn.j], du, dv);
-        u[rn.i] += du;
-        v[rn.i] += dv;
+      const double gain = rows.gain;
+#pragma GCC unroll 8
+      for (int i = 0; i < NL; ++i) {
+        V u = batch_detail::Splat<V>(0.0), v = batch_detail::Splat<V>(0.0);
+        for (int r = rows.start[i]; r < rows.start[i + 1]; ++r) {
+          const OrderingEntry& e = rows.entry[r];
+          V du, dv;
+          SineOrderingPair<V, double>(e.sin_weight, e.cos_weight, sin_phi[e.j], cos_phi[e.j], du, dv);
+          u += du;
+          v += dv;
+        }
+        velocity[i] = SineOrderingVelocity<V>(gain, sin_phi[i], cos_phi[i], u, v);
       }
-      for (int i = 0; i < NL; ++i) velocity[i] = SineOrderingVelocity<V>(lp.ordering.gain, sin_phi[i], cos_phi[i], u[i], v[i]);
     } else {
-      std::array<V, NL> sum;
-      for (int i = 0; i < NL; ++i) sum[i] = batch_detail::Splat<V>(0.0);
-      for (int n = 0; n < g.relation_count; ++n) {
-        const PhaseRelation& rn = g.relations[n];
-        sum[rn.i] += OrderingTerm<V>(lp.ordering.form, rn, phi[rn.i], phi[rn.j]);
+      for (int i = 0; i < NL; ++i) {
+        V sum = batch_detail::Splat<V>(0.0);
+        for (int r = rows.start[i]; r < rows.start[i + 1]; ++r) {
+          const OrderingEntry& e = rows.entry[r];
+          sum += OrderingTerm<V>(rows.form, g.relations[e.n], phi[i], phi[e.j]);
+        }
+        velocity[i] = rows.gain * sum;
       }
-      for (int i = 0; i < NL; ++i) velocity[i] = lp.ordering.gain * sum[i];
     }
     for (int i = 0; i < NL; ++i) {
       phi[i] = batch_detail::WrapTwoPi<V>(phi[i] + dt * velocity[i]);
@@ -567,39 +669,38 @@ class ControllerBatch {
   /// body with the robust mechanisms (M), the fallback lift-offs (StepFallback).
   template <class V, int NL, bool M>
   GAITGEN_SIMD_INLINE void StepLegs(Block& b, int l, const std::array<V, kDim>& y, const PivotOutcome<V>& pivot,
-                                    const std::array<V, NL>& phi, double dt) const {
+                                    const std::array<V, NL>& phi, double dt, const LegStageParams& legs) const {
     using batch_detail::Load;
     using batch_detail::Select;
     using batch_detail::Splat;
-    // Copies, not references (StepPivotAndFrequency says why).
-    const RbfLayerParams rp = params_.learner.rbf;
-    const double rearm = params_.learner.trigger_rearm;
-    const double fallback_lift_off = M ? params_.learner.fallback_lift_off : 0.0;
+    // Copies made once per Step (LegStageParams; StepPivotAndFrequency says why).
+    const RbfLayerParams& rp = legs.rbf;
+    const double rearm = legs.rearm;
+    const double fallback_lift_off = M ? legs.fallback_lift_off : 0.0;
     // a as the pivot and frequency stage left it this step, as the single controller reads it.
     const V a = Load<V>(&b.a[l]);
-    const V floor = TriggerFloor<V, NL>(b, l, a, dt);
+    const V floor = TriggerFloor<V, NL>(b, l, a, dt, legs);
     const V rate = GrossbergRate<V>(rp, a);
     // trigger_confirm: the leg loop with the confirmation is a body of its own, chosen once per
     // step, so that with it off the loop is the one it was (with a test of it per leg the perf
     // gate's batch-matsuoka, robust with it off, ran 1.8% more instructions than before the
     // mechanism; with the choice 0.66%).
     if constexpr (M) {
-      const double confirm = params_.learner.trigger_confirm;
-      if (confirm > 0.0) StepLegLoop<V, NL, true>(b, l, y, pivot, phi, a, floor, rate, rearm, dt, confirm);
-      else StepLegLoop<V, NL, false>(b, l, y, pivot, phi, a, floor, rate, rearm, dt, 0.0);
+      const double confirm = legs.trigger_confirm;
+      if (confirm > 0.0) StepLegLoop<V, NL, true>(b, l, y, pivot, phi, a, floor, rate, rp, rearm, dt, confirm);
+      else StepLegLoop<V, NL, false>(b, l, y, pivot, phi, a, floor, rate, rp, rearm, dt, 0.0);
     } else {
-      StepLegLoop<V, NL, false>(b, l, y, pivot, phi, a, floor, rate, rearm, dt, 0.0);
+      StepLegLoop<V, NL, false>(b, l, y, pivot, phi, a, floor, rate, rp, rearm, dt, 0.0);
     }
-    if (M && fallback_lift_off > 0.0) StepFallback<V, NL>(b, l, pivot, a, dt);
+    if (M && fallback_lift_off > 0.0) StepFallback<V, NL>(b, l, pivot, a, dt, legs);
   }
 
   /// StepLegs' loop over the legs: target, Grossberg step, output and lift-off (StepLiftOff; with
   /// the confirmation of trigger_confirm where C, `confirm` learned periods).
   template <class V, int NL, bool C>
   GAITGEN_SIMD_INLINE void StepLegLoop(Block& b, int l, const std::array<V, kDim>& y, const PivotOutcome<V>& pivot,
-                                       const std::array<V, NL>& phi, V a, V floor, V rate, double rearm, double dt,
-                                       double confirm) const {
-    const RbfLayerParams rp = params_.learner.rbf;
+                                       const std::array<V, NL>& phi, V a, V floor, V rate, const RbfLayerParams& rp,
+                                       double rearm, double dt, double confirm) const {
     for (int i = 0; i < NL; ++i) {
       const V target = TargetSignal<V>(rp, pivot.phase_estimate, phi[i]);
       std::array<V, kDim> w = batch_detail::LoadAt<V>(b.centers[i], l);
@@ -617,15 +718,16 @@ class ControllerBatch {
   /// the robust batch twice the instructions; φ_i are read back from the block). a: the learned
   /// frequency, 1/time.
   template <class V, int NL>
-  GAITGEN_SIMD_INLINE void StepFallback(Block& b, int l, const PivotOutcome<V>& pivot, V a, double dt) const {
+  GAITGEN_SIMD_INLINE void StepFallback(Block& b, int l, const PivotOutcome<V>& pivot, V a, double dt,
+                                        const LegStageParams& legs) const {
     using batch_detail::Load;
     using batch_detail::LoadFlags;
     using batch_detail::Select;
     using batch_detail::Store;
     using batch_detail::StoreFlags;
     using VI = batch_detail::MaskOf<V>;
-    const double fallback_lift_off = params_.learner.fallback_lift_off;
-    const LegMask active = params_.learner.gait.active;
+    const double fallback_lift_off = legs.fallback_lift_off;
+    const LegMask active = legs.active;
     // Re-armed by a re-anchor on a near pass (this step's, or the stored flag where
     // reanchor_near_pass is off, as the single controller reads it).
     const V left = Select<V>(LoadFlags<V>(&b.reanchored_on_near_pass[l]), batch_detail::Splat<V>(fallback_lift_off),
@@ -638,7 +740,7 @@ class ControllerBatch {
       const V advance = batch_detail::WrapPi<V>(pivot.phase_estimate - pivot.previous_estimate);
       const VI go = batch_detail::And<V>(armed, advance > 0.0);
       if (batch_detail::AnyLane<V>(go)) {
-        const bool confirm = params_.learner.trigger_confirm > 0.0;
+        const bool confirm = legs.trigger_confirm > 0.0;
         for (int i = 0; i < NL; ++i) {
           // A leg outside the pattern's mask is not excluded by its own trigger (the single
           // controller passes the mask's triggers); its triggers are never reported.
@@ -667,22 +769,22 @@ class ControllerBatch {
   /// step (remembered over dominance_memory periods: RememberedLargest) if that is higher (as
   /// StepLiftOffTriggers, lift_off.hpp). a: the learned frequency, 1/time.
   template <class V, int NL>
-  GAITGEN_SIMD_INLINE V TriggerFloor(Block& b, int l, V a, double dt) const {
+  GAITGEN_SIMD_INLINE V TriggerFloor(Block& b, int l, V a, double dt, const LegStageParams& legs) const {
     using batch_detail::Load;
     using batch_detail::Select;
-    const LearnerParams& lp = params_.learner;
-    V floor = batch_detail::Splat<V>(lp.trigger_threshold);
-    if (lp.trigger_dominance > 0.0) {
+    V floor = batch_detail::Splat<V>(legs.trigger_threshold);
+    if (legs.trigger_dominance > 0.0) {
       V largest = Load<V>(&b.outputs[0][l]);
       for (int i = 1; i < NL; ++i) {
         const V o = Load<V>(&b.outputs[i][l]);
         largest = Select<V>(o > largest, o, largest);
       }
-      if (lp.dominance_memory > 0.0) {
-        largest = RememberedLargest<V>(largest, Load<V>(&b.remembered_output[l]), RememberedDecay<V>(lp.dominance_memory, a, dt));
+      if (legs.dominance_memory > 0.0) {
+        largest =
+            RememberedLargest<V>(largest, Load<V>(&b.remembered_output[l]), RememberedDecay<V>(legs.dominance_memory, a, dt));
         batch_detail::Store<V>(&b.remembered_output[l], largest);
       }
-      const V dominant = lp.trigger_dominance * largest;
+      const V dominant = legs.trigger_dominance * largest;
       floor = Select<V>(dominant > floor, dominant, floor);
     }
     return floor;
