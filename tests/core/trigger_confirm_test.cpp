@@ -177,7 +177,7 @@ LegTiming TimingUnderNoise(double confirm, double sigma, std::uint64_t seed) {
       if (last[i] > before[i] && last[i] >= now && last[i] >= floor) ++maxima[i];
       before[i] = last[i];
       last[i] = now;
-      if ((s.triggers >> i) & 1u) {
+      if (((s.triggers >> i) & 1u) != 0u) {
         sum[i] += std::remainder(s.phase_estimate - s.phases[i], kTwoPi);
         ++lift_offs[i];
       }

@@ -178,7 +178,8 @@ TEST(History, TheRetiredNameDefaultReadsAsPlainAndAChangedControllerIsMarked) {
   EXPECT_GT(mark, tau);
   EXPECT_EQ(html.find("class=\"changed\"", mark + changed.size()), std::string::npos) << html;
   // A document without presets (older still, or hand-made) names no controller and marks nothing.
-  const std::string none = HistoryHtml({SummarizeNight(Night("c", 2, 2, {1.0}), "a"), SummarizeNight(Night("d", 2, 2, {1.0}), "b")});
+  const std::string none =
+      HistoryHtml({SummarizeNight(Night("c", 2, 2, {1.0}), "a"), SummarizeNight(Night("d", 2, 2, {1.0}), "b")});
   EXPECT_EQ(none.find("class=\"changed\""), std::string::npos);
 }
 

@@ -429,9 +429,14 @@ class ControllerBatch {
   };
   LegStageParams LegStageParamsOf() const {
     const LearnerParams& lp = params_.learner;
-    return {
-        lp.rbf,           lp.trigger_rearm, lp.fallback_lift_off, lp.trigger_threshold, lp.trigger_dominance, lp.dominance_memory,
-        lp.trigger_confirm, lp.gait.active};
+    return {lp.rbf,
+            lp.trigger_rearm,
+            lp.fallback_lift_off,
+            lp.trigger_threshold,
+            lp.trigger_dominance,
+            lp.dominance_memory,
+            lp.trigger_confirm,
+            lp.gait.active};
   }
 
   template <class V, int NL, bool M>
@@ -699,8 +704,8 @@ class ControllerBatch {
   /// the confirmation of trigger_confirm where C, `confirm` learned periods).
   template <class V, int NL, bool C>
   GAITGEN_SIMD_INLINE void StepLegLoop(Block& b, int l, const std::array<V, kDim>& y, const PivotOutcome<V>& pivot,
-                                       const std::array<V, NL>& phi, V a, V floor, V rate, const RbfLayerParams& rp,
-                                       double rearm, double dt, double confirm) const {
+                                       const std::array<V, NL>& phi, V a, V floor, V rate, const RbfLayerParams& rp, double rearm,
+                                       double dt, double confirm) const {
     for (int i = 0; i < NL; ++i) {
       const V target = TargetSignal<V>(rp, pivot.phase_estimate, phi[i]);
       std::array<V, kDim> w = batch_detail::LoadAt<V>(b.centers[i], l);
