@@ -178,7 +178,7 @@ TEST(Parameters, ThePresetsDifferWhereTheDocumentationSaysAndNowhereElse) {
       } else if (n == "fallback_lift_off") {
         EXPECT_EQ(robust, 2.0);
       } else if (n == "trigger_confirm") {
-        EXPECT_EQ(robust, kind == CpgKind::kVanDerPol ? 0.025 : 0.0);
+        EXPECT_EQ(robust, kind == CpgKind::kVanDerPol ? 0.025 : 0.05);
       } else {
         EXPECT_EQ(robust, project) << n;
       }

@@ -570,7 +570,7 @@ TEST(RobustPreset, HasEveryMechanismOnAndTheOtherPresetsNone) {
     EXPECT_EQ(r.learner.rbf.psi_phase, kind == CpgKind::kVanDerPol ? 80.0 : 20.0);
     EXPECT_EQ(r.learner.dominance_memory, 8.0);
     EXPECT_EQ(r.learner.fallback_lift_off, 2.0);
-    EXPECT_EQ(r.learner.trigger_confirm, kind == CpgKind::kVanDerPol ? 0.025 : 0.0);
+    EXPECT_EQ(r.learner.trigger_confirm, kind == CpgKind::kVanDerPol ? 0.025 : 0.05);
     for (Preset p : {Preset::kPaper, Preset::kPlain}) {
       const ControllerConfig c = MakeConfig(kind, Gait::kWave, p);
       EXPECT_EQ(c.learner.trigger_dominance, 0.0);

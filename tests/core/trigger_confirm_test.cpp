@@ -213,10 +213,10 @@ TEST(TriggerConfirm, VanDerPolHindLegsLiftOffOnTheirOwnPeakUnderNoiseOnlyWithACo
   }
 }
 
-TEST(TriggerConfirm, RobustPresetConfirmsOnVanDerPolOnly) {
+TEST(TriggerConfirm, RobustPresetConfirmsOnEveryCpg) {
   for (CpgKind kind : {CpgKind::kMatsuoka, CpgKind::kVanDerPol, CpgKind::kCoupledMatsuoka}) {
     EXPECT_EQ(MakeConfig(kind, Gait::kTransition, Preset::kRobust).learner.trigger_confirm,
-              kind == CpgKind::kVanDerPol ? 0.025 : 0.0);
+              kind == CpgKind::kVanDerPol ? 0.025 : 0.05);
     EXPECT_EQ(MakeConfig(kind, Gait::kTransition, Preset::kPlain).learner.trigger_confirm, 0.0);
     EXPECT_EQ(MakeConfig(kind, Gait::kTransition, Preset::kPaper).learner.trigger_confirm, 0.0);
   }

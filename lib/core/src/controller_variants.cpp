@@ -58,8 +58,8 @@ constexpr std::array kVariants = {
         "max(1, 12 a) (learning_rate_relative); the "
         "dominance compares with the largest output of the last 8 learned periods (dominance_memory); for 2 learned "
         "periods after a near-pass re-anchor a leg that missed its lift-off lifts off 0.5 rad after its phase by the "
-        "phase estimate (fallback_lift_off); on Van der Pol a peak lifts its leg only once no larger output followed for "
-        "0.025 learned periods (trigger_confirm)",
+        "phase estimate (fallback_lift_off); a peak lifts its leg only once no larger output followed for 0.05 "
+        "learned periods, 0.025 on Van der Pol (trigger_confirm)",
         &RobustVariantConfig},
     ControllerVariant{
         "reference", ControllerMethod::kHandSet, false,

@@ -127,7 +127,7 @@ constexpr std::array<Parameter, 31> kParameters = {{
      kNotInPaper, "not in the paper", 0.0, 2.0},
     {{"trigger_confirm", 0.0, false, 0.25, false, "periods"}, "", "a peak lifts its leg only once no larger output followed for this many learned periods, and is reported then; 0 = off",
      "LearnerParams::trigger_confirm", Learner([](LearnerParams& p) -> double& { return p.trigger_confirm; }),
-     kNotInPaper, "not in the paper", 0.0, KindValue(0.0, 0.025, 0.0)},
+     kNotInPaper, "not in the paper", 0.0, KindValue(0.05, 0.025, 0.05)},
 }};
 // clang-format on
 

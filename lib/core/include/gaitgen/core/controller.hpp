@@ -114,9 +114,11 @@ struct LearnerParams {
   /// maxima that a larger output follows within a few steps; the cycle's own peak has none after
   /// it. The cost: every lift-off is reported this many periods after its peak (0.025: 0.157 rad).
   /// 0.025 (Van der Pol, about 20 steps of a period of 8 time units at dt 0.01): measured in
-  /// docs/choices.md ("A confirmed peak"). Robust preset 0.025 on Van der Pol, 0 on Matsuoka and the
-  /// network (their noise runs pass without it, and their results stay bit for bit the same);
-  /// plain and paper 0.
+  /// docs/choices.md ("A confirmed peak"). On Matsuoka and the network the same defect shows under
+  /// σ = 0.02 on transition and wave (15–25 of 50 hold within 15 periods; tripod holds by
+  /// symmetry), and 0.05 holds all of them in 50 of 50 (the nightly's goal-noise rows). Robust
+  /// preset 0.025 on Van der Pol, 0.05 on Matsuoka and the network (0.31 rad late); plain and
+  /// paper 0.
   double trigger_confirm = 0.0;
 };
 

@@ -39,7 +39,7 @@ enum class Preset {
   /// The default (kDefaultPreset: what every command, suite and binding uses unless told
   /// otherwise). kPlain plus the mechanisms that keep the gait (trigger_dominance 0.8, reanchor_periods 1.5,
   /// reanchor_near_pass 0.5, kappa_relative 0.6, period_jump 0.05, period_drift 0.01, learning_rate_relative 12,
-  /// dominance_memory 8, fallback_lift_off 2; on Van der Pol
+  /// dominance_memory 8, fallback_lift_off 2, trigger_confirm 0.05; on Van der Pol
   /// psi_phase 80, learning_rate_relative 36
   /// and trigger_confirm 0.025; docs/choices.md, "The robust preset").
   kRobust,
