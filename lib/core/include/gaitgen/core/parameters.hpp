@@ -46,9 +46,8 @@ enum class Preset {
 };
 
 /// The preset every command, suite scenario, world walk, binding and benchmark uses unless told
-/// otherwise: robust, since it meets the goals of issue 10 that plain misses, all but the noise
-/// goal on Matsuoka and network transition and wave (README, "Side by side", and "What the default
-/// still fails").
+/// otherwise: robust, since it meets the goals of issue 10 (README, "Side by side"), where plain
+/// does not.
 inline constexpr Preset kDefaultPreset = Preset::kRobust;
 
 /// The name a command line, a suite file and a JSON document use: "paper", "plain", "robust".
