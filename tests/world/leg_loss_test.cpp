@@ -264,8 +264,9 @@ TEST(LegLoss, WithThePlainControllersOwnLiftOffsALostMiddleLegWalksBelowTheTarge
   // middle leg within 0.07 s of each other (seed 1), so that side has no foot down for a third of
   // a cycle; over cycles 5–10 the walk keeps 0.44 of the intact distance (the suite's measure at
   // seeds 1–3 before phase-timed lift-offs: 0.42, 0.77, 0.53).
-  // The default (robust) controller's own lift-offs keep 1.03 of its intact walk at the same seed
-  // (measured 2026-12-24): one seed, so the option stays on until the suite shows it at every seed.
+  // The default (robust) controller's own lift-offs keep 1.04 of its intact walk at the same seed
+  // (measured 2026-12-24 with trigger_confirm 0.05; 1.03 before it): one seed, so the option stays
+  // on until the suite shows it at every seed.
   for (Preset preset : {Preset::kPlain, kDefaultPreset}) {
     WalkConfig c = MakeWalkConfig(CpgKind::kMatsuoka, Gait::kTripod, 1);
     c.controller = WalkControllerConfig(CpgKind::kMatsuoka, Gait::kTripod, preset);
