@@ -702,17 +702,27 @@ class ControllerBatch {
 
   /// StepLegs' loop over the legs: target, Grossberg step, output and lift-off (StepLiftOff; with
   /// the confirmation of trigger_confirm where C, `confirm` learned periods).
+  ///
+  /// In three passes over the legs, each stage of every leg before the next stage: the targets,
+  /// then the centres and outputs, then the lift-offs. Each leg's chain (an exp, the Grossberg
+  /// step, a second exp, the lift-off rule and its confirmation) is long and the legs are
+  /// independent; in one pass per leg the processor's window held the dependent tail of one leg
+  /// while the next leg's exps waited to enter it. Every lane sees the same operations in the same
+  /// order as in one pass: the same bits (bench_batch_hash). Measured: the robust AVX-512 batch
+  /// from 33.9 to 26.0 µs per step of 1024 controllers, best of alternated runs.
   template <class V, int NL, bool C>
   GAITGEN_SIMD_INLINE void StepLegLoop(Block& b, int l, const std::array<V, kDim>& y, const PivotOutcome<V>& pivot,
                                        const std::array<V, NL>& phi, V a, V floor, V rate, const RbfLayerParams& rp, double rearm,
                                        double dt, double confirm) const {
+    std::array<V, NL> targets, outs;
+    for (int i = 0; i < NL; ++i) targets[i] = TargetSignal<V>(rp, pivot.phase_estimate, phi[i]);
     for (int i = 0; i < NL; ++i) {
-      const V target = TargetSignal<V>(rp, pivot.phase_estimate, phi[i]);
       std::array<V, kDim> w = batch_detail::LoadAt<V>(b.centers[i], l);
-      for (int k = 0; k < kDim; ++k) w[k] = GrossbergEulerAt<V>(rate, target, w[k], y[k], dt);
+      for (int k = 0; k < kDim; ++k) w[k] = GrossbergEulerAt<V>(rate, targets[i], w[k], y[k], dt);
       batch_detail::StoreAt<V>(b.centers[i], l, w);
-      StepLiftOff<V, C>(b, l, i, LegOutput<V, kDim>(rp, w, y), floor, rearm, a, dt, confirm);
+      outs[i] = LegOutput<V, kDim>(rp, w, y);
     }
+    for (int i = 0; i < NL; ++i) StepLiftOff<V, C>(b, l, i, outs[i], floor, rearm, a, dt, confirm);
   }
 
   /// The fallback lift-offs of LearnerParams::fallback_lift_off after the legs' own triggers, as
@@ -827,10 +837,11 @@ class ControllerBatch {
     using batch_detail::Store;
     using VI = batch_detail::MaskOf<V>;
     VI pending = batch_detail::LoadFlags<V>(&b.pending[i][l]);
-    // No lane with a candidate or one pending (most steps): the law would leave every lane's state
-    // as it is (0 where none is pending) and confirm nothing; the single controller skips the
-    // same steps.
-    if (!batch_detail::AnyLane<V>(batch_detail::Or<V>(candidate, pending))) return candidate;
+    // On every step, without a branch: where no lane has a candidate or one pending the law
+    // leaves every lane's state as it is (0 where none is pending) and confirms nothing (the
+    // single controller skips such steps), but on the batch's vectors the skip did not pay: with
+    // the lift-offs a pass of their own (StepLegLoop) the robust AVX-512 batch was 4% faster
+    // without it (best of alternated runs, 26.4 → 25.4 µs per step of 1024 controllers).
     V peak = Load<V>(&b.pending_peak[i][l]), since = Load<V>(&b.since_pending[i][l]);
     const VI confirmed = ConfirmLiftOff<V>(candidate, out, previous, a, dt, confirm, pending, peak, since, armed);
     batch_detail::StoreFlags<V>(&b.pending[i][l], pending);
