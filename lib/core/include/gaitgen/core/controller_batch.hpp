@@ -792,7 +792,7 @@ class ControllerBatch {
       V largest = Load<V>(&b.outputs[0][l]);
       for (int i = 1; i < NL; ++i) {
         const V o = Load<V>(&b.outputs[i][l]);
-        largest = Select<V>(o > largest, o, largest);
+        largest = batch_detail::Larger<V>(o, largest);
       }
       if (legs.dominance_memory > 0.0) {
         largest =
@@ -800,7 +800,7 @@ class ControllerBatch {
         batch_detail::Store<V>(&b.remembered_output[l], largest);
       }
       const V dominant = legs.trigger_dominance * largest;
-      floor = Select<V>(dominant > floor, dominant, floor);
+      floor = batch_detail::Larger<V>(dominant, floor);
     }
     return floor;
   }

@@ -70,7 +70,7 @@ GAITGEN_SIMD_INLINE simd::MaskOf<T> ConfirmLiftOff(simd::MaskOf<T> candidate, T 
 template <class T>
 GAITGEN_SIMD_INLINE T RememberedLargest(T largest, T remembered, T decay) {
   const T kept = remembered * decay;
-  return simd::Select<T>(kept > largest, kept, largest);
+  return simd::Larger<T>(kept, largest);
 }
 
 /// The per-step decay of the remembered largest output: 1 − dt·a/memory, clamped into [0, 1]
@@ -81,8 +81,8 @@ template <class T>
 GAITGEN_SIMD_INLINE T RememberedDecay(double memory, T a, double dt) {
   if (!(memory > 0.0)) return simd::Splat<T>(0.0);
   const T d = 1.0 - (dt / memory) * a;
-  const T upper = simd::Select<T>(d > 1.0, simd::Splat<T>(1.0), d);
-  return simd::Select<T>(upper < 0.0, simd::Splat<T>(0.0), upper);
+  const T upper = simd::Smaller<T>(simd::Splat<T>(1.0), d);  // d > 1 ? 1 : d
+  return simd::Larger<T>(simd::Splat<T>(0.0), upper);        // upper < 0 ? 0 : upper
 }
 
 /// How late after its phase a fallback lift-off comes (LearnerParams::fallback_lift_off), rad: φ̂

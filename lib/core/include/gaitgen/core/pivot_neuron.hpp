@@ -80,8 +80,8 @@ struct PivotNeuronState {
 /// clip(x) = min(1, max(0, x)), §4.2; T: `double` or a simd::Vec.
 template <class T = double>
 GAITGEN_SIMD_INLINE T Clip01(T x) {
-  const T lower = simd::Select<T>(x < 0.0, simd::Splat<T>(0.0), x);
-  return simd::Select<T>(lower > 1.0, simd::Splat<T>(1.0), lower);
+  const T lower = simd::Larger<T>(simd::Splat<T>(0.0), x);  // x < 0 ? 0 : x
+  return simd::Smaller<T>(simd::Splat<T>(1.0), lower);       // lower > 1 ? 1 : lower
 }
 
 /// ‖x‖² of D components in a fixed order: pairs (0, 2) and (1, 3) first, then the pair sums, as
@@ -120,7 +120,7 @@ GAITGEN_SIMD_INLINE T PivotNeuronEuler(const PivotNeuronParams& p, W& w, T& epsi
   const T gamma = simd::Select<T>(r < 0.5, simd::Splat<T>(p.sigma1), p.sigma2 * eps2);
   const T x = r - 0.5;
   const T eps_next = eps + dt * x * x * x * gamma;
-  epsilon = simd::Select<T>(eps_next < p.epsilon_min, simd::Splat<T>(p.epsilon_min), eps_next);
+  epsilon = simd::Larger<T>(simd::Splat<T>(p.epsilon_min), eps_next);  // eps_next < ε_min ? ε_min : eps_next
   return d2;
 }
 

@@ -45,7 +45,7 @@ template <class T>
 GAITGEN_SIMD_INLINE T GrossbergRate(const RbfLayerParams& p, T a) {
   if (!(p.learning_rate_relative > 0.0)) return simd::Splat<T>(p.learning_rate);
   const T relative = p.learning_rate_relative * a;
-  return simd::Select<T>(relative > p.learning_rate, relative, simd::Splat<T>(p.learning_rate));
+  return simd::Larger<T>(relative, simd::Splat<T>(p.learning_rate));
 }
 
 /// The leg centres w_i, one column per leg (eq. 1), state units. Stored row by row, so each

@@ -263,9 +263,21 @@ GAITGEN_SIMD_INLINE MaskOf<V> LaneMask(std::uint32_t bits, int first) {
   return (weight & static_cast<std::int64_t>(bits)) != 0;
 }
 
+/// Per lane: a where a > b, else b (so b where either is NaN, and where a and b are zeros of
+/// either sign): exactly Select(a > b, a, b), in one instruction (maxpd) where Select takes three
+/// on 8 lanes (a compare, the mask made a vector, a bitwise select). T: `double` or a Vec.
+template <class T>
+GAITGEN_SIMD_INLINE T Larger(T a, T b) {
+  return a > b ? a : b;
+}
+/// Per lane: a where a < b, else b: exactly Select(a < b, a, b), in one instruction (minpd).
+template <class T>
+GAITGEN_SIMD_INLINE T Smaller(T a, T b) {
+  return a < b ? a : b;
+}
 template <class V>
 GAITGEN_SIMD_INLINE V Max0(V x) {
-  return Select<V>(x > 0.0, x, Splat<V>(0.0));
+  return Larger<V>(x, Splat<V>(0.0));
 }
 template <class V>
 GAITGEN_SIMD_INLINE V Abs(V x) {
@@ -370,7 +382,7 @@ GAITGEN_SIMD_INLINE V ExpUpTo709(V x) {
 /// exp(x) for any x: ExpUpTo709 with x first clamped to 709 as well (e^709 ≈ 8e307).
 template <class V>
 GAITGEN_SIMD_INLINE V Exp(V x) {
-  return ExpUpTo709<V>(Select<V>(x > 709.0, Splat<V>(709.0), x));
+  return ExpUpTo709<V>(Smaller<V>(Splat<V>(709.0), x));  // x > 709 ? 709 : x
 }
 
 /// The largest absolute error of SinCos against the exact sine and cosine on |x| ≤ 1e6, FMA or
