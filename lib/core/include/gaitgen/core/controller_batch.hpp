@@ -837,11 +837,11 @@ class ControllerBatch {
     using batch_detail::Store;
     using VI = batch_detail::MaskOf<V>;
     VI pending = batch_detail::LoadFlags<V>(&b.pending[i][l]);
-    // On every step, without a branch: where no lane has a candidate or one pending the law
-    // leaves every lane's state as it is (0 where none is pending) and confirms nothing (the
-    // single controller skips such steps), but on the batch's vectors the skip did not pay: with
-    // the lift-offs a pass of their own (StepLegLoop) the robust AVX-512 batch was 4% faster
-    // without it (best of alternated runs, 26.4 → 25.4 µs per step of 1024 controllers).
+    // No lane with a candidate or one pending (most steps): the law would leave every lane's state
+    // as it is (0 where none is pending) and confirm nothing; the single controller skips the
+    // same steps. (Without the skip the AVX2 batch runs 6.2% more instructions, perf gate
+    // batch-matsuoka, and no faster on either path within the host's noise.)
+    if (!batch_detail::AnyLane<V>(batch_detail::Or<V>(candidate, pending))) return candidate;
     V peak = Load<V>(&b.pending_peak[i][l]), since = Load<V>(&b.since_pending[i][l]);
     const VI confirmed = ConfirmLiftOff<V>(candidate, out, previous, a, dt, confirm, pending, peak, since, armed);
     batch_detail::StoreFlags<V>(&b.pending[i][l], pending);
