@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -293,6 +294,77 @@ TEST(Simd, LaneBitsAreTheLanesComparisonsAndLaneMaskTheBits) {
         for (int k = 0; k < width; ++k, ++at)
           EXPECT_EQ(r.masks[at], static_cast<int>((pattern >> (first + k)) & 1u))
               << SimdIsaName(isa) << " pattern " << pattern << " from bit " << first << " lane " << k;
+  }
+}
+
+/// Larger(a, b), Smaller(a, b) and the Selects they stand for, Select(a > b, a, b) and
+/// Select(a < b, a, b), lane by lane as bits, for every pair of `a` and `b` (sizes a multiple
+/// of 8).
+struct LargerSmallerResult {
+  std::vector<std::uint64_t> larger, smaller, select_greater, select_less;
+};
+template <class V>
+inline __attribute__((always_inline)) LargerSmallerResult LargerSmallerAll(const std::vector<double>& a,
+                                                                           const std::vector<double>& b) {
+  constexpr int W = simd::kWidthOf<V>;
+  LargerSmallerResult r;
+  const auto bits = [](std::vector<std::uint64_t>& out, V v) {
+    for (int k = 0; k < W; ++k) out.push_back(std::bit_cast<std::uint64_t>(v[k]));
+  };
+  for (std::size_t i = 0; i + W <= a.size(); i += W) {
+    const V x = simd::Load<V>(&a[i]), y = simd::Load<V>(&b[i]);
+    bits(r.larger, simd::Larger<V>(x, y));
+    bits(r.smaller, simd::Smaller<V>(x, y));
+    bits(r.select_greater, simd::Select<V>(x > y, x, y));
+    bits(r.select_less, simd::Select<V>(x < y, x, y));
+  }
+  return r;
+}
+__attribute__((noinline)) LargerSmallerResult LargerSmallerGeneric(const std::vector<double>& a, const std::vector<double>& b) {
+  return LargerSmallerAll<simd::Vec<2>>(a, b);
+}
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((noinline, target("avx2,fma"))) LargerSmallerResult LargerSmallerAvx2(const std::vector<double>& a,
+                                                                                    const std::vector<double>& b) {
+  return LargerSmallerAll<simd::Vec<4>>(a, b);
+}
+__attribute__((noinline, target("avx512f,avx512dq"))) LargerSmallerResult LargerSmallerAvx512(const std::vector<double>& a,
+                                                                                              const std::vector<double>& b) {
+  return LargerSmallerAll<simd::Vec<8>>(a, b);
+}
+#endif
+
+// Larger and Smaller replace Selects of the larger or smaller of two in the controller's laws
+// (maxpd and minpd on x86), so every result must be the Select's bit for bit, NaNs and signed
+// zeros included: which operand a tie or a NaN gives is what makes maxpd differ from fmax.
+TEST(Simd, LargerAndSmallerAreTheirSelectsBitForBit) {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> values = {-1.0, 0.0, -0.0, 0.5, 0.5000000000000001, 2.0, nan, -nan, inf, -inf, 4.9e-324};
+  std::vector<double> a, b;
+  for (double x : values)
+    for (double y : values) a.push_back(x), b.push_back(y);
+  while (a.size() % 8 != 0) a.push_back(1.0), b.push_back(1.0);
+  for (SimdIsa isa : AvailableIsas()) {
+    LargerSmallerResult r;
+#if defined(__x86_64__) && defined(__GNUC__)
+    if (isa == SimdIsa::kAvx512) r = LargerSmallerAvx512(a, b);
+    else if (isa == SimdIsa::kAvx2) r = LargerSmallerAvx2(a, b);
+    else r = LargerSmallerGeneric(a, b);
+#else
+    r = LargerSmallerGeneric(a, b);
+#endif
+    ASSERT_EQ(r.larger.size(), a.size()) << SimdIsaName(isa);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(r.larger[i], r.select_greater[i]) << SimdIsaName(isa) << " Larger(" << a[i] << ", " << b[i] << ")";
+      EXPECT_EQ(r.smaller[i], r.select_less[i]) << SimdIsaName(isa) << " Smaller(" << a[i] << ", " << b[i] << ")";
+      // And the scalar forms, which the single controller's scalar laws use.
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(simd::Larger<double>(a[i], b[i])), std::bit_cast<std::uint64_t>(a[i] > b[i] ? a[i] : b[i]));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(simd::Smaller<double>(a[i], b[i])), std::bit_cast<std::uint64_t>(a[i] < b[i] ? a[i] : b[i]));
+    }
+    // The pairs that tell the operand order apart: zeros of either sign and NaN on either side.
+    const std::size_t zero_then_minus_zero = 1 * values.size() + 2, nan_then_minus_one = 6 * values.size() + 0;
+    EXPECT_EQ(r.larger[zero_then_minus_zero], std::bit_cast<std::uint64_t>(-0.0)) << SimdIsaName(isa);
+    EXPECT_EQ(r.larger[nan_then_minus_one], std::bit_cast<std::uint64_t>(-1.0)) << SimdIsaName(isa);
   }
 }
 
