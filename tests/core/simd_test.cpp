@@ -358,8 +358,10 @@ TEST(Simd, LargerAndSmallerAreTheirSelectsBitForBit) {
       EXPECT_EQ(r.larger[i], r.select_greater[i]) << SimdIsaName(isa) << " Larger(" << a[i] << ", " << b[i] << ")";
       EXPECT_EQ(r.smaller[i], r.select_less[i]) << SimdIsaName(isa) << " Smaller(" << a[i] << ", " << b[i] << ")";
       // And the scalar forms, which the single controller's scalar laws use.
-      EXPECT_EQ(std::bit_cast<std::uint64_t>(simd::Larger<double>(a[i], b[i])), std::bit_cast<std::uint64_t>(a[i] > b[i] ? a[i] : b[i]));
-      EXPECT_EQ(std::bit_cast<std::uint64_t>(simd::Smaller<double>(a[i], b[i])), std::bit_cast<std::uint64_t>(a[i] < b[i] ? a[i] : b[i]));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(simd::Larger<double>(a[i], b[i])),
+                std::bit_cast<std::uint64_t>(a[i] > b[i] ? a[i] : b[i]));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(simd::Smaller<double>(a[i], b[i])),
+                std::bit_cast<std::uint64_t>(a[i] < b[i] ? a[i] : b[i]));
     }
     // The pairs that tell the operand order apart: zeros of either sign and NaN on either side.
     const std::size_t zero_then_minus_zero = 1 * values.size() + 2, nan_then_minus_one = 6 * values.size() + 0;

@@ -81,7 +81,7 @@ struct PivotNeuronState {
 template <class T = double>
 GAITGEN_SIMD_INLINE T Clip01(T x) {
   const T lower = simd::Larger<T>(simd::Splat<T>(0.0), x);  // x < 0 ? 0 : x
-  return simd::Smaller<T>(simd::Splat<T>(1.0), lower);       // lower > 1 ? 1 : lower
+  return simd::Smaller<T>(simd::Splat<T>(1.0), lower);      // lower > 1 ? 1 : lower
 }
 
 /// ‖x‖² of D components in a fixed order: pairs (0, 2) and (1, 3) first, then the pair sums, as
