@@ -368,8 +368,11 @@ GAITGEN_SIMD_INLINE V ExpUpTo709Lanes(V x) {
   const V p4_9 = p4_7 + r4 * p89;
   const V p = p0_3 + r4 * p4_9;
   // For x < −708 (|x| < 2^51 or infinite) k and so the scale are garbage; the select replaces
-  // them. The comparison is false for NaN, which passes through.
-  return Select<V>(x < -708.0, Splat<V>(kExpOfMinus708), ScaleByPowerOfTwo<V>(p, k, t));
+  // them. The comparison is false for NaN, which passes through. The vector select of the
+  // comparison itself, not Select: on 8 lanes a compare into a mask register and a masked blend,
+  // where Select's bitwise form adds the mask's move into a vector (the comparison feeds nothing
+  // else, so GCC does not split it; see Materialised). Same lanes either way.
+  return x < -708.0 ? Splat<V>(kExpOfMinus708) : ScaleByPowerOfTwo<V>(p, k, t);
 }
 template <class V>
 GAITGEN_SIMD_INLINE V ExpUpTo709(V x) {
