@@ -22,12 +22,33 @@ struct Results {
   std::vector<double> exp, sin, cos;
 };
 
+/// Defines Name##Generic, Name##Avx2 and Name##Avx512, each `Impl<V> ARGS` (Impl always
+/// inlined) in a function compiled for that instruction set with its vector V (2, 4 with FMA, 8
+/// doubles), as the library's ISA-specific step functions are, and `Name(isa)`: the one of them
+/// for `isa` (elsewhere than x86-64 with GCC or clang, always the generic one).
+#if defined(__x86_64__) && defined(__GNUC__)
+#define GAITGEN_DEFINE_PER_ISA(Result, Name, Impl, PARAMS, ARGS)                                                       \
+  __attribute__((noinline)) Result Name##Generic PARAMS { return Impl<simd::Vec<2>> ARGS; }                            \
+  __attribute__((noinline, target("avx2,fma"))) Result Name##Avx2 PARAMS { return Impl<simd::Vec<4>> ARGS; }           \
+  __attribute__((noinline, target("avx512f,avx512dq"))) Result Name##Avx512 PARAMS { return Impl<simd::Vec<8>> ARGS; } \
+  auto Name(SimdIsa isa) {                                                                                             \
+    return isa == SimdIsa::kAvx512 ? &Name##Avx512 : isa == SimdIsa::kAvx2 ? &Name##Avx2 : &Name##Generic;             \
+  }
+#else
+#define GAITGEN_DEFINE_PER_ISA(Result, Name, Impl, PARAMS, ARGS)                            \
+  __attribute__((noinline)) Result Name##Generic PARAMS { return Impl<simd::Vec<2>> ARGS; } \
+  auto Name(SimdIsa) { return &Name##Generic; }
+#endif
+
+/// Lanes of a vector on the path of `isa`.
+int WidthOf(SimdIsa isa) { return isa == SimdIsa::kAvx512 ? 8 : isa == SimdIsa::kAvx2 ? 4 : 2; }
+
 /// Exp of xs and SinCos of angles in vectors V (sizes multiples of 8), results in order. No
 /// lambda or call in between: every vector stays inside the ISA-specific caller.
 template <class V>
-inline __attribute__((always_inline)) void EvaluateAll(const std::vector<double>& xs, const std::vector<double>& angles,
-                                                       Results& r) {
+inline __attribute__((always_inline)) Results EvaluateAll(const std::vector<double>& xs, const std::vector<double>& angles) {
   constexpr std::size_t W = simd::kWidthOf<V>;
+  Results r;
   r.exp.assign(xs.size(), 0.0);
   r.sin.assign(angles.size(), 0.0);
   r.cos.assign(angles.size(), 0.0);
@@ -38,32 +59,11 @@ inline __attribute__((always_inline)) void EvaluateAll(const std::vector<double>
     simd::Store<V>(&r.sin[i], s);
     simd::Store<V>(&r.cos[i], c);
   }
-}
-
-__attribute__((noinline)) void EvaluateGeneric(const std::vector<double>& xs, const std::vector<double>& a, Results& r) {
-  EvaluateAll<simd::Vec<2>>(xs, a, r);
-}
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((noinline, target("avx2,fma"))) void EvaluateAvx2(const std::vector<double>& xs, const std::vector<double>& a,
-                                                                Results& r) {
-  EvaluateAll<simd::Vec<4>>(xs, a, r);
-}
-__attribute__((noinline, target("avx512f,avx512dq"))) void EvaluateAvx512(const std::vector<double>& xs,
-                                                                          const std::vector<double>& a, Results& r) {
-  EvaluateAll<simd::Vec<8>>(xs, a, r);
-}
-#endif
-
-Results Evaluate(SimdIsa isa, const std::vector<double>& xs, const std::vector<double>& angles) {
-  Results r;
-#if defined(__x86_64__) && defined(__GNUC__)
-  if (isa == SimdIsa::kAvx512) EvaluateAvx512(xs, angles, r);
-  else if (isa == SimdIsa::kAvx2) EvaluateAvx2(xs, angles, r);
-  else EvaluateGeneric(xs, angles, r);
-#else
-  EvaluateGeneric(xs, angles, r);
-#endif
   return r;
+}
+GAITGEN_DEFINE_PER_ISA(Results, EvaluateOn, EvaluateAll, (const std::vector<double>& xs, const std::vector<double>& a), (xs, a))
+Results Evaluate(SimdIsa isa, const std::vector<double>& xs, const std::vector<double>& angles) {
+  return EvaluateOn(isa)(xs, angles);
 }
 
 /// The ISAs this machine can run, the generic one always.
@@ -186,16 +186,8 @@ inline __attribute__((always_inline)) LoadStoreResult LoadAndStoreAll(GuardedLeg
   r.after = buffer;
   return r;
 }
-__attribute__((noinline)) LoadStoreResult LoadAndStoreGeneric(const GuardedLegs& b) { return LoadAndStoreAll<simd::Vec<2>>(b); }
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((noinline, target("avx2,fma"))) LoadStoreResult LoadAndStoreAvx2(const GuardedLegs& b) {
-  return LoadAndStoreAll<simd::Vec<4>>(b);
-}
 // The eight-lane vectors exist only in AVX-512 code: their load and store are masked moves.
-__attribute__((noinline, target("avx512f,avx512dq"))) LoadStoreResult LoadAndStoreAvx512(const GuardedLegs& b) {
-  return LoadAndStoreAll<simd::Vec<8>>(b);
-}
-#endif
+GAITGEN_DEFINE_PER_ISA(LoadStoreResult, LoadAndStore, LoadAndStoreAll, (const GuardedLegs& b), (b))
 
 TEST(Simd, LegsLoadAndStoreTouchOnlyTheSixLegs) {
   // Guard values around six legs: loads pad with zeros, stores write nothing past the legs.
@@ -203,15 +195,8 @@ TEST(Simd, LegsLoadAndStoreTouchOnlyTheSixLegs) {
   buffer.fill(-7.0);
   for (int i = 0; i < kLegs; ++i) buffer[1 + i] = i + 1.0;
   for (SimdIsa isa : AvailableIsas()) {
-    LoadStoreResult r;
-    int width = 2;
-#if defined(__x86_64__) && defined(__GNUC__)
-    if (isa == SimdIsa::kAvx512) r = LoadAndStoreAvx512(buffer), width = 8;
-    else if (isa == SimdIsa::kAvx2) r = LoadAndStoreAvx2(buffer), width = 4;
-    else r = LoadAndStoreGeneric(buffer);
-#else
-    r = LoadAndStoreGeneric(buffer);
-#endif
+    const LoadStoreResult r = LoadAndStore(isa)(buffer);
+    const int width = WidthOf(isa);
     const int lanes = (kLegs + width - 1) / width * width;
     for (int lane = 0; lane < lanes; ++lane)
       EXPECT_EQ(r.lanes[lane], lane < kLegs ? lane + 1.0 : 0.0) << SimdIsaName(isa) << " lane " << lane;
@@ -247,19 +232,8 @@ inline __attribute__((always_inline)) LaneBitsResult LaneBitsAll(const std::vect
     }
   return r;
 }
-__attribute__((noinline)) LaneBitsResult LaneBitsGeneric(const std::vector<double>& a, const std::vector<double>& b) {
-  return LaneBitsAll<simd::Vec<2>>(a, b);
-}
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((noinline, target("avx2,fma"))) LaneBitsResult LaneBitsAvx2(const std::vector<double>& a,
-                                                                          const std::vector<double>& b) {
-  return LaneBitsAll<simd::Vec<4>>(a, b);
-}
-__attribute__((noinline, target("avx512f,avx512dq"))) LaneBitsResult LaneBitsAvx512(const std::vector<double>& a,
-                                                                                    const std::vector<double>& b) {
-  return LaneBitsAll<simd::Vec<8>>(a, b);
-}
-#endif
+GAITGEN_DEFINE_PER_ISA(LaneBitsResult, LaneBitsOn, LaneBitsAll, (const std::vector<double>& a, const std::vector<double>& b),
+                       (a, b))
 
 TEST(Simd, LaneBitsAreTheLanesComparisonsAndLaneMaskTheBits) {
   // Pairs below, equal, above, with a NaN on either side, infinities and signed zeros.
@@ -270,15 +244,8 @@ TEST(Simd, LaneBitsAreTheLanesComparisonsAndLaneMaskTheBits) {
     for (double y : values) a.push_back(x), b.push_back(y);
   while (a.size() % 8 != 0) a.push_back(1.0), b.push_back(1.0);
   for (SimdIsa isa : AvailableIsas()) {
-    LaneBitsResult r;
-    int width = 2;
-#if defined(__x86_64__) && defined(__GNUC__)
-    if (isa == SimdIsa::kAvx512) r = LaneBitsAvx512(a, b), width = 8;
-    else if (isa == SimdIsa::kAvx2) r = LaneBitsAvx2(a, b), width = 4;
-    else r = LaneBitsGeneric(a, b);
-#else
-    r = LaneBitsGeneric(a, b);
-#endif
+    const LaneBitsResult r = LaneBitsOn(isa)(a, b);
+    const int width = WidthOf(isa);
     ASSERT_EQ(r.bits.size(), 4 * a.size() / width) << SimdIsaName(isa);
     for (std::size_t i = 0; i < a.size(); ++i) {
       const std::size_t v = i / width, k = i % width;
@@ -320,19 +287,8 @@ inline __attribute__((always_inline)) LargerSmallerResult LargerSmallerAll(const
   }
   return r;
 }
-__attribute__((noinline)) LargerSmallerResult LargerSmallerGeneric(const std::vector<double>& a, const std::vector<double>& b) {
-  return LargerSmallerAll<simd::Vec<2>>(a, b);
-}
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((noinline, target("avx2,fma"))) LargerSmallerResult LargerSmallerAvx2(const std::vector<double>& a,
-                                                                                    const std::vector<double>& b) {
-  return LargerSmallerAll<simd::Vec<4>>(a, b);
-}
-__attribute__((noinline, target("avx512f,avx512dq"))) LargerSmallerResult LargerSmallerAvx512(const std::vector<double>& a,
-                                                                                              const std::vector<double>& b) {
-  return LargerSmallerAll<simd::Vec<8>>(a, b);
-}
-#endif
+GAITGEN_DEFINE_PER_ISA(LargerSmallerResult, LargerSmallerOn, LargerSmallerAll,
+                       (const std::vector<double>& a, const std::vector<double>& b), (a, b))
 
 // Larger and Smaller replace Selects of the larger or smaller of two in the controller's laws
 // (maxpd and minpd on x86), so every result must be the Select's bit for bit, NaNs and signed
@@ -345,14 +301,7 @@ TEST(Simd, LargerAndSmallerAreTheirSelectsBitForBit) {
     for (double y : values) a.push_back(x), b.push_back(y);
   while (a.size() % 8 != 0) a.push_back(1.0), b.push_back(1.0);
   for (SimdIsa isa : AvailableIsas()) {
-    LargerSmallerResult r;
-#if defined(__x86_64__) && defined(__GNUC__)
-    if (isa == SimdIsa::kAvx512) r = LargerSmallerAvx512(a, b);
-    else if (isa == SimdIsa::kAvx2) r = LargerSmallerAvx2(a, b);
-    else r = LargerSmallerGeneric(a, b);
-#else
-    r = LargerSmallerGeneric(a, b);
-#endif
+    const LargerSmallerResult r = LargerSmallerOn(isa)(a, b);
     ASSERT_EQ(r.larger.size(), a.size()) << SimdIsaName(isa);
     for (std::size_t i = 0; i < a.size(); ++i) {
       EXPECT_EQ(r.larger[i], r.select_greater[i]) << SimdIsaName(isa) << " Larger(" << a[i] << ", " << b[i] << ")";
