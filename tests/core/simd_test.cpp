@@ -26,6 +26,8 @@ struct Results {
 /// inlined) in a function compiled for that instruction set with its vector V (2, 4 with FMA, 8
 /// doubles), as the library's ISA-specific step functions are, and `Name(isa)`: the one of them
 /// for `isa` (elsewhere than x86-64 with GCC or clang, always the generic one).
+// Result, Name and Impl are a type, a name and a template name, which cannot be parenthesised.
+// NOLINTBEGIN(bugprone-macro-parentheses)
 #if defined(__x86_64__) && defined(__GNUC__)
 #define GAITGEN_DEFINE_PER_ISA(Result, Name, Impl, PARAMS, ARGS)                                                       \
   __attribute__((noinline)) Result Name##Generic PARAMS { return Impl<simd::Vec<2>> ARGS; }                            \
@@ -39,6 +41,7 @@ struct Results {
   __attribute__((noinline)) Result Name##Generic PARAMS { return Impl<simd::Vec<2>> ARGS; } \
   auto Name(SimdIsa) { return &Name##Generic; }
 #endif
+// NOLINTEND(bugprone-macro-parentheses)
 
 /// Lanes of a vector on the path of `isa`.
 int WidthOf(SimdIsa isa) { return isa == SimdIsa::kAvx512 ? 8 : isa == SimdIsa::kAvx2 ? 4 : 2; }
