@@ -34,7 +34,9 @@ constexpr int kLearningIterations = 20000;
 /// Steps a fixture runs before timing, so the state is on the limit cycle rather than at its
 /// initial transient (the cost of some branches differs there).
 constexpr int kWarmupSteps = 2000;
-/// Controllers in BM_ControllerBatch: large enough to amortise the loop, small enough for L2.
+/// Controllers in BM_ControllerBatch, the size its targets and dashboards are stated for. Their
+/// blocks (18,304 bytes per 16 Matsuoka controllers: 1.17 MB) are larger than a 1 MB L2, and the
+/// batch runs 6-12% faster at 64 and 256 controllers (BM_ControllerBatchSize).
 constexpr int kBatchControllers = 1024;
 /// The fixed seed of every single-controller fixture.
 constexpr std::uint64_t kSeed = 1;
