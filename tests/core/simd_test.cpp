@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <limits>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace gaitgen {
@@ -75,6 +76,16 @@ std::vector<SimdIsa> AvailableIsas() {
   for (SimdIsa isa : {SimdIsa::kGeneric, SimdIsa::kAvx2, SimdIsa::kAvx512})
     if (SupportedSimdIsa(isa) == isa) out.push_back(isa);
   return out;
+}
+
+/// Every ordered pair (x, y) of `values` as a[i], b[i], padded with (1, 1) to a multiple of 8 so
+/// every vector width divides it; pair (values[m], values[n]) at index m·values.size() + n.
+std::pair<std::vector<double>, std::vector<double>> EveryPair(const std::vector<double>& values) {
+  std::vector<double> a, b;
+  for (double x : values)
+    for (double y : values) a.push_back(x), b.push_back(y);
+  while (a.size() % 8 != 0) a.push_back(1.0), b.push_back(1.0);
+  return {a, b};
 }
 
 /// A grid of n points on [lo, hi], n a multiple of 8 so every vector width divides it.
@@ -242,10 +253,7 @@ TEST(Simd, LaneBitsAreTheLanesComparisonsAndLaneMaskTheBits) {
   // Pairs below, equal, above, with a NaN on either side, infinities and signed zeros.
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   const std::vector<double> values = {-1.0, 0.0, -0.0, 0.5, 0.5000000000000001, 2.0, nan, inf, -inf};
-  std::vector<double> a, b;
-  for (double x : values)
-    for (double y : values) a.push_back(x), b.push_back(y);
-  while (a.size() % 8 != 0) a.push_back(1.0), b.push_back(1.0);
+  const auto [a, b] = EveryPair(values);
   for (SimdIsa isa : AvailableIsas()) {
     const LaneBitsResult r = LaneBitsOn(isa)(a, b);
     const int width = WidthOf(isa);
@@ -299,10 +307,7 @@ GAITGEN_DEFINE_PER_ISA(LargerSmallerResult, LargerSmallerOn, LargerSmallerAll,
 TEST(Simd, LargerAndSmallerAreTheirSelectsBitForBit) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   const std::vector<double> values = {-1.0, 0.0, -0.0, 0.5, 0.5000000000000001, 2.0, nan, -nan, inf, -inf, 4.9e-324};
-  std::vector<double> a, b;
-  for (double x : values)
-    for (double y : values) a.push_back(x), b.push_back(y);
-  while (a.size() % 8 != 0) a.push_back(1.0), b.push_back(1.0);
+  const auto [a, b] = EveryPair(values);
   for (SimdIsa isa : AvailableIsas()) {
     const LargerSmallerResult r = LargerSmallerOn(isa)(a, b);
     ASSERT_EQ(r.larger.size(), a.size()) << SimdIsaName(isa);
