@@ -18,6 +18,14 @@ target_include_directories(gaitgen_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gaitgen_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:gaitgen_warnings>)
 target_compile_features(gaitgen_core PUBLIC cxx_std_20)
+# Eigen aligns its fixed-size types (LegVector, inside every parameter and state struct) to the
+# widest vector of the instruction set a translation unit is compiled for: 16 bytes by default, 32
+# with AVX, 64 with AVX-512. So a program built with -mavx2 or -march=native saw other struct
+# layouts than the library it linked (GaitPattern 4800 bytes, aligned to 32 or 64, against the
+# library's 4768 aligned to 16), and every struct passed between them was read at the wrong
+# offsets. Pinned to the default's 16 for the library and every program that uses it, here and in
+# gaitgen.pc; tests/core/layout_test.cpp checks it.
+target_compile_definitions(gaitgen_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
 # The vectorised hot paths (simd.hpp) take square roots lane by lane; without errno to set, each
 # is one sqrt instruction and the lanes vectorise, instead of a compare and a possible call to
 # sqrt per lane. No code here reads errno after a math function. PRIVATE: every function that

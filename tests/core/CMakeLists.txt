@@ -10,6 +10,8 @@ add_executable(core_tests
   cpg_test.cpp
   frequency_estimator_test.cpp
   gait_pattern_test.cpp
+  layout_probe.cpp
+  layout_test.cpp
   legs_test.cpp
   measures_test.cpp
   parameters_test.cpp
@@ -24,6 +26,10 @@ target_link_libraries(core_tests PRIVATE gaitgen::core GTest::gtest_main gaitgen
 # parameters_test.cpp compares the README's parameter table with the registry.
 target_compile_definitions(core_tests PRIVATE GAITGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+# layout_test.cpp compares the structs' layouts with those of a file compiled for AVX-512.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(layout_probe.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mfma")
+endif()
 
 # Separate binary: it replaces the global operator new to count allocations.
 add_executable(core_allocation_tests allocation_test.cpp)
