@@ -2,6 +2,7 @@ add_library(gaitgen_core
   src/controller.cpp
   src/parameters.cpp
   src/controller_batch.cpp
+  src/controller_batch_avx512.cpp
   src/controller_variants.cpp
   src/reference_controller.cpp
   src/convergence.cpp
@@ -39,4 +40,11 @@ endif()
 # plain Matsuoka oscillator on every path (tests/core/cpg_test.cpp).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(src/cpg.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+endif()
+# The batch's AVX-512 step paths, compiled for AVX-512 as a whole so that their masks stay in mask
+# registers (src/controller_batch_avx512.cpp says why; the file holds nothing else, which
+# tests/core/check-avx512-codegen checks). They run only where BestBatchIsa finds AVX-512. -mfma:
+# every AVX-512 F processor has it, and Eigen's headers refuse AVX-512 F without it.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(src/controller_batch_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mfma")
 endif()

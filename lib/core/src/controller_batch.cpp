@@ -19,12 +19,9 @@ __attribute__((noinline, target("avx2,fma"))) void ControllerBatch<Cpg>::StepAvx
   StepAll<batch_detail::Vec<4>, NL, M>(dt);
 }
 
-template <class Cpg>
-template <int NL, bool M>
-__attribute__((noinline, target("avx512f,avx512dq"))) void ControllerBatch<Cpg>::StepAvx512Legs(double dt) {
-  StepAll<batch_detail::Vec<8>, NL, M>(dt);
-}
 #endif
+// The AVX-512 paths are in src/controller_batch_avx512.cpp, a translation unit of their own
+// (it says why).
 
 template class ControllerBatch<Matsuoka>;
 template class ControllerBatch<VanDerPol>;
@@ -35,8 +32,7 @@ template class ControllerBatch<CoupledMatsuoka>;
 #if defined(__x86_64__) && defined(__GNUC__)
 #define GAITGEN_BATCH_PATHS(Cpg, NL, M)                               \
   template void ControllerBatch<Cpg>::StepGenericLegs<NL, M>(double); \
-  template void ControllerBatch<Cpg>::StepAvx2Legs<NL, M>(double);    \
-  template void ControllerBatch<Cpg>::StepAvx512Legs<NL, M>(double);
+  template void ControllerBatch<Cpg>::StepAvx2Legs<NL, M>(double);
 #else
 #define GAITGEN_BATCH_PATHS(Cpg, NL, M) template void ControllerBatch<Cpg>::StepGenericLegs<NL, M>(double);
 #endif

@@ -368,7 +368,8 @@ class ControllerBatch {
   // One function per code path and leg lane count; each inlines the whole step for its vector
   // width, so the compiler generates it for that instruction set, and the six-leg body is
   // compiled on its own as it was before the eight-leg one existed. The bodies are defined in
-  // src/controller_batch.cpp for the three CPGs (explicit instantiations there): the 32- and
+  // src/controller_batch.cpp (the AVX-512 ones in src/controller_batch_avx512.cpp, compiled for
+  // AVX-512 as a whole) for the three CPGs (explicit instantiations there): the 32- and
   // 64-byte vector code is compiled once, in the library, with the library's flags, and never in
   // a program that includes this header (whose compiler would otherwise note, under -Wpsabi, that
   // such vectors changed ABI in GCC 4.6). M: the near-pass re-anchor or the fallback lift-offs
@@ -856,7 +857,7 @@ class ControllerBatch {
   BatchIsa isa_ = BestBatchIsa();
 };
 
-// The step functions exist for these CPGs (src/controller_batch.cpp).
+// The step functions exist for these CPGs (src/controller_batch.cpp, src/controller_batch_avx512.cpp).
 extern template class ControllerBatch<Matsuoka>;
 extern template class ControllerBatch<VanDerPol>;
 extern template class ControllerBatch<CoupledMatsuoka>;

@@ -172,9 +172,12 @@ GAITGEN_SIMD_INLINE void Store(double* p, V v) {
 /// compare stays one vector compare and the logic stays vector logic. Narrower vectors need none.
 /// GCC only: clang does not split these masks, and it refuses a 64-byte register operand in a
 /// header it reads for the default target (clang-tidy's parse of every file that includes this).
+/// In a translation unit compiled for AVX-512 as a whole (__AVX512F__, as
+/// src/controller_batch_avx512.cpp is) the laws are compiled for it too: their comparisons have
+/// mask-register types, nothing is split, and the mask stays as GCC keeps it.
 template <class M>
 GAITGEN_SIMD_INLINE M Materialised(M m) {
-#if defined(__GNUC__) && !defined(__clang__)
+#if defined(__GNUC__) && !defined(__clang__) && !defined(__AVX512F__)
   if constexpr (sizeof(M) == 64) asm("" : "+v"(m));
 #endif
   return m;
