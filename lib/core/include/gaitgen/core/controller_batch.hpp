@@ -838,11 +838,15 @@ class ControllerBatch {
     using batch_detail::Store;
     using VI = batch_detail::MaskOf<V>;
     VI pending = batch_detail::LoadFlags<V>(&b.pending[i][l]);
-    // No lane with a candidate or one pending (most steps): the law would leave every lane's state
-    // as it is (0 where none is pending) and confirm nothing; the single controller skips the
-    // same steps. (Without the skip the AVX2 batch runs 6.2% more instructions, perf gate
-    // batch-matsuoka, and no faster on either path within the host's noise.)
-    if (!batch_detail::AnyLane<V>(batch_detail::Or<V>(candidate, pending))) return candidate;
+    // No lane with a candidate or one pending: the law would leave every lane's state as it is (0
+    // where none is pending) and confirm nothing; the single controller skips the same steps.
+    // (Without the skip the AVX2 batch runs 6.2% more instructions, perf gate batch-matsuoka, and
+    // no faster.) Not on 8 lanes: there a vector has a lane with a candidate or one pending in 77%
+    // of its leg steps (robust tripod, counted in a trace of the step), so the test seldom saves
+    // the law's work (on mask registers, since the AVX-512 paths are compiled for AVX-512) and its
+    // branch follows the data; without it the robust AVX-512 batch ran 5% faster (alternated with
+    // the build that had it).
+    if (batch_detail::kWidthOf<V> != 8 && !batch_detail::AnyLane<V>(batch_detail::Or<V>(candidate, pending))) return candidate;
     V peak = Load<V>(&b.pending_peak[i][l]), since = Load<V>(&b.since_pending[i][l]);
     const VI confirmed = ConfirmLiftOff<V>(candidate, out, previous, a, dt, confirm, pending, peak, since, armed);
     batch_detail::StoreFlags<V>(&b.pending[i][l], pending);
