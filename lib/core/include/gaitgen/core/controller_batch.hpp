@@ -77,6 +77,15 @@ GAITGEN_SIMD_INLINE void StoreFlags(double* p, MaskOf<V> m) {
 template <class V>
 GAITGEN_SIMD_INLINE bool AnyLane(MaskOf<V> m) {
   using VI = MaskOf<V>;
+#if defined(__GNUC__) && !defined(__clang__)
+  // On 8 lanes (AVX-512 code only) one vptestmq into a mask register, whose byte is tested: the
+  // tree of shuffles below and the two lanes out took 7 instructions where this takes 3.
+  if constexpr (kWidthOf<V> == 8) {
+    std::uint8_t bits;
+    asm("vptestmq %1, %1, %0" : "=Yk"(bits) : "v"(m));
+    return bits != 0;
+  }
+#endif
   VI v = Materialised(m);
   // A tree of ors by lane shuffles, then one lane out (not one extract per lane).
   if constexpr (kWidthOf<V> == 8) v |= Materialised<VI>(__builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3));
