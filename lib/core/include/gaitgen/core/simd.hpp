@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <type_traits>
 
 #include "gaitgen/core/circle.hpp"
@@ -435,8 +436,12 @@ GAITGEN_SIMD_INLINE void SinCos(V x, V& sin_x, V& cos_x) {
   const VI odd = -(qi & 1);
   const VI swap_s = (std::bit_cast<VI>(cos_r) & odd) | (std::bit_cast<VI>(sin_r) & ~odd);
   const VI swap_c = (std::bit_cast<VI>(sin_r) & odd) | (std::bit_cast<VI>(cos_r) & ~odd);
-  sin_x = std::bit_cast<V>(swap_s ^ ((qi & 2) << 62));
-  cos_x = std::bit_cast<V>(swap_c ^ (((qi + 1) & 2) << 62));
+  // The sign bit from bit 1 of q (of q + 1) by a shift by 62 and a mask of bit 63 (bit 0 lands on
+  // bit 62): on AVX-512 the mask and the xor are one ternary-logic instruction, where the mask of
+  // bit 1 first took one more.
+  const VI sign = VI{} + std::numeric_limits<std::int64_t>::min();
+  sin_x = std::bit_cast<V>(swap_s ^ ((qi << 62) & sign));
+  cos_x = std::bit_cast<V>(swap_c ^ (((qi + 1) << 62) & sign));
 }
 
 /// WrapTwoPi of circle.hpp for x in [−2π, 4π) (every phase of a running controller), identical to
