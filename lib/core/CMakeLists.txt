@@ -44,7 +44,10 @@ endif()
 # The batch's AVX-512 step paths, compiled for AVX-512 as a whole so that their masks stay in mask
 # registers (src/controller_batch_avx512.cpp says why; the file holds nothing else, which
 # tests/core/check-avx512-codegen checks). They run only where BestBatchIsa finds AVX-512. -mfma:
-# every AVX-512 F processor has it, and Eigen's headers refuse AVX-512 F without it.
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  set_source_files_properties(src/controller_batch_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mfma")
+# every AVX-512 F processor has it, and Eigen's headers refuse AVX-512 F without it. GCC only (the
+# masks are GCC's matter; clang never split them, and the check runs for GCC), and not in Debug
+# builds: unoptimised, GCC emits header functions out of line, which the check would find.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(src/controller_batch_avx512.cpp PROPERTIES COMPILE_OPTIONS
+                              "$<$<NOT:$<CONFIG:Debug>>:-mavx512f>;$<$<NOT:$<CONFIG:Debug>>:-mavx512dq>;$<$<NOT:$<CONFIG:Debug>>:-mfma>")
 endif()

@@ -38,12 +38,12 @@ gtest_discover_tests(core_allocation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABEL
 
 # The batch's AVX-512 steps are vector code (the perf gate's valgrind cannot run AVX-512): a
 # disassembly check of the library, on x86-64 GCC builds (check-avx512-codegen says why).
-# With nm, also that the object compiled for AVX-512 as a whole defines nothing else.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_OBJDUMP AND CMAKE_NM)
+# Also that the object compiled for AVX-512 as a whole has no AVX code outside its step functions.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_OBJDUMP)
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_Interpreter_FOUND)
     add_test(NAME core.avx512_codegen COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check-avx512-codegen
-                                              $<TARGET_FILE:gaitgen_core> ${CMAKE_OBJDUMP} ${CMAKE_NM})
+                                              $<TARGET_FILE:gaitgen_core> ${CMAKE_OBJDUMP})
     set_tests_properties(core.avx512_codegen PROPERTIES LABELS core)
   endif()
 endif()

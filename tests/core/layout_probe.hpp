@@ -17,14 +17,14 @@ struct Layout {
 };
 inline constexpr std::size_t kTypes = 6;
 
+/// The layouts as the including translation unit sees them. Internal linkage (static), so each
+/// file has its own: as inline functions the linker would keep one definition for both files, and
+/// the test would compare a file with itself.
 template <class T>
-constexpr Layout LayoutOf(const char* type) {
+static constexpr Layout LayoutOf(const char* type) {
   return {type, sizeof(T), alignof(T)};
 }
-/// The layouts as the including translation unit sees them. Internal linkage, so each file has its
-/// own (as an inline function the linker would keep one definition for both, and the test would
-/// compare a file with itself).
-static std::array<Layout, kTypes> LayoutsHere() {
+static constexpr std::array<Layout, kTypes> LayoutsHere() {
   return {LayoutOf<LegVector>("LegVector"),
           LayoutOf<GaitPattern>("GaitPattern"),
           LayoutOf<LearnerParams>("LearnerParams"),
@@ -32,7 +32,11 @@ static std::array<Layout, kTypes> LayoutsHere() {
           LayoutOf<ControllerState<Matsuoka>>("ControllerState<Matsuoka>"),
           LayoutOf<ControllerState<CoupledMatsuoka>>("ControllerState<CoupledMatsuoka>")};
 }
-/// The layouts in layout_probe.cpp, compiled for AVX-512.
-std::array<Layout, kTypes> LayoutsInProbe();
+/// The layouts in layout_probe.cpp, compiled for AVX-512: constant data, so no code of that file
+/// runs (it could hold AVX-512 instructions).
+extern const std::array<Layout, kTypes> kLayoutsInProbe;
+/// Whether layout_probe.cpp was compiled for AVX-512 (x86-64 GCC and Clang); elsewhere the test has
+/// nothing to compare.
+extern const bool kProbeIsAvx512;
 
 }  // namespace gaitgen::layout_probe

@@ -16,8 +16,9 @@ namespace gaitgen::layout_probe {
 namespace {
 
 TEST(Layout, StructsAreLaidOutAlikeWhateverTheInstructionSet) {
+  if (!kProbeIsAvx512) GTEST_SKIP() << "layout_probe.cpp is compiled for AVX-512 only on x86-64 GCC and Clang";
   const auto here = LayoutsHere();
-  const auto probe = LayoutsInProbe();
+  const auto& probe = kLayoutsInProbe;
   for (std::size_t k = 0; k < kTypes; ++k) {
     EXPECT_EQ(here[k].size, probe[k].size) << here[k].type;
     EXPECT_EQ(here[k].align, probe[k].align) << here[k].type;

@@ -1,6 +1,6 @@
 // The AVX-512 code paths of ControllerBatch::Step, in a translation unit of their own compiled for
-// AVX-512 F + DQ as a whole (-mavx512f -mavx512dq -mfma, lib/core/CMakeLists.txt), not only through
-// the target attribute of the step functions.
+// AVX-512 F + DQ as a whole (-mavx512f -mavx512dq -mfma with GCC, except in Debug builds;
+// lib/core/CMakeLists.txt), not only through the target attribute of the step functions.
 //
 // Why: GCC gives a comparison of 8-lane vectors the mask type of the instruction set the function
 // it is written in is compiled for, and the update laws (templates with no target attribute) are
@@ -18,8 +18,8 @@
 //   tests/core/layout_test.cpp compares the layouts with a file compiled like this one).
 // - Nothing else is compiled here: a function of the headers that GCC emitted out of line in this
 //   file would hold AVX-512 instructions, and the linker may keep that copy for every caller, also
-//   on a machine without AVX-512. tests/core/check-avx512-codegen checks that this object defines
-//   the AVX-512 step functions and no other global symbol.
+//   on a machine without AVX-512; start-up code runs on every machine. tests/core/check-avx512-codegen
+//   checks that no function of this object but the step functions holds an AVX instruction.
 
 #include "gaitgen/core/controller_batch.hpp"
 

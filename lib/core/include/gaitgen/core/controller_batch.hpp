@@ -853,8 +853,8 @@ class ControllerBatch {
     // no faster.) Not on 8 lanes: there a vector has a lane with a candidate or one pending in 77%
     // of its leg steps (robust tripod, counted in a trace of the step), so the test seldom saves
     // the law's work (on mask registers, since the AVX-512 paths are compiled for AVX-512) and its
-    // branch follows the data; without it the robust AVX-512 batch ran 5% faster (alternated with
-    // the build that had it).
+    // branch follows the data; without it the robust AVX-512 batch of 256 controllers ran 2.3%
+    // faster (alternated with the build that had it).
     if (batch_detail::kWidthOf<V> != 8 && !batch_detail::AnyLane<V>(batch_detail::Or<V>(candidate, pending))) return candidate;
     V peak = Load<V>(&b.pending_peak[i][l]), since = Load<V>(&b.since_pending[i][l]);
     const VI confirmed = ConfirmLiftOff<V>(candidate, out, previous, a, dt, confirm, pending, peak, since, armed);

@@ -21,6 +21,12 @@ static_assert(kLegs <= kMaxLegs);
 /// A value per leg, indexed 0..kMaxLegs−1; a pattern's `n_legs` says how many are in use
 /// (entries past it are 0). For six legs index i is the paper's leg i + 1.
 using LegVector = Eigen::Matrix<double, kMaxLegs, 1>;
+// Eigen aligns fixed-size types by the instruction set a file is compiled for unless
+// EIGEN_MAX_ALIGN_BYTES bounds it; the library is built with 16 and every struct holding a
+// LegVector must have that layout in a program that includes this header too.
+static_assert(alignof(LegVector) == 16,
+              "gaitgen's headers need -DEIGEN_MAX_ALIGN_BYTES=16 (the gaitgen::core target and pkg-config gaitgen give it): "
+              "without it Eigen lays out the library's structs by this file's instruction set");
 /// A leg × leg matrix (row i, column j), kMaxLegs square.
 using LegMatrix = Eigen::Matrix<double, kMaxLegs, kMaxLegs>;
 
