@@ -57,19 +57,55 @@ GAITGEN_SIMD_INLINE void StoreAt(std::array<Lane, K>& y, int l, const std::array
   for (std::size_t k = 0; k < K; ++k) Store<V>(&y[k][l], v[k]);
 }
 
-/// A flag as a block stores it: a mask lane, all bits set or clear, so a step loads it as a mask
-/// and stores a mask with no conversion (as 0.0/1.0 it took a comparison per load and an and per
-/// store).
-inline double FlagLane(bool set) { return std::bit_cast<double>(set ? ~std::uint64_t{0} : std::uint64_t{0}); }
-inline bool FlagIsSet(double lane) { return std::bit_cast<std::uint64_t>(lane) != 0; }
-/// The flags at p (FlagLane) as a mask, and back.
+/// A flag as a block stores it: one byte per controller, all bits set or clear (as an 8-byte
+/// mask lane it made the robust block 30% larger, and 1024 controllers no longer fit in a 1 MB L2:
+/// docs/performance-log.md, "The flags as bytes"). A step loads a flag by sign extension and
+/// stores it by truncation, so the mask it computes with is the one it had as a lane.
+using FlagBytes = std::array<std::int8_t, kBatchLanes>;
+inline std::int8_t FlagByte(bool set) { return set ? std::int8_t{-1} : std::int8_t{0}; }
+inline bool FlagIsSet(std::int8_t byte) { return byte != 0; }
+/// The kWidthOf<V> flag bytes at p as a mask, and back. On AVX2 and AVX-512 the load is one
+/// sign-extending load (vpmovsxbq; GCC 12 converts a byte vector lane by lane); the store is one
+/// truncating store on AVX-512 (vpmovqb) and on AVX2, which has no such store, the mask's sign bits
+/// (vmovmskpd) and the four bytes they stand for.
 template <class V>
-GAITGEN_SIMD_INLINE MaskOf<V> LoadFlags(const double* p) {
-  return std::bit_cast<MaskOf<V>>(Load<V>(p));
+GAITGEN_SIMD_INLINE MaskOf<V> LoadFlags(const std::int8_t* p) {
+  using VI = MaskOf<V>;
+  constexpr int W = kWidthOf<V>;
+  VI m;
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+  if constexpr (W == 4 || W == 8) {
+    asm("vpmovsxbq %1, %0" : "=v"(m) : "m"(*reinterpret_cast<const std::int8_t(*)[W]>(p)));
+    return m;
+  }
+#endif
+  for (int k = 0; k < W; ++k) m[k] = p[k];
+  return m;
 }
+/// The bytes of the four flags whose sign bits (vmovmskpd) are the index.
+inline constexpr std::array<std::uint32_t, 16> kFlagBytesOfBits = [] {
+  std::array<std::uint32_t, 16> t{};
+  for (std::uint32_t bits = 0; bits < 16; ++bits)
+    for (std::uint32_t k = 0; k < 4; ++k)
+      if (((bits >> k) & 1u) != 0) t[bits] |= 0xFFu << (8 * k);
+  return t;
+}();
 template <class V>
-GAITGEN_SIMD_INLINE void StoreFlags(double* p, MaskOf<V> m) {
-  Store<V>(p, std::bit_cast<V>(Materialised(m)));
+GAITGEN_SIMD_INLINE void StoreFlags(std::int8_t* p, MaskOf<V> m) {
+  constexpr int W = kWidthOf<V>;
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+  if constexpr (W == 8) {
+    asm("vpmovqb %1, %0" : "=m"(*reinterpret_cast<std::int8_t(*)[W]>(p)) : "v"(Materialised(m)));
+    return;
+  }
+  if constexpr (W == 4) {
+    unsigned bits;
+    asm("vmovmskpd %1, %0" : "=r"(bits) : "x"(m));
+    std::memcpy(p, &kFlagBytesOfBits[bits & 15u], 4);
+    return;
+  }
+#endif
+  for (int k = 0; k < W; ++k) p[k] = static_cast<std::int8_t>(m[k]);
 }
 
 /// Whether any lane of the mask m is set (a branch on it skips work no lane of a vector needs;
@@ -276,10 +312,10 @@ class ControllerBatch {
       x.since_pending[i_leg] = b.since_pending[i_leg][l];
       for (int k = 0; k < kDim; ++k) x.centers(k, i_leg) = b.centers[i_leg][k][l];
       const auto bit = static_cast<std::uint8_t>(1u << i_leg);
-      if (batch_detail::FlagIsSet(b.rising[i_leg][l])) x.rising |= bit;
-      if (batch_detail::FlagIsSet(b.triggers[i_leg][l])) x.triggers |= bit;
-      if (batch_detail::FlagIsSet(b.armed[i_leg][l])) x.armed |= bit;
-      if (batch_detail::FlagIsSet(b.pending[i_leg][l])) x.pending |= bit;
+      if (batch_detail::FlagIsSet(b.leg_flags[i_leg].rising[l])) x.rising |= bit;
+      if (batch_detail::FlagIsSet(b.leg_flags[i_leg].triggers[l])) x.triggers |= bit;
+      if (batch_detail::FlagIsSet(b.leg_flags[i_leg].armed[l])) x.armed |= bit;
+      if (batch_detail::FlagIsSet(b.leg_flags[i_leg].pending[l])) x.pending |= bit;
     }
     // Bits of legs the step does not run (past the pattern's lanes) stay set, as in a freshly
     // made scalar state; legs outside the pattern's mask never trigger (as StepLearner).
@@ -307,26 +343,37 @@ class ControllerBatch {
   /// became a run-time value), eight otherwise.
   int LegLanes() const { return params_.learner.gait.n_legs <= 6 ? 6 : kMaxLegs; }
 
-  /// kBatchLanes controllers; every quantity an array over them (flags are mask lanes: FlagLane).
+  /// One leg's flags (FlagBytes): whether its output rose, its lift-off this step, whether it is
+  /// armed, and (trigger_confirm) whether a candidate peak waits. 64 bytes, one cache line, read
+  /// and written together by the leg's lift-off rule.
+  struct LegFlags {
+    batch_detail::FlagBytes rising, triggers, armed, pending;
+  };
+
+  /// kBatchLanes controllers; every quantity an array over them (flags one byte per controller,
+  /// FlagBytes, after the lanes of doubles so that every lane stays on its own two cache lines).
   struct alignas(64) Block {
     batch_detail::CpgLanes<Cpg> cpg;
     std::array<Lane, kDim> w;  // w_sig
-    Lane epsilon, s, a, in_pulse, pulses, reanchors, reanchor_backoff, last_s_minus, remembered_output, pivot_activation,
-        phase_estimate, pulse;
+    Lane epsilon, s, a, pulses, reanchors, reanchor_backoff, last_s_minus, remembered_output, pivot_activation, phase_estimate;
     // No targets p_i per step: they are a function of φ̂ and the updated φ_i, recomputed by Get.
     // Until a controller is stepped after Set, Get returns the targets it was set with.
-    std::array<Lane, kMaxLegs> phases, outputs, rising, triggers, armed, set_targets;
+    std::array<Lane, kMaxLegs> phases, outputs, set_targets;
     std::array<std::array<Lane, kDim>, kMaxLegs> centers;  // w_i, [leg][component]
     std::array<std::int64_t, kBatchLanes> steps, set_steps;
     // The robust mechanisms' state, read and written only with them on (reanchor_near_pass:
     // the near pass on record and whether p_sig rose; fallback_lift_off: the learned periods left
     // and the time since each leg's lift-off).
     std::array<Lane, kDim> near_w;
-    Lane near_s, near_pass, pivot_rising, reanchored_on_near_pass, fallback_left;
+    Lane near_s, fallback_left;
     std::array<Lane, kMaxLegs> since_lift;
-    // trigger_confirm's state (StepConfirm): whether a candidate peak waits, its output and the
-    // time since it.
-    std::array<Lane, kMaxLegs> pending, pending_peak, since_pending;
+    // trigger_confirm's state (StepConfirm): a waiting candidate's output and the time since it
+    // (whether one waits: LegFlags::pending).
+    std::array<Lane, kMaxLegs> pending_peak, since_pending;
+    // The flags: the frequency estimator's pulse state and this step's pulse, the near-pass
+    // record's, then each leg's (legs past LegLanes() last, never touched).
+    batch_detail::FlagBytes in_pulse, pulse, near_pass, pivot_rising, reanchored_on_near_pass;
+    std::array<LegFlags, kMaxLegs> leg_flags;
   };
 
   static LegVector PhasesOf(const Block& b, int l) {
@@ -344,13 +391,13 @@ class ControllerBatch {
     b.epsilon[l] = x.pivot.epsilon;
     for (int k = 0; k < kDim; ++k) b.near_w[k][l] = x.pivot.near_w[k];
     b.near_s[l] = x.pivot.near_s;
-    b.near_pass[l] = batch_detail::FlagLane(x.pivot.near_pass);
-    b.pivot_rising[l] = batch_detail::FlagLane(x.pivot.rising);
-    b.reanchored_on_near_pass[l] = batch_detail::FlagLane(x.pivot.reanchored_on_near_pass);
+    b.near_pass[l] = batch_detail::FlagByte(x.pivot.near_pass);
+    b.pivot_rising[l] = batch_detail::FlagByte(x.pivot.rising);
+    b.reanchored_on_near_pass[l] = batch_detail::FlagByte(x.pivot.reanchored_on_near_pass);
     b.fallback_left[l] = x.fallback_left;
     b.s[l] = x.frequency.s;
     b.a[l] = x.frequency.a;
-    b.in_pulse[l] = batch_detail::FlagLane(x.frequency.in_pulse);
+    b.in_pulse[l] = batch_detail::FlagByte(x.frequency.in_pulse);
     b.pulses[l] = static_cast<double>(x.frequency.pulses);
     b.reanchors[l] = static_cast<double>(x.frequency.reanchors);
     b.reanchor_backoff[l] = x.frequency.reanchor_backoff;
@@ -358,7 +405,7 @@ class ControllerBatch {
     b.remembered_output[l] = x.remembered_output;
     b.pivot_activation[l] = x.pivot_activation;
     b.phase_estimate[l] = x.phase_estimate;
-    b.pulse[l] = batch_detail::FlagLane(x.pulse);
+    b.pulse[l] = batch_detail::FlagByte(x.pulse);
     for (int i = 0; i < kMaxLegs; ++i) {
       b.phases[i][l] = x.phases[i];
       b.outputs[i][l] = x.outputs[i];
@@ -366,11 +413,11 @@ class ControllerBatch {
       b.since_lift[i][l] = x.since_lift[i];
       b.pending_peak[i][l] = x.pending_peak[i];
       b.since_pending[i][l] = x.since_pending[i];
-      b.pending[i][l] = batch_detail::FlagLane(((x.pending >> i) & 1u) != 0);
+      b.leg_flags[i].pending[l] = batch_detail::FlagByte(((x.pending >> i) & 1u) != 0);
       for (int k = 0; k < kDim; ++k) b.centers[i][k][l] = x.centers(k, i);
-      b.rising[i][l] = batch_detail::FlagLane(((x.rising >> i) & 1u) != 0);
-      b.triggers[i][l] = batch_detail::FlagLane(((x.triggers >> i) & 1u) != 0);
-      b.armed[i][l] = batch_detail::FlagLane(((x.armed >> i) & 1u) != 0);
+      b.leg_flags[i].rising[l] = batch_detail::FlagByte(((x.rising >> i) & 1u) != 0);
+      b.leg_flags[i].triggers[l] = batch_detail::FlagByte(((x.triggers >> i) & 1u) != 0);
+      b.leg_flags[i].armed[l] = batch_detail::FlagByte(((x.armed >> i) & 1u) != 0);
     }
   }
 
@@ -769,15 +816,15 @@ class ControllerBatch {
         for (int i = 0; i < NL; ++i) {
           // A leg outside the pattern's mask is not excluded by its own trigger (the single
           // controller passes the mask's triggers); its triggers are never reported.
-          const VI trigger = LoadFlags<V>(&b.triggers[i][l]);
+          const VI trigger = LoadFlags<V>(&b.leg_flags[i].triggers[l]);
           const VI lifts =
               batch_detail::And<V>(go, FallbackLiftOff<V>(Load<V>(&b.phases[i][l]), pivot.previous_estimate, advance,
                                                           Load<V>(&b.since_lift[i][l]), a, HasLeg(active, i) ? trigger : VI{}));
-          StoreFlags<V>(&b.triggers[i][l], batch_detail::Or<V>(trigger, lifts));
-          StoreFlags<V>(&b.armed[i][l], batch_detail::AndNot<V>(LoadFlags<V>(&b.armed[i][l]), lifts));
+          StoreFlags<V>(&b.leg_flags[i].triggers[l], batch_detail::Or<V>(trigger, lifts));
+          StoreFlags<V>(&b.leg_flags[i].armed[l], batch_detail::AndNot<V>(LoadFlags<V>(&b.leg_flags[i].armed[l]), lifts));
           // trigger_confirm: a leg that lifts off by φ̂ drops the candidate it had pending.
           if (confirm) {
-            StoreFlags<V>(&b.pending[i][l], batch_detail::AndNot<V>(LoadFlags<V>(&b.pending[i][l]), lifts));
+            StoreFlags<V>(&b.leg_flags[i].pending[l], batch_detail::AndNot<V>(LoadFlags<V>(&b.leg_flags[i].pending[l]), lifts));
             Store<V>(&b.pending_peak[i][l], Select<V>(lifts, batch_detail::Splat<V>(0.0), Load<V>(&b.pending_peak[i][l])));
             Store<V>(&b.since_pending[i][l], Select<V>(lifts, batch_detail::Splat<V>(0.0), Load<V>(&b.since_pending[i][l])));
           }
@@ -786,7 +833,8 @@ class ControllerBatch {
     }
     for (int i = 0; i < NL; ++i) {
       const V since = Load<V>(&b.since_lift[i][l]);
-      Store<V>(&b.since_lift[i][l], Select<V>(LoadFlags<V>(&b.triggers[i][l]), batch_detail::Splat<V>(0.0), since + dt));
+      Store<V>(&b.since_lift[i][l],
+               Select<V>(LoadFlags<V>(&b.leg_flags[i].triggers[l]), batch_detail::Splat<V>(0.0), since + dt));
     }
   }
 
@@ -825,13 +873,14 @@ class ControllerBatch {
     using batch_detail::Load;
     using batch_detail::Store;
     using VI = batch_detail::MaskOf<V>;
-    VI rising = batch_detail::LoadFlags<V>(&b.rising[i][l]), armed = batch_detail::LoadFlags<V>(&b.armed[i][l]);
+    VI rising = batch_detail::LoadFlags<V>(&b.leg_flags[i].rising[l]),
+       armed = batch_detail::LoadFlags<V>(&b.leg_flags[i].armed[l]);
     const V previous = Load<V>(&b.outputs[i][l]);
     VI trigger = LiftOffTrigger<V>(out, previous, floor, rearm, rising, armed);
     if constexpr (C) trigger = StepConfirm<V>(b, l, i, trigger, out, previous, a, dt, confirm, armed);
-    batch_detail::StoreFlags<V>(&b.rising[i][l], rising);
-    batch_detail::StoreFlags<V>(&b.triggers[i][l], trigger);
-    batch_detail::StoreFlags<V>(&b.armed[i][l], armed);
+    batch_detail::StoreFlags<V>(&b.leg_flags[i].rising[l], rising);
+    batch_detail::StoreFlags<V>(&b.leg_flags[i].triggers[l], trigger);
+    batch_detail::StoreFlags<V>(&b.leg_flags[i].armed[l], armed);
     Store<V>(&b.outputs[i][l], out);
   }
 
@@ -846,7 +895,7 @@ class ControllerBatch {
     using batch_detail::Load;
     using batch_detail::Store;
     using VI = batch_detail::MaskOf<V>;
-    VI pending = batch_detail::LoadFlags<V>(&b.pending[i][l]);
+    VI pending = batch_detail::LoadFlags<V>(&b.leg_flags[i].pending[l]);
     // No lane with a candidate or one pending: the law would leave every lane's state as it is (0
     // where none is pending) and confirm nothing; the single controller skips the same steps.
     // (Without the skip the AVX2 batch runs 6.2% more instructions, perf gate batch-matsuoka, and
@@ -858,7 +907,7 @@ class ControllerBatch {
     if (batch_detail::kWidthOf<V> != 8 && !batch_detail::AnyLane<V>(batch_detail::Or<V>(candidate, pending))) return candidate;
     V peak = Load<V>(&b.pending_peak[i][l]), since = Load<V>(&b.since_pending[i][l]);
     const VI confirmed = ConfirmLiftOff<V>(candidate, out, previous, a, dt, confirm, pending, peak, since, armed);
-    batch_detail::StoreFlags<V>(&b.pending[i][l], pending);
+    batch_detail::StoreFlags<V>(&b.leg_flags[i].pending[l], pending);
     Store<V>(&b.pending_peak[i][l], peak);
     Store<V>(&b.since_pending[i][l], since);
     return confirmed;
