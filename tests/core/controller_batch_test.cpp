@@ -421,6 +421,57 @@ TYPED_TEST(ControllerBatchTest, ParametersChangedBetweenStepsTakeEffect) {
   EXPECT_GT(stale, 1e-3);
 }
 
+TEST(ControllerBatch, SetMidRunIntoASteppedBatchContinuesAsTheScalars) {
+  // A batch keeps each controller's step count as the count it was Set with plus the batch's steps
+  // since, and stores whether a controller is armed for fallback lift-offs beside the periods left.
+  // So: Set scalar controllers into a batch that has already stepped, in the middle of the
+  // ζ 3 → 1 event with some of them armed, and each lane goes on as its scalar controller does,
+  // its step count included. (One of the 16 controllers is armed at the Set, measured. Set with
+  // the flag cleared, or with the batch's count taken as 0, the comparison fails.)
+  constexpr int kZetaSteps = 36000;
+  const ControllerConfig config = MakeConfig(CpgKind::kVanDerPol, Gait::kTripod, Preset::kRobust);
+  std::vector<Controller<VanDerPol>> scalars;
+  for (int i = 0; i < kBatchLanes; ++i)
+    scalars.push_back(
+        std::get<Controller<VanDerPol>>(MakeController(CpgKind::kVanDerPol, config, 1 + static_cast<std::uint64_t>(i))));
+  auto armed = [&scalars] {
+    int n = 0;
+    for (const auto& c : scalars) n += c.state.learner.fallback_left > 0.0 ? 1 : 0;
+    return n;
+  };
+  for (int k = 0; k < kZetaSteps; ++k)
+    for (auto& c : scalars) c.Step(kDt);
+  for (auto& c : scalars) c.params.cpg.zeta = 1.0;
+  for (int k = 0; k < 4000 && armed() == 0; ++k)
+    for (auto& c : scalars) c.Step(kDt);
+  ASSERT_GT(armed(), 0) << "the event must arm a fallback lift-off";
+  for (BatchIsa isa : {BatchIsa::kGeneric, BatchIsa::kAvx2, BatchIsa::kAvx512}) {
+    if (SupportedSimdIsa(isa) != isa) continue;
+    std::vector<Controller<VanDerPol>> ref = scalars;
+    ControllerBatch<VanDerPol> batch(ref.front().params, kBatchLanes);
+    batch.set_isa(isa);
+    for (int k = 0; k < 123; ++k) batch.Step(kDt);
+    for (int i = 0; i < kBatchLanes; ++i) batch.Set(i, ref[i].state);
+    for (int i = 0; i < kBatchLanes; ++i) EXPECT_EQ(batch.Get(i).steps, ref[i].state.steps) << BatchIsaName(isa);
+    long mismatches = 0, fallback_left = 0;
+    for (int k = 0; k < 3000; ++k) {
+      batch.Step(kDt);
+      for (int i = 0; i < kBatchLanes; ++i) {
+        ref[i].Step(kDt);
+        fallback_left += ref[i].state.learner.fallback_left > 0.0 ? 1 : 0;
+        const auto lane = batch.Get(i);
+        if (lane.learner.triggers != ref[i].state.learner.triggers || lane.steps != ref[i].state.steps) ++mismatches;
+      }
+    }
+    EXPECT_GT(fallback_left, 0) << BatchIsaName(isa);
+    EXPECT_EQ(mismatches, 0) << BatchIsaName(isa);
+    for (int i = 0; i < kBatchLanes; ++i) {
+      EXPECT_LE(MaxDifference<VanDerPol>(batch.Get(i), ref[i].state), kStateTolerance) << BatchIsaName(isa) << " " << i;
+      EXPECT_EQ(batch.Get(i).learner.frequency.pulses, ref[i].state.learner.frequency.pulses) << BatchIsaName(isa);
+    }
+  }
+}
+
 TEST(ControllerBatch, EmptyBatchSteps) {
   ControllerBatch<Matsuoka> batch(ControllerParams<Matsuoka>{}, 0);
   EXPECT_EQ(batch.size(), 0);

@@ -108,30 +108,6 @@ GAITGEN_SIMD_INLINE void StoreFlags(std::int8_t* p, MaskOf<V> m) {
   for (int k = 0; k < W; ++k) p[k] = static_cast<std::int8_t>(m[k]);
 }
 
-/// Whether any lane of the mask m is set (a branch on it skips work no lane of a vector needs;
-/// the results are those of doing the work).
-template <class V>
-GAITGEN_SIMD_INLINE bool AnyLane(MaskOf<V> m) {
-  using VI = MaskOf<V>;
-#if defined(__GNUC__) && !defined(__clang__)
-  // On 8 lanes (AVX-512 code only) one vptestmq into a mask register, whose byte is tested: the
-  // tree of shuffles below and the two lanes out took 7 instructions where this takes 3.
-  if constexpr (kWidthOf<V> == 8) {
-    std::uint8_t bits;
-    asm("vptestmq %1, %1, %0" : "=Yk"(bits) : "v"(m));
-    return bits != 0;
-  }
-#endif
-  VI v = Materialised(m);
-  // A tree of ors by lane shuffles, then one lane out (not one extract per lane).
-  if constexpr (kWidthOf<V> == 8) v |= Materialised<VI>(__builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3));
-  if constexpr (kWidthOf<V> >= 4) {
-    if constexpr (kWidthOf<V> == 8) v |= Materialised<VI>(__builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5));
-    else v |= __builtin_shufflevector(v, v, 2, 3, 0, 1);
-  }
-  return (v[0] | v[1]) != 0;
-}
-
 /// A CPG's state as arrays over a block's controllers; specialised per CPG type.
 template <class Cpg>
 struct CpgLanes;
@@ -272,7 +248,8 @@ class ControllerBatch {
     const int l = i % kBatchLanes;
     ControllerState<Cpg> s;
     s.cpg = b.cpg.Get(l);
-    s.steps = b.steps[l];
+    s.steps =
+        static_cast<std::int64_t>(static_cast<std::uint64_t>(b.set_steps[l]) + static_cast<std::uint64_t>(steps_ - b.set_at[l]));
     auto& x = s.learner;
     for (int k = 0; k < kDim; ++k) x.pivot.w[k] = b.w[k][l];
     x.pivot.epsilon = b.epsilon[l];
@@ -294,7 +271,7 @@ class ControllerBatch {
     x.phase_estimate = b.phase_estimate[l];
     x.pulse = batch_detail::FlagIsSet(b.pulse[l]);
     // p_i of eq. 2 from the stored φ̂ and φ_i, by the scalar controller's formula (its generic path).
-    if (b.steps[l] == b.set_steps[l]) {
+    if (steps_ == b.set_at[l]) {
       for (int i_leg = 0; i_leg < kMaxLegs; ++i_leg) x.targets[i_leg] = b.set_targets[i_leg][l];
     } else {
       x.targets = TargetSignals(params_.learner.rbf, x.phase_estimate, PhasesOf(b, l));
@@ -326,6 +303,7 @@ class ControllerBatch {
 
   /// One controller step of dt (time units, > 0) for every controller. No allocation.
   void Step(double dt) {
+    ++steps_;
 #if defined(__x86_64__) && defined(__GNUC__)
     if (isa_ == BatchIsa::kAvx512) return StepAvx512(dt);
     if (isa_ == BatchIsa::kAvx2) return StepAvx2(dt);
@@ -360,7 +338,9 @@ class ControllerBatch {
     // Until a controller is stepped after Set, Get returns the targets it was set with.
     std::array<Lane, kMaxLegs> phases, outputs, set_targets;
     std::array<std::array<Lane, kDim>, kMaxLegs> centers;  // w_i, [leg][component]
-    std::array<std::int64_t, kBatchLanes> steps, set_steps;
+    // The controller's step count when it was Set, and the batch's (steps_) then: its count now is
+    // the first plus the batch's steps since (not a lane every step adds to).
+    std::array<std::int64_t, kBatchLanes> set_steps, set_at;
     // The robust mechanisms' state, read and written only with them on (reanchor_near_pass:
     // the near pass on record and whether p_sig rose; fallback_lift_off: the learned periods left
     // and the time since each leg's lift-off).
@@ -373,6 +353,9 @@ class ControllerBatch {
     // The flags: the frequency estimator's pulse state and this step's pulse, the near-pass
     // record's, then each leg's (legs past LegLanes() last, never touched).
     batch_detail::FlagBytes in_pulse, pulse, near_pass, pivot_rising, reanchored_on_near_pass;
+    // Whether fallback_left > 0 (kept with it), so that a step where no controller of a vector is
+    // armed for fallback lift-offs does not load it.
+    batch_detail::FlagBytes fallback_armed;
     std::array<LegFlags, kMaxLegs> leg_flags;
   };
 
@@ -382,10 +365,10 @@ class ControllerBatch {
     return phases;
   }
 
-  static void SetLane(Block& b, int l, const ControllerState<Cpg>& s) {
+  void SetLane(Block& b, int l, const ControllerState<Cpg>& s) const {
     b.cpg.Set(l, s.cpg);
-    b.steps[l] = s.steps;
     b.set_steps[l] = s.steps;
+    b.set_at[l] = steps_;
     const auto& x = s.learner;
     for (int k = 0; k < kDim; ++k) b.w[k][l] = x.pivot.w[k];
     b.epsilon[l] = x.pivot.epsilon;
@@ -395,6 +378,7 @@ class ControllerBatch {
     b.pivot_rising[l] = batch_detail::FlagByte(x.pivot.rising);
     b.reanchored_on_near_pass[l] = batch_detail::FlagByte(x.pivot.reanchored_on_near_pass);
     b.fallback_left[l] = x.fallback_left;
+    b.fallback_armed[l] = batch_detail::FlagByte(x.fallback_left > 0.0);
     b.s[l] = x.frequency.s;
     b.a[l] = x.frequency.a;
     b.in_pulse[l] = batch_detail::FlagByte(x.frequency.in_pulse);
@@ -559,13 +543,6 @@ class ControllerBatch {
     const PivotOutcome<V> pivot = StepPivotAndFrequency<V, M>(b, l, y, dt, k);
     const std::array<V, NL> phi = StepPhases<V, NL>(b, l, dt, rows);
     StepLegs<V, NL, M>(b, l, y, pivot, phi, dt, legs);
-    // The step counts as one integer vector (one add, where per lane it was a scalar add each).
-    using VI = batch_detail::MaskOf<V>;
-    static_assert(sizeof(VI) == sizeof(std::int64_t) * batch_detail::kWidthOf<V>);
-    VI steps;
-    std::memcpy(&steps, &b.steps[l], sizeof steps);
-    steps += 1;
-    std::memcpy(&b.steps[l], &steps, sizeof steps);
   }
 
   /// What the pivot and frequency stage passes on to the legs.
@@ -608,20 +585,26 @@ class ControllerBatch {
     Store<V>(&b.pivot_activation[l], p_sig);
 
     V s = Load<V>(&b.s[l]), a = Load<V>(&b.a[l]), backoff = Load<V>(&b.reanchor_backoff[l]);
-    // Read and written only with period_drift on (a step with it off, as the plain preset has it, does not load it).
-    V last_s_minus = frequency.period_drift > 0.0 ? Load<V>(&b.last_s_minus[l]) : simd::Splat<V>(0.0);
     VI in_pulse = batch_detail::LoadFlags<V>(&b.in_pulse[l]);
+    // A pulse rises in few steps (once a period per controller). Where none rises in the vector,
+    // the law reads and changes neither s(t−) at the last pulse (period_drift) nor the pulse count,
+    // so their lanes are not touched: the same values, less memory. s(t−) is read and written
+    // only with period_drift on (a step with it off, as the plain preset has it, never loads it).
+    const bool any_rise = batch_detail::AnyLane<V>(PulseRises<V>(frequency, in_pulse, p_sig));
+    const bool drift = frequency.period_drift > 0.0 && any_rise;
+    V last_s_minus = drift ? Load<V>(&b.last_s_minus[l]) : simd::Splat<V>(0.0);
     const VI rising = FrequencyEstimatorEuler<V>(frequency, s, a, in_pulse, backoff, last_s_minus, p_sig, dt);
-    if (frequency.period_drift > 0.0) Store<V>(&b.last_s_minus[l], last_s_minus);
+    if (drift) Store<V>(&b.last_s_minus[l], last_s_minus);
     VI pulse = rising;
     if (pivot.reanchor_periods > 0.0)
-      pulse = StepReanchor<V>(b, l, pivot, near_pass_on, y, w, s, in_pulse, backoff, rising, previous_p_sig, p_sig);
+      pulse = StepReanchor<V>(b, l, pivot, near_pass_on, y, w, s, in_pulse, backoff, rising, any_rise, previous_p_sig, p_sig);
     batch_detail::StoreAt<V>(b.w, l, w);
-    Store<V>(&b.a[l], a);
+    // a changes only where a pulse rises (eq. 9): stored only then, so its lane is not rewritten.
+    if (any_rise) Store<V>(&b.a[l], a);
     Store<V>(&b.s[l], s);
     batch_detail::StoreFlags<V>(&b.in_pulse[l], in_pulse);
     batch_detail::StoreFlags<V>(&b.pulse[l], pulse);
-    Store<V>(&b.pulses[l], Load<V>(&b.pulses[l]) + Flag<V>(rising));
+    if (any_rise) Store<V>(&b.pulses[l], Load<V>(&b.pulses[l]) + Flag<V>(rising));
     out.phase_estimate = PhaseEstimate<V>(s);
     Store<V>(&b.phase_estimate[l], out.phase_estimate);
     return out;
@@ -631,13 +614,14 @@ class ControllerBatch {
   /// ReanchorPivot: ReanchorLostPivot, and where near_pass_on (reanchor_near_pass) first the
   /// near-pass record (RecordNearPass) and the move to it (PivotLost, MoveToNearPass); counts the
   /// re-anchors. w, s, in_pulse and backoff as the frequency stage left them, updated in place;
-  /// pulse_rose: where a pulse rose; previous_p_sig, p_sig: the last step's and this step's
+  /// pulse_rose: where a pulse rose (any_pulse_rose: in some lane); previous_p_sig, p_sig: the last step's and this step's
   /// p_sig. Returns where a pulse began (pulse_rose, without the lanes that re-anchored).
   template <class V>
   GAITGEN_SIMD_INLINE batch_detail::MaskOf<V> StepReanchor(Block& b, int l, const PivotNeuronParams& pivot, bool near_pass_on,
                                                            const std::array<V, kDim>& y, std::array<V, kDim>& w, V& s,
                                                            batch_detail::MaskOf<V>& in_pulse, V& backoff,
-                                                           batch_detail::MaskOf<V> pulse_rose, V previous_p_sig, V p_sig) const {
+                                                           batch_detail::MaskOf<V> pulse_rose, bool any_pulse_rose,
+                                                           V previous_p_sig, V p_sig) const {
     using batch_detail::Flag;
     using batch_detail::Load;
     using batch_detail::Store;
@@ -646,12 +630,18 @@ class ControllerBatch {
     // The back-off is stored only here, so with re-anchoring off it keeps the value it was set
     // with (a single controller's is 1 then: reset by every pulse, never doubled).
     if (near_pass_on) {
-      std::array<V, kDim> near_w = batch_detail::LoadAt<V>(b.near_w, l);
-      V near_s = Load<V>(&b.near_s[l]);
       VI near_pass = batch_detail::LoadFlags<V>(&b.near_pass[l]), p_sig_rose = batch_detail::LoadFlags<V>(&b.pivot_rising[l]);
-      RecordNearPass<V, kDim>(pivot, near_w, near_s, near_pass, p_sig_rose, y, s, in_pulse, previous_p_sig, p_sig, pulse_rose);
-      batch_detail::StoreAt<V>(b.near_w, l, near_w);
-      Store<V>(&b.near_s[l], near_s);
+      // RecordNearPass in its parts: a vector records in few steps (a controller at most once a
+      // period), and in the others its record's five lanes are neither loaded nor stored.
+      const VI record = NearPassRecorded<V>(pivot, p_sig_rose, in_pulse, previous_p_sig, p_sig);
+      if (batch_detail::AnyLane<V>(record)) {
+        std::array<V, kDim> near_w = batch_detail::LoadAt<V>(b.near_w, l);
+        V near_s = Load<V>(&b.near_s[l]);
+        KeepNearPass<V, kDim>(record, near_w, near_s, y, s);
+        batch_detail::StoreAt<V>(b.near_w, l, near_w);
+        Store<V>(&b.near_s[l], near_s);
+      }
+      NearPassFlags<V>(record, near_pass, p_sig_rose, pulse_rose, previous_p_sig, p_sig);
       batch_detail::StoreFlags<V>(&b.near_pass[l], near_pass);
       batch_detail::StoreFlags<V>(&b.pivot_rising[l], p_sig_rose);
       // Set below where the pivot re-anchors on its near pass.
@@ -660,7 +650,8 @@ class ControllerBatch {
     // A vector with no lane lost (nearly every step) re-anchors nowhere: the moves below would
     // keep every value, so they are skipped (and what they need is reloaded from the block, so
     // it is not kept in registers across the step).
-    if (batch_detail::AnyLane<V>(PivotLost<V>(pivot, s, backoff))) {
+    const bool any_lost = batch_detail::AnyLane<V>(PivotLost<V>(pivot, s, backoff));
+    if (any_lost) {
       VI lost;
       if (near_pass_on) {
         // As ReanchorPivot: a lost pivot with a near pass on record moves to it, one without
@@ -681,7 +672,8 @@ class ControllerBatch {
       pulse = batch_detail::AndNot<V>(pulse_rose, lost);
       Store<V>(&b.reanchors[l], Load<V>(&b.reanchors[l]) + Flag<V>(lost));
     }
-    Store<V>(&b.reanchor_backoff[l], backoff);
+    // The back-off changes only where a pulse rose (reset to 1) or a pivot re-anchored (doubled).
+    if (any_pulse_rose || any_lost) Store<V>(&b.reanchor_backoff[l], backoff);
     return pulse;
   }
 
@@ -801,14 +793,16 @@ class ControllerBatch {
     const double fallback_lift_off = legs.fallback_lift_off;
     const LegMask active = legs.active;
     // Re-armed by a re-anchor on a near pass (this step's, or the stored flag where
-    // reanchor_near_pass is off, as the single controller reads it).
-    const V left = Select<V>(LoadFlags<V>(&b.reanchored_on_near_pass[l]), batch_detail::Splat<V>(fallback_lift_off),
-                             Load<V>(&b.fallback_left[l]));
-    const VI armed = left > 0.0;
-    // Unarmed everywhere (nearly every step; then no lane re-anchored on a near pass either, and
-    // `left` is what was stored): nothing to count down, no lift-off by φ̂.
-    if (batch_detail::AnyLane<V>(armed)) {
-      Store<V>(&b.fallback_left[l], Select<V>(armed, left - dt * a, left));
+    // reanchor_near_pass is off, as the single controller reads it). Armed nowhere in the vector
+    // and re-armed nowhere (nearly every step): nothing to count down, no lift-off by φ̂, and the
+    // periods left (≤ 0 in every lane, as the flag fallback_armed records) are not loaded.
+    const VI renewed = LoadFlags<V>(&b.reanchored_on_near_pass[l]);
+    if (batch_detail::AnyLane<V>(batch_detail::Or<V>(renewed, LoadFlags<V>(&b.fallback_armed[l])))) {
+      const V left = Select<V>(renewed, batch_detail::Splat<V>(fallback_lift_off), Load<V>(&b.fallback_left[l]));
+      const VI armed = left > 0.0;
+      const V left_after = Select<V>(armed, left - dt * a, left);
+      Store<V>(&b.fallback_left[l], left_after);
+      StoreFlags<V>(&b.fallback_armed[l], left_after > 0.0);
       const V advance = batch_detail::WrapPi<V>(pivot.phase_estimate - pivot.previous_estimate);
       const VI go = batch_detail::And<V>(armed, advance > 0.0);
       if (batch_detail::AnyLane<V>(go)) {
@@ -917,6 +911,8 @@ class ControllerBatch {
   int size_;
   std::vector<Block> blocks_;
   BatchIsa isa_ = BestBatchIsa();
+  /// Steps since construction (each controller's own count: Block::set_steps, set_at).
+  std::int64_t steps_ = 0;
 };
 
 // The step functions exist for these CPGs (src/controller_batch.cpp, src/controller_batch_avx512.cpp).

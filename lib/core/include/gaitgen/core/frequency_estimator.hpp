@@ -136,6 +136,14 @@ GAITGEN_SIMD_INLINE T LearnedSlope(const FrequencyEstimatorParams& p, T a, T s_m
   return LearnedSlope<T>(p, a, s_minus, simd::Splat<T>(0.0));
 }
 
+/// Where a pulse rises this step: p_sig at or above the pulse threshold outside a pulse. The
+/// first line of FrequencyEstimatorEuler, by itself for the batch, which reads some state only
+/// where a pulse rises. T: `double` or a simd::Vec.
+template <class T>
+GAITGEN_SIMD_INLINE simd::MaskOf<T> PulseRises(const FrequencyEstimatorParams& p, simd::MaskOf<T> in_pulse, T p_sig) {
+  return simd::AndNot<T>(p_sig >= p.pulse_threshold, in_pulse);
+}
+
 /// One step of eqs. 8–9 with the pivot activation p_sig ∈ [0, 1], in place:
 ///   eq. 8: ṡ = (1 − s)ξ while p_sig ≈ 1 (a pulse: p_sig ≥ θ, held until below the release
 ///   level), ṡ = −a otherwise; under ResetMode::kEdge the reset applies on the pulse's rising edge
@@ -150,7 +158,7 @@ template <class T>
 GAITGEN_SIMD_INLINE simd::MaskOf<T> FrequencyEstimatorEuler(const FrequencyEstimatorParams& p, T& s, T& a,
                                                             simd::MaskOf<T>& in_pulse, T& backoff, T& last_s_minus, T p_sig,
                                                             double dt) {
-  const simd::MaskOf<T> rising = simd::AndNot<T>(p_sig >= p.pulse_threshold, in_pulse);
+  const simd::MaskOf<T> rising = PulseRises<T>(p, in_pulse, p_sig);
   in_pulse = simd::Or<T>(rising, simd::AndNot<T>(in_pulse, p_sig < p.pulse_release));
   backoff = simd::Select<T>(rising, simd::Splat<T>(1.0), backoff);
   if (p.reset == ResetMode::kEdge) {
@@ -163,7 +171,9 @@ GAITGEN_SIMD_INLINE simd::MaskOf<T> FrequencyEstimatorEuler(const FrequencyEstim
         a = LearnedSlope<T>(p, a, s_minus, last_s_minus);
         if (p.period_drift > 0.0) last_s_minus = s_minus;
       }
-    } else {
+    } else if (simd::AnyLane<T>(rising)) {
+      // A vector where no lane's pulse rises (nearly every step) keeps a and s(t−), as every
+      // lane's select would, without evaluating eq. 9 (a division).
       a = simd::Select<T>(rising, LearnedSlope<T>(p, a, s_minus, last_s_minus), a);
       if (p.period_drift > 0.0) last_s_minus = simd::Select<T>(rising, s_minus, last_s_minus);
     }

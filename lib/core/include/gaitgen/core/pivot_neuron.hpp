@@ -177,19 +177,37 @@ GAITGEN_SIMD_INLINE simd::MaskOf<T> ReanchorLostPivot(const PivotNeuronParams& p
 /// outside a pulse (`in_pulse` as the frequency estimator left it this step) replaces it with this
 /// step's state y and s (one step past the maximum); `rising` (p_sig rose on the last step) then
 /// becomes whether it rose on this one. `previous_p_sig`, `p_sig`: the last step's and this step's
-/// pivot activation. The one near-pass law: ReanchorOnNearPass (a single controller) and the
-/// batch call it. T: `double` or a simd::Vec (one controller per lane); y and `near_w` D components, state
-/// units; s and `near_s` dimensionless.
+/// pivot activation. The one near-pass law, in three parts (NearPassRecorded, KeepNearPass,
+/// NearPassFlags), so that the batch can skip the second where no controller of a vector records
+/// (the record's state then stays in memory untouched); ReanchorOnNearPass (a single controller)
+/// and the batch call them. T: `double` or a simd::Vec (one controller per lane); y and `near_w` D
+/// components, state units; s and `near_s` dimensionless.
+template <class T>
+GAITGEN_SIMD_INLINE simd::MaskOf<T> NearPassRecorded(const PivotNeuronParams& p, simd::MaskOf<T> rising, simd::MaskOf<T> in_pulse,
+                                                     T previous_p_sig, T p_sig) {
+  const simd::MaskOf<T> peaked = simd::And<T>(rising, p_sig < previous_p_sig);
+  return simd::AndNot<T>(simd::And<T>(peaked, previous_p_sig >= p.reanchor_near_pass), in_pulse);
+}
+/// The record's state where `record` (NearPassRecorded): y and s.
+template <class T, int D, class NW, class Y>
+GAITGEN_SIMD_INLINE void KeepNearPass(simd::MaskOf<T> record, NW& near_w, T& near_s, const Y& y, T s) {
+  for (int k = 0; k < D; ++k) near_w[k] = simd::Select<T>(record, T(y[k]), T(near_w[k]));
+  near_s = simd::Select<T>(record, s, near_s);
+}
+/// Whether a near pass is on record, and whether p_sig rose, after this step's `record`.
+template <class T>
+GAITGEN_SIMD_INLINE void NearPassFlags(simd::MaskOf<T> record, simd::MaskOf<T>& near_pass, simd::MaskOf<T>& rising,
+                                       simd::MaskOf<T> pulse, T previous_p_sig, T p_sig) {
+  near_pass = simd::Or<T>(simd::AndNot<T>(near_pass, pulse), record);
+  rising = p_sig > previous_p_sig;
+}
 template <class T, int D, class NW, class Y>
 GAITGEN_SIMD_INLINE void RecordNearPass(const PivotNeuronParams& p, NW& near_w, T& near_s, simd::MaskOf<T>& near_pass,
                                         simd::MaskOf<T>& rising, const Y& y, T s, simd::MaskOf<T> in_pulse, T previous_p_sig,
                                         T p_sig, simd::MaskOf<T> pulse) {
-  const simd::MaskOf<T> peaked = simd::And<T>(rising, p_sig < previous_p_sig);
-  const simd::MaskOf<T> record = simd::AndNot<T>(simd::And<T>(peaked, previous_p_sig >= p.reanchor_near_pass), in_pulse);
-  for (int k = 0; k < D; ++k) near_w[k] = simd::Select<T>(record, T(y[k]), T(near_w[k]));
-  near_s = simd::Select<T>(record, s, near_s);
-  near_pass = simd::Or<T>(simd::AndNot<T>(near_pass, pulse), record);
-  rising = p_sig > previous_p_sig;
+  const simd::MaskOf<T> record = NearPassRecorded<T>(p, rising, in_pulse, previous_p_sig, p_sig);
+  KeepNearPass<T, D>(record, near_w, near_s, y, s);
+  NearPassFlags<T>(record, near_pass, rising, pulse, previous_p_sig, p_sig);
 }
 
 /// The re-anchor on the near pass on record (PivotNeuronParams::reanchor_near_pass), where
