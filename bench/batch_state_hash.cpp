@@ -77,11 +77,14 @@ void HashState(Hash& h, const ControllerState<Cpg>& s) {
   h.Doubles(x.phases);
   h.Doubles(x.outputs);
   h.Doubles(x.since_lift);
+  h.Doubles(x.pending_peak);
+  h.Doubles(x.since_pending);
   for (int i = 0; i < kMaxLegs; ++i)
     for (int k = 0; k < Cpg::kDim; ++k) h.Double(x.centers(k, i));
   h.Int(x.rising);
   h.Int(x.triggers);
   h.Int(x.armed);
+  h.Int(x.pending);
 }
 
 /// Slows the CPG: Matsuoka's time constants ×1.6, Van der Pol's ζ 3 → 1.

@@ -36,8 +36,8 @@ constexpr int kLearningIterations = 20000;
 constexpr int kWarmupSteps = 2000;
 /// Controllers in BM_ControllerBatch, the size its targets and dashboards are stated for. Their
 /// blocks (14,208 bytes per 16 Matsuoka controllers: 0.91 MB, of which a robust step touches about
-/// 0.55 MB) come close to a 1 MB L2: the batch runs a few percent faster at 64 and 256 controllers
-/// (BM_ControllerBatchSize), and some processes run 10% slower at 1024 than others.
+/// 0.55 MB on the AVX2 path, more on AVX-512) come close to a 1 MB L2: the batch runs a few percent faster at 64 and 256
+/// controllers (BM_ControllerBatchSize), and some processes run 10% slower at 1024 than others.
 constexpr int kBatchControllers = 1024;
 /// The fixed seed of every single-controller fixture.
 constexpr std::uint64_t kSeed = 1;

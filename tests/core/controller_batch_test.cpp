@@ -472,6 +472,46 @@ TEST(ControllerBatch, SetMidRunIntoASteppedBatchContinuesAsTheScalars) {
   }
 }
 
+/// Mismatches of LoadFlags and StoreFlags on W lanes (the bytes of a block's flags, FlagBytes):
+/// every pattern of W flags, at an offset so the vector's bytes have neighbours on both sides,
+/// loads as its mask and stores back into exactly its W bytes.
+template <int W>
+inline __attribute__((always_inline)) int FlagRoundTripMismatches() {
+  using V = simd::Vec<W>;
+  using VI = simd::MaskOf<V>;
+  constexpr int kAt = 8 - W;
+  int bad = 0;
+  for (unsigned bits = 0; bits < (1u << W); ++bits) {
+    batch_detail::FlagBytes in{}, out{};
+    in.fill(0x5A);
+    out = in;
+    for (int k = 0; k < W; ++k) in[kAt + k] = batch_detail::FlagByte(((bits >> k) & 1u) != 0);
+    const VI m = batch_detail::LoadFlags<V>(&in[kAt]);
+    for (int k = 0; k < W; ++k) bad += m[k] != (((bits >> k) & 1u) != 0 ? -1 : 0) ? 1 : 0;
+    batch_detail::StoreFlags<V>(&out[kAt], m);
+    for (int k = 0; k < kBatchLanes; ++k) bad += out[k] != (k >= kAt && k < kAt + W ? in[k] : 0x5A) ? 1 : 0;
+  }
+  return bad;
+}
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((noinline, target("avx2,fma"))) int FlagRoundTripMismatchesAvx2() { return FlagRoundTripMismatches<4>(); }
+__attribute__((noinline, target("avx512f,avx512dq"))) int FlagRoundTripMismatchesAvx512() { return FlagRoundTripMismatches<8>(); }
+#endif
+
+TEST(ControllerBatch, FlagBytesLoadAndStoreExactlyTheirLanes) {
+  // The flags are one byte per controller, loaded and stored by instructions of each path (asm on
+  // GCC: a sign-extending load, a truncating store, or the sign bits and a table on AVX2).
+  EXPECT_EQ(FlagRoundTripMismatches<2>(), 0);
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (SupportedSimdIsa(SimdIsa::kAvx2) == SimdIsa::kAvx2) {
+    EXPECT_EQ(FlagRoundTripMismatchesAvx2(), 0);
+  }
+  if (SupportedSimdIsa(SimdIsa::kAvx512) == SimdIsa::kAvx512) {
+    EXPECT_EQ(FlagRoundTripMismatchesAvx512(), 0);
+  }
+#endif
+}
+
 TEST(ControllerBatch, EmptyBatchSteps) {
   ControllerBatch<Matsuoka> batch(ControllerParams<Matsuoka>{}, 0);
   EXPECT_EQ(batch.size(), 0);

@@ -79,7 +79,7 @@ GAITGEN_SIMD_INLINE MaskOf<V> LoadFlags(const std::int8_t* p) {
     return m;
   }
 #endif
-  for (int k = 0; k < W; ++k) m[k] = p[k];
+  for (int k = 0; k < W; ++k) m[k] = p[k] != 0 ? -1 : 0;
   return m;
 }
 /// The bytes of the four flags whose sign bits (vmovmskpd) are the index.
@@ -324,9 +324,10 @@ class ControllerBatch {
   /// One leg's flags (FlagBytes): whether its output rose, its lift-off this step, whether it is
   /// armed, and (trigger_confirm) whether a candidate peak waits. 64 bytes, one cache line, read
   /// and written together by the leg's lift-off rule.
-  struct LegFlags {
+  struct alignas(64) LegFlags {
     batch_detail::FlagBytes rising, triggers, armed, pending;
   };
+  static_assert(sizeof(LegFlags) == 64, "a leg's flags fill one cache line");
 
   /// kBatchLanes controllers; every quantity an array over them (flags one byte per controller,
   /// FlagBytes, after the lanes of doubles so that every lane stays on its own two cache lines).
@@ -632,7 +633,7 @@ class ControllerBatch {
     if (near_pass_on) {
       VI near_pass = batch_detail::LoadFlags<V>(&b.near_pass[l]), p_sig_rose = batch_detail::LoadFlags<V>(&b.pivot_rising[l]);
       // RecordNearPass in its parts: a vector records in few steps (a controller at most once a
-      // period), and in the others its record's five lanes are neither loaded nor stored.
+      // period), and in the others its record's lanes are neither loaded nor stored.
       const VI record = NearPassRecorded<V>(pivot, p_sig_rose, in_pulse, previous_p_sig, p_sig);
       if (batch_detail::AnyLane<V>(record)) {
         std::array<V, kDim> near_w = batch_detail::LoadAt<V>(b.near_w, l);
@@ -795,7 +796,7 @@ class ControllerBatch {
     // Re-armed by a re-anchor on a near pass (this step's, or the stored flag where
     // reanchor_near_pass is off, as the single controller reads it). Armed nowhere in the vector
     // and re-armed nowhere (nearly every step): nothing to count down, no lift-off by φ̂, and the
-    // periods left (≤ 0 in every lane, as the flag fallback_armed records) are not loaded.
+    // periods left (not > 0 in any lane, as the flag fallback_armed records) are not loaded.
     const VI renewed = LoadFlags<V>(&b.reanchored_on_near_pass[l]);
     if (batch_detail::AnyLane<V>(batch_detail::Or<V>(renewed, LoadFlags<V>(&b.fallback_armed[l])))) {
       const V left = Select<V>(renewed, batch_detail::Splat<V>(fallback_lift_off), Load<V>(&b.fallback_left[l]));

@@ -220,27 +220,31 @@ GAITGEN_SIMD_INLINE MaskOf<V> Or(MaskOf<V> a, MaskOf<V> b) {
   else return Materialised(a) | Materialised(b);
 }
 /// Whether any lane of the mask m is set (a branch on it skips work no lane of a vector needs;
-/// the results are those of doing the work). Vectors only.
+/// the results are those of doing the work). On one value, the value.
 template <class V>
 GAITGEN_SIMD_INLINE bool AnyLane(MaskOf<V> m) {
-  using VI = MaskOf<V>;
+  if constexpr (kIsScalar<V>) {
+    return m;
+  } else {
+    using VI = MaskOf<V>;
 #if defined(__GNUC__) && !defined(__clang__)
-  // On 8 lanes (AVX-512 code only) one vptestmq into a mask register, whose byte is tested: the
-  // tree of shuffles below and the two lanes out took 7 instructions where this takes 3.
-  if constexpr (kWidthOf<V> == 8) {
-    std::uint8_t bits;
-    asm("vptestmq %1, %1, %0" : "=Yk"(bits) : "v"(m));
-    return bits != 0;
-  }
+    // On 8 lanes (AVX-512 code only) one vptestmq into a mask register, whose byte is tested: the
+    // tree of shuffles below and the two lanes out took 7 instructions where this takes 3.
+    if constexpr (kWidthOf<V> == 8) {
+      std::uint8_t bits;
+      asm("vptestmq %1, %1, %0" : "=Yk"(bits) : "v"(m));
+      return bits != 0;
+    }
 #endif
-  VI v = Materialised(m);
-  // A tree of ors by lane shuffles, then one lane out (not one extract per lane).
-  if constexpr (kWidthOf<V> == 8) v |= Materialised<VI>(__builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3));
-  if constexpr (kWidthOf<V> >= 4) {
-    if constexpr (kWidthOf<V> == 8) v |= Materialised<VI>(__builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5));
-    else v |= __builtin_shufflevector(v, v, 2, 3, 0, 1);
+    VI v = Materialised(m);
+    // A tree of ors by lane shuffles, then one lane out (not one extract per lane).
+    if constexpr (kWidthOf<V> == 8) v |= Materialised<VI>(__builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3));
+    if constexpr (kWidthOf<V> >= 4) {
+      if constexpr (kWidthOf<V> == 8) v |= Materialised<VI>(__builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5));
+      else v |= __builtin_shufflevector(v, v, 2, 3, 0, 1);
+    }
+    return (v[0] | v[1]) != 0;
   }
-  return (v[0] | v[1]) != 0;
 }
 
 /// c where m is set, 0.0 elsewhere. Not materialised: GCC keeps a comparison and this and
