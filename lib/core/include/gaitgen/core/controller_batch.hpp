@@ -79,7 +79,8 @@ GAITGEN_SIMD_INLINE MaskOf<V> LoadFlags(const std::int8_t* p) {
     return m;
   }
 #endif
-  for (int k = 0; k < W; ++k) m[k] = p[k] != 0 ? -1 : 0;
+  // Sign extension is the point: a set flag (all bits of its byte) becomes all bits of its lane.
+  for (int k = 0; k < W; ++k) m[k] = p[k];  // NOLINT(bugprone-signed-char-misuse)
   return m;
 }
 /// The bytes of the four flags whose sign bits (vmovmskpd) are the index.
