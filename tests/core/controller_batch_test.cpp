@@ -425,7 +425,7 @@ TEST(ControllerBatch, SetMidRunIntoASteppedBatchContinuesAsTheScalars) {
   // A batch keeps each controller's step count as the count it was Set with plus the batch's steps
   // since, and stores whether a controller is armed for fallback lift-offs beside the periods left.
   // So: Set scalar controllers into a batch that has already stepped, in the middle of the
-  // ζ 3 → 1 event with some of them armed, and each lane goes on as its scalar controller does,
+  // ζ 3 → 1 event with one of them armed, and each lane goes on as its scalar controller does,
   // its step count included. (One of the 16 controllers is armed at the Set, measured. Set with
   // the flag cleared, or with the batch's count taken as 0, the comparison fails.)
   constexpr int kZetaSteps = 36000;

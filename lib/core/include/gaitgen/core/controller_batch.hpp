@@ -19,7 +19,6 @@
 /// does not.
 
 #include <array>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
